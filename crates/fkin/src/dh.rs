@@ -1,0 +1,691 @@
+//! Denavit–Hartenberg tables, standard and modified (Craig), their TOML file
+//! format, a textbook evaluator and compilation into a [`Model`].
+//!
+//! - Standard DH, row i: `T_{i−1,i} = Rz(θ_i) · Tz(d_i) · Tx(a_i) · Rx(α_i)`.
+//! - Modified DH, row i: `T_{i−1,i} = Rx(α_{i−1}) · Tx(a_{i−1}) · Rz(θ_i) · Tz(d_i)`;
+//!   the row of joint i holds `α_{i−1}` and `a_{i−1}`, as in Craig's tables.
+//!
+//! For a revolute row the joint variable is added to `theta`; for a prismatic
+//! row it is added to `d`. The compiled model's link frames `link0 … linkN`
+//! are exactly the DH frames {0} … {N}; a tool transform adds frame `tool`.
+//!
+//! # File format
+//!
+//! ```toml
+//! name = "puma560"
+//! convention = "modified"   # or "standard"
+//! angles = "degrees"        # or "radians": alpha, theta and revolute limits
+//! lengths = "metres"        # optional; or "millimetres"
+//!
+//! [[joint]]
+//! alpha = 0                 # required, as are a and d
+//! a = 0
+//! d = 0
+//! theta = 0                 # optional offset, default 0
+//! type = "revolute"         # optional, or "prismatic"
+//! lower = -160              # optional limits, in the units above
+//! upper = 160
+//!
+//! [tool]                    # optional, like [base]
+//! xyz = [0, 0, 0.1]
+//! rpy = [0, 0, 0]           # in the angle unit above
+//! ```
+
+use std::fmt;
+
+use serde::Deserialize;
+
+use crate::math::{Rotation, Transform};
+use crate::model::{JointSpec, JointType, Model, ModelBuilder, ModelError};
+
+/// Which DH convention a table is written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// Denavit–Hartenberg: `Rz(θ) Tz(d) Tx(a) Rx(α)`.
+    Standard,
+    /// Craig's modified DH: `Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)`.
+    Modified,
+}
+
+impl Convention {
+    /// `"standard"` or `"modified"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Convention::Standard => "standard",
+            Convention::Modified => "modified",
+        }
+    }
+}
+
+/// Which parameter of a row is the joint variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DhJoint {
+    /// θ = q + theta.
+    Revolute,
+    /// d = q + d.
+    Prismatic,
+}
+
+/// One row of a DH table. Lengths in metres, angles in radians.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhRow {
+    /// Joint name (`q1`, `q2`, … when not given).
+    pub name: String,
+    /// Revolute or prismatic.
+    pub joint: DhJoint,
+    /// Link length (a_i, or a_{i−1} in modified DH).
+    pub a: f64,
+    /// Link twist (α_i, or α_{i−1} in modified DH).
+    pub alpha: f64,
+    /// Link offset d_i (added to q for prismatic rows).
+    pub d: f64,
+    /// Joint angle θ_i (added to q for revolute rows).
+    pub theta: f64,
+    /// Limits on q, when given.
+    pub limits: Option<(f64, f64)>,
+}
+
+impl DhRow {
+    /// A revolute row with no limits.
+    pub fn revolute(a: f64, alpha: f64, d: f64, theta: f64) -> Self {
+        DhRow { name: String::new(), joint: DhJoint::Revolute, a, alpha, d, theta, limits: None }
+    }
+
+    /// A prismatic row with no limits.
+    pub fn prismatic(a: f64, alpha: f64, d: f64, theta: f64) -> Self {
+        DhRow { name: String::new(), joint: DhJoint::Prismatic, a, alpha, d, theta, limits: None }
+    }
+
+    /// Sets the limits on q.
+    pub fn limits(mut self, lower: f64, upper: f64) -> Self {
+        self.limits = Some((lower, upper));
+        self
+    }
+}
+
+/// A DH table with optional base and tool transforms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhTable {
+    /// Robot name.
+    pub name: String,
+    /// Standard or modified.
+    pub convention: Convention,
+    /// One row per joint.
+    pub rows: Vec<DhRow>,
+    /// `world_from_frame0`.
+    pub base: Transform,
+    /// `frameN_from_tool`, when the table has a tool.
+    pub tool: Option<Transform>,
+}
+
+/// A DH file that could not be read, with its position.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: error: {message}")]
+pub struct DhError {
+    /// The file (or label) read.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong and how to fix it.
+    pub message: String,
+    /// The offending source line.
+    pub source_line: String,
+}
+
+impl DhTable {
+    /// A table from rows, with identity base and no tool.
+    pub fn new(name: impl Into<String>, convention: Convention, rows: Vec<DhRow>) -> Self {
+        let mut rows = rows;
+        for (i, r) in rows.iter_mut().enumerate() {
+            if r.name.is_empty() {
+                r.name = format!("q{}", i + 1);
+            }
+        }
+        DhTable { name: name.into(), convention, rows, base: Transform::IDENTITY, tool: None }
+    }
+
+    /// `T_{i−1,i}` for row `i` at joint value `q`, by the textbook matrix
+    /// (independent of [`Model`]; used as the reference evaluator).
+    pub fn link_transform(&self, i: usize, q: f64) -> Transform {
+        let r = &self.rows[i];
+        let (theta, d) = match r.joint {
+            DhJoint::Revolute => (r.theta + q, r.d),
+            DhJoint::Prismatic => (r.theta, r.d + q),
+        };
+        let (st, ct) = theta.sin_cos();
+        let (sa, ca) = r.alpha.sin_cos();
+        let a = r.a;
+        let m = match self.convention {
+            Convention::Standard => [
+                [ct, -st * ca, st * sa, a * ct],
+                [st, ct * ca, -ct * sa, a * st],
+                [0.0, sa, ca, d],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+            Convention::Modified => [
+                [ct, -st, 0.0, a],
+                [st * ca, ct * ca, -sa, -d * sa],
+                [st * sa, ct * sa, ca, d * ca],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+        };
+        Transform::new(
+            Rotation([
+                [m[0][0], m[0][1], m[0][2]],
+                [m[1][0], m[1][1], m[1][2]],
+                [m[2][0], m[2][1], m[2][2]],
+            ]),
+            [m[0][3], m[1][3], m[2][3]],
+        )
+    }
+
+    /// World poses of frames {0} … {N} (and the tool, if any) by chaining
+    /// [`DhTable::link_transform`]. `q` must have one value per row.
+    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Transform> {
+        let mut t = self.base;
+        let mut out = vec![t];
+        for (i, &qi) in q.iter().enumerate().take(self.rows.len()) {
+            t = t * self.link_transform(i, qi);
+            out.push(t);
+        }
+        if let Some(tool) = self.tool {
+            out.push(t * tool);
+        }
+        out
+    }
+
+    /// Compiles the table into a [`Model`] with link frames `link0 … linkN`
+    /// (the DH frames) and, when there is a tool, frame `tool`.
+    ///
+    /// # Errors
+    /// [`ModelError`] for bad limits or non-finite parameters.
+    pub fn to_model(&self) -> Result<Model, ModelError> {
+        let has_base = !self.base.is_identity();
+        let mut b = ModelBuilder::new(&self.name, if has_base { "world" } else { "link0" });
+        let mut parent = b.root();
+        if has_base {
+            let j = JointSpec::new("base", JointType::Fixed, self.base);
+            parent = b.add_body(parent, j, "link0")?;
+        }
+        let z = [0.0, 0.0, 1.0];
+        for (i, r) in self.rows.iter().enumerate() {
+            if ![r.a, r.alpha, r.d, r.theta].iter().all(|v| v.is_finite()) {
+                return Err(ModelError::BadTransform { name: r.name.clone(), what: "DH row" });
+            }
+            let (kind, placement, post) = match (self.convention, r.joint) {
+                (Convention::Standard, DhJoint::Revolute) => (
+                    JointType::Revolute { axis: z },
+                    Transform::IDENTITY,
+                    Transform::rot_z(r.theta)
+                        * Transform::trans_z(r.d)
+                        * Transform::trans_x(r.a)
+                        * Transform::rot_x(r.alpha),
+                ),
+                (Convention::Standard, DhJoint::Prismatic) => (
+                    JointType::Prismatic { axis: z },
+                    Transform::rot_z(r.theta),
+                    Transform::trans_z(r.d) * Transform::trans_x(r.a) * Transform::rot_x(r.alpha),
+                ),
+                (Convention::Modified, DhJoint::Revolute) => (
+                    JointType::Revolute { axis: z },
+                    Transform::rot_x(r.alpha)
+                        * Transform::trans_x(r.a)
+                        * Transform::rot_z(r.theta)
+                        * Transform::trans_z(r.d),
+                    Transform::IDENTITY,
+                ),
+                (Convention::Modified, DhJoint::Prismatic) => (
+                    JointType::Prismatic { axis: z },
+                    Transform::rot_x(r.alpha)
+                        * Transform::trans_x(r.a)
+                        * Transform::rot_z(r.theta)
+                        * Transform::trans_z(r.d),
+                    Transform::IDENTITY,
+                ),
+            };
+            let mut spec = JointSpec::new(&r.name, kind, placement);
+            spec.post = post;
+            if let Some((lo, hi)) = r.limits {
+                spec = spec.with_limits(lo, hi);
+            }
+            parent = b.add_body(parent, spec, format!("link{}", i + 1))?;
+        }
+        if let Some(tool) = self.tool {
+            b.add_frame("tool", parent, tool)?;
+        }
+        b.compile()
+    }
+
+    /// Parses a DH table file (see the module docs for the format).
+    /// `file` labels error messages.
+    ///
+    /// # Errors
+    /// [`DhError`] with line and column for syntax errors, unknown or missing
+    /// keys, bad units, non-finite numbers and `lower > upper`.
+    pub fn from_toml(text: &str, file: &str) -> Result<DhTable, DhError> {
+        let err_at = |offset: usize, message: String| {
+            let (line, column, source_line) = line_col(text, offset);
+            DhError { file: file.to_string(), line, column, message, source_line }
+        };
+        let raw: RawTable = toml::from_str(text).map_err(|e| {
+            let off = e.span().map(|s| s.start).unwrap_or(0);
+            err_at(off, e.message().trim().to_string())
+        })?;
+        let deg = match raw.angles.get_ref().as_str() {
+            "degrees" | "deg" => true,
+            "radians" | "rad" => false,
+            other => {
+                return Err(err_at(
+                    raw.angles.span().start,
+                    format!("angles = \"{other}\": write \"degrees\" or \"radians\""),
+                ))
+            }
+        };
+        let convention = match raw.convention.get_ref().as_str() {
+            "standard" | "sdh" => Convention::Standard,
+            "modified" | "mdh" | "craig" => Convention::Modified,
+            other => {
+                return Err(err_at(
+                    raw.convention.span().start,
+                    format!(
+                        "convention = \"{other}\": write \"standard\" (Rz θ·Tz d·Tx a·Rx α) or \"modified\" (Craig: Rx α·Tx a·Rz θ·Tz d)"
+                    ),
+                ))
+            }
+        };
+        let length_scale = match raw.lengths.as_ref().map(|s| s.get_ref().as_str()) {
+            None | Some("metres") | Some("meters") | Some("m") => 1.0,
+            Some("millimetres") | Some("millimeters") | Some("mm") => 1e-3,
+            Some(other) => {
+                let off = raw.lengths.as_ref().map(|s| s.span().start).unwrap_or(0);
+                return Err(err_at(
+                    off,
+                    format!("lengths = \"{other}\": write \"metres\" or \"millimetres\""),
+                ));
+            }
+        };
+        let ang = |v: f64| if deg { v.to_radians() } else { v };
+        if raw.joint.is_empty() {
+            return Err(err_at(0, "the table has no [[joint]] rows".to_string()));
+        }
+        let mut rows = Vec::with_capacity(raw.joint.len());
+        for (i, sp) in raw.joint.iter().enumerate() {
+            let at = sp.span().start;
+            let j = sp.get_ref();
+            let joint = match j.r#type.as_deref().unwrap_or("revolute") {
+                "revolute" | "R" => DhJoint::Revolute,
+                "prismatic" | "P" => DhJoint::Prismatic,
+                other => {
+                    return Err(err_at(
+                        at,
+                        format!("joint {}: type \"{other}\": write \"revolute\" or \"prismatic\"", i + 1),
+                    ))
+                }
+            };
+            let vals = [j.a, j.alpha, j.d, j.theta.unwrap_or(0.0)];
+            if vals.iter().any(|v| !v.is_finite()) {
+                return Err(err_at(at, format!("joint {}: parameters must be finite numbers", i + 1)));
+            }
+            let conv = |v: f64| match joint {
+                DhJoint::Revolute => ang(v),
+                DhJoint::Prismatic => v * length_scale,
+            };
+            let limits = match (&j.lower, &j.upper) {
+                (None, None) => None,
+                (Some(lo_s), Some(hi_s)) => {
+                    let (lo, hi) = (*lo_s.get_ref(), *hi_s.get_ref());
+                    if lo.is_nan() || hi.is_nan() || lo > hi {
+                        return Err(err_at(
+                            hi_s.span().start,
+                            format!("joint {}: lower limit {lo} is above upper limit {hi}", i + 1),
+                        ));
+                    }
+                    Some((conv(lo), conv(hi)))
+                }
+                _ => {
+                    return Err(err_at(
+                        at,
+                        format!("joint {}: give both lower and upper, or neither", i + 1),
+                    ))
+                }
+            };
+            rows.push(DhRow {
+                name: j.name.clone().unwrap_or_else(|| format!("q{}", i + 1)),
+                joint,
+                a: j.a * length_scale,
+                alpha: ang(j.alpha),
+                d: j.d * length_scale,
+                theta: ang(j.theta.unwrap_or(0.0)),
+                limits,
+            });
+        }
+        let to_tf = |o: &Option<toml::Spanned<RawOrigin>>| -> Result<Transform, DhError> {
+            let Some(o) = o else { return Ok(Transform::IDENTITY) };
+            let r = o.get_ref();
+            let xyz = r.xyz.unwrap_or([0.0; 3]).map(|v| v * length_scale);
+            let rpy = r.rpy.unwrap_or([0.0; 3]).map(ang);
+            if xyz.iter().chain(&rpy).any(|v| !v.is_finite()) {
+                return Err(err_at(o.span().start, "xyz and rpy must be finite".to_string()));
+            }
+            Ok(Transform::from_xyz_rpy(xyz, rpy))
+        };
+        let base = to_tf(&raw.base)?;
+        let tool = match &raw.tool {
+            None => None,
+            Some(_) => Some(to_tf(&raw.tool)?),
+        };
+        Ok(DhTable {
+            name: raw.name.unwrap_or_else(|| "robot".to_string()),
+            convention,
+            rows,
+            base,
+            tool,
+        })
+    }
+
+    /// The table as a DH file that [`DhTable::from_toml`] reads back exactly
+    /// (radians, metres, full precision).
+    pub fn to_toml(&self) -> String {
+        let mut s = String::new();
+        s.push_str(&format!("name = {}\n", toml_str(&self.name)));
+        s.push_str(&format!("convention = \"{}\"\n", self.convention.as_str()));
+        s.push_str("angles = \"radians\"\nlengths = \"metres\"\n");
+        let origin = |s: &mut String, title: &str, t: &Transform| {
+            let rpy = t.rotation.to_rpy();
+            s.push_str(&format!(
+                "\n[{title}]\nxyz = [{:?}, {:?}, {:?}]\nrpy = [{:?}, {:?}, {:?}]\n",
+                t.translation[0], t.translation[1], t.translation[2], rpy[0], rpy[1], rpy[2]
+            ));
+        };
+        if !self.base.is_identity() {
+            origin(&mut s, "base", &self.base);
+        }
+        if let Some(t) = &self.tool {
+            origin(&mut s, "tool", t);
+        }
+        for r in &self.rows {
+            s.push_str("\n[[joint]]\n");
+            s.push_str(&format!("name = {}\n", toml_str(&r.name)));
+            if r.joint == DhJoint::Prismatic {
+                s.push_str("type = \"prismatic\"\n");
+            }
+            s.push_str(&format!(
+                "alpha = {:?}\na = {:?}\nd = {:?}\ntheta = {:?}\n",
+                r.alpha, r.a, r.d, r.theta
+            ));
+            if let Some((lo, hi)) = r.limits {
+                s.push_str(&format!("lower = {lo:?}\nupper = {hi:?}\n"));
+            }
+        }
+        s
+    }
+
+    /// The joint types as letters, e.g. `RRPRRR`.
+    pub fn joint_letters(&self) -> String {
+        self.rows
+            .iter()
+            .map(|r| if r.joint == DhJoint::Revolute { 'R' } else { 'P' })
+            .collect()
+    }
+}
+
+fn toml_str(s: &str) -> String {
+    let mut o = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if c.is_control() => o.push_str(&format!("\\u{:04X}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+/// 1-based line and column (in characters) of a byte offset, and that line.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary_compat(offset)];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let column = before[start..].chars().count() + 1;
+    let end = text[start..].find('\n').map(|i| start + i).unwrap_or(text.len());
+    (line, column, text[start..end].trim_end_matches('\r').to_string())
+}
+
+trait FloorCharBoundary {
+    fn floor_char_boundary_compat(&self, i: usize) -> usize;
+}
+impl FloorCharBoundary for str {
+    fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
+        while i > 0 && !self.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTable {
+    name: Option<String>,
+    convention: toml::Spanned<String>,
+    angles: toml::Spanned<String>,
+    lengths: Option<toml::Spanned<String>>,
+    base: Option<toml::Spanned<RawOrigin>>,
+    tool: Option<toml::Spanned<RawOrigin>>,
+    #[serde(default)]
+    joint: Vec<toml::Spanned<RawJoint>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOrigin {
+    xyz: Option<[f64; 3]>,
+    rpy: Option<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJoint {
+    name: Option<String>,
+    r#type: Option<String>,
+    a: f64,
+    alpha: f64,
+    d: f64,
+    theta: Option<f64>,
+    lower: Option<toml::Spanned<f64>>,
+    upper: Option<toml::Spanned<f64>>,
+}
+
+/// Prints the table as a box-drawn grid, like Robotics Toolbox's `print(robot)`:
+/// angles in degrees, lengths in metres, joint variables as `q1`, `q2`, ….
+impl fmt::Display for DhTable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.rows.len();
+        writeln!(
+            f,
+            "{}: {} joints ({}), {} DH",
+            self.name,
+            n,
+            self.joint_letters(),
+            self.convention.as_str()
+        )?;
+        let num = |v: f64| {
+            if v == 0.0 {
+                "0".to_string()
+            } else {
+                let s = format!("{v:.4}");
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            }
+        };
+        let deg = |v: f64| format!("{:.1}°", v.to_degrees() + 0.0);
+        let var = |r: &DhRow, base: f64, is_var: bool, angle: bool| -> String {
+            if !is_var {
+                return if angle { deg(base) } else { num(base) };
+            }
+            let q = &r.name;
+            if base == 0.0 {
+                q.clone()
+            } else if angle {
+                format!("{q}{:+.1}°", base.to_degrees())
+            } else {
+                let sign = if base < 0.0 { "" } else { "+" };
+                format!("{q}{sign}{}", num(base))
+            }
+        };
+        let header: Vec<&str> = match self.convention {
+            Convention::Standard => vec!["θⱼ", "dⱼ", "aⱼ", "⍺ⱼ", "q⁻", "q⁺"],
+            Convention::Modified => vec!["aⱼ₋₁", "⍺ⱼ₋₁", "θⱼ", "dⱼ", "q⁻", "q⁺"],
+        };
+        let mut table: Vec<Vec<String>> = Vec::new();
+        for r in &self.rows {
+            let rev = r.joint == DhJoint::Revolute;
+            let theta = var(r, r.theta, rev, true);
+            let d = var(r, r.d, !rev, false);
+            let lim = |v: Option<f64>| match v {
+                None => "-".to_string(),
+                Some(x) if rev => deg(x),
+                Some(x) => num(x),
+            };
+            let lo = lim(r.limits.map(|l| l.0));
+            let hi = lim(r.limits.map(|l| l.1));
+            table.push(match self.convention {
+                Convention::Standard => vec![theta, d, num(r.a), deg(r.alpha), lo, hi],
+                Convention::Modified => vec![num(r.a), deg(r.alpha), theta, d, lo, hi],
+            });
+        }
+        let width: Vec<usize> = (0..header.len())
+            .map(|c| {
+                table
+                    .iter()
+                    .map(|row| row[c].chars().count())
+                    .chain([header[c].chars().count()])
+                    .max()
+                    .unwrap_or(1)
+            })
+            .collect();
+        let line = |f: &mut fmt::Formatter<'_>, l: &str, m: &str, r: &str| -> fmt::Result {
+            let segs: Vec<String> = width.iter().map(|w| "─".repeat(w + 2)).collect();
+            writeln!(f, "{l}{}{r}", segs.join(m))
+        };
+        let row = |f: &mut fmt::Formatter<'_>, cells: &[String]| -> fmt::Result {
+            let mut s = String::from("│");
+            for (c, w) in cells.iter().zip(&width) {
+                let pad = w - c.chars().count();
+                s.push_str(&format!(" {}{c} │", " ".repeat(pad)));
+            }
+            writeln!(f, "{s}")
+        };
+        line(f, "┌", "┬", "┐")?;
+        row(f, &header.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
+        line(f, "├", "┼", "┤")?;
+        for r in &table {
+            row(f, r)?;
+        }
+        line(f, "└", "┴", "┘")?;
+        let show = |f: &mut fmt::Formatter<'_>, title: &str, t: &Transform| -> fmt::Result {
+            let [x, y, z] = t.translation;
+            let [r, p, yw] = t.rotation.to_rpy();
+            writeln!(
+                f,
+                "{title} = xyz ({}, {}, {}) m, rpy ({:.2}°, {:.2}°, {:.2}°)",
+                num(x),
+                num(y),
+                num(z),
+                r.to_degrees(),
+                p.to_degrees(),
+                yw.to_degrees()
+            )
+        };
+        if !self.base.is_identity() {
+            show(f, "base", &self.base)?;
+        }
+        if let Some(t) = &self.tool {
+            show(f, "tool", t)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PUMA: &str = r#"
+name = "puma"
+convention = "modified"
+angles = "degrees"
+
+[[joint]]
+alpha = 0
+a = 0
+d = 0
+lower = -160
+upper = 160
+
+[[joint]]
+alpha = -90
+a = 0
+d = 0
+"#;
+
+    #[test]
+    fn parses_degrees_and_limits() {
+        let t = DhTable::from_toml(PUMA, "p.toml").unwrap();
+        assert_eq!(t.rows.len(), 2);
+        assert!((t.rows[1].alpha + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        let (lo, hi) = t.rows[0].limits.unwrap();
+        assert!((lo + 160f64.to_radians()).abs() < 1e-15 && (hi - 160f64.to_radians()).abs() < 1e-15);
+        assert_eq!(t.rows[0].name, "q1");
+    }
+
+    #[test]
+    fn errors_carry_line_and_column() {
+        let bad = PUMA.replace("alpha = -90", "alpha = -90\nalfa = 3");
+        let e = DhTable::from_toml(&bad, "p.toml").unwrap_err();
+        assert_eq!(e.line, 15, "{e}");
+        assert!(e.message.contains("alfa"), "{e}");
+        assert!(e.to_string().starts_with("p.toml:15:1: error: unknown field `alfa`"), "{e}");
+
+        let e = DhTable::from_toml(&PUMA.replace("angles = \"degrees\"", "angles = \"grad\""), "p")
+            .unwrap_err();
+        assert_eq!(e.line, 4);
+        assert!(e.message.contains("degrees"), "{e}");
+
+        let e = DhTable::from_toml(&PUMA.replace("angles = \"degrees\"\n", ""), "p").unwrap_err();
+        assert!(e.message.contains("angles"), "{e}");
+
+        let e = DhTable::from_toml(&PUMA.replace("upper = 160", "upper = -170"), "p").unwrap_err();
+        assert!(e.message.contains("above upper"), "{e}");
+        assert_eq!((e.line, e.column), (11, 9), "{e}");
+        assert_eq!(e.source_line, "upper = -170");
+
+        let e = DhTable::from_toml(&PUMA.replace("d = 0\nlower", "lower"), "p").unwrap_err();
+        assert!(e.message.contains("missing field `d`"), "{e}");
+    }
+
+    #[test]
+    fn toml_round_trip_is_exact() {
+        let mut t = DhTable::from_toml(PUMA, "p").unwrap();
+        t.tool = Some(Transform::from_xyz_rpy([0.0, 0.0, 0.1], [0.1, 0.2, 0.3]));
+        t.rows[1].joint = DhJoint::Prismatic;
+        t.rows[1].limits = Some((0.1, 0.5));
+        let back = DhTable::from_toml(&t.to_toml(), "x").unwrap();
+        assert_eq!(back.rows, t.rows);
+        assert!(back.tool.unwrap().max_abs_diff(&t.tool.unwrap()) < 1e-15);
+    }
+
+    #[test]
+    fn display_shows_every_row() {
+        let t = DhTable::from_toml(PUMA, "p").unwrap();
+        let s = t.to_string();
+        assert!(s.contains("modified DH"));
+        assert!(s.contains("-90.0°"));
+        assert!(s.contains("-160.0°"));
+        assert_eq!(s.lines().filter(|l| l.starts_with('│')).count(), 3);
+    }
+}

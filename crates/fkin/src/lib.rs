@@ -1,0 +1,32 @@
+//! # fkin — forward kinematics
+//!
+//! Poses of every link and of the end effector (4×4 rigid transforms in the
+//! base frame) from joint values, for robots described as DH tables
+//! (standard or modified), products of exponentials, or URDF trees.
+//!
+//! ```
+//! use fkin::{robots, Data, forward_kinematics_frames};
+//! let model = robots::by_name("puma560").unwrap();
+//! let mut data = Data::new(&model);
+//! forward_kinematics_frames(&model, &mut data, &[0.1, -0.5, 0.8, 0.2, 0.4, -0.3]).unwrap();
+//! let end = data.frame(model.end_effector());
+//! assert!((end.translation[0] - 0.254108).abs() < 1e-6);
+//! ```
+//!
+//! The design follows Pinocchio and MuJoCo: a [`model::ModelBuilder`] (what
+//! every front end produces) compiles into an immutable [`Model`]; a
+//! per-thread [`Data`] holds the results; algorithms are free functions.
+//! Units are radians and metres throughout.
+
+pub mod dh;
+pub mod interop;
+pub mod math;
+pub mod model;
+pub mod poe;
+pub mod robots;
+
+pub use math::{Quaternion, Rotation, Transform, Twist};
+pub use model::{
+    forward_kinematics, forward_kinematics_frames, update_frames, Data, FkError, FrameId, JointId,
+    Model, ModelBuilder, ModelError,
+};
