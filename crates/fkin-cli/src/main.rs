@@ -1,1 +1,74 @@
-fn main(){}
+//! `fkin`: forward kinematics from the command line.
+//!
+//! Each subcommand parses its arguments, resolves the robot source, calls
+//! the `fkin` library and formats the result. Exit codes: 0 ok, 2 error;
+//! a closed output pipe is not an error.
+
+mod cmd;
+mod format;
+mod source;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// An error for the user: printed as `fkin: error: ...`, exit code 2.
+#[derive(Debug)]
+pub struct CliError(pub String);
+
+impl<E: std::fmt::Display> From<E> for CliError {
+    fn from(e: E) -> Self {
+        CliError(e.to_string())
+    }
+}
+
+/// Result of a subcommand.
+pub type CliResult = Result<(), CliError>;
+
+#[derive(Parser)]
+#[command(name = "fkin", version, about = "Forward kinematics for DH, POE and URDF robots")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Pose of the end effector, one frame or every link frame.
+    Pose(cmd::pose::Args),
+    /// Print a robot's DH table.
+    Dh(cmd::dh::Args),
+    /// List the built-in robots.
+    Robots,
+    /// Time forward kinematics for a robot (median ns per call).
+    Bench(cmd::bench::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut out = std::io::stdout().lock();
+    let result = match cli.command {
+        Command::Pose(a) => cmd::pose::run(&a, &mut out),
+        Command::Dh(a) => cmd::dh::run(&a, &mut out),
+        Command::Robots => cmd::robots(&mut out),
+        Command::Bench(a) => cmd::bench::run(&a, &mut out),
+    };
+    let flushed = out.flush();
+    match result.map(|_| flushed) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Ok(Err(e)) => {
+            eprintln!("fkin: error: writing output: {e}");
+            ExitCode::from(2)
+        }
+        Err(CliError(msg)) if msg == BROKEN_PIPE => ExitCode::SUCCESS,
+        Err(CliError(msg)) => {
+            eprintln!("fkin: error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The message of an I/O error for a closed pipe, which exits quietly.
+pub const BROKEN_PIPE: &str = "Broken pipe (os error 32)";

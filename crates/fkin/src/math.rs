@@ -95,7 +95,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
     const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    let n = (x * INV_PIO2).round();
+    // Round to nearest by the 1.5·2⁵² trick: f64::round is a libm call on
+    // baseline x86-64.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let n = (x * INV_PIO2 + SHIFT) - SHIFT;
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
     let (s, c) = kernel_sin_cos(r);
     match (n as i64) & 3 {

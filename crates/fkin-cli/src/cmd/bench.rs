@@ -1,0 +1,95 @@
+//! `fkin bench`: how long forward kinematics takes for the user's robot.
+
+use std::hint::black_box;
+use std::io::Write;
+use std::time::Instant;
+
+use fkin::{forward_kinematics, forward_kinematics_frames, Data, Model};
+
+use crate::source::RobotArgs;
+use crate::CliResult;
+
+/// Options of `fkin bench`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Number of timed runs; the median is reported.
+    #[arg(long, default_value_t = 21)]
+    runs: usize,
+    /// Calls per run.
+    #[arg(long, default_value_t = 20_000)]
+    calls: usize,
+}
+
+/// Random configurations within the limits (±π where unbounded).
+pub fn sample_configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut s = seed;
+    let mut next = move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    (0..n)
+        .map(|_| {
+            let mut q = model.neutral();
+            for (v, var) in q.iter_mut().zip(model.variables()) {
+                let (lo, hi) = if var.lower.is_finite() && var.upper.is_finite() {
+                    (var.lower, var.upper)
+                } else {
+                    (-std::f64::consts::PI, std::f64::consts::PI)
+                };
+                *v = lo + (hi - lo) * next();
+            }
+            q
+        })
+        .collect()
+}
+
+fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
+    // Warm up caches and branch predictors.
+    for i in 0..calls.min(2000) {
+        f(i);
+    }
+    let mut times: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            let t0 = Instant::now();
+            for i in 0..calls {
+                f(i);
+            }
+            t0.elapsed().as_nanos() as f64 / calls as f64
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// Runs `fkin bench`.
+pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    let robot = args.robot.load()?;
+    let model = &robot.model;
+    let qs = sample_configurations(model, 1024, 42);
+    let mut data = Data::new(model);
+    let calls = args.calls.max(1);
+    let joints = median_ns(args.runs, calls, |i| {
+        let q = &qs[i & 1023];
+        let _ = forward_kinematics(black_box(model), &mut data, black_box(q));
+        black_box(&data.world_from_joint);
+    });
+    let frames = median_ns(args.runs, calls, |i| {
+        let q = &qs[i & 1023];
+        let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
+        black_box(&data.world_from_frame);
+    });
+    writeln!(
+        out,
+        "{}: {} joint variables, {} moving joints, {} frames",
+        robot.name,
+        model.nq(),
+        model.joints().len() - 1,
+        model.frames().len()
+    )?;
+    writeln!(out, "  joint FK      {joints:8.1} ns per call")?;
+    writeln!(out, "  all-frame FK  {frames:8.1} ns per call")?;
+    writeln!(out, "  (median of {} runs × {} calls, random q within limits)", args.runs, calls)?;
+    Ok(())
+}
