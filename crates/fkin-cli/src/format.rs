@@ -6,7 +6,10 @@ use serde_json::{json, Value};
 /// A number for people: fixed 6 decimals, no negative zero.
 pub fn num(v: f64) -> String {
     let s = format!("{:.6}", v);
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         s.trim_start_matches('-').to_string()
     } else {
         s
@@ -17,14 +20,22 @@ pub fn num(v: f64) -> String {
 pub fn pose_text(name: &str, t: &Transform) -> String {
     let m = t.to_matrix();
     let mut s = format!("frame {name}\n");
-    let cells: Vec<Vec<String>> = m.iter().map(|r| r.iter().map(|&v| num(v)).collect()).collect();
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|r| r.iter().map(|&v| num(v)).collect())
+        .collect();
     let w = cells.iter().flatten().map(|c| c.len()).max().unwrap_or(1);
     for row in &cells {
         let line: Vec<String> = row.iter().map(|c| format!("{c:>w$}")).collect();
         s.push_str(&format!("  [ {} ]\n", line.join("  ")));
     }
     let p = t.translation;
-    s.push_str(&format!("  position    x y z    = {} {} {} m\n", num(p[0]), num(p[1]), num(p[2])));
+    s.push_str(&format!(
+        "  position    x y z    = {} {} {} m\n",
+        num(p[0]),
+        num(p[1]),
+        num(p[2])
+    ));
     let r = t.rotation.to_rpy();
     s.push_str(&format!(
         "  rpy         r p y    = {} {} {} rad  ({:.3}° {:.3}° {:.3}°)\n",

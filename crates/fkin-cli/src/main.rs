@@ -27,7 +27,11 @@ impl<E: std::fmt::Display> From<E> for CliError {
 pub type CliResult = Result<(), CliError>;
 
 #[derive(Parser)]
-#[command(name = "fkin", version, about = "Forward kinematics for DH, POE and URDF robots")]
+#[command(
+    name = "fkin",
+    version,
+    about = "Forward kinematics for DH, POE and URDF robots"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -34,8 +34,14 @@ impl RobotArgs {
     pub fn load(&self) -> Result<Robot, CliError> {
         if let Some(path) = &self.dh {
             let table = read_dh(path)?;
-            let model = table.to_model().map_err(|e| format!("{}: {e}", path.display()))?;
-            return Ok(Robot { name: table.name.clone(), model, dh: Some(table) });
+            let model = table
+                .to_model()
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            return Ok(Robot {
+                name: table.name.clone(),
+                model,
+                dh: Some(table),
+            });
         }
         let name = self.robot.as_deref().unwrap_or(robots::DEFAULT);
         let Some(table) = robots::dh(name) else {
@@ -46,7 +52,11 @@ impl RobotArgs {
             )));
         };
         let model = table.to_model()?;
-        Ok(Robot { name: name.to_string(), model, dh: Some(table) })
+        Ok(Robot {
+            name: name.to_string(),
+            model,
+            dh: Some(table),
+        })
     }
 }
 
@@ -55,6 +65,10 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
     DhTable::from_toml(&text, &path.display().to_string()).map_err(|e| {
-        CliError(format!("{e}\n  | {}\n  | {}^", e.source_line, " ".repeat(e.column.saturating_sub(1))))
+        CliError(format!(
+            "{e}\n  | {}\n  | {}^",
+            e.source_line,
+            " ".repeat(e.column.saturating_sub(1))
+        ))
     })
 }

@@ -88,12 +88,28 @@ pub struct DhRow {
 impl DhRow {
     /// A revolute row with no limits.
     pub fn revolute(a: f64, alpha: f64, d: f64, theta: f64) -> Self {
-        DhRow { name: String::new(), joint: DhJoint::Revolute, a, alpha, d, theta, limits: None }
+        DhRow {
+            name: String::new(),
+            joint: DhJoint::Revolute,
+            a,
+            alpha,
+            d,
+            theta,
+            limits: None,
+        }
     }
 
     /// A prismatic row with no limits.
     pub fn prismatic(a: f64, alpha: f64, d: f64, theta: f64) -> Self {
-        DhRow { name: String::new(), joint: DhJoint::Prismatic, a, alpha, d, theta, limits: None }
+        DhRow {
+            name: String::new(),
+            joint: DhJoint::Prismatic,
+            a,
+            alpha,
+            d,
+            theta,
+            limits: None,
+        }
     }
 
     /// Sets the limits on q.
@@ -143,7 +159,13 @@ impl DhTable {
                 r.name = format!("q{}", i + 1);
             }
         }
-        DhTable { name: name.into(), convention, rows, base: Transform::IDENTITY, tool: None }
+        DhTable {
+            name: name.into(),
+            convention,
+            rows,
+            base: Transform::IDENTITY,
+            tool: None,
+        }
     }
 
     /// `T_{i−1,i}` for row `i` at joint value `q`, by the textbook matrix
@@ -212,7 +234,10 @@ impl DhTable {
         let z = [0.0, 0.0, 1.0];
         for (i, r) in self.rows.iter().enumerate() {
             if ![r.a, r.alpha, r.d, r.theta].iter().all(|v| v.is_finite()) {
-                return Err(ModelError::BadTransform { name: r.name.clone(), what: "DH row" });
+                return Err(ModelError::BadTransform {
+                    name: r.name.clone(),
+                    what: "DH row",
+                });
             }
             let (kind, placement, post) = match (self.convention, r.joint) {
                 (Convention::Standard, DhJoint::Revolute) => (
@@ -267,7 +292,13 @@ impl DhTable {
     pub fn from_toml(text: &str, file: &str) -> Result<DhTable, DhError> {
         let err_at = |offset: usize, message: String| {
             let (line, column, source_line) = line_col(text, offset);
-            DhError { file: file.to_string(), line, column, message, source_line }
+            DhError {
+                file: file.to_string(),
+                line,
+                column,
+                message,
+                source_line,
+            }
         };
         let raw: RawTable = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
@@ -320,13 +351,19 @@ impl DhTable {
                 other => {
                     return Err(err_at(
                         at,
-                        format!("joint {}: type \"{other}\": write \"revolute\" or \"prismatic\"", i + 1),
+                        format!(
+                            "joint {}: type \"{other}\": write \"revolute\" or \"prismatic\"",
+                            i + 1
+                        ),
                     ))
                 }
             };
             let vals = [j.a, j.alpha, j.d, j.theta.unwrap_or(0.0)];
             if vals.iter().any(|v| !v.is_finite()) {
-                return Err(err_at(at, format!("joint {}: parameters must be finite numbers", i + 1)));
+                return Err(err_at(
+                    at,
+                    format!("joint {}: parameters must be finite numbers", i + 1),
+                ));
             }
             let conv = |v: f64| match joint {
                 DhJoint::Revolute => ang(v),
@@ -339,7 +376,10 @@ impl DhTable {
                     if lo.is_nan() || hi.is_nan() || lo > hi {
                         return Err(err_at(
                             hi_s.span().start,
-                            format!("joint {}: lower limit {lo} is above upper limit {hi}", i + 1),
+                            format!(
+                                "joint {}: lower limit {lo} is above upper limit {hi}",
+                                i + 1
+                            ),
                         ));
                     }
                     Some((conv(lo), conv(hi)))
@@ -362,12 +402,17 @@ impl DhTable {
             });
         }
         let to_tf = |o: &Option<toml::Spanned<RawOrigin>>| -> Result<Transform, DhError> {
-            let Some(o) = o else { return Ok(Transform::IDENTITY) };
+            let Some(o) = o else {
+                return Ok(Transform::IDENTITY);
+            };
             let r = o.get_ref();
             let xyz = r.xyz.unwrap_or([0.0; 3]).map(|v| v * length_scale);
             let rpy = r.rpy.unwrap_or([0.0; 3]).map(ang);
             if xyz.iter().chain(&rpy).any(|v| !v.is_finite()) {
-                return Err(err_at(o.span().start, "xyz and rpy must be finite".to_string()));
+                return Err(err_at(
+                    o.span().start,
+                    "xyz and rpy must be finite".to_string(),
+                ));
             }
             Ok(Transform::from_xyz_rpy(xyz, rpy))
         };
@@ -426,7 +471,13 @@ impl DhTable {
     pub fn joint_letters(&self) -> String {
         self.rows
             .iter()
-            .map(|r| if r.joint == DhJoint::Revolute { 'R' } else { 'P' })
+            .map(|r| {
+                if r.joint == DhJoint::Revolute {
+                    'R'
+                } else {
+                    'P'
+                }
+            })
             .collect()
     }
 }
@@ -452,8 +503,15 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
     let line = before.matches('\n').count() + 1;
     let start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
     let column = before[start..].chars().count() + 1;
-    let end = text[start..].find('\n').map(|i| start + i).unwrap_or(text.len());
-    (line, column, text[start..end].trim_end_matches('\r').to_string())
+    let end = text[start..]
+        .find('\n')
+        .map(|i| start + i)
+        .unwrap_or(text.len());
+    (
+        line,
+        column,
+        text[start..end].trim_end_matches('\r').to_string(),
+    )
 }
 
 trait FloorCharBoundary {
@@ -639,7 +697,9 @@ d = 0
         assert_eq!(t.rows.len(), 2);
         assert!((t.rows[1].alpha + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
         let (lo, hi) = t.rows[0].limits.unwrap();
-        assert!((lo + 160f64.to_radians()).abs() < 1e-15 && (hi - 160f64.to_radians()).abs() < 1e-15);
+        assert!(
+            (lo + 160f64.to_radians()).abs() < 1e-15 && (hi - 160f64.to_radians()).abs() < 1e-15
+        );
         assert_eq!(t.rows[0].name, "q1");
     }
 
@@ -649,10 +709,17 @@ d = 0
         let e = DhTable::from_toml(&bad, "p.toml").unwrap_err();
         assert_eq!(e.line, 15, "{e}");
         assert!(e.message.contains("alfa"), "{e}");
-        assert!(e.to_string().starts_with("p.toml:15:1: error: unknown field `alfa`"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("p.toml:15:1: error: unknown field `alfa`"),
+            "{e}"
+        );
 
-        let e = DhTable::from_toml(&PUMA.replace("angles = \"degrees\"", "angles = \"grad\""), "p")
-            .unwrap_err();
+        let e = DhTable::from_toml(
+            &PUMA.replace("angles = \"degrees\"", "angles = \"grad\""),
+            "p",
+        )
+        .unwrap_err();
         assert_eq!(e.line, 4);
         assert!(e.message.contains("degrees"), "{e}");
 

@@ -45,7 +45,13 @@ mod with_nalgebra {
     }
     impl From<na::UnitQuaternion<f64>> for Rotation {
         fn from(q: na::UnitQuaternion<f64>) -> Self {
-            Quaternion { w: q.w, x: q.i, y: q.j, z: q.k }.to_rotation()
+            Quaternion {
+                w: q.w,
+                x: q.i,
+                y: q.j,
+                z: q.k,
+            }
+            .to_rotation()
         }
     }
     impl From<Transform> for na::Matrix4<f64> {
@@ -64,12 +70,20 @@ mod with_glam {
         fn from(t: Transform) -> Self {
             let m = t.to_matrix();
             // glam is column-major.
-            glam::DMat4::from_cols_array_2d(&std::array::from_fn(|c| std::array::from_fn(|r| m[r][c])))
+            glam::DMat4::from_cols_array_2d(&std::array::from_fn(|c| {
+                std::array::from_fn(|r| m[r][c])
+            }))
         }
     }
     impl From<glam::DQuat> for Rotation {
         fn from(q: glam::DQuat) -> Self {
-            Quaternion { w: q.w, x: q.x, y: q.y, z: q.z }.to_rotation()
+            Quaternion {
+                w: q.w,
+                x: q.x,
+                y: q.y,
+                z: q.z,
+            }
+            .to_rotation()
         }
     }
     impl From<Rotation> for glam::DQuat {
@@ -87,7 +101,9 @@ mod with_glam {
         fn from(a: glam::DAffine3) -> Self {
             let m = a.matrix3;
             Transform::new(
-                Rotation(std::array::from_fn(|r| std::array::from_fn(|c| m.col(c)[r]))),
+                Rotation(std::array::from_fn(|r| {
+                    std::array::from_fn(|c| m.col(c)[r])
+                })),
                 a.translation.into(),
             )
         }
@@ -115,12 +131,24 @@ mod with_mint {
     }
     impl From<Quaternion> for mint::Quaternion<f64> {
         fn from(q: Quaternion) -> Self {
-            mint::Quaternion { v: mint::Vector3 { x: q.x, y: q.y, z: q.z }, s: q.w }
+            mint::Quaternion {
+                v: mint::Vector3 {
+                    x: q.x,
+                    y: q.y,
+                    z: q.z,
+                },
+                s: q.w,
+            }
         }
     }
     impl From<mint::Quaternion<f64>> for Quaternion {
         fn from(q: mint::Quaternion<f64>) -> Self {
-            Quaternion { w: q.s, x: q.v.x, y: q.v.y, z: q.v.z }
+            Quaternion {
+                w: q.s,
+                x: q.v.x,
+                y: q.v.y,
+                z: q.v.z,
+            }
         }
     }
 }

@@ -23,6 +23,7 @@ pub mod interop;
 pub mod math;
 pub mod model;
 pub mod poe;
+pub mod random;
 pub mod robots;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};

@@ -308,7 +308,12 @@ impl Rotation {
         };
         let q = q.normalized().unwrap_or(Quaternion::IDENTITY);
         if q.w < 0.0 {
-            Quaternion { w: -q.w, x: -q.x, y: -q.y, z: -q.z }
+            Quaternion {
+                w: -q.w,
+                x: -q.x,
+                y: -q.y,
+                z: -q.z,
+            }
         } else {
             q
         }
@@ -346,14 +351,24 @@ pub struct Quaternion {
 
 impl Quaternion {
     /// The identity rotation.
-    pub const IDENTITY: Quaternion = Quaternion { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
+    pub const IDENTITY: Quaternion = Quaternion {
+        w: 1.0,
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+    };
 
     /// The quaternion scaled to unit length, or `None` when its norm is zero
     /// or not finite.
     pub fn normalized(&self) -> Option<Quaternion> {
         let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
         if n.is_finite() && n > 1e-12 {
-            Some(Quaternion { w: self.w / n, x: self.x / n, y: self.y / n, z: self.z / n })
+            Some(Quaternion {
+                w: self.w / n,
+                x: self.x / n,
+                y: self.y / n,
+                z: self.z / n,
+            })
         } else {
             None
         }
@@ -363,15 +378,32 @@ impl Quaternion {
     pub fn to_rotation(&self) -> Rotation {
         let Quaternion { w, x, y, z } = *self;
         Rotation([
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-            [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-            [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
         ])
     }
 
     /// The conjugate (the inverse of a unit quaternion).
     pub fn conjugate(&self) -> Quaternion {
-        Quaternion { w: self.w, x: -self.x, y: -self.y, z: -self.z }
+        Quaternion {
+            w: self.w,
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
     }
 }
 
@@ -408,7 +440,9 @@ pub enum TransformError {
     #[error("the last row must be 0 0 0 1")]
     BadLastRow,
     /// The rotation block is not orthonormal with determinant +1.
-    #[error("the rotation block is not a rotation (|RᵀR − I| = {error:.2e}, det = {determinant:.6})")]
+    #[error(
+        "the rotation block is not a rotation (|RᵀR − I| = {error:.2e}, det = {determinant:.6})"
+    )]
     NotRotation {
         /// Largest entry of `|RᵀR − I|`.
         error: f64,
@@ -419,27 +453,41 @@ pub enum TransformError {
 
 impl Transform {
     /// The identity transform.
-    pub const IDENTITY: Transform =
-        Transform { rotation: Rotation::IDENTITY, translation: [0.0, 0.0, 0.0] };
+    pub const IDENTITY: Transform = Transform {
+        rotation: Rotation::IDENTITY,
+        translation: [0.0, 0.0, 0.0],
+    };
 
     /// A transform from a rotation and a translation.
     pub fn new(rotation: Rotation, translation: Vec3) -> Self {
-        Transform { rotation, translation }
+        Transform {
+            rotation,
+            translation,
+        }
     }
 
     /// A pure translation.
     pub fn from_translation(t: Vec3) -> Self {
-        Transform { rotation: Rotation::IDENTITY, translation: t }
+        Transform {
+            rotation: Rotation::IDENTITY,
+            translation: t,
+        }
     }
 
     /// A pure rotation.
     pub fn from_rotation(r: Rotation) -> Self {
-        Transform { rotation: r, translation: [0.0; 3] }
+        Transform {
+            rotation: r,
+            translation: [0.0; 3],
+        }
     }
 
     /// URDF `<origin xyz rpy>`: translate by `xyz`, rotate by roll-pitch-yaw.
     pub fn from_xyz_rpy(xyz: Vec3, rpy: Vec3) -> Self {
-        Transform { rotation: Rotation::from_rpy(rpy[0], rpy[1], rpy[2]), translation: xyz }
+        Transform {
+            rotation: Rotation::from_rpy(rpy[0], rpy[1], rpy[2]),
+            translation: xyz,
+        }
     }
 
     /// Rotation about X.
@@ -471,7 +519,10 @@ impl Transform {
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
         let t = rt.apply(self.translation);
-        Transform { rotation: rt, translation: [-t[0], -t[1], -t[2]] }
+        Transform {
+            rotation: rt,
+            translation: [-t[0], -t[1], -t[2]],
+        }
     }
 
     /// Maps a point: `R p + t`.
@@ -521,14 +572,21 @@ impl Transform {
         if error > 1e-6 || determinant < 0.0 {
             return Err(TransformError::NotRotation { error, determinant });
         }
-        Ok(Transform { rotation: r, translation: [m[0][3], m[1][3], m[2][3]] })
+        Ok(Transform {
+            rotation: r,
+            translation: [m[0][3], m[1][3], m[2][3]],
+        })
     }
 
     /// The largest absolute difference between the matrices of two transforms.
     pub fn max_abs_diff(&self, other: &Transform) -> f64 {
         let a = self.to_matrix();
         let b = other.to_matrix();
-        a.iter().flatten().zip(b.iter().flatten()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        a.iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Whether every entry is within `1e-12` of the identity.
@@ -595,7 +653,10 @@ impl Transform {
     pub fn act_twist(&self, v: &Twist) -> Twist {
         let w = self.rotation.apply(v.angular);
         let lin = add(self.rotation.apply(v.linear), cross(self.translation, w));
-        Twist { angular: w, linear: lin }
+        Twist {
+            angular: w,
+            linear: lin,
+        }
     }
 }
 
@@ -653,12 +714,18 @@ impl Twist {
 
     /// A twist from Modern Robotics' `[ω; v]`.
     pub fn from_wv(s: [f64; 6]) -> Self {
-        Twist { angular: [s[0], s[1], s[2]], linear: [s[3], s[4], s[5]] }
+        Twist {
+            angular: [s[0], s[1], s[2]],
+            linear: [s[3], s[4], s[5]],
+        }
     }
 
     /// `θ · self`.
     pub fn scaled(&self, theta: f64) -> Self {
-        Twist { angular: scale(self.angular, theta), linear: scale(self.linear, theta) }
+        Twist {
+            angular: scale(self.angular, theta),
+            linear: scale(self.linear, theta),
+        }
     }
 
     /// The se(3) matrix `[[ [ω], v ], [0, 0]]`.
@@ -680,7 +747,10 @@ impl Twist {
             [m[1][0], m[1][1], m[1][2]],
             [m[2][0], m[2][1], m[2][2]],
         ]);
-        Twist { angular: w, linear: [m[0][3], m[1][3], m[2][3]] }
+        Twist {
+            angular: w,
+            linear: [m[0][3], m[1][3], m[2][3]],
+        }
     }
 }
 
@@ -724,10 +794,10 @@ pub fn log_so3(r: &Rotation) -> Vec3 {
     }
     // Near π the skew part vanishes: read the axis from the symmetric part,
     // B = (R + Rᵀ)/2 − cos θ·I = (1 − cos θ) axis axisᵀ.
-    let b = |i: usize, j: usize| {
-        0.5 * (m[i][j] + m[j][i]) - if i == j { cos_t } else { 0.0 }
-    };
-    let k = (0..3).max_by(|&i, &j| b(i, i).total_cmp(&b(j, j))).unwrap_or(0);
+    let b = |i: usize, j: usize| 0.5 * (m[i][j] + m[j][i]) - if i == j { cos_t } else { 0.0 };
+    let k = (0..3)
+        .max_by(|&i, &j| b(i, i).total_cmp(&b(j, j)))
+        .unwrap_or(0);
     let col = [b(0, k), b(1, k), b(2, k)];
     let mut axis = normalize(col).unwrap_or([1.0, 0.0, 0.0]);
     // Orient the axis to agree with the (small) skew part: sin θ > 0.
@@ -754,7 +824,10 @@ pub fn exp_se3(xi: &Twist) -> Transform {
     let wv = cross(w, v);
     let wwv = cross(w, wv);
     let t = add(v, add(scale(wv, b), scale(wwv, c)));
-    Transform { rotation: rot, translation: t }
+    Transform {
+        rotation: rot,
+        translation: t,
+    }
 }
 
 /// The SE(3) logarithm: the twist `ξ` with `exp_se3(ξ) = t`, rotation angle in [0, π].
@@ -773,7 +846,10 @@ pub fn log_se3(t: &Transform) -> Twist {
     let wp = cross(w, p);
     let wwp = cross(w, wp);
     let v = add(sub(p, scale(wp, 0.5)), scale(wwp, k));
-    Twist { angular: w, linear: v }
+    Twist {
+        angular: w,
+        linear: v,
+    }
 }
 
 #[cfg(test)]
@@ -784,7 +860,9 @@ mod tests {
         let mut s = seed;
         (0..n)
             .map(|_| {
-                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
             })
             .collect()
@@ -824,7 +902,14 @@ mod tests {
     fn quaternion_round_trip() {
         let v = rand_seq(400, 3);
         for c in v.chunks(4) {
-            let q = Quaternion { w: c[0], x: c[1], y: c[2], z: c[3] }.normalized().unwrap();
+            let q = Quaternion {
+                w: c[0],
+                x: c[1],
+                y: c[2],
+                z: c[3],
+            }
+            .normalized()
+            .unwrap();
             let r = q.to_rotation();
             let q2 = r.to_quaternion();
             let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
@@ -832,7 +917,12 @@ mod tests {
             assert!((q2.x - sign * q.x).abs() < 1e-12);
             assert!(r.orthonormality_error() < 1e-14);
         }
-        let q = Quaternion { w: 0.0, x: 0.0, y: 0.0, z: 0.0 };
+        let q = Quaternion {
+            w: 0.0,
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        };
         assert!(q.normalized().is_none());
     }
 
@@ -920,7 +1010,10 @@ mod tests {
         let mut m = Transform::rot_z(0.3).to_matrix();
         assert!(Transform::from_matrix(&m).is_ok());
         m[0][0] = 2.0;
-        assert!(matches!(Transform::from_matrix(&m), Err(TransformError::NotRotation { .. })));
+        assert!(matches!(
+            Transform::from_matrix(&m),
+            Err(TransformError::NotRotation { .. })
+        ));
         let mut m = Transform::IDENTITY.to_matrix();
         m[3][0] = 1.0;
         assert_eq!(Transform::from_matrix(&m), Err(TransformError::BadLastRow));

@@ -128,12 +128,21 @@ pub struct Limits {
 impl Limits {
     /// Position limits without effort or velocity.
     pub fn new(lower: f64, upper: f64) -> Self {
-        Limits { lower, upper, effort: None, velocity: None }
+        Limits {
+            lower,
+            upper,
+            effort: None,
+            velocity: None,
+        }
     }
 
     /// No bounds.
-    pub const UNBOUNDED: Limits =
-        Limits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, effort: None, velocity: None };
+    pub const UNBOUNDED: Limits = Limits {
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        effort: None,
+        velocity: None,
+    };
 }
 
 /// A mimic relation: `value = multiplier · value(master) + offset`.
@@ -472,7 +481,10 @@ impl ModelBuilder {
     pub fn new(robot_name: impl Into<String>, root_body: impl Into<String>) -> Self {
         ModelBuilder {
             name: robot_name.into(),
-            bodies: vec![BodyNode { name: root_body.into(), parent: None }],
+            bodies: vec![BodyNode {
+                name: root_body.into(),
+                parent: None,
+            }],
             frames: Vec::new(),
             variable_order: None,
         }
@@ -501,7 +513,10 @@ impl ModelBuilder {
         if parent.0 >= self.bodies.len() {
             return Err(ModelError::UnknownBody(parent.0));
         }
-        self.bodies.push(BodyNode { name: body_name.into(), parent: Some((parent, joint)) });
+        self.bodies.push(BodyNode {
+            name: body_name.into(),
+            parent: Some((parent, joint)),
+        });
         Ok(BodyId(self.bodies.len() - 1))
     }
 
@@ -518,7 +533,12 @@ impl ModelBuilder {
         if body.0 >= self.bodies.len() {
             return Err(ModelError::UnknownBody(body.0));
         }
-        self.frames.push(FrameSpec { name: name.into(), body, placement, kind: FrameKind::Tool });
+        self.frames.push(FrameSpec {
+            name: name.into(),
+            body,
+            placement,
+            kind: FrameKind::Tool,
+        });
         Ok(())
     }
 
@@ -542,7 +562,10 @@ impl ModelBuilder {
 fn check_transform(t: &Transform, name: &str, what: &'static str) -> Result<(), ModelError> {
     let finite = t.to_matrix().iter().flatten().all(|v| v.is_finite());
     if !finite || Transform::from_matrix(&t.to_matrix()).is_err() {
-        return Err(ModelError::BadTransform { name: name.to_string(), what });
+        return Err(ModelError::BadTransform {
+            name: name.to_string(),
+            what,
+        });
     }
     Ok(())
 }
@@ -577,19 +600,28 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
     }
 
     // Per-body joint specs, validated.
-    let specs: Vec<Option<&JointSpec>> =
-        b.bodies.iter().map(|n| n.parent.as_ref().map(|(_, j)| j)).collect();
+    let specs: Vec<Option<&JointSpec>> = b
+        .bodies
+        .iter()
+        .map(|n| n.parent.as_ref().map(|(_, j)| j))
+        .collect();
     for j in specs.iter().flatten() {
         check_transform(&j.placement, &j.name, "origin")?;
         check_transform(&j.post, &j.name, "post")?;
         if let Some(axis) = j.joint_type.axis() {
             if math::normalize(axis).is_none() {
-                return Err(ModelError::BadAxis { joint: j.name.clone(), axis });
+                return Err(ModelError::BadAxis {
+                    joint: j.name.clone(),
+                    axis,
+                });
             }
         }
         if let JointType::Helical { pitch, .. } = j.joint_type {
             if !pitch.is_finite() {
-                return Err(ModelError::BadTransform { name: j.name.clone(), what: "pitch" });
+                return Err(ModelError::BadTransform {
+                    name: j.name.clone(),
+                    what: "pitch",
+                });
             }
         }
         if let Some(l) = j.limits {
@@ -631,7 +663,12 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
     for (bi, body) in b.bodies.iter().enumerate() {
         let Some((parent, spec)) = &body.parent else {
             body_at.push((JointId(0), Transform::IDENTITY));
-            frames.push(Frame::new(&body.name, FrameKind::Link, JointId(0), Transform::IDENTITY));
+            frames.push(Frame::new(
+                &body.name,
+                FrameKind::Link,
+                JointId(0),
+                Transform::IDENTITY,
+            ));
             continue;
         };
         if parent.0 >= bi {
@@ -650,7 +687,11 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         let (motion, placement, post, sign) = specialise(&spec.joint_type, placement, spec.post);
         let limits = match spec.joint_type {
             JointType::Continuous { .. } | JointType::Planar { .. } | JointType::Floating => {
-                spec.limits.map(|l| Limits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..l })
+                spec.limits.map(|l| Limits {
+                    lower: f64::NEG_INFINITY,
+                    upper: f64::INFINITY,
+                    ..l
+                })
             }
             _ => spec.limits,
         }
@@ -660,7 +701,11 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
             parent: pj,
             joint_type: spec.joint_type,
             motion,
-            source: Source::Scalar { index: 0, scale: sign, offset: 0.0 },
+            source: Source::Scalar {
+                index: 0,
+                scale: sign,
+                offset: 0.0,
+            },
             has_placement: !placement.is_identity(),
             has_post: !post.is_identity(),
             placement,
@@ -673,8 +718,18 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         joint_of_name.insert(spec.name.clone(), id);
         spec_of_joint.push(Some(spec));
         body_at.push((JointId(id), Transform::IDENTITY));
-        frames.push(Frame::new(&spec.name, FrameKind::Joint, JointId(id), Transform::IDENTITY));
-        frames.push(Frame::new(&body.name, FrameKind::Link, JointId(id), Transform::IDENTITY));
+        frames.push(Frame::new(
+            &spec.name,
+            FrameKind::Joint,
+            JointId(id),
+            Transform::IDENTITY,
+        ));
+        frames.push(Frame::new(
+            &body.name,
+            FrameKind::Link,
+            JointId(id),
+            Transform::IDENTITY,
+        ));
     }
     for f in &b.frames {
         let (j, at) = body_at[f.body.0];
@@ -794,13 +849,33 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         let inf = f64::INFINITY;
         match j.joint_type {
             JointType::Planar { .. } => {
-                variables.push(var(format!("{}.x", j.name), VariableKind::Length, -inf, inf));
-                variables.push(var(format!("{}.y", j.name), VariableKind::Length, -inf, inf));
-                variables.push(var(format!("{}.theta", j.name), VariableKind::Angle, -inf, inf));
+                variables.push(var(
+                    format!("{}.x", j.name),
+                    VariableKind::Length,
+                    -inf,
+                    inf,
+                ));
+                variables.push(var(
+                    format!("{}.y", j.name),
+                    VariableKind::Length,
+                    -inf,
+                    inf,
+                ));
+                variables.push(var(
+                    format!("{}.theta", j.name),
+                    VariableKind::Angle,
+                    -inf,
+                    inf,
+                ));
             }
             JointType::Floating => {
                 for c in ["x", "y", "z"] {
-                    variables.push(var(format!("{}.{c}", j.name), VariableKind::Length, -inf, inf));
+                    variables.push(var(
+                        format!("{}.{c}", j.name),
+                        VariableKind::Length,
+                        -inf,
+                        inf,
+                    ));
                 }
                 for c in ["qx", "qy", "qz", "qw"] {
                     variables.push(var(
@@ -818,21 +893,33 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         }
     }
     for id in 1..n {
-        let Some((free_id, a, c)) = root[id] else { continue };
+        let Some((free_id, a, c)) = root[id] else {
+            continue;
+        };
         let sign = match joints[id].source {
             Source::Scalar { scale, .. } => scale,
             _ => 1.0,
         };
         joints[id].source = match joints[id].joint_type {
-            JointType::Planar { .. } | JointType::Floating => {
-                Source::Block { start: start_of[id] }
-            }
-            _ => Source::Scalar { index: start_of[free_id], scale: sign * a, offset: sign * c },
+            JointType::Planar { .. } | JointType::Floating => Source::Block {
+                start: start_of[id],
+            },
+            _ => Source::Scalar {
+                index: start_of[free_id],
+                scale: sign * a,
+                offset: sign * c,
+            },
         };
     }
 
     let parents = joints.iter().map(|j| j.parent.0).collect();
-    Ok(Model { name: b.name.clone(), joints, frames, variables, parents })
+    Ok(Model {
+        name: b.name.clone(),
+        joints,
+        frames,
+        variables,
+        parents,
+    })
 }
 
 /// Picks the fastest motion for a joint type, folding any frame change
@@ -868,7 +955,9 @@ fn specialise(
             Some((_, s)) => (Motion::PrismaticZ, placement, post, s),
             None => (Motion::Prismatic(unit(axis)), placement, post, 1.0),
         },
-        JointType::Helical { axis, pitch } => (Motion::Helical(unit(axis), pitch), placement, post, 1.0),
+        JointType::Helical { axis, pitch } => {
+            (Motion::Helical(unit(axis), pitch), placement, post, 1.0)
+        }
         JointType::Planar { normal } => {
             let p = Transform::from_rotation(rotation_z_to(unit(normal)));
             (Motion::Planar, placement * p, p.inverse() * post, 1.0)
@@ -951,7 +1040,10 @@ impl Model {
 
     /// The frame with this name and kind.
     pub fn frame_id_of_kind(&self, name: &str, kind: FrameKind) -> Option<FrameId> {
-        self.frames.iter().position(|f| f.name == name && f.kind == kind).map(FrameId)
+        self.frames
+            .iter()
+            .position(|f| f.name == name && f.kind == kind)
+            .map(FrameId)
     }
 
     /// The end effector: the last tool frame if any, else the last link frame.
@@ -969,7 +1061,13 @@ impl Model {
     pub fn neutral(&self) -> Vec<f64> {
         self.variables
             .iter()
-            .map(|v| if v.name.ends_with(".qw") && v.kind == VariableKind::Quaternion { 1.0 } else { 0.0 })
+            .map(|v| {
+                if v.name.ends_with(".qw") && v.kind == VariableKind::Quaternion {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
             .collect()
     }
 
@@ -1037,7 +1135,11 @@ impl Model {
     pub fn joint_axis_in_world(&self, data: &Data, j: JointId) -> Option<(Vec3, Vec3)> {
         let joint = self.joints.get(j.0)?;
         let world = data.world_from_joint.get(j.0)?;
-        let motion_frame = if joint.has_post { *world * joint.post.inverse() } else { *world };
+        let motion_frame = if joint.has_post {
+            *world * joint.post.inverse()
+        } else {
+            *world
+        };
         let axis = match joint.motion {
             Motion::RevoluteX | Motion::PrismaticX => motion_frame.rotation.column(0),
             Motion::RevoluteY | Motion::PrismaticY => motion_frame.rotation.column(1),
@@ -1096,10 +1198,16 @@ fn check_q(model: &Model, data: &Data, q: &[f64]) -> Result<(), FkError> {
         return Err(FkError::DataMismatch);
     }
     if q.len() != model.variables.len() {
-        return Err(FkError::ConfigurationLength { expected: model.variables.len(), got: q.len() });
+        return Err(FkError::ConfigurationLength {
+            expected: model.variables.len(),
+            got: q.len(),
+        });
     }
     if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-        return Err(FkError::NonFinite { index: i, name: model.variables[i].name.clone() });
+        return Err(FkError::NonFinite {
+            index: i,
+            name: model.variables[i].name.clone(),
+        });
     }
     Ok(())
 }
@@ -1121,9 +1229,17 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     world[0] = Transform::IDENTITY;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let parent = world[j.parent.0];
-        let mut t = if j.has_placement { parent * j.placement } else { parent };
+        let mut t = if j.has_placement {
+            parent * j.placement
+        } else {
+            parent
+        };
         let scalar = |src: Source| match src {
-            Source::Scalar { index, scale, offset } => scale * q[index] + offset,
+            Source::Scalar {
+                index,
+                scale,
+                offset,
+            } => scale * q[index] + offset,
             _ => 0.0,
         };
         match j.motion {
@@ -1157,15 +1273,24 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
                 );
             }
             Motion::Planar => {
-                let Source::Block { start } = j.source else { continue };
+                let Source::Block { start } = j.source else {
+                    continue;
+                };
                 t.then_translate_local(0, q[start]);
                 t.then_translate_local(1, q[start + 1]);
                 let (s, c) = math::sin_cos(q[start + 2]);
                 t.then_rot_z(s, c);
             }
             Motion::Floating => {
-                let Source::Block { start } = j.source else { continue };
-                let quat = Quaternion { w: q[start + 6], x: q[start + 3], y: q[start + 4], z: q[start + 5] };
+                let Source::Block { start } = j.source else {
+                    continue;
+                };
+                let quat = Quaternion {
+                    w: q[start + 6],
+                    x: q[start + 3],
+                    y: q[start + 4],
+                    z: q[start + 5],
+                };
                 let Some(unit) = quat.normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
@@ -1194,11 +1319,7 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 ///
 /// # Errors
 /// As [`forward_kinematics`].
-pub fn forward_kinematics_frames(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-) -> Result<(), FkError> {
+pub fn forward_kinematics_frames(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     forward_kinematics(model, data, q)?;
     update_frames(model, data);
     Ok(())

@@ -14,7 +14,10 @@ use crate::model::{self, Data, FrameId, JointType, Model, Source};
 /// The screw of a revolute (pitch 0) or helical joint: unit axis `omega`
 /// through `point`, `pitch` metres per radian.
 pub fn screw_revolute(omega: Vec3, point: Vec3, pitch: f64) -> Twist {
-    let v = math::add(math::scale(math::cross(omega, point), -1.0), math::scale(omega, pitch));
+    let v = math::add(
+        math::scale(math::cross(omega, point), -1.0),
+        math::scale(omega, pitch),
+    );
     Twist::new(omega, v)
 }
 
@@ -106,8 +109,12 @@ impl PoeChain {
         }
         let q0 = model.neutral();
         let mut data = Data::new(model);
-        model::forward_kinematics_frames(model, &mut data, &q0)
-            .map_err(|e| PoeError::NotScrew { joint: model.name().into(), kind: e.to_string() })?;
+        model::forward_kinematics_frames(model, &mut data, &q0).map_err(|e| {
+            PoeError::NotScrew {
+                joint: model.name().into(),
+                kind: e.to_string(),
+            }
+        })?;
         let mut space = Vec::new();
         let mut names = Vec::new();
         let mut limits = Vec::new();
@@ -115,14 +122,22 @@ impl PoeChain {
         let mut ordered: Vec<(usize, model::JointId, f64)> = Vec::new();
         for &jid in &chain {
             let j = &model.joints()[jid.0];
-            let Source::Scalar { index, scale, offset } = j.source else {
+            let Source::Scalar {
+                index,
+                scale,
+                offset,
+            } = j.source
+            else {
                 return Err(PoeError::NotScrew {
                     joint: j.name.clone(),
                     kind: j.joint_type.urdf_name().to_string(),
                 });
             };
             if j.mimic.is_some() || offset != 0.0 {
-                return Err(PoeError::NotScrew { joint: j.name.clone(), kind: "mimic".into() });
+                return Err(PoeError::NotScrew {
+                    joint: j.name.clone(),
+                    kind: "mimic".into(),
+                });
             }
             ordered.push((index, jid, scale));
         }
@@ -176,7 +191,11 @@ mod tests {
             Twist::from_wv([0.0, 0.0, -1.0, -6.0, 0.0, -0.1]),
         ];
         let q = [PI / 2.0, 3.0, PI];
-        let expect = [[0.0, 1.0, 0.0, -5.0], [1.0, 0.0, 0.0, 4.0], [0.0, 0.0, -1.0, 1.685841]];
+        let expect = [
+            [0.0, 1.0, 0.0, -5.0],
+            [1.0, 0.0, 0.0, 4.0],
+            [0.0, 0.0, -1.0, 1.685841],
+        ];
         let chain = PoeChain {
             name: "mr".into(),
             space,
@@ -194,9 +213,11 @@ mod tests {
         }
         // The docstring's body screws.
         let body = chain.body();
-        let b_expect = [[0.0, 0.0, -1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 1.0, 0.0], [
-            0.0, 0.0, 1.0, 0.0, 0.0, 0.1,
-        ]];
+        let b_expect = [
+            [0.0, 0.0, -1.0, 2.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 0.1],
+        ];
         for (b, e) in body.iter().zip(b_expect) {
             let w = b.to_wv();
             for k in 0..6 {
@@ -226,7 +247,11 @@ mod tests {
         ];
         let q = [0.0, -PI / 2.0, 0.0, 0.0, PI / 2.0, 0.0];
         let t = fk_space(&space, &home, &q);
-        let e = [[0.0, -1.0, 0.0, 0.095], [1.0, 0.0, 0.0, 0.109], [0.0, 0.0, 1.0, 0.988]];
+        let e = [
+            [0.0, -1.0, 0.0, 0.095],
+            [1.0, 0.0, 0.0, 0.109],
+            [0.0, 0.0, 1.0, 0.988],
+        ];
         let m = t.to_matrix();
         for i in 0..3 {
             for j in 0..4 {

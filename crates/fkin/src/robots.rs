@@ -11,12 +11,30 @@ pub const DEFAULT: &str = "puma560";
 
 /// Every built-in robot: `(name, one-line description)`.
 pub const ALL: &[(&str, &str)] = &[
-    ("puma560", "Puma 560, modified DH (Craig), the seed table; the default"),
-    ("puma560-sdh", "Puma 560, standard DH as in Robotics Toolbox's DH.Puma560 (0.672 m base)"),
-    ("planar2", "two-link planar arm, l1 = 1 m, l2 = 0.5 m, standard DH"),
-    ("stanford", "Stanford arm (RRPRRR, prismatic third joint), standard DH"),
-    ("ur5", "Universal Robots UR5, standard DH from Universal Robots"),
-    ("panda", "Franka Emika Panda, modified DH from Franka, with the 0.107 m flange"),
+    (
+        "puma560",
+        "Puma 560, modified DH (Craig), the seed table; the default",
+    ),
+    (
+        "puma560-sdh",
+        "Puma 560, standard DH as in Robotics Toolbox's DH.Puma560 (0.672 m base)",
+    ),
+    (
+        "planar2",
+        "two-link planar arm, l1 = 1 m, l2 = 0.5 m, standard DH",
+    ),
+    (
+        "stanford",
+        "Stanford arm (RRPRRR, prismatic third joint), standard DH",
+    ),
+    (
+        "ur5",
+        "Universal Robots UR5, standard DH from Universal Robots",
+    ),
+    (
+        "panda",
+        "Franka Emika Panda, modified DH from Franka, with the 0.107 m flange",
+    ),
 ];
 
 fn deg(v: f64) -> f64 {

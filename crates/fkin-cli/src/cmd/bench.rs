@@ -4,7 +4,7 @@ use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
-use fkin::{forward_kinematics, forward_kinematics_frames, Data, Model};
+use fkin::{forward_kinematics, forward_kinematics_frames, Data};
 
 use crate::source::RobotArgs;
 use crate::CliResult;
@@ -20,29 +20,6 @@ pub struct Args {
     /// Calls per run.
     #[arg(long, default_value_t = 20_000)]
     calls: usize,
-}
-
-/// Random configurations within the limits (±π where unbounded).
-pub fn sample_configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut s = seed;
-    let mut next = move || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((s >> 11) as f64) / ((1u64 << 53) as f64)
-    };
-    (0..n)
-        .map(|_| {
-            let mut q = model.neutral();
-            for (v, var) in q.iter_mut().zip(model.variables()) {
-                let (lo, hi) = if var.lower.is_finite() && var.upper.is_finite() {
-                    (var.lower, var.upper)
-                } else {
-                    (-std::f64::consts::PI, std::f64::consts::PI)
-                };
-                *v = lo + (hi - lo) * next();
-            }
-            q
-        })
-        .collect()
 }
 
 fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
@@ -67,7 +44,7 @@ fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let model = &robot.model;
-    let qs = sample_configurations(model, 1024, 42);
+    let qs = fkin::random::configurations(model, 1024, 42);
     let mut data = Data::new(model);
     let calls = args.calls.max(1);
     let joints = median_ns(args.runs, calls, |i| {
@@ -90,6 +67,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     )?;
     writeln!(out, "  joint FK      {joints:8.1} ns per call")?;
     writeln!(out, "  all-frame FK  {frames:8.1} ns per call")?;
-    writeln!(out, "  (median of {} runs × {} calls, random q within limits)", args.runs, calls)?;
+    writeln!(
+        out,
+        "  (median of {} runs × {} calls, random q within limits)",
+        args.runs, calls
+    )?;
     Ok(())
 }

@@ -29,7 +29,10 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError>
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(crate::CliError(format!("{what}: value {} ('{s}') is not finite", i + 1)))
+                Err(crate::CliError(format!(
+                    "{what}: value {} ('{s}') is not finite",
+                    i + 1
+                )))
             }
         })
         .collect()

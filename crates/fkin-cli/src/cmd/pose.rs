@@ -126,7 +126,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();
             writeln!(out, "robot {}  q = [{}]", robot.name, qs.join(", "))?;
             for &f in &frames {
-                write!(out, "{}", pose_text(&model.frames()[f.0].name, data.frame(f)))?;
+                write!(
+                    out,
+                    "{}",
+                    pose_text(&model.frames()[f.0].name, data.frame(f))
+                )?;
             }
         }
     }

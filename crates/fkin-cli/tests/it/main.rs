@@ -1,0 +1,3 @@
+//! Integration tests of the `fkin` command, one binary with a module per topic.
+
+mod pose;

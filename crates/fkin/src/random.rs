@@ -1,0 +1,104 @@
+//! Small, reproducible random numbers for sampling configurations.
+//!
+//! [`SplitMix64`] is counter-friendly: seeding one generator per sample index
+//! (`SplitMix64::new(seed ^ index)` or [`SplitMix64::for_index`]) gives the
+//! same samples whatever the number of threads.
+
+use crate::model::Model;
+
+/// The SplitMix64 generator (Steele, Lea and Flood, 2014).
+#[derive(Clone, Debug)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        SplitMix64 { state: seed }
+    }
+
+    /// The generator of sample `index` in stream `seed`: independent of how
+    /// samples are split between threads.
+    pub fn for_index(seed: u64, index: u64) -> Self {
+        let mut g = SplitMix64::new(seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        g.next_u64();
+        g
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+/// Fills `q` with a configuration drawn uniformly within the limits; an
+/// unbounded angle is drawn from [−π, π), an unbounded length from [−1, 1) m,
+/// and a floating joint's quaternion uniformly on the unit sphere.
+pub fn uniform_configuration(model: &Model, rng: &mut SplitMix64, q: &mut [f64]) {
+    use crate::model::VariableKind;
+    let vars = model.variables();
+    let mut i = 0;
+    while i < vars.len() {
+        let v = &vars[i];
+        if v.kind == VariableKind::Quaternion {
+            // Four normals → uniform unit quaternion (x y z w order).
+            let mut quat = [0.0; 4];
+            let mut n2 = 0.0;
+            while n2 < 1e-12 {
+                for c in quat.iter_mut() {
+                    *c = normal(rng);
+                }
+                n2 = quat.iter().map(|c| c * c).sum::<f64>();
+            }
+            let n = n2.sqrt();
+            for (k, c) in quat.iter().enumerate() {
+                q[i + k] = c / n;
+            }
+            i += 4;
+            continue;
+        }
+        let (lo, hi) = if v.lower.is_finite() && v.upper.is_finite() {
+            (v.lower, v.upper)
+        } else if v.kind == VariableKind::Angle {
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        } else {
+            (-1.0, 1.0)
+        };
+        q[i] = rng.uniform(lo, hi);
+        i += 1;
+    }
+}
+
+fn normal(rng: &mut SplitMix64) -> f64 {
+    // Box–Muller.
+    let u1 = 1.0 - rng.next_f64();
+    let u2 = rng.next_f64();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// `n` configurations drawn by [`uniform_configuration`] from `seed`.
+pub fn configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = SplitMix64::new(seed);
+    (0..n)
+        .map(|_| {
+            let mut q = model.neutral();
+            uniform_configuration(model, &mut rng, &mut q);
+            q
+        })
+        .collect()
+}

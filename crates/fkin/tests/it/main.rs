@@ -1,0 +1,4 @@
+//! Integration tests of the fkin library, one binary with a module per topic.
+
+mod common;
+mod seed_puma;
