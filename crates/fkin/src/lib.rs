@@ -20,6 +20,7 @@
 
 pub mod dh;
 pub mod interop;
+mod kernel;
 pub mod math;
 pub mod model;
 pub mod poe;

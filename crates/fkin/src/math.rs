@@ -87,30 +87,67 @@ pub fn vee(m: &[[f64; 3]; 3]) -> Vec3 {
 /// 1 ulp of it for |x| < 1e5 (larger arguments fall back to the standard library).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1.0e5) {
+    if !(x.abs() < SIN_COS_FAST_LIMIT) {
         return x.sin_cos();
     }
-    // Cody–Waite reduction by π/2 with a three-part constant.
+    sin_cos_reduced(x)
+}
+
+/// Below this magnitude [`sin_cos`] uses its own reduction and polynomials.
+pub(crate) const SIN_COS_FAST_LIMIT: f64 = 1.0e5;
+
+/// `sin_cos` for each entry of `x`, into `s` and `c` (which must be at
+/// least as long). Branch-free in the common case, so the loop vectorises.
+pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        let (a, b) = sin_cos_reduced(*xi);
+        *si = a;
+        *ci = b;
+    }
+    if x.iter().any(|v| !(v.abs() < SIN_COS_FAST_LIMIT)) {
+        for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+            if !(xi.abs() < SIN_COS_FAST_LIMIT) {
+                (*si, *ci) = xi.sin_cos();
+            }
+        }
+    }
+}
+
+/// Cody–Waite reduction by π/2 (three-part constant), polynomials on
+/// [−π/4, π/4], and the quadrant chosen with bit masks: no branch, since
+/// random angles would mispredict one half the time. Valid for |x| < 1e5.
+#[inline(always)]
+#[allow(clippy::excessive_precision)]
+fn sin_cos_reduced(x: f64) -> (f64, f64) {
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
     const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
     const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    // Round to nearest by the 1.5·2⁵² trick: f64::round is a libm call on
-    // baseline x86-64.
+    // Round to nearest by adding 1.5·2⁵²: the low mantissa bits then hold
+    // the integer n in two's complement (f64::round is a libm call on
+    // baseline x86-64).
     const SHIFT: f64 = 6_755_399_441_055_744.0;
-    let n = (x * INV_PIO2 + SHIFT) - SHIFT;
+    let shifted = x * INV_PIO2 + SHIFT;
+    let n = shifted - SHIFT;
+    let k = shifted.to_bits();
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
     let (s, c) = kernel_sin_cos(r);
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s).
+    let swap = 0u64.wrapping_sub(k & 1);
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let sin_bits = (sb & !swap) | (cb & swap);
+    let cos_bits = (cb & !swap) | (sb & swap);
+    let sin_sign = (k & 2) << 62;
+    let cos_sign = (k.wrapping_add(1) & 2) << 62;
+    (
+        f64::from_bits(sin_bits ^ sin_sign),
+        f64::from_bits(cos_bits ^ cos_sign),
+    )
 }
 
 /// Minimax polynomials for sin and cos on [−π/4, π/4].
 #[inline(always)]
+#[allow(clippy::excessive_precision)]
 fn kernel_sin_cos(r: f64) -> (f64, f64) {
     const S1: f64 = -1.666_666_666_666_663_243_48e-01;
     const S2: f64 = 8.333_333_333_322_489_461_24e-03;
@@ -594,44 +631,6 @@ impl Transform {
         self.max_abs_diff(&Transform::IDENTITY) < 1e-12
     }
 
-    /// `self · Rz(θ)` given `(sin θ, cos θ)`: rotates the first two columns.
-    #[inline(always)]
-    pub(crate) fn then_rot_z(&mut self, s: f64, c: f64) {
-        for row in self.rotation.0.iter_mut() {
-            let (x, y) = (row[0], row[1]);
-            row[0] = x * c + y * s;
-            row[1] = y * c - x * s;
-        }
-    }
-
-    /// `self · Rx(θ)` given `(sin θ, cos θ)`.
-    #[inline(always)]
-    pub(crate) fn then_rot_x(&mut self, s: f64, c: f64) {
-        for row in self.rotation.0.iter_mut() {
-            let (y, z) = (row[1], row[2]);
-            row[1] = y * c + z * s;
-            row[2] = z * c - y * s;
-        }
-    }
-
-    /// `self · Ry(θ)` given `(sin θ, cos θ)`.
-    #[inline(always)]
-    pub(crate) fn then_rot_y(&mut self, s: f64, c: f64) {
-        for row in self.rotation.0.iter_mut() {
-            let (x, z) = (row[0], row[2]);
-            row[0] = x * c - z * s;
-            row[2] = x * s + z * c;
-        }
-    }
-
-    /// `self · Trans(d · column axis)`: moves the origin along local axis `k`.
-    #[inline(always)]
-    pub(crate) fn then_translate_local(&mut self, k: usize, d: f64) {
-        for (i, row) in self.rotation.0.iter().enumerate() {
-            self.translation[i] += row[k] * d;
-        }
-    }
-
     /// The 6×6 adjoint matrix acting on twists in `[ω; v]` order
     /// (Modern Robotics' convention): `[[R, 0], [[p]R, R]]`.
     pub fn adjoint(&self) -> [[f64; 6]; 6] {
@@ -882,6 +881,17 @@ mod tests {
         assert!(sin_cos(f64::NAN).0.is_nan());
         let big = 1.0e7;
         assert_eq!(sin_cos(big), big.sin_cos());
+        let xs = [0.3, -2.0, 1.0e6, f64::NAN, -1.0e4, 7.0];
+        let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
+        sin_cos_slice(&xs, &mut s, &mut c);
+        for i in 0..6 {
+            let (s1, c1) = sin_cos(xs[i]);
+            assert!(
+                s[i].to_bits() == s1.to_bits() && c[i].to_bits() == c1.to_bits(),
+                "{}",
+                xs[i]
+            );
+        }
     }
 
     #[test]
@@ -1020,23 +1030,5 @@ mod tests {
         let mut m = Transform::IDENTITY.to_matrix();
         m[1][3] = f64::NAN;
         assert_eq!(Transform::from_matrix(&m), Err(TransformError::NotFinite));
-    }
-
-    #[test]
-    fn local_motions_match_full_products() {
-        let t = Transform::from_xyz_rpy([0.4, 0.1, -0.3], [0.2, 0.5, -1.0]);
-        let (s, c) = sin_cos(0.7);
-        let mut a = t;
-        a.then_rot_z(s, c);
-        assert!(a.max_abs_diff(&(t * Transform::rot_z(0.7))) < 1e-15);
-        let mut a = t;
-        a.then_rot_x(s, c);
-        assert!(a.max_abs_diff(&(t * Transform::rot_x(0.7))) < 1e-15);
-        let mut a = t;
-        a.then_rot_y(s, c);
-        assert!(a.max_abs_diff(&(t * Transform::rot_y(0.7))) < 1e-15);
-        let mut a = t;
-        a.then_translate_local(1, 0.25);
-        assert!(a.max_abs_diff(&(t * Transform::trans_y(0.25))) < 1e-15);
     }
 }

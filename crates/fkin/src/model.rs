@@ -19,6 +19,7 @@
 
 use std::collections::HashMap;
 
+use crate::kernel;
 use crate::math::{self, Quaternion, Rotation, Transform, Vec3};
 
 /// Index of a joint in a [`Model`] (0 is the universe).
@@ -913,13 +914,75 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
     }
 
     let parents = joints.iter().map(|j| j.parent.0).collect();
+    let hot = joints.iter().map(hot_joint).collect();
+    let hot_frames = frames
+        .iter()
+        .map(|f| kernel::HotFrame {
+            joint: f.joint.0,
+            placement: (!f.identity).then(|| kernel::M34::from_transform(&f.placement)),
+        })
+        .collect();
+    let floating = joints
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| match (j.motion, j.source) {
+            (Motion::Floating, Source::Block { start }) => Some((start, i)),
+            _ => None,
+        })
+        .collect();
     Ok(Model {
         name: b.name.clone(),
         joints,
         frames,
         variables,
         parents,
+        hot,
+        hot_frames,
+        floating,
     })
+}
+
+fn hot_joint(j: &Joint) -> kernel::HotJoint {
+    use kernel::{Kind, Shape};
+    let kind = match j.motion {
+        Motion::RevoluteX => Kind::RotX,
+        Motion::RevoluteY => Kind::RotY,
+        Motion::RevoluteZ | Motion::Universe => Kind::RotZ,
+        Motion::Revolute(a) => Kind::Rot(a),
+        Motion::PrismaticX => Kind::TransX,
+        Motion::PrismaticY => Kind::TransY,
+        Motion::PrismaticZ => Kind::TransZ,
+        Motion::Prismatic(a) => Kind::Trans(a),
+        Motion::Helical(a, p) => Kind::Helical(a, p),
+        Motion::Planar => Kind::Planar,
+        Motion::Floating => Kind::Floating,
+    };
+    let shape = match (j.has_placement, j.has_post) {
+        (false, false) => Shape::Bare,
+        (true, false) => Shape::Pre,
+        (false, true) => Shape::Post,
+        (true, true) => Shape::Both,
+    };
+    let (index, scale, offset) = match j.source {
+        Source::Scalar {
+            index,
+            scale,
+            offset,
+        } => (index, scale, offset),
+        Source::Block { start } => (start, 0.0, 0.0),
+        // The universe: a zero rotation that is never evaluated.
+        Source::None => (0, 0.0, 0.0),
+    };
+    kernel::HotJoint {
+        parent: j.parent.0,
+        kind,
+        shape,
+        index,
+        scale,
+        offset,
+        a: kernel::M34::from_transform(&j.placement),
+        b: kernel::M34::from_transform(&j.post),
+    }
 }
 
 /// Picks the fastest motion for a joint type, folding any frame change
@@ -988,6 +1051,10 @@ pub struct Model {
     frames: Vec<Frame>,
     variables: Vec<Variable>,
     parents: Vec<usize>,
+    hot: Vec<kernel::HotJoint>,
+    hot_frames: Vec<kernel::HotFrame>,
+    /// `(first q index, joint)` of each floating joint, checked before the loop.
+    floating: Vec<(usize, usize)>,
 }
 
 impl Model {
@@ -1173,6 +1240,7 @@ pub struct Data {
     pub world_from_joint: Vec<Transform>,
     /// World pose of each frame of [`Model::frames`]. Filled by [`update_frames`].
     pub world_from_frame: Vec<Transform>,
+    scratch: kernel::Scratch,
 }
 
 impl Data {
@@ -1181,6 +1249,7 @@ impl Data {
         Data {
             world_from_joint: vec![Transform::IDENTITY; model.joints.len()],
             world_from_frame: vec![Transform::IDENTITY; model.frames.len()],
+            scratch: kernel::Scratch::new(model.joints.len()),
         }
     }
 
@@ -1225,15 +1294,31 @@ fn check_q(model: &Model, data: &Data, q: &[f64]) -> Result<(), FkError> {
 /// ```
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     check_q(model, data, q)?;
+    for &(start, j) in &model.floating {
+        let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
+        if !(n2.sqrt() > 1e-12) {
+            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
+        }
+    }
+    kernel::run(&model.hot, q, &mut data.scratch, &mut data.world_from_joint);
+    Ok(())
+}
+
+/// The reference evaluator: the same kinematics as [`forward_kinematics_frames`],
+/// one plain transform product at a time. Kept as the oracle the fast loop
+/// is tested against.
+///
+/// # Errors
+/// As [`forward_kinematics`].
+pub fn forward_kinematics_reference(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<(), FkError> {
+    check_q(model, data, q)?;
     let world = &mut data.world_from_joint;
     world[0] = Transform::IDENTITY;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let parent = world[j.parent.0];
-        let mut t = if j.has_placement {
-            parent * j.placement
-        } else {
-            parent
-        };
         let scalar = |src: Source| match src {
             Source::Scalar {
                 index,
@@ -1242,44 +1327,33 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
             } => scale * q[index] + offset,
             _ => 0.0,
         };
-        match j.motion {
-            Motion::RevoluteZ => {
-                let (s, c) = math::sin_cos(scalar(j.source));
-                t.then_rot_z(s, c);
-            }
-            Motion::RevoluteX => {
-                let (s, c) = math::sin_cos(scalar(j.source));
-                t.then_rot_x(s, c);
-            }
-            Motion::RevoluteY => {
-                let (s, c) = math::sin_cos(scalar(j.source));
-                t.then_rot_y(s, c);
-            }
-            Motion::PrismaticX => t.then_translate_local(0, scalar(j.source)),
-            Motion::PrismaticY => t.then_translate_local(1, scalar(j.source)),
-            Motion::PrismaticZ => t.then_translate_local(2, scalar(j.source)),
+        let motion = match j.motion {
+            Motion::RevoluteX => Transform::rot_x(scalar(j.source)),
+            Motion::RevoluteY => Transform::rot_y(scalar(j.source)),
+            Motion::RevoluteZ => Transform::rot_z(scalar(j.source)),
             Motion::Revolute(axis) => {
-                t = t * Transform::from_rotation(Rotation::from_axis_angle(axis, scalar(j.source)));
+                Transform::from_rotation(Rotation::from_axis_angle(axis, scalar(j.source)))
             }
+            Motion::PrismaticX => Transform::trans_x(scalar(j.source)),
+            Motion::PrismaticY => Transform::trans_y(scalar(j.source)),
+            Motion::PrismaticZ => Transform::trans_z(scalar(j.source)),
             Motion::Prismatic(axis) => {
-                let d = t.rotation.apply(math::scale(axis, scalar(j.source)));
-                t.translation = math::add(t.translation, d);
+                Transform::from_translation(math::scale(axis, scalar(j.source)))
             }
             Motion::Helical(axis, pitch) => {
                 let v = scalar(j.source);
-                t = t * Transform::new(
+                Transform::new(
                     Rotation::from_axis_angle(axis, v),
                     math::scale(axis, pitch * v),
-                );
+                )
             }
             Motion::Planar => {
                 let Source::Block { start } = j.source else {
                     continue;
                 };
-                t.then_translate_local(0, q[start]);
-                t.then_translate_local(1, q[start + 1]);
-                let (s, c) = math::sin_cos(q[start + 2]);
-                t.then_rot_z(s, c);
+                Transform::trans_x(q[start])
+                    * Transform::trans_y(q[start + 1])
+                    * Transform::rot_z(q[start + 2])
             }
             Motion::Floating => {
                 let Source::Block { start } = j.source else {
@@ -1294,25 +1368,22 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
                 let Some(unit) = quat.normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
-                let m = Transform::new(unit.to_rotation(), [q[start], q[start + 1], q[start + 2]]);
-                t = t * m;
+                Transform::new(unit.to_rotation(), [q[start], q[start + 1], q[start + 2]])
             }
-            Motion::Universe => {}
-        }
-        if j.has_post {
-            t = t * j.post;
-        }
-        world[i] = t;
+            Motion::Universe => Transform::IDENTITY,
+        };
+        world[i] = world[j.parent.0] * j.placement * motion * j.post;
+    }
+    for (out, f) in data.world_from_frame.iter_mut().zip(&model.frames) {
+        *out = world[f.joint.0] * f.placement;
     }
     Ok(())
 }
 
-/// Fills `data.world_from_frame` from `data.world_from_joint`.
+/// Fills `data.world_from_frame` from the joint poses of the last
+/// [`forward_kinematics`] call.
 pub fn update_frames(model: &Model, data: &mut Data) {
-    for (out, f) in data.world_from_frame.iter_mut().zip(&model.frames) {
-        let w = &data.world_from_joint[f.joint.0];
-        *out = if f.identity { *w } else { w * &f.placement };
-    }
+    kernel::frames(&model.hot_frames, &data.scratch, &mut data.world_from_frame);
 }
 
 /// [`forward_kinematics`] then [`update_frames`]: the pose of every frame.

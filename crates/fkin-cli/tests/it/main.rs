@@ -1,3 +1,5 @@
 //! Integration tests of the `fkin` command, one binary with a module per topic.
 
+#![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
+
 mod pose;

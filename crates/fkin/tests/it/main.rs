@@ -1,4 +1,8 @@
 //! Integration tests of the fkin library, one binary with a module per topic.
 
+#![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
+
 mod common;
+mod cross;
+mod model;
 mod seed_puma;

@@ -1,0 +1,399 @@
+//! The forward-kinematics hot loop.
+//!
+//! Transforms are kept here as 3×4 row-major matrices `[R | t]` so that one
+//! product is three rows of 4-wide multiply-adds, which the compiler turns
+//! into vector code. Per joint the local transform `A · M(q) · B` is built
+//! off the dependency chain (sin/cos and one cheap row or column rotation),
+//! leaving a single matrix product on the chain from parent to child. The
+//! previous joint's pose stays in registers, so a serial chain never reads
+//! its own results back from memory.
+
+use crate::math::{self, Rotation, Transform, Vec3};
+
+/// `[R | t]`, row-major.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct M34(pub [[f64; 4]; 3]);
+
+impl M34 {
+    pub const IDENTITY: M34 = M34([
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ]);
+
+    #[inline(always)]
+    pub fn from_transform(t: &Transform) -> M34 {
+        let r = &t.rotation.0;
+        let p = &t.translation;
+        M34([
+            [r[0][0], r[0][1], r[0][2], p[0]],
+            [r[1][0], r[1][1], r[1][2], p[1]],
+            [r[2][0], r[2][1], r[2][2], p[2]],
+        ])
+    }
+
+    #[inline(always)]
+    pub fn to_transform(self) -> Transform {
+        let m = &self.0;
+        Transform {
+            rotation: Rotation([
+                [m[0][0], m[0][1], m[0][2]],
+                [m[1][0], m[1][1], m[1][2]],
+                [m[2][0], m[2][1], m[2][2]],
+            ]),
+            translation: [m[0][3], m[1][3], m[2][3]],
+        }
+    }
+
+    /// `self · b`.
+    #[inline(always)]
+    pub fn mul(&self, b: &M34) -> M34 {
+        let a = &self.0;
+        let b = &b.0;
+        let mut c = [[0.0; 4]; 3];
+        for i in 0..3 {
+            let t = [0.0, 0.0, 0.0, a[i][3]];
+            for k in 0..4 {
+                c[i][k] = a[i][0] * b[0][k] + a[i][1] * b[1][k] + a[i][2] * b[2][k] + t[k];
+            }
+        }
+        M34(c)
+    }
+
+    /// `Rz(θ) · self`: mixes rows 0 and 1.
+    #[inline(always)]
+    fn pre_rot_z(&mut self, s: f64, c: f64) {
+        let (r0, r1) = (self.0[0], self.0[1]);
+        for k in 0..4 {
+            self.0[0][k] = c * r0[k] - s * r1[k];
+            self.0[1][k] = s * r0[k] + c * r1[k];
+        }
+    }
+
+    /// `Rx(θ) · self`: mixes rows 1 and 2.
+    #[inline(always)]
+    fn pre_rot_x(&mut self, s: f64, c: f64) {
+        let (r1, r2) = (self.0[1], self.0[2]);
+        for k in 0..4 {
+            self.0[1][k] = c * r1[k] - s * r2[k];
+            self.0[2][k] = s * r1[k] + c * r2[k];
+        }
+    }
+
+    /// `Ry(θ) · self`: mixes rows 0 and 2.
+    #[inline(always)]
+    fn pre_rot_y(&mut self, s: f64, c: f64) {
+        let (r0, r2) = (self.0[0], self.0[2]);
+        for k in 0..4 {
+            self.0[0][k] = c * r0[k] + s * r2[k];
+            self.0[2][k] = c * r2[k] - s * r0[k];
+        }
+    }
+
+    /// `Trans(d · e_axis) · self`.
+    #[inline(always)]
+    fn pre_translate(&mut self, axis: usize, d: f64) {
+        self.0[axis][3] += d;
+    }
+
+    /// `self · Rz(θ)`: mixes columns 0 and 1.
+    #[inline(always)]
+    fn post_rot_z(&mut self, s: f64, c: f64) {
+        for row in self.0.iter_mut() {
+            let (x, y) = (row[0], row[1]);
+            row[0] = x * c + y * s;
+            row[1] = y * c - x * s;
+        }
+    }
+
+    /// `self · Rx(θ)`: mixes columns 1 and 2.
+    #[inline(always)]
+    fn post_rot_x(&mut self, s: f64, c: f64) {
+        for row in self.0.iter_mut() {
+            let (y, z) = (row[1], row[2]);
+            row[1] = y * c + z * s;
+            row[2] = z * c - y * s;
+        }
+    }
+
+    /// `self · Ry(θ)`: mixes columns 0 and 2.
+    #[inline(always)]
+    fn post_rot_y(&mut self, s: f64, c: f64) {
+        for row in self.0.iter_mut() {
+            let (x, z) = (row[0], row[2]);
+            row[0] = x * c - z * s;
+            row[2] = x * s + z * c;
+        }
+    }
+
+    /// `self · Trans(d · e_axis)`.
+    #[inline(always)]
+    fn post_translate(&mut self, axis: usize, d: f64) {
+        for row in self.0.iter_mut() {
+            row[3] += row[axis] * d;
+        }
+    }
+}
+
+/// The motion of a joint as the kernel evaluates it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Kind {
+    RotX,
+    RotY,
+    RotZ,
+    Rot(Vec3),
+    TransX,
+    TransY,
+    TransZ,
+    Trans(Vec3),
+    Helical(Vec3, f64),
+    Planar,
+    Floating,
+}
+
+/// Where the local transform's constant parts are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// `M(q)`.
+    Bare,
+    /// `A · M(q)`.
+    Pre,
+    /// `M(q) · B`.
+    Post,
+    /// `A · M(q) · B`.
+    Both,
+}
+
+/// One moving joint, packed for the loop.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct HotJoint {
+    pub parent: usize,
+    pub kind: Kind,
+    pub shape: Shape,
+    /// Scalar joints: value = scale · q[index] + offset. Block joints: q[index..].
+    pub index: usize,
+    pub scale: f64,
+    pub offset: f64,
+    pub a: M34,
+    pub b: M34,
+}
+
+/// One frame, packed for the loop.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct HotFrame {
+    pub joint: usize,
+    pub placement: Option<M34>,
+}
+
+/// The motion as a matrix (general kinds only).
+#[inline(always)]
+fn motion_matrix(kind: Kind, v: f64, q: &[f64], index: usize) -> M34 {
+    match kind {
+        Kind::Rot(axis) => M34::from_transform(&Transform::from_rotation(
+            Rotation::from_axis_angle(axis, v),
+        )),
+        Kind::Trans(axis) => {
+            let mut m = M34::IDENTITY;
+            for k in 0..3 {
+                m.0[k][3] = axis[k] * v;
+            }
+            m
+        }
+        Kind::Helical(axis, pitch) => {
+            let mut m = M34::from_transform(&Transform::from_rotation(Rotation::from_axis_angle(
+                axis, v,
+            )));
+            for k in 0..3 {
+                m.0[k][3] = axis[k] * pitch * v;
+            }
+            m
+        }
+        Kind::Planar => {
+            let (s, c) = math::sin_cos(q[index + 2]);
+            M34([
+                [c, -s, 0.0, q[index]],
+                [s, c, 0.0, q[index + 1]],
+                [0.0, 0.0, 1.0, 0.0],
+            ])
+        }
+        Kind::Floating => {
+            let quat = math::Quaternion {
+                w: q[index + 6],
+                x: q[index + 3],
+                y: q[index + 4],
+                z: q[index + 5],
+            };
+            // Zero quaternions are rejected before the loop.
+            let unit = quat.normalized().unwrap_or(math::Quaternion::IDENTITY);
+            let t = Transform::new(unit.to_rotation(), [q[index], q[index + 1], q[index + 2]]);
+            M34::from_transform(&t)
+        }
+        _ => M34::IDENTITY,
+    }
+}
+
+/// `A · M(q) · B` for one joint, given its value `v` and `(sin v, cos v)`.
+#[inline(never)]
+fn local(j: &HotJoint, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
+    // `m` starts as A (the motion post-multiplies it) or as B (the motion
+    // pre-multiplies it).
+    let premul = j.shape == Shape::Post;
+    let mut m = match j.shape {
+        Shape::Bare => M34::IDENTITY,
+        Shape::Post => j.b,
+        Shape::Pre | Shape::Both => j.a,
+    };
+    match (j.kind, premul) {
+        (Kind::RotZ, false) => m.post_rot_z(s, c),
+        (Kind::RotZ, true) => m.pre_rot_z(s, c),
+        (Kind::RotX, false) => m.post_rot_x(s, c),
+        (Kind::RotX, true) => m.pre_rot_x(s, c),
+        (Kind::RotY, false) => m.post_rot_y(s, c),
+        (Kind::RotY, true) => m.pre_rot_y(s, c),
+        (Kind::TransX, false) => m.post_translate(0, v),
+        (Kind::TransX, true) => m.pre_translate(0, v),
+        (Kind::TransY, false) => m.post_translate(1, v),
+        (Kind::TransY, true) => m.pre_translate(1, v),
+        (Kind::TransZ, false) => m.post_translate(2, v),
+        (Kind::TransZ, true) => m.pre_translate(2, v),
+        (kind, _) => {
+            let mm = motion_matrix(kind, v, q, j.index);
+            m = if premul { mm.mul(&m) } else { m.mul(&mm) };
+        }
+    }
+    if j.shape == Shape::Both {
+        m = m.mul(&j.b);
+    }
+    m
+}
+
+/// Per-call buffers of the loop, one entry per joint.
+#[derive(Clone, Debug)]
+pub(crate) struct Scratch {
+    pub world: Vec<M34>,
+    values: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+}
+
+impl Scratch {
+    pub fn new(n: usize) -> Self {
+        Scratch {
+            world: vec![M34::IDENTITY; n],
+            values: vec![0.0; n],
+            sin: vec![0.0; n],
+            cos: vec![1.0; n],
+        }
+    }
+}
+
+/// Runs the loop: fills `scratch.world` and `out` (one entry per joint,
+/// index 0 the universe). `q` has been checked.
+#[inline]
+pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &mut [Transform]) {
+    let n = joints.len().min(scratch.world.len()).min(out.len());
+    if n == 0 {
+        return;
+    }
+    // Joint values, then all sines and cosines in one vectorisable pass,
+    // off the parent-to-child dependency chain.
+    for (v, j) in scratch.values[..n].iter_mut().zip(joints) {
+        *v = j.scale * q[j.index] + j.offset;
+    }
+    math::sin_cos_slice(
+        &scratch.values[..n],
+        &mut scratch.sin[..n],
+        &mut scratch.cos[..n],
+    );
+    let world = &mut scratch.world;
+    world[0] = M34::IDENTITY;
+    out[0] = Transform::IDENTITY;
+    let mut prev = M34::IDENTITY;
+    for i in 1..n {
+        let j = &joints[i];
+        let parent = if j.parent + 1 == i {
+            prev
+        } else {
+            world[j.parent]
+        };
+        let (s, c) = (scratch.sin[i], scratch.cos[i]);
+        // The two shapes of nearly every real joint get straight-line code.
+        let t = match (j.kind, j.shape) {
+            (Kind::RotZ, Shape::Pre) => {
+                let mut a = j.a;
+                a.post_rot_z(s, c);
+                parent.mul(&a)
+            }
+            (Kind::RotZ, Shape::Bare) => {
+                let mut t = parent;
+                t.post_rot_z(s, c);
+                t
+            }
+            (Kind::RotZ, Shape::Post) => {
+                let mut b = j.b;
+                b.pre_rot_z(s, c);
+                parent.mul(&b)
+            }
+            _ => parent.mul(&local(j, q, scratch.values[i], s, c)),
+        };
+        world[i] = t;
+        out[i] = t.to_transform();
+        prev = t;
+    }
+}
+
+/// Fills `out` with the world pose of every frame.
+#[inline]
+pub(crate) fn frames(frames: &[HotFrame], scratch: &Scratch, out: &mut [Transform]) {
+    let scratch = &scratch.world;
+    for (o, f) in out.iter_mut().zip(frames) {
+        let w = &scratch[f.joint];
+        *o = match &f.placement {
+            None => w.to_transform(),
+            Some(p) => w.mul(p).to_transform(),
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &M34, b: &Transform) {
+        let d = a.to_transform().max_abs_diff(b);
+        assert!(d < 1e-15, "{d:e}");
+    }
+
+    #[test]
+    fn row_and_column_operations_match_full_products() {
+        let t = Transform::from_xyz_rpy([0.4, 0.1, -0.3], [0.2, 0.5, -1.0]);
+        let m = M34::from_transform(&t);
+        let (s, c) = math::sin_cos(0.7);
+        type Op = fn(&mut M34, f64, f64);
+        let ops: [(Op, Transform, bool); 6] = [
+            (M34::post_rot_z, Transform::rot_z(0.7), false),
+            (M34::post_rot_x, Transform::rot_x(0.7), false),
+            (M34::post_rot_y, Transform::rot_y(0.7), false),
+            (M34::pre_rot_z, Transform::rot_z(0.7), true),
+            (M34::pre_rot_x, Transform::rot_x(0.7), true),
+            (M34::pre_rot_y, Transform::rot_y(0.7), true),
+        ];
+        for (op, r, pre) in ops {
+            let mut a = m;
+            op(&mut a, s, c);
+            close(&a, &if pre { r * t } else { t * r });
+        }
+        for axis in 0..3 {
+            let mut e = [0.0; 3];
+            e[axis] = 0.25;
+            let mut a = m;
+            a.post_translate(axis, 0.25);
+            close(&a, &(t * Transform::from_translation(e)));
+            let mut a = m;
+            a.pre_translate(axis, 0.25);
+            close(&a, &(Transform::from_translation(e) * t));
+        }
+        let u = Transform::from_xyz_rpy([-0.2, 0.3, 0.1], [1.0, -0.4, 0.3]);
+        close(&m.mul(&M34::from_transform(&u)), &(t * u));
+    }
+}
