@@ -61,3 +61,48 @@ pub fn pose_text(name: &str, t: &Transform) -> String {
 pub fn matrix_json(t: &Transform) -> Value {
     json!(t.to_matrix())
 }
+
+/// JSON with two-space indentation, but arrays of numbers on one line, so
+/// that a 4×4 matrix reads as four rows.
+pub fn json_pretty(v: &Value) -> String {
+    let mut out = String::new();
+    write_json(v, 0, &mut out);
+    out
+}
+
+fn write_json(v: &Value, depth: usize, out: &mut String) {
+    let pad = |d: usize| "  ".repeat(d);
+    match v {
+        Value::Array(items) if items.iter().all(|x| !x.is_array() && !x.is_object()) => {
+            let parts: Vec<String> = items.iter().map(|x| x.to_string()).collect();
+            out.push('[');
+            out.push_str(&parts.join(", "));
+            out.push(']');
+        }
+        Value::Array(items) if items.is_empty() => out.push_str("[]"),
+        Value::Array(items) => {
+            out.push_str("[\n");
+            for (i, x) in items.iter().enumerate() {
+                out.push_str(&pad(depth + 1));
+                write_json(x, depth + 1, out);
+                out.push_str(if i + 1 < items.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&pad(depth));
+            out.push(']');
+        }
+        Value::Object(map) if map.is_empty() => out.push_str("{}"),
+        Value::Object(map) => {
+            out.push_str("{\n");
+            for (i, (k, x)) in map.iter().enumerate() {
+                out.push_str(&pad(depth + 1));
+                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(": ");
+                write_json(x, depth + 1, out);
+                out.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&pad(depth));
+            out.push('}');
+        }
+        other => out.push_str(&other.to_string()),
+    }
+}

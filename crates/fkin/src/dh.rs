@@ -576,7 +576,7 @@ impl fmt::Display for DhTable {
             if v == 0.0 {
                 "0".to_string()
             } else {
-                let s = format!("{v:.4}");
+                let s = format!("{v:.6}");
                 s.trim_end_matches('0').trim_end_matches('.').to_string()
             }
         };

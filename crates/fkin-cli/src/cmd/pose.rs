@@ -120,7 +120,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 })
                 .collect();
             let doc = json!({"robot": robot.name, "q": q, "frames": list});
-            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+            writeln!(out, "{}", crate::format::json_pretty(&doc))?;
         }
         Format::Text => {
             let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();

@@ -35,3 +35,244 @@ fn pose_json_has_the_documented_schema() {
     let x = m[0][3].as_f64().unwrap();
     assert!((x - 0.254108).abs() < 1e-6, "{x}");
 }
+
+fn json_pose(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = fkin(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).expect("valid JSON")
+}
+
+fn end_position(v: &serde_json::Value) -> [f64; 3] {
+    let frames = v["frames"].as_array().expect("frames");
+    let m = &frames[frames.len() - 1]["matrix"];
+    [0, 1, 2].map(|i| m[i][3].as_f64().expect("number"))
+}
+
+/// The README's main command.
+#[test]
+fn default_robot_is_the_seed_puma() {
+    let (code, out, err) = fkin(&["pose", "--q", "0.1,-0.5,0.8,0.2,0.4,-0.3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("robot puma560"), "{out}");
+    assert!(out.contains("0.254108 0.175344 -0.212739"), "{out}");
+    assert!(out.contains("quaternion"), "{out}");
+    assert!(out.contains("rpy"), "{out}");
+}
+
+#[test]
+fn all_gives_the_seven_dh_frames() {
+    let v = json_pose(&["pose", "--all", "--format", "json"]);
+    let names: Vec<&str> = v["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["link0", "link1", "link2", "link3", "link4", "link5", "link6"]
+    );
+    let p = end_position(&v);
+    for (a, b) in p.iter().zip([0.4521, 0.1491, -0.4331]) {
+        assert!((a - b).abs() < 1e-12, "{p:?}");
+    }
+}
+
+#[test]
+fn degrees_and_radians_agree() {
+    let rad = json_pose(&[
+        "pose",
+        "--q",
+        "0.1,-0.5,0.8,0.2,0.4,-0.3",
+        "--format",
+        "json",
+    ]);
+    let deg: Vec<String> = [0.1f64, -0.5, 0.8, 0.2, 0.4, -0.3]
+        .iter()
+        .map(|v| v.to_degrees().to_string())
+        .collect();
+    let deg = json_pose(&["pose", "--q", &deg.join(","), "--deg", "--format", "json"]);
+    let (a, b) = (end_position(&rad), end_position(&deg));
+    for k in 0..3 {
+        assert!((a[k] - b[k]).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn frame_selection_and_dh_file_match_the_builtin() {
+    let dh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    let q = "0.3,0.2,-0.1,0.5,-0.4,0.9";
+    let a = json_pose(&["pose", "--q", q, "--format", "json", "--frame", "link3"]);
+    let b = json_pose(&[
+        "pose", "--dh", dh, "--q", q, "--format", "json", "--frame", "link3",
+    ]);
+    assert_eq!(a["frames"], b["frames"]);
+    assert_eq!(a["frames"][0]["name"], "link3");
+}
+
+#[test]
+fn prismatic_tool_robot_from_a_file() {
+    let dh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/stanford.toml");
+    let v = json_pose(&[
+        "pose",
+        "--dh",
+        dh,
+        "--q",
+        "0,0,0.5,0,0,0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["frames"][0]["name"], "tool");
+    let (code, out, _) = fkin(&["dh", "--dh", dh]);
+    assert_eq!(code, 0);
+    assert!(out.contains("RRPRRR") && out.contains("tool"), "{out}");
+}
+
+#[test]
+fn bad_input_exits_2_with_one_clear_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["pose", "--q", "1,2,3"],
+            "--q has 3 values but robot 'puma560' has 6",
+        ),
+        (
+            &["pose", "--q", "1,2,x,4,5,6"],
+            "value 3 ('x') is not a number",
+        ),
+        (&["pose", "--q", "1,2,inf,4,5,6"], "is not finite"),
+        (&["pose", "--robot", "r2d2"], "unknown robot 'r2d2'"),
+        (
+            &["pose", "--frame", "hand"],
+            "has no frame 'hand'; frames are: link0",
+        ),
+        (
+            &["pose", "--q", "3,0,0,0,0,0", "--strict"],
+            "outside its limits",
+        ),
+        (
+            &["pose", "--dh", "/nonexistent.toml"],
+            "cannot read DH table",
+        ),
+        (&["dh", "--robot", "nope"], "unknown robot 'nope'"),
+    ];
+    for (args, needle) in cases {
+        let (code, out, err) = fkin(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(
+            err.lines().filter(|l| l.starts_with("fkin: error")).count(),
+            1,
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn values_outside_limits_warn_but_succeed() {
+    let (code, out, err) = fkin(&["pose", "--q", "3,0,0,0,0,0"]);
+    assert_eq!(code, 0);
+    assert!(
+        err.contains("warning: joint 'q1' = 3 is outside its limits"),
+        "{err}"
+    );
+    assert!(out.contains("frame link6"));
+}
+
+#[test]
+fn dh_file_errors_point_at_the_line() {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(
+        &path,
+        "name = \"x\"\nconvention = \"modified\"\nangles = \"degrees\"\n\n[[joint]]\nalpha = 0\na = 0.1\nd = oops\n",
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["pose", "--dh", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.toml:8:5: error"), "{err}");
+    assert!(err.contains("| d = oops"), "{err}");
+    std::fs::write(
+        &path,
+        "name = \"x\"\nconvention = \"craig-ish\"\nangles = \"degrees\"\n",
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["dh", "--dh", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad.toml:2:14") && err.contains("\"standard\""),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn dh_prints_a_textbook_table() {
+    let (code, out, _) = fkin(&["dh"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("puma560: 6 joints (RRRRRR), modified DH"),
+        "{out}"
+    );
+    assert!(
+        out.contains("aⱼ₋₁") && out.contains("0.4318") && out.contains("0.4331"),
+        "{out}"
+    );
+    let (_, out, _) = fkin(&["dh", "--robot", "ur5"]);
+    assert!(
+        out.contains("standard DH") && out.contains("-0.39225"),
+        "{out}"
+    );
+}
+
+#[test]
+fn robots_and_bench() {
+    let (code, out, _) = fkin(&["robots"]);
+    assert_eq!(code, 0);
+    for name in [
+        "puma560",
+        "puma560-sdh",
+        "planar2",
+        "stanford",
+        "ur5",
+        "panda",
+    ] {
+        assert!(out.contains(name), "{out}");
+    }
+    let (code, out, err) = fkin(&[
+        "bench", "--robot", "planar2", "--runs", "3", "--calls", "100",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("all-frame FK") && out.contains("ns per call"),
+        "{out}"
+    );
+}
+
+#[test]
+fn closed_pipe_is_not_an_error() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args(["pose", "--all", "--format", "json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(
+        status.success() || status.code() == Some(0),
+        "{status:?} {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
