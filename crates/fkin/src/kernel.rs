@@ -344,13 +344,16 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
 
 /// Fills `out` with the world pose of every frame.
 #[inline]
-pub(crate) fn frames(frames: &[HotFrame], scratch: &Scratch, out: &mut [Transform]) {
-    let scratch = &scratch.world;
+pub(crate) fn frames(
+    frames: &[HotFrame],
+    scratch: &Scratch,
+    joints: &[Transform],
+    out: &mut [Transform],
+) {
     for (o, f) in out.iter_mut().zip(frames) {
-        let w = &scratch[f.joint];
         *o = match &f.placement {
-            None => w.to_transform(),
-            Some(p) => w.mul(p).to_transform(),
+            None => joints[f.joint],
+            Some(p) => scratch.world[f.joint].mul(p).to_transform(),
         };
     }
 }

@@ -475,6 +475,7 @@ pub struct ModelBuilder {
     bodies: Vec<BodyNode>,
     frames: Vec<FrameSpec>,
     variable_order: Option<Vec<String>>,
+    joint_frames: bool,
 }
 
 impl ModelBuilder {
@@ -488,6 +489,7 @@ impl ModelBuilder {
             }],
             frames: Vec::new(),
             variable_order: None,
+            joint_frames: true,
         }
     }
 
@@ -541,6 +543,13 @@ impl ModelBuilder {
             kind: FrameKind::Tool,
         });
         Ok(())
+    }
+
+    /// Whether each moving joint also gets a frame named after it (on by
+    /// default; it coincides with its child link's frame). DH tables turn it
+    /// off: their joint frames are the link frames.
+    pub fn set_joint_frames(&mut self, on: bool) {
+        self.joint_frames = on;
     }
 
     /// Orders the configuration vector by these joint names (every free,
@@ -719,12 +728,14 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         joint_of_name.insert(spec.name.clone(), id);
         spec_of_joint.push(Some(spec));
         body_at.push((JointId(id), Transform::IDENTITY));
-        frames.push(Frame::new(
-            &spec.name,
-            FrameKind::Joint,
-            JointId(id),
-            Transform::IDENTITY,
-        ));
+        if b.joint_frames {
+            frames.push(Frame::new(
+                &spec.name,
+                FrameKind::Joint,
+                JointId(id),
+                Transform::IDENTITY,
+            ));
+        }
         frames.push(Frame::new(
             &body.name,
             FrameKind::Link,
@@ -1383,7 +1394,12 @@ pub fn forward_kinematics_reference(
 /// Fills `data.world_from_frame` from the joint poses of the last
 /// [`forward_kinematics`] call.
 pub fn update_frames(model: &Model, data: &mut Data) {
-    kernel::frames(&model.hot_frames, &data.scratch, &mut data.world_from_frame);
+    kernel::frames(
+        &model.hot_frames,
+        &data.scratch,
+        &data.world_from_joint,
+        &mut data.world_from_frame,
+    );
 }
 
 /// [`forward_kinematics`] then [`update_frames`]: the pose of every frame.
