@@ -143,7 +143,10 @@ mod tests {
         assert!(text.starts_with("ply\nformat binary_little_endian 1.0\n"));
         assert!(text.contains("element vertex 5\nproperty float x\n"));
         assert_eq!(buf.len() - end, 5 * 12);
-        assert_eq!(f32::from_le_bytes(buf[end + 4..end + 8].try_into().unwrap()), 2.0);
+        assert_eq!(
+            f32::from_le_bytes(buf[end + 4..end + 8].try_into().unwrap()),
+            2.0
+        );
     }
 
     #[test]

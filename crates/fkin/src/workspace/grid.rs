@@ -208,7 +208,11 @@ mod tests {
 
     #[test]
     fn cells_agree_dense_and_sparse() {
-        let pts = [[0.01, 0.02, 0.03], [-0.31, 0.0, 0.29], [0.015, 0.025, 0.035]];
+        let pts = [
+            [0.01, 0.02, 0.03],
+            [-0.31, 0.0, 0.29],
+            [0.015, 0.025, 0.035],
+        ];
         for bound in [1.0, f64::INFINITY, 0.1] {
             let g = VoxelGrid::new(0.1, bound, false);
             assert_eq!(g.is_dense(), bound.is_finite());

@@ -156,7 +156,13 @@ mod tests {
     fn cube_hull_volume_and_filter_keeps_the_corners() {
         let mut rng = SplitMix64::new(3);
         let mut pts: Vec<Vec3> = (0..50_000)
-            .map(|_| [rng.uniform(0.0, 2.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 0.5)])
+            .map(|_| {
+                [
+                    rng.uniform(0.0, 2.0),
+                    rng.uniform(0.0, 1.0),
+                    rng.uniform(0.0, 0.5),
+                ]
+            })
             .collect();
         // The exact corners, so the hull is the box.
         for c in 0..8 {
@@ -167,7 +173,12 @@ mod tests {
             ]);
         }
         let cand = hull_candidates(&pts, [0.0; 3], [2.0, 1.0, 0.5]);
-        assert!(cand.len() < pts.len() / 2, "{} of {}", cand.len(), pts.len());
+        assert!(
+            cand.len() < pts.len() / 2,
+            "{} of {}",
+            cand.len(),
+            pts.len()
+        );
         let h = hull_volume(&pts, [0.0; 3], [2.0, 1.0, 0.5]).unwrap();
         assert!((h.measure - 1.0).abs() < 1e-5, "{}", h.measure);
     }

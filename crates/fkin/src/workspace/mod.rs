@@ -491,7 +491,12 @@ fn check(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
         return Err(WorkspaceError::BadParameter {
             what: "the point offset",
             range: "finite",
-            value: spec.point.iter().copied().find(|c| !c.is_finite()).unwrap_or(0.0),
+            value: spec
+                .point
+                .iter()
+                .copied()
+                .find(|c| !c.is_finite())
+                .unwrap_or(0.0),
         });
     }
     if let Some(t) = spec.until_stable {

@@ -2,3 +2,4 @@
 
 mod common;
 mod seed_puma;
+mod workspace;

@@ -1,0 +1,252 @@
+//! Workspace analysis against workspaces known in closed form.
+
+use std::f64::consts::PI;
+
+use fkin::dh::{Convention, DhRow, DhTable};
+use fkin::math::{norm, Transform};
+use fkin::model::{JointSpec, JointType};
+use fkin::workspace::{
+    analyse, DexteritySpec, DirectionBins, Workspace, WorkspaceError, WorkspaceSpec,
+};
+use fkin::{Model, ModelBuilder};
+
+fn planar(l1: f64, l2: f64, q2: Option<(f64, f64)>) -> Model {
+    let mut r2 = DhRow::revolute(l2, 0.0, 0.0, 0.0);
+    if let Some((lo, hi)) = q2 {
+        r2 = r2.limits(lo, hi);
+    }
+    let rows = vec![DhRow::revolute(l1, 0.0, 0.0, 0.0), r2];
+    DhTable::new("planar", Convention::Standard, rows)
+        .to_model()
+        .unwrap()
+}
+
+fn run(model: &Model, samples: u64, voxel: f64, keep: bool) -> Workspace {
+    let mut spec = WorkspaceSpec::new(model).unwrap();
+    spec.samples = samples;
+    spec.voxel = voxel;
+    spec.keep_points = keep;
+    spec.seed = 11;
+    analyse(model, &spec, &|_| {}).unwrap()
+}
+
+#[track_caller]
+fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
+    let rel = (got - want).abs() / want;
+    assert!(rel <= tol, "{what}: {got} vs {want} ({:.2} %)", rel * 100.0);
+}
+
+#[test]
+fn planar_two_link_covers_the_annulus() {
+    let (l1, l2) = (1.0, 0.4);
+    let model = planar(l1, l2, None);
+    let ws = run(&model, 1_000_000, 0.01, true);
+    let plane = ws.plane.expect("a planar workspace");
+    assert_eq!(plane.normal_axis, 2);
+    // Annulus between |l1 − l2| and l1 + l2: area 4π l1 l2.
+    assert_rel(plane.area, 4.0 * PI * l1 * l2, 0.02, "pixel area");
+    let (inner, outer) = ((l1 - l2).abs(), l1 + l2);
+    for p in &ws.points {
+        let r = norm(*p);
+        assert!(r >= inner - 1e-12 && r <= outer + 1e-12, "{p:?} at r = {r}");
+    }
+    assert!(ws.reach[0] >= inner - 1e-12 && ws.reach[0] < inner + 0.01);
+    assert!(ws.reach[1] <= outer + 1e-12 && ws.reach[1] > outer - 0.01);
+    // The hull is the outer disc (a polygon inscribed in it).
+    let hull = plane.hull_area.unwrap();
+    assert!(hull <= PI * outer * outer && hull > 0.995 * PI * outer * outer);
+}
+
+#[test]
+fn planar_equal_links_cover_the_full_disc() {
+    let l = 0.7;
+    let model = planar(l, l, None);
+    let ws = run(&model, 1_000_000, 0.01, false);
+    let plane = ws.plane.expect("a planar workspace");
+    assert_rel(plane.area, PI * (2.0 * l) * (2.0 * l), 0.02, "disc area");
+    assert!(ws.reach[0] < 0.01, "reaches the base: {}", ws.reach[0]);
+}
+
+#[test]
+fn joint_limits_shrink_the_annulus_as_predicted() {
+    // q1 all round, q2 in [a, b] within [0, π]: radii r(q2)² = l1² + l2² +
+    // 2 l1 l2 cos q2, so the area is π · 2 l1 l2 (cos a − cos b).
+    let (l1, l2, a, b) = (1.0, 0.5, 0.5, 2.0);
+    let model = planar(l1, l2, Some((a, b)));
+    let ws = run(&model, 1_000_000, 0.01, false);
+    let want = PI * 2.0 * l1 * l2 * (a.cos() - b.cos());
+    let full = 4.0 * PI * l1 * l2;
+    let area = ws.plane.unwrap().area;
+    assert_rel(area, want, 0.02, "limited area");
+    assert!(area < 0.7 * full);
+    let r = |q: f64| (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * q.cos()).sqrt();
+    assert!(ws.reach[0] >= r(b) - 1e-12 && ws.reach[0] < r(b) + 0.01);
+    assert!(ws.reach[1] <= r(a) + 1e-12 && ws.reach[1] > r(a) - 0.01);
+}
+
+fn cartesian(lim: [(f64, f64); 3]) -> Model {
+    let mut b = ModelBuilder::new("cartesian", "base");
+    let mut parent = b.root();
+    for (k, (lo, hi)) in lim.iter().enumerate() {
+        let mut axis = [0.0; 3];
+        axis[k] = 1.0;
+        let j = JointSpec::new(
+            format!("j{k}"),
+            JointType::Prismatic { axis },
+            Transform::IDENTITY,
+        )
+        .with_limits(*lo, *hi);
+        parent = b.add_body(parent, j, format!("l{k}")).unwrap();
+    }
+    b.compile().unwrap()
+}
+
+#[test]
+fn cartesian_robot_covers_its_box() {
+    // Ends chosen so that each boundary voxel overlaps the box by ≥ 30 %.
+    let lim = [(0.013, 0.467), (-0.236, 0.118), (0.104, 0.395)];
+    let s = 0.05;
+    let model = cartesian(lim);
+    let ws = run(&model, 200_000, s, false);
+    let cells: f64 = lim
+        .iter()
+        .map(|(lo, hi)| (hi / s).floor() - (lo / s).floor() + 1.0)
+        .product();
+    assert_eq!(ws.cells.len() as f64, cells, "voxels touched by the box");
+    // Voxel error: the voxel volume bounds the box from above.
+    let vol: f64 = lim.iter().map(|(lo, hi)| hi - lo).product();
+    assert!(ws.voxel_volume >= vol);
+    let hull = ws.hull.unwrap().measure;
+    assert!(hull <= vol && hull > 0.97 * vol, "hull {hull} vs box {vol}");
+    for k in 0..3 {
+        assert!(ws.bbox[0][k] >= lim[k].0 && ws.bbox[1][k] < lim[k].1);
+    }
+}
+
+fn puma_spec(model: &Model, threads: usize) -> WorkspaceSpec {
+    let mut spec = WorkspaceSpec::new(model).unwrap();
+    spec.samples = 30_000;
+    spec.voxel = 0.05;
+    spec.seed = 42;
+    spec.keep_points = true;
+    spec.threads = Some(threads);
+    spec.dexterity = Some(DexteritySpec {
+        voxel: 0.2,
+        bins: DirectionBins::new(3).unwrap(),
+        threshold: 0.5,
+    });
+    spec
+}
+
+#[test]
+fn same_seed_gives_identical_results_for_any_thread_count() {
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let one = analyse(&model, &puma_spec(&model, 1), &|_| {}).unwrap();
+    for threads in [2, 5] {
+        let many = analyse(&model, &puma_spec(&model, threads), &|_| {}).unwrap();
+        assert!(one == many, "{threads} threads differ from one");
+    }
+    let mut other = puma_spec(&model, 2);
+    other.seed = 43;
+    let other = analyse(&model, &other, &|_| {}).unwrap();
+    assert_ne!(one.points, other.points);
+    assert!(one.hull.is_some() && one.dexterity.is_some());
+}
+
+#[test]
+fn points_stay_within_the_reach_bound() {
+    let model = fkin::robots::by_name("stanford").unwrap();
+    let ws = run(&model, 20_000, 0.05, true);
+    for p in &ws.points {
+        assert!(norm(*p) <= ws.bound, "{p:?} beyond {}", ws.bound);
+    }
+    assert!(ws.reach[1] > 0.5 * ws.bound);
+}
+
+#[test]
+fn until_stable_stops_early_on_a_prefix_of_the_samples() {
+    let model = planar(1.0, 0.5, None);
+    let full = run(&model, 1 << 17, 0.05, true);
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 1 << 17;
+    spec.voxel = 0.05;
+    spec.keep_points = true;
+    spec.seed = 11;
+    spec.until_stable = Some(0.01);
+    let early = analyse(&model, &spec, &|_| {}).unwrap();
+    assert_eq!(early.stability, Some((0.01, true)));
+    assert!(early.samples < full.samples);
+    assert_eq!(early.points[..], full.points[..early.samples as usize]);
+    let last = early.convergence.last().unwrap();
+    assert!(last.relative_change.unwrap() < 0.01);
+    // The convergence record doubles.
+    for w in full.convergence.windows(2) {
+        assert_eq!(w[1].samples, 2 * w[0].samples);
+    }
+}
+
+#[test]
+fn dexterity_of_a_spherical_wrist_is_high_near_the_middle_of_reach() {
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 200_000;
+    spec.voxel = 0.05;
+    spec.hull = false;
+    let bins = DirectionBins::new(2).unwrap();
+    spec.dexterity = Some(DexteritySpec {
+        voxel: 0.25,
+        bins,
+        threshold: 0.75,
+    });
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let d = ws.dexterity.unwrap();
+    assert!(d.dexterous_volume > 0.0 && d.dexterous_volume <= d.reachable_volume);
+    assert!(d.cells.iter().any(|c| c.1.count_ones() == bins.count()));
+    assert!(d.mean_coverage > 0.0 && d.mean_coverage <= 1.0);
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let model = cartesian([(0.0, 1.0); 3]);
+    let mut b = ModelBuilder::new("slider", "base");
+    let root = b.root();
+    b.add_body(
+        root,
+        JointSpec::new(
+            "s",
+            JointType::Prismatic {
+                axis: [1.0, 0.0, 0.0],
+            },
+            Transform::IDENTITY,
+        ),
+        "l",
+    )
+    .unwrap();
+    let slider = b.compile().unwrap();
+    assert_eq!(
+        WorkspaceSpec::new(&slider).unwrap_err(),
+        WorkspaceError::UnboundedLength("s".into())
+    );
+    let r = fkin::workspace::sampling_ranges(&slider, &[("s".into(), -0.2, 0.3)]).unwrap();
+    assert_eq!(r, vec![(-0.2, 0.3)]);
+    assert!(matches!(
+        fkin::workspace::sampling_ranges(&model, &[("nope".into(), 0.0, 1.0)]),
+        Err(WorkspaceError::UnknownVariable { .. })
+    ));
+    assert!(matches!(
+        fkin::workspace::sampling_ranges(&model, &[("j0".into(), 1.0, 0.0)]),
+        Err(WorkspaceError::BadRange { .. })
+    ));
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.voxel = 0.0;
+    assert_eq!(
+        analyse(&model, &spec, &|_| {}).unwrap_err(),
+        WorkspaceError::BadVoxel(0.0)
+    );
+    spec.voxel = 0.1;
+    spec.samples = 0;
+    assert_eq!(
+        analyse(&model, &spec, &|_| {}).unwrap_err(),
+        WorkspaceError::NoSamples
+    );
+}
