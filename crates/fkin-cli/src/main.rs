@@ -6,6 +6,7 @@
 
 mod cmd;
 mod format;
+mod plot;
 mod source;
 
 use std::io::Write;
@@ -47,6 +48,8 @@ enum Command {
     Robots,
     /// Time forward kinematics for a robot (median ns per call).
     Bench(cmd::bench::Args),
+    /// Reachable and dexterous workspace by sampling: volumes, clouds, pictures, design comparison.
+    Workspace(Box<cmd::workspace::Args>),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Command::Dh(a) => cmd::dh::run(&a, &mut out),
         Command::Robots => cmd::robots(&mut out),
         Command::Bench(a) => cmd::bench::run(&a, &mut out),
+        Command::Workspace(a) => cmd::workspace::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

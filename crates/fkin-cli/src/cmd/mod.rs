@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod dh;
 pub mod pose;
+pub mod workspace;
 
 use std::io::Write;
 

@@ -102,6 +102,7 @@ pub fn write_npy(out: &mut impl Write, points: &[Vec3]) -> io::Result<()> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

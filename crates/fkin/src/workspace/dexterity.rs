@@ -61,6 +61,7 @@ impl DirectionBins {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::random::SplitMix64;

@@ -148,6 +148,7 @@ pub fn hull_area(points: &[[f64; 2]]) -> Option<HullSize> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::random::SplitMix64;

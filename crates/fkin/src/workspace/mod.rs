@@ -183,7 +183,7 @@ impl WorkspaceSpec {
             ranges,
             samples: 1_000_000,
             seed: 0,
-            voxel: suggested_voxel(bound),
+            voxel: suggested_voxel(bound, 1_000_000),
             until_stable: None,
             keep_points: false,
             hull: true,
@@ -193,11 +193,15 @@ impl WorkspaceSpec {
     }
 }
 
-/// A round voxel edge (1, 2 or 5 × 10ᵏ m) near `bound / 64`, where `bound`
-/// is a reach bound ([`reach_bound`]).
-pub fn suggested_voxel(bound: f64) -> f64 {
+/// A round voxel edge (1, 2 or 5 × 10ᵏ m) for a reach bound `bound`
+/// ([`reach_bound`]) and a sample count: near `bound / 64`, but coarse
+/// enough that the ball of radius `bound` holds about 30 samples per voxel,
+/// so that the occupancy has settled.
+pub fn suggested_voxel(bound: f64, samples: u64) -> f64 {
     let raw = if bound.is_finite() && bound > 0.0 {
-        bound / 64.0
+        let ball = 4.0 / 3.0 * std::f64::consts::PI * bound.powi(3);
+        let settled = (ball * 30.0 / samples.max(1) as f64).cbrt();
+        (bound / 64.0).max(settled)
     } else {
         0.01
     };
@@ -642,9 +646,9 @@ fn run(
                     };
                     for i in c0..c1 {
                         let (p, z) = sampler.sample(data, q, i)?;
-                        for a in 0..3 {
-                            out.lo[a] = out.lo[a].min(p[a]);
-                            out.hi[a] = out.hi[a].max(p[a]);
+                        for ((l, h), c) in out.lo.iter_mut().zip(&mut out.hi).zip(p) {
+                            *l = l.min(c);
+                            *h = h.max(c);
                         }
                         let r = math::norm(p);
                         out.rmin = out.rmin.min(r);

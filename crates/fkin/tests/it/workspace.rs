@@ -1,5 +1,7 @@
 //! Workspace analysis against workspaces known in closed form.
 
+#![allow(clippy::unwrap_used)]
+
 use std::f64::consts::PI;
 
 use fkin::dh::{Convention, DhRow, DhTable};
