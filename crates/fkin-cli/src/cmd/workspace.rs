@@ -5,12 +5,11 @@ use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
-use fkin::dh::DhTable;
+use fkin::dh::{Convention, DhTable};
 use fkin::model::{FrameKind, VariableKind};
 use fkin::workspace::cloud::{write_csv, write_npy, write_ply, PlyEncoding};
 use fkin::workspace::{
-    analyse, reach_bound, sampling_ranges, suggested_voxel, DexteritySpec, DirectionBins,
-    Workspace, WorkspaceSpec,
+    analyse, auto_voxel, sampling_ranges, DexteritySpec, DirectionBins, Workspace, WorkspaceSpec,
 };
 use fkin::Model;
 use serde_json::{json, Value};
@@ -56,8 +55,8 @@ pub struct Args {
     /// Read angles of --range and --set in degrees.
     #[arg(long)]
     deg: bool,
-    /// Voxel edge in metres (default: a round value near the reach bound / 64,
-    /// coarser for few samples).
+    /// Voxel edge in metres (default: a round value with about 30 samples
+    /// per voxel, from a pilot run's bounding box).
     #[arg(long, value_name = "SIZE")]
     voxel: Option<f64>,
     /// Stop sampling when the voxel volume changes by less than TOL
@@ -107,9 +106,10 @@ pub struct Args {
     #[arg(long, requires = "set")]
     compare: bool,
     /// DH parameter values to compare, e.g. a2=0.40,0.45,0.50: `a`, `d`,
-    /// `alpha` or `theta` and the 1-based row (joint) number as written in
-    /// the table; in modified DH row i holds Craig's a_{i-1} and alpha_{i-1}.
-    /// Repeatable: every combination is run.
+    /// `alpha` or `theta` with the convention's own subscript. Standard DH:
+    /// a_i, alpha_i, d_i, theta_i are in row i (1-based). Modified DH
+    /// (Craig): d_i, theta_i in row i, a_i and alpha_i in row i+1 (so a0 and
+    /// alpha0 are in row 1). Repeatable: every combination is run.
     #[arg(
         long,
         value_name = "PARAM=V1,V2,...",
@@ -213,10 +213,6 @@ fn build_spec(
         overrides.push((name.to_string(), lo, hi));
     }
     let ranges = sampling_ranges(model, &overrides)?;
-    let bound = reach_bound(model, frame, point, &ranges);
-    let voxel = args
-        .voxel
-        .unwrap_or_else(|| suggested_voxel(bound, args.samples));
     let dexterity = if args.dexterity || force_dexterity {
         let bins = DirectionBins::new(args.dex_bands).ok_or_else(|| {
             CliError(format!(
@@ -226,7 +222,7 @@ fn build_spec(
             ))
         })?;
         Some(DexteritySpec {
-            voxel: args.dex_voxel.unwrap_or(2.0 * voxel),
+            voxel: args.dex_voxel.unwrap_or(0.0),
             bins,
             threshold: args.dexterous_threshold,
         })
@@ -238,19 +234,27 @@ fn build_spec(
         || args.npy.is_some()
         || args.png.is_some()
         || args.svg.is_some();
-    let spec = WorkspaceSpec {
+    let mut spec = WorkspaceSpec {
         frame,
         point,
         ranges,
         samples: args.samples,
         seed: args.seed,
-        voxel,
+        voxel: args.voxel.unwrap_or(1.0),
         until_stable: args.until_stable,
         keep_points,
         hull: !args.no_hull,
         dexterity,
         threads: args.threads.map(|t| t as usize),
     };
+    if args.voxel.is_none() {
+        spec.voxel = auto_voxel(model, &spec)?;
+    }
+    if let Some(d) = &mut spec.dexterity {
+        if args.dex_voxel.is_none() {
+            d.voxel = 2.0 * spec.voxel;
+        }
+    }
     Ok((spec, frame_name))
 }
 
@@ -522,13 +526,22 @@ fn parse_set(s: &str, table: &DhTable, deg: bool) -> Result<Param, CliError> {
         )))
         }
     };
-    let row: usize = digits
+    let sub: usize = digits
         .parse()
-        .map_err(|_| CliError(format!("--set '{name}': no row number after '{letters}'")))?;
-    if row == 0 || row > table.rows.len() {
+        .map_err(|_| CliError(format!("--set '{name}': no subscript after '{letters}'")))?;
+    // Craig's a_{i-1} and alpha_{i-1} sit in row i.
+    let shift = table.convention == Convention::Modified && (field == "a" || field == "alpha");
+    let row = if shift { sub + 1 } else { sub };
+    let n = table.rows.len();
+    if row == 0 || row > n {
+        let valid = if shift {
+            format!("0 to {}", n - 1)
+        } else {
+            format!("1 to {n}")
+        };
         return Err(CliError(format!(
-            "--set '{name}': row {row} is not in the table (rows 1 to {})",
-            table.rows.len()
+            "--set '{name}': {} DH has no {letters}{sub} for {n} joints ({letters} subscripts {valid})",
+            table.convention.as_str()
         )));
     }
     let mut values = super::parse_values(vals, &format!("--set {name}"))?;
@@ -638,7 +651,11 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 "robot": name,
                 "frame": frame_name,
                 "convention": table.convention.as_str(),
-                "parameter_rows": "row i of the table (joint i); in modified DH it holds Craig's a_{i-1}, alpha_{i-1}",
+                "subscripts": if table.convention == Convention::Modified {
+                    "Craig's: a_i and alpha_i in row i+1, d_i and theta_i in row i"
+                } else {
+                    "a_i, alpha_i, d_i, theta_i in row i"
+                },
                 "voxel_m": base_spec.voxel,
                 "dexterity": dex,
                 "variants": rows,
@@ -653,10 +670,10 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 args.samples,
                 base_spec.voxel
             )?;
-            if table.convention == fkin::dh::Convention::Modified {
+            if table.convention == Convention::Modified {
                 writeln!(
                     out,
-                    "parameters name the table's rows: a2 is row 2's a, Craig's a_1"
+                    "subscripts are Craig's: a_i and alpha_i are in row i+1, d_i and theta_i in row i"
                 )?;
             }
             if let Some(d) = base_spec.dexterity {

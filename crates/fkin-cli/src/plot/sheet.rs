@@ -359,7 +359,7 @@ fn convergence_panel(s: &mut Scene, ws: &Workspace) {
     f.axes(
         s,
         "samples (log scale)",
-        if planar { "area (m^2)" } else { "volume (m^3)" },
+        if planar { "area (m²)" } else { "volume (m³)" },
         true,
     );
 }
@@ -458,17 +458,17 @@ pub fn workspace_sheet(heading: &str, ws: &Workspace) -> Scene {
     s.text(SLOT_W * 1.5, 12.0, 2, heading, Anchor::Middle);
     let sub = match (&ws.plane, &ws.hull) {
         (Some(p), _) => format!(
-            "{} samples, reach {:.3}..{:.3} m, area {:.4} m^2 (pixel {} m)",
+            "{} samples, reach {:.3}..{:.3} m, area {:.4} m² (pixel {} m)",
             ws.samples, ws.reach[0], ws.reach[1], p.area, ws.voxel
         ),
         (None, h) => format!(
-            "{} samples, reach {:.3}..{:.3} m, voxel volume {:.4} m^3 (voxel {} m){}",
+            "{} samples, reach {:.3}..{:.3} m, voxel volume {:.4} m³ (voxel {} m){}",
             ws.samples,
             ws.reach[0],
             ws.reach[1],
             ws.voxel_volume,
             ws.voxel,
-            h.map_or(String::new(), |h| format!(", hull {:.4} m^3", h.measure))
+            h.map_or(String::new(), |h| format!(", hull {:.4} m³", h.measure))
         ),
     };
     s.text(SLOT_W * 1.5, 34.0, 1, sub, Anchor::Middle);
@@ -506,7 +506,7 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
     for (col, (a, b)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
         let (x, y, side) = slot(col, 0);
         let f = Frame::square(x, y, side, (lo[a], hi[a]), (lo[b], hi[b]));
-        let n = 200usize;
+        let n = 150usize;
         for (di, (_, ws)) in designs.iter().enumerate() {
             let mut occ = vec![false; n * n];
             let pts = positions(ws);
@@ -517,6 +517,8 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
                     occ[j as usize * n + i as usize] = true;
                 }
             }
+            // Closing (dilate, then erode) fills pixels that few samples missed.
+            let occ = morph(&morph(&occ, n, true), n, false);
             let c = PALETTE[di % PALETTE.len()];
             let fill = [c[0], c[1], c[2], 40];
             let cells = (0..n * n)
@@ -572,8 +574,8 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
             stroke: None,
         });
         let measure = match &ws.plane {
-            Some(p) => format!("area {:.4} m^2", p.area),
-            None => format!("volume {:.4} m^3", ws.voxel_volume),
+            Some(p) => format!("area {:.4} m²", p.area),
+            None => format!("volume {:.4} m³", ws.voxel_volume),
         };
         s.text(
             102.0,
@@ -584,6 +586,31 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
         );
     }
     s
+}
+
+/// One 3×3 dilation (`grow`) or erosion of an `n × n` mask.
+fn morph(m: &[bool], n: usize, grow: bool) -> Vec<bool> {
+    let mut out = vec![false; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            let mut any = false;
+            let mut all = true;
+            for dj in -1i64..=1 {
+                for di in -1i64..=1 {
+                    let (x, y) = (i as i64 + di, j as i64 + dj);
+                    let v = x >= 0
+                        && y >= 0
+                        && x < n as i64
+                        && y < n as i64
+                        && m[y as usize * n + x as usize];
+                    any |= v;
+                    all &= v;
+                }
+            }
+            out[j * n + i] = if grow { any } else { all };
+        }
+    }
+    out
 }
 
 #[cfg(test)]

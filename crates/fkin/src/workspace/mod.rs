@@ -169,21 +169,21 @@ pub struct WorkspaceSpec {
 
 impl WorkspaceSpec {
     /// The end effector's origin, the model's own ranges, 10⁶ samples, seed
-    /// 0, a voxel from [`suggested_voxel`], hull on, no dexterity, no points kept.
+    /// 0, a 1 cm voxel (see [`auto_voxel`]), hull on, no dexterity, no
+    /// points kept.
     ///
     /// # Errors
     /// As [`sampling_ranges`].
     pub fn new(model: &Model) -> Result<Self, WorkspaceError> {
         let ranges = sampling_ranges(model, &[])?;
         let frame = model.end_effector();
-        let bound = reach_bound(model, frame, [0.0; 3], &ranges);
         Ok(WorkspaceSpec {
             frame,
             point: [0.0; 3],
             ranges,
             samples: 1_000_000,
             seed: 0,
-            voxel: suggested_voxel(bound, 1_000_000),
+            voxel: 0.01,
             until_stable: None,
             keep_points: false,
             hull: true,
@@ -193,18 +193,8 @@ impl WorkspaceSpec {
     }
 }
 
-/// A round voxel edge (1, 2 or 5 × 10ᵏ m) for a reach bound `bound`
-/// ([`reach_bound`]) and a sample count: near `bound / 64`, but coarse
-/// enough that the ball of radius `bound` holds about 30 samples per voxel,
-/// so that the occupancy has settled.
-pub fn suggested_voxel(bound: f64, samples: u64) -> f64 {
-    let raw = if bound.is_finite() && bound > 0.0 {
-        let ball = 4.0 / 3.0 * std::f64::consts::PI * bound.powi(3);
-        let settled = (ball * 30.0 / samples.max(1) as f64).cbrt();
-        (bound / 64.0).max(settled)
-    } else {
-        0.01
-    };
+/// The nearest round length (1, 2 or 5 × 10ᵏ).
+fn round_length(raw: f64) -> f64 {
     let k = raw.log10().floor();
     let base = 10f64.powf(k);
     let m = raw / base;
@@ -218,6 +208,52 @@ pub fn suggested_voxel(bound: f64, samples: u64) -> f64 {
         10.0
     };
     nice * base
+}
+
+/// A round voxel edge (1, 2 or 5 × 10ᵏ m) for a workspace whose bounding
+/// box has edges `extent`, sampled `samples` times: coarse enough that each
+/// voxel of the workspace (taken as half its box) holds about 30 samples,
+/// so that occupancy has settled (and no finer than the largest edge / 2000).
+/// A flat box (one edge below 10⁻⁹ of the largest) is treated as an area.
+pub fn suggested_voxel(extent: Vec3, samples: u64) -> f64 {
+    let big = extent.iter().copied().fold(0.0f64, f64::max);
+    if !(big.is_finite() && big > 0.0) {
+        return 0.01;
+    }
+    let n = samples.max(1) as f64;
+    let mut sorted = extent;
+    sorted.sort_by(f64::total_cmp);
+    let settled = if sorted[0] <= 1e-9 * big {
+        (0.5 * sorted[1].max(1e-9 * big) * sorted[2] * 30.0 / n).sqrt()
+    } else {
+        (0.5 * sorted[0] * sorted[1] * sorted[2] * 30.0 / n).cbrt()
+    };
+    round_length(settled.max(big / 2000.0))
+}
+
+/// [`suggested_voxel`] for `spec`'s robot, frame and ranges, from the
+/// bounding box of a pilot run of 4096 samples (the first samples of the seed).
+///
+/// # Errors
+/// As [`analyse`].
+pub fn auto_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
+    let mut pilot = spec.clone();
+    pilot.samples = FIRST_RECORD;
+    pilot.hull = false;
+    pilot.keep_points = false;
+    pilot.dexterity = None;
+    pilot.until_stable = None;
+    let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);
+    pilot.voxel = if bound.is_finite() && bound > 0.0 {
+        bound / 16.0
+    } else {
+        1.0
+    };
+    let ws = analyse(model, &pilot, &|_| {})?;
+    Ok(suggested_voxel(
+        math::sub(ws.bbox[1], ws.bbox[0]),
+        spec.samples,
+    ))
 }
 
 /// The sampling range of each variable: its limits, `[−π, π)` for an
