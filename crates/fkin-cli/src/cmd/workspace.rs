@@ -57,11 +57,11 @@ pub struct Args {
     deg: bool,
     /// Voxel edge in metres (default: a round value with about 30 samples
     /// per voxel, from a pilot run's bounding box).
-    #[arg(long, value_name = "SIZE")]
+    #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     voxel: Option<f64>,
     /// Stop sampling when the voxel volume changes by less than TOL
     /// (relative) between doublings of the sample count.
-    #[arg(long, value_name = "TOL")]
+    #[arg(long, allow_hyphen_values = true, value_name = "TOL")]
     until_stable: Option<f64>,
     /// Skip the convex hull.
     #[arg(long)]
@@ -70,13 +70,18 @@ pub struct Args {
     #[arg(long)]
     dexterity: bool,
     /// Dexterity voxel edge in metres (default: 2 × --voxel).
-    #[arg(long, value_name = "SIZE")]
+    #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     dex_voxel: Option<f64>,
     /// Bands of the direction sphere: 2·B² equal-area bins (1 to 5).
     #[arg(long, value_name = "B", default_value_t = 4)]
     dex_bands: u32,
     /// Coverage (fraction of direction bins) from which a voxel is dexterous.
-    #[arg(long, value_name = "T", default_value_t = 0.5)]
+    #[arg(
+        long,
+        value_name = "T",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
     dexterous_threshold: f64,
     /// Write the position cloud as PLY (binary little-endian).
     #[arg(long, value_name = "FILE")]
