@@ -6,3 +6,4 @@ mod common;
 mod cross;
 mod model;
 mod seed_puma;
+mod workspace;
