@@ -18,8 +18,10 @@
 //! per-thread [`Data`] holds the results; algorithms are free functions.
 //! Units are radians and metres throughout.
 
+pub mod convert;
 pub mod dh;
 pub mod interop;
+pub mod jacobian;
 pub mod math;
 pub mod model;
 pub mod poe;

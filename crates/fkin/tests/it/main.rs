@@ -1,4 +1,5 @@
 //! Integration tests of the fkin library, one binary with a module per topic.
 
 mod common;
+mod jacobian;
 mod seed_puma;

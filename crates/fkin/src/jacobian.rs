@@ -1,0 +1,996 @@
+//! Jacobians of any frame or point of a tree, in an explicit reference frame,
+//! with manipulability and condition number.
+//!
+//! # Layout
+//!
+//! A [`Jacobian`] is a 6 × `ncols` matrix stored **row-major** in a flat
+//! buffer (`values[row · ncols + col]`), rows `[linear; angular]`:
+//! rows 0–2 are the linear velocity `v` (m/s per unit of the variable),
+//! rows 3–5 the angular velocity `ω` (rad/s). Modern Robotics writes
+//! `[ω; v]`: swap the two row blocks ([`Jacobian::to_wv_rows`],
+//! [`Jacobian::column_twist`] + [`Twist::to_wv`]).
+//!
+//! # Reference frames ([`Reference`])
+//!
+//! | fkin | twist of the frame | Pinocchio | Modern Robotics |
+//! |---|---|---|---|
+//! | [`Reference::Space`] | at the world origin, world axes | `WORLD` | space Jacobian `J_s` |
+//! | [`Reference::Body`] | at the frame origin, frame axes | `LOCAL` | body Jacobian `J_b` |
+//! | [`Reference::Aligned`] | at the frame origin, world axes | `LOCAL_WORLD_ALIGNED` | ("geometric Jacobian") |
+//!
+//! In the aligned frame the linear rows are the time derivative of the
+//! frame's world position: `ṗ = J[0..3] · q̇`.
+//!
+//! # Columns ([`Columns`])
+//!
+//! - [`Columns::Configuration`]: one column per entry of `q`, in `q` order,
+//!   the partial derivatives `∂/∂q_k` of the pose (the twist `T⁻¹·∂T/∂q_k`
+//!   expressed as above). Mimic joints add `multiplier ×` their motion to
+//!   their master's column; a joint whose axis was given as −X/−Y/−Z
+//!   contributes with the sign of its value. A floating joint has 7 columns
+//!   `x y z qx qy qz qw`: the derivatives with respect to the raw entries,
+//!   including the normalisation of the quaternion (so `J · q̂` along the
+//!   quaternion itself is zero). A planar joint `(x, y, θ)` has 3 columns,
+//!   translations along the plane's fixed axes, then the rotation.
+//! - [`Columns::Velocity`]: Pinocchio's velocity space (`nv` columns): every
+//!   one-valued joint as above; a planar joint's columns are `vx, vy` along
+//!   the *moving* frame's x and y and `ωz`; a floating joint has 6 columns,
+//!   the body twist `(v, ω)` of the joint frame in its own axes. The map from
+//!   such a velocity to `q̇` is [`configuration_rate`]:
+//!   planar `(ẋ, ẏ) = R(θ)·(vx, vy)`, `θ̇ = ωz`; floating
+//!   `ṫ = R(q̂)·v`, `q̇uat = ½ q̂ ⊗ (0, ω)` (times `|q|` for a raw quaternion).
+//!   So `J_conf · configuration_rate(v) = J_vel · v`.
+//!
+//! # Which function reads what
+//!
+//! [`frame_jacobian`] and [`point_jacobian`] read `data.world_from_joint`
+//! (filled by [`forward_kinematics`]); [`compute_frame_jacobian`] runs
+//! [`forward_kinematics`] first. None allocates.
+
+use crate::math::{self, Rotation, Transform, Twist, Vec3};
+use crate::model::{
+    forward_kinematics, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
+};
+
+/// The frame a Jacobian's twists are expressed in (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Reference {
+    /// Twist at the world origin, world axes (Pinocchio `WORLD`, Modern Robotics `J_s`).
+    Space,
+    /// Twist at the frame origin, in the frame's axes (Pinocchio `LOCAL`, Modern Robotics `J_b`).
+    Body,
+    /// Twist at the frame origin, in world axes (Pinocchio `LOCAL_WORLD_ALIGNED`).
+    Aligned,
+}
+
+impl Reference {
+    /// `"space"`, `"body"` or `"aligned"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Reference::Space => "space",
+            Reference::Body => "body",
+            Reference::Aligned => "aligned",
+        }
+    }
+
+    /// One line saying where the twist is taken and in which axes.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Reference::Space => "space: twist at the world origin, world axes (Pinocchio WORLD)",
+            Reference::Body => "body: twist at the frame origin, frame axes (Pinocchio LOCAL)",
+            Reference::Aligned => {
+                "aligned: twist at the frame origin, world axes (Pinocchio LOCAL_WORLD_ALIGNED)"
+            }
+        }
+    }
+}
+
+/// What the Jacobian's columns are derivatives with respect to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Columns {
+    /// One column per entry of `q` (`model.nq()` columns).
+    Configuration,
+    /// One column per velocity degree of freedom (Pinocchio's `nv`; see [`nv`]).
+    Velocity,
+}
+
+/// Why a Jacobian could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum JacobianError {
+    /// Forward kinematics failed (bad `q`, or `data` of another model).
+    #[error(transparent)]
+    Fk(#[from] FkError),
+    /// A frame id that is not in the model.
+    #[error("frame id {frame} is not a frame of this model ({count} frames)")]
+    UnknownFrame {
+        /// The id given.
+        frame: usize,
+        /// Number of frames in the model.
+        count: usize,
+    },
+    /// The output buffer has the wrong size.
+    #[error("the Jacobian buffer has {got} entries, expected 6 × {ncols} = {}", 6 * ncols)]
+    BufferSize {
+        /// Columns expected.
+        ncols: usize,
+        /// Entries in the buffer.
+        got: usize,
+    },
+    /// The [`Jacobian`] was made for a different model.
+    #[error("the Jacobian was created for a model with {jacobian_nq} joint variables, this one has {model_nq}")]
+    ModelMismatch {
+        /// `nq` the Jacobian was made for.
+        jacobian_nq: usize,
+        /// `nq` of the model given.
+        model_nq: usize,
+    },
+}
+
+/// Number of velocity degrees of freedom: `nq` minus one per floating joint.
+pub fn nv(model: &Model) -> usize {
+    let floating = model
+        .joints()
+        .iter()
+        .filter(|j| j.motion == Motion::Floating)
+        .count();
+    model.nq() - floating
+}
+
+/// A 6 × n Jacobian, row-major, rows `[linear; angular]`, that knows its
+/// reference frame and column space. Allocate once per model, refill per call.
+///
+/// ```
+/// use fkin::jacobian::{compute_frame_jacobian, Jacobian, Reference};
+/// let model = fkin::robots::by_name("panda").unwrap();
+/// let mut data = fkin::Data::new(&model);
+/// let mut jac = Jacobian::new(&model, Reference::Aligned);
+/// let tip = model.end_effector();
+/// compute_frame_jacobian(&model, &mut data, &[0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.7], tip, &mut jac).unwrap();
+/// assert_eq!(jac.reference(), Reference::Aligned);
+/// // ω of joint 1 is the world z axis.
+/// assert!((jac.get(5, 0) - 1.0).abs() < 1e-12);
+/// assert!(jac.manipulability() > 0.0);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Jacobian {
+    reference: Reference,
+    columns: Columns,
+    nq: usize,
+    ncols: usize,
+    values: Vec<f64>,
+    // First column of each configuration entry (velocity space shifts after floating joints).
+    column_of_q: Vec<usize>,
+    // Per joint: its axis and a point on it in the joint frame, precomputed.
+    axes: Vec<JointAxis>,
+}
+
+/// A one-valued joint's motion axis in its own frame (after `post`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct JointAxis {
+    kind: AxisKind,
+    axis: Vec3,
+    point: Vec3,
+    col: usize,
+    scale: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum AxisKind {
+    /// Not one-valued (universe, planar, floating): computed on the fly.
+    Other,
+    Rotation,
+    Translation,
+    Helical(f64),
+}
+
+impl JointAxis {
+    const OTHER: JointAxis = JointAxis {
+        kind: AxisKind::Other,
+        axis: [0.0; 3],
+        point: [0.0; 3],
+        col: 0,
+        scale: 0.0,
+    };
+
+    fn of(joint: &Joint, column_of_q: &[usize]) -> JointAxis {
+        let Source::Scalar { index, scale, .. } = joint.source else {
+            return JointAxis::OTHER;
+        };
+        let (kind, local) = match joint.motion {
+            Motion::RevoluteX => (AxisKind::Rotation, [1.0, 0.0, 0.0]),
+            Motion::RevoluteY => (AxisKind::Rotation, [0.0, 1.0, 0.0]),
+            Motion::RevoluteZ => (AxisKind::Rotation, [0.0, 0.0, 1.0]),
+            Motion::Revolute(a) => (AxisKind::Rotation, a),
+            Motion::PrismaticX => (AxisKind::Translation, [1.0, 0.0, 0.0]),
+            Motion::PrismaticY => (AxisKind::Translation, [0.0, 1.0, 0.0]),
+            Motion::PrismaticZ => (AxisKind::Translation, [0.0, 0.0, 1.0]),
+            Motion::Prismatic(a) => (AxisKind::Translation, a),
+            Motion::Helical(a, pitch) => (AxisKind::Helical(pitch), a),
+            _ => return JointAxis::OTHER,
+        };
+        let (axis, point) = axis_in_joint_frame(joint, local);
+        JointAxis {
+            kind,
+            axis,
+            point,
+            col: column_of_q.get(index).copied().unwrap_or(index),
+            scale,
+        }
+    }
+}
+
+/// The motion axis `local` and a point on it, in the joint frame (after post):
+/// `post⁻¹ = (Rᵀ, −Rᵀ t)`.
+fn axis_in_joint_frame(joint: &Joint, local: Vec3) -> (Vec3, Vec3) {
+    let post = &joint.post;
+    if post.translation == [0.0; 3] && post.rotation == Rotation::IDENTITY {
+        (local, [0.0; 3])
+    } else {
+        (
+            transpose_apply(&post.rotation, local),
+            math::scale(transpose_apply(&post.rotation, post.translation), -1.0),
+        )
+    }
+}
+
+impl Jacobian {
+    /// A zero Jacobian with one column per entry of `q`.
+    pub fn new(model: &Model, reference: Reference) -> Self {
+        Self::with_columns(model, reference, Columns::Configuration)
+    }
+
+    /// A zero Jacobian with the given column space.
+    pub fn with_columns(model: &Model, reference: Reference, columns: Columns) -> Self {
+        let nq = model.nq();
+        let mut column_of_q: Vec<usize> = (0..nq).collect();
+        let ncols = match columns {
+            Columns::Configuration => nq,
+            Columns::Velocity => {
+                // Each floating block of 7 takes 6 columns.
+                let mut shift = vec![0usize; nq + 1];
+                for j in model.joints() {
+                    if let (Motion::Floating, Source::Block { start }) = (j.motion, j.source) {
+                        for s in shift.iter_mut().skip(start + 7) {
+                            *s += 1;
+                        }
+                    }
+                }
+                for (k, c) in column_of_q.iter_mut().enumerate() {
+                    *c = k - shift[k];
+                }
+                nq - shift[nq]
+            }
+        };
+        let axes = model
+            .joints()
+            .iter()
+            .map(|j| JointAxis::of(j, &column_of_q))
+            .collect();
+        Jacobian {
+            reference,
+            columns,
+            nq,
+            ncols,
+            values: vec![0.0; 6 * ncols],
+            column_of_q,
+            axes,
+        }
+    }
+
+    /// The frame the columns are expressed in.
+    pub fn reference(&self) -> Reference {
+        self.reference
+    }
+
+    /// Changes the reference frame of later fills.
+    pub fn set_reference(&mut self, reference: Reference) {
+        self.reference = reference;
+    }
+
+    /// Configuration or velocity columns.
+    pub fn columns(&self) -> Columns {
+        self.columns
+    }
+
+    /// Number of columns.
+    pub fn ncols(&self) -> usize {
+        self.ncols
+    }
+
+    /// The entries, row-major 6 × [`Jacobian::ncols`], rows `[v; ω]`.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Entry at `row` (0–2 linear, 3–5 angular) and `col`.
+    ///
+    /// # Panics
+    /// When `row ≥ 6` or `col ≥ ncols`.
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        assert!(row < 6 && col < self.ncols, "Jacobian index out of range");
+        self.values[row * self.ncols + col]
+    }
+
+    /// Column `col` as a twist (angular and linear parts by name).
+    ///
+    /// # Panics
+    /// When `col ≥ ncols`.
+    pub fn column_twist(&self, col: usize) -> Twist {
+        let g = |r| self.get(r, col);
+        Twist::new([g(3), g(4), g(5)], [g(0), g(1), g(2)])
+    }
+
+    /// The rows as nested arrays `[v; ω]` (allocates).
+    pub fn to_rows(&self) -> Vec<Vec<f64>> {
+        self.values
+            .chunks(self.ncols.max(1))
+            .map(|r| r.to_vec())
+            .collect()
+    }
+
+    /// The rows in Modern Robotics' `[ω; v]` order (allocates).
+    pub fn to_wv_rows(&self) -> Vec<Vec<f64>> {
+        let mut rows = self.to_rows();
+        rows.rotate_left(3);
+        rows
+    }
+
+    /// Singular values of the Jacobian (or of its linear or angular rows),
+    /// largest first: `min(rows, ncols)` of them.
+    pub fn singular_values(&self, part: Part) -> Vec<f64> {
+        let (vals, n) = singular_values(&self.values, self.ncols, part);
+        vals[..n].to_vec()
+    }
+
+    /// Yoshikawa's manipulability `√det(J·Jᵀ)` of all six rows; for fewer
+    /// than six columns, the product of the singular values `√det(Jᵀ·J)`.
+    /// Mixes metres and radians: see [`Jacobian::manipulability_of`].
+    pub fn manipulability(&self) -> f64 {
+        self.manipulability_of(Part::All)
+    }
+
+    /// Manipulability of the chosen rows (product of their singular values).
+    pub fn manipulability_of(&self, part: Part) -> f64 {
+        let (vals, n) = singular_values(&self.values, self.ncols, part);
+        if n == 0 {
+            return 0.0;
+        }
+        vals[..n].iter().product()
+    }
+
+    /// The 2-norm condition number `σ_max / σ_min` of all six rows (∞ at a
+    /// singularity).
+    pub fn condition_number(&self) -> f64 {
+        self.condition_number_of(Part::All)
+    }
+
+    /// Condition number of the chosen rows.
+    pub fn condition_number_of(&self, part: Part) -> f64 {
+        let (vals, n) = singular_values(&self.values, self.ncols, part);
+        if n == 0 {
+            return f64::INFINITY;
+        }
+        let (hi, lo) = (vals[0], vals[n - 1]);
+        if lo <= hi * 1e-15 {
+            f64::INFINITY
+        } else {
+            hi / lo
+        }
+    }
+}
+
+/// Which rows a manipulability or condition number is taken over.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// All six rows (mixes metres and radians).
+    All,
+    /// Rows 0–2, the linear velocity.
+    Linear,
+    /// Rows 3–5, the angular velocity.
+    Angular,
+}
+
+/// Fills `jac` with the Jacobian of `frame`, reading `data.world_from_joint`
+/// as filled by [`forward_kinematics`] for this `q`.
+///
+/// # Errors
+/// [`JacobianError`] when the frame, `q`, `data` or `jac` do not belong to `model`.
+pub fn frame_jacobian(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    frame: FrameId,
+    jac: &mut Jacobian,
+) -> Result<(), JacobianError> {
+    point_jacobian(model, data, q, frame, [0.0; 3], jac)
+}
+
+/// Fills `jac` with the Jacobian of the point `point` (coordinates in
+/// `frame`) rigidly attached to `frame`, with the frame's axes; `Body` and
+/// `Aligned` twists are taken at that point.
+///
+/// # Errors
+/// As [`frame_jacobian`].
+pub fn point_jacobian(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    frame: FrameId,
+    point: Vec3,
+    jac: &mut Jacobian,
+) -> Result<(), JacobianError> {
+    if jac.nq != model.nq() {
+        return Err(JacobianError::ModelMismatch {
+            jacobian_nq: jac.nq,
+            model_nq: model.nq(),
+        });
+    }
+    let f = model
+        .frames()
+        .get(frame.0)
+        .ok_or(JacobianError::UnknownFrame {
+            frame: frame.0,
+            count: model.frames().len(),
+        })?;
+    let world_from_joint = data
+        .world_from_joint
+        .get(f.joint.0)
+        .filter(|_| data.world_from_joint.len() == model.joints().len())
+        .ok_or(FkError::DataMismatch)?;
+    let mut target = world_from_joint * &f.placement;
+    target.translation = target.transform_point(point);
+    let jac_nq = jac.nq;
+    let Jacobian {
+        reference,
+        columns,
+        ncols,
+        values,
+        column_of_q,
+        axes,
+        ..
+    } = jac;
+    if axes.len() != model.joints().len() {
+        return Err(JacobianError::ModelMismatch {
+            jacobian_nq: jac_nq,
+            model_nq: model.nq(),
+        });
+    }
+    fill(
+        model,
+        data,
+        q,
+        f.joint,
+        &target,
+        *reference,
+        *columns,
+        &column_of_q[..],
+        axes,
+        values,
+        *ncols,
+    )
+}
+
+/// Runs [`forward_kinematics`] for `q`, then [`frame_jacobian`]: Pinocchio's
+/// `computeFrameJacobian`. Allocates nothing.
+///
+/// # Errors
+/// As [`forward_kinematics`] and [`frame_jacobian`].
+pub fn compute_frame_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    jac: &mut Jacobian,
+) -> Result<(), JacobianError> {
+    forward_kinematics(model, data, q)?;
+    frame_jacobian(model, data, q, frame, jac)
+}
+
+/// The Jacobian of `frame` in configuration columns into a caller's flat
+/// buffer (row-major 6 × `model.nq()`, rows `[v; ω]`), for callers that keep
+/// their own matrices. Reads `data.world_from_joint` for this `q`.
+///
+/// # Errors
+/// [`JacobianError::BufferSize`] when `out.len() != 6 · nq`, else as [`frame_jacobian`].
+pub fn frame_jacobian_into(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    frame: FrameId,
+    reference: Reference,
+    out: &mut [f64],
+) -> Result<(), JacobianError> {
+    let nq = model.nq();
+    if out.len() != 6 * nq {
+        return Err(JacobianError::BufferSize {
+            ncols: nq,
+            got: out.len(),
+        });
+    }
+    let f = model
+        .frames()
+        .get(frame.0)
+        .ok_or(JacobianError::UnknownFrame {
+            frame: frame.0,
+            count: model.frames().len(),
+        })?;
+    if data.world_from_joint.len() != model.joints().len() {
+        return Err(FkError::DataMismatch.into());
+    }
+    let target = data.world_from_joint[f.joint.0] * f.placement;
+    fill(
+        model,
+        data,
+        q,
+        f.joint,
+        &target,
+        reference,
+        Columns::Configuration,
+        Identity,
+        &[],
+        out,
+        nq,
+    )
+}
+
+/// Maps a configuration index to its first column.
+trait ColumnMap {
+    fn col(&self, q_index: usize) -> usize;
+}
+struct Identity;
+impl ColumnMap for Identity {
+    #[inline(always)]
+    fn col(&self, q_index: usize) -> usize {
+        q_index
+    }
+}
+impl ColumnMap for &[usize] {
+    #[inline(always)]
+    fn col(&self, q_index: usize) -> usize {
+        self[q_index]
+    }
+}
+
+/// Writes twists (given at the target origin `o`, world axes) into columns,
+/// converted to the requested reference.
+struct Writer<'a, const REF: u8> {
+    out: &'a mut [f64],
+    ncols: usize,
+    target: &'a Transform,
+}
+
+impl<const REF: u8> Writer<'_, REF> {
+    /// Adds the twist `(v at target origin, ω)`, world axes, to column `c`.
+    #[inline(always)]
+    fn add(&mut self, c: usize, v: Vec3, w: Vec3) {
+        let (v, w) = match REF {
+            ALIGNED => (v, w),
+            SPACE => (math::add(v, math::cross(self.target.translation, w)), w),
+            _ => (
+                transpose_apply(&self.target.rotation, v),
+                transpose_apply(&self.target.rotation, w),
+            ),
+        };
+        let n = self.ncols;
+        let o = &mut self.out[c..];
+        o[0] += v[0];
+        if o.len() <= 5 * n {
+            return;
+        }
+        o[n] += v[1];
+        o[2 * n] += v[2];
+        o[3 * n] += w[0];
+        o[4 * n] += w[1];
+        o[5 * n] += w[2];
+    }
+
+    /// A rotation about axis `a` (scaled by `s`) through `p`.
+    #[inline(always)]
+    fn rotation(&mut self, c: usize, a: Vec3, p: Vec3, s: f64) {
+        let w = math::scale(a, s);
+        let v = math::cross(w, math::sub(self.target.translation, p));
+        self.add(c, v, w);
+    }
+
+    /// A translation along `a` at rate `s`.
+    #[inline(always)]
+    fn translation(&mut self, c: usize, a: Vec3, s: f64) {
+        self.add(c, math::scale(a, s), [0.0; 3]);
+    }
+}
+
+#[inline(always)]
+fn transpose_apply(r: &Rotation, v: Vec3) -> Vec3 {
+    let m = &r.0;
+    [
+        m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+        m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+        m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// The frame in which the joint's motion acts, after the motion:
+/// `world_from_joint · post⁻¹`.
+#[inline(always)]
+fn motion_frame(joint: &Joint, world: &Transform) -> Transform {
+    if joint.post.translation == [0.0; 3] && joint.post.rotation == Rotation::IDENTITY {
+        *world
+    } else {
+        world * &joint.post.inverse()
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn fill(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    start: JointId,
+    target: &Transform,
+    reference: Reference,
+    columns: Columns,
+    map: impl ColumnMap,
+    axes: &[JointAxis],
+    out: &mut [f64],
+    ncols: usize,
+) -> Result<(), JacobianError> {
+    if columns == Columns::Configuration && q.len() != model.nq() {
+        return Err(FkError::ConfigurationLength {
+            expected: model.nq(),
+            got: q.len(),
+        }
+        .into());
+    }
+    out.fill(0.0);
+    // One copy of the loop per reference, so the conversion is not a branch per column.
+    match reference {
+        Reference::Space => fill_with::<SPACE>(
+            model, data, q, start, target, columns, map, axes, out, ncols,
+        ),
+        Reference::Body => fill_with::<BODY>(
+            model, data, q, start, target, columns, map, axes, out, ncols,
+        ),
+        Reference::Aligned => fill_with::<ALIGNED>(
+            model, data, q, start, target, columns, map, axes, out, ncols,
+        ),
+    }
+}
+
+const SPACE: u8 = 0;
+const BODY: u8 = 1;
+const ALIGNED: u8 = 2;
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn fill_with<const REF: u8>(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    start: JointId,
+    target: &Transform,
+    columns: Columns,
+    map: impl ColumnMap,
+    axes: &[JointAxis],
+    out: &mut [f64],
+    ncols: usize,
+) -> Result<(), JacobianError> {
+    let mut w = Writer::<REF> { out, ncols, target };
+    let joints = model.joints();
+    let mut cur = start.0;
+    while cur != 0 {
+        let joint = &joints[cur];
+        let world = &data.world_from_joint[cur];
+        if let Some(ax) = axes.get(cur) {
+            if ax.kind != AxisKind::Other {
+                cur = joint.parent.0;
+                let axis = world.rotation.apply(ax.axis);
+                match ax.kind {
+                    AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
+                    AxisKind::Helical(pitch) => {
+                        w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale);
+                        w.translation(ax.col, axis, ax.scale * pitch);
+                    }
+                    _ => w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale),
+                }
+                continue;
+            }
+        }
+        cur = joint.parent.0;
+        match (joint.motion, joint.source) {
+            (Motion::Universe, _) => {}
+            (Motion::Planar, Source::Block { start }) => {
+                let m = motion_frame(joint, world);
+                let (x, y, z) = (
+                    m.rotation.column(0),
+                    m.rotation.column(1),
+                    m.rotation.column(2),
+                );
+                let c = map.col(start);
+                match columns {
+                    Columns::Configuration => {
+                        // The plane's fixed axes: the moving axes turned back by θ.
+                        let (s, co) = math::sin_cos(q[start + 2]);
+                        let ax = math::sub(math::scale(x, co), math::scale(y, s));
+                        let ay = math::add(math::scale(x, s), math::scale(y, co));
+                        w.translation(c, ax, 1.0);
+                        w.translation(c + 1, ay, 1.0);
+                    }
+                    Columns::Velocity => {
+                        w.translation(c, x, 1.0);
+                        w.translation(c + 1, y, 1.0);
+                    }
+                }
+                w.rotation(c + 2, z, m.translation, 1.0);
+            }
+            (Motion::Floating, Source::Block { start }) => {
+                let m = motion_frame(joint, world);
+                let c = map.col(start);
+                let axes = [
+                    m.rotation.column(0),
+                    m.rotation.column(1),
+                    m.rotation.column(2),
+                ];
+                match columns {
+                    Columns::Velocity => {
+                        for (k, a) in axes.iter().enumerate() {
+                            w.translation(c + k, *a, 1.0);
+                            w.rotation(c + 3 + k, *a, m.translation, 1.0);
+                        }
+                    }
+                    Columns::Configuration => {
+                        let raw = [q[start + 6], q[start + 3], q[start + 4], q[start + 5]];
+                        let n = (raw.iter().map(|v| v * v).sum::<f64>()).sqrt();
+                        if n == 0.0 {
+                            return Err(FkError::ZeroQuaternion(joint.name.clone()).into());
+                        }
+                        let (qw, qv) = (raw[0] / n, [raw[1] / n, raw[2] / n, raw[3] / n]);
+                        // d t: along the parent-side axes A = M · R(q̂)ᵀ.
+                        let r = crate::math::Quaternion {
+                            w: qw,
+                            x: qv[0],
+                            y: qv[1],
+                            z: qv[2],
+                        }
+                        .to_rotation();
+                        let a_rot = m.rotation * r.transpose();
+                        for k in 0..3 {
+                            w.translation(c + k, a_rot.column(k), 1.0);
+                        }
+                        // d quaternion: body angular velocity 2·vec(q̂* ⊗ e_k)/|q|.
+                        let to_world = |b: Vec3| m.rotation.apply(b);
+                        let unit = |k: usize| {
+                            let mut u = [0.0; 3];
+                            u[k] = 1.0;
+                            u
+                        };
+                        for k in 0..3 {
+                            let u = unit(k);
+                            let b = math::sub(math::scale(u, qw), math::cross(qv, u));
+                            w.rotation(c + 3 + k, to_world(b), m.translation, 2.0 / n);
+                        }
+                        w.rotation(c + 6, to_world(qv), m.translation, -2.0 / n);
+                    }
+                }
+            }
+            (motion, Source::Scalar { index, scale, .. }) => {
+                let local = match motion {
+                    Motion::RevoluteX | Motion::PrismaticX => [1.0, 0.0, 0.0],
+                    Motion::RevoluteY | Motion::PrismaticY => [0.0, 1.0, 0.0],
+                    Motion::RevoluteZ | Motion::PrismaticZ => [0.0, 0.0, 1.0],
+                    Motion::Revolute(a) | Motion::Prismatic(a) | Motion::Helical(a, _) => a,
+                    _ => continue,
+                };
+                let (axis_j, point_j) = axis_in_joint_frame(joint, local);
+                let axis = world.rotation.apply(axis_j);
+                let c = map.col(index);
+                match motion {
+                    Motion::PrismaticX
+                    | Motion::PrismaticY
+                    | Motion::PrismaticZ
+                    | Motion::Prismatic(_) => w.translation(c, axis, scale),
+                    Motion::Helical(_, pitch) => {
+                        let p = world.transform_point(point_j);
+                        w.rotation(c, axis, p, scale);
+                        w.translation(c, axis, scale * pitch);
+                    }
+                    _ => {
+                        let p = world.transform_point(point_j);
+                        w.rotation(c, axis, p, scale);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Converts a velocity-space vector `v` (length [`nv`]) at configuration
+/// `q` into the configuration rate `q̇` (length `nq`), so that
+/// `J_configuration · q̇ = J_velocity · v`. One-valued joints copy; planar:
+/// `(ẋ, ẏ) = R(θ)·(vx, vy)`, `θ̇ = ωz`; floating: `ṫ = R(q̂)·v_lin`,
+/// `q̇uat = ½ |q| · q̂ ⊗ (0, ω)`.
+///
+/// # Errors
+/// [`FkError::ConfigurationLength`] when `q`, `v` or `qdot` have the wrong length.
+pub fn configuration_rate(
+    model: &Model,
+    q: &[f64],
+    v: &[f64],
+    qdot: &mut [f64],
+) -> Result<(), FkError> {
+    let nq = model.nq();
+    let nv = nv(model);
+    for (len, expected) in [(q.len(), nq), (v.len(), nv), (qdot.len(), nq)] {
+        if len != expected {
+            return Err(FkError::ConfigurationLength { expected, got: len });
+        }
+    }
+    // Column index (velocity) of each q index, as in Jacobian::with_columns.
+    let jac = Jacobian::with_columns(model, Reference::Space, Columns::Velocity);
+    let col = |k: usize| jac.column_of_q[k];
+    let mut handled = vec![false; nq];
+    for j in model.joints() {
+        match (j.motion, j.source) {
+            (Motion::Planar, Source::Block { start }) => {
+                let c = col(start);
+                let (s, co) = q[start + 2].sin_cos();
+                qdot[start] = co * v[c] - s * v[c + 1];
+                qdot[start + 1] = s * v[c] + co * v[c + 1];
+                qdot[start + 2] = v[c + 2];
+                handled[start..start + 3].fill(true);
+            }
+            (Motion::Floating, Source::Block { start }) => {
+                let c = col(start);
+                let raw = crate::math::Quaternion {
+                    w: q[start + 6],
+                    x: q[start + 3],
+                    y: q[start + 4],
+                    z: q[start + 5],
+                };
+                let n = (raw.w * raw.w + raw.x * raw.x + raw.y * raw.y + raw.z * raw.z).sqrt();
+                let Some(u) = raw.normalized() else {
+                    return Err(FkError::ZeroQuaternion(j.name.clone()));
+                };
+                let lin = u.to_rotation().apply([v[c], v[c + 1], v[c + 2]]);
+                qdot[start..start + 3].copy_from_slice(&lin);
+                let om = crate::math::Quaternion {
+                    w: 0.0,
+                    x: v[c + 3],
+                    y: v[c + 4],
+                    z: v[c + 5],
+                };
+                let d = u * om;
+                qdot[start + 3] = 0.5 * n * d.x;
+                qdot[start + 4] = 0.5 * n * d.y;
+                qdot[start + 5] = 0.5 * n * d.z;
+                qdot[start + 6] = 0.5 * n * d.w;
+                handled[start..start + 7].fill(true);
+            }
+            _ => {}
+        }
+    }
+    for k in 0..nq {
+        if !handled[k] {
+            qdot[k] = v[col(k)];
+        }
+    }
+    Ok(())
+}
+
+/// The space Jacobian of a product-of-exponentials chain (Modern Robotics'
+/// `JacobianSpace`): column i is `Ad(e^[S1]q1 ⋯ e^[S(i−1)]q(i−1)) · S_i`,
+/// the twist at the base origin in base axes. Columns are [`Twist`]s, so
+/// `[ω; v]` is [`Twist::to_wv`] and fkin's `[v; ω]` rows [`Twist::to_vw`].
+/// Independent of [`Model`]; it cross-checks [`Reference::Space`].
+/// Only the first `min(space.len(), q.len(), out.len())` columns are written.
+pub fn poe_space(space: &[Twist], q: &[f64], out: &mut [Twist]) {
+    let mut t = Transform::IDENTITY;
+    for ((s, &qi), o) in space.iter().zip(q).zip(out.iter_mut()) {
+        *o = t.act_twist(s);
+        t = t * math::exp_se3(&s.scaled(qi));
+    }
+}
+
+/// The body Jacobian of a product-of-exponentials chain (Modern Robotics'
+/// `JacobianBody`): column i is `Ad(e^−[Bn]qn ⋯ e^−[B(i+1)]q(i+1)) · B_i`,
+/// the twist at the end frame's origin in its axes (cross-checks
+/// [`Reference::Body`]). Writes `min(body.len(), q.len(), out.len())` columns.
+pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) {
+    let n = body.len().min(q.len()).min(out.len());
+    let mut t = Transform::IDENTITY;
+    for i in (0..n).rev() {
+        out[i] = t.act_twist(&body[i]);
+        t = t * math::exp_se3(&body[i].scaled(-q[i]));
+    }
+}
+
+/// Singular values (largest first) of the chosen rows of a row-major 6 × n
+/// matrix, and how many there are (`min(rows, n)`), by one-sided Jacobi
+/// (Hestenes) rotations on the matrix itself, which keeps small singular
+/// values accurate (forming `J·Jᵀ` would square the condition number).
+fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
+    let rows: &[usize] = match part {
+        Part::All => &[0, 1, 2, 3, 4, 5],
+        Part::Linear => &[0, 1, 2],
+        Part::Angular => &[3, 4, 5],
+    };
+    let m = rows.len();
+    // Orthogonalise the k = min(m, n) vectors: the columns when n ≤ m, else the rows.
+    let (k, len) = if n <= m { (n, m) } else { (m, n) };
+    let mut vecs: Vec<Vec<f64>> = (0..k)
+        .map(|a| {
+            (0..len)
+                .map(|b| {
+                    if n <= m {
+                        values[rows[b] * n + a]
+                    } else {
+                        values[rows[a] * n + b]
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    for _sweep in 0..60 {
+        let mut rotated = false;
+        for p in 0..k {
+            for r in (p + 1)..k {
+                let (alpha, beta, gamma) = vecs[p]
+                    .iter()
+                    .zip(&vecs[r])
+                    .fold((0.0, 0.0, 0.0), |(a, b, g), (x, y)| {
+                        (a + x * x, b + y * y, g + x * y)
+                    });
+                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let t = if zeta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                let (head, tail) = vecs.split_at_mut(r);
+                for (x, y) in head[p].iter_mut().zip(tail[0].iter_mut()) {
+                    let (a, b) = (*x, *y);
+                    *x = c * a - s * b;
+                    *y = s * a + c * b;
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut out = [0.0; 6];
+    for (o, v) in out.iter_mut().zip(&vecs) {
+        *o = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    }
+    out[..k].sort_by(|a, b| b.total_cmp(a));
+    (out, k)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn manipulability_is_the_product_of_singular_values() {
+        // J = diag-ish 6×6 with known singular values 1..6 (a permutation of scaled rows).
+        let model = crate::robots::by_name("puma560").unwrap();
+        let mut jac = Jacobian::new(&model, Reference::Space);
+        for (i, v) in jac.values.iter_mut().enumerate() {
+            let (r, c) = (i / 6, i % 6);
+            *v = if c == (r + 1) % 6 {
+                (r + 1) as f64
+            } else {
+                0.0
+            };
+        }
+        assert!((jac.manipulability() - 720.0).abs() < 1e-9);
+        assert!((jac.condition_number() - 6.0).abs() < 1e-12);
+        assert_eq!(jac.singular_values(Part::Linear), vec![3.0, 2.0, 1.0]);
+    }
+}
