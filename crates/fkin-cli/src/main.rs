@@ -45,6 +45,8 @@ enum Command {
     Dh(cmd::dh::Args),
     /// List the built-in robots.
     Robots,
+    /// Jacobian of a frame in a named reference frame, with manipulability.
+    Jacobian(cmd::jacobian::Args),
     /// Time forward kinematics for a robot (median ns per call).
     Bench(cmd::bench::Args),
 }
@@ -57,6 +59,7 @@ fn main() -> ExitCode {
         Command::Dh(a) => cmd::dh::run(&a, &mut out),
         Command::Robots => cmd::robots(&mut out),
         Command::Bench(a) => cmd::bench::run(&a, &mut out),
+        Command::Jacobian(a) => cmd::jacobian::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

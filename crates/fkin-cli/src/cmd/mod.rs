@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod dh;
+pub mod jacobian;
 pub mod pose;
 
 use std::io::Write;

@@ -1,0 +1,244 @@
+//! `fkin jacobian`: the Jacobian of one frame at one configuration, in a
+//! named reference frame, with manipulability and condition number.
+
+use std::io::Write;
+
+use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
+use fkin::model::{FrameKind, Model, VariableKind};
+use fkin::{Data, FrameId};
+use serde_json::json;
+
+use crate::format::num;
+use crate::source::RobotArgs;
+use crate::{CliError, CliResult};
+
+/// Output format.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// A labelled matrix with manipulability and condition number.
+    Text,
+    /// `{"robot", "frame", "reference", "rows": "linear-angular", "q", "matrix"}`.
+    Json,
+}
+
+/// The reference frame, as named on the command line.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefArg {
+    /// Twist at the world origin, world axes (Pinocchio WORLD, Modern Robotics J_s).
+    Space,
+    /// Twist at the frame origin, frame axes (Pinocchio LOCAL, Modern Robotics J_b).
+    Body,
+    /// Twist at the frame origin, world axes (Pinocchio LOCAL_WORLD_ALIGNED).
+    Aligned,
+}
+
+impl From<RefArg> for Reference {
+    fn from(r: RefArg) -> Self {
+        match r {
+            RefArg::Space => Reference::Space,
+            RefArg::Body => Reference::Body,
+            RefArg::Aligned => Reference::Aligned,
+        }
+    }
+}
+
+/// What the columns differentiate.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColArg {
+    /// One column per entry of q.
+    Configuration,
+    /// Pinocchio's velocity space (6 columns per floating joint).
+    Velocity,
+}
+
+/// Options of `fkin jacobian`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Joint values in q order, comma-separated (radians and metres);
+    /// omitted: the zero configuration.
+    #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+    q: Option<String>,
+    /// Read revolute values of --q in degrees.
+    #[arg(long)]
+    deg: bool,
+    /// The frame (default: the end effector).
+    #[arg(long, value_name = "NAME")]
+    frame: Option<String>,
+    /// Where the twists are taken and in which axes.
+    #[arg(long, value_enum, default_value_t = RefArg::Aligned)]
+    reference: RefArg,
+    /// Columns per configuration entry or per velocity degree of freedom.
+    #[arg(long, value_enum, default_value_t = ColArg::Configuration)]
+    columns: ColArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+/// Parses `--q` (or the neutral configuration) for `model`, converting
+/// angles from degrees with `deg`.
+pub fn configuration(
+    model: &Model,
+    robot: &str,
+    text: Option<&str>,
+    deg: bool,
+) -> Result<Vec<f64>, CliError> {
+    let mut q = match text {
+        None => model.neutral(),
+        Some(text) => super::parse_values(text, "--q")?,
+    };
+    if q.len() != model.nq() {
+        let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+        return Err(CliError(format!(
+            "--q has {} values but robot '{robot}' has {} joint variables ({})",
+            q.len(),
+            model.nq(),
+            names.join(", ")
+        )));
+    }
+    if deg {
+        for (v, var) in q.iter_mut().zip(model.variables()) {
+            if var.kind == VariableKind::Angle {
+                *v = v.to_radians();
+            }
+        }
+    }
+    Ok(q)
+}
+
+/// The frame called `name`, or the end effector.
+pub fn frame(model: &Model, robot: &str, name: Option<&str>) -> Result<FrameId, CliError> {
+    let Some(name) = name else {
+        return Ok(model.end_effector());
+    };
+    model.frame_id(name).ok_or_else(|| {
+        let names: Vec<&str> = model
+            .frames()
+            .iter()
+            .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
+            .map(|f| f.name.as_str())
+            .collect();
+        CliError(format!(
+            "robot '{robot}' has no frame '{name}'; frames are: {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// Column labels: variable names, or velocity names for floating joints.
+fn column_names(model: &Model, columns: Columns) -> Vec<String> {
+    match columns {
+        Columns::Configuration => model.variables().iter().map(|v| v.name.clone()).collect(),
+        Columns::Velocity => {
+            let mut out = Vec::new();
+            for v in model.variables() {
+                if let Some(joint) = v.name.strip_suffix(".qx") {
+                    for c in ["wx", "wy", "wz"] {
+                        out.push(format!("{joint}.{c}"));
+                    }
+                } else if [".qy", ".qz", ".qw"].iter().any(|s| v.name.ends_with(s)) {
+                    // Three angular columns per quaternion, named at qx.
+                } else if let Some(joint) = v.name.strip_suffix(".x") {
+                    out.push(format!("{joint}.vx"));
+                } else if let Some(joint) = v.name.strip_suffix(".y") {
+                    out.push(format!("{joint}.vy"));
+                } else if let Some(joint) = v.name.strip_suffix(".z") {
+                    out.push(format!("{joint}.vz"));
+                } else if let Some(joint) = v.name.strip_suffix(".theta") {
+                    out.push(format!("{joint}.wz"));
+                } else {
+                    out.push(v.name.clone());
+                }
+            }
+            out
+        }
+    }
+}
+
+/// Runs `fkin jacobian`.
+pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    let robot = args.robot.load()?;
+    let model = &robot.model;
+    let q = configuration(model, &robot.name, args.q.as_deref(), args.deg)?;
+    let fid = frame(model, &robot.name, args.frame.as_deref())?;
+    let reference: Reference = args.reference.into();
+    let columns = match args.columns {
+        ColArg::Configuration => Columns::Configuration,
+        ColArg::Velocity => Columns::Velocity,
+    };
+    let mut jac = Jacobian::with_columns(model, reference, columns);
+    let mut data = Data::new(model);
+    compute_frame_jacobian(model, &mut data, &q, fid, &mut jac)?;
+    let frame_name = &model.frames()[fid.0].name;
+    match args.format {
+        Format::Json => {
+            // Keys in the documented order, one matrix row per line.
+            let rows: Vec<String> = jac
+                .to_rows()
+                .iter()
+                .map(|r| Ok(format!("    {}", serde_json::to_string(&json!(r))?)))
+                .collect::<Result<_, serde_json::Error>>()?;
+            writeln!(
+                out,
+                "{{\n  \"robot\": {},\n  \"frame\": {},\n  \"reference\": {},\n  \"rows\": \"linear-angular\",\n  \"q\": {},\n  \"matrix\": [\n{}\n  ]\n}}",
+                json!(robot.name),
+                json!(frame_name),
+                json!(reference.as_str()),
+                json!(q),
+                rows.join(",\n")
+            )?;
+        }
+        Format::Text => {
+            let qs: Vec<String> = q.iter().map(|v| num(*v)).collect();
+            writeln!(
+                out,
+                "robot {}  frame {frame_name}  q = [{}]",
+                robot.name,
+                qs.join(", ")
+            )?;
+            writeln!(out, "reference {}", reference.describe())?;
+            writeln!(
+                out,
+                "rows [linear; angular]: v in m, ω in rad, per unit of each column's variable{}",
+                if columns == Columns::Velocity {
+                    " (velocity space)"
+                } else {
+                    ""
+                }
+            )?;
+            let names = column_names(model, columns);
+            let cells: Vec<Vec<String>> = jac
+                .to_rows()
+                .iter()
+                .map(|r| r.iter().map(|v| num(*v)).collect())
+                .collect();
+            let w = cells
+                .iter()
+                .flatten()
+                .map(|c| c.chars().count())
+                .chain(names.iter().map(|n| n.chars().count()))
+                .max()
+                .unwrap_or(1);
+            let header: Vec<String> = names.iter().map(|n| format!("{n:>w$}")).collect();
+            writeln!(out, "      {}", header.join("  "))?;
+            for (label, row) in ["vx", "vy", "vz", "ωx", "ωy", "ωz"].iter().zip(&cells) {
+                let line: Vec<String> = row.iter().map(|c| format!("{c:>w$}")).collect();
+                writeln!(out, "  {label}  {}", line.join("  "))?;
+            }
+            let cond = jac.condition_number();
+            writeln!(
+                out,
+                "manipulability √det(J·Jᵀ) = {:.6e}",
+                jac.manipulability()
+            )?;
+            if cond.is_finite() {
+                writeln!(out, "condition number σmax/σmin = {cond:.6e}")?;
+            } else {
+                writeln!(out, "condition number σmax/σmin = inf (singular)")?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,131 @@
+//! `fkin jacobian`: schema, agreement with differences of FK, errors.
+
+use crate::pose::fkin;
+
+#[test]
+fn jacobian_json_has_the_documented_keys_and_matches_differences_of_fk() {
+    let q = [0.1, -0.4, 0.3, -1.9, 0.2, 1.5, 0.6];
+    let qs: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+    let (code, out, err) = fkin(&[
+        "jacobian",
+        "--robot",
+        "panda",
+        "--q",
+        &qs.join(","),
+        "--reference",
+        "aligned",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    let mut sorted = keys.clone();
+    sorted.sort();
+    assert_eq!(
+        sorted,
+        ["frame", "matrix", "q", "reference", "robot", "rows"]
+    );
+    // Keys appear in the documented order in the text.
+    let pos: Vec<usize> = [
+        "\"robot\"",
+        "\"frame\"",
+        "\"reference\"",
+        "\"rows\"",
+        "\"q\"",
+        "\"matrix\"",
+    ]
+    .iter()
+    .map(|k| out.find(k).unwrap())
+    .collect();
+    assert!(pos.windows(2).all(|w| w[0] < w[1]), "{out}");
+    assert_eq!(v["reference"], "aligned");
+    assert_eq!(v["rows"], "linear-angular");
+    assert_eq!(v["frame"], "tool");
+    let m = v["matrix"].as_array().unwrap();
+    assert_eq!(m.len(), 6);
+    // Linear rows of the aligned Jacobian = d(position)/dq, by central differences.
+    let model = fkin::robots::by_name("panda").unwrap();
+    let tip = model.end_effector();
+    let h = 1e-6;
+    for k in 0..7 {
+        let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+        qp[k] += h;
+        qm[k] -= h;
+        let pp = fkin::model::frame_pose(&model, &qp, tip)
+            .unwrap()
+            .translation;
+        let pm = fkin::model::frame_pose(&model, &qm, tip)
+            .unwrap()
+            .translation;
+        for r in 0..3 {
+            let num = (pp[r] - pm[r]) / (2.0 * h);
+            let got = m[r][k].as_f64().unwrap();
+            assert!((got - num).abs() < 1e-7, "row {r} col {k}: {got} vs {num}");
+        }
+    }
+}
+
+#[test]
+fn jacobian_text_names_the_reference_and_reports_manipulability() {
+    let (code, out, err) = fkin(&[
+        "jacobian",
+        "--robot",
+        "ur5",
+        "--q",
+        "0.1,0.2,0.3,0.4,0.5,0.6",
+        "--reference",
+        "body",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("reference body"), "{out}");
+    assert!(out.contains("LOCAL"), "{out}");
+    assert!(out.contains("[linear; angular]"), "{out}");
+    assert!(out.contains("manipulability"), "{out}");
+    assert!(out.contains("condition number"), "{out}");
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.trim_start().starts_with(['v', 'ω']))
+            .count(),
+        6
+    );
+    // At a wrist singularity the condition number is reported as infinite.
+    let (code, out, _) = fkin(&["jacobian", "--q", "0.1,-0.5,0.8,0.2,0,-0.3"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("inf (singular)"), "{out}");
+}
+
+#[test]
+fn jacobian_degrees_equal_radians() {
+    let (_, a, _) = fkin(&[
+        "jacobian",
+        "--q",
+        "10,20,30,40,50,60",
+        "--deg",
+        "--format",
+        "json",
+    ]);
+    let q: Vec<String> = [10.0f64, 20.0, 30.0, 40.0, 50.0, 60.0]
+        .iter()
+        .map(|d| d.to_radians().to_string())
+        .collect();
+    let (_, b, _) = fkin(&["jacobian", "--q", &q.join(","), "--format", "json"]);
+    let (a, b): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&a).unwrap(),
+        serde_json::from_str(&b).unwrap(),
+    );
+    assert_eq!(a["matrix"], b["matrix"]);
+}
+
+#[test]
+fn jacobian_errors_exit_2() {
+    let (code, _, err) = fkin(&["jacobian", "--frame", "nope"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no frame 'nope'") && err.contains("link6"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&["jacobian", "--q", "1,2"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("6 joint variables"), "{err}");
+}
