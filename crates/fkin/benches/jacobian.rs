@@ -2,6 +2,8 @@
 //! Jacobian of one frame), as Pinocchio's `computeFrameJacobian` times it.
 //! Run: `cargo bench -p fkin --bench jacobian`.
 
+#![allow(clippy::unwrap_used)]
+
 use divan::black_box;
 use fkin::jacobian::{compute_frame_jacobian, Jacobian, Reference};
 use fkin::{forward_kinematics, Data};

@@ -1,5 +1,7 @@
 //! `fkin jacobian`: schema, agreement with differences of FK, errors.
 
+#![allow(clippy::unwrap_used)]
+
 use crate::pose::fkin;
 
 #[test]

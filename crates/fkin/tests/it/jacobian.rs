@@ -2,6 +2,8 @@
 //! Modern Robotics' JacobianSpace/JacobianBody examples, and against the
 //! product-of-exponentials Jacobian of the same chain.
 
+#![allow(clippy::unwrap_used)]
+
 use fkin::jacobian::{
     compute_frame_jacobian, configuration_rate, frame_jacobian_into, nv, poe_body, poe_space,
     point_jacobian, Columns, Jacobian, Reference,
@@ -307,8 +309,8 @@ fn floating_and_planar_match_central_differences() {
 fn raw_unnormalised_quaternion_matches_central_differences() {
     let model = synthetic_mobile();
     let mut q = fkin::random::configurations(&model, 1, 3).remove(0);
-    for k in 3..7 {
-        q[k] *= 2.5; // |q| = 2.5: the derivative includes the normalisation
+    for v in &mut q[3..7] {
+        *v *= 2.5; // |q| = 2.5: the derivative includes the normalisation
     }
     let frame = model.frame_id("hand").unwrap();
     let mut data = Data::new(&model);
