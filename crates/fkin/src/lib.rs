@@ -20,6 +20,7 @@
 
 pub mod convert;
 pub mod dh;
+pub mod dh_extract;
 pub mod interop;
 pub mod jacobian;
 pub mod math;

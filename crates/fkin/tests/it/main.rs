@@ -1,5 +1,6 @@
 //! Integration tests of the fkin library, one binary with a module per topic.
 
 mod common;
+mod dh_extract;
 mod jacobian;
 mod seed_puma;
