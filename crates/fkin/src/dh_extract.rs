@@ -50,7 +50,9 @@ use crate::model::{self, Data, FkError, FrameId, JointId, JointType, Model, Sour
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExtractOptions {
     /// Axes closer than this angle (radians) to parallel are treated as
-    /// parallel (default 1e-7: absorbs rounding such as `1.570796325` for π/2).
+    /// parallel (default 1e-10: absorbs rounding such as `1.57079632679` for
+    /// π/2). Pairs up to [`ExtractOptions::warn_angle`] are also snapped when
+    /// that reproduces the model better than the exact, ill-conditioned normal.
     pub parallel_tolerance: f64,
     /// Axes closer than this angle to parallel, but not snapped, are warned
     /// about (default 0.01 rad ≈ 0.57°).
@@ -66,7 +68,7 @@ pub struct ExtractOptions {
 impl Default for ExtractOptions {
     fn default() -> Self {
         ExtractOptions {
-            parallel_tolerance: 1e-7,
+            parallel_tolerance: 1e-10,
             warn_angle: 1e-2,
             coincident_tolerance: 1e-10,
             samples: 64,
@@ -226,13 +228,23 @@ struct Normal {
     parallel: bool,
 }
 
-fn common_normal(a: &Line, b: &mut Line, arrival: Vec3, prev_x: Vec3, o: &ExtractOptions) -> Normal {
+fn common_normal(
+    a: &Line,
+    b: &mut Line,
+    arrival: Vec3,
+    prev_x: Vec3,
+    o: &ExtractOptions,
+) -> Normal {
     let c = math::cross(a.z, b.z);
     let s = math::norm(c);
     let angle = s.atan2(math::dot(a.z, b.z).abs());
     if angle < o.parallel_tolerance {
         // Parallel: snap b's direction, normal through the arrival point.
-        let sign = if math::dot(a.z, b.z) >= 0.0 { 1.0 } else { -1.0 };
+        let sign = if math::dot(a.z, b.z) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
         b.z = math::scale(a.z, sign);
         let on_a = arrival;
         let on_b = foot(b, on_a);
@@ -257,7 +269,8 @@ fn common_normal(a: &Line, b: &mut Line, arrival: Vec3, prev_x: Vec3, o: &Extrac
     let bb = math::dot(a.z, b.z);
     let d = math::dot(a.z, w0);
     let e = math::dot(b.z, w0);
-    let denom = 1.0 - bb * bb;
+    // 1 − (za·zb)² computed as |za × zb|², which keeps its digits near parallel.
+    let denom = s * s;
     let sa = (bb * e - d) / denom;
     let sb = (e - bb * d) / denom;
     let on_a = math::add(a.p, math::scale(a.z, sa));
@@ -324,8 +337,42 @@ pub fn extract_dh(
     convention: Convention,
     options: &ExtractOptions,
 ) -> Result<DhExtraction, ExtractError> {
+    let exact = extract_with(model, base, tip, convention, options)?;
+    // A nearly parallel pair makes the exact table lose digits (d ≈
+    // distance/angle); when that shows in the residual, try snapping those
+    // pairs to parallel and keep whichever table reproduces the model better.
+    let worst_angle = exact
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            DhWarning::NearlyParallel { angle, .. } => Some(*angle),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    if !(exact.residual <= 1e-9) && worst_angle > 0.0 {
+        let snapped_options = ExtractOptions {
+            parallel_tolerance: worst_angle * (1.0 + 1e-9),
+            ..options.clone()
+        };
+        let snapped = extract_with(model, base, tip, convention, &snapped_options)?;
+        if snapped.residual < exact.residual || exact.residual.is_nan() {
+            return Ok(snapped);
+        }
+    }
+    Ok(exact)
+}
+
+fn extract_with(
+    model: &Model,
+    base: FrameId,
+    tip: FrameId,
+    convention: Convention,
+    options: &ExtractOptions,
+) -> Result<DhExtraction, ExtractError> {
     let frames = model.frames();
-    let bf = frames.get(base.0).ok_or(ExtractError::UnknownFrame(base.0))?;
+    let bf = frames
+        .get(base.0)
+        .ok_or(ExtractError::UnknownFrame(base.0))?;
     let tf = frames.get(tip.0).ok_or(ExtractError::UnknownFrame(tip.0))?;
     let support = model.support(tf.joint);
     let start = if bf.joint == JointId(0) {
@@ -398,9 +445,7 @@ pub fn extract_dh(
             Source::Scalar { scale, .. } => scale.signum(),
             _ => 1.0,
         };
-        let z = base_from_world
-            .rotation
-            .apply(math::scale(axis, scale));
+        let z = base_from_world.rotation.apply(math::scale(axis, scale));
         let z = math::normalize(z).unwrap_or([0.0, 0.0, 1.0]);
         lines.push(Line {
             z,
@@ -482,7 +527,8 @@ pub fn extract_dh(
         };
         let clean = |v: f64| if v.abs() < 1e-15 { 0.0 } else { v };
         let var = &model.variables()[variables[i]];
-        let limits = (var.lower.is_finite() || var.upper.is_finite()).then_some((var.lower, var.upper));
+        let limits =
+            (var.lower.is_finite() || var.upper.is_finite()).then_some((var.lower, var.upper));
         rows.push(DhRow {
             name: names[i].clone(),
             joint: kinds[i],
