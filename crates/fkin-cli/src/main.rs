@@ -45,6 +45,8 @@ enum Command {
     Dh(cmd::dh::Args),
     /// List the built-in robots.
     Robots,
+    /// Convert a robot to a standard or modified DH table, or to screws (POE).
+    Convert(cmd::convert::Args),
     /// Jacobian of a frame in a named reference frame, with manipulability.
     Jacobian(cmd::jacobian::Args),
     /// Time forward kinematics for a robot (median ns per call).
@@ -60,6 +62,7 @@ fn main() -> ExitCode {
         Command::Robots => cmd::robots(&mut out),
         Command::Bench(a) => cmd::bench::run(&a, &mut out),
         Command::Jacobian(a) => cmd::jacobian::run(&a, &mut out),
+        Command::Convert(a) => cmd::convert::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

@@ -30,6 +30,9 @@ pub enum ConvertError {
         /// What is wrong.
         reason: String,
     },
+    /// The DH extraction failed.
+    #[error(transparent)]
+    Extract(Box<crate::dh_extract::ExtractError>),
     /// Screw, name and limit lists of different lengths.
     #[error("the chain has {screws} screws but {names} joint names and {limits} limits")]
     Lengths {
@@ -125,6 +128,35 @@ pub fn poe_to_model(chain: &PoeChain) -> Result<Model, ConvertError> {
         Transform::from_translation(math::scale(prev, -1.0)) * chain.home,
     )?;
     Ok(b.compile()?)
+}
+
+/// The DH table of a product-of-exponentials chain: through
+/// [`poe_to_model`] and [`crate::dh_extract::extract_dh`] from its base to
+/// its tool, with the self-check of the extraction.
+///
+/// # Errors
+/// [`ConvertError`] for screws that are not joints, and extraction errors
+/// (helical screws have no DH row).
+pub fn poe_to_dh(
+    chain: &PoeChain,
+    convention: crate::dh::Convention,
+) -> Result<crate::dh_extract::DhExtraction, ConvertError> {
+    let model = poe_to_model(chain)?;
+    let (Some(base), Some(tip)) = (model.frame_id("link0"), model.frame_id("tool")) else {
+        return Err(ConvertError::Lengths {
+            screws: chain.space.len(),
+            names: chain.joint_names.len(),
+            limits: chain.limits.len(),
+        });
+    };
+    crate::dh_extract::extract_dh(
+        &model,
+        base,
+        tip,
+        convention,
+        &crate::dh_extract::ExtractOptions::default(),
+    )
+    .map_err(|e| ConvertError::Extract(Box::new(e)))
 }
 
 /// The screws of a [`PoeChain`] as `[ω; v]` rows (Modern Robotics' `Slist`ᵀ).

@@ -542,7 +542,7 @@ fn extract_with(
     let mut table = DhTable::new(model.name(), convention, rows);
     table.base = dh_frames[0];
     let tool = dh_frames[n].inverse() * base_from_tip;
-    table.tool = Some(tool);
+    table.tool = (!tool.is_identity()).then_some(tool);
     let mut out = DhExtraction {
         table,
         variables,

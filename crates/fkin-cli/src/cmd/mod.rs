@@ -1,6 +1,8 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod convert;
+pub mod convert_dh;
 pub mod dh;
 pub mod jacobian;
 pub mod pose;

@@ -73,7 +73,7 @@ fn builtin_tables_extract_to_themselves() {
             "{name}: base {:?}",
             x.table.base
         );
-        assert!(x.table.tool.unwrap().is_identity(), "{name}: tool");
+        assert!(x.table.tool.is_none(), "{name}: tool {:?}", x.table.tool);
     }
 }
 

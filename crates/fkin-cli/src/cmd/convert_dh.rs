@@ -1,0 +1,245 @@
+//! The DH and POE targets of `fkin convert`: model → standard or modified
+//! DH (with the self-check), model → product of exponentials. Each
+//! function takes a resolved robot, so any robot source (built-in, DH file,
+//! URDF) can call them.
+
+use std::io::Write;
+
+use fkin::dh::{Convention, DhJoint, DhTable};
+use fkin::dh_extract::{extract_dh, DhExtraction, ExtractOptions};
+use fkin::model::{FrameKind, Model};
+use fkin::poe::PoeChain;
+use fkin::{FrameId, Transform};
+use serde_json::{json, Value};
+
+use crate::format::num;
+use crate::{CliError, CliResult};
+
+/// Output format of `fkin convert`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// A table for people, with the self-check and warnings.
+    Text,
+    /// A DH table file that `--dh` reads (DH targets only).
+    Toml,
+    /// Machine-readable.
+    Json,
+}
+
+/// The frame called `name` (a link or tool preferred), or `default`.
+pub fn frame_or(
+    model: &Model,
+    name: Option<&str>,
+    default: FrameId,
+    what: &str,
+) -> Result<FrameId, CliError> {
+    let Some(name) = name else {
+        return Ok(default);
+    };
+    model.frame_id(name).ok_or_else(|| {
+        let names: Vec<&str> = model
+            .frames()
+            .iter()
+            .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
+            .map(|f| f.name.as_str())
+            .collect();
+        CliError(format!(
+            "{what}: robot '{}' has no frame '{name}'; frames are: {}",
+            model.name(),
+            names.join(", ")
+        ))
+    })
+}
+
+/// Extracts and prints the DH table of `model` between `base` and `tip`
+/// (default: the root link and the end effector).
+///
+/// # Errors
+/// Unknown frames, a chain DH cannot describe, output errors.
+pub fn run_dh(
+    model: &Model,
+    convention: Convention,
+    base: Option<&str>,
+    tip: Option<&str>,
+    format: Format,
+    out: &mut impl Write,
+) -> CliResult {
+    let base_id = frame_or(model, base, FrameId(0), "--base")?;
+    let tip_id = frame_or(model, tip, model.end_effector(), "--tip")?;
+    let x = extract_dh(
+        model,
+        base_id,
+        tip_id,
+        convention,
+        &ExtractOptions::default(),
+    )?;
+    for w in &x.warnings {
+        eprintln!("fkin: warning: {w}");
+    }
+    let base_name = &model.frames()[base_id.0].name;
+    let tip_name = &model.frames()[tip_id.0].name;
+    if !(x.residual <= 1e-9) {
+        eprintln!(
+            "fkin: warning: the table reproduces the model only to {:.3e} (worst entry over {} configurations)",
+            x.residual,
+            x.samples + 1
+        );
+    }
+    match format {
+        Format::Text => {
+            write!(out, "{}", x.table)?;
+            writeln!(
+                out,
+                "chain {base_name} → {tip_name}; base = {base_name}_from_frame0, tool = frame{}_from_{tip_name}",
+                x.table.rows.len()
+            )?;
+            writeln!(
+                out,
+                "check: FK(DH) vs FK(model), max entry difference {:.3e} over {} configurations",
+                x.residual,
+                x.samples + 1
+            )?;
+        }
+        Format::Toml => {
+            writeln!(
+                out,
+                "# DH table of {} from '{base_name}' to '{tip_name}', extracted by fkin convert.\n# FK of this table equals the model's {base_name}_from_{tip_name} to {:.1e}.",
+                model.name(),
+                x.residual
+            )?;
+            write!(out, "{}", x.table.to_toml())?;
+        }
+        Format::Json => {
+            let doc = dh_json(&x, base_name, tip_name);
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+    }
+    Ok(())
+}
+
+fn matrix(t: &Transform) -> Value {
+    json!(t.to_matrix())
+}
+
+/// A DH table as JSON: rows with radians and metres, base and tool matrices.
+pub fn table_json(t: &DhTable) -> Value {
+    let rows: Vec<Value> = t
+        .rows
+        .iter()
+        .map(|r| {
+            json!({
+                "name": r.name,
+                "type": if r.joint == DhJoint::Revolute { "revolute" } else { "prismatic" },
+                "a": r.a, "alpha": r.alpha, "d": r.d, "theta": r.theta,
+                "lower": r.limits.map(|l| l.0), "upper": r.limits.map(|l| l.1),
+            })
+        })
+        .collect();
+    json!({
+        "robot": t.name,
+        "convention": t.convention.as_str(),
+        "angles": "radians",
+        "rows": rows,
+        "base": matrix(&t.base),
+        "tool": t.tool.as_ref().map(matrix),
+    })
+}
+
+fn dh_json(x: &DhExtraction, base: &str, tip: &str) -> Value {
+    let mut v = table_json(&x.table);
+    v["base_frame"] = json!(base);
+    v["tip_frame"] = json!(tip);
+    v["residual"] = json!(x.residual);
+    v["warnings"] = json!(x.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>());
+    v
+}
+
+/// Prints the product-of-exponentials form of the chain from the root to `tip`.
+///
+/// # Errors
+/// A model that is not one serial chain of screw joints, `--base` other than
+/// the root, output errors.
+pub fn run_poe(
+    model: &Model,
+    base: Option<&str>,
+    tip: Option<&str>,
+    format: Format,
+    out: &mut impl Write,
+) -> CliResult {
+    let tip_id = frame_or(model, tip, model.end_effector(), "--tip")?;
+    let base_id = frame_or(model, base, FrameId(0), "--base")?;
+    if model.frames()[base_id.0].joint.0 != 0 {
+        return Err(CliError(
+            "--to poe: screws are given in the root frame; --base must be a frame on the root link"
+                .into(),
+        ));
+    }
+    let mut chain = PoeChain::from_model(model, tip_id)?;
+    // Re-express in the base frame (identity for the root link itself).
+    let root_from_base = {
+        let mut data = fkin::Data::new(model);
+        fkin::forward_kinematics_frames(model, &mut data, &model.neutral())?;
+        data.world_from_frame[base_id.0]
+    };
+    let base_from_root = root_from_base.inverse();
+    chain.space = chain
+        .space
+        .iter()
+        .map(|s| base_from_root.act_twist(s))
+        .collect();
+    chain.home = base_from_root * chain.home;
+    let body = chain.body();
+    let tip_name = &model.frames()[tip_id.0].name;
+    match format {
+        Format::Toml => {
+            return Err(CliError(
+                "--to poe has no TOML file format; use --format text or json".into(),
+            ))
+        }
+        Format::Json => {
+            let doc = json!({
+                "robot": model.name(),
+                "tip_frame": tip_name,
+                "order": "omega-v",
+                "joints": chain.joint_names,
+                "space": chain.space.iter().map(|s| s.to_wv()).collect::<Vec<_>>(),
+                "body": body.iter().map(|s| s.to_wv()).collect::<Vec<_>>(),
+                "home": matrix(&chain.home),
+            });
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+        Format::Text => {
+            writeln!(
+                out,
+                "{}: product of exponentials to '{tip_name}', screws [ω; v] (Modern Robotics order)",
+                model.name()
+            )?;
+            let w = chain
+                .joint_names
+                .iter()
+                .map(|n| n.chars().count())
+                .max()
+                .unwrap_or(1);
+            writeln!(
+                out,
+                "  {:w$}  {:<60}   body B_i (tip frame)",
+                "joint", "space S_i (base frame)"
+            )?;
+            for ((n, s), b) in chain.joint_names.iter().zip(&chain.space).zip(&body) {
+                let f = |v: [f64; 6]| {
+                    v.iter()
+                        .map(|x| format!("{:>10}", num(*x)))
+                        .collect::<Vec<_>>()
+                        .join("")
+                };
+                writeln!(out, "  {n:w$}  {}   {}", f(s.to_wv()), f(b.to_wv()))?;
+            }
+            writeln!(out, "home pose M (tip at q = 0):")?;
+            for r in chain.home.to_matrix() {
+                let cells: Vec<String> = r.iter().map(|v| format!("{:>10}", num(*v))).collect();
+                writeln!(out, "  [{} ]", cells.join(""))?;
+            }
+        }
+    }
+    Ok(())
+}
