@@ -19,6 +19,7 @@
 //! Units are radians and metres throughout.
 
 pub mod convert;
+pub mod detect;
 pub mod dh;
 pub mod dh_extract;
 pub mod interop;

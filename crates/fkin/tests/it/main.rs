@@ -2,6 +2,7 @@
 
 mod common;
 mod convert;
+mod detect;
 mod dh_extract;
 mod jacobian;
 mod seed_puma;
