@@ -1,19 +1,82 @@
-//! `fkin dh`: print a robot's DH table.
+//! `fkin dh`: print a robot's DH table; `fkin dh detect`: find which
+//! convention (or which common mistake) explains a reference.
 
 use std::io::Write;
+use std::path::PathBuf;
 
-use crate::source::RobotArgs;
-use crate::CliResult;
+use fkin::detect::{detect, samples_from, DetectOptions, Sample};
+use fkin::dh::DhTable;
+use fkin::Transform;
+use serde_json::json;
+
+use crate::source::{read_dh, RobotArgs};
+use crate::{CliError, CliResult};
 
 /// Options of `fkin dh`.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Args {
+    #[command(subcommand)]
+    action: Option<Action>,
     #[command(flatten)]
     robot: RobotArgs,
 }
 
-/// Prints the table like Robotics Toolbox's `print(robot)`.
+/// Subcommands of `fkin dh`.
+#[derive(clap::Subcommand, Debug)]
+pub enum Action {
+    /// Which DH convention (or which usual mistake) explains a reference:
+    /// a known end pose, or a second description of the same robot.
+    Detect(DetectArgs),
+}
+
+/// Output format of `fkin dh detect`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// A verdict for people.
+    Text,
+    /// Machine-readable verdict and corrected table.
+    Json,
+}
+
+/// Options of `fkin dh detect`.
+#[derive(clap::Args, Debug)]
+pub struct DetectArgs {
+    /// The table to judge (--dh FILE, or a built-in --robot).
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// A known end pose: `x,y,z` (position only), `x,y,z,roll,pitch,yaw`
+    /// (URDF rpy), or 16 numbers (row-major 4×4). Repeat with one --q each.
+    #[arg(long, value_name = "POSE", allow_hyphen_values = true)]
+    pose: Vec<String>,
+    /// The configuration of each --pose (default: zero, for one pose).
+    #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+    q: Vec<String>,
+    /// Angles of --q and of the pose's rpy in degrees.
+    #[arg(long)]
+    deg: bool,
+    /// A second DH table of the same robot as the reference.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["pose", "reference_robot"])]
+    reference_dh: Option<PathBuf>,
+    /// A built-in robot as the reference.
+    #[arg(long, value_name = "NAME", conflicts_with = "pose")]
+    reference_robot: Option<String>,
+    /// Random configurations compared against a reference description.
+    #[arg(long, default_value_t = 12)]
+    samples: usize,
+    /// Largest error (m or rad) that counts as explained.
+    #[arg(long, default_value_t = 1e-6)]
+    tolerance: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+/// Runs `fkin dh` (prints the table) or its subcommand.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    if let Some(Action::Detect(d)) = &args.action {
+        return run_detect(d, out);
+    }
     let robot = args.robot.load()?;
     let Some(table) = &robot.dh else {
         return Err(crate::CliError(format!(
@@ -22,5 +85,158 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         )));
     };
     write!(out, "{table}")?;
+    Ok(())
+}
+
+fn parse_pose(text: &str, deg: bool) -> Result<(Transform, bool), CliError> {
+    let v = super::parse_values(text, "--pose")?;
+    let ang = |x: f64| if deg { x.to_radians() } else { x };
+    match v.len() {
+        3 => Ok((Transform::from_translation([v[0], v[1], v[2]]), false)),
+        6 => Ok((
+            Transform::from_xyz_rpy([v[0], v[1], v[2]], [ang(v[3]), ang(v[4]), ang(v[5])]),
+            true,
+        )),
+        16 => {
+            let mut m = [[0.0; 4]; 4];
+            for (i, x) in v.iter().enumerate() {
+                m[i / 4][i % 4] = *x;
+            }
+            let t = Transform::from_matrix(&m).map_err(|e| CliError(format!("--pose: {e}")))?;
+            Ok((t, true))
+        }
+        n => Err(CliError(format!(
+            "--pose has {n} numbers: give x,y,z, or x,y,z,roll,pitch,yaw, or 16 (a row-major 4×4)"
+        ))),
+    }
+}
+
+fn reference_table(args: &DetectArgs) -> Result<Option<DhTable>, CliError> {
+    if let Some(p) = &args.reference_dh {
+        return Ok(Some(read_dh(p)?));
+    }
+    if let Some(name) = &args.reference_robot {
+        return fkin::robots::dh(name).map(Some).ok_or_else(|| {
+            let names: Vec<&str> = fkin::robots::ALL.iter().map(|r| r.0).collect();
+            CliError(format!(
+                "unknown robot '{name}'; built-in robots are: {}",
+                names.join(", ")
+            ))
+        });
+    }
+    Ok(None)
+}
+
+fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
+    let robot = args.robot.load()?;
+    let Some(table) = robot.dh else {
+        return Err(CliError(format!(
+            "robot '{}' has no DH table to judge",
+            robot.name
+        )));
+    };
+    let n = table.rows.len();
+    let samples: Vec<Sample> = if let Some(reference) = reference_table(args)? {
+        if reference.rows.len() != n {
+            return Err(CliError(format!(
+                "the reference '{}' has {} joints, the table has {n}",
+                reference.name,
+                reference.rows.len()
+            )));
+        }
+        samples_from(&table, args.samples, 7, |q| {
+            reference
+                .forward_kinematics(q)
+                .last()
+                .copied()
+                .unwrap_or(Transform::IDENTITY)
+        })
+    } else {
+        if args.pose.is_empty() {
+            return Err(CliError(
+                "give a reference: --pose (with --q), --reference-dh FILE or --reference-robot NAME"
+                    .into(),
+            ));
+        }
+        if !(args.q.len() == args.pose.len() || (args.q.is_empty() && args.pose.len() == 1)) {
+            return Err(CliError(format!(
+                "{} --pose but {} --q: give one --q per --pose",
+                args.pose.len(),
+                args.q.len()
+            )));
+        }
+        let mut s = Vec::new();
+        for (i, p) in args.pose.iter().enumerate() {
+            let (pose, orientation) = parse_pose(p, args.deg)?;
+            let mut q = match args.q.get(i) {
+                Some(t) => super::parse_values(t, "--q")?,
+                None => vec![0.0; n],
+            };
+            if q.len() != n {
+                return Err(CliError(format!(
+                    "--q number {} has {} values, the table has {n} joints",
+                    i + 1,
+                    q.len()
+                )));
+            }
+            if args.deg {
+                for (v, r) in q.iter_mut().zip(&table.rows) {
+                    if r.joint == fkin::dh::DhJoint::Revolute {
+                        *v = v.to_radians();
+                    }
+                }
+            }
+            s.push(Sample {
+                q,
+                pose,
+                orientation,
+            });
+        }
+        s
+    };
+    let options = DetectOptions {
+        tolerance: args.tolerance,
+        ..DetectOptions::default()
+    };
+    let d = detect(&table, &samples, &options)?;
+    match args.format {
+        Format::Text => {
+            writeln!(
+                out,
+                "table {} ({} DH, {n} joints) against {} reference pose(s)",
+                table.name,
+                table.convention.as_str(),
+                samples.len()
+            )?;
+            write!(out, "{d}")?;
+            if d.explained() && d.best.reading.changes(d.labelled) > 0 {
+                writeln!(out, "the table read this way:")?;
+                write!(out, "{}", d.best.table)?;
+            }
+        }
+        Format::Json => {
+            let c = &d.best;
+            let doc = json!({
+                "table": table.name,
+                "labelled": d.labelled.as_str(),
+                "explained": d.explained(),
+                "verdict": c.reading.describe(d.labelled),
+                "convention": c.reading.convention.as_str(),
+                "shift": c.reading.shift,
+                "swap_a_d": c.reading.swap_a_d,
+                "degrees": c.reading.degrees,
+                "flipped": c.reading.flipped.iter().map(|i| i + 1).collect::<Vec<_>>(),
+                "fitted": c.reading.fitted,
+                "position_error": c.position_error,
+                "rotation_error": c.rotation_error,
+                "as_labelled": {
+                    "position_error": d.as_labelled.position_error,
+                    "rotation_error": d.as_labelled.rotation_error,
+                },
+                "corrected": super::convert_dh::table_json(&c.table),
+            });
+            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+        }
+    }
     Ok(())
 }

@@ -1,0 +1,115 @@
+//! `fkin dh detect` and `fkin dh` still printing tables.
+
+#![allow(clippy::unwrap_used)]
+
+use crate::pose::fkin;
+
+#[test]
+fn dh_without_subcommand_still_prints_the_table() {
+    let (code, out, err) = fkin(&["dh", "--robot", "ur5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with("ur5: 6 joints (RRRRRR), standard DH"),
+        "{out}"
+    );
+}
+
+#[test]
+fn detect_finds_the_convention_of_a_mislabelled_table() {
+    let dir = std::env::temp_dir().join(format!("fkin-detect-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The panda's modified table, exported, then labelled standard.
+    let (_, toml, _) = fkin(&["convert", "panda", "--to", "mdh", "--format", "toml"]);
+    let wrong = toml.replace("convention = \"modified\"", "convention = \"standard\"");
+    assert_ne!(wrong, toml);
+    let path = dir.join("panda-wrong.toml");
+    std::fs::write(&path, wrong).unwrap();
+    let p = path.to_str().unwrap();
+    let (code, out, err) = fkin(&["dh", "detect", "--dh", p, "--reference-robot", "panda"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("verdict: modified DH (the table is labelled standard)"),
+        "{out}"
+    );
+    let (code, out, _) = fkin(&[
+        "dh",
+        "detect",
+        "--dh",
+        p,
+        "--reference-robot",
+        "panda",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["convention"], "modified");
+    assert_eq!(v["explained"], true);
+    assert_eq!(v["corrected"]["convention"], "modified");
+    // A datasheet pose (3 decimals) with a matching tolerance.
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--dh",
+        p,
+        "--pose",
+        "0.307,0,0.590,180,0,-45",
+        "--deg",
+        "--q",
+        "0,-45,0,-135,0,90,45",
+        "--tolerance",
+        "1e-3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("verdict: modified DH"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn detect_reports_what_remains_for_the_toolbox_puma() {
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--robot",
+        "puma560",
+        "--reference-robot",
+        "puma560-sdh",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("no reading explains") && out.contains("remain"),
+        "{out}"
+    );
+}
+
+#[test]
+fn detect_errors_exit_2() {
+    for (args, want) in [
+        (vec!["dh", "detect", "--robot", "ur5"], "give a reference"),
+        (
+            vec!["dh", "detect", "--robot", "ur5", "--pose", "1,2"],
+            "--pose has 2 numbers",
+        ),
+        (
+            vec![
+                "dh",
+                "detect",
+                "--robot",
+                "ur5",
+                "--reference-robot",
+                "panda",
+            ],
+            "has 7 joints",
+        ),
+        (
+            vec![
+                "dh", "detect", "--robot", "ur5", "--pose", "1,2,3", "--q", "1,2",
+            ],
+            "has 2 values",
+        ),
+    ] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
