@@ -345,10 +345,11 @@ fn solve6(mut m: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
         if m[c][c].abs() < 1e-14 {
             continue;
         }
+        let pivot = m[c];
         for r in (c + 1)..6 {
-            let f = m[r][c] / m[c][c];
-            for k in c..6 {
-                m[r][k] -= f * m[c][k];
+            let f = m[r][c] / pivot[c];
+            for (x, p) in m[r][c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
             b[r] -= f * b[c];
         }
@@ -518,7 +519,7 @@ pub fn detect(
                                 f.push(j);
                                 f.sort_unstable();
                                 let c = evaluate(&t, &reading, &f);
-                                if best.as_ref().is_none_or(|b| c.score() < b.score()) {
+                                if best.as_ref().map_or(true, |b| c.score() < b.score()) {
                                     best = Some(c);
                                 }
                             }

@@ -349,7 +349,7 @@ pub fn extract_dh(
             _ => None,
         })
         .fold(0.0, f64::max);
-    if !(exact.residual <= 1e-9) && worst_angle > 0.0 {
+    if (exact.residual.is_nan() || exact.residual > 1e-9) && worst_angle > 0.0 {
         let snapped_options = ExtractOptions {
             parallel_tolerance: worst_angle * (1.0 + 1e-9),
             ..options.clone()

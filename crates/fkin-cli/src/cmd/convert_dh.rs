@@ -78,7 +78,7 @@ pub fn run_dh(
     }
     let base_name = &model.frames()[base_id.0].name;
     let tip_name = &model.frames()[tip_id.0].name;
-    if !(x.residual <= 1e-9) {
+    if x.residual.is_nan() || x.residual > 1e-9 {
         eprintln!(
             "fkin: warning: the table reproduces the model only to {:.3e} (worst entry over {} configurations)",
             x.residual,

@@ -10,12 +10,8 @@ use fkin::model::{JointSpec, JointType, MimicSpec, Model, ModelBuilder};
 const CONVENTIONS: [Convention; 2] = [Convention::Standard, Convention::Modified];
 
 fn extract(model: &Model, base: &str, tip: &str, c: Convention) -> fkin::dh_extract::DhExtraction {
-    let b = model
-        .frame_id(base)
-        .unwrap_or_else(|| panic!("no frame {base}"));
-    let t = model
-        .frame_id(tip)
-        .unwrap_or_else(|| panic!("no frame {tip}"));
+    let b = model.frame_id(base).ok_or(base).unwrap();
+    let t = model.frame_id(tip).ok_or(tip).unwrap();
     extract_dh(model, b, t, c, &ExtractOptions::default()).unwrap()
 }
 
@@ -100,6 +96,7 @@ fn chain(name: &str, joints: Vec<JointSpec>, tool: Option<Transform>) -> Model {
 
 /// The UR5 as its URDF writes it (ur_description, origins and axes verbatim,
 /// including the 1.57079632679 for π/2).
+#[allow(clippy::approx_constant)]
 fn ur5_urdf_like() -> Model {
     let h = 1.57079632679;
     chain(
