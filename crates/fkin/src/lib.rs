@@ -18,8 +18,12 @@
 //! per-thread [`Data`] holds the results; algorithms are free functions.
 //! Units are radians and metres throughout.
 
+pub mod convert;
+pub mod detect;
 pub mod dh;
+pub mod dh_extract;
 pub mod interop;
+pub mod jacobian;
 mod kernel;
 pub mod math;
 pub mod model;

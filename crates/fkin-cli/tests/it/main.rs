@@ -2,5 +2,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+mod convert;
+mod dh_detect;
+mod jacobian;
 mod pose;
 mod workspace;
