@@ -334,6 +334,17 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
                 b.pre_rot_z(s, c);
                 parent.mul(&b)
             }
+            // URDF joints about X or Y (UR's shoulder, elbow and wrists).
+            (Kind::RotY, Shape::Pre) => {
+                let mut a = j.a;
+                a.post_rot_y(s, c);
+                parent.mul(&a)
+            }
+            (Kind::RotX, Shape::Pre) => {
+                let mut a = j.a;
+                a.post_rot_x(s, c);
+                parent.mul(&a)
+            }
             _ => parent.mul(&local(j, q, scratch.values[i], s, c)),
         };
         world[i] = t;
