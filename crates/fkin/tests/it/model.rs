@@ -364,3 +364,43 @@ fn limits_and_names() {
     assert_eq!(v.len(), 1);
     assert_eq!(v[0].name, "q1");
 }
+
+#[test]
+fn model_is_shared_between_threads_and_data_is_per_thread() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<Model>();
+    send_sync::<Data>();
+    let model = fkin::robots::by_name("panda").unwrap();
+    let qs = random::configurations(&model, 64, 3);
+    let mut serial = Data::new(&model);
+    let expect: Vec<Transform> = qs
+        .iter()
+        .map(|q| {
+            forward_kinematics_frames(&model, &mut serial, q).unwrap();
+            *serial.frame(model.end_effector())
+        })
+        .collect();
+    let got: Vec<Transform> = std::thread::scope(|s| {
+        let handles: Vec<_> = qs
+            .chunks(16)
+            .map(|chunk| {
+                let model = &model;
+                s.spawn(move || {
+                    let mut d = Data::new(model);
+                    chunk
+                        .iter()
+                        .map(|q| {
+                            forward_kinematics_frames(model, &mut d, q).unwrap();
+                            *d.frame(model.end_effector())
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    assert_eq!(got, expect);
+}
