@@ -47,6 +47,12 @@ enum Command {
     Robots,
     /// Time forward kinematics for a robot (median ns per call).
     Bench(cmd::bench::Args),
+    /// Check a URDF file: its tree, joint counts and warnings (like check_urdf).
+    Check(cmd::check::Args),
+    /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
+    Graph(cmd::graph::Args),
+    /// Convert a robot to another description (URDF).
+    Convert(cmd::convert::Args),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +63,9 @@ fn main() -> ExitCode {
         Command::Dh(a) => cmd::dh::run(&a, &mut out),
         Command::Robots => cmd::robots(&mut out),
         Command::Bench(a) => cmd::bench::run(&a, &mut out),
+        Command::Check(a) => cmd::check::run(&a, &mut out),
+        Command::Graph(a) => cmd::graph::run(&a, &mut out),
+        Command::Convert(a) => cmd::convert::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {
@@ -67,6 +76,11 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(CliError(msg)) if msg == BROKEN_PIPE => ExitCode::SUCCESS,
+        // Messages that carry their own `FILE:LINE:COL: error:` are shown as they are.
+        Err(CliError(msg)) if msg.lines().next().is_some_and(|l| l.contains(": error: ")) => {
+            eprintln!("{msg}");
+            ExitCode::from(2)
+        }
         Err(CliError(msg)) => {
             eprintln!("fkin: error: {msg}");
             ExitCode::from(2)

@@ -1,9 +1,10 @@
-//! Where a robot comes from: a built-in name or a DH table file.
+//! Where a robot comes from: a built-in name, a DH table file or a URDF file.
 
 use std::path::PathBuf;
 
 use clap::Args as ClapArgs;
 use fkin::dh::DhTable;
+use fkin::urdf::{ModelOptions, Urdf};
 use fkin::{robots, Model};
 
 use crate::CliError;
@@ -12,11 +13,22 @@ use crate::CliError;
 #[derive(ClapArgs, Debug, Clone)]
 pub struct RobotArgs {
     /// A built-in robot (see `fkin robots`); the default is puma560.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["dh"])]
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["dh", "urdf"])]
     pub robot: Option<String>,
     /// A DH table file (TOML; see the README for the format).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf"])]
     pub dh: Option<PathBuf>,
+    /// A URDF file. q holds its movable, non-mimic joints in file order.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// A folder with ROS packages, for package:// URIs (repeatable; also
+    /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
+    #[arg(long = "package-path", value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
+    /// Put a URDF robot on a floating base: joint `root_joint` from a new
+    /// root link `universe`, 7 values `x y z qx qy qz qw` first in q.
+    #[arg(long, requires = "urdf")]
+    pub floating_base: bool,
 }
 
 /// A resolved robot.
@@ -27,11 +39,30 @@ pub struct Robot {
     pub model: Model,
     /// The DH table, when the robot came from one.
     pub dh: Option<DhTable>,
+    /// The URDF document, when the robot came from one.
+    pub urdf: Option<Urdf>,
 }
 
 impl RobotArgs {
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
+        if let Some(path) = &self.urdf {
+            let (_, urdf) = read_urdf(path)?;
+            let options = if self.floating_base {
+                ModelOptions::floating()
+            } else {
+                ModelOptions::default()
+            };
+            let model = urdf
+                .model(&options)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            return Ok(Robot {
+                name: urdf.document.name.clone(),
+                model,
+                dh: None,
+                urdf: Some(urdf),
+            });
+        }
         if let Some(path) = &self.dh {
             let table = read_dh(path)?;
             let model = table
@@ -41,6 +72,7 @@ impl RobotArgs {
                 name: table.name.clone(),
                 model,
                 dh: Some(table),
+                urdf: None,
             });
         }
         let name = self.robot.as_deref().unwrap_or(robots::DEFAULT);
@@ -56,6 +88,7 @@ impl RobotArgs {
             name: name.to_string(),
             model,
             dh: Some(table),
+            urdf: None,
         })
     }
 }
@@ -71,4 +104,13 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
             " ".repeat(e.column.saturating_sub(1))
         ))
     })
+}
+
+/// Reads and checks a URDF file; errors show the offending line with a caret.
+pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
+    let urdf = fkin::urdf::parse(&text, &path.display().to_string())
+        .map_err(|e| CliError(e.with_source()))?;
+    Ok((text, urdf))
 }

@@ -25,6 +25,7 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+pub mod urdf;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};
 pub use model::{

@@ -1,7 +1,10 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod check;
+pub mod convert;
 pub mod dh;
+pub mod graph;
 pub mod pose;
 
 use std::io::Write;
@@ -36,4 +39,39 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError>
             }
         })
         .collect()
+}
+
+/// Applies `NAME=VALUE` settings (`--joint`) to `q`; angles in degrees when `deg`.
+pub fn set_named_values(
+    model: &fkin::Model,
+    q: Vec<f64>,
+    settings: &[String],
+    deg: bool,
+) -> Result<Vec<f64>, crate::CliError> {
+    let mut pairs = Vec::with_capacity(settings.len());
+    for s in settings {
+        let Some((name, value)) = s.split_once('=') else {
+            return Err(crate::CliError(format!(
+                "--joint '{s}': expected NAME=VALUE"
+            )));
+        };
+        let name = name.trim();
+        let what = format!("--joint {name}");
+        let mut v = match parse_values(value, &what)?.as_slice() {
+            [v] => *v,
+            _ => {
+                return Err(crate::CliError(format!(
+                    "--joint '{s}': expected one number after '='"
+                )))
+            }
+        };
+        let angle = model
+            .variable_index(name)
+            .is_some_and(|i| model.variables()[i].kind == fkin::model::VariableKind::Angle);
+        if deg && angle {
+            v = v.to_radians();
+        }
+        pairs.push((name, v));
+    }
+    Ok(model.configuration_from_names(&q, pairs)?)
 }

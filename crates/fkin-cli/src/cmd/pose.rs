@@ -28,7 +28,11 @@ pub struct Args {
     /// omitted: the zero configuration.
     #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
     q: Option<String>,
-    /// Read revolute values of --q in degrees.
+    /// A joint value by name, `NAME=VALUE`, on top of --q (repeatable);
+    /// planar and floating joints take `NAME.x=...`, `NAME.qw=...`.
+    #[arg(long = "joint", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    joint: Vec<String>,
+    /// Read revolute values of --q and --joint in degrees.
     #[arg(long)]
     deg: bool,
     /// The frame to report (default: the end effector).
@@ -70,6 +74,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             }
         }
     }
+    let q = super::set_named_values(model, q, &args.joint, args.deg)?;
     let violations = model.limit_violations(&q);
     for v in &violations {
         let msg = format!(

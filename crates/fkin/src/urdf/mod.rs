@@ -1,0 +1,448 @@
+//! URDF: a position-aware reader, validation, the model built from it, and a
+//! writer.
+//!
+//! - [`parse`] reads URDF text into a [`Document`] (every element of the
+//!   format) and checks it: numbers, counts, names, the tree, mimic
+//!   relations, limits. Each failure is an [`UrdfError`] with
+//!   `file:line:column`; non-fatal findings are [`Warning`]s.
+//! - [`build_model`] turns a checked document into a [`Model`] through
+//!   [`crate::ModelBuilder`]: a frame for every link (named by the link) and
+//!   every joint, fixed joints folded, mimic joints following their masters,
+//!   and optionally a floating base.
+//! - [`resources`] resolves `package://`, `file://` and relative mesh paths
+//!   without ROS.
+//! - [`writer`] turns a [`Document`] or any [`Model`] back into URDF XML.
+//!
+//! The configuration order of a model read from URDF is the file order of
+//! its movable, non-mimic joints (after the floating base, when one is
+//! added); planar joints take `(x, y, θ)`, floating joints
+//! `x y z qx qy qz qw`. Values can be given by name with
+//! [`Model::configuration_from_names`].
+//!
+//! ```
+//! let text = r#"<robot name="r"><link name="a"/><link name="b"/>
+//!   <joint name="j" type="continuous"><parent link="a"/><child link="b"/>
+//!   <axis xyz="0 0 1"/></joint></robot>"#;
+//! let urdf = fkin::urdf::parse(text, "r.urdf").unwrap();
+//! let model = urdf.model(&fkin::urdf::ModelOptions::default()).unwrap();
+//! assert_eq!(model.nq(), 1);
+//! ```
+
+mod build;
+mod document;
+mod reader;
+pub mod resources;
+mod validate;
+pub mod writer;
+
+pub use build::{build_model, ModelOptions, FLOATING_BASE_ROOT};
+pub use document::*;
+pub use reader::parse_unchecked;
+pub use validate::{validate, Tree};
+
+use crate::model::Model;
+
+/// A parsed and checked URDF file.
+#[derive(Clone, Debug)]
+pub struct Urdf {
+    /// The document.
+    pub document: Document,
+    /// Its kinematic tree.
+    pub tree: Tree,
+    /// Non-fatal findings, in file order.
+    pub warnings: Vec<Warning>,
+}
+
+/// Reads and checks URDF text. `file` names the source in messages.
+///
+/// # Errors
+/// [`UrdfError`] for malformed XML, bad numbers, missing attributes, and
+/// every structural problem (see [`ErrorKind`]).
+pub fn parse(text: &str, file: &str) -> Result<Urdf, UrdfError> {
+    // Turn offsets into lines only when something is reported.
+    let (document, mut raw) = reader::parse_unchecked(text).map_err(|e| e.locate(text, file))?;
+    let tree = validate(&document, &mut raw).map_err(|e| e.locate(text, file))?;
+    let warnings = locate_warnings(text, file, raw);
+    Ok(Urdf {
+        document,
+        tree,
+        warnings,
+    })
+}
+
+/// Reads, checks and builds a model in one step.
+///
+/// # Errors
+/// As [`parse`] and [`build_model`].
+pub fn load_model(text: &str, file: &str, options: &ModelOptions) -> Result<Model, UrdfError> {
+    let urdf = parse(text, file)?;
+    urdf.model(options)
+        .map_err(|e| RawError::new(urdf.document.offset, ErrorKind::Model(e)).locate(text, file))
+}
+
+impl Urdf {
+    /// Builds the model (see [`build_model`]).
+    ///
+    /// # Errors
+    /// As [`build_model`].
+    pub fn model(&self, options: &ModelOptions) -> Result<Model, crate::model::ModelError> {
+        build_model(&self.document, &self.tree, options)
+    }
+}
+
+/// Where in the source something is: byte offset, 1-based line and column
+/// (in characters).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Location {
+    /// The file as named by the caller.
+    pub file: String,
+    /// Byte offset.
+    pub offset: usize,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// The text of that line (without the newline).
+    pub source_line: String,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+    }
+}
+
+/// Line starts of a text, for turning byte offsets into line:column.
+struct LineIndex<'a> {
+    text: &'a str,
+    starts: Vec<usize>,
+}
+
+impl<'a> LineIndex<'a> {
+    fn new(text: &'a str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i + 1),
+        );
+        LineIndex { text, starts }
+    }
+
+    fn locate(&self, file: &str, offset: usize) -> Location {
+        let offset = offset.min(self.text.len());
+        let line = self.starts.partition_point(|&s| s <= offset).max(1);
+        let start = self.starts[line - 1];
+        let end = self.text[start..]
+            .find('\n')
+            .map_or(self.text.len(), |e| start + e);
+        let prefix = self.text.get(start..offset).unwrap_or("");
+        let source_line = self.text[start..end].trim_end_matches('\r').to_string();
+        Location {
+            file: file.to_string(),
+            offset,
+            line,
+            column: prefix.chars().count() + 1,
+            source_line,
+        }
+    }
+}
+
+fn locate_warnings(text: &str, file: &str, raw: Vec<RawWarning>) -> Vec<Warning> {
+    if raw.is_empty() {
+        return Vec::new();
+    }
+    let index = LineIndex::new(text);
+    raw.into_iter()
+        .map(|w| Warning {
+            location: index.locate(file, w.offset),
+            kind: w.kind,
+        })
+        .collect()
+}
+
+/// A URDF error: what went wrong and where.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{location}: error: {kind}")]
+pub struct UrdfError {
+    /// Where (the element or attribute at fault).
+    pub location: Location,
+    /// What (boxed to keep `Result`s small).
+    pub kind: Box<ErrorKind>,
+}
+
+impl UrdfError {
+    /// The message with the offending source line and a caret under the column.
+    pub fn with_source(&self) -> String {
+        let caret_pad: String = self
+            .location
+            .source_line
+            .chars()
+            .take(self.location.column.saturating_sub(1))
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        format!(
+            "{self}\n{:>5} | {}\n      | {caret_pad}^",
+            self.location.line, self.location.source_line
+        )
+    }
+}
+
+/// An error before its position is turned into line:column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawError {
+    /// Byte offset of the element or attribute at fault.
+    pub offset: usize,
+    /// What went wrong.
+    pub kind: ErrorKind,
+}
+
+impl RawError {
+    pub(crate) fn new(offset: usize, kind: ErrorKind) -> Self {
+        RawError { offset, kind }
+    }
+
+    /// Attaches a file name and turns the offset into line:column.
+    pub fn locate(self, text: &str, file: &str) -> UrdfError {
+        let index = LineIndex::new(text);
+        let mut kind = self.kind;
+        // Until now these fields held the byte offset of the first definition.
+        match &mut kind {
+            ErrorKind::DuplicateLink { first_line, .. }
+            | ErrorKind::DuplicateJoint { first_line, .. }
+            | ErrorKind::TwoParents { first_line, .. } => {
+                *first_line = index.locate(file, *first_line).line;
+            }
+            _ => {}
+        }
+        UrdfError {
+            location: index.locate(file, self.offset),
+            kind: Box::new(kind),
+        }
+    }
+}
+
+/// A warning before its position is turned into line:column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawWarning {
+    /// Byte offset.
+    pub offset: usize,
+    /// What was found.
+    pub kind: WarningKind,
+}
+
+/// What is wrong with a URDF file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The XML itself is malformed.
+    #[error("malformed XML: {0}")]
+    Xml(String),
+    /// The top element is not `<robot>`.
+    #[error("the top element is <{0}>, expected <robot>")]
+    NotRobot(String),
+    /// A required attribute is missing.
+    #[error("<{element}> needs a '{attribute}' attribute")]
+    MissingAttribute {
+        /// The element.
+        element: String,
+        /// The attribute.
+        attribute: &'static str,
+    },
+    /// A required child element is missing.
+    #[error("<{element}> needs a <{child}> element{hint}")]
+    MissingElement {
+        /// The element.
+        element: String,
+        /// The missing child.
+        child: &'static str,
+        /// Extra advice, starting with a separator.
+        hint: &'static str,
+    },
+    /// A value that is not a finite number.
+    #[error("{attribute}=\"{value}\": '{token}' is not a finite number")]
+    BadNumber {
+        /// The attribute.
+        attribute: String,
+        /// The whole attribute value.
+        value: String,
+        /// The offending token.
+        token: String,
+    },
+    /// The wrong count of numbers.
+    #[error("{attribute}=\"{value}\": expected {expected} numbers, found {found}")]
+    WrongCount {
+        /// The attribute.
+        attribute: String,
+        /// The whole attribute value.
+        value: String,
+        /// How many the format wants.
+        expected: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// A joint `type` outside the six URDF types.
+    #[error("joint '{joint}': unknown type '{kind}' (revolute, continuous, prismatic, fixed, floating or planar)")]
+    UnknownJointType {
+        /// The joint.
+        joint: String,
+        /// The type given.
+        kind: String,
+    },
+    /// `<geometry>` without a known shape.
+    #[error("<geometry> needs one of <box>, <cylinder>, <sphere> or <mesh>{0}")]
+    BadGeometry(String),
+    /// Two links with one name.
+    #[error("duplicate link name '{name}' (first defined on line {first_line})")]
+    DuplicateLink {
+        /// The name.
+        name: String,
+        /// Line of the first definition.
+        first_line: usize,
+    },
+    /// Two joints with one name.
+    #[error("duplicate joint name '{name}' (first defined on line {first_line})")]
+    DuplicateJoint {
+        /// The name.
+        name: String,
+        /// Line of the first definition.
+        first_line: usize,
+    },
+    /// A joint names a link that does not exist.
+    #[error("joint '{joint}': {role} link '{link}' is not defined")]
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link.
+        link: String,
+    },
+    /// A link is the child of two joints.
+    #[error("link '{link}' has two parents: joint '{second}' and joint '{first}' (line {first_line}) both name it as child")]
+    TwoParents {
+        /// The link.
+        link: String,
+        /// The first joint naming it as child.
+        first: String,
+        /// Line of the first joint.
+        first_line: usize,
+        /// The second joint.
+        second: String,
+    },
+    /// Joints forming a closed loop.
+    #[error("the joints form a cycle: {}", .0.join(" → "))]
+    Cycle(Vec<String>),
+    /// More than one link without a parent.
+    #[error("{} root links (links that are no joint's child): {}; a URDF is one tree", .0.len(), .0.join(", "))]
+    SeveralRoots(Vec<String>),
+    /// A robot without links.
+    #[error("robot '{0}' has no links")]
+    NoLinks(String),
+    /// A mimic naming an unknown joint.
+    #[error("joint '{joint}' mimics '{master}', which is not a joint of this robot")]
+    UnknownMimic {
+        /// The mimic joint.
+        joint: String,
+        /// The missing master.
+        master: String,
+    },
+    /// A mimic on or of a joint that is not one-valued, or of a fixed joint.
+    #[error("joint '{joint}' ({joint_kind}) mimics '{master}' ({master_kind}): mimic needs revolute, continuous or prismatic joints on both sides")]
+    BadMimic {
+        /// The mimic joint.
+        joint: String,
+        /// Its type.
+        joint_kind: &'static str,
+        /// The master.
+        master: String,
+        /// The master's type.
+        master_kind: &'static str,
+    },
+    /// Mimic relations forming a cycle.
+    #[error("mimic joints form a cycle: {}", .0.join(" → "))]
+    MimicCycle(Vec<String>),
+    /// A zero or non-finite axis.
+    #[error("joint '{joint}': axis {axis:?} has zero length")]
+    BadAxis {
+        /// The joint.
+        joint: String,
+        /// The axis given.
+        axis: [f64; 3],
+    },
+    /// `lower > upper`.
+    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
+    LimitOrder {
+        /// The joint.
+        joint: String,
+        /// Lower.
+        lower: f64,
+        /// Upper.
+        upper: f64,
+    },
+    /// The model could not be built (a name clash with the floating base, say).
+    #[error("{0}")]
+    Model(#[from] crate::model::ModelError),
+}
+
+/// A non-fatal finding, with its place in the source.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warning {
+    /// Where.
+    pub location: Location,
+    /// What.
+    pub kind: WarningKind,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: warning: {}", self.location, self.kind)
+    }
+}
+
+/// What a [`Warning`] is about.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// Elements that are not kinematics (`<transmission>`, `<gazebo>`) or
+    /// not URDF, skipped.
+    #[error("skipped {count} <{element}> element{} (not used for kinematics)", if *count == 1 { "" } else { "s" })]
+    Skipped {
+        /// The element name.
+        element: String,
+        /// How many were skipped (the warning points at the first).
+        count: usize,
+    },
+    /// A second copy of an element that may appear once; the first is used.
+    #[error("<{element}> appears more than once in <{parent}>; the first one is used")]
+    Repeated {
+        /// The element.
+        element: String,
+        /// Where.
+        parent: String,
+    },
+    /// The root link has inertia, which a fixed base ignores.
+    #[error("root link '{0}' has an <inertial>; with a fixed base it has no effect (KDL rejects this; add a floating base for a free-flying robot)")]
+    RootInertia(String),
+    /// A `<limit>` without `effort` or `velocity`, which the format requires.
+    #[error("joint '{joint}': <limit> has no '{attribute}' (required by the URDF format)")]
+    LimitMissing {
+        /// The joint.
+        joint: String,
+        /// `effort` or `velocity`.
+        attribute: &'static str,
+    },
+    /// A `<mimic>` on a fixed joint, which has nothing to follow.
+    #[error("joint '{0}' is fixed; its <mimic> is ignored")]
+    MimicOnFixed(String),
+    /// `<texture/>` without a `filename`.
+    #[error("<texture> without a 'filename'")]
+    TextureWithoutFile,
+    /// A visual material naming no robot-level material and defining nothing.
+    #[error("material '{0}' is not defined at robot level")]
+    UndefinedMaterial(String),
+    /// Mesh or texture files that could not be found.
+    #[error("{} mesh or texture file{} not found:{}", .0.len(), if .0.len() == 1 { "" } else { "s" }, .0.iter().map(|(u, why)| format!("\n    {u} ({why})")).collect::<String>())]
+    UnresolvedResources(Vec<(String, String)>),
+}

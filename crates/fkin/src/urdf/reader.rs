@@ -1,0 +1,516 @@
+//! roxmltree → [`Document`]: attribute syntax, numbers and counts, required
+//! elements. Structure (names, tree, mimic) is checked in `validate`.
+
+use roxmltree::Node;
+
+use super::document::*;
+use super::{ErrorKind, RawError, RawWarning, WarningKind};
+use crate::math;
+
+type Res<T> = Result<T, RawError>;
+
+struct Reader {
+    warnings: Vec<RawWarning>,
+    // Skipped element name → index of its warning, to count repeats.
+    skipped: Vec<(String, usize)>,
+}
+
+impl Reader {
+    fn warn(&mut self, offset: usize, kind: WarningKind) {
+        self.warnings.push(RawWarning { offset, kind });
+    }
+
+    fn skip(&mut self, node: Node) {
+        let name = node.tag_name().name();
+        if let Some((_, i)) = self.skipped.iter().find(|(n, _)| n == name) {
+            if let WarningKind::Skipped { count, .. } = &mut self.warnings[*i].kind {
+                *count += 1;
+            }
+            return;
+        }
+        self.skipped.push((name.to_string(), self.warnings.len()));
+        self.warn(
+            node.range().start,
+            WarningKind::Skipped {
+                element: name.to_string(),
+                count: 1,
+            },
+        );
+    }
+
+    // The first child element of this name; later copies are warned about.
+    fn child<'a, 'i>(&mut self, node: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
+        let mut found = None;
+        for c in node.children().filter(|c| c.is_element()) {
+            if c.tag_name().name() == name {
+                if found.is_none() {
+                    found = Some(c);
+                } else {
+                    self.warn(
+                        c.range().start,
+                        WarningKind::Repeated {
+                            element: name.to_string(),
+                            parent: node.tag_name().name().to_string(),
+                        },
+                    );
+                }
+            }
+        }
+        found
+    }
+}
+
+fn attr<'a>(node: Node<'a, '_>, name: &str) -> Option<(&'a str, usize)> {
+    node.attribute_node(name)
+        .map(|a| (a.value(), a.range_value().start))
+}
+
+fn req_attr<'a>(node: Node<'a, '_>, name: &'static str) -> Res<(&'a str, usize)> {
+    attr(node, name).ok_or_else(|| {
+        RawError::new(
+            node.range().start,
+            ErrorKind::MissingAttribute {
+                element: node.tag_name().name().to_string(),
+                attribute: name,
+            },
+        )
+    })
+}
+
+fn bad_number(name: &str, value: &str, token: &str, at: usize) -> RawError {
+    RawError::new(
+        at,
+        ErrorKind::BadNumber {
+            attribute: name.to_string(),
+            value: value.to_string(),
+            token: token.to_string(),
+        },
+    )
+}
+
+fn parse_f64(name: &str, value: &str, token: &str, at: usize) -> Res<f64> {
+    match token.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(bad_number(name, value, token, at)),
+    }
+}
+
+/// `N` whitespace-separated finite numbers, exactly.
+fn numbers<const N: usize>(node: Node, name: &str) -> Res<Option<[f64; N]>> {
+    let Some((value, at)) = attr(node, name) else {
+        return Ok(None);
+    };
+    let mut out = [0.0; N];
+    let mut count = 0;
+    for token in value.split_ascii_whitespace() {
+        let off = at + (token.as_ptr() as usize - value.as_ptr() as usize);
+        let v = parse_f64(name, value, token, off)?;
+        if count < N {
+            out[count] = v;
+        }
+        count += 1;
+    }
+    if count != N {
+        return Err(RawError::new(
+            at,
+            ErrorKind::WrongCount {
+                attribute: name.to_string(),
+                value: value.to_string(),
+                expected: N,
+                found: count,
+            },
+        ));
+    }
+    Ok(Some(out))
+}
+
+fn number(node: Node, name: &str) -> Res<Option<f64>> {
+    let Some((value, at)) = attr(node, name) else {
+        return Ok(None);
+    };
+    let token = value.trim_matches(|c: char| c.is_ascii_whitespace());
+    let lead = value.len()
+        - value
+            .trim_start_matches(|c: char| c.is_ascii_whitespace())
+            .len();
+    if token.split_ascii_whitespace().count() > 1 {
+        return Err(RawError::new(
+            at,
+            ErrorKind::WrongCount {
+                attribute: name.to_string(),
+                value: value.to_string(),
+                expected: 1,
+                found: token.split_ascii_whitespace().count(),
+            },
+        ));
+    }
+    parse_f64(name, value, token, at + lead).map(Some)
+}
+
+fn req_number(node: Node, name: &'static str) -> Res<f64> {
+    number(node, name)?.ok_or_else(|| {
+        RawError::new(
+            node.range().start,
+            ErrorKind::MissingAttribute {
+                element: node.tag_name().name().to_string(),
+                attribute: name,
+            },
+        )
+    })
+}
+
+fn origin(r: &mut Reader, parent: Node) -> Res<Origin> {
+    let Some(o) = r.child(parent, "origin") else {
+        return Ok(Origin::default());
+    };
+    Ok(Origin {
+        xyz: numbers::<3>(o, "xyz")?.unwrap_or([0.0; 3]),
+        rpy: numbers::<3>(o, "rpy")?.unwrap_or([0.0; 3]),
+    })
+}
+
+/// Parses URDF text into a [`Document`] without the structural checks of
+/// [`super::validate`]. Errors and warnings carry byte offsets.
+///
+/// # Errors
+/// A [`RawError`] for malformed XML, bad numbers or missing attributes.
+pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawError> {
+    let xml = roxmltree::Document::parse(text).map_err(|e| {
+        let pos = e.pos();
+        RawError::new(
+            offset_of(text, pos.row as usize, pos.col as usize),
+            ErrorKind::Xml(e.to_string()),
+        )
+    })?;
+    let root = xml.root_element();
+    if root.tag_name().name() != "robot" {
+        return Err(RawError::new(
+            root.range().start,
+            ErrorKind::NotRobot(root.tag_name().name().to_string()),
+        ));
+    }
+    let mut r = Reader {
+        warnings: Vec::new(),
+        skipped: Vec::new(),
+    };
+    let mut doc = Document {
+        name: attr(root, "name")
+            .map(|a| a.0.to_string())
+            .unwrap_or_default(),
+        offset: root.range().start,
+        ..Document::default()
+    };
+    for node in root.children().filter(|n| n.is_element()) {
+        match node.tag_name().name() {
+            "link" => doc.links.push(link(&mut r, node)?),
+            "joint" => doc.joints.push(joint(&mut r, node)?),
+            "material" => doc.materials.push(material(&mut r, node)?),
+            _ => r.skip(node),
+        }
+    }
+    if doc.links.is_empty() {
+        let name = if doc.name.is_empty() {
+            "(unnamed)".to_string()
+        } else {
+            doc.name.clone()
+        };
+        return Err(RawError::new(root.range().start, ErrorKind::NoLinks(name)));
+    }
+    if attr(root, "name").is_none() {
+        req_attr(root, "name")?;
+    }
+    Ok((doc, r.warnings))
+}
+
+/// Byte offset of a 1-based row and column (in characters).
+fn offset_of(text: &str, row: usize, col: usize) -> usize {
+    let mut start = 0;
+    for _ in 1..row {
+        match text[start..].find('\n') {
+            Some(i) => start += i + 1,
+            None => break,
+        }
+    }
+    text[start..]
+        .char_indices()
+        .nth(col.saturating_sub(1))
+        .map_or(text.len(), |(i, _)| start + i)
+}
+
+fn link(r: &mut Reader, node: Node) -> Res<Link> {
+    let (name, _) = req_attr(node, "name")?;
+    let mut link = Link {
+        name: name.to_string(),
+        offset: node.range().start,
+        ..Link::default()
+    };
+    let mut seen_inertial = false;
+    for c in node.children().filter(|c| c.is_element()) {
+        match c.tag_name().name() {
+            "inertial" if seen_inertial => r.warn(
+                c.range().start,
+                WarningKind::Repeated {
+                    element: "inertial".into(),
+                    parent: "link".into(),
+                },
+            ),
+            "inertial" => {
+                seen_inertial = true;
+                link.inertial = Some(inertial(r, c)?);
+            }
+            "visual" => {
+                let (origin, geometry) = (origin(r, c)?, geometry(r, c)?);
+                let material = match r.child(c, "material") {
+                    Some(m) => Some(material(r, m)?),
+                    None => None,
+                };
+                link.visuals.push(Visual {
+                    name: attr(c, "name").map(|a| a.0.to_string()),
+                    origin,
+                    geometry,
+                    material,
+                    offset: c.range().start,
+                });
+            }
+            "collision" => link.collisions.push(Collision {
+                name: attr(c, "name").map(|a| a.0.to_string()),
+                origin: origin(r, c)?,
+                geometry: geometry(r, c)?,
+                offset: c.range().start,
+            }),
+            _ => r.skip(c),
+        }
+    }
+    Ok(link)
+}
+
+fn missing(node: Node, child: &'static str, hint: &'static str) -> RawError {
+    RawError::new(
+        node.range().start,
+        ErrorKind::MissingElement {
+            element: node.tag_name().name().to_string(),
+            child,
+            hint,
+        },
+    )
+}
+
+fn inertial(r: &mut Reader, node: Node) -> Res<Inertial> {
+    let origin = origin(r, node)?;
+    let mass = r
+        .child(node, "mass")
+        .ok_or_else(|| missing(node, "mass", ""))?;
+    let i = r
+        .child(node, "inertia")
+        .ok_or_else(|| missing(node, "inertia", ""))?;
+    Ok(Inertial {
+        origin,
+        mass: req_number(mass, "value")?,
+        inertia: Inertia {
+            ixx: req_number(i, "ixx")?,
+            ixy: req_number(i, "ixy")?,
+            ixz: req_number(i, "ixz")?,
+            iyy: req_number(i, "iyy")?,
+            iyz: req_number(i, "iyz")?,
+            izz: req_number(i, "izz")?,
+        },
+        offset: node.range().start,
+    })
+}
+
+fn geometry(r: &mut Reader, parent: Node) -> Res<Geometry> {
+    let g = r
+        .child(parent, "geometry")
+        .ok_or_else(|| missing(parent, "geometry", ""))?;
+    let Some(shape) = g.children().find(|c| c.is_element()) else {
+        return Err(RawError::new(
+            g.range().start,
+            ErrorKind::BadGeometry(String::new()),
+        ));
+    };
+    Ok(match shape.tag_name().name() {
+        "box" => Geometry::Box {
+            size: numbers::<3>(shape, "size")?.ok_or_else(|| {
+                RawError::new(
+                    shape.range().start,
+                    ErrorKind::MissingAttribute {
+                        element: "box".into(),
+                        attribute: "size",
+                    },
+                )
+            })?,
+        },
+        "cylinder" => Geometry::Cylinder {
+            radius: req_number(shape, "radius")?,
+            length: req_number(shape, "length")?,
+        },
+        "sphere" => Geometry::Sphere {
+            radius: req_number(shape, "radius")?,
+        },
+        "mesh" => Geometry::Mesh {
+            filename: req_attr(shape, "filename")?.0.to_string(),
+            scale: numbers::<3>(shape, "scale")?,
+            offset: shape.range().start,
+        },
+        other => {
+            return Err(RawError::new(
+                shape.range().start,
+                ErrorKind::BadGeometry(format!(", found <{other}>")),
+            ))
+        }
+    })
+}
+
+fn material(r: &mut Reader, node: Node) -> Res<Material> {
+    let mut m = Material {
+        name: attr(node, "name")
+            .map(|a| a.0.to_string())
+            .unwrap_or_default(),
+        offset: node.range().start,
+        ..Material::default()
+    };
+    if let Some(c) = r.child(node, "color") {
+        m.color = Some(numbers::<4>(c, "rgba")?.ok_or_else(|| {
+            RawError::new(
+                c.range().start,
+                ErrorKind::MissingAttribute {
+                    element: "color".into(),
+                    attribute: "rgba",
+                },
+            )
+        })?);
+    }
+    if let Some(t) = r.child(node, "texture") {
+        match attr(t, "filename") {
+            Some((f, _)) => m.texture = Some(f.to_string()),
+            None => {
+                m.texture = Some(String::new());
+                r.warn(t.range().start, WarningKind::TextureWithoutFile);
+            }
+        }
+    }
+    Ok(m)
+}
+
+fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
+    let (name, _) = req_attr(node, "name")?;
+    let (kind_s, kind_at) = req_attr(node, "type")?;
+    let kind = JointKind::parse(kind_s).ok_or_else(|| {
+        RawError::new(
+            kind_at,
+            ErrorKind::UnknownJointType {
+                joint: name.to_string(),
+                kind: kind_s.to_string(),
+            },
+        )
+    })?;
+    let link_of = |r: &mut Reader, role: &'static str| -> Res<(String, usize)> {
+        let e = r.child(node, role).ok_or_else(|| missing(node, role, ""))?;
+        let (l, _) = req_attr(e, "link")?;
+        Ok((l.to_string(), e.range().start))
+    };
+    let (parent, parent_at) = link_of(r, "parent")?;
+    let (child, child_at) = link_of(r, "child")?;
+    let mut j = Joint::new(name, kind, parent, child);
+    j.offset = node.range().start;
+    j.parent_at = parent_at;
+    j.child_at = child_at;
+    j.origin = origin(r, node)?;
+    if let Some(a) = r.child(node, "axis") {
+        if let Some(axis) = numbers::<3>(a, "xyz")? {
+            j.axis_given = true;
+            j.axis = axis;
+        }
+        let needs_axis = !matches!(kind, JointKind::Fixed | JointKind::Floating);
+        match math::normalize(j.axis) {
+            Some(unit) => j.axis = unit,
+            None if needs_axis => {
+                let at = attr(a, "xyz").map_or(a.range().start, |x| x.1);
+                return Err(RawError::new(
+                    at,
+                    ErrorKind::BadAxis {
+                        joint: j.name.clone(),
+                        axis: j.axis,
+                    },
+                ));
+            }
+            None => {}
+        }
+    }
+    for c in node.children().filter(|c| c.is_element()) {
+        match c.tag_name().name() {
+            "origin" | "parent" | "child" | "axis" => {}
+            "limit" if j.limit.is_none() => j.limit = Some(limit(r, c, &j.name)?),
+            "dynamics" if j.dynamics.is_none() => {
+                j.dynamics = Some(Dynamics {
+                    damping: number(c, "damping")?.unwrap_or(0.0),
+                    friction: number(c, "friction")?.unwrap_or(0.0),
+                })
+            }
+            "mimic" if j.mimic.is_none() => {
+                j.mimic = Some(Mimic {
+                    joint: req_attr(c, "joint")?.0.to_string(),
+                    multiplier: number(c, "multiplier")?.unwrap_or(1.0),
+                    offset: number(c, "offset")?.unwrap_or(0.0),
+                    at: c.range().start,
+                })
+            }
+            "calibration" if j.calibration.is_none() => {
+                j.calibration = Some(Calibration {
+                    rising: number(c, "rising")?,
+                    falling: number(c, "falling")?,
+                })
+            }
+            "safety_controller" if j.safety_controller.is_none() => {
+                j.safety_controller = Some(SafetyController {
+                    soft_lower_limit: number(c, "soft_lower_limit")?.unwrap_or(0.0),
+                    soft_upper_limit: number(c, "soft_upper_limit")?.unwrap_or(0.0),
+                    k_position: number(c, "k_position")?.unwrap_or(0.0),
+                    k_velocity: req_number(c, "k_velocity")?,
+                })
+            }
+            "limit" | "dynamics" | "mimic" | "calibration" | "safety_controller" => r.warn(
+                c.range().start,
+                WarningKind::Repeated {
+                    element: c.tag_name().name().to_string(),
+                    parent: "joint".into(),
+                },
+            ),
+            _ => r.skip(c),
+        }
+    }
+    if matches!(kind, JointKind::Revolute | JointKind::Prismatic) && j.limit.is_none() {
+        return Err(missing(
+            node,
+            "limit",
+            if kind == JointKind::Revolute {
+                " (required for revolute joints; use type=\"continuous\" for an unbounded rotation)"
+            } else {
+                " (required for prismatic joints)"
+            },
+        ));
+    }
+    Ok(j)
+}
+
+fn limit(r: &mut Reader, node: Node, joint: &str) -> Res<Limit> {
+    let l = Limit {
+        lower: number(node, "lower")?.unwrap_or(0.0),
+        upper: number(node, "upper")?.unwrap_or(0.0),
+        effort: number(node, "effort")?,
+        velocity: number(node, "velocity")?,
+        offset: node.range().start,
+    };
+    for (v, a) in [(l.effort, "effort"), (l.velocity, "velocity")] {
+        if v.is_none() {
+            r.warn(
+                node.range().start,
+                WarningKind::LimitMissing {
+                    joint: joint.to_string(),
+                    attribute: a,
+                },
+            );
+        }
+    }
+    Ok(l)
+}

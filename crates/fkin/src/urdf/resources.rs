@@ -1,0 +1,132 @@
+//! Mesh and texture URIs → files, without ROS: `package://NAME/PATH` through
+//! package folders (`--package-path`, `ROS_PACKAGE_PATH`,
+//! `AMENT_PREFIX_PATH`), `file://PATH`, and paths relative to the URDF's
+//! folder.
+
+use std::path::{Path, PathBuf};
+
+use super::document::{Document, Geometry};
+use super::{Location, Warning, WarningKind};
+
+/// Where to look for `package://` resources and relative paths.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Resolver {
+    /// The URDF's folder, for relative paths.
+    pub base_dir: Option<PathBuf>,
+    /// Folders that contain packages (`DIR/NAME/...`) or are one (`DIR` named `NAME`).
+    pub package_paths: Vec<PathBuf>,
+}
+
+impl Resolver {
+    /// A resolver for a URDF file at `urdf_path`, with the given package
+    /// folders searched first, then `ROS_PACKAGE_PATH` and the `share`
+    /// folders of `AMENT_PREFIX_PATH`.
+    pub fn new(urdf_path: Option<&Path>, package_paths: &[PathBuf]) -> Self {
+        let mut paths = package_paths.to_vec();
+        let split = |v: std::ffi::OsString| -> Vec<PathBuf> { std::env::split_paths(&v).collect() };
+        if let Some(v) = std::env::var_os("ROS_PACKAGE_PATH") {
+            paths.extend(split(v));
+        }
+        if let Some(v) = std::env::var_os("AMENT_PREFIX_PATH") {
+            paths.extend(split(v).into_iter().map(|p| p.join("share")));
+        }
+        paths.retain(|p| !p.as_os_str().is_empty());
+        Resolver {
+            base_dir: urdf_path.and_then(|p| p.parent()).map(Path::to_path_buf),
+            package_paths: paths,
+        }
+    }
+
+    /// The file a URI names.
+    ///
+    /// # Errors
+    /// Why it could not be found, in words.
+    pub fn resolve(&self, uri: &str) -> Result<PathBuf, String> {
+        if let Some(rest) = uri.strip_prefix("package://") {
+            // `package:///NAME/...` (three slashes) is read as `package://NAME/...`.
+            let rest = rest.trim_start_matches('/');
+            let (name, path) = rest.split_once('/').unwrap_or((rest, ""));
+            if name.is_empty() {
+                return Err("no package name".into());
+            }
+            if self.package_paths.is_empty() {
+                return Err(format!(
+                    "package '{name}': no package folders (give --package-path DIR)"
+                ));
+            }
+            for dir in &self.package_paths {
+                let mut candidates = vec![dir.join(name).join(path)];
+                if dir.file_name().is_some_and(|f| f == name) {
+                    candidates.push(dir.join(path));
+                }
+                if let Some(c) = candidates.into_iter().find(|c| c.is_file()) {
+                    return Ok(c);
+                }
+            }
+            return Err(format!("not in the package folders of '{name}'"));
+        }
+        let path = match uri.strip_prefix("file://") {
+            Some(p) => PathBuf::from(p),
+            None if uri.contains("://") => {
+                return Err("unsupported URI scheme".into());
+            }
+            None => match &self.base_dir {
+                Some(base) if Path::new(uri).is_relative() => base.join(uri),
+                _ => PathBuf::from(uri),
+            },
+        };
+        if path.is_file() {
+            Ok(path)
+        } else {
+            Err(format!("no file {}", path.display()))
+        }
+    }
+
+    /// Checks every mesh and texture of `doc`; one warning lists the
+    /// missing files (each once), pointing at the first.
+    pub fn check(&self, doc: &Document, text: &str, file: &str) -> Option<Warning> {
+        let mut missing: Vec<(String, String)> = Vec::new();
+        let mut first = None;
+        let mut check = |uri: &str, at: usize| {
+            if uri.is_empty() || missing.iter().any(|(u, _)| u == uri) {
+                return;
+            }
+            if let Err(why) = self.resolve(uri) {
+                first.get_or_insert(at);
+                missing.push((uri.to_string(), why));
+            }
+        };
+        for l in &doc.links {
+            for v in &l.visuals {
+                if let Geometry::Mesh {
+                    filename, offset, ..
+                } = &v.geometry
+                {
+                    check(filename, *offset);
+                }
+                if let Some(t) = v.material.as_ref().and_then(|m| m.texture.as_ref()) {
+                    check(t, v.offset);
+                }
+            }
+            for c in &l.collisions {
+                if let Geometry::Mesh {
+                    filename, offset, ..
+                } = &c.geometry
+                {
+                    check(filename, *offset);
+                }
+            }
+        }
+        for m in &doc.materials {
+            if let Some(t) = &m.texture {
+                check(t, m.offset);
+            }
+        }
+        let at = first?;
+        let location: Location = super::LineIndex::new(text).locate(file, at);
+        Some(Warning {
+            location,
+            kind: WarningKind::UnresolvedResources(missing),
+        })
+    }
+}

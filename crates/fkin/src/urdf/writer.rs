@@ -1,0 +1,1 @@
+//! URDF XML from a [`super::Document`] or a [`crate::Model`].
