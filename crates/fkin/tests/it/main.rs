@@ -2,3 +2,5 @@
 
 mod common;
 mod seed_puma;
+mod conformance;
+mod urdf;

@@ -1,0 +1,1 @@
+//! URDF reader, validation and model building.
