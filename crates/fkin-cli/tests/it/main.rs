@@ -1,3 +1,4 @@
 //! Integration tests of the `fkin` command, one binary with a module per topic.
 
 mod pose;
+mod urdf;

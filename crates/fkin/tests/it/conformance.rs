@@ -16,7 +16,10 @@ use serde_json::Value;
 /// first (no robot name, no links); the second loads in Pinocchio only with
 /// mimic ignored, because its mimic joints follow joints that do not exist.
 const REJECTED: &[(&str, &str)] = &[
-    ("ur_description/urdf/ur3.urdf", "robot '(unnamed)' has no links"),
+    (
+        "ur_description/urdf/ur3.urdf",
+        "robot '(unnamed)' has no links",
+    ),
     (
         "alex_description/urdf/alex_psyonic_hands.urdf",
         "joint 'Left_index_q2' mimics 'index_q1', which is not a joint of this robot",
@@ -38,14 +41,15 @@ fn matrix(v: &Value) -> [f64; 12] {
 #[test]
 fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
     let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_DIR") else {
-        eprintln!("FKIN_CONFORMANCE_DIR is not set: run scripts/conformance to compare with Pinocchio");
+        eprintln!(
+            "FKIN_CONFORMANCE_DIR is not set: run scripts/conformance to compare with Pinocchio"
+        );
         return;
     };
     let dir = PathBuf::from(dir);
-    let index: Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("index.json")).expect("index.json"),
-    )
-    .expect("index JSON");
+    let index: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).expect("index.json"))
+            .expect("index JSON");
     let mut failures = Vec::new();
     let (mut compared, mut rejected, mut poses) = (0, 0, 0usize);
     let mut worst_overall = 0.0f64;
@@ -103,7 +107,9 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                 // Pinocchio's free flyer adds no link; fkin adds the `universe` link.
                 let expected = links.len() + usize::from(floating);
                 if ours != expected {
-                    failures.push(format!("{name}: {ours} link frames, Pinocchio has {expected}"));
+                    failures.push(format!(
+                        "{name}: {ours} link frames, Pinocchio has {expected}"
+                    ));
                 }
                 let mut data = Data::new(&model);
                 let mut worst = 0.0f64;
@@ -113,7 +119,8 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                     let q = model
                         .configuration_from_names(
                             &model.neutral(),
-                            q.iter().map(|(k, v)| (k.as_str(), v.as_f64().expect("value"))),
+                            q.iter()
+                                .map(|(k, v)| (k.as_str(), v.as_f64().expect("value"))),
                         )
                         .expect("names");
                     forward_kinematics_frames(&model, &mut data, &q).expect("fk");

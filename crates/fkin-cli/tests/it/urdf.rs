@@ -1,0 +1,154 @@
+//! `fkin check`, `fkin graph`, `fkin convert` and `--urdf` on other commands.
+
+use std::path::{Path, PathBuf};
+
+use crate::pose::fkin;
+
+fn data(name: &str) -> String {
+    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fkin/tests/data/urdf")
+        .join(name);
+    p.display().to_string()
+}
+
+#[test]
+fn check_prints_root_tree_counts_and_order() {
+    let file = data("two_link_arm.urdf");
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("robot 'two_link_arm'"), "{out}");
+    assert!(
+        out.contains("root link: base_link (1 child joint)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("base_link --[joint1 (revolute)]--> link1"),
+        "{out}"
+    );
+    assert!(
+        out.contains("    link1 --[joint2 (revolute)]--> link2"),
+        "{out}"
+    );
+    assert!(out.contains("3 links, 2 joints: 2 revolute"), "{out}");
+    assert!(out.contains("q has 2 values: joint1, joint2"), "{out}");
+}
+
+#[test]
+fn check_reports_warnings_with_their_lines() {
+    let file = data("all_joint_types.urdf");
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("1 floating, 1 planar"), "{out}");
+    assert!(
+        err.contains(&format!(
+            "{file}:112:3: warning: skipped 1 <transmission> element"
+        )),
+        "{err}"
+    );
+    assert!(err.contains("mesh or texture files not found"), "{err}");
+    assert!(err.contains("meshes/finger.stl"), "{err}");
+}
+
+#[test]
+fn check_failure_shows_file_line_column_and_caret_exit_2() {
+    let file = data("broken/bad_number.urdf");
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!("{file}:7:22: error: xyz=\"0.1 oops 0.2 0.3\": 'oops' is not a finite number")
+    );
+    assert!(
+        lines[1].ends_with("|     <origin xyz=\"0.1 oops 0.2 0.3\"/>"),
+        "{err}"
+    );
+    assert_eq!(lines[2].find('^'), Some(8 + 21), "{err}");
+}
+
+#[test]
+fn pose_urdf_by_joint_name_matches_library() {
+    let file = data("two_link_arm.urdf");
+    let (code, out, err) = fkin(&[
+        "pose",
+        "--urdf",
+        &file,
+        "--joint",
+        "joint2=-0.4",
+        "--joint",
+        "joint1=0.5",
+        "--frame",
+        "link2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["robot"], "two_link_arm");
+    assert_eq!(v["q"], serde_json::json!([0.5, -0.4]));
+    assert_eq!(v["frames"][0]["name"], "link2");
+    let text = std::fs::read_to_string(&file).expect("file");
+    let model = fkin::urdf::load_model(&text, &file, &Default::default()).expect("model");
+    let mut d = fkin::Data::new(&model);
+    fkin::forward_kinematics_frames(&model, &mut d, &[0.5, -0.4]).expect("fk");
+    let m = d.frame(model.frame_id("link2").expect("link2")).to_matrix();
+    for r in 0..4 {
+        for c in 0..4 {
+            let got = v["frames"][0]["matrix"][r][c].as_f64().expect("number");
+            assert!(
+                (got - m[r][c]).abs() < 1e-12,
+                "{r},{c}: {got} vs {}",
+                m[r][c]
+            );
+        }
+    }
+}
+
+#[test]
+fn pose_urdf_all_lists_every_link_and_floating_base_adds_seven_values() {
+    let file = data("two_link_arm.urdf");
+    let (code, out, err) = fkin(&["pose", "--urdf", &file, "--all", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let names: Vec<&str> = v["frames"]
+        .as_array()
+        .expect("frames")
+        .iter()
+        .map(|f| f["name"].as_str().expect("name"))
+        .collect();
+    assert_eq!(names, ["base_link", "link1", "link2"]);
+    let (code, out, err) = fkin(&[
+        "pose",
+        "--urdf",
+        &file,
+        "--floating-base",
+        "--joint",
+        "root_joint.z=2",
+        "--frame",
+        "base_link",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["q"].as_array().expect("q").len(), 9);
+    assert_eq!(v["frames"][0]["matrix"][2][3], 2.0);
+}
+
+#[test]
+fn pose_unknown_joint_name_is_an_error_naming_the_variables() {
+    let file = data("two_link_arm.urdf");
+    let (code, _, err) = fkin(&["pose", "--urdf", &file, "--joint", "elbow=1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown joint variable 'elbow'"), "{err}");
+    assert!(err.contains("joint1, joint2"), "{err}");
+}
+
+#[test]
+fn bench_runs_on_a_urdf() {
+    let file = data("two_link_arm.urdf");
+    let (code, out, err) = fkin(&["bench", "--urdf", &file, "--runs", "1", "--calls", "10"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("two_link_arm: 2 joint variables"), "{out}");
+}

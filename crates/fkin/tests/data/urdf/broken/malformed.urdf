@@ -1,0 +1,4 @@
+<robot name="malformed">
+  <link name="a">
+  <link name="b"/>
+</robot>

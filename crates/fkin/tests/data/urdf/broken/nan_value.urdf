@@ -1,0 +1,9 @@
+<robot name="nan_value">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="continuous">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 nan"/>
+  </joint>
+</robot>

@@ -1,0 +1,2 @@
+<robot name="no_links">
+</robot>
