@@ -152,3 +152,62 @@ fn bench_runs_on_a_urdf() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("two_link_arm: 2 joint variables"), "{out}");
 }
+
+#[test]
+fn convert_builtin_to_urdf_then_pose_matches_the_dh_robot() {
+    let dir = std::env::temp_dir().join(format!("fkin-convert-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for robot in ["puma560", "puma560-sdh", "stanford", "panda"] {
+        let out = dir.join(format!("{robot}.urdf"));
+        let out = out.display().to_string();
+        let (code, _, err) = fkin(&["convert", "--robot", robot, "--to", "urdf", "-o", &out]);
+        assert_eq!(code, 0, "{err}");
+        let (code, _, err) = fkin(&["check", &out]);
+        assert_eq!(code, 0, "{robot}: {err}");
+        let q = "0.1,-0.5,0.8,0.2,0.4,-0.3,0.5";
+        let n = fkin::robots::by_name(robot).expect("robot").nq();
+        let q: String = q.split(',').take(n).collect::<Vec<_>>().join(",");
+        let (c1, dh, e1) = fkin(&[
+            "pose", "--robot", robot, "--q", &q, "--all", "--format", "json",
+        ]);
+        let (c2, urdf, e2) = fkin(&[
+            "pose", "--urdf", &out, "--q", &q, "--all", "--format", "json",
+        ]);
+        assert_eq!((c1, c2), (0, 0), "{e1}{e2}");
+        let dh: serde_json::Value = serde_json::from_str(&dh).expect("json");
+        let urdf: serde_json::Value = serde_json::from_str(&urdf).expect("json");
+        for f in dh["frames"].as_array().expect("frames") {
+            let g = urdf["frames"]
+                .as_array()
+                .expect("frames")
+                .iter()
+                .find(|g| g["name"] == f["name"])
+                .unwrap_or_else(|| panic!("{robot}: no {} in the URDF", f["name"]));
+            for r in 0..4 {
+                for c in 0..4 {
+                    let (a, b) = (
+                        f["matrix"][r][c].as_f64().expect("n"),
+                        g["matrix"][r][c].as_f64().expect("n"),
+                    );
+                    assert!((a - b).abs() < 1e-12, "{robot} {}: {a} vs {b}", f["name"]);
+                }
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn convert_urdf_to_urdf_keeps_visuals() {
+    let file = data("all_joint_types.urdf");
+    let (code, out, err) = fkin(&["convert", "--urdf", &file, "--to", "urdf"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("<mesh filename=\"meshes/finger.stl\" scale=\"0.001 0.001 0.001\"/>"),
+        "{out}"
+    );
+    assert!(
+        out.contains("<mimic joint=\"elbow\" multiplier=\"-0.5\" offset=\"0.25\"/>"),
+        "{out}"
+    );
+}

@@ -423,6 +423,8 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
         }
         let needs_axis = !matches!(kind, JointKind::Fixed | JointKind::Floating);
         match math::normalize(j.axis) {
+            // Leave unit axes as written, so that writing and reading again is exact.
+            Some(_) if (math::norm(j.axis) - 1.0).abs() <= 4.0 * f64::EPSILON => {}
             Some(unit) => j.axis = unit,
             None if needs_axis => {
                 let at = attr(a, "xyz").map_or(a.range().start, |x| x.1);

@@ -1,1 +1,399 @@
-//! URDF XML from a [`super::Document`] or a [`crate::Model`].
+//! URDF XML from a [`Document`] ([`to_urdf`]) or from any [`Model`]
+//! ([`document_from_model`], [`model_to_urdf`]).
+//!
+//! Numbers are written in Rust's shortest round-trip form, so parse → write
+//! → parse gives back the same document (positions aside).
+//!
+//! A model joint may carry a `post` transform after its motion (standard DH
+//! rows do); URDF cannot. Such a joint is written as the joint itself (origin
+//! and motion) into a link `<joint>_motion`, followed by a fixed joint whose
+//! origin is the post transform into the named link; the joints below start
+//! from that motion link with the post folded into their origins. Every
+//! named link keeps its world pose at every configuration.
+
+use std::collections::HashSet;
+use std::fmt::Write as _;
+
+use super::document::*;
+use crate::math::{self, Transform, Vec3};
+use crate::model::{FrameKind, JointId, JointType, Model, Motion};
+
+/// Why a model cannot be written as URDF.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteError {
+    /// A joint type URDF has no word for.
+    #[error("joint '{joint}' is {kind}, which URDF cannot describe")]
+    Unsupported {
+        /// The joint.
+        joint: String,
+        /// Its type.
+        kind: &'static str,
+    },
+}
+
+fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&apos;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+fn nums(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn origin(o: &Origin, indent: &str, out: &mut String) {
+    if !o.is_zero() {
+        let _ = writeln!(
+            out,
+            "{indent}<origin xyz=\"{}\" rpy=\"{}\"/>",
+            nums(&o.xyz),
+            nums(&o.rpy)
+        );
+    }
+}
+
+fn geometry(g: &Geometry, indent: &str, out: &mut String) {
+    let shape = match g {
+        Geometry::Box { size } => format!("<box size=\"{}\"/>", nums(size)),
+        Geometry::Cylinder { radius, length } => {
+            format!("<cylinder radius=\"{radius}\" length=\"{length}\"/>")
+        }
+        Geometry::Sphere { radius } => format!("<sphere radius=\"{radius}\"/>"),
+        Geometry::Mesh {
+            filename, scale, ..
+        } => match scale {
+            Some(s) => format!(
+                "<mesh filename=\"{}\" scale=\"{}\"/>",
+                esc(filename),
+                nums(s)
+            ),
+            None => format!("<mesh filename=\"{}\"/>", esc(filename)),
+        },
+    };
+    let _ = writeln!(out, "{indent}<geometry>{shape}</geometry>");
+}
+
+fn material(m: &Material, indent: &str, out: &mut String) {
+    if m.color.is_none() && m.texture.is_none() {
+        let _ = writeln!(out, "{indent}<material name=\"{}\"/>", esc(&m.name));
+        return;
+    }
+    let _ = writeln!(out, "{indent}<material name=\"{}\">", esc(&m.name));
+    if let Some(c) = m.color {
+        let _ = writeln!(out, "{indent}  <color rgba=\"{}\"/>", nums(&c));
+    }
+    match m.texture.as_deref() {
+        Some("") => {
+            let _ = writeln!(out, "{indent}  <texture/>");
+        }
+        Some(t) => {
+            let _ = writeln!(out, "{indent}  <texture filename=\"{}\"/>", esc(t));
+        }
+        None => {}
+    }
+    let _ = writeln!(out, "{indent}</material>");
+}
+
+fn name_attr(n: &Option<String>) -> String {
+    n.as_ref()
+        .map(|n| format!(" name=\"{}\"", esc(n)))
+        .unwrap_or_default()
+}
+
+/// The URDF XML of a document.
+pub fn to_urdf(doc: &Document) -> String {
+    let mut out = String::with_capacity(256 + 200 * (doc.links.len() + doc.joints.len()));
+    out.push_str("<?xml version=\"1.0\"?>\n");
+    let _ = writeln!(out, "<robot name=\"{}\">", esc(&doc.name));
+    for m in &doc.materials {
+        material(m, "  ", &mut out);
+    }
+    for l in &doc.links {
+        let empty = l.inertial.is_none() && l.visuals.is_empty() && l.collisions.is_empty();
+        if empty {
+            let _ = writeln!(out, "  <link name=\"{}\"/>", esc(&l.name));
+            continue;
+        }
+        let _ = writeln!(out, "  <link name=\"{}\">", esc(&l.name));
+        if let Some(i) = &l.inertial {
+            out.push_str("    <inertial>\n");
+            origin(&i.origin, "      ", &mut out);
+            let t = &i.inertia;
+            let _ = writeln!(out, "      <mass value=\"{}\"/>", i.mass);
+            let _ = writeln!(
+                out,
+                "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
+                t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz
+            );
+            out.push_str("    </inertial>\n");
+        }
+        for v in &l.visuals {
+            let _ = writeln!(out, "    <visual{}>", name_attr(&v.name));
+            origin(&v.origin, "      ", &mut out);
+            geometry(&v.geometry, "      ", &mut out);
+            if let Some(m) = &v.material {
+                material(m, "      ", &mut out);
+            }
+            out.push_str("    </visual>\n");
+        }
+        for c in &l.collisions {
+            let _ = writeln!(out, "    <collision{}>", name_attr(&c.name));
+            origin(&c.origin, "      ", &mut out);
+            geometry(&c.geometry, "      ", &mut out);
+            out.push_str("    </collision>\n");
+        }
+        out.push_str("  </link>\n");
+    }
+    for j in &doc.joints {
+        let _ = writeln!(
+            out,
+            "  <joint name=\"{}\" type=\"{}\">",
+            esc(&j.name),
+            j.kind.as_str()
+        );
+        let _ = writeln!(out, "    <parent link=\"{}\"/>", esc(&j.parent));
+        let _ = writeln!(out, "    <child link=\"{}\"/>", esc(&j.child));
+        origin(&j.origin, "    ", &mut out);
+        if !matches!(j.kind, JointKind::Fixed | JointKind::Floating) || j.axis != [1.0, 0.0, 0.0] {
+            let _ = writeln!(out, "    <axis xyz=\"{}\"/>", nums(&j.axis));
+        }
+        if let Some(l) = &j.limit {
+            let _ = write!(
+                out,
+                "    <limit lower=\"{}\" upper=\"{}\"",
+                l.lower, l.upper
+            );
+            if let Some(e) = l.effort {
+                let _ = write!(out, " effort=\"{e}\"");
+            }
+            if let Some(v) = l.velocity {
+                let _ = write!(out, " velocity=\"{v}\"");
+            }
+            out.push_str("/>\n");
+        }
+        if let Some(d) = &j.dynamics {
+            let _ = writeln!(
+                out,
+                "    <dynamics damping=\"{}\" friction=\"{}\"/>",
+                d.damping, d.friction
+            );
+        }
+        if let Some(m) = &j.mimic {
+            let _ = writeln!(
+                out,
+                "    <mimic joint=\"{}\" multiplier=\"{}\" offset=\"{}\"/>",
+                esc(&m.joint),
+                m.multiplier,
+                m.offset
+            );
+        }
+        if let Some(c) = &j.calibration {
+            out.push_str("    <calibration");
+            if let Some(r) = c.rising {
+                let _ = write!(out, " rising=\"{r}\"");
+            }
+            if let Some(f) = c.falling {
+                let _ = write!(out, " falling=\"{f}\"");
+            }
+            out.push_str("/>\n");
+        }
+        if let Some(s) = &j.safety_controller {
+            let _ = writeln!(
+                out,
+                "    <safety_controller soft_lower_limit=\"{}\" soft_upper_limit=\"{}\" k_position=\"{}\" k_velocity=\"{}\"/>",
+                s.soft_lower_limit, s.soft_upper_limit, s.k_position, s.k_velocity
+            );
+        }
+        out.push_str("  </joint>\n");
+    }
+    out.push_str("</robot>\n");
+    out
+}
+
+/// Limits written for a bounded joint whose model has none (URDF requires
+/// `<limit>` on prismatic joints).
+const NO_LIMIT: f64 = 1e9;
+
+struct Names {
+    used: HashSet<String>,
+}
+
+impl Names {
+    fn fresh(&mut self, base: &str) -> String {
+        let mut name = base.to_string();
+        let mut k = 1;
+        while self.used.contains(&name) {
+            name = format!("{base}_{k}");
+            k += 1;
+        }
+        self.used.insert(name.clone());
+        name
+    }
+}
+
+/// A URDF document for any model: links for its link and tool frames,
+/// joints for its moving joints, fixed joints for the rest (see the module
+/// docs for joints with a post transform). Movable joints are written in
+/// configuration order, so the document's `q` is the model's.
+///
+/// # Errors
+/// [`WriteError::Unsupported`] for helical joints.
+pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
+    let frames = model.frames();
+    let joints = model.joints();
+    let mut link_names = Names {
+        used: frames
+            .iter()
+            .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
+            .map(|f| f.name.clone())
+            .collect(),
+    };
+    let mut joint_names = Names {
+        used: joints.iter().map(|j| j.name.clone()).collect(),
+    };
+    let is_link = |k: FrameKind| matches!(k, FrameKind::Link | FrameKind::Tool);
+    let root = frames
+        .iter()
+        .position(|f| f.kind == FrameKind::Link && f.joint == JointId(0))
+        .unwrap_or(0);
+    let mut doc = Document {
+        name: model.name().to_string(),
+        ..Document::default()
+    };
+    // The link right after each joint's motion, and the frame it stands for.
+    let mut motion_link: Vec<String> = vec![String::new(); joints.len()];
+    let mut primary: Vec<Option<usize>> = vec![None; joints.len()];
+    motion_link[0] = frames[root].name.clone();
+    primary[0] = Some(root);
+    for (id, j) in joints.iter().enumerate().skip(1) {
+        let first = frames.iter().position(|f| {
+            f.kind == FrameKind::Link && f.joint == JointId(id) && f.placement.is_identity()
+        });
+        match first {
+            Some(f) if j.post.is_identity() => {
+                motion_link[id] = frames[f].name.clone();
+                primary[id] = Some(f);
+            }
+            _ => motion_link[id] = link_names.fresh(&format!("{}_motion", j.name)),
+        }
+    }
+    for f in frames.iter().filter(|f| is_link(f.kind)) {
+        doc.links.push(Link {
+            name: f.name.clone(),
+            ..Link::default()
+        });
+    }
+    for (id, name) in motion_link.iter().enumerate().skip(1) {
+        if primary[id].is_none() {
+            doc.links.push(Link {
+                name: name.clone(),
+                ..Link::default()
+            });
+        }
+    }
+
+    // Moving joints in configuration order (mimic joints after).
+    let first_var = |id: usize| {
+        model
+            .variables()
+            .iter()
+            .position(|v| v.joint == JointId(id))
+            .unwrap_or(usize::MAX)
+    };
+    let mut order: Vec<usize> = (1..joints.len()).collect();
+    order.sort_by_key(|&id| (first_var(id), id));
+    for id in order {
+        let j = &joints[id];
+        let parent_post = joints[j.parent.0].post;
+        let o = parent_post * j.placement;
+        let unbounded = !j.limits.lower.is_finite() || !j.limits.upper.is_finite();
+        let (kind, axis): (JointKind, Vec3) = match (j.joint_type, j.motion) {
+            (_, Motion::Planar) => (JointKind::Planar, [0.0, 0.0, 1.0]),
+            (JointType::Floating, _) => (JointKind::Floating, [1.0, 0.0, 0.0]),
+            (JointType::Revolute { axis }, _) if unbounded => (JointKind::Continuous, axis),
+            (JointType::Revolute { axis }, _) => (JointKind::Revolute, axis),
+            (JointType::Continuous { axis }, _) => (JointKind::Continuous, axis),
+            (JointType::Prismatic { axis }, _) => (JointKind::Prismatic, axis),
+            (t, _) => {
+                return Err(WriteError::Unsupported {
+                    joint: j.name.clone(),
+                    kind: t.urdf_name(),
+                })
+            }
+        };
+        let mut joint = Joint::new(
+            j.name.clone(),
+            kind,
+            motion_link[j.parent.0].clone(),
+            motion_link[id].clone(),
+        );
+        joint.origin = Origin::from_transform(&o);
+        joint.axis = math::normalize(axis).unwrap_or([1.0, 0.0, 0.0]);
+        if matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
+            let l = j.limits;
+            let bound = |v: f64, s: f64| if v.is_finite() { v } else { s * NO_LIMIT };
+            joint.limit = Some(Limit {
+                lower: bound(l.lower, -1.0),
+                upper: bound(l.upper, 1.0),
+                // ROS tools need both; 0 stands for "not given".
+                effort: Some(l.effort.unwrap_or(0.0)),
+                velocity: Some(l.velocity.unwrap_or(0.0)),
+                offset: 0,
+            });
+        }
+        joint.mimic = j.mimic.map(|(m, mul, off)| Mimic {
+            joint: joints[m.0].name.clone(),
+            multiplier: mul,
+            offset: off,
+            at: 0,
+        });
+        doc.joints.push(joint);
+    }
+    // Fixed joints for every other link and tool frame.
+    for (i, f) in frames.iter().enumerate() {
+        if !is_link(f.kind) || i == root || primary[f.joint.0] == Some(i) {
+            continue;
+        }
+        let name = match i.checked_sub(1).map(|p| &frames[p]) {
+            Some(p)
+                if p.kind == FrameKind::FixedJoint
+                    && p.joint == f.joint
+                    && p.placement == f.placement =>
+            {
+                p.name.clone()
+            }
+            _ => joint_names.fresh(&format!("{}_joint", f.name)),
+        };
+        let mut joint = Joint::new(
+            name,
+            JointKind::Fixed,
+            motion_link[f.joint.0].clone(),
+            f.name.clone(),
+        );
+        let post: Transform = joints[f.joint.0].post;
+        joint.origin = Origin::from_transform(&(post * f.placement));
+        doc.joints.push(joint);
+    }
+    Ok(doc)
+}
+
+/// The URDF XML of a model (see [`document_from_model`]).
+///
+/// # Errors
+/// As [`document_from_model`].
+pub fn model_to_urdf(model: &Model) -> Result<String, WriteError> {
+    document_from_model(model).map(|d| to_urdf(&d))
+}

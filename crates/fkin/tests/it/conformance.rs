@@ -82,6 +82,22 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                 continue;
             }
             (Ok(model), None) => {
+                // Writing the document and reading it back changes nothing;
+                // the model written as URDF must match Pinocchio as well.
+                let doc = urdf::parse(&text, file).expect("parsed above").document;
+                let rewritten = urdf::parse(&urdf::writer::to_urdf(&doc), "rewritten.urdf")
+                    .expect("rewritten document parses")
+                    .document;
+                if crate::urdf::without_positions(doc) != crate::urdf::without_positions(rewritten)
+                {
+                    failures.push(format!(
+                        "{name}: parse → write → parse changed the document"
+                    ));
+                }
+                let exported = urdf::writer::model_to_urdf(&model).expect("export");
+                let exported =
+                    urdf::load_model(&exported, "exported.urdf", &ModelOptions::default())
+                        .expect("exported model loads");
                 let Some(reference) = case["reference"].as_str() else {
                     failures.push(format!(
                         "{name}: no Pinocchio reference ({})",
@@ -111,34 +127,36 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                         "{name}: {ours} link frames, Pinocchio has {expected}"
                     ));
                 }
-                let mut data = Data::new(&model);
                 let mut worst = 0.0f64;
                 let mut worst_at = String::new();
-                for c in r["configs"].as_array().expect("configs") {
-                    let q = c["q"].as_object().expect("q");
-                    let q = model
-                        .configuration_from_names(
-                            &model.neutral(),
-                            q.iter()
-                                .map(|(k, v)| (k.as_str(), v.as_f64().expect("value"))),
-                        )
-                        .expect("names");
-                    forward_kinematics_frames(&model, &mut data, &q).expect("fk");
-                    for (link, pose) in c["poses"].as_object().expect("poses") {
-                        let Some(f) = model.frame_id_of_kind(link, FrameKind::Link) else {
-                            failures.push(format!("{name}: no link frame '{link}'"));
-                            continue;
-                        };
-                        let m = data.frame(f).to_matrix();
-                        let p = matrix(pose);
-                        for k in 0..12 {
-                            let d = (m[k / 4][k % 4] - p[k]).abs();
-                            if d > worst {
-                                worst = d;
-                                worst_at = link.clone();
+                for model in [&model, &exported] {
+                    let mut data = Data::new(model);
+                    for c in r["configs"].as_array().expect("configs") {
+                        let q = c["q"].as_object().expect("q");
+                        let q = model
+                            .configuration_from_names(
+                                &model.neutral(),
+                                q.iter()
+                                    .map(|(k, v)| (k.as_str(), v.as_f64().expect("value"))),
+                            )
+                            .expect("names");
+                        forward_kinematics_frames(model, &mut data, &q).expect("fk");
+                        for (link, pose) in c["poses"].as_object().expect("poses") {
+                            let Some(f) = model.frame_id_of_kind(link, FrameKind::Link) else {
+                                failures.push(format!("{name}: no link frame '{link}'"));
+                                continue;
+                            };
+                            let m = data.frame(f).to_matrix();
+                            let p = matrix(pose);
+                            for k in 0..12 {
+                                let d = (m[k / 4][k % 4] - p[k]).abs();
+                                if d > worst {
+                                    worst = d;
+                                    worst_at = link.clone();
+                                }
                             }
+                            poses += 1;
                         }
-                        poses += 1;
                     }
                 }
                 worst_overall = worst_overall.max(worst);

@@ -637,3 +637,123 @@ fn ten_thousand_link_chain_loads_and_evaluates_without_recursion() {
             < 1e-9
     );
 }
+
+/// The document without source positions, for comparing a re-read document.
+pub fn without_positions(mut d: Document) -> Document {
+    d.offset = 0;
+    for l in &mut d.links {
+        l.offset = 0;
+        if let Some(i) = &mut l.inertial {
+            i.offset = 0;
+        }
+        let clear_geometry = |g: &mut urdf::Geometry| {
+            if let urdf::Geometry::Mesh { offset, .. } = g {
+                *offset = 0;
+            }
+        };
+        for v in &mut l.visuals {
+            v.offset = 0;
+            clear_geometry(&mut v.geometry);
+            if let Some(m) = &mut v.material {
+                m.offset = 0;
+            }
+        }
+        for c in &mut l.collisions {
+            c.offset = 0;
+            clear_geometry(&mut c.geometry);
+        }
+    }
+    for m in &mut d.materials {
+        m.offset = 0;
+    }
+    for j in &mut d.joints {
+        j.offset = 0;
+        j.parent_at = 0;
+        j.child_at = 0;
+        j.axis_given = false;
+        if let Some(l) = &mut j.limit {
+            l.offset = 0;
+        }
+        if let Some(m) = &mut j.mimic {
+            m.at = 0;
+        }
+    }
+    d
+}
+
+#[test]
+fn parse_write_parse_keeps_every_element() {
+    for name in [
+        "all_joint_types.urdf",
+        "two_link_arm.urdf",
+        "wide_tree.urdf",
+    ] {
+        let (text, file) = read(name);
+        let first = urdf::parse(&text, &file).expect("parse").document;
+        let written = urdf::writer::to_urdf(&first);
+        let second = urdf::parse(&written, "written.urdf")
+            .unwrap_or_else(|e| panic!("{name}: {}\n{written}", e.with_source()))
+            .document;
+        assert_eq!(
+            without_positions(first),
+            without_positions(second),
+            "{name}"
+        );
+    }
+}
+
+/// FK of every link frame of `a` equals the frame of that name in `b`.
+fn assert_same_links(a: &Model, b: &Model, samples: usize, what: &str) {
+    assert_eq!(a.nq(), b.nq(), "{what}");
+    let (mut da, mut db) = (Data::new(a), Data::new(b));
+    for q in fkin::random::configurations(a, samples, 11) {
+        forward_kinematics_frames(a, &mut da, &q).expect("fk");
+        forward_kinematics_frames(b, &mut db, &q).expect("fk");
+        for (i, f) in a.frames().iter().enumerate() {
+            if !matches!(f.kind, FrameKind::Link | FrameKind::Tool) {
+                continue;
+            }
+            let g = b
+                .frame_id_of_kind(&f.name, FrameKind::Link)
+                .unwrap_or_else(|| panic!("{what}: no link '{}' in the export", f.name));
+            assert_close(
+                da.frame(fkin::FrameId(i)),
+                db.frame(g),
+                1e-12,
+                &format!("{what}: {}", f.name),
+            );
+        }
+    }
+}
+
+#[test]
+fn model_to_urdf_keeps_kinematics_of_every_link() {
+    let (text, file) = read("all_joint_types.urdf");
+    let model = urdf::load_model(&text, &file, &ModelOptions::default()).expect("model");
+    let written = urdf::writer::model_to_urdf(&model).expect("write");
+    let back = urdf::load_model(&written, "written.urdf", &ModelOptions::default())
+        .unwrap_or_else(|e| panic!("{}\n{written}", e.with_source()));
+    assert_same_links(&model, &back, 100, "all_joint_types");
+}
+
+#[test]
+fn every_builtin_dh_robot_exports_to_urdf_with_identical_fk() {
+    for (name, _) in fkin::robots::ALL {
+        let table = fkin::robots::dh(name).expect("table");
+        let model = table.to_model().expect("model");
+        let written = urdf::writer::model_to_urdf(&model).expect("write");
+        let back = urdf::load_model(&written, "dh.urdf", &ModelOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {}\n{written}", e.with_source()));
+        assert_same_links(&model, &back, 50, name);
+        // And against the DH table's own textbook evaluator.
+        let mut data = Data::new(&back);
+        for q in fkin::random::configurations(&model, 50, 5) {
+            forward_kinematics_frames(&back, &mut data, &q).expect("fk");
+            let frames = table.forward_kinematics(&q);
+            for (i, t) in frames.iter().enumerate().take(table.rows.len() + 1) {
+                let f = back.frame_id(&format!("link{i}")).expect("link frame");
+                assert_close(data.frame(f), t, 1e-12, &format!("{name} link{i}"));
+            }
+        }
+    }
+}
