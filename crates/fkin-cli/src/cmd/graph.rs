@@ -1,19 +1,207 @@
-//! `fkin graph`: the link/joint graph of a URDF.
+//! `fkin graph FILE.urdf`: the link/joint graph, as Graphviz DOT or as an
+//! SVG drawn here (layered: one row per tree depth, leaves side by side,
+//! each parent centred over its children), so no Graphviz is needed.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::CliResult;
+use fkin::urdf::{Document, Joint, Tree};
+
+use crate::source::read_urdf;
+use crate::{CliError, CliResult};
+
+/// Output format.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Graphviz DOT text.
+    Dot,
+    /// A standalone SVG picture.
+    Svg,
+}
 
 /// Options of `fkin graph`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The URDF file.
     file: PathBuf,
+    /// Output format (default: from the -o extension, else dot).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
+    /// Write here instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn dot_esc(s: &str) -> String {
+    s.replace('\\', "\\\\").replace('"', "\\\"")
+}
+
+fn num(v: f64) -> String {
+    let r = (v * 1e6).round() / 1e6;
+    if r == 0.0 {
+        "0".into()
+    } else {
+        format!("{r}")
+    }
+}
+
+fn triple(v: [f64; 3]) -> String {
+    v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ")
+}
+
+/// The edge label lines of a joint: name, type (and mimic), origin.
+fn joint_lines(j: &Joint) -> Vec<String> {
+    let mut kind = j.kind.as_str().to_string();
+    if let Some(m) = &j.mimic {
+        kind.push_str(&format!(", mimics {}", m.joint));
+    }
+    let mut lines = vec![format!("{} ({kind})", j.name)];
+    lines.push(format!("xyz: {}", triple(j.origin.xyz)));
+    lines.push(format!("rpy: {}", triple(j.origin.rpy)));
+    lines
+}
+
+/// Graphviz DOT: links are boxes, joints labelled edges.
+pub fn dot(doc: &Document) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "digraph \"{}\" {{", dot_esc(&doc.name));
+    let _ = writeln!(s, "  node [shape=box, fontname=\"Helvetica\"];");
+    let _ = writeln!(s, "  edge [fontname=\"Helvetica\", fontsize=10];");
+    for l in &doc.links {
+        let _ = writeln!(s, "  \"{}\";", dot_esc(&l.name));
+    }
+    for j in &doc.joints {
+        let _ = writeln!(
+            s,
+            "  \"{}\" -> \"{}\" [label=\"{}\"];",
+            dot_esc(&j.parent),
+            dot_esc(&j.child),
+            joint_lines(j)
+                .iter()
+                .map(|l| dot_esc(l))
+                .collect::<Vec<_>>()
+                .join("\\n")
+        );
+    }
+    s.push_str("}\n");
+    s
+}
+
+const ROW: f64 = 120.0;
+const NODE_H: f64 = 28.0;
+const MARGIN: f64 = 20.0;
+
+/// An SVG of the tree, laid out without recursion (deep chains are fine).
+pub fn svg(doc: &Document, tree: &Tree) -> String {
+    let n = doc.links.len();
+    let longest = doc
+        .links
+        .iter()
+        .map(|l| l.name.chars().count())
+        .chain(doc.joints.iter().map(|j| j.name.chars().count() + 14))
+        .max()
+        .unwrap_or(4);
+    let slot = (longest as f64 * 6.5 + 24.0).clamp(90.0, 320.0);
+    let mut depth = vec![0usize; n];
+    let mut x = vec![0.0f64; n];
+    let mut next = 0.0;
+    // Pre-order: depths, and leaf slots left to right.
+    for &l in &tree.depth_first {
+        if let Some(j) = tree.parent_joint[l] {
+            depth[l] = depth[tree.joint_links[j].0] + 1;
+        }
+        if tree.child_joints[l].is_empty() {
+            x[l] = next;
+            next += 1.0;
+        }
+    }
+    // Reverse pre-order: children are placed before their parent.
+    for &l in tree.depth_first.iter().rev() {
+        let kids = &tree.child_joints[l];
+        if let (Some(&a), Some(&b)) = (kids.first(), kids.last()) {
+            x[l] = 0.5 * (x[tree.joint_links[a].1] + x[tree.joint_links[b].1]);
+        }
+    }
+    let width = next.max(1.0) * slot + 2.0 * MARGIN;
+    let height = (depth.iter().max().copied().unwrap_or(0) as f64 + 1.0) * ROW + 2.0 * MARGIN;
+    let cx = |l: usize| MARGIN + (x[l] + 0.5) * slot;
+    let cy = |l: usize| MARGIN + depth[l] as f64 * ROW + NODE_H / 2.0;
+    let mut s = String::with_capacity(512 + 400 * n);
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\">"
+    );
+    let _ = writeln!(s, "<title>{}</title>", esc(&doc.name));
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    for (ji, j) in doc.joints.iter().enumerate() {
+        let (p, c) = tree.joint_links[ji];
+        let (x1, y1, x2, y2) = (cx(p), cy(p) + NODE_H / 2.0, cx(c), cy(c) - NODE_H / 2.0);
+        let color = if j.kind.is_movable() {
+            "#1f5fa8"
+        } else {
+            "#888888"
+        };
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{color}\" stroke-width=\"1.5\"/>"
+        );
+        let (mx, my) = (0.5 * (x1 + x2), 0.5 * (y1 + y2) - 14.0);
+        let _ = write!(s, "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"{color}\">");
+        for (k, line) in joint_lines(j).iter().enumerate() {
+            let _ = write!(
+                s,
+                "<tspan x=\"{mx:.1}\" dy=\"{}\">{}</tspan>",
+                if k == 0 { 0 } else { 12 },
+                esc(line)
+            );
+        }
+        s.push_str("</text>\n");
+    }
+    for (l, link) in doc.links.iter().enumerate() {
+        let w = (link.name.chars().count() as f64 * 7.0 + 16.0).min(slot - 6.0);
+        let _ = writeln!(
+            s,
+            "<g><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{w:.1}\" height=\"{NODE_H}\" rx=\"4\" fill=\"#eef3fa\" stroke=\"#333333\"/><text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" text-anchor=\"middle\">{}</text></g>",
+            cx(l) - w / 2.0,
+            cy(l) - NODE_H / 2.0,
+            cx(l),
+            cy(l) + 4.0,
+            esc(&link.name)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
 }
 
 /// Runs `fkin graph`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let _ = (args, out);
-    Err("fkin graph is not available yet".into())
+    let (_, urdf) = read_urdf(&args.file)?;
+    let by_extension = args
+        .output
+        .as_ref()
+        .and_then(|p| p.extension())
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let format = args.format.unwrap_or(if by_extension {
+        Format::Svg
+    } else {
+        Format::Dot
+    });
+    let text = match format {
+        Format::Dot => dot(&urdf.document),
+        Format::Svg => svg(&urdf.document, &urdf.tree),
+    };
+    match &args.output {
+        Some(path) => std::fs::write(path, text)
+            .map_err(|e| CliError(format!("cannot write '{}': {e}", path.display())))?,
+        None => out.write_all(text.as_bytes())?,
+    }
+    Ok(())
 }

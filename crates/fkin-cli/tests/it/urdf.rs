@@ -1,5 +1,8 @@
 //! `fkin check`, `fkin graph`, `fkin convert` and `--urdf` on other commands.
 
+// A failing test reports by panicking.
+#![allow(clippy::panic)]
+
 use std::path::{Path, PathBuf};
 
 use crate::pose::fkin;
@@ -209,5 +212,43 @@ fn convert_urdf_to_urdf_keeps_visuals() {
     assert!(
         out.contains("<mimic joint=\"elbow\" multiplier=\"-0.5\" offset=\"0.25\"/>"),
         "{out}"
+    );
+}
+
+#[test]
+fn graph_dot_has_a_node_per_link_and_a_labelled_edge_per_joint() {
+    let file = data("two_link_arm.urdf");
+    let (code, out, err) = fkin(&["graph", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("digraph \"two_link_arm\" {"), "{out}");
+    for l in ["base_link", "link1", "link2"] {
+        assert!(out.contains(&format!("  \"{l}\";")), "{out}");
+    }
+    assert!(
+        out.contains("\"link1\" -> \"link2\" [label=\"joint2 (revolute)\\nxyz: 0 0 0.3\\nrpy: 1.5708 0 0\"];"),
+        "{out}"
+    );
+}
+
+#[test]
+fn graph_svg_is_well_formed_xml_with_every_link() {
+    let file = data("all_joint_types.urdf");
+    let (code, out, err) = fkin(&["graph", &file, "--format", "svg"]);
+    assert_eq!(code, 0, "{err}");
+    let doc = roxmltree::Document::parse(&out).expect("well-formed SVG");
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.parent().is_some_and(|p| p.has_tag_name("g")))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
+    let urdf = std::fs::read_to_string(&file).expect("file");
+    let parsed = fkin::urdf::parse(&urdf, &file).expect("parse");
+    assert_eq!(texts.len(), parsed.document.links.len());
+    for l in &parsed.document.links {
+        assert!(texts.contains(&l.name), "{} missing", l.name);
+    }
+    assert_eq!(
+        doc.descendants().filter(|n| n.has_tag_name("line")).count(),
+        parsed.document.joints.len()
     );
 }

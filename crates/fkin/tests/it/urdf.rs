@@ -1,6 +1,9 @@
 //! URDF: reader, validation, model building, resources — checked against an
 //! independent evaluator written straight from the URDF specification.
 
+// A failing test reports by panicking.
+#![allow(clippy::panic)]
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -142,6 +145,7 @@ pub fn assert_matches_reference(text: &str, file: &str, samples: usize) -> Model
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // the seed writes 1.5708
 fn seed_two_link_arm_matches_hand_composition() {
     let (text, file) = read("two_link_arm.urdf");
     let model = assert_matches_reference(&text, &file, 50);
