@@ -797,10 +797,12 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         None => free.clone(),
         Some(names) => {
             let mut out = Vec::with_capacity(names.len());
+            // Membership by flag, not by search: orders of 10^5 joints stay linear.
+            let mut listed = vec![false; n];
             for nm in names {
                 match joint_of_name.get(nm) {
                     Some(&id) if master[id].is_none() => {
-                        if out.contains(&id) {
+                        if std::mem::replace(&mut listed[id], true) {
                             return Err(ModelError::BadVariableOrder(format!(
                                 "'{nm}' is listed twice"
                             )));
@@ -822,7 +824,7 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
             if out.len() != free.len() {
                 let missing: Vec<&str> = free
                     .iter()
-                    .filter(|i| !out.contains(i))
+                    .filter(|&&i| !listed[i])
                     .map(|&i| joints[i].name.as_str())
                     .collect();
                 return Err(ModelError::BadVariableOrder(format!(
