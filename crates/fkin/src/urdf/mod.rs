@@ -239,6 +239,9 @@ pub enum ErrorKind {
     /// The XML itself is malformed.
     #[error("malformed XML: {0}")]
     Xml(String),
+    /// Elements nested deeper than the reader accepts.
+    #[error("elements are nested more than {0} levels deep (URDF needs a handful)")]
+    TooDeep(usize),
     /// The top element is not `<robot>`.
     #[error("the top element is <{0}>, expected <robot>")]
     NotRobot(String),

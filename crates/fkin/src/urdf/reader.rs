@@ -175,6 +175,7 @@ fn origin(r: &mut Reader, parent: Node) -> Res<Origin> {
 /// # Errors
 /// A [`RawError`] for malformed XML, bad numbers or missing attributes.
 pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawError> {
+    check_nesting(text)?;
     let xml = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
         RawError::new(
@@ -220,6 +221,68 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
         req_attr(root, "name")?;
     }
     Ok((doc, r.warnings))
+}
+
+/// Deepest element nesting accepted; URDF needs about six levels.
+pub const MAX_NESTING: usize = 128;
+
+/// Rejects element nesting deeper than [`MAX_NESTING`] before the XML
+/// parser sees it: the parser recurses per level and would overflow the
+/// stack on a hostile file. A light scan: comments, CDATA, processing
+/// instructions and quoted attribute values are skipped; it is exact for
+/// well-formed XML and leaves malformed XML to the parser.
+fn check_nesting(text: &str) -> Res<()> {
+    let b = text.as_bytes();
+    let find = |from: usize, pat: &[u8]| -> usize {
+        b[from.min(b.len())..]
+            .windows(pat.len())
+            .position(|w| w == pat)
+            .map_or(b.len(), |p| from + p + pat.len())
+    };
+    let mut i = 0;
+    let mut depth = 0usize;
+    while let Some(p) = b[i..].iter().position(|&c| c == b'<') {
+        i += p;
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = find(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = find(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = find(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = find(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i += 2;
+        } else {
+            let start = i;
+            i += 1;
+            let mut quote = None;
+            while i < b.len() {
+                let c = b[i];
+                match quote {
+                    Some(q) if c == q => quote = None,
+                    Some(_) => {}
+                    None if c == b'"' || c == b'\'' => quote = Some(c),
+                    None if c == b'>' => break,
+                    None => {}
+                }
+                i += 1;
+            }
+            if i >= b.len() || b[i - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Err(RawError::new(start, ErrorKind::TooDeep(MAX_NESTING)));
+                }
+            }
+            i += 1;
+        }
+        if i >= b.len() {
+            break;
+        }
+    }
+    Ok(())
 }
 
 /// Byte offset of a 1-based row and column (in characters).

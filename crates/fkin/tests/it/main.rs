@@ -4,3 +4,4 @@ mod common;
 mod conformance;
 mod seed_puma;
 mod urdf;
+mod urdf_fuzz;
