@@ -436,9 +436,10 @@ pub enum WarningKind {
         /// `effort` or `velocity`.
         attribute: &'static str,
     },
-    /// A `<mimic>` on a fixed joint, which has nothing to follow.
-    #[error("joint '{0}' is fixed; its <mimic> is ignored")]
-    MimicOnFixed(String),
+    /// `<mimic>` on fixed joints, which have nothing to follow (the
+    /// warning points at the first).
+    #[error("{} fixed joint{} with a <mimic>, ignored: {}", .0.len(), if .0.len() == 1 { "" } else { "s" }, .0.join(", "))]
+    MimicOnFixed(Vec<String>),
     /// `<texture/>` without a `filename`.
     #[error("<texture> without a 'filename'")]
     TextureWithoutFile,
@@ -446,6 +447,8 @@ pub enum WarningKind {
     #[error("material '{0}' is not defined at robot level")]
     UndefinedMaterial(String),
     /// Mesh or texture files that could not be found.
-    #[error("{} mesh or texture file{} not found:{}", .0.len(), if .0.len() == 1 { "" } else { "s" }, .0.iter().map(|(u, why)| format!("\n    {u} ({why})")).collect::<String>())]
+    #[error("{} mesh or texture file{} not found:{}{}", .0.len(), if .0.len() == 1 { "" } else { "s" },
+        .0.iter().take(12).map(|(u, why)| format!("\n    {u} ({why})")).collect::<String>(),
+        if .0.len() > 12 { format!("\n    ... and {} more", .0.len() - 12) } else { String::new() })]
     UnresolvedResources(Vec<(String, String)>),
 }

@@ -140,14 +140,25 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
         )
     };
     let mut master: Vec<Option<usize>> = vec![None; doc.joints.len()];
+    let mut mimic_on_fixed: Option<usize> = None;
     for (ji, j) in doc.joints.iter().enumerate() {
         let Some(m) = &j.mimic else { continue };
         if j.kind == JointKind::Fixed {
             // Reduced models fix joints but keep their <mimic>; nothing to follow.
-            warnings.push(RawWarning {
-                offset: m.at,
-                kind: WarningKind::MimicOnFixed(j.name.clone()),
-            });
+            match mimic_on_fixed {
+                Some(i) => {
+                    if let WarningKind::MimicOnFixed(list) = &mut warnings[i].kind {
+                        list.push(j.name.clone());
+                    }
+                }
+                None => {
+                    mimic_on_fixed = Some(warnings.len());
+                    warnings.push(RawWarning {
+                        offset: m.at,
+                        kind: WarningKind::MimicOnFixed(vec![j.name.clone()]),
+                    });
+                }
+            }
             continue;
         }
         let Some(&mi) = joint_of.get(m.joint.as_str()) else {
