@@ -452,3 +452,20 @@ pub enum WarningKind {
         if .0.len() > 12 { format!("\n    ... and {} more", .0.len() - 12) } else { String::new() })]
     UnresolvedResources(Vec<(String, String)>),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_index_gives_lines_columns_in_characters_and_the_source_line() {
+        let text = "<robot>\r\n  <é a=\"1\"/>\nlast";
+        let index = LineIndex::new(text);
+        let at = text.find("a=").expect("a");
+        let l = index.locate("f.urdf", at);
+        assert_eq!((l.line, l.column), (2, 6));
+        assert_eq!(l.source_line, "  <é a=\"1\"/>");
+        assert_eq!(index.locate("f", 0).line, 1);
+        assert_eq!(index.locate("f", text.len() + 10).line, 3);
+    }
+}

@@ -579,3 +579,45 @@ fn limit(r: &mut Reader, node: Node, joint: &str) -> Res<Limit> {
     }
     Ok(l)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc_with_origin(xyz: &str) -> String {
+        format!(
+            "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"{xyz}\"/></joint></robot>"
+        )
+    }
+
+    #[test]
+    fn numbers_accept_any_ascii_whitespace_and_exponents() {
+        let (d, _) = parse_unchecked(&doc_with_origin(" 1e-3\t-2.5\n+3 ")).expect("parse");
+        assert_eq!(d.joints[0].origin.xyz, [1e-3, -2.5, 3.0]);
+    }
+
+    #[test]
+    fn bad_token_offset_points_at_the_token() {
+        let text = doc_with_origin("0.1 oops 0.2");
+        let e = parse_unchecked(&text).expect_err("bad");
+        assert_eq!(&text[e.offset..e.offset + 4], "oops");
+    }
+
+    #[test]
+    fn nesting_scan_counts_only_real_elements() {
+        assert!(check_nesting(&"<a>".repeat(MAX_NESTING)).is_ok());
+        let e = check_nesting(&"<a>".repeat(MAX_NESTING + 1)).expect_err("deep");
+        assert_eq!(e.offset, 3 * MAX_NESTING);
+        let flat = format!("<r>{}</r>", "<a/><b x='>'/><!-- <c> --><?p <d> ?>".repeat(1000));
+        assert!(check_nesting(&flat).is_ok());
+    }
+
+    #[test]
+    fn row_and_column_map_back_to_offsets() {
+        let text = "ab\ncdé\nf";
+        assert_eq!(offset_of(text, 1, 1), 0);
+        assert_eq!(offset_of(text, 2, 3), 5);
+        assert_eq!(offset_of(text, 3, 1), text.len() - 1);
+        assert_eq!(offset_of(text, 9, 9), text.len());
+    }
+}
