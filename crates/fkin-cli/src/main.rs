@@ -46,7 +46,7 @@ enum Command {
     Dh(cmd::dh::Args),
     /// List the built-in robots.
     Robots,
-    /// Convert a robot to a standard or modified DH table, or to screws (POE).
+    /// Convert a robot to a DH table (standard or modified), screws (POE) or URDF.
     Convert(cmd::convert::Args),
     /// Jacobian of a frame in a named reference frame, with manipulability.
     Jacobian(cmd::jacobian::Args),
@@ -54,6 +54,10 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Reachable and dexterous workspace by sampling: volumes, clouds, pictures, design comparison.
     Workspace(Box<cmd::workspace::Args>),
+    /// Check a URDF file: its tree, joint counts and warnings (like check_urdf).
+    Check(cmd::check::Args),
+    /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
+    Graph(cmd::graph::Args),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +70,8 @@ fn main() -> ExitCode {
         Command::Bench(a) => cmd::bench::run(&a, &mut out),
         Command::Workspace(a) => cmd::workspace::run(&a, &mut out),
         Command::Jacobian(a) => cmd::jacobian::run(&a, &mut out),
+        Command::Check(a) => cmd::check::run(&a, &mut out),
+        Command::Graph(a) => cmd::graph::run(&a, &mut out),
         Command::Convert(a) => cmd::convert::run(&a, &mut out),
     };
     let flushed = out.flush();
@@ -77,6 +83,11 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(CliError(msg)) if msg == BROKEN_PIPE => ExitCode::SUCCESS,
+        // Messages that carry their own `FILE:LINE:COL: error:` are shown as they are.
+        Err(CliError(msg)) if msg.lines().next().is_some_and(|l| l.contains(": error: ")) => {
+            eprintln!("{msg}");
+            ExitCode::from(2)
+        }
         Err(CliError(msg)) => {
             eprintln!("fkin: error: {msg}");
             ExitCode::from(2)

@@ -297,7 +297,9 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
     }
     // Joint values, then all sines and cosines in one vectorisable pass,
     // off the parent-to-child dependency chain.
-    for (v, j) in scratch.values[..n].iter_mut().zip(joints) {
+    // Joint 0 is the universe, which reads no value (q may be empty).
+    scratch.values[0] = 0.0;
+    for (v, j) in scratch.values[1..n].iter_mut().zip(&joints[1..n]) {
         *v = j.scale * q[j.index] + j.offset;
     }
     math::sin_cos_slice(

@@ -30,6 +30,7 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+pub mod urdf;
 pub mod workspace;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};

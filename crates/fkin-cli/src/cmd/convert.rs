@@ -1,5 +1,5 @@
-//! `fkin convert`: a robot description in another form. The DH and POE
-//! targets live in [`super::convert_dh`].
+//! `fkin convert`: a robot (built-in, DH table or URDF) in another
+//! description. The DH and POE targets live in [`super::convert_dh`].
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,57 +19,64 @@ pub enum Target {
     Mdh,
     /// Product of exponentials: space and body screws and the home pose.
     Poe,
+    /// URDF XML: links for every link and tool frame, joints in q order.
+    Urdf,
 }
 
 /// Options of `fkin convert`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The robot: a built-in name or a DH table file (`.toml`); or use --robot / --dh.
-    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh"])]
+    /// The robot: a built-in name, a DH table file (`.toml`) or a URDF
+    /// (`.urdf`); or use --robot / --dh / --urdf.
+    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "urdf"])]
     input: Option<String>,
     #[command(flatten)]
     robot: RobotArgs,
     /// Target form.
     #[arg(long, value_enum)]
     to: Target,
-    /// First frame of the chain (default: the root link).
+    /// First frame of the chain (default: the root link); DH and POE targets.
     #[arg(long, value_name = "LINK")]
     base: Option<String>,
-    /// Last frame of the chain (default: the end effector).
+    /// Last frame of the chain (default: the end effector); DH and POE targets.
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
-    /// Output format (TOML: a DH table file for `--dh`).
+    /// Output format of the DH and POE targets (TOML: a DH table file for `--dh`).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Write here instead of standard output.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
 }
 
-/// Maps the positional INPUT onto the robot options: a path ending in
-/// `.toml` is a DH file, a known built-in name a robot.
+/// Maps the positional INPUT onto the robot options: `.toml` is a DH file,
+/// `.urdf` a URDF, a known built-in name a robot.
 fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     let Some(input) = &args.input else {
         return Ok(args.robot.clone());
     };
+    let mut r = args.robot.clone();
     let lower = input.to_ascii_lowercase();
     if lower.ends_with(".toml") {
-        return Ok(RobotArgs {
-            robot: None,
-            dh: Some(PathBuf::from(input)),
-        });
+        r.dh = Some(PathBuf::from(input));
+        return Ok(r);
     }
-    if lower.ends_with(".urdf") || lower.ends_with(".xacro") {
+    if lower.ends_with(".urdf") || lower.ends_with(".xml") {
+        r.urdf = Some(PathBuf::from(input));
+        return Ok(r);
+    }
+    if lower.ends_with(".xacro") {
         return Err(CliError(format!(
-            "'{input}': URDF input is read by the URDF front end; this build converts built-in robots and DH files"
+            "'{input}': xacro files must be expanded first (`xacro {input} > robot.urdf`)"
         )));
     }
     if fkin::robots::dh(input).is_some() {
-        return Ok(RobotArgs {
-            robot: Some(input.clone()),
-            dh: None,
-        });
+        r.robot = Some(input.clone());
+        return Ok(r);
     }
     if std::path::Path::new(input).exists() {
         return Err(CliError(format!(
-            "'{input}': unknown file type; give a DH table (.toml)"
+            "'{input}': unknown file type; give a DH table (.toml) or a URDF (.urdf)"
         )));
     }
     let names: Vec<&str> = fkin::robots::ALL.iter().map(|r| r.0).collect();
@@ -81,25 +88,36 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
 
 /// Runs `fkin convert`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let robot = robot_args(args)?.load()?;
+    let robot_args = robot_args(args)?;
+    let robot = robot_args.load()?;
     let (base, tip) = (args.base.as_deref(), args.tip.as_deref());
+    let mut buf: Vec<u8> = Vec::new();
     match args.to {
-        Target::Dh => convert_dh::run_dh(
-            &robot.model,
-            Convention::Standard,
-            base,
-            tip,
-            args.format,
-            out,
-        ),
-        Target::Mdh => convert_dh::run_dh(
-            &robot.model,
-            Convention::Modified,
-            base,
-            tip,
-            args.format,
-            out,
-        ),
-        Target::Poe => convert_dh::run_poe(&robot.model, base, tip, args.format, out),
+        Target::Dh | Target::Mdh => {
+            let conv = if args.to == Target::Dh {
+                Convention::Standard
+            } else {
+                Convention::Modified
+            };
+            convert_dh::run_dh(&robot.model, conv, base, tip, args.format, &mut buf)?
+        }
+        Target::Poe => convert_dh::run_poe(&robot.model, base, tip, args.format, &mut buf)?,
+        Target::Urdf => {
+            let text = match &robot.urdf {
+                // A URDF read as is keeps its visuals, collisions and inertia.
+                Some(urdf) if !robot_args.floating_base => {
+                    fkin::urdf::writer::to_urdf(&urdf.document)
+                }
+                _ => fkin::urdf::writer::model_to_urdf(&robot.model)
+                    .map_err(|e| CliError(format!("{}: {e}", robot.name)))?,
+            };
+            buf.extend_from_slice(text.as_bytes());
+        }
     }
+    match &args.output {
+        Some(path) => std::fs::write(path, &buf)
+            .map_err(|e| CliError(format!("cannot write '{}': {e}", path.display())))?,
+        None => out.write_all(&buf)?,
+    }
+    Ok(())
 }

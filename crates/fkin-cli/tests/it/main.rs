@@ -6,4 +6,5 @@ mod convert;
 mod dh_detect;
 mod jacobian;
 mod pose;
+mod urdf;
 mod workspace;

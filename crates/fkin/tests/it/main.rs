@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod common;
+mod conformance;
 mod convert;
 mod cross;
 mod detect;
@@ -10,4 +11,6 @@ mod dh_extract;
 mod jacobian;
 mod model;
 mod seed_puma;
+mod urdf;
+mod urdf_fuzz;
 mod workspace;

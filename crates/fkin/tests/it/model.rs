@@ -404,3 +404,22 @@ fn model_is_shared_between_threads_and_data_is_per_thread() {
     });
     assert_eq!(got, expect);
 }
+
+/// A robot of fixed joints only has an empty configuration; the loop must
+/// not read a value for the universe.
+#[test]
+fn regression_model_without_moving_joints() {
+    let mut b = ModelBuilder::new("rigid", "base");
+    let j = JointSpec::new("weld", JointType::Fixed, Transform::trans_z(0.3));
+    b.add_body(b.root(), j, "plate").unwrap();
+    let m = b.compile().unwrap();
+    assert_eq!(m.nq(), 0);
+    let mut d = Data::new(&m);
+    forward_kinematics_frames(&m, &mut d, &[]).unwrap();
+    assert_close(
+        d.frame(m.frame_id("plate").unwrap()),
+        &Transform::trans_z(0.3),
+        0.0,
+        "plate",
+    );
+}
