@@ -4,6 +4,7 @@
 
 mod common;
 mod conformance;
+mod conformance_jacobian;
 mod convert;
 mod cross;
 mod detect;
