@@ -13,11 +13,14 @@ use crate::CliError;
 #[derive(ClapArgs, Debug, Clone)]
 pub struct RobotArgs {
     /// A built-in robot (see `fkin robots`); the default is puma560.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["dh", "urdf"])]
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["dh", "urdf", "poe"])]
     pub robot: Option<String>,
     /// A DH table file (TOML; see the README for the format).
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf", "poe"])]
     pub dh: Option<PathBuf>,
+    /// A product-of-exponentials file (TOML: home pose and screws; see the README).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf"])]
+    pub poe: Option<PathBuf>,
     /// A URDF file. q holds its movable, non-mimic joints in file order.
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
@@ -61,6 +64,26 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: Some(urdf),
+            });
+        }
+        if let Some(path) = &self.poe {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
+            let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
+                .map_err(|e| {
+                    CliError(format!(
+                        "{e}\n  | {}\n  | {}^",
+                        e.source_line,
+                        " ".repeat(e.column.saturating_sub(1))
+                    ))
+                })?;
+            let model = fkin::convert::poe_to_model(&chain)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            return Ok(Robot {
+                name: chain.name.clone(),
+                model,
+                dh: None,
+                urdf: None,
             });
         }
         if let Some(path) = &self.dh {

@@ -170,6 +170,241 @@ impl PoeChain {
     }
 }
 
+/// A product-of-exponentials file that could not be read, with its position.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: error: {message}")]
+pub struct PoeFileError {
+    /// The file (or label) read.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong and how to fix it.
+    pub message: String,
+    /// The offending source line.
+    pub source_line: String,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawChain {
+    name: Option<String>,
+    frame: toml::Spanned<String>,
+    angles: toml::Spanned<String>,
+    lengths: Option<toml::Spanned<String>>,
+    home: toml::Spanned<RawHome>,
+    #[serde(default)]
+    joint: Vec<toml::Spanned<RawScrew>>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHome {
+    matrix: Option<[[f64; 4]; 4]>,
+    xyz: Option<[f64; 3]>,
+    rpy: Option<[f64; 3]>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScrew {
+    name: Option<String>,
+    r#type: Option<String>,
+    axis: Option<[f64; 3]>,
+    point: Option<[f64; 3]>,
+    pitch: Option<f64>,
+    screw: Option<[f64; 6]>,
+    lower: Option<f64>,
+    upper: Option<f64>,
+}
+
+impl PoeChain {
+    /// Reads a product-of-exponentials file (TOML). `file` labels errors.
+    ///
+    /// ```toml
+    /// name = "rrp"
+    /// frame = "space"            # the screws are S_i in the base frame; or "body": B_i in the tool frame
+    /// angles = "radians"         # rpy of [home] and revolute limits; or "degrees"
+    /// lengths = "metres"         # optional; or "millimetres"
+    ///
+    /// [home]                     # M, the tool pose at q = 0
+    /// xyz = [0.5, 0, 0.2]        # or matrix = [[...4], [...4], [...4], [0, 0, 0, 1]]
+    /// rpy = [0, 0, 0]
+    ///
+    /// [[joint]]
+    /// type = "revolute"          # axis ω and a point q on it, optional pitch (m/rad)
+    /// axis = [0, 0, 1]
+    /// point = [0, 0, 0]
+    ///
+    /// [[joint]]
+    /// type = "prismatic"         # axis v
+    /// axis = [1, 0, 0]
+    /// lower = 0
+    /// upper = 0.3
+    ///
+    /// [[joint]]
+    /// screw = [0, 0, 1, 0, -0.5, 0]   # or the screw [ω; v] itself (Modern Robotics' order)
+    /// ```
+    ///
+    /// # Errors
+    /// [`PoeFileError`] with line and column for syntax errors, unknown or
+    /// missing keys, units not stated, zero or non-unit screws, and
+    /// `lower > upper`.
+    pub fn from_toml(text: &str, file: &str) -> Result<PoeChain, PoeFileError> {
+        let err_at = |offset: usize, message: String| {
+            let (line, column, source_line) = crate::dh::line_col(text, offset);
+            PoeFileError {
+                file: file.to_string(),
+                line,
+                column,
+                message,
+                source_line,
+            }
+        };
+        let raw: RawChain = toml::from_str(text).map_err(|e| {
+            let off = e.span().map(|s| s.start).unwrap_or(0);
+            err_at(off, e.message().trim().to_string())
+        })?;
+        let deg = match raw.angles.get_ref().as_str() {
+            "degrees" | "deg" => true,
+            "radians" | "rad" => false,
+            other => {
+                return Err(err_at(
+                    raw.angles.span().start,
+                    format!("angles = \"{other}\": write \"degrees\" or \"radians\""),
+                ))
+            }
+        };
+        let body = match raw.frame.get_ref().as_str() {
+            "space" => false,
+            "body" => true,
+            other => {
+                return Err(err_at(
+                    raw.frame.span().start,
+                    format!("frame = \"{other}\": write \"space\" (screws S_i in the base frame) or \"body\" (B_i in the tool frame)"),
+                ))
+            }
+        };
+        let scale_len = match raw.lengths.as_ref().map(|s| s.get_ref().as_str()) {
+            None | Some("metres") | Some("meters") | Some("m") => 1.0,
+            Some("millimetres") | Some("millimeters") | Some("mm") => 1e-3,
+            Some(other) => {
+                let off = raw.lengths.as_ref().map(|s| s.span().start).unwrap_or(0);
+                return Err(err_at(
+                    off,
+                    format!("lengths = \"{other}\": write \"metres\" or \"millimetres\""),
+                ));
+            }
+        };
+        let ang = |v: f64| if deg { v.to_radians() } else { v };
+        let h = raw.home.get_ref();
+        let home_at = raw.home.span().start;
+        let home = match (h.matrix, h.xyz, h.rpy) {
+            (Some(m), None, None) => {
+                let mut m = m;
+                for row in m.iter_mut().take(3) {
+                    row[3] *= scale_len;
+                }
+                Transform::from_matrix(&m)
+                    .map_err(|e| err_at(home_at, format!("[home] matrix: {e}")))?
+            }
+            (None, xyz, rpy) => {
+                let xyz = xyz.unwrap_or([0.0; 3]).map(|v| v * scale_len);
+                let rpy = rpy.unwrap_or([0.0; 3]).map(ang);
+                if xyz.iter().chain(&rpy).any(|v| !v.is_finite()) {
+                    return Err(err_at(home_at, "[home]: xyz and rpy must be finite".into()));
+                }
+                Transform::from_xyz_rpy(xyz, rpy)
+            }
+            _ => {
+                return Err(err_at(
+                    home_at,
+                    "[home]: give either matrix or xyz/rpy".into(),
+                ))
+            }
+        };
+        if raw.joint.is_empty() {
+            return Err(err_at(0, "the file has no [[joint]] screws".into()));
+        }
+        let (mut screws, mut names, mut limits) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, sp) in raw.joint.iter().enumerate() {
+            let at = sp.span().start;
+            let j = sp.get_ref();
+            let n = i + 1;
+            let unit = |v: [f64; 3], what: &str| -> Result<Vec3, PoeFileError> {
+                math::normalize(v).ok_or_else(|| {
+                    err_at(
+                        at,
+                        format!("joint {n}: {what} must be a non-zero finite vector"),
+                    )
+                })
+            };
+            let (screw, prismatic) = match (j.r#type.as_deref(), j.screw) {
+                (None, Some(s)) => {
+                    let w = [s[0], s[1], s[2]];
+                    let v = [s[3] * scale_len, s[4] * scale_len, s[5] * scale_len];
+                    if s.iter().any(|x| !x.is_finite()) {
+                        return Err(err_at(at, format!("joint {n}: screw must be finite")));
+                    }
+                    (Twist::new(w, v), math::norm(w) < 1e-12)
+                }
+                (Some("revolute") | Some("helical"), None) => {
+                    let w = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs axis")))?, "axis")?;
+                    let p = j.point.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs point (a point on the axis)")))?;
+                    let pitch = j.pitch.unwrap_or(0.0) * scale_len;
+                    (screw_revolute(w, p.map(|x| x * scale_len), pitch), false)
+                }
+                (Some("prismatic"), None) => {
+                    let v = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: prismatic needs axis")))?, "axis")?;
+                    (screw_prismatic(v), true)
+                }
+                (Some(other), None) => {
+                    return Err(err_at(at, format!("joint {n}: type \"{other}\": write \"revolute\" or \"prismatic\", or give screw = [ω; v]")))
+                }
+                (Some(_), Some(_)) => {
+                    return Err(err_at(at, format!("joint {n}: give either type with axis/point or screw, not both")))
+                }
+                (None, None) => {
+                    return Err(err_at(at, format!("joint {n}: give type = \"revolute\" or \"prismatic\" with axis (and point), or screw = [ω; v]")))
+                }
+            };
+            let conv = |v: f64| if prismatic { v * scale_len } else { ang(v) };
+            let lim = match (j.lower, j.upper) {
+                (None, None) => (f64::NEG_INFINITY, f64::INFINITY),
+                (Some(lo), Some(hi)) if lo <= hi => (conv(lo), conv(hi)),
+                (Some(lo), Some(hi)) => {
+                    return Err(err_at(
+                        at,
+                        format!("joint {n}: lower limit {lo} is above upper limit {hi}"),
+                    ))
+                }
+                _ => {
+                    return Err(err_at(
+                        at,
+                        format!("joint {n}: give both lower and upper, or neither"),
+                    ))
+                }
+            };
+            screws.push(screw);
+            names.push(j.name.clone().unwrap_or_else(|| format!("q{n}")));
+            limits.push(lim);
+        }
+        let space = if body {
+            screws.iter().map(|b| home.act_twist(b)).collect()
+        } else {
+            screws
+        };
+        Ok(PoeChain {
+            name: raw.name.unwrap_or_else(|| "robot".to_string()),
+            space,
+            home,
+            joint_names: names,
+            limits,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -210,6 +445,32 @@ mod tests {
                     assert!((m[i][j] - expect[i][j]).abs() < 1e-6, "{m:?}");
                 }
             }
+        }
+        // The same chain from a file, in space and in body form.
+        let file = |frame: &str, screws: &[[f64; 6]]| {
+            let mut t = format!(
+                "frame = \"{frame}\"\nangles = \"radians\"\n[home]\nmatrix = [[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]]\n"
+            );
+            for s in screws {
+                t.push_str(&format!("[[joint]]\nscrew = {s:?}\n"));
+            }
+            PoeChain::from_toml(&t, "mr.toml").unwrap()
+        };
+        let from_space = file(
+            "space",
+            &chain.space.iter().map(|s| s.to_wv()).collect::<Vec<_>>(),
+        );
+        let from_body = file(
+            "body",
+            &[
+                [0.0, 0.0, -1.0, 2.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0, 0.0, 0.0, 0.1],
+            ],
+        );
+        for c in [&from_space, &from_body] {
+            let d = c.fk_space(&q).max_abs_diff(&chain.fk_space(&q));
+            assert!(d < 1e-12, "{d:e}");
         }
         // The docstring's body screws.
         let body = chain.body();
@@ -258,5 +519,84 @@ mod tests {
                 assert!((m[i][j] - e[i][j]).abs() < 1e-9, "{m:?}");
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod file_tests {
+    use super::*;
+
+    const RRP: &str = r#"
+name = "rrp"
+frame = "space"
+angles = "degrees"
+
+[home]
+xyz = [1.0, 0, 0.5]
+rpy = [0, 90, 0]
+
+[[joint]]
+type = "revolute"
+axis = [0, 0, 1]
+point = [0, 0, 0]
+lower = -90
+upper = 90
+
+[[joint]]
+type = "revolute"
+axis = [0, 1, 0]
+point = [0.5, 0, 0.5]
+
+[[joint]]
+type = "prismatic"
+axis = [1, 0, 0]
+lower = 0
+upper = 0.2
+"#;
+
+    #[test]
+    fn reads_revolute_and_prismatic_screws() {
+        let c = PoeChain::from_toml(RRP, "rrp.toml").unwrap();
+        assert_eq!(c.joint_names, ["q1", "q2", "q3"]);
+        assert!((c.limits[0].1 - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert_eq!(c.limits[2], (0.0, 0.2));
+        // S2 = (ω, −ω × q) with ω = y, q = (0.5, 0, 0.5).
+        let s2 = c.space[1].to_wv();
+        let expect = [0.0, 1.0, 0.0, -0.5, 0.0, 0.5];
+        for k in 0..6 {
+            assert!((s2[k] - expect[k]).abs() < 1e-15, "{s2:?}");
+        }
+        // q3 slides the tool along x.
+        let a = c.fk_space(&[0.0, 0.0, 0.0]);
+        let b = c.fk_space(&[0.0, 0.0, 0.1]);
+        assert!((b.translation[0] - a.translation[0] - 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn file_errors_name_the_line() {
+        let e = PoeChain::from_toml(&RRP.replace("axis = [0, 1, 0]", "axis = [0, 0, 0]"), "f")
+            .unwrap_err();
+        assert!(
+            e.message.contains("joint 2: axis must be a non-zero"),
+            "{e}"
+        );
+        assert_eq!(e.line, 17, "{e}"); // its [[joint]] table
+        let e = PoeChain::from_toml(&RRP.replace("frame = \"space\"", "frame = \"world\""), "f")
+            .unwrap_err();
+        assert!(e.message.contains("\"space\""), "{e}");
+        assert_eq!((e.line, e.column), (3, 9));
+        let e = PoeChain::from_toml(&RRP.replace("point = [0.5, 0, 0.5]\n", ""), "f").unwrap_err();
+        assert!(e.message.contains("needs point"), "{e}");
+        let e = PoeChain::from_toml(&RRP.replace("upper = 0.2", "upper = -0.2"), "f").unwrap_err();
+        assert!(e.message.contains("above upper"), "{e}");
+        let e = PoeChain::from_toml(
+            &RRP.replace(
+                "rpy = [0, 90, 0]",
+                "rpy = [0, 90, 0]\nmatrix = [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]",
+            ),
+            "f",
+        )
+        .unwrap_err();
+        assert!(e.message.contains("either matrix or xyz"), "{e}");
     }
 }

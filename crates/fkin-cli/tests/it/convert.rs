@@ -14,7 +14,7 @@ fn position(args: &[&str]) -> Vec<f64> {
 
 #[test]
 fn converted_toml_is_a_dh_file_with_the_same_end_pose() {
-    let dir = std::env::temp_dir().join(format!("fkin-convert-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("fkin-dh-convert-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (robot, q) in [
         ("puma560", "0.1,-0.5,0.8,0.2,0.4,-0.3"),

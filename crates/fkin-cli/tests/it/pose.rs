@@ -276,3 +276,33 @@ fn closed_pipe_is_not_an_error() {
     );
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Modern Robotics' FKinSpace example, given as a product-of-exponentials file.
+#[test]
+fn poe_file_gives_the_modern_robotics_pose() {
+    let poe = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/mr-3r.toml");
+    let v = json_pose(&[
+        "pose",
+        "--poe",
+        poe,
+        "--q",
+        "1.5707963267948966,3,3.141592653589793",
+        "--format",
+        "json",
+    ]);
+    let m = &v["frames"][0]["matrix"];
+    let expect = [
+        [0.0, 1.0, 0.0, -5.0],
+        [1.0, 0.0, 0.0, 4.0],
+        [0.0, 0.0, -1.0, 1.685841],
+    ];
+    for (i, row) in expect.iter().enumerate() {
+        for (j, e) in row.iter().enumerate() {
+            let got = m[i][j].as_f64().unwrap();
+            assert!((got - e).abs() < 1e-6, "{i},{j}: {got}");
+        }
+    }
+    let (code, _, err) = fkin(&["pose", "--poe", "/nonexistent.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read POE file"), "{err}");
+}

@@ -158,7 +158,7 @@ fn bench_runs_on_a_urdf() {
 
 #[test]
 fn convert_builtin_to_urdf_then_pose_matches_the_dh_robot() {
-    let dir = std::env::temp_dir().join(format!("fkin-convert-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("fkin-urdf-convert-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     for robot in ["puma560", "puma560-sdh", "stanford", "panda"] {
         let out = dir.join(format!("{robot}.urdf"));
