@@ -169,6 +169,7 @@ pub struct Jacobian {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct JointAxis {
     kind: AxisKind,
+    parent: usize,
     axis: Vec3,
     point: Vec3,
     col: usize,
@@ -187,6 +188,7 @@ enum AxisKind {
 impl JointAxis {
     const OTHER: JointAxis = JointAxis {
         kind: AxisKind::Other,
+        parent: 0,
         axis: [0.0; 3],
         point: [0.0; 3],
         col: 0,
@@ -212,6 +214,7 @@ impl JointAxis {
         let (axis, point) = axis_in_joint_frame(joint, local);
         JointAxis {
             kind,
+            parent: joint.parent.0,
             axis,
             point,
             col: column_of_q.get(index).copied().unwrap_or(index),
@@ -679,11 +682,11 @@ fn fill_with<const REF: u8>(
     let joints = model.joints();
     let mut cur = start.0;
     while cur != 0 {
-        let joint = &joints[cur];
         let world = &data.world_from_joint[cur];
         if let Some(ax) = axes.get(cur) {
             if ax.kind != AxisKind::Other {
-                cur = joint.parent.0;
+                // The common case reads only the precomputed table.
+                cur = ax.parent;
                 let axis = world.rotation.apply(ax.axis);
                 match ax.kind {
                     AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
@@ -696,6 +699,7 @@ fn fill_with<const REF: u8>(
                 continue;
             }
         }
+        let joint = &joints[cur];
         cur = joint.parent.0;
         match (joint.motion, joint.source) {
             (Motion::Universe, _) => {}
