@@ -441,8 +441,7 @@ pub fn point_jacobian(
         .get(f.joint.0)
         .filter(|_| data.world_from_joint.len() == model.joints().len())
         .ok_or(FkError::DataMismatch)?;
-    let mut target = world_from_joint * &f.placement;
-    target.translation = target.transform_point(point);
+    let target = target_frame(world_from_joint, &f.placement, point, jac.reference);
     let jac_nq = jac.nq;
     let Jacobian {
         reference,
@@ -521,7 +520,12 @@ pub fn frame_jacobian_into(
     if data.world_from_joint.len() != model.joints().len() {
         return Err(FkError::DataMismatch.into());
     }
-    let target = data.world_from_joint[f.joint.0] * f.placement;
+    let target = target_frame(
+        &data.world_from_joint[f.joint.0],
+        &f.placement,
+        [0.0; 3],
+        reference,
+    );
     fill(
         model,
         data,
@@ -535,6 +539,24 @@ pub fn frame_jacobian_into(
         out,
         nq,
     )
+}
+
+/// The target's world origin, and its world rotation where the reference
+/// needs it (body twists); space and aligned twists only need the origin.
+#[inline(always)]
+fn target_frame(
+    world_from_joint: &Transform,
+    joint_from_frame: &Transform,
+    point: Vec3,
+    reference: Reference,
+) -> Transform {
+    let origin = world_from_joint.transform_point(joint_from_frame.transform_point(point));
+    let rotation = if reference == Reference::Body {
+        world_from_joint.rotation * joint_from_frame.rotation
+    } else {
+        Rotation::IDENTITY
+    };
+    Transform::new(rotation, origin)
 }
 
 /// Maps a configuration index to its first column.
@@ -688,13 +710,21 @@ fn fill_with<const REF: u8>(
                 // The common case reads only the precomputed table.
                 cur = ax.parent;
                 let axis = world.rotation.apply(ax.axis);
+                // Without a post transform the joint origin lies on the axis.
+                let point = |world: &Transform| {
+                    if ax.point == [0.0; 3] {
+                        world.translation
+                    } else {
+                        world.transform_point(ax.point)
+                    }
+                };
                 match ax.kind {
                     AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
                     AxisKind::Helical(pitch) => {
-                        w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale);
+                        w.rotation(ax.col, axis, point(world), ax.scale);
                         w.translation(ax.col, axis, ax.scale * pitch);
                     }
-                    _ => w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale),
+                    _ => w.rotation(ax.col, axis, point(world), ax.scale),
                 }
                 continue;
             }
