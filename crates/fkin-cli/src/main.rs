@@ -41,7 +41,7 @@ struct Cli {
 enum Command {
     /// Pose of the end effector, one frame or every link frame.
     Pose(cmd::pose::Args),
-    /// Print a robot's DH table.
+    /// Print a robot's DH table; `fkin dh detect` finds which convention explains a reference.
     Dh(cmd::dh::Args),
     /// List the built-in robots.
     Robots,

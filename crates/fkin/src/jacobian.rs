@@ -40,6 +40,9 @@
 //!   planar `(ẋ, ẏ) = R(θ)·(vx, vy)`, `θ̇ = ωz`; floating
 //!   `ṫ = R(q̂)·v`, `q̇uat = ½ q̂ ⊗ (0, ω)` (times `|q|` for a raw quaternion).
 //!   So `J_conf · configuration_rate(v) = J_vel · v`.
+//!   Pinocchio's `computeFrameJacobian` columns are these velocity columns
+//!   (map joints by name: Pinocchio orders them depth-first; its continuous
+//!   joints take two `q` entries but one velocity, like fkin's one column).
 //!
 //! # Which function reads what
 //!
