@@ -460,7 +460,7 @@ fn model_jacobians_match_modern_robotics_examples() {
         compute_frame_jacobian(&model, &mut data, &MR_THETA, tool, &mut jac).unwrap();
         let cols: Vec<Twist> = (0..4).map(|c| jac.column_twist(c)).collect();
         assert_wv_matches(&cols, &expect, 1e-8, reference.as_str());
-        // The [ω; v] rows helper agrees.
+        // The [ω; v] rows agree too.
         let rows = jac.to_wv_rows();
         for r in 0..6 {
             for c in 0..4 {
