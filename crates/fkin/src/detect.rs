@@ -182,9 +182,21 @@ impl fmt::Display for Detection {
                      the two conventions differ by exactly that shift when a0 = α0 = 0 and an = αn = 0)"
                 )?;
             }
-            if self.fits.len() > 1 {
+            // Other fits, leaving out the best reading plus a (needless) fit.
+            let padded = Reading {
+                fitted: true,
+                ..b.reading.clone()
+            };
+            let others: Vec<&Candidate> = self
+                .fits
+                .iter()
+                .skip(1)
+                .filter(|c| c.reading != padded)
+                .take(5)
+                .collect();
+            if !others.is_empty() {
                 writeln!(f, "other readings that also fit (more changes):")?;
-                for c in self.fits.iter().skip(1).take(5) {
+                for c in others {
                     writeln!(f, "  - {} ({})", c.reading.describe(l), err(c))?;
                 }
             }
@@ -233,6 +245,9 @@ pub enum DetectError {
     /// No reference samples.
     #[error("no reference poses given")]
     NoSamples,
+    /// The reference model's chain cannot be matched to the table's rows.
+    #[error("reference model: {0}")]
+    Reference(String),
     /// A sample's configuration has the wrong length.
     #[error("reference configuration {index} has {got} values, the table has {rows} rows")]
     Length {
@@ -334,6 +349,79 @@ fn average_rotation(rs: &[Rotation]) -> Rotation {
     .to_rotation()
 }
 
+/// The rotation `R` that best maps reference vectors onto observed ones,
+/// given `B = Σ b rᵀ` (Davenport's q-method: the eigenvector of the largest
+/// eigenvalue of a 4×4 symmetric matrix, by Jacobi rotations).
+fn davenport(b: &[[f64; 3]; 3]) -> Rotation {
+    let sigma = b[0][0] + b[1][1] + b[2][2];
+    let z = [b[1][2] - b[2][1], b[2][0] - b[0][2], b[0][1] - b[1][0]];
+    let mut k = [[0.0; 4]; 4];
+    for i in 0..3 {
+        for j in 0..3 {
+            k[i][j] = b[i][j] + b[j][i] - if i == j { sigma } else { 0.0 };
+        }
+        k[i][3] = z[i];
+        k[3][i] = z[i];
+    }
+    k[3][3] = sigma;
+    let mut v = [[0.0; 4]; 4];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for _ in 0..50 {
+        let off: f64 = (0..4)
+            .flat_map(|i| ((i + 1)..4).map(move |j| (i, j)))
+            .map(|(i, j)| k[i][j] * k[i][j])
+            .sum();
+        if off < 1e-30 {
+            break;
+        }
+        for p in 0..4 {
+            for r in (p + 1)..4 {
+                if k[p][r].abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (k[r][r] - k[p][p]) / (2.0 * k[p][r]);
+                let t = if theta == 0.0 {
+                    1.0
+                } else {
+                    theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+                };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for row in k.iter_mut() {
+                    let (x, y) = (row[p], row[r]);
+                    row[p] = c * x - s * y;
+                    row[r] = s * x + c * y;
+                }
+                let (kp, kr) = (k[p], k[r]);
+                for i in 0..4 {
+                    k[p][i] = c * kp[i] - s * kr[i];
+                    k[r][i] = s * kp[i] + c * kr[i];
+                }
+                for row in v.iter_mut() {
+                    let (x, y) = (row[p], row[r]);
+                    row[p] = c * x - s * y;
+                    row[r] = s * x + c * y;
+                }
+            }
+        }
+    }
+    let best = (0..4)
+        .max_by(|&a, &b| k[a][a].total_cmp(&k[b][b]))
+        .unwrap_or(3);
+    // Eigenvector (x, y, z, w) in column `best`.
+    Quaternion {
+        w: v[3][best],
+        x: v[0][best],
+        y: v[1][best],
+        z: v[2][best],
+    }
+    .normalized()
+    .unwrap_or(Quaternion::IDENTITY)
+    .to_rotation()
+}
+
 /// Solves the 6×6 system `m x = b` by Gaussian elimination with pivoting.
 fn solve6(mut m: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
     for c in 0..6 {
@@ -368,7 +456,44 @@ fn solve6(mut m: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
 /// Fits constant `B`, `T` with `B · F(q) · T ≈ P(q)` over full-pose samples.
 fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transform, Transform) {
     let f: Vec<Transform> = samples.iter().map(|s| end_pose(t, &s.q, flipped)).collect();
-    let (mut rb, mut rt) = (Rotation::IDENTITY, Rotation::IDENTITY);
+    // Closed form for R_B: R_P(i) R_P(j)ᵀ = R_B · R_F(i) R_F(j)ᵀ · R_Bᵀ, so
+    // R_B maps the rotation vectors of the model's relative motions onto the
+    // reference's (Davenport's q-method; vectors scaled by sin θ / θ, which
+    // keeps rotations near π from voting with the wrong sign).
+    let mut bmat = [[0.0; 3]; 3];
+    let vote = |r: &Rotation| {
+        let w = math::log_so3(r);
+        let th = math::norm(w);
+        if th < 1e-12 {
+            w
+        } else {
+            math::scale(w, th.sin() / th)
+        }
+    };
+    for i in 0..samples.len() {
+        for j in [0, i.saturating_sub(1)] {
+            if j >= i {
+                continue;
+            }
+            let a = samples[i].pose.rotation * samples[j].pose.rotation.transpose();
+            let c = f[i].rotation * f[j].rotation.transpose();
+            let (b, r) = (vote(&a), vote(&c));
+            for (row, bv) in bmat.iter_mut().zip(b) {
+                for (x, rv) in row.iter_mut().zip(r) {
+                    *x += bv * rv;
+                }
+            }
+        }
+    }
+    let mut rb = davenport(&bmat);
+    let mut rt = {
+        let ts: Vec<Rotation> = samples
+            .iter()
+            .zip(&f)
+            .map(|(s, fi)| fi.rotation.transpose() * rb.transpose() * s.pose.rotation)
+            .collect();
+        average_rotation(&ts)
+    };
     for _ in 0..30 {
         let (rb0, rt0) = (rb, rt);
         let bs: Vec<Rotation> = samples
@@ -577,7 +702,7 @@ pub fn samples_from(
     table: &DhTable,
     count: usize,
     seed: u64,
-    reference: impl Fn(&[f64]) -> Transform,
+    mut reference: impl FnMut(&[f64]) -> Transform,
 ) -> Vec<Sample> {
     let n = table.rows.len();
     let mut out = vec![Sample {
@@ -605,4 +730,50 @@ pub fn samples_from(
         });
     }
     out
+}
+
+/// Reference samples from a [`Model`] of the same robot (a URDF, say): the
+/// pose of `tip` in `base` with the chain's variables set, in chain order,
+/// to the table's joint values (other variables at their neutral values).
+///
+/// # Errors
+/// [`DetectError::Reference`] when the chain from `base` to `tip` is not a
+/// serial chain of revolute and prismatic joints with one joint per row.
+pub fn samples_from_model(
+    table: &DhTable,
+    model: &crate::model::Model,
+    base: crate::model::FrameId,
+    tip: crate::model::FrameId,
+    count: usize,
+    seed: u64,
+) -> Result<Vec<Sample>, DetectError> {
+    let (_, variables, _) = crate::dh_extract::serial_chain(model, base, tip)
+        .map_err(|e| DetectError::Reference(e.to_string()))?;
+    if variables.len() != table.rows.len() {
+        return Err(DetectError::Reference(format!(
+            "the chain has {} joints, the table {} rows",
+            variables.len(),
+            table.rows.len()
+        )));
+    }
+    let neutral = model.neutral();
+    let mut data = crate::model::Data::new(model);
+    let mut failed = None;
+    let samples = samples_from(table, count, seed, |q| {
+        let mut full = neutral.clone();
+        for (&i, &v) in variables.iter().zip(q) {
+            full[i] = v;
+        }
+        match crate::model::forward_kinematics_frames(model, &mut data, &full) {
+            Ok(()) => data.world_from_frame[base.0].inverse() * data.world_from_frame[tip.0],
+            Err(e) => {
+                failed = Some(e.to_string());
+                Transform::IDENTITY
+            }
+        }
+    });
+    match failed {
+        Some(e) => Err(DetectError::Reference(e)),
+        None => Ok(samples),
+    }
 }

@@ -369,63 +369,8 @@ fn extract_with(
     convention: Convention,
     options: &ExtractOptions,
 ) -> Result<DhExtraction, ExtractError> {
-    let frames = model.frames();
-    let bf = frames
-        .get(base.0)
-        .ok_or(ExtractError::UnknownFrame(base.0))?;
-    let tf = frames.get(tip.0).ok_or(ExtractError::UnknownFrame(tip.0))?;
-    let support = model.support(tf.joint);
-    let start = if bf.joint == JointId(0) {
-        0
-    } else {
-        match support.iter().position(|&j| j == bf.joint) {
-            Some(i) => i + 1,
-            None => {
-                return Err(ExtractError::NotAncestor {
-                    base: bf.name.clone(),
-                    tip: tf.name.clone(),
-                })
-            }
-        }
-    };
-    let chain: Vec<JointId> = support[start..].to_vec();
-    if chain.is_empty() {
-        return Err(ExtractError::EmptyChain {
-            base: bf.name.clone(),
-            tip: tf.name.clone(),
-        });
-    }
+    let (chain, variables, kinds) = serial_chain(model, base, tip)?;
     let joints = model.joints();
-    let mut variables = Vec::with_capacity(chain.len());
-    let mut kinds = Vec::with_capacity(chain.len());
-    for &j in &chain {
-        let joint = &joints[j.0];
-        if let Some((m, _, _)) = joint.mimic {
-            return Err(ExtractError::Mimic {
-                joint: joint.name.clone(),
-                master: joints[m.0].name.clone(),
-            });
-        }
-        let kind = match joint.joint_type {
-            JointType::Revolute { .. } | JointType::Continuous { .. } => DhJoint::Revolute,
-            JointType::Prismatic { .. } => DhJoint::Prismatic,
-            other => {
-                return Err(ExtractError::Unsupported {
-                    joint: joint.name.clone(),
-                    kind: other.urdf_name(),
-                })
-            }
-        };
-        let Source::Scalar { index, .. } = joint.source else {
-            return Err(ExtractError::Unsupported {
-                joint: joint.name.clone(),
-                kind: joint.joint_type.urdf_name(),
-            });
-        };
-        variables.push(index);
-        kinds.push(kind);
-    }
-
     // Axes at the zero configuration, in base coordinates.
     let q0 = model.neutral();
     let mut data = Data::new(model);
@@ -552,6 +497,77 @@ fn extract_with(
     };
     out.residual = check(model, base, tip, &out, options.samples, options.seed)?;
     Ok(out)
+}
+
+/// The moving joints from `base` down to `tip`, their `q` indices and DH
+/// joint kinds, checking that DH can describe each.
+///
+/// # Errors
+/// As [`extract_dh`].
+#[allow(clippy::type_complexity)]
+pub fn serial_chain(
+    model: &Model,
+    base: FrameId,
+    tip: FrameId,
+) -> Result<(Vec<JointId>, Vec<usize>, Vec<DhJoint>), ExtractError> {
+    let frames = model.frames();
+    let bf = frames
+        .get(base.0)
+        .ok_or(ExtractError::UnknownFrame(base.0))?;
+    let tf = frames.get(tip.0).ok_or(ExtractError::UnknownFrame(tip.0))?;
+    let support = model.support(tf.joint);
+    let start = if bf.joint == JointId(0) {
+        0
+    } else {
+        match support.iter().position(|&j| j == bf.joint) {
+            Some(i) => i + 1,
+            None => {
+                return Err(ExtractError::NotAncestor {
+                    base: bf.name.clone(),
+                    tip: tf.name.clone(),
+                })
+            }
+        }
+    };
+    let chain: Vec<JointId> = support[start..].to_vec();
+    if chain.is_empty() {
+        return Err(ExtractError::EmptyChain {
+            base: bf.name.clone(),
+            tip: tf.name.clone(),
+        });
+    }
+    let joints = model.joints();
+    let mut variables = Vec::with_capacity(chain.len());
+    let mut kinds = Vec::with_capacity(chain.len());
+    for &j in &chain {
+        let joint = &joints[j.0];
+        if let Some((m, _, _)) = joint.mimic {
+            return Err(ExtractError::Mimic {
+                joint: joint.name.clone(),
+                master: joints[m.0].name.clone(),
+            });
+        }
+        let kind = match joint.joint_type {
+            JointType::Revolute { .. } | JointType::Continuous { .. } => DhJoint::Revolute,
+            JointType::Prismatic { .. } => DhJoint::Prismatic,
+            other => {
+                return Err(ExtractError::Unsupported {
+                    joint: joint.name.clone(),
+                    kind: other.urdf_name(),
+                })
+            }
+        };
+        let Source::Scalar { index, .. } = joint.source else {
+            return Err(ExtractError::Unsupported {
+                joint: joint.name.clone(),
+                kind: joint.joint_type.urdf_name(),
+            });
+        };
+        variables.push(index);
+        kinds.push(kind);
+    }
+
+    Ok((chain, variables, kinds))
 }
 
 /// Largest entry difference between FK of the extracted table and the

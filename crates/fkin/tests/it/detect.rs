@@ -209,3 +209,29 @@ fn wrong_lengths_are_errors() {
         .contains("5 values"));
     assert!(detect(&t, &[], &DetectOptions::default()).is_err());
 }
+
+/// Robotics Toolbox issue #290: the UR5 DH table and the UR5 URDF "disagree".
+/// Against a model written like the URDF, the detector explains it: the
+/// table is right, the frames differ by a constant base and tool.
+#[test]
+fn ur5_dh_vs_urdf_like_model_differs_by_base_and_tool_only() {
+    let model = crate::dh_extract::ur5_urdf_like();
+    let (base, tip) = (
+        model.frame_id("base").unwrap(),
+        model.frame_id("tool").unwrap(),
+    );
+    let table = fkin::robots::ur5();
+    let samples = fkin::detect::samples_from_model(&table, &model, base, tip, 12, 8).unwrap();
+    let d = detect(&table, &samples, &DetectOptions::default()).unwrap();
+    println!("{d}");
+    assert!(d.as_labelled.score() > 1e-2, "{d}");
+    let r = &d.best.reading;
+    assert!(r.fitted && r.changes(Convention::Standard) == 1, "{d}");
+    // The fitted base is the URDF's base_link → base turn, Rz(π).
+    let rz = Transform::rot_z(std::f64::consts::PI);
+    assert!(
+        d.best.table.base.max_abs_diff(&rz.inverse()) < 1e-6,
+        "{:?}",
+        d.best.table.base
+    );
+}

@@ -97,7 +97,7 @@ fn chain(name: &str, joints: Vec<JointSpec>, tool: Option<Transform>) -> Model {
 /// The UR5 as its URDF writes it (ur_description, origins and axes verbatim,
 /// including the 1.57079632679 for π/2).
 #[allow(clippy::approx_constant)]
-fn ur5_urdf_like() -> Model {
+pub fn ur5_urdf_like() -> Model {
     let h = 1.57079632679;
     chain(
         "ur5-urdf",
