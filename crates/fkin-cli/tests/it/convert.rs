@@ -92,3 +92,21 @@ fn convert_errors_exit_2() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn nearly_parallel_axes_are_warned_about() {
+    let dir = std::env::temp_dir().join(format!("fkin-convert-warn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("tilted.toml");
+    std::fs::write(
+        &path,
+        "name = \"tilted\"\nconvention = \"standard\"\nangles = \"radians\"\n\
+         [[joint]]\nalpha = 0.0001\na = 0.4\nd = 0\n[[joint]]\nalpha = 0\na = 0.3\nd = 0\n",
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&["convert", path.to_str().unwrap(), "--to", "mdh"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("ill-conditioned"), "{err}");
+    assert!(out.contains("check: FK(DH) vs FK(model)"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
