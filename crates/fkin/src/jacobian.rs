@@ -40,6 +40,9 @@
 //!   planar `(ẋ, ẏ) = R(θ)·(vx, vy)`, `θ̇ = ωz`; floating
 //!   `ṫ = R(q̂)·v`, `q̇uat = ½ q̂ ⊗ (0, ω)` (times `|q|` for a raw quaternion).
 //!   So `J_conf · configuration_rate(v) = J_vel · v`.
+//!   Pinocchio's `computeFrameJacobian` columns are these velocity columns
+//!   (map joints by name: Pinocchio orders them depth-first; its continuous
+//!   joints take two `q` entries but one velocity, like fkin's one column).
 //!
 //! # Which function reads what
 //!
@@ -169,6 +172,7 @@ pub struct Jacobian {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct JointAxis {
     kind: AxisKind,
+    parent: usize,
     axis: Vec3,
     point: Vec3,
     col: usize,
@@ -187,6 +191,7 @@ enum AxisKind {
 impl JointAxis {
     const OTHER: JointAxis = JointAxis {
         kind: AxisKind::Other,
+        parent: 0,
         axis: [0.0; 3],
         point: [0.0; 3],
         col: 0,
@@ -212,6 +217,7 @@ impl JointAxis {
         let (axis, point) = axis_in_joint_frame(joint, local);
         JointAxis {
             kind,
+            parent: joint.parent.0,
             axis,
             point,
             col: column_of_q.get(index).copied().unwrap_or(index),
@@ -438,8 +444,7 @@ pub fn point_jacobian(
         .get(f.joint.0)
         .filter(|_| data.world_from_joint.len() == model.joints().len())
         .ok_or(FkError::DataMismatch)?;
-    let mut target = world_from_joint * &f.placement;
-    target.translation = target.transform_point(point);
+    let target = target_frame(world_from_joint, &f.placement, point, jac.reference);
     let jac_nq = jac.nq;
     let Jacobian {
         reference,
@@ -518,7 +523,12 @@ pub fn frame_jacobian_into(
     if data.world_from_joint.len() != model.joints().len() {
         return Err(FkError::DataMismatch.into());
     }
-    let target = data.world_from_joint[f.joint.0] * f.placement;
+    let target = target_frame(
+        &data.world_from_joint[f.joint.0],
+        &f.placement,
+        [0.0; 3],
+        reference,
+    );
     fill(
         model,
         data,
@@ -532,6 +542,24 @@ pub fn frame_jacobian_into(
         out,
         nq,
     )
+}
+
+/// The target's world origin, and its world rotation where the reference
+/// needs it (body twists); space and aligned twists only need the origin.
+#[inline(always)]
+fn target_frame(
+    world_from_joint: &Transform,
+    joint_from_frame: &Transform,
+    point: Vec3,
+    reference: Reference,
+) -> Transform {
+    let origin = world_from_joint.transform_point(joint_from_frame.transform_point(point));
+    let rotation = if reference == Reference::Body {
+        world_from_joint.rotation * joint_from_frame.rotation
+    } else {
+        Rotation::IDENTITY
+    };
+    Transform::new(rotation, origin)
 }
 
 /// Maps a configuration index to its first column.
@@ -679,23 +707,32 @@ fn fill_with<const REF: u8>(
     let joints = model.joints();
     let mut cur = start.0;
     while cur != 0 {
-        let joint = &joints[cur];
         let world = &data.world_from_joint[cur];
         if let Some(ax) = axes.get(cur) {
             if ax.kind != AxisKind::Other {
-                cur = joint.parent.0;
+                // The common case reads only the precomputed table.
+                cur = ax.parent;
                 let axis = world.rotation.apply(ax.axis);
+                // Without a post transform the joint origin lies on the axis.
+                let point = |world: &Transform| {
+                    if ax.point == [0.0; 3] {
+                        world.translation
+                    } else {
+                        world.transform_point(ax.point)
+                    }
+                };
                 match ax.kind {
                     AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
                     AxisKind::Helical(pitch) => {
-                        w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale);
+                        w.rotation(ax.col, axis, point(world), ax.scale);
                         w.translation(ax.col, axis, ax.scale * pitch);
                     }
-                    _ => w.rotation(ax.col, axis, world.transform_point(ax.point), ax.scale),
+                    _ => w.rotation(ax.col, axis, point(world), ax.scale),
                 }
                 continue;
             }
         }
+        let joint = &joints[cur];
         cur = joint.parent.0;
         match (joint.motion, joint.source) {
             (Motion::Universe, _) => {}
