@@ -252,3 +252,39 @@ fn graph_svg_is_well_formed_xml_with_every_link() {
         parsed.document.joints.len()
     );
 }
+
+#[test]
+fn package_uris_resolve_through_ros_package_path_and_ament_prefix_path() {
+    let dir = std::env::temp_dir().join(format!("fkin-pkg-env-{}", std::process::id()));
+    let mesh = dir.join("ws/src/my_robot/meshes");
+    let share = dir.join("install/share/my_robot/meshes");
+    std::fs::create_dir_all(&mesh).expect("dir");
+    std::fs::create_dir_all(&share).expect("dir");
+    std::fs::write(mesh.join("a.stl"), "solid").expect("file");
+    std::fs::write(share.join("a.stl"), "solid").expect("file");
+    let urdf = dir.join("robot.urdf");
+    std::fs::write(
+        &urdf,
+        "<robot name=\"r\"><link name=\"a\"><visual><geometry><mesh filename=\"package://my_robot/meshes/a.stl\"/></geometry></visual></link></robot>",
+    )
+    .expect("urdf");
+    let urdf = urdf.display().to_string();
+    let run = |env: &[(&str, String)]| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"));
+        c.args(["check", &urdf])
+            .env_remove("ROS_PACKAGE_PATH")
+            .env_remove("AMENT_PREFIX_PATH");
+        for (k, v) in env {
+            c.env(k, v);
+        }
+        let out = c.output().expect("run");
+        assert_eq!(out.status.code(), Some(0));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    assert!(run(&[]).contains("1 mesh or texture file not found"));
+    let ros = format!("/nonexistent:{}", dir.join("ws/src").display());
+    assert!(!run(&[("ROS_PACKAGE_PATH", ros)]).contains("not found"));
+    let ament = dir.join("install").display().to_string();
+    assert!(!run(&[("AMENT_PREFIX_PATH", ament)]).contains("not found"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -608,7 +608,10 @@ mod tests {
         assert!(check_nesting(&"<a>".repeat(MAX_NESTING)).is_ok());
         let e = check_nesting(&"<a>".repeat(MAX_NESTING + 1)).expect_err("deep");
         assert_eq!(e.offset, 3 * MAX_NESTING);
-        let flat = format!("<r>{}</r>", "<a/><b x='>'/><!-- <c> --><?p <d> ?>".repeat(1000));
+        let flat = format!(
+            "<r>{}</r>",
+            "<a/><b x='>'/><!-- <c> --><?p <d> ?>".repeat(1000)
+        );
         assert!(check_nesting(&flat).is_ok());
     }
 
