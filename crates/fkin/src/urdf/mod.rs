@@ -121,12 +121,18 @@ struct LineIndex<'a> {
 impl<'a> LineIndex<'a> {
     fn new(text: &'a str) -> Self {
         let mut starts = vec![0];
-        starts.extend(
-            text.bytes()
-                .enumerate()
-                .filter(|(_, b)| *b == b'\n')
-                .map(|(i, _)| i + 1),
-        );
+        // Chunks without a newline are skipped by a test the compiler vectorises.
+        for (k, chunk) in text.as_bytes().chunks(64).enumerate() {
+            if chunk.contains(&b'\n') {
+                starts.extend(
+                    chunk
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &b)| b == b'\n')
+                        .map(|(i, _)| k * 64 + i + 1),
+                );
+            }
+        }
         LineIndex { text, starts }
     }
 
@@ -153,11 +159,36 @@ fn locate_warnings(text: &str, file: &str, raw: Vec<RawWarning>) -> Vec<Warning>
     if raw.is_empty() {
         return Vec::new();
     }
-    let index = LineIndex::new(text);
+    // Warnings come sorted: walk forward once, counting newlines with a
+    // vectorised count instead of indexing every line.
+    let b = text.as_bytes();
+    let (mut pos, mut line, mut line_start) = (0usize, 1usize, 0usize);
     raw.into_iter()
-        .map(|w| Warning {
-            location: index.locate(file, w.offset),
-            kind: w.kind,
+        .map(|w| {
+            let offset = w.offset.min(b.len());
+            if offset < pos {
+                (pos, line, line_start) = (0, 1, 0);
+            }
+            let segment = &b[pos..offset];
+            line += segment.iter().filter(|&&c| c == b'\n').count();
+            if let Some(nl) = text[pos..offset].rfind('\n') {
+                line_start = pos + nl + 1;
+            }
+            pos = offset;
+            let end = text[line_start..]
+                .find('\n')
+                .map_or(text.len(), |e| line_start + e);
+            let prefix = text.get(line_start..offset).unwrap_or("");
+            Warning {
+                location: Location {
+                    file: file.to_string(),
+                    offset,
+                    line,
+                    column: prefix.chars().count() + 1,
+                    source_line: text[line_start..end].trim_end_matches('\r').to_string(),
+                },
+                kind: w.kind,
+            }
         })
         .collect()
 }
@@ -467,5 +498,22 @@ mod tests {
         assert_eq!(l.source_line, "  <é a=\"1\"/>");
         assert_eq!(index.locate("f", 0).line, 1);
         assert_eq!(index.locate("f", text.len() + 10).line, 3);
+    }
+
+    #[test]
+    fn warnings_are_located_like_errors() {
+        let text = "a\r\nbé c\n\nd e f\ng";
+        let offsets = [0, 1, 3, 6, 8, 9, 10, 12, 14, 15, text.len()];
+        let raw = offsets
+            .iter()
+            .map(|&offset| RawWarning {
+                offset,
+                kind: WarningKind::TextureWithoutFile,
+            })
+            .collect();
+        let index = LineIndex::new(text);
+        for (w, &o) in locate_warnings(text, "f", raw).iter().zip(&offsets) {
+            assert_eq!(w.location, index.locate("f", o), "offset {o}");
+        }
     }
 }

@@ -233,25 +233,25 @@ pub const MAX_NESTING: usize = 128;
 /// well-formed XML and leaves malformed XML to the parser.
 fn check_nesting(text: &str) -> Res<()> {
     let b = text.as_bytes();
-    let find = |from: usize, pat: &[u8]| -> usize {
-        b[from.min(b.len())..]
-            .windows(pat.len())
-            .position(|w| w == pat)
+    // `str::find` with a char or a str is memchr-fast; a byte loop is not.
+    let find = |from: usize, pat: &str| -> usize {
+        text.get(from..)
+            .and_then(|t| t.find(pat))
             .map_or(b.len(), |p| from + p + pat.len())
     };
     let mut i = 0;
     let mut depth = 0usize;
-    while let Some(p) = b[i..].iter().position(|&c| c == b'<') {
+    while let Some(p) = text.get(i..).and_then(|t| t.find('<')) {
         i += p;
         let rest = &b[i..];
         if rest.starts_with(b"<!--") {
-            i = find(i + 4, b"-->");
+            i = find(i + 4, "-->");
         } else if rest.starts_with(b"<![CDATA[") {
-            i = find(i + 9, b"]]>");
+            i = find(i + 9, "]]>");
         } else if rest.starts_with(b"<?") {
-            i = find(i + 2, b"?>");
+            i = find(i + 2, "?>");
         } else if rest.starts_with(b"<!") {
-            i = find(i + 2, b">");
+            i = find(i + 2, ">");
         } else if rest.starts_with(b"</") {
             depth = depth.saturating_sub(1);
             i += 2;
@@ -276,6 +276,11 @@ fn check_nesting(text: &str) -> Res<()> {
                     return Err(RawError::new(start, ErrorKind::TooDeep(MAX_NESTING)));
                 }
             }
+            i += 1;
+        }
+        // Skipped regions may end inside a multi-byte character only in
+        // malformed text; resume at the next character boundary.
+        while i < b.len() && !text.is_char_boundary(i) {
             i += 1;
         }
         if i >= b.len() {
