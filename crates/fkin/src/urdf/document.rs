@@ -317,7 +317,7 @@ pub struct Joint {
     pub safety_controller: Option<SafetyController>,
     /// Byte offset of `<joint>`.
     pub offset: usize,
-    /// Byte offsets of `<parent>` and `<child>`.
+    /// Byte offset of `<parent>`.
     pub parent_at: usize,
     /// Byte offset of `<child>`.
     pub child_at: usize,
