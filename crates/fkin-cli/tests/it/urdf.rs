@@ -251,6 +251,26 @@ fn graph_svg_is_well_formed_xml_with_every_link() {
         doc.descendants().filter(|n| n.has_tag_name("line")).count(),
         parsed.document.joints.len()
     );
+    // Link boxes in one row never overlap, and children sit below parents.
+    let attr = |n: roxmltree::Node, a: &str| {
+        n.attribute(a)
+            .and_then(|v| v.parse::<f64>().ok())
+            .expect("number")
+    };
+    let mut boxes: Vec<(f64, f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.parent().is_some_and(|p| p.has_tag_name("g")))
+        .map(|n| (attr(n, "y"), attr(n, "x"), attr(n, "x") + attr(n, "width")))
+        .collect();
+    boxes.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    for w in boxes.windows(2) {
+        if w[0].0 == w[1].0 {
+            assert!(w[0].2 <= w[1].1, "overlapping boxes {w:?}");
+        }
+    }
+    for l in doc.descendants().filter(|n| n.has_tag_name("line")) {
+        assert!(attr(l, "y2") > attr(l, "y1"));
+    }
 }
 
 #[test]
