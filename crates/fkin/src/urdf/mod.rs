@@ -344,7 +344,7 @@ pub enum ErrorKind {
         first_line: usize,
     },
     /// A joint names a link that does not exist.
-    #[error("joint '{joint}': {role} link '{link}' is not defined")]
+    #[error("joint '{joint}': {role} link '{link}' is not defined{}", did_you_mean(.suggestion))]
     UnknownLink {
         /// The joint.
         joint: String,
@@ -352,6 +352,8 @@ pub enum ErrorKind {
         role: &'static str,
         /// The missing link.
         link: String,
+        /// The most similar link name, if any is close.
+        suggestion: Option<String>,
     },
     /// A link is the child of two joints.
     #[error("link '{link}' has two parents: joint '{second}' and joint '{first}' (line {first_line}) both name it as child")]
@@ -375,12 +377,14 @@ pub enum ErrorKind {
     #[error("robot '{0}' has no links")]
     NoLinks(String),
     /// A mimic naming an unknown joint.
-    #[error("joint '{joint}' mimics '{master}', which is not a joint of this robot")]
+    #[error("joint '{joint}' mimics '{master}', which is not a joint of this robot{}", did_you_mean(.suggestion))]
     UnknownMimic {
         /// The mimic joint.
         joint: String,
         /// The missing master.
         master: String,
+        /// The most similar joint name, if any is close.
+        suggestion: Option<String>,
     },
     /// A mimic on or of a joint that is not one-valued, or of a fixed joint.
     #[error("joint '{joint}' ({joint_kind}) mimics '{master}' ({master_kind}): mimic needs revolute, continuous or prismatic joints on both sides")]
@@ -418,6 +422,56 @@ pub enum ErrorKind {
     /// The model could not be built (a name clash with the floating base, say).
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),
+}
+
+fn did_you_mean(s: &Option<String>) -> String {
+    s.as_ref()
+        .map(|n| format!(" (did you mean '{n}'?)"))
+        .unwrap_or_default()
+}
+
+/// The candidate most like `wanted`: one that contains it (preferring the
+/// longest common prefix with `context`, the name of the element asking),
+/// else one within a small edit distance.
+pub(crate) fn suggest<'a>(
+    wanted: &str,
+    context: &str,
+    candidates: impl Iterator<Item = &'a str>,
+) -> Option<String> {
+    let common = |a: &str, b: &str| a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count();
+    let limit = (wanted.chars().count() / 3).max(1);
+    let mut best: Option<((usize, usize, usize), &str)> = None;
+    for c in candidates {
+        let key = if !wanted.is_empty() && c.contains(wanted) {
+            (0, usize::MAX - common(c, context), c.len())
+        } else {
+            let d = edit_distance(wanted, c);
+            if d > limit {
+                continue;
+            }
+            (1, d, c.len())
+        };
+        match &best {
+            Some((k, _)) if *k <= key => {}
+            _ => best = Some((key, c)),
+        }
+    }
+    best.map(|(_, c)| c.to_string())
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
 }
 
 /// A non-fatal finding, with its place in the source.
@@ -498,6 +552,28 @@ mod tests {
         assert_eq!(l.source_line, "  <é a=\"1\"/>");
         assert_eq!(index.locate("f", 0).line, 1);
         assert_eq!(index.locate("f", text.len() + 10).line, 3);
+    }
+
+    #[test]
+    fn suggestions_prefer_names_containing_the_wanted_one_then_close_spellings() {
+        let names = ["Right_index_q1", "Left_index_q1", "Left_middle_q1"];
+        assert_eq!(
+            suggest("index_q1", "Left_index_q2", names.into_iter()).as_deref(),
+            Some("Left_index_q1")
+        );
+        assert_eq!(
+            suggest("index_q1", "Right_index_q2", names.into_iter()).as_deref(),
+            Some("Right_index_q1")
+        );
+        assert_eq!(
+            suggest("bb", "j", ["a", "b"].into_iter()).as_deref(),
+            Some("b")
+        );
+        assert_eq!(
+            suggest("shoulder", "j", ["elbow", "wrist"].into_iter()),
+            None
+        );
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 
     #[test]

@@ -68,6 +68,11 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                         joint: j.name.clone(),
                         role,
                         link: name.to_string(),
+                        suggestion: super::suggest(
+                            name,
+                            &j.name,
+                            doc.links.iter().map(|l| l.name.as_str()),
+                        ),
                     },
                 )
             })
@@ -167,6 +172,11 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                 ErrorKind::UnknownMimic {
                     joint: j.name.clone(),
                     master: m.joint.clone(),
+                    suggestion: super::suggest(
+                        &m.joint,
+                        &j.name,
+                        doc.joints.iter().map(|k| k.name.as_str()),
+                    ),
                 },
             ));
         };

@@ -22,7 +22,7 @@ const REJECTED: &[(&str, &str)] = &[
     ),
     (
         "alex_description/urdf/alex_psyonic_hands.urdf",
-        "joint 'Left_index_q2' mimics 'index_q1', which is not a joint of this robot",
+        "joint 'Left_index_q2' mimics 'index_q1', which is not a joint of this robot (did you mean 'Left_index_q1'?)",
     ),
 ];
 

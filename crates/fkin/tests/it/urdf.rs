@@ -323,7 +323,7 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
         "unknown_link.urdf",
         6,
         5,
-        "joint 'j': child link 'bb' is not defined",
+        "joint 'j': child link 'bb' is not defined (did you mean 'b'?)",
     ),
     (
         "two_parents.urdf",
