@@ -1,12 +1,14 @@
 """Reference link poses from Pinocchio for every URDF of example-robot-data.
 
-Usage: python conformance_reference.py OUT_DIR [CONFIGS=20]
+Usage: python conformance_reference.py OUT_DIR [CONFIGS=20] [EXTRA.urdf ...]
 
 Writes OUT_DIR/index.json (a list of cases) and one JSON file per case with
 random configurations inside the limits, given by joint name (continuous
 joints by angle, not Pinocchio's (cos, sin)), and the world pose of every
 link (Pinocchio BODY frame) as a row-major 3x4 matrix. Each URDF is taken
 with a fixed base and with a free-flyer root joint named root_joint.
+EXTRA files (fkin's own test robots: planar, floating and mimic joints that
+example-robot-data lacks) are compared the same way, named extra/FILE.
 """
 
 import json
@@ -73,6 +75,12 @@ def sample(model, rng, mimics, fallback):
             for k, c in enumerate(["x", "y", "z", "qx", "qy", "qz", "qw"]):
                 named[f"{name}.{c}"] = float(q[iq + k])
             continue
+        if j.nq == 4 and j.nv == 3:  # planar: (x, y, cos, sin)
+            x, y = rng.uniform(-1.0, 1.0, 2)
+            th = rng.uniform(-math.pi, math.pi)
+            q[iq : iq + 4] = [x, y, math.cos(th), math.sin(th)]
+            named[f"{name}.x"], named[f"{name}.y"], named[f"{name}.theta"] = float(x), float(y), th
+            continue
         if j.nq == 2 and j.nv == 1:  # unbounded revolute: (cos, sin)
             th = rng.uniform(-math.pi, math.pi)
             q[iq], q[iq + 1] = math.cos(th), math.sin(th)
@@ -123,13 +131,14 @@ def main():
     for d, _, names in os.walk(robots):
         files += [os.path.join(d, f) for f in names if f.endswith(".urdf")]
     files.sort()
+    extra = sys.argv[3:]
     index = []
-    for k, path in enumerate(files):
-        rel = os.path.relpath(path, robots)
+    for k, path in enumerate(files + extra):
+        rel = os.path.relpath(path, robots) if k < len(files) else "extra/" + os.path.basename(path)
         mimics = mimic_relations(path)
         for floating in (False, True):
             case = {
-                "file": path,
+                "file": os.path.abspath(path),
                 "name": rel,
                 "package_path": share,
                 "floating_base": floating,
