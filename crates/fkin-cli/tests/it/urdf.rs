@@ -251,4 +251,60 @@ fn graph_svg_is_well_formed_xml_with_every_link() {
         doc.descendants().filter(|n| n.has_tag_name("line")).count(),
         parsed.document.joints.len()
     );
+    // Link boxes in one row never overlap, and children sit below parents.
+    let attr = |n: roxmltree::Node, a: &str| {
+        n.attribute(a)
+            .and_then(|v| v.parse::<f64>().ok())
+            .expect("number")
+    };
+    let mut boxes: Vec<(f64, f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.parent().is_some_and(|p| p.has_tag_name("g")))
+        .map(|n| (attr(n, "y"), attr(n, "x"), attr(n, "x") + attr(n, "width")))
+        .collect();
+    boxes.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    for w in boxes.windows(2) {
+        if w[0].0 == w[1].0 {
+            assert!(w[0].2 <= w[1].1, "overlapping boxes {w:?}");
+        }
+    }
+    for l in doc.descendants().filter(|n| n.has_tag_name("line")) {
+        assert!(attr(l, "y2") > attr(l, "y1"));
+    }
+}
+
+#[test]
+fn package_uris_resolve_through_ros_package_path_and_ament_prefix_path() {
+    let dir = std::env::temp_dir().join(format!("fkin-pkg-env-{}", std::process::id()));
+    let mesh = dir.join("ws/src/my_robot/meshes");
+    let share = dir.join("install/share/my_robot/meshes");
+    std::fs::create_dir_all(&mesh).expect("dir");
+    std::fs::create_dir_all(&share).expect("dir");
+    std::fs::write(mesh.join("a.stl"), "solid").expect("file");
+    std::fs::write(share.join("a.stl"), "solid").expect("file");
+    let urdf = dir.join("robot.urdf");
+    std::fs::write(
+        &urdf,
+        "<robot name=\"r\"><link name=\"a\"><visual><geometry><mesh filename=\"package://my_robot/meshes/a.stl\"/></geometry></visual></link></robot>",
+    )
+    .expect("urdf");
+    let urdf = urdf.display().to_string();
+    let run = |env: &[(&str, String)]| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"));
+        c.args(["check", &urdf])
+            .env_remove("ROS_PACKAGE_PATH")
+            .env_remove("AMENT_PREFIX_PATH");
+        for (k, v) in env {
+            c.env(k, v);
+        }
+        let out = c.output().expect("run");
+        assert_eq!(out.status.code(), Some(0));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    assert!(run(&[]).contains("1 mesh or texture file not found"));
+    let ros = format!("/nonexistent:{}", dir.join("ws/src").display());
+    assert!(!run(&[("ROS_PACKAGE_PATH", ros)]).contains("not found"));
+    let ament = dir.join("install").display().to_string();
+    assert!(!run(&[("AMENT_PREFIX_PATH", ament)]).contains("not found"));
+    std::fs::remove_dir_all(&dir).ok();
 }
