@@ -183,6 +183,8 @@ pub(crate) struct HotJoint {
 pub(crate) struct HotFrame {
     pub joint: usize,
     pub placement: Option<M34>,
+    /// An earlier frame with the same joint and placement, whose pose this one copies.
+    pub copy_of: Option<usize>,
 }
 
 /// The motion as a matrix (general kinds only).
@@ -363,10 +365,11 @@ pub(crate) fn frames(
     joints: &[Transform],
     out: &mut [Transform],
 ) {
-    for (o, f) in out.iter_mut().zip(frames) {
-        *o = match &f.placement {
-            None => joints[f.joint],
-            Some(p) => scratch.world[f.joint].mul(p).to_transform(),
+    for (i, f) in frames.iter().enumerate().take(out.len()) {
+        out[i] = match (&f.placement, f.copy_of) {
+            (_, Some(k)) if k < i => out[k],
+            (None, _) => joints[f.joint],
+            (Some(p), _) => scratch.world[f.joint].mul(p).to_transform(),
         };
     }
 }

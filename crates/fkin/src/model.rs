@@ -928,11 +928,33 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
 
     let parents = joints.iter().map(|j| j.parent.0).collect();
     let hot = joints.iter().map(hot_joint).collect();
+    // A fixed joint's frame and its child link's frame are the same pose:
+    // compute it once and copy it for the second.
+    let mut first_of: HashMap<(usize, [u64; 12]), usize> = HashMap::new();
     let hot_frames = frames
         .iter()
-        .map(|f| kernel::HotFrame {
-            joint: f.joint.0,
-            placement: (!f.identity).then(|| kernel::M34::from_transform(&f.placement)),
+        .enumerate()
+        .map(|(i, f)| {
+            let m = kernel::M34::from_transform(&f.placement);
+            let key = (
+                f.joint.0,
+                m.0.map(|row| row.map(f64::to_bits))
+                    .concat()
+                    .try_into()
+                    .unwrap_or([0; 12]),
+            );
+            let copy_of = match first_of.get(&key) {
+                Some(&k) if !f.identity => Some(k),
+                _ => {
+                    first_of.insert(key, i);
+                    None
+                }
+            };
+            kernel::HotFrame {
+                joint: f.joint.0,
+                placement: (!f.identity).then_some(m),
+                copy_of,
+            }
         })
         .collect();
     let floating = joints
