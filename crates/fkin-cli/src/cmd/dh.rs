@@ -61,6 +61,15 @@ pub struct DetectArgs {
     /// A built-in robot as the reference.
     #[arg(long, value_name = "NAME", conflicts_with = "pose")]
     reference_robot: Option<String>,
+    /// A URDF of the same robot as the reference (the chain from --base to --tip).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["pose", "reference_robot", "reference_dh"])]
+    reference_urdf: Option<PathBuf>,
+    /// First link of the URDF chain (default: its root).
+    #[arg(long, value_name = "LINK", requires = "reference_urdf")]
+    base: Option<String>,
+    /// Last link of the URDF chain (default: its last link).
+    #[arg(long, value_name = "LINK", requires = "reference_urdf")]
+    tip: Option<String>,
     /// Random configurations compared against a reference description.
     #[arg(long, default_value_t = 12)]
     samples: usize,
@@ -136,7 +145,30 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         )));
     };
     let n = table.rows.len();
-    let samples: Vec<Sample> = if let Some(reference) = reference_table(args)? {
+    let samples: Vec<Sample> = if let Some(path) = &args.reference_urdf {
+        let reference = crate::source::RobotArgs {
+            urdf: Some(path.clone()),
+            robot: None,
+            dh: None,
+            poe: None,
+            ..args.robot.clone()
+        }
+        .load()?;
+        let m = &reference.model;
+        let link = |name: &Option<String>, default: fkin::FrameId, what: &str| match name {
+            None => Ok(default),
+            Some(l) => m.frame_id(l).ok_or_else(|| {
+                CliError(format!(
+                    "{what} '{l}': the URDF '{}' has no such link",
+                    path.display()
+                ))
+            }),
+        };
+        let base = link(&args.base, fkin::FrameId(0), "--base")?;
+        let tip = link(&args.tip, m.end_effector(), "--tip")?;
+        fkin::detect::samples_from_model(&table, m, base, tip, args.samples, 7)
+            .map_err(|e| CliError(format!("{}: {e}", path.display())))?
+    } else if let Some(reference) = reference_table(args)? {
         if reference.rows.len() != n {
             return Err(CliError(format!(
                 "the reference '{}' has {} joints, the table has {n}",
@@ -154,7 +186,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
     } else {
         if args.pose.is_empty() {
             return Err(CliError(
-                "give a reference: --pose (with --q), --reference-dh FILE or --reference-robot NAME"
+                "give a reference: --pose (with --q), --reference-dh FILE, --reference-robot NAME or --reference-urdf FILE"
                     .into(),
             ));
         }

@@ -113,3 +113,66 @@ fn detect_errors_exit_2() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+/// A URDF of the same robot as the reference: the panda exported to URDF,
+/// against its modified table labelled standard.
+#[test]
+fn detect_against_a_urdf_reference() {
+    let dir = std::env::temp_dir().join(format!("fkin-detect-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("panda.urdf");
+    let u = urdf.to_str().unwrap();
+    let (code, _, err) = fkin(&["convert", "panda", "--to", "urdf", "-o", u]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--robot",
+        "panda",
+        "--reference-urdf",
+        u,
+        "--tip",
+        "tool",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("verdict: the table is modified DH, as labelled"),
+        "{out}"
+    );
+    let (_, toml, _) = fkin(&["convert", "panda", "--to", "mdh", "--format", "toml"]);
+    let wrong = dir.join("wrong.toml");
+    std::fs::write(
+        &wrong,
+        toml.replace("convention = \"modified\"", "convention = \"standard\""),
+    )
+    .unwrap();
+    let w = wrong.to_str().unwrap();
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--dh",
+        w,
+        "--reference-urdf",
+        u,
+        "--tip",
+        "tool",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("verdict: modified DH (the table is labelled standard)"),
+        "{out}"
+    );
+    let (code, _, err) = fkin(&[
+        "dh",
+        "detect",
+        "--robot",
+        "panda",
+        "--reference-urdf",
+        u,
+        "--tip",
+        "nowhere",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--tip 'nowhere'"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
