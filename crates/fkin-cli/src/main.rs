@@ -43,7 +43,7 @@ enum Command {
     /// Pose of the end effector, one frame or every link frame.
     Pose(cmd::pose::Args),
     /// Print a robot's DH table; `fkin dh detect` finds which convention explains a reference.
-    Dh(cmd::dh::Args),
+    Dh(Box<cmd::dh::Args>),
     /// List the built-in robots.
     Robots,
     /// Convert a robot to a DH table (standard or modified), screws (POE) or URDF.
