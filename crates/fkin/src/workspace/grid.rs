@@ -23,10 +23,22 @@ pub type Cell = [i32; 3];
 pub fn cell_of(p: Vec3, size: f64) -> Cell {
     let inv = 1.0 / size;
     [
-        (p[0] * inv).floor() as i32,
-        (p[1] * inv).floor() as i32,
-        (p[2] * inv).floor() as i32,
+        floor_i32(p[0] * inv),
+        floor_i32(p[1] * inv),
+        floor_i32(p[2] * inv),
     ]
+}
+
+/// `t.floor() as i32` without a libm call (baseline x86-64 has no `roundsd`):
+/// truncate, then step down for negative non-integers. Saturates like `as`.
+#[inline]
+fn floor_i32(t: f64) -> i32 {
+    let i = t as i32;
+    if f64::from(i) > t {
+        i.saturating_sub(1)
+    } else {
+        i
+    }
 }
 
 #[derive(Debug)]
@@ -47,16 +59,17 @@ impl Dense {
         if ix < 0 || iy < 0 || iz < 0 || ix >= s || iy >= s || iz >= s {
             return None;
         }
-        Some(((iz * s + iy) * s + ix) as usize)
+        // x-major, so that walking the store yields cells in sorted order.
+        Some(((ix * s + iy) * s + iz) as usize)
     }
 
     fn cell(&self, i: usize) -> Cell {
         let i = i as i64;
         let s = self.side;
         [
-            (i % s - self.half) as i32,
-            ((i / s) % s - self.half) as i32,
             (i / (s * s) - self.half) as i32,
+            ((i / s) % s - self.half) as i32,
+            (i % s - self.half) as i32,
         ]
     }
 }
@@ -119,20 +132,29 @@ impl VoxelGrid {
         debug_assert!(!self.masks);
         let mut fresh = 0u64;
         let mut rest: Vec<Cell> = Vec::new();
-        for &p in points {
-            let c = cell_of(p, self.size);
-            match self.dense.as_ref().and_then(|d| d.index(c).map(|i| (d, i))) {
-                Some((d, i)) => {
-                    let w = &d.words[i >> 6];
-                    let bit = 1u64 << (i & 63);
-                    if w.load(Ordering::Relaxed) & bit == 0
-                        && w.fetch_or(bit, Ordering::Relaxed) & bit == 0
-                    {
-                        fresh += 1;
+        if let Some(d) = &self.dense {
+            // Plain loads first (independent, so cache misses overlap), then
+            // the locked ORs only for bits not yet set.
+            let mut todo: Vec<usize> = Vec::with_capacity(points.len());
+            for &p in points {
+                let c = cell_of(p, self.size);
+                match d.index(c) {
+                    Some(i) => {
+                        if d.words[i >> 6].load(Ordering::Relaxed) & (1u64 << (i & 63)) == 0 {
+                            todo.push(i);
+                        }
                     }
+                    None => rest.push(c),
                 }
-                None => rest.push(c),
             }
+            for i in todo {
+                let bit = 1u64 << (i & 63);
+                if d.words[i >> 6].fetch_or(bit, Ordering::Relaxed) & bit == 0 {
+                    fresh += 1;
+                }
+            }
+        } else {
+            rest.extend(points.iter().map(|&p| cell_of(p, self.size)));
         }
         if !rest.is_empty() {
             rest.sort_unstable();
@@ -195,9 +217,12 @@ impl VoxelGrid {
             }
         }
         if let Ok(map) = self.sparse.lock() {
-            out.extend(map.iter().map(|(c, v)| (*c, *v)));
+            if !map.is_empty() {
+                out.extend(map.iter().map(|(c, v)| (*c, *v)));
+                out.sort_unstable();
+            }
         }
-        out.sort_unstable();
+        debug_assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
         out
     }
 }
@@ -222,6 +247,28 @@ mod tests {
             let cells: Vec<Cell> = g.cells().into_iter().map(|c| c.0).collect();
             assert_eq!(cells, vec![[-4, 0, 2], [0, 0, 0]]);
         }
+    }
+
+    #[test]
+    fn floor_matches_std() {
+        for t in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.999,
+            -2.999,
+            1e9,
+            -1e9,
+            3e9,
+            -3e9,
+            -2147483648.5,
+        ] {
+            assert_eq!(floor_i32(t), t.floor() as i32, "{t}");
+        }
+        assert_eq!(floor_i32(f64::NAN), 0);
     }
 
     #[test]
