@@ -354,6 +354,7 @@ fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
             "offset_m": p.offset,
             "pixels": p.pixels,
             "area_m2": p.area,
+            "interior_area_m2": p.interior_area,
             "hull_area_m2": p.hull_area,
         })
     });
@@ -386,7 +387,12 @@ fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
         "bounding_box": {"min": ws.bbox[0], "max": ws.bbox[1]},
         "reach": {"min_m": ws.reach[0], "max_m": ws.reach[1]},
         "reach_bound_m": ws.bound,
-        "voxel": {"size_m": ws.voxel, "cells": ws.cells.len(), "volume_m3": ws.voxel_volume},
+        "voxel": {
+            "size_m": ws.voxel,
+            "cells": ws.cells.len(),
+            "volume_m3": ws.voxel_volume,
+            "interior_volume_m3": ws.interior_volume,
+        },
         "plane": plane,
         "convex_hull": hull,
         "convergence": ws.convergence,
@@ -430,6 +436,10 @@ fn summary_text(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
                 p.pixels,
                 ws.voxel
             );
+            s += &format!(
+                "                {} m² in pixels with all 4 neighbours occupied; the area lies about between\n",
+                f(p.interior_area)
+            );
             if let Some(h) = p.hull_area {
                 s += &format!("convex hull     {} m² (area)\n", f(h));
             }
@@ -440,6 +450,10 @@ fn summary_text(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
                 f(ws.voxel_volume),
                 ws.cells.len(),
                 ws.voxel
+            );
+            s += &format!(
+                "                {} m³ in voxels with all 6 neighbours occupied; the volume lies about between\n",
+                f(ws.interior_volume)
             );
             match ws.hull {
                 Some(h) => {

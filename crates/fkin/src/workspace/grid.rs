@@ -195,6 +195,40 @@ impl VoxelGrid {
         }
     }
 
+    /// Whether cell `c` is non-empty.
+    pub fn contains(&self, c: Cell) -> bool {
+        if let Some((d, i)) = self.dense.as_ref().and_then(|d| d.index(c).map(|i| (d, i))) {
+            let v = if self.masks {
+                d.words[i].load(Ordering::Relaxed)
+            } else {
+                d.words[i >> 6].load(Ordering::Relaxed) & (1u64 << (i & 63))
+            };
+            if v != 0 {
+                return true;
+            }
+        }
+        self.sparse.lock().is_ok_and(|m| m.contains_key(&c))
+    }
+
+    /// How many of `cells` have all six face neighbours non-empty.
+    pub fn interior_count(&self, cells: &[Cell]) -> u64 {
+        const N: [[i32; 3]; 6] = [
+            [1, 0, 0],
+            [-1, 0, 0],
+            [0, 1, 0],
+            [0, -1, 0],
+            [0, 0, 1],
+            [0, 0, -1],
+        ];
+        cells
+            .iter()
+            .filter(|c| {
+                N.iter()
+                    .all(|n| self.contains([c[0] + n[0], c[1] + n[1], c[2] + n[2]]))
+            })
+            .count() as u64
+    }
+
     /// Every non-empty cell with its value (1 for occupancy), sorted.
     pub fn cells(&self) -> Vec<(Cell, u64)> {
         let mut out = Vec::new();
@@ -246,6 +280,30 @@ mod tests {
             assert_eq!(g.mark_points(&pts), 0);
             let cells: Vec<Cell> = g.cells().into_iter().map(|c| c.0).collect();
             assert_eq!(cells, vec![[-4, 0, 2], [0, 0, 0]]);
+            assert!(g.contains([0, 0, 0]) && !g.contains([0, 0, 1]));
+        }
+    }
+
+    #[test]
+    fn interior_of_a_filled_block() {
+        for bound in [1.0, f64::INFINITY] {
+            let g = VoxelGrid::new(0.1, bound, false);
+            let mut pts = Vec::new();
+            for i in 0..4 {
+                for j in 0..3 {
+                    for k in 0..5 {
+                        pts.push([
+                            0.1 * i as f64 + 0.05,
+                            0.1 * j as f64 + 0.05,
+                            0.1 * k as f64 - 0.25,
+                        ]);
+                    }
+                }
+            }
+            assert_eq!(g.mark_points(&pts), 60);
+            let cells: Vec<Cell> = g.cells().into_iter().map(|c| c.0).collect();
+            // (4 − 2)(3 − 2)(5 − 2) cells have all six neighbours.
+            assert_eq!(g.interior_count(&cells), 6);
         }
     }
 

@@ -367,8 +367,12 @@ pub struct Plane {
     pub offset: f64,
     /// Occupied pixels (voxels projected along the normal).
     pub pixels: u64,
-    /// Pixel-occupancy area, m².
+    /// Pixel-occupancy area, m²: every pixel holding a sample (an upper
+    /// estimate; boundary pixels count whole).
     pub area: f64,
+    /// Area of the occupied pixels whose four neighbours are occupied too,
+    /// m² (a lower estimate; the true area typically lies between).
+    pub interior_area: f64,
     /// Convex-hull area in the plane, m².
     pub hull_area: Option<f64>,
 }
@@ -416,8 +420,12 @@ pub struct Workspace {
     pub voxel: f64,
     /// Occupied voxels, sorted.
     pub cells: Vec<Cell>,
-    /// `cells.len() · voxel³`.
+    /// `cells.len() · voxel³`: every voxel holding a sample (an upper
+    /// estimate; boundary voxels count whole).
     pub voxel_volume: f64,
+    /// Volume of the occupied voxels whose six face neighbours are occupied
+    /// too (a lower estimate; the true volume typically lies between).
+    pub interior_volume: f64,
     /// Set when every sample lies in one coordinate plane.
     pub plane: Option<Plane>,
     /// Convex hull of the samples (3-D; none for a planar workspace).
@@ -574,22 +582,26 @@ fn planar_axis(lo: Vec3, hi: Vec3) -> Option<usize> {
         .min_by(|&a, &b| ext[a].total_cmp(&ext[b]))
 }
 
-fn projected_pixels(cells: &[(Cell, u64)], axis: usize) -> u64 {
-    let mut px: Vec<[i32; 2]> = cells
-        .iter()
-        .map(|(c, _)| {
-            let c = *c;
-            let (a, b) = match axis {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
-            [c[a], c[b]]
-        })
-        .collect();
+fn projected_pixels(cells: &[(Cell, u64)], axis: usize) -> Vec<[i32; 2]> {
+    let (a, b) = match axis {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let mut px: Vec<[i32; 2]> = cells.iter().map(|(c, _)| [c[a], c[b]]).collect();
     px.sort_unstable();
     px.dedup();
-    px.len() as u64
+    px
+}
+
+fn interior_pixels(px: &[[i32; 2]]) -> u64 {
+    px.iter()
+        .filter(|p| {
+            [[1, 0], [-1, 0], [0, 1], [0, -1]]
+                .iter()
+                .all(|n| px.binary_search(&[p[0] + n[0], p[1] + n[1]]).is_ok())
+        })
+        .count() as u64
 }
 
 /// Samples the workspace described by `spec`. `progress` is called from the
@@ -720,7 +732,7 @@ fn run(
         }
         let (cells, measure) = match planar_axis(lo, hi) {
             Some(axis) => {
-                let px = projected_pixels(&grid.cells(), axis);
+                let px = projected_pixels(&grid.cells(), axis).len() as u64;
                 (px, px as f64 * spec.voxel * spec.voxel)
             }
             None => (occupied, occupied as f64 * spec.voxel.powi(3)),
@@ -751,10 +763,13 @@ fn run(
     let cells_v = grid.cells();
     let cells: Vec<Cell> = cells_v.iter().map(|c| c.0).collect();
     let voxel_volume = cells.len() as f64 * spec.voxel.powi(3);
+    let interior_volume = grid.interior_count(&cells) as f64 * spec.voxel.powi(3);
     let mut hull = None;
     let plane = match planar_axis(lo, hi) {
         Some(axis) => {
-            let pixels = projected_pixels(&cells_v, axis);
+            let px = projected_pixels(&cells_v, axis);
+            let pixels = px.len() as u64;
+            let interior = interior_pixels(&px);
             let hull_area = if spec.hull {
                 let (a, b) = match axis {
                     0 => (1, 2),
@@ -771,6 +786,7 @@ fn run(
                 offset: 0.5 * (lo[axis] + hi[axis]),
                 pixels,
                 area: pixels as f64 * spec.voxel * spec.voxel,
+                interior_area: interior as f64 * spec.voxel * spec.voxel,
                 hull_area,
             })
         }
@@ -812,6 +828,7 @@ fn run(
         voxel: spec.voxel,
         cells,
         voxel_volume,
+        interior_volume,
         plane,
         hull,
         convergence,

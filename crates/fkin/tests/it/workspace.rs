@@ -47,6 +47,13 @@ fn planar_two_link_covers_the_annulus() {
     assert_eq!(plane.normal_axis, 2);
     // Annulus between |l1 − l2| and l1 + l2: area 4π l1 l2.
     assert_rel(plane.area, 4.0 * PI * l1 * l2, 0.02, "pixel area");
+    assert!(plane.interior_area < 4.0 * PI * l1 * l2 && 4.0 * PI * l1 * l2 < plane.area);
+    assert_rel(
+        plane.interior_area,
+        4.0 * PI * l1 * l2,
+        0.02,
+        "interior pixel area",
+    );
     let (inner, outer) = ((l1 - l2).abs(), l1 + l2);
     for p in &ws.points {
         let r = norm(*p);
@@ -115,9 +122,14 @@ fn cartesian_robot_covers_its_box() {
         .map(|(lo, hi)| (hi / s).floor() - (lo / s).floor() + 1.0)
         .product();
     assert_eq!(ws.cells.len() as f64, cells, "voxels touched by the box");
+    let interior: f64 = lim
+        .iter()
+        .map(|(lo, hi)| (hi / s).floor() - (lo / s).floor() - 1.0)
+        .product();
+    assert_eq!(ws.interior_volume, interior * s * s * s);
     // Voxel error: the voxel volume bounds the box from above.
     let vol: f64 = lim.iter().map(|(lo, hi)| hi - lo).product();
-    assert!(ws.voxel_volume >= vol);
+    assert!(ws.interior_volume <= vol && vol <= ws.voxel_volume);
     let hull = ws.hull.unwrap().measure;
     assert!(hull <= vol && hull > 0.97 * vol, "hull {hull} vs box {vol}");
     for k in 0..3 {
