@@ -56,6 +56,9 @@ pub use hull::HullSize;
 
 /// Samples per task handed to a thread.
 const CHUNK: u64 = 1024;
+/// Stored points (kept for the hull only) beyond which the store is reduced
+/// to possible hull vertices.
+const REDUCE_AT: usize = 1 << 21;
 /// Samples before the first convergence record.
 const FIRST_RECORD: u64 = 4096;
 
@@ -729,6 +732,9 @@ fn run(
             rmin = rmin.min(out.rmin);
             rmax = rmax.max(out.rmax);
             points.extend_from_slice(&out.points);
+        }
+        if spec.hull && !spec.keep_points && points.len() >= REDUCE_AT {
+            hull::reduce(&mut points, lo, hi, planar_axis(lo, hi));
         }
         let (cells, measure) = match planar_axis(lo, hi) {
             Some(axis) => {
