@@ -268,7 +268,7 @@ fn sample(args: &Args, model: &Model, spec: &WorkspaceSpec) -> Result<Workspace,
     let bar = if show {
         let pb = indicatif::ProgressBar::new(spec.samples);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} samples, {per_sec}, eta {eta}",
+            "{prefix} [{bar:40}] {human_pos}/{human_len} samples, {elapsed} elapsed, eta {eta}",
         ) {
             pb.set_style(style.progress_chars("=> "));
         }

@@ -342,12 +342,22 @@ impl Scene {
                     rows,
                     cells,
                 } => {
-                    let mut px = Vec::with_capacity(cells.len() * 4);
-                    for c in cells {
-                        px.extend_from_slice(c);
+                    // Cells replicated to about display size, so viewers that
+                    // smooth images (and ignore `pixelated`) keep the cells sharp.
+                    let fx = ((w / *cols as f64).ceil() as usize).clamp(1, 16);
+                    let fy = ((h / *rows as f64).ceil() as usize).clamp(1, 16);
+                    let mut px = Vec::with_capacity(cells.len() * 4 * fx * fy);
+                    for r in 0..*rows {
+                        for _ in 0..fy {
+                            for c in &cells[r * cols..(r + 1) * cols] {
+                                for _ in 0..fx {
+                                    px.extend_from_slice(c);
+                                }
+                            }
+                        }
                     }
                     let mut png = Vec::new();
-                    write_png_rgba(&mut png, *cols as u32, *rows as u32, &px)?;
+                    write_png_rgba(&mut png, (*cols * fx) as u32, (*rows * fy) as u32, &px)?;
                     s.push_str(&format!(
                         "<image x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{h:.1}\" \
                          preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" \
