@@ -45,6 +45,36 @@ fn thread_count_does_not_change_the_summary() {
 }
 
 #[test]
+fn thread_count_does_not_change_the_cloud() {
+    let files: Vec<Vec<u8>> = ["1", "3"]
+        .iter()
+        .map(|t| {
+            let path = tmp(&format!("t{t}.npy"));
+            let (code, _, err) = fkin(&[
+                "workspace",
+                "--robot",
+                "ur5",
+                "--samples",
+                "20000",
+                "--seed",
+                "5",
+                "--threads",
+                t,
+                "--npy",
+                path.to_str().unwrap(),
+            ]);
+            assert_eq!(code, 0, "{err}");
+            std::fs::read(path).unwrap()
+        })
+        .collect();
+    assert_eq!(files[0].len(), 128 + 20000 * 24);
+    assert!(
+        files[0] == files[1],
+        "1 and 3 threads wrote different clouds"
+    );
+}
+
+#[test]
 fn cloud_files_have_standard_headers() {
     let (ply, npy, csv) = (tmp("c.ply"), tmp("c.npy"), tmp("c.csv"));
     let (code, _, err) = fkin(&[
