@@ -108,7 +108,7 @@ pub struct Args {
     #[arg(long, short)]
     quiet: bool,
     /// Compare variants of a DH robot given by --set.
-    #[arg(long, requires = "set")]
+    #[arg(long, requires = "set", conflicts_with_all = ["ply", "csv", "npy"])]
     compare: bool,
     /// DH parameter values to compare, e.g. a2=0.40,0.45,0.50: `a`, `d`,
     /// `alpha` or `theta` with the convention's own subscript. Standard DH:
