@@ -644,7 +644,7 @@ pub fn detect(
                                 f.push(j);
                                 f.sort_unstable();
                                 let c = evaluate(&t, &reading, &f);
-                                if best.as_ref().map_or(true, |b| c.score() < b.score()) {
+                                if best.as_ref().is_none_or(|b| c.score() < b.score()) {
                                     best = Some(c);
                                 }
                             }
