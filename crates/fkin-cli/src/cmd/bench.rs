@@ -15,14 +15,15 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Number of timed runs; the median is reported.
-    #[arg(long, default_value_t = 21)]
+    #[arg(long, default_value_t = 31)]
     runs: usize,
     /// Calls per run.
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = 10_000)]
     calls: usize,
 }
 
-fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
+/// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
+fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> (f64, f64) {
     // Warm up caches and branch predictors.
     for i in 0..calls.min(2000) {
         f(i);
@@ -37,7 +38,7 @@ fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
+    (times[times.len() / 2], times[0])
 }
 
 /// Runs `fkin bench`.
@@ -65,8 +66,17 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         model.joints().len() - 1,
         model.frames().len()
     )?;
-    writeln!(out, "  joint FK      {joints:8.1} ns per call")?;
-    writeln!(out, "  all-frame FK  {frames:8.1} ns per call")?;
+    // The fastest run is the one least disturbed by other work on the machine.
+    writeln!(
+        out,
+        "  joint FK      {:8.1} ns per call (fastest run {:.1})",
+        joints.0, joints.1
+    )?;
+    writeln!(
+        out,
+        "  all-frame FK  {:8.1} ns per call (fastest run {:.1})",
+        frames.0, frames.1
+    )?;
     writeln!(
         out,
         "  (median of {} runs × {} calls, random q within limits)",
