@@ -48,11 +48,11 @@
 //!
 //! [`frame_jacobian`] and [`point_jacobian`] read `data.world_from_joint`
 //! (filled by [`forward_kinematics`]); [`compute_frame_jacobian`] runs
-//! [`forward_kinematics`] first. None allocates.
+//! [`forward_kinematics_chain`] over the frame's support first. None allocates.
 
 use crate::math::{self, Rotation, Transform, Twist, Vec3};
 use crate::model::{
-    forward_kinematics, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
+    forward_kinematics_chain, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
 };
 
 /// The frame a Jacobian's twists are expressed in (see the module docs).
@@ -476,7 +476,8 @@ pub fn point_jacobian(
     )
 }
 
-/// Runs [`forward_kinematics`] for `q`, then [`frame_jacobian`]: Pinocchio's
+/// Runs [`forward_kinematics_chain`] for `q` (the frame's ancestors only),
+/// then [`frame_jacobian`]: Pinocchio's
 /// `computeFrameJacobian`. Allocates nothing.
 ///
 /// # Errors
@@ -488,7 +489,16 @@ pub fn compute_frame_jacobian(
     frame: FrameId,
     jac: &mut Jacobian,
 ) -> Result<(), JacobianError> {
-    forward_kinematics(model, data, q)?;
+    // Only the frame's support moves it: skip the other branches of a tree.
+    let joint = model
+        .frames()
+        .get(frame.0)
+        .ok_or(JacobianError::UnknownFrame {
+            frame: frame.0,
+            count: model.frames().len(),
+        })?
+        .joint;
+    forward_kinematics_chain(model, data, q, joint)?;
     frame_jacobian(model, data, q, frame, jac)
 }
 

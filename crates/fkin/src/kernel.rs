@@ -276,6 +276,7 @@ pub(crate) struct Scratch {
     values: Vec<f64>,
     sin: Vec<f64>,
     cos: Vec<f64>,
+    chain: Vec<usize>,
 }
 
 impl Scratch {
@@ -285,6 +286,7 @@ impl Scratch {
             values: vec![0.0; n],
             sin: vec![0.0; n],
             cos: vec![1.0; n],
+            chain: Vec::with_capacity(n),
         }
     }
 }
@@ -320,9 +322,86 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
         } else {
             world[j.parent]
         };
-        let (s, c) = (scratch.sin[i], scratch.cos[i]);
+        let t = step(
+            j,
+            &parent,
+            q,
+            scratch.values[i],
+            scratch.sin[i],
+            scratch.cos[i],
+        );
+        world[i] = t;
+        out[i] = t.to_transform();
+        prev = t;
+    }
+}
+
+/// Like [`run`] for the ancestors of joint `last` only (its support, root
+/// first), as a Jacobian of one frame needs: the other joints' entries are
+/// left as they were.
+pub(crate) fn run_chain(
+    joints: &[HotJoint],
+    q: &[f64],
+    scratch: &mut Scratch,
+    out: &mut [Transform],
+    last: usize,
+) {
+    let n = joints.len().min(scratch.world.len()).min(out.len());
+    if last >= n {
+        return;
+    }
+    scratch.chain.clear();
+    let mut cur = last;
+    while cur != 0 {
+        scratch.chain.push(cur);
+        cur = joints[cur].parent;
+    }
+    let m = scratch.chain.len();
+    // A support that is most of the robot (a serial arm) is faster through
+    // the full loop, whose value pass needs no gather.
+    if 4 * m >= 3 * (n - 1) {
+        run(joints, q, scratch, out);
+        return;
+    }
+    scratch.chain.reverse();
+    // Values and their sines and cosines, packed in chain order, in one pass.
+    for (v, &i) in scratch.values[..m].iter_mut().zip(&scratch.chain) {
+        let j = &joints[i];
+        *v = j.scale * q[j.index] + j.offset;
+    }
+    math::sin_cos_slice(
+        &scratch.values[..m],
+        &mut scratch.sin[..m],
+        &mut scratch.cos[..m],
+    );
+    scratch.world[0] = M34::IDENTITY;
+    out[0] = Transform::IDENTITY;
+    // Each joint's parent is the one before it in the chain: keep it in registers.
+    let mut prev = M34::IDENTITY;
+    for k in 0..m {
+        let i = scratch.chain[k];
+        let j = &joints[i];
+        let t = step(
+            j,
+            &prev,
+            q,
+            scratch.values[k],
+            scratch.sin[k],
+            scratch.cos[k],
+        );
+        scratch.world[i] = t;
+        out[i] = t.to_transform();
+        prev = t;
+    }
+}
+
+/// `parent · A · M(q) · B` for one joint.
+#[inline(always)]
+fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
+    let parent = *parent;
+    {
         // The two shapes of nearly every real joint get straight-line code.
-        let t = match (j.kind, j.shape) {
+        match (j.kind, j.shape) {
             (Kind::RotZ, Shape::Pre) => {
                 let mut a = j.a;
                 a.post_rot_z(s, c);
@@ -349,11 +428,8 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
                 a.post_rot_x(s, c);
                 parent.mul(&a)
             }
-            _ => parent.mul(&local(j, q, scratch.values[i], s, c)),
-        };
-        world[i] = t;
-        out[i] = t.to_transform();
-        prev = t;
+            _ => parent.mul(&local(j, q, v, s, c)),
+        }
     }
 }
 

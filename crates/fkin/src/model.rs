@@ -1339,6 +1339,39 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     Ok(())
 }
 
+/// Fills `data.world_from_joint` for joint `joint` and its ancestors (its
+/// support) only, as one frame's pose or Jacobian needs; other entries keep
+/// their previous values. Allocates nothing.
+///
+/// # Errors
+/// As [`forward_kinematics`]; a joint id beyond the model is
+/// [`FkError::DataMismatch`].
+pub fn forward_kinematics_chain(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    joint: JointId,
+) -> Result<(), FkError> {
+    check_q(model, data, q)?;
+    if joint.0 >= model.joints.len() {
+        return Err(FkError::DataMismatch);
+    }
+    for &(start, j) in &model.floating {
+        let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
+        if !(n2.sqrt() > 1e-12) {
+            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
+        }
+    }
+    kernel::run_chain(
+        &model.hot,
+        q,
+        &mut data.scratch,
+        &mut data.world_from_joint,
+        joint.0,
+    );
+    Ok(())
+}
+
 /// The reference evaluator: the same kinematics as [`forward_kinematics_frames`],
 /// one plain transform product at a time. Kept as the oracle the fast loop
 /// is tested against.

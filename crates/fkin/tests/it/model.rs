@@ -423,3 +423,24 @@ fn regression_model_without_moving_joints() {
         "plate",
     );
 }
+
+#[test]
+fn chain_fk_matches_full_fk_on_the_support() {
+    let m = zoo();
+    let (mut full, mut chain) = (Data::new(&m), Data::new(&m));
+    for q in random::configurations(&m, 50, 21) {
+        fkin::forward_kinematics(&m, &mut full, &q).unwrap();
+        for j in 1..m.joints().len() {
+            let id = fkin::JointId(j);
+            fkin::model::forward_kinematics_chain(&m, &mut chain, &q, id).unwrap();
+            for s in m.support(id) {
+                assert_close(
+                    &chain.world_from_joint[s.0],
+                    &full.world_from_joint[s.0],
+                    0.0,
+                    "support",
+                );
+            }
+        }
+    }
+}
