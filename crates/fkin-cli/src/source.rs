@@ -70,13 +70,7 @@ impl RobotArgs {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
             let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
-                .map_err(|e| {
-                    CliError(format!(
-                        "{e}\n  | {}\n  | {}^",
-                        e.source_line,
-                        " ".repeat(e.column.saturating_sub(1))
-                    ))
-                })?;
+                .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
             let model = fkin::convert::poe_to_model(&chain)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             return Ok(Robot {
@@ -120,13 +114,17 @@ impl RobotArgs {
 pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
-    DhTable::from_toml(&text, &path.display().to_string()).map_err(|e| {
-        CliError(format!(
-            "{e}\n  | {}\n  | {}^",
-            e.source_line,
-            " ".repeat(e.column.saturating_sub(1))
-        ))
-    })
+    DhTable::from_toml(&text, &path.display().to_string())
+        .map_err(|e| with_caret(&e, &e.source_line, e.column))
+}
+
+/// A `FILE:LINE:COL: error: …` message followed by the offending line and a
+/// caret under the column.
+fn with_caret(e: &dyn std::fmt::Display, source_line: &str, column: usize) -> CliError {
+    CliError(format!(
+        "{e}\n  | {source_line}\n  | {}^",
+        " ".repeat(column.saturating_sub(1))
+    ))
 }
 
 /// Reads and checks a URDF file; errors show the offending line with a caret.

@@ -305,16 +305,7 @@ impl DhTable {
             let off = e.span().map(|s| s.start).unwrap_or(0);
             err_at(off, e.message().trim().to_string())
         })?;
-        let deg = match raw.angles.get_ref().as_str() {
-            "degrees" | "deg" => true,
-            "radians" | "rad" => false,
-            other => {
-                return Err(err_at(
-                    raw.angles.span().start,
-                    format!("angles = \"{other}\": write \"degrees\" or \"radians\""),
-                ))
-            }
-        };
+        let deg = angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let convention = match raw.convention.get_ref().as_str() {
             "standard" | "sdh" => Convention::Standard,
             "modified" | "mdh" | "craig" => Convention::Modified,
@@ -327,17 +318,7 @@ impl DhTable {
                 ))
             }
         };
-        let length_scale = match raw.lengths.as_ref().map(|s| s.get_ref().as_str()) {
-            None | Some("metres") | Some("meters") | Some("m") => 1.0,
-            Some("millimetres") | Some("millimeters") | Some("mm") => 1e-3,
-            Some(other) => {
-                let off = raw.lengths.as_ref().map(|s| s.span().start).unwrap_or(0);
-                return Err(err_at(
-                    off,
-                    format!("lengths = \"{other}\": write \"metres\" or \"millimetres\""),
-                ));
-            }
-        };
+        let length_scale = length_unit(raw.lengths.as_ref()).map_err(|(at, m)| err_at(at, m))?;
         let ang = |v: f64| if deg { v.to_radians() } else { v };
         if raw.joint.is_empty() {
             return Err(err_at(0, "the table has no [[joint]] rows".to_string()));
@@ -495,6 +476,32 @@ fn toml_str(s: &str) -> String {
     }
     o.push('"');
     o
+}
+
+/// `angles = "degrees" | "radians"` of a table file: whether angles are in
+/// degrees, or the offset and message of the error.
+pub(crate) fn angles_in_degrees(v: &toml::Spanned<String>) -> Result<bool, (usize, String)> {
+    match v.get_ref().as_str() {
+        "degrees" | "deg" => Ok(true),
+        "radians" | "rad" => Ok(false),
+        other => Err((
+            v.span().start,
+            format!("angles = \"{other}\": write \"degrees\" or \"radians\""),
+        )),
+    }
+}
+
+/// `lengths = "metres" | "millimetres"` (optional, metres by default): the
+/// factor to metres, or the offset and message of the error.
+pub(crate) fn length_unit(v: Option<&toml::Spanned<String>>) -> Result<f64, (usize, String)> {
+    match v.map(|s| (s.get_ref().as_str(), s.span().start)) {
+        None | Some(("metres" | "meters" | "m", _)) => Ok(1.0),
+        Some(("millimetres" | "millimeters" | "mm", _)) => Ok(1e-3),
+        Some((other, at)) => Err((
+            at,
+            format!("lengths = \"{other}\": write \"metres\" or \"millimetres\""),
+        )),
+    }
 }
 
 /// 1-based line and column (in characters) of a byte offset, and that line.

@@ -266,16 +266,7 @@ impl PoeChain {
             let off = e.span().map(|s| s.start).unwrap_or(0);
             err_at(off, e.message().trim().to_string())
         })?;
-        let deg = match raw.angles.get_ref().as_str() {
-            "degrees" | "deg" => true,
-            "radians" | "rad" => false,
-            other => {
-                return Err(err_at(
-                    raw.angles.span().start,
-                    format!("angles = \"{other}\": write \"degrees\" or \"radians\""),
-                ))
-            }
-        };
+        let deg = crate::dh::angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let body = match raw.frame.get_ref().as_str() {
             "space" => false,
             "body" => true,
@@ -286,17 +277,8 @@ impl PoeChain {
                 ))
             }
         };
-        let scale_len = match raw.lengths.as_ref().map(|s| s.get_ref().as_str()) {
-            None | Some("metres") | Some("meters") | Some("m") => 1.0,
-            Some("millimetres") | Some("millimeters") | Some("mm") => 1e-3,
-            Some(other) => {
-                let off = raw.lengths.as_ref().map(|s| s.span().start).unwrap_or(0);
-                return Err(err_at(
-                    off,
-                    format!("lengths = \"{other}\": write \"metres\" or \"millimetres\""),
-                ));
-            }
-        };
+        let scale_len =
+            crate::dh::length_unit(raw.lengths.as_ref()).map_err(|(at, m)| err_at(at, m))?;
         let ang = |v: f64| if deg { v.to_radians() } else { v };
         let h = raw.home.get_ref();
         let home_at = raw.home.span().start;
