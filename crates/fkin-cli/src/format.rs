@@ -3,8 +3,11 @@
 use fkin::Transform;
 use serde_json::{json, Value};
 
-/// A number for people: fixed 6 decimals, no negative zero.
+/// A number for people: fixed 6 decimals (scientific from 10⁶ m on), no negative zero.
 pub fn num(v: f64) -> String {
+    if v.abs() >= 1e6 {
+        return format!("{v:.6e}");
+    }
     let s = format!("{:.6}", v);
     if s.trim_start_matches('-')
         .chars()
