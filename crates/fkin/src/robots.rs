@@ -44,16 +44,16 @@ fn deg(v: f64) -> f64 {
 /// Puma 560 in Craig's modified DH: the seed's table, rows
 /// `(α_{i−1}, a_{i−1}, d_i)` = (0, 0, 0), (−90°, 0, 0), (0, 0.4318, 0.1491),
 /// (−90°, 0.0203, 0.4331), (90°, 0, 0), (−90°, 0, 0) (Craig, *Introduction
-/// to Robotics*, ch. 3). Limits: the Unimate PUMA 560 ranges as tabulated by
-/// Corke (±160°, −225…45°, −45…225°, −110…170°, ±100°, ±266°).
+/// to Robotics*, ch. 3). The seed's table gives no joint limits, so none are
+/// set (sampling takes ±180°); `puma560-sdh` carries Robotics Toolbox's.
 pub fn puma560() -> DhTable {
     let rows = vec![
-        DhRow::revolute(0.0, 0.0, 0.0, 0.0).limits(deg(-160.0), deg(160.0)),
-        DhRow::revolute(0.0, -HALF_PI, 0.0, 0.0).limits(deg(-225.0), deg(45.0)),
-        DhRow::revolute(0.4318, 0.0, 0.1491, 0.0).limits(deg(-45.0), deg(225.0)),
-        DhRow::revolute(0.0203, -HALF_PI, 0.4331, 0.0).limits(deg(-110.0), deg(170.0)),
-        DhRow::revolute(0.0, HALF_PI, 0.0, 0.0).limits(deg(-100.0), deg(100.0)),
-        DhRow::revolute(0.0, -HALF_PI, 0.0, 0.0).limits(deg(-266.0), deg(266.0)),
+        DhRow::revolute(0.0, 0.0, 0.0, 0.0),
+        DhRow::revolute(0.0, -HALF_PI, 0.0, 0.0),
+        DhRow::revolute(0.4318, 0.0, 0.1491, 0.0),
+        DhRow::revolute(0.0203, -HALF_PI, 0.4331, 0.0),
+        DhRow::revolute(0.0, HALF_PI, 0.0, 0.0),
+        DhRow::revolute(0.0, -HALF_PI, 0.0, 0.0),
     ];
     DhTable::new("puma560", Convention::Modified, rows)
 }
@@ -61,12 +61,13 @@ pub fn puma560() -> DhTable {
 /// Puma 560 in standard DH as in Robotics Toolbox's `models.DH.Puma560`
 /// (Corke): d = (0.67183, 0, 0.15005, 0.4318, 0, 0), a = (0, 0.4318, 0.0203,
 /// 0, 0, 0), α = (90°, 0, −90°, 90°, −90°, 0). Its base is 0.672 m above the
-/// seed table's, and its arm is mirrored; same limits as [`puma560`].
+/// seed table's, and its arm is mirrored. Limits: the toolbox's `qlim`
+/// (±160°, −45…225°, −225…45°, −110…170°, ±100°, ±266°).
 pub fn puma560_sdh() -> DhTable {
     let rows = vec![
         DhRow::revolute(0.0, HALF_PI, 0.67183, 0.0).limits(deg(-160.0), deg(160.0)),
-        DhRow::revolute(0.4318, 0.0, 0.0, 0.0).limits(deg(-225.0), deg(45.0)),
-        DhRow::revolute(0.0203, -HALF_PI, 0.15005, 0.0).limits(deg(-45.0), deg(225.0)),
+        DhRow::revolute(0.4318, 0.0, 0.0, 0.0).limits(deg(-45.0), deg(225.0)),
+        DhRow::revolute(0.0203, -HALF_PI, 0.15005, 0.0).limits(deg(-225.0), deg(45.0)),
         DhRow::revolute(0.0, HALF_PI, 0.4318, 0.0).limits(deg(-110.0), deg(170.0)),
         DhRow::revolute(0.0, -HALF_PI, 0.0, 0.0).limits(deg(-100.0), deg(100.0)),
         DhRow::revolute(0.0, 0.0, 0.0, 0.0).limits(deg(-266.0), deg(266.0)),

@@ -146,7 +146,14 @@ fn bad_input_exits_2_with_one_clear_message() {
             "has no frame 'hand'; frames are: link0",
         ),
         (
-            &["pose", "--q", "3,0,0,0,0,0", "--strict"],
+            &[
+                "pose",
+                "--robot",
+                "puma560-sdh",
+                "--q",
+                "3,0,0,0,0,0",
+                "--strict",
+            ],
             "outside its limits",
         ),
         (
@@ -171,13 +178,17 @@ fn bad_input_exits_2_with_one_clear_message() {
 
 #[test]
 fn values_outside_limits_warn_but_succeed() {
-    let (code, out, err) = fkin(&["pose", "--q", "3,0,0,0,0,0"]);
+    let (code, out, err) = fkin(&["pose", "--robot", "puma560-sdh", "--q", "3,0,0,0,0,0"]);
     assert_eq!(code, 0);
     assert!(
         err.contains("warning: joint 'q1' = 3 is outside its limits"),
         "{err}"
     );
     assert!(out.contains("frame link6"));
+    // The seed's own configuration and table (no limits) give no warning.
+    let (code, _, err) = fkin(&["pose", "--q", "0.1,-0.5,0.8,0.2,0.4,-0.3"]);
+    assert_eq!(code, 0);
+    assert!(err.is_empty(), "{err}");
 }
 
 #[test]

@@ -360,9 +360,14 @@ fn limits_and_names() {
         .configuration_from_names(&m.neutral(), [("elbow", 1.0)])
         .unwrap_err();
     assert!(e.contains("q1, q2"), "{e}");
-    let v = m.limit_violations(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    assert_eq!(v.len(), 1);
-    assert_eq!(v[0].name, "q1");
+    // The seed's table has no limits; Robotics Toolbox's Puma has its qlim.
+    assert!(m
+        .limit_violations(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .is_empty());
+    let rtb = fkin::robots::by_name("puma560-sdh").unwrap();
+    let v = rtb.limit_violations(&[3.0, -1.0, 0.0, 0.0, 0.0, 0.0]);
+    let names: Vec<&str> = v.iter().map(|x| x.name.as_str()).collect();
+    assert_eq!(names, ["q1", "q2"]); // ±160°, −45…225°
 }
 
 #[test]
