@@ -7,7 +7,7 @@ use std::io::Write;
 
 use fkin::dh::{Convention, DhJoint, DhTable};
 use fkin::dh_extract::{extract_dh, DhExtraction, ExtractOptions};
-use fkin::model::{FrameKind, Model};
+use fkin::model::Model;
 use fkin::poe::PoeChain;
 use fkin::{FrameId, Transform};
 use serde_json::{json, Value};
@@ -33,22 +33,11 @@ pub fn frame_or(
     default: FrameId,
     what: &str,
 ) -> Result<FrameId, CliError> {
-    let Some(name) = name else {
-        return Ok(default);
-    };
-    model.frame_id(name).ok_or_else(|| {
-        let names: Vec<&str> = model
-            .frames()
-            .iter()
-            .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
-            .map(|f| f.name.as_str())
-            .collect();
-        CliError(format!(
-            "{what}: robot '{}' has no frame '{name}'; frames are: {}",
-            model.name(),
-            names.join(", ")
-        ))
-    })
+    match name {
+        None => Ok(default),
+        Some(name) => super::lookup_frame(model, model.name(), name)
+            .map_err(|e| CliError(format!("{what}: {}", e.0))),
+    }
 }
 
 /// Extracts and prints the DH table of `model` between `base` and `tip`

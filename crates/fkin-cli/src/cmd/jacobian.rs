@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
-use fkin::model::{FrameKind, Model, VariableKind};
+use fkin::model::{Model, VariableKind};
 use fkin::{Data, FrameId};
 use serde_json::json;
 
@@ -110,21 +110,10 @@ pub fn configuration(
 
 /// The frame called `name`, or the end effector.
 pub fn frame(model: &Model, robot: &str, name: Option<&str>) -> Result<FrameId, CliError> {
-    let Some(name) = name else {
-        return Ok(model.end_effector());
-    };
-    model.frame_id(name).ok_or_else(|| {
-        let names: Vec<&str> = model
-            .frames()
-            .iter()
-            .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
-            .map(|f| f.name.as_str())
-            .collect();
-        CliError(format!(
-            "robot '{robot}' has no frame '{name}'; frames are: {}",
-            names.join(", ")
-        ))
-    })
+    match name {
+        None => Ok(model.end_effector()),
+        Some(name) => super::lookup_frame(model, robot, name),
+    }
 }
 
 /// Column labels: variable names, or velocity names for floating joints.

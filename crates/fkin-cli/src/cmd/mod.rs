@@ -23,6 +23,32 @@ pub fn robots(out: &mut impl Write) -> CliResult {
     Ok(())
 }
 
+/// The frame called `name` of `model`, or an error listing the link and tool
+/// frames (`robot` names the robot in the message).
+pub fn lookup_frame(
+    model: &fkin::Model,
+    robot: &str,
+    name: &str,
+) -> Result<fkin::FrameId, crate::CliError> {
+    model.frame_id(name).ok_or_else(|| {
+        let names: Vec<&str> = model
+            .frames()
+            .iter()
+            .filter(|f| {
+                matches!(
+                    f.kind,
+                    fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+                )
+            })
+            .map(|f| f.name.as_str())
+            .collect();
+        crate::CliError(format!(
+            "robot '{robot}' has no frame '{name}'; frames are: {}",
+            names.join(", ")
+        ))
+    })
+}
+
 /// Parses a comma- or space-separated list of numbers.
 pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError> {
     text.split(|c: char| c == ',' || c.is_whitespace())

@@ -95,22 +95,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             .map(|(i, _)| FrameId(i))
             .collect()
     } else if let Some(name) = &args.frame {
-        match model.frame_id(name) {
-            Some(id) => vec![id],
-            None => {
-                let names: Vec<&str> = model
-                    .frames()
-                    .iter()
-                    .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
-                    .map(|f| f.name.as_str())
-                    .collect();
-                return Err(CliError(format!(
-                    "robot '{}' has no frame '{name}'; frames are: {}",
-                    robot.name,
-                    names.join(", ")
-                )));
-            }
-        }
+        vec![super::lookup_frame(model, &robot.name, name)?]
     } else {
         vec![model.end_effector()]
     };

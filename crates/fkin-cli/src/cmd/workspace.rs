@@ -6,7 +6,7 @@ use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use fkin::dh::{Convention, DhTable};
-use fkin::model::{FrameKind, VariableKind};
+use fkin::model::VariableKind;
 use fkin::workspace::cloud::{write_csv, write_npy, write_ply, PlyEncoding};
 use fkin::workspace::{
     analyse, auto_voxel, sampling_ranges, DexteritySpec, DirectionBins, Workspace, WorkspaceSpec,
@@ -172,19 +172,7 @@ fn build_spec(
 ) -> Result<(WorkspaceSpec, String), CliError> {
     let frame = match &args.frame {
         None => model.end_effector(),
-        Some(name) => model.frame_id(name).ok_or_else(|| {
-            let names: Vec<&str> = model
-                .frames()
-                .iter()
-                .filter(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
-                .map(|f| f.name.as_str())
-                .collect();
-            CliError(format!(
-                "robot '{}' has no frame '{name}'; frames are: {}",
-                model.name(),
-                names.join(", ")
-            ))
-        })?,
+        Some(name) => super::lookup_frame(model, model.name(), name)?,
     };
     let frame_name = model.frames()[frame.0].name.clone();
     let point = match &args.point {
