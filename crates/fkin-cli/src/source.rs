@@ -34,6 +34,65 @@ pub struct RobotArgs {
     pub floating_base: bool,
 }
 
+/// The configuration options shared by the commands that evaluate one `q`.
+#[derive(ClapArgs, Debug, Clone)]
+pub struct ConfigArgs {
+    /// Joint values in q order, comma-separated (radians and metres);
+    /// omitted: the zero configuration.
+    #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// A joint value by name, `NAME=VALUE`, on top of --q (repeatable);
+    /// planar and floating joints take `NAME.x=...`, `NAME.qw=...`.
+    #[arg(long = "joint", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub joint: Vec<String>,
+    /// Read revolute values of --q and --joint in degrees.
+    #[arg(long)]
+    pub deg: bool,
+    /// Treat values outside the joint limits as an error.
+    #[arg(long)]
+    pub strict: bool,
+}
+
+impl ConfigArgs {
+    /// The configuration these options give for `model`: `--q` (or the zero
+    /// configuration), in radians, then `--joint` settings; values outside
+    /// the limits warn on stderr, or fail with `--strict`.
+    pub fn resolve(&self, model: &Model, robot: &str) -> Result<Vec<f64>, CliError> {
+        let mut q = match &self.q {
+            None => model.neutral(),
+            Some(text) => crate::cmd::parse_values(text, "--q")?,
+        };
+        if q.len() != model.nq() {
+            let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+            return Err(CliError(format!(
+                "--q has {} values but robot '{robot}' has {} joint variables ({})",
+                q.len(),
+                model.nq(),
+                names.join(", ")
+            )));
+        }
+        if self.deg {
+            for (v, var) in q.iter_mut().zip(model.variables()) {
+                if var.kind == fkin::model::VariableKind::Angle {
+                    *v = v.to_radians();
+                }
+            }
+        }
+        let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
+        for v in model.limit_violations(&q) {
+            let msg = format!(
+                "joint '{}' = {} is outside its limits [{}, {}]",
+                v.name, v.value, v.lower, v.upper
+            );
+            if self.strict {
+                return Err(CliError(format!("{msg} (--strict)")));
+            }
+            eprintln!("fkin: warning: {msg}");
+        }
+        Ok(q)
+    }
+}
+
 /// A resolved robot.
 pub struct Robot {
     /// Name shown in outputs.

@@ -4,12 +4,12 @@
 use std::io::Write;
 
 use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
-use fkin::model::{Model, VariableKind};
+use fkin::model::Model;
 use fkin::{Data, FrameId};
 use serde_json::json;
 
 use crate::format::num;
-use crate::source::RobotArgs;
+use crate::source::{ConfigArgs, RobotArgs};
 use crate::{CliError, CliResult};
 
 /// Output format.
@@ -56,13 +56,8 @@ pub enum ColArg {
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values in q order, comma-separated (radians and metres);
-    /// omitted: the zero configuration.
-    #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
-    q: Option<String>,
-    /// Read revolute values of --q in degrees.
-    #[arg(long)]
-    deg: bool,
+    #[command(flatten)]
+    config: ConfigArgs,
     /// The frame (default: the end effector).
     #[arg(long, value_name = "NAME")]
     frame: Option<String>,
@@ -75,37 +70,6 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-}
-
-/// Parses `--q` (or the neutral configuration) for `model`, converting
-/// angles from degrees with `deg`.
-pub fn configuration(
-    model: &Model,
-    robot: &str,
-    text: Option<&str>,
-    deg: bool,
-) -> Result<Vec<f64>, CliError> {
-    let mut q = match text {
-        None => model.neutral(),
-        Some(text) => super::parse_values(text, "--q")?,
-    };
-    if q.len() != model.nq() {
-        let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
-        return Err(CliError(format!(
-            "--q has {} values but robot '{robot}' has {} joint variables ({})",
-            q.len(),
-            model.nq(),
-            names.join(", ")
-        )));
-    }
-    if deg {
-        for (v, var) in q.iter_mut().zip(model.variables()) {
-            if var.kind == VariableKind::Angle {
-                *v = v.to_radians();
-            }
-        }
-    }
-    Ok(q)
 }
 
 /// The frame called `name`, or the end effector.
@@ -150,7 +114,7 @@ fn column_names(model: &Model, columns: Columns) -> Vec<String> {
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let model = &robot.model;
-    let q = configuration(model, &robot.name, args.q.as_deref(), args.deg)?;
+    let q = args.config.resolve(model, &robot.name)?;
     let fid = frame(model, &robot.name, args.frame.as_deref())?;
     let reference: Reference = args.reference.into();
     let columns = match args.columns {

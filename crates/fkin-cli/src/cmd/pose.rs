@@ -2,13 +2,13 @@
 
 use std::io::Write;
 
-use fkin::model::{FrameKind, VariableKind};
+use fkin::model::FrameKind;
 use fkin::{forward_kinematics_frames, Data, FrameId};
 use serde_json::json;
 
 use crate::format::{matrix_json, pose_text};
-use crate::source::RobotArgs;
-use crate::{CliError, CliResult};
+use crate::source::{ConfigArgs, RobotArgs};
+use crate::CliResult;
 
 /// Output format.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,17 +24,8 @@ pub enum Format {
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values in q order, comma-separated (radians and metres);
-    /// omitted: the zero configuration.
-    #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
-    q: Option<String>,
-    /// A joint value by name, `NAME=VALUE`, on top of --q (repeatable);
-    /// planar and floating joints take `NAME.x=...`, `NAME.qw=...`.
-    #[arg(long = "joint", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    joint: Vec<String>,
-    /// Read revolute values of --q and --joint in degrees.
-    #[arg(long)]
-    deg: bool,
+    #[command(flatten)]
+    config: ConfigArgs,
     /// The frame to report (default: the end effector).
     #[arg(long, value_name = "NAME", conflicts_with = "all")]
     frame: Option<String>,
@@ -44,48 +35,13 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-    /// Treat values outside the joint limits as an error.
-    #[arg(long)]
-    strict: bool,
 }
 
 /// Runs `fkin pose`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let model = &robot.model;
-    let mut q = match &args.q {
-        None => model.neutral(),
-        Some(text) => super::parse_values(text, "--q")?,
-    };
-    if q.len() != model.nq() {
-        let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
-        return Err(CliError(format!(
-            "--q has {} values but robot '{}' has {} joint variables ({})",
-            q.len(),
-            robot.name,
-            model.nq(),
-            names.join(", ")
-        )));
-    }
-    if args.deg {
-        for (v, var) in q.iter_mut().zip(model.variables()) {
-            if var.kind == VariableKind::Angle {
-                *v = v.to_radians();
-            }
-        }
-    }
-    let q = super::set_named_values(model, q, &args.joint, args.deg)?;
-    let violations = model.limit_violations(&q);
-    for v in &violations {
-        let msg = format!(
-            "joint '{}' = {} is outside its limits [{}, {}]",
-            v.name, v.value, v.lower, v.upper
-        );
-        if args.strict {
-            return Err(CliError(format!("{msg} (--strict)")));
-        }
-        eprintln!("fkin: warning: {msg}");
-    }
+    let q = args.config.resolve(model, &robot.name)?;
     let frames: Vec<FrameId> = if args.all {
         model
             .frames()
