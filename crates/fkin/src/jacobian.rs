@@ -412,6 +412,17 @@ pub fn frame_jacobian(
     point_jacobian(model, data, q, frame, [0.0; 3], jac)
 }
 
+/// The frame `frame` of `model`, or [`JacobianError::UnknownFrame`].
+fn frame_of(model: &Model, frame: FrameId) -> Result<&crate::model::Frame, JacobianError> {
+    model
+        .frames()
+        .get(frame.0)
+        .ok_or(JacobianError::UnknownFrame {
+            frame: frame.0,
+            count: model.frames().len(),
+        })
+}
+
 /// Fills `jac` with the Jacobian of the point `point` (coordinates in
 /// `frame`) rigidly attached to `frame`, with the frame's axes; `Body` and
 /// `Aligned` twists are taken at that point.
@@ -432,13 +443,7 @@ pub fn point_jacobian(
             model_nq: model.nq(),
         });
     }
-    let f = model
-        .frames()
-        .get(frame.0)
-        .ok_or(JacobianError::UnknownFrame {
-            frame: frame.0,
-            count: model.frames().len(),
-        })?;
+    let f = frame_of(model, frame)?;
     let world_from_joint = data
         .world_from_joint
         .get(f.joint.0)
@@ -490,14 +495,7 @@ pub fn compute_frame_jacobian(
     jac: &mut Jacobian,
 ) -> Result<(), JacobianError> {
     // Only the frame's support moves it: skip the other branches of a tree.
-    let joint = model
-        .frames()
-        .get(frame.0)
-        .ok_or(JacobianError::UnknownFrame {
-            frame: frame.0,
-            count: model.frames().len(),
-        })?
-        .joint;
+    let joint = frame_of(model, frame)?.joint;
     forward_kinematics_chain(model, data, q, joint)?;
     frame_jacobian(model, data, q, frame, jac)
 }
@@ -523,13 +521,7 @@ pub fn frame_jacobian_into(
             got: out.len(),
         });
     }
-    let f = model
-        .frames()
-        .get(frame.0)
-        .ok_or(JacobianError::UnknownFrame {
-            frame: frame.0,
-            count: model.frames().len(),
-        })?;
+    let f = frame_of(model, frame)?;
     if data.world_from_joint.len() != model.joints().len() {
         return Err(FkError::DataMismatch.into());
     }
