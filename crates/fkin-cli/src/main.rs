@@ -6,6 +6,7 @@
 
 mod cmd;
 mod format;
+mod output;
 mod plot;
 mod source;
 

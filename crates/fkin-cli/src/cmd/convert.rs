@@ -89,6 +89,17 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
 /// Runs `fkin convert`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot_args = robot_args(args)?;
+    let pending = match &args.output {
+        Some(path) => {
+            let inputs: Vec<&std::path::Path> = [&robot_args.dh, &robot_args.poe, &robot_args.urdf]
+                .into_iter()
+                .flatten()
+                .map(|p| p.as_path())
+                .collect();
+            Some(crate::output::prepare(&inputs, &[("-o", path.as_path())])?.remove(0))
+        }
+        None => None,
+    };
     let robot = robot_args.load()?;
     let (base, tip) = (args.base.as_deref(), args.tip.as_deref());
     let mut buf: Vec<u8> = Vec::new();
@@ -114,9 +125,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             buf.extend_from_slice(text.as_bytes());
         }
     }
-    match &args.output {
-        Some(path) => std::fs::write(path, &buf)
-            .map_err(|e| CliError(format!("cannot write '{}': {e}", path.display())))?,
+    match pending {
+        Some(p) => p.write(&buf, out)?,
         None => out.write_all(&buf)?,
     }
     Ok(())

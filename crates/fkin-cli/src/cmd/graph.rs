@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use fkin::urdf::{Document, Joint, Tree};
 
 use crate::source::read_urdf;
-use crate::{CliError, CliResult};
+use crate::CliResult;
 
 /// Output format.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,6 +183,12 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
 
 /// Runs `fkin graph`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    let pending = match &args.output {
+        Some(path) => Some(
+            crate::output::prepare(&[args.file.as_path()], &[("-o", path.as_path())])?.remove(0),
+        ),
+        None => None,
+    };
     let (_, urdf) = read_urdf(&args.file)?;
     let by_extension = args
         .output
@@ -198,9 +204,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         Format::Dot => dot(&urdf.document),
         Format::Svg => svg(&urdf.document, &urdf.tree),
     };
-    match &args.output {
-        Some(path) => std::fs::write(path, text)
-            .map_err(|e| CliError(format!("cannot write '{}': {e}", path.display())))?,
+    match pending {
+        Some(p) => p.write(text.as_bytes(), out)?,
         None => out.write_all(text.as_bytes())?,
     }
     Ok(())
