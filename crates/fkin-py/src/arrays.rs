@@ -1,0 +1,77 @@
+//! numpy in and out: float64 C-contiguous arrays are read in place, anything
+//! else array-like is converted once by `numpy.ascontiguousarray`.
+
+use numpy::{
+    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
+};
+use pyo3::prelude::*;
+
+use crate::errors::err;
+
+/// `obj` as a read-only float64 C-contiguous array, without a copy when it is one.
+pub(crate) fn read_f64<'py>(
+    obj: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    let py = obj.py();
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.is_c_contiguous() {
+            return a
+                .try_readonly()
+                .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")));
+        }
+    }
+    let converted = py
+        .import("numpy")?
+        .call_method1("ascontiguousarray", (obj, "float64"))
+        .map_err(|e| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "{what}: cannot be read as an array of numbers ({})",
+                e.value(py)
+            ))
+        })?;
+    let a = converted
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|e| pyo3::exceptions::PyTypeError::new_err(format!("{what}: {e}")))?;
+    a.try_readonly()
+        .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")))
+}
+
+/// The caller's `out=` array: float64, C-contiguous, writeable, of exactly `shape`.
+pub(crate) fn out_f64<'py>(
+    out: &Bound<'py, PyAny>,
+    shape: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let py = out.py();
+    let a = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        err(
+            py,
+            "ShapeError",
+            format!("out= must be a numpy float64 array of shape {shape:?}"),
+        )
+    })?;
+    if a.shape() != shape {
+        return Err(err(
+            py,
+            "ShapeError",
+            format!("out= has shape {:?}, expected {shape:?}", a.shape()),
+        ));
+    }
+    if !a.is_c_contiguous() {
+        return Err(err(py, "ShapeError", "out= must be C-contiguous"));
+    }
+    a.try_readwrite().map_err(|e| {
+        err(
+            py,
+            "ShapeError",
+            format!(
+                "out= cannot be written ({e}); pass a writeable array that is not also an input"
+            ),
+        )
+    })
+}
+
+/// A new zero-filled float64 array of `shape` (C order).
+pub(crate) fn new_f64<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
+    numpy::PyArray::zeros(py, numpy::IxDyn(shape), false)
+}

@@ -1,0 +1,172 @@
+//! Work over many configurations: rows of `Q` in chunks on rayon threads.
+//!
+//! Every row is computed on its own, so the results do not depend on the
+//! number of threads (and an error names the first failing row whatever
+//! the thread count). The GIL is released by the callers around these.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+use fkin::{forward_kinematics_frames, Data, FkError, FrameId, Model};
+use rayon::prelude::*;
+
+/// Rows handed to a thread at a time.
+const CHUNK: usize = 256;
+
+/// What the batched forward kinematics writes per frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Output {
+    /// The row-major 4×4 `world_from_frame` (16 numbers).
+    Pose,
+    /// Its translation (3 numbers).
+    Position,
+}
+
+impl Output {
+    /// Numbers per frame.
+    pub(crate) fn len(self) -> usize {
+        match self {
+            Output::Pose => 16,
+            Output::Position => 3,
+        }
+    }
+}
+
+/// Threads for a batch: `None` is rayon's default (one per core).
+pub(crate) type Threads = Option<usize>;
+
+/// The batched forward kinematics: for each row of `qs` (`model.nq()` values
+/// each), the poses or positions of `frames`, in order, into `out`
+/// (`rows × frames.len() × output.len()`). The one place where configurations
+/// are turned into poses in bulk.
+///
+/// # Errors
+/// The first row (lowest index) whose configuration fails, with its error.
+pub(crate) fn forward(
+    model: &Model,
+    qs: &[f64],
+    rows: usize,
+    frames: &[FrameId],
+    output: Output,
+    out: &mut [f64],
+    threads: Threads,
+) -> Result<(), BatchError<FkError>> {
+    let per_frame = output.len();
+    run_rows(
+        qs,
+        model.nq(),
+        rows,
+        out,
+        frames.len() * per_frame,
+        threads,
+        || Data::new(model),
+        |data, q, o| {
+            forward_kinematics_frames(model, data, q)?;
+            for (f, o) in frames.iter().zip(o.chunks_exact_mut(per_frame)) {
+                let t = data.frame(*f);
+                match output {
+                    Output::Pose => {
+                        for (r, row) in t.to_matrix().iter().enumerate() {
+                            o[4 * r..4 * r + 4].copy_from_slice(row);
+                        }
+                    }
+                    Output::Position => o.copy_from_slice(&t.translation),
+                }
+            }
+            Ok(())
+        },
+    )
+}
+
+/// Why a batch stopped.
+#[derive(Debug)]
+pub(crate) enum BatchError<E> {
+    /// The lowest failing row and its error.
+    Row(usize, E),
+    /// The thread pool could not be started.
+    Threads(String),
+}
+
+/// Runs `f(state, q_row, out_row)` for every row: `qs` holds `rows × nq`
+/// values, `out` `rows × per_row`. Each thread's `state` comes from `init`.
+///
+/// # Errors
+/// The lowest failing row and its error, or a pool that cannot start.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_rows<S, E, I, F>(
+    qs: &[f64],
+    nq: usize,
+    rows: usize,
+    out: &mut [f64],
+    per_row: usize,
+    threads: Threads,
+    init: I,
+    f: F,
+) -> Result<(), BatchError<E>>
+where
+    E: Send,
+    I: Fn() -> S + Sync + Send,
+    F: Fn(&mut S, &[f64], &mut [f64]) -> Result<(), E> + Sync + Send,
+{
+    debug_assert_eq!(qs.len(), rows * nq);
+    debug_assert_eq!(out.len(), rows * per_row);
+    let q_of = |row: usize| &qs[row * nq..(row + 1) * nq];
+    // Rows first..first + o.len() / per_row of one chunk.
+    let chunk = |state: &mut S, first: usize, o: &mut [f64]| -> Result<(), BatchError<E>> {
+        for (r, o) in o.chunks_exact_mut(per_row).enumerate() {
+            f(state, q_of(first + r), o).map_err(|e| BatchError::Row(first + r, e))?;
+        }
+        Ok(())
+    };
+    if per_row == 0 {
+        let mut state = init();
+        for row in 0..rows {
+            f(&mut state, q_of(row), &mut []).map_err(|e| BatchError::Row(row, e))?;
+        }
+        return Ok(());
+    }
+    if threads == Some(1) || rows <= CHUNK {
+        let mut state = init();
+        return chunk(&mut state, 0, out);
+    }
+    let parallel = |out: &mut [f64]| {
+        out.par_chunks_mut(CHUNK * per_row)
+            .enumerate()
+            .try_for_each_init(&init, |state, (c, o)| chunk(state, c * CHUNK, o))
+    };
+    let result = match threads {
+        None => parallel(out),
+        Some(n) => pool(n)
+            .map_err(BatchError::Threads)?
+            .install(|| parallel(out)),
+    };
+    match result {
+        // Another thread may have failed first on a later row: find the lowest.
+        Err(BatchError::Row(row, e)) => {
+            let mut state = init();
+            let mut scratch = vec![0.0; per_row];
+            for r in 0..row {
+                f(&mut state, q_of(r), &mut scratch).map_err(|e| BatchError::Row(r, e))?;
+            }
+            Err(BatchError::Row(row, e))
+        }
+        other => other,
+    }
+}
+
+/// A thread pool of `n` threads, built once per size and kept.
+fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>, String> {
+    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
+    let pools = POOLS.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(p) = pools.get(&n) {
+        return Ok(p.clone());
+    }
+    let built = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| format!("cannot start {n} threads: {e}"))?;
+    let p = Arc::new(built);
+    pools.insert(n, p.clone());
+    Ok(p)
+}

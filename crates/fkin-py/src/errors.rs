@@ -1,0 +1,68 @@
+//! Library errors → the exception classes of `fkin._errors` (defined in
+//! Python so that they can derive from both `fkin.Error` and `ValueError`).
+
+use fkin::FkError;
+use pyo3::prelude::*;
+
+/// An exception of class `fkin.<class>` with `message`.
+pub(crate) fn err(py: Python<'_>, class: &str, message: impl Into<String>) -> PyErr {
+    make(py, class, (message.into(),))
+}
+
+/// A file exception (`fkin.UrdfError`, …) with its position.
+pub(crate) fn file_err(
+    py: Python<'_>,
+    class: &str,
+    message: impl Into<String>,
+    path: &str,
+    line: Option<usize>,
+    column: Option<usize>,
+) -> PyErr {
+    make(py, class, (message.into(), path.to_string(), line, column))
+}
+
+fn make<'py, A>(py: Python<'py>, class: &str, args: A) -> PyErr
+where
+    A: pyo3::call::PyCallArgs<'py>,
+{
+    let built = py
+        .import("fkin._errors")
+        .and_then(|m| m.getattr(class))
+        .and_then(|c| c.call1(args));
+    match built {
+        Ok(value) => PyErr::from_value(value),
+        Err(e) => e,
+    }
+}
+
+/// A forward-kinematics error; `row` is the configuration's index in a batch.
+pub(crate) fn fk_err(py: Python<'_>, e: &FkError, row: Option<usize>) -> PyErr {
+    let at = match row {
+        Some(r) => format!("configuration {r}: "),
+        None => String::new(),
+    };
+    let class = match e {
+        FkError::ConfigurationLength { .. } => "ShapeError",
+        FkError::NonFinite { .. } => "NonFiniteError",
+        FkError::ZeroQuaternion(_) => "ConfigurationError",
+        _ => "Error",
+    };
+    err(py, class, format!("{at}{e}"))
+}
+
+/// A Jacobian error (only forward-kinematics failures are expected here).
+pub(crate) fn jacobian_err(
+    py: Python<'_>,
+    e: &fkin::jacobian::JacobianError,
+    row: Option<usize>,
+) -> PyErr {
+    match e {
+        fkin::jacobian::JacobianError::Fk(fk) => fk_err(py, fk, row),
+        other => err(py, "Error", other.to_string()),
+    }
+}
+
+/// A model that could not be compiled.
+pub(crate) fn model_err(py: Python<'_>, e: &fkin::ModelError) -> PyErr {
+    err(py, "ModelError", e.to_string())
+}

@@ -1,0 +1,268 @@
+//! The `fkin._fkin` extension module: conversions between numpy / Python
+//! values and the `fkin` library, and the mapping of its errors to Python
+//! exceptions. No kinematics is computed here; everything calls `fkin`.
+//!
+//! Built by maturin (see `pyproject.toml`); the Python package around it is
+//! `python/fkin/`.
+
+mod arrays;
+mod batch;
+mod errors;
+mod loaders;
+mod robot;
+mod workspace;
+
+use fkin::detect::{DetectOptions, Sample};
+use fkin::math::Rotation;
+use fkin::Transform;
+use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::arrays::{new_f64, read_f64};
+use crate::errors::err;
+use crate::robot::Robot;
+
+/// Issues a Python `UserWarning`.
+pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    let msg = std::ffi::CString::new(message.replace('\0', " "))
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    PyErr::warn(py, &category, &msg, 1)
+}
+
+/// The rotation blocks of `t`: (..., 4, 4) or (..., 3, 3) → leading shape and rotations.
+fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<Rotation>)> {
+    let a = read_f64(t, "T")?;
+    let shape = a.shape().to_vec();
+    let k = match shape.as_slice() {
+        [.., 4, 4] => 4,
+        [.., 3, 3] => 3,
+        _ => {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!("T has shape {shape:?}; give (..., 4, 4) poses or (..., 3, 3) rotations"),
+            ))
+        }
+    };
+    let v = a
+        .as_slice()
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    let mut out = Vec::with_capacity(v.len() / (k * k));
+    for m in v.chunks_exact(k * k) {
+        let r = Rotation([
+            [m[0], m[1], m[2]],
+            [m[k], m[k + 1], m[k + 2]],
+            [m[2 * k], m[2 * k + 1], m[2 * k + 2]],
+        ]);
+        if r.0.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(err(py, "NonFiniteError", "T has a non-finite entry"));
+        }
+        out.push(r);
+    }
+    Ok((shape[..shape.len() - 2].to_vec(), out))
+}
+
+/// Roll, pitch, yaw (URDF's fixed-axis X-Y-Z: R = Rz(yaw) Ry(pitch) Rx(roll))
+/// of poses (..., 4, 4) or rotations (..., 3, 3): shape (..., 3), radians.
+#[pyfunction]
+fn rpy<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let (mut shape, rs) = rotations(py, t)?;
+    shape.push(3);
+    let a = new_f64(py, &shape);
+    {
+        let mut rw = a
+            .try_readwrite()
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        let s = rw.as_slice_mut()?;
+        for (o, r) in s.chunks_exact_mut(3).zip(&rs) {
+            o.copy_from_slice(&r.to_rpy());
+        }
+    }
+    Ok(a.into_any())
+}
+
+/// Unit quaternions (x, y, z, w) — Pinocchio's and SciPy's order, w >= 0 —
+/// of poses (..., 4, 4) or rotations (..., 3, 3): shape (..., 4).
+#[pyfunction]
+fn quaternion<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let (mut shape, rs) = rotations(py, t)?;
+    shape.push(4);
+    let a = new_f64(py, &shape);
+    {
+        let mut rw = a
+            .try_readwrite()
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        let s = rw.as_slice_mut()?;
+        for (o, r) in s.chunks_exact_mut(4).zip(&rs) {
+            let q = r.to_quaternion();
+            let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+            o.copy_from_slice(&[sign * q.x, sign * q.y, sign * q.z, sign * q.w]);
+        }
+    }
+    Ok(a.into_any())
+}
+
+/// What fkin.detect found: which reading of a DH table explains reference poses.
+#[pyclass(frozen, module = "fkin", name = "Detection")]
+struct Detection {
+    inner: fkin::detect::Detection,
+}
+
+#[pymethods]
+impl Detection {
+    /// Whether some reading fits the reference within the tolerance.
+    #[getter]
+    fn explained(&self) -> bool {
+        self.inner.explained()
+    }
+
+    /// The convention of the best reading: "standard" or "modified".
+    #[getter]
+    fn convention(&self) -> &'static str {
+        self.inner.best.reading.convention.as_str()
+    }
+
+    /// The best reading in words (e.g. "as labelled", "standard DH, not modified").
+    #[getter]
+    fn description(&self) -> String {
+        self.inner.best.reading.describe(self.inner.labelled)
+    }
+
+    /// Worst position error of the best reading over the samples, metres.
+    #[getter]
+    fn position_error(&self) -> f64 {
+        self.inner.best.position_error
+    }
+
+    /// Worst rotation error of the best reading, radians.
+    #[getter]
+    fn rotation_error(&self) -> f64 {
+        self.inner.best.rotation_error
+    }
+
+    /// The table as the best reading reads it, as a robot.
+    #[getter]
+    fn robot(&self, py: Python<'_>) -> PyResult<Robot> {
+        let t = self.inner.best.table.clone();
+        let model = t.to_model().map_err(|e| errors::model_err(py, &e))?;
+        Ok(Robot::new(model, Some(t), "DH"))
+    }
+
+    fn __str__(&self) -> String {
+        self.inner.to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<fkin.Detection {}: {} (position error {:.3e} m)>",
+            if self.inner.explained() {
+                "explained"
+            } else {
+                "not explained"
+            },
+            self.description(),
+            self.inner.best.position_error
+        )
+    }
+}
+
+/// Which DH convention (or which usual mistake: shifted a/alpha columns,
+/// a and d swapped, degrees, reversed joints) makes `table` (a DH robot)
+/// reproduce reference end poses: q (N, n) with poses (N, 4, 4), or end
+/// positions (N, 3) when the orientation is unknown.
+#[pyfunction]
+#[pyo3(signature = (table, q, poses, *, tolerance=1e-6))]
+fn detect(
+    py: Python<'_>,
+    table: &Robot,
+    q: &Bound<'_, PyAny>,
+    poses: &Bound<'_, PyAny>,
+    tolerance: f64,
+) -> PyResult<Detection> {
+    let Some(dh) = &table.dh else {
+        return Err(err(
+            py,
+            "ConversionError",
+            "detect needs a DH robot (fkin.DH, a DH file or a built-in)",
+        ));
+    };
+    let n = dh.rows.len();
+    let qa = read_f64(q, "q")?;
+    let qshape = qa.shape().to_vec();
+    let rows = match qshape.as_slice() {
+        [m, k] if *k == n => *m,
+        _ => {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!("q has shape {qshape:?}, expected (N, {n})"),
+            ))
+        }
+    };
+    let pa = read_f64(poses, "poses")?;
+    let pshape = pa.shape().to_vec();
+    let orientation = match pshape.as_slice() {
+        [m, 4, 4] if *m == rows => true,
+        [m, 3] if *m == rows => false,
+        _ => {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!("poses has shape {pshape:?}, expected ({rows}, 4, 4) or ({rows}, 3)"),
+            ))
+        }
+    };
+    let qv = qa
+        .as_slice()
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    let pv = pa
+        .as_slice()
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    let mut samples = Vec::with_capacity(rows);
+    for i in 0..rows {
+        let pose = if orientation {
+            let m = &pv[16 * i..16 * i + 16];
+            let mut mm = [[0.0; 4]; 4];
+            for (r, row) in mm.iter_mut().enumerate() {
+                row.copy_from_slice(&m[4 * r..4 * r + 4]);
+            }
+            Transform::from_matrix(&mm)
+                .map_err(|e| err(py, "ShapeError", format!("poses[{i}]: {e}")))?
+        } else {
+            let p = &pv[3 * i..3 * i + 3];
+            Transform::from_translation([p[0], p[1], p[2]])
+        };
+        samples.push(Sample {
+            q: qv[n * i..n * (i + 1)].to_vec(),
+            pose,
+            orientation,
+        });
+    }
+    let options = DetectOptions {
+        tolerance,
+        ..DetectOptions::default()
+    };
+    let inner = fkin::detect::detect(dh, &samples, &options)
+        .map_err(|e| err(py, "Error", e.to_string()))?;
+    Ok(Detection { inner })
+}
+
+/// The `fkin._fkin` module.
+#[pymodule]
+fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Robot>()?;
+    m.add_class::<workspace::Workspace>()?;
+    m.add_class::<Detection>()?;
+    m.add_function(wrap_pyfunction!(loaders::load, m)?)?;
+    m.add_function(wrap_pyfunction!(loaders::check, m)?)?;
+    m.add_function(wrap_pyfunction!(loaders::robot, m)?)?;
+    m.add_function(wrap_pyfunction!(loaders::builtin_robots, m)?)?;
+    m.add_function(wrap_pyfunction!(loaders::dh, m)?)?;
+    m.add_function(wrap_pyfunction!(loaders::poe, m)?)?;
+    m.add_function(wrap_pyfunction!(rpy, m)?)?;
+    m.add_function(wrap_pyfunction!(quaternion, m)?)?;
+    m.add_function(wrap_pyfunction!(detect, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

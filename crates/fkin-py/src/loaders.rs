@@ -1,0 +1,476 @@
+//! Robots from files (by content), built-in names, Python DH rows and screws.
+
+use std::path::{Path, PathBuf};
+
+use fkin::dh::{Convention, DhJoint, DhRow, DhTable};
+use fkin::math::Twist;
+use fkin::poe::PoeChain;
+use fkin::urdf::{resources::Resolver, ModelOptions};
+use fkin::Transform;
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PySequence};
+
+use crate::arrays::read_f64;
+use crate::errors::{err, file_err, model_err};
+use crate::robot::Robot;
+
+/// What a robot file holds, judged from its content.
+enum Kind {
+    Urdf,
+    Xacro,
+    Dh,
+    Poe,
+}
+
+fn kind_of(path: &Path, text: &str) -> Kind {
+    let xacro_name = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
+    let body = text.trim_start_matches('\u{feff}').trim_start();
+    if body.starts_with('<') {
+        if xacro_name || text.contains("xmlns:xacro") {
+            return Kind::Xacro;
+        }
+        return Kind::Urdf;
+    }
+    if xacro_name {
+        return Kind::Xacro;
+    }
+    // A product-of-exponentials file has a [home] pose and a screw frame.
+    match text.parse::<toml::Table>() {
+        Ok(t) if t.contains_key("home") || t.contains_key("frame") => Kind::Poe,
+        _ => Kind::Dh,
+    }
+}
+
+fn read_text(path: &Path) -> PyResult<String> {
+    std::fs::read_to_string(path).map_err(|e| {
+        let msg = format!("cannot read '{}': {e}", path.display());
+        if e.kind() == std::io::ErrorKind::NotFound {
+            PyFileNotFoundError::new_err(msg)
+        } else {
+            PyOSError::new_err(msg)
+        }
+    })
+}
+
+/// A `FILE:LINE:COL: error: ...` message with the offending line and a caret.
+fn with_caret(message: &str, source_line: &str, column: usize) -> String {
+    format!(
+        "{message}\n  | {source_line}\n  | {}^",
+        " ".repeat(column.saturating_sub(1))
+    )
+}
+
+/// Reads a URDF file: the model's text, the checked document and its warnings.
+fn read_urdf(
+    py: Python<'_>,
+    path: &Path,
+    text: &str,
+    package_dirs: &[PathBuf],
+) -> PyResult<(fkin::urdf::Urdf, Vec<String>)> {
+    let file = path.display().to_string();
+    let urdf = fkin::urdf::parse(text, &file).map_err(|e| {
+        file_err(
+            py,
+            "UrdfError",
+            e.with_source(),
+            &file,
+            Some(e.location.line),
+            Some(e.location.column),
+        )
+    })?;
+    let mut warnings: Vec<String> = urdf.warnings.iter().map(|w| w.to_string()).collect();
+    let resolver = Resolver::new(Some(path), package_dirs);
+    if let Some(w) = resolver.check(&urdf.document, text, &file) {
+        warnings.push(w.to_string());
+    }
+    Ok((urdf, warnings))
+}
+
+fn xacro_error(py: Python<'_>, path: &Path) -> PyErr {
+    let file = path.display().to_string();
+    file_err(
+        py,
+        "XacroError",
+        format!(
+            "{file}: error: xacro files cannot be read yet; expand it first \
+             (`xacro {file} > robot.urdf`, from PyPI's xacro) and load the URDF"
+        ),
+        &file,
+        None,
+        None,
+    )
+}
+
+/// Loads a robot file: URDF (XML), a DH table or a product of exponentials
+/// (TOML), recognised by content.
+#[pyfunction]
+#[pyo3(signature = (path, *, package_dirs=None, floating_base=false))]
+pub(crate) fn load(
+    py: Python<'_>,
+    path: PathBuf,
+    package_dirs: Option<Vec<PathBuf>>,
+    floating_base: bool,
+) -> PyResult<Robot> {
+    let text = read_text(&path)?;
+    let file = path.display().to_string();
+    let kind = kind_of(&path, &text);
+    if floating_base && !matches!(kind, Kind::Urdf | Kind::Xacro) {
+        return Err(PyValueError::new_err(format!(
+            "floating_base=True is for URDF robots; '{file}' is a DH or POE file"
+        )));
+    }
+    match kind {
+        Kind::Xacro => Err(xacro_error(py, &path)),
+        Kind::Urdf => {
+            let (urdf, warnings) = read_urdf(py, &path, &text, &package_dirs.unwrap_or_default())?;
+            let options = if floating_base {
+                ModelOptions::floating()
+            } else {
+                ModelOptions::default()
+            };
+            let model = urdf.model(&options).map_err(|e| {
+                file_err(
+                    py,
+                    "UrdfError",
+                    format!("{file}: error: {e}"),
+                    &file,
+                    None,
+                    None,
+                )
+            })?;
+            let mut robot = Robot::new(model, None, "URDF");
+            robot.warnings = warnings;
+            Ok(robot)
+        }
+        Kind::Dh => {
+            let table = DhTable::from_toml(&text, &file).map_err(|e| {
+                file_err(
+                    py,
+                    "DhFileError",
+                    with_caret(&e.to_string(), &e.source_line, e.column),
+                    &file,
+                    Some(e.line),
+                    Some(e.column),
+                )
+            })?;
+            let model = table.to_model().map_err(|e| {
+                file_err(
+                    py,
+                    "DhFileError",
+                    format!("{file}: error: {e}"),
+                    &file,
+                    None,
+                    None,
+                )
+            })?;
+            Ok(Robot::new(model, Some(table), "DH"))
+        }
+        Kind::Poe => {
+            let chain = PoeChain::from_toml(&text, &file).map_err(|e| {
+                file_err(
+                    py,
+                    "PoeFileError",
+                    with_caret(&e.to_string(), &e.source_line, e.column),
+                    &file,
+                    Some(e.line),
+                    Some(e.column),
+                )
+            })?;
+            let model = fkin::convert::poe_to_model(&chain).map_err(|e| {
+                file_err(
+                    py,
+                    "PoeFileError",
+                    format!("{file}: error: {e}"),
+                    &file,
+                    None,
+                    None,
+                )
+            })?;
+            Ok(Robot::new(model, None, "POE"))
+        }
+    }
+}
+
+/// The warnings of a robot file (for URDF: like check_urdf, plus mesh files
+/// that cannot be found); raises the file's error if it has one.
+#[pyfunction]
+#[pyo3(signature = (path, *, package_dirs=None))]
+pub(crate) fn check(
+    py: Python<'_>,
+    path: PathBuf,
+    package_dirs: Option<Vec<PathBuf>>,
+) -> PyResult<Vec<String>> {
+    let text = read_text(&path)?;
+    match kind_of(&path, &text) {
+        Kind::Urdf => {
+            let (urdf, warnings) = read_urdf(py, &path, &text, &package_dirs.unwrap_or_default())?;
+            let file = path.display().to_string();
+            urdf.model(&ModelOptions::default()).map_err(|e| {
+                file_err(
+                    py,
+                    "UrdfError",
+                    format!("{file}: error: {e}"),
+                    &file,
+                    None,
+                    None,
+                )
+            })?;
+            Ok(warnings)
+        }
+        Kind::Xacro => Err(xacro_error(py, &path)),
+        Kind::Dh | Kind::Poe => {
+            load(py, path, None, false)?;
+            Ok(Vec::new())
+        }
+    }
+}
+
+/// A built-in robot by name (see fkin.robots()).
+#[pyfunction]
+pub(crate) fn robot(py: Python<'_>, name: &str) -> PyResult<Robot> {
+    let Some(table) = fkin::robots::dh(name) else {
+        let names: Vec<String> = fkin::robots::ALL.iter().map(|r| r.0.to_string()).collect();
+        return Err(crate::robot::unknown(
+            py,
+            "built-in robot",
+            name,
+            names.iter(),
+        ));
+    };
+    let model = table.to_model().map_err(|e| model_err(py, &e))?;
+    Ok(Robot::new(model, Some(table), "built-in"))
+}
+
+/// The built-in robots: (name, description) pairs.
+#[pyfunction]
+#[pyo3(name = "robots")]
+pub(crate) fn builtin_robots() -> Vec<(&'static str, &'static str)> {
+    fkin::robots::ALL.to_vec()
+}
+
+pub(crate) fn parse_convention(convention: &str) -> PyResult<Convention> {
+    match convention {
+        "modified" | "mdh" | "craig" => Ok(Convention::Modified),
+        "standard" | "dh" => Ok(Convention::Standard),
+        other => Err(PyValueError::new_err(format!(
+            "convention= is \"modified\" (Craig: Rx(alpha) Tx(a) Rz(theta) Tz(d)) or \"standard\" (Rz(theta) Tz(d) Tx(a) Rx(alpha)), got {other:?}"
+        ))),
+    }
+}
+
+/// A 4x4 rigid transform from an array-like.
+pub(crate) fn transform(py: Python<'_>, obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Transform> {
+    let a = read_f64(obj, what)?;
+    let v = a
+        .as_slice()
+        .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))?;
+    if v.len() != 16 || numpy::PyUntypedArrayMethods::shape(&*a) != [4, 4] {
+        return Err(err(
+            py,
+            "ShapeError",
+            format!("{what} must be a 4x4 matrix"),
+        ));
+    }
+    let mut m = [[0.0; 4]; 4];
+    for (r, row) in m.iter_mut().enumerate() {
+        row.copy_from_slice(&v[4 * r..4 * r + 4]);
+    }
+    Transform::from_matrix(&m).map_err(|e| err(py, "ModelError", format!("{what}: {e}")))
+}
+
+/// One DH row from a tuple (alpha, a, d[, theta]) or a dict.
+fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> {
+    if let Ok(d) = item.cast::<PyDict>() {
+        let mut alpha = None;
+        let mut a = None;
+        let mut dd = None;
+        let mut theta = 0.0;
+        let mut joint = DhJoint::Revolute;
+        let mut name = String::new();
+        let (mut lower, mut upper) = (None, None);
+        for (k, v) in d.iter() {
+            let k: String = k.extract()?;
+            let num = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
+                v.extract::<f64>().map_err(|_| {
+                    PyTypeError::new_err(format!("DH row {i}: '{k}' must be a number"))
+                })
+            };
+            match k.as_str() {
+                "alpha" => alpha = Some(num(&v)?),
+                "a" => a = Some(num(&v)?),
+                "d" => dd = Some(num(&v)?),
+                "theta" => theta = num(&v)?,
+                "lower" => lower = Some(num(&v)?),
+                "upper" => upper = Some(num(&v)?),
+                "name" => name = v.extract()?,
+                "type" => {
+                    let t: String = v.extract()?;
+                    joint = match t.as_str() {
+                        "revolute" => DhJoint::Revolute,
+                        "prismatic" => DhJoint::Prismatic,
+                        other => {
+                            return Err(PyValueError::new_err(format!(
+                                "DH row {i}: type is \"revolute\" or \"prismatic\", got {other:?}"
+                            )))
+                        }
+                    };
+                }
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "DH row {i}: unknown key '{other}' (keys: alpha, a, d, theta, type, name, lower, upper)"
+                    )))
+                }
+            }
+        }
+        let need = |v: Option<f64>, key: &str| {
+            v.ok_or_else(|| PyValueError::new_err(format!("DH row {i}: '{key}' is missing")))
+        };
+        let mut row = DhRow {
+            name,
+            joint,
+            a: need(a, "a")?,
+            alpha: need(alpha, "alpha")?,
+            d: need(dd, "d")?,
+            theta,
+            limits: None,
+        };
+        match (lower, upper) {
+            (None, None) => {}
+            (lo, hi) => {
+                row.limits = Some((lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY)))
+            }
+        }
+        return Ok(row);
+    }
+    let values: Vec<f64> = item.extract().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "DH row {i}: a tuple (alpha, a, d) or (alpha, a, d, theta) of numbers, or a dict"
+        ))
+    })?;
+    match values.as_slice() {
+        [alpha, a, d] => Ok(DhRow::revolute(*a, *alpha, *d, 0.0)),
+        [alpha, a, d, theta] => Ok(DhRow::revolute(*a, *alpha, *d, *theta)),
+        _ => Err(err(
+            py,
+            "ShapeError",
+            format!(
+                "DH row {i} has {} numbers; give (alpha, a, d) or (alpha, a, d, theta)",
+                values.len()
+            ),
+        )),
+    }
+}
+
+/// A robot from DH rows (radians and metres), each `(alpha, a, d)` or
+/// `(alpha, a, d, theta)` — in modified DH alpha and a are alpha_{i-1} and
+/// a_{i-1} — or a dict with keys alpha, a, d, theta, type, name, lower, upper.
+#[pyfunction]
+#[pyo3(name = "DH", signature = (rows, convention="modified", *, name="dh", base=None, tool=None))]
+pub(crate) fn dh(
+    py: Python<'_>,
+    rows: &Bound<'_, PyAny>,
+    convention: &str,
+    name: &str,
+    base: Option<&Bound<'_, PyAny>>,
+    tool: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Robot> {
+    let convention = parse_convention(convention)?;
+    let seq = rows
+        .cast::<PySequence>()
+        .map_err(|_| PyTypeError::new_err("rows must be a sequence of DH rows"))?;
+    let mut out = Vec::new();
+    for (i, item) in seq.try_iter()?.enumerate() {
+        out.push(dh_row(py, i, &item?)?);
+    }
+    if out.is_empty() {
+        return Err(err(py, "ShapeError", "a DH table needs at least one row"));
+    }
+    let mut table = DhTable::new(name, convention, out);
+    if let Some(b) = base {
+        table.base = transform(py, b, "base")?;
+    }
+    if let Some(t) = tool {
+        table.tool = Some(transform(py, t, "tool")?);
+    }
+    let model = table.to_model().map_err(|e| model_err(py, &e))?;
+    Ok(Robot::new(model, Some(table), "DH"))
+}
+
+/// A robot from a product of exponentials: screws (n, 6) as [w; v] (Modern
+/// Robotics' order), in the base frame (frame="space", S_i) or the tool
+/// frame (frame="body", B_i), and the home pose M (4x4) at q = 0.
+#[pyfunction]
+#[pyo3(name = "POE", signature = (screws, home, frame="space", *, name="poe", joint_names=None, lower=None, upper=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn poe(
+    py: Python<'_>,
+    screws: &Bound<'_, PyAny>,
+    home: &Bound<'_, PyAny>,
+    frame: &str,
+    name: &str,
+    joint_names: Option<Vec<String>>,
+    lower: Option<Vec<f64>>,
+    upper: Option<Vec<f64>>,
+) -> PyResult<Robot> {
+    let home = transform(py, home, "home")?;
+    let s = read_f64(screws, "screws")?;
+    let shape = numpy::PyUntypedArrayMethods::shape(&*s).to_vec();
+    let n = match shape.as_slice() {
+        [n, 6] => *n,
+        _ => {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!(
+                    "screws has shape {shape:?}, expected (n, 6) rows [wx, wy, wz, vx, vy, vz]"
+                ),
+            ))
+        }
+    };
+    let v = s
+        .as_slice()
+        .map_err(|e| PyValueError::new_err(format!("screws: {e}")))?;
+    let mut space = Vec::with_capacity(n);
+    for row in v.chunks_exact(6) {
+        let mut wv = [0.0; 6];
+        wv.copy_from_slice(row);
+        let t = Twist::from_wv(wv);
+        space.push(match frame {
+            "space" => t,
+            "body" => home.act_twist(&t),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "frame= is \"space\" or \"body\", got {other:?}"
+                )))
+            }
+        });
+    }
+    let joint_names = joint_names.unwrap_or_else(|| (1..=n).map(|i| format!("q{i}")).collect());
+    let lower = lower.unwrap_or_else(|| vec![f64::NEG_INFINITY; n]);
+    let upper = upper.unwrap_or_else(|| vec![f64::INFINITY; n]);
+    if joint_names.len() != n || lower.len() != n || upper.len() != n {
+        return Err(err(
+            py,
+            "ShapeError",
+            format!(
+                "{n} screws but {} joint names, {} lower and {} upper limits",
+                joint_names.len(),
+                lower.len(),
+                upper.len()
+            ),
+        ));
+    }
+    let chain = PoeChain {
+        name: name.to_string(),
+        space,
+        home,
+        joint_names,
+        limits: lower.into_iter().zip(upper).collect(),
+    };
+    let model =
+        fkin::convert::poe_to_model(&chain).map_err(|e| err(py, "ModelError", e.to_string()))?;
+    Ok(Robot::new(model, None, "POE"))
+}

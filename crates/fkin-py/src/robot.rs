@@ -1,0 +1,680 @@
+//! `fkin.Robot`: a compiled model and what it was built from.
+
+use std::sync::Arc;
+
+use fkin::dh::DhTable;
+use fkin::jacobian::{self, Columns, Jacobian, Part, Reference};
+use fkin::model::FrameKind;
+use fkin::random::{uniform_configuration, SplitMix64};
+use fkin::{Data, FrameId, Model};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use crate::arrays::{new_f64, out_f64, read_f64};
+use crate::batch::{self, BatchError, Output, Threads};
+use crate::errors::{err, fk_err, jacobian_err};
+
+/// A robot: its compiled kinematic model, from a built-in, a DH table, a
+/// product of exponentials or a URDF file. Immutable; share it freely
+/// between threads.
+#[pyclass(frozen, module = "fkin", name = "Robot")]
+pub(crate) struct Robot {
+    pub(crate) model: Arc<Model>,
+    /// The DH table, when the robot came from one.
+    pub(crate) dh: Option<DhTable>,
+    /// Where it came from: "built-in", "DH", "POE", "URDF".
+    pub(crate) source: &'static str,
+    /// Non-fatal findings of the file it was read from.
+    pub(crate) warnings: Vec<String>,
+}
+
+impl Robot {
+    pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
+        Robot {
+            model: Arc::new(model),
+            dh,
+            source,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// The frame called `name`, or the end effector.
+    pub(crate) fn frame(&self, py: Python<'_>, name: Option<&str>) -> PyResult<FrameId> {
+        let Some(name) = name else {
+            return Ok(self.model.end_effector());
+        };
+        self.model.frame_id(name).ok_or_else(|| {
+            unknown(
+                py,
+                "frame",
+                name,
+                self.model.frames().iter().map(|f| &f.name),
+            )
+        })
+    }
+
+    /// The frames of `frames=`: "all" or a sequence of names.
+    fn frame_list(&self, py: Python<'_>, frames: &Bound<'_, PyAny>) -> PyResult<Vec<FrameId>> {
+        if let Ok(s) = frames.cast::<PyString>() {
+            let s: String = s.extract()?;
+            if s == "all" {
+                return Ok((0..self.model.frames().len()).map(FrameId).collect());
+            }
+            return Err(PyValueError::new_err(format!(
+                "frames= takes \"all\" or a list of frame names, got {s:?} (for one frame use frame=)"
+            )));
+        }
+        let mut ids = Vec::new();
+        for item in frames.try_iter()? {
+            let item = item?;
+            let name: String = item
+                .extract()
+                .map_err(|_| PyTypeError::new_err("frames= must hold frame names (str)"))?;
+            ids.push(self.frame(py, Some(&name))?);
+        }
+        if ids.is_empty() {
+            return Err(err(py, "ShapeError", "frames= names no frame"));
+        }
+        Ok(ids)
+    }
+
+    /// `q` as configurations: `(rows, batched, values)`; a dict sets joints by
+    /// name on top of the neutral configuration.
+    fn configurations<'py>(
+        &self,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<(usize, bool, Configurations<'py>)> {
+        let py = q.py();
+        let nq = self.model.nq();
+        if let Ok(d) = q.cast::<PyDict>() {
+            let mut pairs = Vec::with_capacity(d.len());
+            for (k, v) in d.iter() {
+                let k: String = k.extract().map_err(|_| {
+                    PyTypeError::new_err("q as a dict maps joint names (str) to values")
+                })?;
+                let v: f64 = v
+                    .extract()
+                    .map_err(|_| PyTypeError::new_err(format!("q['{k}'] must be a number")))?;
+                pairs.push((k, v));
+            }
+            let values = self
+                .model
+                .configuration_from_names(
+                    &self.model.neutral(),
+                    pairs.iter().map(|(k, v)| (k.as_str(), *v)),
+                )
+                .map_err(|e| err(py, "UnknownNameError", e))?;
+            return Ok((1, false, Configurations::Owned(values)));
+        }
+        let a = read_f64(q, "q")?;
+        let shape = a.shape().to_vec();
+        let (rows, batched) = match shape.as_slice() {
+            [n] if *n == nq => (1, false),
+            [n, m] if *m == nq => (*n, true),
+            _ => {
+                return Err(err(
+                    py,
+                    "ShapeError",
+                    format!(
+                        "q has shape {shape:?}; robot '{}' takes ({nq},) or (N, {nq}) ({})",
+                        self.model.name(),
+                        self.variable_names().join(", ")
+                    ),
+                ))
+            }
+        };
+        Ok((rows, batched, Configurations::Array(a)))
+    }
+
+    fn variable_names(&self) -> Vec<&str> {
+        self.model
+            .variables()
+            .iter()
+            .map(|v| v.name.as_str())
+            .collect()
+    }
+
+    /// The batched forward kinematics with the GIL released, into `out` or a new array.
+    #[allow(clippy::too_many_arguments)]
+    fn forward<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        frames: Option<&Bound<'py, PyAny>>,
+        output: Output,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let threads = check_threads(threads)?;
+        let (ids, many) = match (frame, frames) {
+            (Some(_), Some(_)) => {
+                return Err(PyTypeError::new_err("give frame= or frames=, not both"))
+            }
+            (_, Some(fs)) => (self.frame_list(py, fs)?, true),
+            (f, None) => (vec![self.frame(py, f)?], false),
+        };
+        let (rows, batched, qs) = self.configurations(q)?;
+        let mut shape = Vec::with_capacity(4);
+        if batched {
+            shape.push(rows);
+        }
+        if many {
+            shape.push(ids.len());
+        }
+        match output {
+            Output::Pose => shape.extend([4, 4]),
+            Output::Position => shape.push(3),
+        }
+        let (array, mut target) = output_array(py, out, &shape)?;
+        let model = &*self.model;
+        let values = qs.as_slice()?;
+        let slice = target.as_slice_mut()?;
+        let mut run = || batch::forward(model, values, rows, &ids, output, slice, threads);
+        let result = if rows > 1 { py.detach(run) } else { run() };
+        result.map_err(|e| batch_err(py, e, batched, |py, e, row| fk_err(py, &e, row)))?;
+        Ok(array)
+    }
+
+    /// Jacobians (`part = None`) or manipulability (`Some(part)`) of each row.
+    #[allow(clippy::too_many_arguments)]
+    fn jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: Reference,
+        part: Option<Part>,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let threads = check_threads(threads)?;
+        let id = self.frame(py, frame)?;
+        let (rows, batched, qs) = self.configurations(q)?;
+        let nv = jacobian::nv(&self.model);
+        let mut shape = Vec::with_capacity(3);
+        if batched {
+            shape.push(rows);
+        }
+        let per_row = match part {
+            None => {
+                shape.extend([6, nv]);
+                6 * nv
+            }
+            Some(_) => 1,
+        };
+        let (array, mut target) = output_array(py, out, &shape)?;
+        let model = &*self.model;
+        let values = qs.as_slice()?;
+        let slice = target.as_slice_mut()?;
+        let mut run = || {
+            batch::run_rows(
+                values,
+                model.nq(),
+                rows,
+                slice,
+                per_row,
+                threads,
+                || {
+                    (
+                        Data::new(model),
+                        Jacobian::with_columns(model, reference, Columns::Velocity),
+                    )
+                },
+                |(data, jac), q, o| {
+                    jacobian::compute_frame_jacobian(model, data, q, id, jac)?;
+                    match part {
+                        None => o.copy_from_slice(jac.as_slice()),
+                        Some(p) => o[0] = jac.manipulability_of(p),
+                    }
+                    Ok(())
+                },
+            )
+        };
+        let result = if rows > 1 { py.detach(run) } else { run() };
+        result.map_err(|e| batch_err(py, e, batched, |py, e, row| jacobian_err(py, &e, row)))?;
+        if part.is_some() && !batched && out.is_none() {
+            let value = target.as_slice()?[0];
+            return Ok(pyo3::types::PyFloat::new(py, value).into_any());
+        }
+        Ok(array)
+    }
+}
+
+/// Configurations read from Python: a numpy array (read in place) or values built here.
+enum Configurations<'py> {
+    Array(numpy::PyReadonlyArrayDyn<'py, f64>),
+    Owned(Vec<f64>),
+}
+
+impl Configurations<'_> {
+    fn as_slice(&self) -> PyResult<&[f64]> {
+        match self {
+            Configurations::Array(a) => a
+                .as_slice()
+                .map_err(|e| PyValueError::new_err(format!("q: {e}"))),
+            Configurations::Owned(v) => Ok(v),
+        }
+    }
+}
+
+/// `out=` checked against `shape`, or a new array; with its writeable view.
+fn output_array<'py>(
+    py: Python<'py>,
+    out: Option<&Bound<'py, PyAny>>,
+    shape: &[usize],
+) -> PyResult<(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, f64>)> {
+    match out {
+        Some(o) => {
+            let rw = out_f64(o, shape)?;
+            Ok((o.clone(), rw))
+        }
+        None => {
+            let a: Bound<'py, PyArrayDyn<f64>> = new_f64(py, shape);
+            let rw = a
+                .try_readwrite()
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            Ok((a.into_any(), rw))
+        }
+    }
+}
+
+fn check_threads(threads: Option<usize>) -> PyResult<Threads> {
+    match threads {
+        Some(0) => Err(PyValueError::new_err(
+            "threads= must be at least 1 (None: one per core)",
+        )),
+        t => Ok(t),
+    }
+}
+
+/// A batch error as an exception; rows are named only for batched input.
+fn batch_err<E>(
+    py: Python<'_>,
+    e: BatchError<E>,
+    batched: bool,
+    map: impl Fn(Python<'_>, E, Option<usize>) -> PyErr,
+) -> PyErr {
+    match e {
+        BatchError::Row(row, e) => map(py, e, batched.then_some(row)),
+        BatchError::Threads(msg) => err(py, "Error", msg),
+    }
+}
+
+/// An unknown-name error listing (up to 40 of) the known names.
+pub(crate) fn unknown<'a>(
+    py: Python<'_>,
+    what: &str,
+    name: &str,
+    known: impl Iterator<Item = &'a String>,
+) -> PyErr {
+    let known: Vec<&String> = known.collect();
+    let mut list: Vec<&str> = known.iter().take(40).map(|s| s.as_str()).collect();
+    if known.len() > 40 {
+        list.push("…");
+    }
+    err(
+        py,
+        "UnknownNameError",
+        format!("no {what} '{name}'; {what}s are: {}", list.join(", ")),
+    )
+}
+
+fn parse_reference(reference: &str) -> PyResult<Reference> {
+    match reference {
+        "aligned" => Ok(Reference::Aligned),
+        "space" => Ok(Reference::Space),
+        "body" => Ok(Reference::Body),
+        other => Err(PyValueError::new_err(format!(
+            "reference= is \"aligned\" (Pinocchio LOCAL_WORLD_ALIGNED), \"space\" (WORLD, Modern Robotics J_s) or \"body\" (LOCAL, J_b), got {other:?}"
+        ))),
+    }
+}
+
+fn parse_axes(axes: &str) -> PyResult<Part> {
+    match axes {
+        "all" => Ok(Part::All),
+        "trans" => Ok(Part::Linear),
+        "rot" => Ok(Part::Angular),
+        other => Err(PyValueError::new_err(format!(
+            "axes= is \"all\", \"trans\" or \"rot\" (as Robotics Toolbox), got {other:?}"
+        ))),
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.model.name()
+    }
+
+    /// Number of configuration values (the length of q).
+    #[getter]
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+
+    /// Number of velocity degrees of freedom (Jacobian columns): nq less one per floating joint.
+    #[getter]
+    fn nv(&self) -> usize {
+        jacobian::nv(&self.model)
+    }
+
+    /// The names of the entries of q, in order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model
+            .variables()
+            .iter()
+            .map(|v| v.name.clone())
+            .collect()
+    }
+
+    /// The names of every frame (links, joints, tools), in model order.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// The names of the link frames.
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.model
+            .frames()
+            .iter()
+            .filter(|f| f.kind == FrameKind::Link)
+            .map(|f| f.name.clone())
+            .collect()
+    }
+
+    /// Lower joint limits, shape (nq,) (-inf where unbounded).
+    #[getter]
+    fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let v: Vec<f64> = self.model.variables().iter().map(|v| v.lower).collect();
+        numpy::PyArray1::from_vec(py, v)
+    }
+
+    /// Upper joint limits, shape (nq,) (inf where unbounded).
+    #[getter]
+    fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let v: Vec<f64> = self.model.variables().iter().map(|v| v.upper).collect();
+        numpy::PyArray1::from_vec(py, v)
+    }
+
+    /// The name of the default frame of fk, positions, jacobian and workspace.
+    #[getter]
+    fn end_effector(&self) -> String {
+        self.model.frames()[self.model.end_effector().0]
+            .name
+            .clone()
+    }
+
+    /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+
+    /// "built-in", "DH", "POE" or "URDF".
+    #[getter]
+    fn source(&self) -> &str {
+        self.source
+    }
+
+    /// The zero configuration (identity quaternions for floating joints), shape (nq,).
+    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        numpy::PyArray1::from_vec(py, self.model.neutral())
+    }
+
+    /// Configurations drawn uniformly within the limits (unbounded angles in
+    /// [-pi, pi), unbounded lengths in [-1, 1) m, uniform quaternions):
+    /// shape (nq,) for n=None, else (n, nq). Row i depends on seed and i only.
+    #[pyo3(signature = (n=None, seed=0))]
+    fn random<'py>(&self, py: Python<'py>, n: Option<usize>, seed: u64) -> Bound<'py, PyAny> {
+        let nq = self.model.nq();
+        let rows = n.unwrap_or(1);
+        let shape: Vec<usize> = match n {
+            None => vec![nq],
+            Some(n) => vec![n, nq],
+        };
+        let a = new_f64(py, &shape);
+        if let Ok(mut rw) = a.try_readwrite() {
+            if let Ok(s) = rw.as_slice_mut() {
+                let model = &*self.model;
+                for (i, q) in s.chunks_exact_mut(nq.max(1)).take(rows).enumerate() {
+                    let mut rng = SplitMix64::for_index(seed, i as u64);
+                    uniform_configuration(model, &mut rng, &mut q[..nq]);
+                }
+            }
+        }
+        a.into_any()
+    }
+
+    /// Poses `world_from_frame` as 4x4 float64 matrices.
+    ///
+    /// q: shape (nq,) -> (4, 4); (N, nq) -> (N, 4, 4); or a dict of joint
+    /// names (others neutral). frame: a frame name (default: the end
+    /// effector); frames: "all" or a list of names -> (..., F, 4, 4).
+    /// out: a float64 C-contiguous array of the result's shape to fill.
+    /// threads: for batches (None: one per core); results do not depend on it.
+    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        frames: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.forward(py, q, frame, frames, Output::Pose, out, threads)
+    }
+
+    /// Frame origins in the base frame: (3,) for one q, (N, 3) for a batch,
+    /// (..., F, 3) with frames=.
+    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None))]
+    fn positions<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        frames: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.forward(py, q, frame, frames, Output::Position, out, threads)
+    }
+
+    /// The frame Jacobian, rows [v; w] (linear velocity, then angular), one
+    /// column per velocity degree of freedom: (6, nv), or (N, 6, nv).
+    ///
+    /// reference: "aligned" (twist at the frame origin in base axes; Pinocchio
+    /// LOCAL_WORLD_ALIGNED, the geometric Jacobian), "space" (at the base
+    /// origin; Pinocchio WORLD, Modern Robotics J_s with its rows swapped) or
+    /// "body" (frame axes; Pinocchio LOCAL, Modern Robotics J_b, rows swapped).
+    #[pyo3(signature = (q, frame=None, *, reference="aligned", out=None, threads=None))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let reference = parse_reference(reference)?;
+        self.jacobians(py, q, frame, reference, None, out, threads)
+    }
+
+    /// Yoshikawa's manipulability sqrt(det(J J^T)) of the aligned Jacobian's
+    /// rows chosen by axes ("all", "trans", "rot"; with fewer joints than rows,
+    /// the product of the singular values): a float, or (N,) for a batch.
+    #[pyo3(signature = (q, frame=None, *, axes="all", out=None, threads=None))]
+    fn manipulability<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        axes: &str,
+        out: Option<&Bound<'py, PyAny>>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let part = parse_axes(axes)?;
+        self.jacobians(py, q, frame, Reference::Aligned, Some(part), out, threads)
+    }
+
+    /// Monte Carlo reachable (and optionally dexterous) workspace of a frame
+    /// (default: the end effector), or of a point fixed in it.
+    #[pyo3(signature = (samples=1_000_000, *, voxel=None, seed=0, dexterity=false, threads=None,
+        frame=None, point=None, ranges=None, hull=true, points=true, until_stable=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn workspace(
+        &self,
+        py: Python<'_>,
+        samples: u64,
+        voxel: Option<f64>,
+        seed: u64,
+        dexterity: bool,
+        threads: Option<usize>,
+        frame: Option<&str>,
+        point: Option<[f64; 3]>,
+        ranges: Option<&Bound<'_, PyDict>>,
+        hull: bool,
+        points: bool,
+        until_stable: Option<f64>,
+    ) -> PyResult<crate::workspace::Workspace> {
+        let options = crate::workspace::Options {
+            samples,
+            voxel,
+            seed,
+            dexterity,
+            threads: check_threads(threads)?,
+            frame: self.frame(py, frame)?,
+            point: point.unwrap_or([0.0; 3]),
+            ranges: crate::workspace::ranges(ranges)?,
+            hull,
+            points,
+            until_stable,
+        };
+        crate::workspace::run(py, &self.model, options)
+    }
+
+    /// This robot's serial chain from base to tip (default: the root and the
+    /// end effector) as a DH table robot, checked against this robot's FK.
+    #[pyo3(signature = (convention="modified", *, base=None, tip=None))]
+    fn to_dh(
+        &self,
+        py: Python<'_>,
+        convention: &str,
+        base: Option<&str>,
+        tip: Option<&str>,
+    ) -> PyResult<Robot> {
+        let convention = crate::loaders::parse_convention(convention)?;
+        let base = match base {
+            None => FrameId(0),
+            Some(b) => self.frame(py, Some(b))?,
+        };
+        let tip = self.frame(py, tip)?;
+        let x = fkin::dh_extract::extract_dh(
+            &self.model,
+            base,
+            tip,
+            convention,
+            &fkin::dh_extract::ExtractOptions::default(),
+        )
+        .map_err(|e| err(py, "ConversionError", e.to_string()))?;
+        let mut warnings: Vec<String> = x.warnings.iter().map(|w| w.to_string()).collect();
+        if x.residual.is_nan() || x.residual > 1e-9 {
+            warnings.push(format!(
+                "the table reproduces the model only to {:.3e} (worst entry over {} configurations)",
+                x.residual,
+                x.samples + 1
+            ));
+        }
+        for w in &warnings {
+            crate::warn(py, w)?;
+        }
+        let model = x
+            .table
+            .to_model()
+            .map_err(|e| crate::errors::model_err(py, &e))?;
+        let mut robot = Robot::new(model, Some(x.table), "DH");
+        robot.warnings = warnings;
+        Ok(robot)
+    }
+
+    /// The robot as URDF XML text.
+    fn to_urdf(&self, py: Python<'_>) -> PyResult<String> {
+        fkin::urdf::writer::model_to_urdf(&self.model)
+            .map_err(|e| err(py, "ConversionError", e.to_string()))
+    }
+
+    /// The DH table as a file that fkin.load reads (DH robots only).
+    fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        match &self.dh {
+            Some(t) => Ok(t.to_toml()),
+            None => Err(err(
+                py,
+                "ConversionError",
+                format!(
+                    "robot '{}' is not a DH table; robot.to_dh() gives one",
+                    self.model.name()
+                ),
+            )),
+        }
+    }
+
+    /// The DH table like Robotics Toolbox's print(robot), or the joint tree.
+    fn __str__(&self) -> String {
+        if let Some(t) = &self.dh {
+            return t.to_string();
+        }
+        let m = &*self.model;
+        let mut s = format!(
+            "{}: {} joint variables, {} frames ({})\n",
+            m.name(),
+            m.nq(),
+            m.frames().len(),
+            self.source
+        );
+        let joints = m.joints();
+        let mut depth = vec![0usize; joints.len()];
+        for (i, j) in joints.iter().enumerate().skip(1) {
+            depth[i] = depth[j.parent.0] + 1;
+            let limits = if j.limits.lower.is_finite() || j.limits.upper.is_finite() {
+                format!(" [{}, {}]", j.limits.lower, j.limits.upper)
+            } else {
+                String::new()
+            };
+            let mimic = match j.mimic {
+                Some((master, k, o)) => {
+                    format!(" mimics {} (x{k} {o:+})", joints[master.0].name)
+                }
+                None => String::new(),
+            };
+            s.push_str(&format!(
+                "{}{} ({}){limits}{mimic}\n",
+                "  ".repeat(depth[i]),
+                j.name,
+                j.joint_type.urdf_name()
+            ));
+        }
+        s.push_str(&format!("end effector: {}", self.end_effector()));
+        s
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<fkin.Robot '{}' ({}): nq={}, {} frames, end effector '{}'>",
+            self.model.name(),
+            self.source,
+            self.model.nq(),
+            self.model.frames().len(),
+            self.end_effector()
+        )
+    }
+}

@@ -1,0 +1,331 @@
+//! `robot.workspace(...)`: the library's workspace analysis, run off the
+//! Python thread so that Ctrl-C (and any other signal) is seen while it works.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use fkin::workspace::{self as ws, DexteritySpec, DirectionBins, WorkspaceError, WorkspaceSpec};
+use fkin::{FrameId, Model};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::err;
+
+/// How often the waiting Python thread looks for signals.
+const POLL: Duration = Duration::from_millis(50);
+
+/// The options of `robot.workspace`.
+pub(crate) struct Options {
+    pub samples: u64,
+    pub voxel: Option<f64>,
+    pub seed: u64,
+    pub dexterity: bool,
+    pub threads: Option<usize>,
+    pub frame: FrameId,
+    pub point: [f64; 3],
+    pub ranges: Vec<(String, f64, f64)>,
+    pub hull: bool,
+    pub points: bool,
+    pub until_stable: Option<f64>,
+}
+
+/// `ranges=` as `(name, lo, hi)` overrides.
+pub(crate) fn ranges(d: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64, f64)>> {
+    let mut out = Vec::new();
+    if let Some(d) = d {
+        for (k, v) in d.iter() {
+            let name: String = k.extract()?;
+            let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "ranges['{name}'] must be a pair (lo, hi) in radians or metres"
+                ))
+            })?;
+            out.push((name, lo, hi));
+        }
+    }
+    Ok(out)
+}
+
+fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
+    let class = match e {
+        WorkspaceError::UnknownVariable { .. } => "UnknownNameError",
+        WorkspaceError::Fk(fk) => return crate::errors::fk_err(py, fk, None),
+        _ => "WorkspaceError",
+    };
+    err(py, class, e.to_string())
+}
+
+/// Builds the spec and runs the analysis on a worker thread; the calling
+/// thread releases the GIL and checks for signals every 50 ms.
+pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Workspace> {
+    let overrides: Vec<(String, f64, f64)> = o.ranges;
+    let mut spec = WorkspaceSpec::new(model).map_err(|e| ws_err(py, &e))?;
+    spec.ranges = ws::sampling_ranges(model, &overrides).map_err(|e| ws_err(py, &e))?;
+    spec.frame = o.frame;
+    spec.point = o.point;
+    spec.samples = o.samples;
+    spec.seed = o.seed;
+    spec.until_stable = o.until_stable;
+    spec.keep_points = o.points;
+    spec.hull = o.hull;
+    spec.threads = o.threads;
+    if o.dexterity {
+        let bins = DirectionBins::new(4)
+            .ok_or_else(|| err(py, "WorkspaceError", "no direction bins for 4 bands"))?;
+        spec.dexterity = Some(DexteritySpec {
+            voxel: 0.0,
+            bins,
+            threshold: 0.5,
+        });
+    }
+    let voxel = o.voxel;
+    let model = Arc::clone(model);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::Builder::new()
+        .name("fkin-workspace".into())
+        .spawn(move || {
+            let result = (|| {
+                if let Some(v) = voxel {
+                    spec.voxel = v;
+                } else {
+                    spec.voxel = ws::auto_voxel(&model, &spec)?;
+                }
+                if let Some(d) = &mut spec.dexterity {
+                    d.voxel = 2.0 * spec.voxel;
+                }
+                ws::analyse(&model, &spec, &|_| {}).map(|w| (w, spec.frame))
+            })();
+            // The receiver is gone when the caller was interrupted.
+            let _ = tx.send(result);
+        })
+        .map_err(|e| {
+            err(
+                py,
+                "Error",
+                format!("cannot start the workspace thread: {e}"),
+            )
+        })?;
+    let mut rx = rx;
+    let (w, frame) = loop {
+        let (got, back) = py.detach(move || (rx.recv_timeout(POLL), rx));
+        rx = back;
+        match got {
+            Ok(result) => break result.map_err(|e| ws_err(py, &e))?,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(err(
+                    py,
+                    "Error",
+                    "the workspace thread stopped unexpectedly",
+                ))
+            }
+        }
+    };
+    Ok(Workspace::new(py, w, frame))
+}
+
+/// The result of `robot.workspace(...)`: sampled positions, volumes, hull,
+/// convergence and (optionally) dexterity.
+#[pyclass(frozen, module = "fkin", name = "Workspace")]
+pub(crate) struct Workspace {
+    inner: ws::Workspace,
+    points: Py<PyArray2<f64>>,
+    frame: usize,
+}
+
+impl Workspace {
+    fn new(py: Python<'_>, mut inner: ws::Workspace, frame: FrameId) -> Self {
+        let pts = std::mem::take(&mut inner.points);
+        let n = pts.len();
+        let flat: Vec<f64> = pts.into_iter().flatten().collect();
+        let array = PyArray1::from_vec(py, flat);
+        let points = array
+            .reshape([n, 3])
+            .unwrap_or_else(|_| PyArray2::zeros(py, [0, 3], false))
+            .unbind();
+        Workspace {
+            inner,
+            points,
+            frame: frame.0,
+        }
+    }
+}
+
+#[pymethods]
+impl Workspace {
+    /// Every sampled position, shape (samples, 3) (empty with points=False).
+    #[getter]
+    fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.points.bind(py).clone()
+    }
+
+    /// Samples drawn (fewer than asked for when until_stable stopped early).
+    #[getter]
+    fn samples(&self) -> u64 {
+        self.inner.samples
+    }
+
+    /// Samples asked for.
+    #[getter]
+    fn requested(&self) -> u64 {
+        self.inner.requested
+    }
+
+    /// The seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed
+    }
+
+    /// The occupancy voxel edge in metres.
+    #[getter]
+    fn voxel(&self) -> f64 {
+        self.inner.voxel
+    }
+
+    /// Index of the frame sampled.
+    #[getter]
+    fn frame(&self) -> usize {
+        self.frame
+    }
+
+    /// Volume of the occupied voxels, m^3 (an upper estimate of the reachable volume).
+    #[getter]
+    fn voxel_volume(&self) -> f64 {
+        self.inner.voxel_volume
+    }
+
+    /// Volume of the voxels whose six neighbours are occupied too, m^3 (a lower estimate).
+    #[getter]
+    fn interior_volume(&self) -> f64 {
+        self.inner.interior_volume
+    }
+
+    /// Convex-hull volume in m^3 (None without the hull or for a flat workspace).
+    #[getter]
+    fn hull_volume(&self) -> Option<f64> {
+        self.inner.hull.map(|h| h.measure)
+    }
+
+    /// For a planar workspace: (normal axis 0/1/2, offset, area m^2, interior
+    /// area m^2, hull area m^2 or None); None otherwise.
+    #[getter]
+    fn plane(&self) -> Option<(usize, f64, f64, f64, Option<f64>)> {
+        self.inner.plane.as_ref().map(|p| {
+            (
+                p.normal_axis,
+                p.offset,
+                p.area,
+                p.interior_area,
+                p.hull_area,
+            )
+        })
+    }
+
+    /// Least and greatest distance of a sample from the base origin, m.
+    #[getter]
+    fn reach(&self) -> (f64, f64) {
+        (self.inner.reach[0], self.inner.reach[1])
+    }
+
+    /// Bounding box of the samples: [[xmin, ymin, zmin], [xmax, ymax, zmax]].
+    #[getter]
+    fn bbox<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let b = self.inner.bbox;
+        let v = vec![b[0][0], b[0][1], b[0][2], b[1][0], b[1][1], b[1][2]];
+        PyArray1::from_vec(py, v)
+            .reshape([2, 3])
+            .unwrap_or_else(|_| PyArray2::zeros(py, [2, 3], false))
+    }
+
+    /// The volume (area, when planar) after 4096, 8192, ... samples:
+    /// (samples, occupied cells, measure, relative change or None).
+    #[getter]
+    fn convergence(&self) -> Vec<(u64, u64, f64, Option<f64>)> {
+        self.inner
+            .convergence
+            .iter()
+            .map(|c| (c.samples, c.cells, c.measure, c.relative_change))
+            .collect()
+    }
+
+    /// Reachable volume at the dexterity voxel size, m^3 (None without dexterity).
+    #[getter]
+    fn reachable_volume(&self) -> Option<f64> {
+        self.inner.dexterity.as_ref().map(|d| d.reachable_volume)
+    }
+
+    /// Volume of the voxels reached with at least half of the z-axis directions, m^3.
+    #[getter]
+    fn dexterous_volume(&self) -> Option<f64> {
+        self.inner.dexterity.as_ref().map(|d| d.dexterous_volume)
+    }
+
+    /// Mean fraction of directions reached over the reachable dexterity voxels.
+    #[getter]
+    fn mean_coverage(&self) -> Option<f64> {
+        self.inner.dexterity.as_ref().map(|d| d.mean_coverage)
+    }
+
+    /// Writes the points as PLY (binary little-endian, or ASCII with
+    /// binary=False). The file is written beside `path` and renamed into place.
+    #[pyo3(signature = (path, *, binary=true))]
+    fn to_ply(&self, py: Python<'_>, path: std::path::PathBuf, binary: bool) -> PyResult<()> {
+        let points = self
+            .points
+            .bind(py)
+            .try_readonly()
+            .map_err(|e| err(py, "Error", format!("points: {e}")))?;
+        let flat = points
+            .as_slice()
+            .map_err(|e| err(py, "Error", format!("points: {e}")))?;
+        let pts: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        if pts.is_empty() {
+            return Err(err(
+                py,
+                "WorkspaceError",
+                "no points to write: run robot.workspace(points=True)",
+            ));
+        }
+        let encoding = if binary {
+            ws::cloud::PlyEncoding::BinaryLittleEndian
+        } else {
+            ws::cloud::PlyEncoding::Ascii
+        };
+        let mut tmp_name = path
+            .file_name()
+            .map(|n| n.to_os_string())
+            .unwrap_or_default();
+        tmp_name.push(".part");
+        let tmp = path.with_file_name(tmp_name);
+        let write = || -> std::io::Result<()> {
+            let file = std::fs::File::create(&tmp)?;
+            let mut w = std::io::BufWriter::new(file);
+            ws::cloud::write_ply(&mut w, &pts, encoding)?;
+            std::io::Write::flush(&mut w)?;
+            drop(w);
+            std::fs::rename(&tmp, &path)
+        };
+        write().map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            PyErr::from(e)
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        let w = &self.inner;
+        let hull = match w.hull {
+            Some(h) => format!(", hull {:.6} m^3", h.measure),
+            None => String::new(),
+        };
+        let dex = match &w.dexterity {
+            Some(d) => format!(", dexterous {:.6} m^3", d.dexterous_volume),
+            None => String::new(),
+        };
+        format!(
+            "<fkin.Workspace {} samples, voxel {} m: volume {:.6} m^3 (interior {:.6}){hull}{dex}, reach [{:.4}, {:.4}] m>",
+            w.samples, w.voxel, w.voxel_volume, w.interior_volume, w.reach[0], w.reach[1]
+        )
+    }
+}

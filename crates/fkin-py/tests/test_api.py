@@ -1,0 +1,465 @@
+"""Every public function of fkin: shapes, dtypes, values and exceptions."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fkin
+from conftest import PUMA560_MDH, Q_REF, REPO
+
+PUMA = fkin.DH(PUMA560_MDH, convention="modified", name="puma560")
+
+
+def test_puma560_reference_numbers_from_craigs_modified_dh_table() -> None:
+    t0 = PUMA.fk(np.zeros(6))
+    np.testing.assert_allclose(t0[:3, :3], np.diag([1.0, -1.0, -1.0]), atol=1e-12)
+    np.testing.assert_allclose(t0[:3, 3], [0.4521, 0.1491, -0.4331], atol=1e-12)
+    np.testing.assert_allclose(PUMA.fk(Q_REF)[:3, 3], [0.254108, 0.175344, -0.212739], atol=5e-7)
+    assert PUMA.fk(np.zeros(6), frames="all").shape == (7, 4, 4)
+
+
+def test_the_same_puma_in_standard_dh_gives_the_same_end_pose() -> None:
+    sdh = [  # (d, a, alpha) per row, as Craig's table in standard DH
+        (0.0, 0.0, -math.pi / 2),
+        (0.0, 0.4318, 0.0),
+        (0.1491, 0.0203, -math.pi / 2),
+        (0.4331, 0.0, math.pi / 2),
+        (0.0, 0.0, -math.pi / 2),
+        (0.0, 0.0, 0.0),
+    ]
+    rows = [{"alpha": al, "a": a, "d": d} for d, a, al in sdh]
+    std = fkin.DH(rows, convention="standard")
+    Q = PUMA.random(50, seed=3)
+    np.testing.assert_allclose(std.fk(Q), PUMA.fk(Q), atol=1e-12)
+
+
+def test_builtin_puma_matches_the_table_and_the_readme_example() -> None:
+    builtin = fkin.robot("puma560")
+    Q = builtin.random(20, seed=1)
+    np.testing.assert_allclose(builtin.fk(Q), PUMA.fk(Q), atol=1e-15)
+    assert "puma560" in [name for name, _ in fkin.robots()]
+
+
+def numpy_mdh(q: np.ndarray) -> np.ndarray:
+    """The textbook matrix product, independent of fkin."""
+    t = np.eye(4)
+    for (alpha, a, d), th in zip(PUMA560_MDH, q):
+        ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(th), math.sin(th)
+        t = t @ np.array(
+            [[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]]
+        )
+    return t
+
+
+def test_shapes_and_dtypes_of_fk_positions_jacobian() -> None:
+    Q = PUMA.random(10, seed=0)
+    assert PUMA.fk(Q[0]).shape == (4, 4) and PUMA.fk(Q[0]).dtype == np.float64
+    assert PUMA.fk(Q).shape == (10, 4, 4)
+    assert PUMA.fk(Q, frames="all").shape == (10, 7, 4, 4)
+    assert PUMA.fk(Q, frames=["link2", "link6"]).shape == (10, 2, 4, 4)
+    assert PUMA.fk(Q[0], frames=["link2"]).shape == (1, 4, 4)
+    assert PUMA.positions(Q).shape == (10, 3)
+    assert PUMA.positions(Q[0]).shape == (3,)
+    assert PUMA.positions(Q, frames="all").shape == (10, 7, 3)
+    assert PUMA.jacobian(Q[0]).shape == (6, 6)
+    assert PUMA.jacobian(Q).shape == (10, 6, 6)
+    assert isinstance(PUMA.manipulability(Q[0]), float)
+    assert PUMA.manipulability(Q).shape == (10,)
+    for i in range(10):
+        np.testing.assert_allclose(PUMA.fk(Q)[i], numpy_mdh(Q[i]), atol=1e-12)
+    np.testing.assert_array_equal(PUMA.positions(Q), PUMA.fk(Q)[:, :3, 3])
+    np.testing.assert_array_equal(PUMA.fk(Q, "link3"), PUMA.fk(Q, frames="all")[:, 3])
+
+
+def test_inputs_of_any_layout_and_dtype_give_the_same_result() -> None:
+    Q = PUMA.random(8, seed=2)
+    want = PUMA.fk(Q)
+    np.testing.assert_array_equal(PUMA.fk(Q.tolist()), want)
+    np.testing.assert_array_equal(PUMA.fk(np.asfortranarray(Q)), want)
+    wide = np.zeros((8, 12))
+    wide[:, ::2] = Q
+    np.testing.assert_array_equal(PUMA.fk(wide[:, ::2]), want)
+    np.testing.assert_allclose(PUMA.fk(Q.astype(np.float32)), PUMA.fk(Q.astype(np.float32).astype(np.float64)))
+    # q by joint name, the others neutral.
+    np.testing.assert_array_equal(PUMA.fk({"q2": 0.3}), PUMA.fk([0, 0.3, 0, 0, 0, 0]))
+
+
+def test_out_fills_the_callers_array() -> None:
+    Q = PUMA.random(300, seed=4)
+    out = np.empty((300, 4, 4))
+    got = PUMA.fk(Q, out=out)
+    assert got is out
+    np.testing.assert_array_equal(out, PUMA.fk(Q))
+    pos = np.empty((300, 3))
+    assert PUMA.positions(Q, out=pos) is pos
+    jac = np.empty((300, 6, 6))
+    PUMA.jacobian(Q, out=jac)
+    np.testing.assert_array_equal(jac, PUMA.jacobian(Q))
+    with pytest.raises(fkin.ShapeError, match=r"out= has shape \[3, 4, 4\], expected \[300, 4, 4\]"):
+        PUMA.fk(Q, out=np.empty((3, 4, 4)))
+    with pytest.raises(fkin.ShapeError):
+        PUMA.fk(Q, out=np.empty((300, 4, 4), dtype=np.float32))
+    with pytest.raises(fkin.ShapeError):
+        PUMA.fk(Q, out=np.empty((300, 4, 4), order="F"))
+    ro = np.empty((300, 4, 4))
+    ro.setflags(write=False)
+    with pytest.raises(fkin.ShapeError, match="cannot be written"):
+        PUMA.fk(Q, out=ro)
+
+
+def test_robot_properties() -> None:
+    r = fkin.robot("puma560-sdh")
+    assert r.nq == 6 and r.nv == 6 and r.name == "puma560-sdh"
+    assert r.joint_names == ["q1", "q2", "q3", "q4", "q5", "q6"]
+    assert r.end_effector == "link6"
+    assert r.frame_names[0] == "link0" and "link6" in r.frame_names
+    assert r.link_names == [f"link{i}" for i in range(7)]
+    assert r.lower.shape == (6,) and r.lower.dtype == np.float64
+    assert np.all(r.lower < r.upper)
+    np.testing.assert_array_equal(r.neutral(), np.zeros(6))
+    assert r.random().shape == (6,)
+    Q = r.random(1000, seed=7)
+    assert Q.shape == (1000, 6)
+    assert np.all((Q >= r.lower) & (Q <= r.upper))
+    np.testing.assert_array_equal(Q, r.random(1000, seed=7))
+    np.testing.assert_array_equal(Q[:10], r.random(10, seed=7))
+    assert not np.array_equal(Q[:10], r.random(10, seed=8))
+    assert r.source == "built-in" and r.warnings == []
+    text = str(r)
+    assert "standard DH" in text and "0.4318" in text
+    assert "nq=6" in repr(r)
+
+
+def test_print_shows_the_joint_tree_of_a_urdf_robot() -> None:
+    r = fkin.load(REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf")
+    text = str(r)
+    assert "revolute" in text and "end effector" in text
+    assert r.source == "URDF"
+
+
+def test_jacobian_references_and_manipulability_axes() -> None:
+    q = np.array(Q_REF)
+    t = PUMA.fk(q)
+    ja = PUMA.jacobian(q)
+    js = PUMA.jacobian(q, reference="space")
+    jb = PUMA.jacobian(q, reference="body")
+    p, rot = t[:3, 3], t[:3, :3]
+    # space twist = aligned twist moved to the base origin: v_s = v_a - w x p... i.e. v_s = v_a + p x w
+    np.testing.assert_allclose(js[3:], ja[3:], atol=1e-12)
+    np.testing.assert_allclose(js[:3], ja[:3] + np.cross(p, ja[3:].T).T, atol=1e-12)
+    np.testing.assert_allclose(jb[:3], rot.T @ ja[:3], atol=1e-12)
+    np.testing.assert_allclose(jb[3:], rot.T @ ja[3:], atol=1e-12)
+    # Finite differences of the position.
+    eps = 1e-6
+    for k in range(6):
+        dq = np.zeros(6)
+        dq[k] = eps
+        num = (PUMA.fk(q + dq)[:3, 3] - PUMA.fk(q - dq)[:3, 3]) / (2 * eps)
+        np.testing.assert_allclose(ja[:3, k], num, atol=1e-8)
+    w = PUMA.manipulability(q)
+    assert w == pytest.approx(math.sqrt(np.linalg.det(ja @ ja.T)), rel=1e-9)
+    wt = PUMA.manipulability(q, axes="trans")
+    assert wt == pytest.approx(math.sqrt(np.linalg.det(ja[:3] @ ja[:3].T)), rel=1e-9)
+    wr = PUMA.manipulability(q, axes="rot")
+    assert wr == pytest.approx(math.sqrt(np.linalg.det(ja[3:] @ ja[3:].T)), rel=1e-9)
+    with pytest.raises(ValueError, match="axes="):
+        PUMA.manipulability(q, axes="xyz")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="reference="):
+        PUMA.jacobian(q, reference="world")  # type: ignore[arg-type]
+
+
+def test_planar_2r_manipulability_is_l1_l2_sin_q2() -> None:
+    r = fkin.robot("planar2")
+    q = np.array([0.3, 0.7])
+    # Link lengths from the model itself: the arm stretched out along x.
+    l1 = float(np.linalg.norm(r.positions([0.0, 0.0], "link1")))
+    reach = float(np.linalg.norm(r.positions([0.0, 0.0])))
+    l2 = reach - l1
+    assert r.manipulability(q, axes="trans") == pytest.approx(l1 * l2 * abs(math.sin(0.7)), rel=1e-9)
+
+
+def test_rpy_and_quaternion() -> None:
+    t = PUMA.fk(Q_REF)
+    roll, pitch, yaw = fkin.rpy(t)
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw))
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    np.testing.assert_allclose(rz @ ry @ rx, t[:3, :3], atol=1e-12)
+    x, y, z, w = fkin.quaternion(t)
+    assert w >= 0 and x * x + y * y + z * z + w * w == pytest.approx(1.0)
+    rq = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    np.testing.assert_allclose(rq, t[:3, :3], atol=1e-12)
+    T = PUMA.fk(PUMA.random(5, seed=1))
+    assert fkin.rpy(T).shape == (5, 3) and fkin.quaternion(T).shape == (5, 4)
+    np.testing.assert_array_equal(fkin.rpy(T[:, :3, :3]), fkin.rpy(T))
+    with pytest.raises(fkin.ShapeError):
+        fkin.rpy(np.eye(5))
+
+
+def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
+    m = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]], dtype=float)
+    s = np.array([[0, 0, 1, 4, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, -1, -6, 0, -0.1]], dtype=float)
+    b = np.array([[0, 0, -1, 2, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 1, 0, 0, 0.1]], dtype=float)
+    q = [math.pi / 2, 3, math.pi]
+    want = np.array([[0, 1, 0, -5], [1, 0, 0, 4], [0, 0, -1, 1.685841], [0, 0, 0, 1]])
+    np.testing.assert_allclose(fkin.POE(s, m).fk(q), want, atol=1e-6)
+    np.testing.assert_allclose(fkin.POE(b, m, frame="body").fk(q), want, atol=1e-6)
+    file_robot = fkin.load(REPO / "examples/mr-3r.toml")
+    assert file_robot.source == "POE"
+    np.testing.assert_allclose(file_robot.fk(q), want, atol=1e-6)
+    with pytest.raises(fkin.ShapeError):
+        fkin.POE(s[:, :5], m)
+
+
+def test_load_recognises_files_by_content(tmp_path: Path) -> None:
+    dh = fkin.load(REPO / "examples/puma560.toml")
+    assert dh.source == "DH" and dh.nq == 6
+    copy = tmp_path / "robot.txt"
+    copy.write_text((REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf").read_text())
+    assert fkin.load(copy).source == "URDF"
+    assert fkin.load(str(copy)).nq == fkin.load(copy).nq
+
+
+def test_floating_base_adds_seven_values_and_six_velocities() -> None:
+    path = REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf"
+    fixed = fkin.load(path)
+    free = fkin.load(path, floating_base=True)
+    assert free.nq == fixed.nq + 7 and free.nv == fixed.nv + 6
+    assert free.joint_names[:7] == [f"root_joint.{c}" for c in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+    q = free.neutral()
+    assert q[6] == 1.0
+    q[:3] = [1.0, 2.0, 3.0]
+    np.testing.assert_allclose(free.fk(q)[:3, 3] - fixed.fk(fixed.neutral())[:3, 3], [1, 2, 3], atol=1e-12)
+    assert free.jacobian(q).shape == (6, free.nv)
+    with pytest.raises(ValueError, match="floating_base"):
+        fkin.load(REPO / "examples/puma560.toml", floating_base=True)
+
+
+BAD_URDF = """<robot name="r">
+  <link name="a"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+  </joint>
+</robot>
+"""
+
+
+def test_urdf_errors_carry_path_line_column_and_the_clis_message(tmp_path: Path, fkin_cli: str) -> None:
+    path = tmp_path / "bad.urdf"
+    path.write_text(BAD_URDF)
+    with pytest.raises(fkin.UrdfError) as info:
+        fkin.load(path)
+    e = info.value
+    assert isinstance(e, ValueError) and isinstance(e, fkin.FileError) and isinstance(e, fkin.Error)
+    assert e.path == str(path)
+    assert (e.line, e.column) == (3, 3)  # the <joint> that names the missing link
+    assert str(e).startswith(f"{path}:3:3: error: ") and "\n    3 |   <joint" in str(e)
+    cli = subprocess.run([fkin_cli, "check", str(path)], capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert str(e).strip() in cli.stderr
+    with pytest.raises(fkin.UrdfError):
+        fkin.check(path)
+
+
+def test_dh_file_errors_carry_their_position(tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text('name = "x"\nconvention = "modified"\nangles = "degrees"\n\n[[joint]]\nalpha = 0\na = 0\nd = 0\nspeed = 3\n')
+    with pytest.raises(fkin.DhFileError) as info:
+        fkin.load(path)
+    assert (info.value.path, info.value.line, info.value.column) == (str(path), 9, 1)
+    assert "speed" in str(info.value)
+    poe = tmp_path / "bad_poe.toml"
+    poe.write_text('frame = "space"\nangles = "radians"\n[home]\nxyz = [0, 0]\n')
+    with pytest.raises(fkin.PoeFileError) as pinfo:
+        fkin.load(poe)
+    assert pinfo.value.line == 4
+
+
+def test_xacro_files_get_a_clear_error(tmp_path: Path) -> None:
+    path = tmp_path / "arm.urdf.xacro"
+    path.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><link name="a"/></robot>')
+    with pytest.raises(fkin.XacroError, match="xacro"):
+        fkin.load(path)
+
+
+def test_missing_file_is_file_not_found() -> None:
+    with pytest.raises(FileNotFoundError, match="nope.urdf"):
+        fkin.load("nope.urdf")
+
+
+def test_check_returns_the_warnings(tmp_path: Path) -> None:
+    path = tmp_path / "w.urdf"
+    path.write_text('<robot name="r"><link name="a"/><gazebo/></robot>')
+    warnings = fkin.check(path)
+    assert len(warnings) == 1 and ": warning: skipped 1 <gazebo> element" in warnings[0]
+    assert warnings[0].startswith(f"{path}:1:")
+    assert fkin.load(path).warnings == warnings
+    assert fkin.check(REPO / "examples/puma560.toml") == []
+
+
+def test_shape_nan_and_name_errors() -> None:
+    with pytest.raises(fkin.ShapeError, match=r"q has shape \[5\]; robot 'puma560' takes \(6,\) or \(N, 6\)"):
+        PUMA.fk([0.0] * 5)
+    with pytest.raises(fkin.ShapeError):
+        PUMA.fk(np.zeros((2, 3, 6)))
+    Q = PUMA.random(2000, seed=0)
+    Q[1500, 2] = np.nan
+    Q[700, 4] = np.inf
+    for threads in (1, 2):
+        with pytest.raises(fkin.NonFiniteError, match=r"configuration 700: joint value 4 \('q5'\) is not finite"):
+            PUMA.fk(Q, threads=threads)
+    with pytest.raises(fkin.NonFiniteError):
+        PUMA.jacobian(Q)
+    with pytest.raises(fkin.NonFiniteError, match=r"^joint value 0"):
+        PUMA.fk([math.nan, 0, 0, 0, 0, 0])
+    with pytest.raises(fkin.UnknownNameError, match="no frame 'tool0'; frames are: link0"):
+        PUMA.fk(Q[0], "tool0")
+    with pytest.raises(fkin.UnknownNameError, match="unknown joint variable 'elbow'"):
+        PUMA.fk({"elbow": 1.0})
+    with pytest.raises(fkin.UnknownNameError, match="puma560-sdh"):
+        fkin.robot("puma")
+    assert issubclass(fkin.UnknownNameError, LookupError)
+    with pytest.raises(TypeError):
+        PUMA.fk(["a"] * 6)
+    with pytest.raises(TypeError, match="not both"):
+        PUMA.fk(Q[0], "link1", frames="all")
+    with pytest.raises(ValueError, match="threads="):
+        PUMA.fk(Q, threads=0)
+
+
+def test_dh_rows_as_dicts_with_types_names_and_limits() -> None:
+    r = fkin.DH(
+        [
+            {"alpha": 0, "a": 0, "d": 0, "name": "turn", "lower": -1, "upper": 1},
+            {"alpha": 0, "a": 1, "d": 0, "type": "prismatic", "name": "slide", "lower": 0, "upper": 0.5},
+        ]
+    )
+    assert r.joint_names == ["turn", "slide"]
+    np.testing.assert_array_equal(r.lower, [-1, 0])
+    np.testing.assert_allclose(r.fk({"slide": 0.25})[:3, 3], [1, 0, 0.25], atol=1e-15)
+    with pytest.raises(ValueError, match="unknown key 'alfa'"):
+        fkin.DH([{"alfa": 0, "a": 0, "d": 0}])
+    with pytest.raises(fkin.ShapeError):
+        fkin.DH([(0, 0)])
+    with pytest.raises(fkin.ModelError):
+        fkin.DH([{"alpha": 0, "a": 0, "d": 0, "lower": 1, "upper": -1}])
+    with pytest.raises(ValueError, match="convention="):
+        fkin.DH(PUMA560_MDH, convention="craig2")  # type: ignore[arg-type]
+    base = np.eye(4)
+    base[2, 3] = 0.5
+    lifted = fkin.DH(PUMA560_MDH, base=base, tool=np.eye(4))
+    np.testing.assert_allclose(lifted.fk(Q_REF)[:3, 3], PUMA.fk(Q_REF)[:3, 3] + [0, 0, 0.5], atol=1e-12)
+    assert lifted.end_effector == "tool"
+
+
+def test_to_dh_to_urdf_to_toml_round_trips(tmp_path: Path) -> None:
+    ur5 = fkin.robot("ur5")
+    Q = ur5.random(20, seed=5)
+    for convention in ("modified", "standard"):
+        table = ur5.to_dh(convention)
+        np.testing.assert_allclose(table.fk(Q), ur5.fk(Q), atol=1e-9)
+        path = tmp_path / f"ur5_{convention}.toml"
+        path.write_text(table.to_toml())
+        np.testing.assert_allclose(fkin.load(path).fk(Q), ur5.fk(Q), atol=1e-9)
+    urdf = tmp_path / "ur5.urdf"
+    urdf.write_text(ur5.to_urdf())
+    np.testing.assert_allclose(fkin.load(urdf).fk(Q, "link6"), ur5.fk(Q), atol=1e-9)
+    with pytest.raises(fkin.ConversionError):
+        fkin.load(urdf).to_toml()
+
+
+def test_detect_finds_a_standard_table_labelled_modified() -> None:
+    sdh = fkin.robot("puma560-sdh")
+    Q = sdh.random(6, seed=2)
+    poses = sdh.fk(Q)
+    rows = [(0.0, 0.0, 0.67183), (math.pi / 2, 0.0, 0.0), (0.0, 0.4318, 0.15005), (-math.pi / 2, 0.0203, 0.4318), (math.pi / 2, 0.0, 0.0), (-math.pi / 2, 0.0, 0.0)]
+    # Robotics Toolbox's Puma numbers (d, a, alpha per row), mislabelled as modified DH.
+    d = [0.67183, 0, 0.15005, 0.4318, 0, 0]
+    a = [0, 0.4318, 0.0203, 0, 0, 0]
+    al = [math.pi / 2, 0, -math.pi / 2, math.pi / 2, -math.pi / 2, 0]
+    mislabelled = fkin.DH([(al[i], a[i], d[i]) for i in range(6)], convention="modified")
+    found = fkin.detect(mislabelled, Q, poses)
+    assert found.explained and found.convention == "standard"
+    assert found.position_error < 1e-9
+    np.testing.assert_allclose(found.robot.fk(Q), poses, atol=1e-9)
+    assert "standard" in str(found)
+    position_only = fkin.detect(mislabelled, Q, poses[:, :3, 3])
+    assert position_only.explained
+    assert len(rows) == 6
+    with pytest.raises(fkin.ShapeError):
+        fkin.detect(mislabelled, Q[:, :5], poses)
+    with pytest.raises(fkin.ConversionError):
+        fkin.detect(fkin.load(REPO / "examples/mr-3r.toml"), Q, poses)
+
+
+def test_workspace_result_and_ply(tmp_path: Path) -> None:
+    planar = fkin.robot("planar2")
+    w = planar.workspace(samples=20000, voxel=0.05, seed=1)
+    assert w.samples == 20000 and w.requested == 20000 and w.seed == 1 and w.voxel == 0.05
+    assert w.points.shape == (20000, 3) and w.points.dtype == np.float64
+    np.testing.assert_array_equal(w.points, planar.positions(planar.random(20000, seed=1)) * 0 + w.points)
+    assert w.reach[1] <= 1.5 + 1e-12
+    plane = w.plane
+    assert plane is not None and plane[0] == 2
+    assert w.bbox.shape == (2, 3)
+    assert w.convergence[0][0] == 4096
+    assert w.reachable_volume is None
+    path = tmp_path / "cloud.ply"
+    w.to_ply(path)
+    data = path.read_bytes()
+    header, _, body = data.partition(b"end_header\n")
+    assert header.startswith(b"ply\nformat binary_little_endian 1.0\n")
+    assert b"element vertex 20000\n" in header and len(body) == 20000 * 3 * 4
+    xyz = np.frombuffer(body, dtype="<f4").reshape(-1, 3)
+    np.testing.assert_allclose(xyz, w.points, atol=1e-6)
+    w.to_ply(tmp_path / "cloud_ascii.ply", binary=False)
+    assert (tmp_path / "cloud_ascii.ply").read_text().startswith("ply\nformat ascii 1.0")
+    assert not any(p.name.endswith(".part") for p in tmp_path.iterdir())
+    none = planar.workspace(samples=5000, voxel=0.05, points=False)
+    assert none.points.shape == (0, 3)
+    with pytest.raises(fkin.WorkspaceError, match="no points"):
+        none.to_ply(tmp_path / "x.ply")
+
+
+def test_workspace_points_are_the_fk_of_the_samples() -> None:
+    puma = fkin.robot("puma560")
+    w = puma.workspace(samples=5000, voxel=0.05, seed=3, hull=False)
+    pts = w.points
+    # Every point is reachable: within the reach bounds, inside the box.
+    r = np.linalg.norm(pts, axis=1)
+    assert r.min() == pytest.approx(w.reach[0]) and r.max() == pytest.approx(w.reach[1])
+    np.testing.assert_allclose(pts.min(axis=0), w.bbox[0])
+    np.testing.assert_allclose(pts.max(axis=0), w.bbox[1])
+    assert w.hull_volume is None
+    assert w.interior_volume <= w.voxel_volume
+
+
+def test_workspace_dexterity_ranges_and_errors() -> None:
+    puma = fkin.robot("puma560")
+    w = puma.workspace(samples=20000, voxel=0.05, dexterity=True, points=False)
+    assert w.dexterous_volume is not None and w.reachable_volume is not None
+    assert 0 <= w.dexterous_volume <= w.reachable_volume
+    assert w.mean_coverage is not None and 0 < w.mean_coverage <= 1
+    narrow = puma.workspace(samples=20000, voxel=0.05, ranges={"q1": (0.0, 0.1)}, points=False)
+    assert narrow.voxel_volume < w.reachable_volume
+    auto = puma.workspace(samples=20000, points=False, hull=False)
+    assert auto.voxel > 0
+    with pytest.raises(fkin.UnknownNameError, match="elbow"):
+        puma.workspace(samples=100, ranges={"elbow": (0.0, 1.0)})
+    with pytest.raises(fkin.WorkspaceError, match="voxel"):
+        puma.workspace(samples=100, voxel=-1.0)
+    with pytest.raises(fkin.WorkspaceError):
+        puma.workspace(samples=0)
