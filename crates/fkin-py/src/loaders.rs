@@ -28,14 +28,11 @@ fn kind_of(path: &Path, text: &str) -> Kind {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
     let body = text.trim_start_matches('\u{feff}').trim_start();
-    if body.starts_with('<') {
-        if xacro_name || text.contains("xmlns:xacro") {
-            return Kind::Xacro;
-        }
-        return Kind::Urdf;
-    }
     if xacro_name {
         return Kind::Xacro;
+    }
+    if body.starts_with('<') {
+        return Kind::Urdf;
     }
     // A product-of-exponentials file has a [home] pose and a screw frame.
     match text.parse::<toml::Table>() {

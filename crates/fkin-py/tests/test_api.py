@@ -290,9 +290,13 @@ def test_dh_file_errors_carry_their_position(tmp_path: Path) -> None:
 
 def test_xacro_files_get_a_clear_error(tmp_path: Path) -> None:
     path = tmp_path / "arm.urdf.xacro"
-    path.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><link name="a"/></robot>')
+    path.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><xacro:property name="l" value="1"/><link name="a"/></robot>')
     with pytest.raises(fkin.XacroError, match="xacro"):
-        fkin.load(path)
+        fkin.load(tmp_path / "arm.urdf.xacro")
+    # An expanded file that still declares the namespace is plain URDF.
+    plain = tmp_path / "plain.urdf"
+    plain.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><link name="a"/></robot>')
+    assert fkin.load(plain).nq == 0
 
 
 def test_missing_file_is_file_not_found() -> None:

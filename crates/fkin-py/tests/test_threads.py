@@ -1,0 +1,62 @@
+"""Results do not depend on the thread count, and batches release the GIL."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+
+import fkin
+
+
+def test_batches_are_identical_for_any_thread_count() -> None:
+    for name in ("puma560", "panda"):
+        robot = fkin.robot(name)
+        Q = robot.random(5000, seed=9)
+        fk1 = robot.fk(Q, threads=1)
+        jac1 = robot.jacobian(Q, threads=1)
+        pos1 = robot.positions(Q, frames="all", threads=1)
+        man1 = robot.manipulability(Q, threads=1)
+        for threads in (2, 3, None):
+            assert np.array_equal(robot.fk(Q, threads=threads), fk1)
+            assert np.array_equal(robot.jacobian(Q, threads=threads), jac1)
+            assert np.array_equal(robot.positions(Q, frames="all", threads=threads), pos1)
+            assert np.array_equal(robot.manipulability(Q, threads=threads), man1)
+        # One row at a time gives the same numbers as the batch.
+        for i in (0, 1234, 4999):
+            assert np.array_equal(robot.fk(Q[i]), fk1[i])
+
+
+def test_workspace_is_identical_for_any_thread_count() -> None:
+    robot = fkin.robot("puma560")
+    one = robot.workspace(samples=30000, voxel=0.05, seed=5, threads=1)
+    two = robot.workspace(samples=30000, voxel=0.05, seed=5, threads=2)
+    assert np.array_equal(one.points, two.points)
+    assert (one.voxel_volume, one.interior_volume, one.hull_volume) == (two.voxel_volume, two.interior_volume, two.hull_volume)
+    assert one.convergence == two.convergence
+
+
+def test_batched_fk_releases_the_gil() -> None:
+    robot = fkin.robot("panda")
+    Q = robot.random(400_000, seed=1)
+    ticks = 0
+    done = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+            time.sleep(0.0005)
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = time.perf_counter()
+    robot.fk(Q, threads=1)
+    elapsed = time.perf_counter() - start
+    done.set()
+    t.join()
+    # A held GIL would let the counter run only at the interpreter's switch
+    # interval (5 ms); released, it ticks about every 0.5 ms.
+    assert elapsed > 0.02
+    assert ticks >= elapsed / 0.005 * 2, (ticks, elapsed)
