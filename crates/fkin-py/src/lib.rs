@@ -248,6 +248,56 @@ fn detect(
     Ok(Detection { inner })
 }
 
+/// For scripts/bench_python.py: seconds per run of the batched forward
+/// kinematics on `q` (N, nq), one thread, end-effector (or `frame`) poses
+/// into a buffer allocated once — the Rust batch path without Python around it.
+#[pyfunction]
+#[pyo3(signature = (robot, q, frame=None, runs=5))]
+fn _bench_forward(
+    py: Python<'_>,
+    robot: &Robot,
+    q: &Bound<'_, PyAny>,
+    frame: Option<&str>,
+    runs: usize,
+) -> PyResult<Vec<f64>> {
+    let id = robot.frame(py, frame)?;
+    let a = read_f64(q, "q")?;
+    let nq = robot.model.nq();
+    let values = a
+        .as_slice()
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    if nq == 0 || values.len() % nq != 0 {
+        return Err(err(
+            py,
+            "ShapeError",
+            format!("q must have shape (N, {nq})"),
+        ));
+    }
+    let rows = values.len() / nq;
+    let mut out = vec![0.0; rows * 16];
+    let model = &*robot.model;
+    let ids = [id];
+    py.detach(|| {
+        let mut times = Vec::with_capacity(runs);
+        for _ in 0..runs {
+            let start = std::time::Instant::now();
+            batch::forward(
+                model,
+                values,
+                rows,
+                &ids,
+                batch::Output::Pose,
+                &mut out,
+                Some(1),
+            )
+            .map_err(|_| "a configuration failed".to_string())?;
+            times.push(start.elapsed().as_secs_f64());
+        }
+        Ok::<_, String>(times)
+    })
+    .map_err(|e| err(py, "Error", e))
+}
+
 /// The `fkin._fkin` module.
 #[pymodule]
 fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -263,6 +313,7 @@ fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rpy, m)?)?;
     m.add_function(wrap_pyfunction!(quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(detect, m)?)?;
+    m.add_function(wrap_pyfunction!(_bench_forward, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

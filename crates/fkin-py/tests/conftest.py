@@ -39,3 +39,12 @@ def fkin_cli() -> str:
         if candidate and Path(candidate).is_file():
             return candidate
     raise AssertionError("the fkin CLI is needed: cargo build -p fkin-cli, or set FKIN_CLI")
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Under CI the package must come from the installed wheel, not the source tree."""
+    import fkin
+
+    if os.environ.get("FKIN_EXPECT_INSTALLED"):
+        where = Path(fkin.__file__).resolve()
+        assert "site-packages" in where.parts, f"fkin was imported from {where}, not from the installed wheel"

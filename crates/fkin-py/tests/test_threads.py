@@ -60,3 +60,31 @@ def test_batched_fk_releases_the_gil() -> None:
     # interval (5 ms); released, it ticks about every 0.5 ms.
     assert elapsed > 0.02
     assert ticks >= elapsed / 0.005 * 2, (ticks, elapsed)
+
+
+def test_ctrl_c_interrupts_a_long_workspace_run() -> None:
+    import signal
+    import subprocess
+    import sys
+
+    code = (
+        "import time, fkin\n"
+        "r = fkin.robot('puma560')\n"
+        "print('started', flush=True)\n"
+        "t = time.perf_counter()\n"
+        "try:\n"
+        "    r.workspace(samples=10**10, voxel=0.05, hull=False, points=False)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print(f'interrupted after {time.perf_counter() - t:.2f} s', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert out.startswith("interrupted after"), out
+    assert time.perf_counter() - sent < 5.0
+    assert p.returncode == 0

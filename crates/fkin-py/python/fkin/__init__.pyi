@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Mapping, Sequence
-from typing import Literal, Optional, Union, overload
+from typing import Literal, Optional, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -31,6 +31,7 @@ _Configuration = Union[npt.ArrayLike, Mapping[str, float]]
 _PathLike = Union[str, "os.PathLike[str]"]
 _DhRowLike = Union[Sequence[float], Mapping[str, Union[float, str]]]
 
+@final
 class Robot:
     """A compiled robot model; immutable and shareable between threads."""
 
@@ -130,6 +131,7 @@ class Robot:
     def to_urdf(self) -> str: ...
     def to_toml(self) -> str: ...
 
+@final
 class Workspace:
     """The result of Robot.workspace: samples, volumes, hull, convergence, dexterity."""
 
@@ -167,6 +169,7 @@ class Workspace:
     def mean_coverage(self) -> Optional[float]: ...
     def to_ply(self, path: _PathLike, *, binary: bool = True) -> None: ...
 
+@final
 class Detection:
     """Which reading of a DH table explains reference poses (fkin.detect)."""
 
