@@ -5,7 +5,8 @@
 //! the thread count). The GIL is released by the callers around these.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::ops::{Deref, DerefMut};
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock};
 
 use fkin::{forward_kinematics_frames, Data, FkError, FrameId, Model};
 use rayon::prelude::*;
@@ -32,18 +33,57 @@ impl Output {
     }
 }
 
+/// A thread's FK buffers: the robot's cached ones when free, else new.
+pub(crate) enum Scratch<'a> {
+    /// The robot's own, locked for this thread.
+    Shared(MutexGuard<'a, Data>),
+    /// Made for this thread.
+    Own(Data),
+}
+
+impl Scratch<'_> {
+    pub(crate) fn get<'a>(model: &Model, cache: &'a Mutex<Data>) -> Scratch<'a> {
+        match cache.try_lock() {
+            Ok(g) => Scratch::Shared(g),
+            Err(_) => Scratch::Own(Data::new(model)),
+        }
+    }
+}
+
+impl Deref for Scratch<'_> {
+    type Target = Data;
+    fn deref(&self) -> &Data {
+        match self {
+            Scratch::Shared(g) => g,
+            Scratch::Own(d) => d,
+        }
+    }
+}
+
+impl DerefMut for Scratch<'_> {
+    fn deref_mut(&mut self) -> &mut Data {
+        match self {
+            Scratch::Shared(g) => &mut *g,
+            Scratch::Own(d) => d,
+        }
+    }
+}
+
 /// Threads for a batch: `None` is rayon's default (one per core).
 pub(crate) type Threads = Option<usize>;
 
 /// The batched forward kinematics: for each row of `qs` (`model.nq()` values
 /// each), the poses or positions of `frames`, in order, into `out`
 /// (`rows × frames.len() × output.len()`). The one place where configurations
-/// are turned into poses in bulk.
+/// are turned into poses in bulk. `cache` is the robot's buffer, used by
+/// one thread (the others make their own).
 ///
 /// # Errors
 /// The first row (lowest index) whose configuration fails, with its error.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn forward(
     model: &Model,
+    cache: &Mutex<Data>,
     qs: &[f64],
     rows: usize,
     frames: &[FrameId],
@@ -59,7 +99,7 @@ pub(crate) fn forward(
         out,
         frames.len() * per_frame,
         threads,
-        || Data::new(model),
+        || Scratch::get(model, cache),
         |data, q, o| {
             forward_kinematics_frames(model, data, q)?;
             for (f, o) in frames.iter().zip(o.chunks_exact_mut(per_frame)) {

@@ -276,6 +276,7 @@ fn _bench_forward(
     let rows = values.len() / nq;
     let mut out = vec![0.0; rows * 16];
     let model = &*robot.model;
+    let cache = &robot.data;
     let ids = [id];
     py.detach(|| {
         let mut times = Vec::with_capacity(runs);
@@ -283,6 +284,7 @@ fn _bench_forward(
             let start = std::time::Instant::now();
             batch::forward(
                 model,
+                cache,
                 values,
                 rows,
                 &ids,

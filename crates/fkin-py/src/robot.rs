@@ -1,6 +1,6 @@
 //! `fkin.Robot`: a compiled model and what it was built from.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use fkin::dh::DhTable;
 use fkin::jacobian::{self, Columns, Jacobian, Part, Reference};
@@ -28,11 +28,14 @@ pub(crate) struct Robot {
     pub(crate) source: &'static str,
     /// Non-fatal findings of the file it was read from.
     pub(crate) warnings: Vec<String>,
+    /// FK buffers reused by one caller at a time (others make their own).
+    pub(crate) data: Mutex<Data>,
 }
 
 impl Robot {
     pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
         Robot {
+            data: Mutex::new(Data::new(&model)),
             model: Arc::new(model),
             dh,
             source,
@@ -168,14 +171,15 @@ impl Robot {
             Output::Pose => shape.extend([4, 4]),
             Output::Position => shape.push(3),
         }
-        let (array, mut target) = output_array(py, out, &shape)?;
+        let mut target = Target::new(out, &shape)?;
         let model = &*self.model;
+        let cache = &self.data;
         let values = qs.as_slice()?;
-        let slice = target.as_slice_mut()?;
-        let mut run = || batch::forward(model, values, rows, &ids, output, slice, threads);
+        let slice = target.as_mut_slice()?;
+        let mut run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
         let result = if rows > 1 { py.detach(run) } else { run() };
         result.map_err(|e| batch_err(py, e, batched, |py, e, row| fk_err(py, &e, row)))?;
-        Ok(array)
+        target.finish(py)
     }
 
     /// Jacobians (`part = None`) or manipulability (`Some(part)`) of each row.
@@ -205,10 +209,10 @@ impl Robot {
             }
             Some(_) => 1,
         };
-        let (array, mut target) = output_array(py, out, &shape)?;
+        let mut target = Target::new(out, &shape)?;
         let model = &*self.model;
         let values = qs.as_slice()?;
-        let slice = target.as_slice_mut()?;
+        let slice = target.as_mut_slice()?;
         let mut run = || {
             batch::run_rows(
                 values,
@@ -236,10 +240,10 @@ impl Robot {
         let result = if rows > 1 { py.detach(run) } else { run() };
         result.map_err(|e| batch_err(py, e, batched, |py, e, row| jacobian_err(py, &e, row)))?;
         if part.is_some() && !batched && out.is_none() {
-            let value = target.as_slice()?[0];
+            let value = target.as_mut_slice()?[0];
             return Ok(pyo3::types::PyFloat::new(py, value).into_any());
         }
-        Ok(array)
+        target.finish(py)
     }
 }
 
@@ -260,23 +264,36 @@ impl Configurations<'_> {
     }
 }
 
-/// `out=` checked against `shape`, or a new array; with its writeable view.
-fn output_array<'py>(
-    py: Python<'py>,
-    out: Option<&Bound<'py, PyAny>>,
-    shape: &[usize],
-) -> PyResult<(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, f64>)> {
-    match out {
-        Some(o) => {
-            let rw = out_f64(o, shape)?;
-            Ok((o.clone(), rw))
+/// Where results go: the caller's `out=` (checked against the shape), or a
+/// new buffer handed to numpy without a copy when done.
+enum Target<'py> {
+    Caller(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, f64>),
+    Fresh(Vec<f64>, Vec<usize>),
+}
+
+impl<'py> Target<'py> {
+    fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize]) -> PyResult<Self> {
+        Ok(match out {
+            Some(o) => Target::Caller(o.clone(), out_f64(o, shape)?),
+            None => Target::Fresh(vec![0.0; shape.iter().product()], shape.to_vec()),
+        })
+    }
+
+    fn as_mut_slice(&mut self) -> PyResult<&mut [f64]> {
+        match self {
+            Target::Caller(_, rw) => Ok(rw.as_slice_mut()?),
+            Target::Fresh(v, _) => Ok(v),
         }
-        None => {
-            let a: Bound<'py, PyArrayDyn<f64>> = new_f64(py, shape);
-            let rw = a
-                .try_readwrite()
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
-            Ok((a.into_any(), rw))
+    }
+
+    fn finish(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Target::Caller(o, _) => Ok(o),
+            Target::Fresh(v, shape) => {
+                let a = numpy::ndarray::Array::from_shape_vec(numpy::IxDyn(&shape), v)
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+                Ok(PyArrayDyn::from_owned_array(py, a).into_any())
+            }
         }
     }
 }

@@ -48,7 +48,7 @@ def test_workspace_example_counts_the_same_voxels_by_hand(tmp_path: object) -> N
     finally:
         sys.argv = argv
     text = out.getvalue()
-    volume = re.search(r"volume (\S+) m\^3 \(interior", text)
+    volume = re.search(r"^voxel \S+ m: volume (\S+) m\^3 \(interior", text, re.M)
     by_hand = re.search(r"by hand: \d+ voxels of \S+ m -> (\S+) m\^3", text)
     assert volume is not None and by_hand is not None
     assert volume.group(1) == by_hand.group(1)
