@@ -79,7 +79,7 @@ impl ConfigArgs {
             }
         }
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
-        for v in model.limit_violations(&q) {
+        for v in model.limit_violations(&q)? {
             let msg = format!(
                 "joint '{}' = {} is outside its limits [{}, {}]",
                 v.name, v.value, v.lower, v.upper

@@ -23,7 +23,7 @@ fn all_frames(bencher: divan::Bencher, name: &str) {
     bencher.bench_local(|| {
         i = (i + 1) & 1023;
         let r = forward_kinematics_frames(black_box(&model), &mut data, black_box(&qs[i]));
-        black_box(&data.world_from_frame);
+        black_box(&data.world_from_frame());
         r
     });
 }
@@ -37,7 +37,7 @@ fn joints_only(bencher: divan::Bencher, name: &str) {
     bencher.bench_local(|| {
         i = (i + 1) & 1023;
         let r = forward_kinematics(black_box(&model), &mut data, black_box(&qs[i]));
-        black_box(&data.world_from_joint);
+        black_box(&data.world_from_joint());
         r
     });
 }
@@ -55,7 +55,7 @@ fn reference_evaluator(bencher: divan::Bencher, name: &str) {
             &mut data,
             black_box(&qs[i]),
         );
-        black_box(&data.world_from_frame);
+        black_box(&data.world_from_frame());
         r
     });
 }

@@ -23,7 +23,7 @@ fn fk_joints(bencher: divan::Bencher, name: &str) {
     bencher.bench_local(|| {
         i = (i + 1) & 1023;
         forward_kinematics(black_box(&model), &mut data, black_box(&qs[i])).unwrap();
-        black_box(&data.world_from_joint);
+        black_box(&data.world_from_joint());
     });
 }
 

@@ -123,7 +123,7 @@ fn fk_every_link(bencher: Bencher, name: &str) {
     bencher.bench_local(|| {
         i = (i + 1) & 1023;
         let r = forward_kinematics_frames(&model, &mut data, black_box(&qs[i]));
-        black_box(&data.world_from_frame);
+        black_box(&data.world_from_frame());
         r
     });
 }

@@ -287,17 +287,16 @@ fn read(table: &DhTable, r: &Reading) -> DhTable {
     t
 }
 
-fn end_pose(t: &DhTable, q: &[f64], flipped: &[usize]) -> Transform {
+/// The end pose, or `None` when the table's FK fails (a reading whose
+/// numbers overflow): such a candidate cannot explain anything.
+fn end_pose(t: &DhTable, q: &[f64], flipped: &[usize]) -> Option<Transform> {
     let mut q = q.to_vec();
     for &i in flipped {
         if let Some(v) = q.get_mut(i) {
             *v = -*v;
         }
     }
-    t.forward_kinematics(&q)
-        .last()
-        .copied()
-        .unwrap_or(Transform::IDENTITY)
+    t.forward_kinematics(&q).ok()?.last().copied()
 }
 
 fn rotation_angle(a: &Rotation, b: &Rotation) -> f64 {
@@ -311,7 +310,9 @@ fn rotation_angle(a: &Rotation, b: &Rotation) -> f64 {
 fn errors(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (f64, f64) {
     let (mut p, mut r): (f64, f64) = (0.0, 0.0);
     for s in samples {
-        let got = end_pose(t, &s.q, flipped);
+        let Some(got) = end_pose(t, &s.q, flipped) else {
+            return (f64::INFINITY, f64::INFINITY);
+        };
         p = p.max(math::norm(math::sub(got.translation, s.pose.translation)));
         if s.orientation {
             r = r.max(rotation_angle(&got.rotation, &s.pose.rotation));
@@ -455,7 +456,11 @@ fn solve6(mut m: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
 
 /// Fits constant `B`, `T` with `B · F(q) · T ≈ P(q)` over full-pose samples.
 fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transform, Transform) {
-    let f: Vec<Transform> = samples.iter().map(|s| end_pose(t, &s.q, flipped)).collect();
+    // A failing reading fits nothing; `errors` then rates it infinite.
+    let f: Vec<Transform> = samples
+        .iter()
+        .map(|s| end_pose(t, &s.q, flipped).unwrap_or(Transform::IDENTITY))
+        .collect();
     // Closed form for R_B: R_P(i) R_P(j)ᵀ = R_B · R_F(i) R_F(j)ᵀ · R_Bᵀ, so
     // R_B maps the rotation vectors of the model's relative motions onto the
     // reference's (Davenport's q-method; vectors scaled by sin θ / θ, which
@@ -556,7 +561,7 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
 /// let mut mislabelled = truth.clone();
 /// mislabelled.convention = fkin::dh::Convention::Standard;
 /// let q = [0.1, -0.4, 0.3, -1.9, 0.2, 1.5, 0.6];
-/// let pose = *truth.forward_kinematics(&q).last().unwrap();
+/// let pose = *truth.forward_kinematics(&q).unwrap().last().unwrap();
 /// let s = vec![Sample { q: q.to_vec(), pose, orientation: true }];
 /// let d = detect(&mislabelled, &s, &DetectOptions::default()).unwrap();
 /// assert_eq!(d.best.reading.convention, fkin::dh::Convention::Modified);
@@ -698,16 +703,19 @@ pub fn detect(
 /// Reference samples from another description: `reference(q)` at the
 /// zero configuration and `count` random configurations within the
 /// table's limits (±π where it has none), reproducibly from `seed`.
-pub fn samples_from(
+///
+/// # Errors
+/// The first error of `reference`.
+pub fn samples_from<E>(
     table: &DhTable,
     count: usize,
     seed: u64,
-    mut reference: impl FnMut(&[f64]) -> Transform,
-) -> Vec<Sample> {
+    mut reference: impl FnMut(&[f64]) -> Result<Transform, E>,
+) -> Result<Vec<Sample>, E> {
     let n = table.rows.len();
     let mut out = vec![Sample {
         q: vec![0.0; n],
-        pose: reference(&vec![0.0; n]),
+        pose: reference(&vec![0.0; n])?,
         orientation: true,
     }];
     for k in 0..count {
@@ -724,12 +732,12 @@ pub fn samples_from(
             })
             .collect();
         out.push(Sample {
-            pose: reference(&q),
+            pose: reference(&q)?,
             q,
             orientation: true,
         });
     }
-    out
+    Ok(out)
 }
 
 /// Reference samples from a [`Model`] of the same robot (a URDF, say): the
@@ -758,22 +766,14 @@ pub fn samples_from_model(
     }
     let neutral = model.neutral();
     let mut data = crate::model::Data::new(model);
-    let mut failed = None;
-    let samples = samples_from(table, count, seed, |q| {
+    samples_from(table, count, seed, |q| {
         let mut full = neutral.clone();
         for (&i, &v) in variables.iter().zip(q) {
             full[i] = v;
         }
-        match crate::model::forward_kinematics_frames(model, &mut data, &full) {
-            Ok(()) => data.world_from_frame[base.0].inverse() * data.world_from_frame[tip.0],
-            Err(e) => {
-                failed = Some(e.to_string());
-                Transform::IDENTITY
-            }
-        }
-    });
-    match failed {
-        Some(e) => Err(DetectError::Reference(e)),
-        None => Ok(samples),
-    }
+        let fail = |e: crate::model::FkError| DetectError::Reference(e.to_string());
+        crate::model::forward_kinematics_frames(model, &mut data, &full).map_err(fail)?;
+        let world_from_base = data.frame(base).map_err(fail)?;
+        Ok(world_from_base.inverse() * *data.frame(tip).map_err(fail)?)
+    })
 }

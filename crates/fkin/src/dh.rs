@@ -36,7 +36,7 @@ use std::fmt;
 use serde::Deserialize;
 
 use crate::math::{Rotation, Transform};
-use crate::model::{JointSpec, JointType, Model, ModelBuilder, ModelError};
+use crate::model::{FkError, JointSpec, JointType, Model, ModelBuilder, ModelError};
 
 /// Which DH convention a table is written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -170,8 +170,14 @@ impl DhTable {
 
     /// `T_{i−1,i}` for row `i` at joint value `q`, by the textbook matrix
     /// (independent of [`Model`]; used as the reference evaluator).
-    pub fn link_transform(&self, i: usize, q: f64) -> Transform {
-        let r = &self.rows[i];
+    ///
+    /// # Errors
+    /// [`FkError::UnknownJoint`] when the table has no row `i`.
+    pub fn link_transform(&self, i: usize, q: f64) -> Result<Transform, FkError> {
+        let r = self.rows.get(i).ok_or(FkError::UnknownJoint {
+            joint: i,
+            count: self.rows.len(),
+        })?;
         let (theta, d) = match r.joint {
             DhJoint::Revolute => (r.theta + q, r.d),
             DhJoint::Prismatic => (r.theta, r.d + q),
@@ -193,29 +199,67 @@ impl DhTable {
                 [0.0, 0.0, 0.0, 1.0],
             ],
         };
-        Transform::new(
+        Ok(Transform::new(
             Rotation([
                 [m[0][0], m[0][1], m[0][2]],
                 [m[1][0], m[1][1], m[1][2]],
                 [m[2][0], m[2][1], m[2][2]],
             ]),
             [m[0][3], m[1][3], m[2][3]],
-        )
+        ))
     }
 
     /// World poses of frames {0} … {N} (and the tool, if any) by chaining
-    /// [`DhTable::link_transform`]. `q` must have one value per row.
-    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Transform> {
+    /// [`DhTable::link_transform`].
+    ///
+    /// # Errors
+    /// [`FkError::ConfigurationLength`] unless `q` has one value per row,
+    /// [`FkError::NonFinite`] for a NaN or infinite value, and
+    /// [`FkError::NonFiniteResult`] (naming the row's joint, `q1` … `qN`, or
+    /// `tool`) when a pose overflows.
+    pub fn forward_kinematics(&self, q: &[f64]) -> Result<Vec<Transform>, FkError> {
+        if q.len() != self.rows.len() {
+            return Err(FkError::ConfigurationLength {
+                expected: self.rows.len(),
+                got: q.len(),
+            });
+        }
+        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+            return Err(FkError::NonFinite {
+                index: i,
+                name: format!("q{}", i + 1),
+            });
+        }
+        let finite = |t: &Transform| {
+            t.rotation
+                .0
+                .iter()
+                .flatten()
+                .chain(&t.translation)
+                .all(|v| v.is_finite())
+        };
         let mut t = self.base;
-        let mut out = vec![t];
-        for (i, &qi) in q.iter().enumerate().take(self.rows.len()) {
-            t = t * self.link_transform(i, qi);
+        let mut out = Vec::with_capacity(self.rows.len() + 2);
+        out.push(t);
+        for (i, &qi) in q.iter().enumerate() {
+            t = t * self.link_transform(i, qi)?;
+            if !finite(&t) {
+                return Err(FkError::NonFiniteResult {
+                    joint: format!("q{}", i + 1),
+                });
+            }
             out.push(t);
         }
         if let Some(tool) = self.tool {
-            out.push(t * tool);
+            let end = t * tool;
+            if !finite(&end) {
+                return Err(FkError::NonFiniteResult {
+                    joint: "tool".into(),
+                });
+            }
+            out.push(end);
         }
-        out
+        Ok(out)
     }
 
     /// Compiles the table into a [`Model`] with link frames `link0 … linkN`

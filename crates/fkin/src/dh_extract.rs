@@ -375,9 +375,9 @@ fn extract_with(
     let q0 = model.neutral();
     let mut data = Data::new(model);
     model::forward_kinematics_frames(model, &mut data, &q0)?;
-    let world_from_base = data.world_from_frame[base.0];
+    let world_from_base = data.world_from_frame()[base.0];
     let base_from_world = world_from_base.inverse();
-    let base_from_tip = base_from_world * data.world_from_frame[tip.0];
+    let base_from_tip = base_from_world * data.world_from_frame()[tip.0];
     let mut lines: Vec<Line> = Vec::with_capacity(chain.len());
     for &j in &chain {
         let Some((axis, point)) = model.joint_axis_in_world(&data, j) else {
@@ -515,7 +515,9 @@ pub fn serial_chain(
         .get(base.0)
         .ok_or(ExtractError::UnknownFrame(base.0))?;
     let tf = frames.get(tip.0).ok_or(ExtractError::UnknownFrame(tip.0))?;
-    let support = model.support(tf.joint);
+    let support = model
+        .support(tf.joint)
+        .map_err(|_| ExtractError::UnknownFrame(tip.0))?;
     let start = if bf.joint == JointId(0) {
         0
     } else {
@@ -589,8 +591,8 @@ pub fn check(
     qs.push(model.neutral());
     for q in qs {
         model::forward_kinematics_frames(model, &mut data, &q)?;
-        let want = data.world_from_frame[base.0].inverse() * data.world_from_frame[tip.0];
-        let fk = x.table.forward_kinematics(&x.dh_configuration(&q));
+        let want = data.world_from_frame()[base.0].inverse() * data.world_from_frame()[tip.0];
+        let fk = x.table.forward_kinematics(&x.dh_configuration(&q))?;
         let got = fk.last().copied().unwrap_or(Transform::IDENTITY);
         worst = worst.max(got.max_abs_diff(&want));
     }

@@ -46,13 +46,18 @@
 //!
 //! # Which function reads what
 //!
-//! [`frame_jacobian`] and [`point_jacobian`] read `data.world_from_joint`
-//! (filled by [`forward_kinematics`]); [`compute_frame_jacobian`] runs
+//! [`frame_jacobian`] and [`point_jacobian`] read the joint poses of `data`
+//! (filled by [`forward_kinematics`] or [`forward_kinematics_chain`]) and
+//! check that they were filled for this very `q` and cover the frame
+//! ([`JacobianError::StaleData`] otherwise); [`compute_frame_jacobian`] runs
 //! [`forward_kinematics_chain`] over the frame's support first. None allocates.
+//!
+//! [`forward_kinematics`]: crate::forward_kinematics
 
-use crate::math::{self, Rotation, Transform, Twist, Vec3};
+use crate::math::{self, Quaternion, Rotation, Transform, Twist, Vec3};
 use crate::model::{
     forward_kinematics_chain, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
+    UnitScrew,
 };
 
 /// The frame a Jacobian's twists are expressed in (see the module docs).
@@ -104,6 +109,14 @@ pub enum JacobianError {
     /// Forward kinematics failed (bad `q`, or `data` of another model).
     #[error(transparent)]
     Fk(#[from] FkError),
+    /// `data` does not hold the joint poses of this `q` for this frame: run
+    /// forward kinematics for the same `q` first (or use
+    /// [`compute_frame_jacobian`], which does).
+    #[error("the Data does not hold the poses of this configuration for frame {frame}: run forward kinematics with the same q first")]
+    StaleData {
+        /// The frame asked for.
+        frame: usize,
+    },
     /// A frame id that is not in the model.
     #[error("frame id {frame} is not a frame of this model ({count} frames)")]
     UnknownFrame {
@@ -171,7 +184,8 @@ pub struct Jacobian {
 /// A one-valued joint's motion axis in its own frame (after `post`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct JointAxis {
-    kind: AxisKind,
+    /// `None`: not one-valued (universe, planar, floating), computed on the fly.
+    screw: Option<UnitScrew>,
     parent: usize,
     axis: Vec3,
     point: Vec3,
@@ -179,18 +193,9 @@ struct JointAxis {
     scale: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum AxisKind {
-    /// Not one-valued (universe, planar, floating): computed on the fly.
-    Other,
-    Rotation,
-    Translation,
-    Helical(f64),
-}
-
 impl JointAxis {
     const OTHER: JointAxis = JointAxis {
-        kind: AxisKind::Other,
+        screw: None,
         parent: 0,
         axis: [0.0; 3],
         point: [0.0; 3],
@@ -202,21 +207,12 @@ impl JointAxis {
         let Source::Scalar { index, scale, .. } = joint.source else {
             return JointAxis::OTHER;
         };
-        let (kind, local) = match joint.motion {
-            Motion::RevoluteX => (AxisKind::Rotation, [1.0, 0.0, 0.0]),
-            Motion::RevoluteY => (AxisKind::Rotation, [0.0, 1.0, 0.0]),
-            Motion::RevoluteZ => (AxisKind::Rotation, [0.0, 0.0, 1.0]),
-            Motion::Revolute(a) => (AxisKind::Rotation, a),
-            Motion::PrismaticX => (AxisKind::Translation, [1.0, 0.0, 0.0]),
-            Motion::PrismaticY => (AxisKind::Translation, [0.0, 1.0, 0.0]),
-            Motion::PrismaticZ => (AxisKind::Translation, [0.0, 0.0, 1.0]),
-            Motion::Prismatic(a) => (AxisKind::Translation, a),
-            Motion::Helical(a, pitch) => (AxisKind::Helical(pitch), a),
-            _ => return JointAxis::OTHER,
+        let Some(screw) = joint.motion.screw() else {
+            return JointAxis::OTHER;
         };
-        let (axis, point) = axis_in_joint_frame(joint, local);
+        let (axis, point) = axis_in_joint_frame(joint, screw.axis);
         JointAxis {
-            kind,
+            screw: Some(screw),
             parent: joint.parent.0,
             axis,
             point,
@@ -444,11 +440,7 @@ pub fn point_jacobian(
         });
     }
     let f = frame_of(model, frame)?;
-    let world_from_joint = data
-        .world_from_joint
-        .get(f.joint.0)
-        .filter(|_| data.world_from_joint.len() == model.joints().len())
-        .ok_or(FkError::DataMismatch)?;
+    let world_from_joint = current_pose(model, data, q, frame, f.joint)?;
     let target = target_frame(world_from_joint, &f.placement, point, jac.reference);
     let jac_nq = jac.nq;
     let Jacobian {
@@ -522,15 +514,8 @@ pub fn frame_jacobian_into(
         });
     }
     let f = frame_of(model, frame)?;
-    if data.world_from_joint.len() != model.joints().len() {
-        return Err(FkError::DataMismatch.into());
-    }
-    let target = target_frame(
-        &data.world_from_joint[f.joint.0],
-        &f.placement,
-        [0.0; 3],
-        reference,
-    );
+    let world_from_joint = current_pose(model, data, q, frame, f.joint)?;
+    let target = target_frame(world_from_joint, &f.placement, [0.0; 3], reference);
     fill(
         model,
         data,
@@ -544,6 +529,31 @@ pub fn frame_jacobian_into(
         out,
         nq,
     )
+}
+
+/// The pose of `joint` in `data`, once `data` is known to hold the poses
+/// of `q` over `joint`'s support: the precondition of every Jacobian.
+fn current_pose<'d>(
+    model: &Model,
+    data: &'d Data,
+    q: &[f64],
+    frame: FrameId,
+    joint: JointId,
+) -> Result<&'d Transform, JacobianError> {
+    if data.world_from_joint().len() != model.joints().len() {
+        return Err(FkError::DataMismatch.into());
+    }
+    if q.len() != model.nq() {
+        return Err(FkError::ConfigurationLength {
+            expected: model.nq(),
+            got: q.len(),
+        }
+        .into());
+    }
+    if !data.is_current_for(model, q, joint) {
+        return Err(JacobianError::StaleData { frame: frame.0 });
+    }
+    Ok(data.joint(joint)?)
 }
 
 /// The target's world origin, and its world rotation where the reference
@@ -709,27 +719,23 @@ fn fill_with<const REF: u8>(
     let joints = model.joints();
     let mut cur = start.0;
     while cur != 0 {
-        let world = &data.world_from_joint[cur];
+        let world = &data.world_from_joint()[cur];
         if let Some(ax) = axes.get(cur) {
-            if ax.kind != AxisKind::Other {
+            if let Some(screw) = ax.screw {
                 // The common case reads only the precomputed table.
                 cur = ax.parent;
                 let axis = world.rotation.apply(ax.axis);
-                // Without a post transform the joint origin lies on the axis.
-                let point = |world: &Transform| {
-                    if ax.point == [0.0; 3] {
+                if screw.angular != 0.0 {
+                    // Without a post transform the joint origin lies on the axis.
+                    let point = if ax.point == [0.0; 3] {
                         world.translation
                     } else {
                         world.transform_point(ax.point)
-                    }
-                };
-                match ax.kind {
-                    AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
-                    AxisKind::Helical(pitch) => {
-                        w.rotation(ax.col, axis, point(world), ax.scale);
-                        w.translation(ax.col, axis, ax.scale * pitch);
-                    }
-                    _ => w.rotation(ax.col, axis, point(world), ax.scale),
+                    };
+                    w.rotation(ax.col, axis, point, ax.scale * screw.angular);
+                }
+                if screw.linear != 0.0 {
+                    w.translation(ax.col, axis, ax.scale * screw.linear);
                 }
                 continue;
             }
@@ -778,20 +784,18 @@ fn fill_with<const REF: u8>(
                         }
                     }
                     Columns::Configuration => {
-                        let raw = [q[start + 6], q[start + 3], q[start + 4], q[start + 5]];
-                        let n = (raw.iter().map(|v| v * v).sum::<f64>()).sqrt();
-                        if n == 0.0 {
+                        let raw = Quaternion {
+                            w: q[start + 6],
+                            x: q[start + 3],
+                            y: q[start + 4],
+                            z: q[start + 5],
+                        };
+                        let (Some(u), n) = (raw.normalized(), raw.norm()) else {
                             return Err(FkError::ZeroQuaternion(joint.name.clone()).into());
-                        }
-                        let (qw, qv) = (raw[0] / n, [raw[1] / n, raw[2] / n, raw[3] / n]);
+                        };
+                        let (qw, qv) = (u.w, [u.x, u.y, u.z]);
                         // d t: along the parent-side axes A = M · R(q̂)ᵀ.
-                        let r = crate::math::Quaternion {
-                            w: qw,
-                            x: qv[0],
-                            y: qv[1],
-                            z: qv[2],
-                        }
-                        .to_rotation();
+                        let r = u.to_rotation();
                         let a_rot = m.rotation * r.transpose();
                         for k in 0..3 {
                             w.translation(c + k, a_rot.column(k), 1.0);
@@ -813,30 +817,18 @@ fn fill_with<const REF: u8>(
                 }
             }
             (motion, Source::Scalar { index, scale, .. }) => {
-                let local = match motion {
-                    Motion::RevoluteX | Motion::PrismaticX => [1.0, 0.0, 0.0],
-                    Motion::RevoluteY | Motion::PrismaticY => [0.0, 1.0, 0.0],
-                    Motion::RevoluteZ | Motion::PrismaticZ => [0.0, 0.0, 1.0],
-                    Motion::Revolute(a) | Motion::Prismatic(a) | Motion::Helical(a, _) => a,
-                    _ => continue,
+                let Some(screw) = motion.screw() else {
+                    continue;
                 };
-                let (axis_j, point_j) = axis_in_joint_frame(joint, local);
+                let (axis_j, point_j) = axis_in_joint_frame(joint, screw.axis);
                 let axis = world.rotation.apply(axis_j);
                 let c = map.col(index);
-                match motion {
-                    Motion::PrismaticX
-                    | Motion::PrismaticY
-                    | Motion::PrismaticZ
-                    | Motion::Prismatic(_) => w.translation(c, axis, scale),
-                    Motion::Helical(_, pitch) => {
-                        let p = world.transform_point(point_j);
-                        w.rotation(c, axis, p, scale);
-                        w.translation(c, axis, scale * pitch);
-                    }
-                    _ => {
-                        let p = world.transform_point(point_j);
-                        w.rotation(c, axis, p, scale);
-                    }
+                if screw.angular != 0.0 {
+                    let p = world.transform_point(point_j);
+                    w.rotation(c, axis, p, scale * screw.angular);
+                }
+                if screw.linear != 0.0 {
+                    w.translation(c, axis, scale * screw.linear);
                 }
             }
             _ => {}
@@ -888,7 +880,7 @@ pub fn configuration_rate(
                     y: q[start + 4],
                     z: q[start + 5],
                 };
-                let n = (raw.w * raw.w + raw.x * raw.x + raw.y * raw.y + raw.z * raw.z).sqrt();
+                let n = raw.norm();
                 let Some(u) = raw.normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };

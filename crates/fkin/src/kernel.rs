@@ -8,7 +8,8 @@
 //! previous joint's pose stays in registers, so a serial chain never reads
 //! its own results back from memory.
 
-use crate::math::{self, Rotation, Transform, Vec3};
+use crate::math::{self, Rotation, Transform};
+use crate::model::Motion;
 
 /// `[R | t]`, row-major.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,22 +136,6 @@ impl M34 {
     }
 }
 
-/// The motion of a joint as the kernel evaluates it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Kind {
-    RotX,
-    RotY,
-    RotZ,
-    Rot(Vec3),
-    TransX,
-    TransY,
-    TransZ,
-    Trans(Vec3),
-    Helical(Vec3, f64),
-    Planar,
-    Floating,
-}
-
 /// Where the local transform's constant parts are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Shape {
@@ -168,7 +153,8 @@ pub(crate) enum Shape {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct HotJoint {
     pub parent: usize,
-    pub kind: Kind,
+    /// The compiled motion, the same enum the model and the Jacobian read.
+    pub kind: Motion,
     pub shape: Shape,
     /// Scalar joints: value = scale · q[index] + offset. Block joints: q[index..].
     pub index: usize,
@@ -189,19 +175,19 @@ pub(crate) struct HotFrame {
 
 /// The motion as a matrix (general kinds only).
 #[inline(always)]
-fn motion_matrix(kind: Kind, v: f64, q: &[f64], index: usize) -> M34 {
+fn motion_matrix(kind: Motion, v: f64, q: &[f64], index: usize) -> M34 {
     match kind {
-        Kind::Rot(axis) => M34::from_transform(&Transform::from_rotation(
+        Motion::Revolute(axis) => M34::from_transform(&Transform::from_rotation(
             Rotation::from_axis_angle(axis, v),
         )),
-        Kind::Trans(axis) => {
+        Motion::Prismatic(axis) => {
             let mut m = M34::IDENTITY;
             for k in 0..3 {
                 m.0[k][3] = axis[k] * v;
             }
             m
         }
-        Kind::Helical(axis, pitch) => {
+        Motion::Helical(axis, pitch) => {
             let mut m = M34::from_transform(&Transform::from_rotation(Rotation::from_axis_angle(
                 axis, v,
             )));
@@ -210,7 +196,7 @@ fn motion_matrix(kind: Kind, v: f64, q: &[f64], index: usize) -> M34 {
             }
             m
         }
-        Kind::Planar => {
+        Motion::Planar => {
             let (s, c) = math::sin_cos(q[index + 2]);
             M34([
                 [c, -s, 0.0, q[index]],
@@ -218,14 +204,15 @@ fn motion_matrix(kind: Kind, v: f64, q: &[f64], index: usize) -> M34 {
                 [0.0, 0.0, 1.0, 0.0],
             ])
         }
-        Kind::Floating => {
+        Motion::Floating => {
             let quat = math::Quaternion {
                 w: q[index + 6],
                 x: q[index + 3],
                 y: q[index + 4],
                 z: q[index + 5],
             };
-            // Zero quaternions are rejected before the loop.
+            // Zero quaternions are rejected before the loop; `normalized`
+            // scales first, as the reference evaluator does.
             let unit = quat.normalized().unwrap_or(math::Quaternion::IDENTITY);
             let t = Transform::new(unit.to_rotation(), [q[index], q[index + 1], q[index + 2]]);
             M34::from_transform(&t)
@@ -246,18 +233,18 @@ fn local(j: &HotJoint, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
         Shape::Pre | Shape::Both => j.a,
     };
     match (j.kind, premul) {
-        (Kind::RotZ, false) => m.post_rot_z(s, c),
-        (Kind::RotZ, true) => m.pre_rot_z(s, c),
-        (Kind::RotX, false) => m.post_rot_x(s, c),
-        (Kind::RotX, true) => m.pre_rot_x(s, c),
-        (Kind::RotY, false) => m.post_rot_y(s, c),
-        (Kind::RotY, true) => m.pre_rot_y(s, c),
-        (Kind::TransX, false) => m.post_translate(0, v),
-        (Kind::TransX, true) => m.pre_translate(0, v),
-        (Kind::TransY, false) => m.post_translate(1, v),
-        (Kind::TransY, true) => m.pre_translate(1, v),
-        (Kind::TransZ, false) => m.post_translate(2, v),
-        (Kind::TransZ, true) => m.pre_translate(2, v),
+        (Motion::RevoluteZ, false) => m.post_rot_z(s, c),
+        (Motion::RevoluteZ, true) => m.pre_rot_z(s, c),
+        (Motion::RevoluteX, false) => m.post_rot_x(s, c),
+        (Motion::RevoluteX, true) => m.pre_rot_x(s, c),
+        (Motion::RevoluteY, false) => m.post_rot_y(s, c),
+        (Motion::RevoluteY, true) => m.pre_rot_y(s, c),
+        (Motion::PrismaticX, false) => m.post_translate(0, v),
+        (Motion::PrismaticX, true) => m.pre_translate(0, v),
+        (Motion::PrismaticY, false) => m.post_translate(1, v),
+        (Motion::PrismaticY, true) => m.pre_translate(1, v),
+        (Motion::PrismaticZ, false) => m.post_translate(2, v),
+        (Motion::PrismaticZ, true) => m.pre_translate(2, v),
         (kind, _) => {
             let mm = motion_matrix(kind, v, q, j.index);
             m = if premul { mm.mul(&m) } else { m.mul(&mm) };
@@ -269,10 +256,10 @@ fn local(j: &HotJoint, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
     m
 }
 
-/// Per-call buffers of the loop, one entry per joint.
+/// Per-call buffers of the loop, one entry per joint. The poses themselves
+/// live only in the caller's `[Transform]` (no second copy).
 #[derive(Clone, Debug)]
 pub(crate) struct Scratch {
-    pub world: Vec<M34>,
     values: Vec<f64>,
     sin: Vec<f64>,
     cos: Vec<f64>,
@@ -282,7 +269,6 @@ pub(crate) struct Scratch {
 impl Scratch {
     pub fn new(n: usize) -> Self {
         Scratch {
-            world: vec![M34::IDENTITY; n],
             values: vec![0.0; n],
             sin: vec![0.0; n],
             cos: vec![1.0; n],
@@ -291,13 +277,39 @@ impl Scratch {
     }
 }
 
-/// Runs the loop: fills `scratch.world` and `out` (one entry per joint,
-/// index 0 the universe). `q` has been checked.
+/// Above this sum of magnitudes the loop's results are reported as
+/// overflowing: frames (whose constant offsets are bounded at compile time
+/// by `MAX_CONSTANT`) stay finite on top of any pose that passes.
+pub(crate) const MAX_MAGNITUDE: f64 = 1e300;
+
+/// Sums `|entry|` of a pose into four independent lanes (off the
+/// parent-to-child chain, so it costs a few vector adds per joint). NaN and
+/// ∞ propagate; a sum above [`MAX_MAGNITUDE`] means some entry overflowed.
+#[inline(always)]
+fn accumulate(acc: &mut [f64; 4], t: &M34) {
+    for k in 0..4 {
+        acc[k] += t.0[0][k].abs() + t.0[1][k].abs() + t.0[2][k].abs();
+    }
+}
+
+#[inline(always)]
+fn bounded(acc: &[f64; 4]) -> bool {
+    acc.iter().all(|&a| a < MAX_MAGNITUDE)
+}
+
+/// Runs the loop: fills `out` (one entry per joint, index 0 the universe).
+/// `q` has been checked. Returns `false` when some pose is not finite (or
+/// so large that a frame on it could overflow); `out` is then unspecified.
 #[inline]
-pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &mut [Transform]) {
-    let n = joints.len().min(scratch.world.len()).min(out.len());
+pub(crate) fn run(
+    joints: &[HotJoint],
+    q: &[f64],
+    scratch: &mut Scratch,
+    out: &mut [Transform],
+) -> bool {
+    let n = joints.len().min(scratch.values.len()).min(out.len());
     if n == 0 {
-        return;
+        return true;
     }
     // Joint values, then all sines and cosines in one vectorisable pass,
     // off the parent-to-child dependency chain.
@@ -311,16 +323,15 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
         &mut scratch.sin[..n],
         &mut scratch.cos[..n],
     );
-    let world = &mut scratch.world;
-    world[0] = M34::IDENTITY;
     out[0] = Transform::IDENTITY;
+    let mut acc = [0.0; 4];
     let mut prev = M34::IDENTITY;
     for i in 1..n {
         let j = &joints[i];
         let parent = if j.parent + 1 == i {
             prev
         } else {
-            world[j.parent]
+            M34::from_transform(&out[j.parent])
         };
         let t = step(
             j,
@@ -330,10 +341,11 @@ pub(crate) fn run(joints: &[HotJoint], q: &[f64], scratch: &mut Scratch, out: &m
             scratch.sin[i],
             scratch.cos[i],
         );
-        world[i] = t;
+        accumulate(&mut acc, &t);
         out[i] = t.to_transform();
         prev = t;
     }
+    bounded(&acc)
 }
 
 /// Like [`run`] for the ancestors of joint `last` only (its support, root
@@ -345,10 +357,10 @@ pub(crate) fn run_chain(
     scratch: &mut Scratch,
     out: &mut [Transform],
     last: usize,
-) {
-    let n = joints.len().min(scratch.world.len()).min(out.len());
+) -> bool {
+    let n = joints.len().min(scratch.values.len()).min(out.len());
     if last >= n {
-        return;
+        return true;
     }
     scratch.chain.clear();
     let mut cur = last;
@@ -360,8 +372,7 @@ pub(crate) fn run_chain(
     // A support that is most of the robot (a serial arm) is faster through
     // the full loop, whose value pass needs no gather.
     if 4 * m >= 3 * (n - 1) {
-        run(joints, q, scratch, out);
-        return;
+        return run(joints, q, scratch, out);
     }
     scratch.chain.reverse();
     // Values and their sines and cosines, packed in chain order, in one pass.
@@ -374,8 +385,8 @@ pub(crate) fn run_chain(
         &mut scratch.sin[..m],
         &mut scratch.cos[..m],
     );
-    scratch.world[0] = M34::IDENTITY;
     out[0] = Transform::IDENTITY;
+    let mut acc = [0.0; 4];
     // Each joint's parent is the one before it in the chain: keep it in registers.
     let mut prev = M34::IDENTITY;
     for k in 0..m {
@@ -389,10 +400,11 @@ pub(crate) fn run_chain(
             scratch.sin[k],
             scratch.cos[k],
         );
-        scratch.world[i] = t;
+        accumulate(&mut acc, &t);
         out[i] = t.to_transform();
         prev = t;
     }
+    bounded(&acc)
 }
 
 /// `parent · A · M(q) · B` for one joint.
@@ -402,28 +414,28 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
     {
         // The two shapes of nearly every real joint get straight-line code.
         match (j.kind, j.shape) {
-            (Kind::RotZ, Shape::Pre) => {
+            (Motion::RevoluteZ, Shape::Pre) => {
                 let mut a = j.a;
                 a.post_rot_z(s, c);
                 parent.mul(&a)
             }
-            (Kind::RotZ, Shape::Bare) => {
+            (Motion::RevoluteZ, Shape::Bare) => {
                 let mut t = parent;
                 t.post_rot_z(s, c);
                 t
             }
-            (Kind::RotZ, Shape::Post) => {
+            (Motion::RevoluteZ, Shape::Post) => {
                 let mut b = j.b;
                 b.pre_rot_z(s, c);
                 parent.mul(&b)
             }
             // URDF joints about X or Y (UR's shoulder, elbow and wrists).
-            (Kind::RotY, Shape::Pre) => {
+            (Motion::RevoluteY, Shape::Pre) => {
                 let mut a = j.a;
                 a.post_rot_y(s, c);
                 parent.mul(&a)
             }
-            (Kind::RotX, Shape::Pre) => {
+            (Motion::RevoluteX, Shape::Pre) => {
                 let mut a = j.a;
                 a.post_rot_x(s, c);
                 parent.mul(&a)
@@ -435,17 +447,12 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
 
 /// Fills `out` with the world pose of every frame.
 #[inline]
-pub(crate) fn frames(
-    frames: &[HotFrame],
-    scratch: &Scratch,
-    joints: &[Transform],
-    out: &mut [Transform],
-) {
+pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
     for (i, f) in frames.iter().enumerate().take(out.len()) {
         out[i] = match (&f.placement, f.copy_of) {
             (_, Some(k)) if k < i => out[k],
             (None, _) => joints[f.joint],
-            (Some(p), _) => scratch.world[f.joint].mul(p).to_transform(),
+            (Some(p), _) => M34::from_transform(&joints[f.joint]).mul(p).to_transform(),
         };
     }
 }

@@ -9,7 +9,7 @@
 //! let model = robots::by_name("puma560").unwrap();
 //! let mut data = Data::new(&model);
 //! forward_kinematics_frames(&model, &mut data, &[0.1, -0.5, 0.8, 0.2, 0.4, -0.3]).unwrap();
-//! let end = data.frame(model.end_effector());
+//! let end = data.frame(model.end_effector()).unwrap();
 //! assert!((end.translation[0] - 0.254108).abs() < 1e-6);
 //! ```
 //!

@@ -68,6 +68,22 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
     }
 }
 
+/// The unit vector along `a`, scaled first so that neither huge (1e308)
+/// nor tiny (1e-300) components overflow or underflow; `None` only for the
+/// zero vector or non-finite components.
+pub fn direction(a: Vec3) -> Option<Vec3> {
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let m = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 {
+        return None;
+    }
+    let s = [a[0] / m, a[1] / m, a[2] / m];
+    let n = norm(s);
+    Some([s[0] / n, s[1] / n, s[2] / n])
+}
+
 /// The skew-symmetric matrix `[w]` with `[w] v = w × v` (so(3) hat).
 pub fn hat(w: Vec3) -> [[f64; 3]; 3] {
     [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]]
@@ -398,17 +414,39 @@ impl Quaternion {
     /// The quaternion scaled to unit length, or `None` when its norm is zero
     /// or not finite.
     pub fn normalized(&self) -> Option<Quaternion> {
-        let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
-        if n.is_finite() && n > 1e-12 {
-            Some(Quaternion {
-                w: self.w / n,
-                x: self.x / n,
-                y: self.y / n,
-                z: self.z / n,
-            })
-        } else {
-            None
+        // Scale by the largest component first: 1e200 components would
+        // overflow the sum of squares, 1e-200 ones underflow it.
+        let m = self.max_abs();
+        if !(m > 0.0) || !m.is_finite() {
+            return None;
         }
+        let (w, x, y, z) = (self.w / m, self.x / m, self.y / m, self.z / m);
+        let n = (w * w + x * x + y * y + z * z).sqrt();
+        Some(Quaternion {
+            w: w / n,
+            x: x / n,
+            y: y / n,
+            z: z / n,
+        })
+    }
+
+    /// The Euclidean norm, without overflow or underflow (scaled by the
+    /// largest component); NaN when a component is.
+    pub fn norm(&self) -> f64 {
+        let m = self.max_abs();
+        if !(m > 0.0) || !m.is_finite() {
+            return m;
+        }
+        let (w, x, y, z) = (self.w / m, self.x / m, self.y / m, self.z / m);
+        m * (w * w + x * x + y * y + z * z).sqrt()
+    }
+
+    fn max_abs(&self) -> f64 {
+        let c = [self.w, self.x, self.y, self.z];
+        if c.iter().any(|v| v.is_nan()) {
+            return f64::NAN;
+        }
+        c.iter().fold(0.0f64, |m, v| m.max(v.abs()))
     }
 
     /// The rotation matrix of this quaternion, which must be unit length.

@@ -17,10 +17,16 @@
 //! - [`update_frames`] fills `world_from_frame` from `world_from_joint`;
 //! - [`forward_kinematics_frames`] does both.
 
-use std::collections::HashMap;
+mod compile;
 
 use crate::kernel;
 use crate::math::{self, Quaternion, Rotation, Transform, Vec3};
+
+/// The largest translation (metres, per coordinate) a constant transform
+/// may have, alone or composed with the fixed joints above it. Far beyond
+/// any robot, it keeps every product of a constant with a pose that passed
+/// forward kinematics' overflow check finite.
+pub const MAX_CONSTANT: f64 = 1e150;
 
 /// Index of a joint in a [`Model`] (0 is the universe).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -36,6 +42,7 @@ pub struct BodyId(pub usize);
 
 /// What kind of joint connects a body to its parent, as described by the user.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum JointType {
     /// No motion: folded into frames at compile time.
     Fixed,
@@ -197,6 +204,7 @@ impl JointSpec {
 
 /// What a frame stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum FrameKind {
     /// A link (body) frame; DH link frames {0} … {n} are of this kind.
     Link,
@@ -222,8 +230,19 @@ pub struct Frame {
     identity: bool,
 }
 
-/// How one joint's motion is computed.
+/// How one joint's motion is computed: the one compiled joint-kind enum,
+/// read by the hot loop (`kernel`), the reference evaluator, the Jacobian
+/// and every exporter. [`JointType`] (what the user describes) becomes a
+/// `Motion` in exactly one place, the compiler's `specialise`.
+///
+/// Adding a joint kind (spherical, universal, …) means: a [`JointType`]
+/// variant and its arm in `specialise`; a `Motion` variant with its arms in
+/// [`Motion::nq`], [`Motion::variables`] and [`Motion::screw`] (`None` for
+/// multi-valued kinds); its arm in the kernel's `motion_matrix` and in the
+/// reference evaluator; and, for multi-valued kinds, its columns in the
+/// Jacobian.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Motion {
     /// The universe (joint 0).
     Universe,
@@ -251,8 +270,88 @@ pub enum Motion {
     Floating,
 }
 
+/// The unit twist of a one-valued motion in its own frame (before `post`):
+/// angular velocity `angular · axis`, linear velocity `linear · axis` per
+/// unit of the joint value. Revolute: `(1, 0)`; prismatic: `(0, 1)`;
+/// helical: `(1, pitch)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UnitScrew {
+    /// Unit axis in the motion frame.
+    pub axis: Vec3,
+    /// Radians of rotation about `axis` per unit value.
+    pub angular: f64,
+    /// Metres of translation along `axis` per unit value.
+    pub linear: f64,
+}
+
+impl Motion {
+    /// Number of configuration values the motion reads.
+    pub fn nq(&self) -> usize {
+        match self {
+            Motion::Universe => 0,
+            Motion::Planar => 3,
+            Motion::Floating => 7,
+            _ => 1,
+        }
+    }
+
+    /// The screw of a one-valued motion; `None` for the universe and
+    /// multi-valued motions.
+    pub fn screw(&self) -> Option<UnitScrew> {
+        let (axis, angular, linear) = match *self {
+            Motion::RevoluteX => ([1.0, 0.0, 0.0], 1.0, 0.0),
+            Motion::RevoluteY => ([0.0, 1.0, 0.0], 1.0, 0.0),
+            Motion::RevoluteZ => ([0.0, 0.0, 1.0], 1.0, 0.0),
+            Motion::Revolute(a) => (a, 1.0, 0.0),
+            Motion::PrismaticX => ([1.0, 0.0, 0.0], 0.0, 1.0),
+            Motion::PrismaticY => ([0.0, 1.0, 0.0], 0.0, 1.0),
+            Motion::PrismaticZ => ([0.0, 0.0, 1.0], 0.0, 1.0),
+            Motion::Prismatic(a) => (a, 0.0, 1.0),
+            Motion::Helical(a, pitch) => (a, 1.0, pitch),
+            Motion::Universe | Motion::Planar | Motion::Floating => return None,
+        };
+        Some(UnitScrew {
+            axis,
+            angular,
+            linear,
+        })
+    }
+
+    /// The configuration entries of a free joint with this motion:
+    /// `(name suffix, kind, lower, upper)`; an empty suffix means the joint's
+    /// own name. One-valued motions take their bounds from `limits`.
+    pub fn variables(&self, limits: &Limits) -> Vec<(&'static str, VariableKind, f64, f64)> {
+        let inf = f64::INFINITY;
+        match self {
+            Motion::Universe => Vec::new(),
+            Motion::Planar => vec![
+                ("x", VariableKind::Length, -inf, inf),
+                ("y", VariableKind::Length, -inf, inf),
+                ("theta", VariableKind::Angle, -inf, inf),
+            ],
+            Motion::Floating => {
+                let mut v: Vec<_> = ["x", "y", "z"]
+                    .into_iter()
+                    .map(|c| (c, VariableKind::Length, -inf, inf))
+                    .collect();
+                v.extend(
+                    ["qx", "qy", "qz", "qw"]
+                        .into_iter()
+                        .map(|c| (c, VariableKind::Quaternion, -1.0, 1.0)),
+                );
+                v
+            }
+            Motion::PrismaticX | Motion::PrismaticY | Motion::PrismaticZ | Motion::Prismatic(_) => {
+                vec![("", VariableKind::Length, limits.lower, limits.upper)]
+            }
+            _ => vec![("", VariableKind::Angle, limits.lower, limits.upper)],
+        }
+    }
+}
+
 /// Where a joint's value comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Source {
     /// No value (universe).
     None,
@@ -301,6 +400,25 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// Joint 0: the fixed universe.
+    fn universe() -> Joint {
+        Joint {
+            name: "universe".to_string(),
+            parent: JointId(0),
+            joint_type: JointType::Fixed,
+            motion: Motion::Universe,
+            source: Source::None,
+            placement: Transform::IDENTITY,
+            post: Transform::IDENTITY,
+            limits: Limits::UNBOUNDED,
+            mimic: None,
+            has_placement: false,
+            has_post: false,
+            spec_placement: Transform::IDENTITY,
+            spec_post: Transform::IDENTITY,
+        }
+    }
+
     /// The placement and post transform as the user gave them.
     pub fn spec_placement_post(&self) -> (Transform, Transform) {
         (self.spec_placement, self.spec_post)
@@ -309,6 +427,7 @@ impl Joint {
 
 /// What a configuration value means, for units and display.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum VariableKind {
     /// An angle in radians.
     Angle,
@@ -414,6 +533,25 @@ pub enum ModelError {
     /// A variable order naming an unknown or non-free joint, or leaving one out.
     #[error("variable order: {0}")]
     BadVariableOrder(String),
+    /// A constant translation (alone, or composed with the fixed joints
+    /// above it) beyond [`MAX_CONSTANT`]: products with it would overflow.
+    #[error("joint or frame '{name}': its {what} has a translation of {value:e} m, beyond the {max:e} m that compose without overflow; check the units", max = MAX_CONSTANT)]
+    TooLarge {
+        /// The joint or frame.
+        name: String,
+        /// Which transform.
+        what: &'static str,
+        /// The largest coordinate (∞ or NaN when the composition overflowed).
+        value: f64,
+    },
+    /// A mimic chain whose composed multiplier or offset overflows.
+    #[error("joint '{joint}': following '{free}' through its mimic chain multiplies to a factor or offset that is not finite; reduce the multipliers")]
+    MimicOverflow {
+        /// The mimic joint.
+        joint: String,
+        /// The free joint at the end of its chain.
+        free: String,
+    },
 }
 
 /// Why forward kinematics could not run.
@@ -442,6 +580,29 @@ pub enum FkError {
     /// The [`Data`] was made for another model.
     #[error("the Data was created for a different model")]
     DataMismatch,
+    /// A pose overflowed (non-finite, or so large that frames on it could
+    /// not be composed) at this configuration.
+    #[error("joint '{joint}': its pose is not finite at this configuration (a value or factor too large for 64-bit floats)")]
+    NonFiniteResult {
+        /// The first joint whose pose overflowed.
+        joint: String,
+    },
+    /// A frame id beyond the model's frames.
+    #[error("frame id {frame} is out of range: the model has {count} frames")]
+    UnknownFrame {
+        /// The id given.
+        frame: usize,
+        /// `model.frames().len()`.
+        count: usize,
+    },
+    /// A joint id beyond the model's joints.
+    #[error("joint id {joint} is out of range: the model has {count} joints")]
+    UnknownJoint {
+        /// The id given.
+        joint: usize,
+        /// `model.joints().len()`.
+        count: usize,
+    },
 }
 
 struct BodyNode {
@@ -565,503 +726,7 @@ impl ModelBuilder {
     /// [`ModelError`] for duplicate names, bad axes, limits or transforms,
     /// and unknown or cyclic mimic relations.
     pub fn compile(&self) -> Result<Model, ModelError> {
-        compile(self)
-    }
-}
-
-fn check_transform(t: &Transform, name: &str, what: &'static str) -> Result<(), ModelError> {
-    let finite = t.to_matrix().iter().flatten().all(|v| v.is_finite());
-    if !finite || Transform::from_matrix(&t.to_matrix()).is_err() {
-        return Err(ModelError::BadTransform {
-            name: name.to_string(),
-            what,
-        });
-    }
-    Ok(())
-}
-
-/// The shortest rotation taking z onto the unit vector `n`.
-fn rotation_z_to(n: Vec3) -> Rotation {
-    let z = [0.0, 0.0, 1.0];
-    let c = math::dot(z, n);
-    if c > 1.0 - 1e-15 {
-        return Rotation::IDENTITY;
-    }
-    if c < -1.0 + 1e-15 {
-        return Rotation::rot_x(std::f64::consts::PI);
-    }
-    let axis = math::cross(z, n);
-    let s = math::norm(axis);
-    Rotation::from_axis_angle(math::scale(axis, 1.0 / s), s.atan2(c))
-}
-
-fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
-    let mut seen_links: HashMap<&str, ()> = HashMap::new();
-    let mut seen_joints: HashMap<&str, ()> = HashMap::new();
-    for body in &b.bodies {
-        if seen_links.insert(body.name.as_str(), ()).is_some() {
-            return Err(ModelError::DuplicateLink(body.name.clone()));
-        }
-        if let Some((_, j)) = &body.parent {
-            if seen_joints.insert(j.name.as_str(), ()).is_some() {
-                return Err(ModelError::DuplicateJoint(j.name.clone()));
-            }
-        }
-    }
-
-    // Per-body joint specs, validated.
-    let specs: Vec<Option<&JointSpec>> = b
-        .bodies
-        .iter()
-        .map(|n| n.parent.as_ref().map(|(_, j)| j))
-        .collect();
-    for j in specs.iter().flatten() {
-        check_transform(&j.placement, &j.name, "origin")?;
-        check_transform(&j.post, &j.name, "post")?;
-        if let Some(axis) = j.joint_type.axis() {
-            if math::normalize(axis).is_none() {
-                return Err(ModelError::BadAxis {
-                    joint: j.name.clone(),
-                    axis,
-                });
-            }
-        }
-        if let JointType::Helical { pitch, .. } = j.joint_type {
-            if !pitch.is_finite() {
-                return Err(ModelError::BadTransform {
-                    name: j.name.clone(),
-                    what: "pitch",
-                });
-            }
-        }
-        if let Some(l) = j.limits {
-            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
-                return Err(ModelError::BadLimits {
-                    joint: j.name.clone(),
-                    lower: l.lower,
-                    upper: l.upper,
-                });
-            }
-        }
-    }
-    for f in &b.frames {
-        check_transform(&f.placement, &f.name, "frame placement")?;
-    }
-
-    // Moving joints in body order (parents come first by construction).
-    let mut joints: Vec<Joint> = vec![Joint {
-        name: "universe".to_string(),
-        parent: JointId(0),
-        joint_type: JointType::Fixed,
-        motion: Motion::Universe,
-        source: Source::None,
-        placement: Transform::IDENTITY,
-        post: Transform::IDENTITY,
-        limits: Limits::UNBOUNDED,
-        mimic: None,
-        has_placement: false,
-        has_post: false,
-        spec_placement: Transform::IDENTITY,
-        spec_post: Transform::IDENTITY,
-    }];
-    // For each body: (moving joint it rides on, joint_from_body).
-    let mut body_at: Vec<(JointId, Transform)> = Vec::with_capacity(b.bodies.len());
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut joint_of_name: HashMap<String, usize> = HashMap::new();
-    let mut spec_of_joint: Vec<Option<&JointSpec>> = vec![None];
-
-    for (bi, body) in b.bodies.iter().enumerate() {
-        let Some((parent, spec)) = &body.parent else {
-            body_at.push((JointId(0), Transform::IDENTITY));
-            frames.push(Frame::new(
-                &body.name,
-                FrameKind::Link,
-                JointId(0),
-                Transform::IDENTITY,
-            ));
-            continue;
-        };
-        if parent.0 >= bi {
-            return Err(ModelError::UnknownBody(parent.0));
-        }
-        let (pj, p_from_body) = body_at[parent.0];
-        let placement = p_from_body * spec.placement;
-        if spec.joint_type == JointType::Fixed {
-            let at = placement * spec.post;
-            body_at.push((pj, at));
-            frames.push(Frame::new(&spec.name, FrameKind::FixedJoint, pj, at));
-            frames.push(Frame::new(&body.name, FrameKind::Link, pj, at));
-            continue;
-        }
-        let id = joints.len();
-        let (motion, placement, post, sign) = specialise(&spec.joint_type, placement, spec.post);
-        let limits = match spec.joint_type {
-            JointType::Continuous { .. } | JointType::Planar { .. } | JointType::Floating => {
-                spec.limits.map(|l| Limits {
-                    lower: f64::NEG_INFINITY,
-                    upper: f64::INFINITY,
-                    ..l
-                })
-            }
-            _ => spec.limits,
-        }
-        .unwrap_or(Limits::UNBOUNDED);
-        joints.push(Joint {
-            name: spec.name.clone(),
-            parent: pj,
-            joint_type: spec.joint_type,
-            motion,
-            source: Source::Scalar {
-                index: 0,
-                scale: sign,
-                offset: 0.0,
-            },
-            has_placement: !placement.is_identity(),
-            has_post: !post.is_identity(),
-            placement,
-            post,
-            limits,
-            mimic: None,
-            spec_placement: spec.placement,
-            spec_post: spec.post,
-        });
-        joint_of_name.insert(spec.name.clone(), id);
-        spec_of_joint.push(Some(spec));
-        body_at.push((JointId(id), Transform::IDENTITY));
-        if b.joint_frames {
-            frames.push(Frame::new(
-                &spec.name,
-                FrameKind::Joint,
-                JointId(id),
-                Transform::IDENTITY,
-            ));
-        }
-        frames.push(Frame::new(
-            &body.name,
-            FrameKind::Link,
-            JointId(id),
-            Transform::IDENTITY,
-        ));
-    }
-    for f in &b.frames {
-        let (j, at) = body_at[f.body.0];
-        frames.push(Frame::new(&f.name, f.kind, j, at * f.placement));
-    }
-
-    // Mimic: resolve each mimic joint to a free joint, composing chains.
-    let n = joints.len();
-    let mut master: Vec<Option<(usize, f64, f64)>> = vec![None; n];
-    for (id, spec) in spec_of_joint.iter().enumerate() {
-        let Some(spec) = spec else { continue };
-        let Some(m) = &spec.mimic else { continue };
-        if !m.multiplier.is_finite() || !m.offset.is_finite() {
-            return Err(ModelError::BadMimic(spec.name.clone()));
-        }
-        if spec.joint_type.nq() != 1 {
-            return Err(ModelError::MimicNotScalar {
-                joint: spec.name.clone(),
-                other: spec.name.clone(),
-                kind: spec.joint_type.urdf_name(),
-            });
-        }
-        let Some(&mid) = joint_of_name.get(&m.master) else {
-            // A fixed joint is no valid master either.
-            return Err(ModelError::UnknownMimicMaster {
-                joint: spec.name.clone(),
-                master: m.master.clone(),
-            });
-        };
-        let mt = joints[mid].joint_type;
-        if mt.nq() != 1 {
-            return Err(ModelError::MimicNotScalar {
-                joint: spec.name.clone(),
-                other: m.master.clone(),
-                kind: mt.urdf_name(),
-            });
-        }
-        master[id] = Some((mid, m.multiplier, m.offset));
-        joints[id].mimic = Some((JointId(mid), m.multiplier, m.offset));
-    }
-    // root[id] = (free joint, a, b) with value(id) = a · value(free) + b.
-    let mut root: Vec<Option<(usize, f64, f64)>> = vec![None; n];
-    for start in 1..n {
-        let mut chain = vec![start];
-        let (mut a, mut c) = (1.0, 0.0);
-        let mut cur = start;
-        while let Some((m, mul, off)) = master[cur] {
-            // value(cur) = mul · value(m) + off
-            c += a * off;
-            a *= mul;
-            if chain.contains(&m) {
-                chain.push(m);
-                let names = chain.iter().map(|&k| joints[k].name.clone()).collect();
-                return Err(ModelError::MimicCycle(names));
-            }
-            chain.push(m);
-            cur = m;
-        }
-        root[start] = Some((cur, a, c));
-    }
-
-    // Free variables, in the requested order.
-    let free: Vec<usize> = (1..n).filter(|&i| master[i].is_none()).collect();
-    let order: Vec<usize> = match &b.variable_order {
-        None => free.clone(),
-        Some(names) => {
-            let mut out = Vec::with_capacity(names.len());
-            // Membership by flag, not by search: orders of 10^5 joints stay linear.
-            let mut listed = vec![false; n];
-            for nm in names {
-                match joint_of_name.get(nm) {
-                    Some(&id) if master[id].is_none() => {
-                        if std::mem::replace(&mut listed[id], true) {
-                            return Err(ModelError::BadVariableOrder(format!(
-                                "'{nm}' is listed twice"
-                            )));
-                        }
-                        out.push(id)
-                    }
-                    Some(_) => {
-                        return Err(ModelError::BadVariableOrder(format!(
-                            "'{nm}' is a mimic joint, not a free variable"
-                        )))
-                    }
-                    None => {
-                        return Err(ModelError::BadVariableOrder(format!(
-                            "'{nm}' is not a moving joint"
-                        )))
-                    }
-                }
-            }
-            if out.len() != free.len() {
-                let missing: Vec<&str> = free
-                    .iter()
-                    .filter(|&&i| !listed[i])
-                    .map(|&i| joints[i].name.as_str())
-                    .collect();
-                return Err(ModelError::BadVariableOrder(format!(
-                    "joints missing from the order: {}",
-                    missing.join(", ")
-                )));
-            }
-            out
-        }
-    };
-    let mut start_of: Vec<usize> = vec![usize::MAX; n];
-    let mut variables = Vec::new();
-    for &id in &order {
-        start_of[id] = variables.len();
-        let j = &joints[id];
-        let l = j.limits;
-        let var = |name: String, kind, lower, upper| Variable {
-            name,
-            joint: JointId(id),
-            kind,
-            lower,
-            upper,
-        };
-        let inf = f64::INFINITY;
-        match j.joint_type {
-            JointType::Planar { .. } => {
-                variables.push(var(
-                    format!("{}.x", j.name),
-                    VariableKind::Length,
-                    -inf,
-                    inf,
-                ));
-                variables.push(var(
-                    format!("{}.y", j.name),
-                    VariableKind::Length,
-                    -inf,
-                    inf,
-                ));
-                variables.push(var(
-                    format!("{}.theta", j.name),
-                    VariableKind::Angle,
-                    -inf,
-                    inf,
-                ));
-            }
-            JointType::Floating => {
-                for c in ["x", "y", "z"] {
-                    variables.push(var(
-                        format!("{}.{c}", j.name),
-                        VariableKind::Length,
-                        -inf,
-                        inf,
-                    ));
-                }
-                for c in ["qx", "qy", "qz", "qw"] {
-                    variables.push(var(
-                        format!("{}.{c}", j.name),
-                        VariableKind::Quaternion,
-                        -1.0,
-                        1.0,
-                    ));
-                }
-            }
-            JointType::Prismatic { .. } => {
-                variables.push(var(j.name.clone(), VariableKind::Length, l.lower, l.upper))
-            }
-            _ => variables.push(var(j.name.clone(), VariableKind::Angle, l.lower, l.upper)),
-        }
-    }
-    for id in 1..n {
-        let Some((free_id, a, c)) = root[id] else {
-            continue;
-        };
-        let sign = match joints[id].source {
-            Source::Scalar { scale, .. } => scale,
-            _ => 1.0,
-        };
-        joints[id].source = match joints[id].joint_type {
-            JointType::Planar { .. } | JointType::Floating => Source::Block {
-                start: start_of[id],
-            },
-            _ => Source::Scalar {
-                index: start_of[free_id],
-                scale: sign * a,
-                offset: sign * c,
-            },
-        };
-    }
-
-    let parents = joints.iter().map(|j| j.parent.0).collect();
-    let hot = joints.iter().map(hot_joint).collect();
-    // A fixed joint's frame and its child link's frame are the same pose:
-    // compute it once and copy it for the second.
-    let mut first_of: HashMap<(usize, [u64; 12]), usize> = HashMap::new();
-    let hot_frames = frames
-        .iter()
-        .enumerate()
-        .map(|(i, f)| {
-            let m = kernel::M34::from_transform(&f.placement);
-            let key = (
-                f.joint.0,
-                m.0.map(|row| row.map(f64::to_bits))
-                    .concat()
-                    .try_into()
-                    .unwrap_or([0; 12]),
-            );
-            let copy_of = match first_of.get(&key) {
-                Some(&k) if !f.identity => Some(k),
-                _ => {
-                    first_of.insert(key, i);
-                    None
-                }
-            };
-            kernel::HotFrame {
-                joint: f.joint.0,
-                placement: (!f.identity).then_some(m),
-                copy_of,
-            }
-        })
-        .collect();
-    let floating = joints
-        .iter()
-        .enumerate()
-        .filter_map(|(i, j)| match (j.motion, j.source) {
-            (Motion::Floating, Source::Block { start }) => Some((start, i)),
-            _ => None,
-        })
-        .collect();
-    Ok(Model {
-        name: b.name.clone(),
-        joints,
-        frames,
-        variables,
-        parents,
-        hot,
-        hot_frames,
-        floating,
-    })
-}
-
-fn hot_joint(j: &Joint) -> kernel::HotJoint {
-    use kernel::{Kind, Shape};
-    let kind = match j.motion {
-        Motion::RevoluteX => Kind::RotX,
-        Motion::RevoluteY => Kind::RotY,
-        Motion::RevoluteZ | Motion::Universe => Kind::RotZ,
-        Motion::Revolute(a) => Kind::Rot(a),
-        Motion::PrismaticX => Kind::TransX,
-        Motion::PrismaticY => Kind::TransY,
-        Motion::PrismaticZ => Kind::TransZ,
-        Motion::Prismatic(a) => Kind::Trans(a),
-        Motion::Helical(a, p) => Kind::Helical(a, p),
-        Motion::Planar => Kind::Planar,
-        Motion::Floating => Kind::Floating,
-    };
-    let shape = match (j.has_placement, j.has_post) {
-        (false, false) => Shape::Bare,
-        (true, false) => Shape::Pre,
-        (false, true) => Shape::Post,
-        (true, true) => Shape::Both,
-    };
-    let (index, scale, offset) = match j.source {
-        Source::Scalar {
-            index,
-            scale,
-            offset,
-        } => (index, scale, offset),
-        Source::Block { start } => (start, 0.0, 0.0),
-        // The universe: a zero rotation that is never evaluated.
-        Source::None => (0, 0.0, 0.0),
-    };
-    kernel::HotJoint {
-        parent: j.parent.0,
-        kind,
-        shape,
-        index,
-        scale,
-        offset,
-        a: kernel::M34::from_transform(&j.placement),
-        b: kernel::M34::from_transform(&j.post),
-    }
-}
-
-/// Picks the fastest motion for a joint type, folding any frame change
-/// needed into the placement and post transforms. Returns the sign applied
-/// to the joint value (−1 for axes along −X, −Y or −Z).
-fn specialise(
-    t: &JointType,
-    placement: Transform,
-    post: Transform,
-) -> (Motion, Transform, Transform, f64) {
-    let unit = |a: Vec3| math::normalize(a).unwrap_or([0.0, 0.0, 1.0]);
-    let aligned = |a: Vec3| -> Option<(usize, f64)> {
-        let a = unit(a);
-        (0..3).find_map(|k| {
-            let others = (0..3).filter(|&i| i != k).all(|i| a[i].abs() < 1e-12);
-            if others && (a[k].abs() - 1.0).abs() < 1e-12 {
-                Some((k, a[k].signum()))
-            } else {
-                None
-            }
-        })
-    };
-    match *t {
-        JointType::Revolute { axis } | JointType::Continuous { axis } => match aligned(axis) {
-            Some((0, s)) => (Motion::RevoluteX, placement, post, s),
-            Some((1, s)) => (Motion::RevoluteY, placement, post, s),
-            Some((_, s)) => (Motion::RevoluteZ, placement, post, s),
-            None => (Motion::Revolute(unit(axis)), placement, post, 1.0),
-        },
-        JointType::Prismatic { axis } => match aligned(axis) {
-            Some((0, s)) => (Motion::PrismaticX, placement, post, s),
-            Some((1, s)) => (Motion::PrismaticY, placement, post, s),
-            Some((_, s)) => (Motion::PrismaticZ, placement, post, s),
-            None => (Motion::Prismatic(unit(axis)), placement, post, 1.0),
-        },
-        JointType::Helical { axis, pitch } => {
-            (Motion::Helical(unit(axis), pitch), placement, post, 1.0)
-        }
-        JointType::Planar { normal } => {
-            let p = Transform::from_rotation(rotation_z_to(unit(normal)));
-            (Motion::Planar, placement * p, p.inverse() * post, 1.0)
-        }
-        JointType::Floating => (Motion::Floating, placement, post, 1.0),
-        JointType::Fixed => (Motion::Universe, placement, post, 1.0),
+        compile::compile(self)
     }
 }
 
@@ -1182,44 +847,65 @@ impl Model {
     /// (e.g. [`Model::neutral`]). Mimic joints cannot be set.
     ///
     /// # Errors
-    /// A message naming the first unknown variable.
+    /// [`ConfigurationError`]: `base` of the wrong length, or the first name
+    /// that is not a variable (with why: mimic, fixed, or unknown).
     pub fn configuration_from_names<'a>(
         &self,
         base: &[f64],
         values: impl IntoIterator<Item = (&'a str, f64)>,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, ConfigurationError> {
+        if base.len() != self.nq() {
+            return Err(ConfigurationError::Length {
+                expected: self.nq(),
+                got: base.len(),
+            });
+        }
         let mut q = base.to_vec();
         for (name, v) in values {
-            match self.variable_index(name) {
-                Some(i) => q[i] = v,
-                None => {
-                    let hint = match self.joint_id(name) {
-                        Some(j) if self.joints[j.0].mimic.is_some() => {
-                            " (it is a mimic joint: set its master instead)".to_string()
-                        }
-                        Some(j) if self.joints[j.0].joint_type == JointType::Fixed => {
-                            " (it is fixed)".to_string()
-                        }
-                        _ => {
-                            let names: Vec<&str> =
-                                self.variables.iter().map(|v| v.name.as_str()).collect();
-                            format!("; variables are: {}", names.join(", "))
-                        }
-                    };
-                    return Err(format!("unknown joint variable '{name}'{hint}"));
-                }
-            }
+            let Some(i) = self.variable_index(name) else {
+                let name = name.to_string();
+                return Err(match self.joint_id(&name) {
+                    Some(j) => match (&self.joints[j.0].mimic, self.joints[j.0].joint_type) {
+                        (Some((m, _, _)), _) => ConfigurationError::Mimic {
+                            master: self.joints[m.0].name.clone(),
+                            name,
+                        },
+                        (None, JointType::Fixed) => ConfigurationError::Fixed { name },
+                        _ => ConfigurationError::Unknown {
+                            name,
+                            variables: self.variables.iter().map(|v| v.name.clone()).collect(),
+                        },
+                    },
+                    None if name == "universe" => ConfigurationError::Fixed { name },
+                    None => ConfigurationError::Unknown {
+                        name,
+                        variables: self.variables.iter().map(|v| v.name.clone()).collect(),
+                    },
+                });
+            };
+            q[i] = v;
         }
         Ok(q)
     }
 
-    /// The values of `q` outside their limits.
-    pub fn limit_violations(&self, q: &[f64]) -> Vec<LimitViolation> {
-        self.variables
+    /// The values of `q` outside their limits (NaN values count as outside).
+    ///
+    /// # Errors
+    /// [`FkError::ConfigurationLength`] when `q.len() != nq`: a shorter `q`
+    /// is never checked in part.
+    pub fn limit_violations(&self, q: &[f64]) -> Result<Vec<LimitViolation>, FkError> {
+        if q.len() != self.nq() {
+            return Err(FkError::ConfigurationLength {
+                expected: self.nq(),
+                got: q.len(),
+            });
+        }
+        Ok(self
+            .variables
             .iter()
             .zip(q)
             .enumerate()
-            .filter(|(_, (v, &x))| x < v.lower - 1e-12 || x > v.upper + 1e-12)
+            .filter(|(_, (v, &x))| !(x >= v.lower - 1e-12 && x <= v.upper + 1e-12))
             .map(|(i, (v, &x))| LimitViolation {
                 index: i,
                 name: v.name.clone(),
@@ -1227,35 +913,44 @@ impl Model {
                 lower: v.lower,
                 upper: v.upper,
             })
-            .collect()
+            .collect())
     }
 
     /// The world direction of joint `j`'s motion axis and a point on it, from
-    /// `data.world_from_joint` (one-valued joints only; `None` otherwise).
+    /// the joint poses in `data` (one-valued joints only; `None` otherwise,
+    /// and for ids beyond the model or a `data` of another model).
     /// The joint value drives the motion with the factor of its [`Source`]
     /// (−1 for axes given as −X, −Y or −Z, the multiplier for mimic joints).
     pub fn joint_axis_in_world(&self, data: &Data, j: JointId) -> Option<(Vec3, Vec3)> {
         let joint = self.joints.get(j.0)?;
+        if data.world_from_joint.len() != self.joints.len() {
+            return None;
+        }
         let world = data.world_from_joint.get(j.0)?;
         let motion_frame = if joint.has_post {
             *world * joint.post.inverse()
         } else {
             *world
         };
-        let axis = match joint.motion {
-            Motion::RevoluteX | Motion::PrismaticX => motion_frame.rotation.column(0),
-            Motion::RevoluteY | Motion::PrismaticY => motion_frame.rotation.column(1),
-            Motion::RevoluteZ | Motion::PrismaticZ => motion_frame.rotation.column(2),
-            Motion::Revolute(a) | Motion::Prismatic(a) | Motion::Helical(a, _) => {
-                motion_frame.rotation.apply(a)
-            }
-            _ => return None,
-        };
-        Some((axis, motion_frame.translation))
+        let screw = joint.motion.screw()?;
+        Some((
+            motion_frame.rotation.apply(screw.axis),
+            motion_frame.translation,
+        ))
     }
 
-    /// The chain of moving joints from the universe to `j` (excluded universe), root first.
-    pub fn support(&self, j: JointId) -> Vec<JointId> {
+    /// The chain of moving joints from the universe to `j` (universe
+    /// excluded), root first.
+    ///
+    /// # Errors
+    /// [`FkError::UnknownJoint`] for an id beyond the model.
+    pub fn support(&self, j: JointId) -> Result<Vec<JointId>, FkError> {
+        if j.0 >= self.joints.len() {
+            return Err(FkError::UnknownJoint {
+                joint: j.0,
+                count: self.joints.len(),
+            });
+        }
         let mut out = Vec::new();
         let mut cur = j.0;
         while cur != 0 {
@@ -1263,19 +958,89 @@ impl Model {
             cur = self.parents[cur];
         }
         out.reverse();
-        out
+        Ok(out)
+    }
+
+    /// The frame with this id.
+    ///
+    /// # Errors
+    /// [`FkError::UnknownFrame`] for an id beyond the model.
+    pub fn frame(&self, f: FrameId) -> Result<&Frame, FkError> {
+        self.frames.get(f.0).ok_or(FkError::UnknownFrame {
+            frame: f.0,
+            count: self.frames.len(),
+        })
+    }
+
+    /// The parent of every joint, by index (`parents()[0] == 0`, the
+    /// universe; `parents()[i] < i` otherwise). Batch evaluators build their
+    /// own programs from this, [`Joint::motion`], [`Joint::source`],
+    /// [`Joint::placement`], [`Joint::post`] and [`Joint::mimic`].
+    pub fn parents(&self) -> &[usize] {
+        &self.parents
     }
 }
 
-/// Results and buffers of forward kinematics for one model, owned by one thread.
+/// Why [`Model::configuration_from_names`] could not build a configuration.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigurationError {
+    /// The base configuration has the wrong length.
+    #[error("expected {expected} joint values, got {got}")]
+    Length {
+        /// `model.nq()`.
+        expected: usize,
+        /// `base.len()`.
+        got: usize,
+    },
+    /// The name is a mimic joint, whose value follows its master.
+    #[error(
+        "unknown joint variable '{name}' (it is a mimic joint: set its master '{master}' instead)"
+    )]
+    Mimic {
+        /// The name given.
+        name: String,
+        /// The joint it follows.
+        master: String,
+    },
+    /// The name is a fixed joint, which takes no value.
+    #[error("unknown joint variable '{name}' (it is fixed)")]
+    Fixed {
+        /// The name given.
+        name: String,
+    },
+    /// No joint variable has this name.
+    #[error("unknown joint variable '{name}'; variables are: {}", .variables.join(", "))]
+    Unknown {
+        /// The name given.
+        name: String,
+        /// Every variable of the model, in `q` order.
+        variables: Vec<String>,
+    },
+}
+
+/// Which joint poses of a [`Data`] are current, and for which `q`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Filled {
+    /// None (new, or the last call failed).
+    Nothing,
+    /// Every joint ([`forward_kinematics`]).
+    All,
+    /// The support of this joint ([`forward_kinematics_chain`]).
+    Chain(usize),
+}
+
+/// Results and buffers of forward kinematics for one model, owned by one
+/// thread. Each joint pose is stored once; frame poses are computed from
+/// them by [`update_frames`]. `Data` remembers the `q` it was filled for,
+/// so that Jacobians can check they read poses of the same configuration.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// World pose of each joint frame (index 0: the universe, identity).
-    /// Filled by [`forward_kinematics`].
-    pub world_from_joint: Vec<Transform>,
-    /// World pose of each frame of [`Model::frames`]. Filled by [`update_frames`].
-    pub world_from_frame: Vec<Transform>,
+    world_from_joint: Vec<Transform>,
+    world_from_frame: Vec<Transform>,
     scratch: kernel::Scratch,
+    q: Vec<f64>,
+    filled: Filled,
 }
 
 impl Data {
@@ -1285,20 +1050,84 @@ impl Data {
             world_from_joint: vec![Transform::IDENTITY; model.joints.len()],
             world_from_frame: vec![Transform::IDENTITY; model.frames.len()],
             scratch: kernel::Scratch::new(model.joints.len()),
+            q: vec![0.0; model.nq()],
+            filled: Filled::Nothing,
         }
     }
 
-    /// The world pose of a frame, as filled by the last [`update_frames`].
-    pub fn frame(&self, f: FrameId) -> &Transform {
-        &self.world_from_frame[f.0]
+    /// The world pose of a frame, as filled by the last [`update_frames`]
+    /// (identity before any).
+    ///
+    /// # Errors
+    /// [`FkError::UnknownFrame`] for an id beyond this data's model.
+    pub fn frame(&self, f: FrameId) -> Result<&Transform, FkError> {
+        self.world_from_frame.get(f.0).ok_or(FkError::UnknownFrame {
+            frame: f.0,
+            count: self.world_from_frame.len(),
+        })
+    }
+
+    /// The world pose of a joint frame, as filled by the last forward
+    /// kinematics call (identity before any).
+    ///
+    /// # Errors
+    /// [`FkError::UnknownJoint`] for an id beyond this data's model.
+    pub fn joint(&self, j: JointId) -> Result<&Transform, FkError> {
+        self.world_from_joint.get(j.0).ok_or(FkError::UnknownJoint {
+            joint: j.0,
+            count: self.world_from_joint.len(),
+        })
+    }
+
+    /// World pose of each joint frame (index 0: the universe, identity), as
+    /// filled by [`forward_kinematics`].
+    pub fn world_from_joint(&self) -> &[Transform] {
+        &self.world_from_joint
+    }
+
+    /// World pose of each frame of [`Model::frames`], as filled by
+    /// [`update_frames`].
+    pub fn world_from_frame(&self) -> &[Transform] {
+        &self.world_from_frame
+    }
+
+    /// Whether the joint poses of `joint`'s support are those of `q` (the
+    /// last successful forward-kinematics call was for exactly this `q`
+    /// and covered `joint`).
+    pub fn is_current_for(&self, model: &Model, q: &[f64], joint: JointId) -> bool {
+        if !self.belongs_to(model) || self.q.as_slice() != q {
+            return false;
+        }
+        match self.filled {
+            Filled::Nothing => false,
+            Filled::All => joint.0 < model.joints.len(),
+            Filled::Chain(last) => {
+                // `joint` must be on the computed chain: an ancestor of `last` (or it).
+                let mut cur = last;
+                loop {
+                    if cur == joint.0 {
+                        return true;
+                    }
+                    if cur == 0 {
+                        return false;
+                    }
+                    cur = model.parents[cur];
+                }
+            }
+        }
+    }
+
+    fn belongs_to(&self, model: &Model) -> bool {
+        self.world_from_joint.len() == model.joints.len()
+            && self.world_from_frame.len() == model.frames.len()
+            && self.q.len() == model.nq()
     }
 }
 
 /// Checks `q` against the model: length, finiteness, quaternion norms.
-fn check_q(model: &Model, data: &Data, q: &[f64]) -> Result<(), FkError> {
-    if data.world_from_joint.len() != model.joints.len()
-        || data.world_from_frame.len() != model.frames.len()
-    {
+fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
+    data.filled = Filled::Nothing;
+    if !data.belongs_to(model) {
         return Err(FkError::DataMismatch);
     }
     if q.len() != model.variables.len() {
@@ -1313,14 +1142,57 @@ fn check_q(model: &Model, data: &Data, q: &[f64]) -> Result<(), FkError> {
             name: model.variables[i].name.clone(),
         });
     }
+    for &(start, j) in &model.floating {
+        if floating_quaternion(q, start).normalized().is_none() {
+            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
+        }
+    }
     Ok(())
 }
 
-/// Fills `data.world_from_joint` for configuration `q`. Allocates nothing.
+/// The quaternion of the floating joint whose values start at `start`.
+fn floating_quaternion(q: &[f64], start: usize) -> Quaternion {
+    Quaternion {
+        w: q[start + 6],
+        x: q[start + 3],
+        y: q[start + 4],
+        z: q[start + 5],
+    }
+}
+
+/// After a failed overflow check: the first joint on `joints` (root first)
+/// whose pose has a non-finite or too-large entry, cumulatively as the
+/// kernel sums them.
+fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = usize>) -> FkError {
+    let mut acc = 0.0f64;
+    let mut last = 0;
+    for i in joints {
+        last = i;
+        let t = &data.world_from_joint[i];
+        let sum: f64 = t
+            .rotation
+            .0
+            .iter()
+            .flatten()
+            .chain(&t.translation)
+            .map(|v| v.abs())
+            .sum();
+        acc += sum;
+        if !(sum < kernel::MAX_MAGNITUDE / 4.0) || !(acc < kernel::MAX_MAGNITUDE / 4.0) {
+            break;
+        }
+    }
+    FkError::NonFiniteResult {
+        joint: model.joints[last].name.clone(),
+    }
+}
+
+/// Fills the joint poses of `data` for configuration `q`. Allocates nothing.
 ///
 /// # Errors
 /// [`FkError`] when `q` has the wrong length or non-finite values, a
-/// floating joint's quaternion is zero, or `data` belongs to another model.
+/// floating joint's quaternion is zero, `data` belongs to another model, or
+/// a pose overflows ([`FkError::NonFiniteResult`], naming the joint).
 ///
 /// ```
 /// let model = fkin::robots::by_name("puma560").unwrap();
@@ -1329,23 +1201,21 @@ fn check_q(model: &Model, data: &Data, q: &[f64]) -> Result<(), FkError> {
 /// ```
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     check_q(model, data, q)?;
-    for &(start, j) in &model.floating {
-        let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
-        if !(n2.sqrt() > 1e-12) {
-            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
-        }
+    if !kernel::run(&model.hot, q, &mut data.scratch, &mut data.world_from_joint) {
+        return Err(overflowing_joint(model, data, 1..model.joints.len()));
     }
-    kernel::run(&model.hot, q, &mut data.scratch, &mut data.world_from_joint);
+    data.q.copy_from_slice(q);
+    data.filled = Filled::All;
     Ok(())
 }
 
-/// Fills `data.world_from_joint` for joint `joint` and its ancestors (its
-/// support) only, as one frame's pose or Jacobian needs; other entries keep
-/// their previous values. Allocates nothing.
+/// Fills the poses of joint `joint` and its ancestors (its support) only,
+/// as one frame's pose or Jacobian needs; other entries keep their previous
+/// values. Allocates nothing.
 ///
 /// # Errors
 /// As [`forward_kinematics`]; a joint id beyond the model is
-/// [`FkError::DataMismatch`].
+/// [`FkError::UnknownJoint`].
 pub fn forward_kinematics_chain(
     model: &Model,
     data: &mut Data,
@@ -1354,27 +1224,33 @@ pub fn forward_kinematics_chain(
 ) -> Result<(), FkError> {
     check_q(model, data, q)?;
     if joint.0 >= model.joints.len() {
-        return Err(FkError::DataMismatch);
+        return Err(FkError::UnknownJoint {
+            joint: joint.0,
+            count: model.joints.len(),
+        });
     }
-    for &(start, j) in &model.floating {
-        let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
-        if !(n2.sqrt() > 1e-12) {
-            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
-        }
-    }
-    kernel::run_chain(
+    if !kernel::run_chain(
         &model.hot,
         q,
         &mut data.scratch,
         &mut data.world_from_joint,
         joint.0,
-    );
+    ) {
+        let support = model.support(joint)?;
+        return Err(overflowing_joint(
+            model,
+            data,
+            support.into_iter().map(|j| j.0),
+        ));
+    }
+    data.q.copy_from_slice(q);
+    data.filled = Filled::Chain(joint.0);
     Ok(())
 }
 
 /// The reference evaluator: the same kinematics as [`forward_kinematics_frames`],
 /// one plain transform product at a time. Kept as the oracle the fast loop
-/// is tested against.
+/// is tested against; it checks every pose for overflow as it goes.
 ///
 /// # Errors
 /// As [`forward_kinematics`].
@@ -1387,7 +1263,7 @@ pub fn forward_kinematics_reference(
     let world = &mut data.world_from_joint;
     world[0] = Transform::IDENTITY;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let scalar = |src: Source| match src {
+        let value = |src: Source| match src {
             Source::Scalar {
                 index,
                 scale,
@@ -1395,68 +1271,68 @@ pub fn forward_kinematics_reference(
             } => scale * q[index] + offset,
             _ => 0.0,
         };
-        let motion = match j.motion {
-            Motion::RevoluteX => Transform::rot_x(scalar(j.source)),
-            Motion::RevoluteY => Transform::rot_y(scalar(j.source)),
-            Motion::RevoluteZ => Transform::rot_z(scalar(j.source)),
-            Motion::Revolute(axis) => {
-                Transform::from_rotation(Rotation::from_axis_angle(axis, scalar(j.source)))
-            }
-            Motion::PrismaticX => Transform::trans_x(scalar(j.source)),
-            Motion::PrismaticY => Transform::trans_y(scalar(j.source)),
-            Motion::PrismaticZ => Transform::trans_z(scalar(j.source)),
-            Motion::Prismatic(axis) => {
-                Transform::from_translation(math::scale(axis, scalar(j.source)))
-            }
-            Motion::Helical(axis, pitch) => {
-                let v = scalar(j.source);
+        let start = match j.source {
+            Source::Block { start } => start,
+            _ => 0,
+        };
+        let motion = match (j.motion, j.motion.screw()) {
+            (_, Some(s)) => {
+                let v = value(j.source);
                 Transform::new(
-                    Rotation::from_axis_angle(axis, v),
-                    math::scale(axis, pitch * v),
+                    Rotation::from_axis_angle(s.axis, s.angular * v),
+                    math::scale(s.axis, s.linear * v),
                 )
             }
-            Motion::Planar => {
-                let Source::Block { start } = j.source else {
-                    continue;
-                };
+            (Motion::Planar, _) => {
                 Transform::trans_x(q[start])
                     * Transform::trans_y(q[start + 1])
                     * Transform::rot_z(q[start + 2])
             }
-            Motion::Floating => {
-                let Source::Block { start } = j.source else {
-                    continue;
-                };
-                let quat = Quaternion {
-                    w: q[start + 6],
-                    x: q[start + 3],
-                    y: q[start + 4],
-                    z: q[start + 5],
-                };
-                let Some(unit) = quat.normalized() else {
+            (Motion::Floating, _) => {
+                let Some(unit) = floating_quaternion(q, start).normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
                 Transform::new(unit.to_rotation(), [q[start], q[start + 1], q[start + 2]])
             }
-            Motion::Universe => Transform::IDENTITY,
+            _ => Transform::IDENTITY,
         };
         world[i] = world[j.parent.0] * j.placement * motion * j.post;
+        let finite = world[i]
+            .rotation
+            .0
+            .iter()
+            .flatten()
+            .chain(&world[i].translation)
+            .all(|v| v.is_finite() && v.abs() < kernel::MAX_MAGNITUDE / 4.0);
+        if !finite {
+            return Err(FkError::NonFiniteResult {
+                joint: j.name.clone(),
+            });
+        }
     }
     for (out, f) in data.world_from_frame.iter_mut().zip(&model.frames) {
         *out = world[f.joint.0] * f.placement;
     }
+    data.q.copy_from_slice(q);
+    data.filled = Filled::All;
     Ok(())
 }
 
-/// Fills `data.world_from_frame` from the joint poses of the last
+/// Fills the frame poses of `data` from the joint poses of the last
 /// [`forward_kinematics`] call.
-pub fn update_frames(model: &Model, data: &mut Data) {
+///
+/// # Errors
+/// [`FkError::DataMismatch`] when `data` belongs to another model.
+pub fn update_frames(model: &Model, data: &mut Data) -> Result<(), FkError> {
+    if !data.belongs_to(model) || model.hot_frames.len() != data.world_from_frame.len() {
+        return Err(FkError::DataMismatch);
+    }
     kernel::frames(
         &model.hot_frames,
-        &data.scratch,
         &data.world_from_joint,
         &mut data.world_from_frame,
     );
+    Ok(())
 }
 
 /// [`forward_kinematics`] then [`update_frames`]: the pose of every frame.
@@ -1465,18 +1341,17 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 /// As [`forward_kinematics`].
 pub fn forward_kinematics_frames(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     forward_kinematics(model, data, q)?;
-    update_frames(model, data);
-    Ok(())
+    update_frames(model, data)
 }
 
 /// The world pose of one frame (allocates a [`Data`]; for repeated calls
 /// keep a `Data` and use [`forward_kinematics_frames`]).
 ///
 /// # Errors
-/// As [`forward_kinematics`].
+/// As [`forward_kinematics`]; [`FkError::UnknownFrame`] for an id beyond the model.
 pub fn frame_pose(model: &Model, q: &[f64], frame: FrameId) -> Result<Transform, FkError> {
+    let f = model.frame(frame)?;
     let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, q)?;
-    let f = &model.frames[frame.0];
+    forward_kinematics_chain(model, &mut data, q, f.joint)?;
     Ok(data.world_from_joint[f.joint.0] * f.placement)
 }

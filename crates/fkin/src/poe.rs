@@ -9,7 +9,7 @@
 //! [`Model`]; [`PoeChain::from_model`] extracts the screws of any serial model.
 
 use crate::math::{self, exp_se3, Transform, Twist, Vec3};
-use crate::model::{self, Data, FrameId, JointType, Model, Source};
+use crate::model::{self, Data, FkError, FrameId, JointType, Model, Source};
 
 /// The screw of a revolute (pitch 0) or helical joint: unit axis `omega`
 /// through `point`, `pitch` metres per radian.
@@ -56,24 +56,77 @@ pub enum PoeError {
         /// Why.
         kind: String,
     },
+    /// A frame id beyond the model.
+    #[error("frame id {frame} is out of range: the model has {count} frames")]
+    UnknownFrame {
+        /// The id given.
+        frame: usize,
+        /// Number of frames of the model.
+        count: usize,
+    },
+}
+
+/// `q` checked against the chain: one finite value per screw.
+fn check_chain_q(n: usize, q: &[f64]) -> Result<(), FkError> {
+    if q.len() != n {
+        return Err(FkError::ConfigurationLength {
+            expected: n,
+            got: q.len(),
+        });
+    }
+    if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+        return Err(FkError::NonFinite {
+            index: i,
+            name: format!("q{}", i + 1),
+        });
+    }
+    Ok(())
+}
+
+/// The pose, or [`FkError::NonFiniteResult`] when it overflowed.
+fn finite_pose(t: Transform) -> Result<Transform, FkError> {
+    let ok = t
+        .rotation
+        .0
+        .iter()
+        .flatten()
+        .chain(&t.translation)
+        .all(|v| v.is_finite());
+    if ok {
+        Ok(t)
+    } else {
+        Err(FkError::NonFiniteResult {
+            joint: "the product of exponentials".into(),
+        })
+    }
 }
 
 /// `e^[S1]q1 ⋯ e^[Sn]qn · M`.
-pub fn fk_space(space: &[Twist], home: &Transform, q: &[f64]) -> Transform {
+///
+/// # Errors
+/// [`FkError::ConfigurationLength`] unless `q` has one value per screw,
+/// [`FkError::NonFinite`] for NaN or infinite values,
+/// [`FkError::NonFiniteResult`] when the product overflows.
+pub fn fk_space(space: &[Twist], home: &Transform, q: &[f64]) -> Result<Transform, FkError> {
+    check_chain_q(space.len(), q)?;
     let mut t = Transform::IDENTITY;
     for (s, &qi) in space.iter().zip(q) {
         t = t * exp_se3(&s.scaled(qi));
     }
-    t * *home
+    finite_pose(t * *home)
 }
 
 /// `M · e^[B1]q1 ⋯ e^[Bn]qn`.
-pub fn fk_body(home: &Transform, body: &[Twist], q: &[f64]) -> Transform {
+///
+/// # Errors
+/// As [`fk_space`].
+pub fn fk_body(home: &Transform, body: &[Twist], q: &[f64]) -> Result<Transform, FkError> {
+    check_chain_q(body.len(), q)?;
     let mut t = *home;
     for (b, &qi) in body.iter().zip(q) {
         t = t * exp_se3(&b.scaled(qi));
     }
-    t
+    finite_pose(t)
 }
 
 impl PoeChain {
@@ -84,12 +137,18 @@ impl PoeChain {
     }
 
     /// End pose by the space form.
-    pub fn fk_space(&self, q: &[f64]) -> Transform {
+    ///
+    /// # Errors
+    /// As the free function [`fk_space`].
+    pub fn fk_space(&self, q: &[f64]) -> Result<Transform, FkError> {
         fk_space(&self.space, &self.home, q)
     }
 
     /// End pose by the body form.
-    pub fn fk_body(&self, q: &[f64]) -> Transform {
+    ///
+    /// # Errors
+    /// As the free function [`fk_space`].
+    pub fn fk_body(&self, q: &[f64]) -> Result<Transform, FkError> {
         fk_body(&self.home, &self.body(), q)
     }
 
@@ -100,8 +159,16 @@ impl PoeChain {
     /// # Errors
     /// [`PoeError`] when the model is not such a serial chain.
     pub fn from_model(model: &Model, tip: FrameId) -> Result<PoeChain, PoeError> {
-        let frame = &model.frames()[tip.0];
-        let chain = model.support(frame.joint);
+        let frame = model.frame(tip).map_err(|_| PoeError::UnknownFrame {
+            frame: tip.0,
+            count: model.frames().len(),
+        })?;
+        let chain = model
+            .support(frame.joint)
+            .map_err(|_| PoeError::UnknownFrame {
+                frame: tip.0,
+                count: model.frames().len(),
+            })?;
         for (i, j) in model.joints().iter().enumerate().skip(1) {
             if !chain.iter().any(|c| c.0 == i) {
                 return Err(PoeError::NotSerial(j.name.clone()));
@@ -163,7 +230,7 @@ impl PoeChain {
         Ok(PoeChain {
             name: model.name().to_string(),
             space,
-            home: data.world_from_frame[tip.0],
+            home: data.world_from_frame()[tip.0],
             joint_names: names,
             limits,
         })
@@ -421,7 +488,7 @@ mod tests {
             limits: vec![(-PI, PI); 3],
         };
         for t in [chain.fk_space(&q), chain.fk_body(&q)] {
-            let m = t.to_matrix();
+            let m = t.unwrap().to_matrix();
             for i in 0..3 {
                 for j in 0..4 {
                     assert!((m[i][j] - expect[i][j]).abs() < 1e-6, "{m:?}");
@@ -451,7 +518,10 @@ mod tests {
             ],
         );
         for c in [&from_space, &from_body] {
-            let d = c.fk_space(&q).max_abs_diff(&chain.fk_space(&q));
+            let d = c
+                .fk_space(&q)
+                .unwrap()
+                .max_abs_diff(&chain.fk_space(&q).unwrap());
             assert!(d < 1e-12, "{d:e}");
         }
         // The docstring's body screws.
@@ -489,7 +559,7 @@ mod tests {
             screw_revolute([0.0, 1.0, 0.0], [l1 + l2, 0.0, h1 - h2], 0.0),
         ];
         let q = [0.0, -PI / 2.0, 0.0, 0.0, PI / 2.0, 0.0];
-        let t = fk_space(&space, &home, &q);
+        let t = fk_space(&space, &home, &q).unwrap();
         let e = [
             [0.0, -1.0, 0.0, 0.095],
             [1.0, 0.0, 0.0, 0.109],
@@ -549,8 +619,8 @@ upper = 0.2
             assert!((s2[k] - expect[k]).abs() < 1e-15, "{s2:?}");
         }
         // q3 slides the tool along x.
-        let a = c.fk_space(&[0.0, 0.0, 0.0]);
-        let b = c.fk_space(&[0.0, 0.0, 0.1]);
+        let a = c.fk_space(&[0.0, 0.0, 0.0]).unwrap();
+        let b = c.fk_space(&[0.0, 0.0, 0.1]).unwrap();
         assert!((b.translation[0] - a.translation[0] - 0.1).abs() < 1e-15);
     }
 

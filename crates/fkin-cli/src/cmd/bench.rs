@@ -51,12 +51,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let joints = median_ns(args.runs, calls, |i| {
         let q = &qs[i & 1023];
         let _ = forward_kinematics(black_box(model), &mut data, black_box(q));
-        black_box(&data.world_from_joint);
+        black_box(&data.world_from_joint());
     });
     let frames = median_ns(args.runs, calls, |i| {
         let q = &qs[i & 1023];
         let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
-        black_box(&data.world_from_frame);
+        black_box(&data.world_from_frame());
     });
     writeln!(
         out,

@@ -168,7 +168,7 @@ pub fn run_poe(
     let root_from_base = {
         let mut data = fkin::Data::new(model);
         fkin::forward_kinematics_frames(model, &mut data, &model.neutral())?;
-        data.world_from_frame[base_id.0]
+        data.world_from_frame()[base_id.0]
     };
     let base_from_root = root_from_base.inverse();
     chain.space = chain

@@ -177,12 +177,10 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
             )));
         }
         samples_from(&table, args.samples, 7, |q| {
-            reference
-                .forward_kinematics(q)
-                .last()
-                .copied()
-                .unwrap_or(Transform::IDENTITY)
+            let frames = reference.forward_kinematics(q)?;
+            Ok::<_, fkin::FkError>(frames.last().copied().unwrap_or(Transform::IDENTITY))
         })
+        .map_err(|e| CliError(format!("the reference '{}': {e}", reference.name)))?
     } else {
         if args.pose.is_empty() {
             return Err(CliError(

@@ -59,12 +59,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     forward_kinematics_frames(model, &mut data, &q)?;
     match args.format {
         Format::Json => {
-            let list: Vec<_> = frames
-                .iter()
-                .map(|&f| {
-                    json!({"name": model.frames()[f.0].name, "matrix": matrix_json(data.frame(f))})
-                })
-                .collect();
+            let mut list = Vec::with_capacity(frames.len());
+            for &f in &frames {
+                list.push(
+                    json!({"name": model.frame(f)?.name, "matrix": matrix_json(data.frame(f)?)}),
+                );
+            }
             let doc = json!({"robot": robot.name, "q": q, "frames": list});
             writeln!(out, "{}", crate::format::json_pretty(&doc))?;
         }
@@ -72,11 +72,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();
             writeln!(out, "robot {}  q = [{}]", robot.name, qs.join(", "))?;
             for &f in &frames {
-                write!(
-                    out,
-                    "{}",
-                    pose_text(&model.frames()[f.0].name, data.frame(f))
-                )?;
+                write!(out, "{}", pose_text(&model.frame(f)?.name, data.frame(f)?))?;
             }
         }
     }

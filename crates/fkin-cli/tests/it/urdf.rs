@@ -95,7 +95,10 @@ fn pose_urdf_by_joint_name_matches_library() {
     let model = fkin::urdf::load_model(&text, &file, &Default::default()).expect("model");
     let mut d = fkin::Data::new(&model);
     fkin::forward_kinematics_frames(&model, &mut d, &[0.5, -0.4]).expect("fk");
-    let m = d.frame(model.frame_id("link2").expect("link2")).to_matrix();
+    let m = d
+        .frame(model.frame_id("link2").expect("link2"))
+        .unwrap()
+        .to_matrix();
     for r in 0..4 {
         for c in 0..4 {
             let got = v["frames"][0]["matrix"][r][c].as_f64().expect("number");

@@ -319,7 +319,7 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
             .map_or(f64::INFINITY, |(lo, hi)| lo.abs().max(hi.abs()))
     };
     let mut bound = math::norm(f.placement.translation) + math::norm(point);
-    for j in model.support(f.joint) {
+    for j in model.support(f.joint).into_iter().flatten() {
         let joint = &model.joints()[j.0];
         bound += math::norm(joint.placement.translation) + math::norm(joint.post.translation);
         let scalar = match joint.source {
@@ -492,7 +492,7 @@ impl Sampler<'_> {
     fn sample(&self, data: &mut Data, q: &mut [f64], i: u64) -> Result<(Vec3, Vec3), FkError> {
         self.configuration(i, q);
         forward_kinematics(self.model, data, q)?;
-        let w = &data.world_from_joint[self.joint];
+        let w = &data.world_from_joint()[self.joint];
         let p = math::add(w.rotation.apply(self.local_point), w.translation);
         Ok((p, w.rotation.apply(self.local_z)))
     }

@@ -146,7 +146,7 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                                 failures.push(format!("{name}: no link frame '{link}'"));
                                 continue;
                             };
-                            let m = data.frame(f).to_matrix();
+                            let m = data.frame(f).unwrap().to_matrix();
                             let p = matrix(pose);
                             for k in 0..12 {
                                 let d = (m[k / 4][k % 4] - p[k]).abs();

@@ -200,8 +200,12 @@ fn dh_tables_of_the_ur5_and_panda_urdfs_reproduce_them() {
             for q in random::configurations(&model, 50, 11) {
                 forward_kinematics_frames(&model, &mut dm, &q).expect("fk");
                 forward_kinematics_frames(&dh, &mut dd, &x.dh_configuration(&q)).expect("fk");
-                let base_from_tip = dm.frame(b).inverse() * *dm.frame(t);
-                worst = worst.max(dd.frame(dh.end_effector()).max_abs_diff(&base_from_tip));
+                let base_from_tip = dm.frame(b).unwrap().inverse() * *dm.frame(t).unwrap();
+                worst = worst.max(
+                    dd.frame(dh.end_effector())
+                        .unwrap()
+                        .max_abs_diff(&base_from_tip),
+                );
             }
             eprintln!("{suffix} → {convention:?} DH: FK difference {worst:e}");
             assert!(

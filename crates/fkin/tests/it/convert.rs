@@ -13,8 +13,8 @@ fn dh_to_poe_matches_dh_fk_on_every_builtin() {
         assert_eq!(chain.space.len(), table.rows.len());
         let model = table.to_model().unwrap();
         for q in fkin::random::configurations(&model, 20, 9) {
-            let want = *table.forward_kinematics(&q).last().unwrap();
-            for got in [chain.fk_space(&q), chain.fk_body(&q)] {
+            let want = *table.forward_kinematics(&q).unwrap().last().unwrap();
+            for got in [chain.fk_space(&q).unwrap(), chain.fk_body(&q).unwrap()] {
                 assert!(
                     got.max_abs_diff(&want) < 1e-12,
                     "{name}: {:e}",
@@ -46,7 +46,10 @@ fn poe_to_model_and_back_to_dh_on_every_builtin() {
             // POE → DH → POE: the same end poses.
             let back = dh_to_poe(&x.table).unwrap();
             for q in fkin::random::configurations(&model, 20, 10) {
-                let d = back.fk_space(&q).max_abs_diff(&chain.fk_space(&q));
+                let d = back
+                    .fk_space(&q)
+                    .unwrap()
+                    .max_abs_diff(&chain.fk_space(&q).unwrap());
                 assert!(d < 1e-9, "{name} {c:?}: {d:e}");
             }
         }

@@ -17,14 +17,24 @@ fn every_builtin_matches_its_textbook_dh_chain_at_every_link() {
         let mut data = Data::new(&model);
         for q in random::configurations(&model, 50, 1) {
             forward_kinematics_frames(&model, &mut data, &q).unwrap();
-            let reference = table.forward_kinematics(&q);
+            let reference = table.forward_kinematics(&q).unwrap();
             for (i, t) in reference.iter().enumerate().take(table.rows.len() + 1) {
                 let id = model.frame_id(&format!("link{i}")).unwrap();
-                assert_close(data.frame(id), t, 1e-12, &format!("{name} frame {{{i}}}"));
+                assert_close(
+                    data.frame(id).unwrap(),
+                    t,
+                    1e-12,
+                    &format!("{name} frame {{{i}}}"),
+                );
             }
             if table.tool.is_some() {
                 let id = model.frame_id("tool").unwrap();
-                assert_close(data.frame(id), reference.last().unwrap(), 1e-12, name);
+                assert_close(
+                    data.frame(id).unwrap(),
+                    reference.last().unwrap(),
+                    1e-12,
+                    name,
+                );
             }
         }
     }
@@ -40,9 +50,19 @@ fn dh_poe_space_and_poe_body_agree_on_every_builtin() {
         let mut data = Data::new(&model);
         for q in random::configurations(&model, 100, 2) {
             forward_kinematics_frames(&model, &mut data, &q).unwrap();
-            let dh = data.frame(tip);
-            assert_close(&chain.fk_space(&q), dh, 1e-12, &format!("{name} space POE"));
-            assert_close(&chain.fk_body(&q), dh, 1e-12, &format!("{name} body POE"));
+            let dh = data.frame(tip).unwrap();
+            assert_close(
+                &chain.fk_space(&q).unwrap(),
+                dh,
+                1e-12,
+                &format!("{name} space POE"),
+            );
+            assert_close(
+                &chain.fk_body(&q).unwrap(),
+                dh,
+                1e-12,
+                &format!("{name} body POE"),
+            );
         }
     }
 }
@@ -71,8 +91,8 @@ fn puma560_modified_and_standard_descriptions_agree() {
         forward_kinematics_frames(&a, &mut da, &q).unwrap();
         forward_kinematics_frames(&b, &mut db, &q).unwrap();
         assert_close(
-            da.frame(a.end_effector()),
-            db.frame(b.end_effector()),
+            da.frame(a.end_effector()).unwrap(),
+            db.frame(b.end_effector()).unwrap(),
             1e-12,
             "T_0^6",
         );
@@ -93,7 +113,7 @@ fn robotics_toolbox_puma_is_the_seed_arm_mirrored_and_raised() {
     let (mut dr, mut dc) = (Data::new(&rtb), Data::new(&craig));
     forward_kinematics_frames(&rtb, &mut dr, &[0.0; 6]).unwrap();
     assert_vec_close(
-        dr.frame(rtb.end_effector()).translation,
+        dr.frame(rtb.end_effector()).unwrap().translation,
         [0.4521, -0.15005, 1.10363],
         5e-6,
         "RTB Puma at q = 0",
@@ -101,7 +121,7 @@ fn robotics_toolbox_puma_is_the_seed_arm_mirrored_and_raised() {
     let q = [0.1, -0.5, 0.8, 0.2, 0.4, -0.3];
     forward_kinematics_frames(&rtb, &mut dr, &q).unwrap();
     assert_vec_close(
-        dr.frame(rtb.end_effector()).translation,
+        dr.frame(rtb.end_effector()).unwrap().translation,
         [0.284355, -0.122273, 0.883327],
         5e-6,
         "RTB Puma at the seed q",
@@ -111,9 +131,9 @@ fn robotics_toolbox_puma_is_the_seed_arm_mirrored_and_raised() {
         qc[0] = -qc[0];
         forward_kinematics_frames(&rtb, &mut dr, &q).unwrap();
         forward_kinematics_frames(&craig, &mut dc, &qc).unwrap();
-        let expect = base * *dc.frame(craig.end_effector());
+        let expect = base * *dc.frame(craig.end_effector()).unwrap();
         assert_close(
-            dr.frame(rtb.end_effector()),
+            dr.frame(rtb.end_effector()).unwrap(),
             &expect,
             1e-12,
             "mirror relation",
@@ -128,7 +148,7 @@ fn published_zero_poses_of_ur5_and_panda() {
     forward_kinematics_frames(&ur5, &mut d, &[0.0; 6]).unwrap();
     // x = a2 + a3, y = −(d4 + d6), z = d1 − d5.
     assert_vec_close(
-        d.frame(ur5.end_effector()).translation,
+        d.frame(ur5.end_effector()).unwrap().translation,
         [-0.81725, -0.19145, -0.005491],
         1e-12,
         "UR5 at q = 0",
@@ -136,7 +156,7 @@ fn published_zero_poses_of_ur5_and_panda() {
     let panda = robots::by_name("panda").unwrap();
     let mut d = Data::new(&panda);
     forward_kinematics_frames(&panda, &mut d, &[0.0; 7]).unwrap();
-    let flange = d.frame(panda.end_effector());
+    let flange = d.frame(panda.end_effector()).unwrap();
     // x = a4 + a5 + a7 = 0.088, z = d1 + d3 + d5 − d_flange = 0.926, flange z down.
     assert_vec_close(
         flange.translation,
@@ -160,11 +180,11 @@ fn prismatic_joint_moves_along_the_previous_z_axis() {
     forward_kinematics_frames(&model, &mut data, &q).unwrap();
     let f2 = model.frame_id("link2").unwrap();
     let f3 = model.frame_id("link3").unwrap();
-    let z2 = data.frame(f2).rotation.column(2);
-    let p3 = data.frame(f3).translation;
+    let z2 = data.frame(f2).unwrap().rotation.column(2);
+    let p3 = data.frame(f3).unwrap().translation;
     q[2] += 0.25;
     forward_kinematics_frames(&model, &mut data, &q).unwrap();
-    let p3b = data.frame(f3).translation;
+    let p3b = data.frame(f3).unwrap().translation;
     for k in 0..3 {
         assert!((p3b[k] - p3[k] - 0.25 * z2[k]).abs() < 1e-12);
     }
@@ -179,7 +199,7 @@ fn fast_loop_matches_the_reference_evaluator_on_builtins() {
         for q in random::configurations(&model, 50, 5) {
             forward_kinematics_frames(&model, &mut fast, &q).unwrap();
             forward_kinematics_reference(&model, &mut slow, &q).unwrap();
-            for (a, b) in fast.world_from_frame.iter().zip(&slow.world_from_frame) {
+            for (a, b) in fast.world_from_frame().iter().zip(slow.world_from_frame()) {
                 assert_close(a, b, 1e-13, name);
             }
         }

@@ -8,8 +8,9 @@ use fkin::math::Transform;
 
 fn against(table: &DhTable, truth: &DhTable) -> Detection {
     let samples = samples_from(table, 12, 3, |q| {
-        *truth.forward_kinematics(q).last().unwrap()
-    });
+        truth.forward_kinematics(q).map(|f| *f.last().unwrap())
+    })
+    .unwrap();
     let d = detect(table, &samples, &DetectOptions::default()).unwrap();
     println!("{} vs {}:\n{d}", table.name, truth.name);
     d
@@ -140,11 +141,13 @@ fn seed_puma_vs_robotics_toolbox_form_with_equal_numbers() {
     let rtb = |q: &[f64]| {
         let mut q = q.to_vec();
         q[0] = -q[0];
-        Transform::trans_z(0.67183)
-            * Transform::rot_x(std::f64::consts::PI)
-            * *seed.forward_kinematics(&q).last().unwrap()
+        seed.forward_kinematics(&q).map(|f| {
+            Transform::trans_z(0.67183)
+                * Transform::rot_x(std::f64::consts::PI)
+                * *f.last().unwrap()
+        })
     };
-    let samples = samples_from(&seed, 12, 4, rtb);
+    let samples = samples_from(&seed, 12, 4, rtb).unwrap();
     let d = detect(&seed, &samples, &DetectOptions::default()).unwrap();
     println!("{d}");
     let r = &d.best.reading;
@@ -179,7 +182,7 @@ fn seed_puma_vs_robotics_toolbox_puma_says_what_remains() {
 fn a_single_datasheet_position_identifies_the_convention() {
     let truth = fkin::robots::panda();
     let q = vec![0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
-    let p = *truth.forward_kinematics(&q).last().unwrap();
+    let p = *truth.forward_kinematics(&q).unwrap().last().unwrap();
     let s = vec![Sample {
         q,
         pose: p,

@@ -32,7 +32,10 @@ fn builtin_dh_to_model_to_dh_reproduces_fk() {
             // The table survives its file format.
             let back = fkin::dh::DhTable::from_toml(&x.table.to_toml(), "x").unwrap();
             let q = fkin::random::configurations(&model, 1, 3).remove(0);
-            let (a, b) = (x.table.forward_kinematics(&q), back.forward_kinematics(&q));
+            let (a, b) = (
+                x.table.forward_kinematics(&q).unwrap(),
+                back.forward_kinematics(&q).unwrap(),
+            );
             assert!(a.last().unwrap().max_abs_diff(b.last().unwrap()) < 1e-12);
         }
     }
@@ -165,11 +168,11 @@ fn agree_up_to_base_tool(a: &Model, c: &fkin::dh::DhTable, base: Transform, what
     let tip = a.end_effector();
     let q0 = a.neutral();
     let a0 = fkin::model::frame_pose(a, &q0, tip).unwrap();
-    let c0 = *c.forward_kinematics(&q0).last().unwrap();
+    let c0 = *c.forward_kinematics(&q0).unwrap().last().unwrap();
     let tool = (base * a0).inverse() * c0;
     for q in fkin::random::configurations(a, 20, 5) {
         let lhs = base * fkin::model::frame_pose(a, &q, tip).unwrap() * tool;
-        let rhs = *c.forward_kinematics(&q).last().unwrap();
+        let rhs = *c.forward_kinematics(&q).unwrap().last().unwrap();
         assert!(
             lhs.max_abs_diff(&rhs) < 1e-9,
             "{what}: {:e}",

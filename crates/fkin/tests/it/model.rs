@@ -122,9 +122,9 @@ fn fast_loop_matches_reference_on_every_joint_kind() {
         forward_kinematics_frames(&m, &mut fast, &q).unwrap();
         forward_kinematics_reference(&m, &mut slow, &q).unwrap();
         for (i, (a, b)) in fast
-            .world_from_frame
+            .world_from_frame()
             .iter()
-            .zip(&slow.world_from_frame)
+            .zip(slow.world_from_frame())
             .enumerate()
         {
             assert_close(a, b, 1e-12, &m.frames()[i].name);
@@ -140,8 +140,8 @@ fn mimic_joint_follows_its_master() {
     let shoulder = m.variable_index("shoulder").unwrap();
     q[shoulder] = 0.4;
     forward_kinematics_frames(&m, &mut d, &q).unwrap();
-    let sled = *d.frame(m.frame_id("sled").unwrap());
-    let finger = *d.frame(m.frame_id("finger").unwrap());
+    let sled = *d.frame(m.frame_id("sled").unwrap()).unwrap();
+    let finger = *d.frame(m.frame_id("finger").unwrap()).unwrap();
     let value = -1.5 * 0.4 + 0.2;
     let origin = Transform::from_xyz_rpy([0.0, 0.1, 0.0], [0.0, 0.4, 0.0]);
     let expect = sled * origin * Transform::rot_z(-value);
@@ -162,7 +162,7 @@ fn planar_joint_moves_in_the_plane_normal_to_its_axis() {
     let m = b.compile().unwrap();
     let mut d = Data::new(&m);
     forward_kinematics_frames(&m, &mut d, &[0.3, -0.2, 0.5]).unwrap();
-    let t = d.frame(m.frame_id("puck").unwrap());
+    let t = d.frame(m.frame_id("puck").unwrap()).unwrap();
     let expect = Transform::new(Rotation::rot_z(0.5), [0.3, -0.2, 0.0]);
     assert_close(t, &expect, 1e-15, "planar");
 }
@@ -182,7 +182,7 @@ fn floating_joint_normalises_without_touching_the_caller() {
     let before = q.clone();
     forward_kinematics_frames(&m, &mut d, &q).unwrap();
     assert_eq!(q, before);
-    let t = d.frame(m.frame_id("body").unwrap());
+    let t = d.frame(m.frame_id("body").unwrap()).unwrap();
     let expect = Transform::new(
         Rotation::rot_z(std::f64::consts::FRAC_PI_2),
         [1.0, 2.0, 3.0],
@@ -239,13 +239,13 @@ fn long_random_chains_stay_orthonormal() {
     for q in random::configurations(&m, 5, 8) {
         forward_kinematics_frames(&m, &mut d, &q).unwrap();
         forward_kinematics_reference(&m, &mut slow, &q).unwrap();
-        for t in &d.world_from_joint {
+        for t in d.world_from_joint() {
             worst = worst.max(t.rotation.orthonormality_error());
         }
-        let last = d.world_from_joint.len() - 1;
+        let last = d.world_from_joint().len() - 1;
         assert_close(
-            &d.world_from_joint[last],
-            &slow.world_from_joint[last],
+            &d.world_from_joint()[last],
+            &slow.world_from_joint()[last],
             1e-10,
             "end of chain",
         );
@@ -359,13 +359,16 @@ fn limits_and_names() {
     let e = m
         .configuration_from_names(&m.neutral(), [("elbow", 1.0)])
         .unwrap_err();
-    assert!(e.contains("q1, q2"), "{e}");
+    assert!(e.to_string().contains("q1, q2"), "{e}");
     // The seed's table has no limits; Robotics Toolbox's Puma has its qlim.
     assert!(m
         .limit_violations(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .unwrap()
         .is_empty());
     let rtb = fkin::robots::by_name("puma560-sdh").unwrap();
-    let v = rtb.limit_violations(&[3.0, -1.0, 0.0, 0.0, 0.0, 0.0]);
+    let v = rtb
+        .limit_violations(&[3.0, -1.0, 0.0, 0.0, 0.0, 0.0])
+        .unwrap();
     let names: Vec<&str> = v.iter().map(|x| x.name.as_str()).collect();
     assert_eq!(names, ["q1", "q2"]); // ±160°, −45…225°
 }
@@ -382,7 +385,7 @@ fn model_is_shared_between_threads_and_data_is_per_thread() {
         .iter()
         .map(|q| {
             forward_kinematics_frames(&model, &mut serial, q).unwrap();
-            *serial.frame(model.end_effector())
+            *serial.frame(model.end_effector()).unwrap()
         })
         .collect();
     let got: Vec<Transform> = std::thread::scope(|s| {
@@ -396,7 +399,7 @@ fn model_is_shared_between_threads_and_data_is_per_thread() {
                         .iter()
                         .map(|q| {
                             forward_kinematics_frames(model, &mut d, q).unwrap();
-                            *d.frame(model.end_effector())
+                            *d.frame(model.end_effector()).unwrap()
                         })
                         .collect::<Vec<_>>()
                 })
@@ -422,7 +425,7 @@ fn regression_model_without_moving_joints() {
     let mut d = Data::new(&m);
     forward_kinematics_frames(&m, &mut d, &[]).unwrap();
     assert_close(
-        d.frame(m.frame_id("plate").unwrap()),
+        d.frame(m.frame_id("plate").unwrap()).unwrap(),
         &Transform::trans_z(0.3),
         0.0,
         "plate",
@@ -438,10 +441,10 @@ fn chain_fk_matches_full_fk_on_the_support() {
         for j in 1..m.joints().len() {
             let id = fkin::JointId(j);
             fkin::model::forward_kinematics_chain(&m, &mut chain, &q, id).unwrap();
-            for s in m.support(id) {
+            for s in m.support(id).unwrap() {
                 assert_close(
-                    &chain.world_from_joint[s.0],
-                    &full.world_from_joint[s.0],
+                    &chain.world_from_joint()[s.0],
+                    &full.world_from_joint()[s.0],
                     0.0,
                     "support",
                 );

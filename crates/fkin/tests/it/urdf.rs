@@ -134,7 +134,7 @@ pub fn assert_matches_reference(text: &str, file: &str, samples: usize) -> Model
                 .frame_id_of_kind(&link.name, FrameKind::Link)
                 .expect("link frame");
             assert_close(
-                data.frame(f),
+                data.frame(f).unwrap(),
                 &reference[&link.name],
                 1e-12,
                 &format!("{file}: {}", link.name),
@@ -159,7 +159,7 @@ fn seed_two_link_arm_matches_hand_composition() {
         * Transform::rot_x(1.5708)
         * Transform::rot_z(q[1]);
     let link2 = model.frame_id("link2").expect("link2");
-    assert_close(data.frame(link2), &expected, 1e-14, "link2");
+    assert_close(data.frame(link2).unwrap(), &expected, 1e-14, "link2");
 }
 
 #[test]
@@ -205,9 +205,15 @@ fn regression_mimic_before_master() {
         .expect("names");
     let mut data = Data::new(&model);
     forward_kinematics_frames(&model, &mut data, &q).expect("fk");
-    let hand = *data.frame(model.frame_id("hand").expect("hand"));
-    let a = hand.inverse() * *data.frame(model.frame_id("finger_a_link").expect("a"));
-    let b = hand.inverse() * *data.frame(model.frame_id("finger_b_link").expect("b"));
+    let hand = *data.frame(model.frame_id("hand").expect("hand")).unwrap();
+    let a = hand.inverse()
+        * *data
+            .frame(model.frame_id("finger_a_link").expect("a"))
+            .unwrap();
+    let b = hand.inverse()
+        * *data
+            .frame(model.frame_id("finger_b_link").expect("b"))
+            .unwrap();
     // finger_b follows finger_a along −y: the fingers open symmetrically.
     assert!(
         (a.translation[1] - 0.05).abs() < 1e-12,
@@ -236,7 +242,7 @@ fn planar_joint_moves_in_the_plane_normal_to_its_axis() {
     let mut data = Data::new(&model);
     for q in fkin::random::configurations(&model, 50, 3) {
         forward_kinematics_frames(&model, &mut data, &q).expect("fk");
-        let local = origin.inverse() * *data.frame(model.frame_id("b").expect("b"));
+        let local = origin.inverse() * *data.frame(model.frame_id("b").expect("b")).unwrap();
         // Translation stays in the plane; the rotation is about the normal by θ.
         assert!(fkin::math::dot(local.translation, n).abs() < 1e-12);
         let d = fkin::math::norm(local.translation);
@@ -273,8 +279,8 @@ fn floating_base_option_adds_a_free_root() {
     forward_kinematics_frames(&model, &mut d1, &q).expect("fk");
     forward_kinematics_frames(&fixed, &mut d2, &q[7..]).expect("fk");
     for link in ["base_link", "link1", "link2"] {
-        let a = d1.frame(model.frame_id(link).expect("link"));
-        let b = base * *d2.frame(fixed.frame_id(link).expect("link"));
+        let a = d1.frame(model.frame_id(link).expect("link")).unwrap();
+        let b = base * *d2.frame(fixed.frame_id(link).expect("link")).unwrap();
         assert_close(a, &b, 1e-14, link);
     }
 }
@@ -624,6 +630,7 @@ fn ten_thousand_link_chain_loads_and_evaluates_without_recursion() {
             forward_kinematics_frames(&model, &mut data, &vec![0.0; model.nq()]).expect("fk");
             let tip = data
                 .frame(model.frame_id("l9999").expect("tip"))
+                .unwrap()
                 .translation;
             (model.nq(), tip)
         })
@@ -721,8 +728,8 @@ fn assert_same_links(a: &Model, b: &Model, samples: usize, what: &str) {
                 .frame_id_of_kind(&f.name, FrameKind::Link)
                 .unwrap_or_else(|| panic!("{what}: no link '{}' in the export", f.name));
             assert_close(
-                da.frame(fkin::FrameId(i)),
-                db.frame(g),
+                da.frame(fkin::FrameId(i)).unwrap(),
+                db.frame(g).unwrap(),
                 1e-12,
                 &format!("{what}: {}", f.name),
             );
@@ -753,10 +760,10 @@ fn every_builtin_dh_robot_exports_to_urdf_with_identical_fk() {
         let mut data = Data::new(&back);
         for q in fkin::random::configurations(&model, 50, 5) {
             forward_kinematics_frames(&back, &mut data, &q).expect("fk");
-            let frames = table.forward_kinematics(&q);
+            let frames = table.forward_kinematics(&q).unwrap();
             for (i, t) in frames.iter().enumerate().take(table.rows.len() + 1) {
                 let f = back.frame_id(&format!("link{i}")).expect("link frame");
-                assert_close(data.frame(f), t, 1e-12, &format!("{name} link{i}"));
+                assert_close(data.frame(f).unwrap(), t, 1e-12, &format!("{name} link{i}"));
             }
         }
     }
