@@ -103,7 +103,7 @@ pub(crate) fn forward(
         |data, q, o| {
             forward_kinematics_frames(model, data, q)?;
             for (f, o) in frames.iter().zip(o.chunks_exact_mut(per_frame)) {
-                let t = data.frame(*f);
+                let t = data.frame(*f)?;
                 match output {
                     Output::Pose => {
                         for (r, row) in t.to_matrix().iter().enumerate() {

@@ -43,7 +43,8 @@ pub(crate) fn fk_err(py: Python<'_>, e: &FkError, row: Option<usize>) -> PyErr {
     };
     let class = match e {
         FkError::ConfigurationLength { .. } => "ShapeError",
-        FkError::NonFinite { .. } => "NonFiniteError",
+        FkError::NonFinite { .. } | FkError::NonFiniteResult { .. } => "NonFiniteError",
+        FkError::UnknownFrame { .. } | FkError::UnknownJoint { .. } => "UnknownNameError",
         FkError::ZeroQuaternion(_) => "ConfigurationError",
         _ => "Error",
     };

@@ -108,7 +108,13 @@ impl Robot {
                     &self.model.neutral(),
                     pairs.iter().map(|(k, v)| (k.as_str(), *v)),
                 )
-                .map_err(|e| err(py, "UnknownNameError", e))?;
+                .map_err(|e| {
+                    let class = match e {
+                        fkin::model::ConfigurationError::Length { .. } => "ShapeError",
+                        _ => "UnknownNameError",
+                    };
+                    err(py, class, e.to_string())
+                })?;
             return Ok((1, false, Configurations::Owned(values)));
         }
         let a = read_f64(q, "q")?;

@@ -47,19 +47,22 @@ def test_batched_fk_releases_the_gil() -> None:
         nonlocal ticks
         while not done.is_set():
             ticks += 1
-            time.sleep(0.0005)
+            time.sleep(0.001)
 
     t = threading.Thread(target=count)
     t.start()
+    time.sleep(0.01)
+    before = ticks
     start = time.perf_counter()
     robot.fk(Q, threads=1)
     elapsed = time.perf_counter() - start
+    during = ticks - before
     done.set()
     t.join()
-    # A held GIL would let the counter run only at the interpreter's switch
-    # interval (5 ms); released, it ticks about every 0.5 ms.
-    assert elapsed > 0.02
-    assert ticks >= elapsed / 0.005 * 2, (ticks, elapsed)
+    # A call that held the GIL would stop the counting thread for its whole
+    # duration (a C call is not interrupted by the switch interval).
+    assert elapsed > 0.05
+    assert during >= 10, (during, elapsed)
 
 
 def test_ctrl_c_interrupts_a_long_workspace_run() -> None:
