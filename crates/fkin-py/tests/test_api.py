@@ -467,3 +467,22 @@ def test_workspace_dexterity_ranges_and_errors() -> None:
         puma.workspace(samples=100, voxel=-1.0)
     with pytest.raises(fkin.WorkspaceError):
         puma.workspace(samples=0)
+
+
+def test_c_contiguous_float64_input_is_read_without_a_copy() -> None:
+    import tracemalloc
+
+    Q = PUMA.random(100_000, seed=6)  # 4.8 MB
+    out = np.empty((100_000, 3))
+
+    def peak(q: np.ndarray) -> int:
+        tracemalloc.start()
+        try:
+            PUMA.positions(q, out=out)
+            return tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+
+    assert peak(Q) < 100_000
+    # numpy's allocations are traced: a converted input shows up.
+    assert peak(np.asfortranarray(Q)) > Q.nbytes
