@@ -293,8 +293,15 @@ fn accumulate(acc: &mut [f64; 4], t: &M34) {
 }
 
 #[inline(always)]
-fn bounded(acc: &[f64; 4]) -> bool {
+pub(crate) fn bounded(acc: &[f64; 4]) -> bool {
     acc.iter().all(|&a| a < MAX_MAGNITUDE)
+}
+
+/// [`accumulate`] for a [`Transform`]: the reference evaluator and the
+/// error path sum exactly as the loop does, so all three agree on which
+/// configurations overflow.
+pub(crate) fn accumulate_transform(acc: &mut [f64; 4], t: &Transform) {
+    accumulate(acc, &M34::from_transform(t));
 }
 
 /// Runs the loop: fills `out` (one entry per joint, index 0 the universe).

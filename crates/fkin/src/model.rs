@@ -496,8 +496,9 @@ pub enum ModelError {
         /// Which transform.
         what: &'static str,
     },
-    /// `lower > upper`, or a NaN limit.
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
+    /// `lower > upper`, a NaN limit, `lower = +∞` or `upper = −∞`: no value
+    /// would be allowed.
+    #[error("joint '{joint}': {}", limits_problem(*.lower, *.upper))]
     BadLimits {
         /// The joint.
         joint: String,
@@ -554,6 +555,19 @@ pub enum ModelError {
     },
 }
 
+/// What is wrong with limits `[lower, upper]`, in words.
+fn limits_problem(lower: f64, upper: f64) -> String {
+    if lower.is_nan() || upper.is_nan() {
+        format!("limits [{lower}, {upper}] contain NaN; give numbers (or no limits)")
+    } else if lower == f64::INFINITY || upper == f64::NEG_INFINITY {
+        format!(
+            "limits [{lower}, {upper}] allow no finite value; give finite bounds (or no limits)"
+        )
+    } else {
+        format!("lower limit {lower} is above upper limit {upper}; swap them")
+    }
+}
+
 /// Why forward kinematics could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -582,7 +596,7 @@ pub enum FkError {
     DataMismatch,
     /// A pose overflowed (non-finite, or so large that frames on it could
     /// not be composed) at this configuration.
-    #[error("joint '{joint}': its pose is not finite at this configuration (a value or factor too large for 64-bit floats)")]
+    #[error("joint '{joint}': its pose overflows at this configuration (not finite, or translations summing beyond 1e300 m): a joint value or factor is too large")]
     NonFiniteResult {
         /// The first joint whose pose overflowed.
         joint: String,
@@ -1125,6 +1139,7 @@ impl Data {
 }
 
 /// Checks `q` against the model: length, finiteness, quaternion norms.
+#[inline]
 fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     data.filled = Filled::Nothing;
     if !data.belongs_to(model) {
@@ -1164,21 +1179,12 @@ fn floating_quaternion(q: &[f64], start: usize) -> Quaternion {
 /// whose pose has a non-finite or too-large entry, cumulatively as the
 /// kernel sums them.
 fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = usize>) -> FkError {
-    let mut acc = 0.0f64;
+    let mut acc = [0.0; 4];
     let mut last = 0;
     for i in joints {
         last = i;
-        let t = &data.world_from_joint[i];
-        let sum: f64 = t
-            .rotation
-            .0
-            .iter()
-            .flatten()
-            .chain(&t.translation)
-            .map(|v| v.abs())
-            .sum();
-        acc += sum;
-        if !(sum < kernel::MAX_MAGNITUDE / 4.0) || !(acc < kernel::MAX_MAGNITUDE / 4.0) {
+        kernel::accumulate_transform(&mut acc, &data.world_from_joint[i]);
+        if !kernel::bounded(&acc) {
             break;
         }
     }
@@ -1262,6 +1268,7 @@ pub fn forward_kinematics_reference(
     check_q(model, data, q)?;
     let world = &mut data.world_from_joint;
     world[0] = Transform::IDENTITY;
+    let mut magnitude = [0.0; 4];
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let value = |src: Source| match src {
             Source::Scalar {
@@ -1297,14 +1304,9 @@ pub fn forward_kinematics_reference(
             _ => Transform::IDENTITY,
         };
         world[i] = world[j.parent.0] * j.placement * motion * j.post;
-        let finite = world[i]
-            .rotation
-            .0
-            .iter()
-            .flatten()
-            .chain(&world[i].translation)
-            .all(|v| v.is_finite() && v.abs() < kernel::MAX_MAGNITUDE / 4.0);
-        if !finite {
+        // The fast loop's rule, summed in the same order.
+        kernel::accumulate_transform(&mut magnitude, &world[i]);
+        if !kernel::bounded(&magnitude) {
             return Err(FkError::NonFiniteResult {
                 joint: j.name.clone(),
             });

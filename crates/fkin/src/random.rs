@@ -4,7 +4,7 @@
 //! (`SplitMix64::new(seed ^ index)` or [`SplitMix64::for_index`]) gives the
 //! same samples whatever the number of threads.
 
-use crate::model::Model;
+use crate::model::{FkError, Model};
 
 /// The SplitMix64 generator (Steele, Lea and Flood, 2014).
 #[derive(Clone, Debug)]
@@ -40,18 +40,43 @@ impl SplitMix64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// Uniform in [lo, hi).
+    /// Uniform in [lo, hi) for finite bounds. Bounds like ±1e308, whose
+    /// difference overflows, are drawn as a weighted mean, which stays finite.
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
+        let u = self.next_f64();
+        let span = hi - lo;
+        if span.is_finite() {
+            return lo + span * u;
+        }
+        let v = lo * (1.0 - u) + hi * u;
+        // Rounding may land on `hi` itself.
+        if v >= hi {
+            lo
+        } else {
+            v
+        }
     }
 }
 
 /// Fills `q` with a configuration drawn uniformly within the limits; an
 /// unbounded angle is drawn from [−π, π), an unbounded length from [−1, 1) m,
 /// and a floating joint's quaternion uniformly on the unit sphere.
-pub fn uniform_configuration(model: &Model, rng: &mut SplitMix64, q: &mut [f64]) {
+///
+/// # Errors
+/// [`FkError::ConfigurationLength`] when `q.len() != model.nq()`.
+pub fn uniform_configuration(
+    model: &Model,
+    rng: &mut SplitMix64,
+    q: &mut [f64],
+) -> Result<(), FkError> {
     use crate::model::VariableKind;
     let vars = model.variables();
+    if q.len() != vars.len() {
+        return Err(FkError::ConfigurationLength {
+            expected: vars.len(),
+            got: q.len(),
+        });
+    }
     let mut i = 0;
     while i < vars.len() {
         let v = &vars[i];
@@ -82,6 +107,7 @@ pub fn uniform_configuration(model: &Model, rng: &mut SplitMix64, q: &mut [f64])
         q[i] = rng.uniform(lo, hi);
         i += 1;
     }
+    Ok(())
 }
 
 fn normal(rng: &mut SplitMix64) -> f64 {
@@ -97,7 +123,8 @@ pub fn configurations(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
     (0..n)
         .map(|_| {
             let mut q = model.neutral();
-            uniform_configuration(model, &mut rng, &mut q);
+            // `neutral` has the model's length, which is all this checks.
+            let _ = uniform_configuration(model, &mut rng, &mut q);
             q
         })
         .collect()

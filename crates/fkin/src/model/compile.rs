@@ -122,8 +122,16 @@ fn validate(b: &ModelBuilder) -> Result<(), ModelError> {
                 });
             }
         }
-        if let Some(l) = j.limits {
-            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
+        // Continuous, planar and floating joints have no position limits:
+        // whatever was given is ignored (as URDF says), not judged.
+        let limited = !matches!(
+            j.joint_type,
+            JointType::Continuous { .. } | JointType::Planar { .. } | JointType::Floating
+        );
+        if let Some(l) = j.limits.filter(|_| limited) {
+            let interval =
+                l.lower <= l.upper && l.lower < f64::INFINITY && l.upper > f64::NEG_INFINITY;
+            if !interval {
                 return Err(ModelError::BadLimits {
                     joint: j.name.clone(),
                     lower: l.lower,

@@ -9,6 +9,7 @@ mod convert;
 mod cross;
 mod detect;
 mod dh_extract;
+mod hardening;
 mod jacobian;
 mod model;
 mod seed_puma;
