@@ -33,6 +33,7 @@
 
 use std::fmt;
 
+#[cfg(feature = "toml-files")]
 use serde::Deserialize;
 
 use crate::math::{Rotation, Transform};
@@ -334,6 +335,7 @@ impl DhTable {
     /// # Errors
     /// [`DhError`] with line and column for syntax errors, unknown or missing
     /// keys, bad units, non-finite numbers and `lower > upper`.
+    #[cfg(feature = "toml-files")]
     pub fn from_toml(text: &str, file: &str) -> Result<DhTable, DhError> {
         let err_at = |offset: usize, message: String| {
             let (line, column, source_line) = line_col(text, offset);
@@ -522,6 +524,7 @@ fn toml_str(s: &str) -> String {
     o
 }
 
+#[cfg(feature = "toml-files")]
 /// `angles = "degrees" | "radians"` of a table file: whether angles are in
 /// degrees, or the offset and message of the error.
 pub(crate) fn angles_in_degrees(v: &toml::Spanned<String>) -> Result<bool, (usize, String)> {
@@ -535,6 +538,7 @@ pub(crate) fn angles_in_degrees(v: &toml::Spanned<String>) -> Result<bool, (usiz
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// `lengths = "metres" | "millimetres"` (optional, metres by default): the
 /// factor to metres, or the offset and message of the error.
 pub(crate) fn length_unit(v: Option<&toml::Spanned<String>>) -> Result<f64, (usize, String)> {
@@ -548,6 +552,7 @@ pub(crate) fn length_unit(v: Option<&toml::Spanned<String>>) -> Result<f64, (usi
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// 1-based line and column (in characters) of a byte offset, and that line.
 pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
     let offset = offset.min(text.len());
@@ -566,9 +571,11 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
     )
 }
 
+#[cfg(feature = "toml-files")]
 trait FloorCharBoundary {
     fn floor_char_boundary_compat(&self, i: usize) -> usize;
 }
+#[cfg(feature = "toml-files")]
 impl FloorCharBoundary for str {
     fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
         while i > 0 && !self.is_char_boundary(i) {
@@ -578,6 +585,7 @@ impl FloorCharBoundary for str {
     }
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawTable {
@@ -591,6 +599,7 @@ struct RawTable {
     joint: Vec<toml::Spanned<RawJoint>>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawOrigin {
@@ -598,6 +607,7 @@ struct RawOrigin {
     rpy: Option<[f64; 3]>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawJoint {
@@ -721,7 +731,7 @@ impl fmt::Display for DhTable {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "toml-files"))]
 mod tests {
     use super::*;
 

@@ -17,6 +17,18 @@
 //! every front end produces) compiles into an immutable [`Model`]; a
 //! per-thread [`Data`] holds the results; algorithms are free functions.
 //! Units are radians and metres throughout.
+//!
+//! # Features
+//!
+//! All on by default; `default-features = false` builds the FK core alone
+//! (models, forward kinematics, Jacobians, DH and POE tables in memory,
+//! conversions, the built-in robots), which depends on `thiserror` only.
+//! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
+//!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
+//! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
+//! - `workspace`: workspace analysis (`fkin::workspace`), with `rayon`,
+//!   `quickhull` and `glam`;
+//! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
 pub mod convert;
 pub mod detect;
@@ -30,7 +42,9 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+#[cfg(feature = "urdf")]
 pub mod urdf;
+#[cfg(feature = "workspace")]
 pub mod workspace;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};

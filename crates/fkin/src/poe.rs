@@ -253,6 +253,7 @@ pub struct PoeFileError {
     pub source_line: String,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawChain {
@@ -265,6 +266,7 @@ struct RawChain {
     joint: Vec<toml::Spanned<RawScrew>>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawHome {
@@ -273,6 +275,7 @@ struct RawHome {
     rpy: Option<[f64; 3]>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScrew {
@@ -286,6 +289,7 @@ struct RawScrew {
     upper: Option<f64>,
 }
 
+#[cfg(feature = "toml-files")]
 impl PoeChain {
     /// Reads a product-of-exponentials file (TOML). `file` labels errors.
     ///
@@ -454,7 +458,8 @@ impl PoeChain {
     }
 }
 
-#[cfg(test)]
+// Its Modern Robotics example also reads the chain from a file.
+#[cfg(all(test, feature = "toml-files"))]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
@@ -574,7 +579,7 @@ mod tests {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "toml-files"))]
 mod file_tests {
     use super::*;
 

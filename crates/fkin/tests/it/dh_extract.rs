@@ -30,13 +30,16 @@ fn builtin_dh_to_model_to_dh_reproduces_fk() {
             );
             assert_eq!(x.table.rows.len(), model.nq());
             // The table survives its file format.
-            let back = fkin::dh::DhTable::from_toml(&x.table.to_toml(), "x").unwrap();
-            let q = fkin::random::configurations(&model, 1, 3).remove(0);
-            let (a, b) = (
-                x.table.forward_kinematics(&q).unwrap(),
-                back.forward_kinematics(&q).unwrap(),
-            );
-            assert!(a.last().unwrap().max_abs_diff(b.last().unwrap()) < 1e-12);
+            #[cfg(feature = "toml-files")]
+            {
+                let back = fkin::dh::DhTable::from_toml(&x.table.to_toml(), "x").unwrap();
+                let q = fkin::random::configurations(&model, 1, 3).remove(0);
+                let (a, b) = (
+                    x.table.forward_kinematics(&q).unwrap(),
+                    back.forward_kinematics(&q).unwrap(),
+                );
+                assert!(a.last().unwrap().max_abs_diff(b.last().unwrap()) < 1e-12);
+            }
         }
     }
 }

@@ -3,7 +3,9 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod common;
+#[cfg(feature = "urdf")]
 mod conformance;
+#[cfg(feature = "urdf")]
 mod conformance_jacobian;
 mod convert;
 mod cross;
@@ -13,6 +15,9 @@ mod hardening;
 mod jacobian;
 mod model;
 mod seed_puma;
+#[cfg(feature = "urdf")]
 mod urdf;
+#[cfg(feature = "urdf")]
 mod urdf_fuzz;
+#[cfg(feature = "workspace")]
 mod workspace;
