@@ -186,8 +186,20 @@ pub struct DhExtraction {
 
 impl DhExtraction {
     /// The table's joint values for a model configuration.
-    pub fn dh_configuration(&self, q: &[f64]) -> Vec<f64> {
-        self.variables.iter().map(|&i| q[i]).collect()
+    ///
+    /// # Errors
+    /// [`FkError::ConfigurationLength`] when `q` is too short for the
+    /// model's variables this table reads.
+    pub fn dh_configuration(&self, q: &[f64]) -> Result<Vec<f64>, FkError> {
+        self.variables
+            .iter()
+            .map(|&i| {
+                q.get(i).copied().ok_or(FkError::ConfigurationLength {
+                    expected: self.variables.iter().max().map_or(0, |m| m + 1),
+                    got: q.len(),
+                })
+            })
+            .collect()
     }
 }
 
@@ -447,8 +459,8 @@ fn extract_with(
     // Frame {n}: on L_n at the foot of the tip origin, x from the tip's x.
     let last = lines[n - 1];
     let on = foot(&last, base_from_tip.translation);
-    let xn = perp(base_from_tip.rotation.column(0), last.z)
-        .or_else(|| perp(base_from_tip.rotation.column(1), last.z))
+    let xn = perp(base_from_tip.rotation.columns()[0], last.z)
+        .or_else(|| perp(base_from_tip.rotation.columns()[1], last.z))
         .or_else(|| perp(prev_x, last.z))
         .unwrap_or_else(|| any_perp(last.z));
     let fallback = frame(on, last.z, xn);
@@ -457,7 +469,7 @@ fn extract_with(
     let tip_is_dh = convention == Convention::Standard && {
         let prev = dh_frames[n - 1];
         let rel = prev.inverse() * base_from_tip;
-        let x = rel.rotation.column(0);
+        let x = rel.rotation.columns()[0];
         let t = rel.translation;
         x[2].abs() < 1e-12 && (t[0] * x[1] - t[1] * x[0]).abs() < 1e-12
     };
@@ -592,7 +604,7 @@ pub fn check(
     for q in qs {
         model::forward_kinematics_frames(model, &mut data, &q)?;
         let want = data.world_from_frame()[base.0].inverse() * data.world_from_frame()[tip.0];
-        let fk = x.table.forward_kinematics(&x.dh_configuration(&q))?;
+        let fk = x.table.forward_kinematics(&x.dh_configuration(&q)?)?;
         let got = fk.last().copied().unwrap_or(Transform::IDENTITY);
         worst = worst.max(got.max_abs_diff(&want));
     }

@@ -165,7 +165,7 @@ pub fn nv(model: &Model) -> usize {
 /// compute_frame_jacobian(&model, &mut data, &[0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.7], tip, &mut jac).unwrap();
 /// assert_eq!(jac.reference(), Reference::Aligned);
 /// // ω of joint 1 is the world z axis.
-/// assert!((jac.get(5, 0) - 1.0).abs() < 1e-12);
+/// assert!((jac.get(5, 0).unwrap() - 1.0).abs() < 1e-12);
 /// assert!(jac.manipulability() > 0.0);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
@@ -309,18 +309,24 @@ impl Jacobian {
     ///
     /// # Panics
     /// When `row ≥ 6` or `col ≥ ncols`.
-    pub fn get(&self, row: usize, col: usize) -> f64 {
-        assert!(row < 6 && col < self.ncols, "Jacobian index out of range");
-        self.values[row * self.ncols + col]
+    pub fn get(&self, row: usize, col: usize) -> Option<f64> {
+        if row < 6 && col < self.ncols {
+            self.values.get(row * self.ncols + col).copied()
+        } else {
+            None
+        }
     }
 
     /// Column `col` as a twist (angular and linear parts by name).
     ///
     /// # Panics
     /// When `col ≥ ncols`.
-    pub fn column_twist(&self, col: usize) -> Twist {
-        let g = |r| self.get(r, col);
-        Twist::new([g(3), g(4), g(5)], [g(0), g(1), g(2)])
+    pub fn column_twist(&self, col: usize) -> Option<Twist> {
+        if col >= self.ncols {
+            return None;
+        }
+        let g = |r: usize| self.values[r * self.ncols + col];
+        Some(Twist::new([g(3), g(4), g(5)], [g(0), g(1), g(2)]))
     }
 
     /// The rows as nested arrays `[v; ω]` (allocates).
@@ -747,9 +753,9 @@ fn fill_with<const REF: u8>(
             (Motion::Planar, Source::Block { start }) => {
                 let m = motion_frame(joint, world);
                 let (x, y, z) = (
-                    m.rotation.column(0),
-                    m.rotation.column(1),
-                    m.rotation.column(2),
+                    m.rotation.columns()[0],
+                    m.rotation.columns()[1],
+                    m.rotation.columns()[2],
                 );
                 let c = map.col(start);
                 match columns {
@@ -772,9 +778,9 @@ fn fill_with<const REF: u8>(
                 let m = motion_frame(joint, world);
                 let c = map.col(start);
                 let axes = [
-                    m.rotation.column(0),
-                    m.rotation.column(1),
-                    m.rotation.column(2),
+                    m.rotation.columns()[0],
+                    m.rotation.columns()[1],
+                    m.rotation.columns()[2],
                 ];
                 match columns {
                     Columns::Velocity => {
@@ -798,7 +804,7 @@ fn fill_with<const REF: u8>(
                         let r = u.to_rotation();
                         let a_rot = m.rotation * r.transpose();
                         for k in 0..3 {
-                            w.translation(c + k, a_rot.column(k), 1.0);
+                            w.translation(c + k, a_rot.columns()[k], 1.0);
                         }
                         // d quaternion: body angular velocity 2·vec(q̂* ⊗ e_k)/|q|.
                         let to_world = |b: Vec3| m.rotation.apply(b);
@@ -915,26 +921,44 @@ pub fn configuration_rate(
 /// the twist at the base origin in base axes. Columns are [`Twist`]s, so
 /// `[ω; v]` is [`Twist::to_wv`] and fkin's `[v; ω]` rows [`Twist::to_vw`].
 /// Independent of [`Model`]; it cross-checks [`Reference::Space`].
-/// Only the first `min(space.len(), q.len(), out.len())` columns are written.
-pub fn poe_space(space: &[Twist], q: &[f64], out: &mut [Twist]) {
+///
+/// # Errors
+/// [`FkError::ConfigurationLength`] unless `q` and `out` have one entry per screw.
+pub fn poe_space(space: &[Twist], q: &[f64], out: &mut [Twist]) -> Result<(), FkError> {
+    check_poe_lengths(space.len(), q, out)?;
     let mut t = Transform::IDENTITY;
     for ((s, &qi), o) in space.iter().zip(q).zip(out.iter_mut()) {
         *o = t.act_twist(s);
         t = t * math::exp_se3(&s.scaled(qi));
     }
+    Ok(())
+}
+
+/// One value and one output column per screw.
+fn check_poe_lengths(n: usize, q: &[f64], out: &[Twist]) -> Result<(), FkError> {
+    for got in [q.len(), out.len()] {
+        if got != n {
+            return Err(FkError::ConfigurationLength { expected: n, got });
+        }
+    }
+    Ok(())
 }
 
 /// The body Jacobian of a product-of-exponentials chain (Modern Robotics'
 /// `JacobianBody`): column i is `Ad(e^−[Bn]qn ⋯ e^−[B(i+1)]q(i+1)) · B_i`,
 /// the twist at the end frame's origin in its axes (cross-checks
-/// [`Reference::Body`]). Writes `min(body.len(), q.len(), out.len())` columns.
-pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) {
-    let n = body.len().min(q.len()).min(out.len());
+/// [`Reference::Body`]).
+///
+/// # Errors
+/// As [`poe_space`].
+pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) -> Result<(), FkError> {
+    check_poe_lengths(body.len(), q, out)?;
     let mut t = Transform::IDENTITY;
-    for i in (0..n).rev() {
+    for i in (0..body.len()).rev() {
         out[i] = t.act_twist(&body[i]);
         t = t * math::exp_se3(&body[i].scaled(-q[i]));
     }
+    Ok(())
 }
 
 /// Singular values (largest first) of the chosen rows of a row-major 6 × n

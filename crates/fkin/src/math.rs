@@ -99,8 +99,18 @@ pub fn vee(m: &[[f64; 3]; 3]) -> Vec3 {
     ]
 }
 
-/// `(sin x, cos x)`, several times faster than `f64::sin_cos` and within
-/// 1 ulp of it for |x| < 1e5 (larger arguments fall back to the standard library).
+/// `(sin x, cos x)`, several times faster than `f64::sin_cos`. Larger
+/// arguments than |x| < 1e5, NaN and infinities go to the standard library.
+///
+/// Accuracy for |x| < 1e5, measured against `f64::sin_cos` (itself within
+/// 1 ulp) at 400 000 random arguments and at every zero of sin and cos
+/// (k·π/2) in that range:
+/// - absolute error at most ε/2 (1.1e-16) everywhere;
+/// - within 2 ulp wherever the result is at least 1e-9 in magnitude;
+/// - near a zero of sin or cos (result below 1e-9) the argument reduction's
+///   absolute error, below 2e-26 (it grows with |x|), remains: a tiny
+///   result can be off by many of its own ulps (up to ~1e5 ulp at |x| ≈ 1e5),
+///   though never by more than that absolute amount.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < SIN_COS_FAST_LIMIT) {
@@ -296,8 +306,18 @@ impl Rotation {
 
     /// Column `j` of the matrix (the image of basis vector `j`).
     #[inline]
-    pub fn column(&self, j: usize) -> Vec3 {
-        [self.0[0][j], self.0[1][j], self.0[2][j]]
+    pub fn column(&self, j: usize) -> Option<Vec3> {
+        (j < 3).then(|| self.columns()[j])
+    }
+
+    /// The three columns (the images of x, y and z).
+    pub fn columns(&self) -> [Vec3; 3] {
+        let m = &self.0;
+        [
+            [m[0][0], m[1][0], m[2][0]],
+            [m[0][1], m[1][1], m[2][1]],
+            [m[0][2], m[1][2], m[2][2]],
+        ]
     }
 
     /// The largest entry of `|RᵀR − I|`: 0 for an exact rotation.
@@ -906,7 +926,7 @@ mod tests {
     }
 
     #[test]
-    fn sin_cos_matches_std_within_two_ulp() {
+    fn sin_cos_matches_std_and_the_slice_form_matches_sin_cos() {
         let mut worst: f64 = 0.0;
         for (i, u) in rand_seq(200_000, 7).into_iter().enumerate() {
             let x = u * if i % 2 == 0 { 10.0 } else { 2.0e4 };
@@ -930,6 +950,45 @@ mod tests {
                 xs[i]
             );
         }
+    }
+
+    /// The bounds stated in `sin_cos`'s documentation, against the standard
+    /// library (within 1 ulp of the true values): random arguments over the
+    /// whole fast range, and every zero of sin and cos there (k·π/2 and its
+    /// neighbour), where relative error is largest.
+    #[test]
+    fn sin_cos_error_bounds_as_documented() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        let mut xs: Vec<f64> = rand_seq(400_000, 12345)
+            .into_iter()
+            .map(|u| u * 0.999_99e5)
+            .collect();
+        for k in -63_000i64..63_000 {
+            let z = k as f64 * std::f64::consts::FRAC_PI_2;
+            xs.push(z);
+            xs.push(f64::from_bits(z.to_bits() + 1));
+        }
+        let (mut absolute, mut near_zero, mut relative): (f64, f64, u64) = (0.0, 0.0, 0);
+        let mut worst_ulps_anywhere = 0;
+        for x in xs.into_iter().filter(|x| x.abs() < SIN_COS_FAST_LIMIT) {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            for (v, v0) in [(s, s0), (c, c0)] {
+                absolute = absolute.max((v - v0).abs());
+                worst_ulps_anywhere = worst_ulps_anywhere.max(ulps(v, v0));
+                if v0.abs() >= 1e-9 {
+                    relative = relative.max(ulps(v, v0));
+                } else {
+                    near_zero = near_zero.max((v - v0).abs());
+                }
+            }
+        }
+        assert!(absolute <= f64::EPSILON / 2.0, "absolute {absolute:e}");
+        assert!(relative <= 2, "{relative} ulp away from the zeros");
+        assert!(near_zero < 2e-26, "near the zeros {near_zero:e}");
+        // Why the documentation states an absolute bound near the zeros:
+        // there the error is far more than a few ulps of the tiny result.
+        assert!(worst_ulps_anywhere > 1000, "{worst_ulps_anywhere}");
     }
 
     #[test]

@@ -659,7 +659,7 @@ fn run(
         draws,
         joint: frame.joint.0,
         local_point: frame.placement.transform_point(spec.point),
-        local_z: frame.placement.rotation.column(2),
+        local_z: frame.placement.rotation.columns()[2],
         seed: spec.seed,
     };
     let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);

@@ -5,7 +5,7 @@
 //! `FKIN_CONFORMANCE_DIR` pointing at it; without the variable the test
 //! has nothing to compare and says so.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use fkin::model::FrameKind;
 use fkin::urdf::{self, ModelOptions};
@@ -40,13 +40,9 @@ fn matrix(v: &Value) -> [f64; 12] {
 
 #[test]
 fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
-    let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_DIR") else {
-        eprintln!(
-            "FKIN_CONFORMANCE_DIR is not set: run scripts/conformance to compare with Pinocchio"
-        );
+    let Some(dir) = crate::common::conformance_dir("FKIN_CONFORMANCE_DIR") else {
         return;
     };
-    let dir = PathBuf::from(dir);
     let index: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).expect("index.json"))
             .expect("index JSON");

@@ -5,8 +5,6 @@
 //! `FKIN_CONFORMANCE_JACOBIAN_DIR` pointing at them; without the variable
 //! there is nothing to compare and the test says so.
 
-use std::path::PathBuf;
-
 use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
 use fkin::model::{FrameKind, Motion};
 use fkin::urdf::{self, ModelOptions};
@@ -35,13 +33,9 @@ fn velocity_column_names(model: &Model) -> Vec<String> {
 
 #[test]
 fn frame_jacobians_match_pinocchio_on_example_robot_data() {
-    let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_JACOBIAN_DIR") else {
-        eprintln!(
-            "FKIN_CONFORMANCE_JACOBIAN_DIR is not set: run scripts/conformance to compare with Pinocchio"
-        );
+    let Some(dir) = crate::common::conformance_dir("FKIN_CONFORMANCE_JACOBIAN_DIR") else {
         return;
     };
-    let dir = PathBuf::from(dir);
     let index: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).expect("index"))
             .expect("index JSON");
@@ -120,7 +114,7 @@ fn frame_jacobians_match_pinocchio_on_example_robot_data() {
                         let values = values.as_array().expect("row");
                         for (col, &pc) in map.iter().enumerate() {
                             let p = values[pc].as_f64().expect("number");
-                            case_worst = case_worst.max((ours.get(row, col) - p).abs());
+                            case_worst = case_worst.max((ours.get(row, col).unwrap() - p).abs());
                         }
                     }
                     matrices += 1;
@@ -151,14 +145,12 @@ fn dh_tables_of_the_ur5_and_panda_urdfs_reproduce_them() {
     use fkin::dh::Convention;
     use fkin::dh_extract::{extract_dh, ExtractOptions};
     use fkin::{forward_kinematics_frames, random};
-    let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_JACOBIAN_DIR") else {
-        eprintln!("FKIN_CONFORMANCE_JACOBIAN_DIR is not set: run scripts/conformance");
+    let Some(dir) = crate::common::conformance_dir("FKIN_CONFORMANCE_JACOBIAN_DIR") else {
         return;
     };
-    let index: Value = serde_json::from_str(
-        &std::fs::read_to_string(PathBuf::from(dir).join("index.json")).expect("index"),
-    )
-    .expect("index JSON");
+    let index: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).expect("index"))
+            .expect("index JSON");
     let file_of = |suffix: &str| {
         index
             .as_array()
@@ -199,7 +191,8 @@ fn dh_tables_of_the_ur5_and_panda_urdfs_reproduce_them() {
             let mut worst = 0.0f64;
             for q in random::configurations(&model, 50, 11) {
                 forward_kinematics_frames(&model, &mut dm, &q).expect("fk");
-                forward_kinematics_frames(&dh, &mut dd, &x.dh_configuration(&q)).expect("fk");
+                forward_kinematics_frames(&dh, &mut dd, &x.dh_configuration(&q).unwrap())
+                    .expect("fk");
                 let base_from_tip = dm.frame(b).unwrap().inverse() * *dm.frame(t).unwrap();
                 worst = worst.max(
                     dd.frame(dh.end_effector())

@@ -165,7 +165,7 @@ fn published_zero_poses_of_ur5_and_panda() {
         "Panda flange",
     );
     assert_vec_close(
-        flange.rotation.column(2),
+        flange.rotation.columns()[2],
         [0.0, 0.0, -1.0],
         1e-12,
         "Panda flange z",
@@ -180,7 +180,7 @@ fn prismatic_joint_moves_along_the_previous_z_axis() {
     forward_kinematics_frames(&model, &mut data, &q).unwrap();
     let f2 = model.frame_id("link2").unwrap();
     let f3 = model.frame_id("link3").unwrap();
-    let z2 = data.frame(f2).unwrap().rotation.column(2);
+    let z2 = data.frame(f2).unwrap().rotation.columns()[2];
     let p3 = data.frame(f3).unwrap().translation;
     q[2] += 0.25;
     forward_kinematics_frames(&model, &mut data, &q).unwrap();

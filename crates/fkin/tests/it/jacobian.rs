@@ -100,7 +100,7 @@ fn check_against_differences(model: &Model, count: usize, seed: u64) -> f64 {
                 for k in 0..model.nq() {
                     let num = numeric_column(model, &q, frame, point, k, reference);
                     for (r, n) in num.iter().enumerate() {
-                        let e = (jac.get(r, k) - n).abs();
+                        let e = (jac.get(r, k).unwrap() - n).abs();
                         worst = worst.max(e);
                         assert!(
                             e <= 1e-6,
@@ -108,7 +108,7 @@ fn check_against_differences(model: &Model, count: usize, seed: u64) -> f64 {
                             model.name(),
                             model.frames()[f].name,
                             model.variables()[k].name,
-                            jac.get(r, k)
+                            jac.get(r, k).unwrap()
                         );
                     }
                 }
@@ -322,7 +322,7 @@ fn raw_unnormalised_quaternion_matches_central_differences() {
             let num = numeric_column(&model, &q, frame, [0.0; 3], k, reference);
             for (r, n) in num.iter().enumerate() {
                 assert!(
-                    (jac.get(r, k) - n).abs() < 1e-6,
+                    (jac.get(r, k).unwrap() - n).abs() < 1e-6,
                     "{reference:?} col {k} row {r}"
                 );
             }
@@ -349,8 +349,10 @@ fn velocity_columns_map_to_configuration_columns() {
                 let mut qdot = vec![0.0; model.nq()];
                 configuration_rate(&model, &q, &v, &mut qdot).unwrap();
                 for r in 0..6 {
-                    let a: f64 = (0..model.nq()).map(|k| jq.get(r, k) * qdot[k]).sum();
-                    let b: f64 = (0..nv(&model)).map(|k| jv.get(r, k) * v[k]).sum();
+                    let a: f64 = (0..model.nq())
+                        .map(|k| jq.get(r, k).unwrap() * qdot[k])
+                        .sum();
+                    let b: f64 = (0..nv(&model)).map(|k| jv.get(r, k).unwrap() * v[k]).sum();
                     assert!((a - b).abs() < 1e-12, "{reference:?} row {r}: {a} vs {b}");
                 }
             }
@@ -372,9 +374,9 @@ fn floating_joint_frame_has_identity_body_velocity_jacobian() {
         for c in 0..jv.ncols() {
             let e = if r == c { 1.0 } else { 0.0 };
             assert!(
-                (jv.get(r, c) - e).abs() < 1e-12,
+                (jv.get(r, c).unwrap() - e).abs() < 1e-12,
                 "({r}, {c}) = {}",
-                jv.get(r, c)
+                jv.get(r, c).unwrap()
             );
         }
     }
@@ -429,9 +431,12 @@ fn assert_wv_matches(cols: &[Twist], expect: &[[f64; 4]; 6], tol: f64, what: &st
 #[test]
 fn poe_jacobians_match_modern_robotics_examples() {
     let mut out = [Twist::default(); 4];
-    poe_space(&mr_screws(), &MR_THETA, &mut out);
+    poe_space(&mr_screws(), &MR_THETA, &mut out).unwrap();
     assert_wv_matches(&out, &MR_JS, 1e-8, "JacobianSpace");
-    poe_body(&mr_screws(), &MR_THETA, &mut out);
+    poe_body(&mr_screws(), &MR_THETA, &mut out).unwrap();
+    // One column per screw, or an error (once the extra columns were left as they were).
+    assert!(poe_space(&mr_screws(), &MR_THETA[..3], &mut out).is_err());
+    assert!(poe_body(&mr_screws(), &MR_THETA, &mut out[..3]).is_err());
     assert_wv_matches(&out, &MR_JB, 1e-8, "JacobianBody");
 }
 
@@ -458,7 +463,7 @@ fn model_jacobians_match_modern_robotics_examples() {
         let mut data = Data::new(&model);
         let mut jac = Jacobian::new(&model, reference);
         compute_frame_jacobian(&model, &mut data, &MR_THETA, tool, &mut jac).unwrap();
-        let cols: Vec<Twist> = (0..4).map(|c| jac.column_twist(c)).collect();
+        let cols: Vec<Twist> = (0..4).map(|c| jac.column_twist(c).unwrap()).collect();
         assert_wv_matches(&cols, &expect, 1e-8, reference.as_str());
         // The [ω; v] rows agree too.
         let rows = jac.to_wv_rows();
@@ -488,11 +493,11 @@ fn model_jacobian_equals_poe_jacobian_on_builtins() {
                 let mut jac = Jacobian::new(&model, reference);
                 compute_frame_jacobian(&model, &mut data, &q, tip, &mut jac).unwrap();
                 match reference {
-                    Reference::Space => poe_space(screws, &q, &mut cols),
-                    _ => poe_body(screws, &q, &mut cols),
+                    Reference::Space => poe_space(screws, &q, &mut cols).unwrap(),
+                    _ => poe_body(screws, &q, &mut cols).unwrap(),
                 }
                 for (c, t) in cols.iter().enumerate() {
-                    let a = jac.column_twist(c).to_vw();
+                    let a = jac.column_twist(c).unwrap().to_vw();
                     let b = t.to_vw();
                     for r in 0..6 {
                         assert!((a[r] - b[r]).abs() < 1e-12, "{name} {reference:?} col {c}");
