@@ -603,7 +603,7 @@ pub fn check(
     qs.push(model.neutral());
     for q in qs {
         model::forward_kinematics_frames(model, &mut data, &q)?;
-        let want = data.world_from_frame()[base.0].inverse() * data.world_from_frame()[tip.0];
+        let want = data.frame(base)?.inverse() * *data.frame(tip)?;
         let fk = x.table.forward_kinematics(&x.dh_configuration(&q)?)?;
         let got = fk.last().copied().unwrap_or(Transform::IDENTITY);
         worst = worst.max(got.max_abs_diff(&want));

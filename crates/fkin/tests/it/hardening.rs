@@ -416,3 +416,27 @@ fn regression_data_of_another_model_is_an_error_everywhere() {
     );
     assert_eq!(fkin::update_frames(&a, &mut d), Err(FkError::DataMismatch));
 }
+
+#[test]
+fn regression_dh_extract_check_with_a_frame_id_beyond_the_model_is_an_error() {
+    use fkin::dh_extract::{check, extract_dh, ExtractOptions};
+    let m = robots::by_name("ur5").unwrap();
+    let (base, tip) = (m.frame_id("link0").unwrap(), m.end_effector());
+    let x = extract_dh(
+        &m,
+        base,
+        tip,
+        Convention::Modified,
+        &ExtractOptions::default(),
+    )
+    .unwrap();
+    assert!(check(&m, base, tip, &x, 4, 1).unwrap() < 1e-9);
+    assert!(matches!(
+        check(&m, FrameId(999), tip, &x, 4, 1),
+        Err(FkError::UnknownFrame { frame: 999, .. })
+    ));
+    assert!(matches!(
+        x.dh_configuration(&[]),
+        Err(FkError::ConfigurationLength { got: 0, .. })
+    ));
+}
