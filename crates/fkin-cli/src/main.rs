@@ -37,6 +37,10 @@ pub type CliResult = Result<(), CliError>;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// An argument `name:=value` for a xacro robot file (repeatable; a
+    /// bare `name:=value` word does the same).
+    #[arg(long = "xacro-arg", value_name = "NAME:=VALUE", global = true)]
+    xacro_arg: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -59,10 +63,45 @@ enum Command {
     Check(cmd::check::Args),
     /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
     Graph(cmd::graph::Args),
+    /// Expand a xacro file into URDF (like the ROS `xacro` command).
+    Xacro(cmd::xacro::Args),
+}
+
+/// The command line with bare `name:=value` words turned into
+/// `--xacro-arg name:=value` (except for `fkin xacro`, which takes them as
+/// they are).
+fn xacro_words(argv: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    if argv.get(1).is_some_and(|a| a == "xacro") {
+        return argv;
+    }
+    let mut out = Vec::with_capacity(argv.len());
+    let mut prev_is_option = false;
+    for a in argv {
+        let word = a
+            .to_str()
+            .is_some_and(|s| !s.starts_with('-') && fkin::xacro::parse_arg(s).is_some());
+        if word && !prev_is_option {
+            out.push("--xacro-arg".into());
+        }
+        prev_is_option = a == "--xacro-arg";
+        out.push(a);
+    }
+    out
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(xacro_words(std::env::args_os().collect()));
+    let mut xargs = Vec::new();
+    for a in &cli.xacro_arg {
+        match fkin::xacro::parse_arg(a) {
+            Some(kv) => xargs.push(kv),
+            None => {
+                eprintln!("fkin: error: --xacro-arg '{a}': expected NAME:=VALUE");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let _ = source::XACRO_ARGS.set(xargs);
     let mut out = std::io::stdout().lock();
     let result = match cli.command {
         Command::Pose(a) => cmd::pose::run(&a, &mut out),
@@ -74,6 +113,7 @@ fn main() -> ExitCode {
         Command::Check(a) => cmd::check::run(&a, &mut out),
         Command::Graph(a) => cmd::graph::run(&a, &mut out),
         Command::Convert(a) => cmd::convert::run(&a, &mut out),
+        Command::Xacro(a) => cmd::xacro::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

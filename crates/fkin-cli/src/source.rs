@@ -109,7 +109,7 @@ impl RobotArgs {
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
         if let Some(path) = &self.urdf {
-            let (_, urdf) = read_urdf(path)?;
+            let (_, urdf) = read_urdf_with(path, &self.package_path)?;
             let options = if self.floating_base {
                 ModelOptions::floating()
             } else {
@@ -188,9 +188,41 @@ fn with_caret(e: &dyn std::fmt::Display, source_line: &str, column: usize) -> Cl
 
 /// Reads and checks a URDF file; errors show the offending line with a caret.
 pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
-    let text = std::fs::read_to_string(path)
+    read_urdf_with(path, &[])
+}
+
+/// `name:=value` arguments for xacro files (`--xacro-arg`, or trailing
+/// `name:=value` words), set once by `main`.
+pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
+
+/// Reads and checks a URDF file, or a xacro file (by its `.xacro` extension
+/// or the xacro namespace in its text) expanded in memory with
+/// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors in an
+/// expansion name `FILE[xacro]` and the line of the expanded text.
+pub fn read_urdf_with(
+    path: &std::path::Path,
+    package_paths: &[PathBuf],
+) -> Result<(String, Urdf), CliError> {
+    let mut text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
-    let urdf = fkin::urdf::parse(&text, &path.display().to_string())
-        .map_err(|e| CliError(e.with_source()))?;
+    let mut name = path.display().to_string();
+    let by_extension = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
+    if by_extension || fkin::xacro::is_xacro(&text) {
+        let options = fkin::xacro::Options {
+            package_paths: package_paths.to_vec(),
+            ..fkin::xacro::Options::default()
+        };
+        let args = XACRO_ARGS.get().cloned().unwrap_or_default();
+        let expansion = fkin::xacro::expand_str(&text, path, args, &options)
+            .map_err(|e| CliError(e.with_source()))?;
+        for w in &expansion.warnings {
+            eprintln!("{w}");
+        }
+        text = expansion.xml;
+        name.push_str("[xacro]");
+    }
+    let urdf = fkin::urdf::parse(&text, &name).map_err(|e| CliError(e.with_source()))?;
     Ok((text, urdf))
 }

@@ -32,6 +32,8 @@ pub mod random;
 pub mod robots;
 pub mod urdf;
 pub mod workspace;
+#[cfg(feature = "xacro")]
+pub mod xacro;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};
 pub use model::{

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use fkin::urdf::resources::Resolver;
 use fkin::urdf::{JointKind, ModelOptions};
 
-use crate::source::read_urdf;
+use crate::source::read_urdf_with;
 use crate::CliResult;
 
 /// Options of `fkin check`.
@@ -30,7 +30,7 @@ const MAX_INDENT: usize = 24;
 
 /// Runs `fkin check`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let (text, urdf) = read_urdf(&args.file)?;
+    let (text, urdf) = read_urdf_with(&args.file, &args.package_path)?;
     let file = args.file.display().to_string();
     let model = urdf
         .model(&ModelOptions::default())

@@ -61,14 +61,9 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         r.dh = Some(PathBuf::from(input));
         return Ok(r);
     }
-    if lower.ends_with(".urdf") || lower.ends_with(".xml") {
+    if lower.ends_with(".urdf") || lower.ends_with(".xml") || lower.ends_with(".xacro") {
         r.urdf = Some(PathBuf::from(input));
         return Ok(r);
-    }
-    if lower.ends_with(".xacro") {
-        return Err(CliError(format!(
-            "'{input}': xacro files must be expanded first (`xacro {input} > robot.urdf`)"
-        )));
     }
     if fkin::robots::dh(input).is_some() {
         r.robot = Some(input.clone());

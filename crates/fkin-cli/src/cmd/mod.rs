@@ -9,6 +9,7 @@ pub mod graph;
 pub mod jacobian;
 pub mod pose;
 pub mod workspace;
+pub mod xacro;
 
 use std::io::Write;
 
