@@ -1694,19 +1694,17 @@ mod tests {
             }
             out.join(" ")
         };
-        assert_eq!(
-            all("a b:=1 *c"),
-            "aNone b Some((false, Some(\"1\"))) *cNone"
-        );
+        // The reference's parse_macro_arg splits these the same way.
+        assert_eq!(all("a b:=1 *c"), "aNone bSome((false, Some(\"1\"))) *cNone");
         assert_eq!(
             all("a:=^ b:=^|2"),
-            "a Some((true, None)) b Some((true, Some(\"2\")))"
+            "aSome((true, None)) bSome((true, Some(\"2\")))"
         );
         assert_eq!(
             all("a:='x y' b=${1 + 2}"),
-            "a Some((false, Some(\"'x y'\"))) b Some((false, Some(\"${1\"))) +None 2}None"
+            "aSome((false, Some(\"'x y'\"))) bSome((false, Some(\"${1 + 2}\")))"
         );
-        assert_eq!(all("a:=${x}y c"), "a Some((false, Some(\"${x}y\"))) cNone");
+        assert_eq!(all("a:=${x}y c"), "aSome((false, Some(\"${x}y\"))) cNone");
     }
 
     #[test]

@@ -1554,16 +1554,14 @@ fn builtin(name: &str, args: &[Value]) -> Result<Value, String> {
                 Some(n) => {
                     let n = n.as_int().ok_or("round(): ndigits must be an integer")?;
                     match x {
+                        Value::Float(f) if n >= 0 => {
+                            // Correctly rounded from the binary value, ties to even, as Python.
+                            let digits = usize::try_from(n.min(340)).unwrap_or(0);
+                            Ok(Value::Float(format!("{f:.digits$}").parse().unwrap_or(*f)))
+                        }
                         Value::Float(f) => {
-                            let n = n.clamp(-308, 308) as i32;
-                            let m = 10f64.powi(n);
-                            let y = f * m;
-                            let r = if y.is_finite() {
-                                round_half_even(y) / m
-                            } else {
-                                *f
-                            };
-                            Ok(Value::Float(r))
+                            let m = 10f64.powi(i32::try_from(-n).unwrap_or(400).min(400));
+                            Ok(Value::Float(round_half_even(f / m) * m))
                         }
                         v => v
                             .as_int()

@@ -24,6 +24,9 @@
 //! Files are read only by `xacro:include` and `xacro.load_yaml`; macro
 //! recursion, include depth and output size are bounded ([`Options`]).
 
+// Errors carry their location and stack by value: they are rare and read by people.
+#![allow(clippy::result_large_err)]
+
 mod dom;
 mod engine;
 mod expr;
@@ -33,6 +36,10 @@ mod value;
 use std::path::{Path, PathBuf};
 
 pub use engine::Expansion;
+
+/// Stack of the expansion thread: room for `max_macro_depth` 200 with
+/// large frames in debug builds.
+const STACK_BYTES: usize = 1 << 30;
 
 /// Options of an expansion.
 #[derive(Clone, Debug)]
@@ -254,7 +261,29 @@ where
         .into_iter()
         .map(|(k, v)| (k.into(), v.into()))
         .collect();
-    engine::Engine::new(options, args).run(text, path.as_ref())
+    // Deep macro nesting recurses deeply: the walk gets a stack of its own
+    // (address space only; pages are touched as used).
+    let (text, path, options) = (
+        text.to_string(),
+        path.as_ref().to_path_buf(),
+        options.clone(),
+    );
+    let worker = std::thread::Builder::new()
+        .name("xacro".into())
+        .stack_size(STACK_BYTES)
+        .spawn(move || engine::Engine::new(&options, args).run(&text, &path));
+    let failed = |what: &str| XacroError {
+        kind: ErrorKind::Limit,
+        message: format!("the expansion thread {what}"),
+        location: None,
+        stack: Vec::new(),
+    };
+    match worker {
+        Ok(h) => h
+            .join()
+            .unwrap_or_else(|_| Err(failed("stopped unexpectedly"))),
+        Err(_) => Err(failed("could not start")),
+    }
 }
 
 /// Whether `text` looks like xacro: the xacro namespace is declared (the

@@ -230,7 +230,7 @@ fn str_repr(s: &str, out: &mut String) {
 }
 
 /// Python's `repr(float)`: the shortest digits that read back the same,
-/// in fixed notation for exponents -5 < e < 16, else `1e-05`, `1.5e+16`.
+/// in fixed notation for exponents -4 <= e < 16, else `1e-05`, `1.5e+16`.
 pub fn float_repr(f: f64) -> String {
     if f.is_nan() {
         return "nan".into();
@@ -247,7 +247,7 @@ pub fn float_repr(f: f64) -> String {
     let exp: i32 = exp.parse().unwrap_or(0);
     let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
     let sign = if f < 0.0 { "-" } else { "" };
-    if (-5..16).contains(&exp) {
+    if (-4..16).contains(&exp) {
         let n = digits.len() as i32;
         let s = if exp >= 0 {
             let int_len = exp + 1;
@@ -319,7 +319,7 @@ mod tests {
             (1e16, "1e+16"),
             (1e15, "1000000000000000.0"),
             (3.0, "3.0"),
-            (-1.5707963267948966, "-1.5707963267948966"),
+            (-std::f64::consts::FRAC_PI_2, "-1.5707963267948966"),
             (123.456, "123.456"),
             (1.5e-7, "1.5e-07"),
             (2.5e20, "2.5e+20"),

@@ -15,3 +15,4 @@ mod seed_puma;
 mod urdf;
 mod urdf_fuzz;
 mod workspace;
+mod xacro;
