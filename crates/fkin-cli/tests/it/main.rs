@@ -8,3 +8,4 @@ mod jacobian;
 mod pose;
 mod urdf;
 mod workspace;
+mod xacro;

@@ -349,12 +349,13 @@ impl Engine {
             ));
         }
         for dir in &self.package_paths {
+            // Absolute, as ament's share directories are.
             let c = dir.join(name);
             if c.is_dir() {
-                return Ok(c.display().to_string());
+                return Ok(absolute(&c).display().to_string());
             }
             if dir.file_name().is_some_and(|f| f == name) && dir.is_dir() {
-                return Ok(dir.display().to_string());
+                return Ok(absolute(dir).display().to_string());
             }
         }
         let dirs: Vec<String> = self

@@ -1,0 +1,170 @@
+//! `fkin xacro`, and xacro files wherever a URDF is taken.
+
+#![allow(clippy::panic)]
+
+use std::path::{Path, PathBuf};
+
+use crate::pose::fkin;
+
+fn data(name: &str) -> String {
+    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fkin/tests/data/xacro")
+        .join(name);
+    p.display().to_string()
+}
+
+fn share() -> String {
+    data("share")
+}
+
+#[test]
+fn xacro_expands_with_arguments_and_packages() {
+    let (code, out, err) = fkin(&[
+        "xacro",
+        &data("demo_arm.urdf.xacro"),
+        "prefix:=l_",
+        "--package-path",
+        &share(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("<?xml version=\"1.0\" ?>"), "{out}");
+    assert!(out.contains("<link name=\"l_base_link\"/>"), "{out}");
+    // upper = lower * 0.8, defined lazily before `lower`.
+    assert!(
+        out.contains("<cylinder length=\"0.4\" radius=\"0.02\"/>"),
+        "{out}"
+    );
+    assert!(
+        out.contains("<origin rpy=\"1.5707963267948966 0 0\" xyz=\"0 0 0.4\"/>"),
+        "{out}"
+    );
+    assert!(
+        !out.contains("xmlns:xacro") && !out.contains("<xacro:"),
+        "{out}"
+    );
+}
+
+#[test]
+fn xacro_writes_the_output_file() {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-xacro-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("arm.urdf");
+    let t = target.display().to_string();
+    let (code, out, err) = fkin(&[
+        "xacro",
+        &data("demo_arm.urdf.xacro"),
+        "-o",
+        &t,
+        "--package-path",
+        &share(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_empty());
+    let text = std::fs::read_to_string(&target).unwrap();
+    assert!(text.contains("<link name=\"base_link\"/>"), "{text}");
+    // The expansion read as a URDF gives the same poses as the xacro file itself.
+    let (c1, from_urdf, e1) = fkin(&[
+        "pose", "--urdf", &t, "--all", "--format", "json", "--q", "0.3,-0.7",
+    ]);
+    let (c2, from_xacro, e2) = fkin(&[
+        "pose",
+        "--urdf",
+        &data("demo_arm.urdf.xacro"),
+        "--package-path",
+        &share(),
+        "--all",
+        "--format",
+        "json",
+        "--q",
+        "0.3,-0.7",
+    ]);
+    assert_eq!((c1, c2), (0, 0), "{e1}{e2}");
+    assert_eq!(from_urdf, from_xacro);
+    assert!(from_xacro.contains("\"forearm\""), "{from_xacro}");
+}
+
+#[test]
+fn check_and_pose_take_xacro_arguments() {
+    let (code, out, err) = fkin(&[
+        "check",
+        &data("demo_arm.urdf.xacro"),
+        "--package-path",
+        &share(),
+        "prefix:=r_",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("root link: r_base_link"), "{out}");
+    assert!(
+        out.contains("q has 2 values: r_upper_arm_joint, r_forearm_joint"),
+        "{out}"
+    );
+    let (code, out, err) = fkin(&[
+        "pose",
+        "--urdf",
+        &data("demo_arm.urdf.xacro"),
+        "--package-path",
+        &share(),
+        "--xacro-arg",
+        "prefix:=r_",
+        "--frame",
+        "r_forearm",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("frame r_forearm"), "{out}");
+    let (code, out, err) = fkin(&[
+        "convert",
+        &data("demo_arm.urdf.xacro"),
+        "--package-path",
+        &share(),
+        "--to",
+        "dh",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.is_empty());
+}
+
+#[test]
+fn xacro_errors_give_file_line_column_caret_and_macro_stack() {
+    let file = data("broken_macro.urdf.xacro");
+    let (code, out, err) = fkin(&["xacro", &file]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!(
+            "{file}:4:40: error: name 'radius' is not defined (in expression '${{radius * 2}}')"
+        )
+    );
+    assert!(lines[2].ends_with('^'), "{err}");
+    assert_eq!(
+        lines[3],
+        format!("  in macro 'wheel' called from {file}:7:5")
+    );
+    assert_eq!(
+        lines[4],
+        format!("  in macro 'base' called from {file}:9:3")
+    );
+    // The same through check.
+    let (code, _, err2) = fkin(&["check", &file]);
+    assert_eq!(code, 2);
+    assert_eq!(err2.lines().next(), Some(lines[0]));
+}
+
+#[test]
+fn missing_package_says_how_to_fix() {
+    let (code, _, err) = fkin(&["xacro", &data("demo_arm.urdf.xacro")]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("demo_arm.urdf.xacro:8:28: error: package 'demo_arm_description' not found"),
+        "{err}"
+    );
+    assert!(err.contains("--package-path"), "{err}");
+}
+
+#[test]
+fn bad_argument_words_are_rejected() {
+    let (code, _, err) = fkin(&["xacro", &data("demo_arm.urdf.xacro"), "prefix=l_"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("expected NAME:=VALUE"), "{err}");
+}
