@@ -46,6 +46,8 @@ pub mod robots;
 pub mod urdf;
 #[cfg(feature = "workspace")]
 pub mod workspace;
+#[cfg(feature = "xacro")]
+pub mod xacro;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};
 pub use model::{

@@ -21,3 +21,4 @@ mod urdf;
 mod urdf_fuzz;
 #[cfg(feature = "workspace")]
 mod workspace;
+mod xacro;
