@@ -1,4 +1,5 @@
-"""fkin xacro against the PyPI xacro on every xacro file of rtb-data.
+"""fkin xacro against the PyPI xacro on every xacro file of rtb-data and
+cookie-description.
 
 usage: xacro_conformance.py FKIN OUTDIR
 
@@ -17,6 +18,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+import cookie_description
 import rtbdata
 
 fkin, out = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -90,13 +92,18 @@ def poses(path):
     return {f["name"]: f["matrix"] for f in json.loads(r.stdout)["frames"]}, None
 
 
+cookie = os.path.dirname(cookie_description.__file__)
+packages.append(os.path.dirname(cookie))
+env["FKIN_XACRO_PACKAGES"] = os.pathsep.join(packages)
+env["ROS_PACKAGE_PATH"] = os.pathsep.join(packages)
 files = []
-for d, _, names in os.walk(root):
-    files += [os.path.join(d, n) for n in names if n.endswith(".xacro")]
+for top in [root, cookie]:
+    for d, _, names in os.walk(top):
+        files += [os.path.join(d, n) for n in names if n.endswith(".xacro")]
 files.sort()
 failures, equal, both_rejected = [], 0, 0
 for f in files:
-    rel = os.path.relpath(f, root)
+    rel = os.path.relpath(f, os.path.dirname(root))
     base = os.path.join(out, rel.replace(os.sep, "__"))
     ref = subprocess.run(xacro_cmd + [f], capture_output=True, text=True, env=env)
     got = subprocess.run([fkin, "xacro", f], capture_output=True, text=True, env=env)
