@@ -39,6 +39,8 @@ pub struct Engine {
     frames: Vec<(Frame, bool)>,
     macro_depth: usize,
     nodes: usize,
+    /// Bytes of attribute values and text produced so far.
+    text_bytes: usize,
     warnings: Vec<Warning>,
     package_paths: Vec<PathBuf>,
 }
@@ -55,6 +57,7 @@ impl Engine {
             frames: Vec::new(),
             macro_depth: 0,
             nodes: 0,
+            text_bytes: 0,
             warnings: Vec::new(),
             package_paths,
         }
@@ -492,6 +495,23 @@ impl Engine {
         Ok(out)
     }
 
+    /// Counts produced text against the output bound, so that memory stays
+    /// bounded before the output is written.
+    fn produced(&mut self, n: usize, pos: Pos) -> R<()> {
+        self.text_bytes += n;
+        if self.text_bytes > self.options.max_output_bytes {
+            return Err(self.error(
+                ErrorKind::Limit,
+                format!(
+                    "the expansion produces more than {} bytes of text",
+                    self.options.max_output_bytes
+                ),
+                pos,
+            ));
+        }
+        Ok(())
+    }
+
     fn grow(&mut self, n: usize, pos: Pos) -> R<()> {
         self.nodes += n;
         if self.nodes > self.options.max_nodes {
@@ -512,6 +532,7 @@ impl Engine {
         for i in 0..el.attrs.len() {
             let (value, pos) = (el.attrs[i].value.clone(), el.attrs[i].pos);
             el.attrs[i].value = self.eval_text(&value, symbols, pos)?.to_py_str();
+            self.produced(el.attrs[i].value.len(), pos)?;
         }
         el.remove_attr("xmlns:xacro");
         let children = std::mem::take(&mut el.children);
@@ -640,6 +661,7 @@ impl Engine {
                 }
                 Node::Text(t, pos) => {
                     let v = self.eval_text(&t, symbols, pos)?.to_py_str();
+                    self.produced(v.len(), pos)?;
                     if !v.trim().is_empty() {
                         eval_comments = false;
                     }
