@@ -130,7 +130,11 @@ impl Engine {
 
     fn location(&self, pos: Pos) -> Location {
         let f = &self.files[pos.file as usize];
-        let off = (pos.offset as usize).min(f.text.len());
+        let mut off = (pos.offset as usize).min(f.text.len());
+        // Offsets inside decoded values may fall inside a character.
+        while !f.text.is_char_boundary(off) {
+            off -= 1;
+        }
         let before = &f.text[..off];
         let line_start = before.rfind('\n').map_or(0, |k| k + 1);
         let line_end = f.text[off..].find('\n').map_or(f.text.len(), |k| off + k);

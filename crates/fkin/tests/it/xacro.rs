@@ -598,3 +598,36 @@ fn output_size_is_bounded() {
     let e = expand(&p, Vec::<(String, String)>::new(), &options).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Limit);
 }
+
+#[test]
+fn truncated_and_mangled_files_give_errors_not_panics() {
+    let d = dir("mangled");
+    let text = format!(
+        "<robot name=\"r\" {NS}>\n  <xacro:property name=\"é\" value=\"${{1 + 2}}\"/>\n  <xacro:macro name=\"m\" params=\"a:=1 *b\">\n    <l a=\"${{a}} &amp; ü\"><xacro:insert_block name=\"b\"/></l>\n  </xacro:macro>\n  <xacro:m a=\"$(arg x)\"><o/></xacro:m>\n  <t>$${{x}} ${{[1, 2][0]}}</t>\n</robot>\n"
+    );
+    let p = d.join("r.xacro");
+    let mut cuts: Vec<usize> = (0..=text.len())
+        .filter(|i| text.is_char_boundary(*i))
+        .collect();
+    cuts.dedup();
+    let mut errors = 0;
+    for cut in cuts {
+        // Cut the text there, and drop the character there.
+        let next = (cut + 1..=text.len())
+            .find(|i| text.is_char_boundary(*i))
+            .unwrap_or(text.len());
+        for variant in [
+            text[..cut].to_string(),
+            format!("{}{}", &text[..cut], &text[next..]),
+        ] {
+            let r = fkin::xacro::expand_str(&variant, &p, [("x", "1")], &Options::default());
+            if let Err(e) = r {
+                errors += 1;
+                let l = e.location.as_ref().map_or(1, |l| l.line);
+                assert!(l >= 1);
+                assert!(!e.message.is_empty());
+            }
+        }
+    }
+    assert!(errors > 100, "{errors}");
+}
