@@ -1,5 +1,6 @@
 //! Robots from files (by content), built-in names, Python DH rows and screws.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use fkin::dh::{Convention, DhJoint, DhRow, DhTable};
@@ -60,14 +61,40 @@ fn with_caret(message: &str, source_line: &str, column: usize) -> String {
     )
 }
 
-/// Reads a URDF file: the model's text, the checked document and its warnings.
+/// Reads a URDF file, or a xacro file (by its `.xacro` extension or the
+/// xacro namespace in its text) expanded in memory with `xacro_args` and
+/// `package_dirs` for `$(find)`, as the CLI does: the checked document and
+/// the warnings. URDF errors in an expansion name `FILE[xacro]` and the line
+/// of the expanded text.
 fn read_urdf(
     py: Python<'_>,
     path: &Path,
     text: &str,
     package_dirs: &[PathBuf],
+    xacro_args: &[(String, String)],
 ) -> PyResult<(fkin::urdf::Urdf, Vec<String>)> {
-    let file = path.display().to_string();
+    let mut file = path.display().to_string();
+    let mut warnings: Vec<String> = Vec::new();
+    let expanded;
+    let mut text = text;
+    if matches!(kind_of(path, text), Kind::Xacro) || fkin::xacro::is_xacro(text) {
+        let options = fkin::xacro::Options {
+            package_paths: package_dirs.to_vec(),
+            ..fkin::xacro::Options::default()
+        };
+        let expansion = fkin::xacro::expand_str(text, path, xacro_args.iter().cloned(), &options)
+            .map_err(|e| {
+            let (at, line, column) = match &e.location {
+                Some(l) => (l.file.clone(), Some(l.line), Some(l.column)),
+                None => (file.clone(), None, None),
+            };
+            file_err(py, "XacroError", e.with_source(), &at, line, column)
+        })?;
+        warnings.extend(expansion.warnings.iter().map(|w| w.to_string()));
+        expanded = expansion.xml;
+        text = &expanded;
+        file.push_str("[xacro]");
+    }
     let urdf = fkin::urdf::parse(text, &file).map_err(|e| {
         file_err(
             py,
@@ -78,7 +105,7 @@ fn read_urdf(
             Some(e.location.column),
         )
     })?;
-    let mut warnings: Vec<String> = urdf.warnings.iter().map(|w| w.to_string()).collect();
+    warnings.extend(urdf.warnings.iter().map(|w| w.to_string()));
     let resolver = Resolver::new(Some(path), package_dirs);
     if let Some(w) = resolver.check(&urdf.document, text, &file) {
         warnings.push(w.to_string());
@@ -86,31 +113,22 @@ fn read_urdf(
     Ok((urdf, warnings))
 }
 
-fn xacro_error(py: Python<'_>, path: &Path) -> PyErr {
-    let file = path.display().to_string();
-    file_err(
-        py,
-        "XacroError",
-        format!(
-            "{file}: error: xacro files cannot be read yet; expand it first \
-             (`xacro {file} > robot.urdf`, from PyPI's xacro) and load the URDF"
-        ),
-        &file,
-        None,
-        None,
-    )
+fn args_vec(args: Option<BTreeMap<String, String>>) -> Vec<(String, String)> {
+    args.unwrap_or_default().into_iter().collect()
 }
 
-/// Loads a robot file: URDF (XML), a DH table or a product of exponentials
-/// (TOML), recognised by content.
+/// Loads a robot file: URDF or xacro (XML), a DH table or a product of
+/// exponentials (TOML), recognised by content.
 #[pyfunction]
-#[pyo3(signature = (path, *, package_dirs=None, floating_base=false))]
+#[pyo3(signature = (path, *, package_dirs=None, floating_base=false, xacro_args=None))]
 pub(crate) fn load(
     py: Python<'_>,
     path: PathBuf,
     package_dirs: Option<Vec<PathBuf>>,
     floating_base: bool,
+    xacro_args: Option<BTreeMap<String, String>>,
 ) -> PyResult<Robot> {
+    let xacro_args = args_vec(xacro_args);
     let text = read_text(&path)?;
     let file = path.display().to_string();
     let kind = kind_of(&path, &text);
@@ -120,9 +138,9 @@ pub(crate) fn load(
         )));
     }
     match kind {
-        Kind::Xacro => Err(xacro_error(py, &path)),
-        Kind::Urdf => {
-            let (urdf, warnings) = read_urdf(py, &path, &text, &package_dirs.unwrap_or_default())?;
+        Kind::Urdf | Kind::Xacro => {
+            let dirs = package_dirs.unwrap_or_default();
+            let (urdf, warnings) = read_urdf(py, &path, &text, &dirs, &xacro_args)?;
             let options = if floating_base {
                 ModelOptions::floating()
             } else {
@@ -194,16 +212,18 @@ pub(crate) fn load(
 /// The warnings of a robot file (for URDF: like check_urdf, plus mesh files
 /// that cannot be found); raises the file's error if it has one.
 #[pyfunction]
-#[pyo3(signature = (path, *, package_dirs=None))]
+#[pyo3(signature = (path, *, package_dirs=None, xacro_args=None))]
 pub(crate) fn check(
     py: Python<'_>,
     path: PathBuf,
     package_dirs: Option<Vec<PathBuf>>,
+    xacro_args: Option<BTreeMap<String, String>>,
 ) -> PyResult<Vec<String>> {
     let text = read_text(&path)?;
     match kind_of(&path, &text) {
-        Kind::Urdf => {
-            let (urdf, warnings) = read_urdf(py, &path, &text, &package_dirs.unwrap_or_default())?;
+        Kind::Urdf | Kind::Xacro => {
+            let dirs = package_dirs.unwrap_or_default();
+            let (urdf, warnings) = read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args))?;
             let file = path.display().to_string();
             urdf.model(&ModelOptions::default()).map_err(|e| {
                 file_err(
@@ -217,9 +237,8 @@ pub(crate) fn check(
             })?;
             Ok(warnings)
         }
-        Kind::Xacro => Err(xacro_error(py, &path)),
         Kind::Dh | Kind::Poe => {
-            load(py, path, None, false)?;
+            load(py, path, None, false, None)?;
             Ok(Vec::new())
         }
     }

@@ -7,12 +7,12 @@ use fkin::jacobian::{self, Columns, Jacobian, Part, Reference};
 use fkin::model::FrameKind;
 use fkin::random::{uniform_configuration, SplitMix64};
 use fkin::{Data, FrameId, Model};
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::arrays::{new_f64, out_f64, read_f64};
+use crate::arrays::{out_f64, read_f64};
 use crate::batch::{self, BatchError, Output, Threads};
 use crate::errors::{err, fk_err, jacobian_err};
 
@@ -457,24 +457,31 @@ impl Robot {
     /// [-pi, pi), unbounded lengths in [-1, 1) m, uniform quaternions):
     /// shape (nq,) for n=None, else (n, nq). Row i depends on seed and i only.
     #[pyo3(signature = (n=None, seed=0))]
-    fn random<'py>(&self, py: Python<'py>, n: Option<usize>, seed: u64) -> Bound<'py, PyAny> {
+    fn random<'py>(
+        &self,
+        py: Python<'py>,
+        n: Option<usize>,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nq = self.model.nq();
         let rows = n.unwrap_or(1);
         let shape: Vec<usize> = match n {
             None => vec![nq],
             Some(n) => vec![n, nq],
         };
-        let a = new_f64(py, &shape);
-        if let Ok(mut rw) = a.try_readwrite() {
-            if let Ok(s) = rw.as_slice_mut() {
-                let model = &*self.model;
-                for (i, q) in s.chunks_exact_mut(nq.max(1)).take(rows).enumerate() {
-                    let mut rng = SplitMix64::for_index(seed, i as u64);
-                    uniform_configuration(model, &mut rng, &mut q[..nq]);
-                }
-            }
+        let mut target = Target::new(None, &shape)?;
+        let model = &*self.model;
+        for (i, q) in target
+            .as_mut_slice()?
+            .chunks_exact_mut(nq.max(1))
+            .take(rows)
+            .enumerate()
+        {
+            let mut rng = SplitMix64::for_index(seed, i as u64);
+            uniform_configuration(model, &mut rng, &mut q[..nq])
+                .map_err(|e| fk_err(py, &e, None))?;
         }
-        a.into_any()
+        target.finish(py)
     }
 
     /// Poses `world_from_frame` as 4x4 float64 matrices.

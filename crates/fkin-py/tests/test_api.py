@@ -288,15 +288,40 @@ def test_dh_file_errors_carry_their_position(tmp_path: Path) -> None:
     assert pinfo.value.line == 4
 
 
-def test_xacro_files_get_a_clear_error(tmp_path: Path) -> None:
-    path = tmp_path / "arm.urdf.xacro"
-    path.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><xacro:property name="l" value="1"/><link name="a"/></robot>')
-    with pytest.raises(fkin.XacroError, match="xacro"):
-        fkin.load(tmp_path / "arm.urdf.xacro")
-    # An expanded file that still declares the namespace is plain URDF.
-    plain = tmp_path / "plain.urdf"
-    plain.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><link name="a"/></robot>')
-    assert fkin.load(plain).nq == 0
+XACRO = REPO / "crates/fkin/tests/data/xacro"
+
+
+def test_xacro_files_are_expanded_with_arguments_and_packages(tmp_path: Path, fkin_cli: str) -> None:
+    share = XACRO / "share"
+    arm = fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=[share], xacro_args={"prefix": "left_"})
+    assert arm.source == "URDF" and arm.nq == 2
+    assert all(name.startswith("left_") for name in arm.joint_names)
+    # The same robot as the CLI's expansion, read as a plain URDF file.
+    urdf = tmp_path / "arm.urdf"
+    subprocess.run(
+        [fkin_cli, "xacro", str(XACRO / "demo_arm.urdf.xacro"), "prefix:=left_", "--package-path", str(share), "-o", str(urdf)],
+        check=True,
+    )
+    plain = fkin.load(urdf)
+    Q = arm.random(10, seed=1)
+    np.testing.assert_array_equal(arm.fk(Q, frames="all"), plain.fk(Q, frames="all"))
+    # An expanded file that still declares the namespace reads as it is.
+    kept = tmp_path / "plain.urdf"
+    kept.write_text('<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="r"><link name="a"/></robot>')
+    assert fkin.load(kept).nq == 0
+
+
+def test_xacro_errors_carry_the_position_and_the_clis_message(fkin_cli: str) -> None:
+    path = XACRO / "broken_macro.urdf.xacro"
+    with pytest.raises(fkin.XacroError) as info:
+        fkin.load(path)
+    e = info.value
+    assert isinstance(e, ValueError) and isinstance(e, fkin.FileError)
+    assert (e.path, e.line, e.column) == (str(path), 4, 40)
+    assert "name 'radius' is not defined" in str(e)
+    cli = subprocess.run([fkin_cli, "check", str(path)], capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert str(e).strip() in cli.stderr
 
 
 def test_missing_file_is_file_not_found() -> None:

@@ -47,7 +47,7 @@ class PoeFileError(FileError):
 
 
 class XacroError(FileError):
-    """A ``.xacro`` file that could not be expanded."""
+    """A xacro file that could not be expanded (``path``/``line``/``column`` of the fault)."""
 
 
 class ModelError(Error, ValueError):
