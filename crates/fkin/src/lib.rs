@@ -18,6 +18,7 @@
 //! per-thread [`Data`] holds the results; algorithms are free functions.
 //! Units are radians and metres throughout.
 
+pub mod batch;
 pub mod convert;
 pub mod detect;
 pub mod dh;

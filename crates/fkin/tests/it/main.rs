@@ -2,6 +2,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+mod batch;
 mod common;
 mod conformance;
 mod conformance_jacobian;

@@ -1,0 +1,1225 @@
+//! Batched forward kinematics: many configurations at once, in SIMD lanes.
+//!
+//! A [`Batch`] is built once from a compiled [`Model`] and a choice of
+//! outputs (which frames, and poses or positions). It is a flat "program":
+//! per moving joint its parent, constant placement and post transforms,
+//! motion kind and where its value comes from (mimic joints read their
+//! master's entry). It then evaluates configurations [`LANES`] at a time,
+//! structure-of-arrays: every arithmetic operation acts on the same entry
+//! of [`LANES`] configurations, so the parent-to-child chain of one
+//! configuration overlaps with the chains of the others, and the constant
+//! placements are shared by all lanes.
+//!
+//! # Input and output layout
+//!
+//! - `qs`: `N × nq` values, row-major (configuration `n` is
+//!   `qs[n·nq .. (n+1)·nq]`, in [`Model::variables`] order).
+//! - `out`: `N × frames × k` values, row-major by configuration, then by
+//!   frame in the order asked for, then `k` values per frame
+//!   ([`Layout::values`]): [`Layout::Pose34`] is the 3 × 4 matrix
+//!   `[R | t]` row by row (12 values), [`Layout::Pose44`] the 4 × 4
+//!   homogeneous matrix row by row (16 values, last row `0 0 0 1`),
+//!   [`Layout::Position`] the origin `x y z` (3 values).
+//!
+//! Nothing is allocated per call: the caller owns `out` and a
+//! [`BatchData`] (one per thread, like [`crate::Data`]).
+//!
+//! # Arithmetic and dispatch
+//!
+//! On x86-64 the evaluation runs with AVX2 and FMA when the CPU has them
+//! (detected at run time, through the `pulp` crate, so the generic build
+//! needs no `-C target-cpu`), else in portable code that the compiler
+//! vectorises for the baseline (SSE2); aarch64 uses NEON and FMA, which
+//! every such CPU has. Within one process every configuration goes through
+//! the same code, so [`Batch::run_parallel`] gives results bit-identical to
+//! [`Batch::run`] for any number of threads. The poses agree with the
+//! single-call [`crate::forward_kinematics_frames`] to within rounding
+//! (≈ 1e-15 m or rad per joint); the tests hold them to 1e-12.
+//!
+//! # Sines and cosines
+//!
+//! [`sin_cos_lanes`] evaluates [`LANES`] angles with the same Cody–Waite
+//! reduction and polynomials as [`crate::math::sin_cos`], without
+//! branches, and returns bit for bit what `math::sin_cos` returns for every
+//! finite input: within 1 ulp of the standard library for |x| < 1e5; for
+//! larger |x| (rare: one test per block) the lanes concerned are
+//! recomputed with the standard library, whose reduction is exact.
+
+use rayon::prelude::*;
+
+use crate::jacobian::{Columns, Jacobian, JacobianError, Reference};
+use crate::math::{Quaternion, Transform};
+use crate::model::{Data, FkError, FrameId, Model, Motion, Source};
+
+/// Configurations evaluated together (one AVX2 register of `f64`).
+pub const LANES: usize = 4;
+
+/// Configurations per task of [`Batch::run_parallel`]: large enough to
+/// amortise scheduling, small enough to balance two or more threads.
+const CHUNK: usize = 256;
+
+type V = [f64; LANES];
+/// A 3 × 4 pose `[R | t]` of every lane, entry `4·row + col`.
+type P = [V; 12];
+
+/// What is written per frame and configuration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Layout {
+    /// `[R | t]`, 3 × 4 row-major: 12 values.
+    Pose34,
+    /// The homogeneous 4 × 4 matrix, row-major: 16 values.
+    Pose44,
+    /// The frame origin `x y z` in the base frame: 3 values.
+    Position,
+}
+
+impl Layout {
+    /// Values written per frame and configuration.
+    pub fn values(self) -> usize {
+        match self {
+            Layout::Pose34 => 12,
+            Layout::Pose44 => 16,
+            Layout::Position => 3,
+        }
+    }
+}
+
+/// Why a batch could not be built or run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// `qs.len()` is not a multiple of `nq`.
+    #[error("{got} joint values are not a whole number of configurations of {nq} values each")]
+    ConfigurationsLength {
+        /// Values per configuration (`model.nq()`).
+        nq: usize,
+        /// `qs.len()`.
+        got: usize,
+    },
+    /// `out` does not have room for exactly the requested outputs.
+    #[error("the output buffer has {got} values, expected {expected} ({configurations} configurations × {frames} frames × {per_frame} values)")]
+    OutputLength {
+        /// Values needed.
+        expected: usize,
+        /// `out.len()`.
+        got: usize,
+        /// Configurations in `qs`.
+        configurations: usize,
+        /// Frames asked for.
+        frames: usize,
+        /// Values per frame ([`Layout::values`]).
+        per_frame: usize,
+    },
+    /// One configuration is invalid (non-finite value, zero quaternion).
+    #[error("configuration {row}: {source}")]
+    Row {
+        /// Index of the configuration in `qs` (0-based).
+        row: usize,
+        /// What is wrong with it, as the single-call path says.
+        source: FkError,
+    },
+    /// A frame id that is not in the model.
+    #[error("frame id {frame} is not a frame of this model ({count} frames)")]
+    UnknownFrame {
+        /// The id given.
+        frame: usize,
+        /// Number of frames in the model.
+        count: usize,
+    },
+    /// The Jacobian of one configuration could not be filled.
+    #[error("configuration {row}: {source}")]
+    Jacobian {
+        /// Index of the configuration.
+        row: usize,
+        /// Why.
+        source: JacobianError,
+    },
+    /// A model with so many joint values that `N × nq` overflows.
+    #[error("{configurations} configurations of {nq} values overflow the address space")]
+    TooLarge {
+        /// Configurations asked for.
+        configurations: usize,
+        /// Values per configuration.
+        nq: usize,
+    },
+}
+
+/// The motion of one joint, as the lanes evaluate it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LaneMotion {
+    /// Rotation about local X, Y or Z (0, 1, 2) by value slot `v`.
+    RotAxis(usize),
+    /// Rotation about a unit axis.
+    Rot([f64; 3]),
+    /// Translation along local X, Y or Z.
+    TransAxis(usize),
+    /// Translation along a unit axis.
+    Trans([f64; 3]),
+    /// Rotation about a unit axis and `pitch ·` value along it.
+    Helical([f64; 3], f64),
+    /// `Trans(x, y, 0) · Rz(θ)` from `q[start..start+3]` (θ in the value slot).
+    Planar { start: usize },
+    /// `[R(q̂) | t]` from `q[start..start+7]`.
+    Floating { start: usize },
+}
+
+/// One moving joint of the program.
+#[derive(Clone, Debug, PartialEq)]
+struct Op {
+    /// Slot of the parent joint's pose (0 is the base, identity).
+    parent: usize,
+    pre: Option<[f64; 12]>,
+    motion: LaneMotion,
+    post: Option<[f64; 12]>,
+    /// Value slot (for one-valued joints and planar θ).
+    value: usize,
+}
+
+/// One requested frame.
+#[derive(Clone, Debug, PartialEq)]
+struct FrameOp {
+    /// Slot of its joint's pose.
+    slot: usize,
+    placement: Option<[f64; 12]>,
+}
+
+/// Where a value slot reads: `scale · q[index] + offset`, exactly as the
+/// single-call path computes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ValueOp {
+    index: usize,
+    scale: f64,
+    offset: f64,
+}
+
+/// Batched forward kinematics of one model for a fixed set of frames and a
+/// fixed [`Layout`] (see the module docs).
+///
+/// ```
+/// use fkin::batch::{Batch, BatchData, Layout};
+/// let model = fkin::robots::by_name("puma560").unwrap();
+/// let tip = model.end_effector();
+/// let batch = Batch::new(&model, &[tip], Layout::Position).unwrap();
+/// let qs = vec![0.0; 10 * model.nq()];
+/// let mut out = vec![0.0; batch.output_len(10)];
+/// batch.run(&mut BatchData::new(&batch), &qs, &mut out).unwrap();
+/// assert!((out[0] - 0.4521).abs() < 1e-3);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Batch {
+    nq: usize,
+    variable_names: Vec<String>,
+    /// `(first q index, joint name)` of each floating joint evaluated.
+    floating: Vec<(usize, String)>,
+    /// Value slots, those needing sine and cosine first.
+    values: Vec<ValueOp>,
+    trig: usize,
+    ops: Vec<Op>,
+    /// Slot of each model joint's pose (0 for the base and joints not evaluated).
+    slots: Vec<usize>,
+    frames: Vec<FrameOp>,
+    frame_ids: Vec<FrameId>,
+    layout: Layout,
+}
+
+/// Per-thread buffers of a [`Batch`] (joint poses of one block of lanes).
+#[derive(Clone, Debug)]
+pub struct BatchData {
+    world: Vec<P>,
+    values: Vec<V>,
+    sin: Vec<V>,
+    cos: Vec<V>,
+}
+
+impl BatchData {
+    /// Buffers sized for `batch`.
+    pub fn new(batch: &Batch) -> Self {
+        BatchData {
+            world: vec![identity(); batch.ops.len() + 1],
+            values: vec![[0.0; LANES]; batch.values.len()],
+            sin: vec![[0.0; LANES]; batch.trig],
+            cos: vec![[0.0; LANES]; batch.trig],
+        }
+    }
+
+    fn fits(&self, batch: &Batch) -> bool {
+        self.world.len() == batch.ops.len() + 1
+            && self.values.len() == batch.values.len()
+            && self.sin.len() == batch.trig
+    }
+}
+
+fn m12(t: &Transform) -> [f64; 12] {
+    let r = &t.rotation.0;
+    let p = &t.translation;
+    [
+        r[0][0], r[0][1], r[0][2], p[0], r[1][0], r[1][1], r[1][2], p[1], r[2][0], r[2][1],
+        r[2][2], p[2],
+    ]
+}
+
+/// `Some(matrix)` unless `t` is exactly the identity (then the product is skipped).
+fn constant(t: &Transform) -> Option<[f64; 12]> {
+    (*t != Transform::IDENTITY).then(|| m12(t))
+}
+
+impl Batch {
+    /// A program for the frames `frames` (in that order; repeats allowed)
+    /// written as `layout`. Only the joints those frames ride on, and their
+    /// ancestors, are evaluated.
+    ///
+    /// # Errors
+    /// [`BatchError::UnknownFrame`] for a frame id beyond the model.
+    pub fn new(model: &Model, frames: &[FrameId], layout: Layout) -> Result<Batch, BatchError> {
+        let all = model.frames();
+        if let Some(f) = frames.iter().find(|f| f.0 >= all.len()) {
+            return Err(BatchError::UnknownFrame {
+                frame: f.0,
+                count: all.len(),
+            });
+        }
+        Ok(Self::build(model, frames, layout))
+    }
+
+    /// A program for every frame of the model, in [`Model::frames`] order.
+    pub fn all_frames(model: &Model, layout: Layout) -> Batch {
+        let ids: Vec<FrameId> = (0..model.frames().len()).map(FrameId).collect();
+        Self::build(model, &ids, layout)
+    }
+
+    /// [`Batch::new`] for frame ids known to be in range.
+    fn build(model: &Model, frames: &[FrameId], layout: Layout) -> Batch {
+        let all = model.frames();
+        let joints = model.joints();
+        // The joints needed: every ancestor of a requested frame's joint.
+        let mut needed = vec![false; joints.len()];
+        for f in frames {
+            let mut j = all[f.0].joint.0;
+            while j != 0 && !needed[j] {
+                needed[j] = true;
+                j = joints[j].parent.0;
+            }
+        }
+        // Value slots: rotating joints first, so sines and cosines are one run.
+        let mut values = Vec::new();
+        let mut slot_of_value = vec![usize::MAX; joints.len()];
+        for pass in 0..2 {
+            for (i, j) in joints.iter().enumerate().skip(1) {
+                if !needed[i] {
+                    continue;
+                }
+                let rotating = matches!(
+                    j.motion,
+                    Motion::RevoluteX
+                        | Motion::RevoluteY
+                        | Motion::RevoluteZ
+                        | Motion::Revolute(_)
+                        | Motion::Helical(..)
+                        | Motion::Planar
+                );
+                let op = match j.source {
+                    Source::Scalar {
+                        index,
+                        scale,
+                        offset,
+                    } => Some(ValueOp {
+                        index,
+                        scale,
+                        offset,
+                    }),
+                    Source::Block { start } if j.motion == Motion::Planar => Some(ValueOp {
+                        index: start + 2,
+                        scale: 1.0,
+                        offset: 0.0,
+                    }),
+                    _ => None,
+                };
+                if let Some(op) = op {
+                    if rotating == (pass == 0) {
+                        slot_of_value[i] = values.len();
+                        values.push(op);
+                    }
+                }
+            }
+        }
+        let trig = joints
+            .iter()
+            .enumerate()
+            .filter(|(i, j)| {
+                needed[*i]
+                    && matches!(
+                        j.motion,
+                        Motion::RevoluteX
+                            | Motion::RevoluteY
+                            | Motion::RevoluteZ
+                            | Motion::Revolute(_)
+                            | Motion::Helical(..)
+                            | Motion::Planar
+                    )
+            })
+            .count();
+        let mut slot = vec![0usize; joints.len()];
+        let mut ops = Vec::new();
+        let mut floating = Vec::new();
+        for (i, j) in joints.iter().enumerate().skip(1) {
+            if !needed[i] {
+                continue;
+            }
+            let motion = match (j.motion, j.source) {
+                (Motion::RevoluteX, _) => LaneMotion::RotAxis(0),
+                (Motion::RevoluteY, _) => LaneMotion::RotAxis(1),
+                (Motion::RevoluteZ, _) => LaneMotion::RotAxis(2),
+                (Motion::Revolute(a), _) => LaneMotion::Rot(a),
+                (Motion::PrismaticX, _) => LaneMotion::TransAxis(0),
+                (Motion::PrismaticY, _) => LaneMotion::TransAxis(1),
+                (Motion::PrismaticZ, _) => LaneMotion::TransAxis(2),
+                (Motion::Prismatic(a), _) => LaneMotion::Trans(a),
+                (Motion::Helical(a, p), _) => LaneMotion::Helical(a, p),
+                (Motion::Planar, Source::Block { start }) => LaneMotion::Planar { start },
+                (Motion::Floating, Source::Block { start }) => {
+                    floating.push((start, j.name.clone()));
+                    LaneMotion::Floating { start }
+                }
+                // Anything else has no motion: a fixed offset.
+                _ => LaneMotion::TransAxis(usize::MAX),
+            };
+            ops.push(Op {
+                parent: slot[j.parent.0],
+                pre: constant(&j.placement),
+                motion,
+                post: constant(&j.post),
+                value: slot_of_value[i],
+            });
+            slot[i] = ops.len();
+        }
+        let frame_ops = frames
+            .iter()
+            .map(|f| {
+                let fr = &all[f.0];
+                FrameOp {
+                    slot: slot[fr.joint.0],
+                    placement: constant(&fr.placement),
+                }
+            })
+            .collect();
+        Batch {
+            nq: model.nq(),
+            variable_names: model.variables().iter().map(|v| v.name.clone()).collect(),
+            floating,
+            values,
+            trig,
+            ops,
+            slots: slot,
+            frames: frame_ops,
+            frame_ids: frames.to_vec(),
+            layout,
+        }
+    }
+
+    /// Values per configuration (`model.nq()`).
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// The frames written, in output order.
+    pub fn frames(&self) -> &[FrameId] {
+        &self.frame_ids
+    }
+
+    /// What is written per frame.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// Values written per configuration: frames × [`Layout::values`].
+    pub fn values_per_configuration(&self) -> usize {
+        self.frames.len() * self.layout.values()
+    }
+
+    /// Length of the output for `n` configurations.
+    pub fn output_len(&self, n: usize) -> usize {
+        n.saturating_mul(self.values_per_configuration())
+    }
+
+    /// Number of configurations in `qs`, checking both buffers' lengths.
+    fn check_lengths(&self, qs: &[f64], out: &[f64]) -> Result<usize, BatchError> {
+        let n = if self.nq == 0 {
+            // A robot without joint values: the output says how many.
+            out.len() / self.values_per_configuration().max(1)
+        } else {
+            if qs.len() % self.nq != 0 {
+                return Err(BatchError::ConfigurationsLength {
+                    nq: self.nq,
+                    got: qs.len(),
+                });
+            }
+            qs.len() / self.nq
+        };
+        let expected =
+            n.checked_mul(self.values_per_configuration())
+                .ok_or(BatchError::TooLarge {
+                    configurations: n,
+                    nq: self.nq,
+                })?;
+        if out.len() != expected {
+            return Err(BatchError::OutputLength {
+                expected,
+                got: out.len(),
+                configurations: n,
+                frames: self.frames.len(),
+                per_frame: self.layout.values(),
+            });
+        }
+        Ok(n)
+    }
+
+    /// The first invalid configuration among `qs` (rows numbered from `first`).
+    fn validate(&self, qs: &[f64], first: usize) -> Result<(), BatchError> {
+        if self.nq == 0 {
+            return Ok(());
+        }
+        for (r, q) in qs.chunks_exact(self.nq).enumerate() {
+            if q.iter().all(|v| v.is_finite()) {
+                let zero = self.floating.iter().find(|(start, _)| {
+                    let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
+                    !(n2.sqrt() > 1e-12)
+                });
+                if let Some((_, name)) = zero {
+                    return Err(BatchError::Row {
+                        row: first + r,
+                        source: FkError::ZeroQuaternion(name.clone()),
+                    });
+                }
+                continue;
+            }
+            let index = q.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            return Err(BatchError::Row {
+                row: first + r,
+                source: FkError::NonFinite {
+                    index,
+                    name: self.variable_names.get(index).cloned().unwrap_or_default(),
+                },
+            });
+        }
+        Ok(())
+    }
+
+    /// Evaluates every configuration of `qs` (row-major `N × nq`) into
+    /// `out` (`N × frames × values`, see the module docs).
+    ///
+    /// # Errors
+    /// [`BatchError`] for wrong lengths or an invalid configuration (the
+    /// first one, by row); `out` is then left untouched.
+    pub fn run(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+        let n = self.check_lengths(qs, out)?;
+        self.validate(qs, 0)?;
+        if !work.fits(self) {
+            *work = BatchData::new(self);
+        }
+        self.eval(work, qs, out, n);
+        Ok(())
+    }
+
+    /// [`Batch::run`] over rayon's thread pool. The result is bit-identical
+    /// to [`Batch::run`] whatever the number of threads: every configuration
+    /// is evaluated by the same code, independently of the others.
+    ///
+    /// # Errors
+    /// As [`Batch::run`] (the invalid configuration reported is the first by row).
+    pub fn run_parallel(&self, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+        let n = self.check_lengths(qs, out)?;
+        if n == 0 {
+            return Ok(());
+        }
+        let per = self.values_per_configuration();
+        if self.nq > 0 {
+            qs.par_chunks(CHUNK * self.nq)
+                .enumerate()
+                .map(|(c, chunk)| self.validate(chunk, c * CHUNK))
+                .find_first(|r| r.is_err())
+                .unwrap_or(Ok(()))?;
+        }
+        if per == 0 {
+            return Ok(());
+        }
+        let nq = self.nq;
+        out.par_chunks_mut(CHUNK * per).enumerate().for_each_init(
+            || BatchData::new(self),
+            |work, (c, o)| {
+                let rows = o.len() / per;
+                let q = &qs[(c * CHUNK * nq).min(qs.len())..][..rows * nq];
+                self.eval(work, q, o, rows);
+            },
+        );
+        Ok(())
+    }
+
+    /// Dispatches to the widest instruction set the CPU has.
+    fn eval(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64], n: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return simd.vectorize(|| eval_blocks::<Fused>(self, work, qs, out, n));
+        }
+        #[cfg(target_arch = "aarch64")]
+        return eval_blocks::<Fused>(self, work, qs, out, n);
+        #[allow(unreachable_code)]
+        eval_blocks::<Plain>(self, work, qs, out, n)
+    }
+
+    /// The joint poses of one block of up to [`LANES`] rows, for the batched Jacobian.
+    fn eval_block_world(&self, work: &mut BatchData, qs: &[f64], rows: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return simd.vectorize(|| block::<Fused>(self, work, qs, 0, rows));
+        }
+        #[cfg(target_arch = "aarch64")]
+        return block::<Fused>(self, work, qs, 0, rows);
+        #[allow(unreachable_code)]
+        block::<Plain>(self, work, qs, 0, rows)
+    }
+
+    /// Lane `lane` of the pose in slot `slot` after [`Batch::eval_block_world`].
+    fn world_pose(work: &BatchData, slot: usize, lane: usize) -> Transform {
+        let p = &work.world[slot];
+        let g = |k: usize| p[k][lane];
+        Transform {
+            rotation: crate::math::Rotation([
+                [g(0), g(1), g(2)],
+                [g(4), g(5), g(6)],
+                [g(8), g(9), g(10)],
+            ]),
+            translation: [g(3), g(7), g(11)],
+        }
+    }
+}
+
+/// Batched frame Jacobians: for each of `N` configurations the 6 × `ncols`
+/// Jacobian of one frame, as [`crate::jacobian::frame_jacobian`] computes it
+/// (rows `[v; ω]`, row-major; `ncols` is `nq` for
+/// [`Columns::Configuration`], `nv` for [`Columns::Velocity`]), written
+/// one after another into a caller-owned slice of `N × 6 × ncols` values.
+///
+/// The poses of the frame's support are evaluated in lanes as by [`Batch`];
+/// the columns are then filled per configuration by the single-call code.
+#[derive(Clone, Debug)]
+pub struct BatchJacobian {
+    model: Model,
+    batch: Batch,
+    frame: FrameId,
+    reference: Reference,
+    columns: Columns,
+    ncols: usize,
+    /// The support of the frame's joint (model joint ids).
+    support: Vec<usize>,
+}
+
+/// Per-thread buffers of a [`BatchJacobian`].
+#[derive(Clone, Debug)]
+pub struct BatchJacobianData {
+    work: BatchData,
+    data: Data,
+    jac: Jacobian,
+}
+
+impl BatchJacobianData {
+    /// Buffers sized for `j`.
+    pub fn new(j: &BatchJacobian) -> Self {
+        BatchJacobianData {
+            work: BatchData::new(&j.batch),
+            data: Data::new(&j.model),
+            jac: Jacobian::with_columns(&j.model, j.reference, j.columns),
+        }
+    }
+}
+
+impl BatchJacobian {
+    /// Jacobians of `frame` in `reference`, with `columns` (a copy of the
+    /// model is kept).
+    ///
+    /// # Errors
+    /// [`BatchError::UnknownFrame`] for a frame id beyond the model.
+    pub fn new(
+        model: &Model,
+        frame: FrameId,
+        reference: Reference,
+        columns: Columns,
+    ) -> Result<Self, BatchError> {
+        let batch = Batch::new(model, &[frame], Layout::Position)?;
+        let joint = model.frames()[frame.0].joint;
+        let support = model.support(joint).into_iter().map(|j| j.0).collect();
+        let ncols = Jacobian::with_columns(model, reference, columns).ncols();
+        Ok(BatchJacobian {
+            model: model.clone(),
+            batch,
+            frame,
+            reference,
+            columns,
+            ncols,
+            support,
+        })
+    }
+
+    /// Columns of each Jacobian.
+    pub fn ncols(&self) -> usize {
+        self.ncols
+    }
+
+    /// Values per configuration (`nq` of the model).
+    pub fn nq(&self) -> usize {
+        self.batch.nq
+    }
+
+    /// Length of the output for `n` configurations: `n × 6 × ncols`.
+    pub fn output_len(&self, n: usize) -> usize {
+        n.saturating_mul(6 * self.ncols)
+    }
+
+    fn check(&self, qs: &[f64], out: &[f64]) -> Result<usize, BatchError> {
+        let per = 6 * self.ncols;
+        let n = if self.batch.nq == 0 {
+            out.len() / per.max(1)
+        } else {
+            if qs.len() % self.batch.nq != 0 {
+                return Err(BatchError::ConfigurationsLength {
+                    nq: self.batch.nq,
+                    got: qs.len(),
+                });
+            }
+            qs.len() / self.batch.nq
+        };
+        if out.len() != self.output_len(n) {
+            return Err(BatchError::OutputLength {
+                expected: self.output_len(n),
+                got: out.len(),
+                configurations: n,
+                frames: 1,
+                per_frame: per,
+            });
+        }
+        self.batch.validate(qs, 0)?;
+        Ok(n)
+    }
+
+    /// Fills `out` (`N × 6 × ncols`) with the Jacobian of every configuration of `qs`.
+    ///
+    /// # Errors
+    /// As [`Batch::run`]; `out` is then left untouched.
+    pub fn run(
+        &self,
+        work: &mut BatchJacobianData,
+        qs: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), BatchError> {
+        let n = self.check(qs, out)?;
+        self.eval(work, qs, out, n, 0)
+    }
+
+    /// [`BatchJacobian::run`] over rayon's thread pool; bit-identical to it
+    /// for any number of threads.
+    ///
+    /// # Errors
+    /// As [`BatchJacobian::run`].
+    pub fn run_parallel(&self, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+        let n = self.check(qs, out)?;
+        let per = 6 * self.ncols;
+        if n == 0 || per == 0 {
+            return Ok(());
+        }
+        let nq = self.batch.nq;
+        out.par_chunks_mut(CHUNK * per)
+            .enumerate()
+            .map_init(
+                || BatchJacobianData::new(self),
+                |work, (c, o)| {
+                    let rows = o.len() / per;
+                    let q = &qs[(c * CHUNK * nq).min(qs.len())..][..rows * nq];
+                    self.eval(work, q, o, rows, c * CHUNK)
+                },
+            )
+            .find_first(|r| r.is_err())
+            .unwrap_or(Ok(()))
+    }
+
+    fn eval(
+        &self,
+        work: &mut BatchJacobianData,
+        qs: &[f64],
+        out: &mut [f64],
+        n: usize,
+        first: usize,
+    ) -> Result<(), BatchError> {
+        let nq = self.batch.nq;
+        let per = 6 * self.ncols;
+        let mut row = 0;
+        while row < n {
+            let rows = (n - row).min(LANES);
+            self.batch
+                .eval_block_world(&mut work.work, &qs[row * nq..(row + rows) * nq], rows);
+            for l in 0..rows {
+                for &j in &self.support {
+                    work.data.world_from_joint[j] =
+                        Batch::world_pose(&work.work, self.batch.slots[j], l);
+                }
+                let r = row + l;
+                crate::jacobian::frame_jacobian(
+                    &self.model,
+                    &work.data,
+                    &qs[r * nq..(r + 1) * nq],
+                    self.frame,
+                    &mut work.jac,
+                )
+                .map_err(|source| BatchError::Jacobian {
+                    row: first + r,
+                    source,
+                })?;
+                out[r * per..(r + 1) * per].copy_from_slice(work.jac.as_slice());
+            }
+            row += rows;
+        }
+        Ok(())
+    }
+}
+
+/// Multiply-add as the evaluation does it: fused where the CPU has FMA.
+trait MulAdd {
+    fn mul_add(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// `a · b + c` in one rounding (an FMA instruction).
+struct Fused;
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+/// `a · b + c` in two roundings (no FMA: a libm call would be slow).
+struct Plain;
+impl MulAdd for Plain {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+#[inline(always)]
+fn splat(x: f64) -> V {
+    [x; LANES]
+}
+
+#[inline(always)]
+fn identity() -> P {
+    let mut p = [[0.0; LANES]; 12];
+    p[0] = splat(1.0);
+    p[5] = splat(1.0);
+    p[10] = splat(1.0);
+    p
+}
+
+/// `a · b + c`, lane-wise.
+#[inline(always)]
+fn fma<F: MulAdd>(a: V, b: V, c: V) -> V {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = F::mul_add(a[l], b[l], c[l]);
+    }
+    r
+}
+
+/// `a · k + c`, lane-wise, `k` a constant.
+#[inline(always)]
+fn fmk<F: MulAdd>(a: V, k: f64, c: V) -> V {
+    fma::<F>(a, splat(k), c)
+}
+
+#[inline(always)]
+fn mul(a: V, b: V) -> V {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = a[l] * b[l];
+    }
+    r
+}
+
+#[inline(always)]
+fn mulk(a: V, k: f64) -> V {
+    mul(a, splat(k))
+}
+
+#[inline(always)]
+fn sub(a: V, b: V) -> V {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = a[l] - b[l];
+    }
+    r
+}
+
+/// `p · c`, `c` a constant pose.
+#[inline(always)]
+fn mul_pc<F: MulAdd>(p: &P, c: &[f64; 12]) -> P {
+    let mut o = [[0.0; LANES]; 12];
+    for r in 0..3 {
+        let (a0, a1, a2, a3) = (p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]);
+        for k in 0..3 {
+            let t = mulk(a0, c[k]);
+            let t = fmk::<F>(a1, c[4 + k], t);
+            o[4 * r + k] = fmk::<F>(a2, c[8 + k], t);
+        }
+        let t = fmk::<F>(a0, c[3], a3);
+        let t = fmk::<F>(a1, c[7], t);
+        o[4 * r + 3] = fmk::<F>(a2, c[11], t);
+    }
+    o
+}
+
+/// `p · m`, both in lanes.
+#[inline(always)]
+fn mul_pp<F: MulAdd>(p: &P, m: &P) -> P {
+    let mut o = [[0.0; LANES]; 12];
+    for r in 0..3 {
+        let (a0, a1, a2, a3) = (p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]);
+        for k in 0..3 {
+            let t = mul(a0, m[k]);
+            let t = fma::<F>(a1, m[4 + k], t);
+            o[4 * r + k] = fma::<F>(a2, m[8 + k], t);
+        }
+        let t = fma::<F>(a0, m[3], a3);
+        let t = fma::<F>(a1, m[7], t);
+        o[4 * r + 3] = fma::<F>(a2, m[11], t);
+    }
+    o
+}
+
+/// `p · R` for a rotation `R` in lanes (the translation column is kept).
+#[inline(always)]
+fn mul_rot<F: MulAdd>(p: &mut P, m: &[V; 9]) {
+    for r in 0..3 {
+        let (a0, a1, a2) = (p[4 * r], p[4 * r + 1], p[4 * r + 2]);
+        for k in 0..3 {
+            let t = mul(a0, m[k]);
+            let t = fma::<F>(a1, m[3 + k], t);
+            p[4 * r + k] = fma::<F>(a2, m[6 + k], t);
+        }
+    }
+}
+
+/// `p · R_axis(θ)`: mixes two rotation columns.
+#[inline(always)]
+fn post_rot<F: MulAdd>(p: &mut P, axis: usize, s: V, c: V) {
+    // Rx mixes columns (1, 2), Ry (2, 0), Rz (0, 1): (u, w) → (u c + w s, w c − u s).
+    let (i, j) = match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    for r in 0..3 {
+        let (u, w) = (p[4 * r + i], p[4 * r + j]);
+        p[4 * r + i] = fma::<F>(u, c, mul(w, s));
+        p[4 * r + j] = sub(mul(w, c), mul(u, s));
+    }
+}
+
+/// `p · Trans(d)` for a translation `d` in lanes.
+#[inline(always)]
+fn post_trans<F: MulAdd>(p: &mut P, d: [V; 3]) {
+    for r in 0..3 {
+        let t = fma::<F>(p[4 * r], d[0], p[4 * r + 3]);
+        let t = fma::<F>(p[4 * r + 1], d[1], t);
+        p[4 * r + 3] = fma::<F>(p[4 * r + 2], d[2], t);
+    }
+}
+
+/// Rodrigues: `R = c I + s [a]× + (1 − c) a aᵀ`, row-major.
+#[inline(always)]
+fn axis_rotation<F: MulAdd>(a: [f64; 3], s: V, c: V) -> [V; 9] {
+    let one_c = sub(splat(1.0), c);
+    let mut m = [[0.0; LANES]; 9];
+    for i in 0..3 {
+        for j in 0..3 {
+            let sym = mulk(one_c, a[i] * a[j]);
+            m[3 * i + j] = if i == j {
+                fma::<F>(splat(1.0), c, sym)
+            } else {
+                sym
+            };
+        }
+    }
+    // [a]× = [[0, −a2, a1], [a2, 0, −a0], [−a1, a0, 0]].
+    m[1] = fmk::<F>(s, -a[2], m[1]);
+    m[2] = fmk::<F>(s, a[1], m[2]);
+    m[3] = fmk::<F>(s, a[2], m[3]);
+    m[5] = fmk::<F>(s, -a[0], m[5]);
+    m[6] = fmk::<F>(s, -a[1], m[6]);
+    m[7] = fmk::<F>(s, a[0], m[7]);
+    m
+}
+
+/// Sine and cosine of each lane: bit for bit [`crate::math::sin_cos`] (see
+/// the module docs for the accuracy). No branch unless a lane has
+/// |x| ≥ 1e5 or is not finite.
+#[inline(always)]
+#[allow(clippy::excessive_precision)]
+pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-01;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-03;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-04;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-06;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-08;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-02;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-03;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-05;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-07;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-09;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let mut sin = [0.0; LANES];
+    let mut cos = [0.0; LANES];
+    let mut big = false;
+    for l in 0..LANES {
+        let x = x[l];
+        big |= !(x.abs() < crate::math::SIN_COS_FAST_LIMIT);
+        // Round x·2/π to the nearest integer n with the 1.5·2⁵² shift; the
+        // low mantissa bits then hold n in two's complement.
+        let shifted = x * INV_PIO2 + SHIFT;
+        let n = shifted - SHIFT;
+        let k = shifted.to_bits();
+        let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+        let z = r * r;
+        let w = z * z;
+        let ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+        let s = r + r * z * (S1 + z * ps);
+        let pc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+        let hz = 0.5 * z;
+        let one_minus_hz = 1.0 - hz;
+        let c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * pc);
+        // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s), with masks.
+        let swap = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (s.to_bits(), c.to_bits());
+        let sin_bits = (sb & !swap) | (cb & swap);
+        let cos_bits = (cb & !swap) | (sb & swap);
+        sin[l] = f64::from_bits(sin_bits ^ ((k & 2) << 62));
+        cos[l] = f64::from_bits(cos_bits ^ ((k.wrapping_add(1) & 2) << 62));
+    }
+    if big {
+        for l in 0..LANES {
+            if !(x[l].abs() < crate::math::SIN_COS_FAST_LIMIT) {
+                (sin[l], cos[l]) = x[l].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
+}
+
+/// Evaluates blocks of [`LANES`] configurations and writes their frames.
+#[inline(always)]
+fn eval_blocks<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], out: &mut [f64], n: usize) {
+    let per = b.values_per_configuration();
+    let mut row = 0;
+    while row < n {
+        let rows = (n - row).min(LANES);
+        block::<F>(b, work, qs, row, rows);
+        write_frames::<F>(b, work, &mut out[row * per..(row + rows) * per], rows);
+        row += rows;
+    }
+}
+
+/// Joint poses of rows `row .. row + rows` (`rows ≤ LANES`; spare lanes
+/// repeat the last row) into `work.world`.
+#[inline(always)]
+fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, rows: usize) {
+    let nq = b.nq;
+    let base = |l: usize| (row + l.min(rows - 1)) * nq;
+    // Joint values, exactly as the single-call path forms them.
+    for (v, op) in work.values.iter_mut().zip(&b.values) {
+        for l in 0..LANES {
+            v[l] = op.scale * qs[base(l) + op.index] + op.offset;
+        }
+    }
+    for k in 0..b.trig {
+        let (s, c) = sin_cos_lanes(work.values[k]);
+        work.sin[k] = s;
+        work.cos[k] = c;
+    }
+    let world = &mut work.world;
+    world[0] = identity();
+    for (i, op) in b.ops.iter().enumerate() {
+        let parent = &world[op.parent];
+        let mut t = match &op.pre {
+            Some(a) => mul_pc::<F>(parent, a),
+            None => *parent,
+        };
+        let v = op.value;
+        match op.motion {
+            LaneMotion::RotAxis(axis) => post_rot::<F>(&mut t, axis, work.sin[v], work.cos[v]),
+            LaneMotion::Rot(a) => {
+                let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
+                mul_rot::<F>(&mut t, &m);
+            }
+            LaneMotion::TransAxis(axis) if axis < 3 => {
+                let d = work.values[v];
+                for r in 0..3 {
+                    t[4 * r + 3] = fma::<F>(t[4 * r + axis], d, t[4 * r + 3]);
+                }
+            }
+            LaneMotion::TransAxis(_) => {}
+            LaneMotion::Trans(a) => {
+                let d = work.values[v];
+                post_trans::<F>(&mut t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+            }
+            LaneMotion::Helical(a, pitch) => {
+                let d = mulk(work.values[v], pitch);
+                post_trans::<F>(&mut t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+                let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
+                mul_rot::<F>(&mut t, &m);
+            }
+            LaneMotion::Planar { start } => {
+                let mut x = [0.0; LANES];
+                let mut y = [0.0; LANES];
+                for l in 0..LANES {
+                    x[l] = qs[base(l) + start];
+                    y[l] = qs[base(l) + start + 1];
+                }
+                post_trans::<F>(&mut t, [x, y, splat(0.0)]);
+                post_rot::<F>(&mut t, 2, work.sin[v], work.cos[v]);
+            }
+            LaneMotion::Floating { start } => {
+                let mut m = [[0.0; LANES]; 12];
+                for l in 0..LANES {
+                    let q = &qs[base(l) + start..base(l) + start + 7];
+                    let quat = Quaternion {
+                        w: q[6],
+                        x: q[3],
+                        y: q[4],
+                        z: q[5],
+                    };
+                    // Zero quaternions were rejected before the loop.
+                    let u = quat.normalized().unwrap_or(Quaternion::IDENTITY);
+                    let r = u.to_rotation().0;
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            m[4 * i + j][l] = r[i][j];
+                        }
+                        m[4 * i + 3][l] = q[i];
+                    }
+                }
+                t = mul_pp::<F>(&t, &m);
+            }
+        }
+        if let Some(c) = &op.post {
+            t = mul_pc::<F>(&t, c);
+        }
+        world[i + 1] = t;
+    }
+}
+
+/// Writes the requested frames of the first `rows` lanes into `out`.
+#[inline(always)]
+fn write_frames<F: MulAdd>(b: &Batch, work: &BatchData, out: &mut [f64], rows: usize) {
+    let per = b.values_per_configuration();
+    let k = b.layout.values();
+    for (f, fo) in b.frames.iter().enumerate() {
+        let w = &work.world[fo.slot];
+        match b.layout {
+            Layout::Position => {
+                let p = match &fo.placement {
+                    Some(c) => {
+                        let mut p = [[0.0; LANES]; 3];
+                        for r in 0..3 {
+                            let t = fmk::<F>(w[4 * r], c[3], w[4 * r + 3]);
+                            let t = fmk::<F>(w[4 * r + 1], c[7], t);
+                            p[r] = fmk::<F>(w[4 * r + 2], c[11], t);
+                        }
+                        p
+                    }
+                    None => [w[3], w[7], w[11]],
+                };
+                for l in 0..rows {
+                    let o = &mut out[l * per + f * k..l * per + f * k + 3];
+                    o[0] = p[0][l];
+                    o[1] = p[1][l];
+                    o[2] = p[2][l];
+                }
+            }
+            Layout::Pose34 | Layout::Pose44 => {
+                let placed;
+                let m = match &fo.placement {
+                    Some(c) => {
+                        placed = mul_pc::<F>(w, c);
+                        &placed
+                    }
+                    None => w,
+                };
+                for l in 0..rows {
+                    let o = &mut out[l * per + f * k..l * per + (f + 1) * k];
+                    for e in 0..12 {
+                        o[e] = m[e][l];
+                    }
+                    if k == 16 {
+                        o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lane_sin_cos_is_bit_identical_to_the_scalar_one_over_the_whole_range() {
+        // Decades from 1e-300 to 1e300, both signs, multiples of π/4 and
+        // their neighbours, and the fast path's limit.
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1e5,
+            -1e5,
+            1e5 - 1e-11,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ];
+        let mut e = -300.0f64;
+        while e <= 300.0 {
+            for m in [1.0, 1.7, 3.3, 7.9] {
+                xs.push(m * 10f64.powf(e));
+                xs.push(-m * 10f64.powf(e));
+            }
+            e += 0.5;
+        }
+        for k in -4000..4000 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_4;
+            xs.extend([x, f64::from_bits(x.to_bits() + 1), x + 1e-9]);
+        }
+        let mut state = 7u64;
+        for _ in 0..20000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            xs.push((u - 0.5) * 2.0e5);
+        }
+        for chunk in xs.chunks(LANES) {
+            let mut x = [0.0; LANES];
+            x[..chunk.len()].copy_from_slice(chunk);
+            let (s, c) = sin_cos_lanes(x);
+            for l in 0..LANES {
+                let (s0, c0) = crate::math::sin_cos(x[l]);
+                assert_eq!(s[l].to_bits(), s0.to_bits(), "sin {:e}", x[l]);
+                assert_eq!(c[l].to_bits(), c0.to_bits(), "cos {:e}", x[l]);
+                // And within 2 ulp-sized steps of the standard library.
+                let (s1, c1) = x[l].sin_cos();
+                assert!((s[l] - s1).abs() <= 2.3e-16, "sin {:e}", x[l]);
+                assert!((c[l] - c1).abs() <= 2.3e-16, "cos {:e}", x[l]);
+            }
+        }
+    }
+}

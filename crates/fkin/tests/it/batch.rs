@@ -1,0 +1,454 @@
+//! Batched forward kinematics and Jacobians against the single-call path:
+//! every built-in DH robot, a POE chain, fkin's test URDFs (every joint
+//! kind, trees) and, under `scripts/conformance`, every example-robot-data
+//! URDF; at zeros, limits, random and large angles.
+
+use std::path::{Path, PathBuf};
+
+use fkin::batch::{Batch, BatchData, BatchError, BatchJacobian, BatchJacobianData, Layout};
+use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
+use fkin::model::VariableKind;
+use fkin::urdf::{self, ModelOptions};
+use fkin::{forward_kinematics, forward_kinematics_frames, Data, FkError, FrameId, Model};
+
+/// Largest deviation allowed between the batch and single-call poses, per
+/// metre of the pose's size (a prismatic joint at 100 m scales rounding).
+const TOLERANCE: f64 = 1e-12;
+
+fn test_urdfs() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 4, "test URDFs missing in {dir:?}");
+    files
+}
+
+fn load(path: &Path, floating: bool) -> Model {
+    let text = std::fs::read_to_string(path).unwrap();
+    let options = if floating {
+        ModelOptions::floating()
+    } else {
+        ModelOptions::default()
+    };
+    urdf::load_model(&text, &path.to_string_lossy(), &options).unwrap()
+}
+
+fn dh_robots() -> Vec<Model> {
+    let mut models: Vec<Model> = [
+        "puma560",
+        "puma560-sdh",
+        "planar2",
+        "stanford",
+        "ur5",
+        "panda",
+    ]
+    .iter()
+    .map(|n| fkin::robots::by_name(n).unwrap())
+    .collect();
+    // The same UR5 as a product of exponentials.
+    let ur5 = &models[4];
+    let chain = fkin::poe::PoeChain::from_model(ur5, ur5.end_effector()).unwrap();
+    models.push(fkin::convert::poe_to_model(&chain).unwrap());
+    models
+}
+
+/// Zeros, both limits, random values, and large angles (beyond the fast
+/// sine's range too), row-major; an odd count so a partial block is tested.
+fn configurations(model: &Model) -> Vec<f64> {
+    let nq = model.nq();
+    let mut rows: Vec<Vec<f64>> = vec![model.neutral()];
+    for pick in [0, 1] {
+        let mut q = model.neutral();
+        for (k, v) in model.variables().iter().enumerate() {
+            let bound = if pick == 0 { v.lower } else { v.upper };
+            if bound.is_finite() && v.kind != VariableKind::Quaternion {
+                q[k] = bound;
+            }
+        }
+        rows.push(q);
+    }
+    rows.extend(fkin::random::configurations(model, 61, 7));
+    let large = [
+        1e3,
+        -2.5e3,
+        12_345.678,
+        -98_765.432,
+        99_999.99,
+        1.5e5,
+        -3.0e7,
+        1e12,
+    ];
+    for (r, base) in fkin::random::configurations(model, large.len(), 11)
+        .into_iter()
+        .enumerate()
+    {
+        let mut q = base;
+        for (k, v) in model.variables().iter().enumerate() {
+            if v.kind == VariableKind::Angle {
+                q[k] = large[(r + k) % large.len()] + k as f64 * 0.37;
+            }
+        }
+        rows.push(q);
+    }
+    let qs: Vec<f64> = rows.concat();
+    assert_eq!(qs.len() % nq.max(1), 0);
+    qs
+}
+
+/// The batch (every frame, 3 × 4) equals `forward_kinematics_frames`, row by row.
+fn check_model(model: &Model, what: &str) -> usize {
+    let nq = model.nq();
+    let qs = configurations(model);
+    let n = qs.len() / nq;
+    let batch = Batch::all_frames(model, Layout::Pose34);
+    let mut out = vec![f64::NAN; batch.output_len(n)];
+    batch
+        .run(&mut BatchData::new(&batch), &qs, &mut out)
+        .unwrap();
+    let mut data = Data::new(model);
+    let nf = model.frames().len();
+    let mut worst = 0.0f64;
+    for r in 0..n {
+        let q = &qs[r * nq..(r + 1) * nq];
+        forward_kinematics_frames(model, &mut data, q).unwrap();
+        for f in 0..nf {
+            let t = &data.world_from_frame[f];
+            let o = &out[(r * nf + f) * 12..(r * nf + f + 1) * 12];
+            let size = 1.0f64.max(t.translation.iter().fold(0.0, |m, x| m.max(x.abs())));
+            for i in 0..3 {
+                for k in 0..4 {
+                    let want = if k < 3 {
+                        t.rotation.0[i][k]
+                    } else {
+                        t.translation[i]
+                    };
+                    let d = (o[4 * i + k] - want).abs() / size;
+                    worst = worst.max(d);
+                    assert!(
+                        d <= TOLERANCE,
+                        "{what}: row {r} frame '{}' entry ({i},{k}): batch {} vs {want} (q = {q:?})",
+                        model.frames()[f].name,
+                        o[4 * i + k]
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("{what}: {n} configurations × {nf} frames, worst {worst:.1e}");
+    n * nf
+}
+
+#[test]
+fn batch_equals_scalar_on_the_dh_and_poe_robots() {
+    for model in dh_robots() {
+        check_model(&model, model.name());
+    }
+}
+
+#[test]
+fn batch_equals_scalar_on_the_test_urdfs_with_every_joint_kind() {
+    for path in test_urdfs() {
+        for floating in [false, true] {
+            let model = load(&path, floating);
+            check_model(
+                &model,
+                &format!("{} (free flyer {floating})", path.display()),
+            );
+        }
+    }
+    // The joint kinds that file must cover for this test to mean anything.
+    let model = load(&test_urdfs()[0], false);
+    let types: Vec<&str> = model
+        .joints()
+        .iter()
+        .map(|j| j.joint_type.urdf_name())
+        .collect();
+    for kind in ["floating", "planar", "continuous", "revolute", "prismatic"] {
+        assert!(types.contains(&kind), "all_joint_types.urdf lacks {kind}");
+    }
+    assert!(model.joints().iter().any(|j| j.mimic.is_some()));
+}
+
+#[test]
+fn batch_equals_scalar_on_helical_and_general_axes() {
+    use fkin::model::{JointSpec, JointType, ModelBuilder};
+    use fkin::Transform;
+    let mut b = ModelBuilder::new("screws", "base");
+    let kinds = [
+        JointType::Helical {
+            axis: [0.3, -0.4, 0.8],
+            pitch: 0.05,
+        },
+        JointType::Revolute {
+            axis: [0.0, 0.0, -1.0],
+        },
+        JointType::Prismatic {
+            axis: [0.2, 0.7, -0.1],
+        },
+        JointType::Revolute {
+            axis: [1.0, 2.0, 3.0],
+        },
+        JointType::Planar {
+            normal: [0.0, 1.0, 1.0],
+        },
+        JointType::Continuous {
+            axis: [-1.0, 0.0, 0.0],
+        },
+    ];
+    let mut parent = b.root();
+    for (k, t) in kinds.iter().enumerate() {
+        let mut spec = JointSpec::new(
+            format!("j{k}"),
+            *t,
+            Transform::from_xyz_rpy([0.1, -0.05 * k as f64, 0.2], [0.3, -0.2, 0.1 * k as f64]),
+        );
+        if k == 3 {
+            spec.post = Transform::from_xyz_rpy([0.0, 0.1, 0.0], [0.5, 0.0, 0.0]);
+        }
+        parent = b.add_body(parent, spec, format!("l{k}")).unwrap();
+    }
+    b.add_frame("tip", parent, Transform::trans_x(0.3)).unwrap();
+    let model = b.compile().unwrap();
+    check_model(&model, "screws");
+}
+
+/// One frame, a list with repeats, every frame; 3 × 4, 4 × 4 and positions:
+/// the same numbers in the documented places.
+#[test]
+fn every_output_choice_is_a_rearrangement_of_the_full_poses() {
+    let model = load(&test_urdfs()[0], true);
+    let nq = model.nq();
+    let qs = configurations(&model);
+    let n = qs.len() / nq;
+    let all = Batch::all_frames(&model, Layout::Pose34);
+    let mut full = vec![0.0; all.output_len(n)];
+    all.run(&mut BatchData::new(&all), &qs, &mut full).unwrap();
+    let nf = model.frames().len();
+    let ee = model.end_effector();
+    let list = [ee, FrameId(0), FrameId(nf - 1), ee, FrameId(nf / 2)];
+    for layout in [Layout::Pose34, Layout::Pose44, Layout::Position] {
+        for frames in [&list[..1], &list[..]] {
+            let batch = Batch::new(&model, frames, layout).unwrap();
+            let k = layout.values();
+            assert_eq!(batch.values_per_configuration(), frames.len() * k);
+            let mut out = vec![f64::NAN; batch.output_len(n)];
+            batch
+                .run(&mut BatchData::new(&batch), &qs, &mut out)
+                .unwrap();
+            for r in 0..n {
+                for (i, f) in frames.iter().enumerate() {
+                    let o = &out[(r * frames.len() + i) * k..][..k];
+                    let m = &full[(r * nf + f.0) * 12..][..12];
+                    let want: Vec<f64> = match layout {
+                        Layout::Pose34 => m.to_vec(),
+                        Layout::Pose44 => m.iter().copied().chain([0.0, 0.0, 0.0, 1.0]).collect(),
+                        Layout::Position => vec![m[3], m[7], m[11]],
+                    };
+                    for (a, b) in o.iter().zip(&want) {
+                        let size = 1.0f64.max(b.abs());
+                        assert!((a - b).abs() <= TOLERANCE * size, "{layout:?} row {r}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn parallel_results_are_bit_identical_for_any_thread_count() {
+    let model = fkin::robots::by_name("panda").unwrap();
+    let n = 3001;
+    let qs: Vec<f64> = fkin::random::configurations(&model, n, 5).concat();
+    let batch = Batch::all_frames(&model, Layout::Pose34);
+    let mut serial = vec![0.0; batch.output_len(n)];
+    batch
+        .run(&mut BatchData::new(&batch), &qs, &mut serial)
+        .unwrap();
+    let jac = BatchJacobian::new(
+        &model,
+        model.end_effector(),
+        Reference::Space,
+        Columns::Velocity,
+    )
+    .unwrap();
+    let mut jac_serial = vec![0.0; jac.output_len(n)];
+    jac.run(&mut BatchJacobianData::new(&jac), &qs, &mut jac_serial)
+        .unwrap();
+    for threads in [1, 2, 3, 8] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut out = vec![0.0; batch.output_len(n)];
+        pool.install(|| batch.run_parallel(&qs, &mut out)).unwrap();
+        assert!(
+            out.iter()
+                .zip(&serial)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{threads} threads: poses differ"
+        );
+        let mut jout = vec![0.0; jac.output_len(n)];
+        pool.install(|| jac.run_parallel(&qs, &mut jout)).unwrap();
+        assert!(
+            jout.iter()
+                .zip(&jac_serial)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{threads} threads: Jacobians differ"
+        );
+    }
+}
+
+#[test]
+fn bad_rows_are_reported_by_row_and_joint_and_leave_the_output_untouched() {
+    let model = load(&test_urdfs()[0], false);
+    let nq = model.nq();
+    let n = 700;
+    let mut qs: Vec<f64> = fkin::random::configurations(&model, n, 3).concat();
+    let batch = Batch::all_frames(&model, Layout::Position);
+    let mut out = vec![-7.0; batch.output_len(n)];
+    // A NaN in row 600 and an infinity in row 300 (another parallel chunk):
+    // the first by row is reported, with the variable as the scalar path names it.
+    qs[600 * nq + 2] = f64::NAN;
+    qs[300 * nq + nq - 1] = f64::INFINITY;
+    let mut data = Data::new(&model);
+    let scalar = forward_kinematics(&model, &mut data, &qs[300 * nq..301 * nq]).unwrap_err();
+    let want = BatchError::Row {
+        row: 300,
+        source: scalar,
+    };
+    let mut work = BatchData::new(&batch);
+    assert_eq!(batch.run(&mut work, &qs, &mut out), Err(want.clone()));
+    assert_eq!(batch.run_parallel(&qs, &mut out), Err(want.clone()));
+    assert!(
+        out.iter().all(|&v| v == -7.0),
+        "output written despite the error"
+    );
+    let msg = want.to_string();
+    assert!(
+        msg.starts_with("configuration 300: joint value")
+            && msg.contains(&model.variables()[nq - 1].name),
+        "{msg}"
+    );
+    // A zero quaternion.
+    let fl = load(&test_urdfs()[0], false);
+    let start = fl
+        .variables()
+        .iter()
+        .position(|v| v.kind == VariableKind::Quaternion)
+        .unwrap();
+    let mut qz: Vec<f64> = fkin::random::configurations(&fl, 9, 4).concat();
+    qz[5 * nq + start..5 * nq + start + 4].fill(0.0);
+    let b = Batch::all_frames(&fl, Layout::Pose34);
+    let mut o = vec![0.0; b.output_len(9)];
+    match b.run(&mut BatchData::new(&b), &qz, &mut o) {
+        Err(BatchError::Row {
+            row: 5,
+            source: FkError::ZeroQuaternion(name),
+        }) => assert!(fl.joint_id(&name).is_some()),
+        other => panic!("{other:?}"),
+    }
+    // Lengths.
+    assert_eq!(
+        batch.run(&mut work, &qs[..2 * nq + 1], &mut out),
+        Err(BatchError::ConfigurationsLength {
+            nq,
+            got: 2 * nq + 1
+        })
+    );
+    assert!(matches!(
+        batch.run(&mut work, &qs[..2 * nq], &mut out),
+        Err(BatchError::OutputLength {
+            configurations: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Batch::new(&model, &[FrameId(10_000)], Layout::Pose34),
+        Err(BatchError::UnknownFrame { frame: 10_000, .. })
+    ));
+    // Empty input is fine.
+    batch.run(&mut work, &[], &mut []).unwrap();
+}
+
+/// The batched Jacobian equals `compute_frame_jacobian` on every kind of robot.
+fn check_jacobian(model: &Model, what: &str) {
+    let nq = model.nq();
+    let qs = configurations(model);
+    let n = qs.len() / nq;
+    let mut data = Data::new(model);
+    let frames = [model.end_effector(), FrameId(model.frames().len() / 2)];
+    for frame in frames {
+        for reference in [Reference::Space, Reference::Body, Reference::Aligned] {
+            for columns in [Columns::Configuration, Columns::Velocity] {
+                let bj = BatchJacobian::new(model, frame, reference, columns).unwrap();
+                let nc = bj.ncols();
+                let mut out = vec![f64::NAN; bj.output_len(n)];
+                bj.run(&mut BatchJacobianData::new(&bj), &qs, &mut out)
+                    .unwrap();
+                let mut jac = Jacobian::with_columns(model, reference, columns);
+                for r in 0..n {
+                    let q = &qs[r * nq..(r + 1) * nq];
+                    compute_frame_jacobian(model, &mut data, q, frame, &mut jac).unwrap();
+                    let o = &out[r * 6 * nc..(r + 1) * 6 * nc];
+                    let size = 1.0f64.max(jac.as_slice().iter().fold(0.0, |m, x| m.max(x.abs())));
+                    for (k, (a, b)) in o.iter().zip(jac.as_slice()).enumerate() {
+                        assert!(
+                            (a - b).abs() <= TOLERANCE * size,
+                            "{what} {reference:?} {columns:?} row {r} entry {k}: {a} vs {b}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn batched_jacobian_equals_the_single_call_jacobian() {
+    for model in dh_robots() {
+        check_jacobian(&model, model.name());
+    }
+    for path in test_urdfs() {
+        check_jacobian(&load(&path, true), &path.to_string_lossy());
+    }
+}
+
+/// Every example-robot-data URDF listed by `scripts/conformance` (which
+/// sets `FKIN_CONFORMANCE_DIR`), poses and Jacobians.
+#[test]
+fn batch_equals_scalar_on_every_conformance_urdf() {
+    let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_DIR") else {
+        eprintln!(
+            "FKIN_CONFORMANCE_DIR is not set: run scripts/conformance for example-robot-data"
+        );
+        return;
+    };
+    let index: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(Path::new(&dir).join("index.json")).expect("index.json"),
+    )
+    .expect("index JSON");
+    let (mut robots, mut poses) = (0, 0);
+    for case in index.as_array().expect("list") {
+        let file = case["file"].as_str().expect("file");
+        let floating = case["floating_base"].as_bool().unwrap_or(false);
+        let text = std::fs::read_to_string(file).expect("URDF");
+        let options = if floating {
+            ModelOptions::floating()
+        } else {
+            ModelOptions::default()
+        };
+        // Files fkin rejects are checked (with their messages) by `conformance`.
+        let Ok(model) = urdf::load_model(&text, file, &options) else {
+            continue;
+        };
+        poses += check_model(&model, file);
+        check_jacobian(&model, file);
+        robots += 1;
+    }
+    eprintln!("batch = scalar on {robots} example-robot-data robots, {poses} frame poses");
+    assert!(robots >= 50, "only {robots} robots compared");
+}
