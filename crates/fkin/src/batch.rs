@@ -168,9 +168,9 @@ enum LaneMotion {
 struct Op {
     /// Slot of the parent joint's pose (0 is the base, identity).
     parent: usize,
-    pre: Option<[f64; 12]>,
+    pre: Option<Const>,
     motion: LaneMotion,
-    post: Option<[f64; 12]>,
+    post: Option<Const>,
     /// Value slot (for one-valued joints and planar θ).
     value: usize,
 }
@@ -180,7 +180,7 @@ struct Op {
 struct FrameOp {
     /// Slot of its joint's pose.
     slot: usize,
-    placement: Option<[f64; 12]>,
+    placement: Option<Const>,
 }
 
 /// Where a value slot reads: `scale · q[index] + offset`, exactly as the
@@ -258,9 +258,33 @@ fn m12(t: &Transform) -> [f64; 12] {
     ]
 }
 
-/// `Some(matrix)` unless `t` is exactly the identity (then the product is skipped).
-fn constant(t: &Transform) -> Option<[f64; 12]> {
-    (*t != Transform::IDENTITY).then(|| m12(t))
+/// A constant transform shared by all lanes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Const {
+    /// A pure translation (rotation exactly the identity): 9 multiply-adds.
+    Translation([f64; 3]),
+    /// Any rigid transform, 3 × 4 row-major: 36.
+    General([f64; 12]),
+}
+
+impl Const {
+    fn translation(&self) -> [f64; 3] {
+        match self {
+            Const::Translation(t) => *t,
+            Const::General(m) => [m[3], m[7], m[11]],
+        }
+    }
+}
+
+/// `None` when `t` is exactly the identity (then the product is skipped).
+fn constant(t: &Transform) -> Option<Const> {
+    if *t == Transform::IDENTITY {
+        None
+    } else if t.rotation == crate::math::Rotation::IDENTITY {
+        Some(Const::Translation(t.translation))
+    } else {
+        Some(Const::General(m12(t)))
+    }
 }
 
 impl Batch {
@@ -478,6 +502,19 @@ impl Batch {
         if self.nq == 0 {
             return Ok(());
         }
+        // `x · 0` is 0 for finite x and NaN otherwise: one vectorisable
+        // pass finds whether any value is bad; rows are searched only then.
+        let mut acc = [0.0f64; 8];
+        let mut it = qs.chunks_exact(8);
+        for c in &mut it {
+            for k in 0..8 {
+                acc[k] += c[k] * 0.0;
+            }
+        }
+        let tail: f64 = it.remainder().iter().map(|x| x * 0.0).sum();
+        if self.floating.is_empty() && (acc.iter().sum::<f64>() + tail) == 0.0 {
+            return Ok(());
+        }
         for (r, q) in qs.chunks_exact(self.nq).enumerate() {
             if q.iter().all(|v| v.is_finite()) {
                 let zero = self.floating.iter().find(|(start, _)| {
@@ -556,26 +593,24 @@ impl Batch {
 
     /// Dispatches to the widest instruction set the CPU has.
     fn eval(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64], n: usize) {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
-            return simd.vectorize(|| eval_blocks::<Fused>(self, work, qs, out, n));
-        }
-        #[cfg(target_arch = "aarch64")]
-        return eval_blocks::<Fused>(self, work, qs, out, n);
-        #[allow(unreachable_code)]
-        eval_blocks::<Plain>(self, work, qs, out, n)
+        dispatch(Job {
+            batch: self,
+            work,
+            qs,
+            out: Some(out),
+            n,
+        });
     }
 
     /// The joint poses of one block of up to [`LANES`] rows, for the batched Jacobian.
     fn eval_block_world(&self, work: &mut BatchData, qs: &[f64], rows: usize) {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
-            return simd.vectorize(|| block::<Fused>(self, work, qs, 0, rows));
-        }
-        #[cfg(target_arch = "aarch64")]
-        return block::<Fused>(self, work, qs, 0, rows);
-        #[allow(unreachable_code)]
-        block::<Plain>(self, work, qs, 0, rows)
+        dispatch(Job {
+            batch: self,
+            work,
+            qs,
+            out: None,
+            n: rows,
+        });
     }
 
     /// Lane `lane` of the pose in slot `slot` after [`Batch::eval_block_world`].
@@ -780,6 +815,66 @@ impl BatchJacobian {
     }
 }
 
+/// One evaluation: every block into `out`, or (without `out`) the joint
+/// poses of a single block left in `work`.
+struct Job<'a> {
+    batch: &'a Batch,
+    work: &'a mut BatchData,
+    qs: &'a [f64],
+    out: Option<&'a mut [f64]>,
+    n: usize,
+}
+
+impl Job<'_> {
+    #[inline(always)]
+    fn run<F: MulAdd>(self) {
+        match self.out {
+            Some(out) => eval_blocks::<F>(self.batch, self.work, self.qs, out, self.n),
+            None => block::<F>(self.batch, self.work, self.qs, 0, self.n),
+        }
+    }
+}
+
+/// [`Job::run`] with fused multiply-adds, inlined into pulp's AVX2/FMA
+/// context (`call` must be `inline(always)` for the features to apply).
+#[cfg(target_arch = "x86_64")]
+struct Avx2Job<'a>(Job<'a>);
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for Avx2Job<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn call(self) {
+        self.0.run::<Fused>()
+    }
+}
+
+/// The instruction set the batch runs with on this CPU: `"AVX2+FMA"`,
+/// `"NEON+FMA"` or `"portable"`.
+pub fn instruction_set() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    if pulp::x86::V3::try_new().is_some() {
+        return "AVX2+FMA";
+    }
+    #[cfg(target_arch = "aarch64")]
+    return "NEON+FMA";
+    #[allow(unreachable_code)]
+    "portable"
+}
+
+/// Runs `job` with AVX2 and FMA where the CPU has them, else portably.
+fn dispatch(job: Job<'_>) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(Avx2Job(job));
+    }
+    // Every aarch64 CPU has NEON and FMA.
+    #[cfg(target_arch = "aarch64")]
+    return job.run::<Fused>();
+    #[allow(unreachable_code)]
+    job.run::<Plain>()
+}
+
 /// Multiply-add as the evaluation does it: fused where the CPU has FMA.
 trait MulAdd {
     fn mul_add(a: f64, b: f64, c: f64) -> f64;
@@ -856,22 +951,71 @@ fn sub(a: V, b: V) -> V {
     r
 }
 
-/// `p · c`, `c` a constant pose.
+/// `out = p · c`, `c` a constant pose.
 #[inline(always)]
-fn mul_pc<F: MulAdd>(p: &P, c: &[f64; 12]) -> P {
-    let mut o = [[0.0; LANES]; 12];
+fn mul_pc_to<F: MulAdd>(p: &P, c: &Const, out: &mut P) {
     for r in 0..3 {
-        let (a0, a1, a2, a3) = (p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]);
-        for k in 0..3 {
-            let t = mulk(a0, c[k]);
-            let t = fmk::<F>(a1, c[4 + k], t);
-            o[4 * r + k] = fmk::<F>(a2, c[8 + k], t);
+        let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
+        match c {
+            Const::General(m) => mul_pc_row::<F>(a, m, &mut out[4 * r..4 * r + 4]),
+            Const::Translation(t) => {
+                out[4 * r] = a[0];
+                out[4 * r + 1] = a[1];
+                out[4 * r + 2] = a[2];
+                out[4 * r + 3] = translate_row::<F>(a, t);
+            }
         }
-        let t = fmk::<F>(a0, c[3], a3);
-        let t = fmk::<F>(a1, c[7], t);
-        o[4 * r + 3] = fmk::<F>(a2, c[11], t);
     }
-    o
+}
+
+/// `p = p · c`, row by row (each output row reads only its own row).
+#[inline(always)]
+fn mul_pc_in_place<F: MulAdd>(p: &mut P, c: &Const) {
+    for r in 0..3 {
+        let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
+        match c {
+            Const::General(m) => mul_pc_row::<F>(a, m, &mut p[4 * r..4 * r + 4]),
+            Const::Translation(t) => p[4 * r + 3] = translate_row::<F>(a, t),
+        }
+    }
+}
+
+/// Row `a` of a pose times the point `t`.
+#[inline(always)]
+fn translate_row<F: MulAdd>(a: [V; 4], t: &[f64; 3]) -> V {
+    let x = fmk::<F>(a[0], t[0], a[3]);
+    let x = fmk::<F>(a[1], t[1], x);
+    fmk::<F>(a[2], t[2], x)
+}
+
+#[inline(always)]
+fn mul_pc_row<F: MulAdd>(a: [V; 4], c: &[f64; 12], out: &mut [V]) {
+    for k in 0..3 {
+        let t = mulk(a[0], c[k]);
+        let t = fmk::<F>(a[1], c[4 + k], t);
+        out[k] = fmk::<F>(a[2], c[8 + k], t);
+    }
+    let t = fmk::<F>(a[0], c[3], a[3]);
+    let t = fmk::<F>(a[1], c[7], t);
+    out[3] = fmk::<F>(a[2], c[11], t);
+}
+
+/// `out = p · R_axis(θ)`.
+#[inline(always)]
+fn rot_to<F: MulAdd>(p: &P, axis: usize, s: V, c: V, out: &mut P) {
+    let (i, j) = match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    let kept = 3 - i - j;
+    for r in 0..3 {
+        let (u, w) = (p[4 * r + i], p[4 * r + j]);
+        out[4 * r + i] = fma::<F>(u, c, mul(w, s));
+        out[4 * r + j] = sub(mul(w, c), mul(u, s));
+        out[4 * r + kept] = p[4 * r + kept];
+        out[4 * r + 3] = p[4 * r + 3];
+    }
 }
 
 /// `p · m`, both in lanes.
@@ -1050,17 +1194,27 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
     let world = &mut work.world;
     world[0] = identity();
     for (i, op) in b.ops.iter().enumerate() {
-        let parent = &world[op.parent];
-        let mut t = match &op.pre {
-            Some(a) => mul_pc::<F>(parent, a),
-            None => *parent,
-        };
+        let (done, rest) = world.split_at_mut(i + 1);
+        let (parent, t) = (&done[op.parent], &mut rest[0]);
+        match (&op.pre, op.motion) {
+            (Some(a), _) => mul_pc_to::<F>(parent, a, t),
+            // A bare rotation (standard DH): straight from the parent.
+            (None, LaneMotion::RotAxis(axis)) => {
+                let v = op.value;
+                rot_to::<F>(parent, axis, work.sin[v], work.cos[v], t);
+                if let Some(c) = &op.post {
+                    mul_pc_in_place::<F>(t, c);
+                }
+                continue;
+            }
+            (None, _) => *t = *parent,
+        }
         let v = op.value;
         match op.motion {
-            LaneMotion::RotAxis(axis) => post_rot::<F>(&mut t, axis, work.sin[v], work.cos[v]),
+            LaneMotion::RotAxis(axis) => post_rot::<F>(t, axis, work.sin[v], work.cos[v]),
             LaneMotion::Rot(a) => {
                 let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
-                mul_rot::<F>(&mut t, &m);
+                mul_rot::<F>(t, &m);
             }
             LaneMotion::TransAxis(axis) if axis < 3 => {
                 let d = work.values[v];
@@ -1071,13 +1225,13 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
             LaneMotion::TransAxis(_) => {}
             LaneMotion::Trans(a) => {
                 let d = work.values[v];
-                post_trans::<F>(&mut t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+                post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
             }
             LaneMotion::Helical(a, pitch) => {
                 let d = mulk(work.values[v], pitch);
-                post_trans::<F>(&mut t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+                post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
                 let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
-                mul_rot::<F>(&mut t, &m);
+                mul_rot::<F>(t, &m);
             }
             LaneMotion::Planar { start } => {
                 let mut x = [0.0; LANES];
@@ -1086,8 +1240,8 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
                     x[l] = qs[base(l) + start];
                     y[l] = qs[base(l) + start + 1];
                 }
-                post_trans::<F>(&mut t, [x, y, splat(0.0)]);
-                post_rot::<F>(&mut t, 2, work.sin[v], work.cos[v]);
+                post_trans::<F>(t, [x, y, splat(0.0)]);
+                post_rot::<F>(t, 2, work.sin[v], work.cos[v]);
             }
             LaneMotion::Floating { start } => {
                 let mut m = [[0.0; LANES]; 12];
@@ -1109,13 +1263,12 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
                         m[4 * i + 3][l] = q[i];
                     }
                 }
-                t = mul_pp::<F>(&t, &m);
+                *t = mul_pp::<F>(t, &m);
             }
         }
         if let Some(c) = &op.post {
-            t = mul_pc::<F>(&t, c);
+            mul_pc_in_place::<F>(t, c);
         }
-        world[i + 1] = t;
     }
 }
 
@@ -1130,11 +1283,13 @@ fn write_frames<F: MulAdd>(b: &Batch, work: &BatchData, out: &mut [f64], rows: u
             Layout::Position => {
                 let p = match &fo.placement {
                     Some(c) => {
+                        let c = c.translation();
                         let mut p = [[0.0; LANES]; 3];
                         for r in 0..3 {
-                            let t = fmk::<F>(w[4 * r], c[3], w[4 * r + 3]);
-                            let t = fmk::<F>(w[4 * r + 1], c[7], t);
-                            p[r] = fmk::<F>(w[4 * r + 2], c[11], t);
+                            p[r] = translate_row::<F>(
+                                [w[4 * r], w[4 * r + 1], w[4 * r + 2], w[4 * r + 3]],
+                                &c,
+                            );
                         }
                         p
                     }
@@ -1148,18 +1303,26 @@ fn write_frames<F: MulAdd>(b: &Batch, work: &BatchData, out: &mut [f64], rows: u
                 }
             }
             Layout::Pose34 | Layout::Pose44 => {
-                let placed;
+                let mut placed = [[0.0; LANES]; 12];
                 let m = match &fo.placement {
                     Some(c) => {
-                        placed = mul_pc::<F>(w, c);
+                        mul_pc_to::<F>(w, c, &mut placed);
                         &placed
                     }
                     None => w,
                 };
+                // Row r of lane l is [m[4r][l] .. m[4r+3][l]]: a 4 × 4
+                // transpose per row block, stored 4 values at a time.
                 for l in 0..rows {
                     let o = &mut out[l * per + f * k..l * per + (f + 1) * k];
-                    for e in 0..12 {
-                        o[e] = m[e][l];
+                    for r in 0..3 {
+                        let row = [
+                            m[4 * r][l],
+                            m[4 * r + 1][l],
+                            m[4 * r + 2][l],
+                            m[4 * r + 3][l],
+                        ];
+                        o[4 * r..4 * r + 4].copy_from_slice(&row);
                     }
                     if k == 16 {
                         o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);

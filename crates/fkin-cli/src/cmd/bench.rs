@@ -20,6 +20,9 @@ pub struct Args {
     /// Calls per run.
     #[arg(long, default_value_t = 10_000)]
     calls: usize,
+    /// Also time batched FK over N configurations (default 4096), beside the single call.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096")]
+    batch: Option<usize>,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -82,5 +85,75 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         "  (median of {} runs × {} calls, random q within limits)",
         args.runs, calls
     )?;
+    if let Some(n) = args.batch {
+        batch(model, n, args.runs, out)?;
+    }
+    Ok(())
+}
+
+/// `--batch N`: ns per configuration and configurations per second on one
+/// core, single call and batch, for the end effector and every frame.
+fn batch(model: &fkin::Model, n: usize, runs: usize, out: &mut impl Write) -> CliResult {
+    use fkin::batch::{Batch, BatchData, Layout};
+    let n = n.max(1);
+    let nq = model.nq();
+    let qs = fkin::random::configurations(model, n, 7).concat();
+    let ee = model.end_effector();
+    let mut data = Data::new(model);
+    let frame = &model.frames()[ee.0];
+    let cases = [
+        (
+            "end-effector pose",
+            Batch::new(model, &[ee], Layout::Pose34),
+        ),
+        (
+            "end-effector position",
+            Batch::new(model, &[ee], Layout::Position),
+        ),
+        (
+            "every frame, poses",
+            Ok(Batch::all_frames(model, Layout::Pose34)),
+        ),
+    ];
+    writeln!(
+        out,
+        "  batch of {n} configurations ({} lanes of {}), one core, ns per configuration:",
+        fkin::batch::instruction_set(),
+        fkin::batch::LANES
+    )?;
+    writeln!(
+        out,
+        "  {:<26}{:>12}{:>12}{:>10}{:>12}",
+        "", "single call", "batch", "speed-up", "batch /s"
+    )?;
+    for (k, (name, b)) in cases.into_iter().enumerate() {
+        let b = b?;
+        let mut work = BatchData::new(&b);
+        let mut buf = vec![0.0; b.output_len(n)];
+        let single = median_ns(runs, 1, |_| {
+            for q in qs.chunks_exact(nq.max(1)).take(n) {
+                if k == 2 {
+                    let _ = forward_kinematics_frames(model, &mut data, black_box(q));
+                    black_box(&data.world_from_frame);
+                } else {
+                    let _ = forward_kinematics(model, &mut data, black_box(q));
+                    black_box(data.world_from_joint[frame.joint.0] * frame.placement);
+                }
+            }
+        });
+        let batched = median_ns(runs, 1, |_| {
+            let _ = b.run(&mut work, black_box(&qs), black_box(&mut buf));
+        });
+        let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
+        writeln!(
+            out,
+            "  {:<26}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
+            format!("{name} ({})", b.frames().len()),
+            s,
+            t,
+            s / t,
+            1e9 / t
+        )?;
+    }
     Ok(())
 }

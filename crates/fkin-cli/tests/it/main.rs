@@ -2,6 +2,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+mod bench_batch;
 mod convert;
 mod dh_detect;
 mod jacobian;

@@ -94,16 +94,19 @@ fn configurations(model: &Model) -> Vec<f64> {
         }
         rows.push(q);
     }
-    let qs: Vec<f64> = rows.concat();
-    assert_eq!(qs.len() % nq.max(1), 0);
-    qs
+    rows.concat()
+}
+
+/// Configurations in `qs` (a robot without joint values gets 5 empty ones).
+fn count(model: &Model, qs: &[f64]) -> usize {
+    qs.len().checked_div(model.nq()).unwrap_or(5)
 }
 
 /// The batch (every frame, 3 × 4) equals `forward_kinematics_frames`, row by row.
 fn check_model(model: &Model, what: &str) -> usize {
     let nq = model.nq();
     let qs = configurations(model);
-    let n = qs.len() / nq;
+    let n = count(model, &qs);
     let batch = Batch::all_frames(model, Layout::Pose34);
     let mut out = vec![f64::NAN; batch.output_len(n)];
     batch
@@ -378,7 +381,7 @@ fn bad_rows_are_reported_by_row_and_joint_and_leave_the_output_untouched() {
 fn check_jacobian(model: &Model, what: &str) {
     let nq = model.nq();
     let qs = configurations(model);
-    let n = qs.len() / nq;
+    let n = count(model, &qs);
     let mut data = Data::new(model);
     let frames = [model.end_effector(), FrameId(model.frames().len() / 2)];
     for frame in frames {

@@ -1,0 +1,40 @@
+//! `fkin bench --batch`: single call and batch side by side.
+
+use crate::pose::fkin;
+
+#[test]
+fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    for args in [
+        &[
+            "bench", "--robot", "ur5", "--runs", "2", "--calls", "10", "--batch", "37",
+        ][..],
+        &[
+            "bench", "--urdf", file, "--runs", "1", "--calls", "10", "--batch",
+        ][..],
+    ] {
+        let (code, out, err) = fkin(args);
+        assert_eq!(code, 0, "{err}");
+        for line in [
+            "end-effector pose (1)",
+            "end-effector position (1)",
+            "every frame, poses (",
+        ] {
+            let row = out
+                .lines()
+                .find(|l| l.trim_start().starts_with(line))
+                .unwrap_or_else(|| panic!("no '{line}' in\n{out}"));
+            // single call, batch, speed-up, rate: all positive numbers.
+            let numbers: Vec<f64> = row[row.find(')').unwrap() + 1..]
+                .split_whitespace()
+                .map(|w| w.trim_end_matches('×').parse().unwrap())
+                .collect();
+            assert_eq!(numbers.len(), 4, "{row}");
+            assert!(numbers.iter().all(|&x| x > 0.0 && x.is_finite()), "{row}");
+        }
+        assert!(out.contains("configurations ("), "{out}");
+    }
+}

@@ -1,0 +1,80 @@
+//! Batched forward kinematics (`fkin::batch`) beside the single-call path.
+//!
+//! `cargo bench -p fkin --bench batch`: 512 random configurations within
+//! the limits per iteration, into a caller-owned output block; divan's
+//! item rate is configurations per second on one core. `single_*` runs the
+//! single-call loop over the same configurations for comparison.
+
+use std::hint::black_box;
+
+use divan::counter::ItemsCount;
+use fkin::batch::{Batch, BatchData, Layout};
+use fkin::{forward_kinematics, forward_kinematics_frames, random, robots, Data, Model};
+
+fn main() {
+    divan::main();
+}
+
+const ROBOTS: &[&str] = &["puma560", "ur5", "panda"];
+const N: usize = 512;
+
+fn setup(name: &str) -> (Model, Vec<f64>) {
+    let model = robots::by_name(name).expect("built-in robot");
+    let qs = random::configurations(&model, N, 42).concat();
+    (model, qs)
+}
+
+fn batch(bencher: divan::Bencher, name: &str, every_frame: bool, layout: Layout) {
+    let (model, qs) = setup(name);
+    let b = if every_frame {
+        Batch::all_frames(&model, layout)
+    } else {
+        Batch::new(&model, &[model.end_effector()], layout).expect("frame")
+    };
+    let mut work = BatchData::new(&b);
+    let mut out = vec![0.0; b.output_len(N)];
+    bencher
+        .counter(ItemsCount::new(N))
+        .bench_local(|| b.run(&mut work, black_box(&qs), black_box(&mut out)));
+}
+
+#[divan::bench(args = ROBOTS)]
+fn end_effector_pose(bencher: divan::Bencher, name: &str) {
+    batch(bencher, name, false, Layout::Pose34);
+}
+
+#[divan::bench(args = ROBOTS)]
+fn end_effector_position(bencher: divan::Bencher, name: &str) {
+    batch(bencher, name, false, Layout::Position);
+}
+
+#[divan::bench(args = ROBOTS)]
+fn every_frame_pose(bencher: divan::Bencher, name: &str) {
+    batch(bencher, name, true, Layout::Pose34);
+}
+
+#[divan::bench(args = ROBOTS)]
+fn single_joints(bencher: divan::Bencher, name: &str) {
+    let (model, qs) = setup(name);
+    let mut data = Data::new(&model);
+    let nq = model.nq();
+    bencher.counter(ItemsCount::new(N)).bench_local(|| {
+        for q in qs.chunks_exact(nq) {
+            let _ = forward_kinematics(&model, &mut data, black_box(q));
+            black_box(&data.world_from_joint);
+        }
+    });
+}
+
+#[divan::bench(args = ROBOTS)]
+fn single_every_frame(bencher: divan::Bencher, name: &str) {
+    let (model, qs) = setup(name);
+    let mut data = Data::new(&model);
+    let nq = model.nq();
+    bencher.counter(ItemsCount::new(N)).bench_local(|| {
+        for q in qs.chunks_exact(nq) {
+            let _ = forward_kinematics_frames(&model, &mut data, black_box(q));
+            black_box(&data.world_from_frame);
+        }
+    });
+}
