@@ -59,7 +59,6 @@ fn dh_robots() -> Vec<Model> {
 /// Zeros, both limits, random values, and large angles (beyond the fast
 /// sine's range too), row-major; an odd count so a partial block is tested.
 fn configurations(model: &Model) -> Vec<f64> {
-    let nq = model.nq();
     let mut rows: Vec<Vec<f64>> = vec![model.neutral()];
     for pick in [0, 1] {
         let mut q = model.neutral();
