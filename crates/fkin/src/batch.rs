@@ -263,6 +263,16 @@ fn m12(t: &Transform) -> [f64; 12] {
 enum Const {
     /// A pure translation (rotation exactly the identity): 9 multiply-adds.
     Translation([f64; 3]),
+    /// A rotation about one coordinate axis (rotation columns `i` and `j`
+    /// mixed by the entries `r = [R_ii, R_ij, R_ji, R_jj]`, the third kept)
+    /// and a translation: 21 multiply-adds. URDF origins with one non-zero
+    /// roll, pitch or yaw and DH's `Rx(α)·Tx(a)` are of this kind.
+    Axis {
+        i: usize,
+        j: usize,
+        r: [f64; 4],
+        t: [f64; 3],
+    },
     /// Any rigid transform, 3 × 4 row-major: 36.
     General([f64; 12]),
 }
@@ -270,7 +280,7 @@ enum Const {
 impl Const {
     fn translation(&self) -> [f64; 3] {
         match self {
-            Const::Translation(t) => *t,
+            Const::Translation(t) | Const::Axis { t, .. } => *t,
             Const::General(m) => [m[3], m[7], m[11]],
         }
     }
@@ -282,6 +292,19 @@ fn constant(t: &Transform) -> Option<Const> {
         None
     } else if t.rotation == crate::math::Rotation::IDENTITY {
         Some(Const::Translation(t.translation))
+    } else if let Some(k) = (0..3).find(|&k| {
+        let r = &t.rotation.0;
+        r[k][k] == 1.0 && (0..3).all(|m| m == k || (r[k][m] == 0.0 && r[m][k] == 0.0))
+    }) {
+        // The exact zeros and the one are left out of the product.
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let r = &t.rotation.0;
+        Some(Const::Axis {
+            i,
+            j,
+            r: [r[i][i], r[i][j], r[j][i], r[j][j]],
+            t: t.translation,
+        })
     } else {
         Some(Const::General(m12(t)))
     }
@@ -958,6 +981,13 @@ fn mul_pc_to<F: MulAdd>(p: &P, c: &Const, out: &mut P) {
         let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
         match c {
             Const::General(m) => mul_pc_row::<F>(a, m, &mut out[4 * r..4 * r + 4]),
+            Const::Axis { i, j, r: m, t } => {
+                let o = &mut out[4 * r..4 * r + 4];
+                let k = 3 - i - j;
+                o[k] = a[k];
+                axis_row::<F>(a, *i, *j, m, o);
+                o[3] = translate_row::<F>(a, t);
+            }
             Const::Translation(t) => {
                 out[4 * r] = a[0];
                 out[4 * r + 1] = a[1];
@@ -975,9 +1005,23 @@ fn mul_pc_in_place<F: MulAdd>(p: &mut P, c: &Const) {
         let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
         match c {
             Const::General(m) => mul_pc_row::<F>(a, m, &mut p[4 * r..4 * r + 4]),
+            Const::Axis { i, j, r: m, t } => {
+                let o = &mut p[4 * r..4 * r + 4];
+                o[3] = translate_row::<F>(a, t);
+                axis_row::<F>(a, *i, *j, m, o);
+            }
             Const::Translation(t) => p[4 * r + 3] = translate_row::<F>(a, t),
         }
     }
+}
+
+/// Columns `i` and `j` of row `a` times a rotation about the third axis.
+#[inline(always)]
+fn axis_row<F: MulAdd>(a: [V; 4], i: usize, j: usize, m: &[f64; 4], o: &mut [V]) {
+    // Column i: a_i R_ii + a_j R_ji; column j: a_i R_ij + a_j R_jj.
+    let (ai, aj) = (a[i], a[j]);
+    o[i] = fmk::<F>(aj, m[2], mulk(ai, m[0]));
+    o[j] = fmk::<F>(aj, m[3], mulk(ai, m[1]));
 }
 
 /// Row `a` of a pose times the point `t`.
