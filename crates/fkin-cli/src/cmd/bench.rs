@@ -23,6 +23,9 @@ pub struct Args {
     /// Also time batched FK over N configurations (default 4096), beside the single call.
     #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096")]
     batch: Option<usize>,
+    /// The end-effector frame timed by --batch (default: the model's end effector).
+    #[arg(long, value_name = "NAME", requires = "batch")]
+    frame: Option<String>,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -86,32 +89,45 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         args.runs, calls
     )?;
     if let Some(n) = args.batch {
-        batch(model, n, args.runs, out)?;
+        let ee = super::jacobian::frame(model, &robot.name, args.frame.as_deref())?;
+        batch(model, ee, n, args.runs, out)?;
     }
     Ok(())
 }
 
 /// `--batch N`: ns per configuration and configurations per second on one
 /// core, single call and batch, for the end effector and every frame.
-fn batch(model: &fkin::Model, n: usize, runs: usize, out: &mut impl Write) -> CliResult {
+fn batch(
+    model: &fkin::Model,
+    ee: fkin::FrameId,
+    n: usize,
+    runs: usize,
+    out: &mut impl Write,
+) -> CliResult {
     use fkin::batch::{Batch, BatchData, Layout};
     let n = n.max(1);
     let nq = model.nq();
     let qs = fkin::random::configurations(model, n, 7).concat();
-    let ee = model.end_effector();
     let mut data = Data::new(model);
     let frame = &model.frames()[ee.0];
+    if frame.joint.0 == 0 {
+        writeln!(
+            out,
+            "  note: frame '{}' does not move with any joint; choose one with --frame",
+            frame.name
+        )?;
+    }
     let cases = [
         (
-            "end-effector pose",
+            format!("end-effector pose ({})", frame.name),
             Batch::new(model, &[ee], Layout::Pose34),
         ),
         (
-            "end-effector position",
+            format!("end-effector position ({})", frame.name),
             Batch::new(model, &[ee], Layout::Position),
         ),
         (
-            "every frame, poses",
+            format!("every frame, poses ({})", model.frames().len()),
             Ok(Batch::all_frames(model, Layout::Pose34)),
         ),
     ];
@@ -123,7 +139,7 @@ fn batch(model: &fkin::Model, n: usize, runs: usize, out: &mut impl Write) -> Cl
     )?;
     writeln!(
         out,
-        "  {:<26}{:>12}{:>12}{:>10}{:>12}",
+        "  {:<34}{:>12}{:>12}{:>10}{:>12}",
         "", "single call", "batch", "speed-up", "batch /s"
     )?;
     for (k, (name, b)) in cases.into_iter().enumerate() {
@@ -147,8 +163,8 @@ fn batch(model: &fkin::Model, n: usize, runs: usize, out: &mut impl Write) -> Cl
         let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
         writeln!(
             out,
-            "  {:<26}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
-            format!("{name} ({})", b.frames().len()),
+            "  {:<34}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
+            name,
             s,
             t,
             s / t,

@@ -19,8 +19,8 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
         let (code, out, err) = fkin(args);
         assert_eq!(code, 0, "{err}");
         for line in [
-            "end-effector pose (1)",
-            "end-effector position (1)",
+            "end-effector pose (",
+            "end-effector position (",
             "every frame, poses (",
         ] {
             let row = out
@@ -37,4 +37,7 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
         }
         assert!(out.contains("configurations ("), "{out}");
     }
+    let (code, _, err) = fkin(&["bench", "--robot", "ur5", "--batch", "--frame", "nowhere"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nowhere"), "{err}");
 }
