@@ -9,3 +9,4 @@ mod jacobian;
 mod pose;
 mod urdf;
 mod workspace;
+mod xacro;
