@@ -197,8 +197,9 @@ pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::O
 
 /// Reads and checks a URDF file, or a xacro file (by its `.xacro` extension
 /// or the xacro namespace in its text) expanded in memory with
-/// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors in an
-/// expansion name `FILE[xacro]` and the line of the expanded text.
+/// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors and
+/// warnings in an expansion point at the xacro source that wrote the
+/// element or attribute at fault.
 pub fn read_urdf_with(
     path: &std::path::Path,
     package_paths: &[PathBuf],
@@ -206,6 +207,7 @@ pub fn read_urdf_with(
     let mut text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
     let mut name = path.display().to_string();
+    let mut map = None;
     let by_extension = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
@@ -222,7 +224,24 @@ pub fn read_urdf_with(
         }
         text = expansion.xml;
         name.push_str("[xacro]");
+        map = Some(expansion.source_map);
     }
-    let urdf = fkin::urdf::parse(&text, &name).map_err(|e| CliError(e.with_source()))?;
+    // Faults in an expansion are shown where the xacro source wrote them.
+    let at_source = |l: &mut fkin::urdf::Location| -> String {
+        match map.as_ref().and_then(|m| m.locate_with_stack(l.offset)) {
+            Some((found, stack)) => {
+                *l = found;
+                stack.iter().map(|f| format!("\n  {f}")).collect()
+            }
+            None => String::new(),
+        }
+    };
+    let mut urdf = fkin::urdf::parse(&text, &name).map_err(|mut e| {
+        let stack = at_source(&mut e.location);
+        CliError(format!("{}{stack}", e.with_source()))
+    })?;
+    for w in &mut urdf.warnings {
+        at_source(&mut w.location);
+    }
     Ok((text, urdf))
 }

@@ -168,3 +168,24 @@ fn bad_argument_words_are_rejected() {
     assert_eq!(code, 2);
     assert!(err.contains("expected NAME:=VALUE"), "{err}");
 }
+
+#[test]
+fn urdf_faults_in_an_expansion_point_at_the_xacro_source_and_macro() {
+    let file = data("bad_origin.urdf.xacro");
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!("{file}:7:20: error: xyz=\"0 0 0.1m\": '0.1m' is not a finite number")
+    );
+    assert!(
+        lines[1].contains("<origin xyz=\"0 0 ${offset}\"/>"),
+        "{err}"
+    );
+    assert_eq!(
+        lines[3],
+        format!("  in macro 'joint' called from {file}:13:3")
+    );
+}

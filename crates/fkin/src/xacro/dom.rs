@@ -35,6 +35,9 @@ pub struct Element {
     pub children: Vec<Node>,
     /// Where the start tag begins.
     pub pos: Pos,
+    /// The macro and include stack that produced it (an index into the
+    /// engine's list, 0: the top file).
+    pub ctx: u32,
 }
 
 /// A node.
@@ -46,6 +49,19 @@ pub enum Node {
     Text(String, Pos),
     /// A comment.
     Comment(String),
+}
+
+/// Marks the elements of `nodes` (and below) that have no stack yet with
+/// stack `ctx`.
+pub fn stamp(nodes: &mut [Node], ctx: u32) {
+    for n in nodes {
+        if let Node::Element(e) = n {
+            if e.ctx == 0 {
+                e.ctx = ctx;
+                stamp(&mut e.children, ctx);
+            }
+        }
+    }
 }
 
 impl Element {
@@ -282,6 +298,7 @@ fn convert(
         attrs,
         children,
         pos: pos(start),
+        ctx: 0,
     }
 }
 
@@ -300,17 +317,25 @@ fn escape(s: &str, attr: bool, out: &mut String) {
     }
 }
 
-/// Writes `root` as a document, after `banner` comments.
-pub fn write_document(root: &Element, banner: &[String], out: &mut String) {
+/// Writes `root` as a document, after `banner` comments; `map` gets the
+/// output offset of every element, attribute value and text with the
+/// source position it came from, in output order.
+pub fn write_document(
+    root: &Element,
+    banner: &[String],
+    out: &mut String,
+    map: &mut Vec<(usize, Pos, u32)>,
+) {
     out.push_str("<?xml version=\"1.0\" ?>\n");
     for b in banner {
         let _ = writeln!(out, "<!--{b}-->");
     }
-    write_element(root, "", out);
+    write_element(root, "", out, map);
 }
 
-fn write_element(e: &Element, indent: &str, out: &mut String) {
+fn write_element(e: &Element, indent: &str, out: &mut String, map: &mut Vec<(usize, Pos, u32)>) {
     out.push_str(indent);
+    map.push((out.len(), e.pos, e.ctx));
     out.push('<');
     out.push_str(&e.name);
     let mut attrs: Vec<&Attr> = e.attrs.iter().collect();
@@ -319,6 +344,7 @@ fn write_element(e: &Element, indent: &str, out: &mut String) {
         out.push(' ');
         out.push_str(&a.name);
         out.push_str("=\"");
+        map.push((out.len(), a.pos, e.ctx));
         escape(&a.value, true, out);
         out.push('"');
     }
@@ -326,8 +352,9 @@ fn write_element(e: &Element, indent: &str, out: &mut String) {
         out.push_str("/>\n");
         return;
     }
-    if let [Node::Text(t, _)] = e.children.as_slice() {
+    if let [Node::Text(t, p)] = e.children.as_slice() {
         out.push('>');
+        map.push((out.len(), *p, e.ctx));
         escape(t, false, out);
         let _ = writeln!(out, "</{}>", e.name);
         return;
@@ -336,10 +363,11 @@ fn write_element(e: &Element, indent: &str, out: &mut String) {
     let inner = format!("{indent}  ");
     for c in &e.children {
         match c {
-            Node::Element(c) => write_element(c, &inner, out),
-            Node::Text(t, _) => {
+            Node::Element(c) => write_element(c, &inner, out, map),
+            Node::Text(t, p) => {
                 if !t.trim().is_empty() {
                     out.push_str(&inner);
+                    map.push((out.len(), *p, e.ctx));
                     escape(t, false, out);
                     out.push('\n');
                 }

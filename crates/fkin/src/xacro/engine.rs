@@ -21,6 +21,43 @@ pub struct Expansion {
     pub warnings: Vec<Warning>,
     /// Every file read (the top file first, then includes and YAML files).
     pub files: Vec<PathBuf>,
+    /// Where each part of `xml` came from.
+    pub source_map: SourceMap,
+}
+
+/// Output offsets of [`Expansion::xml`] → places in the xacro sources, so
+/// that a fault found in the URDF can be shown where it was written.
+#[derive(Clone, Debug, Default)]
+pub struct SourceMap {
+    entries: Vec<(usize, Pos, u32)>,
+    contexts: Vec<Vec<Frame>>,
+    files: Vec<(String, std::sync::Arc<str>)>,
+}
+
+impl SourceMap {
+    /// The source place of the output at byte `offset`: the element,
+    /// attribute value or text that produced it (for text a macro wrote,
+    /// its place in the macro).
+    pub fn locate(&self, offset: usize) -> Option<Location> {
+        self.locate_with_stack(offset).map(|(l, _)| l)
+    }
+
+    /// Like [`SourceMap::locate`], with the macros and includes that
+    /// produced it, innermost first.
+    pub fn locate_with_stack(&self, offset: usize) -> Option<(Location, Vec<Frame>)> {
+        let k = self.entries.partition_point(|(o, _, _)| *o <= offset);
+        let (_, pos, ctx) = self.entries.get(k.checked_sub(1)?)?;
+        let (name, text) = self.files.get(pos.file as usize)?;
+        let stack = match ctx {
+            0 => Vec::new(),
+            c => self
+                .contexts
+                .get(*c as usize - 1)
+                .cloned()
+                .unwrap_or_default(),
+        };
+        Some((locate(name, text, pos.offset as usize), stack))
+    }
 }
 
 struct FileInfo {
@@ -41,6 +78,8 @@ pub struct Engine {
     nodes: usize,
     /// Bytes of attribute values and text produced so far.
     text_bytes: usize,
+    /// Macro and include stacks that produced elements (`Element::ctx` - 1).
+    contexts: Vec<Vec<Frame>>,
     warnings: Vec<Warning>,
     package_paths: Vec<PathBuf>,
 }
@@ -58,6 +97,7 @@ impl Engine {
             macro_depth: 0,
             nodes: 0,
             text_bytes: 0,
+            contexts: Vec::new(),
             warnings: Vec::new(),
             package_paths,
         }
@@ -88,7 +128,8 @@ impl Engine {
             format!(" {} ", "=".repeat(83)),
         ];
         let mut xml = String::new();
-        dom::write_document(&root, &banner, &mut xml);
+        let mut entries = Vec::new();
+        dom::write_document(&root, &banner, &mut xml, &mut entries);
         if xml.len() > self.options.max_output_bytes {
             return Err(XacroError {
                 kind: ErrorKind::Limit,
@@ -101,10 +142,20 @@ impl Engine {
                 stack: Vec::new(),
             });
         }
+        let source_map = SourceMap {
+            entries,
+            contexts: std::mem::take(&mut self.contexts),
+            files: self
+                .files
+                .iter()
+                .map(|f| (f.name.clone(), std::sync::Arc::from(f.text.as_str())))
+                .collect(),
+        };
         Ok(Expansion {
             xml,
             warnings: self.warnings,
             files: self.files.into_iter().map(|f| f.path).collect(),
+            source_map,
         })
     }
 
@@ -156,6 +207,15 @@ impl Engine {
             location: Some(self.location(pos)),
             stack: self.frames.iter().rev().map(|(f, _)| f.clone()).collect(),
         }
+    }
+
+    /// The current stack as a context id for [`dom::stamp`].
+    fn context(&mut self) -> u32 {
+        let frames: Vec<Frame> = self.frames.iter().rev().map(|(f, _)| f.clone()).collect();
+        if self.contexts.last() != Some(&frames) {
+            self.contexts.push(frames);
+        }
+        u32::try_from(self.contexts.len()).unwrap_or(u32::MAX)
     }
 
     fn warn(&mut self, message: String, pos: Option<Pos>) {
@@ -1043,6 +1103,8 @@ impl Engine {
             for a in &body.attrs {
                 import_namespace(parent, a);
             }
+            let ctx = self.context();
+            dom::stamp(&mut body.children, ctx);
             out.extend(body.children);
             Ok(())
         })();
@@ -1179,6 +1241,8 @@ impl Engine {
                 let mut root = self.parse(idx)?;
                 self.grow(root.count(), c.pos)?;
                 self.eval_all(&mut root, &ns_macros, &ns_symbols)?;
+                let ctx = self.context();
+                dom::stamp(&mut root.children, ctx);
                 Ok(root)
             })();
             self.file_stack.pop();
@@ -1225,6 +1289,27 @@ impl Engine {
                 pos,
             )
         })
+    }
+}
+
+/// Line, column and line text of byte `offset` of `text`.
+fn locate(name: &str, text: &str, offset: usize) -> Location {
+    let mut off = offset.min(text.len());
+    // Offsets inside decoded values may fall inside a character.
+    while !text.is_char_boundary(off) {
+        off -= 1;
+    }
+    let before = &text[..off];
+    let line_start = before.rfind('\n').map_or(0, |k| k + 1);
+    let line_end = text[off..].find('\n').map_or(text.len(), |k| off + k);
+    Location {
+        file: name.to_string(),
+        offset: off,
+        line: before.matches('\n').count() + 1,
+        column: text[line_start..off].chars().count() + 1,
+        source_line: text[line_start..line_end]
+            .trim_end_matches('\r')
+            .to_string(),
     }
 }
 

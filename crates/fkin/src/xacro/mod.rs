@@ -35,7 +35,7 @@ mod value;
 
 use std::path::{Path, PathBuf};
 
-pub use engine::Expansion;
+pub use engine::{Expansion, SourceMap};
 
 /// Stack of the expansion thread: room for `max_macro_depth` 200 with
 /// large frames in debug builds.
