@@ -195,6 +195,21 @@ pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
 /// `name:=value` words), set once by `main`.
 pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
 
+/// The source map of the last xacro expansion read, for warnings computed
+/// later from its text ([`at_xacro_source`]).
+static LAST_MAP: std::sync::Mutex<Option<fkin::xacro::SourceMap>> = std::sync::Mutex::new(None);
+
+/// A warning about the text [`read_urdf_with`] returned, moved to the xacro
+/// source that wrote it (unchanged for plain URDF files).
+pub fn at_xacro_source(mut w: fkin::urdf::Warning) -> fkin::urdf::Warning {
+    if let Ok(guard) = LAST_MAP.lock() {
+        if let Some(found) = guard.as_ref().and_then(|m| m.locate(w.location.offset)) {
+            w.location = found;
+        }
+    }
+    w
+}
+
 /// Reads and checks a URDF file, or a xacro file (by its `.xacro` extension
 /// or the xacro namespace in its text) expanded in memory with
 /// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors and
@@ -242,6 +257,9 @@ pub fn read_urdf_with(
     })?;
     for w in &mut urdf.warnings {
         at_source(&mut w.location);
+    }
+    if let Ok(mut guard) = LAST_MAP.lock() {
+        *guard = map;
     }
     Ok((text, urdf))
 }

@@ -39,7 +39,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let tree = &urdf.tree;
     let mut warnings = urdf.warnings.clone();
     let resolver = Resolver::new(Some(&args.file), &args.package_path);
-    warnings.extend(resolver.check(doc, &text, &file));
+    warnings.extend(
+        resolver
+            .check(doc, &text, &file)
+            .map(crate::source::at_xacro_source),
+    );
 
     writeln!(out, "robot '{}' ({file})", doc.name)?;
     writeln!(
