@@ -36,7 +36,11 @@ fn demo_arm(b: divan::Bencher) {
         ..Options::default()
     };
     let file = data().join("demo_arm.urdf.xacro");
-    b.bench(|| expand(&file, [("prefix", "l_")], &options).map(|s| s.len()));
+    b.bench(|| {
+        expand(&file, [("prefix", "l_")], &options)
+            .map(|s| s.len())
+            .ok()
+    });
 }
 
 #[divan::bench]
@@ -50,5 +54,9 @@ fn rtb_panda_arm_hand(b: divan::Bencher) {
         ..Options::default()
     };
     let file = pkgs.join("qut_frankie_description/robots/panda_arm_hand.urdf.xacro");
-    b.bench(|| expand(&file, Vec::<(String, String)>::new(), &options).map(|s| s.len()));
+    b.bench(|| {
+        expand(&file, Vec::<(String, String)>::new(), &options)
+            .map(|s| s.len())
+            .ok()
+    });
 }
