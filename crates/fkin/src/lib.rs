@@ -30,6 +30,7 @@
 //!   `quickhull` and `glam`;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
+pub mod batch;
 pub mod convert;
 pub mod detect;
 pub mod dh;

@@ -1131,6 +1131,27 @@ impl Data {
         }
     }
 
+    /// Sets the poses of `support` (the chain of joints ending at `last`)
+    /// from `pose`, and records them as those of `q`, as
+    /// [`forward_kinematics_chain`] would: for evaluators that compute the
+    /// same poses another way (the batched engine).
+    pub(crate) fn set_chain(
+        &mut self,
+        q: &[f64],
+        last: JointId,
+        support: &[usize],
+        mut pose: impl FnMut(usize) -> Transform,
+    ) {
+        for &j in support {
+            if let Some(slot) = self.world_from_joint.get_mut(j) {
+                *slot = pose(j);
+            }
+        }
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.filled = Filled::Chain(last.0);
+    }
+
     fn belongs_to(&self, model: &Model) -> bool {
         self.world_from_joint.len() == model.joints.len()
             && self.world_from_frame.len() == model.frames.len()

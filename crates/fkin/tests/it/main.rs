@@ -2,6 +2,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+#[cfg(all(feature = "urdf", feature = "parallel"))]
+mod batch;
 mod common;
 #[cfg(feature = "urdf")]
 mod conformance;
@@ -21,4 +23,5 @@ mod urdf;
 mod urdf_fuzz;
 #[cfg(feature = "workspace")]
 mod workspace;
+#[cfg(feature = "xacro")]
 mod xacro;
