@@ -5,10 +5,10 @@
 //! the thread count). The GIL is released by the callers around these.
 
 use std::collections::HashMap;
-use std::ops::{Deref, DerefMut};
-use std::sync::{Arc, Mutex, MutexGuard, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
-use fkin::{forward_kinematics_frames, Data, FkError, FrameId, Model};
+use fkin::batch::{Batch, BatchData, Layout};
+use fkin::{FkError, FrameId, Model};
 use rayon::prelude::*;
 
 /// Rows handed to a thread at a time.
@@ -23,49 +23,38 @@ pub(crate) enum Output {
     Position,
 }
 
-impl Output {
-    /// Numbers per frame.
-    pub(crate) fn len(self) -> usize {
-        match self {
-            Output::Pose => 16,
-            Output::Position => 3,
-        }
-    }
+/// A built program and what it was built for.
+type Program = (Vec<FrameId>, Output, Arc<Batch>);
+
+/// A robot's batch programs and buffers, kept between calls: the program
+/// of the last frames and output asked for, and one caller's buffers.
+#[derive(Default)]
+pub(crate) struct Cache {
+    program: Mutex<Option<Program>>,
+    work: Mutex<Option<BatchData>>,
 }
 
-/// A thread's FK buffers: the robot's cached ones when free, else new.
-pub(crate) enum Scratch<'a> {
-    /// The robot's own, locked for this thread.
-    Shared(MutexGuard<'a, Data>),
-    /// Made for this thread.
-    Own(Data),
-}
-
-impl Scratch<'_> {
-    pub(crate) fn get<'a>(model: &Model, cache: &'a Mutex<Data>) -> Scratch<'a> {
-        match cache.try_lock() {
-            Ok(g) => Scratch::Shared(g),
-            Err(_) => Scratch::Own(Data::new(model)),
+impl Cache {
+    /// The program for `frames` and `output`, built once per change.
+    fn program(
+        &self,
+        model: &Model,
+        frames: &[FrameId],
+        output: Output,
+    ) -> Result<Arc<Batch>, fkin::batch::BatchError> {
+        let mut slot = self.program.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((f, o, p)) = slot.as_ref() {
+            if f == frames && *o == output {
+                return Ok(p.clone());
+            }
         }
-    }
-}
-
-impl Deref for Scratch<'_> {
-    type Target = Data;
-    fn deref(&self) -> &Data {
-        match self {
-            Scratch::Shared(g) => g,
-            Scratch::Own(d) => d,
-        }
-    }
-}
-
-impl DerefMut for Scratch<'_> {
-    fn deref_mut(&mut self) -> &mut Data {
-        match self {
-            Scratch::Shared(g) => &mut *g,
-            Scratch::Own(d) => d,
-        }
+        let layout = match output {
+            Output::Pose => Layout::Pose44,
+            Output::Position => Layout::Position,
+        };
+        let p = Arc::new(Batch::new(model, frames, layout)?);
+        *slot = Some((frames.to_vec(), output, p.clone()));
+        Ok(p)
     }
 }
 
@@ -74,16 +63,16 @@ pub(crate) type Threads = Option<usize>;
 
 /// The batched forward kinematics: for each row of `qs` (`model.nq()` values
 /// each), the poses or positions of `frames`, in order, into `out`
-/// (`rows × frames.len() × output.len()`). The one place where configurations
-/// are turned into poses in bulk. `cache` is the robot's buffer, used by
-/// one thread (the others make their own).
+/// (`rows × frames.len() × output.len()`), by the library's batched engine
+/// ([`fkin::batch::Batch`]). The one place where configurations are turned
+/// into poses in bulk; one row gives what it gives inside a batch.
 ///
 /// # Errors
 /// The first row (lowest index) whose configuration fails, with its error.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn forward(
     model: &Model,
-    cache: &Mutex<Data>,
+    cache: &Cache,
     qs: &[f64],
     rows: usize,
     frames: &[FrameId],
@@ -91,31 +80,32 @@ pub(crate) fn forward(
     out: &mut [f64],
     threads: Threads,
 ) -> Result<(), BatchError<FkError>> {
-    let per_frame = output.len();
-    run_rows(
-        qs,
-        model.nq(),
-        rows,
-        out,
-        frames.len() * per_frame,
-        threads,
-        || Scratch::get(model, cache),
-        |data, q, o| {
-            forward_kinematics_frames(model, data, q)?;
-            for (f, o) in frames.iter().zip(o.chunks_exact_mut(per_frame)) {
-                let t = data.frame(*f)?;
-                match output {
-                    Output::Pose => {
-                        for (r, row) in t.to_matrix().iter().enumerate() {
-                            o[4 * r..4 * r + 4].copy_from_slice(row);
-                        }
-                    }
-                    Output::Position => o.copy_from_slice(&t.translation),
-                }
+    debug_assert_eq!(qs.len(), rows * model.nq());
+    let program = cache.program(model, frames, output).map_err(engine_err)?;
+    let result = if threads == Some(1) || rows <= CHUNK {
+        match cache.work.try_lock() {
+            Ok(mut slot) => {
+                let work = slot.get_or_insert_with(|| BatchData::new(&program));
+                program.run(work, qs, out)
             }
-            Ok(())
-        },
-    )
+            Err(_) => program.run(&mut BatchData::new(&program), qs, out),
+        }
+    } else {
+        match threads {
+            None => program.run_parallel(qs, out),
+            Some(n) => pool(n)
+                .map_err(BatchError::Threads)?
+                .install(|| program.run_parallel(qs, out)),
+        }
+    };
+    result.map_err(engine_err)
+}
+
+fn engine_err(e: fkin::batch::BatchError) -> BatchError<FkError> {
+    match e {
+        fkin::batch::BatchError::Row { row, source } => BatchError::Row(row, source),
+        other => BatchError::Threads(other.to_string()),
+    }
 }
 
 /// Why a batch stopped.
@@ -123,7 +113,7 @@ pub(crate) fn forward(
 pub(crate) enum BatchError<E> {
     /// The lowest failing row and its error.
     Row(usize, E),
-    /// The thread pool could not be started.
+    /// The thread pool could not be started, or the engine refused the call.
     Threads(String),
 }
 

@@ -276,7 +276,7 @@ fn _bench_forward(
     let rows = values.len() / nq;
     let mut out = vec![0.0; rows * 16];
     let model = &*robot.model;
-    let cache = &robot.data;
+    let cache = &robot.cache;
     let ids = [id];
     py.detach(|| {
         let mut times = Vec::with_capacity(runs);

@@ -1,6 +1,6 @@
 //! `fkin.Robot`: a compiled model and what it was built from.
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use fkin::dh::DhTable;
 use fkin::jacobian::{self, Columns, Jacobian, Part, Reference};
@@ -28,14 +28,14 @@ pub(crate) struct Robot {
     pub(crate) source: &'static str,
     /// Non-fatal findings of the file it was read from.
     pub(crate) warnings: Vec<String>,
-    /// FK buffers reused by one caller at a time (others make their own).
-    pub(crate) data: Mutex<Data>,
+    /// Batch programs and buffers reused between calls.
+    pub(crate) cache: batch::Cache,
 }
 
 impl Robot {
     pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
         Robot {
-            data: Mutex::new(Data::new(&model)),
+            cache: batch::Cache::default(),
             model: Arc::new(model),
             dh,
             source,
@@ -179,7 +179,7 @@ impl Robot {
         }
         let mut target = Target::new(out, &shape)?;
         let model = &*self.model;
-        let cache = &self.data;
+        let cache = &self.cache;
         let values = qs.as_slice()?;
         let slice = target.as_mut_slice()?;
         let mut run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
