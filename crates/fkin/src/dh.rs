@@ -291,6 +291,47 @@ impl DhTable {
     /// [`DhError`] with line and column for syntax errors, unknown or missing
     /// keys, bad units, non-finite numbers and `lower > upper`.
     pub fn from_toml(text: &str, file: &str) -> Result<DhTable, DhError> {
+        DhFile::parse(text, file).map(|f| f.table)
+    }
+}
+
+/// A DH file as read: the table, the angle unit the file was written in
+/// and the warnings about its numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhFile {
+    /// The table, in radians and metres.
+    pub table: DhTable,
+    /// Whether the file gave its angles in degrees (`angles = "degrees"`),
+    /// so that messages about its joint values can use the same unit.
+    pub degrees: bool,
+    /// Numbers that look like the other angle unit, one per column.
+    pub warnings: Vec<DhWarning>,
+}
+
+/// A suspicious number in a DH file: where, and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: warning: {message}")]
+#[non_exhaustive]
+pub struct DhWarning {
+    /// The file (or label) read.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What looks wrong and what to do.
+    pub message: String,
+}
+
+impl DhFile {
+    /// Parses a DH table file (see the module docs for the format),
+    /// keeping its angle unit and warnings about angle columns whose values
+    /// look like the other unit (`alpha = 90` under `angles = "radians"`,
+    /// or only small fractional angles under `angles = "degrees"`).
+    ///
+    /// # Errors
+    /// As [`DhTable::from_toml`].
+    pub fn parse(text: &str, file: &str) -> Result<DhFile, DhError> {
         let err_at = |offset: usize, message: String| {
             let (line, column, source_line) = line_col(text, offset);
             DhError {
@@ -301,6 +342,12 @@ impl DhTable {
                 source_line,
             }
         };
+        if let Some((FileKind::Poe, at)) = file_kind(text) {
+            return Err(err_at(
+                at,
+                "this is a product-of-exponentials file (it has `frame` or `[home]`), not a DH table: read it as a POE file (`--poe` on the command line)".to_string(),
+            ));
+        }
         let raw: RawTable = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
             err_at(off, e.message().trim().to_string())
@@ -324,6 +371,9 @@ impl DhTable {
             return Err(err_at(0, "the table has no [[joint]] rows".to_string()));
         }
         let mut rows = Vec::with_capacity(raw.joint.len());
+        let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+        // (value as written, offset of its row) of the alpha and theta columns.
+        let mut angle_values: [Vec<(f64, usize)>; 2] = [Vec::new(), Vec::new()];
         for (i, sp) in raw.joint.iter().enumerate() {
             let at = sp.span().start;
             let j = sp.get_ref();
@@ -355,7 +405,18 @@ impl DhTable {
                 (None, None) => None,
                 (Some(lo_s), Some(hi_s)) => {
                     let (lo, hi) = (*lo_s.get_ref(), *hi_s.get_ref());
-                    if lo.is_nan() || hi.is_nan() || lo > hi {
+                    for (v, sp) in [(lo, lo_s), (hi, hi_s)] {
+                        if !v.is_finite() || !conv(v).is_finite() {
+                            return Err(err_at(
+                                sp.span().start,
+                                format!(
+                                    "joint {}: limit {v} is not a finite number; omit lower and upper for a joint without limits",
+                                    i + 1
+                                ),
+                            ));
+                        }
+                    }
+                    if lo > hi {
                         return Err(err_at(
                             hi_s.span().start,
                             format!(
@@ -373,8 +434,37 @@ impl DhTable {
                     ))
                 }
             };
+            let name = match &j.name {
+                Some(n) => {
+                    if let Some(first) = seen.get(n.get_ref().as_str()) {
+                        return Err(err_at(
+                            n.span().start,
+                            format!(
+                                "joint {}: name \"{}\" is already the name of joint {first}; give each joint its own name",
+                                i + 1,
+                                n.get_ref().escape_debug()
+                            ),
+                        ));
+                    }
+                    n.get_ref().clone()
+                }
+                None => format!("q{}", i + 1),
+            };
+            if let Some(first) = seen.insert(name.clone(), i + 1) {
+                return Err(err_at(
+                    at,
+                    format!(
+                        "joint {}: its default name {name} is already the name of joint {first}; give each joint its own name",
+                        i + 1
+                    ),
+                ));
+            }
+            if joint == DhJoint::Revolute {
+                angle_values[1].push((j.theta.unwrap_or(0.0), at));
+            }
+            angle_values[0].push((j.alpha, at));
             rows.push(DhRow {
-                name: j.name.clone().unwrap_or_else(|| format!("q{}", i + 1)),
+                name,
                 joint,
                 a: j.a * length_scale,
                 alpha: ang(j.alpha),
@@ -403,15 +493,92 @@ impl DhTable {
             None => None,
             Some(_) => Some(to_tf(&raw.tool)?),
         };
-        Ok(DhTable {
-            name: raw.name.unwrap_or_else(|| "robot".to_string()),
-            convention,
-            rows,
-            base,
-            tool,
+        let mut warnings = Vec::new();
+        for (column, values) in ["alpha", "theta"].iter().zip(&angle_values) {
+            if let Some((message, at)) = unit_mismatch(column, values, deg) {
+                let (line, col, _) = line_col(text, at);
+                warnings.push(DhWarning {
+                    file: file.to_string(),
+                    line,
+                    column: col,
+                    message,
+                });
+            }
+        }
+        Ok(DhFile {
+            table: DhTable {
+                name: raw.name.unwrap_or_else(|| "robot".to_string()),
+                convention,
+                rows,
+                base,
+                tool,
+            },
+            degrees: deg,
+            warnings,
         })
     }
+}
 
+/// Whether an angle column reads like the other unit: under radians, a
+/// value beyond 2π (α = 90 is 5156.6°); under degrees, every non-zero value
+/// small and fractional (α = 1.5708 is π/2 in radians). The message names
+/// the column and the first such row.
+fn unit_mismatch(column: &str, values: &[(f64, usize)], degrees: bool) -> Option<(String, usize)> {
+    use std::f64::consts::TAU;
+    if degrees {
+        let nonzero: Vec<&(f64, usize)> = values.iter().filter(|(v, _)| *v != 0.0).collect();
+        let small = |v: f64| v.abs() <= TAU && (v - v.round()).abs() > 1e-9;
+        let first = nonzero.first()?;
+        if nonzero.iter().all(|(v, _)| small(*v)) {
+            return Some((
+                format!(
+                    "every non-zero {column} is a small fraction ({column} = {}) under angles = \"degrees\": if the table is in radians, write angles = \"radians\"",
+                    first.0
+                ),
+                first.1,
+            ));
+        }
+        None
+    } else {
+        let (v, at) = values.iter().find(|(v, _)| v.abs() > TAU + 1e-9)?;
+        Some((
+            format!(
+                "{column} = {v} under angles = \"radians\" is {:.1}°: if the table is in degrees, write angles = \"degrees\"",
+                v.to_degrees()
+            ),
+            *at,
+        ))
+    }
+}
+
+/// What a TOML robot file describes, told by its keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FileKind {
+    /// A DH table: it has `convention`.
+    Dh,
+    /// A product of exponentials: it has `frame` or `[home]`.
+    Poe,
+}
+
+/// Which kind of robot file `text` is, and the byte offset of the key that
+/// tells (`None` when it is not TOML or has neither kind's keys).
+pub fn file_kind(text: &str) -> Option<(FileKind, usize)> {
+    #[derive(Deserialize)]
+    struct Keys {
+        convention: Option<toml::Spanned<toml::Value>>,
+        frame: Option<toml::Spanned<toml::Value>>,
+        home: Option<toml::Spanned<toml::Value>>,
+    }
+    let keys: Keys = toml::from_str(text).ok()?;
+    match (keys.convention, keys.frame.or(keys.home)) {
+        (Some(c), None) => Some((FileKind::Dh, c.span().start)),
+        (None, Some(p)) => Some((FileKind::Poe, p.span().start)),
+        _ => None,
+    }
+}
+
+impl DhTable {
     /// The table as a DH file that [`DhTable::from_toml`] reads back exactly
     /// (radians, metres, full precision).
     pub fn to_toml(&self) -> String {
@@ -462,6 +629,13 @@ impl DhTable {
             })
             .collect()
     }
+}
+
+/// `s` as a TOML basic string: quotes, backslashes and every control
+/// character (newlines, NUL) escaped, so no name can end a string or a
+/// comment.
+pub(crate) fn toml_string(s: &str) -> String {
+    toml_str(s)
 }
 
 fn toml_str(s: &str) -> String {
@@ -557,7 +731,7 @@ struct RawOrigin {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawJoint {
-    name: Option<String>,
+    name: Option<toml::Spanned<String>>,
     r#type: Option<String>,
     a: f64,
     alpha: f64,
@@ -580,27 +754,20 @@ impl fmt::Display for DhTable {
             self.joint_letters(),
             self.convention.as_str()
         )?;
-        let num = |v: f64| {
-            if v == 0.0 {
-                "0".to_string()
-            } else {
-                let s = format!("{v:.6}");
-                s.trim_end_matches('0').trim_end_matches('.').to_string()
-            }
-        };
-        let deg = |v: f64| format!("{:.1}°", v.to_degrees() + 0.0);
+        let num = |v: f64| people_number(v, 6);
+        let deg = |v: f64| people_degrees(v);
         let var = |r: &DhRow, base: f64, is_var: bool, angle: bool| -> String {
             if !is_var {
                 return if angle { deg(base) } else { num(base) };
             }
             let q = &r.name;
-            if base == 0.0 {
+            let shown = if angle { deg(base) } else { num(base) };
+            if shown == "0" || shown == "0.0°" {
                 q.clone()
-            } else if angle {
-                format!("{q}{:+.1}°", base.to_degrees())
+            } else if shown.starts_with('-') {
+                format!("{q}{shown}")
             } else {
-                let sign = if base < 0.0 { "" } else { "+" };
-                format!("{q}{sign}{}", num(base))
+                format!("{q}+{shown}")
             }
         };
         let header: Vec<&str> = match self.convention {
@@ -658,13 +825,13 @@ impl fmt::Display for DhTable {
             let [r, p, yw] = t.rotation.to_rpy();
             writeln!(
                 f,
-                "{title} = xyz ({}, {}, {}) m, rpy ({:.2}°, {:.2}°, {:.2}°)",
+                "{title} = xyz ({}, {}, {}) m, rpy ({}, {}, {})",
                 num(x),
                 num(y),
                 num(z),
-                r.to_degrees(),
-                p.to_degrees(),
-                yw.to_degrees()
+                deg(r),
+                deg(p),
+                deg(yw)
             )
         };
         if !self.base.is_identity() {
@@ -674,6 +841,44 @@ impl fmt::Display for DhTable {
             show(f, "tool", t)?;
         }
         Ok(())
+    }
+}
+
+/// A number for people: at most `decimals` decimals, trailing zeros
+/// dropped, no negative zero (`0.39224999999999993` → `0.39225`,
+/// `-4.9e-12` → `0`); scientific notation from 10⁶ on.
+pub fn people_number(v: f64, decimals: usize) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v.abs() >= 1e6 {
+        return format!("{v:.6e}");
+    }
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s
+    }
+}
+
+/// An angle given in radians, for people, in degrees with one decimal
+/// (`-0.0°` never appears); an angle too large for degrees stays in radians.
+pub fn people_degrees(radians: f64) -> String {
+    let d = radians.to_degrees();
+    if !d.is_finite() || d.abs() >= 1e6 {
+        return format!("{} rad", people_number(radians, 6));
+    }
+    let s = format!("{d:.1}");
+    if s == "-0.0" {
+        "0.0°".to_string()
+    } else {
+        format!("{s}°")
     }
 }
 
@@ -762,5 +967,96 @@ d = 0
         assert!(s.contains("-90.0°"));
         assert!(s.contains("-160.0°"));
         assert_eq!(s.lines().filter(|l| l.starts_with('│')).count(), 3);
+    }
+
+    #[test]
+    fn infinite_limits_are_errors_with_their_position() {
+        let e = DhTable::from_toml(
+            &PUMA.replace("lower = -160\nupper = 160", "lower = inf\nupper = inf"),
+            "p",
+        )
+        .unwrap_err();
+        assert!(e.message.contains("not a finite number"), "{e}");
+        assert_eq!((e.line, e.column), (10, 9), "{e}");
+        // Finite in degrees, still finite in radians: accepted.
+        let t = DhTable::from_toml(
+            &PUMA.replace("lower = -160\nupper = 160", "lower = -1e308\nupper = 1e308"),
+            "p",
+        )
+        .unwrap();
+        assert!(t.rows[0].limits.unwrap().1.is_finite());
+    }
+
+    #[test]
+    fn duplicate_joint_name_carries_line_and_column() {
+        let text = PUMA
+            .replace("d = 0\nlower", "d = 0\nname = \"elbow\"\nlower")
+            .replace("alpha = -90", "name = \"elbow\"\nalpha = -90");
+        let e = DhTable::from_toml(&text, "p.toml").unwrap_err();
+        assert!(e.message.contains("already the name of joint 1"), "{e}");
+        assert_eq!((e.line, e.column), (15, 8), "{e}");
+        // A given name equal to another row's default name.
+        let text = PUMA.replace("alpha = -90", "name = \"q1\"\nalpha = -90");
+        let e = DhTable::from_toml(&text, "p.toml").unwrap_err();
+        assert!(e.message.contains("joint 2"), "{e}");
+    }
+
+    #[test]
+    fn angle_columns_in_the_other_unit_warn() {
+        let radians = PUMA.replace("angles = \"degrees\"", "angles = \"radians\"");
+        let radians = radians.replace("lower = -160\nupper = 160\n", "");
+        let f = DhFile::parse(&radians, "p.toml").unwrap();
+        assert!(!f.degrees);
+        assert_eq!(f.warnings.len(), 1, "{:?}", f.warnings);
+        let w = f.warnings[0].to_string();
+        assert!(
+            w.starts_with(
+                "p.toml:11:1: warning: alpha = -90 under angles = \"radians\" is -5156.6°"
+            ),
+            "{w}"
+        );
+        let degrees = PUMA.replace("alpha = -90", "alpha = -1.5708");
+        let f = DhFile::parse(&degrees, "p.toml").unwrap();
+        assert!(f.degrees);
+        assert_eq!(f.warnings.len(), 1, "{:?}", f.warnings);
+        assert!(f.warnings[0].message.contains("angles = \"radians\""));
+        // The file as it is: no warning.
+        assert!(DhFile::parse(PUMA, "p").unwrap().warnings.is_empty());
+    }
+
+    #[test]
+    fn a_poe_file_is_named_as_such() {
+        let poe = "frame = \"space\"\nangles = \"radians\"\n[home]\nxyz = [0, 0, 1]\n[[joint]]\nscrew = [0, 0, 1, 0, 0, 0]\n";
+        let e = DhTable::from_toml(poe, "mr.toml").unwrap_err();
+        assert!(e.message.contains("product-of-exponentials file"), "{e}");
+        assert_eq!((e.line, e.column), (1, 9), "{e}");
+        assert_eq!(file_kind(poe).map(|k| k.0), Some(FileKind::Poe));
+        assert_eq!(file_kind(PUMA).map(|k| k.0), Some(FileKind::Dh));
+    }
+
+    #[test]
+    fn names_with_newlines_cannot_escape_the_toml_string() {
+        let mut t = DhTable::from_toml(PUMA, "p").unwrap();
+        t.name = "x\"\n[[joint]]\n# \u{0}".into();
+        t.rows[0].name = "a\nb".into();
+        let back = DhTable::from_toml(&t.to_toml(), "x").unwrap();
+        assert_eq!(back.name, t.name);
+        assert_eq!(back.rows.len(), 2);
+        assert_eq!(back.rows[0].name, "a\nb");
+    }
+
+    #[test]
+    fn numbers_for_people_have_no_float_noise() {
+        assert_eq!(people_number(0.39224999999999993, 6), "0.39225");
+        assert_eq!(people_number(-4.9e-12, 6), "0");
+        assert_eq!(people_number(-0.0, 6), "0");
+        assert_eq!(people_number(1.528, 6), "1.528");
+        assert_eq!(people_degrees(-1e-12), "0.0°");
+        assert_eq!(people_degrees(-std::f64::consts::FRAC_PI_2), "-90.0°");
+        let mut t = DhTable::from_toml(PUMA, "p").unwrap();
+        t.rows[0].theta = -4.9e-12;
+        t.rows[1].a = 0.39224999999999993;
+        let s = t.to_string();
+        assert!(!s.contains("-0") && s.contains("0.39225"), "{s}");
     }
 }

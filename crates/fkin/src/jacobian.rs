@@ -945,6 +945,30 @@ pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) {
     }
 }
 
+/// Yoshikawa's manipulability of `frame` at `q` over the task rows `part`,
+/// as Robotics Toolbox's `robot.manipulability(q, axes=...)` computes it:
+/// `√det(J·Jᵀ)` of the chosen rows of the Jacobian in world axes at the
+/// frame's origin ([`Reference::Aligned`], the toolbox's `jacob0`), zero at
+/// a singular pose. With fewer joints than chosen rows `√det(J·Jᵀ)` is zero
+/// at every pose, so this returns the product of the singular values of the
+/// chosen rows, `√det(Jᵀ·J)`: for a planar 2R arm's translation rows,
+/// `l1·l2·|sin q2|`. [`Part::All`] mixes metres and radians; the
+/// translation rows ([`Part::Linear`]) are the measure in metres.
+///
+/// # Errors
+/// As [`compute_frame_jacobian`].
+pub fn manipulability(
+    model: &Model,
+    q: &[f64],
+    frame: FrameId,
+    part: Part,
+) -> Result<f64, JacobianError> {
+    let mut data = Data::new(model);
+    let mut jac = Jacobian::new(model, Reference::Aligned);
+    compute_frame_jacobian(model, &mut data, q, frame, &mut jac)?;
+    Ok(jac.manipulability_of(part))
+}
+
 /// Singular values (largest first) of the chosen rows of a row-major 6 × n
 /// matrix, and how many there are (`min(rows, n)`), by one-sided Jacobi
 /// (Hestenes) rotations on the matrix itself, which keeps small singular

@@ -262,6 +262,12 @@ impl PoeChain {
                 source_line,
             }
         };
+        if let Some((crate::dh::FileKind::Dh, at)) = crate::dh::file_kind(text) {
+            return Err(err_at(
+                at,
+                "this is a DH table file (it has `convention`), not a product of exponentials: read it as a DH table (`--dh` on the command line)".into(),
+            ));
+        }
         let raw: RawChain = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
             err_at(off, e.message().trim().to_string())
@@ -324,6 +330,24 @@ impl PoeChain {
             };
             let (screw, prismatic) = match (j.r#type.as_deref(), j.screw) {
                 (None, Some(s)) => {
+                    let extra: Vec<&str> = [
+                        ("axis", j.axis.is_some()),
+                        ("point", j.point.is_some()),
+                        ("pitch", j.pitch.is_some()),
+                    ]
+                    .iter()
+                    .filter(|(_, given)| *given)
+                    .map(|(k, _)| *k)
+                    .collect();
+                    if !extra.is_empty() {
+                        return Err(err_at(
+                            at,
+                            format!(
+                                "joint {n}: screw = [ω; v] is the whole screw, so {} would be ignored: give either screw, or type with axis, point and pitch",
+                                extra.join(" and ")
+                            ),
+                        ));
+                    }
                     let w = [s[0], s[1], s[2]];
                     let v = [s[3] * scale_len, s[4] * scale_len, s[5] * scale_len];
                     if s.iter().any(|x| !x.is_finite()) {
@@ -338,6 +362,12 @@ impl PoeChain {
                     (screw_revolute(w, p.map(|x| x * scale_len), pitch), false)
                 }
                 (Some("prismatic"), None) => {
+                    if j.point.is_some() || j.pitch.is_some() {
+                        return Err(err_at(
+                            at,
+                            format!("joint {n}: a prismatic joint is a direction only: remove point and pitch"),
+                        ));
+                    }
                     let v = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: prismatic needs axis")))?, "axis")?;
                     (screw_prismatic(v), true)
                 }
@@ -352,6 +382,14 @@ impl PoeChain {
                 }
             };
             let conv = |v: f64| if prismatic { v * scale_len } else { ang(v) };
+            for v in [j.lower, j.upper].into_iter().flatten() {
+                if !v.is_finite() || !conv(v).is_finite() {
+                    return Err(err_at(
+                        at,
+                        format!("joint {n}: limit {v} is not a finite number; omit lower and upper for a joint without limits"),
+                    ));
+                }
+            }
             let lim = match (j.lower, j.upper) {
                 (None, None) => (f64::NEG_INFINITY, f64::INFINITY),
                 (Some(lo), Some(hi)) if lo <= hi => (conv(lo), conv(hi)),
@@ -368,8 +406,19 @@ impl PoeChain {
                     ))
                 }
             };
+            let name = j.name.clone().unwrap_or_else(|| format!("q{n}"));
+            if let Some(first) = names.iter().position(|m: &String| *m == name) {
+                return Err(err_at(
+                    at,
+                    format!(
+                        "joint {n}: name \"{}\" is already the name of joint {}; give each joint its own name",
+                        name.escape_debug(),
+                        first + 1
+                    ),
+                ));
+            }
             screws.push(screw);
-            names.push(j.name.clone().unwrap_or_else(|| format!("q{n}")));
+            names.push(name);
             limits.push(lim);
         }
         let space = if body {
@@ -384,6 +433,39 @@ impl PoeChain {
             joint_names: names,
             limits,
         })
+    }
+}
+
+impl PoeChain {
+    /// The chain as a product-of-exponentials file that
+    /// [`PoeChain::from_toml`] reads back to the same chain: space screws,
+    /// the home matrix, radians and metres, names and finite limits.
+    pub fn to_toml(&self) -> String {
+        let num = |v: f64| format!("{v:?}");
+        let list = |v: &[f64]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
+        let mut s = String::new();
+        s.push_str(&format!("name = {}\n", crate::dh::toml_string(&self.name)));
+        s.push_str("frame = \"space\"\nangles = \"radians\"\nlengths = \"metres\"\n\n[home]\n");
+        let rows: Vec<String> = self
+            .home
+            .to_matrix()
+            .iter()
+            .map(|r| format!("[{}]", list(r)))
+            .collect();
+        s.push_str(&format!("matrix = [{}]\n", rows.join(", ")));
+        for (i, screw) in self.space.iter().enumerate() {
+            s.push_str("\n[[joint]]\n");
+            if let Some(name) = self.joint_names.get(i) {
+                s.push_str(&format!("name = {}\n", crate::dh::toml_string(name)));
+            }
+            s.push_str(&format!("screw = [{}]\n", list(&screw.to_wv())));
+            if let Some(&(lo, hi)) = self.limits.get(i) {
+                if lo.is_finite() && hi.is_finite() {
+                    s.push_str(&format!("lower = {}\nupper = {}\n", num(lo), num(hi)));
+                }
+            }
+        }
+        s
     }
 }
 
@@ -580,5 +662,60 @@ upper = 0.2
         )
         .unwrap_err();
         assert!(e.message.contains("either matrix or xyz"), "{e}");
+    }
+
+    #[test]
+    fn pitch_beside_a_screw_is_an_error() {
+        let text = RRP.replace(
+            "type = \"prismatic\"\naxis = [1, 0, 0]",
+            "screw = [0, 0, 0, 1, 0, 0]\npitch = 0.1",
+        );
+        let e = PoeChain::from_toml(&text, "f").unwrap_err();
+        assert!(
+            e.message.contains("joint 3") && e.message.contains("pitch"),
+            "{e}"
+        );
+        assert_eq!(e.line, 22, "{e}");
+    }
+
+    #[test]
+    fn infinite_limits_and_duplicate_names_are_errors() {
+        let e = PoeChain::from_toml(&RRP.replace("upper = 0.2", "upper = inf"), "f").unwrap_err();
+        assert!(
+            e.message.contains("joint 3") && e.message.contains("finite"),
+            "{e}"
+        );
+        let text = RRP
+            .replace("axis = [0, 0, 1]", "name = \"a\"\naxis = [0, 0, 1]")
+            .replace("axis = [0, 1, 0]", "name = \"a\"\naxis = [0, 1, 0]");
+        let e = PoeChain::from_toml(&text, "f").unwrap_err();
+        assert!(
+            e.message.contains("joint 2") && e.message.contains("joint 1"),
+            "{e}"
+        );
+        assert_eq!(e.line, 18, "{e}");
+    }
+
+    #[test]
+    fn a_dh_file_is_named_as_such() {
+        let dh =
+            "convention = \"standard\"\nangles = \"radians\"\n[[joint]]\na = 1\nalpha = 0\nd = 0\n";
+        let e = PoeChain::from_toml(dh, "t.toml").unwrap_err();
+        assert!(e.message.contains("DH table file"), "{e}");
+        assert_eq!(e.line, 1);
+    }
+
+    #[test]
+    fn to_toml_reads_back_to_the_same_chain() {
+        let mut c = PoeChain::from_toml(RRP, "rrp.toml").unwrap();
+        c.joint_names[1] = "elbow\n[[joint]]".into();
+        let back = PoeChain::from_toml(&c.to_toml(), "back.toml").unwrap();
+        assert_eq!(back.joint_names, c.joint_names);
+        assert_eq!(back.limits, c.limits);
+        assert_eq!(back.space.len(), 3);
+        for (a, b) in back.space.iter().zip(&c.space) {
+            assert_eq!(a.to_wv(), b.to_wv());
+        }
+        assert_eq!(back.home.max_abs_diff(&c.home), 0.0);
     }
 }

@@ -10,6 +10,7 @@ mod cross;
 mod detect;
 mod dh_extract;
 mod jacobian;
+mod manipulability;
 mod model;
 mod seed_puma;
 mod urdf;
