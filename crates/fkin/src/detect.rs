@@ -282,6 +282,12 @@ fn read(table: &DhTable, r: &Reading) -> DhTable {
         if r.degrees {
             row.alpha = row.alpha.to_radians();
             row.theta = row.theta.to_radians();
+            // The limits of a revolute row were written in degrees too.
+            if row.joint == crate::dh::DhJoint::Revolute {
+                row.limits = row
+                    .limits
+                    .map(|(lo, hi)| (lo.to_radians(), hi.to_radians()));
+            }
         }
     }
     t
@@ -456,6 +462,13 @@ fn solve6(mut m: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
 /// Fits constant `B`, `T` with `B · F(q) · T ≈ P(q)` over full-pose samples.
 fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transform, Transform) {
     let f: Vec<Transform> = samples.iter().map(|s| end_pose(t, &s.q, flipped)).collect();
+    let targets: Vec<Transform> = samples.iter().map(|s| s.pose).collect();
+    fit_to_poses(&f, &targets)
+}
+
+/// Fits constant `B`, `T` with `B · f[i] · T ≈ targets[i]`.
+fn fit_to_poses(f: &[Transform], targets: &[Transform]) -> (Transform, Transform) {
+    let samples = targets;
     // Closed form for R_B: R_P(i) R_P(j)ᵀ = R_B · R_F(i) R_F(j)ᵀ · R_Bᵀ, so
     // R_B maps the rotation vectors of the model's relative motions onto the
     // reference's (Davenport's q-method; vectors scaled by sin θ / θ, which
@@ -475,7 +488,7 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
             if j >= i {
                 continue;
             }
-            let a = samples[i].pose.rotation * samples[j].pose.rotation.transpose();
+            let a = samples[i].rotation * samples[j].rotation.transpose();
             let c = f[i].rotation * f[j].rotation.transpose();
             let (b, r) = (vote(&a), vote(&c));
             for (row, bv) in bmat.iter_mut().zip(b) {
@@ -489,8 +502,8 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
     let mut rt = {
         let ts: Vec<Rotation> = samples
             .iter()
-            .zip(&f)
-            .map(|(s, fi)| fi.rotation.transpose() * rb.transpose() * s.pose.rotation)
+            .zip(f)
+            .map(|(s, fi)| fi.rotation.transpose() * rb.transpose() * s.rotation)
             .collect();
         average_rotation(&ts)
     };
@@ -498,14 +511,14 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
         let (rb0, rt0) = (rb, rt);
         let bs: Vec<Rotation> = samples
             .iter()
-            .zip(&f)
-            .map(|(s, fi)| s.pose.rotation * rt.transpose() * fi.rotation.transpose())
+            .zip(f)
+            .map(|(s, fi)| s.rotation * rt.transpose() * fi.rotation.transpose())
             .collect();
         rb = average_rotation(&bs);
         let ts: Vec<Rotation> = samples
             .iter()
-            .zip(&f)
-            .map(|(s, fi)| fi.rotation.transpose() * rb.transpose() * s.pose.rotation)
+            .zip(f)
+            .map(|(s, fi)| fi.rotation.transpose() * rb.transpose() * s.rotation)
             .collect();
         rt = average_rotation(&ts);
         let moved = |a: &Rotation, b: &Rotation| {
@@ -522,9 +535,9 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
     // p_P − R_B p_F = t_B + R_B R_F t_T, least squares in (t_B, t_T).
     let mut m = [[0.0; 6]; 6];
     let mut rhs = [0.0; 6];
-    for (s, fi) in samples.iter().zip(&f) {
+    for (s, fi) in samples.iter().zip(f) {
         let a = (rb * fi.rotation).0;
-        let b = math::sub(s.pose.translation, rb.apply(fi.translation));
+        let b = math::sub(s.translation, rb.apply(fi.translation));
         // Row block [I | a] for each of the 3 coordinates.
         for k in 0..3 {
             let mut row = [0.0; 6];
@@ -543,6 +556,143 @@ fn fit_base_tool(t: &DhTable, flipped: &[usize], samples: &[Sample]) -> (Transfo
         Transform::new(rb, [x[0], x[1], x[2]]),
         Transform::new(rt, [x[3], x[4], x[5]]),
     )
+}
+
+/// How many single-flip candidates of a fitted reading get a full fit.
+const FITTED_CANDIDATES: usize = 6;
+
+/// The invariants of a rigid motion under conjugation (`X⁻¹ D X` for any
+/// X): its rotation angle and its translation along the rotation axis (the
+/// length of the translation for a pure translation).
+fn motion_invariants(d: &Transform) -> (f64, f64) {
+    let angle = rotation_angle(&Rotation::IDENTITY, &d.rotation);
+    let r = d.rotation.0;
+    let w = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]];
+    let along = match math::normalize(w) {
+        Some(axis) if angle > 1e-6 && angle < std::f64::consts::PI - 1e-6 => {
+            math::dot(axis, d.translation).abs()
+        }
+        _ => math::norm(d.translation),
+    };
+    (angle, along)
+}
+
+/// How far the relative motions between full-pose samples of the poses `f`
+/// are from the reference's, by quantities that a constant base and tool
+/// leave unchanged: zero when a base and tool explain them, and cheap.
+fn motion_mismatch(f: &[Transform], samples: &[Sample], full: &[usize]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for w in full.windows(2) {
+        let (i, j) = (w[0], w[1]);
+        let pairs = [
+            (
+                f[i].inverse() * f[j],
+                samples[i].pose.inverse() * samples[j].pose,
+            ),
+            (
+                f[i] * f[j].inverse(),
+                samples[i].pose * samples[j].pose.inverse(),
+            ),
+        ];
+        for (a, b) in pairs {
+            let (ta, da) = motion_invariants(&a);
+            let (tb, db) = motion_invariants(&b);
+            worst = worst.max((ta - tb).abs()).max((da - db).abs());
+        }
+    }
+    worst
+}
+
+/// The joint whose reversal, on top of `flipped`, gives the smallest score,
+/// and that score (fitted base and tool over the samples `fit` when given).
+///
+/// Near-linear in the rows: per sample, the products of the link transforms
+/// before and after every row are formed once, so each candidate's end pose
+/// costs two products instead of a pass over the table. Candidates go in
+/// blocks so that memory stays bounded by the block times the samples.
+fn best_single_flip(
+    t: &DhTable,
+    flipped: &[usize],
+    samples: &[Sample],
+    fit: Option<&[usize]>,
+) -> Option<(usize, f64)> {
+    let n = t.rows.len();
+    let candidates: Vec<usize> = (0..n).filter(|j| !flipped.contains(j)).collect();
+    let block = (1 << 20) / samples.len().max(1);
+    let block = block.clamp(1, candidates.len().max(1));
+    let tool = t.tool.unwrap_or(Transform::IDENTITY);
+    let targets: Vec<Transform> = fit
+        .unwrap_or(&[])
+        .iter()
+        .map(|&i| samples[i].pose)
+        .collect();
+    let mut best: Option<(usize, f64)> = None;
+    let mut prefix = vec![Transform::IDENTITY; n + 1];
+    let mut suffix = vec![Transform::IDENTITY; n + 1];
+    for chunk in candidates.chunks(block) {
+        // poses[c * samples + s]: the end pose with chunk[c] also reversed.
+        let mut poses = vec![Transform::IDENTITY; chunk.len() * samples.len()];
+        for (si, s) in samples.iter().enumerate() {
+            let mut q = s.q.clone();
+            for &i in flipped {
+                if let Some(v) = q.get_mut(i) {
+                    *v = -*v;
+                }
+            }
+            prefix[0] = t.base;
+            for k in 0..n {
+                prefix[k + 1] = prefix[k] * t.link_transform(k, q[k]);
+            }
+            suffix[n] = tool;
+            for k in (0..n).rev() {
+                suffix[k] = t.link_transform(k, q[k]) * suffix[k + 1];
+            }
+            for (c, &j) in chunk.iter().enumerate() {
+                poses[c * samples.len() + si] =
+                    prefix[j] * t.link_transform(j, -q[j]) * suffix[j + 1];
+            }
+        }
+        let chosen: Vec<usize> = match fit {
+            None => (0..chunk.len()).collect(),
+            Some(full) => {
+                // A fit per candidate costs far more than its poses: fit
+                // only the few whose motions between samples (which no
+                // base or tool changes) match the reference's best.
+                let mut ranked: Vec<(f64, usize)> = (0..chunk.len())
+                    .map(|c| {
+                        let f = &poses[c * samples.len()..(c + 1) * samples.len()];
+                        (motion_mismatch(f, samples, full), c)
+                    })
+                    .collect();
+                ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+                ranked.iter().take(FITTED_CANDIDATES).map(|r| r.1).collect()
+            }
+        };
+        for c in chosen {
+            let j = chunk[c];
+            let f = &poses[c * samples.len()..(c + 1) * samples.len()];
+            let (b, tl) = match fit {
+                Some(full) => {
+                    let fs: Vec<Transform> = full.iter().map(|&i| f[i]).collect();
+                    fit_to_poses(&fs, &targets)
+                }
+                None => (Transform::IDENTITY, Transform::IDENTITY),
+            };
+            let (mut p, mut r): (f64, f64) = (0.0, 0.0);
+            for (s, fi) in samples.iter().zip(f) {
+                let got = if fit.is_some() { b * *fi * tl } else { *fi };
+                p = p.max(math::norm(math::sub(got.translation, s.pose.translation)));
+                if s.orientation {
+                    r = r.max(rotation_angle(&got.rotation, &s.pose.rotation));
+                }
+            }
+            let score = p.max(r);
+            if best.is_none_or(|(_, b)| score < b) {
+                best = Some((j, score));
+            }
+        }
+    }
+    best
 }
 
 /// Judges which reading of `table` explains the reference `samples`.
@@ -580,6 +730,9 @@ pub fn detect(
         }
     }
     let full: Vec<Sample> = samples.iter().filter(|s| s.orientation).cloned().collect();
+    let full_index: Vec<usize> = (0..samples.len())
+        .filter(|&i| samples[i].orientation)
+        .collect();
     let fit_possible = full.len() >= 3;
     let other = match table.convention {
         Convention::Standard => Convention::Modified,
@@ -635,21 +788,18 @@ pub fn detect(
                         // Reversed joints, greedily: add the flip that helps most
                         // while it at least halves the error.
                         while options.flips && current.score() > options.tolerance {
-                            let mut best: Option<Candidate> = None;
-                            for j in 0..n {
-                                if current.reading.flipped.contains(&j) {
-                                    continue;
-                                }
-                                let mut f = current.reading.flipped.clone();
-                                f.push(j);
-                                f.sort_unstable();
-                                let c = evaluate(&t, &reading, &f);
-                                if best.as_ref().is_none_or(|b| c.score() < b.score()) {
-                                    best = Some(c);
-                                }
-                            }
+                            let best = best_single_flip(
+                                &t,
+                                &current.reading.flipped,
+                                samples,
+                                fitted.then_some(full_index.as_slice()),
+                            );
                             match best {
-                                Some(b) if b.score() < 0.5 * current.score() => {
+                                Some((j, score)) if score < 0.5 * current.score() => {
+                                    let mut f = current.reading.flipped.clone();
+                                    f.push(j);
+                                    f.sort_unstable();
+                                    let b = evaluate(&t, &reading, &f);
                                     all.push(b.clone());
                                     current = b;
                                 }
