@@ -21,9 +21,9 @@ pub enum ConvertError {
     #[error(transparent)]
     Poe(#[from] PoeError),
     /// A screw that is not a unit joint screw.
-    #[error("screw {index} ('{name}'): {reason}")]
+    #[error("screw {} ('{name}'): {reason}", .index + 1)]
     BadScrew {
-        /// 0-based index of the screw.
+        /// 0-based index of the screw (messages count from 1).
         index: usize,
         /// Joint name.
         name: String,

@@ -429,7 +429,7 @@ pub enum FkError {
         got: usize,
     },
     /// A value is NaN or infinite.
-    #[error("joint value {index} ('{name}') is not finite")]
+    #[error("joint value {} ('{name}') is not finite", .index + 1)]
     NonFinite {
         /// Index into `q`.
         index: usize,

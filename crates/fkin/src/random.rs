@@ -42,7 +42,15 @@ impl SplitMix64 {
 
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
+        let u = self.next_f64();
+        let width = hi - lo;
+        if width.is_finite() {
+            lo + width * u
+        } else {
+            // The width of limits such as ±1e308 overflows; the weighted
+            // form does not.
+            lo * (1.0 - u) + hi * u
+        }
     }
 }
 
