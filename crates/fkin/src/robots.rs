@@ -13,7 +13,7 @@ pub const DEFAULT: &str = "puma560";
 pub const ALL: &[(&str, &str)] = &[
     (
         "puma560",
-        "Puma 560, modified DH (Craig), the seed table; the default",
+        "Puma 560, modified DH from Craig, Introduction to Robotics, ch. 3; the default",
     ),
     (
         "puma560-sdh",
@@ -41,10 +41,11 @@ fn deg(v: f64) -> f64 {
     v.to_radians()
 }
 
-/// Puma 560 in Craig's modified DH: the seed's table, rows
+/// Puma 560 in Craig's modified DH, the table of Craig's *Introduction to
+/// Robotics* (ch. 3), rows
 /// `(α_{i−1}, a_{i−1}, d_i)` = (0, 0, 0), (−90°, 0, 0), (0, 0.4318, 0.1491),
-/// (−90°, 0.0203, 0.4331), (90°, 0, 0), (−90°, 0, 0) (Craig, *Introduction
-/// to Robotics*, ch. 3). The seed's table gives no joint limits, so none are
+/// (−90°, 0.0203, 0.4331), (90°, 0, 0), (−90°, 0, 0). Craig's table gives
+/// no joint limits, so none are
 /// set (sampling takes ±180°); `puma560-sdh` carries Robotics Toolbox's.
 pub fn puma560() -> DhTable {
     let rows = vec![
@@ -60,8 +61,8 @@ pub fn puma560() -> DhTable {
 
 /// Puma 560 in standard DH as in Robotics Toolbox's `models.DH.Puma560`
 /// (Corke): d = (0.67183, 0, 0.15005, 0.4318, 0, 0), a = (0, 0.4318, 0.0203,
-/// 0, 0, 0), α = (90°, 0, −90°, 90°, −90°, 0). Its base is 0.672 m above the
-/// seed table's, and its arm is mirrored. Limits: the toolbox's `qlim`
+/// 0, 0, 0), α = (90°, 0, −90°, 90°, −90°, 0). Its base is 0.672 m above
+/// Craig's, and its arm is mirrored. Limits: the toolbox's `qlim`
 /// (±160°, −45…225°, −225…45°, −110…170°, ±100°, ±266°).
 pub fn puma560_sdh() -> DhTable {
     let rows = vec![

@@ -185,7 +185,7 @@ fn values_outside_limits_warn_but_succeed() {
         "{err}"
     );
     assert!(out.contains("frame link6"));
-    // The seed's own configuration and table (no limits) give no warning.
+    // Craig's table and the README's configuration (no limits) give no warning.
     let (code, _, err) = fkin(&["pose", "--q", "0.1,-0.5,0.8,0.2,0.4,-0.3"]);
     assert_eq!(code, 0);
     assert!(err.is_empty(), "{err}");
@@ -316,4 +316,66 @@ fn poe_file_gives_the_modern_robotics_pose() {
     let (code, _, err) = fkin(&["pose", "--poe", "/nonexistent.toml"]);
     assert_eq!(code, 2);
     assert!(err.contains("cannot read POE file"), "{err}");
+}
+
+#[test]
+fn pose_json_adds_position_rpy_and_quaternion_beside_the_matrix() {
+    let v = json_pose(&[
+        "pose", "--robot", "planar2", "--q", "0,90", "--deg", "--format", "json",
+    ]);
+    let f = &v["frames"][0];
+    assert!(f["matrix"].is_array());
+    let p: Vec<f64> = f["position"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (p[0] - 1.0).abs() < 1e-12 && (p[1] - 0.5).abs() < 1e-12,
+        "{p:?}"
+    );
+    let yaw = f["rpy"][2].as_f64().unwrap();
+    assert!((yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{yaw}");
+    let q: Vec<f64> = f["quaternion"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    assert!(
+        (q[2] - h).abs() < 1e-12 && (q[3] - h).abs() < 1e-12,
+        "{q:?}"
+    );
+}
+
+#[test]
+fn pose_text_has_no_negative_zero_degrees() {
+    let (code, out, _) = fkin(&["pose", "--robot", "planar2", "--q", "0,-1e-13"]);
+    assert_eq!(code, 0);
+    assert!(!out.contains("-0.000"), "{out}");
+}
+
+#[test]
+fn bench_prints_json_for_scripts() {
+    let (code, out, err) = fkin(&[
+        "bench", "--robot", "planar2", "--runs", "3", "--calls", "100", "--format", "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["robot"], "planar2");
+    assert!(v["joint_fk_ns"]["median"].as_f64().unwrap() > 0.0);
+    assert!(v["frame_fk_ns"]["fastest"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn robots_name_the_puma_tables_source() {
+    let (code, out, _) = fkin(&["robots"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("Craig, Introduction to Robotics, ch. 3"),
+        "{out}"
+    );
+    assert!(!out.to_lowercase().contains("seed"), "{out}");
 }

@@ -47,7 +47,7 @@ fn dh_poe_space_and_poe_body_agree_on_every_builtin() {
     }
 }
 
-/// The seed's Puma in modified DH and the same arm in standard DH
+/// Craig's Puma in modified DH and the same arm in standard DH
 /// (REFERENCES.md) give the same end pose.
 #[test]
 fn puma560_modified_and_standard_descriptions_agree() {
@@ -79,7 +79,7 @@ fn puma560_modified_and_standard_descriptions_agree() {
     }
 }
 
-/// Robotics Toolbox's Puma is the seed's arm mirrored and raised:
+/// Robotics Toolbox's Puma is Craig's arm mirrored and raised:
 /// `T_rtb(q) = Tz(0.67183) · Rx(π) · T_craig(−q1, q2, …, q6)` when the
 /// Craig table uses the toolbox's d3 = 0.15005 and d4 = 0.4318.
 #[test]

@@ -1,4 +1,4 @@
-//! The DH-convention detector on the seed's Puma, UR5 and Panda.
+//! The DH-convention detector on Craig's Puma, UR5 and Panda.
 
 #![allow(clippy::unwrap_used)]
 

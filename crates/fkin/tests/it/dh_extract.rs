@@ -395,7 +395,7 @@ fn branch_of_a_tree_between_two_links() {
     assert!(matches!(e, ExtractError::EmptyChain { .. }), "{e}");
 }
 
-/// The seed's point about calibration: tilting one of two parallel axes by
+/// A point about calibration: tilting one of two parallel axes by
 /// a tiny angle moves the common normal, and with it d, by distance/angle.
 #[test]
 fn tiny_tilt_of_a_parallel_pair_moves_d_by_orders_of_magnitude() {

@@ -360,7 +360,7 @@ fn limits_and_names() {
         .configuration_from_names(&m.neutral(), [("elbow", 1.0)])
         .unwrap_err();
     assert!(e.contains("q1, q2"), "{e}");
-    // The seed's table has no limits; Robotics Toolbox's Puma has its qlim.
+    // Craig's table has no limits; Robotics Toolbox's Puma has its qlim.
     assert!(m
         .limit_violations(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         .is_empty());

@@ -1,4 +1,4 @@
-//! The seed's Puma 560 numbers (modified DH) — the first acceptance test.
+//! Craig's Puma 560 numbers (modified DH, Introduction to Robotics ch. 3) — the first acceptance test.
 
 use fkin::{forward_kinematics_frames, robots, Data};
 
