@@ -3,6 +3,23 @@
 use fkin::Transform;
 use serde_json::{json, Value};
 
+/// `s` with control characters (newlines, NUL, escape) written as escapes,
+/// so that a name from a file cannot break a line of text output.
+pub fn printable(s: &str) -> String {
+    if !s.chars().any(char::is_control) {
+        return s.to_string();
+    }
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// A number for people: fixed 6 decimals (scientific from 10⁶ m on), no negative zero.
 pub fn num(v: f64) -> String {
     if v.abs() >= 1e6 {
@@ -16,6 +33,15 @@ pub fn num(v: f64) -> String {
         s.trim_start_matches('-').to_string()
     } else {
         s
+    }
+}
+
+/// `v` with `decimals` decimals and no negative zero (`-0.000` is `0.000`).
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
     }
 }
 
@@ -41,13 +67,13 @@ pub fn pose_text(name: &str, t: &Transform) -> String {
     ));
     let r = t.rotation.to_rpy();
     s.push_str(&format!(
-        "  rpy         r p y    = {} {} {} rad  ({:.3}° {:.3}° {:.3}°)\n",
+        "  rpy         r p y    = {} {} {} rad  ({}° {}° {}°)\n",
         num(r[0]),
         num(r[1]),
         num(r[2]),
-        r[0].to_degrees() + 0.0,
-        r[1].to_degrees() + 0.0,
-        r[2].to_degrees() + 0.0
+        fixed(r[0].to_degrees(), 3),
+        fixed(r[1].to_degrees(), 3),
+        fixed(r[2].to_degrees(), 3)
     ));
     let q = t.rotation.to_quaternion();
     s.push_str(&format!(

@@ -13,7 +13,7 @@ mod source;
 use std::io::Write;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 /// An error for the user: printed as `fkin: error: ...`, exit code 2.
 #[derive(Debug)]
@@ -61,8 +61,84 @@ enum Command {
     Graph(cmd::graph::Args),
 }
 
+/// A command-line error from the parser as the documented single line
+/// `fkin: error: ...`, with the usage and where the full help is.
+fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let mut message = String::new();
+    let mut tips = Vec::new();
+    let mut usage = None;
+    for line in text.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if let Some(m) = line.strip_prefix("error: ") {
+            message = m.to_string();
+        } else if let Some(t) = line.strip_prefix("tip: ") {
+            tips.push(t.to_string());
+        } else if let Some(u) = line.strip_prefix("Usage: ") {
+            usage = Some(u.to_string());
+        } else if line.starts_with("For more information") {
+        } else if !message.is_empty() && usage.is_none() && tips.is_empty() {
+            message.push(' ');
+            message.push_str(line);
+        }
+    }
+    let mut out = format!("fkin: error: {message}");
+    for t in tips {
+        out.push_str(&format!("; {t}"));
+    }
+    if let Some(u) = usage {
+        let command: Vec<&str> = u
+            .split_whitespace()
+            .take_while(|w| !w.starts_with(['[', '<', '-']))
+            .collect();
+        out.push_str(&format!(
+            " (usage: {u}; see '{} --help')",
+            command.join(" ")
+        ));
+    } else {
+        let sub: Vec<String> = std::env::args()
+            .skip(1)
+            .take_while(|a| !a.starts_with('-'))
+            .take(2)
+            .collect();
+        let known = |w: &String| Cli::command().find_subcommand(w).is_some();
+        let words: Vec<&String> = match sub.first() {
+            Some(first) if known(first) => {
+                let nested = sub.get(1).filter(|w| {
+                    Cli::command()
+                        .find_subcommand(first)
+                        .is_some_and(|c| c.find_subcommand(w.as_str()).is_some())
+                });
+                std::iter::once(first).chain(nested).collect()
+            }
+            _ => Vec::new(),
+        };
+        let mut cmd = String::from("fkin");
+        for w in words {
+            cmd.push(' ');
+            cmd.push_str(w);
+        }
+        out.push_str(&format!(" (see '{cmd} --help')"));
+    }
+    out
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            eprintln!("{}", one_line(&e));
+            return ExitCode::from(2);
+        }
+    };
     let mut out = std::io::stdout().lock();
     let result = match cli.command {
         Command::Pose(a) => cmd::pose::run(&a, &mut out),

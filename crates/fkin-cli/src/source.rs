@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use clap::Args as ClapArgs;
-use fkin::dh::DhTable;
+use fkin::dh::{people_number, DhFile, DhTable};
+
+use crate::format::printable;
 use fkin::urdf::{ModelOptions, Urdf};
 use fkin::{robots, Model};
 
@@ -57,7 +59,8 @@ impl ConfigArgs {
     /// The configuration these options give for `model`: `--q` (or the zero
     /// configuration), in radians, then `--joint` settings; values outside
     /// the limits warn on stderr, or fail with `--strict`.
-    pub fn resolve(&self, model: &Model, robot: &str) -> Result<Vec<f64>, CliError> {
+    pub fn resolve(&self, robot: &Robot) -> Result<Vec<f64>, CliError> {
+        let model = &robot.model;
         let mut q = match &self.q {
             None => model.neutral(),
             Some(text) => crate::cmd::parse_values(text, "--q")?,
@@ -65,8 +68,9 @@ impl ConfigArgs {
         if q.len() != model.nq() {
             let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
             return Err(CliError(format!(
-                "--q has {} values but robot '{robot}' has {} joint variables ({})",
+                "--q has {} values but robot '{}' has {} joint variables ({})",
                 q.len(),
+                printable(&robot.name),
                 model.nq(),
                 names.join(", ")
             )));
@@ -79,10 +83,24 @@ impl ConfigArgs {
             }
         }
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
+        // Angles in the unit the user gave them: --deg, or a DH file in degrees.
+        let degrees = self.deg || robot.degrees;
         for v in model.limit_violations(&q) {
+            let angle = model.variables().get(v.index).map(|x| x.kind)
+                == Some(fkin::model::VariableKind::Angle);
+            let show = |x: f64| {
+                if angle && degrees {
+                    format!("{}°", people_number(x.to_degrees(), 4))
+                } else {
+                    people_number(x, 6)
+                }
+            };
             let msg = format!(
                 "joint '{}' = {} is outside its limits [{}, {}]",
-                v.name, v.value, v.lower, v.upper
+                printable(&v.name),
+                show(v.value),
+                show(v.lower),
+                show(v.upper)
             );
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
@@ -103,6 +121,8 @@ pub struct Robot {
     pub dh: Option<DhTable>,
     /// The URDF document, when the robot came from one.
     pub urdf: Option<Urdf>,
+    /// Whether the robot's file gave angles in degrees (messages use them).
+    pub degrees: bool,
 }
 
 impl RobotArgs {
@@ -123,6 +143,7 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: Some(urdf),
+                degrees: false,
             });
         }
         if let Some(path) = &self.poe {
@@ -130,6 +151,7 @@ impl RobotArgs {
                 .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
             let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
                 .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
+            let degrees = text_says_degrees(&text);
             let model = fkin::convert::poe_to_model(&chain)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             return Ok(Robot {
@@ -137,10 +159,12 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: None,
+                degrees,
             });
         }
         if let Some(path) = &self.dh {
-            let table = read_dh(path)?;
+            let file = read_dh_file(path)?;
+            let table = file.table;
             let model = table
                 .to_model()
                 .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -149,6 +173,7 @@ impl RobotArgs {
                 model,
                 dh: Some(table),
                 urdf: None,
+                degrees: file.degrees,
             });
         }
         let name = self.robot.as_deref().unwrap_or(robots::DEFAULT);
@@ -165,16 +190,32 @@ impl RobotArgs {
             model,
             dh: Some(table),
             urdf: None,
+            degrees: false,
         })
     }
 }
 
 /// Reads and parses a DH table file, with the offending line in the message.
 pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
+    read_dh_file(path).map(|f| f.table)
+}
+
+/// Reads a DH table file with its angle unit; prints its warnings (angle
+/// columns that look like the other unit) on stderr.
+pub fn read_dh_file(path: &std::path::Path) -> Result<DhFile, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
-    DhTable::from_toml(&text, &path.display().to_string())
-        .map_err(|e| with_caret(&e, &e.source_line, e.column))
+    let file = DhFile::parse(&text, &path.display().to_string())
+        .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
+    for w in &file.warnings {
+        eprintln!("{w}");
+    }
+    Ok(file)
+}
+
+/// Whether a POE file states `angles = "degrees"`.
+fn text_says_degrees(text: &str) -> bool {
+    fkin::dh::stated_degrees(text) == Some(true)
 }
 
 /// A `FILE:LINE:COL: error: …` message followed by the offending line and a

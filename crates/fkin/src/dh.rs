@@ -551,6 +551,17 @@ fn unit_mismatch(column: &str, values: &[(f64, usize)], degrees: bool) -> Option
     }
 }
 
+/// Whether a DH or POE file's `angles` says degrees (`None` when the
+/// file is not TOML or states no valid unit).
+pub fn stated_degrees(text: &str) -> Option<bool> {
+    #[derive(Deserialize)]
+    struct Angles {
+        angles: Option<toml::Spanned<String>>,
+    }
+    let a: Angles = toml::from_str(text).ok()?;
+    angles_in_degrees(&a.angles?).ok()
+}
+
 /// What a TOML robot file describes, told by its keys.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
@@ -749,7 +760,7 @@ impl fmt::Display for DhTable {
         writeln!(
             f,
             "{}: {} joints ({}), {} DH",
-            self.name,
+            printable(&self.name),
             n,
             self.joint_letters(),
             self.convention.as_str()
@@ -760,7 +771,7 @@ impl fmt::Display for DhTable {
             if !is_var {
                 return if angle { deg(base) } else { num(base) };
             }
-            let q = &r.name;
+            let q = &printable(&r.name);
             let shown = if angle { deg(base) } else { num(base) };
             if shown == "0" || shown == "0.0°" {
                 q.clone()
@@ -842,6 +853,19 @@ impl fmt::Display for DhTable {
         }
         Ok(())
     }
+}
+
+/// `s` with control characters written as escapes (`\n`), for text output.
+fn printable(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// A number for people: at most `decimals` decimals, trailing zeros

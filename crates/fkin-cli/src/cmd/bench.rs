@@ -20,6 +20,9 @@ pub struct Args {
     /// Calls per run.
     #[arg(long, default_value_t = 10_000)]
     calls: usize,
+    /// Output format: text, or JSON with the same figures.
+    #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text)]
+    format: crate::cmd::pose::Format,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -47,6 +50,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let model = &robot.model;
     let qs = fkin::random::configurations(model, 1024, 42);
     let mut data = Data::new(model);
+    // Time the calls only if they succeed (an error path is not the work).
+    for q in &qs {
+        forward_kinematics_frames(model, &mut data, q)?;
+    }
     let calls = args.calls.max(1);
     let joints = median_ns(args.runs, calls, |i| {
         let q = &qs[i & 1023];
@@ -58,10 +65,24 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
         black_box(&data.world_from_frame);
     });
+    if args.format == crate::cmd::pose::Format::Json {
+        let doc = serde_json::json!({
+            "robot": robot.name,
+            "nq": model.nq(),
+            "moving_joints": model.joints().len() - 1,
+            "frames": model.frames().len(),
+            "runs": args.runs.max(1),
+            "calls_per_run": calls,
+            "joint_fk_ns": {"median": joints.0, "fastest": joints.1},
+            "frame_fk_ns": {"median": frames.0, "fastest": frames.1},
+        });
+        writeln!(out, "{}", crate::format::json_pretty(&doc))?;
+        return Ok(());
+    }
     writeln!(
         out,
         "{}: {} joint variables, {} moving joints, {} frames",
-        robot.name,
+        crate::format::printable(&robot.name),
         model.nq(),
         model.joints().len() - 1,
         model.frames().len()

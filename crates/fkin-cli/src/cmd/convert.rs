@@ -26,9 +26,9 @@ pub enum Target {
 /// Options of `fkin convert`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The robot: a built-in name, a DH table file (`.toml`) or a URDF
-    /// (`.urdf`); or use --robot / --dh / --urdf.
-    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "urdf"])]
+    /// The robot: a built-in name, a DH table or POE file (`.toml`, told
+    /// apart by content) or a URDF (`.urdf`); or use --robot / --dh / --poe / --urdf.
+    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf"])]
     input: Option<String>,
     #[command(flatten)]
     robot: RobotArgs,
@@ -41,9 +41,10 @@ pub struct Args {
     /// Last frame of the chain (default: the end effector); DH and POE targets.
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
-    /// Output format of the DH and POE targets (TOML: a DH table file for `--dh`).
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
+    /// Output format of the DH and POE targets (default text; TOML: the
+    /// file that `--dh` or `--poe` reads). URDF is XML and takes none.
+    #[arg(long, value_enum)]
+    format: Option<Format>,
     /// Write here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -58,7 +59,13 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     let mut r = args.robot.clone();
     let lower = input.to_ascii_lowercase();
     if lower.ends_with(".toml") {
-        r.dh = Some(PathBuf::from(input));
+        // A DH table or a product of exponentials: told by the content.
+        let text = std::fs::read_to_string(input)
+            .map_err(|e| CliError(format!("cannot read '{input}': {e}")))?;
+        match fkin::dh::file_kind(&text) {
+            Some((fkin::dh::FileKind::Poe, _)) => r.poe = Some(PathBuf::from(input)),
+            _ => r.dh = Some(PathBuf::from(input)),
+        }
         return Ok(r);
     }
     if lower.ends_with(".urdf") || lower.ends_with(".xml") {
@@ -76,7 +83,7 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     }
     if std::path::Path::new(input).exists() {
         return Err(CliError(format!(
-            "'{input}': unknown file type; give a DH table (.toml) or a URDF (.urdf)"
+            "'{input}': unknown file type; give a DH table or POE file (.toml) or a URDF (.urdf)"
         )));
     }
     let names: Vec<&str> = fkin::robots::ALL.iter().map(|r| r.0).collect();
@@ -88,6 +95,26 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
 
 /// Runs `fkin convert`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    if args.to == Target::Urdf {
+        let mut given = Vec::new();
+        if let Some(f) = args.format {
+            given.push(format!("--format {}", format_name(f)));
+        }
+        if args.base.is_some() {
+            given.push("--base".to_string());
+        }
+        if args.tip.is_some() {
+            given.push("--tip".to_string());
+        }
+        if !given.is_empty() {
+            return Err(CliError(format!(
+                "--to urdf writes the whole robot as URDF XML: {} {} not apply (only to --to dh, mdh and poe)",
+                given.join(", "),
+                if given.len() == 1 { "does" } else { "do" }
+            )));
+        }
+    }
+    let format = args.format.unwrap_or(Format::Text);
     let robot_args = robot_args(args)?;
     let pending = match &args.output {
         Some(path) => {
@@ -110,9 +137,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             } else {
                 Convention::Modified
             };
-            convert_dh::run_dh(&robot.model, conv, base, tip, args.format, &mut buf)?
+            convert_dh::run_dh(&robot.model, conv, base, tip, format, &mut buf)?
         }
-        Target::Poe => convert_dh::run_poe(&robot.model, base, tip, args.format, &mut buf)?,
+        Target::Poe => convert_dh::run_poe(&robot.model, base, tip, format, &mut buf)?,
         Target::Urdf => {
             let text = match &robot.urdf {
                 // A URDF read as is keeps its visuals, collisions and inertia.
@@ -130,4 +157,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         None => out.write_all(&buf)?,
     }
     Ok(())
+}
+
+fn format_name(f: Format) -> &'static str {
+    match f {
+        Format::Text => "text",
+        Format::Toml => "toml",
+        Format::Json => "json",
+    }
 }

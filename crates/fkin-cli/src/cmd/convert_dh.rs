@@ -12,7 +12,7 @@ use fkin::poe::PoeChain;
 use fkin::{FrameId, Transform};
 use serde_json::{json, Value};
 
-use crate::format::num;
+use crate::format::{num, printable};
 use crate::{CliError, CliResult};
 
 /// Output format of `fkin convert`.
@@ -76,7 +76,7 @@ pub fn run_dh(
     }
     match format {
         Format::Text => {
-            write!(out, "{}", x.table)?;
+            write!(out, "{}", tidy(&x.table))?;
             writeln!(
                 out,
                 "chain {base_name} → {tip_name}; base = {base_name}_from_frame0, tool = frame{}_from_{tip_name}",
@@ -90,13 +90,17 @@ pub fn run_dh(
             )?;
         }
         Format::Toml => {
+            let (robot, b, t) = (
+                printable(model.name()),
+                printable(base_name),
+                printable(tip_name),
+            );
             writeln!(
                 out,
-                "# DH table of {} from '{base_name}' to '{tip_name}', extracted by fkin convert.\n# FK of this table equals the model's {base_name}_from_{tip_name} to {:.1e}.",
-                model.name(),
-                x.residual
+                "# DH table of {robot} from '{b}' to '{t}', extracted by fkin convert.\n# FK of this table equals the model's {b}_from_{t} to {:.1e}.",
+                x.residual.max(1e-15)
             )?;
-            write!(out, "{}", x.table.to_toml())?;
+            write!(out, "{}", tidy(&x.table).to_toml())?;
         }
         Format::Json => {
             let doc = dh_json(&x, base_name, tip_name);
@@ -104,6 +108,44 @@ pub fn run_dh(
         }
     }
     Ok(())
+}
+
+/// `v` without the noise of extraction: values below 1e-13 (m or rad)
+/// are zero, and a value within 64 units in the last place of a decimal of
+/// at most 12 significant digits becomes the shortest such decimal, so
+/// that `0.39224999999999993` is written `0.39225` (far below the check's
+/// tolerance) while exact values such as π/2 keep every digit.
+pub fn tidy_number(v: f64) -> f64 {
+    if v.abs() < 1e-13 {
+        return 0.0;
+    }
+    for digits in 1..=12usize {
+        let short: f64 = format!("{v:.*e}", digits - 1).parse().unwrap_or(v);
+        if (short - v).abs() <= 64.0 * f64::EPSILON * v.abs() {
+            return short;
+        }
+    }
+    v
+}
+
+/// The table with every number passed through [`tidy_number`].
+pub fn tidy(t: &DhTable) -> DhTable {
+    let mut t = t.clone();
+    for r in &mut t.rows {
+        for v in [&mut r.a, &mut r.alpha, &mut r.d, &mut r.theta] {
+            *v = tidy_number(*v);
+        }
+        r.limits = r.limits.map(|(lo, hi)| (tidy_number(lo), tidy_number(hi)));
+    }
+    t.base = tidy_transform(&t.base);
+    t.tool = t.tool.as_ref().map(tidy_transform);
+    t
+}
+
+/// The transform with every matrix entry passed through [`tidy_number`].
+fn tidy_transform(tf: &Transform) -> Transform {
+    let m = tf.to_matrix().map(|r| r.map(tidy_number));
+    Transform::from_matrix(&m).unwrap_or(*tf)
 }
 
 fn matrix(t: &Transform) -> Value {
@@ -177,13 +219,23 @@ pub fn run_poe(
         .map(|s| base_from_root.act_twist(s))
         .collect();
     chain.home = base_from_root * chain.home;
+    chain.space = chain
+        .space
+        .iter()
+        .map(|s| fkin::math::Twist::from_wv(s.to_wv().map(tidy_number)))
+        .collect();
+    chain.home = tidy_transform(&chain.home);
     let body = chain.body();
     let tip_name = &model.frames()[tip_id.0].name;
     match format {
         Format::Toml => {
-            return Err(CliError(
-                "--to poe has no TOML file format; use --format text or json".into(),
-            ))
+            writeln!(
+                out,
+                "# Product of exponentials of {} to '{}', written by fkin convert; read it with --poe.",
+                printable(model.name()),
+                printable(tip_name)
+            )?;
+            write!(out, "{}", chain.to_toml())?;
         }
         Format::Json => {
             let doc = json!({

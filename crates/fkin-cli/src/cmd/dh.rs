@@ -20,6 +20,10 @@ pub struct Args {
     action: Option<Action>,
     #[command(flatten)]
     robot: RobotArgs,
+    /// Output format: the table for people, or JSON (radians and metres,
+    /// as `fkin convert --to dh --format json` writes it).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
 }
 
 /// Subcommands of `fkin dh`.
@@ -70,15 +74,31 @@ pub struct DetectArgs {
     /// Last link of the URDF chain (default: its last link).
     #[arg(long, value_name = "LINK", requires = "reference_urdf")]
     tip: Option<String>,
-    /// Random configurations compared against a reference description.
-    #[arg(long, default_value_t = 12)]
-    samples: usize,
-    /// Largest error (m or rad) that counts as explained.
-    #[arg(long, default_value_t = 1e-6)]
+    /// Random configurations compared against a reference description
+    /// (at most 10 000).
+    #[arg(long, default_value = "12", value_parser = super::count_parser("samples", MAX_SAMPLES))]
+    samples: u64,
+    /// Largest error (m or rad) that counts as explained: a positive,
+    /// finite number.
+    #[arg(long, default_value_t = 1e-6, value_parser = parse_tolerance)]
     tolerance: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+}
+
+/// The most reference configurations `dh detect` compares: each one costs
+/// a pass over the table per reading tried.
+const MAX_SAMPLES: u64 = 10_000;
+
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(_) => Err(format!(
+            "'{s}' is not a usable tolerance: give a positive, finite error in m or rad, e.g. 1e-6"
+        )),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
 }
 
 /// Runs `fkin dh` (prints the table) or its subcommand.
@@ -93,7 +113,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             robot.name
         )));
     };
-    write!(out, "{table}")?;
+    match args.format {
+        Format::Text => write!(out, "{table}")?,
+        Format::Json => writeln!(
+            out,
+            "{}",
+            crate::format::json_pretty(&super::convert_dh::table_json(table))
+        )?,
+    }
     Ok(())
 }
 
@@ -166,7 +193,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         };
         let base = link(&args.base, fkin::FrameId(0), "--base")?;
         let tip = link(&args.tip, m.end_effector(), "--tip")?;
-        fkin::detect::samples_from_model(&table, m, base, tip, args.samples, 7)
+        fkin::detect::samples_from_model(&table, m, base, tip, args.samples as usize, 7)
             .map_err(|e| CliError(format!("{}: {e}", path.display())))?
     } else if let Some(reference) = reference_table(args)? {
         if reference.rows.len() != n {
@@ -176,7 +203,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                 reference.rows.len()
             )));
         }
-        samples_from(&table, args.samples, 7, |q| {
+        samples_from(&table, args.samples as usize, 7, |q| {
             reference
                 .forward_kinematics(q)
                 .last()

@@ -3,7 +3,7 @@
 
 use std::io::Write;
 
-use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Reference};
+use fkin::jacobian::{compute_frame_jacobian, Columns, Jacobian, Part, Reference};
 use fkin::model::Model;
 use fkin::{Data, FrameId};
 use serde_json::json;
@@ -51,6 +51,51 @@ pub enum ColArg {
     Velocity,
 }
 
+/// The task rows of the manipulability measure (Robotics Toolbox's `axes`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AxesArg {
+    /// The three translation rows: a measure in metres (the default).
+    Trans,
+    /// The three rotation rows.
+    Rot,
+    /// All six rows (mixes metres and radians, as the toolbox's default).
+    All,
+}
+
+impl AxesArg {
+    fn part(self) -> Part {
+        match self {
+            AxesArg::Trans => Part::Linear,
+            AxesArg::Rot => Part::Angular,
+            AxesArg::All => Part::All,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            AxesArg::Trans => "trans",
+            AxesArg::Rot => "rot",
+            AxesArg::All => "all",
+        }
+    }
+
+    fn rows(self) -> usize {
+        if self == AxesArg::All {
+            6
+        } else {
+            3
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            AxesArg::Trans => "the translation rows",
+            AxesArg::Rot => "the rotation rows",
+            AxesArg::All => "all six rows (metres and radians mixed)",
+        }
+    }
+}
+
 /// Options of `fkin jacobian`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -67,9 +112,27 @@ pub struct Args {
     /// Columns per configuration entry or per velocity degree of freedom.
     #[arg(long, value_enum, default_value_t = ColArg::Configuration)]
     columns: ColArg,
+    /// Task rows of the manipulability and condition number (Yoshikawa's
+    /// measure on the Jacobian in world axes at the frame, as Robotics
+    /// Toolbox's `manipulability(q, axes=...)`); default trans.
+    #[arg(long, value_enum, default_value_t = AxesArg::Trans)]
+    axes: AxesArg,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+}
+
+/// A measure for people: 6 significant digits, scientific only when tiny
+/// or huge, and 0 for a value that is numerically zero.
+fn people_sci(v: f64) -> String {
+    if v.abs() < 1e-12 {
+        "0".to_string()
+    } else if (1e-4..1e6).contains(&v.abs()) {
+        let digits = 5usize.saturating_sub(v.abs().log10().floor().max(0.0) as usize);
+        fkin::dh::people_number(v, digits + 1)
+    } else {
+        format!("{v:.5e}")
+    }
 }
 
 /// The frame called `name`, or the end effector.
@@ -114,7 +177,7 @@ fn column_names(model: &Model, columns: Columns) -> Vec<String> {
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let model = &robot.model;
-    let q = args.config.resolve(model, &robot.name)?;
+    let q = args.config.resolve(&robot)?;
     let fid = frame(model, &robot.name, args.frame.as_deref())?;
     let reference: Reference = args.reference.into();
     let columns = match args.columns {
@@ -125,6 +188,24 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let mut data = Data::new(model);
     compute_frame_jacobian(model, &mut data, &q, fid, &mut jac)?;
     let frame_name = &model.frames()[fid.0].name;
+    // The measure is taken in world axes at the frame (the toolbox's jacob0),
+    // whatever reference the matrix is printed in.
+    let mut aligned = Jacobian::with_columns(model, Reference::Aligned, columns);
+    compute_frame_jacobian(model, &mut data, &q, fid, &mut aligned)?;
+    let part = args.axes.part();
+    let measure = aligned.manipulability_of(part);
+    let cond = aligned.condition_number_of(part);
+    let few = aligned.ncols() < args.axes.rows();
+    let definition = if few {
+        format!(
+            "product of the singular values of {}, √det(Jᵀ·J): {} columns < {} rows",
+            args.axes.describe(),
+            aligned.ncols(),
+            args.axes.rows()
+        )
+    } else {
+        format!("Yoshikawa's √det(J·Jᵀ) of {}", args.axes.describe())
+    };
     match args.format {
         Format::Json => {
             // Keys in the documented order, one matrix row per line.
@@ -135,12 +216,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 .collect::<Result<_, serde_json::Error>>()?;
             writeln!(
                 out,
-                "{{\n  \"robot\": {},\n  \"frame\": {},\n  \"reference\": {},\n  \"rows\": \"linear-angular\",\n  \"q\": {},\n  \"matrix\": [\n{}\n  ]\n}}",
+                "{{\n  \"robot\": {},\n  \"frame\": {},\n  \"reference\": {},\n  \"rows\": \"linear-angular\",\n  \"q\": {},\n  \"matrix\": [\n{}\n  ],\n  \"manipulability\": {},\n  \"condition_number\": {}\n}}",
                 json!(robot.name),
                 json!(frame_name),
                 json!(reference.as_str()),
                 json!(q),
-                rows.join(",\n")
+                rows.join(",\n"),
+                json!({"axes": args.axes.name(), "value": measure, "definition": definition}),
+                if cond.is_finite() { json!(cond) } else { json!(null) }
             )?;
         }
         Format::Text => {
@@ -180,16 +263,25 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 let line: Vec<String> = row.iter().map(|c| format!("{c:>w$}")).collect();
                 writeln!(out, "  {label}  {}", line.join("  "))?;
             }
-            let cond = jac.condition_number();
             writeln!(
                 out,
-                "manipulability √det(J·Jᵀ) = {:.6e}",
-                jac.manipulability()
+                "manipulability (--axes {}) = {}  [{definition}]",
+                args.axes.name(),
+                people_sci(measure)
             )?;
             if cond.is_finite() {
-                writeln!(out, "condition number σmax/σmin = {cond:.6e}")?;
+                writeln!(
+                    out,
+                    "condition number σmax/σmin (--axes {}) = {}",
+                    args.axes.name(),
+                    people_sci(cond)
+                )?;
             } else {
-                writeln!(out, "condition number σmax/σmin = inf (singular)")?;
+                writeln!(
+                    out,
+                    "condition number σmax/σmin (--axes {}) = inf (singular)",
+                    args.axes.name()
+                )?;
             }
         }
     }

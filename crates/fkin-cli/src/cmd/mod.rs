@@ -49,14 +49,36 @@ pub fn lookup_frame(
     })
 }
 
-/// Parses a comma- or space-separated list of numbers.
+/// Parses a comma-separated list of numbers (or a space-separated one when
+/// it has no comma). An empty item (`0.1,,-0.5`, a trailing comma) is an
+/// error naming its position: dropping it would shift every later value.
 pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError> {
-    text.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|s| !s.is_empty())
+    let text = text.trim();
+    if text.is_empty() {
+        return Ok(Vec::new());
+    }
+    let items: Vec<&str> = if text.contains(',') {
+        text.split(',').map(str::trim).collect()
+    } else {
+        text.split_whitespace().collect()
+    };
+    items
+        .iter()
         .enumerate()
         .map(|(i, s)| {
+            if s.is_empty() {
+                return Err(crate::CliError(format!(
+                    "{what}: value {} is empty (in '{}'); give a number at every position",
+                    i + 1,
+                    crate::format::printable(text)
+                )));
+            }
             let v: f64 = s.parse().map_err(|_| {
-                crate::CliError(format!("{what}: value {} ('{s}') is not a number", i + 1))
+                crate::CliError(format!(
+                    "{what}: value {} ('{}') is not a number",
+                    i + 1,
+                    crate::format::printable(s)
+                ))
             })?;
             if v.is_finite() {
                 Ok(v)
@@ -68,6 +90,97 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError>
             }
         })
         .collect()
+}
+
+/// Parses a count such as `12`, `1_000` or `1e6`, at most `max`: for the
+/// `--samples`-style options (`clap` value parsers take the returned
+/// closure). Too large a count says so and gives the bound.
+pub fn count_parser(
+    what: &'static str,
+    max: u64,
+) -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync + 'static {
+    move |s: &str| {
+        let clean: String = s.trim().chars().filter(|c| *c != '_').collect();
+        let v = match clean.parse::<u64>() {
+            Ok(n) => n as f64,
+            Err(_) => match clean.parse::<f64>() {
+                Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 => v,
+                Ok(v) if v.is_infinite() && v > 0.0 => f64::INFINITY,
+                _ => return Err(format!("'{s}' is not a whole number of {what}")),
+            },
+        };
+        if v > max as f64 {
+            return Err(format!("'{s}' {what} is too large, at most {max}"));
+        }
+        Ok(v as u64)
+    }
+}
+
+/// Parses `NAME=LO:HI` (a `--range`-style option) for `model`: angles in
+/// degrees when `deg`, as `--q` reads them; a value may carry its own unit,
+/// `deg` (or `°`) or `rad`. An angle range written without a unit beyond
+/// ±2π while reading radians is a warning (it reads like degrees: add
+/// `--deg`). Returns the variable name and the range in radians and metres
+/// (the caller checks that LO ≤ HI).
+pub fn parse_range(
+    text: &str,
+    model: &fkin::Model,
+    deg: bool,
+    option: &str,
+) -> Result<(String, f64, f64), crate::CliError> {
+    let bad = || {
+        crate::CliError(format!(
+            "{option} '{}': expected NAME=LO:HI, e.g. q2=-1.5:1.5 (or q2=-90deg:90deg)",
+            crate::format::printable(text)
+        ))
+    };
+    let (name, rest) = text.split_once('=').ok_or_else(bad)?;
+    let (lo, hi) = rest.split_once(':').ok_or_else(bad)?;
+    let name = name.trim();
+    let index = model.variable_index(name).ok_or_else(|| {
+        let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+        crate::CliError(format!(
+            "{option} '{}': no joint variable '{}'; variables are: {}",
+            crate::format::printable(text),
+            crate::format::printable(name),
+            names.join(", ")
+        ))
+    })?;
+    let angle = model.variables()[index].kind == fkin::model::VariableKind::Angle;
+    let value = |t: &str| -> Result<(f64, bool), crate::CliError> {
+        let t = t.trim();
+        let (num, unit) = if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°')) {
+            (n, Some(true))
+        } else if let Some(n) = t.strip_suffix("rad") {
+            (n, Some(false))
+        } else {
+            (t, None)
+        };
+        let v: f64 = num.trim().parse().map_err(|_| bad())?;
+        if !v.is_finite() {
+            return Err(bad());
+        }
+        if unit.is_some() && !angle {
+            return Err(crate::CliError(format!(
+                "{option} '{}': '{name}' is a length (metres): write its range without an angle unit",
+                crate::format::printable(text)
+            )));
+        }
+        let in_degrees = unit.unwrap_or(deg && angle);
+        Ok((if in_degrees { v.to_radians() } else { v }, unit.is_some()))
+    };
+    let ((lo, lo_unit), (hi, hi_unit)) = (value(lo)?, value(hi)?);
+    if angle && !deg && !lo_unit && !hi_unit && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
+        eprintln!(
+            "fkin: warning: {option} '{}' is read in radians ({:.1}° to {:.1}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
+            crate::format::printable(text),
+            lo.to_degrees(),
+            hi.to_degrees(),
+            lo,
+            hi
+        );
+    }
+    Ok((name.to_string(), lo, hi))
 }
 
 /// Applies `NAME=VALUE` settings (`--joint`) to `q`; angles in degrees when `deg`.

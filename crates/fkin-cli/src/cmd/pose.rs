@@ -15,7 +15,7 @@ use crate::CliResult;
 pub enum Format {
     /// Matrix, position, RPY and quaternion, for people.
     Text,
-    /// `{"robot", "q", "frames": [{"name", "matrix"}]}`.
+    /// `{"robot", "q", "frames": [{"name", "matrix", "position", "rpy", "quaternion"}]}`.
     Json,
 }
 
@@ -41,7 +41,7 @@ pub struct Args {
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let model = &robot.model;
-    let q = args.config.resolve(model, &robot.name)?;
+    let q = args.config.resolve(&robot)?;
     let frames: Vec<FrameId> = if args.all {
         model
             .frames()
@@ -62,7 +62,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             let list: Vec<_> = frames
                 .iter()
                 .map(|&f| {
-                    json!({"name": model.frames()[f.0].name, "matrix": matrix_json(data.frame(f))})
+                    let t = data.frame(f);
+                    let quat = t.rotation.to_quaternion();
+                    json!({
+                        "name": model.frames()[f.0].name,
+                        "matrix": matrix_json(t),
+                        "position": t.translation,
+                        "rpy": t.rotation.to_rpy(),
+                        "quaternion": [quat.x, quat.y, quat.z, quat.w],
+                    })
                 })
                 .collect();
             let doc = json!({"robot": robot.name, "q": q, "frames": list});
@@ -70,12 +78,20 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         }
         Format::Text => {
             let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();
-            writeln!(out, "robot {}  q = [{}]", robot.name, qs.join(", "))?;
+            writeln!(
+                out,
+                "robot {}  q = [{}]",
+                crate::format::printable(&robot.name),
+                qs.join(", ")
+            )?;
             for &f in &frames {
                 write!(
                     out,
                     "{}",
-                    pose_text(&model.frames()[f.0].name, data.frame(f))
+                    pose_text(
+                        &crate::format::printable(&model.frames()[f.0].name),
+                        data.frame(f)
+                    )
                 )?;
             }
         }

@@ -6,7 +6,6 @@ use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use fkin::dh::{Convention, DhTable};
-use fkin::model::VariableKind;
 use fkin::workspace::cloud::{write_csv, write_npy, write_ply, PlyEncoding};
 use fkin::workspace::{
     analyse, auto_voxel, sampling_ranges, DexteritySpec, DirectionBins, Workspace, WorkspaceSpec,
@@ -125,14 +124,7 @@ pub struct Args {
 }
 
 fn parse_count(s: &str) -> Result<u64, String> {
-    let clean: String = s.chars().filter(|c| *c != '_').collect();
-    if let Ok(n) = clean.parse::<u64>() {
-        return Ok(n);
-    }
-    match clean.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v < 1.8e19 => Ok(v as u64),
-        _ => Err(format!("'{s}' is not a whole number of samples")),
-    }
+    super::count_parser("samples", 1_000_000_000_000)(s)
 }
 
 /// Runs `fkin workspace`.
@@ -185,25 +177,7 @@ fn build_spec(
     };
     let mut overrides = Vec::new();
     for r in &args.ranges {
-        let bad = || {
-            CliError(format!(
-                "--range '{r}': expected NAME=LO:HI, e.g. q2=-1.5:1.5"
-            ))
-        };
-        let (name, rest) = r.split_once('=').ok_or_else(bad)?;
-        let (lo, hi) = rest.split_once(':').ok_or_else(bad)?;
-        let lo: f64 = lo.trim().parse().map_err(|_| bad())?;
-        let hi: f64 = hi.trim().parse().map_err(|_| bad())?;
-        let name = name.trim();
-        let angle = model
-            .variable_index(name)
-            .is_some_and(|i| model.variables()[i].kind == VariableKind::Angle);
-        let (lo, hi) = if args.deg && angle {
-            (lo.to_radians(), hi.to_radians())
-        } else {
-            (lo, hi)
-        };
-        overrides.push((name.to_string(), lo, hi));
+        overrides.push(super::parse_range(r, model, args.deg, "--range")?);
     }
     let ranges = sampling_ranges(model, &overrides)?;
     let dexterity = if args.dexterity || force_dexterity {

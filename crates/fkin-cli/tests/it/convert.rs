@@ -83,8 +83,12 @@ fn convert_errors_exit_2() {
             "not an ancestor",
         ),
         (
-            vec!["convert", "ur5", "--to", "poe", "--format", "toml"],
-            "no TOML",
+            vec!["convert", "ur5", "--to", "urdf", "--format", "toml"],
+            "--format toml does not apply",
+        ),
+        (
+            vec!["convert", "ur5", "--to", "urdf", "--tip", "link3"],
+            "--tip does not apply",
         ),
     ] {
         let (code, _, err) = fkin(&args);
@@ -109,4 +113,120 @@ fn nearly_parallel_axes_are_warned_about() {
     assert!(err.contains("ill-conditioned"), "{err}");
     assert!(out.contains("check: FK(DH) vs FK(model)"), "{out}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn link_names_with_newlines_cannot_inject_rows_into_the_toml() {
+    let dir = crate::inputs::scratch("inject");
+    let urdf = r#"<robot name="r&#10;[[joint]]&#10;alpha = 0">
+  <link name="base&#10;[[joint]]&#10;alpha = 0&#10;a = 0&#10;d = 0"/>
+  <link name="l1"/>
+  <link name="tip&#10;x"/>
+  <joint name="j1&#10;y" type="revolute">
+    <parent link="base&#10;[[joint]]&#10;alpha = 0&#10;a = 0&#10;d = 0"/><child link="l1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="l1"/><child link="tip&#10;x"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>"#;
+    let path = dir.join("inject.urdf");
+    std::fs::write(&path, urdf).unwrap();
+    for to in ["dh", "poe"] {
+        let (code, toml, err) = fkin(&[
+            "convert",
+            path.to_str().unwrap(),
+            "--to",
+            to,
+            "--format",
+            "toml",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        // Every line is a comment, a key, a table header or blank: nothing
+        // from a name starts a line.
+        for line in toml.lines() {
+            assert!(
+                line.is_empty()
+                    || line.starts_with('#')
+                    || line.starts_with('[')
+                    || line.contains(" = "),
+                "{line:?} in\n{toml}"
+            );
+        }
+        assert_eq!(toml.matches("[[joint]]\n").count(), 2, "{toml}");
+        let out = dir.join(format!("back-{to}.toml"));
+        std::fs::write(&out, &toml).unwrap();
+        let option = if to == "dh" { "--dh" } else { "--poe" };
+        let (code, text, err) = fkin(&["dh", option, out.to_str().unwrap(), "--format", "json"]);
+        if to == "dh" {
+            assert_eq!(code, 0, "{err}");
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert_eq!(v["rows"].as_array().unwrap().len(), 2);
+            assert_eq!(v["rows"][0]["name"], "j1\ny");
+        }
+        let (code, _, err) = fkin(&["pose", option, out.to_str().unwrap(), "--q", "0.3,0.2"]);
+        assert_eq!(code, 0, "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn poe_files_are_read_by_content_and_round_trip_through_toml() {
+    // mr-3r.toml is a POE file: `convert INPUT` reads it as one.
+    let (code, out, err) = fkin(&["convert", "../../examples/mr-3r.toml", "--to", "poe"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("product of exponentials"), "{out}");
+    let (code, _, err) = fkin(&["convert", "../../examples/mr-3r.toml", "--to", "dh"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("helical") && !err.contains("unknown field"),
+        "{err}"
+    );
+    // --to poe --format toml writes the file --poe reads: same poses.
+    let dir = crate::inputs::scratch("poe-toml");
+    for (src, q) in [
+        (
+            vec!["--poe", "../../examples/mr-3r.toml"],
+            "1.5707963267948966,3,3.141592653589793",
+        ),
+        (vec!["--robot", "ur5"], "0.3,-1.2,1.1,0.4,-0.6,0.9"),
+        (vec!["--robot", "stanford"], "0.1,0.2,0.5,-1,0.5,1"),
+    ] {
+        let mut args = vec!["convert", "--to", "poe", "--format", "toml"];
+        args.extend(src.iter());
+        let (code, toml, err) = fkin(&args);
+        assert_eq!(code, 0, "{err}");
+        let path = dir.join("chain.toml");
+        std::fs::write(&path, &toml).unwrap();
+        let mut a = vec!["pose", "--q", q, "--format", "json"];
+        a.extend(src.iter());
+        let x = position(&a);
+        let y = position(&[
+            "pose",
+            "--poe",
+            path.to_str().unwrap(),
+            "--q",
+            q,
+            "--format",
+            "json",
+        ]);
+        for k in 0..3 {
+            assert!((x[k] - y[k]).abs() < 1e-12, "{src:?}: {x:?} vs {y:?}");
+        }
+        // No float noise in the file: no 6e-17 for zero, no -0.0.
+        assert!(!toml.contains("e-1") && !toml.contains("-0.0,"), "{toml}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn converted_numbers_have_no_float_noise() {
+    let (code, toml, err) = fkin(&["convert", "ur5", "--to", "mdh", "--format", "toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(toml.contains("a = -0.39225\n"), "{toml}");
+    let body: String = toml.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(!body.contains("99999") && !body.contains("e-"), "{toml}");
+    let (_, text, _) = fkin(&["convert", "ur5", "--to", "dh"]);
+    assert!(!text.contains("-0.0°") && !text.contains("99999"), "{text}");
 }

@@ -176,3 +176,94 @@ fn detect_against_a_urdf_reference() {
     assert!(err.contains("--tip 'nowhere'"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A long table, judged against itself: each reading's search for
+/// reversed joints went over the whole table once per candidate (37 s at
+/// 1 000 rows in a release build); it is near-linear now. The watchdog is
+/// thirty times what the debug build takes here.
+#[test]
+fn detect_on_a_thousand_row_table_is_near_linear() {
+    let dir = crate::inputs::scratch("detect-long");
+    let mut text =
+        String::from("name = \"long\"\nconvention = \"standard\"\nangles = \"radians\"\n");
+    for i in 0..1000 {
+        let x = (i as f64 * 0.7).sin();
+        text.push_str(&format!(
+            "[[joint]]\nalpha = {}\na = {}\nd = {}\n",
+            1.4 * x,
+            0.005 * (1.0 + x),
+            0.004 * (1.0 - x)
+        ));
+    }
+    let path = dir.join("long.toml");
+    std::fs::write(&path, text).unwrap();
+    let p = path.to_str().unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args(["dh", "detect", "--dh", p, "--reference-dh", p])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(120) {
+            child.kill().ok();
+            panic!("dh detect on 1 000 rows ran past 120 s: the search is not near-linear");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert!(status.success());
+    let mut out = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut out).unwrap();
+    assert!(out.contains("as labelled"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn detect_degrees_reading_converts_the_limits_too() {
+    let dir = crate::inputs::scratch("detect-deg");
+    // The panda's modified table in degrees, labelled radians.
+    let (_, toml, _) = fkin(&["convert", "panda", "--to", "mdh", "--format", "toml"]);
+    let mut deg = String::new();
+    for line in toml.lines() {
+        let converted = ["alpha = ", "theta = ", "lower = ", "upper = "]
+            .iter()
+            .find_map(|k| line.strip_prefix(k).map(|v| (k, v)))
+            .map(|(k, v)| format!("{k}{:?}", v.parse::<f64>().unwrap().to_degrees()));
+        deg.push_str(&converted.unwrap_or_else(|| line.to_string()));
+        deg.push('\n');
+    }
+    let path = dir.join("panda-deg.toml");
+    std::fs::write(&path, deg).unwrap();
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--dh",
+        path.to_str().unwrap(),
+        "--reference-robot",
+        "panda",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["degrees"], true, "{out}");
+    assert_eq!(v["corrected"]["angles"], "radians");
+    // Panda q1 limits ±2.8973 rad, not ±166°.
+    let lower = v["corrected"]["rows"][0]["lower"].as_f64().unwrap();
+    assert!((lower + 2.8973).abs() < 1e-9, "{lower}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn dh_prints_json_for_scripts() {
+    let (code, out, err) = fkin(&["dh", "--robot", "planar2", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["convention"], "standard");
+    assert_eq!(v["angles"], "radians");
+    assert_eq!(v["rows"][1]["a"], 0.5);
+}

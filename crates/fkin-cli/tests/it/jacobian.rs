@@ -26,7 +26,16 @@ fn jacobian_json_has_the_documented_keys_and_matches_differences_of_fk() {
     sorted.sort();
     assert_eq!(
         sorted,
-        ["frame", "matrix", "q", "reference", "robot", "rows"]
+        [
+            "condition_number",
+            "frame",
+            "manipulability",
+            "matrix",
+            "q",
+            "reference",
+            "robot",
+            "rows"
+        ]
     );
     // Keys appear in the documented order in the text.
     let pos: Vec<usize> = [
@@ -91,8 +100,15 @@ fn jacobian_text_names_the_reference_and_reports_manipulability() {
             .count(),
         6
     );
-    // At a wrist singularity the condition number is reported as infinite.
-    let (code, out, _) = fkin(&["jacobian", "--q", "0.1,-0.5,0.8,0.2,0,-0.3"]);
+    // At a wrist singularity the condition number of all six rows is
+    // reported as infinite.
+    let (code, out, _) = fkin(&[
+        "jacobian",
+        "--q",
+        "0.1,-0.5,0.8,0.2,0,-0.3",
+        "--axes",
+        "all",
+    ]);
     assert_eq!(code, 0);
     assert!(out.contains("inf (singular)"), "{out}");
 }
@@ -130,4 +146,61 @@ fn jacobian_errors_exit_2() {
     let (code, _, err) = fkin(&["jacobian", "--q", "1,2"]);
     assert_eq!(code, 2);
     assert!(err.contains("6 joint variables"), "{err}");
+}
+
+fn manipulability(args: &[&str]) -> (f64, String) {
+    let mut all = vec!["jacobian", "--format", "json"];
+    all.extend(args.iter());
+    let (code, out, err) = fkin(&all);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    (
+        v["manipulability"]["value"].as_f64().unwrap(),
+        v["manipulability"]["axes"].as_str().unwrap().to_string(),
+    )
+}
+
+#[test]
+fn planar2_manipulability_is_zero_stretched_and_folded() {
+    // Default: the translation rows, l1·l2·|sin q2| with l1 = 1, l2 = 0.5.
+    for (q2, expect) in [(0.0f64, 0.0), (90.0, 0.5), (180.0, 0.0), (30.0, 0.25)] {
+        let q = format!("0.3,{q2}");
+        let (w, axes) = manipulability(&["--robot", "planar2", "--q", &q, "--deg"]);
+        assert_eq!(axes, "trans");
+        assert!((w - expect).abs() < 1e-12, "q2 = {q2}°: {w}");
+    }
+    let (code, out, _) = fkin(&["jacobian", "--robot", "planar2", "--q", "0,90", "--deg"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("manipulability (--axes trans) = 0.5")
+            && out.contains("product of the singular values of the translation rows, √det(Jᵀ·J): 2 columns < 3 rows"),
+        "{out}"
+    );
+}
+
+#[test]
+fn puma_manipulability_is_zero_at_the_wrist_singularity_in_every_reference() {
+    for reference in ["space", "body", "aligned"] {
+        let (w, _) = manipulability(&[
+            "--q",
+            "0.1,-0.5,0.8,0.2,0,-0.3",
+            "--axes",
+            "all",
+            "--reference",
+            reference,
+        ]);
+        assert!(w < 1e-12, "{reference}: {w}");
+        let (w, _) = manipulability(&[
+            "--q",
+            "0.1,-0.5,0.8,0.2,0.4,-0.3",
+            "--axes",
+            "all",
+            "--reference",
+            reference,
+        ]);
+        assert!(w > 1e-3, "{reference}: {w}");
+    }
+    // The translation rows at q5 = 0 are not singular.
+    let (w, _) = manipulability(&["--q", "0.1,-0.5,0.8,0.2,0,-0.3"]);
+    assert!(w > 1e-3, "{w}");
 }

@@ -4,6 +4,7 @@
 
 mod convert;
 mod dh_detect;
+mod inputs;
 mod jacobian;
 mod pose;
 mod urdf;

@@ -1,0 +1,263 @@
+//! Bad input on the command line and in DH and POE files: one clear
+//! message with its position, exit code 2, never a silent guess.
+
+use crate::pose::fkin;
+
+/// A scratch folder for this test's files.
+pub fn scratch(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("fkin-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn fails_with(args: &[&str], want: &str) -> String {
+    let (code, _, err) = fkin(args);
+    assert_eq!(code, 2, "{args:?}: {err}");
+    assert!(err.contains(want), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+const DEG_TABLE: &str = r#"name = "two"
+convention = "modified"
+angles = "degrees"
+
+[[joint]]
+alpha = 0
+a = 0
+d = 0
+lower = -160
+upper = 160
+
+[[joint]]
+alpha = -90
+a = 0.3
+d = 0
+"#;
+
+#[test]
+fn empty_q_items_are_errors_naming_the_position() {
+    let err = fails_with(
+        &["pose", "--q", "0.1,,-0.5,0.2,0.4,-0.3,0.1"],
+        "value 2 is empty",
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    fails_with(&["pose", "--q", "0.1,0.2,0.3,0.4,0.5,"], "value 6 is empty");
+    fails_with(
+        &["jacobian", "--q", ",0.1,0.2,0.3,0.4,0.5"],
+        "value 1 is empty",
+    );
+    // Space-separated values still read.
+    let (code, _, err) = fkin(&["pose", "--q", "0.1 0.2 0.3 0.4 0.5 0.6"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn argument_errors_are_one_line_with_a_usage_hint() {
+    for (args, want) in [
+        (vec!["pose", "--bogus"], "unexpected argument '--bogus'"),
+        (vec!["pose", "--format", "yaml"], "invalid value 'yaml'"),
+        (vec!["convert"], "--to"),
+        (vec!["dh", "detect", "--samples", "x"], "not a whole number"),
+    ] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("fkin: error: "), "{err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(err.contains("--help"), "{args:?}: {err}");
+    }
+    // Help itself still prints and succeeds.
+    let (code, out, _) = fkin(&["pose", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("--q"));
+}
+
+#[test]
+fn too_many_samples_say_too_large_with_the_bound() {
+    let err = fails_with(
+        &["workspace", "--samples", "1e20"],
+        "too large, at most 1000000000000",
+    );
+    assert!(!err.contains("whole number"), "{err}");
+    fails_with(
+        &[
+            "dh",
+            "detect",
+            "--reference-robot",
+            "puma560",
+            "--samples",
+            "1e11",
+        ],
+        "too large, at most 10000",
+    );
+}
+
+#[test]
+fn detect_tolerance_must_be_positive_and_finite() {
+    for t in ["nan", "inf", "-1", "0"] {
+        let option = format!("--tolerance={t}");
+        fails_with(
+            &["dh", "detect", "--reference-robot", "puma560", &option],
+            "not a usable tolerance",
+        );
+    }
+}
+
+#[test]
+fn dh_infinite_limits_and_duplicate_names_carry_line_and_column() {
+    let dir = scratch("dh-bad");
+    let inf = write(
+        &dir,
+        "inf.toml",
+        &DEG_TABLE.replace("lower = -160\nupper = 160", "lower = inf\nupper = inf"),
+    );
+    let err = fails_with(
+        &["pose", "--dh", &inf],
+        "inf.toml:9:9: error: joint 1: limit inf",
+    );
+    assert!(err.contains("omit lower and upper"), "{err}");
+    let dup = write(
+        &dir,
+        "dup.toml",
+        &DEG_TABLE
+            .replace("d = 0\nlower", "d = 0\nname = \"j\"\nlower")
+            .replace("alpha = -90", "name = \"j\"\nalpha = -90"),
+    );
+    fails_with(
+        &["pose", "--dh", &dup],
+        "dup.toml:14:8: error: joint 2: name \"j\"",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn poe_pitch_beside_a_screw_and_duplicate_names_are_errors_with_position() {
+    let dir = scratch("poe-bad");
+    let base = "name = \"p\"\nframe = \"space\"\nangles = \"radians\"\n\n[home]\nxyz = [1, 0, 0]\n\n[[joint]]\nscrew = [0, 0, 1, 0, 0, 0]\n";
+    let pitch = write(&dir, "pitch.toml", &format!("{base}pitch = 0.1\n"));
+    fails_with(
+        &["pose", "--poe", &pitch],
+        "pitch.toml:8:1: error: joint 1: screw",
+    );
+    let dup = write(
+        &dir,
+        "dup.toml",
+        &format!("{base}name = \"a\"\n\n[[joint]]\nname = \"a\"\nscrew = [0, 0, 1, 0, -1, 0]\n"),
+    );
+    fails_with(
+        &["pose", "--poe", &dup],
+        "dup.toml:12:1: error: joint 2: name \"a\" is already the name of joint 1",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn dh_and_poe_files_given_to_the_other_option_say_which_they_are() {
+    let dir = scratch("kinds");
+    let dh = write(&dir, "t.toml", DEG_TABLE);
+    fails_with(
+        &["pose", "--dh", "../../examples/mr-3r.toml"],
+        "mr-3r.toml:6:9: error: this is a product-of-exponentials file",
+    );
+    fails_with(
+        &["pose", "--poe", &dh],
+        "t.toml:2:14: error: this is a DH table file",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn limit_messages_use_the_files_degrees() {
+    let dir = scratch("units");
+    let p = write(&dir, "deg.toml", DEG_TABLE);
+    let (code, _, err) = fkin(&["pose", "--dh", &p, "--q", "170,0", "--deg"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("joint 'q1' = 170° is outside its limits [-160°, 160°]"),
+        "{err}"
+    );
+    // Radians on the command line, the file in degrees: still degrees.
+    let err = fails_with(
+        &["pose", "--dh", &p, "--q", "3,0", "--strict"],
+        "joint 'q1' = 171.8873° is outside its limits [-160°, 160°] (--strict)",
+    );
+    assert!(!err.contains("2.79"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn angle_columns_in_the_other_unit_warn_with_their_line() {
+    let dir = scratch("unit-warn");
+    let rad = write(
+        &dir,
+        "rad.toml",
+        &DEG_TABLE
+            .replace("angles = \"degrees\"", "angles = \"radians\"")
+            .replace("lower = -160\nupper = 160\n", ""),
+    );
+    let (code, _, err) = fkin(&["pose", "--dh", &rad]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("rad.toml:10:1: warning: alpha = -90 under angles = \"radians\" is -5156.6°"),
+        "{err}"
+    );
+    let deg = write(
+        &dir,
+        "deg.toml",
+        &DEG_TABLE.replace("alpha = -90", "alpha = -1.5708"),
+    );
+    let (code, _, err) = fkin(&["dh", "--dh", &deg]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: every non-zero alpha is a small fraction"),
+        "{err}"
+    );
+    let (_, _, err) = fkin(&["dh", "--dh", &write(&dir, "ok.toml", DEG_TABLE)]);
+    assert!(!err.contains("warning"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn range_options_follow_deg_and_warn_when_radians_look_like_degrees() {
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--samples",
+        "200",
+        "--range",
+        "q2=-90:90",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("--range 'q2=-90:90' is read in radians"),
+        "{err}"
+    );
+    // Degrees by --deg or by a unit suffix sample exactly what radians do.
+    let run = |range: &[&str]| {
+        let mut all = vec![
+            "workspace",
+            "--samples",
+            "200",
+            "--quiet",
+            "--format",
+            "json",
+        ];
+        all.extend(range.iter());
+        let (code, out, err) = fkin(&all);
+        assert_eq!(code, 0, "{range:?}: {err}");
+        assert!(!err.contains("read in radians"), "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["bounding_box"].clone()
+    };
+    let radians = run(&["--range", "q2=1.5707963267948966:1.5707963267948966"]);
+    assert_eq!(run(&["--range", "q2=90:90", "--deg"]), radians);
+    assert_eq!(run(&["--range", "q2=90deg:90deg"]), radians);
+    assert_ne!(run(&["--range", "q2=0:0"]), radians);
+}
