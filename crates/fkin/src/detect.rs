@@ -152,8 +152,9 @@ impl fmt::Display for Detection {
         let l = self.labelled;
         let err = |c: &Candidate| {
             format!(
-                "position error {:.3e} m, rotation error {:.3e} rad",
-                c.position_error, c.rotation_error
+                "position error {} m, rotation error {} rad",
+                crate::dh::people_error(c.position_error),
+                crate::dh::people_error(c.rotation_error)
             )
         };
         writeln!(
@@ -203,8 +204,8 @@ impl fmt::Display for Detection {
         } else {
             writeln!(
                 f,
-                "verdict: no reading explains the reference within {:.1e}",
-                self.tolerance
+                "verdict: no reading explains the reference within {}",
+                crate::dh::people_error(self.tolerance)
             )?;
             writeln!(f, "closest: {}", self.best.reading.describe(l))?;
             writeln!(f, "  {} remain", err(&self.best))?;

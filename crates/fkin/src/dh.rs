@@ -891,6 +891,19 @@ pub fn people_number(v: f64, decimals: usize) -> String {
     }
 }
 
+/// An error or residual for people: `0`, fixed decimals from 10⁻³ to 10⁶
+/// (`1.528`, never `1.528e0`), scientific with 4 digits below (`3.331e-16`).
+pub fn people_error(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        format!("{v}")
+    } else if (1e-3..1e6).contains(&a) {
+        people_number(v, 6)
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 /// An angle given in radians, for people, in degrees with one decimal
 /// (`-0.0°` never appears); an angle too large for degrees stays in radians.
 pub fn people_degrees(radians: f64) -> String {
@@ -1076,6 +1089,9 @@ d = 0
         assert_eq!(people_number(-0.0, 6), "0");
         assert_eq!(people_number(1.528, 6), "1.528");
         assert_eq!(people_degrees(-1e-12), "0.0°");
+        assert_eq!(people_error(1.528), "1.528");
+        assert_eq!(people_error(0.0), "0");
+        assert_eq!(people_error(3.3306690738754696e-16), "3.331e-16");
         assert_eq!(people_degrees(-std::f64::consts::FRAC_PI_2), "-90.0°");
         let mut t = DhTable::from_toml(PUMA, "p").unwrap();
         t.rows[0].theta = -4.9e-12;

@@ -69,8 +69,8 @@ pub fn run_dh(
     let tip_name = &model.frames()[tip_id.0].name;
     if x.residual.is_nan() || x.residual > 1e-9 {
         eprintln!(
-            "fkin: warning: the table reproduces the model only to {:.3e} (worst entry over {} configurations)",
-            x.residual,
+            "fkin: warning: the table reproduces the model only to {} (worst entry over {} configurations)",
+            fkin::dh::people_error(x.residual),
             x.samples + 1
         );
     }
@@ -84,8 +84,8 @@ pub fn run_dh(
             )?;
             writeln!(
                 out,
-                "check: FK(DH) vs FK(model), max entry difference {:.3e} over {} configurations",
-                x.residual,
+                "check: FK(DH) vs FK(model), max entry difference {} over {} configurations",
+                fkin::dh::people_error(x.residual),
                 x.samples + 1
             )?;
         }

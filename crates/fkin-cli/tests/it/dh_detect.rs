@@ -267,3 +267,17 @@ fn dh_prints_json_for_scripts() {
     assert_eq!(v["angles"], "radians");
     assert_eq!(v["rows"][1]["a"], 0.5);
 }
+
+#[test]
+fn detect_text_prints_errors_for_people() {
+    let (code, out, err) = fkin(&[
+        "dh",
+        "detect",
+        "--robot",
+        "panda",
+        "--reference-robot",
+        "panda",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("e0 ") && !out.contains("e0\n"), "{out}");
+}

@@ -7,5 +7,6 @@ mod dh_detect;
 mod inputs;
 mod jacobian;
 mod pose;
+mod readme;
 mod urdf;
 mod workspace;
