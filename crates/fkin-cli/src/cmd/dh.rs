@@ -24,6 +24,10 @@ pub struct Args {
     /// as `fkin convert --to dh --format json` writes it).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Write here instead of standard output (`-`: standard output); never
+    /// over the table read.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
 }
 
 /// Subcommands of `fkin dh`.
@@ -85,6 +89,33 @@ pub struct DetectArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Write here instead of standard output (`-`: standard output); never
+    /// over a file read.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+/// Checks `output` against the files a run reads, before the work starts.
+fn prepare_output(
+    output: &Option<PathBuf>,
+    inputs: &[&Option<PathBuf>],
+) -> Result<Option<crate::output::Pending>, CliError> {
+    let Some(path) = output else {
+        return Ok(None);
+    };
+    let inputs: Vec<&std::path::Path> = inputs.iter().filter_map(|p| p.as_deref()).collect();
+    Ok(Some(
+        crate::output::prepare(&inputs, &[("-o", path.as_path())])?.remove(0),
+    ))
+}
+
+/// Writes `buf` to the prepared output, or to `out`.
+fn finish(pending: Option<crate::output::Pending>, buf: &[u8], out: &mut impl Write) -> CliResult {
+    match pending {
+        Some(p) => p.write(buf, out)?,
+        None => out.write_all(buf)?,
+    }
+    Ok(())
 }
 
 /// The most reference configurations `dh detect` compares: each one costs
@@ -104,8 +135,23 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
 /// Runs `fkin dh` (prints the table) or its subcommand.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if let Some(Action::Detect(d)) = &args.action {
-        return run_detect(d, out);
+        let r = &d.robot;
+        let pending = prepare_output(
+            &d.output,
+            &[&r.dh, &r.poe, &r.urdf, &d.reference_dh, &d.reference_urdf],
+        )?;
+        let mut buf = Vec::new();
+        run_detect(d, &mut buf)?;
+        return finish(pending, &buf, out);
     }
+    let r = &args.robot;
+    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf])?;
+    let mut buf: Vec<u8> = Vec::new();
+    print_table(args, &mut buf)?;
+    finish(pending, &buf, out)
+}
+
+fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let Some(table) = &robot.dh else {
         return Err(crate::CliError(format!(

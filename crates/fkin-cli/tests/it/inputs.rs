@@ -261,3 +261,40 @@ fn range_options_follow_deg_and_warn_when_radians_look_like_degrees() {
     assert_eq!(run(&["--range", "q2=90deg:90deg"]), radians);
     assert_ne!(run(&["--range", "q2=0:0"]), radians);
 }
+
+#[test]
+fn outputs_never_replace_the_table_read() {
+    let dir = scratch("outputs");
+    let t = write(&dir, "t.toml", DEG_TABLE);
+    let before = std::fs::read_to_string(&t).unwrap();
+    for args in [
+        vec!["dh", "--dh", &t, "-o", &t],
+        vec!["dh", "detect", "--dh", &t, "--reference-dh", &t, "-o", &t],
+        vec!["convert", &t, "--to", "dh", "--format", "toml", "-o", &t],
+    ] {
+        fails_with(&args, "would overwrite the input");
+        assert_eq!(std::fs::read_to_string(&t).unwrap(), before, "{args:?}");
+    }
+    let out = dir.join("table.json");
+    let o = out.to_str().unwrap();
+    let (code, stdout, err) = fkin(&["dh", "--dh", &t, "--format", "json", "-o", o]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.is_empty());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 2);
+    // A failed run leaves no file behind.
+    let missing = dir.join("never.txt");
+    fails_with(
+        &[
+            "dh",
+            "--dh",
+            "no-such.toml",
+            "-o",
+            missing.to_str().unwrap(),
+        ],
+        "cannot read",
+    );
+    assert!(!missing.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
