@@ -619,7 +619,7 @@ fn best_single_flip(
 ) -> Option<(usize, f64)> {
     let n = t.rows.len();
     let candidates: Vec<usize> = (0..n).filter(|j| !flipped.contains(j)).collect();
-    let block = (1 << 20) / samples.len().max(1);
+    let block = (1 << 18) / samples.len().max(1);
     let block = block.clamp(1, candidates.len().max(1));
     let tool = t.tool.unwrap_or(Transform::IDENTITY);
     let targets: Vec<Transform> = fit

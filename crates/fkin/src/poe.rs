@@ -353,7 +353,20 @@ impl PoeChain {
                     if s.iter().any(|x| !x.is_finite()) {
                         return Err(err_at(at, format!("joint {n}: screw must be finite")));
                     }
-                    (Twist::new(w, v), math::norm(w) < 1e-12)
+                    let (wn, vn) = (math::norm(w), math::norm(v));
+                    if wn >= 1e-12 && (wn - 1.0).abs() > 1e-9 {
+                        return Err(err_at(
+                            at,
+                            format!("joint {n}: screw = [ω; v] needs ω of length 0 (prismatic) or 1 (revolute or helical), |ω| = {wn}"),
+                        ));
+                    }
+                    if wn < 1e-12 && (vn - 1.0).abs() > 1e-9 {
+                        return Err(err_at(
+                            at,
+                            format!("joint {n}: a prismatic screw [0, 0, 0; v] needs a unit v, |v| = {vn}"),
+                        ));
+                    }
+                    (Twist::new(w, v), wn < 1e-12)
                 }
                 (Some("revolute") | Some("helical"), None) => {
                     let w = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs axis")))?, "axis")?;
@@ -662,6 +675,26 @@ upper = 0.2
         )
         .unwrap_err();
         assert!(e.message.contains("either matrix or xyz"), "{e}");
+    }
+
+    #[test]
+    fn non_unit_screws_are_errors_with_their_line() {
+        let text = RRP.replace(
+            "type = \"prismatic\"\naxis = [1, 0, 0]",
+            "screw = [0, 0, 2, 0, 0, 0]",
+        );
+        let e = PoeChain::from_toml(&text, "f").unwrap_err();
+        assert!(
+            e.message.contains("joint 3") && e.message.contains("|ω| = 2"),
+            "{e}"
+        );
+        assert_eq!(e.line, 22, "{e}");
+        let text = RRP.replace(
+            "type = \"prismatic\"\naxis = [1, 0, 0]",
+            "screw = [0, 0, 0, 0, 0, 0]",
+        );
+        let e = PoeChain::from_toml(&text, "f").unwrap_err();
+        assert!(e.message.contains("needs a unit v"), "{e}");
     }
 
     #[test]
