@@ -250,7 +250,7 @@ pub enum DetectError {
     #[error("reference model: {0}")]
     Reference(String),
     /// A sample's configuration has the wrong length.
-    #[error("reference configuration {index} has {got} values, the table has {rows} rows")]
+    #[error("reference configuration {} has {got} values, the table has {rows} rows", .index + 1)]
     Length {
         /// Index of the sample.
         index: usize,

@@ -17,7 +17,8 @@ use crate::{CliError, CliResult};
 pub enum Format {
     /// A labelled matrix with manipulability and condition number.
     Text,
-    /// `{"robot", "frame", "reference", "rows": "linear-angular", "q", "matrix"}`.
+    /// `{"robot", "frame", "reference", "rows": "linear-angular", "q", "matrix",
+    /// "manipulability": {"axes", "value", "definition"}, "condition_number"}`.
     Json,
 }
 
