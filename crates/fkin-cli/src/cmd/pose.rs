@@ -59,20 +59,18 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     forward_kinematics_frames(model, &mut data, &q)?;
     match args.format {
         Format::Json => {
-            let list: Vec<_> = frames
-                .iter()
-                .map(|&f| {
-                    let t = data.frame(f);
-                    let quat = t.rotation.to_quaternion();
-                    json!({
-                        "name": model.frames()[f.0].name,
-                        "matrix": matrix_json(t),
-                        "position": t.translation,
-                        "rpy": t.rotation.to_rpy(),
-                        "quaternion": [quat.x, quat.y, quat.z, quat.w],
-                    })
-                })
-                .collect();
+            let mut list = Vec::with_capacity(frames.len());
+            for &f in &frames {
+                let t = data.frame(f)?;
+                let quat = t.rotation.to_quaternion();
+                list.push(json!({
+                    "name": model.frame(f)?.name,
+                    "matrix": matrix_json(t),
+                    "position": t.translation,
+                    "rpy": t.rotation.to_rpy(),
+                    "quaternion": [quat.x, quat.y, quat.z, quat.w],
+                }));
+            }
             let doc = json!({"robot": robot.name, "q": q, "frames": list});
             writeln!(out, "{}", crate::format::json_pretty(&doc))?;
         }
@@ -89,8 +87,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                     out,
                     "{}",
                     pose_text(
-                        &crate::format::printable(&model.frames()[f.0].name),
-                        data.frame(f)
+                        &crate::format::printable(&model.frame(f)?.name),
+                        data.frame(f)?
                     )
                 )?;
             }

@@ -10,3 +10,4 @@ mod pose;
 mod readme;
 mod urdf;
 mod workspace;
+mod xacro;
