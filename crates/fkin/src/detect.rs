@@ -635,6 +635,7 @@ fn best_single_flip(
     let mut best: Option<(usize, f64)> = None;
     let mut prefix = vec![Transform::IDENTITY; n + 1];
     let mut suffix = vec![Transform::IDENTITY; n + 1];
+    let mut links = vec![Transform::IDENTITY; n];
     for chunk in candidates.chunks(block) {
         // poses[c * samples + s]: the end pose with chunk[c] also reversed.
         let mut poses = vec![Transform::IDENTITY; chunk.len() * samples.len()];
@@ -645,13 +646,16 @@ fn best_single_flip(
                     *v = -*v;
                 }
             }
+            for k in 0..n {
+                links[k] = t.link_transform(k, q[k]).ok()?;
+            }
             prefix[0] = t.base;
             for k in 0..n {
-                prefix[k + 1] = prefix[k] * t.link_transform(k, q[k]).ok()?;
+                prefix[k + 1] = prefix[k] * links[k];
             }
             suffix[n] = tool;
             for k in (0..n).rev() {
-                suffix[k] = t.link_transform(k, q[k]).ok()? * suffix[k + 1];
+                suffix[k] = links[k] * suffix[k + 1];
             }
             for (c, &j) in chunk.iter().enumerate() {
                 poses[c * samples.len() + si] =
