@@ -79,8 +79,10 @@ pub fn run_dh(
             write!(out, "{}", tidy(&x.table))?;
             writeln!(
                 out,
-                "chain {base_name} → {tip_name}; base = {base_name}_from_frame0, tool = frame{}_from_{tip_name}",
-                x.table.rows.len()
+                "chain {b} → {t}; base = {b}_from_frame0, tool = frame{n}_from_{t}",
+                b = printable(base_name),
+                t = printable(tip_name),
+                n = x.table.rows.len()
             )?;
             writeln!(
                 out,
@@ -252,21 +254,18 @@ pub fn run_poe(
         Format::Text => {
             writeln!(
                 out,
-                "{}: product of exponentials to '{tip_name}', screws [ω; v] (Modern Robotics order)",
-                model.name()
+                "{}: product of exponentials to '{}', screws [ω; v] (Modern Robotics order)",
+                printable(model.name()),
+                printable(tip_name)
             )?;
-            let w = chain
-                .joint_names
-                .iter()
-                .map(|n| n.chars().count())
-                .max()
-                .unwrap_or(1);
+            let names: Vec<String> = chain.joint_names.iter().map(|n| printable(n)).collect();
+            let w = names.iter().map(|n| n.chars().count()).max().unwrap_or(1);
             writeln!(
                 out,
                 "  {:w$}  {:<60}   body B_i (tip frame)",
                 "joint", "space S_i (base frame)"
             )?;
-            for ((n, s), b) in chain.joint_names.iter().zip(&chain.space).zip(&body) {
+            for ((n, s), b) in names.iter().zip(&chain.space).zip(&body) {
                 let f = |v: [f64; 6]| {
                     v.iter()
                         .map(|x| format!("{:>10}", num(*x)))

@@ -307,7 +307,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
             writeln!(
                 out,
                 "table {} ({} DH, {n} joints) against {} reference pose(s)",
-                table.name,
+                crate::format::printable(&table.name),
                 table.convention.as_str(),
                 samples.len()
             )?;

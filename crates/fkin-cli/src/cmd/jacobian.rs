@@ -231,8 +231,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             let qs: Vec<String> = q.iter().map(|v| num(*v)).collect();
             writeln!(
                 out,
-                "robot {}  frame {frame_name}  q = [{}]",
-                robot.name,
+                "robot {}  frame {}  q = [{}]",
+                crate::format::printable(&robot.name),
+                crate::format::printable(frame_name),
                 qs.join(", ")
             )?;
             writeln!(out, "reference {}", reference.describe())?;

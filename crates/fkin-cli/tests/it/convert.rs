@@ -168,6 +168,22 @@ fn link_names_with_newlines_cannot_inject_rows_into_the_toml() {
         let (code, _, err) = fkin(&["pose", option, out.to_str().unwrap(), "--q", "0.3,0.2"]);
         assert_eq!(code, 0, "{err}");
     }
+    // Text for people shows the names escaped, one record per line.
+    let u = path.to_str().unwrap();
+    for args in [
+        vec!["pose", "--urdf", u, "--all"],
+        vec!["jacobian", "--urdf", u],
+        vec!["convert", u, "--to", "poe"],
+        vec!["convert", u, "--to", "dh"],
+    ] {
+        let (code, out, err) = fkin(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            !out.lines()
+                .any(|l| l.starts_with("[[joint]]") || l.starts_with("alpha = 0")),
+            "{args:?}:\n{out}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
