@@ -33,6 +33,7 @@
 
 use std::fmt;
 
+#[cfg(feature = "toml-files")]
 use serde::Deserialize;
 
 use crate::math::{Rotation, Transform};
@@ -334,11 +335,13 @@ impl DhTable {
     /// # Errors
     /// [`DhError`] with line and column for syntax errors, unknown or missing
     /// keys, bad units, non-finite numbers and `lower > upper`.
+    #[cfg(feature = "toml-files")]
     pub fn from_toml(text: &str, file: &str) -> Result<DhTable, DhError> {
         DhFile::parse(text, file).map(|f| f.table)
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// A DH file as read: the table, the angle unit the file was written in
 /// and the warnings about its numbers.
 #[derive(Clone, Debug, PartialEq)]
@@ -352,6 +355,7 @@ pub struct DhFile {
     pub warnings: Vec<DhWarning>,
 }
 
+#[cfg(feature = "toml-files")]
 /// A suspicious number in a DH file: where, and why.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{file}:{line}:{column}: warning: {message}")]
@@ -367,6 +371,7 @@ pub struct DhWarning {
     pub message: String,
 }
 
+#[cfg(feature = "toml-files")]
 impl DhFile {
     /// Parses a DH table file (see the module docs for the format),
     /// keeping its angle unit and warnings about angle columns whose values
@@ -563,6 +568,7 @@ impl DhFile {
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// Whether an angle column reads like the other unit: under radians, a
 /// value beyond 2π (α = 90 is 5156.6°); under degrees, every non-zero value
 /// small and fractional (α = 1.5708 is π/2 in radians). The message names
@@ -595,6 +601,7 @@ fn unit_mismatch(column: &str, values: &[(f64, usize)], degrees: bool) -> Option
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// Whether a DH or POE file's `angles` says degrees (`None` when the
 /// file is not TOML or states no valid unit).
 pub fn stated_degrees(text: &str) -> Option<bool> {
@@ -616,6 +623,7 @@ pub enum FileKind {
     Poe,
 }
 
+#[cfg(feature = "toml-files")]
 /// Which kind of robot file `text` is, and the byte offset of the key that
 /// tells (`None` when it is not TOML or has neither kind's keys).
 pub fn file_kind(text: &str) -> Option<(FileKind, usize)> {
@@ -686,6 +694,7 @@ impl DhTable {
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// `s` as a TOML basic string: quotes, backslashes and every control
 /// character (newlines, NUL) escaped, so no name can end a string or a
 /// comment.
@@ -707,6 +716,7 @@ fn toml_str(s: &str) -> String {
     o
 }
 
+#[cfg(feature = "toml-files")]
 /// `angles = "degrees" | "radians"` of a table file: whether angles are in
 /// degrees, or the offset and message of the error.
 pub(crate) fn angles_in_degrees(v: &toml::Spanned<String>) -> Result<bool, (usize, String)> {
@@ -720,6 +730,7 @@ pub(crate) fn angles_in_degrees(v: &toml::Spanned<String>) -> Result<bool, (usiz
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// `lengths = "metres" | "millimetres"` (optional, metres by default): the
 /// factor to metres, or the offset and message of the error.
 pub(crate) fn length_unit(v: Option<&toml::Spanned<String>>) -> Result<f64, (usize, String)> {
@@ -733,6 +744,7 @@ pub(crate) fn length_unit(v: Option<&toml::Spanned<String>>) -> Result<f64, (usi
     }
 }
 
+#[cfg(feature = "toml-files")]
 /// 1-based line and column (in characters) of a byte offset, and that line.
 pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
     let offset = offset.min(text.len());
@@ -751,9 +763,11 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize, String) {
     )
 }
 
+#[cfg(feature = "toml-files")]
 trait FloorCharBoundary {
     fn floor_char_boundary_compat(&self, i: usize) -> usize;
 }
+#[cfg(feature = "toml-files")]
 impl FloorCharBoundary for str {
     fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
         while i > 0 && !self.is_char_boundary(i) {
@@ -763,6 +777,7 @@ impl FloorCharBoundary for str {
     }
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawTable {
@@ -776,6 +791,7 @@ struct RawTable {
     joint: Vec<toml::Spanned<RawJoint>>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawOrigin {
@@ -783,6 +799,7 @@ struct RawOrigin {
     rpy: Option<[f64; 3]>,
 }
 
+#[cfg(feature = "toml-files")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawJoint {
@@ -963,7 +980,7 @@ pub fn people_degrees(radians: f64) -> String {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "toml-files"))]
 mod tests {
     use super::*;
 
