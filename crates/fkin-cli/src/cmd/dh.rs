@@ -20,6 +20,14 @@ pub struct Args {
     action: Option<Action>,
     #[command(flatten)]
     robot: RobotArgs,
+    /// Output format: the table for people, or JSON (radians and metres,
+    /// as `fkin convert --to dh --format json` writes it).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Write here instead of standard output (`-`: standard output); never
+    /// over the table read.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
 }
 
 /// Subcommands of `fkin dh`.
@@ -70,22 +78,80 @@ pub struct DetectArgs {
     /// Last link of the URDF chain (default: its last link).
     #[arg(long, value_name = "LINK", requires = "reference_urdf")]
     tip: Option<String>,
-    /// Random configurations compared against a reference description.
-    #[arg(long, default_value_t = 12)]
-    samples: usize,
-    /// Largest error (m or rad) that counts as explained.
-    #[arg(long, default_value_t = 1e-6)]
+    /// Random configurations compared against a reference description
+    /// (at most 10 000).
+    #[arg(long, default_value = "12", value_parser = super::count_parser("samples", MAX_SAMPLES))]
+    samples: u64,
+    /// Largest error (m or rad) that counts as explained: a positive,
+    /// finite number.
+    #[arg(long, default_value_t = 1e-6, value_parser = parse_tolerance)]
     tolerance: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Write here instead of standard output (`-`: standard output); never
+    /// over a file read.
+    #[arg(long, short, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+/// Checks `output` against the files a run reads, before the work starts.
+fn prepare_output(
+    output: &Option<PathBuf>,
+    inputs: &[&Option<PathBuf>],
+) -> Result<Option<crate::output::Pending>, CliError> {
+    let Some(path) = output else {
+        return Ok(None);
+    };
+    let inputs: Vec<&std::path::Path> = inputs.iter().filter_map(|p| p.as_deref()).collect();
+    Ok(Some(
+        crate::output::prepare(&inputs, &[("-o", path.as_path())])?.remove(0),
+    ))
+}
+
+/// Writes `buf` to the prepared output, or to `out`.
+fn finish(pending: Option<crate::output::Pending>, buf: &[u8], out: &mut impl Write) -> CliResult {
+    match pending {
+        Some(p) => p.write(buf, out)?,
+        None => out.write_all(buf)?,
+    }
+    Ok(())
+}
+
+/// The most reference configurations `dh detect` compares: each one costs
+/// a pass over the table per reading tried.
+const MAX_SAMPLES: u64 = 10_000;
+
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(_) => Err(format!(
+            "'{s}' is not a usable tolerance: give a positive, finite error in m or rad, e.g. 1e-6"
+        )),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
 }
 
 /// Runs `fkin dh` (prints the table) or its subcommand.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if let Some(Action::Detect(d)) = &args.action {
-        return run_detect(d, out);
+        let r = &d.robot;
+        let pending = prepare_output(
+            &d.output,
+            &[&r.dh, &r.poe, &r.urdf, &d.reference_dh, &d.reference_urdf],
+        )?;
+        let mut buf = Vec::new();
+        run_detect(d, &mut buf)?;
+        return finish(pending, &buf, out);
     }
+    let r = &args.robot;
+    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf])?;
+    let mut buf: Vec<u8> = Vec::new();
+    print_table(args, &mut buf)?;
+    finish(pending, &buf, out)
+}
+
+fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let Some(table) = &robot.dh else {
         return Err(crate::CliError(format!(
@@ -93,7 +159,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             robot.name
         )));
     };
-    write!(out, "{table}")?;
+    match args.format {
+        Format::Text => write!(out, "{table}")?,
+        Format::Json => writeln!(
+            out,
+            "{}",
+            crate::format::json_pretty(&super::convert_dh::table_json(table))
+        )?,
+    }
     Ok(())
 }
 
@@ -166,7 +239,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         };
         let base = link(&args.base, fkin::FrameId(0), "--base")?;
         let tip = link(&args.tip, m.end_effector(), "--tip")?;
-        fkin::detect::samples_from_model(&table, m, base, tip, args.samples, 7)
+        fkin::detect::samples_from_model(&table, m, base, tip, args.samples as usize, 7)
             .map_err(|e| CliError(format!("{}: {e}", path.display())))?
     } else if let Some(reference) = reference_table(args)? {
         if reference.rows.len() != n {
@@ -176,7 +249,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                 reference.rows.len()
             )));
         }
-        samples_from(&table, args.samples, 7, |q| {
+        samples_from(&table, args.samples as usize, 7, |q| {
             let frames = reference.forward_kinematics(q)?;
             Ok::<_, fkin::FkError>(frames.last().copied().unwrap_or(Transform::IDENTITY))
         })
@@ -234,7 +307,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
             writeln!(
                 out,
                 "table {} ({} DH, {n} joints) against {} reference pose(s)",
-                table.name,
+                crate::format::printable(&table.name),
                 table.convention.as_str(),
                 samples.len()
             )?;

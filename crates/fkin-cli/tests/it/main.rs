@@ -5,8 +5,10 @@
 mod bench_batch;
 mod convert;
 mod dh_detect;
+mod inputs;
 mod jacobian;
 mod pose;
+mod readme;
 mod urdf;
 mod workspace;
 mod xacro;

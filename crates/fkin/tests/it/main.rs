@@ -15,6 +15,7 @@ mod detect;
 mod dh_extract;
 mod hardening;
 mod jacobian;
+mod manipulability;
 mod model;
 mod seed_puma;
 #[cfg(feature = "urdf")]
