@@ -783,24 +783,38 @@ fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         joints[id].mimic = Some((JointId(mid), m.multiplier, m.offset));
     }
     // root[id] = (free joint, a, b) with value(id) = a · value(free) + b.
+    // Each joint is resolved once and reused by the joints that follow it,
+    // so a chain of 10^4 mimic joints stays linear.
     let mut root: Vec<Option<(usize, f64, f64)>> = vec![None; n];
+    let mut on_walk = vec![false; n];
     for start in 1..n {
-        let mut chain = vec![start];
-        let (mut a, mut c) = (1.0, 0.0);
+        let mut walk: Vec<usize> = Vec::new();
         let mut cur = start;
-        while let Some((m, mul, off)) = master[cur] {
-            // value(cur) = mul · value(m) + off
-            c += a * off;
-            a *= mul;
-            if chain.contains(&m) {
-                chain.push(m);
-                let names = chain.iter().map(|&k| joints[k].name.clone()).collect();
+        while root[cur].is_none() {
+            let Some((m, _, _)) = master[cur] else {
+                root[cur] = Some((cur, 1.0, 0.0));
+                break;
+            };
+            if std::mem::replace(&mut on_walk[cur], true) {
+                let from = walk.iter().position(|&k| k == cur).unwrap_or(0);
+                let mut names: Vec<String> = walk[from..]
+                    .iter()
+                    .map(|&k| joints[k].name.clone())
+                    .collect();
+                names.push(joints[cur].name.clone());
                 return Err(ModelError::MimicCycle(names));
             }
-            chain.push(m);
+            walk.push(cur);
             cur = m;
         }
-        root[start] = Some((cur, a, c));
+        // value(k) = mul · value(m) + off = mul · (a · value(free) + c) + off.
+        for &k in walk.iter().rev() {
+            if let (Some((m, mul, off)), None) = (master[k], root[k]) {
+                if let Some((free, a, c)) = root[m] {
+                    root[k] = Some((free, mul * a, mul * c + off));
+                }
+            }
+        }
     }
 
     // Free variables, in the requested order.

@@ -424,6 +424,24 @@ pub enum ErrorKind {
     Model(#[from] crate::model::ModelError),
 }
 
+/// `12 <gazebo>, 6 <transmission>`, at most ten kinds named.
+fn skipped_list(kinds: &[(String, usize)]) -> String {
+    const SHOWN: usize = 10;
+    let mut s: Vec<String> = kinds
+        .iter()
+        .take(SHOWN)
+        .map(|(name, n)| format!("{n} <{name}>"))
+        .collect();
+    if kinds.len() > SHOWN {
+        let rest: usize = kinds[SHOWN..].iter().map(|k| k.1).sum();
+        s.push(format!(
+            "and {rest} more of {} other kinds",
+            kinds.len() - SHOWN
+        ));
+    }
+    s.join(", ")
+}
+
 fn did_you_mean(s: &Option<String>) -> String {
     s.as_ref()
         .map(|n| format!(" (did you mean '{n}'?)"))
@@ -494,14 +512,10 @@ impl std::fmt::Display for Warning {
 #[non_exhaustive]
 pub enum WarningKind {
     /// Elements that are not kinematics (`<transmission>`, `<gazebo>`) or
-    /// not URDF, skipped.
-    #[error("skipped {count} <{element}> element{} (not used for kinematics)", if *count == 1 { "" } else { "s" })]
-    Skipped {
-        /// The element name.
-        element: String,
-        /// How many were skipped (the warning points at the first).
-        count: usize,
-    },
+    /// not URDF, skipped: each element name with its count, in order of first
+    /// appearance (the warning points at the first).
+    #[error("skipped {} (not used for kinematics)", skipped_list(.0))]
+    Skipped(Vec<(String, usize)>),
     /// A second copy of an element that may appear once; the first is used.
     #[error("<{element}> appears more than once in <{parent}>; the first one is used")]
     Repeated {

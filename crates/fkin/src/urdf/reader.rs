@@ -1,6 +1,8 @@
 //! roxmltree → [`Document`]: attribute syntax, numbers and counts, required
 //! elements. Structure (names, tree, mimic) is checked in `validate`.
 
+use std::collections::HashMap;
+
 use roxmltree::Node;
 
 use super::document::*;
@@ -11,8 +13,11 @@ type Res<T> = Result<T, RawError>;
 
 struct Reader {
     warnings: Vec<RawWarning>,
-    // Skipped element name → index of its warning, to count repeats.
+    // Skipped element kinds in order of first appearance, with their counts;
+    // the index map keeps 10^5 distinct kinds linear.
     skipped: Vec<(String, usize)>,
+    skipped_index: HashMap<String, usize>,
+    first_skipped: Option<usize>,
 }
 
 impl Reader {
@@ -22,20 +27,25 @@ impl Reader {
 
     fn skip(&mut self, node: Node) {
         let name = node.tag_name().name();
-        if let Some((_, i)) = self.skipped.iter().find(|(n, _)| n == name) {
-            if let WarningKind::Skipped { count, .. } = &mut self.warnings[*i].kind {
-                *count += 1;
+        self.first_skipped.get_or_insert(node.range().start);
+        match self.skipped_index.get(name) {
+            Some(&i) => self.skipped[i].1 += 1,
+            None => {
+                self.skipped_index
+                    .insert(name.to_string(), self.skipped.len());
+                self.skipped.push((name.to_string(), 1));
             }
-            return;
         }
-        self.skipped.push((name.to_string(), self.warnings.len()));
-        self.warn(
-            node.range().start,
-            WarningKind::Skipped {
-                element: name.to_string(),
-                count: 1,
-            },
-        );
+    }
+
+    /// The warnings, with one line for every skipped element kind.
+    fn finish(mut self) -> Vec<RawWarning> {
+        if let Some(at) = self.first_skipped {
+            let skipped = std::mem::take(&mut self.skipped);
+            self.warn(at, WarningKind::Skipped(skipped));
+            self.warnings.sort_by_key(|w| w.offset);
+        }
+        self.warnings
     }
 
     // The first child element of this name; later copies are warned about.
@@ -193,6 +203,8 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
     let mut r = Reader {
         warnings: Vec::new(),
         skipped: Vec::new(),
+        skipped_index: HashMap::new(),
+        first_skipped: None,
     };
     let mut doc = Document {
         name: attr(root, "name")
@@ -220,7 +232,7 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
     if attr(root, "name").is_none() {
         req_attr(root, "name")?;
     }
-    Ok((doc, r.warnings))
+    Ok((doc, r.finish()))
 }
 
 /// Deepest element nesting accepted; URDF needs about six levels.

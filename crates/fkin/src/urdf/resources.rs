@@ -3,6 +3,7 @@
 //! `AMENT_PREFIX_PATH`), `file://PATH`, and paths relative to the URDF's
 //! folder.
 
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 use super::document::{Document, Geometry};
@@ -84,11 +85,13 @@ impl Resolver {
 
     /// Checks every mesh and texture of `doc`; one warning lists the
     /// missing files (each once), pointing at the first.
-    pub fn check(&self, doc: &Document, text: &str, file: &str) -> Option<Warning> {
+    pub fn check<'a>(&self, doc: &'a Document, text: &str, file: &str) -> Option<Warning> {
         let mut missing: Vec<(String, String)> = Vec::new();
+        // Each URI is looked up once; a set keeps 10^5 meshes linear.
+        let mut seen: HashSet<&str> = HashSet::new();
         let mut first = None;
-        let mut check = |uri: &str, at: usize| {
-            if uri.is_empty() || missing.iter().any(|(u, _)| u == uri) {
+        let mut check = |uri: &'a str, at: usize| {
+            if uri.is_empty() || !seen.insert(uri) {
                 return;
             }
             if let Err(why) = self.resolve(uri) {

@@ -14,4 +14,5 @@ mod model;
 mod seed_puma;
 mod urdf;
 mod urdf_fuzz;
+mod urdf_large;
 mod workspace;

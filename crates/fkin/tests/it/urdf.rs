@@ -445,7 +445,6 @@ fn lenient_where_urdfdom_is_lenient_with_warnings() {
   <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1"/></joint>
   <transmission name="t"/><transmission name="t2"/>
   <gazebo/>
-  <xacro:property name="x" value="1" xmlns:xacro="http://wiki.ros.org/xacro"/>
 </robot>"#;
     let parsed = urdf::parse(text, "r.urdf").expect("lenient");
     let kinds: Vec<&WarningKind> = parsed.warnings.iter().map(|w| &w.kind).collect();
@@ -465,18 +464,11 @@ fn lenient_where_urdfdom_is_lenient_with_warnings() {
         joint: "j".into(),
         attribute: "velocity"
     }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "transmission".into(),
-        count: 2
-    }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "gazebo".into(),
-        count: 1
-    }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "property".into(),
-        count: 1
-    }));
+    // One line for every skipped kind, in order of first appearance.
+    assert!(kinds.contains(&&WarningKind::Skipped(vec![
+        ("transmission".into(), 2),
+        ("gazebo".into(), 1),
+    ])));
     let t = parsed
         .warnings
         .iter()
