@@ -118,6 +118,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 // A URDF read as is keeps its visuals, collisions and inertia.
                 Some(urdf) if !robot_args.floating_base => {
                     fkin::urdf::writer::to_urdf(&urdf.document)
+                        .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }
                 _ => fkin::urdf::writer::model_to_urdf(&robot.model)
                     .map_err(|e| CliError(format!("{}: {e}", robot.name)))?,

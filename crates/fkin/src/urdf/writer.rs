@@ -18,7 +18,7 @@ use super::document::*;
 use crate::math::{self, Transform, Vec3};
 use crate::model::{FrameKind, JointId, JointType, Model, Motion};
 
-/// Why a model cannot be written as URDF.
+/// Why a model or document cannot be written as URDF.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WriteError {
@@ -30,8 +30,36 @@ pub enum WriteError {
         /// Its type.
         kind: &'static str,
     },
+    /// A number that is not finite (an origin composed past the range of
+    /// f64, say), which no URDF reader accepts.
+    #[error("{what}: {value} is not finite, which URDF cannot hold")]
+    NotFinite {
+        /// Where: the element and its owner.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A name or URI with a character XML 1.0 cannot represent (NUL and
+    /// the other control characters but tab, newline and carriage return).
+    #[error("{what} {name:?} holds U+{code:04X}, which XML cannot represent")]
+    Unrepresentable {
+        /// What the text is (`link name`, `mesh filename`, ...).
+        what: String,
+        /// The text, escaped for reading.
+        name: String,
+        /// The offending character.
+        code: u32,
+    },
 }
 
+/// Whether XML 1.0 can carry this character (literally or as `&#N;`).
+fn xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
+/// Text for a quoted attribute. Tab, newline and carriage return become
+/// character references: written raw, a reader normalises them to spaces,
+/// and `a&#10;b` would come back as `a b`.
 fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
@@ -41,10 +69,143 @@ fn esc(s: &str) -> String {
             '>' => o.push_str("&gt;"),
             '"' => o.push_str("&quot;"),
             '\'' => o.push_str("&apos;"),
+            '\t' => o.push_str("&#9;"),
+            '\n' => o.push_str("&#10;"),
+            '\r' => o.push_str("&#13;"),
             _ => o.push(c),
         }
     }
     o
+}
+
+/// Every name and number of `doc` can be written and read back as they are.
+fn check_document(doc: &Document) -> Result<(), WriteError> {
+    fn text(what: &str, owner: &str, s: &str) -> Result<(), WriteError> {
+        match s.chars().find(|&c| !xml_char(c)) {
+            None => Ok(()),
+            Some(c) => Err(WriteError::Unrepresentable {
+                what: if owner.is_empty() {
+                    what.to_string()
+                } else {
+                    format!("{owner}: {what}")
+                },
+                name: s.to_string(),
+                code: u32::from(c),
+            }),
+        }
+    }
+    fn finite(what: &str, owner: &str, values: &[f64]) -> Result<(), WriteError> {
+        match values.iter().find(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(&value) => Err(WriteError::NotFinite {
+                what: format!("{owner}: {what}"),
+                value,
+            }),
+        }
+    }
+    fn origin(o: &Origin, owner: &str) -> Result<(), WriteError> {
+        finite("origin xyz", owner, &o.xyz)?;
+        finite("origin rpy", owner, &o.rpy)
+    }
+    fn geometry(g: &Geometry, owner: &str) -> Result<(), WriteError> {
+        match g {
+            Geometry::Box { size } => finite("box size", owner, size),
+            Geometry::Cylinder { radius, length } => finite("cylinder", owner, &[*radius, *length]),
+            Geometry::Sphere { radius } => finite("sphere radius", owner, &[*radius]),
+            Geometry::Mesh {
+                filename, scale, ..
+            } => {
+                text("mesh filename", owner, filename)?;
+                finite("mesh scale", owner, scale.as_ref().map_or(&[], |s| &s[..]))
+            }
+        }
+    }
+    fn material(m: &Material, owner: &str) -> Result<(), WriteError> {
+        text("material name", owner, &m.name)?;
+        text(
+            "texture filename",
+            owner,
+            m.texture.as_deref().unwrap_or(""),
+        )?;
+        finite(
+            "color rgba",
+            owner,
+            m.color.as_ref().map_or(&[], |c| &c[..]),
+        )
+    }
+    text("robot name", "", &doc.name)?;
+    for m in &doc.materials {
+        material(m, &format!("material '{}'", m.name))?;
+    }
+    for l in &doc.links {
+        text("link name", "", &l.name)?;
+        let owner = format!("link '{}'", l.name);
+        if let Some(i) = &l.inertial {
+            origin(&i.origin, &owner)?;
+            let t = &i.inertia;
+            finite(
+                "inertial",
+                &owner,
+                &[i.mass, t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
+            )?;
+        }
+        for v in &l.visuals {
+            text("visual name", &owner, v.name.as_deref().unwrap_or(""))?;
+            origin(&v.origin, &owner)?;
+            geometry(&v.geometry, &owner)?;
+            if let Some(m) = &v.material {
+                material(m, &owner)?;
+            }
+        }
+        for c in &l.collisions {
+            text("collision name", &owner, c.name.as_deref().unwrap_or(""))?;
+            origin(&c.origin, &owner)?;
+            geometry(&c.geometry, &owner)?;
+        }
+    }
+    for j in &doc.joints {
+        text("joint name", "", &j.name)?;
+        let owner = format!("joint '{}'", j.name);
+        text("parent link", &owner, &j.parent)?;
+        text("child link", &owner, &j.child)?;
+        origin(&j.origin, &owner)?;
+        finite("axis", &owner, &j.axis)?;
+        if let Some(l) = &j.limit {
+            finite("limit", &owner, &[l.lower, l.upper])?;
+            finite(
+                "limit",
+                &owner,
+                &[l.effort, l.velocity].map(|v| v.unwrap_or(0.0)),
+            )?;
+        }
+        if let Some(d) = &j.dynamics {
+            finite("dynamics", &owner, &[d.damping, d.friction])?;
+        }
+        if let Some(m) = &j.mimic {
+            text("mimic joint", &owner, &m.joint)?;
+            finite("mimic", &owner, &[m.multiplier, m.offset])?;
+        }
+        if let Some(c) = &j.calibration {
+            finite(
+                "calibration",
+                &owner,
+                &[c.rising, c.falling].map(|v| v.unwrap_or(0.0)),
+            )?;
+        }
+        if let Some(s) = &j.safety_controller {
+            finite(
+                "safety_controller",
+                &owner,
+                &[
+                    s.soft_lower_limit,
+                    s.soft_upper_limit,
+                    s.k_position,
+                    s.k_velocity,
+                ],
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn nums(v: &[f64]) -> String {
@@ -113,8 +274,15 @@ fn name_attr(n: &Option<String>) -> String {
         .unwrap_or_default()
 }
 
-/// The URDF XML of a document.
-pub fn to_urdf(doc: &Document) -> String {
+/// The URDF XML of a document. Reading it back with [`super::parse`] gives
+/// the same document (positions aside).
+///
+/// # Errors
+/// [`WriteError::NotFinite`] for a number that is not finite and
+/// [`WriteError::Unrepresentable`] for a name XML cannot hold (a document
+/// from [`super::parse`] has neither).
+pub fn to_urdf(doc: &Document) -> Result<String, WriteError> {
+    check_document(doc)?;
     let mut out = String::with_capacity(256 + 200 * (doc.links.len() + doc.joints.len()));
     out.push_str("<?xml version=\"1.0\"?>\n");
     let _ = writeln!(out, "<robot name=\"{}\">", esc(&doc.name));
@@ -220,7 +388,7 @@ pub fn to_urdf(doc: &Document) -> String {
         out.push_str("  </joint>\n");
     }
     out.push_str("</robot>\n");
-    out
+    Ok(out)
 }
 
 /// Limits written for a bounded joint whose model has none (URDF requires
@@ -393,7 +561,8 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
 /// The URDF XML of a model (see [`document_from_model`]).
 ///
 /// # Errors
-/// As [`document_from_model`].
+/// As [`document_from_model`] and [`to_urdf`] (an origin that overflows
+/// when composed, a name with a NUL).
 pub fn model_to_urdf(model: &Model) -> Result<String, WriteError> {
-    document_from_model(model).map(|d| to_urdf(&d))
+    to_urdf(&document_from_model(model)?)
 }

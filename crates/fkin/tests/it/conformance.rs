@@ -85,9 +85,12 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                 // Writing the document and reading it back changes nothing;
                 // the model written as URDF must match Pinocchio as well.
                 let doc = urdf::parse(&text, file).expect("parsed above").document;
-                let rewritten = urdf::parse(&urdf::writer::to_urdf(&doc), "rewritten.urdf")
-                    .expect("rewritten document parses")
-                    .document;
+                let rewritten = urdf::parse(
+                    &urdf::writer::to_urdf(&doc).expect("write"),
+                    "rewritten.urdf",
+                )
+                .expect("rewritten document parses")
+                .document;
                 if crate::urdf::without_positions(doc) != crate::urdf::without_positions(rewritten)
                 {
                     failures.push(format!(

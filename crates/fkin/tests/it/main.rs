@@ -15,4 +15,5 @@ mod seed_puma;
 mod urdf;
 mod urdf_fuzz;
 mod urdf_large;
+mod urdf_writer;
 mod workspace;

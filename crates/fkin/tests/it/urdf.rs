@@ -686,7 +686,7 @@ fn parse_write_parse_keeps_every_element() {
     ] {
         let (text, file) = read(name);
         let first = urdf::parse(&text, &file).expect("parse").document;
-        let written = urdf::writer::to_urdf(&first);
+        let written = urdf::writer::to_urdf(&first).expect("write");
         let second = urdf::parse(&written, "written.urdf")
             .unwrap_or_else(|e| panic!("{name}: {}\n{written}", e.with_source()))
             .document;

@@ -25,6 +25,14 @@ const TOKENS: &[&str] = &[
     "\n",
     "&amp;",
     "&#0;",
+    "&#9;",
+    "&#10;",
+    "&#13;",
+    "\t",
+    "\r",
+    "\u{0}",
+    "\u{1}",
+    "\u{FFFE}",
     "&#x110000;",
     "<!--",
     "-->",
@@ -112,7 +120,8 @@ fn exercise(text: &str) {
             for w in &parsed.warnings {
                 let _ = w.to_string();
             }
-            let written = urdf::writer::to_urdf(&parsed.document);
+            let written = urdf::writer::to_urdf(&parsed.document)
+                .unwrap_or_else(|e| panic!("an accepted document must be writable: {e}"));
             let again = urdf::parse(&written, "written.urdf").unwrap_or_else(|e| {
                 panic!("an accepted document must be written readably: {e}\n{written}")
             });
