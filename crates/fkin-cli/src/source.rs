@@ -109,15 +109,15 @@ impl RobotArgs {
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
         if let Some(path) = &self.urdf {
-            let (_, urdf) = read_urdf(path)?;
+            let (text, urdf) = read_urdf(path)?;
             let options = if self.floating_base {
                 ModelOptions::floating()
             } else {
                 ModelOptions::default()
             };
             let model = urdf
-                .model(&options)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+                .build(&text, &path.display().to_string(), &options)
+                .map_err(|e| CliError(e.with_source()))?;
             return Ok(Robot {
                 name: urdf.document.name.clone(),
                 model,
@@ -129,7 +129,7 @@ impl RobotArgs {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
             let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
-                .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
+                .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
             let model = fkin::convert::poe_to_model(&chain)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             return Ok(Robot {
@@ -174,15 +174,20 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
     DhTable::from_toml(&text, &path.display().to_string())
-        .map_err(|e| with_caret(&e, &e.source_line, e.column))
+        .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))
 }
 
-/// A `FILE:LINE:COL: error: …` message followed by the offending line and a
-/// caret under the column.
-fn with_caret(e: &dyn std::fmt::Display, source_line: &str, column: usize) -> CliError {
+/// A `FILE:LINE:COL: error: …` message followed by the offending line (a
+/// bounded window of it) and a caret under the column.
+fn with_caret(
+    e: &dyn std::fmt::Display,
+    line: usize,
+    source_line: &str,
+    column: usize,
+) -> CliError {
     CliError(format!(
-        "{e}\n  | {source_line}\n  | {}^",
-        " ".repeat(column.saturating_sub(1))
+        "{e}\n{}",
+        fkin::diagnostic::caret(line, source_line, column)
     ))
 }
 

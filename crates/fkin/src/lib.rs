@@ -22,6 +22,7 @@ pub mod convert;
 pub mod detect;
 pub mod dh;
 pub mod dh_extract;
+pub mod diagnostic;
 pub mod interop;
 pub mod jacobian;
 mod kernel;

@@ -378,7 +378,11 @@ pub enum ModelError {
         what: &'static str,
     },
     /// `lower > upper`, or a NaN limit.
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
+    #[error("joint '{joint}': {}", if lower.is_nan() || upper.is_nan() {
+        format!("limits [{lower}, {upper}]: NaN is not a number; give finite limits")
+    } else {
+        format!("lower limit {lower} is above upper limit {upper}")
+    })]
     BadLimits {
         /// The joint.
         joint: String,

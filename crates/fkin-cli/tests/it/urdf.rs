@@ -44,7 +44,7 @@ fn check_reports_warnings_with_their_lines() {
     assert!(out.contains("1 floating, 1 planar"), "{out}");
     assert!(
         err.contains(&format!(
-            "{file}:112:3: warning: skipped 1 <transmission> element"
+            "{file}:112:3: warning: skipped 1 <transmission>, 1 <gazebo> (not used for kinematics)"
         )),
         "{err}"
     );

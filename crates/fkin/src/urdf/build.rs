@@ -71,11 +71,23 @@ pub fn build_model(
             JointKind::Planar => JointType::Planar { normal: axis },
         };
         let mut spec = JointSpec::new(j.name.clone(), joint_type, j.origin.to_transform());
-        spec.limits = j.limit.map(|l| Limits {
-            lower: l.lower,
-            upper: l.upper,
-            effort: l.effort,
-            velocity: l.velocity,
+        // Position limits bind revolute and prismatic joints only; lower >
+        // upper means "no limit" (validation warns). Elsewhere only effort
+        // and velocity are kept, so the builder never rejects what
+        // validation accepted.
+        let bounded = matches!(j.kind, JointKind::Revolute | JointKind::Prismatic);
+        spec.limits = j.limit.map(|l| {
+            let (lower, upper) = if bounded && l.lower <= l.upper {
+                (l.lower, l.upper)
+            } else {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            };
+            Limits {
+                lower,
+                upper,
+                effort: l.effort,
+                velocity: l.velocity,
+            }
         });
         spec.mimic = j
             .mimic

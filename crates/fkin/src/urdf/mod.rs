@@ -53,15 +53,57 @@ pub struct Urdf {
     pub warnings: Vec<Warning>,
 }
 
+/// How strictly to read URDF.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct ParseOptions {
+    /// Make the findings fkin reads leniently, as urdfdom and Pinocchio do
+    /// (see [`WarningKind::is_lenience`]), errors.
+    pub strict: bool,
+}
+
+impl ParseOptions {
+    /// Lenient findings are errors.
+    pub fn strict() -> Self {
+        ParseOptions { strict: true }
+    }
+}
+
 /// Reads and checks URDF text. `file` names the source in messages.
 ///
 /// # Errors
 /// [`UrdfError`] for malformed XML, bad numbers, missing attributes, and
 /// every structural problem (see [`ErrorKind`]).
 pub fn parse(text: &str, file: &str) -> Result<Urdf, UrdfError> {
+    parse_with(text, file, &ParseOptions::default())
+}
+
+/// [`parse`] with options: under [`ParseOptions::strict`] the first lenient
+/// finding is an [`ErrorKind::Strict`] error.
+///
+/// # Errors
+/// As [`parse`].
+pub fn parse_with(text: &str, file: &str, options: &ParseOptions) -> Result<Urdf, UrdfError> {
     // Turn offsets into lines only when something is reported.
-    let (document, mut raw) = reader::parse_unchecked(text).map_err(|e| e.locate(text, file))?;
+    let unchecked = reader::parse_unchecked(text).map_err(|e| {
+        // An unexpanded xacro file without xacro elements reads as empty.
+        match (&e.kind, file.ends_with(".xacro")) {
+            (ErrorKind::NoLinks(_), true) => {
+                RawError::new(e.offset, ErrorKind::Xacro("robot".into()))
+            }
+            _ => e,
+        }
+        .locate(text, file)
+    })?;
+    let (document, mut raw) = unchecked;
     let tree = validate(&document, &mut raw).map_err(|e| e.locate(text, file))?;
+    if options.strict {
+        if let Some(w) = raw.iter().find(|w| w.kind.is_lenience()) {
+            return Err(
+                RawError::new(w.offset, ErrorKind::Strict(w.kind.clone())).locate(text, file)
+            );
+        }
+    }
     let warnings = locate_warnings(text, file, raw);
     Ok(Urdf {
         document,
@@ -73,11 +115,9 @@ pub fn parse(text: &str, file: &str) -> Result<Urdf, UrdfError> {
 /// Reads, checks and builds a model in one step.
 ///
 /// # Errors
-/// As [`parse`] and [`build_model`].
+/// As [`parse`] and [`Urdf::build`].
 pub fn load_model(text: &str, file: &str, options: &ModelOptions) -> Result<Model, UrdfError> {
-    let urdf = parse(text, file)?;
-    urdf.model(options)
-        .map_err(|e| RawError::new(urdf.document.offset, ErrorKind::Model(e)).locate(text, file))
+    parse(text, file)?.build(text, file, options)
 }
 
 impl Urdf {
@@ -85,8 +125,54 @@ impl Urdf {
     ///
     /// # Errors
     /// As [`build_model`].
-    pub fn model(&self, options: &ModelOptions) -> Result<Model, crate::model::ModelError> {
+    pub fn model(
+        &self,
+        options: &ModelOptions,
+    ) -> Result<crate::model::Model, crate::model::ModelError> {
         build_model(&self.document, &self.tree, options)
+    }
+
+    /// Builds the model, with errors located in `text` (the text this was
+    /// parsed from, named `file`): a link `universe` or a joint named like
+    /// the floating base points at its definition and says what to rename.
+    ///
+    /// # Errors
+    /// [`ErrorKind::FloatingBaseClash`], or [`ErrorKind::Model`] for what
+    /// [`build_model`] rejects.
+    pub fn build(
+        &self,
+        text: &str,
+        file: &str,
+        options: &ModelOptions,
+    ) -> Result<Model, UrdfError> {
+        if let Some(joint) = &options.floating_base {
+            let doc = &self.document;
+            let clash = doc
+                .links
+                .iter()
+                .find(|l| l.name == FLOATING_BASE_ROOT || l.name == *joint)
+                .map(|l| ("link", l.name.clone(), l.offset))
+                .or_else(|| {
+                    doc.joints
+                        .iter()
+                        .find(|j| j.name == *joint)
+                        .map(|j| ("joint", j.name.clone(), j.offset))
+                });
+            if let Some((what, name, at)) = clash {
+                return Err(RawError::new(
+                    at,
+                    ErrorKind::FloatingBaseClash {
+                        what,
+                        name,
+                        joint: joint.clone(),
+                    },
+                )
+                .locate(text, file));
+            }
+        }
+        self.model(options).map_err(|e| {
+            RawError::new(self.document.offset, ErrorKind::Model(e)).locate(text, file)
+        })
     }
 }
 
@@ -102,8 +188,12 @@ pub struct Location {
     pub line: usize,
     /// 1-based column, in characters.
     pub column: usize,
-    /// The text of that line (without the newline).
+    /// The text of that line around the column, at most
+    /// [`crate::diagnostic::CONTEXT`] characters on each side (see
+    /// [`crate::diagnostic::excerpt`]).
     pub source_line: String,
+    /// The 1-based column of this place in `source_line`.
+    pub excerpt_column: usize,
 }
 
 impl std::fmt::Display for Location {
@@ -144,13 +234,16 @@ impl<'a> LineIndex<'a> {
             .find('\n')
             .map_or(self.text.len(), |e| start + e);
         let prefix = self.text.get(start..offset).unwrap_or("");
-        let source_line = self.text[start..end].trim_end_matches('\r').to_string();
+        let column = prefix.chars().count() + 1;
+        let (source_line, excerpt_column) =
+            crate::diagnostic::excerpt(self.text[start..end].trim_end_matches('\r'), column);
         Location {
             file: file.to_string(),
             offset,
             line,
-            column: prefix.chars().count() + 1,
+            column,
             source_line,
+            excerpt_column,
         }
     }
 }
@@ -179,13 +272,17 @@ fn locate_warnings(text: &str, file: &str, raw: Vec<RawWarning>) -> Vec<Warning>
                 .find('\n')
                 .map_or(text.len(), |e| line_start + e);
             let prefix = text.get(line_start..offset).unwrap_or("");
+            let column = prefix.chars().count() + 1;
+            let (source_line, excerpt_column) =
+                crate::diagnostic::excerpt(text[line_start..end].trim_end_matches('\r'), column);
             Warning {
                 location: Location {
                     file: file.to_string(),
                     offset,
                     line,
-                    column: prefix.chars().count() + 1,
-                    source_line: text[line_start..end].trim_end_matches('\r').to_string(),
+                    column,
+                    source_line,
+                    excerpt_column,
                 },
                 kind: w.kind,
             }
@@ -204,18 +301,16 @@ pub struct UrdfError {
 }
 
 impl UrdfError {
-    /// The message with the offending source line and a caret under the column.
+    /// The message with the offending source line (a bounded window of it)
+    /// and a caret under the column.
     pub fn with_source(&self) -> String {
-        let caret_pad: String = self
-            .location
-            .source_line
-            .chars()
-            .take(self.location.column.saturating_sub(1))
-            .map(|c| if c == '\t' { '\t' } else { ' ' })
-            .collect();
         format!(
-            "{self}\n{:>5} | {}\n      | {caret_pad}^",
-            self.location.line, self.location.source_line
+            "{self}\n{}",
+            crate::diagnostic::render(
+                self.location.line,
+                &self.location.source_line,
+                self.location.excerpt_column
+            )
         )
     }
 }
@@ -270,6 +365,28 @@ pub enum ErrorKind {
     /// The XML itself is malformed.
     #[error("malformed XML: {0}")]
     Xml(String),
+    /// A control byte (NUL, ...): the file is not text.
+    #[error("byte 0x{0:02X} here: the file is not text (a binary or corrupted file?); a URDF is XML text")]
+    NotText(u8),
+    /// Text that does not start like XML.
+    #[error("the file is not XML: a URDF starts with '<robot' (or '<?xml')")]
+    NotXml,
+    /// A xacro file (macros, properties, includes) not yet expanded.
+    #[error("this is a xacro file (<{0}...>), not URDF: expand it first, e.g. `xacro robot.urdf.xacro > robot.urdf` (pip install xacro)")]
+    Xacro(String),
+    /// A finding that is a warning, made an error by [`ParseOptions::strict`].
+    #[error("{0} (an error under --strict)")]
+    Strict(WarningKind),
+    /// A name the floating base needs is taken by the robot.
+    #[error("{what} '{name}' clashes with the floating base, which adds a root link '{}' and a joint '{joint}': rename it in the file", FLOATING_BASE_ROOT)]
+    FloatingBaseClash {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// The floating base joint's name.
+        joint: String,
+    },
     /// Elements nested deeper than the reader accepts.
     #[error("elements are nested more than {0} levels deep (URDF needs a handful)")]
     TooDeep(usize),
@@ -401,23 +518,15 @@ pub enum ErrorKind {
     /// Mimic relations forming a cycle.
     #[error("mimic joints form a cycle: {}", .0.join(" → "))]
     MimicCycle(Vec<String>),
-    /// A zero or non-finite axis.
-    #[error("joint '{joint}': axis {axis:?} has zero length")]
+    /// A zero axis.
+    #[error(
+        "joint '{joint}': axis {axis:?} has zero length (a joint that moves needs a direction)"
+    )]
     BadAxis {
         /// The joint.
         joint: String,
         /// The axis given.
         axis: [f64; 3],
-    },
-    /// `lower > upper`.
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
-    LimitOrder {
-        /// The joint.
-        joint: String,
-        /// Lower.
-        lower: f64,
-        /// Upper.
-        upper: f64,
     },
     /// The model could not be built (a name clash with the floating base, say).
     #[error("{0}")]
@@ -507,6 +616,23 @@ impl std::fmt::Display for Warning {
     }
 }
 
+impl WarningKind {
+    /// Whether this is something fkin reads leniently where kinematics does
+    /// not care (as urdfdom and Pinocchio do), an error under
+    /// [`ParseOptions::strict`].
+    pub fn is_lenience(&self) -> bool {
+        matches!(
+            self,
+            WarningKind::SpaceBeforeDeclaration
+                | WarningKind::UndeclaredPrefix(_)
+                | WarningKind::InertiaMissing(_)
+                | WarningKind::UnknownGeometry { .. }
+                | WarningKind::ScaleCount { .. }
+                | WarningKind::LimitOrder { .. }
+        )
+    }
+}
+
 /// What a [`Warning`] is about.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -545,6 +671,53 @@ pub enum WarningKind {
     /// A visual material naming no robot-level material and defining nothing.
     #[error("material '{0}' is not defined at robot level")]
     UndefinedMaterial(String),
+    /// Whitespace before `<?xml ...?>`, which XML forbids; ignored.
+    #[error("whitespace before the <?xml ...?> declaration (XML wants it first); ignored")]
+    SpaceBeforeDeclaration,
+    /// A namespace prefix used but never declared (Drake's `drake:`).
+    #[error("namespace prefix '{0}:' is not declared (xmlns:{0}=\"...\"); its elements and attributes are skipped")]
+    UndeclaredPrefix(String),
+    /// `<inertial>` without `<inertia>`: read as zero inertia.
+    #[error("link '{0}': <inertial> without <inertia>; read as zero inertia (kinematics does not use it)")]
+    InertiaMissing(String),
+    /// A `<geometry>` shape outside the URDF specification.
+    #[error("link '{link}': <{shape}> is not a URDF geometry (box, cylinder, sphere, mesh); that {element} is skipped")]
+    UnknownGeometry {
+        /// The link.
+        link: String,
+        /// `visual` or `collision`.
+        element: &'static str,
+        /// The shape element.
+        shape: String,
+    },
+    /// A mesh `scale` without three numbers.
+    #[error("mesh scale=\"{value}\": expected 3 numbers, found {found}; {used}")]
+    ScaleCount {
+        /// The attribute as written.
+        value: String,
+        /// How many numbers it holds.
+        found: usize,
+        /// What is used instead.
+        used: &'static str,
+    },
+    /// `lower > upper` (PyBullet's files use it for "no limit").
+    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}; read as no limit (as PyBullet does), so any value is accepted")]
+    LimitOrder {
+        /// The joint.
+        joint: String,
+        /// Lower.
+        lower: f64,
+        /// Upper.
+        upper: f64,
+    },
+    /// A revolute or prismatic joint whose limits allow one value only.
+    #[error("joint '{joint}': {why}, so the joint cannot move; give lower and upper (or type=\"continuous\" for a rotation without limits)")]
+    CannotMove {
+        /// The joint.
+        joint: String,
+        /// Why the range is one value.
+        why: String,
+    },
     /// Mesh or texture files that could not be found.
     #[error("{} mesh or texture file{} not found:{}{}", .0.len(), if .0.len() == 1 { "" } else { "s" },
         .0.iter().take(12).map(|(u, why)| format!("\n    {u} ({why})")).collect::<String>(),

@@ -185,14 +185,89 @@ fn origin(r: &mut Reader, parent: Node) -> Res<Origin> {
 /// # Errors
 /// A [`RawError`] for malformed XML, bad numbers or missing attributes.
 pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawError> {
+    // Not text: a NUL or another control byte (XML allows tab, newline, return).
+    if let Some(at) = text
+        .bytes()
+        .position(|b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'))
+    {
+        return Err(RawError::new(at, ErrorKind::NotText(text.as_bytes()[at])));
+    }
+    let body = text.trim_start_matches(['\u{feff}', ' ', '\t', '\n', '\r']);
+    let lead = text.len() - body.len();
+    if !body.is_empty() && !body.starts_with('<') {
+        return Err(RawError::new(lead, ErrorKind::NotXml));
+    }
     check_nesting(text)?;
-    let xml = roxmltree::Document::parse(text).map_err(|e| {
+    let mut early = Vec::new();
+    let mut patched: Option<String> = None;
+    // Whitespace before `<?xml ...?>` (XML wants the declaration first):
+    // blank the declaration out, which keeps every offset.
+    if !text[..lead].trim_start_matches('\u{feff}').is_empty() && is_declaration(body) {
+        let end = body.find("?>").map_or(text.len(), |e| lead + e + 2);
+        let mut t = text.to_string();
+        t.replace_range(lead..end, &" ".repeat(end - lead));
+        patched = Some(t);
+        early.push(RawWarning {
+            offset: lead,
+            kind: WarningKind::SpaceBeforeDeclaration,
+        });
+    }
+    // Undeclared namespace prefixes (Drake's `drake:`): read as plain
+    // names `drake_...`, which are skipped, with one warning per prefix.
+    let xml_error = |e: roxmltree::Error| {
         let pos = e.pos();
         RawError::new(
             offset_of(text, pos.row as usize, pos.col as usize),
-            ErrorKind::Xml(e.to_string()),
+            ErrorKind::Xml(without_positions(&e.to_string())),
         )
-    })?;
+    };
+    let source = patched.as_deref().unwrap_or(text);
+    let masked_text: String;
+    let xml = match roxmltree::Document::parse(source) {
+        Ok(xml) => xml,
+        Err(roxmltree::Error::UnknownNamespace(..)) => {
+            let mut t = source.to_string();
+            let mut masked: Vec<String> = Vec::new();
+            loop {
+                match roxmltree::Document::parse(&t) {
+                    Ok(_) => break,
+                    Err(roxmltree::Error::UnknownNamespace(prefix, pos)) => {
+                        let at = offset_of(text, pos.row as usize, pos.col as usize);
+                        if prefix == "xacro" {
+                            return Err(RawError::new(at, ErrorKind::Xacro("xacro:".into())));
+                        }
+                        if masked.contains(&prefix) {
+                            return Err(RawError::new(
+                                at,
+                                ErrorKind::Xml(format!("an unknown namespace prefix '{prefix}'")),
+                            ));
+                        }
+                        early.push(RawWarning {
+                            offset: at,
+                            kind: WarningKind::UndeclaredPrefix(prefix.clone()),
+                        });
+                        t = mask_prefix(&t, &prefix);
+                        masked.push(prefix);
+                    }
+                    Err(e) => return Err(xml_error(e)),
+                }
+            }
+            masked_text = t;
+            roxmltree::Document::parse(&masked_text).map_err(xml_error)?
+        }
+        Err(e) => return Err(xml_error(e)),
+    };
+    if let Some(x) = xml.descendants().find(|n| {
+        n.is_element()
+            && n.tag_name()
+                .namespace()
+                .is_some_and(|u| u.contains("xacro"))
+    }) {
+        return Err(RawError::new(
+            x.range().start,
+            ErrorKind::Xacro(format!("xacro:{}", x.tag_name().name())),
+        ));
+    }
     let root = xml.root_element();
     if root.tag_name().name() != "robot" {
         return Err(RawError::new(
@@ -201,7 +276,7 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
         ));
     }
     let mut r = Reader {
-        warnings: Vec::new(),
+        warnings: early,
         skipped: Vec::new(),
         skipped_index: HashMap::new(),
         first_skipped: None,
@@ -233,6 +308,96 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
         req_attr(root, "name")?;
     }
     Ok((doc, r.finish()))
+}
+
+/// Whether `s` starts with an XML declaration `<?xml ...?>`.
+fn is_declaration(s: &str) -> bool {
+    s.strip_prefix("<?xml")
+        .and_then(|r| r.chars().next())
+        .is_some_and(|c| c.is_ascii_whitespace() || c == '?')
+}
+
+/// A parser message without its ` at LINE:COL` (the location is shown once,
+/// in front of the message).
+fn without_positions(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(i) = rest.find(" at ") {
+        let tail = &rest[i + 4..];
+        let digits = |s: &str| s.len() - s.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        let a = digits(tail);
+        let b = tail[a..].strip_prefix(':').map_or(0, digits);
+        out.push_str(&rest[..i]);
+        if a > 0 && b > 0 {
+            rest = &tail[a + 1 + b..];
+        } else {
+            out.push_str(" at ");
+            rest = tail;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// `text` with every element and attribute name `PREFIX:name` turned into
+/// `PREFIX_name` (same length, so offsets stay); attribute values, comments
+/// and text are left alone.
+fn mask_prefix(text: &str, prefix: &str) -> String {
+    let mut b = text.as_bytes().to_vec();
+    let pat = format!("{prefix}:");
+    let pat = pat.as_bytes();
+    let at_name = |b: &mut Vec<u8>, i: usize| {
+        if b[i..].starts_with(pat) {
+            b[i + pat.len() - 1] = b'_';
+        }
+    };
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        let skip_to = |b: &[u8], from: usize, end: &[u8]| {
+            b[from..]
+                .windows(end.len())
+                .position(|w| w == end)
+                .map_or(b.len(), |p| from + p + end.len())
+        };
+        if rest.starts_with(b"<!--") {
+            i = skip_to(&b, i + 4, b"-->");
+            continue;
+        }
+        if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(&b, i + 9, b"]]>");
+            continue;
+        }
+        if rest.starts_with(b"<?") || rest.starts_with(b"<!") {
+            i = skip_to(&b, i + 2, b">");
+            continue;
+        }
+        i += 1;
+        if b.get(i) == Some(&b'/') {
+            i += 1;
+        }
+        at_name(&mut b, i);
+        // Attributes: a name starts after whitespace, outside quotes.
+        let mut quote = None;
+        while i < b.len() {
+            let c = b[i];
+            match quote {
+                Some(q) if c == q => quote = None,
+                Some(_) => {}
+                None if c == b'"' || c == b'\'' => quote = Some(c),
+                None if c == b'>' => break,
+                None if c.is_ascii_whitespace() => at_name(&mut b, i + 1),
+                None => {}
+            }
+            i += 1;
+        }
+    }
+    // Only ASCII ':' was replaced by ASCII '_': still UTF-8.
+    String::from_utf8(b).unwrap_or_else(|_| text.to_string())
 }
 
 /// Deepest element nesting accepted; URDF needs about six levels.
@@ -336,10 +501,13 @@ fn link(r: &mut Reader, node: Node) -> Res<Link> {
             ),
             "inertial" => {
                 seen_inertial = true;
-                link.inertial = Some(inertial(r, c)?);
+                link.inertial = Some(inertial(r, c, name)?);
             }
             "visual" => {
-                let (origin, geometry) = (origin(r, c)?, geometry(r, c)?);
+                let origin = origin(r, c)?;
+                let Some(geometry) = geometry(r, c, name)? else {
+                    continue;
+                };
                 let material = match r.child(c, "material") {
                     Some(m) => Some(material(r, m)?),
                     None => None,
@@ -352,12 +520,18 @@ fn link(r: &mut Reader, node: Node) -> Res<Link> {
                     offset: c.range().start,
                 });
             }
-            "collision" => link.collisions.push(Collision {
-                name: attr(c, "name").map(|a| a.0.to_string()),
-                origin: origin(r, c)?,
-                geometry: geometry(r, c)?,
-                offset: c.range().start,
-            }),
+            "collision" => {
+                let origin = origin(r, c)?;
+                let Some(geometry) = geometry(r, c, name)? else {
+                    continue;
+                };
+                link.collisions.push(Collision {
+                    name: attr(c, "name").map(|a| a.0.to_string()),
+                    origin,
+                    geometry,
+                    offset: c.range().start,
+                })
+            }
             _ => r.skip(c),
         }
     }
@@ -375,18 +549,13 @@ fn missing(node: Node, child: &'static str, hint: &'static str) -> RawError {
     )
 }
 
-fn inertial(r: &mut Reader, node: Node) -> Res<Inertial> {
+fn inertial(r: &mut Reader, node: Node, link: &str) -> Res<Inertial> {
     let origin = origin(r, node)?;
     let mass = r
         .child(node, "mass")
         .ok_or_else(|| missing(node, "mass", ""))?;
-    let i = r
-        .child(node, "inertia")
-        .ok_or_else(|| missing(node, "inertia", ""))?;
-    Ok(Inertial {
-        origin,
-        mass: req_number(mass, "value")?,
-        inertia: Inertia {
+    let inertia = match r.child(node, "inertia") {
+        Some(i) => Inertia {
             ixx: req_number(i, "ixx")?,
             ixy: req_number(i, "ixy")?,
             ixz: req_number(i, "ixz")?,
@@ -394,11 +563,26 @@ fn inertial(r: &mut Reader, node: Node) -> Res<Inertial> {
             iyz: req_number(i, "iyz")?,
             izz: req_number(i, "izz")?,
         },
+        // urdfdom reads this as zero inertia; kinematics does not use it.
+        None => {
+            r.warn(
+                node.range().start,
+                WarningKind::InertiaMissing(link.to_string()),
+            );
+            Inertia::default()
+        }
+    };
+    Ok(Inertial {
+        origin,
+        mass: req_number(mass, "value")?,
+        inertia,
         offset: node.range().start,
     })
 }
 
-fn geometry(r: &mut Reader, parent: Node) -> Res<Geometry> {
+/// The shape of a visual or collision; `None` (warned) for a shape outside
+/// the specification.
+fn geometry(r: &mut Reader, parent: Node, link: &str) -> Res<Option<Geometry>> {
     let g = r
         .child(parent, "geometry")
         .ok_or_else(|| missing(parent, "geometry", ""))?;
@@ -408,7 +592,7 @@ fn geometry(r: &mut Reader, parent: Node) -> Res<Geometry> {
             ErrorKind::BadGeometry(String::new()),
         ));
     };
-    Ok(match shape.tag_name().name() {
+    Ok(Some(match shape.tag_name().name() {
         "box" => Geometry::Box {
             size: numbers::<3>(shape, "size")?.ok_or_else(|| {
                 RawError::new(
@@ -429,16 +613,52 @@ fn geometry(r: &mut Reader, parent: Node) -> Res<Geometry> {
         },
         "mesh" => Geometry::Mesh {
             filename: req_attr(shape, "filename")?.0.to_string(),
-            scale: numbers::<3>(shape, "scale")?,
+            scale: mesh_scale(r, shape)?,
             offset: shape.range().start,
         },
         other => {
-            return Err(RawError::new(
+            r.warn(
                 shape.range().start,
-                ErrorKind::BadGeometry(format!(", found <{other}>")),
-            ))
+                WarningKind::UnknownGeometry {
+                    link: link.to_string(),
+                    element: if parent.tag_name().name() == "visual" {
+                        "visual"
+                    } else {
+                        "collision"
+                    },
+                    shape: other.to_string(),
+                },
+            );
+            return Ok(None);
         }
-    })
+    }))
+}
+
+/// A mesh `scale`: three numbers; one number is read as a uniform scale
+/// and any other count ignored, each with a warning.
+fn mesh_scale(r: &mut Reader, shape: Node) -> Res<Option<[f64; 3]>> {
+    let Some((value, at)) = attr(shape, "scale") else {
+        return Ok(None);
+    };
+    let mut v = Vec::new();
+    for token in value.split_ascii_whitespace() {
+        let off = at + (token.as_ptr() as usize - value.as_ptr() as usize);
+        v.push(parse_f64("scale", value, token, off)?);
+    }
+    let (scale, used) = match v.as_slice() {
+        [x, y, z] => return Ok(Some([*x, *y, *z])),
+        [s] => (Some([*s; 3]), "read as a uniform scale"),
+        _ => (None, "ignored (scale 1)"),
+    };
+    r.warn(
+        at,
+        WarningKind::ScaleCount {
+            value: value.to_string(),
+            found: v.len(),
+            used,
+        },
+    );
+    Ok(scale)
 }
 
 fn material(r: &mut Reader, node: Node) -> Res<Material> {
@@ -502,7 +722,13 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
             j.axis = axis;
         }
         let needs_axis = !matches!(kind, JointKind::Fixed | JointKind::Floating);
-        match math::normalize(j.axis) {
+        // Scaled by the largest component first: 1e308 components do not
+        // overflow the norm, 1e-300 ones do not underflow it.
+        let big = j.axis.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let unit = (big > 0.0)
+            .then(|| math::normalize(j.axis.map(|v| v / big)))
+            .flatten();
+        match unit {
             // Leave unit axes as written, so that writing and reading again is exact.
             Some(_) if (math::norm(j.axis) - 1.0).abs() <= 4.0 * f64::EPSILON => {}
             Some(unit) => j.axis = unit,
@@ -522,7 +748,7 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
     for c in node.children().filter(|c| c.is_element()) {
         match c.tag_name().name() {
             "origin" | "parent" | "child" | "axis" => {}
-            "limit" if j.limit.is_none() => j.limit = Some(limit(r, c, &j.name)?),
+            "limit" if j.limit.is_none() => j.limit = Some(limit(r, c, &j.name, kind)?),
             "dynamics" if j.dynamics.is_none() => {
                 j.dynamics = Some(Dynamics {
                     damping: number(c, "damping")?.unwrap_or(0.0),
@@ -575,14 +801,30 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
     Ok(j)
 }
 
-fn limit(r: &mut Reader, node: Node, joint: &str) -> Res<Limit> {
+fn limit(r: &mut Reader, node: Node, joint: &str, kind: JointKind) -> Res<Limit> {
+    let (lower, upper) = (number(node, "lower")?, number(node, "upper")?);
     let l = Limit {
-        lower: number(node, "lower")?.unwrap_or(0.0),
-        upper: number(node, "upper")?.unwrap_or(0.0),
+        lower: lower.unwrap_or(0.0),
+        upper: upper.unwrap_or(0.0),
         effort: number(node, "effort")?,
         velocity: number(node, "velocity")?,
         offset: node.range().start,
     };
+    if matches!(kind, JointKind::Revolute | JointKind::Prismatic) && l.lower == l.upper {
+        let why = match (lower, upper) {
+            (None, None) => "<limit> has no lower and upper, which means [0, 0]".to_string(),
+            (None, Some(u)) => format!("<limit> has no lower (0) and upper {u}"),
+            (Some(lo), None) => format!("<limit> has lower {lo} and no upper (0)"),
+            (Some(lo), Some(_)) => format!("lower = upper = {lo}"),
+        };
+        r.warn(
+            node.range().start,
+            WarningKind::CannotMove {
+                joint: joint.to_string(),
+                why,
+            },
+        );
+    }
     for (v, a) in [(l.effort, "effort"), (l.velocity, "velocity")] {
         if v.is_none() {
             r.warn(

@@ -228,14 +228,16 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
             matches!(j.kind, JointKind::Revolute | JointKind::Prismatic),
         ) {
             if l.lower > l.upper {
-                return Err(RawError::new(
-                    l.offset,
-                    ErrorKind::LimitOrder {
+                // PyBullet's files write lower > upper for "no limit";
+                // the model builder reads it the same way.
+                warnings.push(RawWarning {
+                    offset: l.offset,
+                    kind: WarningKind::LimitOrder {
                         joint: j.name.clone(),
                         lower: l.lower,
                         upper: l.upper,
                     },
-                ));
+                });
             }
         }
     }

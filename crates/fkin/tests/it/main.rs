@@ -15,5 +15,6 @@ mod seed_puma;
 mod urdf;
 mod urdf_fuzz;
 mod urdf_large;
+mod urdf_messages;
 mod urdf_writer;
 mod workspace;

@@ -353,12 +353,6 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
         "mimic joints form a cycle: j1 → j2 → j1",
     ),
     (
-        "limit_order.urdf",
-        7,
-        5,
-        "joint 'j': lower limit 1.5 is above upper limit -1.5",
-    ),
-    (
         "zero_axis.urdf",
         7,
         16,
@@ -401,10 +395,17 @@ fn every_broken_file_is_rejected_with_its_line_and_column() {
             shown.starts_with(&format!("{file}:{line}:{column}: error: ")),
             "{shown}"
         );
-        // The caret line points under the column.
+        // The caret line points under the column (of the shown window).
         let with_source = e.with_source();
         let caret = with_source.lines().last().expect("caret line");
-        assert_eq!(caret.find('^'), Some(8 + column - 1), "{with_source}");
+        let at = e.location.excerpt_column;
+        assert_eq!(caret.find('^'), Some(8 + at - 1), "{with_source}");
+        let line_text = text.lines().nth(line - 1).expect("line");
+        assert_eq!(
+            e.location.source_line.chars().nth(at - 1),
+            line_text.chars().nth(column - 1),
+            "{with_source}"
+        );
     }
 }
 

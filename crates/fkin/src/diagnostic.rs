@@ -1,0 +1,94 @@
+//! Source excerpts for error messages: a bounded window of the offending
+//! line with a caret under the column, shared by every file reader (URDF,
+//! DH, POE). A 100 MB one-line file with an error at its end prints about a
+//! hundred characters, and control characters are never echoed.
+//!
+//! ```
+//! let shown = fkin::diagnostic::caret(3, "  <origin xyz=\"1 oops 2\"/>", 18);
+//! assert_eq!(shown, "    3 |   <origin xyz=\"1 oops 2\"/>\n      |                  ^");
+//! ```
+
+/// Characters shown at most on each side of the column.
+pub const CONTEXT: usize = 60;
+
+/// The part of `line` around the 1-based character `column` — at most
+/// [`CONTEXT`] characters on each side, a cut end marked `…`, tabs shown as
+/// spaces and other control characters as `�` — and the 1-based column of
+/// the caret in it. Columns past the end point just after the last character.
+pub fn excerpt(line: &str, column: usize) -> (String, usize) {
+    let pos = line
+        .char_indices()
+        .nth(column.saturating_sub(1))
+        .map_or(line.len(), |(i, _)| i);
+    let start = line[..pos]
+        .char_indices()
+        .rev()
+        .take(CONTEXT)
+        .last()
+        .map_or(pos, |(i, _)| i);
+    let end = line[pos..]
+        .char_indices()
+        .nth(CONTEXT)
+        .map_or(line.len(), |(i, _)| pos + i);
+    let mut text = String::with_capacity(end - start + 8);
+    if start > 0 {
+        text.push('…');
+    }
+    let clean = |c: char| match c {
+        '\t' => ' ',
+        c if c.is_control() => '\u{FFFD}',
+        c => c,
+    };
+    text.extend(line[start..end].chars().map(clean));
+    let caret = usize::from(start > 0) + line[start..pos].chars().count() + 1;
+    if end < line.len() {
+        text.push('…');
+    }
+    (text, caret)
+}
+
+/// Two lines for a message: the numbered excerpt of `line` (see
+/// [`excerpt`]) and a caret under `column`.
+pub fn caret(line_number: usize, line: &str, column: usize) -> String {
+    let (text, at) = excerpt(line, column);
+    render(line_number, &text, at)
+}
+
+/// The two lines of [`caret`] for an excerpt already cut (by [`excerpt`]),
+/// with the caret at its 1-based column `at`.
+pub fn render(line_number: usize, excerpt: &str, at: usize) -> String {
+    format!(
+        "{line_number:>5} | {excerpt}\n      | {}^",
+        " ".repeat(at.saturating_sub(1))
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_lines_are_shown_whole() {
+        assert_eq!(excerpt("abc", 2), ("abc".to_string(), 2));
+        assert_eq!(excerpt("abc", 9), ("abc".to_string(), 4));
+        assert_eq!(excerpt("", 1), (String::new(), 1));
+    }
+
+    #[test]
+    fn regression_a_huge_line_shows_a_bounded_window_at_the_column() {
+        let line = format!("{}X{}", "é".repeat(1_000_000), "b".repeat(1_000_000));
+        let (text, at) = excerpt(&line, 1_000_001);
+        assert!(text.chars().count() <= 2 * CONTEXT + 3, "{}", text.len());
+        assert_eq!(text.chars().nth(at - 1), Some('X'));
+        assert!(text.starts_with('…') && text.ends_with('…'));
+        let shown = caret(1, &line, 1_000_001);
+        assert!(shown.len() < 600, "{}", shown.len());
+    }
+
+    #[test]
+    fn control_characters_are_never_echoed() {
+        let (text, at) = excerpt("a\0b\tc\u{1b}[31m", 3);
+        assert_eq!(text, "a\u{FFFD}b c\u{FFFD}[31m");
+        assert_eq!(at, 3);
+    }
+}

@@ -1,0 +1,225 @@
+//! URDF messages and leniency: what a newcomer's file gets, where it is,
+//! and what `strict` turns into errors.
+
+use fkin::urdf::{self, ErrorKind, ModelOptions, ParseOptions, WarningKind};
+
+const ARM: &str = r#"<robot name="r"><link name="a"/><link name="b"/>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>LIMIT</joint></robot>"#;
+
+fn arm(limit: &str) -> String {
+    ARM.replace("LIMIT", limit)
+}
+
+fn warnings(text: &str) -> Vec<WarningKind> {
+    urdf::parse(text, "r.urdf")
+        .unwrap_or_else(|e| panic!("{}", e.with_source()))
+        .warnings
+        .into_iter()
+        .map(|w| w.kind)
+        .collect()
+}
+
+fn error(text: &str, file: &str) -> urdf::UrdfError {
+    urdf::parse(text, file).expect_err("an error")
+}
+
+#[test]
+fn regression_a_100_mb_line_error_prints_a_bounded_window() {
+    let text = format!(
+        "<robot name=\"r\"><link name=\"a\"/>{}<link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 oops 2\"/></joint></robot>",
+        "<gazebo/>".repeat(2_000_000)
+    );
+    let e = error(&text, "big.urdf");
+    let shown = e.with_source();
+    assert!(shown.len() < 1000, "{} bytes", shown.len());
+    assert!(shown.contains("oops"), "{shown}");
+    // The caret sits under the token.
+    let lines: Vec<&str> = shown.lines().collect();
+    let col = lines[2].find('^').expect("caret");
+    let shown_line: String = lines[1].chars().skip(col).take(4).collect();
+    assert_eq!(shown_line, "oops", "{shown}");
+}
+
+#[test]
+fn regression_a_nul_byte_says_not_text_and_is_never_echoed() {
+    let text = "<robot name=\"r\">\n<link name=\"a\u{0}\"/></robot>";
+    let e = error(text, "r.urdf");
+    assert_eq!(*e.kind, ErrorKind::NotText(0));
+    assert_eq!((e.location.line, e.location.column), (2, 14));
+    let shown = e.with_source();
+    assert!(shown.contains("not text"), "{shown}");
+    assert!(!shown.contains('\0'), "{shown:?}");
+}
+
+#[test]
+fn regression_a_non_xml_file_says_it_is_not_xml() {
+    let e = error("name = \"puma\"\n[[joint]]\n", "robot.urdf");
+    assert_eq!(*e.kind, ErrorKind::NotXml);
+    assert!(e.to_string().contains("not XML"), "{e}");
+}
+
+#[test]
+fn regression_xml_errors_give_their_position_once() {
+    let e = error("<robot name=\"r\">\n<link name=\"a\"></robot>", "r.urdf");
+    let msg = e.to_string();
+    assert_eq!(msg.matches("2:").count(), 1, "{msg}");
+    assert!(msg.starts_with("r.urdf:2:"), "{msg}");
+}
+
+#[test]
+fn regression_xacro_files_are_named_with_how_to_expand_them() {
+    let text = r#"<?xml version="1.0"?>
+<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:include filename="arm.xacro"/>
+  <xacro:arm prefix="left"/>
+</robot>"#;
+    let e = error(text, "robot.urdf.xacro");
+    assert!(matches!(&*e.kind, ErrorKind::Xacro(_)), "{e}");
+    assert_eq!(e.location.line, 3);
+    assert!(
+        e.to_string()
+            .contains("xacro robot.urdf.xacro > robot.urdf"),
+        "{e}"
+    );
+    // Without the namespace declaration, and with no links at all.
+    let e = error("<robot name=\"r\"><xacro:arm/></robot>", "r.urdf");
+    assert!(matches!(&*e.kind, ErrorKind::Xacro(_)), "{e}");
+    let e = error("<robot name=\"r\"></robot>", "r.urdf.xacro");
+    assert!(matches!(&*e.kind, ErrorKind::Xacro(_)), "{e}");
+}
+
+#[test]
+fn regression_a_limit_without_lower_and_upper_warns_that_the_joint_cannot_move() {
+    let w = warnings(&arm(r#"<limit effort="1" velocity="1"/>"#));
+    assert!(
+        w.iter()
+            .any(|k| matches!(k, WarningKind::CannotMove { why, .. } if why.contains("[0, 0]"))),
+        "{w:?}"
+    );
+    assert!(warnings(&arm(
+        r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#
+    ))
+    .is_empty());
+}
+
+#[test]
+fn regression_axis_length_is_judged_after_scaling() {
+    for axis in ["1e308 1e308 1e308", "0 0 1e-300"] {
+        let text = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#)
+            .replace("0 0 1\"/>", &format!("{axis}\"/>"));
+        let parsed = urdf::parse(&text, "r.urdf").unwrap_or_else(|e| panic!("{axis}: {e}"));
+        let a = parsed.document.joints[0].axis;
+        let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        assert!((norm - 1.0).abs() < 1e-15, "{axis}: {a:?}");
+    }
+    let zero = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#)
+        .replace("0 0 1\"/>", "0 0 0\"/>");
+    assert!(matches!(
+        *error(&zero, "r.urdf").kind,
+        ErrorKind::BadAxis { .. }
+    ));
+}
+
+#[test]
+fn regression_lower_above_upper_is_no_limit_in_validation_and_model_alike() {
+    let text = arm(r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#);
+    let w = warnings(&text);
+    assert!(
+        w.iter()
+            .any(|k| matches!(k, WarningKind::LimitOrder { .. })),
+        "{w:?}"
+    );
+    let model = urdf::load_model(&text, "r.urdf", &ModelOptions::default()).expect("model");
+    let v = &model.variables()[0];
+    assert_eq!((v.lower, v.upper), (f64::NEG_INFINITY, f64::INFINITY));
+    assert!(model.limit_violations(&[5.0]).is_empty());
+    let e = urdf::parse_with(&text, "r.urdf", &ParseOptions::strict()).expect_err("strict");
+    assert!(
+        matches!(&*e.kind, ErrorKind::Strict(WarningKind::LimitOrder { .. })),
+        "{e}"
+    );
+    assert_eq!(e.location.line, 2);
+}
+
+#[test]
+fn regression_limits_on_continuous_joints_never_fail_the_model_builder() {
+    let text = arm(r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#)
+        .replace("type=\"revolute\"", "type=\"continuous\"");
+    let model = urdf::load_model(&text, "r.urdf", &ModelOptions::default())
+        .unwrap_or_else(|e| panic!("{}", e.with_source()));
+    assert_eq!(model.nq(), 1);
+}
+
+#[test]
+fn regression_floating_base_name_clashes_point_at_the_definition_with_a_hint() {
+    let text = "<robot name=\"r\">\n<link name=\"universe\"/></robot>";
+    let e = urdf::load_model(text, "r.urdf", &ModelOptions::floating()).expect_err("clash");
+    assert!(
+        matches!(&*e.kind, ErrorKind::FloatingBaseClash { .. }),
+        "{e}"
+    );
+    assert_eq!(e.location.line, 2);
+    assert!(e.to_string().contains("rename"), "{e}");
+    let text = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#)
+        .replace("name=\"j\"", "name=\"root_joint\"");
+    let e = urdf::load_model(&text, "r.urdf", &ModelOptions::floating()).expect_err("clash");
+    assert!(e.to_string().contains("joint 'root_joint'"), "{e}");
+}
+
+#[test]
+fn lenient_where_kinematics_does_not_care_and_strict_makes_each_an_error() {
+    let base = r#"<robot name="r"><link name="a">X</link></robot>"#;
+    let cases = [
+        (
+            "<inertial><mass value=\"1\"/></inertial>",
+            "inertia",
+        ),
+        (
+            "<visual><geometry><capsule radius=\"1\" length=\"2\"/></geometry></visual><collision><geometry><plane normal=\"0 0 1\"/></geometry></collision>",
+            "capsule",
+        ),
+        (
+            "<visual><geometry><mesh filename=\"m.stl\" scale=\"2\"/></geometry></visual>",
+            "uniform",
+        ),
+        (
+            "<drake:proximity_properties/><visual drake:accepting_renderer=\"x\"><geometry><box size=\"1 1 1\"/></geometry></visual>",
+            "drake",
+        ),
+    ];
+    for (inner, word) in cases {
+        let text = base.replace('X', inner);
+        let parsed = urdf::parse(&text, "r.urdf").unwrap_or_else(|e| panic!("{inner}: {e}"));
+        let lenient: Vec<_> = parsed
+            .warnings
+            .iter()
+            .filter(|w| w.kind.is_lenience())
+            .collect();
+        assert!(!lenient.is_empty(), "{inner}: {:?}", parsed.warnings);
+        assert!(lenient[0].to_string().contains(word), "{}", lenient[0]);
+        let e = urdf::parse_with(&text, "r.urdf", &ParseOptions::strict()).expect_err("strict");
+        assert!(matches!(&*e.kind, ErrorKind::Strict(_)), "{inner}: {e}");
+    }
+    // The uniform scale is used, the Drake visual kept.
+    let text = base.replace('X', cases[2].0);
+    let doc = urdf::parse(&text, "r.urdf").expect("ok").document;
+    assert!(matches!(
+        doc.links[0].visuals[0].geometry,
+        urdf::Geometry::Mesh {
+            scale: Some([2.0, 2.0, 2.0]),
+            ..
+        }
+    ));
+    let text = base.replace('X', cases[3].0);
+    assert_eq!(
+        urdf::parse(&text, "r.urdf").expect("ok").document.links[0]
+            .visuals
+            .len(),
+        1
+    );
+    // Whitespace before the declaration.
+    let text = format!("\n  <?xml version=\"1.0\"?>\n{}", base.replace('X', ""));
+    let w = warnings(&text);
+    assert_eq!(w, vec![WarningKind::SpaceBeforeDeclaration]);
+    assert!(urdf::parse_with(&text, "r.urdf", &ParseOptions::strict()).is_err());
+}
