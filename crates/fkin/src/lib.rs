@@ -23,6 +23,7 @@ pub mod detect;
 pub mod dh;
 pub mod dh_extract;
 pub mod diagnostic;
+pub mod end_effector;
 pub mod interop;
 pub mod jacobian;
 mod kernel;

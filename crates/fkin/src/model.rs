@@ -1166,15 +1166,11 @@ impl Model {
             .map(FrameId)
     }
 
-    /// The end effector: the last tool frame if any, else the last link frame.
+    /// The end effector, by the rule of [`crate::end_effector`] (the tool
+    /// frame after the longest chain of independent moving joints; for a
+    /// serial chain the last tool frame, else the last link frame).
     pub fn end_effector(&self) -> FrameId {
-        let pos = self
-            .frames
-            .iter()
-            .rposition(|f| f.kind == FrameKind::Tool)
-            .or_else(|| self.frames.iter().rposition(|f| f.kind == FrameKind::Link))
-            .unwrap_or(0);
-        FrameId(pos)
+        crate::end_effector::choose(self).frame
     }
 
     /// The zero configuration: zeros, and identity quaternions for floating joints.

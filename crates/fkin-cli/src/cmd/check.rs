@@ -6,10 +6,19 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use fkin::urdf::resources::Resolver;
-use fkin::urdf::{JointKind, ModelOptions};
+use fkin::urdf::{JointKind, ModelOptions, ParseOptions};
+use serde_json::json;
 
-use crate::source::read_urdf;
 use crate::CliResult;
+
+/// Output format.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Lines for people; warnings on stderr.
+    Text,
+    /// One JSON object on stdout (warnings included).
+    Json,
+}
 
 /// Options of `fkin check`.
 #[derive(clap::Args, Debug)]
@@ -23,6 +32,15 @@ pub struct Args {
     /// Print no tree, only the summary and warnings.
     #[arg(long, short)]
     quiet: bool,
+    /// Make what fkin reads leniently (inertia-less inertials, non-URDF
+    /// geometry, a mesh scale of one number, undeclared namespace prefixes,
+    /// whitespace before `<?xml?>`, lower > upper) an error.
+    #[arg(long)]
+    strict: bool,
+    /// Output format: text, or json
+    /// `{"robot", "file", "root", "links", "joints", "mimic", "q", "end_effector", "tree", "warnings"}`.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
 }
 
 /// Deepest indentation drawn; deeper links show their depth instead.
@@ -30,17 +48,87 @@ const MAX_INDENT: usize = 24;
 
 /// Runs `fkin check`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let (text, urdf) = read_urdf(&args.file)?;
     let file = args.file.display().to_string();
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| format!("cannot read URDF '{file}': {e}"))?;
+    let options = if args.strict {
+        ParseOptions::strict()
+    } else {
+        ParseOptions::default()
+    };
+    let urdf = fkin::urdf::parse_with(&text, &file, &options)
+        .map_err(|e| crate::CliError(e.with_source()))?;
     let model = urdf
-        .model(&ModelOptions::default())
-        .map_err(|e| format!("{file}: {e}"))?;
+        .build(&text, &file, &ModelOptions::default())
+        .map_err(|e| crate::CliError(e.with_source()))?;
     let doc = &urdf.document;
     let tree = &urdf.tree;
     let mut warnings = urdf.warnings.clone();
     let resolver = Resolver::new(Some(&args.file), &args.package_path);
     warnings.extend(resolver.check(doc, &text, &file));
 
+    let choice = fkin::end_effector::choose(&model);
+    let frame_name = |f: fkin::FrameId| model.frames()[f.0].name.as_str();
+    let counts: Vec<(&str, usize)> = JointKind::ALL
+        .iter()
+        .map(|k| {
+            (
+                k.as_str(),
+                doc.joints.iter().filter(|j| j.kind == *k).count(),
+            )
+        })
+        .filter(|(_, n)| *n > 0)
+        .collect();
+    // Mimic joints that move (a <mimic> on a fixed joint is ignored).
+    let mimic = doc
+        .joints
+        .iter()
+        .filter(|j| j.mimic.is_some() && j.kind.is_movable())
+        .count();
+    let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+    if args.format == Format::Json {
+        let tree: Vec<_> = tree
+            .depth_first
+            .iter()
+            .map(|&l| {
+                let j = tree.parent_joint[l].map(|j| &doc.joints[j]);
+                json!({
+                    "link": doc.links[l].name,
+                    "parent": j.map(|j| j.parent.as_str()),
+                    "joint": j.map(|j| j.name.as_str()),
+                    "type": j.map(|j| j.kind.as_str()),
+                    "mimics": j.and_then(|j| j.mimic.as_ref()).filter(|_| j.is_some_and(|j| j.kind.is_movable())).map(|m| m.joint.as_str()),
+                })
+            })
+            .collect();
+        let kinds: serde_json::Map<String, serde_json::Value> = counts
+            .iter()
+            .map(|(k, n)| (k.to_string(), json!(n)))
+            .collect();
+        let candidates: Vec<_> = choice
+            .candidates
+            .iter()
+            .map(|c| json!({"frame": frame_name(c.frame), "joints": c.arm_joints}))
+            .collect();
+        let warns: Vec<_> = warnings
+            .iter()
+            .map(|w| json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()}))
+            .collect();
+        let doc_json = json!({
+            "robot": doc.name,
+            "file": file,
+            "root": doc.links[urdf.tree.root].name,
+            "links": doc.links.len(),
+            "joints": {"total": doc.joints.len(), "by_type": kinds},
+            "mimic": mimic,
+            "q": names,
+            "end_effector": {"frame": frame_name(choice.frame), "reason": choice.reason, "candidates": candidates},
+            "tree": tree,
+            "warnings": warns,
+        });
+        writeln!(out, "{}", crate::format::json_pretty(&doc_json))?;
+        return Ok(());
+    }
     writeln!(out, "robot '{}' ({file})", doc.name)?;
     writeln!(
         out,
@@ -86,32 +174,52 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             }
         }
     }
-    let counts: Vec<String> = JointKind::ALL
-        .iter()
-        .filter_map(|k| {
-            let n = doc.joints.iter().filter(|j| j.kind == *k).count();
-            (n > 0).then(|| format!("{n} {}", k.as_str()))
-        })
-        .collect();
-    let mimic = doc.joints.iter().filter(|j| j.mimic.is_some()).count();
+    let listed: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
     writeln!(
         out,
-        "{} links, {} joints{}{}",
+        "{} links, {} joints{}",
         doc.links.len(),
         doc.joints.len(),
-        if counts.is_empty() {
+        if listed.is_empty() {
             String::new()
         } else {
-            format!(": {}", counts.join(", "))
-        },
-        if mimic > 0 {
-            format!(" ({mimic} mimic)")
-        } else {
-            String::new()
+            format!(": {}", listed.join(", "))
         }
     )?;
-    let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+    if mimic > 0 {
+        writeln!(
+            out,
+            "{mimic} of the moving joints {} mimic joint{} (following another joint, not in q)",
+            if mimic == 1 { "is a" } else { "are" },
+            if mimic == 1 { "" } else { "s" }
+        )?;
+    }
     writeln!(out, "q has {} values: {}", model.nq(), names.join(", "))?;
+    writeln!(
+        out,
+        "end effector: {} ({})",
+        frame_name(choice.frame),
+        choice.reason
+    )?;
+    if choice.candidates.len() > 1 {
+        const SHOWN: usize = 12;
+        let others: Vec<String> = choice.candidates[1..]
+            .iter()
+            .take(SHOWN)
+            .map(|c| format!("{} ({} joints)", frame_name(c.frame), c.arm_joints))
+            .collect();
+        let more = choice.candidates.len().saturating_sub(1 + SHOWN);
+        writeln!(
+            out,
+            "other limb ends (--frame NAME): {}{}",
+            others.join(", "),
+            if more > 0 {
+                format!(", and {more} more")
+            } else {
+                String::new()
+            }
+        )?;
+    }
     writeln!(
         out,
         "{} warning{}",

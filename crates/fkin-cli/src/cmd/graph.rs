@@ -102,14 +102,24 @@ const MARGIN: f64 = 20.0;
 /// An SVG of the tree, laid out without recursion (deep chains are fine).
 pub fn svg(doc: &Document, tree: &Tree) -> String {
     let n = doc.links.len();
-    let longest = doc
+    // A slot holds the widest label of any node or edge, so labels of
+    // siblings (several children of one link) never overlap.
+    let longest_link = doc
         .links
         .iter()
         .map(|l| l.name.chars().count())
-        .chain(doc.joints.iter().map(|j| j.name.chars().count() + 14))
         .max()
         .unwrap_or(4);
-    let slot = (longest as f64 * 6.5 + 24.0).clamp(90.0, 320.0);
+    let longest_label = doc
+        .joints
+        .iter()
+        .flat_map(joint_lines)
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let slot = (longest_link as f64 * 7.0 + 24.0)
+        .max(longest_label as f64 * 5.6 + 16.0)
+        .max(90.0);
     let mut depth = vec![0usize; n];
     let mut x = vec![0.0f64; n];
     let mut next = 0.0;
@@ -141,20 +151,26 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
     );
     let _ = writeln!(s, "<title>{}</title>", esc(&doc.name));
     let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(
+        s,
+        "<defs><marker id=\"arrow-moving\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#1f5fa8\"/></marker><marker id=\"arrow-fixed\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#888888\"/></marker></defs>"
+    );
     for (ji, j) in doc.joints.iter().enumerate() {
         let (p, c) = tree.joint_links[ji];
         let (x1, y1, x2, y2) = (cx(p), cy(p) + NODE_H / 2.0, cx(c), cy(c) - NODE_H / 2.0);
-        let color = if j.kind.is_movable() {
-            "#1f5fa8"
+        let (color, marker) = if j.kind.is_movable() {
+            ("#1f5fa8", "arrow-moving")
         } else {
-            "#888888"
+            ("#888888", "arrow-fixed")
         };
         let _ = writeln!(
             s,
-            "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{color}\" stroke-width=\"1.5\"/>"
+            "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{color}\" stroke-width=\"1.5\" marker-end=\"url(#{marker})\"/>"
         );
-        let (mx, my) = (0.5 * (x1 + x2), 0.5 * (y1 + y2) - 14.0);
-        let _ = write!(s, "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"{color}\">");
+        // The label sits in the child's column, just above it: siblings'
+        // labels are a slot apart; a white halo keeps crossing lines legible.
+        let (mx, my) = (x2, y2 - 44.0);
+        let _ = write!(s, "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"{color}\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">");
         for (k, line) in joint_lines(j).iter().enumerate() {
             let _ = write!(
                 s,
@@ -181,25 +197,49 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
     s
 }
 
+/// The format to write: `--format`, else the `-o` extension (`.dot`, `.gv`,
+/// `.svg`; none or `-`: DOT). An extension of another format (`.png`) is
+/// refused rather than filled with text of the wrong kind.
+fn output_format(
+    given: Option<Format>,
+    output: Option<&std::path::Path>,
+) -> Result<Format, crate::CliError> {
+    let ext = output
+        .filter(|p| p.as_os_str() != "-")
+        .and_then(|p| p.extension())
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let by_ext = match ext.as_deref() {
+        None => None,
+        Some("dot" | "gv") => Some(Format::Dot),
+        Some("svg") => Some(Format::Svg),
+        Some(other) => {
+            return Err(crate::CliError(format!(
+                "-o: fkin graph writes DOT (.dot, .gv) or SVG (.svg), not .{other}; for a picture write .svg and convert it (e.g. `resvg graph.svg graph.png`), or render the DOT with Graphviz (`dot -Tpng`)"
+            )))
+        }
+    };
+    match (given, by_ext) {
+        (Some(g), Some(e)) if g != e => Err(crate::CliError(format!(
+            "--format {} does not match the -o extension (.{})",
+            if g == Format::Dot { "dot" } else { "svg" },
+            ext.unwrap_or_default()
+        ))),
+        (Some(g), _) => Ok(g),
+        (None, e) => Ok(e.unwrap_or(Format::Dot)),
+    }
+}
+
 /// Runs `fkin graph`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    output_format(args.format, args.output.as_deref())?;
     let pending = match &args.output {
         Some(path) => Some(
             crate::output::prepare(&[args.file.as_path()], &[("-o", path.as_path())])?.remove(0),
         ),
         None => None,
     };
+    let format = output_format(args.format, args.output.as_deref())?;
     let (_, urdf) = read_urdf(&args.file)?;
-    let by_extension = args
-        .output
-        .as_ref()
-        .and_then(|p| p.extension())
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    let format = args.format.unwrap_or(if by_extension {
-        Format::Svg
-    } else {
-        Format::Dot
-    });
     let text = match format {
         Format::Dot => dot(&urdf.document),
         Format::Svg => svg(&urdf.document, &urdf.tree),

@@ -74,10 +74,7 @@ pub struct Args {
 
 /// The frame called `name`, or the end effector.
 pub fn frame(model: &Model, robot: &str, name: Option<&str>) -> Result<FrameId, CliError> {
-    match name {
-        None => Ok(model.end_effector()),
-        Some(name) => super::lookup_frame(model, robot, name),
-    }
+    super::frame_or_default(model, robot, name)
 }
 
 /// Column labels: variable names, or velocity names for floating joints.

@@ -49,6 +49,45 @@ pub fn lookup_frame(
     })
 }
 
+/// The frame called `name`, or the default end effector. On stderr: which
+/// frame was chosen and how to pick another, when the choice is not simply
+/// the robot's last frame; a warning when the frame has no moving joint
+/// above it (its pose does not depend on q).
+pub fn frame_or_default(
+    model: &fkin::Model,
+    robot: &str,
+    name: Option<&str>,
+) -> Result<fkin::FrameId, crate::CliError> {
+    let frame = match name {
+        Some(name) => lookup_frame(model, robot, name)?,
+        None => {
+            let choice = fkin::end_effector::choose(model);
+            let last = model.frames().iter().rposition(|f| {
+                matches!(
+                    f.kind,
+                    fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+                )
+            });
+            if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
+                eprintln!(
+                    "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
+                    model.frames()[choice.frame.0].name,
+                    choice.reason
+                );
+            }
+            choice.frame
+        }
+    };
+    let f = &model.frames()[frame.0];
+    if f.joint == fkin::JointId(0) {
+        eprintln!(
+            "fkin: warning: frame '{}' has no moving joint above it: its pose does not depend on q",
+            f.name
+        );
+    }
+    Ok(frame)
+}
+
 /// Parses a comma- or space-separated list of numbers.
 pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError> {
     text.split(|c: char| c == ',' || c.is_whitespace())

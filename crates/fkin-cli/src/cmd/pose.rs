@@ -50,10 +50,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             .filter(|(_, f)| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
             .map(|(i, _)| FrameId(i))
             .collect()
-    } else if let Some(name) = &args.frame {
-        vec![super::lookup_frame(model, &robot.name, name)?]
     } else {
-        vec![model.end_effector()]
+        vec![super::frame_or_default(
+            model,
+            &robot.name,
+            args.frame.as_deref(),
+        )?]
     };
     let mut data = Data::new(model);
     forward_kinematics_frames(model, &mut data, &q)?;

@@ -9,6 +9,7 @@ mod convert;
 mod cross;
 mod detect;
 mod dh_extract;
+mod end_effector;
 mod jacobian;
 mod model;
 mod seed_puma;

@@ -1,0 +1,176 @@
+//! `fkin check` and `fkin graph` on files a newcomer brings.
+
+use std::path::PathBuf;
+
+use crate::pose::fkin;
+
+fn write(name: &str, text: &str) -> String {
+    let dir: PathBuf = std::env::temp_dir().join(format!("fkin-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
+
+/// A 2-joint arm whose hand carries two fingers, the second mimicking the first.
+const GRIPPER: &str = r#"<robot name="g"><link name="base"/><link name="l1"/><link name="l2"/><link name="hand"/><link name="tcp"/><link name="left"/><link name="right"/>
+<joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+<joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="0 0 1"/><axis xyz="0 1 0"/></joint>
+<joint name="hand_joint" type="fixed"><parent link="l2"/><child link="hand"/><origin xyz="0 0 0.5"/></joint>
+<joint name="tcp_joint" type="fixed"><parent link="hand"/><child link="tcp"/><origin xyz="0 0 0.1"/></joint>
+<joint name="f1" type="prismatic"><parent link="hand"/><child link="left"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+<joint name="f2" type="prismatic"><parent link="hand"/><child link="right"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/><mimic joint="f1"/></joint>
+<gazebo/><gazebo/><transmission name="t"/>
+</robot>"#;
+
+#[test]
+fn regression_pose_default_is_the_tool_frame_not_the_last_finger_and_says_so() {
+    let file = write("gripper.urdf", GRIPPER);
+    let (code, out, err) = fkin(&["pose", "--urdf", &file, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"name\": \"tcp\""), "{out}");
+    assert!(
+        err.contains("end effector 'tcp'") && err.contains("--frame"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&["pose", "--urdf", &file, "--frame", "base"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("frame 'base' has no moving joint above it"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_lists_the_end_effector_and_counts_mimic_joints_unambiguously() {
+    let file = write("gripper_check.urdf", GRIPPER);
+    let (code, out, err) = fkin(&["check", "-q", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("6 joints: 2 continuous, 2 prismatic, 2 fixed\n"),
+        "{out}"
+    );
+    assert!(
+        out.contains("1 of the moving joints is a mimic joint"),
+        "{out}"
+    );
+    assert!(out.contains("end effector: tcp ("), "{out}");
+    assert!(
+        err.contains("skipped 2 <gazebo>, 1 <transmission>"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_format_json_is_one_object_with_every_part() {
+    let file = write("gripper_json.urdf", GRIPPER);
+    let (code, out, err) = fkin(&["check", "--format", "json", &file]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["robot"], "g");
+    assert_eq!(v["root"], "base");
+    assert_eq!(v["links"], 7);
+    assert_eq!(v["joints"]["total"], 6);
+    assert_eq!(v["joints"]["by_type"]["prismatic"], 2);
+    assert_eq!(v["mimic"], 1);
+    assert_eq!(v["q"], serde_json::json!(["j1", "j2", "f1"]));
+    assert_eq!(v["end_effector"]["frame"], "tcp");
+    assert_eq!(v["tree"].as_array().map(Vec::len), Some(7));
+    assert_eq!(v["tree"][6]["mimics"], "f1");
+    assert!(
+        v["warnings"][0]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("gazebo")),
+        "{v}"
+    );
+}
+
+#[test]
+fn check_strict_makes_lenient_readings_errors() {
+    let text = GRIPPER.replace(
+        "<link name=\"l1\"/>",
+        "<link name=\"l1\"><inertial><mass value=\"1\"/></inertial></link>",
+    );
+    let file = write("lenient.urdf", &text);
+    let (code, _, err) = fkin(&["check", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("<inertial> without <inertia>"), "{err}");
+    let (code, _, err) = fkin(&["check", "--strict", &file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("error:") && err.contains("--strict"), "{err}");
+}
+
+#[test]
+fn regression_check_on_a_xacro_file_says_how_to_expand_it() {
+    let file = write(
+        "robot.urdf.xacro",
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:include filename=\"arm.xacro\"/>\n</robot>\n",
+    );
+    let (code, _, err) = fkin(&["check", &file]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("xacro file") && err.contains("xacro robot.urdf.xacro > robot.urdf"),
+        "{err}"
+    );
+    assert!(!err.contains("has no links"), "{err}");
+}
+
+#[test]
+fn regression_graph_refuses_to_write_dot_into_a_png() {
+    let file = write("gripper_graph.urdf", GRIPPER);
+    let png = write("graph.png", "");
+    std::fs::remove_file(&png).expect("rm");
+    let (code, _, err) = fkin(&["graph", &file, "-o", &png]);
+    assert_eq!(code, 2);
+    assert!(err.contains(".svg") && err.contains(".dot"), "{err}");
+    assert!(!std::path::Path::new(&png).exists());
+    let (code, _, err) = fkin(&[
+        "graph",
+        &file,
+        "--format",
+        "dot",
+        "-o",
+        &png.replace(".png", ".svg"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn regression_graph_svg_sibling_labels_do_not_overlap_and_edges_have_arrowheads() {
+    let file = write("gripper_svg.urdf", GRIPPER);
+    let (code, svg, err) = fkin(&["graph", &file, "--format", "svg"]);
+    assert_eq!(code, 0, "{err}");
+    let doc = roxmltree::Document::parse(&svg).expect("svg");
+    let lines: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("line"))
+        .collect();
+    assert_eq!(lines.len(), 6);
+    assert!(lines.iter().all(|l| l
+        .attribute("marker-end")
+        .is_some_and(|m| m.starts_with("url(#"))));
+    // Edge labels: the three children of `hand` (tcp, left, right) are
+    // labelled in separate columns at least as wide as their longest line.
+    let labels: Vec<(f64, usize)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.children().any(|c| c.has_tag_name("tspan")))
+        .map(|t| {
+            let x: f64 = t.attribute("x").and_then(|v| v.parse().ok()).expect("x");
+            let widest = t
+                .children()
+                .filter_map(|c| c.text())
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0);
+            (x, widest)
+        })
+        .collect();
+    assert_eq!(labels.len(), 6);
+    let mut xs: Vec<(f64, usize)> = labels[3..].to_vec();
+    xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in xs.windows(2) {
+        // 10 px text: a character is at most about 6 px wide.
+        let need = 3.0 * (w[0].1 + w[1].1) as f64;
+        assert!(w[1].0 - w[0].0 >= need, "labels overlap: {w:?}");
+    }
+}

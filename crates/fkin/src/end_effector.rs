@@ -1,0 +1,196 @@
+//! The default end effector of a robot, by a stated rule, with the reason
+//! and the other candidates (one per limb).
+//!
+//! The rule:
+//! 1. *Arm joints* are the moving joints that are not mimic joints and do
+//!    not only drive a gripper: a joint that other joints mimic and that has
+//!    no arm joint below it (Panda's `panda_finger_joint1`, a Robotiq
+//!    `finger_joint`) is a gripper joint.
+//! 2. A *limb* ends at an arm joint with no arm joint below it; its *length*
+//!    is the number of arm joints from the root to it. The longest limb is
+//!    the arm; ties go to the first in depth-first order (file order for
+//!    URDF), and are reported. Limbs that differ only in their last joint
+//!    (two independent fingers) end at the joint before.
+//! 3. The end effector is the frame rigidly attached after the limb's last
+//!    joint: a tool frame if there is one, else the link frame farthest from
+//!    that joint (the tool point sticks out: `panda_hand_tcp`, UR's
+//!    `tool0`), the later one when several are as far.
+//!
+//! A robot without moving joints gets its last link frame.
+//!
+//! ```
+//! let model = fkin::robots::by_name("puma560").unwrap();
+//! let choice = fkin::end_effector::choose(&model);
+//! assert_eq!(choice.frame, model.end_effector());
+//! assert_eq!(choice.arm_joints, 6);
+//! ```
+
+use crate::model::{FrameId, FrameKind, JointId, Model};
+
+/// A candidate end effector: the frame after one limb's last arm joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// The frame.
+    pub frame: FrameId,
+    /// The limb's last arm joint (`None` for a robot that does not move).
+    pub last_joint: Option<JointId>,
+    /// Arm joints from the root to it.
+    pub arm_joints: usize,
+}
+
+/// The chosen end effector and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Choice {
+    /// The frame chosen.
+    pub frame: FrameId,
+    /// The last arm joint above it (`None` when nothing moves).
+    pub last_joint: Option<JointId>,
+    /// Arm joints from the root to it.
+    pub arm_joints: usize,
+    /// Every limb's end, longest first (the chosen one first).
+    pub candidates: Vec<Candidate>,
+    /// The reason, in words.
+    pub reason: String,
+}
+
+/// Chooses the end effector of `model` by the rule of the module docs.
+pub fn choose(model: &Model) -> Choice {
+    let joints = model.joints();
+    let frames = model.frames();
+    let n = joints.len();
+    let moving = |j: usize| j > 0;
+    let mut mimicked = vec![false; n];
+    for j in joints {
+        if let Some((m, _, _)) = j.mimic {
+            mimicked[m.0] = true;
+        }
+    }
+    // Bottom-up (parents come first): arm joints and whether one lies below.
+    let mut arm_below = vec![false; n];
+    let mut arm = vec![false; n];
+    for j in (1..n).rev() {
+        let independent = moving(j) && joints[j].mimic.is_none();
+        let drives_gripper = mimicked[j] && !arm_below[j];
+        arm[j] = independent && !drives_gripper;
+        let p = joints[j].parent.0;
+        if p != j {
+            arm_below[p] |= arm[j] || arm_below[j];
+        }
+    }
+    // Top-down: arm joints from the root to each joint (inclusive).
+    let mut count = vec![0usize; n];
+    for j in 1..n {
+        count[j] = count[joints[j].parent.0] + usize::from(arm[j]);
+    }
+    // The nearest arm joint at or above each joint.
+    let mut arm_at = vec![None; n];
+    for j in 1..n {
+        arm_at[j] = if arm[j] {
+            Some(j)
+        } else {
+            arm_at[joints[j].parent.0]
+        };
+    }
+    let mut ends: Vec<usize> = (1..n).filter(|&j| arm[j] && !arm_below[j]).collect();
+    // Longest first; ties in joint order (depth-first).
+    ends.sort_by_key(|&j| (usize::MAX - count[j], j));
+    // Fingers: the longest limbs all end one joint below a common arm joint.
+    if ends.len() >= 2 {
+        let best = count[ends[0]];
+        let tied: Vec<usize> = ends.iter().copied().filter(|&j| count[j] == best).collect();
+        let above = |j: usize| arm_at[joints[j].parent.0];
+        if tied.len() >= 2 && best >= 2 {
+            let first = above(tied[0]);
+            if first.is_some() && tied.iter().all(|&j| above(j) == first) {
+                if let Some(a) = first {
+                    ends.retain(|j| !tied.contains(j));
+                    ends.insert(0, a);
+                }
+            }
+        }
+    }
+    let tool_after = |j: usize| -> FrameId {
+        let on: Vec<usize> = (0..frames.len())
+            .filter(|&f| {
+                frames[f].joint == JointId(j)
+                    && matches!(frames[f].kind, FrameKind::Link | FrameKind::Tool)
+            })
+            .collect();
+        if let Some(&t) = on
+            .iter()
+            .rev()
+            .find(|&&f| frames[f].kind == FrameKind::Tool)
+        {
+            return FrameId(t);
+        }
+        let dist = |f: usize| {
+            let t = frames[f].placement.translation;
+            (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
+        };
+        let mut best: Option<(usize, f64)> = None;
+        for &f in &on {
+            let d = dist(f);
+            match best {
+                Some((_, bd)) if d < bd - 1e-12 => {}
+                _ => best = Some((f, d)),
+            }
+        }
+        FrameId(best.map_or(0, |b| b.0))
+    };
+    let candidates: Vec<Candidate> = ends
+        .iter()
+        .map(|&j| Candidate {
+            frame: tool_after(j),
+            last_joint: Some(JointId(j)),
+            arm_joints: count[j],
+        })
+        .collect();
+    let Some(first) = candidates.first().cloned() else {
+        let last = frames
+            .iter()
+            .rposition(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
+            .unwrap_or(0);
+        return Choice {
+            frame: FrameId(last),
+            last_joint: None,
+            arm_joints: 0,
+            candidates: Vec::new(),
+            reason: "the robot has no independent moving joint; the last link frame".into(),
+        };
+    };
+    let j = first.last_joint.map_or(0, |j| j.0);
+    let mut reason = format!(
+        "the frame after '{}', the end of the longest chain of independent moving joints ({})",
+        joints[j].name, first.arm_joints
+    );
+    let ties: Vec<&str> = candidates[1..]
+        .iter()
+        .filter(|c| c.arm_joints == first.arm_joints)
+        .map(|c| frames[c.frame.0].name.as_str())
+        .collect();
+    if !ties.is_empty() {
+        reason.push_str(&format!(
+            "; as long: {} (the first in file order is taken)",
+            ties.join(", ")
+        ));
+    }
+    let grippers: Vec<&str> = (1..n)
+        .filter(|&k| moving(k) && joints[k].mimic.is_none() && !arm[k])
+        .map(|k| joints[k].name.as_str())
+        .collect();
+    if !grippers.is_empty() && grippers.len() <= 4 {
+        reason.push_str(&format!(
+            "; {} drive{} a gripper (mimicked) and {} not counted",
+            grippers.join(", "),
+            if grippers.len() == 1 { "s" } else { "" },
+            if grippers.len() == 1 { "is" } else { "are" }
+        ));
+    }
+    Choice {
+        frame: first.frame,
+        last_joint: first.last_joint,
+        arm_joints: first.arm_joints,
+        candidates,
+        reason,
+    }
+}

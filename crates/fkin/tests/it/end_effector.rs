@@ -1,0 +1,245 @@
+//! The default end effector: the tool frame after the longest chain of
+//! independent moving joints, on synthetic trees and on example-robot-data.
+
+use std::path::PathBuf;
+
+use fkin::end_effector::choose;
+use fkin::urdf::{self, ModelOptions};
+use fkin::Model;
+
+fn model(text: &str) -> Model {
+    urdf::load_model(text, "r.urdf", &ModelOptions::default())
+        .unwrap_or_else(|e| panic!("{}", e.with_source()))
+}
+
+fn chosen(m: &Model) -> &str {
+    &m.frames()[choose(m).frame.0].name
+}
+
+/// `<link>` and `<joint>` text for a joint `name` from `parent` to a new link `child`.
+fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> String {
+    let limit = if kind == "revolute" || kind == "prismatic" {
+        "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+    } else {
+        ""
+    };
+    format!(
+        "<link name=\"{child}\"/><joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 0 1\"/>{limit}{extra}</joint>\n"
+    )
+}
+
+fn arm(prefix: &str, from: &str, n: usize) -> (String, String) {
+    let mut s = String::new();
+    let mut parent = from.to_string();
+    for i in 1..=n {
+        let child = format!("{prefix}link{i}");
+        s.push_str(&joint(
+            &format!("{prefix}j{i}"),
+            "revolute",
+            &parent,
+            &child,
+            "",
+        ));
+        parent = child;
+    }
+    (s, parent)
+}
+
+#[test]
+fn regression_a_base_frame_after_the_arm_is_not_the_end_effector() {
+    // UR's files: `base` hangs off base_link after the arm in file order,
+    // `ee_link` and `tool0` after the wrist.
+    let (a, last) = arm("", "base_link", 6);
+    let text = format!(
+        "<robot name=\"ur\"><link name=\"base_link\"/>{a}{}{}{}</robot>",
+        joint(
+            "ee_fixed_joint",
+            "fixed",
+            &last,
+            "ee_link",
+            "<origin xyz=\"0 0.08 0\" rpy=\"0 0 1.57\"/>"
+        ),
+        joint("base_fixed", "fixed", "base_link", "base", ""),
+        joint(
+            "tool0_fixed",
+            "fixed",
+            &last,
+            "tool0",
+            "<origin xyz=\"0 0.08 0\" rpy=\"-1.57 0 0\"/>"
+        ),
+    );
+    let m = model(&text);
+    assert_eq!(chosen(&m), "tool0");
+    assert_eq!(m.frames()[m.end_effector().0].name, "tool0");
+    assert_eq!(choose(&m).arm_joints, 6);
+}
+
+#[test]
+fn regression_fingers_on_mimic_joints_are_not_the_end_effector() {
+    let (a, last) = arm("", "link0", 7);
+    let text = format!(
+        "<robot name=\"panda\"><link name=\"link0\"/>{a}{}{}{}{}</robot>",
+        joint(
+            "hand_joint",
+            "fixed",
+            &last,
+            "hand",
+            "<origin xyz=\"0 0 0.1\"/>"
+        ),
+        joint(
+            "tcp_joint",
+            "fixed",
+            "hand",
+            "hand_tcp",
+            "<origin xyz=\"0 0 0.1\"/>"
+        ),
+        joint(
+            "finger1",
+            "prismatic",
+            "hand",
+            "leftfinger",
+            "<origin xyz=\"0 0 0.05\"/>"
+        ),
+        joint(
+            "finger2",
+            "prismatic",
+            "hand",
+            "rightfinger",
+            "<origin xyz=\"0 0 0.05\"/><mimic joint=\"finger1\"/>"
+        ),
+    );
+    let m = model(&text);
+    let c = choose(&m);
+    assert_eq!(chosen(&m), "hand_tcp", "{}", c.reason);
+    assert_eq!(c.arm_joints, 7);
+    assert!(c.reason.contains("finger1"), "{}", c.reason);
+}
+
+#[test]
+fn two_independent_fingers_end_at_the_hand() {
+    let (a, last) = arm("", "base", 3);
+    let text = format!(
+        "<robot name=\"r\"><link name=\"base\"/>{a}{}{}</robot>",
+        joint("f1", "prismatic", &last, "left", ""),
+        joint("f2", "prismatic", &last, "right", ""),
+    );
+    let m = model(&text);
+    assert_eq!(chosen(&m), "link3");
+    assert_eq!(choose(&m).arm_joints, 3);
+}
+
+#[test]
+fn limbs_of_a_humanoid_tie_to_the_first_and_say_so() {
+    let (torso, top) = arm("torso_", "pelvis", 2);
+    let (left, _) = arm("left_", &top, 7);
+    let (right, _) = arm("right_", &top, 7);
+    let (leg, _) = arm("leg_", "pelvis", 6);
+    let text =
+        format!("<robot name=\"h\"><link name=\"pelvis\"/>{torso}{left}{right}{leg}</robot>");
+    let m = model(&text);
+    let c = choose(&m);
+    assert_eq!(chosen(&m), "left_link7");
+    assert_eq!(c.arm_joints, 9);
+    assert!(c.reason.contains("right_link7"), "{}", c.reason);
+    let names: Vec<&str> = c
+        .candidates
+        .iter()
+        .map(|k| m.frames()[k.frame.0].name.as_str())
+        .collect();
+    assert_eq!(names, ["left_link7", "right_link7", "leg_link6"]);
+}
+
+#[test]
+fn a_robot_that_does_not_move_gets_its_last_link() {
+    let text = format!(
+        "<robot name=\"r\"><link name=\"a\"/>{}</robot>",
+        joint("f", "fixed", "a", "b", "")
+    );
+    let m = model(&text);
+    let c = choose(&m);
+    assert_eq!((chosen(&m), c.arm_joints, c.last_joint), ("b", 0, None));
+}
+
+#[test]
+fn serial_dh_robots_keep_their_last_frame() {
+    for (name, _) in fkin::robots::ALL {
+        let m = fkin::robots::by_name(name).expect("robot");
+        let c = choose(&m);
+        assert_eq!(c.arm_joints, m.nq(), "{name}");
+        let f = &m.frames()[c.frame.0];
+        let last = m
+            .frames()
+            .iter()
+            .rposition(|f| f.kind == fkin::model::FrameKind::Tool)
+            .or_else(|| {
+                m.frames()
+                    .iter()
+                    .rposition(|f| f.kind == fkin::model::FrameKind::Link)
+            })
+            .expect("frames");
+        assert_eq!(c.frame.0, last, "{name}: {}", f.name);
+    }
+}
+
+/// example-robot-data's robots folder: `FKIN_EXAMPLE_ROBOT_DATA`, else the
+/// virtualenv that scripts/conformance creates.
+fn example_robot_data() -> PathBuf {
+    if let Some(p) = std::env::var_os("FKIN_EXAMPLE_ROBOT_DATA") {
+        return PathBuf::from(p);
+    }
+    let home = std::env::var_os("HOME")
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    let lib = home.join(".cache/fkin-conformance/venv/lib");
+    let py = std::fs::read_dir(&lib)
+        .ok()
+        .and_then(|mut d| d.next())
+        .and_then(|e| e.ok())
+        .map(|e| e.path())
+        .unwrap_or(lib);
+    py.join("site-packages/cmeel.prefix/share/example-robot-data/robots")
+}
+
+#[test]
+#[ignore = "needs example-robot-data (PyPI); scripts/conformance runs it"]
+fn example_robot_data_arms_end_at_their_tool() {
+    let robots = example_robot_data();
+    assert!(
+        robots.is_dir(),
+        "no example-robot-data at {}",
+        robots.display()
+    );
+    let cases = [
+        ("ur_description/urdf/ur5_robot.urdf", "tool0", 6),
+        ("ur_description/urdf/ur10_robot.urdf", "tool0", 6),
+        ("panda_description/urdf/panda.urdf", "panda_hand_tcp", 7),
+        (
+            "talos_data/robots/talos_full_v2.urdf",
+            "gripper_left_base_link",
+            9,
+        ),
+        ("solo_description/robots/solo.urdf", "FL_FOOT", 2),
+        (
+            "kinova_description/robots/kinova.urdf",
+            "j2s6s200_end_effector",
+            6,
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (path, want, joints) in cases {
+        let file = robots.join(path);
+        let text =
+            std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let m = model(&text);
+        let c = choose(&m);
+        let got = &m.frames()[c.frame.0].name;
+        eprintln!("{path}: {got} ({}) — {}", c.arm_joints, c.reason);
+        if got != want || c.arm_joints != joints {
+            failures.push(format!(
+                "{path}: {got} with {} joints, expected {want} with {joints}",
+                c.arm_joints
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
