@@ -238,3 +238,51 @@ fn regression_deep_nesting_is_an_error_not_a_stack_overflow() {
     );
     urdf::parse(&fine, "fine.urdf").expect("fine");
 }
+
+/// Everything a DH or POE file's users do with it; panics on a broken promise.
+fn exercise_table(text: &str) {
+    let models = [
+        fkin::dh::DhTable::from_toml(text, "fuzz.toml")
+            .ok()
+            .and_then(|t| t.to_model().ok()),
+        fkin::poe::PoeChain::from_toml(text, "fuzz.toml")
+            .ok()
+            .and_then(|c| fkin::convert::poe_to_model(&c).ok()),
+    ];
+    for model in models.into_iter().flatten() {
+        let mut data = Data::new(&model);
+        for q in fkin::random::configurations(&model, 2, 3) {
+            let _ = forward_kinematics_frames(&model, &mut data, &q);
+        }
+        if let Ok(xml) = urdf::writer::model_to_urdf(&model) {
+            urdf::load_model(&xml, "exported.urdf", &ModelOptions::default())
+                .unwrap_or_else(|e| panic!("an exported table must load: {e}\n{xml}"));
+        }
+    }
+}
+
+#[test]
+fn mutated_dh_and_poe_files_never_panic() {
+    let iterations: usize = std::env::var("FKIN_FUZZ_ITERATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1000);
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&examples)
+        .expect("examples")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| std::fs::read(p).expect("file"))
+        .collect();
+    seeds.sort();
+    assert!(seeds.len() >= 2, "{}", examples.display());
+    let mut rng = SplitMix64::new(0xd4_u64);
+    for i in 0..iterations {
+        let seed = &seeds[(rng.next_u64() as usize) % seeds.len()];
+        let input = as_text(&mutate(&mut rng, seed));
+        if catch_unwind(AssertUnwindSafe(|| exercise_table(&input))).is_err() {
+            panic!("iteration {i}: a DH or POE reader panicked on:\n{input}");
+        }
+    }
+}
