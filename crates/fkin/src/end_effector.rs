@@ -3,14 +3,18 @@
 //!
 //! The rule:
 //! 1. *Arm joints* are the moving joints that are not mimic joints and do
-//!    not only drive a gripper: a joint that other joints mimic and that has
-//!    no arm joint below it (Panda's `panda_finger_joint1`, a Robotiq
-//!    `finger_joint`) is a gripper joint.
+//!    not only drive a gripper: a joint with no arm joint below it that other
+//!    joints mimic, or — the last moving joint after at least four
+//!    independent ones — whose name holds `gripper`, `finger`, `jaw` or
+//!    `thumb` (Panda's `panda_finger_joint1`, a Robotiq `finger_joint`, a
+//!    single-jaw `gripper` joint), is a gripper joint.
 //! 2. A *limb* ends at an arm joint with no arm joint below it; its *length*
 //!    is the number of arm joints from the root to it. The longest limb is
 //!    the arm; ties go to the first in depth-first order (file order for
 //!    URDF), and are reported. Limbs that differ only in their last joint
-//!    (two independent fingers) end at the joint before.
+//!    (two independent fingers) end at the joint before; a *hand* — an arm
+//!    joint with several limbs of at most four joints below it and more
+//!    joints above — ends its limbs there (TIAGo's and G1's fingers).
 //! 3. The end effector is the frame rigidly attached after the limb's last
 //!    joint: a tool frame if there is one, else the link frame farthest from
 //!    that joint (the tool point sticks out: `panda_hand_tcp`, UR's
@@ -26,6 +30,15 @@
 //! ```
 
 use crate::model::{FrameId, FrameKind, JointId, Model};
+
+/// Words that mark a joint at the end of a limb as driving a gripper.
+const GRIPPER_WORDS: [&str; 4] = ["gripper", "finger", "jaw", "thumb"];
+
+/// Independent joints above a last joint for its name to mark a gripper.
+const NAMED_GRIPPER_AFTER: usize = 4;
+
+/// The most joints a finger of a hand has below the palm.
+const HAND_FINGER: usize = 4;
 
 /// A candidate end effector: the frame after one limb's last arm joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,13 +78,28 @@ pub fn choose(model: &Model) -> Choice {
             mimicked[m.0] = true;
         }
     }
+    // Independent moving joints strictly above each joint, and whether any
+    // moving joint lies below it.
+    let independent = |j: usize| moving(j) && joints[j].mimic.is_none();
+    let mut above = vec![0usize; n];
+    let mut moving_below = vec![false; n];
+    for j in 1..n {
+        let p = joints[j].parent.0;
+        above[j] = above[p] + usize::from(p > 0 && independent(p));
+        moving_below[p] = true;
+    }
     // Bottom-up (parents come first): arm joints and whether one lies below.
     let mut arm_below = vec![false; n];
     let mut arm = vec![false; n];
     for j in (1..n).rev() {
-        let independent = moving(j) && joints[j].mimic.is_none();
-        let drives_gripper = mimicked[j] && !arm_below[j];
-        arm[j] = independent && !drives_gripper;
+        // A name marks a gripper only on a last joint after a whole arm
+        // (a finger robot's own joints are its arm).
+        let name = joints[j].name.to_ascii_lowercase();
+        let named = !moving_below[j]
+            && above[j] >= NAMED_GRIPPER_AFTER
+            && GRIPPER_WORDS.iter().any(|w| name.contains(w));
+        let drives_gripper = (mimicked[j] || named) && !arm_below[j];
+        arm[j] = independent(j) && !drives_gripper;
         let p = joints[j].parent.0;
         if p != j {
             arm_below[p] |= arm[j] || arm_below[j];
@@ -91,7 +119,44 @@ pub fn choose(model: &Model) -> Choice {
             arm_at[joints[j].parent.0]
         };
     }
-    let mut ends: Vec<usize> = (1..n).filter(|&j| arm[j] && !arm_below[j]).collect();
+    let is_end: Vec<bool> = (0..n).map(|j| j > 0 && arm[j] && !arm_below[j]).collect();
+    // Bottom-up: limb ends below each joint and the longest of them.
+    let mut ends_below = vec![0usize; n];
+    let mut deepest = vec![0usize; n];
+    for j in (1..n).rev() {
+        if is_end[j] {
+            ends_below[j] += 1;
+            deepest[j] = deepest[j].max(count[j]);
+        }
+        let p = joints[j].parent.0;
+        ends_below[p] += ends_below[j];
+        deepest[p] = deepest[p].max(deepest[j]);
+    }
+    // A hand: the deepest arm joint above a limb end with several short
+    // limbs (fingers, at most HAND_FINGER joints) below it and a longer arm
+    // above; the limb ends there.
+    let hand = |e: usize| -> usize {
+        let mut a = arm_at[joints[e].parent.0];
+        while let Some(k) = a {
+            if ends_below[k] >= 2 {
+                let below = deepest[k] - count[k];
+                return if below <= HAND_FINGER && count[k] > below {
+                    k
+                } else {
+                    e
+                };
+            }
+            a = arm_at[joints[k].parent.0];
+        }
+        e
+    };
+    let mut ends: Vec<usize> = Vec::new();
+    for e in (1..n).filter(|&j| is_end[j]) {
+        let h = hand(e);
+        if !ends.contains(&h) {
+            ends.push(h);
+        }
+    }
     // Longest first; ties in joint order (depth-first).
     ends.sort_by_key(|&j| (usize::MAX - count[j], j));
     // Fingers: the longest limbs all end one joint below a common arm joint.

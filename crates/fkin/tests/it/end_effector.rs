@@ -129,6 +129,50 @@ fn two_independent_fingers_end_at_the_hand() {
 }
 
 #[test]
+fn a_single_jaw_gripper_joint_after_an_arm_is_named_and_not_counted() {
+    let (a, last) = arm("", "base", 5);
+    let text = format!(
+        "<robot name=\"so\"><link name=\"base\"/>{a}{}{}</robot>",
+        joint(
+            "tool_joint",
+            "fixed",
+            &last,
+            "gripper_frame",
+            "<origin xyz=\"0 0 0.1\"/>"
+        ),
+        joint("gripper", "revolute", &last, "jaw", ""),
+    );
+    let m = model(&text);
+    assert_eq!(chosen(&m), "gripper_frame");
+    assert_eq!(choose(&m).arm_joints, 5);
+    // A robot that is one finger keeps its joints: its tip is the end.
+    let (f, _) = arm("finger_", "base", 3);
+    let m = model(&format!(
+        "<robot name=\"f\"><link name=\"base\"/>{f}</robot>"
+    ));
+    assert_eq!((chosen(&m), choose(&m).arm_joints), ("finger_link3", 3));
+}
+
+#[test]
+fn a_hand_with_several_fingers_ends_the_arm_at_the_palm() {
+    let (a, last) = arm("", "base", 6);
+    let palm = joint(
+        "palm_joint",
+        "fixed",
+        &last,
+        "palm",
+        "<origin xyz=\"0 0 0.1\"/>",
+    );
+    let (i, _) = arm("index_", "palm", 3);
+    let (t, _) = arm("middle_", "palm", 2);
+    let m = model(&format!(
+        "<robot name=\"h\"><link name=\"base\"/>{a}{palm}{i}{t}</robot>"
+    ));
+    let c = choose(&m);
+    assert_eq!((chosen(&m), c.arm_joints), ("palm", 6), "{}", c.reason);
+}
+
+#[test]
 fn limbs_of_a_humanoid_tie_to_the_first_and_say_so() {
     let (torso, top) = arm("torso_", "pelvis", 2);
     let (left, _) = arm("left_", &top, 7);
