@@ -48,7 +48,8 @@ pub struct ConfigArgs {
     /// Read revolute values of --q and --joint in degrees.
     #[arg(long)]
     pub deg: bool,
-    /// Treat values outside the joint limits as an error.
+    /// Treat values outside the joint limits as an error, and for a URDF
+    /// what its reader accepts leniently (see `fkin check --strict`).
     #[arg(long)]
     pub strict: bool,
 }
@@ -108,8 +109,14 @@ pub struct Robot {
 impl RobotArgs {
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
+        self.load_with(false)
+    }
+
+    /// Loads the robot; with `strict`, what the URDF reader reads leniently
+    /// is an error (see `fkin::urdf::ParseOptions`).
+    pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
         if let Some(path) = &self.urdf {
-            let (text, urdf) = read_urdf(path)?;
+            let (text, urdf) = read_urdf_with(path, strict)?;
             let options = if self.floating_base {
                 ModelOptions::floating()
             } else {
@@ -193,9 +200,19 @@ fn with_caret(
 
 /// Reads and checks a URDF file; errors show the offending line with a caret.
 pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
+    read_urdf_with(path, false)
+}
+
+/// [`read_urdf`], with lenient readings made errors when `strict`.
+pub fn read_urdf_with(path: &std::path::Path, strict: bool) -> Result<(String, Urdf), CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
-    let urdf = fkin::urdf::parse(&text, &path.display().to_string())
+    let options = if strict {
+        fkin::urdf::ParseOptions::strict()
+    } else {
+        fkin::urdf::ParseOptions::default()
+    };
+    let urdf = fkin::urdf::parse_with(&text, &path.display().to_string(), &options)
         .map_err(|e| CliError(e.with_source()))?;
     Ok((text, urdf))
 }

@@ -109,7 +109,7 @@ fn column_names(model: &Model, columns: Columns) -> Vec<String> {
 
 /// Runs `fkin jacobian`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let robot = args.robot.load()?;
+    let robot = args.robot.load_with(args.config.strict)?;
     let model = &robot.model;
     let q = args.config.resolve(model, &robot.name)?;
     let fid = frame(model, &robot.name, args.frame.as_deref())?;

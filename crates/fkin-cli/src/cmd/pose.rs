@@ -39,7 +39,7 @@ pub struct Args {
 
 /// Runs `fkin pose`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let robot = args.robot.load()?;
+    let robot = args.robot.load_with(args.config.strict)?;
     let model = &robot.model;
     let q = args.config.resolve(model, &robot.name)?;
     let frames: Vec<FrameId> = if args.all {

@@ -98,6 +98,11 @@ fn check_strict_makes_lenient_readings_errors() {
     let (code, _, err) = fkin(&["check", "--strict", &file]);
     assert_eq!(code, 2);
     assert!(err.contains("error:") && err.contains("--strict"), "{err}");
+    let (code, _, err) = fkin(&["pose", "--urdf", &file, "--strict"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("<inertial> without <inertia>"), "{err}");
+    let (code, _, err) = fkin(&["pose", "--urdf", &file]);
+    assert_eq!(code, 0, "{err}");
 }
 
 #[test]
