@@ -80,7 +80,7 @@ impl ConfigArgs {
             }
         }
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
-        for v in model.limit_violations(&q) {
+        for v in model.limit_violations(&q)? {
             let msg = format!(
                 "joint '{}' = {} is outside its limits [{}, {}]",
                 v.name, v.value, v.lower, v.upper
@@ -116,7 +116,7 @@ impl RobotArgs {
     /// is an error (see `fkin::urdf::ParseOptions`).
     pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
         if let Some(path) = &self.urdf {
-            let (text, urdf) = read_urdf_with(path, strict)?;
+            let (text, urdf) = read_urdf_with(path, &self.package_path, strict)?;
             let options = if self.floating_base {
                 ModelOptions::floating()
             } else {
@@ -200,19 +200,49 @@ fn with_caret(
 
 /// Reads and checks a URDF file; errors show the offending line with a caret.
 pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
-    read_urdf_with(path, false)
+    read_urdf_with(path, &[], false)
 }
 
-/// [`read_urdf`], with lenient readings made errors when `strict`.
-pub fn read_urdf_with(path: &std::path::Path, strict: bool) -> Result<(String, Urdf), CliError> {
-    let text = std::fs::read_to_string(path)
+/// `name:=value` arguments for xacro files (`--xacro-arg`, or trailing
+/// `name:=value` words), set once by `main`.
+pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
+
+/// Reads and checks a URDF file, or a xacro file (by its `.xacro` extension
+/// or the xacro namespace in its text) expanded in memory with
+/// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors in an
+/// expansion name `FILE[xacro]` and the line of the expanded text. With
+/// `strict`, what the URDF reader reads leniently is an error.
+pub fn read_urdf_with(
+    path: &std::path::Path,
+    package_paths: &[PathBuf],
+    strict: bool,
+) -> Result<(String, Urdf), CliError> {
+    let mut text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
+    let mut name = path.display().to_string();
+    let by_extension = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
+    if by_extension || fkin::xacro::is_xacro(&text) {
+        let options = fkin::xacro::Options {
+            package_paths: package_paths.to_vec(),
+            ..fkin::xacro::Options::default()
+        };
+        let args = XACRO_ARGS.get().cloned().unwrap_or_default();
+        let expansion = fkin::xacro::expand_str(&text, path, args, &options)
+            .map_err(|e| CliError(e.with_source()))?;
+        for w in &expansion.warnings {
+            eprintln!("{w}");
+        }
+        text = expansion.xml;
+        name.push_str("[xacro]");
+    }
     let options = if strict {
         fkin::urdf::ParseOptions::strict()
     } else {
         fkin::urdf::ParseOptions::default()
     };
-    let urdf = fkin::urdf::parse_with(&text, &path.display().to_string(), &options)
-        .map_err(|e| CliError(e.with_source()))?;
+    let urdf =
+        fkin::urdf::parse_with(&text, &name, &options).map_err(|e| CliError(e.with_source()))?;
     Ok((text, urdf))
 }

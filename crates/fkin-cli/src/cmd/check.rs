@@ -6,9 +6,10 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use fkin::urdf::resources::Resolver;
-use fkin::urdf::{JointKind, ModelOptions, ParseOptions};
+use fkin::urdf::{JointKind, ModelOptions};
 use serde_json::json;
 
+use crate::source::read_urdf_with;
 use crate::CliResult;
 
 /// Output format.
@@ -48,16 +49,8 @@ const MAX_INDENT: usize = 24;
 
 /// Runs `fkin check`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     let file = args.file.display().to_string();
-    let text = std::fs::read_to_string(&args.file)
-        .map_err(|e| format!("cannot read URDF '{file}': {e}"))?;
-    let options = if args.strict {
-        ParseOptions::strict()
-    } else {
-        ParseOptions::default()
-    };
-    let urdf = fkin::urdf::parse_with(&text, &file, &options)
-        .map_err(|e| crate::CliError(e.with_source()))?;
     let model = urdf
         .build(&text, &file, &ModelOptions::default())
         .map_err(|e| crate::CliError(e.with_source()))?;

@@ -106,21 +106,6 @@ fn check_strict_makes_lenient_readings_errors() {
 }
 
 #[test]
-fn regression_check_on_a_xacro_file_says_how_to_expand_it() {
-    let file = write(
-        "robot.urdf.xacro",
-        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:include filename=\"arm.xacro\"/>\n</robot>\n",
-    );
-    let (code, _, err) = fkin(&["check", &file]);
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("xacro file") && err.contains("xacro robot.urdf.xacro > robot.urdf"),
-        "{err}"
-    );
-    assert!(!err.contains("has no links"), "{err}");
-}
-
-#[test]
 fn regression_graph_refuses_to_write_dot_into_a_png() {
     let file = write("gripper_graph.urdf", GRIPPER);
     let png = write("graph.png", "");

@@ -19,3 +19,4 @@ mod urdf_large;
 mod urdf_messages;
 mod urdf_writer;
 mod workspace;
+mod xacro;

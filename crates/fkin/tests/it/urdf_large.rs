@@ -33,7 +33,7 @@ fn regression_ten_thousand_joint_mimic_chain_resolves_in_linear_time() {
     fkin::forward_kinematics_frames(&model, &mut data, &[0.0]).expect("fk");
     let tip = model.frame_id("l4").expect("l4");
     let angle: f64 = (0..4).map(|k| 0.5 * k as f64).sum();
-    let r = data.frame(tip).rotation.0;
+    let r = data.frame(tip).expect("frame").rotation.0;
     assert!((r[1][0] - angle.sin()).abs() < 1e-12, "{r:?}");
 }
 

@@ -132,7 +132,7 @@ fn regression_lower_above_upper_is_no_limit_in_validation_and_model_alike() {
     let model = urdf::load_model(&text, "r.urdf", &ModelOptions::default()).expect("model");
     let v = &model.variables()[0];
     assert_eq!((v.lower, v.upper), (f64::NEG_INFINITY, f64::INFINITY));
-    assert!(model.limit_violations(&[5.0]).is_empty());
+    assert!(model.limit_violations(&[5.0]).expect("q").is_empty());
     let e = urdf::parse_with(&text, "r.urdf", &ParseOptions::strict()).expect_err("strict");
     assert!(
         matches!(&*e.kind, ErrorKind::Strict(WarningKind::LimitOrder { .. })),
