@@ -61,6 +61,17 @@ const TOKENS: &[&str] = &[
     "<geometry><mesh filename=\"package:///a/b.stl\"/></geometry>",
     "<texture/>",
     "xmlns:x=\"u\"",
+    "<capsule radius=\"1\" length=\"1\"/>",
+    "<plane/>",
+    " drake:x=\"1\"",
+    "<drake:y/>",
+    "<xacro:z/>",
+    " scale=\"2\"",
+    " scale=\"1 2\"",
+    "<inertial><mass value=\"1\"/></inertial>",
+    "  <?xml version=\"1.0\"?>",
+    "\u{feff}",
+    "<limit effort=\"1\" velocity=\"1\"/>",
 ];
 
 /// The first 64 KiB of `bytes`, as text (invalid UTF-8 replaced).
