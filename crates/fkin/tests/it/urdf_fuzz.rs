@@ -251,6 +251,7 @@ fn regression_deep_nesting_is_an_error_not_a_stack_overflow() {
 }
 
 /// Everything a DH or POE file's users do with it; panics on a broken promise.
+#[cfg(feature = "toml-files")]
 fn exercise_table(text: &str) {
     let models = [
         fkin::dh::DhTable::from_toml(text, "fuzz.toml")
@@ -272,6 +273,7 @@ fn exercise_table(text: &str) {
     }
 }
 
+#[cfg(feature = "toml-files")]
 #[test]
 fn mutated_dh_and_poe_files_never_panic() {
     let iterations: usize = std::env::var("FKIN_FUZZ_ITERATIONS")
