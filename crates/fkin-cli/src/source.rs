@@ -50,7 +50,8 @@ pub struct ConfigArgs {
     /// Read revolute values of --q and --joint in degrees.
     #[arg(long)]
     pub deg: bool,
-    /// Treat values outside the joint limits as an error.
+    /// Treat values outside the joint limits as an error, and for a URDF
+    /// what its reader accepts leniently (see `fkin check --strict`).
     #[arg(long)]
     pub strict: bool,
 }
@@ -128,16 +129,22 @@ pub struct Robot {
 impl RobotArgs {
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
+        self.load_with(false)
+    }
+
+    /// Loads the robot; with `strict`, what the URDF reader reads leniently
+    /// is an error (see `fkin::urdf::ParseOptions`).
+    pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
         if let Some(path) = &self.urdf {
-            let (_, urdf) = read_urdf_with(path, &self.package_path)?;
+            let (text, urdf) = read_urdf_with(path, &self.package_path, strict)?;
             let options = if self.floating_base {
                 ModelOptions::floating()
             } else {
                 ModelOptions::default()
             };
             let model = urdf
-                .model(&options)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+                .build(&text, &path.display().to_string(), &options)
+                .map_err(|e| CliError(e.with_source()))?;
             return Ok(Robot {
                 name: urdf.document.name.clone(),
                 model,
@@ -150,7 +157,7 @@ impl RobotArgs {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
             let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
-                .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
+                .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
             let degrees = text_says_degrees(&text);
             let model = fkin::convert::poe_to_model(&chain)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -206,7 +213,7 @@ pub fn read_dh_file(path: &std::path::Path) -> Result<DhFile, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
     let file = DhFile::parse(&text, &path.display().to_string())
-        .map_err(|e| with_caret(&e, &e.source_line, e.column))?;
+        .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
     for w in &file.warnings {
         eprintln!("{w}");
     }
@@ -218,18 +225,23 @@ fn text_says_degrees(text: &str) -> bool {
     fkin::dh::stated_degrees(text) == Some(true)
 }
 
-/// A `FILE:LINE:COL: error: …` message followed by the offending line and a
-/// caret under the column.
-fn with_caret(e: &dyn std::fmt::Display, source_line: &str, column: usize) -> CliError {
+/// A `FILE:LINE:COL: error: …` message followed by the offending line (a
+/// bounded window of it) and a caret under the column.
+fn with_caret(
+    e: &dyn std::fmt::Display,
+    line: usize,
+    source_line: &str,
+    column: usize,
+) -> CliError {
     CliError(format!(
-        "{e}\n  | {source_line}\n  | {}^",
-        " ".repeat(column.saturating_sub(1))
+        "{e}\n{}",
+        fkin::diagnostic::caret(line, source_line, column)
     ))
 }
 
 /// Reads and checks a URDF file; errors show the offending line with a caret.
 pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
-    read_urdf_with(path, &[])
+    read_urdf_with(path, &[], false)
 }
 
 /// `name:=value` arguments for xacro files (`--xacro-arg`, or trailing
@@ -255,10 +267,12 @@ pub fn at_xacro_source(mut w: fkin::urdf::Warning) -> fkin::urdf::Warning {
 /// or the xacro namespace in its text) expanded in memory with
 /// [`XACRO_ARGS`] and `package_paths` for `$(find)`. URDF errors and
 /// warnings in an expansion point at the xacro source that wrote the
-/// element or attribute at fault.
+/// element or attribute at fault. With `strict`, what the URDF reader reads
+/// leniently is an error.
 pub fn read_urdf_with(
     path: &std::path::Path,
     package_paths: &[PathBuf],
+    strict: bool,
 ) -> Result<(String, Urdf), CliError> {
     let mut text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
@@ -292,7 +306,12 @@ pub fn read_urdf_with(
             None => String::new(),
         }
     };
-    let mut urdf = fkin::urdf::parse(&text, &name).map_err(|mut e| {
+    let options = if strict {
+        fkin::urdf::ParseOptions::strict()
+    } else {
+        fkin::urdf::ParseOptions::default()
+    };
+    let mut urdf = fkin::urdf::parse_with(&text, &name, &options).map_err(|mut e| {
         let stack = at_source(&mut e.location);
         CliError(format!("{}{stack}", e.with_source()))
     })?;

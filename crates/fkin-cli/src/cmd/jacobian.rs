@@ -138,10 +138,7 @@ fn people_sci(v: f64) -> String {
 
 /// The frame called `name`, or the end effector.
 pub fn frame(model: &Model, robot: &str, name: Option<&str>) -> Result<FrameId, CliError> {
-    match name {
-        None => Ok(model.end_effector()),
-        Some(name) => super::lookup_frame(model, robot, name),
-    }
+    super::frame_or_default(model, robot, name)
 }
 
 /// Column labels: variable names, or velocity names for floating joints.
@@ -176,7 +173,7 @@ fn column_names(model: &Model, columns: Columns) -> Vec<String> {
 
 /// Runs `fkin jacobian`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let robot = args.robot.load()?;
+    let robot = args.robot.load_with(args.config.strict)?;
     let model = &robot.model;
     let q = args.config.resolve(&robot)?;
     let fid = frame(model, &robot.name, args.frame.as_deref())?;

@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod bench_batch;
+mod check;
 mod convert;
 mod dh_detect;
 mod inputs;

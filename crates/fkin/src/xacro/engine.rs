@@ -189,14 +189,16 @@ impl Engine {
         let before = &f.text[..off];
         let line_start = before.rfind('\n').map_or(0, |k| k + 1);
         let line_end = f.text[off..].find('\n').map_or(f.text.len(), |k| off + k);
+        let column = f.text[line_start..off].chars().count() + 1;
+        let (source_line, excerpt_column) =
+            crate::diagnostic::excerpt(f.text[line_start..line_end].trim_end_matches('\r'), column);
         Location {
             file: f.name.clone(),
             offset: off,
             line: before.matches('\n').count() + 1,
-            column: f.text[line_start..off].chars().count() + 1,
-            source_line: f.text[line_start..line_end]
-                .trim_end_matches('\r')
-                .to_string(),
+            column,
+            source_line,
+            excerpt_column,
         }
     }
 
@@ -1302,14 +1304,16 @@ fn locate(name: &str, text: &str, offset: usize) -> Location {
     let before = &text[..off];
     let line_start = before.rfind('\n').map_or(0, |k| k + 1);
     let line_end = text[off..].find('\n').map_or(text.len(), |k| off + k);
+    let column = text[line_start..off].chars().count() + 1;
+    let (source_line, excerpt_column) =
+        crate::diagnostic::excerpt(text[line_start..line_end].trim_end_matches('\r'), column);
     Location {
         file: name.to_string(),
         offset: off,
         line: before.matches('\n').count() + 1,
-        column: text[line_start..off].chars().count() + 1,
-        source_line: text[line_start..line_end]
-            .trim_end_matches('\r')
-            .to_string(),
+        column,
+        source_line,
+        excerpt_column,
     }
 }
 

@@ -13,6 +13,8 @@ mod convert;
 mod cross;
 mod detect;
 mod dh_extract;
+#[cfg(feature = "urdf")]
+mod end_effector;
 mod hardening;
 mod jacobian;
 mod manipulability;
@@ -22,6 +24,12 @@ mod seed_puma;
 mod urdf;
 #[cfg(feature = "urdf")]
 mod urdf_fuzz;
+#[cfg(feature = "urdf")]
+mod urdf_large;
+#[cfg(feature = "urdf")]
+mod urdf_messages;
+#[cfg(feature = "urdf")]
+mod urdf_writer;
 #[cfg(feature = "workspace")]
 mod workspace;
 #[cfg(feature = "xacro")]
