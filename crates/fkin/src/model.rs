@@ -581,7 +581,7 @@ pub enum FkError {
         got: usize,
     },
     /// A value is NaN or infinite.
-    #[error("joint value {index} ('{name}') is not finite")]
+    #[error("joint value {} ('{name}') is not finite", .index + 1)]
     NonFinite {
         /// Index into `q`.
         index: usize,
@@ -827,15 +827,11 @@ impl Model {
             .map(FrameId)
     }
 
-    /// The end effector: the last tool frame if any, else the last link frame.
+    /// The end effector, by the rule of [`crate::end_effector`] (the tool
+    /// frame after the longest chain of independent moving joints; for a
+    /// serial chain the last tool frame, else the last link frame).
     pub fn end_effector(&self) -> FrameId {
-        let pos = self
-            .frames
-            .iter()
-            .rposition(|f| f.kind == FrameKind::Tool)
-            .or_else(|| self.frames.iter().rposition(|f| f.kind == FrameKind::Link))
-            .unwrap_or(0);
-        FrameId(pos)
+        crate::end_effector::choose(self).frame
     }
 
     /// The zero configuration: zeros, and identity quaternions for floating joints.

@@ -26,6 +26,9 @@ pub struct Args {
     /// The end-effector frame timed by --batch (default: the model's end effector).
     #[arg(long, value_name = "NAME", requires = "batch")]
     frame: Option<String>,
+    /// Output format: text, or JSON with the same figures.
+    #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text)]
+    format: crate::cmd::pose::Format,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -49,10 +52,19 @@ fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> (f64, f64) 
 
 /// Runs `fkin bench`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    if args.format == crate::cmd::pose::Format::Json && args.batch.is_some() {
+        return Err(crate::CliError(
+            "--batch prints text only; leave out --format json".into(),
+        ));
+    }
     let robot = args.robot.load()?;
     let model = &robot.model;
     let qs = fkin::random::configurations(model, 1024, 42);
     let mut data = Data::new(model);
+    // Time the calls only if they succeed (an error path is not the work).
+    for q in &qs {
+        forward_kinematics_frames(model, &mut data, q)?;
+    }
     let calls = args.calls.max(1);
     let joints = median_ns(args.runs, calls, |i| {
         let q = &qs[i & 1023];
@@ -64,10 +76,24 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
         black_box(&data.world_from_frame());
     });
+    if args.format == crate::cmd::pose::Format::Json {
+        let doc = serde_json::json!({
+            "robot": robot.name,
+            "nq": model.nq(),
+            "moving_joints": model.joints().len() - 1,
+            "frames": model.frames().len(),
+            "runs": args.runs.max(1),
+            "calls_per_run": calls,
+            "joint_fk_ns": {"median": joints.0, "fastest": joints.1},
+            "frame_fk_ns": {"median": frames.0, "fastest": frames.1},
+        });
+        writeln!(out, "{}", crate::format::json_pretty(&doc))?;
+        return Ok(());
+    }
     writeln!(
         out,
         "{}: {} joint variables, {} moving joints, {} frames",
-        robot.name,
+        crate::format::printable(&robot.name),
         model.nq(),
         model.joints().len() - 1,
         model.frames().len()

@@ -3,10 +3,13 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod bench_batch;
+mod check;
 mod convert;
 mod dh_detect;
+mod inputs;
 mod jacobian;
 mod pose;
+mod readme;
 mod urdf;
 mod workspace;
 mod xacro;

@@ -166,10 +166,9 @@ impl XacroError {
     pub fn with_source(&self) -> String {
         let mut s = match &self.location {
             Some(l) => format!(
-                "{l}: error: {}\n  | {}\n  | {}^",
+                "{l}: error: {}\n{}",
                 self.message,
-                l.source_line,
-                " ".repeat(l.column.saturating_sub(1))
+                crate::diagnostic::render(l.line, &l.source_line, l.excerpt_column)
             ),
             None => format!("error: {}", self.message),
         };

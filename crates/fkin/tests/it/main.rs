@@ -13,14 +13,23 @@ mod convert;
 mod cross;
 mod detect;
 mod dh_extract;
+#[cfg(feature = "urdf")]
+mod end_effector;
 mod hardening;
 mod jacobian;
+mod manipulability;
 mod model;
 mod seed_puma;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]
 mod urdf_fuzz;
+#[cfg(feature = "urdf")]
+mod urdf_large;
+#[cfg(feature = "urdf")]
+mod urdf_messages;
+#[cfg(feature = "urdf")]
+mod urdf_writer;
 #[cfg(feature = "workspace")]
 mod workspace;
 #[cfg(feature = "xacro")]
