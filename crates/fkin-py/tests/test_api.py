@@ -333,7 +333,7 @@ def test_check_returns_the_warnings(tmp_path: Path) -> None:
     path = tmp_path / "w.urdf"
     path.write_text('<robot name="r"><link name="a"/><gazebo/></robot>')
     warnings = fkin.check(path)
-    assert len(warnings) == 1 and ": warning: skipped 1 <gazebo> element" in warnings[0]
+    assert len(warnings) == 1 and ": warning: skipped 1 <gazebo>" in warnings[0]
     assert warnings[0].startswith(f"{path}:1:")
     assert fkin.load(path).warnings == warnings
     assert fkin.check(REPO / "examples/puma560.toml") == []
@@ -348,11 +348,11 @@ def test_shape_nan_and_name_errors() -> None:
     Q[1500, 2] = np.nan
     Q[700, 4] = np.inf
     for threads in (1, 2):
-        with pytest.raises(fkin.NonFiniteError, match=r"configuration 700: joint value 4 \('q5'\) is not finite"):
+        with pytest.raises(fkin.NonFiniteError, match=r"configuration 700: joint value 5 \('q5'\) is not finite"):
             PUMA.fk(Q, threads=threads)
     with pytest.raises(fkin.NonFiniteError):
         PUMA.jacobian(Q)
-    with pytest.raises(fkin.NonFiniteError, match=r"^joint value 0"):
+    with pytest.raises(fkin.NonFiniteError, match=r"^joint value 1 \('q1'\)"):
         PUMA.fk([math.nan, 0, 0, 0, 0, 0])
     with pytest.raises(fkin.UnknownNameError, match="no frame 'tool0'; frames are: link0"):
         PUMA.fk(Q[0], "tool0")
