@@ -1,15 +1,16 @@
 //! `fkin workspace`: Monte Carlo reachable and dexterous workspace, point
 //! clouds, pictures and the comparison of DH design variants.
 
-use std::fs::File;
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
 use fkin::dh::{Convention, DhTable};
 use fkin::model::VariableKind;
-use fkin::workspace::cloud::{write_csv, write_npy, write_ply, PlyEncoding};
+use fkin::workspace::cloud::{CloudFormat, CloudWriter, PlyEncoding};
 use fkin::workspace::{
-    analyse, auto_voxel, sampling_ranges, DexteritySpec, DirectionBins, Workspace, WorkspaceSpec,
+    analyse_into, default_voxel, sampling_ranges, DexteritySpec, DirectionBins, PointSink,
+    Workspace, WorkspaceSpec,
 };
 use fkin::Model;
 use serde_json::{json, Value};
@@ -55,8 +56,9 @@ pub struct Args {
     /// Read angles of --range and --set in degrees.
     #[arg(long)]
     deg: bool,
-    /// Voxel edge in metres (default: a round value with about 30 samples
-    /// per voxel, from a pilot run's bounding box).
+    /// Voxel edge in metres (default: a round value of about 1/40 of the
+    /// workspace's extent, from a pilot run's bounding box; independent of
+    /// --samples).
     #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     voxel: Option<f64>,
     /// Stop sampling when the voxel volume changes by less than TOL
@@ -69,7 +71,8 @@ pub struct Args {
     /// Estimate the dexterous workspace (directions of the frame's z axis).
     #[arg(long)]
     dexterity: bool,
-    /// Dexterity voxel edge in metres (default: 2 × --voxel).
+    /// Dexterity voxel edge in metres, a whole multiple of --voxel
+    /// (default: 2 × --voxel).
     #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     dex_voxel: Option<f64>,
     /// Bands of the direction sphere: 2·B² equal-area bins (1 to 5).
@@ -131,7 +134,95 @@ fn parse_count(s: &str) -> Result<u64, String> {
     }
     match clean.parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v < 1.8e19 => Ok(v as u64),
+        Ok(v) if v.is_finite() && v >= 1.8e19 => Err(format!(
+            "'{s}' samples is too large; at most {} (and far fewer in any sensible time)",
+            u64::MAX
+        )),
         _ => Err(format!("'{s}' is not a whole number of samples")),
+    }
+}
+
+/// The outputs of a run, checked before any sampling.
+struct Outputs {
+    clouds: Vec<(CloudFormat, Dest)>,
+    png: Option<crate::output::Pending>,
+    svg: Option<crate::output::Pending>,
+    /// Some output is standard output: the summary goes to stderr.
+    stdout_taken: bool,
+}
+
+/// Where a cloud goes.
+enum Dest {
+    File(crate::output::Writer),
+    Stdout,
+}
+
+fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
+    let inputs: Vec<&Path> = [&args.robot.dh, &args.robot.poe, &args.robot.urdf]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    let ply_format = CloudFormat::Ply(if args.ply_ascii {
+        PlyEncoding::Ascii
+    } else {
+        PlyEncoding::BinaryLittleEndian
+    });
+    let named: Vec<(&str, &Path, Option<CloudFormat>)> = [
+        ("--ply", &args.ply, Some(ply_format)),
+        ("--csv", &args.csv, Some(CloudFormat::Csv)),
+        ("--npy", &args.npy, Some(CloudFormat::Npy)),
+        ("--png", &args.png, None),
+        ("--svg", &args.svg, None),
+    ]
+    .into_iter()
+    .filter_map(|(o, p, f)| p.as_deref().map(|p| (o, p, f)))
+    .collect();
+    let list: Vec<(&str, &Path)> = named.iter().map(|(o, p, _)| (*o, *p)).collect();
+    let pending = crate::output::prepare(&inputs, &list)?;
+    let mut out = Outputs {
+        clouds: Vec::new(),
+        png: None,
+        svg: None,
+        stdout_taken: false,
+    };
+    for ((option, path, format), p) in named.into_iter().zip(pending) {
+        let stdout = path == Path::new("-");
+        out.stdout_taken |= stdout;
+        match (format, option) {
+            (Some(f), _) => {
+                let dest = if stdout {
+                    Dest::Stdout
+                } else {
+                    Dest::File(p.writer()?)
+                };
+                out.clouds.push((f, dest));
+            }
+            (None, "--png") => out.png = Some(p),
+            (None, _) => out.svg = Some(p),
+        }
+    }
+    Ok(out)
+}
+
+/// Sends each round's points to the thread that writes the clouds.
+struct ChannelSink(mpsc::SyncSender<Msg>);
+
+enum Msg {
+    Begin(u64),
+    Points(Vec<[f64; 3]>),
+}
+
+impl PointSink for ChannelSink {
+    fn begin(&mut self, count: u64) -> std::io::Result<()> {
+        self.0
+            .send(Msg::Begin(count))
+            .map_err(|_| std::io::Error::other("cloud writer stopped"))
+    }
+    fn points(&mut self, points: &[[f64; 3]]) -> std::io::Result<()> {
+        self.0
+            .send(Msg::Points(points.to_vec()))
+            .map_err(|_| std::io::Error::other("cloud writer stopped"))
     }
 }
 
@@ -147,20 +238,30 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         return compare(args, &robot.name, table, out);
     }
     let (spec, frame_name) = build_spec(args, &robot.model, false)?;
-    let ws = sample(args, &robot.model, &spec)?;
-    write_clouds(args, &ws)?;
+    let outputs = prepare_outputs(args)?;
+    let Outputs {
+        clouds,
+        png,
+        svg,
+        stdout_taken,
+    } = outputs;
+    let ws = sample_with_clouds(args, &robot.model, &spec, clouds, out)?;
     let heading = format!("{} workspace, frame {frame_name}", robot.name);
-    write_pictures(args, || workspace_sheet(&heading, &ws))?;
-    match args.format {
+    write_pictures(png, svg, out, || workspace_sheet(&heading, &ws))?;
+    for w in &ws.warnings {
+        eprintln!("fkin: warning: {w}");
+    }
+    let text = match args.format {
         Format::Json => {
-            let doc = summary_json(&robot.name, &frame_name, &spec, &ws);
-            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+            let doc = summary_json(&robot.name, &frame_name, &robot.model, &spec, &ws);
+            format!("{}\n", serde_json::to_string_pretty(&doc)?)
         }
-        Format::Text => write!(
-            out,
-            "{}",
-            summary_text(&robot.name, &frame_name, &spec, &ws)
-        )?,
+        Format::Text => summary_text(&robot.name, &frame_name, &robot.model, &spec, &ws),
+    };
+    if stdout_taken {
+        eprint!("{text}");
+    } else {
+        write!(out, "{text}")?;
     }
     Ok(())
 }
@@ -215,18 +316,13 @@ fn build_spec(
             ))
         })?;
         Some(DexteritySpec {
-            voxel: args.dex_voxel.unwrap_or(0.0),
+            factor: 2,
             bins,
             threshold: args.dexterous_threshold,
         })
     } else {
         None
     };
-    let keep_points = args.ply.is_some()
-        || args.csv.is_some()
-        || args.npy.is_some()
-        || args.png.is_some()
-        || args.svg.is_some();
     let mut spec = WorkspaceSpec {
         frame,
         point,
@@ -235,23 +331,140 @@ fn build_spec(
         seed: args.seed,
         voxel: args.voxel.unwrap_or(1.0),
         until_stable: args.until_stable,
-        keep_points,
+        keep_points: false,
         hull: !args.no_hull,
         dexterity,
+        density: args.png.is_some() || args.svg.is_some(),
         threads: args.threads.map(|t| t as usize),
     };
     if args.voxel.is_none() {
-        spec.voxel = auto_voxel(model, &spec)?;
+        spec.voxel = default_voxel(model, &spec)?;
     }
-    if let Some(d) = &mut spec.dexterity {
-        if args.dex_voxel.is_none() {
-            d.voxel = 2.0 * spec.voxel;
-        }
+    if let (Some(d), Some(size)) = (&mut spec.dexterity, args.dex_voxel) {
+        d.factor = dex_factor(size, spec.voxel)?;
     }
+    fkin::workspace::check(model, &spec)?;
     Ok((spec, frame_name))
 }
 
-fn sample(args: &Args, model: &Model, spec: &WorkspaceSpec) -> Result<Workspace, CliError> {
+/// `--dex-voxel SIZE` as a whole multiple of the voxel.
+fn dex_factor(size: f64, voxel: f64) -> Result<u32, CliError> {
+    let k = (size / voxel).round();
+    let whole = size.is_finite() && size > 0.0 && (1.0..=64.0).contains(&k);
+    if !whole || (k * voxel - size).abs() > 1e-9 * size {
+        let near = k.clamp(1.0, 64.0);
+        return Err(CliError(format!(
+            "--dex-voxel {size} must be a whole multiple (1 to 64) of the voxel {voxel} m, so \
+             that dexterity voxels are unions of reached voxels; e.g. --dex-voxel {}",
+            near * voxel
+        )));
+    }
+    Ok(k as u32)
+}
+
+fn sample_with_clouds(
+    args: &Args,
+    model: &Model,
+    spec: &WorkspaceSpec,
+    clouds: Vec<(CloudFormat, Dest)>,
+    out: &mut dyn Write,
+) -> Result<Workspace, CliError> {
+    if clouds.is_empty() {
+        return sample(args, model, spec, None);
+    }
+    let mut writers: Vec<CloudWriter<DestWriter>> = clouds
+        .into_iter()
+        .map(|(f, d)| CloudWriter::new(f, DestWriter(d, Vec::new())))
+        .collect();
+    let (tx, rx) = mpsc::sync_channel::<Msg>(4);
+    let mut failed: Option<CliError> = None;
+    let ws = std::thread::scope(|scope| {
+        let worker = scope.spawn(move || {
+            let mut sink = ChannelSink(tx);
+            sample(args, model, spec, Some(&mut sink))
+        });
+        for msg in rx {
+            if failed.is_some() {
+                continue;
+            }
+            for w in &mut writers {
+                let r = match &msg {
+                    Msg::Begin(n) => w.begin(*n),
+                    Msg::Points(p) => w.points(p),
+                };
+                if let Err(e) = r {
+                    failed = Some(CliError(format!("writing a point cloud: {e}")));
+                    break;
+                }
+                // Standard output: flush each round, so memory stays bounded.
+                if let Err(e) = w_flush_stdout(w, out) {
+                    failed = Some(e);
+                    break;
+                }
+            }
+        }
+        worker
+            .join()
+            .unwrap_or_else(|_| Err(CliError("internal: the sampling thread failed".into())))
+    });
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    let ws = ws?;
+    for w in writers {
+        let dest = w
+            .finish()
+            .map_err(|e| CliError(format!("writing a point cloud: {e}")))?;
+        dest.commit(out)?;
+    }
+    Ok(ws)
+}
+
+/// A cloud destination: a checked file, or standard output buffered per round.
+struct DestWriter(Dest, Vec<u8>);
+
+impl Write for DestWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match &mut self.0 {
+            Dest::File(w) => w.write(buf),
+            Dest::Stdout => self.1.write(buf),
+        }
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.0 {
+            Dest::File(w) => w.flush(),
+            Dest::Stdout => Ok(()),
+        }
+    }
+}
+
+impl DestWriter {
+    fn commit(self, out: &mut dyn Write) -> Result<(), CliError> {
+        match self.0 {
+            Dest::File(w) => w.commit(out),
+            Dest::Stdout => out
+                .write_all(&self.1)
+                .map_err(|e| CliError(format!("writing standard output: {e}"))),
+        }
+    }
+}
+
+fn w_flush_stdout(w: &mut CloudWriter<DestWriter>, out: &mut dyn Write) -> Result<(), CliError> {
+    let d = w.get_mut();
+    if let Dest::Stdout = d.0 {
+        out.write_all(&d.1)
+            .map_err(|e| CliError(format!("writing standard output: {e}")))?;
+        d.1.clear();
+    }
+    Ok(())
+}
+
+fn sample(
+    args: &Args,
+    model: &Model,
+    spec: &WorkspaceSpec,
+    sink: Option<&mut dyn PointSink>,
+) -> Result<Workspace, CliError> {
     let show = !args.quiet && std::io::stderr().is_terminal() && spec.samples >= 200_000;
     let bar = if show {
         let pb = indicatif::ProgressBar::new(spec.samples);
@@ -270,72 +483,85 @@ fn sample(args: &Args, model: &Model, spec: &WorkspaceSpec) -> Result<Workspace,
             pb.set_position(n);
         }
     };
-    let ws = analyse(model, spec, &progress);
+    let ws = analyse_into(model, spec, &progress, sink);
     if let Some(pb) = &bar {
         pb.finish_and_clear();
     }
     Ok(ws?)
 }
 
-fn create(path: &Path) -> Result<BufWriter<File>, CliError> {
-    File::create(path)
-        .map(BufWriter::new)
-        .map_err(|e| CliError(format!("cannot create '{}': {e}", path.display())))
-}
-
-fn finish(path: &Path, r: std::io::Result<()>) -> Result<(), CliError> {
-    r.map_err(|e| CliError(format!("writing '{}': {e}", path.display())))
-}
-
-fn write_clouds(args: &Args, ws: &Workspace) -> Result<(), CliError> {
-    if let Some(p) = &args.ply {
-        let enc = if args.ply_ascii {
-            PlyEncoding::Ascii
-        } else {
-            PlyEncoding::BinaryLittleEndian
-        };
-        let mut w = create(p)?;
-        finish(
-            p,
-            write_ply(&mut w, &ws.points, enc).and_then(|_| w.flush()),
-        )?;
-    }
-    if let Some(p) = &args.csv {
-        let mut w = create(p)?;
-        finish(p, write_csv(&mut w, &ws.points).and_then(|_| w.flush()))?;
-    }
-    if let Some(p) = &args.npy {
-        let mut w = create(p)?;
-        finish(p, write_npy(&mut w, &ws.points).and_then(|_| w.flush()))?;
-    }
-    Ok(())
-}
-
-fn write_pictures(args: &Args, scene: impl FnOnce() -> Scene) -> Result<(), CliError> {
-    if args.png.is_none() && args.svg.is_none() {
+fn write_pictures(
+    png: Option<crate::output::Pending>,
+    svg: Option<crate::output::Pending>,
+    out: &mut dyn Write,
+    scene: impl FnOnce() -> Scene,
+) -> Result<(), CliError> {
+    if png.is_none() && svg.is_none() {
         return Ok(());
     }
     let scene = scene();
-    if let Some(p) = &args.png {
-        let mut w = create(p)?;
-        scene
-            .write_png(&mut w)
-            .and_then(|_| w.flush().map_err(|e| e.to_string()))
-            .map_err(|e| CliError(format!("writing '{}': {e}", p.display())))?;
+    if let Some(p) = png {
+        let mut bytes = Vec::new();
+        scene.write_png(&mut bytes).map_err(CliError)?;
+        p.write(&bytes, out)?;
     }
-    if let Some(p) = &args.svg {
-        let mut w = create(p)?;
-        scene
-            .write_svg(&mut w)
-            .and_then(|_| w.flush().map_err(|e| e.to_string()))
-            .map_err(|e| CliError(format!("writing '{}': {e}", p.display())))?;
+    if let Some(p) = svg {
+        let mut bytes = Vec::new();
+        scene.write_svg(&mut bytes).map_err(CliError)?;
+        p.write(&bytes, out)?;
     }
     Ok(())
 }
 
 const AXIS: [&str; 3] = ["x", "y", "z"];
 
-fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) -> Value {
+/// `v` with four significant digits, in plain notation where that reads
+/// well and in scientific notation for very small or large values.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor();
+    if (-3.0..5.0).contains(&e) {
+        format!("{v:.*}", (3.0 - e).max(0.0) as usize)
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+fn range_text(model: &Model, k: usize, r: (f64, f64)) -> String {
+    let v = &model.variables()[k];
+    let limited = v.lower.is_finite() && v.upper.is_finite();
+    let source = if limited && (r.0, r.1) == (v.lower, v.upper) {
+        "limits"
+    } else if !limited
+        && v.kind == VariableKind::Angle
+        && r == (-std::f64::consts::PI, std::f64::consts::PI)
+    {
+        "no limits: a full turn"
+    } else {
+        "--range"
+    };
+    match v.kind {
+        VariableKind::Angle => format!(
+            "{:<10} [{}, {}] rad = [{:.1}°, {:.1}°] ({source})",
+            v.name,
+            sig(r.0),
+            sig(r.1),
+            r.0.to_degrees(),
+            r.1.to_degrees()
+        ),
+        _ => format!("{:<10} [{}, {}] m ({source})", v.name, sig(r.0), sig(r.1)),
+    }
+}
+
+fn summary_json(
+    robot: &str,
+    frame: &str,
+    model: &Model,
+    spec: &WorkspaceSpec,
+    ws: &Workspace,
+) -> Value {
     let plane = ws.plane.map(|p| {
         json!({
             "normal_axis": AXIS[p.normal_axis],
@@ -352,19 +578,34 @@ fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
     let dex = ws.dexterity.as_ref().map(|d| {
         json!({
             "estimate": "Monte Carlo lower bound: fraction of direction bins of the frame's z axis reached in each dexterity voxel",
-            "voxel_m": d.spec.voxel,
+            "voxel_m": d.voxel,
             "bins": d.spec.bins.count(),
             "bands": d.spec.bins.bands(),
             "bin_solid_angle_sr": d.spec.bins.solid_angle(),
             "angular_resolution_deg": d.spec.bins.resolution_deg(),
             "threshold": d.spec.threshold,
             "reached_cells": d.cells.len(),
-            "reachable_volume_m3": d.reachable_volume,
+            "reachable_volume_m3": ws.voxel_volume,
             "dexterous_volume_m3": d.dexterous_volume,
             "mean_coverage": d.mean_coverage,
             "samples_per_cell": d.samples_per_cell,
         })
     });
+    let ranges: Vec<Value> = model
+        .variables()
+        .iter()
+        .zip(&ws.ranges)
+        .filter(|(v, _)| v.kind != VariableKind::Quaternion)
+        .map(|(v, r)| {
+            json!({
+                "name": v.name,
+                "unit": if v.kind == VariableKind::Angle { "rad" } else { "m" },
+                "lo": r.0,
+                "hi": r.1,
+                "limited": v.lower.is_finite() && v.upper.is_finite(),
+            })
+        })
+        .collect();
     json!({
         "robot": robot,
         "frame": frame,
@@ -372,12 +613,13 @@ fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
         "samples": ws.samples,
         "requested_samples": ws.requested,
         "seed": ws.seed,
+        "ranges": ranges,
         "bounding_box": {"min": ws.bbox[0], "max": ws.bbox[1]},
         "reach": {"min_m": ws.reach[0], "max_m": ws.reach[1]},
         "reach_bound_m": ws.bound,
         "voxel": {
             "size_m": ws.voxel,
-            "cells": ws.cells.len(),
+            "cells": ws.voxels.count(),
             "volume_m3": ws.voxel_volume,
             "interior_volume_m3": ws.interior_volume,
         },
@@ -386,17 +628,41 @@ fn summary_json(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
         "convergence": ws.convergence,
         "until_stable": ws.stability.map(|(t, met)| json!({"tolerance": t, "met": met})),
         "dexterity": dex,
+        "warnings": ws.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
     })
 }
 
-fn summary_text(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) -> String {
+fn summary_text(
+    robot: &str,
+    frame: &str,
+    model: &Model,
+    spec: &WorkspaceSpec,
+    ws: &Workspace,
+) -> String {
     let mut s = String::new();
-    let f = |v: f64| format!("{v:.4}");
+    let f = sig;
     s += &format!(
         "robot {robot}  frame {frame}  point [{}, {}, {}]\n",
         spec.point[0], spec.point[1], spec.point[2]
     );
     s += &format!("samples         {} (seed {})\n", ws.samples, ws.seed);
+    let vars: Vec<usize> = (0..model.nq())
+        .filter(|&k| model.variables()[k].kind != VariableKind::Quaternion)
+        .collect();
+    for (i, &k) in vars.iter().enumerate() {
+        s += &format!(
+            "{}{}\n",
+            if i == 0 {
+                "sampled         "
+            } else {
+                "                "
+            },
+            range_text(model, k, ws.ranges[k])
+        );
+    }
+    if vars.len() < model.nq() {
+        s += "                floating orientation: uniform over all rotations\n";
+    }
     s += &format!(
         "bounding box    x [{}, {}]  y [{}, {}]  z [{}, {}] m\n",
         f(ws.bbox[0][0]),
@@ -436,7 +702,7 @@ fn summary_text(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
             s += &format!(
                 "voxel volume    {} m³ ({} voxels of {} m)\n",
                 f(ws.voxel_volume),
-                ws.cells.len(),
+                ws.voxels.count(),
                 ws.voxel
             );
             s += &format!(
@@ -489,17 +755,20 @@ fn summary_text(robot: &str, frame: &str, spec: &WorkspaceSpec, ws: &Workspace) 
             d.spec.bins.count(),
             d.spec.bins.solid_angle(),
             d.spec.bins.resolution_deg(),
-            d.spec.voxel
+            d.voxel
         );
         s += &format!(
-            "                dexterous volume {} m³ (coverage ≥ {}) of {} m³ reached; mean coverage {:.2}; {:.0} samples per voxel\n",
+            "                dexterous volume {} m³ (coverage ≥ {}) of the {} m³ reached, on the same voxels; mean coverage {:.2}; {:.0} samples per dexterity voxel\n",
             f(d.dexterous_volume),
             d.spec.threshold,
-            f(d.reachable_volume),
+            f(ws.voxel_volume),
             d.mean_coverage,
             d.samples_per_cell
         );
         s += "                (a lower bound: more samples can only reach more bins)\n";
+    }
+    if !ws.warnings.is_empty() {
+        s += &format!("warnings        {} (on stderr)\n", ws.warnings.len());
     }
     s
 }
@@ -584,6 +853,20 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         .iter()
         .map(|s| parse_set(s, table, args.deg))
         .collect::<Result<_, _>>()?;
+    let count = params
+        .iter()
+        .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
+        .unwrap_or(usize::MAX);
+    if count > 64 {
+        return Err(CliError(format!(
+            "--set gives {} variants; at most 64 are compared",
+            if count == usize::MAX {
+                "too many".to_string()
+            } else {
+                count.to_string()
+            }
+        )));
+    }
     // Every combination, the last --set varying fastest.
     let mut combos: Vec<Vec<f64>> = vec![Vec::new()];
     for p in &params {
@@ -598,12 +881,12 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
             })
             .collect();
     }
-    if combos.len() > 64 {
-        return Err(CliError(format!(
-            "--set gives {} variants; at most 64 are compared",
-            combos.len()
-        )));
-    }
+    let Outputs {
+        png,
+        svg,
+        stdout_taken,
+        ..
+    } = prepare_outputs(args)?;
     // One voxel size for every variant, so that volumes compare.
     let base_model = table.to_model()?;
     let (base_spec, frame_name) = build_spec(args, &base_model, true)?;
@@ -625,25 +908,32 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         let (mut spec, _) = build_spec(args, &model, true)?;
         spec.voxel = base_spec.voxel;
         spec.dexterity = base_spec.dexterity;
-        spec.keep_points = args.png.is_some() || args.svg.is_some();
-        let ws = sample(args, &model, &spec)?;
+        fkin::workspace::check(&model, &spec).map_err(|e| format!("variant {label}: {e}"))?;
+        let ws = sample(args, &model, &spec, None)?;
+        for w in &ws.warnings {
+            eprintln!("fkin: warning: variant {label}: {w}");
+        }
         results.push((label, ws));
     }
     let heading = format!("{name} designs, frame {frame_name}");
-    write_pictures(args, || {
+    write_pictures(png, svg, out, || {
         let refs: Vec<(String, &Workspace)> = results.iter().map(|(l, w)| (l.clone(), w)).collect();
         compare_sheet(&heading, &refs)
     })?;
+    let mut text = String::new();
     match args.format {
         Format::Json => {
+            use std::fmt::Write as _;
             let rows: Vec<Value> = results
                 .iter()
                 .map(|(label, ws)| {
                     json!({
                         "variant": label,
                         "samples": ws.samples,
-                        "voxel_volume_m3": ws.voxel_volume,
+                        "planar": ws.plane.is_some(),
+                        "voxel_volume_m3": ws.plane.is_none().then_some(ws.voxel_volume),
                         "area_m2": ws.plane.map(|p| p.area),
+                        "hull_area_m2": ws.plane.and_then(|p| p.hull_area),
                         "hull_volume_m3": ws.hull.map(|h| h.measure),
                         "reach_min_m": ws.reach[0],
                         "reach_max_m": ws.reach[1],
@@ -652,7 +942,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 })
                 .collect();
             let dex = base_spec.dexterity.map(
-                |d| json!({"voxel_m": d.voxel, "bins": d.bins.count(), "threshold": d.threshold}),
+                |d| json!({"voxel_m": base_spec.voxel * f64::from(d.factor), "bins": d.bins.count(), "threshold": d.threshold}),
             );
             let doc = json!({
                 "robot": name,
@@ -665,13 +955,15 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 },
                 "voxel_m": base_spec.voxel,
                 "dexterity": dex,
+                "samples_per_variant": args.samples,
                 "variants": rows,
             });
-            writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+            writeln!(text, "{}", serde_json::to_string_pretty(&doc)?)?;
         }
         Format::Text => {
+            use std::fmt::Write as _;
             writeln!(
-                out,
+                text,
                 "{name} ({} DH), frame {frame_name}, {} samples per variant, voxel {} m",
                 table.convention.as_str(),
                 args.samples,
@@ -689,7 +981,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                     "dexterous: coverage ≥ {} of {} z-axis bins in {} m voxels (estimate)",
                     d.threshold,
                     d.bins.count(),
-                    d.voxel
+                    base_spec.voxel * f64::from(d.factor)
                 )?;
             }
             let w = results.iter().map(|r| r.0.len()).max().unwrap_or(7).max(7);
@@ -700,7 +992,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 ("volume m³", "hull m³")
             };
             writeln!(
-                out,
+                text,
                 "{:<w$}  {:>10}  {:>10}  {:>9}  {:>9}  {:>13}",
                 "variant", vh, hh, "reach min", "reach max", "dexterous m³"
             )?;
@@ -723,6 +1015,11 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 )?;
             }
         }
+    }
+    if stdout_taken {
+        eprint!("{text}");
+    } else {
+        write!(out, "{text}")?;
     }
     Ok(())
 }

@@ -166,18 +166,100 @@ fn title(s: &mut Scene, x: f64, y: f64, w: f64, t: &str) {
     s.text(x + w / 2.0, y - 30.0, 1, t, Anchor::Middle);
 }
 
-fn positions(ws: &Workspace) -> Vec<[f64; 3]> {
-    if !ws.points.is_empty() {
-        return ws.points.clone();
+/// The density plane of axes `(a, b)`: 0 xy, 1 xz, 2 yz.
+fn plane_of(a: usize, b: usize) -> usize {
+    match (a, b) {
+        (0, 1) => 0,
+        (0, 2) => 1,
+        _ => 2,
     }
-    ws.cells
-        .iter()
-        .map(|c| [0, 1, 2].map(|k| (f64::from(c[k]) + 0.5) * ws.voxel))
-        .collect()
 }
 
-fn density_panel(s: &mut Scene, ws: &Workspace, pts: &[[f64; 3]], a: usize, b: usize, col: usize) {
+/// Sample counts of the projection on axes `(a, b)`, resampled to `n × n`
+/// cells over the frame's window (row 0 at the top). From the density
+/// projections when the run kept them, else from the occupied voxels.
+fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64> {
+    let mut counts = vec![0u64; n * n];
+    let mut put = |u: f64, v: f64, c: u64| {
+        let i = ((u - f.u.0) / (f.u.1 - f.u.0) * n as f64).floor();
+        let j = ((f.v.1 - v) / (f.v.1 - f.v.0) * n as f64).floor();
+        if i >= 0.0 && j >= 0.0 && i < n as f64 && j < n as f64 {
+            counts[j as usize * n + i as usize] += c;
+        }
+    };
+    match &ws.density {
+        Some(d) => {
+            let plane = plane_of(a, b);
+            for i in 0..d.bins {
+                for j in 0..d.bins {
+                    let c = d.count(plane, i, j);
+                    if c > 0 {
+                        put(d.centre(i), d.centre(j), c);
+                    }
+                }
+            }
+        }
+        None => {
+            for c in ws.voxels.cells() {
+                put(
+                    (f64::from(c[a]) + 0.5) * ws.voxel,
+                    (f64::from(c[b]) + 0.5) * ws.voxel,
+                    1,
+                );
+            }
+        }
+    }
+    counts
+}
+
+/// A vertical colour scale at `(x, y)`, `h` high, for log counts up to `max`.
+fn colour_scale(s: &mut Scene, x: f64, y: f64, h: f64, max: u64) {
+    let steps = 64usize;
+    let top = (1.0 + max as f64).ln();
+    s.items.push(Item::Raster {
+        x,
+        y,
+        w: 10.0,
+        h,
+        cols: 1,
+        rows: steps,
+        cells: (0..steps)
+            .map(|r| colormap(1.0 - (r as f64 + 0.5) / steps as f64))
+            .collect(),
+    });
+    s.items.push(Item::Rect {
+        x,
+        y,
+        w: 10.0,
+        h,
+        fill: None,
+        stroke: Some(GREY),
+    });
+    // Ticks at powers of ten.
+    let mut t = 1u64;
+    loop {
+        let frac = (1.0 + t as f64).ln() / top.max(1e-12);
+        if frac > 1.0 {
+            break;
+        }
+        let ty = y + h * (1.0 - frac);
+        s.items.push(Item::Line {
+            points: vec![(x + 10.0, ty), (x + 14.0, ty)],
+            color: BLACK,
+            width: 1.0,
+        });
+        s.text(x + 16.0, ty - 5.0, 1, short_count(t as f64), Anchor::Start);
+        match t.checked_mul(10) {
+            Some(n) => t = n,
+            None => break,
+        }
+    }
+    s.text(x + 5.0, y + h + 6.0, 1, "samples", Anchor::Middle);
+}
+
+fn density_panel(s: &mut Scene, ws: &Workspace, a: usize, b: usize, col: usize) {
     let (x, y, side) = slot(col, 0);
+    let side = side - 40.0;
     let f = Frame::square(
         x,
         y,
@@ -185,23 +267,16 @@ fn density_panel(s: &mut Scene, ws: &Workspace, pts: &[[f64; 3]], a: usize, b: u
         (ws.bbox[0][a], ws.bbox[1][a]),
         (ws.bbox[0][b], ws.bbox[1][b]),
     );
-    let n = 180usize;
-    let mut counts = vec![0u32; n * n];
-    for p in pts {
-        let i = ((p[a] - f.u.0) / (f.u.1 - f.u.0) * n as f64) as isize;
-        let j = ((f.v.1 - p[b]) / (f.v.1 - f.v.0) * n as f64) as isize;
-        if (0..n as isize).contains(&i) && (0..n as isize).contains(&j) {
-            counts[j as usize * n + i as usize] += 1;
-        }
-    }
-    let max = f64::from(counts.iter().copied().max().unwrap_or(1).max(1));
+    let n = 160usize;
+    let counts = counts_in(ws, a, b, &f, n);
+    let max = counts.iter().copied().max().unwrap_or(1).max(1);
     let cells = counts
         .iter()
         .map(|&c| {
             if c == 0 {
                 [0, 0, 0, 0]
             } else {
-                colormap((1.0 + f64::from(c)).ln() / (1.0 + max).ln())
+                colormap((1.0 + c as f64).ln() / (1.0 + max as f64).ln())
             }
         })
         .collect();
@@ -216,13 +291,14 @@ fn density_panel(s: &mut Scene, ws: &Workspace, pts: &[[f64; 3]], a: usize, b: u
     });
     let (ua, ub) = (AXES[a], AXES[b]);
     f.axes(s, &format!("{ua} (m)"), &format!("{ub} (m)"), false);
+    colour_scale(s, x + side + 8.0, y, side, max);
     title(
         s,
         x,
         y,
         side,
         &format!(
-            "{} projection, log sample density",
+            "{} projection, sample density (log)",
             format!("{ua}{ub}").to_uppercase()
         ),
     );
@@ -231,24 +307,33 @@ fn density_panel(s: &mut Scene, ws: &Workspace, pts: &[[f64; 3]], a: usize, b: u
     s.items.push(Item::Line {
         points: vec![(ox - 5.0, oy), (ox + 5.0, oy)],
         color: [220, 0, 0, 255],
-        width: 1.0,
+        width: 1.5,
     });
     s.items.push(Item::Line {
         points: vec![(ox, oy - 5.0), (ox, oy + 5.0)],
         color: [220, 0, 0, 255],
-        width: 1.0,
+        width: 1.5,
     });
 }
+
+/// Most picture cells per slice side: finer voxels are merged (a cell is
+/// shown occupied when any of its voxels is).
+const SLICE_CELLS: i32 = 120;
 
 fn slices_panel(s: &mut Scene, ws: &Workspace) {
     let (x, y, side) = slot(0, 1);
     title(s, x, y, side, "Voxel slices (XY, z levels)");
-    if ws.cells.is_empty() {
+    if ws.voxels.count() == 0 {
         return;
     }
-    // The occupied cells' z layers; six evenly spaced ones.
-    let kmin = ws.cells.iter().map(|c| c[2]).min().unwrap_or(0);
-    let kmax = ws.cells.iter().map(|c| c[2]).max().unwrap_or(0);
+    let (mut lo, mut hi) = ([i32::MAX; 3], [i32::MIN; 3]);
+    for c in ws.voxels.cells() {
+        for k in 0..3 {
+            lo[k] = lo[k].min(c[k]);
+            hi[k] = hi[k].max(c[k]);
+        }
+    }
+    let (kmin, kmax) = (lo[2], hi[2]);
     let levels: Vec<i32> = if kmax - kmin < 6 {
         (kmin..=kmax).collect()
     } else {
@@ -256,23 +341,21 @@ fn slices_panel(s: &mut Scene, ws: &Workspace) {
             .map(|i| kmin + ((kmax - kmin) as f64 * (i as f64 + 0.5) / 6.0) as i32)
             .collect()
     };
-    let imin = ws.cells.iter().map(|c| c[0]).min().unwrap_or(0);
-    let imax = ws.cells.iter().map(|c| c[0]).max().unwrap_or(0);
-    let jmin = ws.cells.iter().map(|c| c[1]).min().unwrap_or(0);
-    let jmax = ws.cells.iter().map(|c| c[1]).max().unwrap_or(0);
-    let nc = (imax - imin + 1) as usize;
-    let nr = (jmax - jmin + 1) as usize;
+    let span = (hi[0] - lo[0] + 1).max(hi[1] - lo[1] + 1);
+    let merge = (span + SLICE_CELLS - 1) / SLICE_CELLS;
+    let nc = ((hi[0] - lo[0]) / merge + 1) as usize;
+    let nr = ((hi[1] - lo[1]) / merge + 1) as usize;
     let mini = side / 3.0 - 8.0;
+    let scale = mini / nc.max(nr) as f64;
     for (li, &k) in levels.iter().enumerate() {
         let mx = x + (li % 3) as f64 * (side / 3.0);
         let my = y + (li / 3) as f64 * (side / 2.0) + 14.0;
         let mut cells = vec![[0u8, 0, 0, 0]; nc * nr];
-        for c in ws.cells.iter().filter(|c| c[2] == k) {
-            let i = (c[0] - imin) as usize;
-            let j = (jmax - c[1]) as usize;
+        for c in ws.voxels.cells().filter(|c| c[2] == k) {
+            let i = ((c[0] - lo[0]) / merge) as usize;
+            let j = ((hi[1] - c[1]) / merge) as usize;
             cells[j * nc + i] = [40, 70, 160, 255];
         }
-        let scale = mini / nc.max(nr) as f64;
         let (w, h) = (nc as f64 * scale, nr as f64 * scale);
         s.items.push(Item::Rect {
             x: mx,
@@ -294,19 +377,44 @@ fn slices_panel(s: &mut Scene, ws: &Workspace) {
         let z = (f64::from(k) + 0.5) * ws.voxel;
         s.text(
             mx + mini / 2.0,
-            my - 12.0,
+            my - 13.0,
             1,
-            format!("z={z:.2}"),
+            format!("z = {z:.3} m"),
             Anchor::Middle,
         );
     }
+    // A scale bar: a round length near a third of a slice.
+    let metres_per_px = ws.voxel * f64::from(merge) / scale;
+    let (bar, _) = ticks(0.0, mini / 3.0 * metres_per_px, 1);
+    let len = bar.get(1).copied().unwrap_or(mini / 3.0 * metres_per_px);
+    let bar_px = len / metres_per_px;
+    let by = y + side + 2.0;
+    s.items.push(Item::Line {
+        points: vec![(x, by), (x + bar_px, by)],
+        color: BLACK,
+        width: 3.0,
+    });
     s.text(
-        x + side / 2.0,
-        y + side + 7.0,
+        x + bar_px + 6.0,
+        by - 6.0,
         1,
-        format!("voxel {} m; x right, y up", ws.voxel),
-        Anchor::Middle,
+        format!(
+            "{} m;  voxel {} m{}; x right, y up",
+            trim_len(len),
+            ws.voxel,
+            if merge > 1 {
+                format!(", shown {merge}× merged")
+            } else {
+                String::new()
+            }
+        ),
+        Anchor::Start,
     );
+}
+
+fn trim_len(v: f64) -> String {
+    let t = format!("{v:.6}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 fn convergence_panel(s: &mut Scene, ws: &Workspace) {
@@ -402,7 +510,7 @@ fn dexterity_panel(s: &mut Scene, ws: &Workspace) {
             best[j * nc + i] = v;
         }
     }
-    let vs = d.spec.voxel;
+    let vs = d.voxel;
     let u = (f64::from(imin) * vs, f64::from(imax + 1) * vs);
     let v = (f64::from(kmin) * vs, f64::from(kmax + 1) * vs);
     let f = Frame::square(x, y, side - 40.0, u, v);
@@ -472,10 +580,9 @@ pub fn workspace_sheet(heading: &str, ws: &Workspace) -> Scene {
         ),
     };
     s.text(SLOT_W * 1.5, 34.0, 1, sub, Anchor::Middle);
-    let pts = positions(ws);
-    density_panel(&mut s, ws, &pts, 0, 1, 0);
-    density_panel(&mut s, ws, &pts, 0, 2, 1);
-    density_panel(&mut s, ws, &pts, 1, 2, 2);
+    density_panel(&mut s, ws, 0, 1, 0);
+    density_panel(&mut s, ws, 0, 2, 1);
+    density_panel(&mut s, ws, 1, 2, 2);
     slices_panel(&mut s, ws);
     convergence_panel(&mut s, ws);
     dexterity_panel(&mut s, ws);
@@ -508,15 +615,7 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
         let f = Frame::square(x, y, side, (lo[a], hi[a]), (lo[b], hi[b]));
         let n = 150usize;
         for (di, (_, ws)) in designs.iter().enumerate() {
-            let mut occ = vec![false; n * n];
-            let pts = positions(ws);
-            for p in &pts {
-                let i = ((p[a] - f.u.0) / (f.u.1 - f.u.0) * n as f64) as isize;
-                let j = ((f.v.1 - p[b]) / (f.v.1 - f.v.0) * n as f64) as isize;
-                if (0..n as isize).contains(&i) && (0..n as isize).contains(&j) {
-                    occ[j as usize * n + i as usize] = true;
-                }
-            }
+            let occ: Vec<bool> = counts_in(ws, a, b, &f, n).iter().map(|&c| c > 0).collect();
             // Closing (dilate, then erode) fills pixels that few samples missed.
             let occ = morph(&morph(&occ, n, true), n, false);
             let c = PALETTE[di % PALETTE.len()];

@@ -1,6 +1,7 @@
 //! Point-cloud writers: PLY (binary little-endian or ASCII), CSV and NumPy
-//! `.npy`. Each writes to any [`std::io::Write`]; wrap files in a
-//! [`std::io::BufWriter`].
+//! `.npy`, streamed: [`CloudWriter`] writes the header, then points as
+//! they come, to any [`std::io::Write`] (wrap files in a
+//! [`std::io::BufWriter`]).
 
 use std::io::{self, Write};
 
@@ -15,59 +16,133 @@ pub enum PlyEncoding {
     Ascii,
 }
 
-/// Writes a PLY point cloud: `element vertex N` with `property float x`,
-/// `y`, `z`, as MeshLab, CloudCompare and Open3D read it.
-///
-/// # Errors
-/// Any error of `out`.
-pub fn write_ply(out: &mut impl Write, points: &[Vec3], encoding: PlyEncoding) -> io::Result<()> {
+/// The cloud file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CloudFormat {
+    /// PLY in the given encoding.
+    Ply(PlyEncoding),
+    /// CSV `x,y,z`.
+    Csv,
+    /// NumPy `.npy`, `<f8`, shape `(N, 3)`.
+    Npy,
+}
+
+/// A streamed cloud file: the header (which needs the count) at
+/// [`CloudWriter::begin`], then points as they come. Memory does not grow
+/// with the points.
+#[derive(Debug)]
+pub struct CloudWriter<W: Write> {
+    format: CloudFormat,
+    out: W,
+    buf: Vec<u8>,
+    expected: u64,
+    written: u64,
+}
+
+impl<W: Write> CloudWriter<W> {
+    /// A writer of `format` into `out`.
+    pub fn new(format: CloudFormat, out: W) -> Self {
+        CloudWriter {
+            format,
+            out,
+            buf: Vec::with_capacity(1 << 16),
+            expected: 0,
+            written: 0,
+        }
+    }
+
+    /// Writes the header for `count` points.
+    ///
+    /// # Errors
+    /// Any error of the output.
+    pub fn begin(&mut self, count: u64) -> io::Result<()> {
+        self.expected = count;
+        match self.format {
+            CloudFormat::Ply(enc) => self.out.write_all(&ply_header(count, enc)),
+            CloudFormat::Csv => self.out.write_all(b"x,y,z\n"),
+            CloudFormat::Npy => self.out.write_all(&npy_header_u64(count)),
+        }
+    }
+
+    /// Writes the next points.
+    ///
+    /// # Errors
+    /// Any error of the output, or more points than announced.
+    pub fn points(&mut self, points: &[Vec3]) -> io::Result<()> {
+        self.written += points.len() as u64;
+        if self.written > self.expected {
+            return Err(io::Error::other(format!(
+                "{} points written to a cloud announced with {}",
+                self.written, self.expected
+            )));
+        }
+        for chunk in points.chunks(2048) {
+            self.buf.clear();
+            match self.format {
+                CloudFormat::Ply(PlyEncoding::BinaryLittleEndian) => {
+                    for p in chunk {
+                        for c in p {
+                            self.buf.extend_from_slice(&(*c as f32).to_le_bytes());
+                        }
+                    }
+                }
+                CloudFormat::Ply(PlyEncoding::Ascii) => {
+                    for p in chunk {
+                        writeln!(self.buf, "{} {} {}", p[0] as f32, p[1] as f32, p[2] as f32)?;
+                    }
+                }
+                CloudFormat::Csv => {
+                    for p in chunk {
+                        writeln!(self.buf, "{},{},{}", p[0], p[1], p[2])?;
+                    }
+                }
+                CloudFormat::Npy => {
+                    for p in chunk {
+                        for c in p {
+                            self.buf.extend_from_slice(&c.to_le_bytes());
+                        }
+                    }
+                }
+            }
+            self.out.write_all(&self.buf)?;
+        }
+        Ok(())
+    }
+
+    /// The output.
+    pub fn get_mut(&mut self) -> &mut W {
+        &mut self.out
+    }
+
+    /// Checks that every announced point came and gives the output back.
+    ///
+    /// # Errors
+    /// Fewer points than announced, or a flush error.
+    pub fn finish(mut self) -> io::Result<W> {
+        if self.written != self.expected {
+            return Err(io::Error::other(format!(
+                "{} points written to a cloud announced with {}",
+                self.written, self.expected
+            )));
+        }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+fn ply_header(count: u64, encoding: PlyEncoding) -> Vec<u8> {
     let format = match encoding {
         PlyEncoding::BinaryLittleEndian => "binary_little_endian",
         PlyEncoding::Ascii => "ascii",
     };
-    write!(
-        out,
+    format!(
         "ply\nformat {format} 1.0\ncomment fkin workspace sample cloud, metres, base frame\n\
-         element vertex {}\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
-        points.len()
-    )?;
-    match encoding {
-        PlyEncoding::BinaryLittleEndian => {
-            let mut buf = Vec::with_capacity(12 * 4096);
-            for chunk in points.chunks(4096) {
-                buf.clear();
-                for p in chunk {
-                    for c in p {
-                        buf.extend_from_slice(&(*c as f32).to_le_bytes());
-                    }
-                }
-                out.write_all(&buf)?;
-            }
-        }
-        PlyEncoding::Ascii => {
-            for p in points {
-                writeln!(out, "{} {} {}", p[0] as f32, p[1] as f32, p[2] as f32)?;
-            }
-        }
-    }
-    Ok(())
+         element vertex {count}\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+    )
+    .into_bytes()
 }
 
-/// Writes `x,y,z` then one line per point, shortest round-trip decimals.
-///
-/// # Errors
-/// Any error of `out`.
-pub fn write_csv(out: &mut impl Write, points: &[Vec3]) -> io::Result<()> {
-    writeln!(out, "x,y,z")?;
-    for p in points {
-        writeln!(out, "{},{},{}", p[0], p[1], p[2])?;
-    }
-    Ok(())
-}
-
-/// The header of a `.npy` v1.0 file of `rows × 3` little-endian `f64`,
-/// padded with spaces to a multiple of 64 bytes (newline included).
-pub fn npy_header(rows: usize) -> Vec<u8> {
+fn npy_header_u64(rows: u64) -> Vec<u8> {
     let dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, 3), }}");
     // magic (6) + version (2) + header length (2) + dict + padding + '\n'.
     let unpadded = 10 + dict.len() + 1;
@@ -82,23 +157,46 @@ pub fn npy_header(rows: usize) -> Vec<u8> {
     h
 }
 
+/// Writes a whole cloud at once (a [`CloudWriter`] over `points`).
+///
+/// # Errors
+/// Any error of `out`.
+pub fn write_cloud(out: &mut impl Write, points: &[Vec3], format: CloudFormat) -> io::Result<()> {
+    let mut w = CloudWriter::new(format, out);
+    w.begin(points.len() as u64)?;
+    w.points(points)?;
+    w.finish().map(|_| ())
+}
+
+/// Writes a PLY point cloud: `element vertex N` with `property float x`,
+/// `y`, `z`, as MeshLab, CloudCompare and Open3D read it.
+///
+/// # Errors
+/// Any error of `out`.
+pub fn write_ply(out: &mut impl Write, points: &[Vec3], encoding: PlyEncoding) -> io::Result<()> {
+    write_cloud(out, points, CloudFormat::Ply(encoding))
+}
+
+/// Writes `x,y,z` then one line per point, shortest round-trip decimals.
+///
+/// # Errors
+/// Any error of `out`.
+pub fn write_csv(out: &mut impl Write, points: &[Vec3]) -> io::Result<()> {
+    write_cloud(out, points, CloudFormat::Csv)
+}
+
+/// The header of a `.npy` v1.0 file of `rows × 3` little-endian `f64`,
+/// padded with spaces to a multiple of 64 bytes (newline included).
+pub fn npy_header(rows: usize) -> Vec<u8> {
+    npy_header_u64(rows as u64)
+}
+
 /// Writes a NumPy `.npy` (format 1.0) array of shape `(N, 3)`, dtype `<f8`.
 ///
 /// # Errors
 /// Any error of `out`.
 pub fn write_npy(out: &mut impl Write, points: &[Vec3]) -> io::Result<()> {
-    out.write_all(&npy_header(points.len()))?;
-    let mut buf = Vec::with_capacity(24 * 4096);
-    for chunk in points.chunks(4096) {
-        buf.clear();
-        for p in chunk {
-            for c in p {
-                buf.extend_from_slice(&c.to_le_bytes());
-            }
-        }
-        out.write_all(&buf)?;
-    }
-    Ok(())
+    write_cloud(out, points, CloudFormat::Npy)
 }
 
 #[cfg(test)]
@@ -148,6 +246,36 @@ mod tests {
             f32::from_le_bytes(buf[end + 4..end + 8].try_into().unwrap()),
             2.0
         );
+    }
+
+    #[test]
+    fn streamed_equals_whole_and_counts_are_checked() {
+        let pts: Vec<Vec3> = (0..5000)
+            .map(|i| [i as f64 * 0.1, -(i as f64), 0.5])
+            .collect();
+        for format in [
+            CloudFormat::Ply(PlyEncoding::BinaryLittleEndian),
+            CloudFormat::Ply(PlyEncoding::Ascii),
+            CloudFormat::Csv,
+            CloudFormat::Npy,
+        ] {
+            let mut whole = Vec::new();
+            write_cloud(&mut whole, &pts, format).unwrap();
+            let mut w = CloudWriter::new(format, Vec::new());
+            w.begin(5000).unwrap();
+            for c in pts.chunks(777) {
+                w.points(c).unwrap();
+            }
+            assert_eq!(w.finish().unwrap(), whole);
+            // Fewer or more points than the header says: an error.
+            let mut short = CloudWriter::new(format, Vec::new());
+            short.begin(5001).unwrap();
+            short.points(&pts).unwrap();
+            assert!(short.finish().is_err());
+            let mut long = CloudWriter::new(format, Vec::new());
+            long.begin(10).unwrap();
+            assert!(long.points(&pts).is_err());
+        }
     }
 
     #[test]

@@ -1,61 +1,104 @@
-//! Voxel occupancy on a grid aligned with the base origin: cell `(i, j, k)`
-//! is the cube `[i·s, (i+1)·s) × [j·s, (j+1)·s) × [k·s, (k+1)·s)`.
+//! Voxel grids aligned with the base origin: cell `(i, j, k)` is the cube
+//! `[i·s, (i+1)·s) × [j·s, (j+1)·s) × [k·s, (k+1)·s)`.
 //!
-//! A dense atomic store over a cube that bounds every reachable point is
-//! used when it fits in [`DENSE_LIMIT_BITS`]; cells outside it (or every
-//! cell, when the cube is too large) go to a sparse map. Marking is an
-//! `OR`, so the result does not depend on the order in which threads mark.
+//! A grid covers the cube `[−B, B]³` of a reach bound `B` (every reachable
+//! point lies inside), so it is a dense store of known size: [`Lattice::new`]
+//! refuses a grid of more than a given number of cells before anything is
+//! sampled, and indices can never overflow. Marking is an atomic `OR`, so
+//! the result does not depend on the order in which threads mark.
 
-use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
 
 use crate::math::Vec3;
-
-/// Largest dense store, in bits; beyond it the sparse map is used.
-pub const DENSE_LIMIT_BITS: u64 = 1 << 28;
 
 /// A voxel index.
 pub type Cell = [i32; 3];
 
-/// The cell containing `p` for cell size `size`.
-#[inline]
-pub fn cell_of(p: Vec3, size: f64) -> Cell {
-    let inv = 1.0 / size;
-    [
-        floor_i32(p[0] * inv),
-        floor_i32(p[1] * inv),
-        floor_i32(p[2] * inv),
-    ]
-}
-
-/// `t.floor() as i32` without a libm call (baseline x86-64 has no `roundsd`):
-/// truncate, then step down for negative non-integers. Saturates like `as`.
-#[inline]
-fn floor_i32(t: f64) -> i32 {
-    let i = t as i32;
-    if f64::from(i) > t {
-        i.saturating_sub(1)
-    } else {
-        i
-    }
-}
-
-#[derive(Debug)]
-struct Dense {
-    /// Cells per axis; axis index `i` is cell `i − half`.
-    side: i64,
+/// The cells of edge `size` covering `[−bound, bound]³`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lattice {
+    size: f64,
+    inv: f64,
+    /// Axis index `i` is cell `i − half`.
     half: i64,
-    words: Vec<AtomicU64>,
+    side: i64,
 }
 
-impl Dense {
+/// A lattice that would be too large.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TooManyCells {
+    /// Cells the lattice would need (may be infinite).
+    pub cells: f64,
+}
+
+impl Lattice {
+    /// The lattice of cells of edge `size` over `[−bound, bound]³`, with at
+    /// most `max_cells` cells.
+    ///
+    /// # Errors
+    /// [`TooManyCells`] when it would exceed `max_cells` (or `size` and
+    /// `bound` are not positive and finite).
+    pub fn new(size: f64, bound: f64, max_cells: u64) -> Result<Self, TooManyCells> {
+        let per_axis = 2.0 * ((bound / size).ceil() + 1.0);
+        let cells = per_axis.powi(3);
+        let usable = size > 0.0 && size.is_finite() && bound >= 0.0 && bound.is_finite();
+        if !(usable && cells <= max_cells as f64) {
+            return Err(TooManyCells {
+                cells: if cells.is_nan() { f64::INFINITY } else { cells },
+            });
+        }
+        let half = (bound / size).ceil() as i64 + 1;
+        Ok(Lattice {
+            size,
+            inv: 1.0 / size,
+            half,
+            side: 2 * half,
+        })
+    }
+
+    /// Cell edge in metres.
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
+    /// Cells per axis.
+    pub fn side(&self) -> usize {
+        self.side as usize
+    }
+
+    /// Total cells.
+    pub fn len(&self) -> usize {
+        (self.side * self.side * self.side) as usize
+    }
+
+    /// Whether the lattice has no cells (never: at least 2 per axis).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The cell containing `p` (`None` outside the lattice or non-finite).
     #[inline]
-    fn index(&self, c: Cell) -> Option<usize> {
+    pub fn cell_of(&self, p: Vec3) -> Option<Cell> {
+        let mut c = [0i32; 3];
+        for k in 0..3 {
+            let t = p[k] * self.inv;
+            if !(t >= -(self.half as f64) && t < self.half as f64) {
+                return None;
+            }
+            // Floor without a libm call (baseline x86-64 has no `roundsd`).
+            let i = t as i64;
+            c[k] = (if i as f64 > t { i - 1 } else { i }) as i32;
+        }
+        Some(c)
+    }
+
+    /// The linear index of cell `c` (`None` outside).
+    #[inline]
+    pub fn index(&self, c: Cell) -> Option<usize> {
         let (s, h) = (self.side, self.half);
-        let ix = c[0] as i64 + h;
-        let iy = c[1] as i64 + h;
-        let iz = c[2] as i64 + h;
+        let ix = i64::from(c[0]) + h;
+        let iy = i64::from(c[1]) + h;
+        let iz = i64::from(c[2]) + h;
         if ix < 0 || iy < 0 || iz < 0 || ix >= s || iy >= s || iz >= s {
             return None;
         }
@@ -63,7 +106,14 @@ impl Dense {
         Some(((ix * s + iy) * s + iz) as usize)
     }
 
-    fn cell(&self, i: usize) -> Cell {
+    /// The index of the cell containing `p`.
+    #[inline]
+    pub fn index_of(&self, p: Vec3) -> Option<usize> {
+        self.cell_of(p).and_then(|c| self.index(c))
+    }
+
+    /// The cell of linear index `i`.
+    pub fn cell(&self, i: usize) -> Cell {
         let i = i as i64;
         let s = self.side;
         [
@@ -74,144 +124,120 @@ impl Dense {
     }
 }
 
-/// A set of voxels, each holding one bit (occupancy grids) or a 64-bit
-/// mask (mask grids), filled concurrently.
+/// Concurrent occupancy: one bit per cell.
 #[derive(Debug)]
-pub struct VoxelGrid {
-    size: f64,
-    masks: bool,
-    dense: Option<Dense>,
-    sparse: Mutex<HashMap<Cell, u64>>,
+pub struct Occupancy {
+    lattice: Lattice,
+    words: Vec<AtomicU64>,
 }
 
-impl VoxelGrid {
-    /// A grid of cells of edge `size` for points within `bound` of the
-    /// origin in every coordinate; `masks` keeps a 64-bit mask per cell.
-    pub fn new(size: f64, bound: f64, masks: bool) -> Self {
-        let dense = if bound.is_finite() && size > 0.0 && bound / size < 1e6 {
-            let half = (bound / size).ceil() as i64 + 1;
-            let side = 2 * half;
-            let cells = (side as u64).saturating_pow(3);
-            let bits = if masks {
-                cells.saturating_mul(64)
-            } else {
-                cells
-            };
-            (bits <= DENSE_LIMIT_BITS).then(|| {
-                let n = if masks { cells } else { cells.div_ceil(64) };
-                Dense {
-                    side,
-                    half,
-                    words: (0..n).map(|_| AtomicU64::new(0)).collect(),
-                }
-            })
-        } else {
-            None
-        };
-        VoxelGrid {
-            size,
-            masks,
-            dense,
-            sparse: Mutex::new(HashMap::new()),
+impl Occupancy {
+    /// An empty grid over `lattice`.
+    pub fn new(lattice: Lattice) -> Self {
+        Occupancy {
+            lattice,
+            words: (0..lattice.len().div_ceil(64))
+                .map(|_| AtomicU64::new(0))
+                .collect(),
         }
     }
 
-    /// Edge length of a cell in metres.
-    pub fn size(&self) -> f64 {
-        self.size
-    }
-
-    /// Whether the dense store is in use.
-    pub fn is_dense(&self) -> bool {
-        self.dense.is_some()
-    }
-
-    /// Marks the cells of a batch of points (occupancy grids) and returns
-    /// how many cells became occupied.
-    pub fn mark_points(&self, points: &[Vec3]) -> u64 {
-        debug_assert!(!self.masks);
-        let mut fresh = 0u64;
-        let mut rest: Vec<Cell> = Vec::new();
-        if let Some(d) = &self.dense {
-            // Plain loads first (independent, so cache misses overlap), then
-            // the locked ORs only for bits not yet set.
-            let mut todo: Vec<usize> = Vec::with_capacity(points.len());
-            for &p in points {
-                let c = cell_of(p, self.size);
-                match d.index(c) {
-                    Some(i) => {
-                        if d.words[i >> 6].load(Ordering::Relaxed) & (1u64 << (i & 63)) == 0 {
-                            todo.push(i);
-                        }
-                    }
-                    None => rest.push(c),
-                }
-            }
-            for i in todo {
-                let bit = 1u64 << (i & 63);
-                if d.words[i >> 6].fetch_or(bit, Ordering::Relaxed) & bit == 0 {
-                    fresh += 1;
-                }
-            }
-        } else {
-            rest.extend(points.iter().map(|&p| cell_of(p, self.size)));
-        }
-        if !rest.is_empty() {
-            rest.sort_unstable();
-            rest.dedup();
-            if let Ok(mut map) = self.sparse.lock() {
-                for c in rest {
-                    if map.insert(c, 1).is_none() {
-                        fresh += 1;
+    /// Marks the cells of `points`; returns how many were outside the
+    /// lattice (0 when the reach bound holds).
+    pub fn mark(&self, points: &[Vec3]) -> u64 {
+        let mut outside = 0;
+        for &p in points {
+            match self.lattice.index_of(p) {
+                Some(i) => {
+                    let w = &self.words[i >> 6];
+                    let bit = 1u64 << (i & 63);
+                    if w.load(Ordering::Relaxed) & bit == 0 {
+                        w.fetch_or(bit, Ordering::Relaxed);
                     }
                 }
+                None => outside += 1,
             }
         }
-        fresh
+        outside
     }
 
-    /// ORs masks into the cells of points (mask grids).
-    pub fn or_masks(&self, items: &[(Vec3, u64)]) {
-        debug_assert!(self.masks);
-        let mut rest: Vec<(Cell, u64)> = Vec::new();
-        for &(p, mask) in items {
-            let c = cell_of(p, self.size);
-            match self.dense.as_ref().and_then(|d| d.index(c).map(|i| (d, i))) {
-                Some((d, i)) => {
-                    let w = &d.words[i];
-                    if w.load(Ordering::Relaxed) & mask != mask {
-                        w.fetch_or(mask, Ordering::Relaxed);
-                    }
-                }
-                None => rest.push((c, mask)),
-            }
-        }
-        if !rest.is_empty() {
-            if let Ok(mut map) = self.sparse.lock() {
-                for (c, m) in rest {
-                    *map.entry(c).or_insert(0) |= m;
-                }
-            }
+    /// Occupied cells now.
+    pub fn count(&self) -> u64 {
+        self.words
+            .iter()
+            .map(|w| u64::from(w.load(Ordering::Relaxed).count_ones()))
+            .sum()
+    }
+
+    /// A copy of the set so far.
+    pub fn snapshot(&self) -> VoxelSet {
+        let words: Vec<u64> = self
+            .words
+            .iter()
+            .map(|w| w.load(Ordering::Relaxed))
+            .collect();
+        let count = words.iter().map(|w| u64::from(w.count_ones())).sum();
+        VoxelSet {
+            lattice: self.lattice,
+            words,
+            count,
         }
     }
 
-    /// Whether cell `c` is non-empty.
+    /// The finished set.
+    pub fn freeze(self) -> VoxelSet {
+        let words: Vec<u64> = self.words.into_iter().map(AtomicU64::into_inner).collect();
+        let count = words.iter().map(|w| u64::from(w.count_ones())).sum();
+        VoxelSet {
+            lattice: self.lattice,
+            words,
+            count,
+        }
+    }
+}
+
+/// A finished set of occupied voxels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VoxelSet {
+    lattice: Lattice,
+    words: Vec<u64>,
+    count: u64,
+}
+
+impl VoxelSet {
+    /// The lattice.
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// Occupied cells.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// Whether cell `c` is occupied.
     pub fn contains(&self, c: Cell) -> bool {
-        if let Some((d, i)) = self.dense.as_ref().and_then(|d| d.index(c).map(|i| (d, i))) {
-            let v = if self.masks {
-                d.words[i].load(Ordering::Relaxed)
-            } else {
-                d.words[i >> 6].load(Ordering::Relaxed) & (1u64 << (i & 63))
-            };
-            if v != 0 {
-                return true;
-            }
-        }
-        self.sparse.lock().is_ok_and(|m| m.contains_key(&c))
+        self.lattice
+            .index(c)
+            .is_some_and(|i| self.words[i >> 6] & (1u64 << (i & 63)) != 0)
     }
 
-    /// How many of `cells` have all six face neighbours non-empty.
-    pub fn interior_count(&self, cells: &[Cell]) -> u64 {
+    /// The occupied cells, sorted.
+    pub fn cells(&self) -> impl Iterator<Item = Cell> + '_ {
+        self.words.iter().enumerate().flat_map(move |(wi, &w)| {
+            let mut bits = w;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let b = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    self.lattice.cell(wi * 64 + b)
+                })
+            })
+        })
+    }
+
+    /// How many occupied cells have all six face neighbours occupied.
+    pub fn interior_count(&self) -> u64 {
         const N: [[i32; 3]; 6] = [
             [1, 0, 0],
             [-1, 0, 0],
@@ -220,8 +246,7 @@ impl VoxelGrid {
             [0, 0, 1],
             [0, 0, -1],
         ];
-        cells
-            .iter()
+        self.cells()
             .filter(|c| {
                 N.iter()
                     .all(|n| self.contains([c[0] + n[0], c[1] + n[1], c[2] + n[2]]))
@@ -229,35 +254,97 @@ impl VoxelGrid {
             .count() as u64
     }
 
-    /// Every non-empty cell with its value (1 for occupancy), sorted.
-    pub fn cells(&self) -> Vec<(Cell, u64)> {
-        let mut out = Vec::new();
-        if let Some(d) = &self.dense {
-            for (wi, w) in d.words.iter().enumerate() {
-                let v = w.load(Ordering::Relaxed);
-                if v == 0 {
+    /// Occupied pixels of the projection along `axis` and those with all
+    /// four neighbours occupied.
+    pub fn projected(&self, axis: usize) -> (u64, u64) {
+        let (a, b) = other_axes(axis);
+        let s = self.lattice.side();
+        let h = self.lattice.half;
+        let mut px = vec![false; s * s];
+        for c in self.cells() {
+            px[(c[a] as i64 + h) as usize * s + (c[b] as i64 + h) as usize] = true;
+        }
+        let at = |i: usize, j: usize| px[i * s + j];
+        let mut n = 0;
+        let mut interior = 0;
+        for i in 0..s {
+            for j in 0..s {
+                if !at(i, j) {
                     continue;
                 }
-                if self.masks {
-                    out.push((d.cell(wi), v));
-                } else {
-                    let mut bits = v;
-                    while bits != 0 {
-                        let b = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        out.push((d.cell(wi * 64 + b), 1));
-                    }
+                n += 1;
+                if i > 0
+                    && j > 0
+                    && i + 1 < s
+                    && j + 1 < s
+                    && at(i - 1, j)
+                    && at(i + 1, j)
+                    && at(i, j - 1)
+                    && at(i, j + 1)
+                {
+                    interior += 1;
                 }
             }
         }
-        if let Ok(map) = self.sparse.lock() {
-            if !map.is_empty() {
-                out.extend(map.iter().map(|(c, v)| (*c, *v)));
-                out.sort_unstable();
+        (n, interior)
+    }
+}
+
+/// The two axes other than `axis`, in order.
+pub fn other_axes(axis: usize) -> (usize, usize) {
+    match axis {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    }
+}
+
+/// Concurrent 64-bit masks per cell (direction bins for dexterity).
+#[derive(Debug)]
+pub struct MaskGrid {
+    lattice: Lattice,
+    words: Vec<AtomicU64>,
+}
+
+impl MaskGrid {
+    /// An empty grid over `lattice`.
+    pub fn new(lattice: Lattice) -> Self {
+        MaskGrid {
+            lattice,
+            words: (0..lattice.len()).map(|_| AtomicU64::new(0)).collect(),
+        }
+    }
+
+    /// ORs each mask into its cell; returns how many cells were outside
+    /// the lattice.
+    pub fn or_masks(&self, items: &[(Cell, u64)]) -> u64 {
+        let mut outside = 0;
+        for &(c, mask) in items {
+            match self.lattice.index(c) {
+                Some(i) => {
+                    let w = &self.words[i];
+                    if w.load(Ordering::Relaxed) & mask != mask {
+                        w.fetch_or(mask, Ordering::Relaxed);
+                    }
+                }
+                None => outside += 1,
             }
         }
-        debug_assert!(out.windows(2).all(|w| w[0].0 < w[1].0));
-        out
+        outside
+    }
+
+    /// The non-empty cells with their masks, sorted.
+    pub fn freeze(self) -> (Lattice, Vec<(Cell, u64)>) {
+        let lattice = self.lattice;
+        let cells = self
+            .words
+            .into_iter()
+            .map(AtomicU64::into_inner)
+            .enumerate()
+            .filter(|(_, m)| *m != 0)
+            .map(|(i, m)| (lattice.cell(i), m))
+            .collect();
+        (lattice, cells)
     }
 }
 
@@ -267,78 +354,68 @@ mod tests {
     use super::*;
 
     #[test]
-    fn cells_agree_dense_and_sparse() {
+    fn cells_and_order() {
+        let l = Lattice::new(0.1, 1.0, 1 << 20).unwrap();
+        let g = Occupancy::new(l);
         let pts = [
             [0.01, 0.02, 0.03],
             [-0.31, 0.0, 0.29],
             [0.015, 0.025, 0.035],
         ];
-        for bound in [1.0, f64::INFINITY, 0.1] {
-            let g = VoxelGrid::new(0.1, bound, false);
-            assert_eq!(g.is_dense(), bound.is_finite());
-            assert_eq!(g.mark_points(&pts), 2);
-            assert_eq!(g.mark_points(&pts), 0);
-            let cells: Vec<Cell> = g.cells().into_iter().map(|c| c.0).collect();
-            assert_eq!(cells, vec![[-4, 0, 2], [0, 0, 0]]);
-            assert!(g.contains([0, 0, 0]) && !g.contains([0, 0, 1]));
-        }
+        assert_eq!(g.mark(&pts), 0);
+        let s = g.freeze();
+        assert_eq!(s.count(), 2);
+        let cells: Vec<Cell> = s.cells().collect();
+        assert_eq!(cells, vec![[-4, 0, 2], [0, 0, 0]]);
+        assert!(s.contains([0, 0, 0]) && !s.contains([0, 0, 1]));
+        assert!(!s.contains([i32::MAX, 0, 0]));
     }
 
     #[test]
     fn interior_of_a_filled_block() {
-        for bound in [1.0, f64::INFINITY] {
-            let g = VoxelGrid::new(0.1, bound, false);
-            let mut pts = Vec::new();
-            for i in 0..4 {
-                for j in 0..3 {
-                    for k in 0..5 {
-                        pts.push([
-                            0.1 * i as f64 + 0.05,
-                            0.1 * j as f64 + 0.05,
-                            0.1 * k as f64 - 0.25,
-                        ]);
-                    }
+        let g = Occupancy::new(Lattice::new(0.1, 1.0, 1 << 20).unwrap());
+        let mut pts = Vec::new();
+        for i in 0..4 {
+            for j in 0..3 {
+                for k in 0..5 {
+                    pts.push([
+                        0.1 * i as f64 + 0.05,
+                        0.1 * j as f64 + 0.05,
+                        0.1 * k as f64 - 0.25,
+                    ]);
                 }
             }
-            assert_eq!(g.mark_points(&pts), 60);
-            let cells: Vec<Cell> = g.cells().into_iter().map(|c| c.0).collect();
-            // (4 − 2)(3 − 2)(5 − 2) cells have all six neighbours.
-            assert_eq!(g.interior_count(&cells), 6);
         }
+        g.mark(&pts);
+        let s = g.freeze();
+        assert_eq!(s.count(), 60);
+        // (4 − 2)(3 − 2)(5 − 2) cells have all six neighbours.
+        assert_eq!(s.interior_count(), 6);
+        // Along z: a 4 × 3 rectangle, (4 − 2)(3 − 2) inside.
+        assert_eq!(s.projected(2), (12, 2));
     }
 
     #[test]
-    fn floor_matches_std() {
-        for t in [
-            0.0,
-            -0.0,
-            0.5,
-            -0.5,
-            1.0,
-            -1.0,
-            2.999,
-            -2.999,
-            1e9,
-            -1e9,
-            3e9,
-            -3e9,
-            -2147483648.5,
-        ] {
-            assert_eq!(floor_i32(t), t.floor() as i32, "{t}");
-        }
-        assert_eq!(floor_i32(f64::NAN), 0);
+    fn oversized_lattices_are_refused_not_saturated() {
+        // 1e-300 m voxels over 1 m: far beyond any store.
+        let e = Lattice::new(1e-300, 1.0, 1 << 30).unwrap_err();
+        assert!(e.cells > 1e300);
+        assert!(Lattice::new(1e-9, 1.0, 1 << 30).is_err());
+        assert!(Lattice::new(0.0, 1.0, 1 << 30).is_err());
+        assert!(Lattice::new(0.1, f64::INFINITY, 1 << 30).is_err());
+        assert!(Lattice::new(f64::NAN, 1.0, 1 << 30).is_err());
+        // Points beyond the lattice are counted, never folded onto an edge.
+        let g = Occupancy::new(Lattice::new(0.5, 1.0, 1 << 20).unwrap());
+        assert_eq!(g.mark(&[[1e300, 0.0, 0.0], [f64::NAN, 0.0, 0.0]]), 2);
+        assert_eq!(g.count(), 0);
     }
 
     #[test]
     fn masks_or_together() {
-        for bound in [2.0, f64::INFINITY] {
-            let g = VoxelGrid::new(0.5, bound, true);
-            g.or_masks(&[
-                ([0.1, 0.1, 0.1], 0b01),
-                ([0.2, 0.3, 0.4], 0b10),
-                ([-0.2, 0.3, 0.4], 0b10),
-            ]);
-            assert_eq!(g.cells(), vec![([-1, 0, 0], 0b10), ([0, 0, 0], 0b11)]);
-        }
+        let g = MaskGrid::new(Lattice::new(0.5, 2.0, 1 << 20).unwrap());
+        g.or_masks(&[([0, 0, 0], 0b01), ([0, 0, 0], 0b10), ([-1, 0, 0], 0b10)]);
+        assert_eq!(g.or_masks(&[([9, 0, 0], 1)]), 1);
+        let (_, cells) = g.freeze();
+        assert_eq!(cells, vec![([-1, 0, 0], 0b10), ([0, 0, 0], 0b11)]);
     }
 }

@@ -1,257 +1,642 @@
-//! Convex-hull volume of a point cloud, by the `quickhull` crate.
+//! Convex hull of a stream of points, in bounded memory.
 //!
-//! Before the hull, points that cannot be hull vertices are dropped, exactly:
-//! on a coarse grid, a point whose cell has all eight diagonal neighbours
-//! `(±1, ±1, ±1)` occupied is strictly beaten, in every direction `d`, by a
-//! point of the neighbour in the octant of `d` (each coordinate of that
-//! point is strictly beyond), so it is interior to the hull.
+//! [`HullReducer`] keeps the vertices of the hull of what it has seen and a
+//! buffer of newer points that may lie outside it. Between rounds of the
+//! pipeline it rebuilds the hull of both (3-D: the `quickhull` crate; in a
+//! coordinate plane: Andrew's monotone chain, in `f64`) and keeps only its
+//! vertices. While a round runs, the workers drop every point that is
+//! strictly inside the current hull ([`HullFilter::keeps`]): such a point can
+//! be no vertex of the hull of all points, so the final hull is that of every
+//! sample, while memory holds about as many points as the hull has vertices.
+//!
+//! The inside test is exact and cheap: directions from a centre inside the
+//! hull are binned on the six faces of a cube (a gnomonic projection, so a
+//! triangle's image is bounded by its corners' images), each bin listing the
+//! hull faces seen through it; a point is inside when it is inside the
+//! half-spaces of its bin's faces (one of them is the face its ray leaves
+//! through). Planes are computed in `f64` from the original points, with a
+//! margin, so the filter only drops points that are inside beyond doubt.
 
-use glam32::{Vec2, Vec3A};
-use quickhull::{ConvexHull2d, ConvexTriangleMesh};
+use glam32::Vec3A;
+use quickhull::ConvexTriangleMesh;
 
 use crate::math::{self, Vec3};
 
 /// A convex hull's size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HullSize {
-    /// Volume in m³ (area in m² for [`hull_area`]).
+    /// Volume in m³ (area in m² for a planar workspace).
     pub measure: f64,
     /// Number of hull vertices.
     pub vertices: usize,
-    /// Points handed to the hull algorithm after the interior filter.
+    /// Points handed to the last hull computation.
     pub candidates: usize,
 }
 
-/// Points that may be vertices of the hull of `points` (a superset of them).
-pub fn hull_candidates(points: &[Vec3], lo: Vec3, hi: Vec3) -> Vec<Vec3> {
-    let n = points.len();
-    if n < 4096 {
-        return points.to_vec();
+/// Cube-map bins per face edge of the 3-D filter.
+const BINS_3D: usize = 48;
+/// Angular bins of the 2-D filter.
+const BINS_2D: usize = 2048;
+
+/// The read-only test the workers apply to every sample.
+#[derive(Clone, Debug, Default)]
+pub struct HullFilter {
+    kind: FilterKind,
+}
+
+#[derive(Clone, Debug, Default)]
+enum FilterKind {
+    /// Keep every point (no hull yet, or a degenerate one).
+    #[default]
+    All,
+    /// Keep nothing (hull not wanted).
+    Nothing,
+    Solid(Box<Solid>),
+    Flat(Box<Flat>),
+}
+
+#[derive(Clone, Debug)]
+struct Solid {
+    centre: Vec3,
+    /// `(n, offset)`: inside is `n · p <= offset − margin`.
+    planes: Vec<([f64; 3], f64)>,
+    margin: f64,
+    /// CSR: bin `b` lists `faces[start[b]..start[b + 1]]`.
+    start: Vec<u32>,
+    faces: Vec<u32>,
+}
+
+#[derive(Clone, Debug)]
+struct Flat {
+    axes: (usize, usize),
+    centre: [f64; 2],
+    /// Counter-clockwise polygon.
+    poly: Vec<[f64; 2]>,
+    margin: f64,
+    start: Vec<u32>,
+    edges: Vec<u32>,
+}
+
+impl HullFilter {
+    /// A filter that keeps nothing (when no hull is wanted).
+    pub fn nothing() -> Self {
+        HullFilter {
+            kind: FilterKind::Nothing,
+        }
     }
-    let ext = math::sub(hi, lo);
-    let vol = ext.iter().map(|e| e.max(1e-12)).product::<f64>();
-    // About 16 points per cell.
-    let h = (vol * 16.0 / n as f64).cbrt();
-    let dims: [usize; 3] = [0, 1, 2].map(|k| ((ext[k] / h).floor() as usize + 1).clamp(1, 1024));
-    let cell = |p: &Vec3| -> [usize; 3] {
-        [0, 1, 2].map(|k| (((p[k] - lo[k]) / h).floor().max(0.0) as usize).min(dims[k] - 1))
+
+    /// Whether `p` may be a vertex of the hull (false only when it is
+    /// strictly inside the current hull).
+    #[inline]
+    pub fn keeps(&self, p: Vec3) -> bool {
+        match &self.kind {
+            FilterKind::All => true,
+            FilterKind::Nothing => false,
+            FilterKind::Solid(s) => !s.inside(p),
+            FilterKind::Flat(f) => !f.inside(p),
+        }
+    }
+}
+
+/// `(axis, u, v)` of direction `d` on the cube map, `u, v` in `[−1, 1]`.
+#[inline]
+fn cube_face(d: Vec3) -> Option<(usize, f64, f64)> {
+    let a = [d[0].abs(), d[1].abs(), d[2].abs()];
+    let ax = if a[0] >= a[1] && a[0] >= a[2] {
+        0
+    } else if a[1] >= a[2] {
+        1
+    } else {
+        2
     };
-    let idx = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
-    let mut occupied = vec![false; dims[0] * dims[1] * dims[2]];
-    for p in points {
-        occupied[idx(cell(p))] = true;
+    let m = a[ax];
+    if !(m > 0.0) {
+        return None;
     }
-    let mut interior = vec![false; occupied.len()];
-    for z in 1..dims[2].saturating_sub(1) {
-        for y in 1..dims[1].saturating_sub(1) {
-            for x in 1..dims[0].saturating_sub(1) {
-                let mut all = true;
-                'n: for dz in [0, 2] {
-                    for dy in [0, 2] {
-                        for dx in [0, 2] {
-                            if !occupied[idx([x + dx - 1, y + dy - 1, z + dz - 1])] {
-                                all = false;
-                                break 'n;
-                            }
+    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+    let face = 2 * ax + usize::from(d[ax] < 0.0);
+    Some((face, d[i] / m, d[j] / m))
+}
+
+#[inline]
+fn bin_of(t: f64) -> usize {
+    (((t + 1.0) * 0.5 * BINS_3D as f64) as usize).min(BINS_3D - 1)
+}
+
+impl Solid {
+    #[inline]
+    fn inside(&self, p: Vec3) -> bool {
+        let d = math::sub(p, self.centre);
+        let Some((face, u, v)) = cube_face(d) else {
+            return true;
+        };
+        let b = (face * BINS_3D + bin_of(u)) * BINS_3D + bin_of(v);
+        let (s, e) = (self.start[b] as usize, self.start[b + 1] as usize);
+        self.faces[s..e].iter().all(|&f| {
+            let (n, off) = self.planes[f as usize];
+            math::dot(n, p) <= off - self.margin
+        })
+    }
+
+    /// The filter for a hull given by its triangles over `pts` (a centre
+    /// strictly inside is `centre`); `None` when degenerate.
+    fn new(pts: &[Vec3], tris: &[[u32; 3]], centre: Vec3, scale: f64) -> Option<Self> {
+        let margin = 1e-9 * scale;
+        let mut planes = Vec::with_capacity(tris.len());
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); 6 * BINS_3D * BINS_3D];
+        for (fi, t) in tris.iter().enumerate() {
+            let [a, b, c] = t.map(|i| pts[i as usize]);
+            let mut n = math::cross(math::sub(b, a), math::sub(c, a));
+            let len = math::norm(n);
+            if !(len > 0.0) {
+                // A sliver: no plane; its neighbours cover its directions.
+                planes.push(([0.0; 3], f64::INFINITY));
+                continue;
+            }
+            n = math::scale(n, 1.0 / len);
+            let mut off = math::dot(n, a);
+            if math::dot(n, centre) > off {
+                n = math::scale(n, -1.0);
+                off = -off;
+            }
+            let h = off - math::dot(n, centre);
+            if !(h > 0.0) {
+                return None;
+            }
+            planes.push((n, off));
+            let rel = [a, b, c].map(|p| math::sub(p, centre));
+            for ax in 0..3 {
+                for sign in [1.0, -1.0] {
+                    // Directions through this cube face have |d| ≥ h and
+                    // sign·d[ax] ≥ |d|/√3: clip the triangle there.
+                    let cut = h / 3f64.sqrt() * 0.999;
+                    let poly = clip(&rel, ax, sign, cut);
+                    if poly.is_empty() {
+                        continue;
+                    }
+                    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+                    let (mut u0, mut u1, mut v0, mut v1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+                    for q in &poly {
+                        let m = sign * q[ax];
+                        let (u, v) = (q[i] / m, q[j] / m);
+                        u0 = u0.min(u);
+                        u1 = u1.max(u);
+                        v0 = v0.min(v);
+                        v1 = v1.max(v);
+                    }
+                    if u0 > 1.0 || v0 > 1.0 || u1 < -1.0 || v1 < -1.0 {
+                        continue;
+                    }
+                    let face = 2 * ax + usize::from(sign < 0.0);
+                    let (bu0, bu1) = (bin_of(u0.max(-1.0)), bin_of(u1.min(1.0)));
+                    let (bv0, bv1) = (bin_of(v0.max(-1.0)), bin_of(v1.min(1.0)));
+                    for bu in bu0..=bu1 {
+                        for bv in bv0..=bv1 {
+                            lists[(face * BINS_3D + bu) * BINS_3D + bv].push(fi as u32);
                         }
                     }
                 }
-                interior[idx([x, y, z])] = all;
             }
         }
-    }
-    points
-        .iter()
-        .filter(|p| !interior[idx(cell(p))])
-        .copied()
-        .collect()
-}
-
-/// Drops points that are not needed for the hull of `points`, in place: in
-/// 3-D those [`hull_candidates`] rules out; for points in the coordinate
-/// plane normal to `flat_axis`, all but the 2-D hull's vertices. The hull
-/// (volume or area) of what is left is that of the input, so a long run can
-/// reduce its store between batches.
-pub fn reduce(points: &mut Vec<Vec3>, lo: Vec3, hi: Vec3, flat_axis: Option<usize>) {
-    match flat_axis {
-        None => *points = hull_candidates(points, lo, hi),
-        Some(axis) => {
-            let (a, b) = match axis {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
-            let c = [0.5 * (lo[a] + hi[a]), 0.5 * (lo[b] + hi[b])];
-            let key = |p: &Vec3| Vec2::new((p[a] - c[0]) as f32, (p[b] - c[1]) as f32);
-            let flat: Vec<Vec2> = points.iter().map(key).collect();
-            let hull = ConvexHull2d::from_points(&flat);
-            let vertices: std::collections::HashSet<(u32, u32)> = hull
-                .vertices()
-                .iter()
-                .map(|v| (v.x.to_bits(), v.y.to_bits()))
-                .collect();
-            let mut seen = std::collections::HashSet::new();
-            points.retain(|p| {
-                let k = key(p);
-                let bits = (k.x.to_bits(), k.y.to_bits());
-                vertices.contains(&bits) && seen.insert(bits)
-            });
+        let mut start = Vec::with_capacity(lists.len() + 1);
+        let mut faces = Vec::new();
+        start.push(0u32);
+        for l in &lists {
+            faces.extend_from_slice(l);
+            start.push(u32::try_from(faces.len()).ok()?);
         }
-    }
-}
-
-/// The points of `points` that are vertices of the hull of their spatial
-/// group: groups are blocks of an 8 × 8 × 8 grid over `[lo, hi]`, split into
-/// runs of at most 8192 points. A vertex of the whole hull is a vertex of its
-/// group's hull, so the hull of the result is that of the input; and each
-/// hull is small, which keeps the final one fast.
-pub fn group_vertices(points: &[Vec3], lo: Vec3, hi: Vec3) -> Vec<Vec3> {
-    use rayon::prelude::*;
-    const B: f64 = 8.0;
-    const RUN: usize = 8192;
-    if points.len() <= 4 * RUN {
-        return points.to_vec();
-    }
-    let ext = math::sub(hi, lo);
-    let block = |p: &Vec3| -> u32 {
-        let k = |a: usize| {
-            let t = if ext[a] > 0.0 {
-                (p[a] - lo[a]) / ext[a] * B
-            } else {
-                0.0
-            };
-            (t.max(0.0) as u32).min(B as u32 - 1)
-        };
-        (k(2) * 8 + k(1)) * 8 + k(0)
-    };
-    let mut order: Vec<(u32, u32)> = points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (block(p), i as u32))
-        .collect();
-    order.sort_unstable();
-    // Runs of one block, at most RUN long.
-    let mut runs: Vec<&[(u32, u32)]> = Vec::new();
-    let mut rest = &order[..];
-    while !rest.is_empty() {
-        let b = rest[0].0;
-        let same = rest.iter().take(RUN).take_while(|e| e.0 == b).count();
-        let (run, tail) = rest.split_at(same);
-        runs.push(run);
-        rest = tail;
-    }
-    let kept: Vec<Vec<Vec3>> = runs
-        .par_iter()
-        .map(|run| {
-            let group: Vec<Vec3> = run.iter().map(|e| points[e.1 as usize]).collect();
-            let mut c = [0.0; 3];
-            for p in &group {
-                c = math::add(c, *p);
-            }
-            let c = math::scale(c, 1.0 / group.len() as f64);
-            let key = |p: &Vec3| {
-                let d = math::sub(*p, c);
-                Vec3A::new(d[0] as f32, d[1] as f32, d[2] as f32)
-            };
-            let pts: Vec<Vec3A> = group.iter().map(key).collect();
-            match ConvexTriangleMesh::try_from_points(&pts, None) {
-                Ok(mesh) if mesh.vertices().len() >= 4 && !mesh.indices().is_empty() => {
-                    let bits = |v: &Vec3A| (v.x.to_bits(), v.y.to_bits(), v.z.to_bits());
-                    let vs: std::collections::HashSet<_> =
-                        mesh.vertices().iter().map(bits).collect();
-                    group
-                        .iter()
-                        .zip(&pts)
-                        .filter(|(_, k)| vs.contains(&bits(k)))
-                        .map(|(p, _)| *p)
-                        .collect()
-                }
-                // Flat or failed: keep the whole group.
-                _ => group,
-            }
+        Some(Solid {
+            centre,
+            planes,
+            margin,
+            start,
+            faces,
         })
-        .collect();
-    kept.concat()
+    }
 }
 
-/// The volume of the convex hull of `points` (`None` when the hull is flat
-/// or the hull algorithm fails).
-pub fn hull_volume(points: &[Vec3], lo: Vec3, hi: Vec3) -> Option<HullSize> {
-    let cand = group_vertices(&hull_candidates(points, lo, hi), lo, hi);
-    if cand.len() < 4 {
+/// The part of triangle `tri` with `sign · p[ax] ≥ cut` (Sutherland–Hodgman).
+fn clip(tri: &[Vec3; 3], ax: usize, sign: f64, cut: f64) -> Vec<Vec3> {
+    let f = |p: &Vec3| sign * p[ax] - cut;
+    let mut out = Vec::with_capacity(4);
+    for k in 0..3 {
+        let (p, q) = (tri[k], tri[(k + 1) % 3]);
+        let (fp, fq) = (f(&p), f(&q));
+        if fp >= 0.0 {
+            out.push(p);
+        }
+        if (fp >= 0.0) != (fq >= 0.0) {
+            let t = fp / (fp - fq);
+            out.push(math::add(p, math::scale(math::sub(q, p), t)));
+        }
+    }
+    out
+}
+
+/// A monotone "pseudo-angle" of `(x, y)` in `[0, 4)`.
+#[inline]
+fn pseudo_angle(x: f64, y: f64) -> f64 {
+    let s = x.abs() + y.abs();
+    if !(s > 0.0) {
+        return 0.0;
+    }
+    let r = y / s;
+    if x >= 0.0 {
+        if r >= 0.0 {
+            r
+        } else {
+            4.0 + r
+        }
+    } else {
+        2.0 - r
+    }
+}
+
+#[inline]
+fn angle_bin(a: f64) -> usize {
+    ((a * 0.25 * BINS_2D as f64) as usize).min(BINS_2D - 1)
+}
+
+impl Flat {
+    #[inline]
+    fn inside(&self, p: Vec3) -> bool {
+        let (x, y) = (p[self.axes.0], p[self.axes.1]);
+        let (dx, dy) = (x - self.centre[0], y - self.centre[1]);
+        if dx == 0.0 && dy == 0.0 {
+            return true;
+        }
+        let b = angle_bin(pseudo_angle(dx, dy));
+        let (s, e) = (self.start[b] as usize, self.start[b + 1] as usize);
+        let n = self.poly.len();
+        self.edges[s..e].iter().all(|&k| {
+            let a = self.poly[k as usize];
+            let c = self.poly[(k as usize + 1) % n];
+            (c[0] - a[0]) * (y - a[1]) - (c[1] - a[1]) * (x - a[0]) >= self.margin
+        })
+    }
+
+    fn new(poly: Vec<[f64; 2]>, axes: (usize, usize), scale: f64) -> Option<Self> {
+        let n = poly.len();
+        if n < 3 {
+            return None;
+        }
+        let mut centre = [0.0; 2];
+        for p in &poly {
+            centre[0] += p[0] / n as f64;
+            centre[1] += p[1] / n as f64;
+        }
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); BINS_2D];
+        for k in 0..n {
+            let (a, c) = (poly[k], poly[(k + 1) % n]);
+            let ba = angle_bin(pseudo_angle(a[0] - centre[0], a[1] - centre[1]));
+            let bc = angle_bin(pseudo_angle(c[0] - centre[0], c[1] - centre[1]));
+            // Counter-clockwise: from a's bin forward to c's, wrapping.
+            let mut b = ba;
+            loop {
+                lists[b].push(k as u32);
+                if b == bc {
+                    break;
+                }
+                b = (b + 1) % BINS_2D;
+            }
+        }
+        let mut start = vec![0u32];
+        let mut edges = Vec::new();
+        for l in &lists {
+            edges.extend_from_slice(l);
+            start.push(u32::try_from(edges.len()).ok()?);
+        }
+        Some(Flat {
+            axes,
+            centre,
+            poly,
+            // Cross products scale with length².
+            margin: 1e-9 * scale * scale,
+            start,
+            edges,
+        })
+    }
+}
+
+/// Andrew's monotone chain: the convex hull of `pts`, counter-clockwise,
+/// without collinear points (empty for fewer than 3 distinct points).
+pub fn hull_2d(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut p: Vec<[f64; 2]> = pts
+        .iter()
+        .copied()
+        .filter(|q| q[0].is_finite() && q[1].is_finite())
+        .collect();
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    p.dedup();
+    if p.len() < 3 {
+        return Vec::new();
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut h: Vec<[f64; 2]> = Vec::with_capacity(2 * p.len());
+    for &q in &p {
+        while h.len() >= 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+            h.pop();
+        }
+        h.push(q);
+    }
+    let lower = h.len() + 1;
+    for &q in p.iter().rev().skip(1) {
+        while h.len() >= lower && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+            h.pop();
+        }
+        h.push(q);
+    }
+    h.pop();
+    if h.len() < 3 {
+        return Vec::new();
+    }
+    h
+}
+
+/// Twice the signed area of a polygon.
+fn twice_area(poly: &[[f64; 2]]) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum()
+}
+
+/// The 3-D hull of `pts`: its vertices (indices into `pts`) and triangles
+/// (indices into `pts`). `None` when flat, too few or failed.
+fn hull_3d(pts: &[Vec3], centre: Vec3) -> Option<Vec<[u32; 3]>> {
+    if pts.len() < 4 {
         return None;
     }
-    let centre = math::scale(math::add(lo, hi), 0.5);
-    let pts: Vec<Vec3A> = cand
+    let keys: Vec<Vec3A> = pts
         .iter()
         .map(|p| {
             let d = math::sub(*p, centre);
             Vec3A::new(d[0] as f32, d[1] as f32, d[2] as f32)
         })
         .collect();
-    let mesh = ConvexTriangleMesh::try_from_points(&pts, None).ok()?;
-    let verts = mesh.vertices();
-    if verts.len() < 4 {
+    let mesh = ConvexTriangleMesh::try_from_points(&keys, None).ok()?;
+    if mesh.vertices().len() < 4 || mesh.indices().is_empty() {
         return None;
     }
-    let v64: Vec<Vec3> = verts
-        .iter()
-        .map(|v| [f64::from(v.x), f64::from(v.y), f64::from(v.z)])
-        .collect();
-    // Fan of tetrahedra from the vertex mean, which is inside the hull.
-    let mut m = [0.0; 3];
-    for v in &v64 {
-        m = math::add(m, *v);
+    // Back from the mesh's vertex copies to the original points.
+    let bits = |v: &Vec3A| (v.x.to_bits(), v.y.to_bits(), v.z.to_bits());
+    let mut index = std::collections::HashMap::with_capacity(mesh.vertices().len());
+    for v in mesh.vertices() {
+        index.insert(bits(v), u32::MAX);
     }
-    let m = math::scale(m, 1.0 / v64.len() as f64);
-    let vol: f64 = mesh
-        .indices()
+    for (i, k) in keys.iter().enumerate() {
+        if let Some(slot) = index.get_mut(&bits(k)) {
+            if *slot == u32::MAX {
+                *slot = u32::try_from(i).ok()?;
+            }
+        }
+    }
+    let map: Vec<u32> = mesh
+        .vertices()
         .iter()
+        .map(|v| index.get(&bits(v)).copied().unwrap_or(u32::MAX))
+        .collect();
+    if map.contains(&u32::MAX) {
+        return None;
+    }
+    Some(
+        mesh.indices()
+            .iter()
+            .map(|t| t.map(|i| map[i as usize]))
+            .collect(),
+    )
+}
+
+/// Volume enclosed by triangles over `pts` (a fan from `m`, inside).
+fn volume(pts: &[Vec3], tris: &[[u32; 3]], m: Vec3) -> f64 {
+    tris.iter()
         .map(|t| {
-            let a = math::sub(v64[t[0] as usize], m);
-            let b = math::sub(v64[t[1] as usize], m);
-            let c = math::sub(v64[t[2] as usize], m);
+            let a = math::sub(pts[t[0] as usize], m);
+            let b = math::sub(pts[t[1] as usize], m);
+            let c = math::sub(pts[t[2] as usize], m);
             math::dot(a, math::cross(b, c)).abs() / 6.0
         })
-        .sum();
-    (vol > 0.0).then_some(HullSize {
-        measure: vol,
-        vertices: verts.len(),
-        candidates: cand.len(),
+        .sum()
+}
+
+/// What the hull reducer has found so far.
+#[derive(Clone, Debug, Default)]
+enum State {
+    /// Too few points or degenerate so far: everything is kept.
+    #[default]
+    Open,
+    Solid {
+        tris: Vec<[u32; 3]>,
+    },
+    Flat {
+        poly: Vec<[f64; 2]>,
+    },
+}
+
+/// The hull stage of the pipeline: collects the points the workers kept,
+/// rebuilds the hull between rounds, and gives the final hull.
+#[derive(Clone, Debug, Default)]
+pub struct HullReducer {
+    /// Current hull vertices (3-D or flat), then the buffered points.
+    points: Vec<Vec3>,
+    /// How many of `points` are vertices of the current hull.
+    vertices: usize,
+    state: State,
+    filter: HullFilter,
+    centre: Option<Vec3>,
+    scale: f64,
+    last_candidates: usize,
+}
+
+impl HullReducer {
+    /// An empty reducer.
+    pub fn new() -> Self {
+        HullReducer::default()
+    }
+
+    /// The filter for the next round's workers.
+    pub fn filter(&self) -> &HullFilter {
+        &self.filter
+    }
+
+    /// Points held now (hull vertices and buffered candidates).
+    pub fn held(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Adds points kept by the workers, in sample order.
+    pub fn push(&mut self, pts: &[Vec3]) {
+        self.points.extend_from_slice(pts);
+    }
+
+    /// Rebuilds the hull when the buffer has grown past the vertices (or
+    /// `force`), given the samples' bounding box so far and the axis normal
+    /// to their plane, when flat.
+    pub fn end_round(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>, force: bool) {
+        let buffered = self.points.len() - self.vertices;
+        if !(force || buffered > self.vertices.max(4096)) {
+            return;
+        }
+        let ext = math::sub(hi, lo);
+        self.scale = ext.iter().copied().fold(0.0f64, f64::max);
+        if !(self.scale > 0.0) {
+            return;
+        }
+        let centre = *self
+            .centre
+            .get_or_insert_with(|| math::scale(math::add(lo, hi), 0.5));
+        self.last_candidates = self.points.len();
+        match flat_axis {
+            Some(axis) => {
+                let axes = match axis {
+                    0 => (1, 2),
+                    1 => (0, 2),
+                    _ => (0, 1),
+                };
+                let flat: Vec<[f64; 2]> =
+                    self.points.iter().map(|p| [p[axes.0], p[axes.1]]).collect();
+                let poly = hull_2d(&flat);
+                if poly.is_empty() {
+                    return;
+                }
+                let offset = 0.5 * (lo[axis] + hi[axis]);
+                self.points = poly
+                    .iter()
+                    .map(|q| {
+                        let mut p = [0.0; 3];
+                        p[axes.0] = q[0];
+                        p[axes.1] = q[1];
+                        p[axis] = offset;
+                        p
+                    })
+                    .collect();
+                self.vertices = self.points.len();
+                self.filter = HullFilter {
+                    kind: Flat::new(poly.clone(), axes, self.scale)
+                        .map_or(FilterKind::All, |f| FilterKind::Flat(Box::new(f))),
+                };
+                self.state = State::Flat { poly };
+            }
+            None => {
+                let Some(tris) = hull_3d(&self.points, centre) else {
+                    return;
+                };
+                // Keep the vertices only, renumbered in first-use order.
+                let mut renumber = vec![u32::MAX; self.points.len()];
+                let mut kept = Vec::new();
+                let tris: Vec<[u32; 3]> = tris
+                    .iter()
+                    .map(|t| {
+                        t.map(|i| {
+                            let slot = &mut renumber[i as usize];
+                            if *slot == u32::MAX {
+                                *slot = kept.len() as u32;
+                                kept.push(self.points[i as usize]);
+                            }
+                            *slot
+                        })
+                    })
+                    .collect();
+                let mut m = [0.0; 3];
+                for p in &kept {
+                    m = math::add(m, *p);
+                }
+                let m = math::scale(m, 1.0 / kept.len() as f64);
+                self.points = kept;
+                self.vertices = self.points.len();
+                self.filter = HullFilter {
+                    kind: Solid::new(&self.points, &tris, m, self.scale)
+                        .map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
+                };
+                self.state = State::Solid { tris };
+            }
+        }
+    }
+
+    /// The final hull: volume (or area, when flat), vertex count and the
+    /// points of the last computation. `None` when the points are too few
+    /// or degenerate.
+    pub fn finish(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>) -> Option<HullSize> {
+        self.end_round(lo, hi, flat_axis, true);
+        match &self.state {
+            State::Open => None,
+            State::Solid { tris } => {
+                let mut m = [0.0; 3];
+                for p in &self.points {
+                    m = math::add(m, *p);
+                }
+                let m = math::scale(m, 1.0 / self.points.len() as f64);
+                let v = volume(&self.points, tris, m);
+                (v > 0.0 && v.is_finite()).then_some(HullSize {
+                    measure: v,
+                    vertices: self.points.len(),
+                    candidates: self.last_candidates,
+                })
+            }
+            State::Flat { poly, .. } => {
+                let a = 0.5 * twice_area(poly).abs();
+                (a > 0.0 && a.is_finite()).then_some(HullSize {
+                    measure: a,
+                    vertices: poly.len(),
+                    candidates: self.last_candidates,
+                })
+            }
+        }
+    }
+
+    /// The hull's vertices (after [`HullReducer::finish`]).
+    pub fn vertices(&self) -> &[Vec3] {
+        &self.points[..self.vertices]
+    }
+}
+
+/// The volume of the convex hull of `points`, computed at once (no
+/// filtering); `None` when flat or too few.
+pub fn hull_volume(points: &[Vec3]) -> Option<HullSize> {
+    let (lo, hi) = bounds(points)?;
+    let centre = math::scale(math::add(lo, hi), 0.5);
+    let tris = hull_3d(points, centre)?;
+    let v = volume(points, &tris, centre);
+    let mut used: Vec<u32> = tris.iter().flatten().copied().collect();
+    used.sort_unstable();
+    used.dedup();
+    (v > 0.0 && v.is_finite()).then_some(HullSize {
+        measure: v,
+        vertices: used.len(),
+        candidates: points.len(),
     })
 }
 
-/// The area of the convex hull of 2-D points (`None` for fewer than 3).
+/// The area of the convex hull of 2-D points (`None` for fewer than 3 not
+/// on a line).
 pub fn hull_area(points: &[[f64; 2]]) -> Option<HullSize> {
-    if points.len() < 3 {
-        return None;
-    }
-    let (mut cx, mut cy) = (0.0, 0.0);
-    for p in points {
-        cx += p[0];
-        cy += p[1];
-    }
-    let (cx, cy) = (cx / points.len() as f64, cy / points.len() as f64);
-    let pts: Vec<Vec2> = points
-        .iter()
-        .map(|p| Vec2::new((p[0] - cx) as f32, (p[1] - cy) as f32))
-        .collect();
-    let hull = ConvexHull2d::from_points(&pts);
-    let v = hull.vertices();
-    if v.len() < 3 {
-        return None;
-    }
-    let mut twice = 0.0f64;
-    for i in 0..v.len() {
-        let a = v[i];
-        let b = v[(i + 1) % v.len()];
-        twice += f64::from(a.x) * f64::from(b.y) - f64::from(b.x) * f64::from(a.y);
-    }
-    Some(HullSize {
-        measure: twice.abs() * 0.5,
-        vertices: v.len(),
+    let poly = hull_2d(points);
+    let a = 0.5 * twice_area(&poly).abs();
+    (a > 0.0 && a.is_finite()).then_some(HullSize {
+        measure: a,
+        vertices: poly.len(),
         candidates: points.len(),
     })
+}
+
+fn bounds(points: &[Vec3]) -> Option<(Vec3, Vec3)> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        if !p.iter().all(|c| c.is_finite()) {
+            return None;
+        }
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo[0] <= hi[0]).then_some((lo, hi))
 }
 
 #[cfg(test)]
@@ -260,134 +645,154 @@ mod tests {
     use super::*;
     use crate::random::SplitMix64;
 
+    fn ball(n: usize, seed: u64) -> Vec<Vec3> {
+        let mut rng = SplitMix64::new(seed);
+        let mut out = Vec::new();
+        while out.len() < n {
+            let p = [
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            ];
+            if math::norm(p) <= 1.0 {
+                out.push([p[0] * 0.8 + 0.3, p[1] * 0.5, p[2] * 1.2]);
+            }
+        }
+        out
+    }
+
+    /// Feeds `pts` through the reducer in rounds of `round`, filtering as
+    /// the pipeline's workers do.
+    fn streamed(pts: &[Vec3], round: usize) -> (HullSize, usize) {
+        let mut r = HullReducer::new();
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut most = 0;
+        for chunk in pts.chunks(round) {
+            let kept: Vec<Vec3> = chunk
+                .iter()
+                .copied()
+                .filter(|p| r.filter().keeps(*p))
+                .collect();
+            for p in chunk {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            r.push(&kept);
+            most = most.max(r.held());
+            r.end_round(lo, hi, None, false);
+        }
+        (r.finish(lo, hi, None).unwrap(), most)
+    }
+
     #[test]
-    fn cube_hull_volume_and_filter_keeps_the_corners() {
-        let mut rng = SplitMix64::new(3);
-        let mut pts: Vec<Vec3> = (0..50_000)
-            .map(|_| {
-                [
-                    rng.uniform(0.0, 2.0),
-                    rng.uniform(0.0, 1.0),
-                    rng.uniform(0.0, 0.5),
-                ]
-            })
+    fn streamed_hull_equals_the_hull_of_every_point() {
+        let pts = ball(200_000, 5);
+        let whole = hull_volume(&pts).unwrap();
+        let (h, most) = streamed(&pts, 8192);
+        // Both hulls run in f32 (quickhull) on f64 points: equal to ~1e-7.
+        assert!(
+            (h.measure - whole.measure).abs() <= 1e-7 * whole.measure,
+            "{} vs {}",
+            h.measure,
+            whole.measure
+        );
+        assert!(h.vertices.abs_diff(whole.vertices) <= whole.vertices / 100);
+        // Bounded: far fewer points held than seen.
+        assert!(most < pts.len() / 10, "held {most}");
+    }
+
+    #[test]
+    fn filter_never_drops_a_hull_vertex() {
+        let pts = ball(50_000, 8);
+        let mut r = HullReducer::new();
+        r.push(&pts[..10_000]);
+        let (lo, hi) = bounds(&pts).unwrap();
+        r.end_round(lo, hi, None, true);
+        // Every point the filter drops is inside the hull of the first 10⁴.
+        let whole = hull_volume(&pts).unwrap();
+        let kept: Vec<Vec3> = pts[..10_000]
+            .iter()
+            .chain(pts[10_000..].iter().filter(|p| r.filter().keeps(**p)))
+            .copied()
             .collect();
-        // The exact corners, so the hull is the box.
+        assert!(kept.len() < 15_000, "{}", kept.len());
+        let again = hull_volume(&kept).unwrap();
+        assert!((again.measure - whole.measure).abs() <= 1e-12 * whole.measure);
+        // A point just outside a face is kept, the centre dropped.
+        assert!(!r.filter().keeps([0.3, 0.0, 0.0]));
+        assert!(r.filter().keeps([0.3, 0.0, 1.3]));
+    }
+
+    #[test]
+    fn cube_volume_exact() {
+        let mut pts: Vec<Vec3> = ball(1000, 3).iter().map(|p| math::scale(*p, 0.3)).collect();
         for c in 0..8 {
             pts.push([
-                2.0 * f64::from(c & 1),
-                f64::from((c >> 1) & 1),
-                0.5 * f64::from(c >> 2),
+                2.0 * f64::from(c & 1) - 1.0,
+                f64::from((c >> 1) & 1) - 0.5,
+                1.5 * f64::from(c >> 2) - 0.75,
             ]);
         }
-        let cand = hull_candidates(&pts, [0.0; 3], [2.0, 1.0, 0.5]);
+        let h = hull_volume(&pts).unwrap();
+        assert!((h.measure - 2.0 * 1.0 * 1.5).abs() < 1e-12, "{}", h.measure);
+        assert_eq!(h.vertices, 8);
+    }
+
+    #[test]
+    fn flat_stream_gives_the_polygon_area() {
+        let mut rng = SplitMix64::new(4);
+        let pts: Vec<Vec3> = (0..100_000)
+            .map(|_| {
+                let (r, t) = (
+                    rng.next_f64().sqrt(),
+                    rng.uniform(0.0, std::f64::consts::TAU),
+                );
+                [r * t.cos(), 0.25, r * t.sin()]
+            })
+            .collect();
+        let mut red = HullReducer::new();
+        let (lo, hi) = bounds(&pts).unwrap();
+        for chunk in pts.chunks(4096) {
+            let kept: Vec<Vec3> = chunk
+                .iter()
+                .copied()
+                .filter(|p| red.filter().keeps(*p))
+                .collect();
+            red.push(&kept);
+            red.end_round(lo, hi, Some(1), false);
+        }
+        let h = red.finish(lo, hi, Some(1)).unwrap();
+        let flat: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[2]]).collect();
+        let whole = hull_area(&flat).unwrap();
         assert!(
-            cand.len() < pts.len() / 2,
-            "{} of {}",
-            cand.len(),
-            pts.len()
+            (h.measure - whole.measure).abs() < 1e-12,
+            "{} {}",
+            h.measure,
+            whole.measure
         );
-        let h = hull_volume(&pts, [0.0; 3], [2.0, 1.0, 0.5]).unwrap();
-        assert!((h.measure - 1.0).abs() < 1e-5, "{}", h.measure);
-    }
-
-    #[test]
-    fn sphere_hull_matches_the_unfiltered_hull() {
-        let mut rng = SplitMix64::new(5);
-        let pts: Vec<Vec3> = (0..40_000)
-            .filter_map(|_| {
-                let p = [
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-1.0, 1.0),
-                ];
-                (math::norm(p) <= 1.0).then_some(p)
-            })
-            .collect();
-        let lo = [-1.0; 3];
-        let hi = [1.0; 3];
-        let filtered = hull_volume(&pts, lo, hi).unwrap();
-        // Hull of every point, with no filter.
-        let all: Vec<Vec3A> = pts
-            .iter()
-            .map(|p| Vec3A::new(p[0] as f32, p[1] as f32, p[2] as f32))
-            .collect();
-        let mesh = ConvexTriangleMesh::try_from_points(&all, None).unwrap();
-        assert!(filtered.candidates < pts.len());
-        assert_eq!(filtered.vertices, mesh.vertices().len());
-        assert!((filtered.measure - f64::from(mesh.volume())).abs() < 1e-4);
-        // And close to 4π/3 from below.
-        assert!(filtered.measure < 4.0 / 3.0 * std::f64::consts::PI);
-        assert!(filtered.measure > 0.95 * 4.0 / 3.0 * std::f64::consts::PI);
-    }
-
-    #[test]
-    fn reduce_keeps_the_hull() {
-        let mut rng = SplitMix64::new(9);
-        let pts: Vec<Vec3> = (0..30_000)
-            .map(|_| {
-                [
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(0.0, 2.0),
-                    rng.uniform(0.0, 0.3),
-                ]
-            })
-            .collect();
-        let (lo, hi) = ([-1.0, 0.0, 0.0], [1.0, 2.0, 0.3]);
-        let before = hull_volume(&pts, lo, hi).unwrap();
-        let mut fewer = pts.clone();
-        reduce(&mut fewer, lo, hi, None);
-        assert!(fewer.len() < pts.len());
-        let after = hull_volume(&fewer, lo, hi).unwrap();
-        assert_eq!(before.vertices, after.vertices);
-        assert!((before.measure - after.measure).abs() < 1e-9);
-        // In a plane: only the 2-D hull's vertices stay.
-        let flat: Vec<Vec3> = pts.iter().map(|p| [p[0], p[1], 0.0]).collect();
-        let area = |v: &[Vec3]| {
-            hull_area(&v.iter().map(|p| [p[0], p[1]]).collect::<Vec<_>>())
-                .unwrap()
-                .measure
-        };
-        let mut few = flat.clone();
-        reduce(&mut few, [-1.0, 0.0, 0.0], [1.0, 2.0, 0.0], Some(2));
-        assert!(few.len() < 100, "{}", few.len());
-        assert!((area(&few) - area(&flat)).abs() < 1e-6);
-    }
-
-    #[test]
-    fn group_vertices_keep_the_hull() {
-        let mut rng = SplitMix64::new(21);
-        let pts: Vec<Vec3> = (0..120_000)
-            .map(|_| {
-                let p = [
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-0.5, 0.5),
-                ];
-                [p[0], p[1] * (1.0 - p[0] * p[0]), p[2]]
-            })
-            .collect();
-        let (lo, hi) = ([-1.0; 3], [1.0, 1.0, 0.5]);
-        let kept = group_vertices(&pts, lo, hi);
-        assert!(kept.len() < pts.len() / 5, "{}", kept.len());
-        let all: Vec<Vec3A> = pts
-            .iter()
-            .map(|p| Vec3A::new(p[0] as f32, p[1] as f32, p[2] as f32))
-            .collect();
-        let whole = f64::from(
-            ConvexTriangleMesh::try_from_points(&all, None)
-                .unwrap()
-                .volume(),
+        assert!(
+            whole.measure < std::f64::consts::PI && whole.measure > 0.99 * std::f64::consts::PI
         );
-        let ours = hull_volume(&pts, lo, hi).unwrap().measure;
-        assert!((whole - ours).abs() < 1e-5 * whole, "{whole} vs {ours}");
     }
 
     #[test]
-    fn square_area() {
-        let pts = [[0.0, 0.0], [2.0, 0.0], [2.0, 3.0], [0.0, 3.0], [1.0, 1.0]];
+    fn square_area_and_degenerate_inputs() {
+        let pts = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 3.0],
+            [0.0, 3.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+        ];
         let h = hull_area(&pts).unwrap();
-        assert!((h.measure - 6.0).abs() < 1e-6);
+        assert_eq!(h.measure, 6.0);
         assert_eq!(h.vertices, 4);
+        assert!(hull_area(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).is_none());
+        assert!(hull_area(&[[f64::NAN, 0.0], [1.0, f64::INFINITY]]).is_none());
+        assert!(hull_volume(&[[f64::MAX, f64::MAX, 0.0]; 5]).is_none());
     }
 }

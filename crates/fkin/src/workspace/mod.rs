@@ -2,26 +2,23 @@
 //! of a point fixed in it), estimated by Monte Carlo sampling of the joint
 //! space.
 //!
-//! [`analyse`] draws configurations uniformly within per-variable ranges
-//! ([`sampling_ranges`]: the joint limits, `[−π, π)` for unbounded angles,
-//! or the caller's overrides), evaluates forward kinematics and
-//! accumulates, for the sampled positions:
-//! - the bounding box and the reach (least and greatest distance from the
-//!   base origin);
-//! - voxel occupancy on a grid of edge `voxel` aligned with the base origin,
-//!   and its volume (or, for a planar workspace, the occupied area in the
-//!   plane);
-//! - the convergence of that volume: its value after 4096, 8192, … samples;
-//!   with [`WorkspaceSpec::until_stable`] sampling stops at the first
-//!   doubling whose relative change is below the tolerance;
-//! - the convex-hull volume ([`hull`]);
-//! - optionally the dexterous workspace ([`dexterity`]): per coarser voxel,
-//!   which of a fixed set of equal-area bins of the frame's z axis
-//!   direction were reached.
+//! [`analyse`] runs a pipeline of stages over chunks of samples:
+//! 1. [`sample`]: configurations drawn uniformly within per-variable ranges
+//!    ([`sampling_ranges`]: the joint limits, `[−π, π)` for unbounded angles,
+//!    or the caller's overrides); sample `i` comes from its own stream
+//!    [`SplitMix64::for_index`](crate::random::SplitMix64::for_index)`(seed, i)`;
+//! 2. [`positions`]: the sampled point's position (and the frame's z axis);
+//! 3. reducers, each consuming every chunk: the bounding box and reach, the
+//!    voxel occupancy ([`grid`]), the hull candidates ([`hull`]), the
+//!    direction bins of the dexterous workspace ([`dexterity`]), sample
+//!    density projections for pictures, and the point cloud (in sample
+//!    order, to the caller's [`PointSink`]).
 //!
-//! Sample `i` is drawn from [`SplitMix64::for_index`]`(seed, i)`, so results
-//! are identical whatever the number of threads, and a run stopped early is
-//! a prefix of a longer one. Work is spread over threads with rayon.
+//! Chunks run in parallel within a round; between rounds the reducers merge
+//! in sample order, so every result is identical for any number of threads,
+//! and a run stopped early is a prefix of a longer one. Memory is bounded by
+//! the grids (sized from the reach before sampling starts), the hull's
+//! vertices and one round of points, never by the number of samples.
 //!
 //! ```
 //! use fkin::workspace::{analyse, WorkspaceSpec};
@@ -39,6 +36,8 @@ pub mod cloud;
 pub mod dexterity;
 pub mod grid;
 pub mod hull;
+pub mod positions;
+pub mod sample;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -47,20 +46,28 @@ use serde::Serialize;
 
 use crate::math::{self, Vec3};
 use crate::model::{FkError, Model, Motion, Source, VariableKind};
-use crate::random::SplitMix64;
-use crate::{forward_kinematics, Data, FrameId};
+use crate::FrameId;
 
 pub use dexterity::DirectionBins;
-pub use grid::{Cell, VoxelGrid};
+pub use grid::{Cell, Lattice, VoxelSet};
 pub use hull::HullSize;
+pub use positions::{positions, Target};
+pub use sample::Sampler;
 
-/// Samples per task handed to a thread.
-const CHUNK: u64 = 1024;
-/// Stored points (kept for the hull only) beyond which the store is reduced
-/// to possible hull vertices.
-const REDUCE_AT: usize = 1 << 21;
+/// Samples per chunk (the unit of parallel work).
+pub const CHUNK: u64 = 1024;
+/// Most samples per round (the unit of merging; bounds the points in flight).
+pub const ROUND: u64 = 1 << 18;
 /// Samples before the first convergence record.
-const FIRST_RECORD: u64 = 4096;
+pub const FIRST_RECORD: u64 = 4096;
+/// Most cells of the occupancy grid (a bit each: 128 MiB).
+pub const MAX_CELLS: u64 = 1 << 30;
+/// Most cells of the dexterity grid (64 bits each: 128 MiB).
+pub const MAX_DEX_CELLS: u64 = 1 << 24;
+/// Largest reach bound accepted, metres.
+pub const MAX_REACH: f64 = 1e6;
+/// Bins per side of each density projection.
+pub const DENSITY_BINS: usize = 512;
 
 /// Why a workspace analysis could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -90,17 +97,76 @@ pub enum WorkspaceError {
     /// A range for a quaternion component.
     #[error("'{0}' is a quaternion component; floating orientations are always sampled uniformly")]
     QuaternionRange(String),
-    /// `ranges` does not have one entry per variable.
-    #[error("{got} ranges for a model with {expected} joint variables")]
+    /// `ranges` does not have one entry per variable (or a chunk's lengths
+    /// do not match).
+    #[error("{got} values where {expected} were expected (one range per joint variable)")]
     RangeCount {
-        /// `model.nq()`.
+        /// Expected.
         expected: usize,
-        /// Entries given.
+        /// Given.
         got: usize,
     },
     /// Voxel size not positive and finite.
     #[error("voxel size must be a positive length in metres, got {0}")]
     BadVoxel(f64),
+    /// Voxels so small that the grid over the reach would be too large.
+    #[error(
+        "a voxel of {voxel} m is too fine for a reach of {reach:.4} m: the grid would need \
+         {cells:.3e} voxels (at most {max}); use a voxel of at least {min_voxel} m"
+    )]
+    VoxelTooFine {
+        /// Voxel asked for.
+        voxel: f64,
+        /// The reach bound.
+        reach: f64,
+        /// Cells the grid would need.
+        cells: f64,
+        /// The most allowed.
+        max: u64,
+        /// The finest voxel allowed.
+        min_voxel: f64,
+    },
+    /// A voxel larger than the whole reach.
+    #[error(
+        "a voxel of {voxel} m is larger than the reach ({reach:.4} m): the volume would be \
+         meaningless; use a voxel of at most {max_voxel} m"
+    )]
+    VoxelTooCoarse {
+        /// Voxel asked for.
+        voxel: f64,
+        /// The reach bound.
+        reach: f64,
+        /// The coarsest voxel allowed.
+        max_voxel: f64,
+    },
+    /// The dexterity voxel is not a whole multiple of the voxel.
+    #[error("the dexterity voxel must be a whole multiple (1 to 64) of the voxel, got {0}")]
+    BadDexFactor(u32),
+    /// The positions are not bounded by a usable distance.
+    #[error(
+        "the sampled point can lie {reach:e} m from the base (a bound from the link lengths and \
+         ranges); at most {max:e} m is supported: check the model's lengths and the ranges"
+    )]
+    Unbounded {
+        /// The reach bound (may be infinite).
+        reach: f64,
+        /// [`MAX_REACH`].
+        max: f64,
+    },
+    /// A sampled position overflowed.
+    #[error("sample {sample} gives a non-finite position: the model's numbers overflow")]
+    NonFinitePosition {
+        /// The sample's index.
+        sample: u64,
+    },
+    /// A position beyond the reach bound (a defect of the bound).
+    #[error("sample {sample} lies beyond the reach bound {reach} m")]
+    BeyondBound {
+        /// The sample's index (first such).
+        sample: u64,
+        /// The bound.
+        reach: f64,
+    },
     /// Zero samples asked for.
     #[error("at least one sample is needed")]
     NoSamples,
@@ -125,6 +191,9 @@ pub enum WorkspaceError {
         /// The reason.
         message: String,
     },
+    /// The point sink failed.
+    #[error("writing the points: {0}")]
+    Output(String),
     /// Forward kinematics failed (not expected for sampled configurations).
     #[error(transparent)]
     Fk(#[from] FkError),
@@ -133,9 +202,10 @@ pub enum WorkspaceError {
 /// The dexterity part of a [`WorkspaceSpec`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DexteritySpec {
-    /// Edge of a dexterity voxel, in metres (coarser than the occupancy voxel,
-    /// so that each holds enough samples).
-    pub voxel: f64,
+    /// A dexterity voxel is `factor` occupancy voxels along each axis
+    /// (coarser, so that each holds enough samples; aligned with them, so
+    /// that the dexterous voxels are a subset of the reached ones).
+    pub factor: u32,
     /// The direction bins of the frame's z axis.
     pub bins: DirectionBins,
     /// Coverage (fraction of bins reached) from which a voxel counts as dexterous.
@@ -160,27 +230,30 @@ pub struct WorkspaceSpec {
     pub voxel: f64,
     /// Stop at the first doubling whose relative volume change is below this.
     pub until_stable: Option<f64>,
-    /// Keep every sampled position in [`Workspace::points`].
+    /// Keep every sampled position in [`Workspace::points`] (memory grows
+    /// with the samples; prefer a [`PointSink`]).
     pub keep_points: bool,
     /// Compute the convex hull.
     pub hull: bool,
     /// The dexterous workspace, if wanted.
     pub dexterity: Option<DexteritySpec>,
+    /// Accumulate the sample-density projections ([`Workspace::density`]).
+    pub density: bool,
     /// Threads (`None`: rayon's default, one per core).
     pub threads: Option<usize>,
 }
 
 impl WorkspaceSpec {
     /// The end effector's origin, the model's own ranges, 10⁶ samples, seed
-    /// 0, a 1 cm voxel (see [`auto_voxel`]), hull on, no dexterity, no
-    /// points kept.
+    /// 0, the voxel of [`default_voxel`], hull on, no dexterity, no points
+    /// kept, no density.
     ///
     /// # Errors
-    /// As [`sampling_ranges`].
+    /// As [`sampling_ranges`] and [`default_voxel`].
     pub fn new(model: &Model) -> Result<Self, WorkspaceError> {
         let ranges = sampling_ranges(model, &[])?;
         let frame = model.end_effector();
-        Ok(WorkspaceSpec {
+        let mut spec = WorkspaceSpec {
             frame,
             point: [0.0; 3],
             ranges,
@@ -191,21 +264,36 @@ impl WorkspaceSpec {
             keep_points: false,
             hull: true,
             dexterity: None,
+            density: false,
             threads: None,
-        })
+        };
+        spec.voxel = default_voxel(model, &spec)?;
+        Ok(spec)
+    }
+
+    /// The target: frame and point.
+    pub fn target(&self) -> Target {
+        Target {
+            frame: self.frame,
+            point: self.point,
+        }
     }
 }
 
-/// The nearest round length (1, 2 or 5 × 10ᵏ).
-fn round_length(raw: f64) -> f64 {
+/// The 1, 2 or 5 × 10ᵏ nearest to `raw` on a log scale.
+pub fn round_length(raw: f64) -> f64 {
+    if !(raw.is_finite() && raw > 0.0) {
+        return raw;
+    }
     let k = raw.log10().floor();
     let base = 10f64.powf(k);
     let m = raw / base;
-    let nice = if m < 1.5 {
+    // Geometric midpoints of 1–2, 2–5 and 5–10.
+    let nice = if m < 2f64.sqrt() {
         1.0
-    } else if m < 3.5 {
+    } else if m < 10f64.sqrt() {
         2.0
-    } else if m < 7.5 {
+    } else if m < 50f64.sqrt() {
         5.0
     } else {
         10.0
@@ -213,50 +301,40 @@ fn round_length(raw: f64) -> f64 {
     nice * base
 }
 
-/// A round voxel edge (1, 2 or 5 × 10ᵏ m) for a workspace whose bounding
-/// box has edges `extent`, sampled `samples` times: coarse enough that each
-/// voxel of the workspace (taken as half its box) holds about 30 samples,
-/// so that occupancy has settled (and no finer than the largest edge / 2000).
-/// A flat box (one edge below 10⁻⁹ of the largest) is treated as an area.
-pub fn suggested_voxel(extent: Vec3, samples: u64) -> f64 {
-    let big = extent.iter().copied().fold(0.0f64, f64::max);
-    if !(big.is_finite() && big > 0.0) {
-        return 0.01;
-    }
-    let n = samples.max(1) as f64;
-    let mut sorted = extent;
-    sorted.sort_by(f64::total_cmp);
-    let settled = if sorted[0] <= 1e-9 * big {
-        (0.5 * sorted[1].max(1e-9 * big) * sorted[2] * 30.0 / n).sqrt()
-    } else {
-        (0.5 * sorted[0] * sorted[1] * sorted[2] * 30.0 / n).cbrt()
-    };
-    round_length(settled.max(big / 2000.0))
-}
+/// Voxels across the workspace's largest extent at the default voxel.
+pub const DEFAULT_VOXELS_ACROSS: f64 = 40.0;
 
-/// [`suggested_voxel`] for `spec`'s robot, frame and ranges, from the
-/// bounding box of a pilot run of 4096 samples (the first samples of the seed).
+/// The default voxel for `spec`'s robot, frame and ranges: the largest edge
+/// of the bounding box of a pilot of 4096 samples (the seed's first) over
+/// [`DEFAULT_VOXELS_ACROSS`], rounded to 1, 2 or 5 × 10ᵏ m. It depends on
+/// the reach only, not on the number of samples (so runs of any length
+/// compare), and is made coarser where the grid over the reach bound would
+/// be too large.
 ///
 /// # Errors
-/// As [`analyse`].
-pub fn auto_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
-    let mut pilot = spec.clone();
-    pilot.samples = FIRST_RECORD;
-    pilot.hull = false;
-    pilot.keep_points = false;
-    pilot.dexterity = None;
-    pilot.until_stable = None;
-    let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);
-    pilot.voxel = if bound.is_finite() && bound > 0.0 {
-        bound / 16.0
-    } else {
-        1.0
-    };
-    let ws = analyse(model, &pilot, &|_| {})?;
-    Ok(suggested_voxel(
-        math::sub(ws.bbox[1], ws.bbox[0]),
-        spec.samples,
-    ))
+/// As [`analyse`]'s checks of the ranges and reach.
+pub fn default_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
+    check_ranges(model, spec)?;
+    let bound = checked_bound(model, spec)?;
+    let sampler = Sampler::new(model, &spec.ranges, spec.seed);
+    let mut scratch = positions::Scratch::new(model, spec.target())?;
+    let n = FIRST_RECORD.min(spec.samples.max(1)) as usize;
+    let mut q = vec![0.0; n * model.nq()];
+    sampler.fill(0, &mut q);
+    let mut pts = vec![[0.0; 3]; n];
+    positions(model, &mut scratch, &q, &mut pts, None)?;
+    let mut s = Stats::EMPTY;
+    for p in &pts {
+        s.add(*p);
+    }
+    let ext = math::sub(s.hi, s.lo);
+    let big = ext.iter().copied().fold(0.0f64, f64::max);
+    let raw = if big > 0.0 { big } else { bound.max(1e-3) } / DEFAULT_VOXELS_ACROSS;
+    let mut v = round_length(raw);
+    while Lattice::new(v, bound, MAX_CELLS).is_err() && v < MAX_REACH {
+        v = round_length(v * 2.5);
+    }
+    Ok(v)
 }
 
 /// The sampling range of each variable: its limits, `[−π, π)` for an
@@ -385,11 +463,13 @@ pub struct Plane {
 pub struct Dexterity {
     /// The spec it was computed with.
     pub spec: DexteritySpec,
+    /// Edge of a dexterity voxel, metres (`factor × voxel`).
+    pub voxel: f64,
     /// Each reached dexterity voxel and its mask of reached direction bins.
     pub cells: Vec<(Cell, u64)>,
-    /// Volume of dexterity voxels reached at all, m³.
-    pub reachable_volume: f64,
-    /// Volume of dexterity voxels whose coverage is at least the threshold, m³.
+    /// Volume of the occupancy voxels whose dexterity voxel has coverage at
+    /// least the threshold, m³: a part of [`Workspace::voxel_volume`], on
+    /// the same grid.
     pub dexterous_volume: f64,
     /// Mean coverage over reached dexterity voxels.
     pub mean_coverage: f64,
@@ -404,6 +484,95 @@ impl Dexterity {
     }
 }
 
+/// Sample counts projected on the three coordinate planes of the base,
+/// over the square `[−bound, bound]²` in [`DENSITY_BINS`]² bins.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Density {
+    /// Half the side of the square, metres.
+    pub bound: f64,
+    /// Bins per side.
+    pub bins: usize,
+    /// `[xy, xz, yz]`: counts, row-major, first axis major.
+    pub counts: [Vec<u64>; 3],
+}
+
+impl Density {
+    /// The count of plane `plane` (0 xy, 1 xz, 2 yz) at bin `(i, j)`.
+    pub fn count(&self, plane: usize, i: usize, j: usize) -> u64 {
+        self.counts[plane][i * self.bins + j]
+    }
+
+    /// Centre of bin `i` along an axis, metres.
+    pub fn centre(&self, i: usize) -> f64 {
+        -self.bound + (i as f64 + 0.5) * 2.0 * self.bound / self.bins as f64
+    }
+}
+
+/// Something about a result the caller should know, with what to do.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WorkspaceWarning {
+    /// Revolute variables without limits sampled over a full turn.
+    #[error(
+        "{} without limits {} sampled over [-180°, 180°) (a full turn); if the real joint \
+         has limits, give them (--range NAME=LO:HI)",
+        names.join(", "),
+        if names.len() == 1 { "is" } else { "are" }
+    )]
+    UnlimitedAngles {
+        /// The variables.
+        names: Vec<String>,
+    },
+    /// The voxel volume has not settled.
+    #[error(
+        "the voxel volume is not settled: {per_voxel:.1} samples per occupied voxel and a change \
+         of {change:.1} % at the last doubling; use --samples {suggested_samples:.0e} or a \
+         coarser --voxel (at least {coarser} m)"
+    )]
+    NotSettled {
+        /// Samples per occupied voxel.
+        per_voxel: f64,
+        /// Relative change at the last doubling, percent.
+        change: f64,
+        /// Samples that would give about 30 per voxel.
+        suggested_samples: f64,
+        /// A voxel that would give about 30 samples each now.
+        coarser: f64,
+    },
+    /// The voxel is coarse against the workspace.
+    #[error(
+        "a voxel of {voxel} m is coarse against the workspace ({extent:.4} m across): its volume \
+         is off by up to a voxel layer; use --voxel {suggested} or finer"
+    )]
+    CoarseVoxel {
+        /// The voxel.
+        voxel: f64,
+        /// Largest extent of the bounding box.
+        extent: f64,
+        /// A finer voxel.
+        suggested: f64,
+    },
+    /// Every sample lies at one point.
+    #[error("the sampled point does not move (no moving joint above the frame?): every sample is at one position")]
+    Static,
+    /// Few samples per dexterity voxel.
+    #[error(
+        "only {per_cell:.0} samples per dexterity voxel for {bins} direction bins: coverage is \
+         underestimated; use more --samples or a larger --dex-voxel"
+    )]
+    FewDexteritySamples {
+        /// Samples per reached dexterity voxel.
+        per_cell: f64,
+        /// Direction bins.
+        bins: u32,
+    },
+}
+
+/// Samples per occupied voxel below which a volume is called unsettled.
+pub const SETTLED_PER_VOXEL: f64 = 20.0;
+/// Relative change at the last doubling above which a volume is unsettled.
+pub const SETTLED_CHANGE: f64 = 0.01;
+
 /// The result of [`analyse`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Workspace {
@@ -413,6 +582,8 @@ pub struct Workspace {
     pub requested: u64,
     /// The seed.
     pub seed: u64,
+    /// The sampling range of each variable, in `q` order.
+    pub ranges: Vec<(f64, f64)>,
     /// Every sampled position in sample order, when asked for.
     pub points: Vec<Vec3>,
     /// Bounding box, `[min, max]`.
@@ -421,9 +592,9 @@ pub struct Workspace {
     pub reach: [f64; 2],
     /// Occupancy voxel edge, metres.
     pub voxel: f64,
-    /// Occupied voxels, sorted.
-    pub cells: Vec<Cell>,
-    /// `cells.len() · voxel³`: every voxel holding a sample (an upper
+    /// The occupied voxels.
+    pub voxels: VoxelSet,
+    /// Occupied voxels × voxel³: every voxel holding a sample (an upper
     /// estimate; boundary voxels count whole).
     pub voxel_volume: f64,
     /// Volume of the occupied voxels whose six face neighbours are occupied
@@ -439,81 +610,76 @@ pub struct Workspace {
     pub stability: Option<(f64, bool)>,
     /// The dexterous workspace, when asked for.
     pub dexterity: Option<Dexterity>,
+    /// Sample-density projections, when asked for.
+    pub density: Option<Density>,
     /// The reach bound the grids were sized for.
     pub bound: f64,
+    /// What the caller should know about these numbers.
+    pub warnings: Vec<WorkspaceWarning>,
 }
 
-/// How one variable is drawn.
-#[derive(Clone, Copy)]
-enum Draw {
-    Uniform(f64, f64),
-    /// First of four quaternion components.
-    Quaternion,
-    /// Filled by the preceding `Quaternion`.
-    Skip,
-}
-
-struct Sampler<'a> {
-    model: &'a Model,
-    draws: Vec<Draw>,
-    joint: usize,
-    local_point: Vec3,
-    local_z: Vec3,
-    seed: u64,
-}
-
-impl Sampler<'_> {
-    #[inline]
-    fn configuration(&self, i: u64, q: &mut [f64]) {
-        let mut rng = SplitMix64::for_index(self.seed, i);
-        for (k, d) in self.draws.iter().enumerate() {
-            match *d {
-                Draw::Uniform(lo, width) => q[k] = lo + width * rng.next_f64(),
-                Draw::Quaternion => {
-                    let mut n2 = 0.0;
-                    while n2 < 1e-12 {
-                        for c in &mut q[k..k + 4] {
-                            *c = normal(&mut rng);
-                        }
-                        n2 = q[k..k + 4].iter().map(|c| c * c).sum::<f64>();
-                    }
-                    let inv = 1.0 / n2.sqrt();
-                    for c in &mut q[k..k + 4] {
-                        *c *= inv;
-                    }
-                }
-                Draw::Skip => {}
-            }
-        }
-    }
-
-    /// Position and z axis of the target for sample `i`.
-    #[inline]
-    fn sample(&self, data: &mut Data, q: &mut [f64], i: u64) -> Result<(Vec3, Vec3), FkError> {
-        self.configuration(i, q);
-        forward_kinematics(self.model, data, q)?;
-        let w = &data.world_from_joint[self.joint];
-        let p = math::add(w.rotation.apply(self.local_point), w.translation);
-        Ok((p, w.rotation.apply(self.local_z)))
+impl Workspace {
+    /// The measure of the workspace: the voxel volume, or the pixel area
+    /// for a planar one.
+    pub fn measure(&self) -> f64 {
+        self.plane.map_or(self.voxel_volume, |p| p.area)
     }
 }
 
-fn normal(rng: &mut SplitMix64) -> f64 {
-    let u1 = 1.0 - rng.next_f64();
-    let u2 = rng.next_f64();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+/// Receives the sampled positions in sample order, streamed as they are
+/// produced: a cloud file writer, for one.
+pub trait PointSink: Send {
+    /// Called once, before any point, with the number of points to come.
+    ///
+    /// # Errors
+    /// The sink's own.
+    fn begin(&mut self, count: u64) -> std::io::Result<()>;
+    /// The next positions.
+    ///
+    /// # Errors
+    /// The sink's own.
+    fn points(&mut self, points: &[Vec3]) -> std::io::Result<()>;
 }
 
-struct ChunkOut {
-    fresh: u64,
+/// Bounding box and reach of a set of positions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Stats {
     lo: Vec3,
     hi: Vec3,
     rmin: f64,
     rmax: f64,
-    points: Vec<Vec3>,
 }
 
-fn check(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
+impl Stats {
+    const EMPTY: Stats = Stats {
+        lo: [f64::INFINITY; 3],
+        hi: [f64::NEG_INFINITY; 3],
+        rmin: f64::INFINITY,
+        rmax: 0.0,
+    };
+
+    #[inline]
+    fn add(&mut self, p: Vec3) {
+        for k in 0..3 {
+            self.lo[k] = self.lo[k].min(p[k]);
+            self.hi[k] = self.hi[k].max(p[k]);
+        }
+        let r = math::norm(p);
+        self.rmin = self.rmin.min(r);
+        self.rmax = self.rmax.max(r);
+    }
+
+    fn merge(&mut self, o: &Stats) {
+        for k in 0..3 {
+            self.lo[k] = self.lo[k].min(o.lo[k]);
+            self.hi[k] = self.hi[k].max(o.hi[k]);
+        }
+        self.rmin = self.rmin.min(o.rmin);
+        self.rmax = self.rmax.max(o.rmax);
+    }
+}
+
+fn check_ranges(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
     if spec.ranges.len() != model.nq() {
         return Err(WorkspaceError::RangeCount {
             expected: model.nq(),
@@ -529,27 +695,79 @@ fn check(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
             });
         }
     }
-    if !(spec.voxel.is_finite() && spec.voxel > 0.0) {
-        return Err(WorkspaceError::BadVoxel(spec.voxel));
-    }
-    if spec.samples == 0 {
-        return Err(WorkspaceError::NoSamples);
-    }
     if model.frames().get(spec.frame.0).is_none() {
         return Err(WorkspaceError::UnknownFrame(spec.frame.0));
     }
-    if !spec.point.iter().all(|c| c.is_finite()) {
+    if let Some(c) = spec.point.iter().copied().find(|c| !c.is_finite()) {
         return Err(WorkspaceError::BadParameter {
             what: "the point offset",
             range: "finite",
-            value: spec
-                .point
-                .iter()
-                .copied()
-                .find(|c| !c.is_finite())
-                .unwrap_or(0.0),
+            value: c,
         });
     }
+    Ok(())
+}
+
+fn checked_bound(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
+    let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);
+    if !(bound <= MAX_REACH) {
+        return Err(WorkspaceError::Unbounded {
+            reach: bound,
+            max: MAX_REACH,
+        });
+    }
+    Ok(bound)
+}
+
+/// The grids of a checked spec.
+struct Plan {
+    bound: f64,
+    lattice: Lattice,
+    dex: Option<Lattice>,
+}
+
+/// The finest voxel whose lattice over `bound` has at most `max` cells.
+fn finest_voxel(bound: f64, max: u64) -> f64 {
+    let mut v = round_length(2.0 * bound / (max as f64).cbrt());
+    while Lattice::new(v, bound, max).is_err() {
+        v *= 1.25;
+    }
+    v
+}
+
+/// Checks `spec` against `model` before anything is sampled: ranges,
+/// point, reach, and the grid sizes the voxels imply.
+///
+/// # Errors
+/// The first problem found.
+pub fn check(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
+    plan(model, spec).map(|_| ())
+}
+
+fn plan(model: &Model, spec: &WorkspaceSpec) -> Result<Plan, WorkspaceError> {
+    check_ranges(model, spec)?;
+    if spec.samples == 0 {
+        return Err(WorkspaceError::NoSamples);
+    }
+    if !(spec.voxel.is_finite() && spec.voxel > 0.0) {
+        return Err(WorkspaceError::BadVoxel(spec.voxel));
+    }
+    let bound = checked_bound(model, spec)?;
+    if bound > 0.0 && spec.voxel > 2.0 * bound {
+        return Err(WorkspaceError::VoxelTooCoarse {
+            voxel: spec.voxel,
+            reach: bound,
+            max_voxel: round_length(bound),
+        });
+    }
+    let lattice =
+        Lattice::new(spec.voxel, bound, MAX_CELLS).map_err(|e| WorkspaceError::VoxelTooFine {
+            voxel: spec.voxel,
+            reach: bound,
+            cells: e.cells,
+            max: MAX_CELLS,
+            min_voxel: finest_voxel(bound, MAX_CELLS),
+        })?;
     if let Some(t) = spec.until_stable {
         if !(t.is_finite() && t > 0.0) {
             return Err(WorkspaceError::BadParameter {
@@ -559,25 +777,45 @@ fn check(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceError> {
             });
         }
     }
-    if let Some(d) = &spec.dexterity {
-        if !(d.voxel.is_finite() && d.voxel > 0.0) {
-            return Err(WorkspaceError::BadVoxel(d.voxel));
+    let dex = match &spec.dexterity {
+        None => None,
+        Some(d) => {
+            if !(1..=64).contains(&d.factor) {
+                return Err(WorkspaceError::BadDexFactor(d.factor));
+            }
+            if !(0.0..=1.0).contains(&d.threshold) {
+                return Err(WorkspaceError::BadParameter {
+                    what: "the dexterity threshold",
+                    range: "within [0, 1]",
+                    value: d.threshold,
+                });
+            }
+            let size = spec.voxel * f64::from(d.factor);
+            // One more cell per side: dexterity cells are derived from the
+            // occupancy cells, which reach half a cell further.
+            let l = Lattice::new(size, bound + size, MAX_DEX_CELLS).map_err(|e| {
+                WorkspaceError::VoxelTooFine {
+                    voxel: size,
+                    reach: bound,
+                    cells: e.cells,
+                    max: MAX_DEX_CELLS,
+                    min_voxel: finest_voxel(bound, MAX_DEX_CELLS),
+                }
+            })?;
+            Some(l)
         }
-        if !(0.0..=1.0).contains(&d.threshold) {
-            return Err(WorkspaceError::BadParameter {
-                what: "the dexterity threshold",
-                range: "within [0, 1]",
-                value: d.threshold,
-            });
-        }
-    }
-    Ok(())
+    };
+    Ok(Plan {
+        bound,
+        lattice,
+        dex,
+    })
 }
 
 fn planar_axis(lo: Vec3, hi: Vec3) -> Option<usize> {
     let ext = math::sub(hi, lo);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
-    if big <= 0.0 {
+    if !(big > 0.0) {
         return None;
     }
     (0..3)
@@ -585,51 +823,123 @@ fn planar_axis(lo: Vec3, hi: Vec3) -> Option<usize> {
         .min_by(|&a, &b| ext[a].total_cmp(&ext[b]))
 }
 
-fn projected_pixels(cells: &[(Cell, u64)], axis: usize) -> Vec<[i32; 2]> {
-    let (a, b) = match axis {
-        0 => (1, 2),
-        1 => (0, 2),
-        _ => (0, 1),
-    };
-    let mut px: Vec<[i32; 2]> = cells.iter().map(|(c, _)| [c[a], c[b]]).collect();
-    px.sort_unstable();
-    px.dedup();
-    px
-}
-
-fn interior_pixels(px: &[[i32; 2]]) -> u64 {
-    px.iter()
-        .filter(|p| {
-            [[1, 0], [-1, 0], [0, 1], [0, -1]]
-                .iter()
-                .all(|n| px.binary_search(&[p[0] + n[0], p[1] + n[1]]).is_ok())
-        })
-        .count() as u64
-}
-
-/// Samples the workspace described by `spec`. `progress` is called from the
-/// worker threads with the number of samples drawn so far.
+/// Samples the workspace described by `spec`. `progress` is called between
+/// rounds with the number of samples drawn so far.
 ///
 /// # Errors
-/// [`WorkspaceError`] for an inconsistent spec or when the thread pool
-/// cannot be built.
+/// [`WorkspaceError`] for an inconsistent spec (found before sampling), a
+/// position that overflows, or when the thread pool cannot be built.
 pub fn analyse(
     model: &Model,
     spec: &WorkspaceSpec,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Workspace, WorkspaceError> {
-    check(model, spec)?;
-    match spec.threads {
-        None => run(model, spec, progress),
-        Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n.max(1))
-                .build()
-                .map_err(|e| WorkspaceError::Threads {
-                    threads: n,
-                    message: e.to_string(),
-                })?;
-            pool.install(|| run(model, spec, progress))
+    analyse_into(model, spec, progress, None)
+}
+
+/// [`analyse`], streaming every sampled position to `sink` in sample order.
+/// With [`WorkspaceSpec::until_stable`] the count is known only at the end,
+/// so the positions are streamed by a second pass over the same samples.
+///
+/// # Errors
+/// As [`analyse`]; [`WorkspaceError::Output`] when the sink fails.
+pub fn analyse_into(
+    model: &Model,
+    spec: &WorkspaceSpec,
+    progress: &(dyn Fn(u64) + Sync),
+    sink: Option<&mut dyn PointSink>,
+) -> Result<Workspace, WorkspaceError> {
+    let plan = plan(model, spec)?;
+    in_pool(spec.threads, || match (sink, spec.until_stable) {
+        (Some(sink), Some(_)) => {
+            let ws = run(model, spec, &plan, progress, None)?;
+            let mut only = spec.clone();
+            only.samples = ws.samples;
+            only.until_stable = None;
+            only.hull = false;
+            only.dexterity = None;
+            only.density = false;
+            only.keep_points = false;
+            let plan2 = Plan { dex: None, ..plan };
+            run(model, &only, &plan2, &|_| {}, Some(sink))?;
+            Ok(ws)
+        }
+        (sink, _) => run(model, spec, &plan, progress, sink),
+    })
+}
+
+fn in_pool<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> Result<T, WorkspaceError> + Send,
+) -> Result<T, WorkspaceError> {
+    match threads {
+        None => f(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| WorkspaceError::Threads {
+                threads: n,
+                message: e.to_string(),
+            })?
+            .install(f),
+    }
+}
+
+/// What one chunk gives the sequential reducers.
+struct ChunkOut {
+    stats: Stats,
+    /// Points the hull filter kept.
+    kept: Vec<Vec3>,
+    /// Every position, when a cloud is wanted.
+    points: Vec<Vec3>,
+    /// First sample outside the grids, if any.
+    outside: Option<u64>,
+}
+
+/// The record points: 4096 · 2ᵏ, then the total.
+fn next_record(done: u64, total: u64) -> u64 {
+    let mut r = FIRST_RECORD;
+    while r <= done {
+        r *= 2;
+    }
+    r.min(total)
+}
+
+/// Density projections accumulated by the workers.
+struct DensityAcc {
+    bound: f64,
+    counts: [Vec<AtomicU64>; 3],
+}
+
+impl DensityAcc {
+    fn new(bound: f64) -> Self {
+        let n = DENSITY_BINS * DENSITY_BINS;
+        let mk = || (0..n).map(|_| AtomicU64::new(0)).collect::<Vec<_>>();
+        DensityAcc {
+            bound: bound.max(1e-9),
+            counts: [mk(), mk(), mk()],
+        }
+    }
+
+    fn add(&self, pts: &[Vec3]) {
+        let n = DENSITY_BINS as f64;
+        let bin =
+            |c: f64| (((c + self.bound) / (2.0 * self.bound) * n) as usize).min(DENSITY_BINS - 1);
+        for p in pts {
+            let (x, y, z) = (bin(p[0]), bin(p[1]), bin(p[2]));
+            self.counts[0][x * DENSITY_BINS + y].fetch_add(1, Ordering::Relaxed);
+            self.counts[1][x * DENSITY_BINS + z].fetch_add(1, Ordering::Relaxed);
+            self.counts[2][y * DENSITY_BINS + z].fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    fn finish(self) -> Density {
+        let [a, b, c] = self.counts;
+        let f = |v: Vec<AtomicU64>| v.into_iter().map(AtomicU64::into_inner).collect();
+        Density {
+            bound: self.bound,
+            bins: DENSITY_BINS,
+            counts: [f(a), f(b), f(c)],
         }
     }
 }
@@ -637,186 +947,195 @@ pub fn analyse(
 fn run(
     model: &Model,
     spec: &WorkspaceSpec,
+    plan: &Plan,
     progress: &(dyn Fn(u64) + Sync),
+    mut sink: Option<&mut dyn PointSink>,
 ) -> Result<Workspace, WorkspaceError> {
-    let frame = &model.frames()[spec.frame.0];
-    let vars = model.variables();
-    let mut draws = Vec::with_capacity(vars.len());
-    let mut k = 0;
-    while k < vars.len() {
-        if vars[k].kind == VariableKind::Quaternion {
-            draws.extend([Draw::Quaternion, Draw::Skip, Draw::Skip, Draw::Skip]);
-            k += 4;
-        } else {
-            let (lo, hi) = spec.ranges[k];
-            draws.push(Draw::Uniform(lo, hi - lo));
-            k += 1;
-        }
+    let sampler = Sampler::new(model, &spec.ranges, spec.seed);
+    let target = spec.target();
+    positions::Scratch::new(model, target)?;
+    let nq = model.nq();
+    let occupancy = grid::Occupancy::new(plan.lattice);
+    let dex_grid = plan.dex.map(grid::MaskGrid::new);
+    let density = spec.density.then(|| DensityAcc::new(plan.bound));
+    let mut hull = hull::HullReducer::new();
+    let nothing = hull::HullFilter::nothing();
+    let want_cloud = spec.keep_points || sink.is_some();
+    if let Some(s) = sink.as_deref_mut() {
+        s.begin(spec.samples)
+            .map_err(|e| WorkspaceError::Output(e.to_string()))?;
     }
-    draws.truncate(vars.len());
-    let sampler = Sampler {
-        model,
-        draws,
-        joint: frame.joint.0,
-        local_point: frame.placement.transform_point(spec.point),
-        local_z: frame.placement.rotation.column(2),
-        seed: spec.seed,
-    };
-    let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);
-    let grid = VoxelGrid::new(spec.voxel, bound, false);
-    let dex_grid = spec.dexterity.map(|d| VoxelGrid::new(d.voxel, bound, true));
-    let need_points = spec.keep_points || spec.hull;
-    let done = AtomicU64::new(0);
-
     let mut points: Vec<Vec3> = Vec::new();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    let (mut rmin, mut rmax) = (f64::INFINITY, 0.0f64);
-    let mut occupied = 0u64;
+    let mut stats = Stats::EMPTY;
     let mut convergence: Vec<ConvergencePoint> = Vec::new();
     let mut stability = spec.until_stable.map(|t| (t, false));
-    let mut start = 0u64;
-    let mut end = FIRST_RECORD.min(spec.samples);
-    loop {
-        let chunks: Vec<u64> = (start..end).step_by(CHUNK as usize).collect();
-        let outs: Vec<Result<ChunkOut, FkError>> = chunks
+    let mut done = 0u64;
+    while done < spec.samples {
+        let record = next_record(done, spec.samples);
+        let end = record.min(done + ROUND);
+        let filter = if spec.hull { hull.filter() } else { &nothing };
+        let starts: Vec<u64> = (done..end).step_by(CHUNK as usize).collect();
+        let outs: Vec<Result<ChunkOut, WorkspaceError>> = starts
             .par_iter()
             .map_init(
-                || (Data::new(model), model.neutral()),
-                |(data, q), &c0| {
-                    let c1 = (c0 + CHUNK).min(end);
-                    let mut pts = Vec::with_capacity((c1 - c0) as usize);
-                    let mut dirs = Vec::new();
-                    let mut out = ChunkOut {
-                        fresh: 0,
-                        lo: [f64::INFINITY; 3],
-                        hi: [f64::NEG_INFINITY; 3],
-                        rmin: f64::INFINITY,
-                        rmax: 0.0,
-                        points: Vec::new(),
+                || {
+                    (
+                        positions::Scratch::new(model, target),
+                        Vec::<f64>::new(),
+                        Vec::<Vec3>::new(),
+                        Vec::<Vec3>::new(),
+                    )
+                },
+                |(scratch, q, pts, zs), &c0| {
+                    let scratch = scratch.as_mut().map_err(|e| e.clone())?;
+                    let n = ((c0 + CHUNK).min(end) - c0) as usize;
+                    q.resize(n * nq, 0.0);
+                    pts.resize(n, [0.0; 3]);
+                    sampler.fill(c0, q);
+                    let z = if dex_grid.is_some() {
+                        zs.resize(n, [0.0; 3]);
+                        Some(&mut zs[..])
+                    } else {
+                        None
                     };
-                    for i in c0..c1 {
-                        let (p, z) = sampler.sample(data, q, i)?;
-                        for ((l, h), c) in out.lo.iter_mut().zip(&mut out.hi).zip(p) {
-                            *l = l.min(c);
-                            *h = h.max(c);
+                    positions(model, scratch, q, pts, z).map_err(|e| match e {
+                        WorkspaceError::NonFinitePosition { sample } => {
+                            WorkspaceError::NonFinitePosition {
+                                sample: c0 + sample,
+                            }
                         }
-                        let r = math::norm(p);
-                        out.rmin = out.rmin.min(r);
-                        out.rmax = out.rmax.max(r);
-                        pts.push(p);
-                        if let Some(d) = &spec.dexterity {
-                            dirs.push((p, 1u64 << d.bins.bin(z)));
+                        e => e,
+                    })?;
+                    let mut st = Stats::EMPTY;
+                    for p in pts.iter() {
+                        st.add(*p);
+                    }
+                    let mut outside = (occupancy.mark(pts) > 0).then_some(c0);
+                    if let (Some(g), Some(d)) = (&dex_grid, &spec.dexterity) {
+                        let k = d.factor as i32;
+                        let items: Vec<(Cell, u64)> = pts
+                            .iter()
+                            .zip(zs.iter())
+                            .filter_map(|(p, z)| {
+                                let c = plan.lattice.cell_of(*p)?;
+                                Some((c.map(|i| i.div_euclid(k)), 1u64 << d.bins.bin(*z)))
+                            })
+                            .collect();
+                        if g.or_masks(&items) > 0 {
+                            outside = outside.or(Some(c0));
                         }
                     }
-                    out.fresh = grid.mark_points(&pts);
-                    if let Some(g) = &dex_grid {
-                        g.or_masks(&dirs);
+                    if let Some(d) = &density {
+                        d.add(pts);
                     }
-                    if need_points {
-                        out.points = pts;
-                    }
-                    let n = done.fetch_add(c1 - c0, Ordering::Relaxed) + (c1 - c0);
-                    progress(n);
-                    Ok(out)
+                    let kept = pts.iter().copied().filter(|p| filter.keeps(*p)).collect();
+                    Ok(ChunkOut {
+                        stats: st,
+                        kept,
+                        points: if want_cloud { pts.clone() } else { Vec::new() },
+                        outside,
+                    })
                 },
             )
             .collect();
         for out in outs {
             let out = out?;
-            occupied += out.fresh;
-            for a in 0..3 {
-                lo[a] = lo[a].min(out.lo[a]);
-                hi[a] = hi[a].max(out.hi[a]);
+            if let Some(sample) = out.outside {
+                return Err(WorkspaceError::BeyondBound {
+                    sample,
+                    reach: plan.bound,
+                });
             }
-            rmin = rmin.min(out.rmin);
-            rmax = rmax.max(out.rmax);
-            points.extend_from_slice(&out.points);
-        }
-        if spec.hull && !spec.keep_points && points.len() >= REDUCE_AT {
-            hull::reduce(&mut points, lo, hi, planar_axis(lo, hi));
-        }
-        let (cells, measure) = match planar_axis(lo, hi) {
-            Some(axis) => {
-                let px = projected_pixels(&grid.cells(), axis).len() as u64;
-                (px, px as f64 * spec.voxel * spec.voxel)
-            }
-            None => (occupied, occupied as f64 * spec.voxel.powi(3)),
-        };
-        let relative_change = convergence
-            .last()
-            .map(|prev| (measure - prev.measure).abs() / measure.max(f64::MIN_POSITIVE));
-        convergence.push(ConvergencePoint {
-            samples: end,
-            cells,
-            measure,
-            relative_change,
-        });
-        if let (Some((tol, met)), Some(rel)) = (stability.as_mut(), relative_change) {
-            if rel < *tol {
-                *met = true;
-                break;
-            }
-        }
-        if end >= spec.samples {
-            break;
-        }
-        start = end;
-        end = (end * 2).min(spec.samples);
-    }
-    let samples = end;
-
-    let cells_v = grid.cells();
-    let cells: Vec<Cell> = cells_v.iter().map(|c| c.0).collect();
-    let voxel_volume = cells.len() as f64 * spec.voxel.powi(3);
-    let interior_volume = grid.interior_count(&cells) as f64 * spec.voxel.powi(3);
-    let mut hull = None;
-    let plane = match planar_axis(lo, hi) {
-        Some(axis) => {
-            let px = projected_pixels(&cells_v, axis);
-            let pixels = px.len() as u64;
-            let interior = interior_pixels(&px);
-            let hull_area = if spec.hull {
-                let (a, b) = match axis {
-                    0 => (1, 2),
-                    1 => (0, 2),
-                    _ => (0, 1),
-                };
-                let flat: Vec<[f64; 2]> = points.iter().map(|p| [p[a], p[b]]).collect();
-                hull::hull_area(&flat).map(|h| h.measure)
-            } else {
-                None
-            };
-            Some(Plane {
-                normal_axis: axis,
-                offset: 0.5 * (lo[axis] + hi[axis]),
-                pixels,
-                area: pixels as f64 * spec.voxel * spec.voxel,
-                interior_area: interior as f64 * spec.voxel * spec.voxel,
-                hull_area,
-            })
-        }
-        None => {
+            stats.merge(&out.stats);
             if spec.hull {
-                hull = hull::hull_volume(&points, lo, hi);
+                hull.push(&out.kept);
             }
-            None
+            if let Some(s) = sink.as_deref_mut() {
+                s.points(&out.points)
+                    .map_err(|e| WorkspaceError::Output(e.to_string()))?;
+            }
+            if spec.keep_points {
+                points.extend_from_slice(&out.points);
+            }
         }
-    };
-    if !spec.keep_points {
-        points = Vec::new();
+        done = end;
+        if spec.hull {
+            hull.end_round(stats.lo, stats.hi, planar_axis(stats.lo, stats.hi), false);
+        }
+        progress(done);
+        if done == record {
+            let (cells, measure) = match planar_axis(stats.lo, stats.hi) {
+                Some(axis) => {
+                    // Cheap enough per record: the grid is bounded.
+                    let frozen = snapshot(&occupancy);
+                    let px = frozen.projected(axis).0;
+                    (px, px as f64 * spec.voxel * spec.voxel)
+                }
+                None => {
+                    let n = occupancy.count();
+                    (n, n as f64 * spec.voxel.powi(3))
+                }
+            };
+            let relative_change = convergence
+                .last()
+                .map(|prev| (measure - prev.measure).abs() / measure.max(f64::MIN_POSITIVE));
+            convergence.push(ConvergencePoint {
+                samples: done,
+                cells,
+                measure,
+                relative_change,
+            });
+            if let (Some((tol, met)), Some(rel)) = (stability.as_mut(), relative_change) {
+                if rel < *tol {
+                    *met = true;
+                    break;
+                }
+            }
+        }
     }
+    let samples = done;
+    let voxels = occupancy.freeze();
+    let v3 = spec.voxel.powi(3);
+    let voxel_volume = voxels.count() as f64 * v3;
+    let interior_volume = voxels.interior_count() as f64 * v3;
+    let flat = planar_axis(stats.lo, stats.hi);
+    let hull_size = if spec.hull {
+        hull.finish(stats.lo, stats.hi, flat)
+    } else {
+        None
+    };
+    let plane = flat.map(|axis| {
+        let (pixels, interior) = voxels.projected(axis);
+        let s2 = spec.voxel * spec.voxel;
+        Plane {
+            normal_axis: axis,
+            offset: 0.5 * (stats.lo[axis] + stats.hi[axis]),
+            pixels,
+            area: pixels as f64 * s2,
+            interior_area: interior as f64 * s2,
+            hull_area: hull_size.map(|h| h.measure),
+        }
+    });
     let dexterity = match (spec.dexterity, dex_grid) {
         (Some(d), Some(g)) => {
-            let cells = g.cells();
+            let (_, cells) = g.freeze();
             let bins = f64::from(d.bins.count());
             let cov = |m: u64| f64::from(m.count_ones()) / bins;
-            let dexterous = cells.iter().filter(|c| cov(c.1) >= d.threshold).count();
+            let k = d.factor as i32;
+            let dexterous = voxels
+                .cells()
+                .filter(|c| {
+                    let dc = c.map(|i| i.div_euclid(k));
+                    cells
+                        .binary_search_by(|e| e.0.cmp(&dc))
+                        .is_ok_and(|i| cov(cells[i].1) >= d.threshold)
+                })
+                .count();
             let n = cells.len().max(1) as f64;
             Some(Dexterity {
                 spec: d,
-                reachable_volume: cells.len() as f64 * d.voxel.powi(3),
-                dexterous_volume: dexterous as f64 * d.voxel.powi(3),
+                voxel: spec.voxel * f64::from(d.factor),
+                dexterous_volume: dexterous as f64 * v3,
                 mean_coverage: cells.iter().map(|c| cov(c.1)).sum::<f64>() / n,
                 samples_per_cell: samples as f64 / n,
                 cells,
@@ -824,22 +1143,115 @@ fn run(
         }
         _ => None,
     };
-    Ok(Workspace {
+    let mut ws = Workspace {
         samples,
         requested: spec.samples,
         seed: spec.seed,
+        ranges: spec.ranges.clone(),
         points,
-        bbox: [lo, hi],
-        reach: [rmin, rmax],
+        bbox: [stats.lo, stats.hi],
+        reach: [stats.rmin, stats.rmax],
         voxel: spec.voxel,
-        cells,
+        voxels,
         voxel_volume,
         interior_volume,
         plane,
-        hull,
+        hull: if flat.is_some() { None } else { hull_size },
         convergence,
         stability,
         dexterity,
-        bound,
-    })
+        density: density.map(DensityAcc::finish),
+        bound: plan.bound,
+        warnings: Vec::new(),
+    };
+    ws.warnings = warnings(model, &ws);
+    Ok(ws)
+}
+
+/// A copy of the occupancy so far.
+fn snapshot(g: &grid::Occupancy) -> VoxelSet {
+    g.snapshot()
+}
+
+/// The warnings a result deserves.
+pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
+    let mut out = Vec::new();
+    let names: Vec<String> = model
+        .variables()
+        .iter()
+        .zip(&ws.ranges)
+        .filter(|(v, r)| {
+            v.kind == VariableKind::Angle
+                && !(v.lower.is_finite() && v.upper.is_finite())
+                && r.0 == -std::f64::consts::PI
+                && r.1 == std::f64::consts::PI
+        })
+        .map(|(v, _)| v.name.clone())
+        .collect();
+    if !names.is_empty() {
+        out.push(WorkspaceWarning::UnlimitedAngles { names });
+    }
+    let ext = math::sub(ws.bbox[1], ws.bbox[0]);
+    let big = ext.iter().copied().fold(0.0f64, f64::max);
+    if !(big > 0.0) {
+        out.push(WorkspaceWarning::Static);
+        return out;
+    }
+    let cells = ws
+        .convergence
+        .last()
+        .map_or(ws.voxels.count(), |c| c.cells)
+        .max(1);
+    let per_voxel = ws.samples as f64 / cells as f64;
+    let change = ws
+        .convergence
+        .last()
+        .and_then(|c| c.relative_change)
+        .unwrap_or(1.0);
+    if per_voxel < SETTLED_PER_VOXEL || change > SETTLED_CHANGE {
+        let dims = if ws.plane.is_some() { 2.0 } else { 3.0 };
+        out.push(WorkspaceWarning::NotSettled {
+            per_voxel,
+            change: 100.0 * change,
+            suggested_samples: (30.0 * cells as f64).max(4.0 * ws.samples as f64),
+            coarser: round_length(ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims)),
+        });
+    }
+    if ws.voxel > big / 10.0 {
+        out.push(WorkspaceWarning::CoarseVoxel {
+            voxel: ws.voxel,
+            extent: big,
+            suggested: round_length(big / DEFAULT_VOXELS_ACROSS),
+        });
+    }
+    if let Some(d) = &ws.dexterity {
+        if d.samples_per_cell < 10.0 * f64::from(d.spec.bins.count()) {
+            out.push(WorkspaceWarning::FewDexteritySamples {
+                per_cell: d.samples_per_cell,
+                bins: d.spec.bins.count(),
+            });
+        }
+    }
+    out
+}
+
+/// Streams the positions of samples `0..count` of `spec` to `sink`, in
+/// order (the same positions [`analyse`] samples).
+///
+/// # Errors
+/// As [`analyse`].
+pub fn stream_points(
+    model: &Model,
+    spec: &WorkspaceSpec,
+    count: u64,
+    sink: &mut dyn PointSink,
+) -> Result<(), WorkspaceError> {
+    let mut only = spec.clone();
+    only.samples = count;
+    only.until_stable = None;
+    only.hull = false;
+    only.dexterity = None;
+    only.density = false;
+    only.keep_points = false;
+    analyse_into(model, &only, &|_| {}, Some(sink)).map(|_| ())
 }

@@ -8,7 +8,8 @@ use fkin::dh::{Convention, DhRow, DhTable};
 use fkin::math::{norm, Transform};
 use fkin::model::{JointSpec, JointType};
 use fkin::workspace::{
-    analyse, DexteritySpec, DirectionBins, Workspace, WorkspaceError, WorkspaceSpec,
+    analyse, analyse_into, default_voxel, hull, DexteritySpec, DirectionBins, PointSink, Workspace,
+    WorkspaceError, WorkspaceSpec, WorkspaceWarning,
 };
 use fkin::{Model, ModelBuilder};
 
@@ -121,7 +122,7 @@ fn cartesian_robot_covers_its_box() {
         .iter()
         .map(|(lo, hi)| (hi / s).floor() - (lo / s).floor() + 1.0)
         .product();
-    assert_eq!(ws.cells.len() as f64, cells, "voxels touched by the box");
+    assert_eq!(ws.voxels.count() as f64, cells, "voxels touched by the box");
     let interior: f64 = lim
         .iter()
         .map(|(lo, hi)| (hi / s).floor() - (lo / s).floor() - 1.0)
@@ -144,8 +145,9 @@ fn puma_spec(model: &Model, threads: usize) -> WorkspaceSpec {
     spec.seed = 42;
     spec.keep_points = true;
     spec.threads = Some(threads);
+    spec.density = true;
     spec.dexterity = Some(DexteritySpec {
-        voxel: 0.2,
+        factor: 4,
         bins: DirectionBins::new(3).unwrap(),
         threshold: 0.5,
     });
@@ -208,13 +210,13 @@ fn dexterity_of_a_spherical_wrist_is_high_near_the_middle_of_reach() {
     spec.hull = false;
     let bins = DirectionBins::new(2).unwrap();
     spec.dexterity = Some(DexteritySpec {
-        voxel: 0.25,
+        factor: 5,
         bins,
         threshold: 0.75,
     });
     let ws = analyse(&model, &spec, &|_| {}).unwrap();
-    let d = ws.dexterity.unwrap();
-    assert!(d.dexterous_volume > 0.0 && d.dexterous_volume <= d.reachable_volume);
+    let d = ws.dexterity.clone().unwrap();
+    assert!(d.dexterous_volume > 0.0 && d.dexterous_volume <= ws.voxel_volume);
     assert!(d.cells.iter().any(|c| c.1.count_ones() == bins.count()));
     assert!(d.mean_coverage > 0.0 && d.mean_coverage <= 1.0);
 }
@@ -263,4 +265,186 @@ fn bad_input_is_an_error() {
         analyse(&model, &spec, &|_| {}).unwrap_err(),
         WorkspaceError::NoSamples
     );
+}
+
+#[test]
+fn streamed_hull_is_within_1e_3_of_the_hull_of_every_sample() {
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 100_000;
+    spec.keep_points = true;
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let exact = hull::hull_volume(&ws.points).unwrap().measure;
+    let ours = ws.hull.unwrap();
+    assert!(
+        (ours.measure - exact).abs() <= 1e-3 * exact,
+        "{} vs {exact}",
+        ours.measure
+    );
+    // The filter handed far fewer points than samples to the hull.
+    assert!(ours.candidates < 20_000, "{}", ours.candidates);
+}
+
+#[test]
+fn dexterous_volume_never_exceeds_the_reachable_volume() {
+    // Puma with a2 = 0.40: the case where a coarser dexterity grid gave
+    // more dexterous than reachable volume.
+    let table = fkin::robots::puma560();
+    let mut t = table.clone();
+    t.rows[2].a = 0.40;
+    let model = t.to_model().unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 200_000;
+    spec.dexterity = Some(DexteritySpec {
+        factor: 2,
+        bins: DirectionBins::new(4).unwrap(),
+        threshold: 0.0,
+    });
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let d = ws.dexterity.unwrap();
+    // Threshold 0: every reached voxel is dexterous, exactly the voxel volume.
+    assert_eq!(d.dexterous_volume, ws.voxel_volume);
+    spec.dexterity = Some(DexteritySpec {
+        factor: 2,
+        bins: DirectionBins::new(4).unwrap(),
+        threshold: 0.5,
+    });
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let d = ws.dexterity.unwrap();
+    assert!(d.dexterous_volume > 0.0 && d.dexterous_volume < ws.voxel_volume);
+}
+
+#[test]
+fn default_voxel_does_not_depend_on_the_sample_count() {
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    let v = spec.voxel;
+    for n in [10, 5000, 1_000_000_000] {
+        spec.samples = n;
+        assert_eq!(default_voxel(&model, &spec).unwrap(), v);
+    }
+    // Round and about 1/40 of the reach's extent (1.76 m).
+    assert_eq!(v, 0.05);
+}
+
+#[test]
+fn unreliable_volumes_and_unlimited_joints_are_warned() {
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 10;
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    assert!(
+        ws.warnings
+            .iter()
+            .any(|w| matches!(w, WorkspaceWarning::NotSettled { .. })),
+        "{:?}",
+        ws.warnings
+    );
+    let names = ws.warnings.iter().find_map(|w| match w {
+        WorkspaceWarning::UnlimitedAngles { names } => Some(names.clone()),
+        _ => None,
+    });
+    assert_eq!(names.unwrap().len(), 6);
+    // Settled at the default: no volume warning.
+    spec.samples = 1_000_000;
+    spec.hull = false;
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    assert!(!ws
+        .warnings
+        .iter()
+        .any(|w| matches!(w, WorkspaceWarning::NotSettled { .. })));
+    // A coarse voxel is said to be coarse.
+    spec.voxel = 0.5;
+    spec.samples = 10_000;
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    assert!(ws
+        .warnings
+        .iter()
+        .any(|w| matches!(w, WorkspaceWarning::CoarseVoxel { .. })));
+}
+
+#[test]
+fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
+    let model = planar(1.0, 0.5, None);
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    for v in [1e-9, 5e-5, 1e-300] {
+        spec.voxel = v;
+        match analyse(&model, &spec, &|_| panic!("sampled")) {
+            Err(WorkspaceError::VoxelTooFine { min_voxel, .. }) => {
+                assert!(min_voxel > v && min_voxel < 0.01, "{min_voxel}");
+            }
+            other => panic!("{v}: {other:?}"),
+        }
+    }
+    spec.voxel = 1e300;
+    assert!(matches!(
+        analyse(&model, &spec, &|_| {}),
+        Err(WorkspaceError::VoxelTooCoarse { .. })
+    ));
+    spec.voxel = f64::NAN;
+    assert!(matches!(
+        analyse(&model, &spec, &|_| {}),
+        Err(WorkspaceError::BadVoxel(_))
+    ));
+}
+
+#[test]
+fn huge_lengths_are_an_error_not_a_panic() {
+    // A DH row with a = 1e308, and a point at 1.8e308: the reach bound
+    // overflows, refused before sampling.
+    let model = planar(1e308, 0.5, None);
+    assert!(matches!(
+        WorkspaceSpec::new(&model),
+        Err(WorkspaceError::Unbounded { .. })
+    ));
+    let model = planar(1.0, 0.7, None);
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.point = [f64::MAX, f64::MAX, 0.0];
+    assert!(matches!(
+        analyse(&model, &spec, &|_| {}),
+        Err(WorkspaceError::Unbounded { .. })
+    ));
+}
+
+#[derive(Default)]
+struct Collect {
+    announced: u64,
+    got: Vec<[f64; 3]>,
+    calls: usize,
+}
+
+impl PointSink for Collect {
+    fn begin(&mut self, count: u64) -> std::io::Result<()> {
+        self.announced = count;
+        Ok(())
+    }
+    fn points(&mut self, p: &[[f64; 3]]) -> std::io::Result<()> {
+        self.calls += 1;
+        self.got.extend_from_slice(p);
+        Ok(())
+    }
+}
+
+#[test]
+fn sink_gets_every_sample_in_order_in_chunks() {
+    let model = fkin::robots::by_name("ur5").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 20_000;
+    spec.keep_points = true;
+    let kept = analyse(&model, &spec, &|_| {}).unwrap();
+    spec.keep_points = false;
+    let mut sink = Collect::default();
+    let ws = analyse_into(&model, &spec, &|_| {}, Some(&mut sink)).unwrap();
+    assert_eq!(sink.announced, 20_000);
+    assert_eq!(sink.got, kept.points);
+    assert!(sink.calls > 10, "streamed, not at once");
+    assert!(ws.points.is_empty());
+    // With until_stable the stopping count is announced, and the points are
+    // the prefix of the longer run.
+    spec.until_stable = Some(0.5);
+    let mut sink = Collect::default();
+    let ws = analyse_into(&model, &spec, &|_| {}, Some(&mut sink)).unwrap();
+    assert!(ws.samples < 20_000);
+    assert_eq!(sink.announced, ws.samples);
+    assert_eq!(sink.got[..], kept.points[..ws.samples as usize]);
 }

@@ -1,0 +1,148 @@
+//! The sampling stage: configuration `i` of a run is drawn from its own
+//! SplitMix64 stream `for_index(seed, i)`, so any chunk of samples can be
+//! drawn by any thread, in any order, with the same result.
+
+use crate::model::{Model, VariableKind};
+use crate::random::SplitMix64;
+
+/// How one variable is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Draw {
+    Uniform(f64, f64),
+    /// First of four quaternion components.
+    Quaternion,
+    /// Filled by the preceding `Quaternion`.
+    Skip,
+}
+
+/// Draws configurations: each variable uniformly in its `[lo, hi)` range,
+/// a floating joint's quaternion uniformly on the unit sphere.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    draws: Vec<Draw>,
+    seed: u64,
+}
+
+impl Sampler {
+    /// A sampler over `ranges` (one per variable of `model`, quaternion
+    /// components ignored) with `seed`.
+    pub fn new(model: &Model, ranges: &[(f64, f64)], seed: u64) -> Self {
+        let vars = model.variables();
+        let mut draws = Vec::with_capacity(vars.len());
+        let mut k = 0;
+        while k < vars.len() {
+            if vars[k].kind == VariableKind::Quaternion {
+                draws.extend([Draw::Quaternion, Draw::Skip, Draw::Skip, Draw::Skip]);
+                k += 4;
+            } else {
+                let (lo, hi) = ranges.get(k).copied().unwrap_or((0.0, 0.0));
+                draws.push(Draw::Uniform(lo, hi - lo));
+                k += 1;
+            }
+        }
+        draws.truncate(vars.len());
+        Sampler { draws, seed }
+    }
+
+    /// Variables per configuration.
+    pub fn nq(&self) -> usize {
+        self.draws.len()
+    }
+
+    /// Configuration `i` into `q` (`nq` values).
+    #[inline]
+    pub fn configuration(&self, i: u64, q: &mut [f64]) {
+        let mut rng = SplitMix64::for_index(self.seed, i);
+        for (k, d) in self.draws.iter().enumerate() {
+            match *d {
+                Draw::Uniform(lo, width) => q[k] = lo + width * rng.next_f64(),
+                Draw::Quaternion => {
+                    let mut n2 = 0.0;
+                    while n2 < 1e-12 {
+                        for c in &mut q[k..k + 4] {
+                            *c = normal(&mut rng);
+                        }
+                        n2 = q[k..k + 4].iter().map(|c| c * c).sum::<f64>();
+                    }
+                    let inv = 1.0 / n2.sqrt();
+                    for c in &mut q[k..k + 4] {
+                        *c *= inv;
+                    }
+                }
+                Draw::Skip => {}
+            }
+        }
+    }
+
+    /// Configurations `start, start + 1, …` into `q`, row-major (`q.len() /
+    /// nq` rows).
+    pub fn fill(&self, start: u64, q: &mut [f64]) {
+        let nq = self.nq();
+        if nq == 0 {
+            return;
+        }
+        for (r, row) in q.chunks_exact_mut(nq).enumerate() {
+            self.configuration(start + r as u64, row);
+        }
+    }
+}
+
+fn normal(rng: &mut SplitMix64) -> f64 {
+    let u1 = 1.0 - rng.next_f64();
+    let u2 = rng.next_f64();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_equal_single_draws_and_stay_in_range() {
+        let model = crate::robots::by_name("puma560").unwrap();
+        let ranges: Vec<(f64, f64)> = (0..6).map(|k| (-0.1 * k as f64, 0.2)).collect();
+        let s = Sampler::new(&model, &ranges, 42);
+        let mut block = vec![0.0; 6 * 100];
+        s.fill(1000, &mut block);
+        for r in 0..100 {
+            let mut one = [0.0; 6];
+            s.configuration(1000 + r as u64, &mut one);
+            assert_eq!(&block[6 * r..6 * r + 6], &one);
+            for (k, v) in one.iter().enumerate() {
+                assert!(*v >= ranges[k].0 && *v < ranges[k].1, "{k}: {v}");
+            }
+        }
+        // Another seed, other samples.
+        let mut other = vec![0.0; 6 * 100];
+        Sampler::new(&model, &ranges, 43).fill(1000, &mut other);
+        assert_ne!(block, other);
+    }
+
+    #[test]
+    fn floating_orientation_is_a_unit_quaternion() {
+        use crate::model::{JointSpec, JointType, ModelBuilder};
+        let mut b = ModelBuilder::new("f", "base");
+        let spec = JointSpec::new(
+            "free",
+            JointType::Floating,
+            crate::math::Transform::IDENTITY,
+        );
+        b.add_body(b.root(), spec, "body").unwrap();
+        let model = b.compile().unwrap();
+        assert_eq!(model.nq(), 7);
+        let ranges = vec![(-1.0, 1.0); model.nq()];
+        let s = Sampler::new(&model, &ranges, 1);
+        let mut q = vec![0.0; model.nq()];
+        let mut w_sum = 0.0;
+        for i in 0..2000 {
+            s.configuration(i, &mut q);
+            let n: f64 = q[3..7].iter().map(|c| c * c).sum();
+            assert!((n - 1.0).abs() < 1e-12);
+            assert!(q[..3].iter().all(|v| (-1.0..1.0).contains(v)));
+            w_sum += q[6];
+        }
+        // Uniform on the sphere: the mean component is near zero.
+        assert!((w_sum / 2000.0).abs() < 0.05, "{w_sum}");
+    }
+}
