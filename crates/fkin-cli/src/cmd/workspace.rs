@@ -971,13 +971,13 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
             )?;
             if table.convention == Convention::Modified {
                 writeln!(
-                    out,
+                    text,
                     "subscripts are Craig's: a_i and alpha_i are in row i+1, d_i and theta_i in row i"
                 )?;
             }
             if let Some(d) = base_spec.dexterity {
                 writeln!(
-                    out,
+                    text,
                     "dexterous: coverage ≥ {} of {} z-axis bins in {} m voxels (estimate)",
                     d.threshold,
                     d.bins.count(),
@@ -985,33 +985,29 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                 )?;
             }
             let w = results.iter().map(|r| r.0.len()).max().unwrap_or(7).max(7);
-            let planar = results.iter().any(|r| r.1.plane.is_some());
-            let (vh, hh) = if planar {
-                ("area m²", "hull m²")
-            } else {
-                ("volume m³", "hull m³")
-            };
+            // Each row carries its own unit: a planar variant is an area.
             writeln!(
                 text,
-                "{:<w$}  {:>10}  {:>10}  {:>9}  {:>9}  {:>13}",
-                "variant", vh, hh, "reach min", "reach max", "dexterous m³"
+                "{:<w$}  {:>13}  {:>13}  {:>9}  {:>9}  {:>13}",
+                "variant", "volume/area", "hull", "reach min", "reach max", "dexterous m³"
             )?;
             for (label, ws) in &results {
-                let (v, h) = match &ws.plane {
-                    Some(p) => (p.area, p.hull_area),
-                    None => (ws.voxel_volume, ws.hull.map(|h| h.measure)),
+                let (v, h, unit) = match &ws.plane {
+                    Some(p) => (p.area, p.hull_area, "m²"),
+                    None => (ws.voxel_volume, ws.hull.map(|h| h.measure), "m³"),
                 };
                 writeln!(
-                    out,
-                    "{:<w$}  {:>10.4}  {:>10}  {:>9.4}  {:>9.4}  {:>13}",
+                    text,
+                    "{:<w$}  {:>13}  {:>13}  {:>9}  {:>9}  {:>13}",
                     label,
-                    v,
-                    h.map_or("-".to_string(), |h| format!("{h:.4}")),
-                    ws.reach[0],
-                    ws.reach[1],
+                    format!("{} {unit}", sig(v)),
+                    h.map_or("-".to_string(), |h| format!("{} {unit}", sig(h))),
+                    sig(ws.reach[0]),
+                    sig(ws.reach[1]),
                     ws.dexterity
                         .as_ref()
-                        .map_or("-".to_string(), |d| format!("{:.4}", d.dexterous_volume))
+                        .filter(|_| ws.plane.is_none())
+                        .map_or("-".to_string(), |d| sig(d.dexterous_volume))
                 )?;
             }
         }

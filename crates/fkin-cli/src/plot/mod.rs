@@ -1,8 +1,9 @@
 //! Headless pictures: a small scene of rasters, lines, rectangles and text,
-//! rendered to PNG (by the `png` crate) or SVG (hand-written). Text is drawn
-//! from the public-domain 8×8 bitmap font of `font8x8`, as pixels in the PNG
-//! and as rectangles in the SVG, so no font needs to be installed to read
-//! either file.
+//! rendered to PNG by `tiny-skia` (antialiased) with text from the DejaVu
+//! Sans font that the `dejavu` crate embeds (rasterised by `ab_glyph`, so
+//! nothing depends on the fonts of the machine), or to SVG as native vector
+//! elements: `<text>`, `<polyline>`, `<rect>` (rasters as runs of equal
+//! cells), with the font named and generic fallbacks.
 
 pub mod sheet;
 
@@ -110,20 +111,46 @@ pub struct Scene {
     pub items: Vec<Item>,
 }
 
-/// The glyph of a character (rows top to bottom, bit 0 leftmost).
-fn glyph(c: char) -> [u8; 8] {
-    let u = c as u32;
-    if u < 128 {
-        font8x8::legacy::BASIC_LEGACY[u as usize]
-    } else if (0xA0..0x100).contains(&u) {
-        font8x8::legacy::LATIN_LEGACY[(u - 0xA0) as usize]
-    } else {
-        font8x8::legacy::BASIC_LEGACY[b'?' as usize]
+/// The embedded font.
+fn font() -> Option<ab_glyph::FontRef<'static>> {
+    ab_glyph::FontRef::try_from_slice(dejavu::sans::regular()).ok()
+}
+
+/// Font size in pixels for a text scale (1: labels, 2: headings).
+pub fn font_px(scale: u32) -> f32 {
+    6.0 + 6.0 * scale as f32
+}
+
+/// Width of `text` at `scale`, pixels.
+pub fn text_width(text: &str, scale: u32) -> f64 {
+    use ab_glyph::{Font, ScaleFont};
+    let Some(f) = font() else {
+        return 0.6 * f64::from(font_px(scale)) * text.chars().count() as f64;
+    };
+    let sf = f.as_scaled(font_px(scale));
+    let mut w = 0.0f32;
+    let mut prev = None;
+    for ch in text.chars() {
+        let id = sf.glyph_id(ch);
+        if let Some(p) = prev {
+            w += sf.kern(p, id);
+        }
+        w += sf.h_advance(id);
+        prev = Some(id);
     }
+    f64::from(w)
+}
+
+/// Distance from the top of a line to its baseline at `scale`, pixels.
+fn ascent(scale: u32) -> f64 {
+    use ab_glyph::{Font, ScaleFont};
+    font().map_or(0.8 * f64::from(font_px(scale)), |f| {
+        f64::from(f.as_scaled(font_px(scale)).ascent())
+    })
 }
 
 fn text_left(x: f64, text: &str, scale: u32, anchor: Anchor) -> f64 {
-    let w = (text.chars().count() as u32 * 8 * scale) as f64;
+    let w = text_width(text, scale);
     match anchor {
         Anchor::Start => x,
         Anchor::Middle => x - w / 2.0,
@@ -131,63 +158,74 @@ fn text_left(x: f64, text: &str, scale: u32, anchor: Anchor) -> f64 {
     }
 }
 
-struct Canvas {
-    w: i64,
-    h: i64,
-    px: Vec<u8>,
+fn paint(c: Rgba) -> tiny_skia::Paint<'static> {
+    let mut p = tiny_skia::Paint::default();
+    p.set_color_rgba8(c[0], c[1], c[2], c[3]);
+    p.anti_alias = true;
+    p
 }
 
-impl Canvas {
-    fn blend(&mut self, x: i64, y: i64, c: Rgba) {
-        if x < 0 || y < 0 || x >= self.w || y >= self.h {
-            return;
-        }
-        let i = ((y * self.w + x) * 4) as usize;
-        let a = u32::from(c[3]);
-        for k in 0..3 {
-            let old = u32::from(self.px[i + k]);
-            self.px[i + k] = ((u32::from(c[k]) * a + old * (255 - a)) / 255) as u8;
-        }
-        self.px[i + 3] = 255;
+/// Blends `c` with coverage `a` (0–1) into an opaque pixel of `px`.
+fn blend(px: &mut tiny_skia::Pixmap, x: i64, y: i64, c: Rgba, a: f32) {
+    let (w, h) = (i64::from(px.width()), i64::from(px.height()));
+    if x < 0 || y < 0 || x >= w || y >= h || a <= 0.0 {
+        return;
     }
+    let i = ((y * w + x) * 4) as usize;
+    let data = px.data_mut();
+    let a = a.min(1.0) * f32::from(c[3]) / 255.0;
+    for k in 0..3 {
+        let old = f32::from(data[i + k]);
+        data[i + k] = (f32::from(c[k]) * a + old * (1.0 - a)).round() as u8;
+    }
+    data[i + 3] = 255;
+}
 
-    fn fill(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, c: Rgba) {
-        let (xa, xb) = (x0.round() as i64, x1.round() as i64);
-        let (ya, yb) = (y0.round() as i64, y1.round() as i64);
-        for y in ya.max(0)..yb.min(self.h) {
-            for x in xa.max(0)..xb.min(self.w) {
-                self.blend(x, y, c);
-            }
+fn draw_text(px: &mut tiny_skia::Pixmap, x: f64, top: f64, scale: u32, text: &str, c: Rgba) {
+    use ab_glyph::{Font, ScaleFont};
+    let Some(f) = font() else {
+        return;
+    };
+    let sf = f.as_scaled(font_px(scale));
+    let base = top as f32 + sf.ascent();
+    let mut pen = x as f32;
+    let mut prev = None;
+    for ch in text.chars() {
+        let id = sf.glyph_id(ch);
+        if let Some(p) = prev {
+            pen += sf.kern(p, id);
+        }
+        let g = id.with_scale_and_position(sf.scale(), ab_glyph::point(pen, base));
+        pen += sf.h_advance(id);
+        prev = Some(id);
+        if let Some(o) = f.outline_glyph(g) {
+            let bb = o.px_bounds();
+            o.draw(|gx, gy, cov| {
+                blend(
+                    px,
+                    bb.min.x as i64 + i64::from(gx),
+                    bb.min.y as i64 + i64::from(gy),
+                    c,
+                    cov,
+                );
+            });
         }
     }
+}
 
-    fn segment(&mut self, a: (f64, f64), b: (f64, f64), width: f64, c: Rgba) {
-        let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-        let steps = (len * 2.0).ceil().max(1.0) as i64;
-        let r = (width / 2.0).max(0.5);
-        let mut last = (i64::MIN, i64::MIN);
-        for s in 0..=steps {
-            let t = s as f64 / steps as f64;
-            let x = a.0 + (b.0 - a.0) * t;
-            let y = a.1 + (b.1 - a.1) * t;
-            let key = (x.round() as i64, y.round() as i64);
-            if key == last {
-                continue;
-            }
-            last = key;
-            // Opaque stamps; overlap within one segment does not darken.
-            let (xa, xb) = ((x - r).round() as i64, (x + r).round() as i64);
-            let (ya, yb) = ((y - r).round() as i64, (y + r).round() as i64);
-            for yy in ya..yb.max(ya + 1) {
-                for xx in xa..xb.max(xa + 1) {
-                    if xx >= 0 && yy >= 0 && xx < self.w && yy < self.h {
-                        let i = ((yy * self.w + xx) * 4) as usize;
-                        self.px[i..i + 4].copy_from_slice(&c);
-                    }
-                }
-            }
+fn escape(t: &str) -> String {
+    let mut o = String::with_capacity(t.len());
+    for ch in t.chars() {
+        match ch {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            c if (c as u32) < 0x20 => o.push(' '),
+            c => o.push(c),
         }
     }
+    o
 }
 
 impl Scene {
@@ -212,13 +250,22 @@ impl Scene {
         });
     }
 
-    /// RGBA pixels, row-major.
-    pub fn rasterize(&self) -> Vec<u8> {
-        let mut c = Canvas {
-            w: i64::from(self.width),
-            h: i64::from(self.height),
-            px: vec![255; (self.width * self.height * 4) as usize],
-        };
+    /// The rendered picture (antialiased).
+    ///
+    /// # Errors
+    /// When the size is zero or too large for a pixmap.
+    pub fn render(&self) -> Result<tiny_skia::Pixmap, String> {
+        use tiny_skia::{FillRule, PathBuilder, Pixmap, PixmapPaint, Rect, Stroke, Transform};
+        if u64::from(self.width) * u64::from(self.height) > 1 << 26 {
+            return Err(format!(
+                "a picture of {} × {} pixels is too large",
+                self.width, self.height
+            ));
+        }
+        let mut px = Pixmap::new(self.width, self.height)
+            .ok_or_else(|| format!("cannot make a {} × {} picture", self.width, self.height))?;
+        px.fill(tiny_skia::Color::WHITE);
+        let id = Transform::identity();
         for item in &self.items {
             match item {
                 Item::Raster {
@@ -230,27 +277,55 @@ impl Scene {
                     rows,
                     cells,
                 } => {
-                    let (x0, y0) = (x.round() as i64, y.round() as i64);
-                    let (x1, y1) = ((x + w).round() as i64, (y + h).round() as i64);
-                    for py in y0.max(0)..y1.min(c.h) {
-                        let r = ((py - y0) as f64 / (y1 - y0) as f64 * *rows as f64) as usize;
-                        for px in x0.max(0)..x1.min(c.w) {
-                            let k = ((px - x0) as f64 / (x1 - x0) as f64 * *cols as f64) as usize;
-                            if let Some(col) = cells.get(r.min(rows - 1) * cols + k.min(cols - 1)) {
-                                if col[3] > 0 {
-                                    c.blend(px, py, *col);
-                                }
-                            }
-                        }
+                    let (Ok(cw), Ok(ch)) = (u32::try_from(*cols), u32::try_from(*rows)) else {
+                        continue;
+                    };
+                    let Some(mut img) = Pixmap::new(cw, ch) else {
+                        continue;
+                    };
+                    for (k, c) in cells.iter().enumerate().take(cols * rows) {
+                        let a = u16::from(c[3]);
+                        let pre = |v: u8| ((u16::from(v) * a + 127) / 255) as u8;
+                        img.data_mut()[4 * k..4 * k + 4].copy_from_slice(&[
+                            pre(c[0]),
+                            pre(c[1]),
+                            pre(c[2]),
+                            c[3],
+                        ]);
                     }
+                    let t = Transform::from_row(
+                        (*w / *cols as f64) as f32,
+                        0.0,
+                        0.0,
+                        (*h / *rows as f64) as f32,
+                        *x as f32,
+                        *y as f32,
+                    );
+                    let paint = PixmapPaint {
+                        quality: tiny_skia::FilterQuality::Nearest,
+                        ..PixmapPaint::default()
+                    };
+                    px.draw_pixmap(0, 0, img.as_ref(), &paint, t, None);
                 }
                 Item::Line {
                     points,
                     color,
                     width,
                 } => {
-                    for w in points.windows(2) {
-                        c.segment(w[0], w[1], *width, *color);
+                    let mut pb = PathBuilder::new();
+                    for (i, (x, y)) in points.iter().enumerate() {
+                        if i == 0 {
+                            pb.move_to(*x as f32, *y as f32);
+                        } else {
+                            pb.line_to(*x as f32, *y as f32);
+                        }
+                    }
+                    if let Some(path) = pb.finish() {
+                        let stroke = Stroke {
+                            width: *width as f32,
+                            ..Stroke::default()
+                        };
+                        px.stroke_path(&path, &paint(*color), &stroke, id, None);
                     }
                 }
                 Item::Rect {
@@ -261,22 +336,23 @@ impl Scene {
                     fill,
                     stroke,
                 } => {
+                    let Some(r) = Rect::from_xywh(*x as f32, *y as f32, *w as f32, *h as f32)
+                    else {
+                        continue;
+                    };
                     if let Some(f) = fill {
-                        c.fill(*x, *y, x + w, y + h, *f);
+                        px.fill_rect(r, &paint(*f), id, None);
                     }
-                    if let Some(s) = stroke {
-                        let (x0, y0, x1, y1) = (*x, *y, x + w, y + h);
-                        for (a, b) in [
-                            ((x0, y0), (x1, y0)),
-                            ((x1, y0), (x1, y1)),
-                            ((x1, y1), (x0, y1)),
-                            ((x0, y1), (x0, y0)),
-                        ] {
-                            c.segment(a, b, 1.0, *s);
-                        }
+                    if let Some(c) = stroke {
+                        let path = PathBuilder::from_rect(r);
+                        px.stroke_path(&path, &paint(*c), &Stroke::default(), id, None);
                     }
                 }
-                Item::Dot { x, y, r, color } => c.fill(x - r, y - r, x + r, y + r, *color),
+                Item::Dot { x, y, r, color } => {
+                    if let Some(path) = PathBuilder::from_circle(*x as f32, *y as f32, *r as f32) {
+                        px.fill_path(&path, &paint(*color), FillRule::Winding, id, None);
+                    }
+                }
                 Item::Text {
                     x,
                     y,
@@ -285,40 +361,24 @@ impl Scene {
                     color,
                     anchor,
                 } => {
-                    let s = i64::from(*scale);
-                    let left = text_left(*x, text, *scale, *anchor).round() as i64;
-                    let top = y.round() as i64;
-                    for (ci, ch) in text.chars().enumerate() {
-                        let g = glyph(ch);
-                        for (row, bits) in g.iter().enumerate() {
-                            for col in 0..8 {
-                                if bits >> col & 1 == 1 {
-                                    let gx = left + (ci as i64 * 8 + col) * s;
-                                    let gy = top + row as i64 * s;
-                                    for dy in 0..s {
-                                        for dx in 0..s {
-                                            c.blend(gx + dx, gy + dy, *color);
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                    }
+                    let left = text_left(*x, text, *scale, *anchor);
+                    draw_text(&mut px, left, *y, *scale, text, *color);
                 }
             }
         }
-        c.px
+        Ok(px)
     }
 
     /// Writes the scene as an 8-bit RGBA PNG.
     ///
     /// # Errors
     /// An I/O or encoding error.
-    pub fn write_png(&self, out: impl Write) -> Result<(), String> {
-        write_png_rgba(out, self.width, self.height, &self.rasterize())
+    pub fn write_png(&self, mut out: impl Write) -> Result<(), String> {
+        let png = self.render()?.encode_png().map_err(|e| e.to_string())?;
+        out.write_all(&png).map_err(|e| e.to_string())
     }
 
-    /// Writes the scene as SVG 1.1 (rasters embedded as PNG data).
+    /// Writes the scene as SVG 1.1, every item a vector element.
     ///
     /// # Errors
     /// An I/O or encoding error.
@@ -342,36 +402,47 @@ impl Scene {
                     rows,
                     cells,
                 } => {
-                    // Cells replicated to about display size, so viewers that
-                    // smooth images (and ignore `pixelated`) keep the cells sharp.
-                    let fx = ((w / *cols as f64).ceil() as usize).clamp(1, 16);
-                    let fy = ((h / *rows as f64).ceil() as usize).clamp(1, 16);
-                    let mut px = Vec::with_capacity(cells.len() * 4 * fx * fy);
+                    // Each row as runs of equal cells, one rectangle per run.
+                    let (cw, ch) = (*w / *cols as f64, *h / *rows as f64);
+                    s.push_str("<g shape-rendering=\"crispEdges\">");
                     for r in 0..*rows {
-                        for _ in 0..fy {
-                            for c in &cells[r * cols..(r + 1) * cols] {
-                                for _ in 0..fx {
-                                    px.extend_from_slice(c);
-                                }
+                        let row = &cells[r * cols..(r + 1) * cols];
+                        let mut c0 = 0;
+                        while c0 < *cols {
+                            let colour = row[c0];
+                            let mut c1 = c0 + 1;
+                            while c1 < *cols && row[c1] == colour {
+                                c1 += 1;
                             }
+                            if colour[3] > 0 {
+                                let op = if colour[3] == 255 {
+                                    String::new()
+                                } else {
+                                    format!(" fill-opacity=\"{:.3}\"", f64::from(colour[3]) / 255.0)
+                                };
+                                s.push_str(&format!(
+                                    "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{}\"{op}/>",
+                                    x + c0 as f64 * cw,
+                                    y + r as f64 * ch,
+                                    (c1 - c0) as f64 * cw,
+                                    ch,
+                                    hex(colour)
+                                ));
+                            }
+                            c0 = c1;
                         }
                     }
-                    let mut png = Vec::new();
-                    write_png_rgba(&mut png, (*cols * fx) as u32, (*rows * fy) as u32, &px)?;
-                    s.push_str(&format!(
-                        "<image x=\"{x:.1}\" y=\"{y:.1}\" width=\"{w:.1}\" height=\"{h:.1}\" \
-                         preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" \
-                         xlink:href=\"data:image/png;base64,{}\"/>\n",
-                        base64(&png)
-                    ));
+                    s.push_str("</g>\n");
                 }
                 Item::Line {
                     points,
                     color,
                     width,
                 } => {
-                    let pts: Vec<String> =
-                        points.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+                    let pts: Vec<String> = points
+                        .iter()
+                        .map(|(x, y)| format!("{x:.1},{y:.1}"))
+                        .collect();
                     s.push_str(&format!(
                         "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-opacity=\"{:.3}\" \
                          stroke-width=\"{width}\"/>\n",
@@ -401,11 +472,7 @@ impl Scene {
                     ));
                 }
                 Item::Dot { x, y, r, color } => s.push_str(&format!(
-                    "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>\n",
-                    x - r,
-                    y - r,
-                    2.0 * r,
-                    2.0 * r,
+                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" fill=\"{}\"/>\n",
                     hex(*color)
                 )),
                 Item::Text {
@@ -416,33 +483,19 @@ impl Scene {
                     color,
                     anchor,
                 } => {
-                    // The bitmap font as runs of pixels, so no font is needed.
-                    let sc = f64::from(*scale);
-                    let left = text_left(*x, text, *scale, *anchor);
-                    s.push_str(&format!("<g fill=\"{}\">", hex(*color)));
-                    for (ci, ch) in text.chars().enumerate() {
-                        for (row, bits) in glyph(ch).iter().enumerate() {
-                            let mut col = 0;
-                            while col < 8 {
-                                if bits >> col & 1 == 1 {
-                                    let start = col;
-                                    while col < 8 && bits >> col & 1 == 1 {
-                                        col += 1;
-                                    }
-                                    s.push_str(&format!(
-                                        "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{}\" height=\"{}\"/>",
-                                        left + (ci * 8 + start) as f64 * sc,
-                                        y + row as f64 * sc,
-                                        (col - start) as f64 * sc,
-                                        sc
-                                    ));
-                                } else {
-                                    col += 1;
-                                }
-                            }
-                        }
-                    }
-                    s.push_str("</g>\n");
+                    let a = match anchor {
+                        Anchor::Start => "start",
+                        Anchor::Middle => "middle",
+                        Anchor::End => "end",
+                    };
+                    s.push_str(&format!(
+                        "<text x=\"{x:.1}\" y=\"{:.1}\" font-family=\"DejaVu Sans, Verdana, Arial, sans-serif\" \
+                         font-size=\"{}\" text-anchor=\"{a}\" fill=\"{}\">{}</text>\n",
+                        y + ascent(*scale),
+                        font_px(*scale),
+                        hex(*color),
+                        escape(text)
+                    ));
                 }
             }
         }
@@ -453,33 +506,6 @@ impl Scene {
 
 fn hex(c: Rgba) -> String {
     format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-}
-
-fn write_png_rgba(out: impl Write, w: u32, h: u32, px: &[u8]) -> Result<(), String> {
-    let mut enc = png::Encoder::new(out, w, h);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut writer = enc.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(px).map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())
-}
-
-/// Standard base64 with padding.
-pub fn base64(data: &[u8]) -> String {
-    const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::with_capacity(data.len().div_ceil(3) * 4);
-    for ch in data.chunks(3) {
-        let b = [ch[0], *ch.get(1).unwrap_or(&0), *ch.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for k in 0..4 {
-            if k <= ch.len() {
-                s.push(T[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                s.push('=');
-            }
-        }
-    }
-    s
 }
 
 /// A perceptually ordered colour for `t` in [0, 1] (dark blue → yellow,
@@ -508,31 +534,46 @@ mod tests {
     use super::*;
 
     #[test]
-    fn base64_matches_rfc4648_vectors() {
-        for (i, o) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
-        ] {
-            assert_eq!(base64(i.as_bytes()), o);
-        }
-    }
-
-    #[test]
-    fn text_draws_pixels_and_svg_rects() {
-        let mut s = Scene::new(40, 12);
-        s.text(2.0, 2.0, 1, "A1", Anchor::Start);
-        let px = s.rasterize();
-        let dark = px.chunks(4).filter(|p| p[0] < 128).count();
-        assert!(dark > 10, "{dark}");
+    fn text_is_antialiased_in_png_and_native_in_svg() {
+        let mut s = Scene::new(120, 30);
+        s.text(4.0, 4.0, 1, "m³ <a&b>", Anchor::Start);
+        let px = s.render().unwrap();
+        let data = px.data();
+        let dark = data.chunks(4).filter(|p| p[0] < 100).count();
+        // Antialiased: partly covered pixels between black and white.
+        let grey = data.chunks(4).filter(|p| p[0] > 60 && p[0] < 200).count();
+        assert!(dark > 20 && grey > 10, "{dark} {grey}");
         let mut svg = Vec::new();
         s.write_svg(&mut svg).unwrap();
         let svg = String::from_utf8(svg).unwrap();
-        assert!(svg.matches("<rect").count() > 8);
-        assert!(!svg.contains("<text"));
+        assert!(svg.contains(">m³ &lt;a&amp;b&gt;</text>"), "{svg}");
+        assert_eq!(svg.matches("<rect").count(), 1, "only the background");
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        // Measured text: wider for more characters.
+        assert!(text_width("mmmm", 1) > 1.9 * text_width("mm", 1));
+    }
+
+    #[test]
+    fn rasters_become_runs_of_rects() {
+        let mut s = Scene::new(20, 20);
+        let red = [255, 0, 0, 255];
+        s.items.push(Item::Raster {
+            x: 0.0,
+            y: 0.0,
+            w: 20.0,
+            h: 20.0,
+            cols: 4,
+            rows: 2,
+            cells: vec![red, red, red, [0, 0, 0, 0], red, BLACK, BLACK, BLACK],
+        });
+        let mut svg = Vec::new();
+        s.write_svg(&mut svg).unwrap();
+        let svg = String::from_utf8(svg).unwrap();
+        // Background + (3 red) + (1 red, 3 black).
+        assert_eq!(svg.matches("<rect").count(), 4, "{svg}");
+        let px = s.render().unwrap();
+        assert_eq!(px.pixel(1, 1).unwrap().red(), 255);
+        assert_eq!(px.pixel(17, 17).unwrap().red(), 0);
     }
 }

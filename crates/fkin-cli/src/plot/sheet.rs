@@ -276,7 +276,10 @@ fn density_panel(s: &mut Scene, ws: &Workspace, a: usize, b: usize, col: usize) 
             if c == 0 {
                 [0, 0, 0, 0]
             } else {
-                colormap((1.0 + c as f64).ln() / (1.0 + max as f64).ln())
+                // 32 levels: smooth to the eye, and runs of equal cells
+                // keep the SVG small.
+                let t = (1.0 + c as f64).ln() / (1.0 + max as f64).ln();
+                colormap((t * 31.0).round() / 31.0)
             }
         })
         .collect();

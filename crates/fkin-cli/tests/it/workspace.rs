@@ -144,7 +144,10 @@ fn pictures_are_png_and_svg() {
     let s = std::fs::read_to_string(&svg).unwrap();
     assert!(s.contains("<svg xmlns=\"http://www.w3.org/2000/svg\""));
     assert!(s.trim_end().ends_with("</svg>"));
-    assert!(s.contains("data:image/png;base64,"));
+    // Native vector: text as <text>, no embedded images.
+    assert!(s.contains("<text ") && s.contains("sample density"));
+    assert!(!s.contains("data:image/png;base64,"));
+    assert!(roxmltree::Document::parse(&s).is_ok());
 }
 
 #[test]
@@ -207,4 +210,196 @@ fn bad_options_exit_2_with_a_message() {
         assert!(err.contains(want), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
+}
+
+fn no_panic(code: i32, err: &str) {
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.lines().count(), 1, "one error line: {err}");
+}
+
+#[test]
+fn huge_positions_and_voxels_exit_2_before_sampling() {
+    let png = tmp("never.png");
+    let _ = std::fs::remove_file(&png);
+    let png_arg = png.to_str().unwrap();
+    for (args, want) in [
+        (
+            vec![
+                "--robot",
+                "planar2",
+                "--point",
+                "1.7976931348623157e308,1.7976931348623157e308,0",
+            ],
+            "at most",
+        ),
+        (vec!["--voxel", "1e-9", "--png", png_arg], "too fine"),
+        (vec!["--voxel", "5e-5", "--png", png_arg], "too fine"),
+        (vec!["--voxel", "1e-300"], "too fine"),
+        (vec!["--voxel", "1e300"], "larger than the reach"),
+        (
+            vec!["--voxel", "0.01", "--dexterity", "--dex-voxel", "0.015"],
+            "whole multiple",
+        ),
+    ] {
+        // 10¹² samples: an error found after sampling would never come.
+        let mut all = vec!["workspace", "--samples", "1e12"];
+        all.extend(args.iter());
+        let (code, _, err) = fkin(&all);
+        no_panic(code, &err);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert!(!png.exists(), "no partial picture");
+}
+
+#[test]
+fn huge_dh_lengths_exit_2() {
+    let dh = tmp("huge.toml");
+    std::fs::write(
+        &dh,
+        "name = \"huge\"\nconvention = \"standard\"\nangles = \"radians\"\n\
+         [[joint]]\nalpha = 0\na = 1e308\nd = 0\n[[joint]]\nalpha = 0\na = 1e308\nd = 0\n",
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--dh",
+        dh.to_str().unwrap(),
+        "--samples",
+        "1e4",
+    ]);
+    no_panic(code, &err);
+    assert!(err.contains("check the model's lengths"), "{err}");
+}
+
+#[test]
+fn compare_refuses_too_many_variants_before_building_them() {
+    let many: Vec<String> = (0..10_000)
+        .map(|i| format!("{}", 0.3 + 1e-5 * f64::from(i)))
+        .collect();
+    let a = format!("a2={}", many.join(","));
+    let d = format!("d3={}", many.join(","));
+    let t = std::time::Instant::now();
+    let (code, _, err) = fkin(&["workspace", "--compare", "--set", &a, "--set", &d]);
+    no_panic(code, &err);
+    assert!(err.contains("100000000 variants; at most 64"), "{err}");
+    // Not a timing test: building 10⁸ combinations would take minutes.
+    assert!(t.elapsed().as_secs() < 60);
+}
+
+#[test]
+fn compare_table_gives_each_variant_its_own_unit() {
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "planar2",
+        "--compare",
+        "--set",
+        "a1=1,0.8",
+        "--samples",
+        "2e4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<&str> = out.lines().filter(|l| l.starts_with("a1=")).collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    for r in rows {
+        assert!(r.contains("m²") && !r.contains("m³"), "{r}");
+    }
+    assert!(!out.contains("area m²  "), "{out}");
+}
+
+#[test]
+fn outputs_are_checked_before_sampling_and_never_replace_inputs() {
+    let dh = tmp("p.toml");
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml"),
+        &dh,
+    )
+    .unwrap();
+    let before = std::fs::read(&dh).unwrap();
+    let d = dh.to_str().unwrap();
+    let a = tmp("same.png");
+    let a = a.to_str().unwrap();
+    let missing = tmp("no/such/folder/c.csv");
+    let missing = missing.to_str().unwrap();
+    for (args, want) in [
+        (vec!["--dh", d, "--png", d], "would overwrite the input"),
+        (vec!["--png", a, "--ply", a], "both write to"),
+        (vec!["--csv", missing], "does not exist"),
+        (vec!["--csv", "-", "--npy", "-"], "standard output"),
+    ] {
+        let mut all = vec!["workspace", "--samples", "1e12"];
+        all.extend(args.iter());
+        let (code, _, err) = fkin(&all);
+        no_panic(code, &err);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read(&dh).unwrap(), before);
+}
+
+#[test]
+fn csv_to_stdout_streams_and_the_summary_goes_to_stderr() {
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "ur5",
+        "--samples",
+        "3000",
+        "--csv",
+        "-",
+        "--no-hull",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "x,y,z");
+    assert_eq!(lines.len(), 3001);
+    assert!(err.contains("voxel volume"), "{err}");
+}
+
+#[test]
+fn summary_lists_every_sampling_range_and_warns_of_full_turns() {
+    let (code, out, err) = fkin(&["workspace", "--samples", "2e4", "--range", "q2=-1:1"]);
+    assert_eq!(code, 0, "{err}");
+    for q in ["q1", "q2", "q3", "q4", "q5", "q6"] {
+        assert!(out.contains(&format!("{q:<10} [")), "{q}: {out}");
+    }
+    assert!(out.contains("q2         [-1.000, 1.000] rad"), "{out}");
+    assert!(out.contains("(--range)") && out.contains("no limits: a full turn"));
+    assert!(
+        err.contains("warning: q1, q3, q4, q5, q6 without limits are sampled over [-180°, 180°)"),
+        "{err}"
+    );
+    // 2·10⁴ samples over 0.05 m voxels: not settled, and said so with the fix.
+    assert!(
+        err.contains("not settled") && err.contains("--samples"),
+        "{err}"
+    );
+}
+
+#[test]
+fn small_volumes_keep_their_digits() {
+    let args = [
+        "--robot",
+        "planar2",
+        "--samples",
+        "1e4",
+        "--range",
+        "q1=0:0.01",
+        "--range",
+        "q2=0:0.01",
+        "--voxel",
+        "0.004",
+    ];
+    let v = json(&args);
+    let area = v["plane"]["area_m2"].as_f64().unwrap();
+    assert!(area > 0.0 && area < 1e-3, "{area}");
+    let mut all = vec!["workspace"];
+    all.extend(args);
+    let (code, out, _) = fkin(&all);
+    assert_eq!(code, 0);
+    // About 1e-4 m²: shown with its significant digits, not as 0.0000.
+    assert!(
+        out.contains(&format!("area            {area:.3e} m²")),
+        "{out}"
+    );
 }

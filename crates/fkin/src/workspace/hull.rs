@@ -1,13 +1,11 @@
-//! Convex hull of a stream of points, in bounded memory.
+//! Convex hull of a stream of points, in fixed memory.
 //!
-//! [`HullReducer`] keeps the vertices of the hull of what it has seen and a
-//! buffer of newer points that may lie outside it. Between rounds of the
-//! pipeline it rebuilds the hull of both (3-D: the `quickhull` crate; in a
-//! coordinate plane: Andrew's monotone chain, in `f64`) and keeps only its
-//! vertices. While a round runs, the workers drop every point that is
-//! strictly inside the current hull ([`HullFilter::keeps`]): such a point can
-//! be no vertex of the hull of all points, so the final hull is that of every
-//! sample, while memory holds about as many points as the hull has vertices.
+//! [`HullReducer`] is the hull stage of the workspace pipeline. While a
+//! round runs, the workers drop every point strictly inside the hull built
+//! at the end of the previous round ([`HullFilter::keeps`]); the reducer
+//! keeps, of the others, the farthest from a fixed centre in each direction
+//! bin, and rebuilds the hull of those (3-D: the `quickhull` crate; in a
+//! coordinate plane: Andrew's monotone chain in `f64`, exact).
 //!
 //! The inside test is exact and cheap: directions from a centre inside the
 //! hull are binned on the six faces of a cube (a gnomonic projection, so a
@@ -427,30 +425,53 @@ fn volume(pts: &[Vec3], tris: &[[u32; 3]], m: Vec3) -> f64 {
 /// What the hull reducer has found so far.
 #[derive(Clone, Debug, Default)]
 enum State {
-    /// Too few points or degenerate so far: everything is kept.
+    /// Before the first round's end: every point is buffered.
     #[default]
     Open,
+    /// Radial bins around a centre inside the first points' hull.
     Solid {
-        tris: Vec<[u32; 3]>,
+        centre: Vec3,
+        /// Per cube-map bin: squared distance and the farthest point.
+        bins: Vec<(f64, Vec3)>,
+        /// Bins improved since the last rebuild.
+        changed: usize,
+        /// Occupied bins.
+        occupied: usize,
+        /// The last rebuilt hull: its points and triangles.
+        hull: Option<(Vec<Vec3>, Vec<[u32; 3]>)>,
     },
     Flat {
         poly: Vec<[f64; 2]>,
     },
 }
 
-/// The hull stage of the pipeline: collects the points the workers kept,
-/// rebuilds the hull between rounds, and gives the final hull.
+/// Cube-map bins per face edge for the kept points.
+pub const KEEP_BINS: usize = 48;
+
+/// The hull stage of the pipeline. The workers drop the points strictly
+/// inside the hull built at the end of the previous round
+/// ([`HullReducer::filter`]); the reducer keeps, of the rest, the farthest
+/// point from a fixed centre in each of `6 · 48²` equal cube-map direction
+/// bins, and rebuilds the hull of those when enough bins improved. Memory
+/// is fixed; the hull of the kept points is an inner approximation of the
+/// hull of every sample (each of its boundary points is the farthest in
+/// its direction), within a few 10⁻⁴ of its volume for smooth workspaces.
+/// In a coordinate plane the hull is exact (every vertex is kept).
 #[derive(Clone, Debug, Default)]
 pub struct HullReducer {
-    /// Current hull vertices (3-D or flat), then the buffered points.
-    points: Vec<Vec3>,
-    /// How many of `points` are vertices of the current hull.
-    vertices: usize,
+    /// Buffered points (before the first round's end; in a plane, the
+    /// polygon's vertices and new points).
+    buffer: Vec<Vec3>,
     state: State,
     filter: HullFilter,
-    centre: Option<Vec3>,
     scale: f64,
     last_candidates: usize,
+}
+
+fn bin_index(d: Vec3) -> Option<usize> {
+    let (face, u, v) = cube_face(d)?;
+    let b = |t: f64| (((t + 1.0) * 0.5 * KEEP_BINS as f64) as usize).min(KEEP_BINS - 1);
+    Some((face * KEEP_BINS + b(u)) * KEEP_BINS + b(v))
 }
 
 impl HullReducer {
@@ -464,98 +485,146 @@ impl HullReducer {
         &self.filter
     }
 
-    /// Points held now (hull vertices and buffered candidates).
+    /// Points held now (buffered, or kept in bins).
     pub fn held(&self) -> usize {
-        self.points.len()
+        match &self.state {
+            State::Solid { occupied, .. } => *occupied,
+            _ => self.buffer.len(),
+        }
     }
 
     /// Adds points kept by the workers, in sample order.
     pub fn push(&mut self, pts: &[Vec3]) {
-        self.points.extend_from_slice(pts);
+        match &mut self.state {
+            State::Solid {
+                centre,
+                bins,
+                changed,
+                occupied,
+                ..
+            } => {
+                for p in pts {
+                    let d = math::sub(*p, *centre);
+                    let Some(b) = bin_index(d) else {
+                        continue;
+                    };
+                    let r2 = math::dot(d, d);
+                    let slot = &mut bins[b];
+                    if r2 > slot.0 {
+                        if slot.0 < 0.0 {
+                            *occupied += 1;
+                        }
+                        *slot = (r2, *p);
+                        *changed += 1;
+                    }
+                }
+            }
+            _ => self.buffer.extend_from_slice(pts),
+        }
     }
 
-    /// Rebuilds the hull when the buffer has grown past the vertices (or
-    /// `force`), given the samples' bounding box so far and the axis normal
-    /// to their plane, when flat.
+    /// Ends a round: rebuilds the hull (and the filter) when enough has
+    /// changed, or when `force`; `lo`, `hi` are the samples' bounding box so
+    /// far and `flat_axis` the axis normal to their plane, when flat.
     pub fn end_round(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>, force: bool) {
-        let buffered = self.points.len() - self.vertices;
-        if !(force || buffered > self.vertices.max(4096)) {
-            return;
-        }
         let ext = math::sub(hi, lo);
         self.scale = ext.iter().copied().fold(0.0f64, f64::max);
         if !(self.scale > 0.0) {
             return;
         }
-        let centre = *self
-            .centre
-            .get_or_insert_with(|| math::scale(math::add(lo, hi), 0.5));
-        self.last_candidates = self.points.len();
-        match flat_axis {
-            Some(axis) => {
-                let axes = match axis {
-                    0 => (1, 2),
-                    1 => (0, 2),
-                    _ => (0, 1),
-                };
-                let flat: Vec<[f64; 2]> =
-                    self.points.iter().map(|p| [p[axes.0], p[axes.1]]).collect();
-                let poly = hull_2d(&flat);
-                if poly.is_empty() {
-                    return;
-                }
-                let offset = 0.5 * (lo[axis] + hi[axis]);
-                self.points = poly
-                    .iter()
-                    .map(|q| {
-                        let mut p = [0.0; 3];
-                        p[axes.0] = q[0];
-                        p[axes.1] = q[1];
-                        p[axis] = offset;
-                        p
-                    })
-                    .collect();
-                self.vertices = self.points.len();
-                self.filter = HullFilter {
-                    kind: Flat::new(poly.clone(), axes, self.scale)
-                        .map_or(FilterKind::All, |f| FilterKind::Flat(Box::new(f))),
-                };
-                self.state = State::Flat { poly };
+        if let (Some(axis), State::Open | State::Flat { .. }) = (flat_axis, &self.state) {
+            if !(force || self.buffer.len() > 4096) {
+                return;
             }
-            None => {
-                let Some(tris) = hull_3d(&self.points, centre) else {
-                    return;
-                };
-                // Keep the vertices only, renumbered in first-use order.
-                let mut renumber = vec![u32::MAX; self.points.len()];
-                let mut kept = Vec::new();
-                let tris: Vec<[u32; 3]> = tris
-                    .iter()
-                    .map(|t| {
-                        t.map(|i| {
-                            let slot = &mut renumber[i as usize];
-                            if *slot == u32::MAX {
-                                *slot = kept.len() as u32;
-                                kept.push(self.points[i as usize]);
-                            }
-                            *slot
-                        })
-                    })
-                    .collect();
-                let mut m = [0.0; 3];
-                for p in &kept {
-                    m = math::add(m, *p);
+            self.rebuild_flat(axis, lo, hi);
+            return;
+        }
+        if let State::Open = self.state {
+            if !(force || self.buffer.len() >= 4096) || self.buffer.len() < 4 {
+                return;
+            }
+            let mut m = [0.0; 3];
+            for p in &self.buffer {
+                m = math::add(m, *p);
+            }
+            let centre = math::scale(m, 1.0 / self.buffer.len() as f64);
+            self.state = State::Solid {
+                centre,
+                bins: vec![(-1.0, [0.0; 3]); 6 * KEEP_BINS * KEEP_BINS],
+                changed: 0,
+                occupied: 0,
+                hull: None,
+            };
+            let buf = std::mem::take(&mut self.buffer);
+            self.push(&buf);
+        }
+        let State::Solid {
+            centre,
+            bins,
+            changed,
+            occupied,
+            hull,
+        } = &mut self.state
+        else {
+            return;
+        };
+        if !(force || *changed > (*occupied / 50).max(64)) {
+            return;
+        }
+        let pts: Vec<Vec3> = bins.iter().filter(|b| b.0 >= 0.0).map(|b| b.1).collect();
+        self.last_candidates = pts.len();
+        *changed = 0;
+        let Some(tris) = hull_3d(&pts, *centre) else {
+            return;
+        };
+        let mut m = [0.0; 3];
+        let mut used = vec![false; pts.len()];
+        let mut n = 0usize;
+        for t in &tris {
+            for &i in t {
+                if !used[i as usize] {
+                    used[i as usize] = true;
+                    m = math::add(m, pts[i as usize]);
+                    n += 1;
                 }
-                let m = math::scale(m, 1.0 / kept.len() as f64);
-                self.points = kept;
-                self.vertices = self.points.len();
-                self.filter = HullFilter {
-                    kind: Solid::new(&self.points, &tris, m, self.scale)
-                        .map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
-                };
-                self.state = State::Solid { tris };
             }
         }
+        let m = math::scale(m, 1.0 / n.max(1) as f64);
+        self.filter = HullFilter {
+            kind: Solid::new(&pts, &tris, m, self.scale)
+                .map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
+        };
+        *hull = Some((pts, tris));
+    }
+
+    fn rebuild_flat(&mut self, axis: usize, lo: Vec3, hi: Vec3) {
+        let axes = match axis {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        };
+        self.last_candidates = self.buffer.len();
+        let flat: Vec<[f64; 2]> = self.buffer.iter().map(|p| [p[axes.0], p[axes.1]]).collect();
+        let poly = hull_2d(&flat);
+        if poly.is_empty() {
+            return;
+        }
+        let offset = 0.5 * (lo[axis] + hi[axis]);
+        self.buffer = poly
+            .iter()
+            .map(|q| {
+                let mut p = [0.0; 3];
+                p[axes.0] = q[0];
+                p[axes.1] = q[1];
+                p[axis] = offset;
+                p
+            })
+            .collect();
+        self.filter = HullFilter {
+            kind: Flat::new(poly.clone(), axes, self.scale)
+                .map_or(FilterKind::All, |f| FilterKind::Flat(Box::new(f))),
+        };
+        self.state = State::Flat { poly };
     }
 
     /// The final hull: volume (or area, when flat), vertex count and the
@@ -565,20 +634,24 @@ impl HullReducer {
         self.end_round(lo, hi, flat_axis, true);
         match &self.state {
             State::Open => None,
-            State::Solid { tris } => {
+            State::Solid { hull, .. } => {
+                let (pts, tris) = hull.as_ref()?;
+                let mut used: Vec<u32> = tris.iter().flatten().copied().collect();
+                used.sort_unstable();
+                used.dedup();
                 let mut m = [0.0; 3];
-                for p in &self.points {
-                    m = math::add(m, *p);
+                for &i in &used {
+                    m = math::add(m, pts[i as usize]);
                 }
-                let m = math::scale(m, 1.0 / self.points.len() as f64);
-                let v = volume(&self.points, tris, m);
+                let m = math::scale(m, 1.0 / used.len().max(1) as f64);
+                let v = volume(pts, tris, m);
                 (v > 0.0 && v.is_finite()).then_some(HullSize {
                     measure: v,
-                    vertices: self.points.len(),
+                    vertices: used.len(),
                     candidates: self.last_candidates,
                 })
             }
-            State::Flat { poly, .. } => {
+            State::Flat { poly } => {
                 let a = 0.5 * twice_area(poly).abs();
                 (a > 0.0 && a.is_finite()).then_some(HullSize {
                     measure: a,
@@ -587,11 +660,6 @@ impl HullReducer {
                 })
             }
         }
-    }
-
-    /// The hull's vertices (after [`HullReducer::finish`]).
-    pub fn vertices(&self) -> &[Vec3] {
-        &self.points[..self.vertices]
     }
 }
 
@@ -692,16 +760,16 @@ mod tests {
         let pts = ball(200_000, 5);
         let whole = hull_volume(&pts).unwrap();
         let (h, most) = streamed(&pts, 8192);
-        // Both hulls run in f32 (quickhull) on f64 points: equal to ~1e-7.
+        // The kept points' hull is inside, within 1e-3 (a few 1e-4 here).
+        assert!(h.measure <= whole.measure * (1.0 + 1e-7));
         assert!(
-            (h.measure - whole.measure).abs() <= 1e-7 * whole.measure,
+            (h.measure - whole.measure).abs() <= 1e-3 * whole.measure,
             "{} vs {}",
             h.measure,
             whole.measure
         );
-        assert!(h.vertices.abs_diff(whole.vertices) <= whole.vertices / 100);
-        // Bounded: far fewer points held than seen.
-        assert!(most < pts.len() / 10, "held {most}");
+        // Bounded: at most one point per bin, whatever the count.
+        assert!(most <= 6 * KEEP_BINS * KEEP_BINS, "held {most}");
     }
 
     #[test]
@@ -720,7 +788,7 @@ mod tests {
             .collect();
         assert!(kept.len() < 15_000, "{}", kept.len());
         let again = hull_volume(&kept).unwrap();
-        assert!((again.measure - whole.measure).abs() <= 1e-12 * whole.measure);
+        assert!((again.measure - whole.measure).abs() <= 1e-7 * whole.measure);
         // A point just outside a face is kept, the centre dropped.
         assert!(!r.filter().keeps([0.3, 0.0, 0.0]));
         assert!(r.filter().keeps([0.3, 0.0, 1.3]));

@@ -276,13 +276,18 @@ fn streamed_hull_is_within_1e_3_of_the_hull_of_every_sample() {
     let ws = analyse(&model, &spec, &|_| {}).unwrap();
     let exact = hull::hull_volume(&ws.points).unwrap().measure;
     let ours = ws.hull.unwrap();
+    eprintln!(
+        "hull {} vs exact {exact}: relative {:.2e}",
+        ours.measure,
+        (ours.measure - exact).abs() / exact
+    );
     assert!(
         (ours.measure - exact).abs() <= 1e-3 * exact,
         "{} vs {exact}",
         ours.measure
     );
-    // The filter handed far fewer points than samples to the hull.
-    assert!(ours.candidates < 20_000, "{}", ours.candidates);
+    // The hull was built from one point per direction bin at most.
+    assert!(ours.candidates <= 6 * 48 * 48, "{}", ours.candidates);
 }
 
 #[test]
