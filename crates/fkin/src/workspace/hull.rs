@@ -447,6 +447,8 @@ enum State {
 
 /// Cube-map bins per face edge for the kept points.
 pub const KEEP_BINS: usize = 48;
+/// Bins per block edge merged for the filter's hull.
+const FILTER_BLOCK: usize = 3;
 
 /// The hull stage of the pipeline. The workers drop the points strictly
 /// inside the hull built at the end of the previous round
@@ -571,30 +573,56 @@ impl HullReducer {
         if !(force || *changed > (*occupied / 50).max(64)) {
             return;
         }
-        let pts: Vec<Vec3> = bins.iter().filter(|b| b.0 >= 0.0).map(|b| b.1).collect();
-        self.last_candidates = pts.len();
         *changed = 0;
+        if force {
+            // The reported hull: of every kept point.
+            let pts: Vec<Vec3> = bins.iter().filter(|b| b.0 >= 0.0).map(|b| b.1).collect();
+            self.last_candidates = pts.len();
+            *hull = hull_3d(&pts, *centre).map(|tris| (pts, tris));
+            return;
+        }
+        // The filter: the hull of the farthest point of each 3 × 3 block of
+        // bins — a tenth of the points, so cheap to rebuild, and still an
+        // inner hull, so the filter stays exact.
+        let n = KEEP_BINS / FILTER_BLOCK;
+        let mut pts: Vec<Vec3> = Vec::with_capacity(6 * n * n);
+        for face in 0..6 {
+            for bu in 0..n {
+                for bv in 0..n {
+                    let mut best: Option<(f64, Vec3)> = None;
+                    for du in 0..FILTER_BLOCK {
+                        for dv in 0..FILTER_BLOCK {
+                            let (u, v) = (bu * FILTER_BLOCK + du, bv * FILTER_BLOCK + dv);
+                            let b = bins[(face * KEEP_BINS + u) * KEEP_BINS + v];
+                            if b.0 >= 0.0 && best.is_none_or(|x| b.0 > x.0) {
+                                best = Some(b);
+                            }
+                        }
+                    }
+                    pts.extend(best.map(|b| b.1));
+                }
+            }
+        }
         let Some(tris) = hull_3d(&pts, *centre) else {
             return;
         };
         let mut m = [0.0; 3];
         let mut used = vec![false; pts.len()];
-        let mut n = 0usize;
+        let mut k = 0usize;
         for t in &tris {
             for &i in t {
                 if !used[i as usize] {
                     used[i as usize] = true;
                     m = math::add(m, pts[i as usize]);
-                    n += 1;
+                    k += 1;
                 }
             }
         }
-        let m = math::scale(m, 1.0 / n.max(1) as f64);
+        let m = math::scale(m, 1.0 / k.max(1) as f64);
         self.filter = HullFilter {
             kind: Solid::new(&pts, &tris, m, self.scale)
                 .map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
         };
-        *hull = Some((pts, tris));
     }
 
     fn rebuild_flat(&mut self, axis: usize, lo: Vec3, hi: Vec3) {
@@ -778,7 +806,7 @@ mod tests {
         let mut r = HullReducer::new();
         r.push(&pts[..10_000]);
         let (lo, hi) = bounds(&pts).unwrap();
-        r.end_round(lo, hi, None, true);
+        r.end_round(lo, hi, None, false);
         // Every point the filter drops is inside the hull of the first 10⁴.
         let whole = hull_volume(&pts).unwrap();
         let kept: Vec<Vec3> = pts[..10_000]

@@ -1059,7 +1059,9 @@ fn run(
             }
         }
         done = end;
-        if spec.hull {
+        // The hull's filter is rebuilt at the convergence records only (a
+        // doubling schedule: a dozen small hulls for 10⁷ samples).
+        if spec.hull && done == record {
             hull.end_round(stats.lo, stats.hi, planar_axis(stats.lo, stats.hi), false);
         }
         progress(done);
