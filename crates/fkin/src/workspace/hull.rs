@@ -56,6 +56,9 @@ enum FilterKind {
 #[derive(Clone, Debug)]
 struct Solid {
     centre: Vec3,
+    /// Squared radius of a ball about `centre` inside the hull (a one-test
+    /// answer for most points).
+    inner2: f64,
     /// `(n, offset)`: inside is `n · p <= offset − margin`.
     planes: Vec<([f64; 3], f64)>,
     margin: f64,
@@ -125,6 +128,9 @@ impl Solid {
     #[inline]
     fn inside(&self, p: Vec3) -> bool {
         let d = math::sub(p, self.centre);
+        if math::dot(d, d) < self.inner2 {
+            return true;
+        }
         let Some((face, u, v)) = cube_face(d) else {
             return true;
         };
@@ -140,6 +146,7 @@ impl Solid {
     /// strictly inside is `centre`); `None` when degenerate.
     fn new(pts: &[Vec3], tris: &[[u32; 3]], centre: Vec3, scale: f64) -> Option<Self> {
         let margin = 1e-9 * scale;
+        let mut inner = f64::INFINITY;
         let mut planes = Vec::with_capacity(tris.len());
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); 6 * BINS_3D * BINS_3D];
         for (fi, t) in tris.iter().enumerate() {
@@ -161,6 +168,7 @@ impl Solid {
             if !(h > 0.0) {
                 return None;
             }
+            inner = inner.min(h);
             planes.push((n, off));
             let rel = [a, b, c].map(|p| math::sub(p, centre));
             for ax in 0..3 {
@@ -203,8 +211,10 @@ impl Solid {
             faces.extend_from_slice(l);
             start.push(u32::try_from(faces.len()).ok()?);
         }
+        let inner = (inner - 2.0 * margin).max(0.0);
         Some(Solid {
             centre,
+            inner2: inner * inner,
             planes,
             margin,
             start,
