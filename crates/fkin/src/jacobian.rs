@@ -46,13 +46,18 @@
 //!
 //! # Which function reads what
 //!
-//! [`frame_jacobian`] and [`point_jacobian`] read `data.world_from_joint`
-//! (filled by [`forward_kinematics`]); [`compute_frame_jacobian`] runs
+//! [`frame_jacobian`] and [`point_jacobian`] read the joint poses of `data`
+//! (filled by [`forward_kinematics`] or [`forward_kinematics_chain`]) and
+//! check that they were filled for this very `q` and cover the frame
+//! ([`JacobianError::StaleData`] otherwise); [`compute_frame_jacobian`] runs
 //! [`forward_kinematics_chain`] over the frame's support first. None allocates.
+//!
+//! [`forward_kinematics`]: crate::forward_kinematics
 
-use crate::math::{self, Rotation, Transform, Twist, Vec3};
+use crate::math::{self, Quaternion, Rotation, Transform, Twist, Vec3};
 use crate::model::{
     forward_kinematics_chain, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
+    UnitScrew,
 };
 
 /// The frame a Jacobian's twists are expressed in (see the module docs).
@@ -104,6 +109,14 @@ pub enum JacobianError {
     /// Forward kinematics failed (bad `q`, or `data` of another model).
     #[error(transparent)]
     Fk(#[from] FkError),
+    /// `data` does not hold the joint poses of this `q` for this frame: run
+    /// forward kinematics for the same `q` first (or use
+    /// [`compute_frame_jacobian`], which does).
+    #[error("the Data does not hold the poses of this configuration for frame {frame}: run forward kinematics with the same q first")]
+    StaleData {
+        /// The frame asked for.
+        frame: usize,
+    },
     /// A frame id that is not in the model.
     #[error("frame id {frame} is not a frame of this model ({count} frames)")]
     UnknownFrame {
@@ -152,7 +165,7 @@ pub fn nv(model: &Model) -> usize {
 /// compute_frame_jacobian(&model, &mut data, &[0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.7], tip, &mut jac).unwrap();
 /// assert_eq!(jac.reference(), Reference::Aligned);
 /// // ω of joint 1 is the world z axis.
-/// assert!((jac.get(5, 0) - 1.0).abs() < 1e-12);
+/// assert!((jac.get(5, 0).unwrap() - 1.0).abs() < 1e-12);
 /// assert!(jac.manipulability() > 0.0);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
@@ -171,7 +184,8 @@ pub struct Jacobian {
 /// A one-valued joint's motion axis in its own frame (after `post`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct JointAxis {
-    kind: AxisKind,
+    /// `None`: not one-valued (universe, planar, floating), computed on the fly.
+    screw: Option<UnitScrew>,
     parent: usize,
     axis: Vec3,
     point: Vec3,
@@ -179,18 +193,9 @@ struct JointAxis {
     scale: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum AxisKind {
-    /// Not one-valued (universe, planar, floating): computed on the fly.
-    Other,
-    Rotation,
-    Translation,
-    Helical(f64),
-}
-
 impl JointAxis {
     const OTHER: JointAxis = JointAxis {
-        kind: AxisKind::Other,
+        screw: None,
         parent: 0,
         axis: [0.0; 3],
         point: [0.0; 3],
@@ -202,21 +207,12 @@ impl JointAxis {
         let Source::Scalar { index, scale, .. } = joint.source else {
             return JointAxis::OTHER;
         };
-        let (kind, local) = match joint.motion {
-            Motion::RevoluteX => (AxisKind::Rotation, [1.0, 0.0, 0.0]),
-            Motion::RevoluteY => (AxisKind::Rotation, [0.0, 1.0, 0.0]),
-            Motion::RevoluteZ => (AxisKind::Rotation, [0.0, 0.0, 1.0]),
-            Motion::Revolute(a) => (AxisKind::Rotation, a),
-            Motion::PrismaticX => (AxisKind::Translation, [1.0, 0.0, 0.0]),
-            Motion::PrismaticY => (AxisKind::Translation, [0.0, 1.0, 0.0]),
-            Motion::PrismaticZ => (AxisKind::Translation, [0.0, 0.0, 1.0]),
-            Motion::Prismatic(a) => (AxisKind::Translation, a),
-            Motion::Helical(a, pitch) => (AxisKind::Helical(pitch), a),
-            _ => return JointAxis::OTHER,
+        let Some(screw) = joint.motion.screw() else {
+            return JointAxis::OTHER;
         };
-        let (axis, point) = axis_in_joint_frame(joint, local);
+        let (axis, point) = axis_in_joint_frame(joint, screw.axis);
         JointAxis {
-            kind,
+            screw: Some(screw),
             parent: joint.parent.0,
             axis,
             point,
@@ -313,18 +309,24 @@ impl Jacobian {
     ///
     /// # Panics
     /// When `row ≥ 6` or `col ≥ ncols`.
-    pub fn get(&self, row: usize, col: usize) -> f64 {
-        assert!(row < 6 && col < self.ncols, "Jacobian index out of range");
-        self.values[row * self.ncols + col]
+    pub fn get(&self, row: usize, col: usize) -> Option<f64> {
+        if row < 6 && col < self.ncols {
+            self.values.get(row * self.ncols + col).copied()
+        } else {
+            None
+        }
     }
 
     /// Column `col` as a twist (angular and linear parts by name).
     ///
     /// # Panics
     /// When `col ≥ ncols`.
-    pub fn column_twist(&self, col: usize) -> Twist {
-        let g = |r| self.get(r, col);
-        Twist::new([g(3), g(4), g(5)], [g(0), g(1), g(2)])
+    pub fn column_twist(&self, col: usize) -> Option<Twist> {
+        if col >= self.ncols {
+            return None;
+        }
+        let g = |r: usize| self.values[r * self.ncols + col];
+        Some(Twist::new([g(3), g(4), g(5)], [g(0), g(1), g(2)]))
     }
 
     /// The rows as nested arrays `[v; ω]` (allocates).
@@ -444,11 +446,7 @@ pub fn point_jacobian(
         });
     }
     let f = frame_of(model, frame)?;
-    let world_from_joint = data
-        .world_from_joint
-        .get(f.joint.0)
-        .filter(|_| data.world_from_joint.len() == model.joints().len())
-        .ok_or(FkError::DataMismatch)?;
+    let world_from_joint = current_pose(model, data, q, frame, f.joint)?;
     let target = target_frame(world_from_joint, &f.placement, point, jac.reference);
     let jac_nq = jac.nq;
     let Jacobian {
@@ -522,15 +520,8 @@ pub fn frame_jacobian_into(
         });
     }
     let f = frame_of(model, frame)?;
-    if data.world_from_joint.len() != model.joints().len() {
-        return Err(FkError::DataMismatch.into());
-    }
-    let target = target_frame(
-        &data.world_from_joint[f.joint.0],
-        &f.placement,
-        [0.0; 3],
-        reference,
-    );
+    let world_from_joint = current_pose(model, data, q, frame, f.joint)?;
+    let target = target_frame(world_from_joint, &f.placement, [0.0; 3], reference);
     fill(
         model,
         data,
@@ -544,6 +535,31 @@ pub fn frame_jacobian_into(
         out,
         nq,
     )
+}
+
+/// The pose of `joint` in `data`, once `data` is known to hold the poses
+/// of `q` over `joint`'s support: the precondition of every Jacobian.
+fn current_pose<'d>(
+    model: &Model,
+    data: &'d Data,
+    q: &[f64],
+    frame: FrameId,
+    joint: JointId,
+) -> Result<&'d Transform, JacobianError> {
+    if data.world_from_joint().len() != model.joints().len() {
+        return Err(FkError::DataMismatch.into());
+    }
+    if q.len() != model.nq() {
+        return Err(FkError::ConfigurationLength {
+            expected: model.nq(),
+            got: q.len(),
+        }
+        .into());
+    }
+    if !data.is_current_for(model, q, joint) {
+        return Err(JacobianError::StaleData { frame: frame.0 });
+    }
+    Ok(data.joint(joint)?)
 }
 
 /// The target's world origin, and its world rotation where the reference
@@ -709,27 +725,23 @@ fn fill_with<const REF: u8>(
     let joints = model.joints();
     let mut cur = start.0;
     while cur != 0 {
-        let world = &data.world_from_joint[cur];
+        let world = &data.world_from_joint()[cur];
         if let Some(ax) = axes.get(cur) {
-            if ax.kind != AxisKind::Other {
+            if let Some(screw) = ax.screw {
                 // The common case reads only the precomputed table.
                 cur = ax.parent;
                 let axis = world.rotation.apply(ax.axis);
-                // Without a post transform the joint origin lies on the axis.
-                let point = |world: &Transform| {
-                    if ax.point == [0.0; 3] {
+                if screw.angular != 0.0 {
+                    // Without a post transform the joint origin lies on the axis.
+                    let point = if ax.point == [0.0; 3] {
                         world.translation
                     } else {
                         world.transform_point(ax.point)
-                    }
-                };
-                match ax.kind {
-                    AxisKind::Translation => w.translation(ax.col, axis, ax.scale),
-                    AxisKind::Helical(pitch) => {
-                        w.rotation(ax.col, axis, point(world), ax.scale);
-                        w.translation(ax.col, axis, ax.scale * pitch);
-                    }
-                    _ => w.rotation(ax.col, axis, point(world), ax.scale),
+                    };
+                    w.rotation(ax.col, axis, point, ax.scale * screw.angular);
+                }
+                if screw.linear != 0.0 {
+                    w.translation(ax.col, axis, ax.scale * screw.linear);
                 }
                 continue;
             }
@@ -741,9 +753,9 @@ fn fill_with<const REF: u8>(
             (Motion::Planar, Source::Block { start }) => {
                 let m = motion_frame(joint, world);
                 let (x, y, z) = (
-                    m.rotation.column(0),
-                    m.rotation.column(1),
-                    m.rotation.column(2),
+                    m.rotation.columns()[0],
+                    m.rotation.columns()[1],
+                    m.rotation.columns()[2],
                 );
                 let c = map.col(start);
                 match columns {
@@ -766,9 +778,9 @@ fn fill_with<const REF: u8>(
                 let m = motion_frame(joint, world);
                 let c = map.col(start);
                 let axes = [
-                    m.rotation.column(0),
-                    m.rotation.column(1),
-                    m.rotation.column(2),
+                    m.rotation.columns()[0],
+                    m.rotation.columns()[1],
+                    m.rotation.columns()[2],
                 ];
                 match columns {
                     Columns::Velocity => {
@@ -778,23 +790,21 @@ fn fill_with<const REF: u8>(
                         }
                     }
                     Columns::Configuration => {
-                        let raw = [q[start + 6], q[start + 3], q[start + 4], q[start + 5]];
-                        let n = (raw.iter().map(|v| v * v).sum::<f64>()).sqrt();
-                        if n == 0.0 {
+                        let raw = Quaternion {
+                            w: q[start + 6],
+                            x: q[start + 3],
+                            y: q[start + 4],
+                            z: q[start + 5],
+                        };
+                        let (Some(u), n) = (raw.normalized(), raw.norm()) else {
                             return Err(FkError::ZeroQuaternion(joint.name.clone()).into());
-                        }
-                        let (qw, qv) = (raw[0] / n, [raw[1] / n, raw[2] / n, raw[3] / n]);
+                        };
+                        let (qw, qv) = (u.w, [u.x, u.y, u.z]);
                         // d t: along the parent-side axes A = M · R(q̂)ᵀ.
-                        let r = crate::math::Quaternion {
-                            w: qw,
-                            x: qv[0],
-                            y: qv[1],
-                            z: qv[2],
-                        }
-                        .to_rotation();
+                        let r = u.to_rotation();
                         let a_rot = m.rotation * r.transpose();
                         for k in 0..3 {
-                            w.translation(c + k, a_rot.column(k), 1.0);
+                            w.translation(c + k, a_rot.columns()[k], 1.0);
                         }
                         // d quaternion: body angular velocity 2·vec(q̂* ⊗ e_k)/|q|.
                         let to_world = |b: Vec3| m.rotation.apply(b);
@@ -813,30 +823,18 @@ fn fill_with<const REF: u8>(
                 }
             }
             (motion, Source::Scalar { index, scale, .. }) => {
-                let local = match motion {
-                    Motion::RevoluteX | Motion::PrismaticX => [1.0, 0.0, 0.0],
-                    Motion::RevoluteY | Motion::PrismaticY => [0.0, 1.0, 0.0],
-                    Motion::RevoluteZ | Motion::PrismaticZ => [0.0, 0.0, 1.0],
-                    Motion::Revolute(a) | Motion::Prismatic(a) | Motion::Helical(a, _) => a,
-                    _ => continue,
+                let Some(screw) = motion.screw() else {
+                    continue;
                 };
-                let (axis_j, point_j) = axis_in_joint_frame(joint, local);
+                let (axis_j, point_j) = axis_in_joint_frame(joint, screw.axis);
                 let axis = world.rotation.apply(axis_j);
                 let c = map.col(index);
-                match motion {
-                    Motion::PrismaticX
-                    | Motion::PrismaticY
-                    | Motion::PrismaticZ
-                    | Motion::Prismatic(_) => w.translation(c, axis, scale),
-                    Motion::Helical(_, pitch) => {
-                        let p = world.transform_point(point_j);
-                        w.rotation(c, axis, p, scale);
-                        w.translation(c, axis, scale * pitch);
-                    }
-                    _ => {
-                        let p = world.transform_point(point_j);
-                        w.rotation(c, axis, p, scale);
-                    }
+                if screw.angular != 0.0 {
+                    let p = world.transform_point(point_j);
+                    w.rotation(c, axis, p, scale * screw.angular);
+                }
+                if screw.linear != 0.0 {
+                    w.translation(c, axis, scale * screw.linear);
                 }
             }
             _ => {}
@@ -888,7 +886,7 @@ pub fn configuration_rate(
                     y: q[start + 4],
                     z: q[start + 5],
                 };
-                let n = (raw.w * raw.w + raw.x * raw.x + raw.y * raw.y + raw.z * raw.z).sqrt();
+                let n = raw.norm();
                 let Some(u) = raw.normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
@@ -923,26 +921,44 @@ pub fn configuration_rate(
 /// the twist at the base origin in base axes. Columns are [`Twist`]s, so
 /// `[ω; v]` is [`Twist::to_wv`] and fkin's `[v; ω]` rows [`Twist::to_vw`].
 /// Independent of [`Model`]; it cross-checks [`Reference::Space`].
-/// Only the first `min(space.len(), q.len(), out.len())` columns are written.
-pub fn poe_space(space: &[Twist], q: &[f64], out: &mut [Twist]) {
+///
+/// # Errors
+/// [`FkError::ConfigurationLength`] unless `q` and `out` have one entry per screw.
+pub fn poe_space(space: &[Twist], q: &[f64], out: &mut [Twist]) -> Result<(), FkError> {
+    check_poe_lengths(space.len(), q, out)?;
     let mut t = Transform::IDENTITY;
     for ((s, &qi), o) in space.iter().zip(q).zip(out.iter_mut()) {
         *o = t.act_twist(s);
         t = t * math::exp_se3(&s.scaled(qi));
     }
+    Ok(())
+}
+
+/// One value and one output column per screw.
+fn check_poe_lengths(n: usize, q: &[f64], out: &[Twist]) -> Result<(), FkError> {
+    for got in [q.len(), out.len()] {
+        if got != n {
+            return Err(FkError::ConfigurationLength { expected: n, got });
+        }
+    }
+    Ok(())
 }
 
 /// The body Jacobian of a product-of-exponentials chain (Modern Robotics'
 /// `JacobianBody`): column i is `Ad(e^−[Bn]qn ⋯ e^−[B(i+1)]q(i+1)) · B_i`,
 /// the twist at the end frame's origin in its axes (cross-checks
-/// [`Reference::Body`]). Writes `min(body.len(), q.len(), out.len())` columns.
-pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) {
-    let n = body.len().min(q.len()).min(out.len());
+/// [`Reference::Body`]).
+///
+/// # Errors
+/// As [`poe_space`].
+pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) -> Result<(), FkError> {
+    check_poe_lengths(body.len(), q, out)?;
     let mut t = Transform::IDENTITY;
-    for i in (0..n).rev() {
+    for i in (0..body.len()).rev() {
         out[i] = t.act_twist(&body[i]);
         t = t * math::exp_se3(&body[i].scaled(-q[i]));
     }
+    Ok(())
 }
 
 /// Singular values (largest first) of the chosen rows of a row-major 6 × n

@@ -254,22 +254,30 @@ fn huge_positions_and_voxels_exit_2_before_sampling() {
 
 #[test]
 fn huge_dh_lengths_exit_2() {
-    let dh = tmp("huge.toml");
-    std::fs::write(
-        &dh,
-        "name = \"huge\"\nconvention = \"standard\"\nangles = \"radians\"\n\
-         [[joint]]\nalpha = 0\na = 1e308\nd = 0\n[[joint]]\nalpha = 0\na = 1e308\nd = 0\n",
-    )
-    .unwrap();
-    let (code, _, err) = fkin(&[
-        "workspace",
-        "--dh",
-        dh.to_str().unwrap(),
-        "--samples",
-        "1e4",
-    ]);
-    no_panic(code, &err);
-    assert!(err.contains("check the model's lengths"), "{err}");
+    for (a, want) in [
+        ("1e308", "check the units"),
+        ("1e100", "check the model's lengths"),
+    ] {
+        let dh = tmp(&format!("huge{a}.toml"));
+        std::fs::write(
+            &dh,
+            format!(
+                "name = \"huge\"\nconvention = \"standard\"\nangles = \"radians\"\n\
+                 [[joint]]\nalpha = 0\na = {a}\nd = 0\n[[joint]]\nalpha = 0\na = {a}\nd = 0\n"
+            ),
+        )
+        .unwrap();
+        let (code, _, err) = fkin(&[
+            "workspace",
+            "--dh",
+            dh.to_str().unwrap(),
+            "--samples",
+            "1e12",
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(err.contains(want), "{a}: {err}");
+    }
 }
 
 #[test]

@@ -397,7 +397,7 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
             .map_or(f64::INFINITY, |(lo, hi)| lo.abs().max(hi.abs()))
     };
     let mut bound = math::norm(f.placement.translation) + math::norm(point);
-    for j in model.support(f.joint) {
+    for j in model.support(f.joint).into_iter().flatten() {
         let joint = &model.joints()[j.0];
         bound += math::norm(joint.placement.translation) + math::norm(joint.post.translation);
         let scalar = match joint.source {

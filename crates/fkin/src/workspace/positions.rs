@@ -42,7 +42,7 @@ impl Scratch {
             data: Data::new(model),
             joint: frame.joint.0,
             local_point: frame.placement.transform_point(target.point),
-            local_z: frame.placement.rotation.column(2),
+            local_z: frame.placement.rotation.columns()[2],
         })
     }
 }
@@ -72,7 +72,7 @@ pub fn positions(
     for (r, p) in out.iter_mut().enumerate() {
         let row = &q[r * nq..(r + 1) * nq];
         forward_kinematics(model, &mut scratch.data, row)?;
-        let w = &scratch.data.world_from_joint[scratch.joint];
+        let w = &scratch.data.world_from_joint()[scratch.joint];
         *p = math::add(w.rotation.apply(scratch.local_point), w.translation);
         if !p.iter().all(|c| c.is_finite()) {
             return Err(WorkspaceError::NonFinitePosition { sample: r as u64 });
@@ -107,7 +107,7 @@ mod tests {
             let want = pose.transform_point(target.point);
             for a in 0..3 {
                 assert!((out[k][a] - want[a]).abs() < 1e-12);
-                assert!((z[k][a] - pose.rotation.column(2)[a]).abs() < 1e-12);
+                assert!((z[k][a] - pose.rotation.columns()[2][a]).abs() < 1e-12);
             }
         }
         // Wrong lengths are errors, not truncations.
@@ -116,16 +116,15 @@ mod tests {
 
     #[test]
     fn overflowing_position_is_an_error() {
-        let rows = vec![crate::dh::DhRow::revolute(1e308, 0.0, 0.0, 0.0); 2];
-        let table = crate::dh::DhTable::new("huge", crate::dh::Convention::Standard, rows);
-        let model = table.to_model().unwrap();
+        // A point at f64::MAX in a rotated frame overflows when rotated.
+        let model = crate::robots::by_name("planar2").unwrap();
         let target = Target {
             frame: model.end_effector(),
-            point: [0.0; 3],
+            point: [f64::MAX, f64::MAX, 0.0],
         };
         let mut s = Scratch::new(&model, target).unwrap();
-        let mut out = vec![[0.0; 3]; 1];
-        let e = positions(&model, &mut s, &[0.0, 0.0], &mut out, None).unwrap_err();
-        assert_eq!(e, WorkspaceError::NonFinitePosition { sample: 0 });
+        let mut out = vec![[0.0; 3]; 2];
+        let e = positions(&model, &mut s, &[0.0, 0.0, 0.5, 0.0], &mut out, None).unwrap_err();
+        assert_eq!(e, WorkspaceError::NonFinitePosition { sample: 1 });
     }
 }

@@ -395,9 +395,9 @@ fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
 
 #[test]
 fn huge_lengths_are_an_error_not_a_panic() {
-    // A DH row with a = 1e308, and a point at 1.8e308: the reach bound
-    // overflows, refused before sampling.
-    let model = planar(1e308, 0.5, None);
+    // A DH row with a = 1e150 (the model's largest), and a point at
+    // 1.8e308: refused before sampling, by the reach bound.
+    let model = planar(1e150, 0.5, None);
     assert!(matches!(
         WorkspaceSpec::new(&model),
         Err(WorkspaceError::Unbounded { .. })
