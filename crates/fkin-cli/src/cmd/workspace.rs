@@ -625,7 +625,12 @@ fn summary_json(
         },
         "plane": plane,
         "convex_hull": hull,
-        "convergence": ws.convergence,
+        "convergence": ws.convergence.iter().map(|c| json!({
+            "samples": c.samples,
+            "cells": c.cells,
+            "measure": c.measure,
+            "relative_change": c.relative_change,
+        })).collect::<Vec<_>>(),
         "until_stable": ws.stability.map(|(t, met)| json!({"tolerance": t, "met": met})),
         "dexterity": dex,
         "warnings": ws.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),

@@ -42,7 +42,6 @@ pub mod sample;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::math::{self, Vec3};
 use crate::model::{FkError, Model, Motion, Source, VariableKind};
@@ -427,7 +426,7 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
 }
 
 /// One point of the convergence record.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConvergencePoint {
     /// Samples drawn so far.
     pub samples: u64,
