@@ -254,7 +254,7 @@ fn colour_scale(s: &mut Scene, x: f64, y: f64, h: f64, max: u64) {
             None => break,
         }
     }
-    s.text(x + 5.0, y + h + 6.0, 1, "samples", Anchor::Middle);
+    s.text(x + 5.0, y - 16.0, 1, "samples", Anchor::Middle);
 }
 
 fn density_panel(s: &mut Scene, ws: &Workspace, a: usize, b: usize, col: usize) {

@@ -269,25 +269,23 @@ fn bad_input_is_an_error() {
 
 #[test]
 fn streamed_hull_is_within_1e_3_of_the_hull_of_every_sample() {
-    let model = fkin::robots::by_name("puma560").unwrap();
-    let mut spec = WorkspaceSpec::new(&model).unwrap();
-    spec.samples = 100_000;
-    spec.keep_points = true;
-    let ws = analyse(&model, &spec, &|_| {}).unwrap();
-    let exact = hull::hull_volume(&ws.points).unwrap().measure;
-    let ours = ws.hull.unwrap();
-    eprintln!(
-        "hull {} vs exact {exact}: relative {:.2e}",
-        ours.measure,
-        (ours.measure - exact).abs() / exact
-    );
-    assert!(
-        (ours.measure - exact).abs() <= 1e-3 * exact,
-        "{} vs {exact}",
-        ours.measure
-    );
-    // The hull was built from one point per direction bin at most.
-    assert!(ours.candidates <= 6 * 48 * 48, "{}", ours.candidates);
+    for name in ["puma560", "ur5", "stanford", "panda"] {
+        let model = fkin::robots::by_name(name).unwrap();
+        let mut spec = WorkspaceSpec::new(&model).unwrap();
+        spec.samples = 100_000;
+        spec.keep_points = true;
+        let ws = analyse(&model, &spec, &|_| {}).unwrap();
+        let exact = hull::hull_volume(&ws.points).unwrap();
+        let ours = ws.hull.unwrap();
+        let rel = (ours.measure - exact.measure).abs() / exact.measure;
+        eprintln!(
+            "{name}: hull {} ({} vertices) vs exact {} ({} vertices): relative {rel:.2e}",
+            ours.measure, ours.vertices, exact.measure, exact.vertices
+        );
+        assert!(rel <= 1e-3, "{name}: {} vs {}", ours.measure, exact.measure);
+        // Built from one point per direction bin at most.
+        assert!(ours.candidates <= 6 * 48 * 48, "{}", ours.candidates);
+    }
 }
 
 #[test]
