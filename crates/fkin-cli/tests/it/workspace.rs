@@ -191,6 +191,7 @@ fn bad_options_exit_2_with_a_message() {
         (vec!["--frame", "nowhere"], "no frame 'nowhere'"),
         (vec!["--voxel", "-1"], "voxel size"),
         (vec!["--samples", "1.5"], "whole number"),
+        (vec!["--samples", "1e20"], "too large"),
         (vec!["--point", "1,2"], "3 values"),
         (vec!["--compare", "--set", "b2=1"], "a, d, alpha or theta"),
         (vec!["--compare", "--set", "d7=1"], "no d7"),
