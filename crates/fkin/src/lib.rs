@@ -28,6 +28,8 @@
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
 //! - `workspace`: workspace analysis (`fkin::workspace`), with `rayon`,
 //!   `quickhull` and `glam`;
+//! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
+//!   `serde_yaml_ng`;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
 pub mod convert;

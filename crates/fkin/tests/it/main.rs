@@ -21,4 +21,5 @@ mod urdf;
 mod urdf_fuzz;
 #[cfg(feature = "workspace")]
 mod workspace;
+#[cfg(feature = "xacro")]
 mod xacro;
