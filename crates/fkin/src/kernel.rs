@@ -305,10 +305,27 @@ pub(crate) fn accumulate_transform(acc: &mut [f64; 4], t: &Transform) {
 }
 
 /// Runs the loop: fills `out` (one entry per joint, index 0 the universe).
-/// `q` has been checked. Returns `false` when some pose is not finite (or
-/// so large that a frame on it could overflow); `out` is then unspecified.
+/// `q` has been checked. With `check`, returns `false` when some pose is
+/// not finite (or so large that a frame on it could overflow); `out` is
+/// then unspecified. Without it (models whose poses are bounded whatever
+/// the finite `q`: see `Model::overflow_check`), returns `true`.
 #[inline]
 pub(crate) fn run(
+    joints: &[HotJoint],
+    q: &[f64],
+    scratch: &mut Scratch,
+    out: &mut [Transform],
+    check: bool,
+) -> bool {
+    if check {
+        run_with::<true>(joints, q, scratch, out)
+    } else {
+        run_with::<false>(joints, q, scratch, out)
+    }
+}
+
+#[inline(always)]
+fn run_with<const CHECK: bool>(
     joints: &[HotJoint],
     q: &[f64],
     scratch: &mut Scratch,
@@ -348,11 +365,13 @@ pub(crate) fn run(
             scratch.sin[i],
             scratch.cos[i],
         );
-        accumulate(&mut acc, &t);
+        if CHECK {
+            accumulate(&mut acc, &t);
+        }
         out[i] = t.to_transform();
         prev = t;
     }
-    bounded(&acc)
+    !CHECK || bounded(&acc)
 }
 
 /// Like [`run`] for the ancestors of joint `last` only (its support, root
@@ -364,6 +383,7 @@ pub(crate) fn run_chain(
     scratch: &mut Scratch,
     out: &mut [Transform],
     last: usize,
+    check: bool,
 ) -> bool {
     let n = joints.len().min(scratch.values.len()).min(out.len());
     if last >= n {
@@ -379,7 +399,7 @@ pub(crate) fn run_chain(
     // A support that is most of the robot (a serial arm) is faster through
     // the full loop, whose value pass needs no gather.
     if 4 * m >= 3 * (n - 1) {
-        return run(joints, q, scratch, out);
+        return run(joints, q, scratch, out, check);
     }
     scratch.chain.reverse();
     // Values and their sines and cosines, packed in chain order, in one pass.
@@ -407,11 +427,13 @@ pub(crate) fn run_chain(
             scratch.sin[k],
             scratch.cos[k],
         );
-        accumulate(&mut acc, &t);
+        if check {
+            accumulate(&mut acc, &t);
+        }
         out[i] = t.to_transform();
         prev = t;
     }
-    bounded(&acc)
+    !check || bounded(&acc)
 }
 
 /// `parent · A · M(q) · B` for one joint.

@@ -769,6 +769,11 @@ pub struct Model {
     hot_frames: Vec<kernel::HotFrame>,
     /// `(first q index, joint)` of each floating joint, checked before the loop.
     floating: Vec<(usize, usize)>,
+    /// Whether forward kinematics must check its poses for overflow: false
+    /// when every moving joint rotates with a value of at most |q| (no
+    /// translation driven by q, mimic factors at most 1, no offsets), so
+    /// that every pose is bounded by the compile-time bounded constants.
+    overflow_check: bool,
 }
 
 impl Model {
@@ -1139,7 +1144,8 @@ impl Data {
 }
 
 /// Checks `q` against the model: length, finiteness, quaternion norms.
-#[inline]
+/// The error paths are out of line, so the checks inline into the callers.
+#[inline(always)]
 fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     data.filled = Filled::Nothing;
     if !data.belongs_to(model) {
@@ -1152,17 +1158,29 @@ fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
         });
     }
     if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-        return Err(FkError::NonFinite {
-            index: i,
-            name: model.variables[i].name.clone(),
-        });
+        return Err(non_finite(model, i));
     }
     for &(start, j) in &model.floating {
         if floating_quaternion(q, start).normalized().is_none() {
-            return Err(FkError::ZeroQuaternion(model.joints[j].name.clone()));
+            return Err(zero_quaternion(model, j));
         }
     }
     Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite(model: &Model, i: usize) -> FkError {
+    FkError::NonFinite {
+        index: i,
+        name: model.variables[i].name.clone(),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn zero_quaternion(model: &Model, j: usize) -> FkError {
+    FkError::ZeroQuaternion(model.joints[j].name.clone())
 }
 
 /// The quaternion of the floating joint whose values start at `start`.
@@ -1207,7 +1225,13 @@ fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = us
 /// ```
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     check_q(model, data, q)?;
-    if !kernel::run(&model.hot, q, &mut data.scratch, &mut data.world_from_joint) {
+    if !kernel::run(
+        &model.hot,
+        q,
+        &mut data.scratch,
+        &mut data.world_from_joint,
+        model.overflow_check,
+    ) {
         return Err(overflowing_joint(model, data, 1..model.joints.len()));
     }
     data.q.copy_from_slice(q);
@@ -1241,6 +1265,7 @@ pub fn forward_kinematics_chain(
         &mut data.scratch,
         &mut data.world_from_joint,
         joint.0,
+        model.overflow_check,
     ) {
         let support = model.support(joint)?;
         return Err(overflowing_joint(

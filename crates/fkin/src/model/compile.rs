@@ -38,6 +38,7 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
     let order = variable_order(b.variable_order.as_deref(), &joints, &joint_of_name)?;
     let variables = name_variables(&mut joints, &order, &root);
     let (hot, hot_frames, floating) = pack(&joints, &frames);
+    let overflow_check = needs_overflow_check(&joints);
     Ok(Model {
         name: b.name.clone(),
         parents: joints.iter().map(|j| j.parent.0).collect(),
@@ -47,6 +48,25 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         hot,
         hot_frames,
         floating,
+        overflow_check,
+    })
+}
+
+/// Whether some finite `q` could make a pose overflow. Rotations about
+/// axes by `scale · q` with `|scale| ≤ 1` and no offset are finite for any
+/// finite `q`, and products of rotations stay bounded, so the translations
+/// are bounded by the sum of the constant ones (each at most
+/// [`MAX_CONSTANT`]): such models need no check in the loop. Anything
+/// driven in translation by `q` (prismatic, helical, planar, floating),
+/// mimic factors above 1 and offsets may overflow.
+fn needs_overflow_check(joints: &[Joint]) -> bool {
+    joints.iter().skip(1).any(|j| {
+        let rotation_only = j.motion.screw().is_some_and(|s| s.linear == 0.0);
+        let tame = match j.source {
+            Source::Scalar { scale, offset, .. } => scale.abs() <= 1.0 && offset == 0.0,
+            _ => false,
+        };
+        !(rotation_only && tame)
     })
 }
 

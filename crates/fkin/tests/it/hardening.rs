@@ -440,3 +440,38 @@ fn regression_dh_extract_check_with_a_frame_id_beyond_the_model_is_an_error() {
         Err(FkError::ConfigurationLength { got: 0, .. })
     ));
 }
+
+#[test]
+fn regression_revolute_arms_skip_the_overflow_check_yet_stay_finite_at_any_finite_q() {
+    // Rotations by ±q only: every pose is bounded, and both evaluators agree.
+    for name in ["puma560", "ur5", "panda"] {
+        let m = robots::by_name(name).unwrap();
+        let q = vec![1.7e308; m.nq()];
+        let (mut fast, mut slow) = (Data::new(&m), Data::new(&m));
+        forward_kinematics_frames(&m, &mut fast, &q).unwrap();
+        forward_kinematics_reference(&m, &mut slow, &q).unwrap();
+        for (a, b) in fast.world_from_frame().iter().zip(slow.world_from_frame()) {
+            assert!(a.max_abs_diff(b) < 1e-9, "{name}");
+            assert!(a.to_matrix().iter().flatten().all(|v| v.is_finite()));
+        }
+    }
+    // A mimic factor of 2 on a revolute joint can overflow its value: checked.
+    let mut b = ModelBuilder::new("m", "base");
+    let l1 = b
+        .add_body(b.root(), rev_z("j1", Transform::IDENTITY), "l1")
+        .unwrap();
+    let mut j2 = rev_z("j2", Transform::trans_x(1.0));
+    j2.mimic = Some(MimicSpec {
+        master: "j1".into(),
+        multiplier: 2.0,
+        offset: 0.0,
+    });
+    b.add_body(l1, j2, "l2").unwrap();
+    let m = b.compile().unwrap();
+    let want = Err(FkError::NonFiniteResult { joint: "j2".into() });
+    assert_eq!(forward_kinematics(&m, &mut Data::new(&m), &[1.7e308]), want);
+    assert_eq!(
+        forward_kinematics_reference(&m, &mut Data::new(&m), &[1.7e308]),
+        want
+    );
+}
