@@ -740,7 +740,7 @@ pub fn samples_from<E>(
     Ok(out)
 }
 
-/// Reference samples from a [`Model`] of the same robot (a URDF, say): the
+/// Reference samples from a [`Model`](crate::Model) of the same robot (a URDF, say): the
 /// pose of `tip` in `base` with the chain's variables set, in chain order,
 /// to the table's joint values (other variables at their neutral values).
 ///

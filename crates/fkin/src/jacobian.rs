@@ -400,7 +400,7 @@ pub enum Part {
 }
 
 /// Fills `jac` with the Jacobian of `frame`, reading `data.world_from_joint`
-/// as filled by [`forward_kinematics`] for this `q`.
+/// as filled by [`forward_kinematics`](crate::forward_kinematics) for this `q`.
 ///
 /// # Errors
 /// [`JacobianError`] when the frame, `q`, `data` or `jac` do not belong to `model`.
@@ -484,7 +484,7 @@ pub fn point_jacobian(
 /// `computeFrameJacobian`. Allocates nothing.
 ///
 /// # Errors
-/// As [`forward_kinematics`] and [`frame_jacobian`].
+/// As [`forward_kinematics`](crate::forward_kinematics) and [`frame_jacobian`].
 pub fn compute_frame_jacobian(
     model: &Model,
     data: &mut Data,

@@ -371,7 +371,17 @@ pub enum Source {
     },
 }
 
-/// A compiled joint.
+/// A compiled joint: everything an evaluator needs, and all it reads.
+///
+/// `world_from_joint = world_from_parent · placement · M(value) · post`,
+/// where `M` is [`Joint::motion`] (for one-valued motions, the screw of
+/// [`Motion::screw`] by `value`) and the value comes from
+/// [`Joint::source`]: `scale · q[index] + offset` (mimic joints and axes
+/// along −X/−Y/−Z fold into `scale`, so [`Joint::mimic`] is informative
+/// only), or the run `q[start..start + motion.nq()]` for planar and
+/// floating joints (the quaternion normalised after scaling). Parents come
+/// first ([`Model::parents`]); joint 0 is the universe. Both built-in
+/// evaluators, the Jacobian and batch evaluators read exactly these fields.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     /// The joint's name.
