@@ -124,7 +124,7 @@ pub(crate) const SIN_COS_FAST_LIMIT: f64 = 1.0e5;
 
 /// `sin_cos` for each entry of `x`, into `s` and `c` (which must be at
 /// least as long). Branch-free in the common case, so the loop vectorises.
-pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+pub(crate) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
         let (a, b) = sin_cos_reduced(*xi);
         *si = a;
