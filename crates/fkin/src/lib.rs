@@ -32,6 +32,7 @@
 //!   `serde_yaml_ng`;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
+pub mod batch;
 pub mod convert;
 pub mod detect;
 pub mod dh;

@@ -20,6 +20,12 @@ pub struct Args {
     /// Calls per run.
     #[arg(long, default_value_t = 10_000)]
     calls: usize,
+    /// Also time batched FK over N configurations (default 4096), beside the single call.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096")]
+    batch: Option<usize>,
+    /// The end-effector frame timed by --batch (default: the model's end effector).
+    #[arg(long, value_name = "NAME", requires = "batch")]
+    frame: Option<String>,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -82,5 +88,88 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         "  (median of {} runs × {} calls, random q within limits)",
         args.runs, calls
     )?;
+    if let Some(n) = args.batch {
+        let ee = super::jacobian::frame(model, &robot.name, args.frame.as_deref())?;
+        batch(model, ee, n, args.runs, out)?;
+    }
+    Ok(())
+}
+
+/// `--batch N`: ns per configuration and configurations per second on one
+/// core, single call and batch, for the end effector and every frame.
+fn batch(
+    model: &fkin::Model,
+    ee: fkin::FrameId,
+    n: usize,
+    runs: usize,
+    out: &mut impl Write,
+) -> CliResult {
+    use fkin::batch::{Batch, BatchData, Layout};
+    let n = n.max(1);
+    let nq = model.nq();
+    let qs = fkin::random::configurations(model, n, 7).concat();
+    let mut data = Data::new(model);
+    let frame = &model.frames()[ee.0];
+    if frame.joint.0 == 0 {
+        writeln!(
+            out,
+            "  note: frame '{}' does not move with any joint; choose one with --frame",
+            frame.name
+        )?;
+    }
+    let cases = [
+        (
+            format!("end-effector pose ({})", frame.name),
+            Batch::new(model, &[ee], Layout::Pose34),
+        ),
+        (
+            format!("end-effector position ({})", frame.name),
+            Batch::new(model, &[ee], Layout::Position),
+        ),
+        (
+            format!("every frame, poses ({})", model.frames().len()),
+            Ok(Batch::all_frames(model, Layout::Pose34)),
+        ),
+    ];
+    writeln!(
+        out,
+        "  batch of {n} configurations ({} lanes of {}), one core, ns per configuration:",
+        fkin::batch::instruction_set(),
+        fkin::batch::LANES
+    )?;
+    writeln!(
+        out,
+        "  {:<34}{:>12}{:>12}{:>10}{:>12}",
+        "", "single call", "batch", "speed-up", "batch /s"
+    )?;
+    for (k, (name, b)) in cases.into_iter().enumerate() {
+        let b = b?;
+        let mut work = BatchData::new(&b);
+        let mut buf = vec![0.0; b.output_len(n)];
+        let single = median_ns(runs, 1, |_| {
+            for q in qs.chunks_exact(nq.max(1)).take(n) {
+                if k == 2 {
+                    let _ = forward_kinematics_frames(model, &mut data, black_box(q));
+                    black_box(data.world_from_frame());
+                } else {
+                    let _ = forward_kinematics(model, &mut data, black_box(q));
+                    black_box(data.world_from_joint()[frame.joint.0] * frame.placement);
+                }
+            }
+        });
+        let batched = median_ns(runs, 1, |_| {
+            let _ = b.run(&mut work, black_box(&qs), black_box(&mut buf));
+        });
+        let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
+        writeln!(
+            out,
+            "  {:<34}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
+            name,
+            s,
+            t,
+            s / t,
+            1e9 / t
+        )?;
+    }
     Ok(())
 }
