@@ -22,12 +22,14 @@
 //!
 //! All on by default; `default-features = false` builds the FK core alone
 //! (models, forward kinematics, Jacobians, DH and POE tables in memory,
-//! conversions, the built-in robots), which depends on `thiserror` only.
+//! conversions, the built-in robots, the batched engine on one thread),
+//! which depends on `thiserror` and `pulp` (the batched engine's SIMD).
 //! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
 //!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
-//! - `workspace`: workspace analysis (`fkin::workspace`), with `rayon`,
-//!   `quickhull` and `glam`;
+//! - `parallel`: the batched engine over rayon's thread pool, with `rayon`;
+//! - `workspace`: workspace analysis (`fkin::workspace`; turns on
+//!   `parallel`), with `quickhull` and `glam`;
 //! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
 //!   `serde_yaml_ng`;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
