@@ -61,7 +61,7 @@ fn single_joints(bencher: divan::Bencher, name: &str) {
     bencher.counter(ItemsCount::new(N)).bench_local(|| {
         for q in qs.chunks_exact(nq) {
             let _ = forward_kinematics(&model, &mut data, black_box(q));
-            black_box(&data.world_from_joint);
+            black_box(data.world_from_joint());
         }
     });
 }
@@ -74,7 +74,7 @@ fn single_every_frame(bencher: divan::Bencher, name: &str) {
     bencher.counter(ItemsCount::new(N)).bench_local(|| {
         for q in qs.chunks_exact(nq) {
             let _ = forward_kinematics_frames(&model, &mut data, black_box(q));
-            black_box(&data.world_from_frame);
+            black_box(data.world_from_frame());
         }
     });
 }

@@ -667,7 +667,8 @@ pub struct BatchJacobian {
     reference: Reference,
     columns: Columns,
     ncols: usize,
-    /// The support of the frame's joint (model joint ids).
+    /// The frame's joint and its support (model joint ids).
+    joint: crate::model::JointId,
     support: Vec<usize>,
 }
 
@@ -704,7 +705,11 @@ impl BatchJacobian {
     ) -> Result<Self, BatchError> {
         let batch = Batch::new(model, &[frame], Layout::Position)?;
         let joint = model.frames()[frame.0].joint;
-        let support = model.support(joint).into_iter().map(|j| j.0).collect();
+        // The frame's joint is in the model (checked by `Batch::new`).
+        let support = model
+            .support(joint)
+            .map(|s| s.into_iter().map(|j| j.0).collect())
+            .unwrap_or_default();
         let ncols = Jacobian::with_columns(model, reference, columns).ncols();
         Ok(BatchJacobian {
             model: model.clone(),
@@ -713,6 +718,7 @@ impl BatchJacobian {
             reference,
             columns,
             ncols,
+            joint,
             support,
         })
     }
@@ -814,15 +820,16 @@ impl BatchJacobian {
             self.batch
                 .eval_block_world(&mut work.work, &qs[row * nq..(row + rows) * nq], rows);
             for l in 0..rows {
-                for &j in &self.support {
-                    work.data.world_from_joint[j] =
-                        Batch::world_pose(&work.work, self.batch.slots[j], l);
-                }
                 let r = row + l;
+                let q = &qs[r * nq..(r + 1) * nq];
+                let poses = work.data.chain_poses_mut(q, self.joint);
+                for &j in &self.support {
+                    poses[j] = Batch::world_pose(&work.work, self.batch.slots[j], l);
+                }
                 crate::jacobian::frame_jacobian(
                     &self.model,
                     &work.data,
-                    &qs[r * nq..(r + 1) * nq],
+                    q,
                     self.frame,
                     &mut work.jac,
                 )

@@ -1355,3 +1355,19 @@ pub fn frame_pose(model: &Model, q: &[f64], frame: FrameId) -> Result<Transform,
     forward_kinematics_chain(model, &mut data, q, f.joint)?;
     Ok(data.world_from_joint[f.joint.0] * f.placement)
 }
+
+impl Data {
+    /// For the batch path, which computes joint poses itself: marks this
+    /// data as holding the support of `joint` for `q` and returns the joint
+    /// poses to fill (every joint of that support must then be written
+    /// before the data is read). `q` must have the model's length.
+    pub(crate) fn chain_poses_mut(&mut self, q: &[f64], joint: JointId) -> &mut [Transform] {
+        if self.q.len() == q.len() {
+            self.q.copy_from_slice(q);
+            self.filled = Filled::Chain(joint.0);
+        } else {
+            self.filled = Filled::Nothing;
+        }
+        &mut self.world_from_joint
+    }
+}

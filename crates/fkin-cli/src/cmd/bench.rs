@@ -150,10 +150,10 @@ fn batch(
             for q in qs.chunks_exact(nq.max(1)).take(n) {
                 if k == 2 {
                     let _ = forward_kinematics_frames(model, &mut data, black_box(q));
-                    black_box(&data.world_from_frame);
+                    black_box(data.world_from_frame());
                 } else {
                     let _ = forward_kinematics(model, &mut data, black_box(q));
-                    black_box(data.world_from_joint[frame.joint.0] * frame.placement);
+                    black_box(data.world_from_joint()[frame.joint.0] * frame.placement);
                 }
             }
         });

@@ -118,7 +118,7 @@ fn check_model(model: &Model, what: &str) -> usize {
         let q = &qs[r * nq..(r + 1) * nq];
         forward_kinematics_frames(model, &mut data, q).unwrap();
         for f in 0..nf {
-            let t = &data.world_from_frame[f];
+            let t = &data.world_from_frame()[f];
             let o = &out[(r * nf + f) * 12..(r * nf + f + 1) * 12];
             let size = 1.0f64.max(t.translation.iter().fold(0.0, |m, x| m.max(x.abs())));
             for i in 0..3 {
