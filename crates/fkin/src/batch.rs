@@ -181,6 +181,9 @@ struct FrameOp {
     /// Slot of its joint's pose.
     slot: usize,
     placement: Option<Const>,
+    /// An earlier requested frame with the same joint and placement (a
+    /// link and its joint frame, say): its written values are copied.
+    copy_of: Option<usize>,
 }
 
 /// Where a value slot reads: `scale · q[index] + offset`, exactly as the
@@ -439,16 +442,19 @@ impl Batch {
             });
             slot[i] = ops.len();
         }
-        let frame_ops = frames
-            .iter()
-            .map(|f| {
-                let fr = &all[f.0];
-                FrameOp {
-                    slot: slot[fr.joint.0],
-                    placement: constant(&fr.placement),
-                }
-            })
-            .collect();
+        let mut frame_ops: Vec<FrameOp> = Vec::with_capacity(frames.len());
+        for f in frames {
+            let fr = &all[f.0];
+            let (slot, placement) = (slot[fr.joint.0], constant(&fr.placement));
+            let copy_of = frame_ops
+                .iter()
+                .position(|o| o.copy_of.is_none() && o.slot == slot && o.placement == placement);
+            frame_ops.push(FrameOp {
+                slot,
+                placement,
+                copy_of,
+            });
+        }
         Batch {
             nq: model.nq(),
             variable_names: model.variables().iter().map(|v| v.name.clone()).collect(),
@@ -1329,6 +1335,13 @@ fn write_frames<F: MulAdd>(b: &Batch, work: &BatchData, out: &mut [f64], rows: u
     let per = b.values_per_configuration();
     let k = b.layout.values();
     for (f, fo) in b.frames.iter().enumerate() {
+        if let Some(e) = fo.copy_of {
+            for l in 0..rows {
+                let at = l * per;
+                out.copy_within(at + e * k..at + (e + 1) * k, at + f * k);
+            }
+            continue;
+        }
         let w = &work.world[fo.slot];
         match b.layout {
             Layout::Position => {
