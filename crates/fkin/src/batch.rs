@@ -45,17 +45,19 @@
 //! larger |x| (rare: one test per block) the lanes concerned are
 //! recomputed with the standard library, whose reduction is exact.
 
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
 use crate::jacobian::{Columns, Jacobian, JacobianError, Reference};
 use crate::math::{Quaternion, Transform};
-use crate::model::{Data, FkError, FrameId, Model, Motion, Source};
+use crate::model::{Data, FkError, FrameId, JointId, Model, Motion, Source};
 
 /// Configurations evaluated together (one AVX2 register of `f64`).
 pub const LANES: usize = 4;
 
 /// Configurations per task of [`Batch::run_parallel`]: large enough to
 /// amortise scheduling, small enough to balance two or more threads.
+#[cfg(feature = "parallel")]
 const CHUNK: usize = 256;
 
 type V = [f64; LANES];
@@ -586,12 +588,13 @@ impl Batch {
         Ok(())
     }
 
-    /// [`Batch::run`] over rayon's thread pool. The result is bit-identical
+    /// [`Batch::run`] over rayon's thread pool (feature `parallel`, on by default). The result is bit-identical
     /// to [`Batch::run`] whatever the number of threads: every configuration
     /// is evaluated by the same code, independently of the others.
     ///
     /// # Errors
     /// As [`Batch::run`] (the invalid configuration reported is the first by row).
+    #[cfg(feature = "parallel")]
     pub fn run_parallel(&self, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
         let n = self.check_lengths(qs, out)?;
         if n == 0 {
@@ -673,8 +676,9 @@ pub struct BatchJacobian {
     reference: Reference,
     columns: Columns,
     ncols: usize,
-    /// The frame's joint and its support (model joint ids).
-    joint: crate::model::JointId,
+    /// The frame's joint.
+    joint: JointId,
+    /// The support of the frame's joint (model joint ids).
     support: Vec<usize>,
 }
 
@@ -711,11 +715,15 @@ impl BatchJacobian {
     ) -> Result<Self, BatchError> {
         let batch = Batch::new(model, &[frame], Layout::Position)?;
         let joint = model.frames()[frame.0].joint;
-        // The frame's joint is in the model (checked by `Batch::new`).
         let support = model
             .support(joint)
-            .map(|s| s.into_iter().map(|j| j.0).collect())
-            .unwrap_or_default();
+            .map_err(|_| BatchError::UnknownFrame {
+                frame: frame.0,
+                count: model.frames().len(),
+            })?
+            .into_iter()
+            .map(|j| j.0)
+            .collect();
         let ncols = Jacobian::with_columns(model, reference, columns).ncols();
         Ok(BatchJacobian {
             model: model.clone(),
@@ -789,6 +797,7 @@ impl BatchJacobian {
     ///
     /// # Errors
     /// As [`BatchJacobian::run`].
+    #[cfg(feature = "parallel")]
     pub fn run_parallel(&self, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
         let n = self.check(qs, out)?;
         let per = 6 * self.ncols;
@@ -828,10 +837,10 @@ impl BatchJacobian {
             for l in 0..rows {
                 let r = row + l;
                 let q = &qs[r * nq..(r + 1) * nq];
-                let poses = work.data.chain_poses_mut(q, self.joint);
-                for &j in &self.support {
-                    poses[j] = Batch::world_pose(&work.work, self.batch.slots[j], l);
-                }
+                let (batch, wk) = (&self.batch, &work.work);
+                work.data.set_chain(q, self.joint, &self.support, |j| {
+                    Batch::world_pose(wk, batch.slots[j], l)
+                });
                 crate::jacobian::frame_jacobian(
                     &self.model,
                     &work.data,

@@ -496,8 +496,9 @@ pub enum ModelError {
         /// Which transform.
         what: &'static str,
     },
-    /// `lower > upper`, or a NaN limit.
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
+    /// `lower > upper`, a NaN limit, `lower = +∞` or `upper = −∞`: no value
+    /// would be allowed.
+    #[error("joint '{joint}': {}", limits_problem(*.lower, *.upper))]
     BadLimits {
         /// The joint.
         joint: String,
@@ -554,6 +555,19 @@ pub enum ModelError {
     },
 }
 
+/// What is wrong with limits `[lower, upper]`, in words.
+fn limits_problem(lower: f64, upper: f64) -> String {
+    if lower.is_nan() || upper.is_nan() {
+        format!("limits [{lower}, {upper}] contain NaN; give numbers (or no limits)")
+    } else if lower == f64::INFINITY || upper == f64::NEG_INFINITY {
+        format!(
+            "limits [{lower}, {upper}] allow no finite value; give finite bounds (or no limits)"
+        )
+    } else {
+        format!("lower limit {lower} is above upper limit {upper}; swap them")
+    }
+}
+
 /// Why forward kinematics could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -567,7 +581,7 @@ pub enum FkError {
         got: usize,
     },
     /// A value is NaN or infinite.
-    #[error("joint value {index} ('{name}') is not finite")]
+    #[error("joint value {} ('{name}') is not finite", .index + 1)]
     NonFinite {
         /// Index into `q`.
         index: usize,
@@ -582,7 +596,7 @@ pub enum FkError {
     DataMismatch,
     /// A pose overflowed (non-finite, or so large that frames on it could
     /// not be composed) at this configuration.
-    #[error("joint '{joint}': its pose is not finite at this configuration (a value or factor too large for 64-bit floats)")]
+    #[error("joint '{joint}': its pose overflows at this configuration (not finite, or translations summing beyond 1e300 m): a joint value or factor is too large")]
     NonFiniteResult {
         /// The first joint whose pose overflowed.
         joint: String,
@@ -813,15 +827,11 @@ impl Model {
             .map(FrameId)
     }
 
-    /// The end effector: the last tool frame if any, else the last link frame.
+    /// The end effector, by the rule of [`crate::end_effector`] (the tool
+    /// frame after the longest chain of independent moving joints; for a
+    /// serial chain the last tool frame, else the last link frame).
     pub fn end_effector(&self) -> FrameId {
-        let pos = self
-            .frames
-            .iter()
-            .rposition(|f| f.kind == FrameKind::Tool)
-            .or_else(|| self.frames.iter().rposition(|f| f.kind == FrameKind::Link))
-            .unwrap_or(0);
-        FrameId(pos)
+        crate::end_effector::choose(self).frame
     }
 
     /// The zero configuration: zeros, and identity quaternions for floating joints.
@@ -1117,6 +1127,27 @@ impl Data {
         }
     }
 
+    /// Sets the poses of `support` (the chain of joints ending at `last`)
+    /// from `pose`, and records them as those of `q`, as
+    /// [`forward_kinematics_chain`] would: for evaluators that compute the
+    /// same poses another way (the batched engine).
+    pub(crate) fn set_chain(
+        &mut self,
+        q: &[f64],
+        last: JointId,
+        support: &[usize],
+        mut pose: impl FnMut(usize) -> Transform,
+    ) {
+        for &j in support {
+            if let Some(slot) = self.world_from_joint.get_mut(j) {
+                *slot = pose(j);
+            }
+        }
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.filled = Filled::Chain(last.0);
+    }
+
     fn belongs_to(&self, model: &Model) -> bool {
         self.world_from_joint.len() == model.joints.len()
             && self.world_from_frame.len() == model.frames.len()
@@ -1125,6 +1156,7 @@ impl Data {
 }
 
 /// Checks `q` against the model: length, finiteness, quaternion norms.
+#[inline]
 fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     data.filled = Filled::Nothing;
     if !data.belongs_to(model) {
@@ -1164,21 +1196,12 @@ fn floating_quaternion(q: &[f64], start: usize) -> Quaternion {
 /// whose pose has a non-finite or too-large entry, cumulatively as the
 /// kernel sums them.
 fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = usize>) -> FkError {
-    let mut acc = 0.0f64;
+    let mut acc = [0.0; 4];
     let mut last = 0;
     for i in joints {
         last = i;
-        let t = &data.world_from_joint[i];
-        let sum: f64 = t
-            .rotation
-            .0
-            .iter()
-            .flatten()
-            .chain(&t.translation)
-            .map(|v| v.abs())
-            .sum();
-        acc += sum;
-        if !(sum < kernel::MAX_MAGNITUDE / 4.0) || !(acc < kernel::MAX_MAGNITUDE / 4.0) {
+        kernel::accumulate_transform(&mut acc, &data.world_from_joint[i]);
+        if !kernel::bounded(&acc) {
             break;
         }
     }
@@ -1262,6 +1285,7 @@ pub fn forward_kinematics_reference(
     check_q(model, data, q)?;
     let world = &mut data.world_from_joint;
     world[0] = Transform::IDENTITY;
+    let mut magnitude = [0.0; 4];
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let value = |src: Source| match src {
             Source::Scalar {
@@ -1297,14 +1321,9 @@ pub fn forward_kinematics_reference(
             _ => Transform::IDENTITY,
         };
         world[i] = world[j.parent.0] * j.placement * motion * j.post;
-        let finite = world[i]
-            .rotation
-            .0
-            .iter()
-            .flatten()
-            .chain(&world[i].translation)
-            .all(|v| v.is_finite() && v.abs() < kernel::MAX_MAGNITUDE / 4.0);
-        if !finite {
+        // The fast loop's rule, summed in the same order.
+        kernel::accumulate_transform(&mut magnitude, &world[i]);
+        if !kernel::bounded(&magnitude) {
             return Err(FkError::NonFiniteResult {
                 joint: j.name.clone(),
             });
@@ -1354,20 +1373,4 @@ pub fn frame_pose(model: &Model, q: &[f64], frame: FrameId) -> Result<Transform,
     let mut data = Data::new(model);
     forward_kinematics_chain(model, &mut data, q, f.joint)?;
     Ok(data.world_from_joint[f.joint.0] * f.placement)
-}
-
-impl Data {
-    /// For the batch path, which computes joint poses itself: marks this
-    /// data as holding the support of `joint` for `q` and returns the joint
-    /// poses to fill (every joint of that support must then be written
-    /// before the data is read). `q` must have the model's length.
-    pub(crate) fn chain_poses_mut(&mut self, q: &[f64], joint: JointId) -> &mut [Transform] {
-        if self.q.len() == q.len() {
-            self.q.copy_from_slice(q);
-            self.filled = Filled::Chain(joint.0);
-        } else {
-            self.filled = Filled::Nothing;
-        }
-        &mut self.world_from_joint
-    }
 }

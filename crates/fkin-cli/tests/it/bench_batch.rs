@@ -33,7 +33,14 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
                 .map(|w| w.trim_end_matches('×').parse().unwrap())
                 .collect();
             assert_eq!(numbers.len(), 4, "{row}");
-            assert!(numbers.iter().all(|&x| x > 0.0 && x.is_finite()), "{row}");
+            // Times and rate are positive; the speed-up, printed to one
+            // decimal, may round to 0.0 when a loaded machine stalls the batch run.
+            assert!(numbers.iter().all(|&x| x.is_finite()), "{row}");
+            assert!(
+                numbers[0] > 0.0 && numbers[1] > 0.0 && numbers[3] > 0.0,
+                "{row}"
+            );
+            assert!(numbers[2] >= 0.0, "{row}");
         }
         assert!(out.contains("configurations ("), "{out}");
     }

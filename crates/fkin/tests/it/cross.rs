@@ -67,7 +67,7 @@ fn dh_poe_space_and_poe_body_agree_on_every_builtin() {
     }
 }
 
-/// The seed's Puma in modified DH and the same arm in standard DH
+/// Craig's Puma in modified DH and the same arm in standard DH
 /// (REFERENCES.md) give the same end pose.
 #[test]
 fn puma560_modified_and_standard_descriptions_agree() {
@@ -99,7 +99,7 @@ fn puma560_modified_and_standard_descriptions_agree() {
     }
 }
 
-/// Robotics Toolbox's Puma is the seed's arm mirrored and raised:
+/// Robotics Toolbox's Puma is Craig's arm mirrored and raised:
 /// `T_rtb(q) = Tz(0.67183) · Rx(π) · T_craig(−q1, q2, …, q6)` when the
 /// Craig table uses the toolbox's d3 = 0.15005 and d4 = 0.4318.
 #[test]
@@ -165,7 +165,7 @@ fn published_zero_poses_of_ur5_and_panda() {
         "Panda flange",
     );
     assert_vec_close(
-        flange.rotation.column(2),
+        flange.rotation.columns()[2],
         [0.0, 0.0, -1.0],
         1e-12,
         "Panda flange z",
@@ -180,7 +180,7 @@ fn prismatic_joint_moves_along_the_previous_z_axis() {
     forward_kinematics_frames(&model, &mut data, &q).unwrap();
     let f2 = model.frame_id("link2").unwrap();
     let f3 = model.frame_id("link3").unwrap();
-    let z2 = data.frame(f2).unwrap().rotation.column(2);
+    let z2 = data.frame(f2).unwrap().rotation.columns()[2];
     let p3 = data.frame(f3).unwrap().translation;
     q[2] += 0.25;
     forward_kinematics_frames(&model, &mut data, &q).unwrap();

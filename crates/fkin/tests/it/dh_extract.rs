@@ -30,13 +30,16 @@ fn builtin_dh_to_model_to_dh_reproduces_fk() {
             );
             assert_eq!(x.table.rows.len(), model.nq());
             // The table survives its file format.
-            let back = fkin::dh::DhTable::from_toml(&x.table.to_toml(), "x").unwrap();
-            let q = fkin::random::configurations(&model, 1, 3).remove(0);
-            let (a, b) = (
-                x.table.forward_kinematics(&q).unwrap(),
-                back.forward_kinematics(&q).unwrap(),
-            );
-            assert!(a.last().unwrap().max_abs_diff(b.last().unwrap()) < 1e-12);
+            #[cfg(feature = "toml-files")]
+            {
+                let back = fkin::dh::DhTable::from_toml(&x.table.to_toml(), "x").unwrap();
+                let q = fkin::random::configurations(&model, 1, 3).remove(0);
+                let (a, b) = (
+                    x.table.forward_kinematics(&q).unwrap(),
+                    back.forward_kinematics(&q).unwrap(),
+                );
+                assert!(a.last().unwrap().max_abs_diff(b.last().unwrap()) < 1e-12);
+            }
         }
     }
 }
@@ -398,7 +401,7 @@ fn branch_of_a_tree_between_two_links() {
     assert!(matches!(e, ExtractError::EmptyChain { .. }), "{e}");
 }
 
-/// The seed's point about calibration: tilting one of two parallel axes by
+/// A point about calibration: tilting one of two parallel axes by
 /// a tiny angle moves the common normal, and with it d, by distance/angle.
 #[test]
 fn tiny_tilt_of_a_parallel_pair_moves_d_by_orders_of_magnitude() {
