@@ -20,7 +20,7 @@ def main() -> None:
     w = robot.workspace(samples=1_000_000, seed=0, dexterity=True)
     print(w)
     print(f"voxel {w.voxel} m: volume {w.voxel_volume:.4f} m^3 (interior {w.interior_volume:.4f}), hull {w.hull_volume}")
-    print(f"dexterous volume {w.dexterous_volume} m^3 of {w.reachable_volume} m^3 reachable")
+    print(f"dexterous volume {w.dexterous_volume} m^3 of {w.voxel_volume} m^3 reached")
     for samples, cells, volume, change in w.convergence:
         print(f"  {samples:>8} samples: {cells:>7} voxels, {volume:.4f} m^3, change {change}")
     if len(sys.argv) > 1:

@@ -74,7 +74,7 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         let bins = DirectionBins::new(4)
             .ok_or_else(|| err(py, "WorkspaceError", "no direction bins for 4 bands"))?;
         spec.dexterity = Some(DexteritySpec {
-            voxel: 0.0,
+            factor: 2,
             bins,
             threshold: 0.5,
         });
@@ -89,10 +89,7 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
                 if let Some(v) = voxel {
                     spec.voxel = v;
                 } else {
-                    spec.voxel = ws::auto_voxel(&model, &spec)?;
-                }
-                if let Some(d) = &mut spec.dexterity {
-                    d.voxel = 2.0 * spec.voxel;
+                    spec.voxel = ws::default_voxel(&model, &spec)?;
                 }
                 ws::analyse(&model, &spec, &|_| {}).map(|w| (w, spec.frame))
             })();
@@ -250,13 +247,9 @@ impl Workspace {
             .collect()
     }
 
-    /// Reachable volume at the dexterity voxel size, m^3 (None without dexterity).
-    #[getter]
-    fn reachable_volume(&self) -> Option<f64> {
-        self.inner.dexterity.as_ref().map(|d| d.reachable_volume)
-    }
-
-    /// Volume of the voxels reached with at least half of the z-axis directions, m^3.
+    /// Volume of the occupancy voxels whose dexterity voxel (2 x 2 x 2 of
+    /// them) reached at least half of the z-axis directions, m^3 (a part of
+    /// voxel_volume); None without dexterity.
     #[getter]
     fn dexterous_volume(&self) -> Option<f64> {
         self.inner.dexterity.as_ref().map(|d| d.dexterous_volume)

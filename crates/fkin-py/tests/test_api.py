@@ -445,7 +445,7 @@ def test_workspace_result_and_ply(tmp_path: Path) -> None:
     assert plane is not None and plane[0] == 2
     assert w.bbox.shape == (2, 3)
     assert w.convergence[0][0] == 4096
-    assert w.reachable_volume is None
+    assert w.dexterous_volume is None
     path = tmp_path / "cloud.ply"
     w.to_ply(path)
     data = path.read_bytes()
@@ -479,11 +479,11 @@ def test_workspace_points_are_the_fk_of_the_samples() -> None:
 def test_workspace_dexterity_ranges_and_errors() -> None:
     puma = fkin.robot("puma560")
     w = puma.workspace(samples=20000, voxel=0.05, dexterity=True, points=False)
-    assert w.dexterous_volume is not None and w.reachable_volume is not None
-    assert 0 <= w.dexterous_volume <= w.reachable_volume
+    assert w.dexterous_volume is not None
+    assert 0 < w.dexterous_volume <= w.voxel_volume
     assert w.mean_coverage is not None and 0 < w.mean_coverage <= 1
     narrow = puma.workspace(samples=20000, voxel=0.05, ranges={"q1": (0.0, 0.1)}, points=False)
-    assert narrow.voxel_volume < w.reachable_volume
+    assert narrow.voxel_volume < w.voxel_volume
     auto = puma.workspace(samples=20000, points=False, hull=False)
     assert auto.voxel > 0
     with pytest.raises(fkin.UnknownNameError, match="elbow"):
