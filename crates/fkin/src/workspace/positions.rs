@@ -1,12 +1,13 @@
 //! The positions stage: for a chunk of configurations, the sampled point's
 //! position in the base frame (and, for dexterity, the frame's z axis).
 //!
-//! [`positions`] is the one entry point the pipeline calls; today it runs
-//! the scalar joint pass per configuration.
+//! [`positions`] is the one entry point the pipeline calls. It runs the
+//! batched engine ([`crate::batch`]): positions only when the point is the
+//! frame's origin and no axis is wanted, else the frame's 3 × 4 pose.
 
-use crate::forward_kinematics;
-use crate::math::{self, Vec3};
-use crate::model::{Data, FrameId, Model};
+use crate::batch::{Batch, BatchData, BatchError, Layout};
+use crate::math::{self, Rotation, Vec3};
+use crate::model::{FrameId, Model};
 
 use super::WorkspaceError;
 
@@ -19,13 +20,18 @@ pub struct Target {
     pub point: Vec3,
 }
 
-/// Per-thread scratch for [`positions`].
+/// Per-thread scratch for [`positions`]: the frame's batch programs and
+/// their buffers.
 #[derive(Clone, Debug)]
 pub struct Scratch {
-    data: Data,
-    joint: usize,
-    local_point: Vec3,
-    local_z: Vec3,
+    /// Origins only (a target at the frame origin, no axis).
+    origin: Batch,
+    origin_work: BatchData,
+    /// Full poses (a point off the origin, or the z axis).
+    pose: Batch,
+    pose_work: BatchData,
+    point: Vec3,
+    buf: Vec<f64>,
 }
 
 impl Scratch {
@@ -34,16 +40,25 @@ impl Scratch {
     /// # Errors
     /// [`WorkspaceError::UnknownFrame`] when the frame is not the model's.
     pub fn new(model: &Model, target: Target) -> Result<Self, WorkspaceError> {
-        let frame = model
-            .frames()
-            .get(target.frame.0)
-            .ok_or(WorkspaceError::UnknownFrame(target.frame.0))?;
+        let unknown = |_| WorkspaceError::UnknownFrame(target.frame.0);
+        let origin = Batch::new(model, &[target.frame], Layout::Position).map_err(unknown)?;
+        let pose = Batch::new(model, &[target.frame], Layout::Pose34).map_err(unknown)?;
         Ok(Scratch {
-            data: Data::new(model),
-            joint: frame.joint.0,
-            local_point: frame.placement.transform_point(target.point),
-            local_z: frame.placement.rotation.columns()[2],
+            origin_work: BatchData::new(&origin),
+            pose_work: BatchData::new(&pose),
+            origin,
+            pose,
+            point: target.point,
+            buf: Vec::new(),
         })
+    }
+}
+
+/// The workspace's error for a batch error on a chunk.
+fn chunk_error(e: BatchError, expected: usize, got: usize) -> WorkspaceError {
+    match e {
+        BatchError::Row { source, .. } => source.into(),
+        _ => WorkspaceError::RangeCount { expected, got },
     }
 }
 
@@ -63,23 +78,39 @@ pub fn positions(
     mut z: Option<&mut [Vec3]>,
 ) -> Result<(), WorkspaceError> {
     let nq = model.nq();
-    if q.len() != out.len() * nq || z.as_ref().is_some_and(|z| z.len() != out.len()) {
+    let n = out.len();
+    if q.len() != n * nq || z.as_ref().is_some_and(|z| z.len() != n) {
         return Err(WorkspaceError::RangeCount {
-            expected: out.len() * nq,
+            expected: n * nq,
             got: q.len(),
         });
     }
-    for (r, p) in out.iter_mut().enumerate() {
-        let row = &q[r * nq..(r + 1) * nq];
-        forward_kinematics(model, &mut scratch.data, row)?;
-        let w = &scratch.data.world_from_joint()[scratch.joint];
-        *p = math::add(w.rotation.apply(scratch.local_point), w.translation);
-        if !p.iter().all(|c| c.is_finite()) {
-            return Err(WorkspaceError::NonFinitePosition { sample: r as u64 });
+    let at_origin = scratch.point == [0.0; 3] && z.is_none();
+    if at_origin {
+        scratch.buf.resize(scratch.origin.output_len(n), 0.0);
+        scratch
+            .origin
+            .run(&mut scratch.origin_work, q, &mut scratch.buf)
+            .map_err(|e| chunk_error(e, n * nq, q.len()))?;
+        for (p, v) in out.iter_mut().zip(scratch.buf.chunks_exact(3)) {
+            *p = [v[0], v[1], v[2]];
         }
-        if let Some(z) = z.as_deref_mut() {
-            z[r] = w.rotation.apply(scratch.local_z);
+    } else {
+        scratch.buf.resize(scratch.pose.output_len(n), 0.0);
+        scratch
+            .pose
+            .run(&mut scratch.pose_work, q, &mut scratch.buf)
+            .map_err(|e| chunk_error(e, n * nq, q.len()))?;
+        for (r, (p, m)) in out.iter_mut().zip(scratch.buf.chunks_exact(12)).enumerate() {
+            let rotation = Rotation([[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]]);
+            *p = math::add(rotation.apply(scratch.point), [m[3], m[7], m[11]]);
+            if let Some(z) = z.as_deref_mut() {
+                z[r] = [m[2], m[6], m[10]];
+            }
         }
+    }
+    if let Some(r) = out.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(WorkspaceError::NonFinitePosition { sample: r as u64 });
     }
     Ok(())
 }
