@@ -59,6 +59,8 @@ enum Command {
     Check(cmd::check::Args),
     /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
     Graph(cmd::graph::Args),
+    /// Serve a browser viewer with a slider per joint and exact frame poses.
+    View(Box<cmd::view::Args>),
 }
 
 fn main() -> ExitCode {
@@ -74,6 +76,7 @@ fn main() -> ExitCode {
         Command::Check(a) => cmd::check::run(&a, &mut out),
         Command::Graph(a) => cmd::graph::run(&a, &mut out),
         Command::Convert(a) => cmd::convert::run(&a, &mut out),
+        Command::View(a) => cmd::view::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

@@ -8,6 +8,7 @@ pub mod dh;
 pub mod graph;
 pub mod jacobian;
 pub mod pose;
+pub mod view;
 pub mod workspace;
 
 use std::io::Write;

@@ -1,0 +1,164 @@
+//! `fkin view`: a browser viewer with a slider per joint.
+//!
+//! A small HTTP server (tiny_http, a few worker threads) on 127.0.0.1 serves
+//! the page (built from `web/` by npm and embedded at build time), the model
+//! as JSON, forward kinematics at any configuration (computed here, exactly
+//! as `fkin pose`), the mesh files the model references and nothing else,
+//! and optionally a workspace cloud. See docs/VIEW.md.
+
+mod api;
+mod assets;
+mod cloud;
+mod meshes;
+mod scene;
+
+use std::net::{IpAddr, Ipv4Addr, SocketAddr};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use crate::source::RobotArgs;
+use crate::{CliError, CliResult};
+
+/// Options of `fkin view`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Port to listen on (default: a free port chosen by the system).
+    #[arg(long, default_value_t = 0)]
+    port: u16,
+    /// Address to listen on (default 127.0.0.1). Any other address lets other
+    /// machines see the robot and its mesh files; a warning says so.
+    #[arg(long, value_name = "ADDR")]
+    bind: Option<IpAddr>,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    open: bool,
+    /// A point cloud to show over the robot (PLY from `fkin workspace --ply`).
+    #[arg(long, value_name = "FILE.ply")]
+    cloud: Option<PathBuf>,
+}
+
+/// Worker threads answering requests (one FK buffer each).
+const WORKERS: usize = 4;
+
+/// Runs `fkin view` until Ctrl-C.
+pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
+    let robot = args.robot.load()?;
+    let cloud = match &args.cloud {
+        Some(p) => Some(cloud::read_ply(p)?),
+        None => None,
+    };
+    let state = api::State::new(robot, &args.robot, cloud)?;
+    for w in &state.scene.warnings {
+        eprintln!("fkin: warning: {w}");
+    }
+    if !assets::BUILT {
+        eprintln!("fkin: warning: {}", assets::NOT_BUILT);
+    }
+
+    let ip = args.bind.unwrap_or(IpAddr::V4(Ipv4Addr::LOCALHOST));
+    if !ip.is_loopback() {
+        eprintln!(
+            "fkin: warning: listening on {ip}: anyone who can reach this machine can load the \
+             page, the robot model and its mesh files (use the default 127.0.0.1 to keep it local)"
+        );
+    }
+    let server = tiny_http::Server::http(SocketAddr::new(ip, args.port))
+        .map_err(|e| CliError(format!("cannot listen on {ip} port {}: {e}", args.port)))?;
+    let addr = server
+        .server_addr()
+        .to_ip()
+        .ok_or("the server has no IP address")?;
+    let shown = if ip.is_unspecified() {
+        SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), addr.port())
+    } else {
+        addr
+    };
+    let url = format!("http://{shown}/");
+    writeln!(
+        out,
+        "fkin view: {url}  (robot {}, {} joint variables; Ctrl-C to stop)",
+        state.robot_name,
+        state.model.nq()
+    )?;
+    out.flush()?;
+
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
+            .map_err(|e| CliError(format!("cannot handle Ctrl-C: {e}")))?;
+    }
+    if args.open {
+        open_browser(&url);
+    }
+
+    let state = Arc::new(state.with_origin(addr.port(), ip.is_loopback()));
+    let server = Arc::new(server);
+    let workers: Vec<_> = (0..WORKERS)
+        .map(|_| {
+            let (server, state, stop) = (server.clone(), state.clone(), stop.clone());
+            std::thread::spawn(move || serve(&server, &state, &stop))
+        })
+        .collect();
+    for w in workers {
+        w.join().map_err(|_| "a server thread failed")?;
+    }
+    writeln!(out, "fkin view: stopped")?;
+    Ok(())
+}
+
+/// Answers requests until `stop` is set.
+fn serve(server: &tiny_http::Server, state: &api::State, stop: &AtomicBool) {
+    let mut data = fkin::Data::new(&state.model);
+    while !stop.load(Ordering::SeqCst) {
+        let request = match server.recv_timeout(Duration::from_millis(100)) {
+            Ok(Some(r)) => r,
+            Ok(None) => continue,
+            Err(_) => continue,
+        };
+        let host = request
+            .headers()
+            .iter()
+            .find(|h| h.field.equiv("Host"))
+            .map(|h| h.value.as_str().to_string());
+        let reply = state.handle(
+            request.method().as_str(),
+            request.url(),
+            host.as_deref(),
+            &mut data,
+        );
+        let mut response =
+            tiny_http::Response::from_data(reply.body).with_status_code(reply.status);
+        for (name, value) in reply.headers {
+            if let Ok(h) = tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes()) {
+                response.add_header(h);
+            }
+        }
+        // A client that went away is not the server's problem.
+        let _ = request.respond(response);
+    }
+}
+
+/// Opens `url` in the desktop's browser; a failure is a warning.
+fn open_browser(url: &str) {
+    let mut cmd = if cfg!(target_os = "macos") {
+        std::process::Command::new("open")
+    } else if cfg!(windows) {
+        let mut c = std::process::Command::new("cmd");
+        c.args(["/C", "start", ""]);
+        c
+    } else {
+        std::process::Command::new("xdg-open")
+    };
+    cmd.arg(url)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null());
+    if let Err(e) = cmd.spawn() {
+        eprintln!("fkin: warning: cannot open a browser ({e}); open {url} yourself");
+    }
+}
