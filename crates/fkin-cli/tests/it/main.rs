@@ -7,4 +7,5 @@ mod dh_detect;
 mod jacobian;
 mod pose;
 mod urdf;
+mod view;
 mod workspace;

@@ -107,7 +107,11 @@ impl Meshes {
     /// (a 404) for anything else; the file's real path is checked again.
     pub fn read(&self, rest: &str) -> Option<(&'static str, Vec<u8>)> {
         let (num, ext) = rest.split_once('.')?;
-        if num.is_empty() || !num.bytes().all(|b| b.is_ascii_digit()) || num.len() > 9 {
+        if num.is_empty()
+            || !num.bytes().all(|b| b.is_ascii_digit())
+            || num.len() > 9
+            || (num.len() > 1 && num.starts_with('0'))
+        {
             return None;
         }
         let mesh = self.files.get(num.parse::<usize>().ok()?)?;
