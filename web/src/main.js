@@ -18,6 +18,8 @@ const probe = {
   meshErrors: [],
   updates: 0,
   latencies: [],
+  poseLatencies: [],
+  renderMs: [],
   framesLatencies: [],
 };
 window.fkinView = probe;
@@ -397,7 +399,8 @@ function showError(msg) {
   $('error').textContent = msg;
 }
 
-const fmt = (x) => (Object.is(x, -0) ? 0 : x).toFixed(10);
+// Ten decimals, and no "-0.0000000000".
+const fmt = (x) => (Math.abs(x) < 5e-11 ? 0 : x).toFixed(10);
 
 function apply(fk, events) {
   showError(fk.warnings.join('\n'));
@@ -424,9 +427,14 @@ function apply(fk, events) {
   $('q').dataset.q = qText;
   $('cmd').textContent = `fkin pose … --q=${qText} --frame ${s.name}`;
   if ($('frame').value !== s.name) $('frame').value = s.name;
+  const shownAt = performance.now();
   renderer.render(scene, camera);
   const now = performance.now();
-  for (const t of events) probe.latencies.push(now - t);
+  for (const t of events) {
+    probe.poseLatencies.push(shownAt - t);
+    probe.latencies.push(now - t);
+  }
+  probe.renderMs.push(now - shownAt);
   probe.updates++;
   $('pose').dataset.updates = probe.updates;
   // When the browser next paints, the new picture is on screen.
@@ -523,6 +531,16 @@ function addWarning(msg) {
   w.textContent += (w.textContent ? '\n' : '') + msg;
 }
 
+// The model's end effector (as `fkin pose`), unless it does not move (a
+// fixed frame listed last, like UR's `base`): then the frame on the last joint.
+function defaultFrame(model) {
+  const end = model.frames.find((f) => f.name === model.end_effector);
+  if (end && end.joint !== 0) return end.name;
+  let best = end || model.frames[0];
+  for (const f of model.frames) if (f.joint >= best.joint) best = f;
+  return best.name;
+}
+
 async function start() {
   const res = await fetch('/api/model');
   if (!res.ok) throw new Error(`/api/model: HTTP ${res.status}`);
@@ -541,7 +559,7 @@ async function start() {
   }
   const params = new URLSearchParams(location.search);
   const wanted = params.get('frame');
-  state.frame = wanted && model.frames.some((f) => f.name === wanted) ? wanted : model.end_effector;
+  state.frame = wanted && model.frames.some((f) => f.name === wanted) ? wanted : defaultFrame(model);
   select.value = state.frame;
   select.addEventListener('change', () => selectFrame(select.value));
   state.q = qFromUrl(model);

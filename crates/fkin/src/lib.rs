@@ -9,7 +9,7 @@
 //! let model = robots::by_name("puma560").unwrap();
 //! let mut data = Data::new(&model);
 //! forward_kinematics_frames(&model, &mut data, &[0.1, -0.5, 0.8, 0.2, 0.4, -0.3]).unwrap();
-//! let end = data.frame(model.end_effector());
+//! let end = data.frame(model.end_effector()).unwrap();
 //! assert!((end.translation[0] - 0.254108).abs() < 1e-6);
 //! ```
 //!
@@ -17,6 +17,18 @@
 //! every front end produces) compiles into an immutable [`Model`]; a
 //! per-thread [`Data`] holds the results; algorithms are free functions.
 //! Units are radians and metres throughout.
+//!
+//! # Features
+//!
+//! All on by default; `default-features = false` builds the FK core alone
+//! (models, forward kinematics, Jacobians, DH and POE tables in memory,
+//! conversions, the built-in robots), which depends on `thiserror` only.
+//! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
+//!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
+//! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
+//! - `workspace`: workspace analysis (`fkin::workspace`), with `rayon`,
+//!   `quickhull` and `glam`;
+//! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
 pub mod convert;
 pub mod detect;
@@ -30,8 +42,12 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+#[cfg(feature = "urdf")]
 pub mod urdf;
+#[cfg(feature = "workspace")]
 pub mod workspace;
+#[cfg(feature = "xacro")]
+pub mod xacro;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};
 pub use model::{

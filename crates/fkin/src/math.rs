@@ -68,6 +68,22 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
     }
 }
 
+/// The unit vector along `a`, scaled first so that neither huge (1e308)
+/// nor tiny (1e-300) components overflow or underflow; `None` only for the
+/// zero vector or non-finite components.
+pub fn direction(a: Vec3) -> Option<Vec3> {
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let m = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 {
+        return None;
+    }
+    let s = [a[0] / m, a[1] / m, a[2] / m];
+    let n = norm(s);
+    Some([s[0] / n, s[1] / n, s[2] / n])
+}
+
 /// The skew-symmetric matrix `[w]` with `[w] v = w × v` (so(3) hat).
 pub fn hat(w: Vec3) -> [[f64; 3]; 3] {
     [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]]
@@ -83,8 +99,18 @@ pub fn vee(m: &[[f64; 3]; 3]) -> Vec3 {
     ]
 }
 
-/// `(sin x, cos x)`, several times faster than `f64::sin_cos` and within
-/// 1 ulp of it for |x| < 1e5 (larger arguments fall back to the standard library).
+/// `(sin x, cos x)`, several times faster than `f64::sin_cos`. Larger
+/// arguments than |x| < 1e5, NaN and infinities go to the standard library.
+///
+/// Accuracy for |x| < 1e5, measured against `f64::sin_cos` (itself within
+/// 1 ulp) at 400 000 random arguments and at every zero of sin and cos
+/// (k·π/2) in that range:
+/// - absolute error at most ε/2 (1.1e-16) everywhere;
+/// - within 2 ulp wherever the result is at least 1e-9 in magnitude;
+/// - near a zero of sin or cos (result below 1e-9) the argument reduction's
+///   absolute error, below 2e-26 (it grows with |x|), remains: a tiny
+///   result can be off by many of its own ulps (up to ~1e5 ulp at |x| ≈ 1e5),
+///   though never by more than that absolute amount.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < SIN_COS_FAST_LIMIT) {
@@ -280,8 +306,18 @@ impl Rotation {
 
     /// Column `j` of the matrix (the image of basis vector `j`).
     #[inline]
-    pub fn column(&self, j: usize) -> Vec3 {
-        [self.0[0][j], self.0[1][j], self.0[2][j]]
+    pub fn column(&self, j: usize) -> Option<Vec3> {
+        (j < 3).then(|| self.columns()[j])
+    }
+
+    /// The three columns (the images of x, y and z).
+    pub fn columns(&self) -> [Vec3; 3] {
+        let m = &self.0;
+        [
+            [m[0][0], m[1][0], m[2][0]],
+            [m[0][1], m[1][1], m[2][1]],
+            [m[0][2], m[1][2], m[2][2]],
+        ]
     }
 
     /// The largest entry of `|RᵀR − I|`: 0 for an exact rotation.
@@ -398,17 +434,39 @@ impl Quaternion {
     /// The quaternion scaled to unit length, or `None` when its norm is zero
     /// or not finite.
     pub fn normalized(&self) -> Option<Quaternion> {
-        let n = (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt();
-        if n.is_finite() && n > 1e-12 {
-            Some(Quaternion {
-                w: self.w / n,
-                x: self.x / n,
-                y: self.y / n,
-                z: self.z / n,
-            })
-        } else {
-            None
+        // Scale by the largest component first: 1e200 components would
+        // overflow the sum of squares, 1e-200 ones underflow it.
+        let m = self.max_abs();
+        if !(m > 0.0) || !m.is_finite() {
+            return None;
         }
+        let (w, x, y, z) = (self.w / m, self.x / m, self.y / m, self.z / m);
+        let n = (w * w + x * x + y * y + z * z).sqrt();
+        Some(Quaternion {
+            w: w / n,
+            x: x / n,
+            y: y / n,
+            z: z / n,
+        })
+    }
+
+    /// The Euclidean norm, without overflow or underflow (scaled by the
+    /// largest component); NaN when a component is.
+    pub fn norm(&self) -> f64 {
+        let m = self.max_abs();
+        if !(m > 0.0) || !m.is_finite() {
+            return m;
+        }
+        let (w, x, y, z) = (self.w / m, self.x / m, self.y / m, self.z / m);
+        m * (w * w + x * x + y * y + z * z).sqrt()
+    }
+
+    fn max_abs(&self) -> f64 {
+        let c = [self.w, self.x, self.y, self.z];
+        if c.iter().any(|v| v.is_nan()) {
+            return f64::NAN;
+        }
+        c.iter().fold(0.0f64, |m, v| m.max(v.abs()))
     }
 
     /// The rotation matrix of this quaternion, which must be unit length.
@@ -868,7 +926,7 @@ mod tests {
     }
 
     #[test]
-    fn sin_cos_matches_std_within_two_ulp() {
+    fn sin_cos_matches_std_and_the_slice_form_matches_sin_cos() {
         let mut worst: f64 = 0.0;
         for (i, u) in rand_seq(200_000, 7).into_iter().enumerate() {
             let x = u * if i % 2 == 0 { 10.0 } else { 2.0e4 };
@@ -892,6 +950,45 @@ mod tests {
                 xs[i]
             );
         }
+    }
+
+    /// The bounds stated in `sin_cos`'s documentation, against the standard
+    /// library (within 1 ulp of the true values): random arguments over the
+    /// whole fast range, and every zero of sin and cos there (k·π/2 and its
+    /// neighbour), where relative error is largest.
+    #[test]
+    fn sin_cos_error_bounds_as_documented() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        let mut xs: Vec<f64> = rand_seq(400_000, 12345)
+            .into_iter()
+            .map(|u| u * 0.999_99e5)
+            .collect();
+        for k in -63_000i64..63_000 {
+            let z = k as f64 * std::f64::consts::FRAC_PI_2;
+            xs.push(z);
+            xs.push(f64::from_bits(z.to_bits() + 1));
+        }
+        let (mut absolute, mut near_zero, mut relative): (f64, f64, u64) = (0.0, 0.0, 0);
+        let mut worst_ulps_anywhere = 0;
+        for x in xs.into_iter().filter(|x| x.abs() < SIN_COS_FAST_LIMIT) {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            for (v, v0) in [(s, s0), (c, c0)] {
+                absolute = absolute.max((v - v0).abs());
+                worst_ulps_anywhere = worst_ulps_anywhere.max(ulps(v, v0));
+                if v0.abs() >= 1e-9 {
+                    relative = relative.max(ulps(v, v0));
+                } else {
+                    near_zero = near_zero.max((v - v0).abs());
+                }
+            }
+        }
+        assert!(absolute <= f64::EPSILON / 2.0, "absolute {absolute:e}");
+        assert!(relative <= 2, "{relative} ulp away from the zeros");
+        assert!(near_zero < 2e-26, "near the zeros {near_zero:e}");
+        // Why the documentation states an absolute bound near the zeros:
+        // there the error is far more than a few ulps of the tiny result.
+        assert!(worst_ulps_anywhere > 1000, "{worst_ulps_anywhere}");
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod jacobian;
 pub mod pose;
 pub mod view;
 pub mod workspace;
+pub mod xacro;
 
 use std::io::Write;
 

@@ -131,16 +131,38 @@ fn serve(server: &tiny_http::Server, state: &api::State, stop: &AtomicBool) {
             host.as_deref(),
             &mut data,
         );
-        let mut response =
-            tiny_http::Response::from_data(reply.body).with_status_code(reply.status);
-        for (name, value) in reply.headers {
-            if let Ok(h) = tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes()) {
-                response.add_header(h);
-            }
-        }
+        let head_only = *request.method() == tiny_http::Method::Head;
+        let mut writer = request.into_writer();
         // A client that went away is not the server's problem.
-        let _ = request.respond(response);
+        let _ = write_reply(&mut writer, &reply, head_only);
     }
+}
+
+/// Writes `reply` with a Content-Length and `Connection: close`.
+///
+/// Every connection serves one request: tiny_http runs each connection on a
+/// pooled thread for as long as the client keeps it open, and a browser
+/// holding several idle kept-alive connections could leave a new one queued
+/// behind them (mesh loads that never finished).
+fn write_reply(
+    w: &mut impl std::io::Write,
+    reply: &api::Reply,
+    head_only: bool,
+) -> std::io::Result<()> {
+    let reason = tiny_http::StatusCode(reply.status).default_reason_phrase();
+    let mut head = format!("HTTP/1.1 {} {reason}\r\n", reply.status);
+    for (name, value) in &reply.headers {
+        head.push_str(&format!("{name}: {value}\r\n"));
+    }
+    head.push_str(&format!(
+        "Content-Length: {}\r\nConnection: close\r\n\r\n",
+        reply.body.len()
+    ));
+    w.write_all(head.as_bytes())?;
+    if !head_only {
+        w.write_all(&reply.body)?;
+    }
+    w.flush()
 }
 
 /// Opens `url` in the desktop's browser; a failure is a warning.

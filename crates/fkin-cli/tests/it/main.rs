@@ -9,3 +9,4 @@ mod pose;
 mod urdf;
 mod view;
 mod workspace;
+mod xacro;

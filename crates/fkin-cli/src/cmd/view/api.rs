@@ -222,6 +222,7 @@ impl State {
         }
         let warnings: Vec<String> = model
             .limit_violations(&q)
+            .unwrap_or_default()
             .iter()
             .map(|v| {
                 format!(
@@ -234,10 +235,13 @@ impl State {
             .scene
             .frames
             .iter()
-            .map(|&i| scene::flat(&data.world_from_frame[i]))
+            .map(|&i| scene::flat(&data.world_from_frame()[i]))
             .collect();
-        let joints: Vec<Vec<f64>> = data.world_from_joint.iter().map(scene::flat).collect();
-        let t = data.frame(selected);
+        let joints: Vec<Vec<f64>> = data.world_from_joint().iter().map(scene::flat).collect();
+        let t = match data.frame(selected) {
+            Ok(t) => t,
+            Err(e) => return Reply::error(400, e.to_string()),
+        };
         let quat = t.rotation.to_quaternion();
         let doc = json!({
             "q": q,

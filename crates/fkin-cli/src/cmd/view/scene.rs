@@ -55,6 +55,7 @@ fn kind_name(k: VariableKind) -> &'static str {
         VariableKind::Angle => "angle",
         VariableKind::Length => "length",
         VariableKind::Quaternion => "quaternion",
+        _ => "other",
     }
 }
 
@@ -88,9 +89,9 @@ pub fn build(
     let mut data = Data::new(model);
     let size = match fkin::forward_kinematics_frames(model, &mut data, &model.neutral()) {
         Ok(()) => data
-            .world_from_frame
+            .world_from_frame()
             .iter()
-            .chain(&data.world_from_joint)
+            .chain(data.world_from_joint())
             .map(|t| math::norm(t.translation))
             .fold(0.0f64, f64::max),
         Err(_) => 0.0,
@@ -336,8 +337,8 @@ mod tests {
             fkin::forward_kinematics(&model, &mut data, &q).unwrap();
             for (i, j) in model.joints().iter().enumerate().skip(1) {
                 let end =
-                    data.world_from_joint[j.parent.0].transform_point(j.placement.translation);
-                let axis_point = (data.world_from_joint[i] * j.post.inverse()).translation;
+                    data.world_from_joint()[j.parent.0].transform_point(j.placement.translation);
+                let axis_point = (data.world_from_joint()[i] * j.post.inverse()).translation;
                 // Revolute motion keeps the axis point; prismatic motion moves it along the axis.
                 if matches!(j.joint_type, JointType::Prismatic { .. }) {
                     continue;
