@@ -138,12 +138,14 @@ fn serve(server: &tiny_http::Server, state: &api::State, stop: &AtomicBool) {
     }
 }
 
-/// Writes `reply` with a Content-Length and `Connection: close`.
+/// Writes `reply` with a Content-Length, and `Connection: close` except
+/// after `/api/fk`.
 ///
-/// Every connection serves one request: tiny_http runs each connection on a
-/// pooled thread for as long as the client keeps it open, and a browser
-/// holding several idle kept-alive connections could leave a new one queued
-/// behind them (mesh loads that never finished).
+/// tiny_http runs each connection on a pooled thread for as long as the
+/// client keeps it open, and a browser holding several idle kept-alive
+/// connections could leave a new one queued behind them (mesh loads that
+/// never finished); so only the page's one-at-a-time FK requests keep their
+/// connection, which saves a connection set-up per slider move.
 fn write_reply(
     w: &mut impl std::io::Write,
     reply: &api::Reply,
@@ -154,14 +156,18 @@ fn write_reply(
     for (name, value) in &reply.headers {
         head.push_str(&format!("{name}: {value}\r\n"));
     }
-    head.push_str(&format!(
-        "Content-Length: {}\r\nConnection: close\r\n\r\n",
-        reply.body.len()
-    ));
-    w.write_all(head.as_bytes())?;
-    if !head_only {
-        w.write_all(&reply.body)?;
+    head.push_str(&format!("Content-Length: {}\r\n", reply.body.len()));
+    if !reply.keep_alive {
+        head.push_str("Connection: close\r\n");
     }
+    head.push_str("\r\n");
+    // One write: head and body in separate small segments meet Nagle's
+    // algorithm and the client's delayed ACK (40 ms per kept-alive reply).
+    let mut bytes = head.into_bytes();
+    if !head_only {
+        bytes.extend_from_slice(&reply.body);
+    }
+    w.write_all(&bytes)?;
     w.flush()
 }
 

@@ -478,3 +478,53 @@ fn cloud_is_served_as_float_triples_and_a_bad_file_is_an_error() {
     );
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Reads one HTTP response (head and Content-Length body) from `s`.
+fn read_response(s: &mut BufReader<TcpStream>) -> (String, Vec<u8>) {
+    let mut head = String::new();
+    loop {
+        let mut line = String::new();
+        s.read_line(&mut line).unwrap();
+        if line == "\r\n" || line.is_empty() {
+            break;
+        }
+        head.push_str(&line);
+    }
+    let len: usize = head
+        .lines()
+        .find_map(|l| l.strip_prefix("Content-Length: "))
+        .expect("Content-Length")
+        .trim()
+        .parse()
+        .unwrap();
+    let mut body = vec![0; len];
+    s.read_exact(&mut body).unwrap();
+    (head, body)
+}
+
+#[test]
+fn fk_replies_keep_the_connection_and_others_close_it() {
+    // Regression: browsers left mesh loads waiting behind idle kept-alive
+    // connections; only the page's one-at-a-time FK requests keep theirs
+    // (browsers close the others on `Connection: close`).
+    let v = Viewer::start(&["--robot", "puma560"]);
+    let s = TcpStream::connect(("127.0.0.1", v.port)).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+    let mut w = s.try_clone().unwrap();
+    let mut r = BufReader::new(s);
+    let host = format!("Host: 127.0.0.1:{}\r\n", v.port);
+    for q in ["0,0,0,0,0,0", "0.1,0.2,0.3,0.4,0.5,0.6"] {
+        write!(w, "GET /api/fk?q={q} HTTP/1.1\r\n{host}\r\n").unwrap();
+        let (head, body) = read_response(&mut r);
+        assert!(head.starts_with("HTTP/1.1 200"), "{head}");
+        assert!(!head.contains("Connection: close"), "{head}");
+        let fk: Value = serde_json::from_slice(&body).unwrap();
+        assert_eq!(
+            fk["q"][5].as_f64().unwrap(),
+            q.rsplit(',').next().unwrap().parse::<f64>().unwrap()
+        );
+    }
+    write!(w, "GET /api/model HTTP/1.1\r\n{host}\r\n").unwrap();
+    let (head, _) = read_response(&mut r);
+    assert!(head.contains("Connection: close"), "{head}");
+}

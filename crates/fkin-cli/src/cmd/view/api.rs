@@ -23,6 +23,9 @@ pub struct Reply {
     pub headers: Vec<(&'static str, String)>,
     /// Body.
     pub body: Vec<u8>,
+    /// Whether the connection may stay open for the next request (only
+    /// `/api/fk`, which the page calls one at a time).
+    pub keep_alive: bool,
 }
 
 impl Reply {
@@ -35,6 +38,7 @@ impl Reply {
                 ("Cache-Control", "no-store".into()),
             ],
             body,
+            keep_alive: false,
         }
     }
 
@@ -134,7 +138,11 @@ impl State {
         }
         match path {
             "/api/model" => Reply::new(200, "application/json", self.model_json.clone()),
-            "/api/fk" => self.fk(query, data),
+            "/api/fk" => {
+                let mut r = self.fk(query, data);
+                r.keep_alive = true;
+                r
+            }
             "/api/cloud" => match &self.cloud {
                 Some(c) => Reply::new(200, "application/octet-stream", c.bytes.clone()),
                 None => Reply::error(404, "no cloud: start fkin view with --cloud FILE.ply"),
