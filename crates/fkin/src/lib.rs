@@ -30,10 +30,13 @@
 //!   `quickhull` and `glam`;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
+pub mod batch;
 pub mod convert;
 pub mod detect;
 pub mod dh;
 pub mod dh_extract;
+pub mod diagnostic;
+pub mod end_effector;
 pub mod interop;
 pub mod jacobian;
 mod kernel;

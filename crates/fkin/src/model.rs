@@ -581,7 +581,7 @@ pub enum FkError {
         got: usize,
     },
     /// A value is NaN or infinite.
-    #[error("joint value {index} ('{name}') is not finite")]
+    #[error("joint value {} ('{name}') is not finite", .index + 1)]
     NonFinite {
         /// Index into `q`.
         index: usize,
@@ -827,15 +827,11 @@ impl Model {
             .map(FrameId)
     }
 
-    /// The end effector: the last tool frame if any, else the last link frame.
+    /// The end effector, by the rule of [`crate::end_effector`] (the tool
+    /// frame after the longest chain of independent moving joints; for a
+    /// serial chain the last tool frame, else the last link frame).
     pub fn end_effector(&self) -> FrameId {
-        let pos = self
-            .frames
-            .iter()
-            .rposition(|f| f.kind == FrameKind::Tool)
-            .or_else(|| self.frames.iter().rposition(|f| f.kind == FrameKind::Link))
-            .unwrap_or(0);
-        FrameId(pos)
+        crate::end_effector::choose(self).frame
     }
 
     /// The zero configuration: zeros, and identity quaternions for floating joints.
@@ -1129,6 +1125,27 @@ impl Data {
                 }
             }
         }
+    }
+
+    /// Sets the poses of `support` (the chain of joints ending at `last`)
+    /// from `pose`, and records them as those of `q`, as
+    /// [`forward_kinematics_chain`] would: for evaluators that compute the
+    /// same poses another way (the batched engine).
+    pub(crate) fn set_chain(
+        &mut self,
+        q: &[f64],
+        last: JointId,
+        support: &[usize],
+        mut pose: impl FnMut(usize) -> Transform,
+    ) {
+        for &j in support {
+            if let Some(slot) = self.world_from_joint.get_mut(j) {
+                *slot = pose(j);
+            }
+        }
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.filled = Filled::Chain(last.0);
     }
 
     fn belongs_to(&self, model: &Model) -> bool {

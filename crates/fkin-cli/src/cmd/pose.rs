@@ -15,7 +15,7 @@ use crate::CliResult;
 pub enum Format {
     /// Matrix, position, RPY and quaternion, for people.
     Text,
-    /// `{"robot", "q", "frames": [{"name", "matrix"}]}`.
+    /// `{"robot", "q", "frames": [{"name", "matrix", "position", "rpy", "quaternion"}]}`.
     Json,
 }
 
@@ -39,9 +39,9 @@ pub struct Args {
 
 /// Runs `fkin pose`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
-    let robot = args.robot.load()?;
+    let robot = args.robot.load_with(args.config.strict)?;
     let model = &robot.model;
-    let q = args.config.resolve(model, &robot.name)?;
+    let q = args.config.resolve(&robot)?;
     let frames: Vec<FrameId> = if args.all {
         model
             .frames()
@@ -50,10 +50,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             .filter(|(_, f)| matches!(f.kind, FrameKind::Link | FrameKind::Tool))
             .map(|(i, _)| FrameId(i))
             .collect()
-    } else if let Some(name) = &args.frame {
-        vec![super::lookup_frame(model, &robot.name, name)?]
     } else {
-        vec![model.end_effector()]
+        vec![super::frame_or_default(
+            model,
+            &robot.name,
+            args.frame.as_deref(),
+        )?]
     };
     let mut data = Data::new(model);
     forward_kinematics_frames(model, &mut data, &q)?;
@@ -61,18 +63,36 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         Format::Json => {
             let mut list = Vec::with_capacity(frames.len());
             for &f in &frames {
-                list.push(
-                    json!({"name": model.frame(f)?.name, "matrix": matrix_json(data.frame(f)?)}),
-                );
+                let t = data.frame(f)?;
+                let quat = t.rotation.to_quaternion();
+                list.push(json!({
+                    "name": model.frame(f)?.name,
+                    "matrix": matrix_json(t),
+                    "position": t.translation,
+                    "rpy": t.rotation.to_rpy(),
+                    "quaternion": [quat.x, quat.y, quat.z, quat.w],
+                }));
             }
             let doc = json!({"robot": robot.name, "q": q, "frames": list});
             writeln!(out, "{}", crate::format::json_pretty(&doc))?;
         }
         Format::Text => {
             let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();
-            writeln!(out, "robot {}  q = [{}]", robot.name, qs.join(", "))?;
+            writeln!(
+                out,
+                "robot {}  q = [{}]",
+                crate::format::printable(&robot.name),
+                qs.join(", ")
+            )?;
             for &f in &frames {
-                write!(out, "{}", pose_text(&model.frame(f)?.name, data.frame(f)?))?;
+                write!(
+                    out,
+                    "{}",
+                    pose_text(
+                        &crate::format::printable(&model.frame(f)?.name),
+                        data.frame(f)?
+                    )
+                )?;
             }
         }
     }

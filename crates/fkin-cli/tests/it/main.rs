@@ -2,10 +2,14 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+mod bench_batch;
+mod check;
 mod convert;
 mod dh_detect;
+mod inputs;
 mod jacobian;
 mod pose;
+mod readme;
 mod urdf;
 mod view;
 mod workspace;

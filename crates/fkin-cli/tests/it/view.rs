@@ -234,10 +234,13 @@ fn malformed_q_and_bad_requests_get_4xx_json_and_the_server_keeps_answering() {
         let msg = body["error"].as_str().unwrap();
         assert!(msg.contains(text), "{target}: {msg}");
     }
-    // Percent-encoded commas and spaces are values like any other.
-    let (status, fk) = v.json("/api/fk?q=0.1%2C-0.5%2C0.8+0.2,0.4,-0.3");
+    // Percent-encoded commas separate values; q is read as `fkin pose --q` reads it.
+    let (status, fk) = v.json("/api/fk?q=0.1%2C-0.5%2C0.8%2C0.2,0.4,-0.3");
     assert_eq!(status, 200, "{fk}");
     assert_eq!(fk["q"][3], 0.2);
+    let (code, _, pose_err) = crate::pose::fkin(&["pose", "--q", "0.1,-0.5,0.8 0.2,0.4,-0.3"]);
+    let (status, body) = v.json("/api/fk?q=0.1,-0.5,0.8+0.2,0.4,-0.3");
+    assert_eq!(status == 200, code == 0, "{body} / {pose_err}");
     let (status, _, body) = v.request("POST", "/api/fk");
     assert_eq!(status, 405);
     assert!(String::from_utf8_lossy(&body).contains("use GET"));

@@ -2,6 +2,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+#[cfg(all(feature = "urdf", feature = "parallel"))]
+mod batch;
 mod common;
 #[cfg(feature = "urdf")]
 mod conformance;
@@ -11,14 +13,24 @@ mod convert;
 mod cross;
 mod detect;
 mod dh_extract;
+#[cfg(feature = "urdf")]
+mod end_effector;
 mod hardening;
 mod jacobian;
+mod manipulability;
 mod model;
 mod seed_puma;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]
 mod urdf_fuzz;
+#[cfg(feature = "urdf")]
+mod urdf_large;
+#[cfg(feature = "urdf")]
+mod urdf_messages;
+#[cfg(feature = "urdf")]
+mod urdf_writer;
 #[cfg(feature = "workspace")]
 mod workspace;
+#[cfg(feature = "xacro")]
 mod xacro;

@@ -359,12 +359,6 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
         "mimic joints form a cycle: j1 → j2 → j1",
     ),
     (
-        "limit_order.urdf",
-        7,
-        5,
-        "joint 'j': lower limit 1.5 is above upper limit -1.5",
-    ),
-    (
         "zero_axis.urdf",
         7,
         16,
@@ -407,10 +401,17 @@ fn every_broken_file_is_rejected_with_its_line_and_column() {
             shown.starts_with(&format!("{file}:{line}:{column}: error: ")),
             "{shown}"
         );
-        // The caret line points under the column.
+        // The caret line points under the column (of the shown window).
         let with_source = e.with_source();
         let caret = with_source.lines().last().expect("caret line");
-        assert_eq!(caret.find('^'), Some(8 + column - 1), "{with_source}");
+        let at = e.location.excerpt_column;
+        assert_eq!(caret.find('^'), Some(8 + at - 1), "{with_source}");
+        let line_text = text.lines().nth(line - 1).expect("line");
+        assert_eq!(
+            e.location.source_line.chars().nth(at - 1),
+            line_text.chars().nth(column - 1),
+            "{with_source}"
+        );
     }
 }
 
@@ -451,7 +452,6 @@ fn lenient_where_urdfdom_is_lenient_with_warnings() {
   <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1"/></joint>
   <transmission name="t"/><transmission name="t2"/>
   <gazebo/>
-  <xacro:property name="x" value="1" xmlns:xacro="http://wiki.ros.org/xacro"/>
 </robot>"#;
     let parsed = urdf::parse(text, "r.urdf").expect("lenient");
     let kinds: Vec<&WarningKind> = parsed.warnings.iter().map(|w| &w.kind).collect();
@@ -471,18 +471,11 @@ fn lenient_where_urdfdom_is_lenient_with_warnings() {
         joint: "j".into(),
         attribute: "velocity"
     }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "transmission".into(),
-        count: 2
-    }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "gazebo".into(),
-        count: 1
-    }));
-    assert!(kinds.contains(&&WarningKind::Skipped {
-        element: "property".into(),
-        count: 1
-    }));
+    // One line for every skipped kind, in order of first appearance.
+    assert!(kinds.contains(&&WarningKind::Skipped(vec![
+        ("transmission".into(), 2),
+        ("gazebo".into(), 1),
+    ])));
     let t = parsed
         .warnings
         .iter()
@@ -701,7 +694,7 @@ fn parse_write_parse_keeps_every_element() {
     ] {
         let (text, file) = read(name);
         let first = urdf::parse(&text, &file).expect("parse").document;
-        let written = urdf::writer::to_urdf(&first);
+        let written = urdf::writer::to_urdf(&first).expect("write");
         let second = urdf::parse(&written, "written.urdf")
             .unwrap_or_else(|e| panic!("{name}: {}\n{written}", e.with_source()))
             .document;

@@ -1,0 +1,50 @@
+//! `fkin bench --batch`: single call and batch side by side.
+
+use crate::pose::fkin;
+
+#[test]
+fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    for args in [
+        &[
+            "bench", "--robot", "ur5", "--runs", "2", "--calls", "10", "--batch", "37",
+        ][..],
+        &[
+            "bench", "--urdf", file, "--runs", "1", "--calls", "10", "--batch",
+        ][..],
+    ] {
+        let (code, out, err) = fkin(args);
+        assert_eq!(code, 0, "{err}");
+        for line in [
+            "end-effector pose (",
+            "end-effector position (",
+            "every frame, poses (",
+        ] {
+            let row = out
+                .lines()
+                .find(|l| l.trim_start().starts_with(line))
+                .unwrap_or_else(|| panic!("no '{line}' in\n{out}"));
+            // single call, batch, speed-up, rate: all positive numbers.
+            let numbers: Vec<f64> = row[row.find(')').unwrap() + 1..]
+                .split_whitespace()
+                .map(|w| w.trim_end_matches('×').parse().unwrap())
+                .collect();
+            assert_eq!(numbers.len(), 4, "{row}");
+            // Times and rate are positive; the speed-up, printed to one
+            // decimal, may round to 0.0 when a loaded machine stalls the batch run.
+            assert!(numbers.iter().all(|&x| x.is_finite()), "{row}");
+            assert!(
+                numbers[0] > 0.0 && numbers[1] > 0.0 && numbers[3] > 0.0,
+                "{row}"
+            );
+            assert!(numbers[2] >= 0.0, "{row}");
+        }
+        assert!(out.contains("configurations ("), "{out}");
+    }
+    let (code, _, err) = fkin(&["bench", "--robot", "ur5", "--batch", "--frame", "nowhere"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nowhere"), "{err}");
+}
