@@ -63,6 +63,8 @@ enum Command {
     Check(cmd::check::Args),
     /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
     Graph(cmd::graph::Args),
+    /// Serve a browser viewer with a slider per joint and exact frame poses.
+    View(Box<cmd::view::Args>),
     /// Expand a xacro file into URDF (like the ROS `xacro` command).
     Xacro(cmd::xacro::Args),
 }
@@ -189,6 +191,7 @@ fn main() -> ExitCode {
         Command::Check(a) => cmd::check::run(&a, &mut out),
         Command::Graph(a) => cmd::graph::run(&a, &mut out),
         Command::Convert(a) => cmd::convert::run(&a, &mut out),
+        Command::View(a) => cmd::view::run(&a, &mut out),
         Command::Xacro(a) => cmd::xacro::run(&a, &mut out),
     };
     let flushed = out.flush();
