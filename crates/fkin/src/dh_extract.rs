@@ -65,6 +65,12 @@ pub struct ExtractOptions {
     pub seed: u64,
 }
 
+/// Axes snapped to parallel are reported only when they were more than this
+/// far apart (radians): below it the difference is floating-point rounding
+/// of products of rotations (1e-16 … 1e-15 rad), under 1e-12 m of offset per
+/// metre of reach, and a warning would be noise.
+pub const QUIET_SNAP_ANGLE: f64 = 1e-12;
+
 impl Default for ExtractOptions {
     fn default() -> Self {
         ExtractOptions {
@@ -431,7 +437,7 @@ fn extract_with(
             nrm.x = math::scale(nrm.x, -1.0);
         }
         lines[i + 1] = b;
-        if nrm.parallel && nrm.angle > 0.0 {
+        if nrm.parallel && nrm.angle > QUIET_SNAP_ANGLE {
             warnings.push(DhWarning::SnappedParallel {
                 joint: names[i].clone(),
                 next: names[i + 1].clone(),

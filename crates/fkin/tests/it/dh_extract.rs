@@ -469,3 +469,31 @@ fn tiny_tilt_of_a_parallel_pair_moves_d_by_orders_of_magnitude() {
         println!("tilt {tilt:e}: d2 = {}, {w:?}", rows[1].d);
     }
 }
+
+/// Rounding-level differences between parallel axes (1e-16 rad, from joint
+/// frames turned by π/2 in floating point) are not reported: snapped pairs
+/// warn only above `QUIET_SNAP_ANGLE`.
+#[test]
+fn no_snapped_parallel_warning_for_rounding_noise() {
+    use fkin::dh::Convention;
+    let text = r#"<robot name="noise">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.3 0 0" rpy="1.5707963267948966 0.3 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.2 0.1 0" rpy="-1.5707963267948966 0 0.7"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let urdf = fkin::urdf::parse(text, "noise.urdf").unwrap();
+    let model = urdf.model(&fkin::urdf::ModelOptions::default()).unwrap();
+    let base = model.frame_id("base").unwrap();
+    let tip = model.frame_id("l3").unwrap();
+    for conv in [Convention::Standard, Convention::Modified] {
+        let x = extract_dh(&model, base, tip, conv, &ExtractOptions::default()).unwrap();
+        assert!(x.residual < 1e-9, "{conv:?}: residual {:e}", x.residual);
+        assert!(x.warnings.is_empty(), "{conv:?}: {:?}", x.warnings);
+    }
+}
