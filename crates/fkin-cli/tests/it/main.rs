@@ -11,5 +11,6 @@ mod jacobian;
 mod pose;
 mod readme;
 mod urdf;
+mod view;
 mod workspace;
 mod xacro;
