@@ -300,6 +300,16 @@ pub fn round_length(raw: f64) -> f64 {
     nice * base
 }
 
+/// The smallest 1, 2 or 5 × 10ᵏ strictly larger than `current` and at
+/// least `raw`: a coarser voxel to suggest, never the one in use.
+fn coarser_length(raw: f64, current: f64) -> f64 {
+    let mut c = round_length(raw.max(current));
+    while c.is_finite() && c <= current * (1.0 + 1e-9) {
+        c = round_length(c * 2.2);
+    }
+    c
+}
+
 /// Voxels across the workspace's largest extent at the default voxel.
 pub const DEFAULT_VOXELS_ACROSS: f64 = 40.0;
 
@@ -1215,7 +1225,10 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
             per_voxel,
             change: 100.0 * change,
             suggested_samples: (30.0 * cells as f64).max(4.0 * ws.samples as f64),
-            coarser: round_length(ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims)),
+            coarser: coarser_length(
+                ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
+                ws.voxel,
+            ),
         });
     }
     if ws.voxel > big / 10.0 {
