@@ -667,7 +667,7 @@ fn summary_text(
                 ws.voxel
             );
             s += &format!(
-                "                {} m² in pixels with all 4 neighbours occupied; the area lies about between\n",
+                "                {} m² in pixels with all 4 neighbours occupied; the area lies between this and the one above\n",
                 f(p.interior_area)
             );
             if let Some(h) = p.hull_area {
@@ -682,7 +682,7 @@ fn summary_text(
                 ws.voxel
             );
             s += &format!(
-                "                {} m³ in voxels with all 6 neighbours occupied; the volume lies about between\n",
+                "                {} m³ in voxels with all 6 neighbours occupied; the volume lies between this and the one above\n",
                 f(ws.interior_volume)
             );
             match ws.hull {

@@ -412,3 +412,55 @@ fn small_volumes_keep_their_digits() {
         "{out}"
     );
 }
+
+/// The number after `key` in `text`, up to the next space.
+fn number_after(text: &str, key: &str) -> f64 {
+    let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key}: {text}")) + key.len()..];
+    rest.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn unsettled_warning_suggests_a_voxel_coarser_than_the_one_in_use() {
+    // A textbook 3R arm in degrees, 2·10⁵ samples: about 17 per 0.05 m
+    // voxel, short of the 30 that settle the volume; the suggested voxel
+    // used to round back to 0.05 m, the one in use ("a coarser --voxel (at
+    // least 0.05 m)").
+    let dh = tmp("unsettled-arm3.toml");
+    std::fs::write(
+        &dh,
+        "name = \"arm3\"\nconvention = \"standard\"\nangles = \"degrees\"\n\
+         [[joint]]\na = 0\nalpha = 90\nd = 0.3\nlower = -170\nupper = 170\n\
+         [[joint]]\na = 0.4\nalpha = 0\nd = 0\nlower = -90\nupper = 90\n\
+         [[joint]]\na = 0.3\nalpha = 0\nd = 0\nlower = -135\nupper = 135\n",
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--dh",
+        dh.to_str().unwrap(),
+        "--samples",
+        "2e5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("not settled"), "{err}");
+    let voxel = number_after(&out, "voxels of ");
+    let suggested = number_after(&err, "coarser --voxel (at least ");
+    assert!(
+        suggested > voxel,
+        "suggested {suggested} m, in use {voxel} m: {err}"
+    );
+}
+
+#[test]
+fn interior_volume_line_is_a_whole_sentence() {
+    // The line under the voxel volume ended "the volume lies about between"
+    // with nothing after it.
+    let (code, out, err) = fkin(&["workspace", "--samples", "1e4"]);
+    assert_eq!(code, 0, "{err}");
+    let line = out
+        .lines()
+        .find(|l| l.contains("with all 6 neighbours occupied"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(!line.trim_end().ends_with("between"), "{line}");
+    assert!(line.contains("between this and the one above"), "{line}");
+}
