@@ -96,8 +96,14 @@ impl ConfigArgs {
                     people_number(x, 6)
                 }
             };
+            // Degrees carry their sign; radians and metres are named after the limits.
+            let unit = match (angle, degrees) {
+                (true, true) => "",
+                (true, false) => " rad",
+                (false, _) => " m",
+            };
             let msg = format!(
-                "joint '{}' = {} is outside its limits [{}, {}]",
+                "joint '{}' = {} is outside its limits [{}, {}]{unit}",
                 printable(&v.name),
                 show(v.value),
                 show(v.lower),
@@ -106,7 +112,13 @@ impl ConfigArgs {
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
             }
-            eprintln!("fkin: warning: {msg}");
+            let fix = if self.q.is_none() && self.joint.is_empty() {
+                "no --q was given, so this is the zero configuration: give values inside the limits with \
+                 --q or --joint NAME=VALUE"
+            } else {
+                "give a value inside the limits (--strict makes this an error)"
+            };
+            eprintln!("fkin: warning: {msg}; {fix}");
         }
         Ok(q)
     }

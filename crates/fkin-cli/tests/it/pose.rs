@@ -379,3 +379,35 @@ fn robots_name_the_puma_tables_source() {
     );
     assert!(!out.to_lowercase().contains("seed"), "{out}");
 }
+
+#[test]
+fn limit_warning_names_the_unit_and_the_fix() {
+    // A radian table whose elbow cannot be at 0 (as Panda's joint 4): with no
+    // --q the warning read "joint 'q2' = 0 is outside its limits [0.5, 2]",
+    // no unit and nothing to do about it.
+    let dir = std::env::temp_dir().join(format!("fkin-pose-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("elbow.toml");
+    std::fs::write(
+        &p,
+        "name = \"elbow\"\nconvention = \"standard\"\nangles = \"radians\"\n\
+         [[joint]]\na = 0.4\nalpha = 0\nd = 0\n\
+         [[joint]]\na = 0.3\nalpha = 0\nd = 0\nlower = 0.5\nupper = 2\n",
+    )
+    .unwrap();
+    let p = p.to_str().unwrap();
+    let (code, _, err) = fkin(&["pose", "--dh", p]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("joint 'q2' = 0 is outside its limits [0.5, 2] rad; no --q was given")
+            && err.contains("--q or --joint NAME=VALUE"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&["pose", "--dh", p, "--q", "0,3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("[0.5, 2] rad; give a value inside the limits"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
