@@ -734,10 +734,11 @@ fn summary_text(
             d.voxel
         );
         s += &format!(
-            "                dexterous volume {} m³ (coverage ≥ {}) of the {} m³ reached, on the same voxels; mean coverage {:.2}; {:.0} samples per dexterity voxel\n",
+            "                dexterous volume {} m³ (coverage ≥ {}) of the {} m³ reached, both counted on the {} m voxels; mean coverage {:.2}; {:.0} samples per dexterity voxel\n",
             f(d.dexterous_volume),
             d.spec.threshold,
             f(ws.voxel_volume),
+            ws.voxel,
             d.mean_coverage,
             d.samples_per_cell
         );

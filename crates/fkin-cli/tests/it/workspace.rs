@@ -464,3 +464,25 @@ fn interior_volume_line_is_a_whole_sentence() {
     assert!(!line.trim_end().ends_with("between"), "{line}");
     assert!(line.contains("between this and the one above"), "{line}");
 }
+
+#[test]
+fn dexterity_line_names_the_voxels_both_volumes_are_counted_on() {
+    // The dexterity voxels are coarser (0.1 m) than the occupancy voxels
+    // (0.05 m); the line said the dexterous and reached volumes were "on the
+    // same voxels" right after "voxels of 0.1 m", while both are counted on
+    // the 0.05 m ones.
+    let (code, out, err) = fkin(&["workspace", "--samples", "2e4", "--dexterity"]);
+    assert_eq!(code, 0, "{err}");
+    let voxel = number_after(&out, "voxels of ");
+    let line = out
+        .lines()
+        .find(|l| l.contains("dexterous volume"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(
+        line.contains(&format!("both counted on the {voxel} m voxels")),
+        "{voxel}: {line}"
+    );
+    let dex = number_after(line, "dexterous volume ");
+    let reached = number_after(line, "of the ");
+    assert!(dex <= reached, "{line}");
+}
