@@ -372,6 +372,22 @@ pub struct DhWarning {
 }
 
 #[cfg(feature = "toml-files")]
+/// The TOML reader's message, with what to write for a missing column or key.
+fn with_fix(message: &str) -> String {
+    let fix = match message {
+        "missing field `angles`" => "; state the angle unit: angles = \"degrees\" or angles = \"radians\"",
+        "missing field `convention`" => {
+            "; write convention = \"standard\" (Rz θ·Tz d·Tx a·Rx α) or \"modified\" (Craig: Rx α·Tx a·Rz θ·Tz d)"
+        }
+        "missing field `a`" | "missing field `alpha`" | "missing field `d`" => {
+            "; every [[joint]] row needs alpha, a and d (write 0 for none)"
+        }
+        _ => "",
+    };
+    format!("{message}{fix}")
+}
+
+#[cfg(feature = "toml-files")]
 impl DhFile {
     /// Parses a DH table file (see the module docs for the format),
     /// keeping its angle unit and warnings about angle columns whose values
@@ -399,7 +415,7 @@ impl DhFile {
         }
         let raw: RawTable = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
-            err_at(off, e.message().trim().to_string())
+            err_at(off, with_fix(e.message().trim()))
         })?;
         let deg = angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let convention = match raw.convention.get_ref().as_str() {

@@ -298,3 +298,31 @@ fn outputs_never_replace_the_table_read() {
     assert!(!missing.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn missing_dh_keys_say_what_to_write() {
+    // A hand-written table without its angle unit said only "missing field
+    // `angles`", and a row without d only "missing field `d`".
+    let dir = scratch("missing-keys");
+    let no_unit = write(
+        &dir,
+        "no-unit.toml",
+        "name = \"arm\"\nconvention = \"standard\"\n[[joint]]\na = 0.4\nalpha = 0\nd = 0\n",
+    );
+    let err = fails_with(&["pose", "--dh", &no_unit], "missing field `angles`");
+    assert!(
+        err.contains("angles = \"degrees\" or angles = \"radians\""),
+        "{err}"
+    );
+    let no_d = write(
+        &dir,
+        "no-d.toml",
+        "name = \"arm\"\nconvention = \"standard\"\nangles = \"degrees\"\n[[joint]]\na = 0.4\nalpha = 0\n",
+    );
+    let err = fails_with(&["pose", "--dh", &no_d], "missing field `d`");
+    assert!(
+        err.contains("needs alpha, a and d (write 0 for none)"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
