@@ -372,6 +372,11 @@ pub struct DhWarning {
 }
 
 #[cfg(feature = "toml-files")]
+/// A DH length beyond this many metres, with no `lengths` stated, warns
+/// that the table may be in millimetres.
+const MILLIMETRE_HINT_M: f64 = 20.0;
+
+#[cfg(feature = "toml-files")]
 /// The TOML reader's message, with what to write for a missing column or key.
 fn with_fix(message: &str) -> String {
     let fix = match message {
@@ -567,6 +572,28 @@ impl DhFile {
                     line,
                     column: col,
                     message,
+                });
+            }
+        }
+        // Lengths default to metres: a table written in millimetres without
+        // saying so reads as an arm hundreds of metres long.
+        if raw.lengths.is_none() {
+            let long = raw.joint.iter().find_map(|sp| {
+                let j = sp.get_ref();
+                [("a", j.a), ("d", j.d)]
+                    .into_iter()
+                    .find(|(_, v)| v.abs() > MILLIMETRE_HINT_M)
+                    .map(|(c, v)| (c, v, sp.span().start))
+            });
+            if let Some((column, v, at)) = long {
+                let (line, col, _) = line_col(text, at);
+                warnings.push(DhWarning {
+                    file: file.to_string(),
+                    line,
+                    column: col,
+                    message: format!(
+                        "{column} = {v} is read as {v} m (no lengths stated): if the table is in millimetres, write lengths = \"millimetres\"; if metres are meant, write lengths = \"metres\""
+                    ),
                 });
             }
         }

@@ -326,3 +326,33 @@ fn missing_dh_keys_say_what_to_write() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn dh_lengths_in_millimetres_without_a_unit_warn() {
+    // A textbook table copied in millimetres, no `lengths` line: it read as
+    // an arm 700 m long, silently.
+    let dir = scratch("mm");
+    let body = "[[joint]]\na = 0\nalpha = 90\nd = 300\n\
+                [[joint]]\na = 400\nalpha = 0\nd = 0\n";
+    let head = "name = \"arm\"\nconvention = \"standard\"\nangles = \"degrees\"\n";
+    let p = write(&dir, "mm.toml", &format!("{head}{body}"));
+    let (code, _, err) = fkin(&["pose", "--dh", &p]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("mm.toml:4:1: warning: d = 300 is read as 300 m")
+            && err.contains("lengths = \"millimetres\""),
+        "{err}"
+    );
+    // Stating the unit, either one, silences it.
+    for unit in ["millimetres", "metres"] {
+        let p = write(
+            &dir,
+            "stated.toml",
+            &format!("{head}lengths = \"{unit}\"\n{body}"),
+        );
+        let (code, _, err) = fkin(&["pose", "--dh", &p]);
+        assert_eq!(code, 0, "{err}");
+        assert!(!err.contains("warning"), "{unit}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
