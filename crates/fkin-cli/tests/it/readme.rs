@@ -36,8 +36,11 @@ fn readme_code_fences_are_closed_and_say_how_to_install() {
     assert_eq!(text.matches("```").count() % 2, 0, "an unclosed code fence");
     assert!(text.contains("cargo install --path crates/fkin-cli"));
     assert!(text.contains("cargo test --workspace"));
-    assert!(
-        !text.to_lowercase().contains("seed"),
-        "the Puma table is Craig's"
-    );
+    // A random generator's `seed=0` is fine; the Puma is not "the seed".
+    for line in text.lines().map(str::to_lowercase) {
+        assert!(
+            !(line.contains("seed") && line.contains("puma")),
+            "the Puma table is Craig's: {line}"
+        );
+    }
 }
