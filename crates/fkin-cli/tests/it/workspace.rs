@@ -486,3 +486,54 @@ fn dexterity_line_names_the_voxels_both_volumes_are_counted_on() {
     let reached = number_after(line, "of the ");
     assert!(dex <= reached, "{line}");
 }
+
+#[test]
+fn urdf_limits_without_lower_and_upper_are_named_as_the_reason_nothing_moves() {
+    // As example-robot-data's double pendulum: <limit> with effort and
+    // velocity only reads as [0, 0], so every sample sat at one point and
+    // the warning guessed "no moving joint above the frame?".
+    let urdf = tmp("point-limits.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="pendulum">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="1 0 0"/><limit effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0 0.2"/><axis xyz="1 0 0"/><limit effort="1" velocity="1"/></joint>
+  <joint name="t" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="0 0 0.2"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "1e4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("j1, j2 are sampled at one value") && err.contains("--range NAME=LO:HI"),
+        "{err}"
+    );
+    // With ranges given, the joints move and nothing is said about them.
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "1e4",
+        "--range",
+        "j1=-1:1",
+        "--range",
+        "j2=-1:1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("one value") && !err.contains("does not move"),
+        "{err}"
+    );
+    assert!(out.contains("area") || out.contains("volume"), "{out}");
+}

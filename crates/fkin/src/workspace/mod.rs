@@ -561,6 +561,19 @@ pub enum WorkspaceWarning {
         /// A finer voxel.
         suggested: f64,
     },
+    /// Joints whose limits are one value (`lower = upper`, as a URDF
+    /// `<limit>` without `lower` and `upper` reads) and so never move.
+    #[error(
+        "{} {} sampled at one value: {} limits are lower = upper (a URDF <limit> without lower \
+         and upper reads as [0, 0]); give the real range with --range NAME=LO:HI",
+        names.join(", "),
+        if names.len() == 1 { "is" } else { "are" },
+        if names.len() == 1 { "its" } else { "their" }
+    )]
+    PointLimits {
+        /// The variables.
+        names: Vec<String>,
+    },
     /// Every sample lies at one point.
     #[error("the sampled point does not move (no moving joint above the frame?): every sample is at one position")]
     Static,
@@ -1201,6 +1214,16 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
         .collect();
     if !names.is_empty() {
         out.push(WorkspaceWarning::UnlimitedAngles { names });
+    }
+    let point: Vec<String> = model
+        .variables()
+        .iter()
+        .zip(&ws.ranges)
+        .filter(|(v, r)| v.lower == v.upper && r.0 == v.lower && r.1 == v.upper)
+        .map(|(v, _)| v.name.clone())
+        .collect();
+    if !point.is_empty() {
+        out.push(WorkspaceWarning::PointLimits { names: point });
     }
     let ext = math::sub(ws.bbox[1], ws.bbox[0]);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
