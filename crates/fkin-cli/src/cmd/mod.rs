@@ -116,7 +116,8 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError>
             }
             let v: f64 = s.parse().map_err(|_| {
                 crate::CliError(format!(
-                    "{what}: value {} ('{}') is not a number",
+                    "{what}: value {} ('{}') is not a number; write plain numbers: radians and \
+                     metres, or revolute values in degrees with --deg",
                     i + 1,
                     crate::format::printable(s)
                 ))

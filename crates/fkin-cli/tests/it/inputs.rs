@@ -356,3 +356,18 @@ fn dh_lengths_in_millimetres_without_a_unit_warn() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn joint_values_with_a_unit_say_to_use_deg() {
+    // `--joint q1=90deg` (as --range accepts) said only "is not a number".
+    for args in [
+        &["pose", "--robot", "planar2", "--joint", "q1=90deg"][..],
+        &["pose", "--robot", "planar2", "--q", "90deg,0"][..],
+    ] {
+        let err = fails_with(args, "('90deg') is not a number");
+        assert!(
+            err.contains("revolute values in degrees with --deg"),
+            "{err}"
+        );
+    }
+}
