@@ -189,3 +189,29 @@ fn urdf_faults_in_an_expansion_point_at_the_xacro_source_and_macro() {
         format!("  in macro 'joint' called from {file}:13:3")
     );
 }
+
+#[test]
+fn redefining_a_builtin_says_to_rename_it() {
+    // A macro parameter named `len` (xacro's Python built-in) warned only
+    // "redefining global symbol: len", as ROS xacro does, with no fix.
+    let dir = std::env::temp_dir().join(format!("fkin-xacro-builtin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("seg.urdf.xacro");
+    std::fs::write(
+        &p,
+        r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro" name="arm">
+  <xacro:macro name="seg" params="name len"><link name="${name}_${len}"/></xacro:macro>
+  <xacro:seg name="a" len="1"/>
+</robot>"#,
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&["xacro", p.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("a_1"), "{out}");
+    assert!(
+        err.contains("warning: redefining global symbol: len")
+            && err.contains("rename the property or parameter"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -511,7 +511,14 @@ impl Engine {
 
     fn set(&mut self, table: &ScopeRef, name: &str, value: Value, lazy_pos: Option<Pos>, pos: Pos) {
         if is_global(name) {
-            self.warn(format!("redefining global symbol: {name}"), Some(pos));
+            self.warn(
+                format!(
+                    "redefining global symbol: {name} (xacro expressions have a built-in of \
+                     this name, which this definition hides; rename the property or parameter \
+                     to keep it)"
+                ),
+                Some(pos),
+            );
         }
         let entry = match (literal(value), lazy_pos) {
             (Value::Str(s), Some(at)) => Entry::Lazy(s.to_string(), at),
