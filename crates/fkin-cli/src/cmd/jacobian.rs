@@ -278,7 +278,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             } else {
                 writeln!(
                     out,
-                    "condition number σmax/σmin (--axes {}) = inf (singular)",
+                    "condition number σmax/σmin (--axes {}): none, the Jacobian is singular (σmin = 0)",
                     args.axes.name()
                 )?;
             }

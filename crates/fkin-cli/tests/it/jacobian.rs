@@ -101,7 +101,7 @@ fn jacobian_text_names_the_reference_and_reports_manipulability() {
         6
     );
     // At a wrist singularity the condition number of all six rows is
-    // reported as infinite.
+    // reported as undefined in words: no "inf" with exit 0.
     let (code, out, _) = fkin(&[
         "jacobian",
         "--q",
@@ -110,7 +110,8 @@ fn jacobian_text_names_the_reference_and_reports_manipulability() {
         "all",
     ]);
     assert_eq!(code, 0);
-    assert!(out.contains("inf (singular)"), "{out}");
+    assert!(out.contains("none, the Jacobian is singular"), "{out}");
+    assert!(!out.contains("inf"), "{out}");
 }
 
 #[test]
