@@ -28,8 +28,10 @@
 //!
 //! On x86-64 the evaluation runs with AVX2 and FMA when the CPU has them
 //! (detected at run time, through the `pulp` crate, so the generic build
-//! needs no `-C target-cpu`), else in portable code that the compiler
-//! vectorises for the baseline (SSE2); aarch64 uses NEON and FMA, which
+//! needs no `-C target-cpu`; the `simd` feature, on by default), else in
+//! portable code that the compiler vectorises for the baseline (SSE2: the
+//! same lanes, the same formulas, each multiply-add rounded twice, so the
+//! results differ from the AVX2 path only by rounding); aarch64 uses NEON and FMA, which
 //! every such CPU has. Within one process every configuration goes through
 //! the same code, so [`Batch::run_parallel`] gives results bit-identical to
 //! [`Batch::run`] for any number of threads. The poses agree with the
@@ -882,10 +884,10 @@ impl Job<'_> {
 
 /// [`Job::run`] with fused multiply-adds, inlined into pulp's AVX2/FMA
 /// context (`call` must be `inline(always)` for the features to apply).
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", feature = "simd"))]
 struct Avx2Job<'a>(Job<'a>);
 
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", feature = "simd"))]
 impl pulp::NullaryFnOnce for Avx2Job<'_> {
     type Output = ();
     #[inline(always)]
@@ -895,9 +897,10 @@ impl pulp::NullaryFnOnce for Avx2Job<'_> {
 }
 
 /// The instruction set the batch runs with on this CPU: `"AVX2+FMA"`,
-/// `"NEON+FMA"` or `"portable"`.
+/// `"NEON+FMA"` or `"portable"` (always on x86-64 without the `simd`
+/// feature).
 pub fn instruction_set() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
     if pulp::x86::V3::try_new().is_some() {
         return "AVX2+FMA";
     }
@@ -907,9 +910,10 @@ pub fn instruction_set() -> &'static str {
     "portable"
 }
 
-/// Runs `job` with AVX2 and FMA where the CPU has them, else portably.
+/// Runs `job` with AVX2 and FMA where the CPU has them (and the `simd`
+/// feature is on), else portably.
 fn dispatch(job: Job<'_>) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
     if let Some(simd) = pulp::x86::V3::try_new() {
         return simd.vectorize(Avx2Job(job));
     }
@@ -926,7 +930,9 @@ trait MulAdd {
 }
 
 /// `a · b + c` in one rounding (an FMA instruction).
+#[cfg(any(target_arch = "aarch64", all(target_arch = "x86_64", feature = "simd")))]
 struct Fused;
+#[cfg(any(target_arch = "aarch64", all(target_arch = "x86_64", feature = "simd")))]
 impl MulAdd for Fused {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {

@@ -474,6 +474,7 @@ fn tiny_tilt_of_a_parallel_pair_moves_d_by_orders_of_magnitude() {
 /// frames turned by π/2 in floating point) are not reported: snapped pairs
 /// warn only above `QUIET_SNAP_ANGLE`.
 #[test]
+#[cfg(feature = "urdf")]
 fn no_snapped_parallel_warning_for_rounding_noise() {
     use fkin::dh::Convention;
     let text = r#"<robot name="noise">
