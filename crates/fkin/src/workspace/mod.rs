@@ -39,7 +39,7 @@ pub mod hull;
 pub mod positions;
 pub mod sample;
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
@@ -193,6 +193,12 @@ pub enum WorkspaceError {
     /// The point sink failed.
     #[error("writing the points: {0}")]
     Output(String),
+    /// The caller's cancellation flag was set ([`analyse_cancellable`]).
+    #[error("the workspace analysis was cancelled after {samples} samples")]
+    Cancelled {
+        /// Samples drawn by the last complete round before the flag was seen.
+        samples: u64,
+    },
     /// Forward kinematics failed (not expected for sampled configurations).
     #[error(transparent)]
     Fk(#[from] FkError),
@@ -848,10 +854,27 @@ pub fn analyse_into(
     progress: &(dyn Fn(u64) + Sync),
     sink: Option<&mut dyn PointSink>,
 ) -> Result<Workspace, WorkspaceError> {
+    analyse_cancellable(model, spec, progress, sink, &AtomicBool::new(false))
+}
+
+/// [`analyse_into`] that stops when another thread sets `cancel`: every
+/// chunk of [`CHUNK`] samples looks at the flag before it starts, so the
+/// run ends within a chunk's work per thread (the rest of the round is
+/// skipped), with [`WorkspaceError::Cancelled`].
+///
+/// # Errors
+/// As [`analyse_into`]; [`WorkspaceError::Cancelled`] once `cancel` is set.
+pub fn analyse_cancellable(
+    model: &Model,
+    spec: &WorkspaceSpec,
+    progress: &(dyn Fn(u64) + Sync),
+    sink: Option<&mut dyn PointSink>,
+    cancel: &AtomicBool,
+) -> Result<Workspace, WorkspaceError> {
     let plan = plan(model, spec)?;
     in_pool(spec.threads, || match (sink, spec.until_stable) {
         (Some(sink), Some(_)) => {
-            let ws = run(model, spec, &plan, progress, None)?;
+            let ws = run(model, spec, &plan, progress, None, cancel)?;
             let mut only = spec.clone();
             only.samples = ws.samples;
             only.until_stable = None;
@@ -860,10 +883,10 @@ pub fn analyse_into(
             only.density = false;
             only.keep_points = false;
             let plan2 = Plan { dex: None, ..plan };
-            run(model, &only, &plan2, &|_| {}, Some(sink))?;
+            run(model, &only, &plan2, &|_| {}, Some(sink), cancel)?;
             Ok(ws)
         }
-        (sink, _) => run(model, spec, &plan, progress, sink),
+        (sink, _) => run(model, spec, &plan, progress, sink, cancel),
     })
 }
 
@@ -949,6 +972,7 @@ fn run(
     plan: &Plan,
     progress: &(dyn Fn(u64) + Sync),
     mut sink: Option<&mut dyn PointSink>,
+    cancel: &AtomicBool,
 ) -> Result<Workspace, WorkspaceError> {
     let sampler = Sampler::new(model, &spec.ranges, spec.seed);
     let target = spec.target();
@@ -986,6 +1010,9 @@ fn run(
                     )
                 },
                 |(scratch, q, pts, zs), &c0| {
+                    if cancel.load(Ordering::Relaxed) {
+                        return Err(WorkspaceError::Cancelled { samples: done });
+                    }
                     let scratch = scratch.as_mut().map_err(|e| e.clone())?;
                     let n = ((c0 + CHUNK).min(end) - c0) as usize;
                     q.resize(n * nq, 0.0);

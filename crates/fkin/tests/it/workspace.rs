@@ -8,8 +8,8 @@ use fkin::dh::{Convention, DhRow, DhTable};
 use fkin::math::{norm, Transform};
 use fkin::model::{JointSpec, JointType};
 use fkin::workspace::{
-    analyse, analyse_into, default_voxel, hull, DexteritySpec, DirectionBins, PointSink, Workspace,
-    WorkspaceError, WorkspaceSpec, WorkspaceWarning,
+    analyse, analyse_cancellable, analyse_into, default_voxel, hull, DexteritySpec, DirectionBins,
+    PointSink, Workspace, WorkspaceError, WorkspaceSpec, WorkspaceWarning,
 };
 use fkin::{Model, ModelBuilder};
 
@@ -450,4 +450,43 @@ fn sink_gets_every_sample_in_order_in_chunks() {
     assert!(ws.samples < 20_000);
     assert_eq!(sink.announced, ws.samples);
     assert_eq!(sink.got[..], kept.points[..ws.samples as usize]);
+}
+
+#[test]
+fn cancel_flag_stops_the_run_at_the_next_chunk() {
+    use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 1 << 40;
+    spec.hull = false;
+    spec.voxel = 0.05;
+    spec.threads = Some(2);
+    // Set before the start: no sample is drawn.
+    let set = AtomicBool::new(true);
+    let got = analyse_cancellable(&model, &spec, &|_| {}, None, &set);
+    assert_eq!(got.unwrap_err(), WorkspaceError::Cancelled { samples: 0 });
+    // Set by the progress report after the first record: the next round is
+    // abandoned (2^40 samples would take hours), and no round reports after.
+    let cancel = AtomicBool::new(false);
+    let last = AtomicU64::new(0);
+    let calls = AtomicU64::new(0);
+    let progress = |done: u64| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        last.store(done, Ordering::Relaxed);
+        if done >= fkin::workspace::FIRST_RECORD {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    };
+    let got = analyse_cancellable(&model, &spec, &progress, None, &cancel);
+    let first = fkin::workspace::FIRST_RECORD;
+    assert_eq!(
+        got.unwrap_err(),
+        WorkspaceError::Cancelled { samples: first }
+    );
+    assert_eq!(last.load(Ordering::Relaxed), first);
+    assert_eq!(calls.load(Ordering::Relaxed), 1);
+    // Never set: the same call runs to the end.
+    spec.samples = 5000;
+    let ws = analyse_cancellable(&model, &spec, &|_| {}, None, &AtomicBool::new(false)).unwrap();
+    assert_eq!(ws.samples, 5000);
 }
