@@ -1,6 +1,9 @@
 //! `robot.workspace(...)`: the library's workspace analysis, run off the
-//! Python thread so that Ctrl-C (and any other signal) is seen while it works.
+//! Python thread so that Ctrl-C (and any other signal) is seen while it works;
+//! a signal that raises cancels the run, and the call returns once the
+//! worker has stopped (within a chunk of samples per thread).
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -57,7 +60,10 @@ fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
 }
 
 /// Builds the spec and runs the analysis on a worker thread; the calling
-/// thread releases the GIL and checks for signals every 50 ms.
+/// thread releases the GIL and checks for signals every 50 ms. When a
+/// signal handler raises (KeyboardInterrupt), the run is cancelled and the
+/// worker joined before the exception propagates, so nothing keeps
+/// computing behind the caller's back.
 pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Workspace> {
     let overrides: Vec<(String, f64, f64)> = o.ranges;
     let mut spec = WorkspaceSpec::new(model).map_err(|e| ws_err(py, &e))?;
@@ -82,7 +88,9 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
     let voxel = o.voxel;
     let model = Arc::clone(model);
     let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::Builder::new()
+    let cancel = Arc::new(AtomicBool::new(false));
+    let stop = Arc::clone(&cancel);
+    let worker = std::thread::Builder::new()
         .name("fkin-workspace".into())
         .spawn(move || {
             let result = (|| {
@@ -91,7 +99,8 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
                 } else {
                     spec.voxel = ws::default_voxel(&model, &spec)?;
                 }
-                ws::analyse(&model, &spec, &|_| {}).map(|w| (w, spec.frame))
+                ws::analyse_cancellable(&model, &spec, &|_| {}, None, &stop)
+                    .map(|w| (w, spec.frame))
             })();
             // The receiver is gone when the caller was interrupted.
             let _ = tx.send(result);
@@ -109,7 +118,14 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         rx = back;
         match got {
             Ok(result) => break result.map_err(|e| ws_err(py, &e))?,
-            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    // A panic on the worker is already reported by Rust's hook.
+                    let _ = py.detach(move || worker.join());
+                    return Err(e);
+                }
+            }
             Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(err(
                     py,

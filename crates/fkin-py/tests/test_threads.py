@@ -65,7 +65,7 @@ def test_batched_fk_releases_the_gil() -> None:
     assert during >= 10, (during, elapsed)
 
 
-def test_ctrl_c_interrupts_a_long_workspace_run() -> None:
+def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
     import signal
     import subprocess
     import sys
@@ -80,6 +80,11 @@ def test_ctrl_c_interrupts_a_long_workspace_run() -> None:
         "    print('finished')\n"
         "except KeyboardInterrupt:\n"
         "    print(f'interrupted after {time.perf_counter() - t:.2f} s', flush=True)\n"
+        # CPU time of the whole process over a second of sleep: the sampling
+        # threads, had they been left running, would add about a second each.
+        "c = time.process_time()\n"
+        "time.sleep(1.0)\n"
+        "print(f'cpu {time.process_time() - c:.3f}', flush=True)\n"
     )
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
     assert p.stdout is not None
@@ -87,7 +92,10 @@ def test_ctrl_c_interrupts_a_long_workspace_run() -> None:
     time.sleep(1.0)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
-    assert out.startswith("interrupted after"), out
+    interrupted = p.stdout.readline()
+    assert interrupted.startswith("interrupted after"), interrupted
     assert time.perf_counter() - sent < 5.0
+    out, _ = p.communicate(timeout=30)
     assert p.returncode == 0
+    cpu = float(out.split()[1])
+    assert cpu < 0.3, out
