@@ -372,6 +372,27 @@ pub struct DhWarning {
 }
 
 #[cfg(feature = "toml-files")]
+/// A DH length beyond this many metres, with no `lengths` stated, warns
+/// that the table may be in millimetres.
+const MILLIMETRE_HINT_M: f64 = 20.0;
+
+#[cfg(feature = "toml-files")]
+/// The TOML reader's message, with what to write for a missing column or key.
+fn with_fix(message: &str) -> String {
+    let fix = match message {
+        "missing field `angles`" => "; state the angle unit: angles = \"degrees\" or angles = \"radians\"",
+        "missing field `convention`" => {
+            "; write convention = \"standard\" (Rz θ·Tz d·Tx a·Rx α) or \"modified\" (Craig: Rx α·Tx a·Rz θ·Tz d)"
+        }
+        "missing field `a`" | "missing field `alpha`" | "missing field `d`" => {
+            "; every [[joint]] row needs alpha, a and d (write 0 for none)"
+        }
+        _ => "",
+    };
+    format!("{message}{fix}")
+}
+
+#[cfg(feature = "toml-files")]
 impl DhFile {
     /// Parses a DH table file (see the module docs for the format),
     /// keeping its angle unit and warnings about angle columns whose values
@@ -399,7 +420,7 @@ impl DhFile {
         }
         let raw: RawTable = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
-            err_at(off, e.message().trim().to_string())
+            err_at(off, with_fix(e.message().trim()))
         })?;
         let deg = angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let convention = match raw.convention.get_ref().as_str() {
@@ -551,6 +572,28 @@ impl DhFile {
                     line,
                     column: col,
                     message,
+                });
+            }
+        }
+        // Lengths default to metres: a table written in millimetres without
+        // saying so reads as an arm hundreds of metres long.
+        if raw.lengths.is_none() {
+            let long = raw.joint.iter().find_map(|sp| {
+                let j = sp.get_ref();
+                [("a", j.a), ("d", j.d)]
+                    .into_iter()
+                    .find(|(_, v)| v.abs() > MILLIMETRE_HINT_M)
+                    .map(|(c, v)| (c, v, sp.span().start))
+            });
+            if let Some((column, v, at)) = long {
+                let (line, col, _) = line_col(text, at);
+                warnings.push(DhWarning {
+                    file: file.to_string(),
+                    line,
+                    column: col,
+                    message: format!(
+                        "{column} = {v} is read as {v} m (no lengths stated): if the table is in millimetres, write lengths = \"millimetres\"; if metres are meant, write lengths = \"metres\""
+                    ),
                 });
             }
         }

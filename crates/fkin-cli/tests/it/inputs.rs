@@ -298,3 +298,76 @@ fn outputs_never_replace_the_table_read() {
     assert!(!missing.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn missing_dh_keys_say_what_to_write() {
+    // A hand-written table without its angle unit said only "missing field
+    // `angles`", and a row without d only "missing field `d`".
+    let dir = scratch("missing-keys");
+    let no_unit = write(
+        &dir,
+        "no-unit.toml",
+        "name = \"arm\"\nconvention = \"standard\"\n[[joint]]\na = 0.4\nalpha = 0\nd = 0\n",
+    );
+    let err = fails_with(&["pose", "--dh", &no_unit], "missing field `angles`");
+    assert!(
+        err.contains("angles = \"degrees\" or angles = \"radians\""),
+        "{err}"
+    );
+    let no_d = write(
+        &dir,
+        "no-d.toml",
+        "name = \"arm\"\nconvention = \"standard\"\nangles = \"degrees\"\n[[joint]]\na = 0.4\nalpha = 0\n",
+    );
+    let err = fails_with(&["pose", "--dh", &no_d], "missing field `d`");
+    assert!(
+        err.contains("needs alpha, a and d (write 0 for none)"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn dh_lengths_in_millimetres_without_a_unit_warn() {
+    // A textbook table copied in millimetres, no `lengths` line: it read as
+    // an arm 700 m long, silently.
+    let dir = scratch("mm");
+    let body = "[[joint]]\na = 0\nalpha = 90\nd = 300\n\
+                [[joint]]\na = 400\nalpha = 0\nd = 0\n";
+    let head = "name = \"arm\"\nconvention = \"standard\"\nangles = \"degrees\"\n";
+    let p = write(&dir, "mm.toml", &format!("{head}{body}"));
+    let (code, _, err) = fkin(&["pose", "--dh", &p]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("mm.toml:4:1: warning: d = 300 is read as 300 m")
+            && err.contains("lengths = \"millimetres\""),
+        "{err}"
+    );
+    // Stating the unit, either one, silences it.
+    for unit in ["millimetres", "metres"] {
+        let p = write(
+            &dir,
+            "stated.toml",
+            &format!("{head}lengths = \"{unit}\"\n{body}"),
+        );
+        let (code, _, err) = fkin(&["pose", "--dh", &p]);
+        assert_eq!(code, 0, "{err}");
+        assert!(!err.contains("warning"), "{unit}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn joint_values_with_a_unit_say_to_use_deg() {
+    // `--joint q1=90deg` (as --range accepts) said only "is not a number".
+    for args in [
+        &["pose", "--robot", "planar2", "--joint", "q1=90deg"][..],
+        &["pose", "--robot", "planar2", "--q", "90deg,0"][..],
+    ] {
+        let err = fails_with(args, "('90deg') is not a number");
+        assert!(
+            err.contains("revolute values in degrees with --deg"),
+            "{err}"
+        );
+    }
+}

@@ -412,3 +412,128 @@ fn small_volumes_keep_their_digits() {
         "{out}"
     );
 }
+
+/// The number after `key` in `text`, up to the next space.
+fn number_after(text: &str, key: &str) -> f64 {
+    let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key}: {text}")) + key.len()..];
+    rest.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn unsettled_warning_suggests_a_voxel_coarser_than_the_one_in_use() {
+    // A textbook 3R arm in degrees, 2·10⁵ samples: about 17 per 0.05 m
+    // voxel, short of the 30 that settle the volume; the suggested voxel
+    // used to round back to 0.05 m, the one in use ("a coarser --voxel (at
+    // least 0.05 m)").
+    let dh = tmp("unsettled-arm3.toml");
+    std::fs::write(
+        &dh,
+        "name = \"arm3\"\nconvention = \"standard\"\nangles = \"degrees\"\n\
+         [[joint]]\na = 0\nalpha = 90\nd = 0.3\nlower = -170\nupper = 170\n\
+         [[joint]]\na = 0.4\nalpha = 0\nd = 0\nlower = -90\nupper = 90\n\
+         [[joint]]\na = 0.3\nalpha = 0\nd = 0\nlower = -135\nupper = 135\n",
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--dh",
+        dh.to_str().unwrap(),
+        "--samples",
+        "2e5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("not settled"), "{err}");
+    let voxel = number_after(&out, "voxels of ");
+    let suggested = number_after(&err, "coarser --voxel (at least ");
+    assert!(
+        suggested > voxel,
+        "suggested {suggested} m, in use {voxel} m: {err}"
+    );
+}
+
+#[test]
+fn interior_volume_line_is_a_whole_sentence() {
+    // The line under the voxel volume ended "the volume lies about between"
+    // with nothing after it.
+    let (code, out, err) = fkin(&["workspace", "--samples", "1e4"]);
+    assert_eq!(code, 0, "{err}");
+    let line = out
+        .lines()
+        .find(|l| l.contains("with all 6 neighbours occupied"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(!line.trim_end().ends_with("between"), "{line}");
+    assert!(line.contains("between this and the one above"), "{line}");
+}
+
+#[test]
+fn dexterity_line_names_the_voxels_both_volumes_are_counted_on() {
+    // The dexterity voxels are coarser (0.1 m) than the occupancy voxels
+    // (0.05 m); the line said the dexterous and reached volumes were "on the
+    // same voxels" right after "voxels of 0.1 m", while both are counted on
+    // the 0.05 m ones.
+    let (code, out, err) = fkin(&["workspace", "--samples", "2e4", "--dexterity"]);
+    assert_eq!(code, 0, "{err}");
+    let voxel = number_after(&out, "voxels of ");
+    let line = out
+        .lines()
+        .find(|l| l.contains("dexterous volume"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(
+        line.contains(&format!("both counted on the {voxel} m voxels")),
+        "{voxel}: {line}"
+    );
+    let dex = number_after(line, "dexterous volume ");
+    let reached = number_after(line, "of the ");
+    assert!(dex <= reached, "{line}");
+}
+
+#[test]
+fn urdf_limits_without_lower_and_upper_are_named_as_the_reason_nothing_moves() {
+    // As example-robot-data's double pendulum: <limit> with effort and
+    // velocity only reads as [0, 0], so every sample sat at one point and
+    // the warning guessed "no moving joint above the frame?".
+    let urdf = tmp("point-limits.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="pendulum">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="1 0 0"/><limit effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0 0.2"/><axis xyz="1 0 0"/><limit effort="1" velocity="1"/></joint>
+  <joint name="t" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="0 0 0.2"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "1e4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("j1, j2 are sampled at one value") && err.contains("--range NAME=LO:HI"),
+        "{err}"
+    );
+    // With ranges given, the joints move and nothing is said about them.
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "1e4",
+        "--range",
+        "j1=-1:1",
+        "--range",
+        "j2=-1:1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("one value") && !err.contains("does not move"),
+        "{err}"
+    );
+    assert!(out.contains("area") || out.contains("volume"), "{out}");
+}

@@ -306,6 +306,16 @@ pub fn round_length(raw: f64) -> f64 {
     nice * base
 }
 
+/// The smallest 1, 2 or 5 × 10ᵏ strictly larger than `current` and at
+/// least `raw`: a coarser voxel to suggest, never the one in use.
+fn coarser_length(raw: f64, current: f64) -> f64 {
+    let mut c = round_length(raw.max(current));
+    while c.is_finite() && c <= current * (1.0 + 1e-9) {
+        c = round_length(c * 2.2);
+    }
+    c
+}
+
 /// Voxels across the workspace's largest extent at the default voxel.
 pub const DEFAULT_VOXELS_ACROSS: f64 = 40.0;
 
@@ -556,6 +566,19 @@ pub enum WorkspaceWarning {
         extent: f64,
         /// A finer voxel.
         suggested: f64,
+    },
+    /// Joints whose limits are one value (`lower = upper`, as a URDF
+    /// `<limit>` without `lower` and `upper` reads) and so never move.
+    #[error(
+        "{} {} sampled at one value: {} limits are lower = upper (a URDF <limit> without lower \
+         and upper reads as [0, 0]); give the real range with --range NAME=LO:HI",
+        names.join(", "),
+        if names.len() == 1 { "is" } else { "are" },
+        if names.len() == 1 { "its" } else { "their" }
+    )]
+    PointLimits {
+        /// The variables.
+        names: Vec<String>,
     },
     /// Every sample lies at one point.
     #[error("the sampled point does not move (no moving joint above the frame?): every sample is at one position")]
@@ -1219,6 +1242,16 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
     if !names.is_empty() {
         out.push(WorkspaceWarning::UnlimitedAngles { names });
     }
+    let point: Vec<String> = model
+        .variables()
+        .iter()
+        .zip(&ws.ranges)
+        .filter(|(v, r)| v.lower == v.upper && r.0 == v.lower && r.1 == v.upper)
+        .map(|(v, _)| v.name.clone())
+        .collect();
+    if !point.is_empty() {
+        out.push(WorkspaceWarning::PointLimits { names: point });
+    }
     let ext = math::sub(ws.bbox[1], ws.bbox[0]);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
     if !(big > 0.0) {
@@ -1242,7 +1275,10 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
             per_voxel,
             change: 100.0 * change,
             suggested_samples: (30.0 * cells as f64).max(4.0 * ws.samples as f64),
-            coarser: round_length(ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims)),
+            coarser: coarser_length(
+                ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
+                ws.voxel,
+            ),
         });
     }
     if ws.voxel > big / 10.0 {
