@@ -50,7 +50,7 @@ fn end_position(v: &serde_json::Value) -> [f64; 3] {
 
 /// The README's main command.
 #[test]
-fn default_robot_is_the_seed_puma() {
+fn default_robot_is_craigs_puma() {
     let (code, out, err) = fkin(&["pose", "--q", "0.1,-0.5,0.8,0.2,0.4,-0.3"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("robot puma560"), "{out}");

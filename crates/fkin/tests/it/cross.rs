@@ -124,7 +124,7 @@ fn robotics_toolbox_puma_is_the_seed_arm_mirrored_and_raised() {
         dr.frame(rtb.end_effector()).unwrap().translation,
         [0.284355, -0.122273, 0.883327],
         5e-6,
-        "RTB Puma at the seed q",
+        "RTB Puma at the reference q",
     );
     for q in random::configurations(&rtb, 100, 4) {
         let mut qc = q.clone();

@@ -136,7 +136,7 @@ fn ur5_missing_base_and_tool_offsets_are_fitted() {
 /// REFERENCES.md: with equal numbers, Robotics Toolbox's Puma is
 /// `Tz(0.67183) · Rx(π) · T_craig(−q1, q2, …, q6)`.
 #[test]
-fn seed_puma_vs_robotics_toolbox_form_with_equal_numbers() {
+fn craig_puma_vs_robotics_toolbox_form_with_equal_numbers() {
     let seed = fkin::robots::puma560();
     let rtb = |q: &[f64]| {
         let mut q = q.to_vec();
@@ -165,7 +165,7 @@ fn seed_puma_vs_robotics_toolbox_form_with_equal_numbers() {
 /// The Toolbox's own numbers differ (d3 = 0.15005, d4 = 0.4318): no reading
 /// explains them exactly, and the report says how much remains.
 #[test]
-fn seed_puma_vs_robotics_toolbox_puma_says_what_remains() {
+fn craig_puma_vs_robotics_toolbox_puma_says_what_remains() {
     let d = against(&fkin::robots::puma560(), &fkin::robots::puma560_sdh());
     assert!(!d.explained(), "{d}");
     assert!(d.best.score() < 0.01 && d.best.score() > 1e-4, "{d}");

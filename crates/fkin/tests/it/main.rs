@@ -10,6 +10,7 @@ mod conformance;
 #[cfg(feature = "urdf")]
 mod conformance_jacobian;
 mod convert;
+mod craig_puma;
 mod cross;
 mod detect;
 mod dh_extract;
@@ -19,7 +20,6 @@ mod hardening;
 mod jacobian;
 mod manipulability;
 mod model;
-mod seed_puma;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]

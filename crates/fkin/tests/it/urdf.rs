@@ -145,8 +145,8 @@ pub fn assert_matches_reference(text: &str, file: &str, samples: usize) -> Model
 }
 
 #[test]
-#[allow(clippy::approx_constant)] // the seed writes 1.5708
-fn seed_two_link_arm_matches_hand_composition() {
+#[allow(clippy::approx_constant)] // the reference file writes 1.5708
+fn two_link_arm_matches_hand_composition() {
     let (text, file) = read("two_link_arm.urdf");
     let model = assert_matches_reference(&text, &file, 50);
     assert_eq!(model.nq(), 2);
