@@ -1176,25 +1176,8 @@ fn axis_rotation<F: MulAdd>(a: [f64; 3], s: V, c: V) -> [V; 9] {
 /// the module docs for the accuracy). No branch unless a lane has
 /// |x| ≥ 1e5 or is not finite.
 #[inline(always)]
-#[allow(clippy::excessive_precision)]
 pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    const SHIFT: f64 = 6_755_399_441_055_744.0;
-    const S1: f64 = -1.666_666_666_666_663_243_48e-01;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-03;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-04;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-06;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-08;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    const C1: f64 = 4.166_666_666_666_660_190_37e-02;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-03;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-05;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-07;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-09;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    use crate::math::trig::*;
     let mut sin = [0.0; LANES];
     let mut cos = [0.0; LANES];
     let mut big = false;

@@ -139,20 +139,43 @@ pub(crate) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     }
 }
 
+/// Constants of [`sin_cos`], shared with the batched lanes so that both
+/// compute the same bits.
+#[allow(clippy::excessive_precision)]
+pub(crate) mod trig {
+    /// π/2 in three parts (Cody–Waite reduction).
+    pub(crate) const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    pub(crate) const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    pub(crate) const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+    /// 2/π.
+    pub(crate) const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    /// 1.5·2⁵², rounds to the nearest integer.
+    pub(crate) const SHIFT: f64 = 6_755_399_441_055_744.0;
+    /// Minimax sine coefficients on [−π/4, π/4].
+    pub(crate) const S1: f64 = -1.666_666_666_666_663_243_48e-01;
+    pub(crate) const S2: f64 = 8.333_333_333_322_489_461_24e-03;
+    pub(crate) const S3: f64 = -1.984_126_982_985_794_931_34e-04;
+    pub(crate) const S4: f64 = 2.755_731_370_707_006_767_89e-06;
+    pub(crate) const S5: f64 = -2.505_076_025_340_686_341_95e-08;
+    pub(crate) const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    /// Minimax cosine coefficients on [−π/4, π/4].
+    pub(crate) const C1: f64 = 4.166_666_666_666_660_190_37e-02;
+    pub(crate) const C2: f64 = -1.388_888_888_887_410_957_49e-03;
+    pub(crate) const C3: f64 = 2.480_158_728_947_672_941_78e-05;
+    pub(crate) const C4: f64 = -2.755_731_435_139_066_330_35e-07;
+    pub(crate) const C5: f64 = 2.087_572_321_298_174_827_90e-09;
+    pub(crate) const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+}
+
 /// Cody–Waite reduction by π/2 (three-part constant), polynomials on
 /// [−π/4, π/4], and the quadrant chosen with bit masks: no branch, since
 /// random angles would mispredict one half the time. Valid for |x| < 1e5.
 #[inline(always)]
-#[allow(clippy::excessive_precision)]
 fn sin_cos_reduced(x: f64) -> (f64, f64) {
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    use trig::{INV_PIO2, PIO2_1, PIO2_2, PIO2_3, SHIFT};
     // Round to nearest by adding 1.5·2⁵²: the low mantissa bits then hold
     // the integer n in two's complement (f64::round is a libm call on
     // baseline x86-64).
-    const SHIFT: f64 = 6_755_399_441_055_744.0;
     let shifted = x * INV_PIO2 + SHIFT;
     let n = shifted - SHIFT;
     let k = shifted.to_bits();
@@ -173,20 +196,8 @@ fn sin_cos_reduced(x: f64) -> (f64, f64) {
 
 /// Minimax polynomials for sin and cos on [−π/4, π/4].
 #[inline(always)]
-#[allow(clippy::excessive_precision)]
 fn kernel_sin_cos(r: f64) -> (f64, f64) {
-    const S1: f64 = -1.666_666_666_666_663_243_48e-01;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-03;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-04;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-06;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-08;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    const C1: f64 = 4.166_666_666_666_660_190_37e-02;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-03;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-05;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-07;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-09;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    use trig::{C1, C2, C3, C4, C5, C6, S1, S2, S3, S4, S5, S6};
     let z = r * r;
     let w = z * z;
     let ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
