@@ -34,9 +34,13 @@
 //!   `parallel`), with `quickhull` and `glam`;
 //! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
 //!   `serde_yaml_ng`;
+//! - `calibrate`: kinematic calibration ([`calibrate`]), with `nalgebra`
+//!   for its singular value decompositions;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
 pub mod batch;
+#[cfg(feature = "calibrate")]
+pub mod calibrate;
 pub mod convert;
 pub mod detect;
 pub mod dh;

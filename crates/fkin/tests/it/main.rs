@@ -4,6 +4,8 @@
 
 #[cfg(all(feature = "urdf", feature = "parallel"))]
 mod batch;
+#[cfg(feature = "calibrate")]
+mod calibrate;
 mod common;
 #[cfg(feature = "urdf")]
 mod conformance;
