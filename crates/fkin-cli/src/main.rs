@@ -67,6 +67,8 @@ enum Command {
     View(Box<cmd::view::Args>),
     /// Expand a xacro file into URDF (like the ROS `xacro` command).
     Xacro(cmd::xacro::Args),
+    /// Calibrate a robot's geometry from measured poses; `simulate` a campaign, `select` poses.
+    Calibrate(Box<cmd::calibrate::Args>),
 }
 
 /// The command line with bare `name:=value` words turned into
@@ -193,6 +195,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => cmd::convert::run(&a, &mut out),
         Command::View(a) => cmd::view::run(&a, &mut out),
         Command::Xacro(a) => cmd::xacro::run(&a, &mut out),
+        Command::Calibrate(a) => cmd::calibrate::run(&a, &mut out),
     };
     let flushed = out.flush();
     match result.map(|_| flushed) {

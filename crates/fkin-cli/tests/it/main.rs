@@ -3,6 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod bench_batch;
+mod calibrate;
 mod check;
 mod convert;
 mod dh_detect;

@@ -85,6 +85,36 @@ pub fn read_csv(
     prismatic: &[bool],
     units: CsvUnits,
 ) -> Result<Vec<Measurement>, CsvError> {
+    read_table(text, file, joints, prismatic, units, true)
+}
+
+/// Reads joint configurations (candidate poses): a file like
+/// [`read_csv`]'s in which `x, y, z` may be absent; measured columns, if
+/// any, are checked and ignored.
+///
+/// # Errors
+/// As [`read_csv`], except that no measured point is required.
+pub fn read_configurations(
+    text: &str,
+    file: &str,
+    joints: &[String],
+    prismatic: &[bool],
+    units: CsvUnits,
+) -> Result<Vec<Vec<f64>>, CsvError> {
+    Ok(read_table(text, file, joints, prismatic, units, false)?
+        .into_iter()
+        .map(|m| m.q)
+        .collect())
+}
+
+fn read_table(
+    text: &str,
+    file: &str,
+    joints: &[String],
+    prismatic: &[bool],
+    units: CsvUnits,
+    need_point: bool,
+) -> Result<Vec<Measurement>, CsvError> {
     let err = |line: usize, column: usize, src: &str, message: String| CsvError {
         file: file.to_string(),
         line,
@@ -178,7 +208,7 @@ pub fn read_csv(
         ));
     }
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
-        if !has(Col::P(k)) {
+        if need_point && !has(Col::P(k)) {
             return Err(err(
                 hline,
                 1,

@@ -1,0 +1,818 @@
+//! `fkin calibrate`: fit a robot's geometry to measured poses;
+//! `fkin calibrate simulate`: a simulated campaign; `fkin calibrate select`:
+//! which poses to measure.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use fkin::calibrate::{
+    self, Calibration, Chain, CsvUnits, FitStats, Measurement, ModelKind, Options, ParamKind,
+    SimulateOptions, Status,
+};
+use fkin::poe::PoeChain;
+use serde_json::{json, Value};
+
+use crate::output;
+use crate::source::{Robot, RobotArgs};
+use crate::{CliError, CliResult};
+
+/// The parameterisation to identify.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelArg {
+    /// Product of exponentials: screw axes, home pose (well conditioned).
+    Poe,
+    /// DH rows with Hayati's β where consecutive axes are within 5° of parallel.
+    MdhHayati,
+    /// Plain DH rows (ill-conditioned at parallel axes; for comparison).
+    Dh,
+}
+
+/// Report format.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// For people.
+    Text,
+    /// Machine-readable.
+    Json,
+}
+
+/// Options of `fkin calibrate`.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    #[command(flatten)]
+    fit: FitArgs,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum Sub {
+    /// Simulate a campaign: a perturbed "true" robot and noisy measurements of it.
+    Simulate(SimArgs),
+    /// Choose which poses to measure from a candidate set.
+    Select(SelectArgs),
+}
+
+/// Units of the measurement files.
+#[derive(clap::Args, Debug, Clone)]
+struct UnitArgs {
+    /// Revolute joint values (and sigma_rot) in the files are degrees.
+    #[arg(long)]
+    deg: bool,
+    /// Lengths in the files (x, y, z, tool points, sigma, prismatic joints) are millimetres.
+    #[arg(long)]
+    mm: bool,
+}
+
+impl UnitArgs {
+    fn units(&self) -> CsvUnits {
+        CsvUnits {
+            degrees: self.deg,
+            millimetres: self.mm,
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+struct FitArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The measurements (CSV: a header naming q1..qN or the joint names, x,y,z
+    /// and optionally qx,qy,qz,qw, tx,ty,tz, sigma, sigma_rot).
+    #[arg(long, value_name = "FILE.csv")]
+    measurements: Option<PathBuf>,
+    /// Measurements not used in the fit, to report the calibrated model's accuracy on.
+    #[arg(long, value_name = "FILE.csv")]
+    validate: Option<PathBuf>,
+    /// The parameterisation to identify.
+    #[arg(long, value_enum, default_value = "poe")]
+    model: ModelArg,
+    #[command(flatten)]
+    units: UnitArgs,
+    /// σ of each measured coordinate where the file gives none (m; with --mm, mm).
+    #[arg(long, value_name = "SIGMA", default_value = "20e-6")]
+    sigma_position: String,
+    /// σ of each measured rotation component where the file gives none (degrees).
+    #[arg(long, value_name = "DEG", default_value = "0.002")]
+    sigma_rotation: String,
+    /// Plain least squares instead of the Huber loss.
+    #[arg(long)]
+    least_squares: bool,
+    /// Report format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+    /// Write the calibrated robot (repeatable): `.urdf` a URDF, `.toml` a POE file.
+    #[arg(long, short, value_name = "FILE")]
+    output: Vec<PathBuf>,
+    /// Write the calibrated robot as a DH table file (when the chain has one).
+    #[arg(long, value_name = "FILE.toml")]
+    dh_out: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug)]
+struct SimArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// σ of each joint-axis offset (m).
+    #[arg(long, value_name = "SIGMA", default_value = "0.0005")]
+    errors: String,
+    /// σ of each angle error: axis tilts, zero offsets, base and tool rotations (degrees).
+    #[arg(long, value_name = "DEG", default_value = "0.1")]
+    angle_errors: String,
+    /// σ of each base and tool translation (m).
+    #[arg(long, value_name = "SIGMA", default_value = "0.001")]
+    frame_errors: String,
+    /// σ of each measured coordinate (m).
+    #[arg(long, value_name = "SIGMA", default_value = "20e-6")]
+    noise: String,
+    /// σ of each measured rotation component (degrees), with --full-pose.
+    #[arg(long, value_name = "DEG", default_value = "0.002")]
+    angle_noise: String,
+    /// Measure orientation too (qx, qy, qz, qw columns).
+    #[arg(long)]
+    full_pose: bool,
+    /// Fraction of measurements made gross outliers.
+    #[arg(long, value_name = "FRACTION", default_value = "0")]
+    outliers: String,
+    /// Size of an outlier's position error (m).
+    #[arg(long, value_name = "M", default_value = "0.005")]
+    outlier_size: String,
+    /// Number of measurements (random poses within the joint limits).
+    #[arg(long, value_name = "K")]
+    poses: usize,
+    /// Seed of the errors, poses and noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The measurements file to write (`-`: standard output).
+    #[arg(long, short, value_name = "FILE.csv")]
+    output: PathBuf,
+    /// The true perturbed robot (POE file); default: next to the
+    /// measurements, `NAME.truth.toml`.
+    #[arg(long, value_name = "FILE.toml")]
+    truth: Option<PathBuf>,
+    /// Also write this many fresh poses of the same robot, for validation.
+    #[arg(long, value_name = "K", requires = "validation_out")]
+    validation: Option<usize>,
+    /// Where to write the validation measurements.
+    #[arg(long, value_name = "FILE.csv", requires = "validation")]
+    validation_out: Option<PathBuf>,
+}
+
+#[derive(clap::Args, Debug)]
+struct SelectArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The candidate poses (CSV with the joint columns, as for --measurements).
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "random")]
+    candidates: Option<PathBuf>,
+    /// Draw this many random candidates within the joint limits instead.
+    #[arg(long, value_name = "N")]
+    random: Option<usize>,
+    /// Seed of the random candidates.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// How many poses to choose.
+    #[arg(long, value_name = "K")]
+    select: usize,
+    /// The poses will be measured with orientation.
+    #[arg(long)]
+    full_pose: bool,
+    /// The parameterisation to plan for.
+    #[arg(long, value_enum, default_value = "poe")]
+    model: ModelArg,
+    #[command(flatten)]
+    units: UnitArgs,
+    /// Write the chosen poses here (CSV with q1..qN; `-`: standard output).
+    #[arg(long, short, value_name = "FILE.csv")]
+    output: Option<PathBuf>,
+    /// Report format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+}
+
+/// Runs `fkin calibrate` or one of its subcommands.
+///
+/// # Errors
+/// Bad options or files, a robot that cannot be calibrated, output errors.
+pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    match &args.command {
+        Some(Sub::Simulate(s)) => simulate(s, out),
+        Some(Sub::Select(s)) => select(s, out),
+        None => fit(&args.fit, out),
+    }
+}
+
+/// A number option: finite, and positive unless `zero_ok`.
+fn number(text: &str, option: &str, zero_ok: bool) -> Result<f64, CliError> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| CliError(format!("{option} '{text}': not a number")))?;
+    if !v.is_finite() || v < 0.0 || (v == 0.0 && !zero_ok) {
+        let want = if zero_ok {
+            "zero or positive"
+        } else {
+            "positive"
+        };
+        return Err(CliError(format!(
+            "{option} {text}: must be a finite {want} number"
+        )));
+    }
+    Ok(v)
+}
+
+/// The input paths of the robot options, so that no output replaces them.
+fn robot_inputs(r: &RobotArgs) -> Vec<&Path> {
+    [&r.dh, &r.poe, &r.urdf]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect()
+}
+
+/// The nominal product of exponentials of a robot.
+fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
+    let model = &robot.model;
+    PoeChain::from_model(model, model.end_effector()).map_err(|e| {
+        CliError(format!(
+            "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
+             revolute, prismatic or helical joints, each driven by its own variable",
+            robot.name
+        ))
+    })
+}
+
+/// The calibration model of a robot.
+fn chain_of(robot: &Robot, kind: ModelArg) -> Result<Chain, CliError> {
+    let fail = |e: &dyn std::fmt::Display| CliError(format!("robot '{}': {e}", robot.name));
+    match kind {
+        ModelArg::Poe => Chain::poe(&nominal_poe(robot)?).map_err(|e| fail(&e)),
+        ModelArg::MdhHayati | ModelArg::Dh => {
+            let table = match &robot.dh {
+                Some(t) => t.clone(),
+                None => {
+                    let poe = nominal_poe(robot)?;
+                    fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified)
+                        .map_err(|e| {
+                            CliError(format!(
+                                "robot '{}' has no DH table ({e}); use --model poe",
+                                robot.name
+                            ))
+                        })?
+                        .table
+                }
+            };
+            Chain::dh(&table, kind == ModelArg::MdhHayati).map_err(|e| fail(&e))
+        }
+    }
+}
+
+fn read_measurements(
+    path: &Path,
+    chain: &Chain,
+    units: CsvUnits,
+) -> Result<Vec<Measurement>, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError(format!(
+            "cannot read measurements '{}': {e}",
+            path.display()
+        ))
+    })?;
+    let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
+    calibrate::read_csv(
+        &text,
+        &path.display().to_string(),
+        &chain.joint_names,
+        &prismatic,
+        units,
+    )
+    .map_err(|e| {
+        CliError(format!(
+            "{e}\n{}",
+            fkin::diagnostic::caret(e.line, &e.source_line, e.column)
+        ))
+    })
+}
+
+fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
+    let Some(mpath) = &a.measurements else {
+        return Err(CliError(
+            "give the measurements with --measurements FILE.csv (or see 'fkin calibrate simulate --help' \
+             to make some)"
+                .into(),
+        ));
+    };
+    let mut inputs = robot_inputs(&a.robot);
+    inputs.push(mpath);
+    if let Some(v) = &a.validate {
+        inputs.push(v);
+    }
+    let mut outs: Vec<(&str, &Path)> = Vec::new();
+    for o in &a.output {
+        let lower = o.to_string_lossy().to_ascii_lowercase();
+        if !(lower.ends_with(".urdf") || lower.ends_with(".toml")) {
+            return Err(CliError(format!(
+                "-o {}: the format is chosen by the extension: .urdf (URDF) or .toml (POE file)",
+                o.display()
+            )));
+        }
+        outs.push(("-o", o));
+    }
+    if let Some(d) = &a.dh_out {
+        outs.push(("--dh-out", d));
+    }
+    let pending = output::prepare(&inputs, &outs)?;
+    let robot = a.robot.load()?;
+    let chain = chain_of(&robot, a.model)?;
+    let units = a.units.units();
+    let data = read_measurements(mpath, &chain, units)?;
+    let validation = match &a.validate {
+        Some(p) => Some(read_measurements(p, &chain, units)?),
+        None => None,
+    };
+    let len = if a.units.mm { 1e-3 } else { 1.0 };
+    let options = Options {
+        robust: !a.least_squares,
+        sigma_position: number(&a.sigma_position, "--sigma-position", false)? * len,
+        sigma_rotation: number(&a.sigma_rotation, "--sigma-rotation", false)?.to_radians(),
+        ..Options::default()
+    };
+    let c = calibrate::calibrate(&chain, &data, &options)
+        .map_err(|e| CliError(format!("{}: {e}", mpath.display())))?;
+    let val = match &validation {
+        Some(v) => Some((
+            calibrate::fit_stats(&chain, v).map_err(|e| CliError(e.to_string()))?,
+            calibrate::fit_stats(&c.chain, v).map_err(|e| CliError(e.to_string()))?,
+        )),
+        None => None,
+    };
+    // The outputs, all made before any is written.
+    let poe = c.chain.to_poe();
+    let mut files: Vec<Vec<u8>> = Vec::new();
+    for o in &a.output {
+        if o.to_string_lossy().to_ascii_lowercase().ends_with(".urdf") {
+            let model = fkin::convert::poe_to_model(&poe)?;
+            files.push(fkin::urdf::writer::model_to_urdf(&model)?.into_bytes());
+        } else {
+            files.push(poe.to_toml().into_bytes());
+        }
+    }
+    if a.dh_out.is_some() {
+        let table = match c.chain.to_dh_table() {
+            Some(t) => t,
+            None => {
+                let x = fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified).map_err(|e| {
+                    CliError(format!(
+                        "--dh-out: the calibrated chain has no DH table ({e}); use -o FILE.toml or FILE.urdf"
+                    ))
+                })?;
+                if !(x.residual < 1e-9) {
+                    return Err(CliError(format!(
+                        "--dh-out: the DH table of the calibrated chain reproduces it only to {:e}; \
+                         use -o FILE.toml or FILE.urdf",
+                        x.residual
+                    )));
+                }
+                x.table
+            }
+        };
+        files.push(table.to_toml().into_bytes());
+    }
+    let report = match a.format {
+        Format::Text => text_report(&robot.name, a.model, &c, &data, val.as_ref()),
+        Format::Json => {
+            let mut s = serde_json::to_string_pretty(&json_report(
+                &robot.name,
+                a.model,
+                &c,
+                &data,
+                val.as_ref(),
+            ))?;
+            s.push('\n');
+            s
+        }
+    };
+    for (p, bytes) in pending.into_iter().zip(files) {
+        p.write(&bytes, out)?;
+    }
+    out.write_all(report.as_bytes())?;
+    Ok(())
+}
+
+fn model_name(m: ModelArg) -> &'static str {
+    match m {
+        ModelArg::Poe => ModelKind::Poe.as_str(),
+        ModelArg::MdhHayati => ModelKind::Hayati.as_str(),
+        ModelArg::Dh => ModelKind::Dh.as_str(),
+    }
+}
+
+fn mm(v: f64) -> String {
+    fkin::dh::people_number(v * 1e3, 4)
+}
+
+fn deg(v: f64) -> String {
+    fkin::dh::people_number(v.to_degrees(), 5)
+}
+
+fn stats_line(s: &FitStats) -> String {
+    let mut t = format!(
+        "RMS {} mm, max {} mm",
+        mm(s.position_rms),
+        mm(s.position_max)
+    );
+    if s.rotation_rms > 0.0 {
+        t.push_str(&format!(
+            "; rotation RMS {}°, max {}°",
+            deg(s.rotation_rms),
+            deg(s.rotation_max)
+        ));
+    }
+    t
+}
+
+fn value_with_unit(v: f64, kind: ParamKind) -> String {
+    match kind {
+        ParamKind::Length => format!("{} mm", mm(v)),
+        ParamKind::Angle => format!("{}°", deg(v)),
+    }
+}
+
+fn text_report(
+    name: &str,
+    model: ModelArg,
+    c: &Calibration,
+    data: &[Measurement],
+    val: Option<&(FitStats, FitStats)>,
+) -> String {
+    let full = data.iter().filter(|m| m.orientation.is_some()).count();
+    let mut s = format!(
+        "calibration of {name} ({} model) from {} measurements ({} with orientation)\n",
+        model_name(model),
+        data.len(),
+        full
+    );
+    s.push_str(&format!(
+        "  fitting set, nominal:     {}\n",
+        stats_line(&c.before)
+    ));
+    s.push_str(&format!(
+        "  fitting set, registered:  {}\n",
+        stats_line(&c.registered)
+    ));
+    s.push_str(&format!(
+        "  fitting set, calibrated:  {}\n",
+        stats_line(&c.after)
+    ));
+    if let Some((b, a)) = val {
+        s.push_str(&format!(
+            "  validation ({}), nominal:    {}\n",
+            b.count,
+            stats_line(b)
+        ));
+        s.push_str(&format!(
+            "  validation ({}), calibrated: {}\n",
+            a.count,
+            stats_line(a)
+        ));
+    }
+    s.push_str(&format!(
+        "  predicted position accuracy (1σ over {} random poses): RMS {} mm, max {} mm\n",
+        c.predicted.samples,
+        mm(c.predicted.rms),
+        mm(c.predicted.max)
+    ));
+    s.push_str(&format!(
+        "  residual variance factor {} (≈ 1 when the measurement σ are right), {} iterations\n",
+        fkin::dh::people_number(c.variance_factor, 3),
+        c.iterations
+    ));
+    let o = &c.observability;
+    s.push_str(&format!(
+        "  pose set: condition number {}, O1 {}, O2 {}, O3 {}, O4 {}, O5 {}\n",
+        fkin::dh::people_number(o.condition, 2),
+        fkin::dh::people_number(o.o1, 4),
+        fkin::dh::people_number(o.o2, 6),
+        fkin::dh::people_number(o.o3, 4),
+        fkin::dh::people_number(o.o4, 6),
+        fkin::dh::people_number(o.o5, 6),
+    ));
+    if !c.outliers.is_empty() {
+        let lines: Vec<String> = c
+            .outliers
+            .iter()
+            .map(|&i| match data[i].line {
+                0 => format!("#{}", i + 1),
+                l => format!("line {l}"),
+            })
+            .collect();
+        s.push_str(&format!(
+            "  outliers (weighted down by the Huber loss): {}\n",
+            lines.join(", ")
+        ));
+    }
+    s.push_str(&format!(
+        "rank: {} of {} parameters identified; held at nominal:\n",
+        c.rank,
+        c.params.len()
+    ));
+    for p in &c.params {
+        match &p.status {
+            Status::Free => {}
+            Status::Unobservable(why) => {
+                s.push_str(&format!("  {:<22} unobservable: {why}\n", p.param.name))
+            }
+            Status::Redundant { reason, .. } => {
+                s.push_str(&format!("  {:<22} redundant: {reason}\n", p.param.name))
+            }
+        }
+    }
+    s.push_str("identified parameters (correction ± 1σ):\n");
+    for p in c.params.iter().filter(|p| p.status == Status::Free) {
+        let value = p
+            .value
+            .map(|v| format!("  (now {})", value_with_unit(v, p.param.kind)))
+            .unwrap_or_default();
+        s.push_str(&format!(
+            "  {:<22} {:>14} ± {}{value}\n",
+            p.param.name,
+            value_with_unit(p.correction, p.param.kind),
+            value_with_unit(p.sigma, p.param.kind)
+        ));
+    }
+    s
+}
+
+fn stats_json(s: &FitStats) -> Value {
+    json!({
+        "count": s.count,
+        "position_rms_m": s.position_rms,
+        "position_max_m": s.position_max,
+        "rotation_rms_rad": s.rotation_rms,
+        "rotation_max_rad": s.rotation_max,
+    })
+}
+
+/// A number for JSON: finite, or null.
+fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+fn json_report(
+    name: &str,
+    model: ModelArg,
+    c: &Calibration,
+    data: &[Measurement],
+    val: Option<&(FitStats, FitStats)>,
+) -> Value {
+    let params: Vec<Value> = c
+        .params
+        .iter()
+        .map(|p| {
+            let (status, reason, with) = match &p.status {
+                Status::Free => ("identified", Value::Null, Value::Null),
+                Status::Unobservable(w) => ("unobservable", json!(w), Value::Null),
+                Status::Redundant { with, reason } => ("redundant", json!(reason), json!(with)),
+            };
+            json!({
+                "name": p.param.name,
+                "unit": match p.param.kind { ParamKind::Length => "m", ParamKind::Angle => "rad" },
+                "status": status,
+                "reason": reason,
+                "redundant_with": with,
+                "correction": p.correction,
+                "sigma": num(p.sigma),
+                "value": p.value,
+            })
+        })
+        .collect();
+    let o = &c.observability;
+    json!({
+        "robot": name,
+        "model": model_name(model),
+        "measurements": data.len(),
+        "fit": {
+            "nominal": stats_json(&c.before),
+            "registered": stats_json(&c.registered),
+            "calibrated": stats_json(&c.after),
+        },
+        "validation": val.map(|(b, a)| json!({"nominal": stats_json(b), "calibrated": stats_json(a)})),
+        "predicted_position_sigma_m": {"rms": num(c.predicted.rms), "max": num(c.predicted.max), "samples": c.predicted.samples},
+        "variance_factor": num(c.variance_factor),
+        "iterations": c.iterations,
+        "rank": c.rank,
+        "parameters_total": c.params.len(),
+        "observability": {
+            "condition_number": num(o.condition), "o1": num(o.o1), "o2": num(o.o2),
+            "o3": num(o.o3), "o4": num(o.o4), "o5": num(o.o5),
+        },
+        "singular_values": c.singular_values,
+        "outliers": c.outliers.iter().map(|&i| json!({"index": i, "line": data[i].line})).collect::<Vec<_>>(),
+        "parameters": params,
+    })
+}
+
+fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
+    if a.poses == 0 {
+        return Err(CliError("--poses must be at least 1".into()));
+    }
+    let o = SimulateOptions {
+        length_sigma: number(&a.errors, "--errors", true)?,
+        angle_sigma: number(&a.angle_errors, "--angle-errors", true)?.to_radians(),
+        frame_sigma: number(&a.frame_errors, "--frame-errors", true)?,
+        noise: number(&a.noise, "--noise", true)?,
+        angle_noise: number(&a.angle_noise, "--angle-noise", true)?.to_radians(),
+        full_pose: a.full_pose,
+        outlier_fraction: number(&a.outliers, "--outliers", true)?,
+        outlier_size: number(&a.outlier_size, "--outlier-size", true)?,
+    };
+    if o.outlier_fraction > 1.0 {
+        return Err(CliError(format!(
+            "--outliers {}: a fraction from 0 to 1",
+            a.outliers
+        )));
+    }
+    let truth_path = match (&a.truth, output::Target::parse(&a.output)) {
+        (Some(t), _) => t.clone(),
+        (None, output::Target::File(f)) => {
+            let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            f.with_file_name(format!("{stem}.truth.toml"))
+        }
+        (None, output::Target::Stdout) => {
+            return Err(CliError(
+                "-o - writes the measurements to standard output: give --truth FILE.toml for the true robot".into(),
+            ))
+        }
+    };
+    let mut outs: Vec<(&str, &Path)> = vec![("-o", &a.output), ("--truth", &truth_path)];
+    if let Some(v) = &a.validation_out {
+        outs.push(("--validation-out", v));
+    }
+    let pending = output::prepare(&robot_inputs(&a.robot), &outs)?;
+    let robot = a.robot.load()?;
+    let nominal = nominal_poe(&robot)?;
+    let chain =
+        Chain::poe(&nominal).map_err(|e| CliError(format!("robot '{}': {e}", robot.name)))?;
+    let truth = calibrate::perturb(&nominal, &o, a.seed).map_err(|e| CliError(e.to_string()))?;
+    let qs = calibrate::random_configurations(&chain, a.poses, a.seed.wrapping_add(1));
+    let data = calibrate::simulate(&truth, &qs, &o, a.seed.wrapping_add(2))
+        .map_err(|e| CliError(e.to_string()))?;
+    let header = format!(
+        "# fkin calibrate simulate --robot {} --poses {} --seed {}: errors σ {} m / {}°, base and tool σ {} m, \
+         noise σ {} m{}\n",
+        robot.name, a.poses, a.seed, o.length_sigma, o.angle_sigma.to_degrees(), o.frame_sigma, o.noise,
+        if o.outlier_fraction > 0.0 { format!(", {} outliers of {} m", o.outlier_fraction, o.outlier_size) } else { String::new() }
+    );
+    let mut files = vec![
+        format!("{header}{}", calibrate::write_csv(&data)),
+        truth.to_toml(),
+    ];
+    if let Some(k) = a.validation {
+        let vq = calibrate::random_configurations(&chain, k, a.seed.wrapping_add(3));
+        let clean = SimulateOptions {
+            outlier_fraction: 0.0,
+            ..o.clone()
+        };
+        let v = calibrate::simulate(&truth, &vq, &clean, a.seed.wrapping_add(4))
+            .map_err(|e| CliError(e.to_string()))?;
+        files.push(format!(
+            "# validation poses of the same robot, no outliers\n{}",
+            calibrate::write_csv(&v)
+        ));
+    }
+    for (p, text) in pending.into_iter().zip(files) {
+        p.write(text.as_bytes(), out)?;
+    }
+    Ok(())
+}
+
+fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
+    if a.select == 0 {
+        return Err(CliError("--select must be at least 1".into()));
+    }
+    let mut inputs = robot_inputs(&a.robot);
+    if let Some(c) = &a.candidates {
+        inputs.push(c);
+    }
+    let outs: Vec<(&str, &Path)> = a.output.iter().map(|o| ("-o", o.as_path())).collect();
+    let pending = output::prepare(&inputs, &outs)?;
+    let robot = a.robot.load()?;
+    let chain = chain_of(&robot, a.model)?;
+    let candidates = match (&a.candidates, a.random) {
+        (Some(path), _) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                CliError(format!("cannot read candidates '{}': {e}", path.display()))
+            })?;
+            let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
+            calibrate::read_configurations(
+                &text,
+                &path.display().to_string(),
+                &chain.joint_names,
+                &prismatic,
+                a.units.units(),
+            )
+            .map_err(|e| {
+                CliError(format!(
+                    "{e}\n{}",
+                    fkin::diagnostic::caret(e.line, &e.source_line, e.column)
+                ))
+            })?
+        }
+        (None, Some(n)) => calibrate::random_configurations(&chain, n, a.seed),
+        (None, None) => {
+            return Err(CliError(
+                "give the candidate poses with --candidates FILE.csv or --random N".into(),
+            ))
+        }
+    };
+    if a.select > candidates.len() {
+        return Err(CliError(format!(
+            "--select {} but there are only {} candidates",
+            a.select,
+            candidates.len()
+        )));
+    }
+    let s = calibrate::select_poses(
+        &chain,
+        &candidates,
+        a.select,
+        a.full_pose,
+        &Options::default(),
+    )
+    .map_err(|e| CliError(e.to_string()))?;
+    let chosen: Vec<Measurement> = s
+        .indices
+        .iter()
+        .map(|&i| Measurement::position(candidates[i].clone(), [0.0; 3]))
+        .collect();
+    let mut csv = String::new();
+    let n = chain.dof();
+    csv.push_str(
+        &(1..=n)
+            .map(|i| format!("q{i}"))
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    csv.push('\n');
+    for m in &chosen {
+        csv.push_str(
+            &m.q.iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        csv.push('\n');
+    }
+    let o = &s.observability;
+    let report = match a.format {
+        Format::Text => format!(
+            "chose {} of {} candidate poses for {} ({} model, {}): {} identifiable parameters, \
+             condition number {}, O1 {}, trace of the scaled covariance {}\n\
+             criterion: each pose lowers most the predicted position variance averaged over the workspace\n",
+            s.indices.len(),
+            candidates.len(),
+            robot.name,
+            model_name(a.model),
+            if a.full_pose { "full poses" } else { "positions" },
+            s.rank,
+            fkin::dh::people_number(o.condition, 2),
+            fkin::dh::people_number(o.o1, 4),
+            fkin::dh::people_number(s.trace, 4)
+        ),
+        Format::Json => {
+            let mut t = serde_json::to_string_pretty(&json!({
+                "chosen": s.indices,
+                "candidates": candidates.len(),
+                "rank": s.rank,
+                "condition_number": num(o.condition),
+                "o1": num(o.o1),
+                "trace": num(s.trace),
+            }))?;
+            t.push('\n');
+            t
+        }
+    };
+    match pending.into_iter().next() {
+        Some(p) => {
+            p.write(csv.as_bytes(), out)?;
+            if a.output
+                .as_ref()
+                .is_some_and(|o| o.as_path() == Path::new("-"))
+            {
+                eprint!("{report}");
+            } else {
+                out.write_all(report.as_bytes())?;
+            }
+        }
+        None => {
+            out.write_all(report.as_bytes())?;
+            out.write_all(csv.as_bytes())?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,286 @@
+//! `fkin calibrate`: a simulated campaign end to end, the outputs read back,
+//! and the errors a user meets.
+
+use crate::pose::fkin;
+
+fn dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("fkin-calibrate-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn end_position(args: &[&str]) -> Vec<f64> {
+    let (code, out, err) = fkin(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let m = &v["frames"][0]["matrix"];
+    (0..3).map(|r| m[r][3].as_f64().unwrap()).collect()
+}
+
+#[test]
+fn simulated_campaign_calibrates_and_the_outputs_load_back() {
+    let d = dir("campaign");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "30",
+        "--seed",
+        "4",
+        "-o",
+        &p("fit.csv"),
+        "--validation",
+        "100",
+        "--validation-out",
+        &p("val.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(d.join("fit.truth.toml").exists());
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        &p("fit.csv"),
+        "--validate",
+        &p("val.csv"),
+        "--format",
+        "json",
+        "-o",
+        &p("cal.toml"),
+        "-o",
+        &p("cal.urdf"),
+        "--dh-out",
+        &p("cal.dh.toml"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["rank"], 27);
+    let before = v["validation"]["nominal"]["position_rms_m"]
+        .as_f64()
+        .unwrap();
+    let after = v["validation"]["calibrated"]["position_rms_m"]
+        .as_f64()
+        .unwrap();
+    // The validation file has the 20 µm noise: its floor is √3 · 20 µm.
+    assert!(before > 1e-3 && after < 0.06e-3, "{before} → {after}");
+    let held: Vec<&str> = v["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["status"] != "identified")
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        held.contains(&"home rx") && held.contains(&"base z"),
+        "{held:?}"
+    );
+    // The three outputs and the true robot agree to the calibration's accuracy.
+    let q = "0.3,-1.2,1.1,0.4,-0.6,0.9";
+    let a = end_position(&[
+        "pose",
+        "--poe",
+        &p("cal.toml"),
+        "--q",
+        q,
+        "--format",
+        "json",
+    ]);
+    let b = end_position(&[
+        "pose",
+        "--urdf",
+        &p("cal.urdf"),
+        "--q",
+        q,
+        "--format",
+        "json",
+    ]);
+    let c = end_position(&[
+        "pose",
+        "--dh",
+        &p("cal.dh.toml"),
+        "--q",
+        q,
+        "--format",
+        "json",
+    ]);
+    let t = end_position(&[
+        "pose",
+        "--poe",
+        &p("fit.truth.toml"),
+        "--q",
+        q,
+        "--format",
+        "json",
+    ]);
+    let n = end_position(&["pose", "--robot", "ur5", "--q", q, "--format", "json"]);
+    for k in 0..3 {
+        assert!(
+            (a[k] - b[k]).abs() < 1e-9 && (a[k] - c[k]).abs() < 1e-9,
+            "{a:?} {b:?} {c:?}"
+        );
+        assert!(
+            (a[k] - t[k]).abs() < 0.2e-3,
+            "calibrated {a:?} vs true {t:?}"
+        );
+    }
+    assert!(
+        (0..3).any(|k| (n[k] - t[k]).abs() > 1e-3),
+        "the truth differs from the nominal"
+    );
+    // The text report says what is held and why.
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        &p("fit.csv"),
+        "--model",
+        "mdh-hayati",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("d1                     redundant: only a combination with base z"),
+        "{out}"
+    );
+    assert!(
+        out.contains("β2") && out.contains("predicted position accuracy"),
+        "{out}"
+    );
+}
+
+#[test]
+fn select_writes_the_chosen_poses() {
+    let d = dir("select");
+    let out_path = d.join("chosen.csv");
+    let o = out_path.to_str().unwrap();
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "panda",
+        "--random",
+        "150",
+        "--select",
+        "12",
+        "-o",
+        o,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("chose 12 of 150"), "{out}");
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    assert_eq!(text.lines().count(), 13);
+    assert!(text.starts_with("q1,q2,q3,q4,q5,q6,q7\n"));
+    // The chosen file is a candidates file too.
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "panda",
+        "--candidates",
+        o,
+        "--select",
+        "12",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("chose 12 of 12"), "{out}");
+}
+
+#[test]
+fn bad_measurements_are_errors_with_their_position() {
+    let d = dir("bad");
+    let f = d.join("m.csv");
+    let file = f.to_str().unwrap();
+    std::fs::write(
+        &f,
+        "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,0.1,0.2,0.3\n0,0,0,0,0,0,0.1,zz,0.3\n",
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with(&format!("{file}:3:17: error: 'zz' is not a finite number")),
+        "{err}"
+    );
+    std::fs::write(&f, "q1,q2,x,y,z\n").unwrap();
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);
+    assert_eq!(code, 2);
+    assert!(err.contains(":1:1: error: no column for joint q3"), "{err}");
+    // Too few measurements for the model.
+    std::fs::write(&f, "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,0.1,0.2,0.3\n").unwrap();
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("too few"), "{err}");
+    // No measurements option; an output over the input; an unknown extension.
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--measurements FILE.csv"), "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        file,
+        "--dh-out",
+        file,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("would overwrite the input"), "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        file,
+        "-o",
+        "x.json",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains(".urdf (URDF) or .toml (POE file)"), "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "5",
+        "--noise=-1",
+        "-o",
+        "-",
+        "--truth",
+        "t.toml",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--noise"), "{err}");
+}
+
+#[test]
+fn mimic_joints_cannot_be_calibrated() {
+    let urdf = r#"<robot name="m">
+  <link name="base"/><link name="a"/><link name="b"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.5 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1" multiplier="2"/></joint>
+</robot>"#;
+    let d = dir("mimic");
+    let u = d.join("m.urdf");
+    std::fs::write(&u, urdf).unwrap();
+    let m = d.join("m.csv");
+    std::fs::write(&m, "q1,x,y,z\n0.1,0.5,0.1,0\n").unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--urdf",
+        u.to_str().unwrap(),
+        "--measurements",
+        m.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("cannot be calibrated") && err.contains("j2"),
+        "{err}"
+    );
+}
