@@ -601,6 +601,7 @@ fn identifiability(
         .fold(0.0, f64::max);
     let mut basis: Vec<DVector<f64>> = Vec::new();
     let mut kept: Vec<usize> = Vec::new();
+    let mut redundant: Vec<usize> = Vec::new();
     let mut fixed = Vec::new();
     for j in keep_order(chain) {
         let p = &params[j];
@@ -629,13 +630,23 @@ fn identifiability(
         }
         let left = c.norm();
         if left < tol {
-            // The combination: least squares of this column on the kept ones.
-            let sub = DMatrix::from_fn(jac.nrows(), kept.len(), |r, k| {
-                jac[(r, kept[k])] / norms[kept[k]]
-            });
+            redundant.push(j);
+        } else {
+            basis.push(c / left);
+            kept.push(j);
+        }
+    }
+    if !redundant.is_empty() {
+        // Each held column as a least-squares combination of the kept ones
+        // (one decomposition for all of them), to name its partners.
+        let sub = DMatrix::from_fn(jac.nrows(), kept.len(), |r, k| {
+            jac[(r, kept[k])] / norms[kept[k]]
+        });
+        let svd = sub.svd(true, true);
+        for &j in &redundant {
+            let p = &params[j];
             let target = jac.column(j).into_owned() / norms[j];
-            let coef = sub
-                .svd(true, true)
+            let coef = svd
                 .solve(&target, 1e-12)
                 .unwrap_or_else(|_| DVector::zeros(kept.len()));
             let mut order: Vec<usize> = (0..kept.len()).collect();
@@ -660,9 +671,6 @@ fn identifiability(
                 ),
             };
             fixed.push((j, Status::Redundant { with, reason }));
-        } else {
-            basis.push(c / left);
-            kept.push(j);
         }
     }
     kept.sort_unstable();
@@ -922,11 +930,11 @@ fn levenberg_marquardt(
         let small = delta
             .iter()
             .zip(chain.params())
-            .all(|(d, p)| (d * unit_scale(p, reach)).abs() < 1e-13);
+            .all(|(d, p)| (d * unit_scale(p, reach)).abs() < 1e-10);
         let (nr, nj) = problem.eval(chain, Some(free));
         r = nr;
         jac = nj;
-        if small || cost - ct <= 1e-14 * cost.max(1e-300) {
+        if small || cost - ct <= 1e-10 * cost.max(1e-300) {
             break;
         }
     }
