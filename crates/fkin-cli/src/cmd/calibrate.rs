@@ -338,8 +338,10 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         sigma_rotation: number(&a.sigma_rotation, "--sigma-rotation", false)?.to_radians(),
         ..Options::default()
     };
+    let started = std::time::Instant::now();
     let c = calibrate::calibrate(&chain, &data, &options)
         .map_err(|e| CliError(format!("{}: {e}", mpath.display())))?;
+    let solve_seconds = started.elapsed().as_secs_f64();
     let val = match &validation {
         Some(v) => Some((
             calibrate::fit_stats(&chain, v).map_err(|e| CliError(e.to_string()))?,
@@ -388,6 +390,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                 &c,
                 &data,
                 val.as_ref(),
+                solve_seconds,
             ))?;
             s.push('\n');
             s
@@ -569,6 +572,7 @@ fn json_report(
     c: &Calibration,
     data: &[Measurement],
     val: Option<&(FitStats, FitStats)>,
+    solve_seconds: f64,
 ) -> Value {
     let params: Vec<Value> = c
         .params
@@ -605,6 +609,7 @@ fn json_report(
         "predicted_position_sigma_m": {"rms": num(c.predicted.rms), "max": num(c.predicted.max), "samples": c.predicted.samples},
         "variance_factor": num(c.variance_factor),
         "iterations": c.iterations,
+        "solve_seconds": solve_seconds,
         "rank": c.rank,
         "parameters_total": c.params.len(),
         "observability": {
