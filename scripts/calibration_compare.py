@@ -31,17 +31,19 @@ import tomllib
 import numpy as np
 
 FKIN = os.environ.get("FKIN", "target/release/fkin")
-POSES = [int(x) for x in os.environ.get("POSES", "8,15,20,30").split(",")]
+POSES = [int(x) for x in os.environ.get("POSES", "15,20,30,50").split(",")]
 SEEDS = [int(x) for x in os.environ.get("SEEDS", "1,2,3").split(",")]
 # pybotics takes minutes per solve: by default one campaign, 15 and 30 poses.
 PYBOTICS_POSES = [int(x) for x in os.environ.get("PYBOTICS_POSES", "15,30").split(",") if x]
 PYBOTICS_SEEDS = SEEDS[:1]
 
 
-def run(*args):
+def run(*args, fatal=True):
     r = subprocess.run([FKIN, *args], capture_output=True, text=True)
     if r.returncode != 0:
-        sys.exit(f"fkin {' '.join(args)}: {r.stderr}")
+        if fatal:
+            sys.exit(f"fkin {' '.join(args)}: {r.stderr}")
+        raise RuntimeError(r.stderr.strip())
     return r.stdout
 
 
@@ -96,7 +98,7 @@ def fit_fkin(d, fit, val):
     out = os.path.join(d, "fkin.toml")
     rep = json.loads(
         run("calibrate", "--robot", "ur5", "--measurements", fit, "--validate", val,
-            "--format", "json", "-o", out)
+            "--format", "json", "-o", out, fatal=False)
     )
     return Poe(out), rep["solve_seconds"]
 

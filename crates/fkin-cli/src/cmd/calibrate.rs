@@ -342,6 +342,16 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     let c = calibrate::calibrate(&chain, &data, &options)
         .map_err(|e| CliError(format!("{}: {e}", mpath.display())))?;
     let solve_seconds = started.elapsed().as_secs_f64();
+    // A fit that still misses by millimetres is a wrong unit, joint order
+    // or frame far more often than a robot that bad.
+    if c.after.position_rms > 1e-3 {
+        eprintln!(
+            "fkin: warning: the calibrated model still misses the measurements by {} mm RMS: check the \
+             units (--mm for millimetres, --deg for joint values in degrees), the joint column order \
+             and the tool point",
+            mm(c.after.position_rms)
+        );
+    }
     let val = match &validation {
         Some(v) => Some((
             calibrate::fit_stats(&chain, v).map_err(|e| CliError(e.to_string()))?,
