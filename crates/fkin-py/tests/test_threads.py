@@ -39,7 +39,6 @@ def test_workspace_is_identical_for_any_thread_count() -> None:
 
 def test_batched_fk_releases_the_gil() -> None:
     robot = fkin.robot("panda")
-    Q = robot.random(400_000, seed=1)
     ticks = 0
     done = threading.Event()
 
@@ -52,17 +51,29 @@ def test_batched_fk_releases_the_gil() -> None:
     t = threading.Thread(target=count)
     t.start()
     time.sleep(0.01)
-    before = ticks
-    start = time.perf_counter()
-    robot.fk(Q, threads=1)
-    elapsed = time.perf_counter() - start
-    during = ticks - before
-    done.set()
-    t.join()
+    # The batch grows until one call lasts long enough for the counting
+    # thread to tick many times, so the test does not depend on how fast
+    # the machine is.
+    n = 100_000
+    try:
+        while True:
+            Q = robot.random(n, seed=1)
+            before = ticks
+            start = time.perf_counter()
+            robot.fk(Q, threads=1)
+            elapsed = time.perf_counter() - start
+            during = ticks - before
+            if elapsed > 0.1 or n >= 3_200_000:
+                break
+            n *= 2
+    finally:
+        done.set()
+        t.join()
+    assert elapsed > 0.03, (n, elapsed)
     # A call that held the GIL would stop the counting thread for its whole
-    # duration (a C call is not interrupted by the switch interval).
-    assert elapsed > 0.05
-    assert during >= 10, (during, elapsed)
+    # duration (a C call is not interrupted by the switch interval): at most
+    # a tick or two would land, against about one per millisecond here.
+    assert during >= max(10, int(elapsed * 250)), (during, elapsed)
 
 
 def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
