@@ -270,16 +270,12 @@ fn m12(t: &Transform) -> [f64; 12] {
 enum Const {
     /// A pure translation (rotation exactly the identity): 9 multiply-adds.
     Translation([f64; 3]),
-    /// A rotation about one coordinate axis (rotation columns `i` and `j`
-    /// mixed by the entries `r = [R_ii, R_ij, R_ji, R_jj]`, the third kept)
-    /// and a translation: 21 multiply-adds. URDF origins with one non-zero
-    /// roll, pitch or yaw and DH's `Rx(α)·Tx(a)` are of this kind.
-    Axis {
-        i: usize,
-        j: usize,
-        r: [f64; 4],
-        t: [f64; 3],
-    },
+    /// A rotation about coordinate axis `k` (rotation columns
+    /// `i = (k + 1) mod 3` and `j = (k + 2) mod 3` mixed by the entries
+    /// `r = [R_ii, R_ij, R_ji, R_jj]`, column `k` kept) and a translation:
+    /// 21 multiply-adds. URDF origins with one non-zero roll, pitch or yaw
+    /// and DH's `Rx(α)·Tx(a)` are of this kind.
+    Axis { k: usize, r: [f64; 4], t: [f64; 3] },
     /// Any rigid transform, 3 × 4 row-major: 36.
     General([f64; 12]),
 }
@@ -307,8 +303,7 @@ fn constant(t: &Transform) -> Option<Const> {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
         let r = &t.rotation.0;
         Some(Const::Axis {
-            i,
-            j,
+            k,
             r: [r[i][i], r[i][j], r[j][i], r[j][j]],
             t: t.translation,
         })
@@ -874,9 +869,9 @@ struct Job<'a> {
 
 impl Job<'_> {
     #[inline(always)]
-    fn run<F: MulAdd>(self) {
+    fn run<F: MulAdd>(self, isa: F) {
         match self.out {
-            Some(out) => eval_blocks::<F>(self.batch, self.work, self.qs, out, self.n),
+            Some(out) => eval_blocks(isa, self.batch, self.work, self.qs, out, self.n),
             None => block::<F>(self.batch, self.work, self.qs, 0, self.n),
         }
     }
@@ -885,14 +880,14 @@ impl Job<'_> {
 /// [`Job::run`] with fused multiply-adds, inlined into pulp's AVX2/FMA
 /// context (`call` must be `inline(always)` for the features to apply).
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-struct Avx2Job<'a>(Job<'a>);
+struct Avx2Job<'a>(Job<'a>, pulp::x86::V3);
 
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
 impl pulp::NullaryFnOnce for Avx2Job<'_> {
     type Output = ();
     #[inline(always)]
     fn call(self) {
-        self.0.run::<Fused>()
+        self.0.run(Fused(self.1))
     }
 }
 
@@ -915,24 +910,70 @@ pub fn instruction_set() -> &'static str {
 fn dispatch(job: Job<'_>) {
     #[cfg(all(target_arch = "x86_64", feature = "simd"))]
     if let Some(simd) = pulp::x86::V3::try_new() {
-        return simd.vectorize(Avx2Job(job));
+        return simd.vectorize(Avx2Job(job, simd));
     }
     // Every aarch64 CPU has NEON and FMA.
     #[cfg(target_arch = "aarch64")]
-    return job.run::<Fused>();
+    return job.run(Fused);
     #[allow(unreachable_code)]
-    job.run::<Plain>()
+    job.run(Plain)
 }
 
-/// Multiply-add as the evaluation does it: fused where the CPU has FMA.
-trait MulAdd {
+/// Multiply-add as the evaluation does it: fused where the CPU has FMA;
+/// and the one cross-lane operation, a 4 × 4 transpose.
+trait MulAdd: Copy {
     fn mul_add(a: f64, b: f64, c: f64) -> f64;
+
+    /// `[a, b, c, d]` (one entry of four lanes each) → per lane `l` the
+    /// row `[a_l, b_l, c_l, d_l]`.
+    #[inline(always)]
+    fn transpose4(self, a: V, b: V, c: V, d: V) -> [V; 4] {
+        let mut t = [[0.0; 4]; 4];
+        for (l, row) in t.iter_mut().enumerate() {
+            *row = [a[l], b[l], c[l], d[l]];
+        }
+        t
+    }
+}
+
+/// `a · b + c` in one rounding (an FMA instruction); AVX2 shuffles.
+#[cfg(all(target_arch = "x86_64", feature = "simd"))]
+#[derive(Clone, Copy)]
+struct Fused(pulp::x86::V3);
+#[cfg(all(target_arch = "x86_64", feature = "simd"))]
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+
+    /// Two unpacks and two lane permutes per pair of rows. Written as
+    /// plain array code instead, the compiler sees every lane extracted
+    /// and evaluates the whole pose lane by lane, in scalar code.
+    #[inline(always)]
+    fn transpose4(self, a: V, b: V, c: V, d: V) -> [V; 4] {
+        use pulp::cast;
+        let avx = self.0.avx;
+        let (a, b, c, d) = (cast(a), cast(b), cast(c), cast(d));
+        // [a0 b0 a2 b2], [a1 b1 a3 b3], [c0 d0 c2 d2], [c1 d1 c3 d3].
+        let ab0 = avx._mm256_unpacklo_pd(a, b);
+        let ab1 = avx._mm256_unpackhi_pd(a, b);
+        let cd0 = avx._mm256_unpacklo_pd(c, d);
+        let cd1 = avx._mm256_unpackhi_pd(c, d);
+        [
+            cast(avx._mm256_permute2f128_pd::<0x20>(ab0, cd0)),
+            cast(avx._mm256_permute2f128_pd::<0x20>(ab1, cd1)),
+            cast(avx._mm256_permute2f128_pd::<0x31>(ab0, cd0)),
+            cast(avx._mm256_permute2f128_pd::<0x31>(ab1, cd1)),
+        ]
+    }
 }
 
 /// `a · b + c` in one rounding (an FMA instruction).
-#[cfg(any(target_arch = "aarch64", all(target_arch = "x86_64", feature = "simd")))]
+#[cfg(target_arch = "aarch64")]
+#[derive(Clone, Copy)]
 struct Fused;
-#[cfg(any(target_arch = "aarch64", all(target_arch = "x86_64", feature = "simd")))]
+#[cfg(target_arch = "aarch64")]
 impl MulAdd for Fused {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {
@@ -941,6 +982,7 @@ impl MulAdd for Fused {
 }
 
 /// `a · b + c` in two roundings (no FMA: a libm call would be slow).
+#[derive(Clone, Copy)]
 struct Plain;
 impl MulAdd for Plain {
     #[inline(always)]
@@ -1002,54 +1044,41 @@ fn sub(a: V, b: V) -> V {
     r
 }
 
-/// `out = p · c`, `c` a constant pose.
+/// `p = p · c`, `c` a constant pose. The coordinate axis of
+/// [`Const::Axis`] becomes a compile-time constant, so every index below is
+/// static and the pose stays in registers.
 #[inline(always)]
-fn mul_pc_to<F: MulAdd>(p: &P, c: &Const, out: &mut P) {
-    for r in 0..3 {
-        let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
-        match c {
-            Const::General(m) => mul_pc_row::<F>(a, m, &mut out[4 * r..4 * r + 4]),
-            Const::Axis { i, j, r: m, t } => {
-                let o = &mut out[4 * r..4 * r + 4];
-                let k = 3 - i - j;
-                o[k] = a[k];
-                axis_row::<F>(a, *i, *j, m, o);
-                o[3] = translate_row::<F>(a, t);
+fn mul_pc<F: MulAdd>(p: &mut P, c: &Const) {
+    match c {
+        Const::General(m) => {
+            for r in 0..3 {
+                mul_pc_row::<F>(p, r, m);
             }
-            Const::Translation(t) => {
-                out[4 * r] = a[0];
-                out[4 * r + 1] = a[1];
-                out[4 * r + 2] = a[2];
-                out[4 * r + 3] = translate_row::<F>(a, t);
+        }
+        Const::Axis { k: 0, r, t } => mul_axis::<F, 0>(p, r, t),
+        Const::Axis { k: 1, r, t } => mul_axis::<F, 1>(p, r, t),
+        Const::Axis { r, t, .. } => mul_axis::<F, 2>(p, r, t),
+        Const::Translation(t) => {
+            for r in 0..3 {
+                let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
+                p[4 * r + 3] = translate_row::<F>(a, t);
             }
         }
     }
 }
 
-/// `p = p · c`, row by row (each output row reads only its own row).
+/// `p = p · c` for a [`Const::Axis`] about axis `K`.
 #[inline(always)]
-fn mul_pc_in_place<F: MulAdd>(p: &mut P, c: &Const) {
+fn mul_axis<F: MulAdd, const K: usize>(p: &mut P, m: &[f64; 4], t: &[f64; 3]) {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
     for r in 0..3 {
         let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
-        match c {
-            Const::General(m) => mul_pc_row::<F>(a, m, &mut p[4 * r..4 * r + 4]),
-            Const::Axis { i, j, r: m, t } => {
-                let o = &mut p[4 * r..4 * r + 4];
-                o[3] = translate_row::<F>(a, t);
-                axis_row::<F>(a, *i, *j, m, o);
-            }
-            Const::Translation(t) => p[4 * r + 3] = translate_row::<F>(a, t),
-        }
+        p[4 * r + 3] = translate_row::<F>(a, t);
+        // Column i: a_i R_ii + a_j R_ji; column j: a_i R_ij + a_j R_jj.
+        let (ai, aj) = (a[i], a[j]);
+        p[4 * r + i] = fmk::<F>(aj, m[2], mulk(ai, m[0]));
+        p[4 * r + j] = fmk::<F>(aj, m[3], mulk(ai, m[1]));
     }
-}
-
-/// Columns `i` and `j` of row `a` times a rotation about the third axis.
-#[inline(always)]
-fn axis_row<F: MulAdd>(a: [V; 4], i: usize, j: usize, m: &[f64; 4], o: &mut [V]) {
-    // Column i: a_i R_ii + a_j R_ji; column j: a_i R_ij + a_j R_jj.
-    let (ai, aj) = (a[i], a[j]);
-    o[i] = fmk::<F>(aj, m[2], mulk(ai, m[0]));
-    o[j] = fmk::<F>(aj, m[3], mulk(ai, m[1]));
 }
 
 /// Row `a` of a pose times the point `t`.
@@ -1060,34 +1089,18 @@ fn translate_row<F: MulAdd>(a: [V; 4], t: &[f64; 3]) -> V {
     fmk::<F>(a[2], t[2], x)
 }
 
+/// Row `r` of `p` times the constant pose `c` (3 × 4 row-major), in place.
 #[inline(always)]
-fn mul_pc_row<F: MulAdd>(a: [V; 4], c: &[f64; 12], out: &mut [V]) {
+fn mul_pc_row<F: MulAdd>(p: &mut P, r: usize, c: &[f64; 12]) {
+    let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
     for k in 0..3 {
         let t = mulk(a[0], c[k]);
         let t = fmk::<F>(a[1], c[4 + k], t);
-        out[k] = fmk::<F>(a[2], c[8 + k], t);
+        p[4 * r + k] = fmk::<F>(a[2], c[8 + k], t);
     }
     let t = fmk::<F>(a[0], c[3], a[3]);
     let t = fmk::<F>(a[1], c[7], t);
-    out[3] = fmk::<F>(a[2], c[11], t);
-}
-
-/// `out = p · R_axis(θ)`.
-#[inline(always)]
-fn rot_to<F: MulAdd>(p: &P, axis: usize, s: V, c: V, out: &mut P) {
-    let (i, j) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
-    let kept = 3 - i - j;
-    for r in 0..3 {
-        let (u, w) = (p[4 * r + i], p[4 * r + j]);
-        out[4 * r + i] = fma::<F>(u, c, mul(w, s));
-        out[4 * r + j] = sub(mul(w, c), mul(u, s));
-        out[4 * r + kept] = p[4 * r + kept];
-        out[4 * r + 3] = p[4 * r + 3];
-    }
+    p[4 * r + 3] = fmk::<F>(a[2], c[11], t);
 }
 
 /// `p · m`, both in lanes.
@@ -1124,16 +1137,30 @@ fn mul_rot<F: MulAdd>(p: &mut P, m: &[V; 9]) {
 /// `p · R_axis(θ)`: mixes two rotation columns.
 #[inline(always)]
 fn post_rot<F: MulAdd>(p: &mut P, axis: usize, s: V, c: V) {
-    // Rx mixes columns (1, 2), Ry (2, 0), Rz (0, 1): (u, w) → (u c + w s, w c − u s).
-    let (i, j) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
+    match axis {
+        0 => post_rot_axis::<F, 0>(p, s, c),
+        1 => post_rot_axis::<F, 1>(p, s, c),
+        _ => post_rot_axis::<F, 2>(p, s, c),
+    }
+}
+
+/// [`post_rot`] about axis `K`: Rx mixes columns (1, 2), Ry (2, 0), Rz
+/// (0, 1): (u, w) → (u c + w s, w c − u s).
+#[inline(always)]
+fn post_rot_axis<F: MulAdd, const K: usize>(p: &mut P, s: V, c: V) {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
     for r in 0..3 {
         let (u, w) = (p[4 * r + i], p[4 * r + j]);
         p[4 * r + i] = fma::<F>(u, c, mul(w, s));
         p[4 * r + j] = sub(mul(w, c), mul(u, s));
+    }
+}
+
+/// `p · Trans(d e_K)`: column `K` times `d` added to the translation.
+#[inline(always)]
+fn post_trans_axis<F: MulAdd, const K: usize>(p: &mut P, d: V) {
+    for r in 0..3 {
+        p[4 * r + 3] = fma::<F>(p[4 * r + K], d, p[4 * r + 3]);
     }
 }
 
@@ -1218,13 +1245,20 @@ pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
 
 /// Evaluates blocks of [`LANES`] configurations and writes their frames.
 #[inline(always)]
-fn eval_blocks<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], out: &mut [f64], n: usize) {
+fn eval_blocks<F: MulAdd>(
+    isa: F,
+    b: &Batch,
+    work: &mut BatchData,
+    qs: &[f64],
+    out: &mut [f64],
+    n: usize,
+) {
     let per = b.values_per_configuration();
     let mut row = 0;
     while row < n {
         let rows = (n - row).min(LANES);
         block::<F>(b, work, qs, row, rows);
-        write_frames::<F>(b, work, &mut out[row * per..(row + rows) * per], rows);
+        write_frames(isa, b, work, &mut out[row * per..(row + rows) * per], rows);
         row += rows;
     }
 }
@@ -1235,10 +1269,15 @@ fn eval_blocks<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], out: &mut
 fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, rows: usize) {
     let nq = b.nq;
     let base = |l: usize| (row + l.min(rows - 1)) * nq;
-    // Joint values, exactly as the single-call path forms them.
+    // Joint values, exactly as the single-call path forms them (a product
+    // and a sum, not fused), a vector of lanes at a time.
+    let lane_rows: [&[f64]; LANES] = std::array::from_fn(|l| &qs[base(l)..base(l) + nq]);
     for (v, op) in work.values.iter_mut().zip(&b.values) {
+        let i = op.index;
+        let x: V = std::array::from_fn(|l| lane_rows[l][i]);
+        let scaled = mulk(x, op.scale);
         for l in 0..LANES {
-            v[l] = op.scale * qs[base(l) + op.index] + op.offset;
+            v[l] = scaled[l] + op.offset;
         }
     }
     for k in 0..b.trig {
@@ -1249,20 +1288,11 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
     let world = &mut work.world;
     world[0] = identity();
     for (i, op) in b.ops.iter().enumerate() {
-        let (done, rest) = world.split_at_mut(i + 1);
-        let (parent, t) = (&done[op.parent], &mut rest[0]);
-        match (&op.pre, op.motion) {
-            (Some(a), _) => mul_pc_to::<F>(parent, a, t),
-            // A bare rotation (standard DH): straight from the parent.
-            (None, LaneMotion::RotAxis(axis)) => {
-                let v = op.value;
-                rot_to::<F>(parent, axis, work.sin[v], work.cos[v], t);
-                if let Some(c) = &op.post {
-                    mul_pc_in_place::<F>(t, c);
-                }
-                continue;
-            }
-            (None, _) => *t = *parent,
+        // The pose is built in a local (registers) and stored once.
+        let mut pose = world[op.parent];
+        let t = &mut pose;
+        if let Some(a) = &op.pre {
+            mul_pc::<F>(t, a);
         }
         let v = op.value;
         match op.motion {
@@ -1271,12 +1301,9 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
                 let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
                 mul_rot::<F>(t, &m);
             }
-            LaneMotion::TransAxis(axis) if axis < 3 => {
-                let d = work.values[v];
-                for r in 0..3 {
-                    t[4 * r + 3] = fma::<F>(t[4 * r + axis], d, t[4 * r + 3]);
-                }
-            }
+            LaneMotion::TransAxis(0) => post_trans_axis::<F, 0>(t, work.values[v]),
+            LaneMotion::TransAxis(1) => post_trans_axis::<F, 1>(t, work.values[v]),
+            LaneMotion::TransAxis(2) => post_trans_axis::<F, 2>(t, work.values[v]),
             LaneMotion::TransAxis(_) => {}
             LaneMotion::Trans(a) => {
                 let d = work.values[v];
@@ -1322,74 +1349,93 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
             }
         }
         if let Some(c) = &op.post {
-            mul_pc_in_place::<F>(t, c);
+            mul_pc::<F>(t, c);
         }
+        world[i + 1] = pose;
     }
 }
 
 /// Writes the requested frames of the first `rows` lanes into `out`.
 #[inline(always)]
-fn write_frames<F: MulAdd>(b: &Batch, work: &BatchData, out: &mut [f64], rows: usize) {
+fn write_frames<F: MulAdd>(isa: F, b: &Batch, work: &BatchData, out: &mut [f64], rows: usize) {
+    match b.layout {
+        Layout::Position => write_frames_as::<F, 3>(isa, b, work, out, rows),
+        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, work, out, rows),
+        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, work, out, rows),
+    }
+}
+
+/// [`write_frames`] for `K` values per frame (3, 12 or 16): every index
+/// and length below is a compile-time constant, so rows go out as whole
+/// vector stores.
+#[inline(always)]
+fn write_frames_as<F: MulAdd, const K: usize>(
+    isa: F,
+    b: &Batch,
+    work: &BatchData,
+    out: &mut [f64],
+    rows: usize,
+) {
     let per = b.values_per_configuration();
-    let k = b.layout.values();
+    let mut lane_out: [&mut [f64]; LANES] = Default::default();
+    for (slot, chunk) in lane_out.iter_mut().zip(out.chunks_exact_mut(per)) {
+        *slot = chunk;
+    }
     for (f, fo) in b.frames.iter().enumerate() {
         if let Some(e) = fo.copy_of {
-            for l in 0..rows {
-                let at = l * per;
-                out.copy_within(at + e * k..at + (e + 1) * k, at + f * k);
+            for o in lane_out.iter_mut().take(rows) {
+                let mut v = [0.0; K];
+                v.copy_from_slice(&o[e * K..(e + 1) * K]);
+                o[f * K..(f + 1) * K].copy_from_slice(&v);
             }
             continue;
         }
-        let w = &work.world[fo.slot];
-        match b.layout {
-            Layout::Position => {
-                let p = match &fo.placement {
-                    Some(c) => {
-                        let c = c.translation();
-                        let mut p = [[0.0; LANES]; 3];
-                        for r in 0..3 {
-                            p[r] = translate_row::<F>(
-                                [w[4 * r], w[4 * r + 1], w[4 * r + 2], w[4 * r + 3]],
-                                &c,
-                            );
-                        }
-                        p
-                    }
-                    None => [w[3], w[7], w[11]],
-                };
-                for l in 0..rows {
-                    let o = &mut out[l * per + f * k..l * per + f * k + 3];
-                    o[0] = p[0][l];
-                    o[1] = p[1][l];
-                    o[2] = p[2][l];
+        let mut m = work.world[fo.slot];
+        if K == 3 {
+            // Positions: only the translation column of the placed pose.
+            if let Some(c) = &fo.placement {
+                let c = c.translation();
+                for r in 0..3 {
+                    m[4 * r + 3] = translate_row::<F>(
+                        [m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]],
+                        &c,
+                    );
                 }
             }
-            Layout::Pose34 | Layout::Pose44 => {
-                let mut placed = [[0.0; LANES]; 12];
-                let m = match &fo.placement {
-                    Some(c) => {
-                        mul_pc_to::<F>(w, c, &mut placed);
-                        &placed
-                    }
-                    None => w,
-                };
-                // Row r of lane l is [m[4r][l] .. m[4r+3][l]]: a 4 × 4
-                // transpose per row block, stored 4 values at a time.
-                for l in 0..rows {
-                    let o = &mut out[l * per + f * k..l * per + (f + 1) * k];
-                    for r in 0..3 {
-                        let row = [
-                            m[4 * r][l],
-                            m[4 * r + 1][l],
-                            m[4 * r + 2][l],
-                            m[4 * r + 3][l],
-                        ];
-                        o[4 * r..4 * r + 4].copy_from_slice(&row);
-                    }
-                    if k == 16 {
-                        o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-                    }
-                }
+            for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
+                let o = &mut o[f * K..(f + 1) * K];
+                o[0] = m[3][l];
+                o[1] = m[7][l];
+                o[2] = m[11][l];
+            }
+            continue;
+        }
+        if let Some(c) = &fo.placement {
+            mul_pc::<F>(&mut m, c);
+        }
+        // Row r of lane l is [m[4r][l] .. m[4r+3][l]].
+        let t = [
+            isa.transpose4(m[0], m[1], m[2], m[3]),
+            isa.transpose4(m[4], m[5], m[6], m[7]),
+            isa.transpose4(m[8], m[9], m[10], m[11]),
+        ];
+        let store = |o: &mut [f64], l: usize| {
+            let o = &mut o[f * K..(f + 1) * K];
+            for (r, rows) in t.iter().enumerate() {
+                o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
+            }
+            if K == 16 {
+                o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+            }
+        };
+        if rows == LANES {
+            // Unrolled: the lane index is a constant in each copy.
+            for (l, o) in lane_out.iter_mut().enumerate() {
+                store(o, l);
+            }
+        } else {
+            for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
+                store(o, l);
             }
         }
     }
