@@ -52,7 +52,7 @@ use rayon::prelude::*;
 
 use crate::jacobian::{Columns, Jacobian, JacobianError, Reference};
 use crate::math::{Quaternion, Transform};
-use crate::model::{Data, FkError, FrameId, JointId, Model, Motion, Source};
+use crate::model::{Data, FkError, FrameId, JointId, Model, Motion, QuaternionOrder, Source};
 
 /// Configurations evaluated together (one AVX2 register of `f64`).
 pub const LANES: usize = 4;
@@ -163,8 +163,16 @@ enum LaneMotion {
     Helical([f64; 3], f64),
     /// `Trans(x, y, 0) · Rz(θ)` from `q[start..start+3]` (θ in the value slot).
     Planar { start: usize },
-    /// `[R(q̂) | t]` from `q[start..start+7]`.
-    Floating { start: usize },
+    /// `[R(q̂) | t]` from `q[start..start+7]`, the quaternion in `order`.
+    Floating {
+        start: usize,
+        order: QuaternionOrder,
+    },
+    /// `[R(q̂) | 0]` from `q[start..start+4]`.
+    Ball {
+        start: usize,
+        order: QuaternionOrder,
+    },
 }
 
 /// One moving joint of the program.
@@ -216,8 +224,9 @@ struct ValueOp {
 pub struct Batch {
     nq: usize,
     variable_names: Vec<String>,
-    /// `(first q index, joint name)` of each floating joint evaluated.
-    floating: Vec<(usize, String)>,
+    /// `(q index of the quaternion, its order, joint name)` of each
+    /// quaternion-driven joint (floating, ball) evaluated.
+    floating: Vec<(usize, QuaternionOrder, String)>,
     /// Value slots, those needing sine and cosine first.
     values: Vec<ValueOp>,
     trig: usize,
@@ -430,9 +439,13 @@ impl Batch {
                 (Motion::Prismatic(a), _) => LaneMotion::Trans(a),
                 (Motion::Helical(a, p), _) => LaneMotion::Helical(a, p),
                 (Motion::Planar, Source::Block { start }) => LaneMotion::Planar { start },
-                (Motion::Floating, Source::Block { start }) => {
-                    floating.push((start, j.name.clone()));
-                    LaneMotion::Floating { start }
+                (Motion::Floating(order), Source::Block { start }) => {
+                    floating.push((start + 3, order, j.name.clone()));
+                    LaneMotion::Floating { start, order }
+                }
+                (Motion::Ball(order), Source::Block { start }) => {
+                    floating.push((start, order, j.name.clone()));
+                    LaneMotion::Ball { start, order }
                 }
                 // Anything else has no motion: a fixed offset.
                 _ => LaneMotion::TransAxis(usize::MAX),
@@ -550,11 +563,11 @@ impl Batch {
         }
         for (r, q) in qs.chunks_exact(self.nq).enumerate() {
             if q.iter().all(|v| v.is_finite()) {
-                let zero = self.floating.iter().find(|(start, _)| {
-                    let n2: f64 = q[start + 3..start + 7].iter().map(|v| v * v).sum();
+                let zero = self.floating.iter().find(|(at, _, _)| {
+                    let n2: f64 = q[*at..*at + 4].iter().map(|v| v * v).sum();
                     !(n2.sqrt() > 1e-12)
                 });
-                if let Some((_, name)) = zero {
+                if let Some((_, _, name)) = zero {
                     return Err(BatchError::Row {
                         row: first + r,
                         source: FkError::ZeroQuaternion(name.clone()),
@@ -1298,18 +1311,15 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
                 post_trans::<F>(t, [x, y, splat(0.0)]);
                 post_rot::<F>(t, 2, work.sin[v], work.cos[v]);
             }
-            LaneMotion::Floating { start } => {
+            LaneMotion::Floating { start, order } => {
                 let mut m = [[0.0; LANES]; 12];
                 for l in 0..LANES {
                     let q = &qs[base(l) + start..base(l) + start + 7];
-                    let quat = Quaternion {
-                        w: q[6],
-                        x: q[3],
-                        y: q[4],
-                        z: q[5],
-                    };
                     // Zero quaternions were rejected before the loop.
-                    let u = quat.normalized().unwrap_or(Quaternion::IDENTITY);
+                    let u = order
+                        .read(q, 3)
+                        .normalized()
+                        .unwrap_or(Quaternion::IDENTITY);
                     let r = u.to_rotation().0;
                     for i in 0..3 {
                         for j in 0..3 {
@@ -1319,6 +1329,22 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
                     }
                 }
                 *t = mul_pp::<F>(t, &m);
+            }
+            LaneMotion::Ball { start, order } => {
+                let mut m = [[0.0; LANES]; 9];
+                for l in 0..LANES {
+                    let u = order
+                        .read(qs, base(l) + start)
+                        .normalized()
+                        .unwrap_or(Quaternion::IDENTITY);
+                    let r = u.to_rotation().0;
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            m[3 * i + j][l] = r[i][j];
+                        }
+                    }
+                }
+                mul_rot::<F>(t, &m);
             }
         }
         if let Some(c) = &op.post {

@@ -54,10 +54,10 @@
 //!
 //! [`forward_kinematics`]: crate::forward_kinematics
 
-use crate::math::{self, Quaternion, Rotation, Transform, Twist, Vec3};
+use crate::math::{self, Rotation, Transform, Twist, Vec3};
 use crate::model::{
-    forward_kinematics_chain, Data, FkError, FrameId, Joint, JointId, Model, Motion, Source,
-    UnitScrew,
+    forward_kinematics_chain, Data, FkError, FrameId, Joint, JointId, Model, Motion,
+    QuaternionOrder, Source, UnitScrew,
 };
 
 /// The frame a Jacobian's twists are expressed in (see the module docs).
@@ -143,14 +143,15 @@ pub enum JacobianError {
     },
 }
 
-/// Number of velocity degrees of freedom: `nq` minus one per floating joint.
+/// Number of velocity degrees of freedom: `nq` minus one per
+/// quaternion-driven joint (floating, ball).
 pub fn nv(model: &Model) -> usize {
-    let floating = model
+    let quaternions = model
         .joints()
         .iter()
-        .filter(|j| j.motion == Motion::Floating)
+        .filter(|j| j.motion.quaternion().is_some())
         .count();
-    model.nq() - floating
+    model.nq() - quaternions
 }
 
 /// A 6 × n Jacobian, row-major, rows `[linear; angular]`, that knows its
@@ -249,11 +250,11 @@ impl Jacobian {
         let ncols = match columns {
             Columns::Configuration => nq,
             Columns::Velocity => {
-                // Each floating block of 7 takes 6 columns.
+                // Each quaternion (4 values) takes 3 columns.
                 let mut shift = vec![0usize; nq + 1];
                 for j in model.joints() {
-                    if let (Motion::Floating, Source::Block { start }) = (j.motion, j.source) {
-                        for s in shift.iter_mut().skip(start + 7) {
+                    if let (Some(_), Source::Block { start }) = (j.motion.quaternion(), j.source) {
+                        for s in shift.iter_mut().skip(start + j.motion.nq()) {
                             *s += 1;
                         }
                     }
@@ -774,53 +775,11 @@ fn fill_with<const REF: u8>(
                 }
                 w.rotation(c + 2, z, m.translation, 1.0);
             }
-            (Motion::Floating, Source::Block { start }) => {
-                let m = motion_frame(joint, world);
-                let c = map.col(start);
-                let axes = [
-                    m.rotation.columns()[0],
-                    m.rotation.columns()[1],
-                    m.rotation.columns()[2],
-                ];
-                match columns {
-                    Columns::Velocity => {
-                        for (k, a) in axes.iter().enumerate() {
-                            w.translation(c + k, *a, 1.0);
-                            w.rotation(c + 3 + k, *a, m.translation, 1.0);
-                        }
-                    }
-                    Columns::Configuration => {
-                        let raw = Quaternion {
-                            w: q[start + 6],
-                            x: q[start + 3],
-                            y: q[start + 4],
-                            z: q[start + 5],
-                        };
-                        let (Some(u), n) = (raw.normalized(), raw.norm()) else {
-                            return Err(FkError::ZeroQuaternion(joint.name.clone()).into());
-                        };
-                        let (qw, qv) = (u.w, [u.x, u.y, u.z]);
-                        // d t: along the parent-side axes A = M · R(q̂)ᵀ.
-                        let r = u.to_rotation();
-                        let a_rot = m.rotation * r.transpose();
-                        for k in 0..3 {
-                            w.translation(c + k, a_rot.columns()[k], 1.0);
-                        }
-                        // d quaternion: body angular velocity 2·vec(q̂* ⊗ e_k)/|q|.
-                        let to_world = |b: Vec3| m.rotation.apply(b);
-                        let unit = |k: usize| {
-                            let mut u = [0.0; 3];
-                            u[k] = 1.0;
-                            u
-                        };
-                        for k in 0..3 {
-                            let u = unit(k);
-                            let b = math::sub(math::scale(u, qw), math::cross(qv, u));
-                            w.rotation(c + 3 + k, to_world(b), m.translation, 2.0 / n);
-                        }
-                        w.rotation(c + 6, to_world(qv), m.translation, -2.0 / n);
-                    }
-                }
+            (Motion::Floating(order), Source::Block { start }) => {
+                quaternion_columns(&mut w, joint, world, q, start, 3, order, columns, &map)?;
+            }
+            (Motion::Ball(order), Source::Block { start }) => {
+                quaternion_columns(&mut w, joint, world, q, start, 0, order, columns, &map)?;
             }
             (motion, Source::Scalar { index, scale, .. }) => {
                 let Some(screw) = motion.screw() else {
@@ -843,11 +802,69 @@ fn fill_with<const REF: u8>(
     Ok(())
 }
 
+/// The columns of a quaternion-driven joint (floating: `offset` 3, the
+/// translation first; ball: `offset` 0) whose values start at `q[start]`.
+#[allow(clippy::too_many_arguments)]
+fn quaternion_columns<const REF: u8>(
+    w: &mut Writer<'_, REF>,
+    joint: &Joint,
+    world: &Transform,
+    q: &[f64],
+    start: usize,
+    offset: usize,
+    order: QuaternionOrder,
+    columns: Columns,
+    map: &impl ColumnMap,
+) -> Result<(), JacobianError> {
+    let m = motion_frame(joint, world);
+    let c = map.col(start);
+    let translated = offset == 3;
+    let axes = m.rotation.columns();
+    match columns {
+        Columns::Velocity => {
+            for (k, a) in axes.iter().enumerate() {
+                if translated {
+                    w.translation(c + k, *a, 1.0);
+                }
+                w.rotation(c + offset + k, *a, m.translation, 1.0);
+            }
+        }
+        Columns::Configuration => {
+            let raw = order.read(q, start + offset);
+            let (Some(u), n) = (raw.normalized(), raw.norm()) else {
+                return Err(FkError::ZeroQuaternion(joint.name.clone()).into());
+            };
+            let (qw, qv) = (u.w, [u.x, u.y, u.z]);
+            if translated {
+                // d t: along the parent-side axes A = M · R(q̂)ᵀ.
+                let a_rot = m.rotation * u.to_rotation().transpose();
+                for k in 0..3 {
+                    w.translation(c + k, a_rot.columns()[k], 1.0);
+                }
+            }
+            // d quaternion: body angular velocity 2·vec(q̂* ⊗ e_k)/|q|.
+            let to_world = |b: Vec3| m.rotation.apply(b);
+            let [ow, ox, oy, oz] = order.offsets();
+            let base = c + offset;
+            for (k, o) in [ox, oy, oz].into_iter().enumerate() {
+                let mut e = [0.0; 3];
+                e[k] = 1.0;
+                let b = math::sub(math::scale(e, qw), math::cross(qv, e));
+                w.rotation(base + o, to_world(b), m.translation, 2.0 / n);
+            }
+            w.rotation(base + ow, to_world(qv), m.translation, -2.0 / n);
+        }
+    }
+    Ok(())
+}
+
 /// Converts a velocity-space vector `v` (length [`nv`]) at configuration
 /// `q` into the configuration rate `q̇` (length `nq`), so that
 /// `J_configuration · q̇ = J_velocity · v`. One-valued joints copy; planar:
 /// `(ẋ, ẏ) = R(θ)·(vx, vy)`, `θ̇ = ωz`; floating: `ṫ = R(q̂)·v_lin`,
-/// `q̇uat = ½ |q| · q̂ ⊗ (0, ω)`.
+/// `q̇uat = ½ |q| · q̂ ⊗ (0, ω)` (ω in the joint's own axes); ball: the
+/// quaternion part alone. Quaternion components go where the joint's
+/// [`QuaternionOrder`] puts them.
 ///
 /// # Errors
 /// [`FkError::ConfigurationLength`] when `q`, `v` or `qdot` have the wrong length.
@@ -878,32 +895,35 @@ pub fn configuration_rate(
                 qdot[start + 2] = v[c + 2];
                 handled[start..start + 3].fill(true);
             }
-            (Motion::Floating, Source::Block { start }) => {
-                let c = col(start);
-                let raw = crate::math::Quaternion {
-                    w: q[start + 6],
-                    x: q[start + 3],
-                    y: q[start + 4],
-                    z: q[start + 5],
+            (motion, Source::Block { start }) => {
+                let Some((offset, order)) = motion.quaternion() else {
+                    continue;
                 };
+                let c = col(start);
+                let raw = order.read(q, start + offset);
                 let n = raw.norm();
                 let Some(u) = raw.normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
-                let lin = u.to_rotation().apply([v[c], v[c + 1], v[c + 2]]);
-                qdot[start..start + 3].copy_from_slice(&lin);
+                if offset == 3 {
+                    let lin = u.to_rotation().apply([v[c], v[c + 1], v[c + 2]]);
+                    qdot[start..start + 3].copy_from_slice(&lin);
+                }
                 let om = crate::math::Quaternion {
                     w: 0.0,
-                    x: v[c + 3],
-                    y: v[c + 4],
-                    z: v[c + 5],
+                    x: v[c + offset],
+                    y: v[c + offset + 1],
+                    z: v[c + offset + 2],
                 };
                 let d = u * om;
-                qdot[start + 3] = 0.5 * n * d.x;
-                qdot[start + 4] = 0.5 * n * d.y;
-                qdot[start + 5] = 0.5 * n * d.z;
-                qdot[start + 6] = 0.5 * n * d.w;
-                handled[start..start + 7].fill(true);
+                let half = crate::math::Quaternion {
+                    w: 0.5 * n * d.w,
+                    x: 0.5 * n * d.x,
+                    y: 0.5 * n * d.y,
+                    z: 0.5 * n * d.z,
+                };
+                order.write(half, qdot, start + offset);
+                handled[start..start + motion.nq()].fill(true);
             }
             _ => {}
         }

@@ -204,18 +204,22 @@ fn motion_matrix(kind: Motion, v: f64, q: &[f64], index: usize) -> M34 {
                 [0.0, 0.0, 1.0, 0.0],
             ])
         }
-        Motion::Floating => {
-            let quat = math::Quaternion {
-                w: q[index + 6],
-                x: q[index + 3],
-                y: q[index + 4],
-                z: q[index + 5],
-            };
+        Motion::Floating(order) => {
             // Zero quaternions are rejected before the loop; `normalized`
             // scales first, as the reference evaluator does.
-            let unit = quat.normalized().unwrap_or(math::Quaternion::IDENTITY);
+            let unit = order
+                .read(q, index + 3)
+                .normalized()
+                .unwrap_or(math::Quaternion::IDENTITY);
             let t = Transform::new(unit.to_rotation(), [q[index], q[index + 1], q[index + 2]]);
             M34::from_transform(&t)
+        }
+        Motion::Ball(order) => {
+            let unit = order
+                .read(q, index)
+                .normalized()
+                .unwrap_or(math::Quaternion::IDENTITY);
+            M34::from_transform(&Transform::from_rotation(unit.to_rotation()))
         }
         _ => M34::IDENTITY,
     }

@@ -79,8 +79,74 @@ pub enum JointType {
         normal: Vec3,
     },
     /// Free motion: 7 values `x y z qx qy qz qw` (the quaternion is
-    /// normalised on use; the caller's values are never changed).
+    /// normalised on use; the caller's values are never changed). The same
+    /// as [`JointType::Free`] with [`QuaternionOrder::XyzW`].
     Floating,
+    /// Free motion: 7 values, the translation `x y z` then a quaternion in
+    /// `order` (MuJoCo's free joint: [`QuaternionOrder::WXyz`], `x y z qw qx
+    /// qy qz`). Normalised on use, as [`JointType::Floating`].
+    Free {
+        /// Where the quaternion's components sit in `q`.
+        order: QuaternionOrder,
+    },
+    /// Spherical (ball) motion: 4 values, a rotation quaternion in `order`
+    /// (MuJoCo's ball joint: `qw qx qy qz`), 3 velocity degrees of freedom.
+    /// The quaternion is normalised on use; a zero one is an error.
+    Ball {
+        /// Where the quaternion's components sit in `q`.
+        order: QuaternionOrder,
+    },
+}
+
+/// Where the four components of a joint's quaternion sit in `q`: the one
+/// place that says it, read by every evaluator, the Jacobian and the
+/// variable names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum QuaternionOrder {
+    /// `qx qy qz qw` (fkin's floating joints, Pinocchio, ROS messages).
+    XyzW,
+    /// `qw qx qy qz` (MuJoCo's `qpos`).
+    WXyz,
+}
+
+impl QuaternionOrder {
+    /// Offsets of `w`, `x`, `y`, `z` from the quaternion's first entry.
+    pub const fn offsets(self) -> [usize; 4] {
+        match self {
+            QuaternionOrder::XyzW => [3, 0, 1, 2],
+            QuaternionOrder::WXyz => [0, 1, 2, 3],
+        }
+    }
+
+    /// The quaternion stored at `q[at..at + 4]` (not normalised).
+    #[inline(always)]
+    pub fn read(self, q: &[f64], at: usize) -> Quaternion {
+        let [w, x, y, z] = self.offsets();
+        Quaternion {
+            w: q[at + w],
+            x: q[at + x],
+            y: q[at + y],
+            z: q[at + z],
+        }
+    }
+
+    /// Writes `quat` into `q[at..at + 4]`.
+    pub fn write(self, quat: Quaternion, q: &mut [f64], at: usize) {
+        let [w, x, y, z] = self.offsets();
+        q[at + w] = quat.w;
+        q[at + x] = quat.x;
+        q[at + y] = quat.y;
+        q[at + z] = quat.z;
+    }
+
+    /// The variable-name suffixes in `q` order.
+    pub const fn names(self) -> [&'static str; 4] {
+        match self {
+            QuaternionOrder::XyzW => ["qx", "qy", "qz", "qw"],
+            QuaternionOrder::WXyz => ["qw", "qx", "qy", "qz"],
+        }
+    }
 }
 
 impl JointType {
@@ -89,12 +155,14 @@ impl JointType {
         match self {
             JointType::Fixed => 0,
             JointType::Planar { .. } => 3,
-            JointType::Floating => 7,
+            JointType::Floating | JointType::Free { .. } => 7,
+            JointType::Ball { .. } => 4,
             _ => 1,
         }
     }
 
-    /// The URDF name of the joint type (`helical` is fkin's own).
+    /// The URDF name of the joint type (`helical` is fkin's own; `ball`,
+    /// which URDF lacks, is MJCF's and SDF's name).
     pub fn urdf_name(&self) -> &'static str {
         match self {
             JointType::Fixed => "fixed",
@@ -103,7 +171,8 @@ impl JointType {
             JointType::Prismatic { .. } => "prismatic",
             JointType::Helical { .. } => "helical",
             JointType::Planar { .. } => "planar",
-            JointType::Floating => "floating",
+            JointType::Floating | JointType::Free { .. } => "floating",
+            JointType::Ball { .. } => "ball",
         }
     }
 
@@ -115,7 +184,10 @@ impl JointType {
             | JointType::Prismatic { axis }
             | JointType::Helical { axis, .. } => Some(axis),
             JointType::Planar { normal } => Some(normal),
-            JointType::Fixed | JointType::Floating => None,
+            JointType::Fixed
+            | JointType::Floating
+            | JointType::Free { .. }
+            | JointType::Ball { .. } => None,
         }
     }
 }
@@ -266,8 +338,10 @@ pub enum Motion {
     Helical(Vec3, f64),
     /// `(x, y, θ)` in the local XY plane.
     Planar,
-    /// `x y z qx qy qz qw`.
-    Floating,
+    /// The translation `x y z`, then a quaternion in the given order.
+    Floating(QuaternionOrder),
+    /// A rotation quaternion in the given order.
+    Ball(QuaternionOrder),
 }
 
 /// The unit twist of a one-valued motion in its own frame (before `post`):
@@ -290,9 +364,26 @@ impl Motion {
         match self {
             Motion::Universe => 0,
             Motion::Planar => 3,
-            Motion::Floating => 7,
+            Motion::Floating(_) => 7,
+            Motion::Ball(_) => 4,
             _ => 1,
         }
+    }
+
+    /// For motions driven by a quaternion: its offset from the joint's first
+    /// `q` entry and its component order.
+    pub fn quaternion(&self) -> Option<(usize, QuaternionOrder)> {
+        match *self {
+            Motion::Floating(order) => Some((3, order)),
+            Motion::Ball(order) => Some((0, order)),
+            _ => None,
+        }
+    }
+
+    /// Number of velocity degrees of freedom (one less than [`Motion::nq`]
+    /// for quaternion-driven motions).
+    pub fn nv(&self) -> usize {
+        self.nq() - usize::from(self.quaternion().is_some())
     }
 
     /// The screw of a one-valued motion; `None` for the universe and
@@ -308,7 +399,9 @@ impl Motion {
             Motion::PrismaticZ => ([0.0, 0.0, 1.0], 0.0, 1.0),
             Motion::Prismatic(a) => (a, 0.0, 1.0),
             Motion::Helical(a, pitch) => (a, 1.0, pitch),
-            Motion::Universe | Motion::Planar | Motion::Floating => return None,
+            Motion::Universe | Motion::Planar | Motion::Floating(_) | Motion::Ball(_) => {
+                return None
+            }
         };
         Some(UnitScrew {
             axis,
@@ -329,18 +422,24 @@ impl Motion {
                 ("y", VariableKind::Length, -inf, inf),
                 ("theta", VariableKind::Angle, -inf, inf),
             ],
-            Motion::Floating => {
+            Motion::Floating(order) => {
                 let mut v: Vec<_> = ["x", "y", "z"]
                     .into_iter()
                     .map(|c| (c, VariableKind::Length, -inf, inf))
                     .collect();
                 v.extend(
-                    ["qx", "qy", "qz", "qw"]
+                    order
+                        .names()
                         .into_iter()
                         .map(|c| (c, VariableKind::Quaternion, -1.0, 1.0)),
                 );
                 v
             }
+            Motion::Ball(order) => order
+                .names()
+                .into_iter()
+                .map(|c| (c, VariableKind::Quaternion, -1.0, 1.0))
+                .collect(),
             Motion::PrismaticX | Motion::PrismaticY | Motion::PrismaticZ | Motion::Prismatic(_) => {
                 vec![("", VariableKind::Length, limits.lower, limits.upper)]
             }
@@ -599,7 +698,7 @@ pub enum FkError {
         name: String,
     },
     /// A floating joint's quaternion has zero norm.
-    #[error("floating joint '{0}': the quaternion (qx qy qz qw) has zero length")]
+    #[error("joint '{0}': its quaternion has zero length; give a rotation quaternion (identity: w = 1, x = y = z = 0)")]
     ZeroQuaternion(String),
     /// The [`Data`] was made for another model.
     #[error("the Data was created for a different model")]
@@ -777,8 +876,9 @@ pub struct Model {
     parents: Vec<usize>,
     hot: Vec<kernel::HotJoint>,
     hot_frames: Vec<kernel::HotFrame>,
-    /// `(first q index, joint)` of each floating joint, checked before the loop.
-    floating: Vec<(usize, usize)>,
+    /// `(q index of the quaternion, its order, joint)` of each
+    /// quaternion-driven joint (floating, ball), checked before the loop.
+    floating: Vec<(usize, QuaternionOrder, usize)>,
     /// Whether forward kinematics must check its poses for overflow: false
     /// when every moving joint rotates with a value of at most |q| (no
     /// translation driven by q, mimic factors at most 1, no offsets), so
@@ -1187,8 +1287,8 @@ fn check_q(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), FkError> {
     if let Some(i) = q.iter().position(|v| !v.is_finite()) {
         return Err(non_finite(model, i));
     }
-    for &(start, j) in &model.floating {
-        if floating_quaternion(q, start).normalized().is_none() {
+    for &(at, order, j) in &model.floating {
+        if order.read(q, at).normalized().is_none() {
             return Err(zero_quaternion(model, j));
         }
     }
@@ -1208,16 +1308,6 @@ fn non_finite(model: &Model, i: usize) -> FkError {
 #[inline(never)]
 fn zero_quaternion(model: &Model, j: usize) -> FkError {
     FkError::ZeroQuaternion(model.joints[j].name.clone())
-}
-
-/// The quaternion of the floating joint whose values start at `start`.
-fn floating_quaternion(q: &[f64], start: usize) -> Quaternion {
-    Quaternion {
-        w: q[start + 6],
-        x: q[start + 3],
-        y: q[start + 4],
-        z: q[start + 5],
-    }
 }
 
 /// After a failed overflow check: the first joint on `joints` (root first)
@@ -1347,11 +1437,17 @@ pub fn forward_kinematics_reference(
                     * Transform::trans_y(q[start + 1])
                     * Transform::rot_z(q[start + 2])
             }
-            (Motion::Floating, _) => {
-                let Some(unit) = floating_quaternion(q, start).normalized() else {
+            (Motion::Floating(order), _) => {
+                let Some(unit) = order.read(q, start + 3).normalized() else {
                     return Err(FkError::ZeroQuaternion(j.name.clone()));
                 };
                 Transform::new(unit.to_rotation(), [q[start], q[start + 1], q[start + 2]])
+            }
+            (Motion::Ball(order), _) => {
+                let Some(unit) = order.read(q, start).normalized() else {
+                    return Err(FkError::ZeroQuaternion(j.name.clone()));
+                };
+                Transform::from_rotation(unit.to_rotation())
             }
             _ => Transform::IDENTITY,
         };

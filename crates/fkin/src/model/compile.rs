@@ -19,7 +19,7 @@ use std::collections::HashMap;
 
 use super::{
     BodyNode, Frame, FrameKind, Joint, JointId, JointSpec, JointType, Limits, Model, ModelBuilder,
-    ModelError, Motion, Source, Variable, MAX_CONSTANT,
+    ModelError, Motion, QuaternionOrder, Source, Variable, MAX_CONSTANT,
 };
 use crate::kernel;
 use crate::math::{self, Rotation, Transform, Vec3};
@@ -58,9 +58,14 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
 /// are bounded by the sum of the constant ones (each at most
 /// [`MAX_CONSTANT`]): such models need no check in the loop. Anything
 /// driven in translation by `q` (prismatic, helical, planar, floating),
-/// mimic factors above 1 and offsets may overflow.
+/// mimic factors above 1 and offsets may overflow; ball joints, turned by
+/// a normalised quaternion, cannot.
 fn needs_overflow_check(joints: &[Joint]) -> bool {
     joints.iter().skip(1).any(|j| {
+        // A ball joint turns by a unit quaternion: bounded whatever q.
+        if matches!(j.motion, Motion::Ball(_)) {
+            return false;
+        }
         let rotation_only = j.motion.screw().is_some_and(|s| s.linear == 0.0);
         let tame = match j.source {
             Source::Scalar { scale, offset, .. } => scale.abs() <= 1.0 && offset == 0.0,
@@ -142,12 +147,9 @@ fn validate(b: &ModelBuilder) -> Result<(), ModelError> {
                 });
             }
         }
-        // Continuous, planar and floating joints have no position limits:
-        // whatever was given is ignored (as URDF says), not judged.
-        let limited = !matches!(
-            j.joint_type,
-            JointType::Continuous { .. } | JointType::Planar { .. } | JointType::Floating
-        );
+        // Continuous, planar, floating and ball joints have no position
+        // limits: whatever was given is ignored (as URDF says), not judged.
+        let limited = !unlimited(&j.joint_type);
         if let Some(l) = j.limits.filter(|_| limited) {
             let interval =
                 l.lower <= l.upper && l.lower < f64::INFINITY && l.upper > f64::NEG_INFINITY;
@@ -169,6 +171,18 @@ fn validate(b: &ModelBuilder) -> Result<(), ModelError> {
         check_transform(&f.placement, &f.name, "frame placement")?;
     }
     Ok(())
+}
+
+/// Joint kinds without position limits on their values.
+fn unlimited(t: &JointType) -> bool {
+    matches!(
+        t,
+        JointType::Continuous { .. }
+            | JointType::Planar { .. }
+            | JointType::Floating
+            | JointType::Free { .. }
+            | JointType::Ball { .. }
+    )
 }
 
 /// What [`fold_fixed`] produces.
@@ -227,15 +241,14 @@ fn fold_fixed(b: &ModelBuilder) -> Result<Folded<'_>, ModelError> {
         }
         let id = joints.len();
         let (motion, placement, post, sign) = specialise(&spec.joint_type, placement, spec.post);
-        let limits = match spec.joint_type {
-            JointType::Continuous { .. } | JointType::Planar { .. } | JointType::Floating => {
-                spec.limits.map(|l| Limits {
-                    lower: f64::NEG_INFINITY,
-                    upper: f64::INFINITY,
-                    ..l
-                })
-            }
-            _ => spec.limits,
+        let limits = if unlimited(&spec.joint_type) {
+            spec.limits.map(|l| Limits {
+                lower: f64::NEG_INFINITY,
+                upper: f64::INFINITY,
+                ..l
+            })
+        } else {
+            spec.limits
         }
         .unwrap_or(Limits::UNBOUNDED);
         joints.push(Joint {
@@ -495,6 +508,9 @@ fn name_variables(joints: &mut [Joint], order: &[usize], root: &[Affine]) -> Vec
     variables
 }
 
+/// Where a quaternion-driven joint's quaternion sits: `(q index, order, joint)`.
+type QuaternionSlot = (usize, QuaternionOrder, usize);
+
 /// Pass 7: the hot loop's joint and frame arrays, and the floating joints
 /// whose quaternions are checked before it runs.
 fn pack(
@@ -503,7 +519,7 @@ fn pack(
 ) -> (
     Vec<kernel::HotJoint>,
     Vec<kernel::HotFrame>,
-    Vec<(usize, usize)>,
+    Vec<QuaternionSlot>,
 ) {
     let hot = joints.iter().map(hot_joint).collect();
     // A fixed joint's frame and its child link's frame are the same pose:
@@ -536,8 +552,8 @@ fn pack(
     let floating = joints
         .iter()
         .enumerate()
-        .filter_map(|(i, j)| match (j.motion, j.source) {
-            (Motion::Floating, Source::Block { start }) => Some((start, i)),
+        .filter_map(|(i, j)| match (j.motion.quaternion(), j.source) {
+            (Some((offset, order)), Source::Block { start }) => Some((start + offset, order, i)),
             _ => None,
         })
         .collect();
@@ -631,7 +647,14 @@ fn specialise(
             let p = Transform::from_rotation(rotation_z_to(unit(normal)));
             (Motion::Planar, placement * p, p.inverse() * post, 1.0)
         }
-        JointType::Floating => (Motion::Floating, placement, post, 1.0),
+        JointType::Floating => (
+            Motion::Floating(QuaternionOrder::XyzW),
+            placement,
+            post,
+            1.0,
+        ),
+        JointType::Free { order } => (Motion::Floating(order), placement, post, 1.0),
+        JointType::Ball { order } => (Motion::Ball(order), placement, post, 1.0),
         JointType::Fixed => (Motion::Universe, placement, post, 1.0),
     }
 }

@@ -490,7 +490,9 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
         let unbounded = !j.limits.lower.is_finite() || !j.limits.upper.is_finite();
         let (kind, axis): (JointKind, Vec3) = match (j.joint_type, j.motion) {
             (_, Motion::Planar) => (JointKind::Planar, [0.0, 0.0, 1.0]),
-            (JointType::Floating, _) => (JointKind::Floating, [1.0, 0.0, 0.0]),
+            (JointType::Floating | JointType::Free { .. }, _) => {
+                (JointKind::Floating, [1.0, 0.0, 0.0])
+            }
             (JointType::Revolute { axis }, _) if unbounded => (JointKind::Continuous, axis),
             (JointType::Revolute { axis }, _) => (JointKind::Revolute, axis),
             (JointType::Continuous { axis }, _) => (JointKind::Continuous, axis),

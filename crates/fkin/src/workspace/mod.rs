@@ -428,7 +428,7 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
                 scalar
             }
             Motion::Helical(_, pitch) => pitch.abs() * scalar,
-            Motion::Planar | Motion::Floating => match joint.source {
+            Motion::Planar | Motion::Floating(_) => match joint.source {
                 Source::Block { start } => {
                     let n = if joint.motion == Motion::Planar { 2 } else { 3 };
                     (0..n).map(|k| span(start + k).powi(2)).sum::<f64>().sqrt()

@@ -218,6 +218,66 @@ fn batch_equals_scalar_on_helical_and_general_axes() {
     check_model(&model, "screws");
 }
 
+#[test]
+fn batch_equals_scalar_on_ball_and_mujoco_free_joints() {
+    let model = crate::jacobian::synthetic_ball();
+    let checked = check_model(&model, "balls");
+    assert!(checked > 0);
+    // Non-unit quaternions are normalised alike on both paths.
+    let mut qs = configurations(&model);
+    for (k, v) in qs.iter_mut().enumerate() {
+        if model.variables()[k % model.nq()].kind == VariableKind::Quaternion {
+            *v *= 3.5;
+        }
+    }
+    let n = count(&model, &qs);
+    let batch = Batch::all_frames(&model, Layout::Pose34);
+    let mut out = vec![f64::NAN; batch.output_len(n)];
+    batch
+        .run(&mut BatchData::new(&batch), &qs, &mut out)
+        .unwrap();
+    let mut data = Data::new(&model);
+    let nf = model.frames().len();
+    for r in 0..n {
+        forward_kinematics_frames(&model, &mut data, &qs[r * model.nq()..][..model.nq()]).unwrap();
+        for f in 0..nf {
+            let m = data.world_from_frame()[f].to_matrix();
+            let o = &out[(r * nf + f) * 12..][..12];
+            for i in 0..3 {
+                for k in 0..4 {
+                    let scale = 1.0f64.max(m[i][3].abs());
+                    assert!((o[4 * i + k] - m[i][k]).abs() <= TOLERANCE * scale);
+                }
+            }
+        }
+    }
+    check_jacobian(&model, "balls");
+}
+
+/// A zero ball quaternion is reported by row and joint, as a floating one is.
+#[test]
+fn zero_ball_quaternion_is_reported_by_row_and_joint() {
+    let model = crate::jacobian::synthetic_ball();
+    let mut qs = fkin::random::configurations(&model, 3, 5).concat();
+    let hip = model.variable_index("hip.qw").unwrap();
+    for k in 0..4 {
+        qs[model.nq() + hip + k] = 0.0;
+    }
+    let batch = Batch::all_frames(&model, Layout::Position);
+    let mut out = vec![0.0; batch.output_len(3)];
+    let err = batch
+        .run(&mut BatchData::new(&batch), &qs, &mut out)
+        .unwrap_err();
+    assert_eq!(
+        err,
+        BatchError::Row {
+            row: 1,
+            source: FkError::ZeroQuaternion("hip".into()),
+        }
+    );
+    assert!(out.iter().all(|v| *v == 0.0), "output written on error");
+}
+
 /// One frame, a list with repeats, every frame; 3 × 4, 4 × 4 and positions:
 /// the same numbers in the documented places.
 #[test]

@@ -20,7 +20,7 @@ fn velocity_column_names(model: &Model) -> Vec<String> {
     let mut i = 0;
     while i < vars.len() {
         let joint = &model.joints()[vars[i].joint.0];
-        if joint.motion == Motion::Floating {
+        if matches!(joint.motion, Motion::Floating(_)) {
             names.extend((0..6).map(|k| format!("{}.v{k}", joint.name)));
             i += 7;
         } else {

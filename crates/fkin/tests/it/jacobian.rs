@@ -9,8 +9,11 @@ use fkin::jacobian::{
     point_jacobian, Columns, Jacobian, Reference,
 };
 use fkin::math::{self, Transform, Twist};
-use fkin::model::{FrameId, JointSpec, JointType, MimicSpec, Model, ModelBuilder};
+use fkin::model::{
+    FrameId, JointSpec, JointType, MimicSpec, Model, ModelBuilder, Motion, QuaternionOrder, Source,
+};
 use fkin::poe::PoeChain;
+use fkin::Quaternion;
 use fkin::{forward_kinematics, Data};
 
 const REFS: [Reference; 3] = [Reference::Space, Reference::Body, Reference::Aligned];
@@ -36,10 +39,23 @@ fn numeric_column(
     let mut qm = q.to_vec();
     qp[k] += h;
     qm[k] -= h;
-    let (tp, tm) = (
-        pose(model, &qp, frame, point),
-        pose(model, &qm, frame, point),
-    );
+    numeric_between(model, q, &qp, &qm, h, frame, point, reference)
+}
+
+/// The pose's rate between `qm` and `qp` (`q ∓ h` along some direction,
+/// on the configuration manifold) by central differences, in `reference`.
+#[allow(clippy::too_many_arguments)]
+fn numeric_between(
+    model: &Model,
+    q: &[f64],
+    qp: &[f64],
+    qm: &[f64],
+    h: f64,
+    frame: FrameId,
+    point: [f64; 3],
+    reference: Reference,
+) -> [f64; 6] {
+    let (tp, tm) = (pose(model, qp, frame, point), pose(model, qm, frame, point));
     let t = pose(model, q, frame, point);
     let (rp, rm, r) = (tp.rotation.0, tm.rotation.0, t.rotation.0);
     let mut dr = [[0.0; 3]; 3];
@@ -289,6 +305,201 @@ pub fn synthetic_mobile() -> Model {
     b.add_frame("loose_tip", l5, rpy(0.1, 0.1, 0.1, 0.0, 0.0, 0.0))
         .unwrap();
     b.compile().unwrap()
+}
+
+/// MuJoCo's free joint (`x y z qw qx qy qz`) at the root, ball joints in
+/// both quaternion orders (one with a post transform), hinges after and
+/// between them, and a branch.
+pub fn synthetic_ball() -> Model {
+    let mut b = ModelBuilder::new("balls", "world");
+    let root = b.root();
+    let free = JointSpec::new(
+        "root",
+        JointType::Free {
+            order: QuaternionOrder::WXyz,
+        },
+        rpy(0.0, 0.1, 1.0, 0.0, 0.0, 0.3),
+    );
+    let torso = b.add_body(root, free, "torso").unwrap();
+    let hip = JointSpec::new(
+        "hip",
+        JointType::Ball {
+            order: QuaternionOrder::WXyz,
+        },
+        rpy(0.0, -0.1, -0.2, 0.2, 0.0, 0.0),
+    );
+    let thigh = b.add_body(torso, hip, "thigh").unwrap();
+    let knee = JointSpec::new(
+        "knee",
+        JointType::Revolute {
+            axis: [0.0, 1.0, 0.0],
+        },
+        rpy(0.0, 0.0, -0.4, 0.0, 0.0, 0.0),
+    );
+    let shin = b.add_body(thigh, knee, "shin").unwrap();
+    let mut ankle = JointSpec::new(
+        "ankle",
+        JointType::Ball {
+            order: QuaternionOrder::XyzW,
+        },
+        rpy(0.0, 0.0, -0.4, 0.0, 0.3, 0.0),
+    );
+    ankle.post = rpy(0.05, 0.0, -0.02, 0.1, 0.0, 0.4);
+    let foot = b.add_body(shin, ankle, "foot").unwrap();
+    b.add_frame("toe", foot, rpy(0.1, 0.0, -0.05, 0.0, 0.0, 0.0))
+        .unwrap();
+    let shoulder = JointSpec::new(
+        "shoulder",
+        JointType::Ball {
+            order: QuaternionOrder::WXyz,
+        },
+        rpy(0.0, 0.2, 0.3, 0.0, 0.0, 0.0),
+    );
+    let arm = b.add_body(torso, shoulder, "arm").unwrap();
+    let elbow = JointSpec::new(
+        "elbow",
+        JointType::Prismatic {
+            axis: [0.3, 0.0, -1.0],
+        },
+        rpy(0.0, 0.0, -0.3, 0.0, 0.0, 0.0),
+    );
+    let hand = b.add_body(arm, elbow, "hand").unwrap();
+    b.add_frame("grip", hand, rpy(0.0, 0.0, -0.1, 0.5, 0.0, 0.0))
+        .unwrap();
+    b.compile().unwrap()
+}
+
+#[test]
+fn ball_and_mujoco_free_joints_match_central_differences() {
+    let model = synthetic_ball();
+    assert_eq!(model.nq(), 7 + 4 + 1 + 4 + 4 + 1);
+    assert_eq!(nv(&model), model.nq() - 4);
+    check_against_differences(&model, 5, 29);
+}
+
+/// `q` moved by `h` along velocity direction `k` on the configuration
+/// manifold: a quaternion turned by `exp(h·e_k)` in its joint's own axes,
+/// a free joint's translation along its own axes (Pinocchio's convention),
+/// other values by `h`.
+fn step_on_manifold(model: &Model, q: &[f64], k: usize, h: f64) -> Vec<f64> {
+    let mut out = q.to_vec();
+    for j in model.joints() {
+        let Source::Block { start } = j.source else {
+            continue;
+        };
+        let Some((offset, order)) = j.motion.quaternion() else {
+            continue;
+        };
+        let nv = j.motion.nq() - 1;
+        let col = col_of(model, start);
+        if !(col..col + nv).contains(&k) {
+            continue;
+        }
+        let u = order.read(q, start + offset).normalized().unwrap();
+        let d = k - col;
+        if d < offset {
+            // Translation along the joint's own axis d.
+            let axis = u.to_rotation().columns()[d];
+            for i in 0..3 {
+                out[start + i] += h * axis[i];
+            }
+        } else {
+            let mut e = [0.0; 3];
+            e[d - offset] = 1.0;
+            let (s, c) = (0.5 * h).sin_cos();
+            let turn = Quaternion {
+                w: c,
+                x: s * e[0],
+                y: s * e[1],
+                z: s * e[2],
+            };
+            order.write(u * turn, &mut out, start + offset);
+        }
+        return out;
+    }
+    // A one-valued joint: its q entry is the one whose velocity column is k.
+    let index = (0..q.len())
+        .find(|&i| {
+            let joint = &model.joints()[model.variables()[i].joint.0];
+            joint.motion.quaternion().is_none() && col_of(model, i) == k
+        })
+        .unwrap_or_else(|| panic!("no variable for velocity column {k}"));
+    out[index] += h;
+    out
+}
+
+/// The velocity column of configuration entry `i`: one column less after
+/// each quaternion block.
+fn col_of(model: &Model, i: usize) -> usize {
+    i - model
+        .joints()
+        .iter()
+        .filter(|j| matches!(j.motion, Motion::Floating(_) | Motion::Ball(_)))
+        .filter(|j| matches!(j.source, Source::Block { start } if start + j.motion.nq() <= i))
+        .count()
+}
+
+#[test]
+fn ball_velocity_columns_match_differences_on_the_manifold() {
+    let model = synthetic_ball();
+    let mut data = Data::new(&model);
+    let h = 1e-6;
+    for q in fkin::random::configurations(&model, 4, 31) {
+        for frame in ["toe", "grip", "thigh", "torso"] {
+            let frame = model.frame_id(frame).unwrap();
+            for reference in REFS {
+                let mut jv = Jacobian::with_columns(&model, reference, Columns::Velocity);
+                compute_frame_jacobian(&model, &mut data, &q, frame, &mut jv).unwrap();
+                for k in 0..nv(&model) {
+                    let qp = step_on_manifold(&model, &q, k, h);
+                    let qm = step_on_manifold(&model, &q, k, -h);
+                    let num = numeric_between(&model, &q, &qp, &qm, h, frame, [0.0; 3], reference);
+                    for (r, n) in num.iter().enumerate() {
+                        let a = jv.get(r, k).unwrap();
+                        assert!(
+                            (a - n).abs() <= 1e-6,
+                            "{reference:?} column {k} row {r}: analytic {a} vs numeric {n}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn ball_configuration_rate_maps_velocity_to_configuration_columns() {
+    let model = synthetic_ball();
+    let mut data = Data::new(&model);
+    let mut rng = fkin::random::SplitMix64::new(9);
+    for mut q in fkin::random::configurations(&model, 4, 37) {
+        // Non-unit quaternions too: the rate carries their norm.
+        for v in &mut q[3..7] {
+            *v *= 1.7;
+        }
+        for v in &mut q[7..11] {
+            *v *= 0.4;
+        }
+        for frame in ["toe", "grip"] {
+            let frame = model.frame_id(frame).unwrap();
+            for reference in REFS {
+                let mut jq = Jacobian::new(&model, reference);
+                let mut jv = Jacobian::with_columns(&model, reference, Columns::Velocity);
+                compute_frame_jacobian(&model, &mut data, &q, frame, &mut jq).unwrap();
+                compute_frame_jacobian(&model, &mut data, &q, frame, &mut jv).unwrap();
+                let v: Vec<f64> = (0..nv(&model)).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                let mut qdot = vec![0.0; model.nq()];
+                configuration_rate(&model, &q, &v, &mut qdot).unwrap();
+                for r in 0..6 {
+                    let a: f64 = (0..model.nq())
+                        .map(|k| jq.get(r, k).unwrap() * qdot[k])
+                        .sum();
+                    let b: f64 = (0..nv(&model)).map(|k| jv.get(r, k).unwrap() * v[k]).sum();
+                    assert!((a - b).abs() < 1e-12, "{reference:?} row {r}: {a} vs {b}");
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -2,6 +2,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
+#[cfg(feature = "urdf")]
+mod ball;
 #[cfg(all(feature = "urdf", feature = "parallel"))]
 mod batch;
 mod common;
