@@ -185,6 +185,9 @@ struct Op {
     post: Option<Const>,
     /// Value slot (for one-valued joints and planar θ).
     value: usize,
+    /// Whether the pose must be stored: a frame or a joint other than the
+    /// next one reads it (the next one takes it from registers).
+    keep: bool,
 }
 
 /// One requested frame.
@@ -451,6 +454,7 @@ impl Batch {
                 motion,
                 post: constant(&j.post),
                 value: slot_of_value[i],
+                keep: false,
             });
             slot[i] = ops.len();
         }
@@ -466,6 +470,18 @@ impl Batch {
                 placement,
                 copy_of,
             });
+        }
+        let mut read = vec![false; ops.len() + 1];
+        for (i, op) in ops.iter().enumerate() {
+            if op.parent != i {
+                read[op.parent] = true;
+            }
+        }
+        for fo in &frame_ops {
+            read[fo.slot] = true;
+        }
+        for (i, op) in ops.iter_mut().enumerate() {
+            op.keep = read[i + 1];
         }
         Batch {
             nq: model.nq(),
@@ -885,7 +901,7 @@ impl Job<'_> {
     fn run<F: MulAdd>(self, isa: F) {
         match self.out {
             Some(out) => eval_blocks(isa, self.batch, self.work, self.qs, out, self.n),
-            None => block::<F>(self.batch, self.work, self.qs, 0, self.n),
+            None => block::<F>(self.batch, self.work, self.qs, 0, self.n, true),
         }
     }
 }
@@ -1270,7 +1286,7 @@ fn eval_blocks<F: MulAdd>(
     let mut row = 0;
     while row < n {
         let rows = (n - row).min(LANES);
-        block::<F>(b, work, qs, row, rows);
+        block::<F>(b, work, qs, row, rows, false);
         write_frames(isa, b, work, &mut out[row * per..(row + rows) * per], rows);
         row += rows;
     }
@@ -1279,7 +1295,14 @@ fn eval_blocks<F: MulAdd>(
 /// Joint poses of rows `row .. row + rows` (`rows ≤ LANES`; spare lanes
 /// repeat the last row) into `work.world`.
 #[inline(always)]
-fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, rows: usize) {
+fn block<F: MulAdd>(
+    b: &Batch,
+    work: &mut BatchData,
+    qs: &[f64],
+    row: usize,
+    rows: usize,
+    store_all: bool,
+) {
     let nq = b.nq;
     let base = |l: usize| (row + l.min(rows - 1)) * nq;
     // Joint values, exactly as the single-call path forms them (a product
@@ -1300,9 +1323,16 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
     }
     let world = &mut work.world;
     world[0] = identity();
+    // The pose of the previous joint, still in registers.
+    let mut last = identity();
     for (i, op) in b.ops.iter().enumerate() {
-        // The pose is built in a local (registers) and stored once.
-        let mut pose = world[op.parent];
+        // The pose is built in a local (registers) and stored only when a
+        // frame or a joint other than the next reads it.
+        let mut pose = if op.parent == i {
+            last
+        } else {
+            world[op.parent]
+        };
         let t = &mut pose;
         if let Some(a) = &op.pre {
             mul_pc::<F>(t, a);
@@ -1377,7 +1407,10 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], row: usize, row
         if let Some(c) = &op.post {
             mul_pc::<F>(t, c);
         }
-        world[i + 1] = pose;
+        if store_all || op.keep {
+            world[i + 1] = pose;
+        }
+        last = pose;
     }
 }
 
