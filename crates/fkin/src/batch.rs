@@ -199,6 +199,8 @@ struct FrameOp {
     /// An earlier requested frame with the same joint and placement (a
     /// link and its joint frame, say): its written values are copied.
     copy_of: Option<usize>,
+    /// The later requested frames that copy this one (their output indices).
+    copies: Vec<usize>,
 }
 
 /// Where a value slot reads: `scale · q[index] + offset`, exactly as the
@@ -469,7 +471,12 @@ impl Batch {
                 slot,
                 placement,
                 copy_of,
+                copies: Vec::new(),
             });
+            if let Some(e) = copy_of {
+                let f = frame_ops.len() - 1;
+                frame_ops[e].copies.push(f);
+            }
         }
         let mut read = vec![false; ops.len() + 1];
         for (i, op) in ops.iter().enumerate() {
@@ -1440,16 +1447,14 @@ fn write_frames_as<F: MulAdd, const K: usize>(
     for (slot, chunk) in lane_out.iter_mut().zip(out.chunks_exact_mut(per)) {
         *slot = chunk;
     }
+    // Each distinct frame is computed once and stored at its own index and
+    // at those of the frames that copy it.
     for (f, fo) in b.frames.iter().enumerate() {
-        if let Some(e) = fo.copy_of {
-            for o in lane_out.iter_mut().take(rows) {
-                let mut v = [0.0; K];
-                v.copy_from_slice(&o[e * K..(e + 1) * K]);
-                o[f * K..(f + 1) * K].copy_from_slice(&v);
-            }
+        if fo.copy_of.is_some() {
             continue;
         }
         let mut m = work.world[fo.slot];
+        let targets = std::iter::once(f).chain(fo.copies.iter().copied());
         if K == 3 {
             // Positions: only the translation column of the placed pose.
             if let Some(c) = &fo.placement {
@@ -1461,11 +1466,13 @@ fn write_frames_as<F: MulAdd, const K: usize>(
                     );
                 }
             }
-            for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
-                let o = &mut o[f * K..(f + 1) * K];
-                o[0] = m[3][l];
-                o[1] = m[7][l];
-                o[2] = m[11][l];
+            for g in targets {
+                for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
+                    let o = &mut o[g * K..][..K];
+                    o[0] = m[3][l];
+                    o[1] = m[7][l];
+                    o[2] = m[11][l];
+                }
             }
             continue;
         }
@@ -1478,8 +1485,8 @@ fn write_frames_as<F: MulAdd, const K: usize>(
             isa.transpose4(m[4], m[5], m[6], m[7]),
             isa.transpose4(m[8], m[9], m[10], m[11]),
         ];
-        let store = |o: &mut [f64], l: usize| {
-            let o = &mut o[f * K..(f + 1) * K];
+        let store = |o: &mut [f64], g: usize, l: usize| {
+            let o = &mut o[g * K..][..K];
             for (r, rows) in t.iter().enumerate() {
                 o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
             }
@@ -1487,14 +1494,16 @@ fn write_frames_as<F: MulAdd, const K: usize>(
                 o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
             }
         };
-        if rows == LANES {
-            // Unrolled: the lane index is a constant in each copy.
-            for (l, o) in lane_out.iter_mut().enumerate() {
-                store(o, l);
-            }
-        } else {
-            for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
-                store(o, l);
+        for g in targets {
+            if rows == LANES {
+                // Unrolled: the lane index is a constant in each copy.
+                for (l, o) in lane_out.iter_mut().enumerate() {
+                    store(o, g, l);
+                }
+            } else {
+                for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
+                    store(o, g, l);
+                }
             }
         }
     }
