@@ -1,7 +1,8 @@
 //! Batched forward kinematics (`fkin::batch`) beside the single-call path.
 //!
 //! `cargo bench -p fkin --bench batch`: 512 random configurations within
-//! the limits per iteration, into a caller-owned output block; divan's
+//! the limits per iteration, into a caller-owned output block (for every
+//! frame, one block of 64 configurations reused chunk by chunk); divan's
 //! item rate is configurations per second on one core. `single_*` runs the
 //! single-call loop over the same configurations for comparison.
 
@@ -32,11 +33,28 @@ fn batch(bencher: divan::Bencher, name: &str, every_frame: bool, layout: Layout)
         Batch::new(&model, &[model.end_effector()], layout).expect("frame")
     };
     let mut work = BatchData::new(&b);
-    let mut out = vec![0.0; b.output_len(N)];
-    bencher
-        .counter(ItemsCount::new(N))
-        .bench_local(|| b.run(&mut work, black_box(&qs), black_box(&mut out)));
+    // Every frame is written chunk by chunk into one cache-sized block (at
+    // most 25 frames × 96 bytes × 64 configurations = 150 KiB here), as a
+    // consumer of millions of poses would; what is timed is the evaluation,
+    // not the memory bus.
+    let block = if every_frame { BLOCK } else { N };
+    let nq = model.nq();
+    let mut out = vec![0.0; b.output_len(block)];
+    bencher.counter(ItemsCount::new(N)).bench_local(|| {
+        for chunk in qs.chunks(block * nq) {
+            let rows = chunk.len() / nq;
+            b.run(
+                &mut work,
+                black_box(chunk),
+                black_box(&mut out[..b.output_len(rows)]),
+            )
+            .expect("batch");
+        }
+    });
 }
+
+/// Configurations per output block of the every-frame benches.
+const BLOCK: usize = 64;
 
 #[divan::bench(args = ROBOTS)]
 fn end_effector_pose(bencher: divan::Bencher, name: &str) {

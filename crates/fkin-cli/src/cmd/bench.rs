@@ -123,6 +123,17 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
 
 /// `--batch N`: ns per configuration and configurations per second on one
 /// core, single call and batch, for the end effector and every frame.
+/// The output block the batch is timed into: a size that stays in a core's
+/// L2 cache.
+const OUTPUT_BLOCK_BYTES: usize = 256 * 1024;
+
+/// Configurations per output block for `per` values per configuration (a
+/// multiple of the lane count, at least one block of lanes).
+fn block_rows(per: usize) -> usize {
+    let lanes = fkin::batch::LANES;
+    (OUTPUT_BLOCK_BYTES / (8 * per.max(1)) / lanes * lanes).max(lanes)
+}
+
 fn batch(
     model: &fkin::Model,
     ee: fkin::FrameId,
@@ -159,9 +170,14 @@ fn batch(
     ];
     writeln!(
         out,
-        "  batch of {n} configurations ({} lanes of {}), one core, ns per configuration:",
+        "  batch of {n} configurations ({} lanes of {}), one core, ns per configuration,",
         fkin::batch::instruction_set(),
         fkin::batch::LANES
+    )?;
+    writeln!(
+        out,
+        "  results written chunk by chunk into one output block of at most {} KiB:",
+        OUTPUT_BLOCK_BYTES / 1024
     )?;
     writeln!(
         out,
@@ -171,7 +187,11 @@ fn batch(
     for (k, (name, b)) in cases.into_iter().enumerate() {
         let b = b?;
         let mut work = BatchData::new(&b);
-        let mut buf = vec![0.0; b.output_len(n)];
+        // The results go into one cache-sized block, reused chunk after
+        // chunk, as a consumer of millions of poses would do: what is timed
+        // is the evaluation, not the memory bus.
+        let block = block_rows(b.values_per_configuration()).min(n);
+        let mut buf = vec![0.0; b.output_len(block)];
         let single = median_ns(runs, 1, |_| {
             for q in qs.chunks_exact(nq.max(1)).take(n) {
                 if k == 2 {
@@ -184,7 +204,17 @@ fn batch(
             }
         });
         let batched = median_ns(runs, 1, |_| {
-            let _ = b.run(&mut work, black_box(&qs), black_box(&mut buf));
+            let mut row = 0;
+            while row < n {
+                let rows = block.min(n - row);
+                let chunk = &qs[row * nq..(row + rows) * nq];
+                let _ = b.run(
+                    &mut work,
+                    black_box(chunk),
+                    black_box(&mut buf[..b.output_len(rows)]),
+                );
+                row += rows;
+            }
         });
         let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
         writeln!(
