@@ -284,3 +284,57 @@ fn mimic_joints_cannot_be_calibrated() {
         "{err}"
     );
 }
+
+#[test]
+fn millimetres_read_as_metres_give_a_warning_that_names_the_fix() {
+    let d = dir("units");
+    let f = d.join("m.csv");
+    let (code, csv, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "15",
+        "-o",
+        "-",
+        "--truth",
+        d.join("t.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // The same file with x, y, z in millimetres.
+    let mut out = String::new();
+    for line in csv.lines().filter(|l| !l.starts_with('#')) {
+        let mut fields: Vec<String> = line.split(',').map(String::from).collect();
+        if fields[6].parse::<f64>().is_ok() {
+            for v in &mut fields[6..9] {
+                *v = format!("{}", v.parse::<f64>().unwrap() * 1000.0);
+            }
+        }
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    std::fs::write(&f, &out).unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: the calibrated model still misses") && err.contains("--mm"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        f.to_str().unwrap(),
+        "--mm",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning"), "{err}");
+}
