@@ -11,7 +11,8 @@ tool then fits the same measurements (positions of the tool origin):
 - robotkinecal 0.1.0: `SerialRobotKineCal.solve()` (POE, Li et al. 2016),
   started from the same nominal UR5 (its URDF, `fkin convert ur5 --to urdf`);
 - pybotics 3.1.2: the MDH chain of `fkin convert ur5 --to mdh` with
-  pybotics' `OptimizationHandler` (all chain parameters, tool position)
+  pybotics' `OptimizationHandler` (all chain parameters, the tool
+  position and the world frame)
   solved with `scipy.optimize.least_squares` (trust region; pybotics
   leaves the solver to the user).
 
@@ -139,7 +140,7 @@ def fit_pybotics(mdh, qs, xs):
         robot=robot,
         kinematic_chain_mask=[True] * robot.kinematic_chain.num_parameters,
         tool_mask=[True, True, True, False, False, False],
-        world_mask=False,
+        world_mask=True,
     )
     t0 = time.perf_counter()
     res = scipy.optimize.least_squares(
