@@ -532,3 +532,46 @@ fn bad_inputs_are_typed_errors() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_tracker_frame_far_from_the_base_is_registered_first() {
+    // The same campaign seen from a tracker 2 m away, turned by 100° about
+    // a tilted axis: the fit must find the base and the same accuracy.
+    let (truth, fit, val) = campaign("ur5", 20, &SimulateOptions::default(), 91);
+    let tracker = fkin::Transform::new(fkin::math::exp_so3([0.3, -0.5, 1.6]), [2.0, -1.5, 0.4]);
+    let moved = |data: &[Measurement]| -> Vec<Measurement> {
+        data.iter()
+            .map(|m| {
+                let mut m = m.clone();
+                m.position = tracker.transform_point(m.position);
+                m
+            })
+            .collect()
+    };
+    let c = calibrate(
+        &model("ur5", ModelKind::Hayati),
+        &moved(&fit),
+        &Options::default(),
+    )
+    .unwrap();
+    let v = calibrate::fit_stats(&c.chain, &moved(&val)).unwrap();
+    assert!(
+        c.before.position_rms > 1.0,
+        "the nominal model is metres off"
+    );
+    assert!(
+        v.position_rms < 0.06e-3,
+        "validation RMS {}\n{}",
+        v.position_rms,
+        report(&c)
+    );
+    // The base found is the tracker frame up to the robot's own base error
+    // (1 mm, 0.1°) and what d1 and θ1 hand over to it.
+    let off = tracker.inverse() * c.chain.base();
+    let angle = fkin::math::norm(fkin::math::log_so3(&off.rotation));
+    assert!(
+        fkin::math::norm(off.translation) < 5e-3 && angle < 1f64.to_radians(),
+        "{off:?}"
+    );
+    assert!(truth.space.len() == 6);
+}
