@@ -175,6 +175,10 @@ struct SelectArgs {
     /// How many poses to choose.
     #[arg(long, value_name = "K")]
     select: usize,
+    /// Poses already measured (a measurements or candidates CSV): choose
+    /// the ones to measure next.
+    #[arg(long, value_name = "FILE.csv")]
+    measured: Option<PathBuf>,
     /// The poses will be measured with orientation.
     #[arg(long)]
     full_pose: bool,
@@ -266,6 +270,29 @@ fn chain_of(robot: &Robot, kind: ModelArg) -> Result<Chain, CliError> {
             Chain::dh(&table, kind == ModelArg::MdhHayati).map_err(|e| fail(&e))
         }
     }
+}
+
+fn read_configurations(
+    path: &Path,
+    chain: &Chain,
+    units: CsvUnits,
+) -> Result<Vec<Vec<f64>>, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError(format!("cannot read poses '{}': {e}", path.display())))?;
+    let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
+    calibrate::read_configurations(
+        &text,
+        &path.display().to_string(),
+        &chain.joint_names,
+        &prismatic,
+        units,
+    )
+    .map_err(|e| {
+        CliError(format!(
+            "{e}\n{}",
+            fkin::diagnostic::caret(e.line, &e.source_line, e.column)
+        ))
+    })
 }
 
 fn read_measurements(
@@ -714,30 +741,15 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     if let Some(c) = &a.candidates {
         inputs.push(c);
     }
+    if let Some(m) = &a.measured {
+        inputs.push(m);
+    }
     let outs: Vec<(&str, &Path)> = a.output.iter().map(|o| ("-o", o.as_path())).collect();
     let pending = output::prepare(&inputs, &outs)?;
     let robot = a.robot.load()?;
     let chain = chain_of(&robot, a.model)?;
     let candidates = match (&a.candidates, a.random) {
-        (Some(path), _) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError(format!("cannot read candidates '{}': {e}", path.display()))
-            })?;
-            let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
-            calibrate::read_configurations(
-                &text,
-                &path.display().to_string(),
-                &chain.joint_names,
-                &prismatic,
-                a.units.units(),
-            )
-            .map_err(|e| {
-                CliError(format!(
-                    "{e}\n{}",
-                    fkin::diagnostic::caret(e.line, &e.source_line, e.column)
-                ))
-            })?
-        }
+        (Some(path), _) => read_configurations(path, &chain, a.units.units())?,
         (None, Some(n)) => calibrate::random_configurations(&chain, n, a.seed),
         (None, None) => {
             return Err(CliError(
@@ -752,8 +764,13 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
             candidates.len()
         )));
     }
-    let s = calibrate::select_poses(
+    let measured = match &a.measured {
+        Some(path) => read_configurations(path, &chain, a.units.units())?,
+        None => Vec::new(),
+    };
+    let s = calibrate::select_next_poses(
         &chain,
+        &measured,
         &candidates,
         a.select,
         a.full_pose,
@@ -785,20 +802,44 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     }
     let o = &s.observability;
     let report = match a.format {
-        Format::Text => format!(
-            "chose {} of {} candidate poses for {} ({} model, {}): {} identifiable parameters, \
-             condition number {}, O1 {}, trace of the scaled covariance {}\n\
-             criterion: each pose lowers most the predicted position variance averaged over the workspace\n",
-            s.indices.len(),
-            candidates.len(),
-            robot.name,
-            model_name(a.model),
-            if a.full_pose { "full poses" } else { "positions" },
-            s.rank,
-            fkin::dh::people_number(o.condition, 2),
-            fkin::dh::people_number(o.o1, 4),
-            fkin::dh::people_number(s.trace, 4)
-        ),
+        Format::Text => {
+            let quality = if s.workspace_variance.is_finite() {
+                format!(
+                    "condition number {}, O1 {}, predicted position σ over the workspace {} × the \
+                     measurement σ",
+                    fkin::dh::people_number(o.condition, 2),
+                    fkin::dh::people_number(o.o1, 4),
+                    fkin::dh::people_number(s.workspace_variance.sqrt(), 4)
+                )
+            } else {
+                let values = if a.full_pose { 6 } else { 3 };
+                format!(
+                    "these poses cannot identify them all: a campaign needs more than {} {}",
+                    s.rank / values,
+                    if a.full_pose {
+                        "full poses"
+                    } else {
+                        "positions"
+                    }
+                )
+            };
+            format!(
+                "chose {} of {} candidate poses{} for {} ({} model, {}): {} identifiable parameters; \
+                 {quality}\n\
+                 criterion: each pose lowers most the predicted position variance averaged over the workspace\n",
+                s.indices.len(),
+                candidates.len(),
+                if measured.is_empty() {
+                    String::new()
+                } else {
+                    format!(" to add to the {} measured", measured.len())
+                },
+                robot.name,
+                model_name(a.model),
+                if a.full_pose { "full poses" } else { "positions" },
+                s.rank,
+            )
+        }
         Format::Json => {
             let mut t = serde_json::to_string_pretty(&json!({
                 "chosen": s.indices,
@@ -806,7 +847,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
                 "rank": s.rank,
                 "condition_number": num(o.condition),
                 "o1": num(o.o1),
-                "trace": num(s.trace),
+                "workspace_sigma_per_measurement_sigma": num(s.workspace_variance.sqrt()),
             }))?;
             t.push('\n');
             t

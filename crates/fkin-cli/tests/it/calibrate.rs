@@ -187,6 +187,33 @@ fn select_writes_the_chosen_poses() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("chose 12 of 12"), "{out}");
+    // The next poses given those measured.
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "panda",
+        "--random",
+        "100",
+        "--seed",
+        "9",
+        "--select",
+        "4",
+        "--measured",
+        o,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("chose 4 of 100 candidate poses to add to the 12 measured"),
+        "{out}"
+    );
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.split(',').all(|v| v.parse::<f64>().is_ok()))
+            .count(),
+        4,
+        "{out}"
+    );
 }
 
 #[test]

@@ -31,7 +31,7 @@ mod simulate;
 
 pub use chain::{Chain, ChainError, ModelKind, Param, ParamGroup, ParamKind, HAYATI_PARALLEL};
 pub use csv::{read_configurations, read_csv, write_csv, CsvError, CsvUnits};
-pub use select::{select_poses, Selection};
+pub use select::{select_next_poses, select_poses, Selection};
 pub use simulate::{perturb, random_configurations, simulate, SimulateOptions};
 
 use nalgebra::{DMatrix, DVector};

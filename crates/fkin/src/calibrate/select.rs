@@ -16,9 +16,10 @@ pub struct Selection {
     pub observability: Observability,
     /// Identifiable parameters.
     pub rank: usize,
-    /// trace((JᵀJ)⁻¹) of the chosen set with unit-RMS columns: the sum of
-    /// the parameter variances per unit measurement variance.
-    pub trace: f64,
+    /// The criterion, trace(W (JᵀJ)⁻¹) of the campaign: the predicted
+    /// variance of the tool position averaged over the workspace, per
+    /// unit variance of a measured coordinate (independent of scaling).
+    pub workspace_variance: f64,
 }
 
 /// Chooses `k` of `candidates` greedily for the accuracy that matters
@@ -39,7 +40,27 @@ pub fn select_poses(
     full_pose: bool,
     options: &Options,
 ) -> Result<Selection, CalibError> {
-    let data: Vec<Measurement> = candidates
+    select_next_poses(chain, &[], candidates, k, full_pose, options)
+}
+
+/// Which `k` of `candidates` to measure next, given the configurations
+/// already `measured`: as [`select_poses`], starting from the information
+/// of the measured poses. The selection's observability and trace are of
+/// the whole campaign (measured and chosen poses).
+///
+/// # Errors
+/// As [`select_poses`].
+pub fn select_next_poses(
+    chain: &Chain,
+    measured: &[Vec<f64>],
+    candidates: &[Vec<f64>],
+    k: usize,
+    full_pose: bool,
+    options: &Options,
+) -> Result<Selection, CalibError> {
+    let m0 = measured.len();
+    let all: Vec<Vec<f64>> = measured.iter().chain(candidates).cloned().collect();
+    let data: Vec<Measurement> = all
         .iter()
         .map(|q| {
             let mut m = Measurement::position(q.clone(), [0.0; 3]);
@@ -52,8 +73,8 @@ pub fn select_poses(
         })
         .collect();
     let problem = Problem::new(chain, &data, options)?;
-    let all: Vec<usize> = (0..chain.params().len()).collect();
-    let (_, jac) = problem.eval(chain, Some(&all));
+    let every: Vec<usize> = (0..chain.params().len()).collect();
+    let (_, jac) = problem.eval(chain, Some(&every));
     let jac = jac.ok_or(CalibError::Diverged)?;
     let reach = data
         .iter()
@@ -62,7 +83,7 @@ pub fn select_poses(
     let (free, _) = identifiability(chain, &jac, reach, options.rank_tolerance, full_pose, false);
     let r = free.len();
     let rows = if full_pose { 6 } else { 3 };
-    let n = candidates.len();
+    let n = all.len();
     let scale: Vec<f64> = free
         .iter()
         .map(|&p| (jac.column(p).norm() / (n.max(1) as f64).sqrt()).max(1e-300))
@@ -84,11 +105,20 @@ pub fn select_poses(
     }
     wmat /= samples.len().max(1) as f64;
     let eps = 1e-6;
-    let mut ainv = DMatrix::<f64>::identity(r, r) / eps;
-    let mut chosen = Vec::with_capacity(k.min(n));
-    let mut taken = vec![false; n];
     let blocks: Vec<DMatrix<f64>> = (0..n).map(block).collect();
-    for _ in 0..k.min(n) {
+    let mut info = DMatrix::<f64>::identity(r, r) * eps;
+    for u in &blocks[..m0] {
+        info += u.transpose() * u;
+    }
+    let mut ainv = info
+        .try_inverse()
+        .unwrap_or_else(|| DMatrix::<f64>::identity(r, r) / eps);
+    let mut chosen = Vec::with_capacity(k.min(n - m0));
+    let mut taken = vec![false; n];
+    for t in taken.iter_mut().take(m0) {
+        *t = true;
+    }
+    for _ in 0..k.min(n - m0) {
         let mut best: Option<(usize, f64)> = None;
         for (i, u) in blocks.iter().enumerate() {
             if taken[i] {
@@ -112,8 +142,9 @@ pub fn select_poses(
         taken[i] = true;
         chosen.push(i);
     }
-    let mut stacked = DMatrix::zeros(chosen.len() * rows, r);
-    for (s, &i) in chosen.iter().enumerate() {
+    let campaign: Vec<usize> = (0..m0).chain(chosen.iter().copied()).collect();
+    let mut stacked = DMatrix::zeros(campaign.len() * rows, r);
+    for (s, &i) in campaign.iter().enumerate() {
         stacked
             .view_mut((s * rows, 0), (rows, r))
             .copy_from(&blocks[i]);
@@ -132,11 +163,21 @@ pub fn select_poses(
         .copied()
         .collect();
     let info = stacked.transpose() * &stacked;
-    let trace = info.try_inverse().map_or(f64::INFINITY, |m| m.trace());
+    // The rows are divided by σ (Problem::eval), W's are not: divide by σ²
+    // for the variance per unit measurement variance. A campaign that
+    // cannot identify every parameter has none.
+    let smax = sv.iter().fold(0.0f64, |m, v| m.max(*v));
+    let full_rank = sv.len() == r && sv.iter().all(|v| *v > 1e-10 * smax);
+    let workspace_variance = match info.try_inverse() {
+        Some(m) if full_rank => {
+            (&wmat * m).trace() / (options.sigma_position * options.sigma_position)
+        }
+        _ => f64::INFINITY,
+    };
     Ok(Selection {
-        indices: chosen.clone(),
-        observability: observability(&sv, chosen.len()),
+        indices: chosen.iter().map(|i| i - m0).collect(),
+        observability: observability(&sv, campaign.len()),
         rank: r,
-        trace,
+        workspace_variance,
     })
 }

@@ -224,7 +224,7 @@ fn selected_poses_predict_better_than_random_ones() {
     for seed in 0..10 {
         let random: Vec<Vec<f64>> = calibrate::random_configurations(&chain, 15, 1000 + seed);
         let r = calibrate::select_poses(&chain, &random, 15, false, &options).unwrap();
-        if r.trace > chosen.trace {
+        if r.workspace_variance > chosen.workspace_variance {
             worse += 1;
         }
         assert!(chosen.observability.o1 > 0.0 && r.observability.condition.is_finite());
@@ -574,4 +574,30 @@ fn a_tracker_frame_far_from_the_base_is_registered_first() {
         "{off:?}"
     );
     assert!(truth.space.len() == 6);
+}
+
+#[test]
+fn next_poses_complete_a_campaign_better_than_random_ones() {
+    let chain = model("ur5", ModelKind::Poe);
+    let measured = calibrate::random_configurations(&chain, 10, 5);
+    let cand = calibrate::random_configurations(&chain, 200, 6);
+    let options = Options::default();
+    let next = calibrate::select_next_poses(&chain, &measured, &cand, 5, false, &options).unwrap();
+    assert_eq!(next.indices.len(), 5);
+    assert!(next.indices.iter().all(|&i| i < cand.len()));
+    for seed in 0..10 {
+        let random = calibrate::random_configurations(&chain, 5, 2000 + seed);
+        let r =
+            calibrate::select_next_poses(&chain, &measured, &random, 5, false, &options).unwrap();
+        assert!(
+            next.workspace_variance < r.workspace_variance,
+            "seed {seed}: {} vs {}",
+            next.workspace_variance,
+            r.workspace_variance
+        );
+    }
+    // Without measured poses it is select_poses.
+    let a = calibrate::select_poses(&chain, &cand, 5, false, &options).unwrap();
+    let b = calibrate::select_next_poses(&chain, &[], &cand, 5, false, &options).unwrap();
+    assert_eq!(a, b);
 }
