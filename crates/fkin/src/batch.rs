@@ -562,6 +562,22 @@ impl Batch {
     }
 
     /// The first invalid configuration among `qs` (rows numbered from `first`).
+    /// The first row of `qs` (and the joint) with a zero quaternion.
+    fn first_zero_quaternion<'a>(&'a self, qs: &[f64]) -> Option<(usize, &'a str)> {
+        if self.floating.is_empty() {
+            return None;
+        }
+        qs.chunks_exact(self.nq).enumerate().find_map(|(r, q)| {
+            self.floating
+                .iter()
+                .find(|(at, _, _)| {
+                    let n2: f64 = q[*at..*at + 4].iter().map(|v| v * v).sum();
+                    !(n2.sqrt() > 1e-12)
+                })
+                .map(|(_, _, name)| (r, name.as_str()))
+        })
+    }
+
     fn validate(&self, qs: &[f64], first: usize) -> Result<(), BatchError> {
         if self.nq == 0 {
             return Ok(());
@@ -576,7 +592,14 @@ impl Batch {
             }
         }
         let tail: f64 = it.remainder().iter().map(|x| x * 0.0).sum();
-        if self.floating.is_empty() && (acc.iter().sum::<f64>() + tail) == 0.0 {
+        if (acc.iter().sum::<f64>() + tail) == 0.0 {
+            // Every value is finite: only a zero quaternion can be wrong.
+            if let Some((r, name)) = self.first_zero_quaternion(qs) {
+                return Err(BatchError::Row {
+                    row: first + r,
+                    source: FkError::ZeroQuaternion(name.to_string()),
+                });
+            }
             return Ok(());
         }
         for (r, q) in qs.chunks_exact(self.nq).enumerate() {
