@@ -20,6 +20,25 @@ pub fn printable(s: &str) -> String {
         .collect()
 }
 
+/// The configuration for a header line: with `deg`, angles in degrees
+/// marked `°` (as they were given); otherwise every value as it is used
+/// (radians and metres).
+pub fn q_list(model: &fkin::Model, q: &[f64], deg: bool) -> String {
+    let vars = model.variables();
+    q.iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let angle = vars.get(k).map(|x| x.kind) == Some(fkin::model::VariableKind::Angle);
+            if deg && angle {
+                format!("{}°", num(v.to_degrees()))
+            } else {
+                num(*v)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A number for people: fixed 6 decimals (scientific from 10⁶ m on), no negative zero.
 pub fn num(v: f64) -> String {
     if v.abs() >= 1e6 {

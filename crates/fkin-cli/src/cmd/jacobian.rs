@@ -225,13 +225,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             )?;
         }
         Format::Text => {
-            let qs: Vec<String> = q.iter().map(|v| num(*v)).collect();
             writeln!(
                 out,
                 "robot {}  frame {}  q = [{}]",
                 crate::format::printable(&robot.name),
                 crate::format::printable(frame_name),
-                qs.join(", ")
+                crate::format::q_list(model, &q, args.config.deg)
             )?;
             writeln!(out, "reference {}", reference.describe())?;
             writeln!(

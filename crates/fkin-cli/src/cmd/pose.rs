@@ -77,12 +77,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             writeln!(out, "{}", crate::format::json_pretty(&doc))?;
         }
         Format::Text => {
-            let qs: Vec<String> = q.iter().map(|v| crate::format::num(*v)).collect();
             writeln!(
                 out,
                 "robot {}  q = [{}]",
                 crate::format::printable(&robot.name),
-                qs.join(", ")
+                crate::format::q_list(model, &q, args.config.deg)
             )?;
             for &f in &frames {
                 write!(

@@ -411,3 +411,48 @@ fn limit_warning_names_the_unit_and_the_fix() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn q_header_is_in_the_units_the_values_were_given_in() {
+    // --deg: the angles come back in degrees, marked, not as radians.
+    let (code, out, err) = fkin(&["pose", "--q", "10,20,30,0,0,90", "--deg"]);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().unwrap();
+    assert!(
+        first.contains("q = [10.000000°, 20.000000°, 30.000000°"),
+        "{first}"
+    );
+    assert!(first.contains("90.000000°]"), "{first}");
+    let (code, out, err) = fkin(&["jacobian", "--q", "10,20,30,0,0,90", "--deg"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines().next().unwrap().contains("q = [10.000000°"),
+        "{out}"
+    );
+    // Without --deg: radians, unmarked. A prismatic value is never marked.
+    let (code, out, err) = fkin(&["pose", "--q", "0.5,0,0,0,0,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines()
+            .next()
+            .unwrap()
+            .contains("q = [0.500000, 0.000000"),
+        "{out}"
+    );
+    let (code, out, err) = fkin(&[
+        "pose",
+        "--robot",
+        "stanford",
+        "--q",
+        "0,0,0.3,0,0,0",
+        "--deg",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines()
+            .next()
+            .unwrap()
+            .contains("0.000000°, 0.300000, 0.000000°"),
+        "{out}"
+    );
+}
