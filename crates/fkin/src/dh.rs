@@ -688,15 +688,31 @@ impl DhTable {
     /// The table as a DH file that [`DhTable::from_toml`] reads back exactly
     /// (radians, metres, full precision).
     pub fn to_toml(&self) -> String {
+        self.to_toml_with(false, &|v| v)
+    }
+
+    /// The table as a DH file with its angles (alpha, theta, revolute
+    /// limits, base and tool rpy) in degrees when `degrees`, as a table
+    /// written in degrees is best given back, and every number passed
+    /// through `number` before it is written (to shorten `89.99999999999999`,
+    /// say). In degrees, read back, its FK equals this table's to rounding
+    /// (≈ 1e-15), not bit for bit.
+    pub fn to_toml_with(&self, degrees: bool, number: &dyn Fn(f64) -> f64) -> String {
+        let ang = |v: f64| number(if degrees { v.to_degrees() } else { v });
         let mut s = String::new();
         s.push_str(&format!("name = {}\n", toml_str(&self.name)));
         s.push_str(&format!("convention = \"{}\"\n", self.convention.as_str()));
-        s.push_str("angles = \"radians\"\nlengths = \"metres\"\n");
+        s.push_str(if degrees {
+            "angles = \"degrees\"\nlengths = \"metres\"\n"
+        } else {
+            "angles = \"radians\"\nlengths = \"metres\"\n"
+        });
         let origin = |s: &mut String, title: &str, t: &Transform| {
-            let rpy = t.rotation.to_rpy();
+            let rpy = t.rotation.to_rpy().map(ang);
+            let p = t.translation.map(number);
             s.push_str(&format!(
                 "\n[{title}]\nxyz = [{:?}, {:?}, {:?}]\nrpy = [{:?}, {:?}, {:?}]\n",
-                t.translation[0], t.translation[1], t.translation[2], rpy[0], rpy[1], rpy[2]
+                p[0], p[1], p[2], rpy[0], rpy[1], rpy[2]
             ));
         };
         if !self.base.is_identity() {
@@ -713,9 +729,16 @@ impl DhTable {
             }
             s.push_str(&format!(
                 "alpha = {:?}\na = {:?}\nd = {:?}\ntheta = {:?}\n",
-                r.alpha, r.a, r.d, r.theta
+                ang(r.alpha),
+                number(r.a),
+                number(r.d),
+                ang(r.theta)
             ));
             if let Some((lo, hi)) = r.limits {
+                let (lo, hi) = match r.joint {
+                    DhJoint::Revolute => (ang(lo), ang(hi)),
+                    DhJoint::Prismatic => (number(lo), number(hi)),
+                };
                 s.push_str(&format!("lower = {lo:?}\nupper = {hi:?}\n"));
             }
         }

@@ -132,7 +132,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             } else {
                 Convention::Modified
             };
-            convert_dh::run_dh(&robot.model, conv, base, tip, format, &mut buf)?
+            convert_dh::run_dh(
+                &robot.model,
+                robot.degrees,
+                conv,
+                base,
+                tip,
+                format,
+                &mut buf,
+            )?
         }
         Target::Poe => convert_dh::run_poe(&robot.model, base, tip, format, &mut buf)?,
         Target::Urdf => {

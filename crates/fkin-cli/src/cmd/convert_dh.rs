@@ -47,6 +47,7 @@ pub fn frame_or(
 /// Unknown frames, a chain DH cannot describe, output errors.
 pub fn run_dh(
     model: &Model,
+    degrees: bool,
     convention: Convention,
     base: Option<&str>,
     tip: Option<&str>,
@@ -102,7 +103,12 @@ pub fn run_dh(
                 "# DH table of {robot} from '{b}' to '{t}', extracted by fkin convert.\n# FK of this table equals the model's {b}_from_{t} to {:.1e}.",
                 x.residual.max(1e-15)
             )?;
-            write!(out, "{}", tidy(&x.table).to_toml())?;
+            // In the source's angle unit, every number shortened.
+            write!(
+                out,
+                "{}",
+                tidy(&x.table).to_toml_with(degrees, &tidy_number)
+            )?;
         }
         Format::Json => {
             let doc = dh_json(&x, base_name, tip_name);

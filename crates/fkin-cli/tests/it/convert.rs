@@ -246,3 +246,45 @@ fn converted_numbers_have_no_float_noise() {
     let (_, text, _) = fkin(&["convert", "ur5", "--to", "dh"]);
     assert!(!text.contains("-0.0°") && !text.contains("99999"), "{text}");
 }
+
+#[test]
+fn a_table_in_degrees_converts_to_a_table_in_degrees() {
+    let dir = std::env::temp_dir().join(format!("fkin-dh-degrees-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    let q = "0.1,-0.5,0.7,0.2,0.4,-0.3";
+    let want = position(&["pose", "--dh", src, "--q", q, "--format", "json"]);
+    for to in ["dh", "mdh"] {
+        let (code, toml, err) = fkin(&["convert", "--dh", src, "--to", to, "--format", "toml"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(toml.contains("angles = \"degrees\""), "{toml}");
+        // Right angles come out as the round numbers people write.
+        assert!(
+            toml.contains("alpha = -90.0") || toml.contains("alpha = 90.0"),
+            "{toml}"
+        );
+        assert!(toml.contains("lower = -160.0"), "{toml}");
+        let path = dir.join(format!("puma-{to}.toml"));
+        std::fs::write(&path, &toml).unwrap();
+        let got = position(&[
+            "pose",
+            "--dh",
+            path.to_str().unwrap(),
+            "--q",
+            q,
+            "--format",
+            "json",
+        ]);
+        for k in 0..3 {
+            assert!(
+                (got[k] - want[k]).abs() < 1e-12,
+                "{to}: {got:?} vs {want:?}"
+            );
+        }
+    }
+    // A built-in (radians) stays in radians.
+    let (code, toml, err) = fkin(&["convert", "puma560", "--to", "dh", "--format", "toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(toml.contains("angles = \"radians\""), "{toml}");
+    std::fs::remove_dir_all(&dir).ok();
+}
