@@ -232,12 +232,7 @@ impl State {
             .limit_violations(&q)
             .unwrap_or_default()
             .iter()
-            .map(|v| {
-                format!(
-                    "joint '{}' = {} is outside its limits [{}, {}]",
-                    v.name, v.value, v.lower, v.upper
-                )
-            })
+            .map(|v| limit_warning(model, v))
             .collect();
         let frames: Vec<Vec<f64>> = self
             .scene
@@ -305,5 +300,34 @@ mod tests {
         assert_eq!(decode("%zz"), None);
         assert_eq!(decode("%4"), None);
         assert_eq!(decode("%ff"), None);
+    }
+}
+
+/// A limit violation for the page: the value and limits in their unit
+/// (radians with degrees beside them for angles, metres otherwise) and how
+/// to get back inside.
+fn limit_warning(model: &Model, v: &fkin::model::LimitViolation) -> String {
+    use fkin::dh::people_number;
+    let angle =
+        model.variables().get(v.index).map(|x| x.kind) == Some(fkin::model::VariableKind::Angle);
+    let name = crate::format::printable(&v.name);
+    if angle {
+        let deg = |x: f64| format!("{}°", people_number(x.to_degrees(), 4));
+        format!(
+            "joint '{name}' = {} rad ({}) is outside its limits [{}, {}] rad ([{}, {}]): move its slider back inside the range",
+            people_number(v.value, 6),
+            deg(v.value),
+            people_number(v.lower, 6),
+            people_number(v.upper, 6),
+            deg(v.lower),
+            deg(v.upper)
+        )
+    } else {
+        format!(
+            "joint '{name}' = {} m is outside its limits [{}, {}] m: move its slider back inside the range",
+            people_number(v.value, 6),
+            people_number(v.lower, 6),
+            people_number(v.upper, 6)
+        )
     }
 }
