@@ -540,7 +540,10 @@ fn limit_warnings_name_the_unit_and_the_way_back() {
     assert_eq!(status, 200, "{fk}");
     let w = fk["warnings"].to_string();
     assert!(w.contains("joint 'q4' = 0 rad (0°)"), "{w}");
-    assert!(w.contains("[-3.0718, -0.0698] rad ([-176.0012°, -3.9992°])"), "{w}");
+    assert!(
+        w.contains("[-3.0718, -0.0698] rad ([-176.0012°, -3.9992°])"),
+        "{w}"
+    );
     assert!(w.contains("move its slider back inside the range"), "{w}");
     let (status, fk) = v.json("/api/fk?q=0,0,0,-1,0,1,0");
     assert_eq!(status, 200, "{fk}");

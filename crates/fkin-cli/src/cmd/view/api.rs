@@ -289,20 +289,6 @@ fn decode(s: &str) -> Option<String> {
     String::from_utf8(out).ok()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::decode;
-
-    #[test]
-    fn decode_query_values() {
-        assert_eq!(decode("0.1%2C-0.5").as_deref(), Some("0.1,-0.5"));
-        assert_eq!(decode("a+b").as_deref(), Some("a b"));
-        assert_eq!(decode("%zz"), None);
-        assert_eq!(decode("%4"), None);
-        assert_eq!(decode("%ff"), None);
-    }
-}
-
 /// A limit violation for the page: the value and limits in their unit
 /// (radians with degrees beside them for angles, metres otherwise) and how
 /// to get back inside.
@@ -329,5 +315,19 @@ fn limit_warning(model: &Model, v: &fkin::model::LimitViolation) -> String {
             people_number(v.lower, 6),
             people_number(v.upper, 6)
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decode;
+
+    #[test]
+    fn decode_query_values() {
+        assert_eq!(decode("0.1%2C-0.5").as_deref(), Some("0.1,-0.5"));
+        assert_eq!(decode("a+b").as_deref(), Some("a b"));
+        assert_eq!(decode("%zz"), None);
+        assert_eq!(decode("%4"), None);
+        assert_eq!(decode("%ff"), None);
     }
 }
