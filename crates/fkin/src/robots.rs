@@ -29,7 +29,7 @@ pub const ALL: &[(&str, &str)] = &[
     ),
     (
         "ur5",
-        "Universal Robots UR5, standard DH from Universal Robots",
+        "Universal Robots UR5, standard DH from Universal Robots; its base is ur_description's `base`, base_link turned 180° about z",
     ),
     (
         "panda",
@@ -105,6 +105,10 @@ pub fn stanford() -> DhTable {
 /// ("DH parameters for calculations of kinematics and dynamics"):
 /// d = (0.089159, 0, 0, 0.10915, 0.09465, 0.0823), a = (0, −0.425, −0.39225,
 /// 0, 0, 0), α = (90°, 0, 0, 90°, −90°, 0); every joint ±360°.
+///
+/// Its base frame is the controller's: in ROS's `ur_description` URDFs
+/// that is the frame `base`, which is `base_link` turned by 180° about z,
+/// so poses from `base_link` have x and y negated.
 pub fn ur5() -> DhTable {
     let l = 2.0 * std::f64::consts::PI;
     let rows = vec![

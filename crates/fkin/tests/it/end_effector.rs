@@ -287,3 +287,46 @@ fn example_robot_data_arms_end_at_their_tool() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+#[test]
+#[ignore = "needs example-robot-data (PyPI); scripts/conformance runs it"]
+fn example_robot_data_ur5_equals_the_built_in_ur5_from_its_base_frame() {
+    // The built-in UR5 is Universal Robots' DH table, whose base is the
+    // controller's base frame: in ROS's ur_description that is the frame
+    // `base`, base_link turned by 180° about z. From `base` to `tool0` the
+    // two descriptions agree.
+    let file = example_robot_data().join("ur_description/urdf/ur5_robot.urdf");
+    let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let urdf = model(&text);
+    let dh = fkin::robots::by_name("ur5").unwrap();
+    let (base, tool) = (
+        urdf.frame_id("base").unwrap(),
+        urdf.frame_id("tool0").unwrap(),
+    );
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    for _ in 0..50 {
+        let q: Vec<f64> = (0..6)
+            .map(|_| {
+                rng ^= rng << 13;
+                rng ^= rng >> 7;
+                rng ^= rng << 17;
+                (rng >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
+            })
+            .collect();
+        let b = fkin::model::frame_pose(&urdf, &q, base).unwrap();
+        let t = fkin::model::frame_pose(&urdf, &q, tool).unwrap();
+        let rel = b.inverse() * t;
+        let want = fkin::model::frame_pose(&dh, &q, dh.end_effector()).unwrap();
+        let (a, w) = (rel.to_matrix(), want.to_matrix());
+        for r in 0..3 {
+            for c in 0..4 {
+                assert!((a[r][c] - w[r][c]).abs() < 1e-9, "q {q:?}: {a:?} vs {w:?}");
+            }
+        }
+        // From base_link instead, x and y are negated: the 180° turn.
+        let from_link = t.to_matrix();
+        assert!(
+            (from_link[0][3] + w[0][3]).abs() < 1e-9 && (from_link[1][3] + w[1][3]).abs() < 1e-9
+        );
+    }
+}
