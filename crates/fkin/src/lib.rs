@@ -29,6 +29,7 @@
 //! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
 //!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
+//! - `mjcf`: the MJCF (MuJoCo XML) reader (`fkin::mjcf`), with `roxmltree`;
 //! - `parallel`: the batched engine over rayon's thread pool, with `rayon`;
 //! - `workspace`: workspace analysis (`fkin::workspace`; turns on
 //!   `parallel`), with `quickhull` and `glam`;
@@ -47,6 +48,8 @@ pub mod interop;
 pub mod jacobian;
 mod kernel;
 pub mod math;
+#[cfg(feature = "mjcf")]
+pub mod mjcf;
 pub mod model;
 pub mod poe;
 pub mod random;

@@ -21,6 +21,8 @@ mod end_effector;
 mod hardening;
 mod jacobian;
 mod manipulability;
+#[cfg(feature = "mjcf")]
+mod mjcf_mujoco;
 mod model;
 #[cfg(feature = "urdf")]
 mod urdf;

@@ -1,0 +1,343 @@
+//! The MJCF element tree: every file parsed by roxmltree, `<include>`
+//! elements replaced by the children of the included `<mujoco>`, each
+//! element and attribute remembering the file and byte offset it came from.
+
+use std::path::{Path, PathBuf};
+
+use super::{ErrorKind, Raw};
+
+/// Deepest element nesting accepted (real models need a few dozen).
+pub const MAX_NESTING: usize = 200;
+/// Deepest chain of includes accepted.
+pub const MAX_INCLUDE_DEPTH: usize = 16;
+/// Most files one model may read (the main one and its includes).
+pub const MAX_FILES: usize = 512;
+/// Largest file read (bytes), and largest total over a model's files.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+/// Largest total over a model's files (bytes).
+pub const MAX_TOTAL_BYTES: u64 = 256 << 20;
+
+/// Where something is: a file of [`Files`] and a byte offset in its text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Loc {
+    /// Index into [`Files::list`].
+    pub file: usize,
+    /// Byte offset in that file's text.
+    pub offset: usize,
+}
+
+/// One file read.
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    /// As shown in messages.
+    pub display: String,
+    /// On disk (for resolving its includes), when it came from disk.
+    pub path: Option<PathBuf>,
+    /// Its text.
+    pub text: String,
+    /// The `<include>` that read it.
+    pub included_from: Option<Loc>,
+}
+
+/// Every file of one model.
+#[derive(Clone, Debug, Default)]
+pub struct Files {
+    /// In the order read; 0 is the main file.
+    pub list: Vec<SourceFile>,
+    total: u64,
+}
+
+/// An attribute.
+#[derive(Clone, Debug)]
+pub struct Attr {
+    pub name: String,
+    pub value: String,
+    /// Of the value.
+    pub loc: Loc,
+}
+
+/// An element, with includes expanded.
+#[derive(Clone, Debug)]
+pub struct Elem {
+    pub name: String,
+    pub attrs: Vec<Attr>,
+    pub children: Vec<Elem>,
+    pub loc: Loc,
+}
+
+impl Elem {
+    /// The attribute called `name`.
+    pub fn attr(&self, name: &str) -> Option<&Attr> {
+        self.attrs.iter().find(|a| a.name == name)
+    }
+
+    /// Child elements called `name`.
+    pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Elem> + 'a {
+        self.children.iter().filter(move |c| c.name == name)
+    }
+}
+
+impl Files {
+    /// Reads the main file from `text` (named `display`, on disk at `path`
+    /// when given) and every file it includes.
+    pub fn load(
+        text: String,
+        display: String,
+        path: Option<PathBuf>,
+    ) -> Result<(Files, Elem), (Files, Raw)> {
+        let mut files = Files {
+            total: text.len() as u64,
+            ..Files::default()
+        };
+        files.list.push(SourceFile {
+            display,
+            path,
+            text,
+            included_from: None,
+        });
+        let root = match files.parse(0, &mut vec![0], 0) {
+            Ok(root) => root,
+            Err(e) => return Err((files, e)),
+        };
+        if root.name != "mujoco" {
+            let e = Raw::new(root.loc, ErrorKind::NotMujoco(root.name.clone()));
+            return Err((files, e));
+        }
+        Ok((files, root))
+    }
+
+    /// Parses file `index` into an element tree, expanding includes;
+    /// `stack` holds the files being included, outermost first, and
+    /// `depth` the nesting of the element that includes it (nesting counts
+    /// across files).
+    fn parse(&mut self, index: usize, stack: &mut Vec<usize>, depth: usize) -> Result<Elem, Raw> {
+        let text = self.list[index].text.clone();
+        let at = |offset: usize| Loc {
+            file: index,
+            offset,
+        };
+        if let Some(p) = text.bytes().position(|b| b == 0) {
+            return Err(Raw::new(at(p), ErrorKind::NotText));
+        }
+        let options = roxmltree::ParsingOptions {
+            allow_dtd: false,
+            nodes_limit: 20_000_000,
+        };
+        let doc = roxmltree::Document::parse_with_options(&text, options).map_err(|e| {
+            let pos = e.pos();
+            Raw::new(
+                at(offset_of(&text, pos.row as usize, pos.col as usize)),
+                ErrorKind::Xml(strip_position(&e.to_string())),
+            )
+        })?;
+        self.convert(doc.root_element(), index, stack, depth)
+    }
+
+    fn convert(
+        &mut self,
+        node: roxmltree::Node<'_, '_>,
+        file: usize,
+        stack: &mut Vec<usize>,
+        depth: usize,
+    ) -> Result<Elem, Raw> {
+        let loc = Loc {
+            file,
+            offset: node.range().start,
+        };
+        if depth > MAX_NESTING {
+            return Err(Raw::new(loc, ErrorKind::TooDeep(MAX_NESTING)));
+        }
+        let attrs = node
+            .attributes()
+            .map(|a| Attr {
+                name: a.name().to_string(),
+                value: a.value().to_string(),
+                loc: Loc {
+                    file,
+                    offset: a.range_value().start,
+                },
+            })
+            .collect();
+        let mut elem = Elem {
+            name: node.tag_name().name().to_string(),
+            attrs,
+            children: Vec::new(),
+            loc,
+        };
+        for child in node.children().filter(|c| c.is_element()) {
+            if child.tag_name().name() == "include" {
+                let included = self.include(child, file, stack, depth)?;
+                elem.children.extend(included);
+            } else {
+                let c = self.convert(child, file, stack, depth + 1)?;
+                elem.children.push(c);
+            }
+        }
+        Ok(elem)
+    }
+
+    /// The children of the `<mujoco>` of the file `node` includes.
+    fn include(
+        &mut self,
+        node: roxmltree::Node<'_, '_>,
+        file: usize,
+        stack: &mut Vec<usize>,
+        depth: usize,
+    ) -> Result<Vec<Elem>, Raw> {
+        let loc = Loc {
+            file,
+            offset: node.range().start,
+        };
+        let Some(attr) = node.attributes().find(|a| a.name() == "file") else {
+            return Err(Raw::new(loc, ErrorKind::Missing("file")));
+        };
+        let vloc = Loc {
+            file,
+            offset: attr.range_value().start,
+        };
+        if stack.len() > MAX_INCLUDE_DEPTH {
+            return Err(Raw::new(vloc, ErrorKind::IncludeDepth(MAX_INCLUDE_DEPTH)));
+        }
+        if self.list.len() >= MAX_FILES {
+            return Err(Raw::new(vloc, ErrorKind::TooManyFiles(MAX_FILES)));
+        }
+        let path = self.resolve(file, attr.value());
+        let Some(path) = path else {
+            return Err(Raw::new(
+                vloc,
+                ErrorKind::IncludeMissing {
+                    file: attr.value().to_string(),
+                    tried: self.candidates(file, attr.value()),
+                },
+            ));
+        };
+        let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+        let cycle: Vec<usize> = stack
+            .iter()
+            .copied()
+            .skip_while(|&f| {
+                self.list[f]
+                    .path
+                    .as_ref()
+                    .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()))
+                    != Some(canonical.clone())
+            })
+            .collect();
+        if !cycle.is_empty() {
+            let mut names: Vec<String> = cycle
+                .iter()
+                .map(|&f| self.list[f].display.clone())
+                .collect();
+            names.push(path.display().to_string());
+            return Err(Raw::new(vloc, ErrorKind::IncludeCycle(names)));
+        }
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        if size > MAX_FILE_BYTES || self.total + size > MAX_TOTAL_BYTES {
+            return Err(Raw::new(
+                vloc,
+                ErrorKind::TooLarge(path.display().to_string()),
+            ));
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Raw::new(
+                vloc,
+                ErrorKind::Io {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                },
+            )
+        })?;
+        self.total += text.len() as u64;
+        let index = self.list.len();
+        self.list.push(SourceFile {
+            display: path.display().to_string(),
+            path: Some(path),
+            text,
+            included_from: Some(vloc),
+        });
+        stack.push(index);
+        let root = self.parse(index, stack, depth);
+        stack.pop();
+        let root = root?;
+        // Older models call an included file's top element <mujocoinclude>.
+        if root.name != "mujoco" && root.name != "mujocoinclude" {
+            return Err(Raw::new(root.loc, ErrorKind::NotMujoco(root.name.clone())));
+        }
+        Ok(root.children)
+    }
+
+    /// Where an include of `name` from file `from` may be: relative to the
+    /// including file's folder, then to the main file's folder (MuJoCo's
+    /// rule), as given when absolute.
+    fn candidates(&self, from: usize, name: &str) -> Vec<PathBuf> {
+        let p = Path::new(name);
+        if p.is_absolute() {
+            return vec![p.to_path_buf()];
+        }
+        let dir = |f: usize| {
+            self.list[f]
+                .path
+                .as_ref()
+                .and_then(|p| p.parent().map(Path::to_path_buf))
+                .unwrap_or_default()
+        };
+        let mut out = vec![dir(from).join(p)];
+        let main = dir(0).join(p);
+        if !out.contains(&main) {
+            out.push(main);
+        }
+        out
+    }
+
+    fn resolve(&self, from: usize, name: &str) -> Option<PathBuf> {
+        self.candidates(from, name)
+            .into_iter()
+            .find(|p| p.is_file())
+    }
+
+    /// 1-based line and column of a location, and the line's text.
+    pub fn line_col(&self, loc: Loc) -> (usize, usize, String) {
+        let text = &self.list[loc.file].text;
+        let offset = loc.offset.min(text.len());
+        let mut offset = offset;
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+        let line = text[..start].matches('\n').count() + 1;
+        let column = text[start..offset].chars().count() + 1;
+        (
+            line,
+            column,
+            text[start..end].trim_end_matches('\r').to_string(),
+        )
+    }
+}
+
+/// Byte offset of 1-based `row`, `col` (characters) in `text`.
+fn offset_of(text: &str, row: usize, col: usize) -> usize {
+    let mut offset = 0;
+    for (i, line) in text.split_inclusive('\n').enumerate() {
+        if i + 1 == row {
+            return offset
+                + line
+                    .char_indices()
+                    .nth(col.saturating_sub(1))
+                    .map_or(line.len(), |(k, _)| k);
+        }
+        offset += line.len();
+    }
+    text.len()
+}
+
+/// roxmltree's message without its trailing "at 3:5" (the location is
+/// given in front).
+fn strip_position(msg: &str) -> String {
+    match msg.rfind(" at ") {
+        Some(i) if msg[i + 4..].chars().all(|c| c.is_ascii_digit() || c == ':') => {
+            msg[..i].to_string()
+        }
+        _ => msg.to_string(),
+    }
+}
