@@ -26,6 +26,10 @@ pub struct RobotArgs {
     /// A URDF file. q holds its movable, non-mimic joints in file order.
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
+    /// An MJCF (MuJoCo XML) file. q is MuJoCo's qpos (ball: qw qx qy qz,
+    /// free: x y z qw qx qy qz); without --q, MuJoCo's qpos0.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf", "floating_base"])]
+    pub mjcf: Option<PathBuf>,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
@@ -63,7 +67,10 @@ impl ConfigArgs {
     pub fn resolve(&self, robot: &Robot) -> Result<Vec<f64>, CliError> {
         let model = &robot.model;
         let mut q = match &self.q {
-            None => model.neutral(),
+            None => match &robot.mjcf {
+                Some(m) => crate::cmd::check_mjcf::qpos0(m),
+                None => model.neutral(),
+            },
             Some(text) => crate::cmd::parse_values(text, "--q")?,
         };
         if q.len() != model.nq() {
@@ -134,6 +141,8 @@ pub struct Robot {
     pub dh: Option<DhTable>,
     /// The URDF document, when the robot came from one.
     pub urdf: Option<Urdf>,
+    /// The MJCF reading, when the robot came from one.
+    pub mjcf: Option<fkin::mjcf::Mjcf>,
     /// Whether the robot's file gave angles in degrees (messages use them).
     pub degrees: bool,
 }
@@ -147,6 +156,9 @@ impl RobotArgs {
     /// Loads the robot; with `strict`, what the URDF reader reads leniently
     /// is an error (see `fkin::urdf::ParseOptions`).
     pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
+        if let Some(path) = &self.mjcf {
+            return crate::cmd::check_mjcf::load(path);
+        }
         if let Some(path) = &self.urdf {
             let (text, urdf) = read_urdf_with(path, &self.package_path, strict)?;
             let options = if self.floating_base {
@@ -162,6 +174,7 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: Some(urdf),
+                mjcf: None,
                 degrees: false,
             });
         }
@@ -178,6 +191,7 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: None,
+                mjcf: None,
                 degrees,
             });
         }
@@ -192,6 +206,7 @@ impl RobotArgs {
                 model,
                 dh: Some(table),
                 urdf: None,
+                mjcf: None,
                 degrees: file.degrees,
             });
         }
@@ -209,6 +224,7 @@ impl RobotArgs {
             model,
             dh: Some(table),
             urdf: None,
+            mjcf: None,
             degrees: false,
         })
     }

@@ -24,7 +24,7 @@ pub enum Format {
 /// Options of `fkin check`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The URDF file.
+    /// The URDF or MJCF (MuJoCo XML, told by its <mujoco> element) file.
     file: PathBuf,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
@@ -49,6 +49,9 @@ const MAX_INDENT: usize = 24;
 
 /// Runs `fkin check`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    if super::check_mjcf::is_mjcf(&args.file) {
+        return super::check_mjcf::run(&args.file, args.quiet, args.format == Format::Json, out);
+    }
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     let file = args.file.display().to_string();
     let model = urdf

@@ -68,6 +68,10 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         }
         return Ok(r);
     }
+    if lower.ends_with(".xml") && super::check_mjcf::is_mjcf(std::path::Path::new(input)) {
+        r.mjcf = Some(PathBuf::from(input));
+        return Ok(r);
+    }
     if lower.ends_with(".urdf") || lower.ends_with(".xml") || lower.ends_with(".xacro") {
         r.urdf = Some(PathBuf::from(input));
         return Ok(r);
@@ -113,11 +117,16 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot_args = robot_args(args)?;
     let pending = match &args.output {
         Some(path) => {
-            let inputs: Vec<&std::path::Path> = [&robot_args.dh, &robot_args.poe, &robot_args.urdf]
-                .into_iter()
-                .flatten()
-                .map(|p| p.as_path())
-                .collect();
+            let inputs: Vec<&std::path::Path> = [
+                &robot_args.dh,
+                &robot_args.poe,
+                &robot_args.urdf,
+                &robot_args.mjcf,
+            ]
+            .into_iter()
+            .flatten()
+            .map(|p| p.as_path())
+            .collect();
             Some(crate::output::prepare(&inputs, &[("-o", path.as_path())])?.remove(0))
         }
         None => None,
@@ -136,9 +145,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         }
         Target::Poe => convert_dh::run_poe(&robot.model, base, tip, format, &mut buf)?,
         Target::Urdf => {
-            let text = match &robot.urdf {
+            let text = match (&robot.urdf, &robot.mjcf) {
+                (_, Some(m)) => super::check_mjcf::to_urdf(m)?,
                 // A URDF read as is keeps its visuals, collisions and inertia.
-                Some(urdf) if !robot_args.floating_base => {
+                (Some(urdf), _) if !robot_args.floating_base => {
                     fkin::urdf::writer::to_urdf(&urdf.document)
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }

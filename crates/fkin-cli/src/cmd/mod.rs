@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod check_mjcf;
 pub mod convert;
 pub mod convert_dh;
 pub mod dh;

@@ -47,6 +47,7 @@ struct Reader<'a> {
     /// `(name, link index (0 = world), link_from_frame, name generated)`.
     sites: Vec<(String, usize, Transform, bool)>,
     bodies: Vec<String>,
+    body_parents: Vec<usize>,
     joints: Vec<JointInfo>,
     read_joints: Vec<ReadJoint>,
     mocap: Vec<String>,
@@ -77,6 +78,7 @@ pub(super) fn build(
         links: Vec::new(),
         sites: Vec::new(),
         bodies: vec!["world".to_string()],
+        body_parents: vec![0],
         joints: Vec::new(),
         read_joints: Vec::new(),
         mocap: Vec::new(),
@@ -164,6 +166,7 @@ pub(super) fn build(
         name,
         model,
         bodies: r.bodies,
+        body_parents: r.body_parents,
         sites: sites.into_iter().map(|s| s.0).collect(),
         joints: r.joints,
         closures,
@@ -466,6 +469,7 @@ impl<'a> Reader<'a> {
         let id = self.bodies.len();
         let name = self.unique_name(e, "body", id)?;
         self.bodies.push(name.clone());
+        self.body_parents.push(self.body_of_link(parent));
         let pose = at * self.pose(e, "body", None)?;
         let mut joints = Vec::new();
         self.gather_joints(e, Transform::IDENTITY, class, &mut joints)?;

@@ -89,6 +89,8 @@ pub struct Mjcf {
     pub model: Model,
     /// Body names in MuJoCo's body order (index = MuJoCo body id; 0 is `world`).
     pub bodies: Vec<String>,
+    /// The parent of each body, by MuJoCo body id (`world` is its own).
+    pub body_parents: Vec<usize>,
     /// Site names in MuJoCo's site order.
     pub sites: Vec<String>,
     /// Joints in MuJoCo's joint order.
