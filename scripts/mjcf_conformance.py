@@ -2,10 +2,10 @@
 model shipped in the given Python packages, written for fkin's comparison
 test (crates/fkin/tests/it/mjcf_mujoco.rs).
 
-Usage: mjcf_conformance.py OUT_DIR CONFIGS PACKAGE...
+Usage: mjcf_conformance.py OUT_DIR CONFIGS (PACKAGE | FILE.xml)...
 
 For each package every *.xml file under its installed folder whose top
-element is <mujoco> is compiled with mujoco.MjModel.from_xml_path. Models
+element is <mujoco> (and each FILE.xml given) is compiled with mujoco.MjModel.from_xml_path. Models
 MuJoCo compiles get CONFIGS random configurations: hinges and slides
 uniform in their range when limited (hinges in [-pi, pi), slides in [-1, 1)
 otherwise), ball and free quaternions uniform on the unit sphere, free
@@ -76,53 +76,56 @@ def main():
     os.makedirs(out, exist_ok=True)
     rng = np.random.default_rng(20261215)
     index = []
+    files = []
     for package in packages:
+        if package.endswith(".xml"):
+            files.append(("fkin tests", os.path.abspath(package)))
+            continue
         for base in package_dirs(package):
             for folder, dirs, names in sorted(os.walk(base)):
                 dirs.sort()
                 for n in sorted(names):
-                    if not n.endswith(".xml"):
-                        continue
                     path = os.path.join(folder, n)
-                    if not is_mjcf(path):
-                        continue
-                    entry = {"package": package, "file": path}
-                    try:
-                        model = mujoco.MjModel.from_xml_path(path)
-                    except Exception as e:  # MuJoCo's own verdict, kept as its reason
-                        entry["mujoco"] = "rejects"
-                        entry["reason"] = " ".join(str(e).split())[:300]
-                        index.append(entry)
-                        continue
-                    data = mujoco.MjData(model)
-                    rows = []
-                    for _ in range(configs):
-                        q = sample(model, rng)
-                        data.qpos[:] = q
-                        mujoco.mj_kinematics(model, data)
-                        rows.append({
-                            "qpos": q.tolist(),
-                            "xpos": data.xpos.tolist(),
-                            "xmat": data.xmat.tolist(),
-                            "site_xpos": data.site_xpos.tolist(),
-                            "site_xmat": data.site_xmat.tolist(),
-                        })
-                    name = f"{len(index)}.json"
-                    with open(os.path.join(out, name), "w") as f:
-                        json.dump({
-                            "file": path,
-                            "nq": int(model.nq),
-                            "nbody": int(model.nbody),
-                            "nsite": int(model.nsite),
-                            "bodies": [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
-                                       for b in range(model.nbody)],
-                            "sites": [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SITE, s)
-                                      for s in range(model.nsite)],
-                            "rows": rows,
-                        }, f)
-                    entry["mujoco"] = "compiles"
-                    entry["data"] = name
-                    index.append(entry)
+                    if n.endswith(".xml") and is_mjcf(path):
+                        files.append((package, path))
+    for package, path in files:
+        entry = {"package": package, "file": path}
+        try:
+            model = mujoco.MjModel.from_xml_path(path)
+        except Exception as e:  # MuJoCo's own verdict, kept as its reason
+            entry["mujoco"] = "rejects"
+            entry["reason"] = " ".join(str(e).split())[:300]
+            index.append(entry)
+            continue
+        data = mujoco.MjData(model)
+        rows = []
+        for _ in range(configs):
+            q = sample(model, rng)
+            data.qpos[:] = q
+            mujoco.mj_kinematics(model, data)
+            rows.append({
+                "qpos": q.tolist(),
+                "xpos": data.xpos.tolist(),
+                "xmat": data.xmat.tolist(),
+                "site_xpos": data.site_xpos.tolist(),
+                "site_xmat": data.site_xmat.tolist(),
+            })
+        name = f"{len(index)}.json"
+        with open(os.path.join(out, name), "w") as f:
+            json.dump({
+                "file": path,
+                "nq": int(model.nq),
+                "nbody": int(model.nbody),
+                "nsite": int(model.nsite),
+                "bodies": [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+                           for b in range(model.nbody)],
+                "sites": [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SITE, s)
+                          for s in range(model.nsite)],
+                "rows": rows,
+            }, f)
+        entry["mujoco"] = "compiles"
+        entry["data"] = name
+        index.append(entry)
     with open(os.path.join(out, "index.json"), "w") as f:
         json.dump({"mujoco": mujoco.__version__, "models": index}, f, indent=1)
     ok = sum(e["mujoco"] == "compiles" for e in index)

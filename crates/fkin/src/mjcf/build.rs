@@ -339,6 +339,19 @@ impl<'a> Reader<'a> {
     fn pose(&self, e: &'a Elem, kind: &str, class: Option<usize>) -> Result<Transform, Raw> {
         if matches!(kind, "site" | "geom") {
             if let Some(a) = self.get(e, kind, class, "fromto") {
+                // As MuJoCo: a segment is a shape's axis, and it says the pose.
+                let shape = self
+                    .get(e, kind, class, "type")
+                    .map_or("sphere", |t| t.value.trim());
+                if !matches!(shape, "capsule" | "cylinder" | "box" | "ellipsoid") {
+                    return Err(Raw::new(
+                        a.loc,
+                        ErrorKind::FromtoType(shape.chars().take(40).collect()),
+                    ));
+                }
+                if let Some(p) = ["pos"].iter().chain(FORMS.iter()).find_map(|f| e.attr(f)) {
+                    return Err(Raw::new(p.loc, ErrorKind::FromtoAndPose(p.name.clone())));
+                }
                 return orient::fromto(a);
             }
         }
@@ -639,10 +652,24 @@ impl<'a> Reader<'a> {
         kind: &str,
         get: &dyn Fn(&str) -> Option<&'a Attr>,
     ) -> Result<Option<Limits>, Raw> {
+        let range = get("range");
+        if kind == "ball" {
+            // MuJoCo limits a ball's rotation angle to range[1] and wants
+            // range[0] = 0; fkin samples balls freely and checks only that.
+            let limited = match get("limited") {
+                Some(a) => keyword(a, "true|false|auto")? != "false",
+                None => self.compiler.autolimits,
+            };
+            if let (true, Some(a)) = (limited, range) {
+                let v = orient::numbers(a, 2)?;
+                if v[0] != 0.0 {
+                    return Err(Raw::new(a.loc, ErrorKind::BallRange(name.to_string())));
+                }
+            }
+        }
         if !matches!(kind, "hinge" | "slide") {
             return Ok(None);
         }
-        let range = get("range");
         let limited = match get("limited") {
             Some(a) => keyword(a, "true|false|auto")?,
             None => "auto",

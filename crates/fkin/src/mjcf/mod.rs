@@ -339,6 +339,15 @@ pub enum ErrorKind {
         /// Upper bound.
         upper: f64,
     },
+    /// A limited ball joint whose range does not start at 0.
+    #[error("ball joint '{0}': a limited ball's range is \"0 MAX_ANGLE\"; give range[0] = 0 or limited=\"false\"")]
+    BallRange(String),
+    /// `fromto` on a shape that has no axis.
+    #[error("fromto needs a capsule, cylinder, box or ellipsoid, not a {0}")]
+    FromtoType(String),
+    /// `fromto` with `pos` or an orientation on the same element.
+    #[error("fromto and '{0}' both give the pose: keep one")]
+    FromtoAndPose(String),
     /// `limited="auto"` with a range while `autolimits` is off.
     #[error("joint '{0}' has a range and limited=\"auto\", but <compiler autolimits=\"false\">: say limited=\"true\" or \"false\"")]
     AutoLimits(String),
@@ -436,7 +445,35 @@ pub fn load(path: &Path, options: &Options) -> Result<Mjcf, MjcfError> {
     read(text, display, Some(path.to_path_buf()), options)
 }
 
+/// Stack for reading: the XML parser and the body walk recurse once per
+/// nesting level (bounded by [`MAX_NESTING`]), which in a debug build takes
+/// more than the 2 MiB of a spawned thread's default stack at that depth.
+const READER_STACK: usize = 64 << 20;
+
 fn read(
+    text: String,
+    display: String,
+    path: Option<std::path::PathBuf>,
+    options: &Options,
+) -> Result<Mjcf, MjcfError> {
+    std::thread::scope(|s| {
+        let reader = std::thread::Builder::new()
+            .name("fkin-mjcf".into())
+            .stack_size(READER_STACK)
+            .spawn_scoped(s, || {
+                read_here(text.clone(), display.clone(), path.clone(), options)
+            });
+        match reader.map(|h| h.join()) {
+            Ok(Ok(result)) => result,
+            // A panic is a bug: resume it here, where the caller can see it.
+            Ok(Err(panic)) => std::panic::resume_unwind(panic),
+            // No thread to be had: read on this one.
+            Err(_) => read_here(text.clone(), display.clone(), path.clone(), options),
+        }
+    })
+}
+
+fn read_here(
     text: String,
     display: String,
     path: Option<std::path::PathBuf>,

@@ -67,7 +67,11 @@ pub fn all_numbers(a: &Attr) -> Result<Vec<f64>, Raw> {
         .map(|t| match t.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
             _ => Err(Raw::new(
-                a.loc,
+                // At the token (exact unless the value holds entity references).
+                super::xml::Loc {
+                    offset: a.loc.offset + (t.as_ptr() as usize - a.value.as_ptr() as usize),
+                    ..a.loc
+                },
                 ErrorKind::BadNumber {
                     attr: a.name.clone(),
                     value: t.chars().take(40).collect(),

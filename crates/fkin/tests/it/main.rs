@@ -22,6 +22,10 @@ mod hardening;
 mod jacobian;
 mod manipulability;
 #[cfg(feature = "mjcf")]
+mod mjcf;
+#[cfg(all(feature = "mjcf", feature = "urdf"))]
+mod mjcf_fuzz;
+#[cfg(feature = "mjcf")]
 mod mjcf_mujoco;
 mod model;
 #[cfg(feature = "urdf")]
