@@ -8,6 +8,7 @@ mod convert;
 mod dh_detect;
 mod inputs;
 mod jacobian;
+mod mjcf;
 mod pose;
 mod readme;
 mod urdf;
