@@ -473,6 +473,18 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
                 a.post_rot_x(s, c);
                 parent.mul(&a)
             }
+            // The second and third joints of an MJCF body (hinges about
+            // its own axes, no offset): the parent's columns turned in place.
+            (Motion::RevoluteX, Shape::Bare) => {
+                let mut t = parent;
+                t.post_rot_x(s, c);
+                t
+            }
+            (Motion::RevoluteY, Shape::Bare) => {
+                let mut t = parent;
+                t.post_rot_y(s, c);
+                t
+            }
             _ => parent.mul(&local(j, q, v, s, c)),
         }
     }

@@ -131,6 +131,9 @@ pub(super) fn build(
         .map(|a| a.value.clone())
         .unwrap_or_else(|| stem.to_string());
     let mut b = ModelBuilder::new(name.clone(), "world");
+    // MuJoCo's frames are bodies and sites: no frame per joint (a joint's
+    // frame is its body's, or the intermediate `BODY/JOINT` link's).
+    b.set_joint_frames(false);
     let mut ids: Vec<BodyId> = vec![b.root()];
     for l in &r.links {
         let id = b
