@@ -99,7 +99,7 @@ fn joints_only(bencher: Bencher, name: &str) {
 }
 
 /// Reading the file and building the model.
-#[divan::bench(args = MODELS)]
+#[divan::bench(args = ["panda", "humanoid", "humanoid_CMU", "robosuite_panda"])]
 fn load(bencher: Bencher, name: &str) {
     let Some(path) = file(name) else {
         return;
