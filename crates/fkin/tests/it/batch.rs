@@ -254,6 +254,19 @@ fn batch_equals_scalar_on_ball_and_mujoco_free_joints() {
     check_jacobian(&model, "balls");
 }
 
+/// fkin's MJCF test models: MuJoCo's free joints, balls, several hinges
+/// per body, joint offsets and refs.
+#[cfg(feature = "mjcf")]
+#[test]
+fn batch_equals_scalar_on_the_mjcf_test_models() {
+    for name in ["panda.xml", "humanoid.xml", "features.xml"] {
+        let path = crate::mjcf::data_dir().join(name);
+        let m = fkin::mjcf::load(&path, &Default::default()).unwrap();
+        check_model(&m.model, name);
+        check_jacobian(&m.model, name);
+    }
+}
+
 /// A zero ball quaternion is reported by row and joint, as a floating one is.
 #[test]
 fn zero_ball_quaternion_is_reported_by_row_and_joint() {
