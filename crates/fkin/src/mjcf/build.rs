@@ -403,6 +403,9 @@ impl<'a> Reader<'a> {
                     let gclass = self.class(c, class, "class")?;
                     self.pose(c, &c.name, Some(gclass))?;
                 }
+                "joint" | "freejoint" if world => {
+                    return Err(Raw::new(c.loc, ErrorKind::WorldJoint));
+                }
                 g if GENERATORS.contains(&g) => {
                     return Err(Raw::new(c.loc, ErrorKind::Unsupported(g.to_string())))
                 }

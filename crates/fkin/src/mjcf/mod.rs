@@ -326,6 +326,9 @@ pub enum ErrorKind {
     /// A free joint with other joints in its body.
     #[error("free joint '{0}' shares its body with other joints; a free joint must be alone in its body")]
     FreeNotAlone(String),
+    /// A joint directly in `<worldbody>`.
+    #[error("a joint directly in <worldbody>: the world does not move; put the joint in a <body>")]
+    WorldJoint,
     /// A mocap body not a child of the world, or with joints.
     #[error("mocap body '{0}' must be a child of the world without joints")]
     BadMocap(String),

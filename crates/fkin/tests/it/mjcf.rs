@@ -442,6 +442,7 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco><worldbody><body><joint type=\"ball\" range=\"-1 1\"/></body></worldbody></mujoco>", (1, 52), "range[0] = 0"),
         ("<mujoco><worldbody><body></worldbody></mujoco>", (1, 26), "malformed XML"),
         ("<mujoco>\0</mujoco>", (1, 9), "not text"),
+        ("<mujoco><worldbody><frame><joint/></frame></worldbody></mujoco>", (1, 27), "the world does not move"),
     ];
     for (xml, at, says) in cases {
         let e = err(xml);
