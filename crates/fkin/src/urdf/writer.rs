@@ -433,6 +433,19 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
         used: joints.iter().map(|j| j.name.clone()).collect(),
     };
     let is_link = |k: FrameKind| matches!(k, FrameKind::Link | FrameKind::Tool);
+    // One URDF link per link or tool frame; a frame whose name an earlier
+    // one took (an MJCF site named like a body) gets a fresh name.
+    let mut taken: HashSet<String> = HashSet::new();
+    let link_name: Vec<String> = frames
+        .iter()
+        .map(|f| {
+            if !is_link(f.kind) || taken.insert(f.name.clone()) {
+                f.name.clone()
+            } else {
+                link_names.fresh(&format!("{}_frame", f.name))
+            }
+        })
+        .collect();
     let root = frames
         .iter()
         .position(|f| f.kind == FrameKind::Link && f.joint == JointId(0))
@@ -444,7 +457,7 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
     // The link right after each joint's motion, and the frame it stands for.
     let mut motion_link: Vec<String> = vec![String::new(); joints.len()];
     let mut primary: Vec<Option<usize>> = vec![None; joints.len()];
-    motion_link[0] = frames[root].name.clone();
+    motion_link[0] = link_name[root].clone();
     primary[0] = Some(root);
     for (id, j) in joints.iter().enumerate().skip(1) {
         let first = frames.iter().position(|f| {
@@ -452,15 +465,19 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
         });
         match first {
             Some(f) if j.post.is_identity() => {
-                motion_link[id] = frames[f].name.clone();
+                motion_link[id] = link_name[f].clone();
                 primary[id] = Some(f);
             }
             _ => motion_link[id] = link_names.fresh(&format!("{}_motion", j.name)),
         }
     }
-    for f in frames.iter().filter(|f| is_link(f.kind)) {
+    for (_, name) in frames
+        .iter()
+        .zip(&link_name)
+        .filter(|(f, _)| is_link(f.kind))
+    {
         doc.links.push(Link {
-            name: f.name.clone(),
+            name: name.clone(),
             ..Link::default()
         });
     }
@@ -551,7 +568,7 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
             name,
             JointKind::Fixed,
             motion_link[f.joint.0].clone(),
-            f.name.clone(),
+            link_name[i].clone(),
         );
         let post: Transform = joints[f.joint.0].post;
         joint.origin = Origin::from_transform(&(post * f.placement));

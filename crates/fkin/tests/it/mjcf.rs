@@ -492,3 +492,22 @@ fn humanoid_has_mujocos_qpos_and_balls_in_w_first_order() {
     let want = anchor * rot(Rotation::rot_x(PI)) * anchor.inverse() * rest;
     assert_close(&turned, &want, 1e-14, "shoulder");
 }
+
+#[test]
+fn regression_a_site_named_like_a_body_exports_as_its_own_urdf_link() {
+    // dm_control's CMU humanoid has a body and a site both called "root".
+    let m = ok(
+        r#"<mujoco><worldbody><body name="root" pos="0 0 1"><freejoint name="root"/>
+        <site name="root" pos="0.1 0 0"/><body name="leg"><joint name="hip"/></body>
+        </body></worldbody></mujoco>"#,
+    );
+    let xml = fkin::urdf::writer::model_to_urdf(&m.model).unwrap();
+    let back = fkin::urdf::load_model(&xml, "root.urdf", &Default::default())
+        .unwrap_or_else(|e| panic!("{e}\n{xml}"));
+    let q = [0.1, 0.2, 0.3, 0.0, 0.0, 0.0, 1.0, 0.4];
+    let site = pose(&back, &q, "root_frame", FrameKind::Link);
+    let mut qm = q;
+    qm[3..7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+    let want = pose(&m.model, &qm, "root", FrameKind::Tool);
+    assert_close(&site, &want, 1e-15, "site");
+}

@@ -13,11 +13,50 @@ use fkin::{forward_kinematics_frames, Data};
 use serde_json::Value;
 
 const TOLERANCE: f64 = 1e-12;
+/// Through URDF text: origins as xyz and roll-pitch-yaw, whose conversion
+/// loses digits near pitch ±90° (3e-12 seen).
+const URDF_TOLERANCE: f64 = 1e-10;
 
 fn numbers(v: &Value) -> Vec<f64> {
     v.as_array()
         .map(|a| a.iter().filter_map(Value::as_f64).collect())
         .unwrap_or_default()
+}
+
+/// The model written as URDF (`fkin convert --to urdf`) and read back: every
+/// body at the same pose for `qpos` (free joints' quaternions reordered to
+/// URDF's x y z w). Models with ball joints, which URDF lacks, are skipped.
+fn urdf_round_trip(m: &mjcf::Mjcf, qpos: &[f64]) -> Result<(), String> {
+    if m.joints.iter().any(|j| j.kind == "ball") {
+        return Ok(());
+    }
+    let xml = fkin::urdf::writer::model_to_urdf(&m.model).map_err(|e| e.to_string())?;
+    let back = fkin::urdf::load_model(&xml, "exported.urdf", &Default::default())
+        .map_err(|e| e.to_string())?;
+    let mut q = qpos.to_vec();
+    for j in m.joints.iter().filter(|j| j.kind == "free") {
+        let a = j.qpos_address + 3;
+        q[a..a + 4].copy_from_slice(&[qpos[a + 1], qpos[a + 2], qpos[a + 3], qpos[a]]);
+    }
+    let (mut d1, mut d2) = (Data::new(&m.model), Data::new(&back));
+    forward_kinematics_frames(&m.model, &mut d1, qpos).map_err(|e| e.to_string())?;
+    forward_kinematics_frames(&back, &mut d2, &q).map_err(|e| e.to_string())?;
+    for b in &m.bodies {
+        let (Some(f1), Some(f2)) = (
+            m.model.frame_id_of_kind(b, FrameKind::Link),
+            back.frame_id_of_kind(b, FrameKind::Link),
+        ) else {
+            return Err(format!("body '{b}' missing"));
+        };
+        let d = d1
+            .frame(f1)
+            .expect("frame")
+            .max_abs_diff(d2.frame(f2).expect("frame"));
+        if d > URDF_TOLERANCE {
+            return Err(format!("body '{b}' moved by {d:.1e}"));
+        }
+    }
+    Ok(())
 }
 
 #[test]
@@ -31,7 +70,7 @@ fn mjcf_conformance_against_mujoco() {
     let models = index["models"].as_array().expect("models");
     let mut rejected_by_mujoco = Vec::new();
     let mut failures = Vec::new();
-    let (mut compared, mut poses, mut worst) = (0usize, 0usize, 0.0f64);
+    let (mut compared, mut poses, mut worst, mut exported) = (0usize, 0usize, 0.0f64, 0usize);
     for entry in models {
         let file = entry["file"].as_str().unwrap_or_default().to_string();
         if entry["mujoco"] != "compiles" {
@@ -156,6 +195,12 @@ fn mjcf_conformance_against_mujoco() {
                 }
             }
         }
+        if bad.is_none() {
+            bad = urdf_round_trip(&m, &numbers(&reference["rows"][0]["qpos"]))
+                .err()
+                .map(|e| format!("as URDF: {e}"));
+            exported += usize::from(bad.is_none() && m.joints.iter().all(|j| j.kind != "ball"));
+        }
         match bad {
             Some(b) => failures.push(format!("{file}: {b}")),
             None => compared += 1,
@@ -167,6 +212,7 @@ fn mjcf_conformance_against_mujoco() {
         models.len(),
         models.len() - rejected_by_mujoco.len()
     );
+    eprintln!("{exported} of them (those without ball joints) written as URDF and read back with the same body poses");
     eprintln!("MuJoCo rejects {} files:", rejected_by_mujoco.len());
     for r in &rejected_by_mujoco {
         eprintln!("  {r}");
