@@ -429,7 +429,6 @@ pub fn parse(text: &str, file: &str, options: &Options) -> Result<Mjcf, MjcfErro
 /// As [`parse`]; a file that cannot be read is [`ErrorKind::Io`] at 1:1.
 pub fn load(path: &Path, options: &Options) -> Result<Mjcf, MjcfError> {
     let display = path.display().to_string();
-    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
     let io_error = |message: String| MjcfError {
         file: display.clone(),
         line: 1,
@@ -441,10 +440,9 @@ pub fn load(path: &Path, options: &Options) -> Result<Mjcf, MjcfError> {
         }),
         included_from: Vec::new(),
     };
-    if size > MAX_FILE_BYTES {
-        return Err(io_error("larger than 64 MiB".into()));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| io_error(e.to_string()))?;
+    let text = xml::read_bounded(path)
+        .map_err(|e| io_error(e.to_string()))?
+        .ok_or_else(|| io_error("larger than 64 MiB".into()))?;
     read(text, display, Some(path.to_path_buf()), options)
 }
 

@@ -235,22 +235,22 @@ impl Files {
             names.push(path.display().to_string());
             return Err(Raw::new(vloc, ErrorKind::IncludeCycle(names)));
         }
-        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-        if size > MAX_FILE_BYTES || self.total + size > MAX_TOTAL_BYTES {
-            return Err(Raw::new(
-                vloc,
-                ErrorKind::TooLarge(path.display().to_string()),
-            ));
-        }
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let io = |message: String| {
             Raw::new(
                 vloc,
                 ErrorKind::Io {
                     path: path.display().to_string(),
-                    message: e.to_string(),
+                    message,
                 },
             )
-        })?;
+        };
+        let text = read_bounded(&path).map_err(|e| io(e.to_string()))?;
+        let Some(text) = text.filter(|t| self.total + t.len() as u64 <= MAX_TOTAL_BYTES) else {
+            return Err(Raw::new(
+                vloc,
+                ErrorKind::TooLarge(path.display().to_string()),
+            ));
+        };
         self.total += text.len() as u64;
         let index = self.list.len();
         self.list.push(SourceFile {
@@ -371,6 +371,22 @@ fn too_deep(text: &str, max: usize) -> Option<usize> {
         }
     }
     None
+}
+
+/// The file's text, or `None` when it is larger than [`MAX_FILE_BYTES`]
+/// (read at most one byte past the limit, whatever the file claims).
+pub fn read_bounded(path: &Path) -> std::io::Result<Option<String>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Ok(None);
+    }
+    String::from_utf8(bytes)
+        .map(Some)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
 }
 
 /// Byte offset of 1-based `row`, `col` (characters) in `text`.
