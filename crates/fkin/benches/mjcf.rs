@@ -1,7 +1,7 @@
 //! Forward kinematics of MJCF models, single-threaded and scalar, one
-//! configuration per call: the joint poses alone, and every frame (each
-//! body, site, joint and fixed-body frame) as MuJoCo's `mj_kinematics`
-//! gives every body and site; and reading a model.
+//! configuration per call: every body (MuJoCo's `xpos`/`xmat`), every frame
+//! (each body, site, intermediate link and fixed-body frame), the joint
+//! poses alone; and reading a model.
 //!
 //! `cargo bench -p fkin --bench mjcf`; `scripts/mjcf_bench` runs it beside
 //! MuJoCo's C `mj_kinematics` on the same files. fkin's own Panda and
@@ -78,6 +78,43 @@ fn every_frame(bencher: Bencher, name: &str) {
         i = (i + 1) & 1023;
         let r = forward_kinematics_frames(&model, &mut data, black_box(&qs[i]));
         black_box(data.world_from_frame());
+        r
+    });
+}
+
+/// Every MuJoCo body, as `mj_kinematics` gives `xpos`/`xmat`: the joint
+/// poses, then each body frame from its joint (a product only for bodies
+/// fixed to another, whose placement is not the identity).
+#[divan::bench(args = MODELS)]
+fn every_body(bencher: Bencher, name: &str) {
+    let Some((model, qs)) = setup(name) else {
+        return;
+    };
+    let bodies: Vec<(usize, Option<fkin::Transform>)> = model
+        .frames()
+        .iter()
+        .filter(|f| f.kind == fkin::model::FrameKind::Link && !f.name.contains('/'))
+        .map(|f| {
+            (
+                f.joint.0,
+                (!f.placement.is_identity()).then_some(f.placement),
+            )
+        })
+        .collect();
+    let mut out = vec![fkin::Transform::IDENTITY; bodies.len()];
+    let mut data = Data::new(&model);
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) & 1023;
+        let r = forward_kinematics(&model, &mut data, black_box(&qs[i]));
+        let joints = data.world_from_joint();
+        for (o, (j, p)) in out.iter_mut().zip(&bodies) {
+            *o = match p {
+                Some(p) => joints[*j] * *p,
+                None => joints[*j],
+            };
+        }
+        black_box(&out);
         r
     });
 }
