@@ -92,13 +92,16 @@ pub(super) fn build(
         notes: Vec::new(),
     };
     r.first_body.insert("world".into(), root.loc);
-    // The top-level defaults are class "main", whatever they are called.
+    // The top-level defaults are class "main".
     r.classes.push(Class {
         parent: None,
         elems: Vec::new(),
     });
     r.class_of.insert("main", 0);
     for d in root.children_named("default") {
+        if let Some(c) = d.attr("class").filter(|c| c.value != "main") {
+            return Err(Raw::new(c.loc, ErrorKind::RenamedMain(c.value.clone())));
+        }
         r.read_defaults(d, 0, true)?;
     }
     for wb in root.children_named("worldbody") {

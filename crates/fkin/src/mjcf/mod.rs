@@ -298,6 +298,9 @@ pub enum ErrorKind {
     /// A `class` or `childclass` naming no default class.
     #[error("unknown default class '{0}'")]
     UnknownClass(String),
+    /// A top-level `<default>` with a class other than `main`.
+    #[error("the top-level <default> is class 'main' and cannot be renamed '{0}'; nest <default class=\"{0}\"> inside it")]
+    RenamedMain(String),
     /// Two default classes with one name.
     #[error("default class '{0}' is defined twice")]
     DuplicateClass(String),

@@ -272,12 +272,9 @@ impl Files {
 
     /// Where an include of `name` from file `from` may be: relative to the
     /// including file's folder, then to the main file's folder (MuJoCo's
-    /// rule), as given when absolute.
+    /// rule), as given when absolute; `\` is read as `/` on systems where
+    /// it is not a separator.
     fn candidates(&self, from: usize, name: &str) -> Vec<PathBuf> {
-        let p = Path::new(name);
-        if p.is_absolute() {
-            return vec![p.to_path_buf()];
-        }
         let dir = |f: usize| {
             self.list[f]
                 .path
@@ -285,10 +282,25 @@ impl Files {
                 .and_then(|p| p.parent().map(Path::to_path_buf))
                 .unwrap_or_default()
         };
-        let mut out = vec![dir(from).join(p)];
-        let main = dir(0).join(p);
-        if !out.contains(&main) {
-            out.push(main);
+        // Windows separators, as some models write them (metaworld), too.
+        let slashed = name.replace('\\', "/");
+        let mut names = vec![name];
+        if slashed != name {
+            names.push(&slashed);
+        }
+        let mut out: Vec<PathBuf> = Vec::new();
+        for n in names {
+            let p = Path::new(n);
+            let tries = if p.is_absolute() {
+                vec![p.to_path_buf()]
+            } else {
+                vec![dir(from).join(p), dir(0).join(p)]
+            };
+            for t in tries {
+                if !out.contains(&t) {
+                    out.push(t);
+                }
+            }
         }
         out
     }

@@ -399,6 +399,13 @@ fn includes_are_read_relative_to_the_including_file_and_errors_name_the_chain() 
     let m = mjcf::load(&main, &Options::default()).unwrap();
     assert_eq!(m.bodies, ["world", "x"]);
     assert_eq!(m.files.len(), 3);
+    // Windows separators (as metaworld writes them) are read as '/'.
+    let windows = dir.join("windows.xml");
+    std::fs::write(&windows, "<mujoco><include file=\"sub\\a.xml\"/></mujoco>").unwrap();
+    assert_eq!(
+        mjcf::load(&windows, &Options::default()).unwrap().bodies,
+        ["world", "x"]
+    );
     std::fs::write(
         dir.join("sub/b.xml"),
         "<mujoco><include file=\"a.xml\"/></mujoco>",
@@ -442,6 +449,7 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco><worldbody><body><joint type=\"ball\" range=\"-1 1\"/></body></worldbody></mujoco>", (1, 52), "range[0] = 0"),
         ("<mujoco><worldbody><body></worldbody></mujoco>", (1, 26), "malformed XML"),
         ("<mujoco>\0</mujoco>", (1, 9), "not text"),
+        ("<mujoco><default class=\"x\"/></mujoco>", (1, 25), "cannot be renamed"),
         ("<mujoco><worldbody><frame><joint/></frame></worldbody></mujoco>", (1, 27), "the world does not move"),
     ];
     for (xml, at, says) in cases {
