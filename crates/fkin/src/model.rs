@@ -307,12 +307,15 @@ pub struct Frame {
 /// and every exporter. [`JointType`] (what the user describes) becomes a
 /// `Motion` in exactly one place, the compiler's `specialise`.
 ///
-/// Adding a joint kind (spherical, universal, …) means: a [`JointType`]
-/// variant and its arm in `specialise`; a `Motion` variant with its arms in
+/// Adding a joint kind (universal, …) means: a [`JointType`] variant and
+/// its arm in `specialise`; a `Motion` variant with its arms in
 /// [`Motion::nq`], [`Motion::variables`] and [`Motion::screw`] (`None` for
-/// multi-valued kinds); its arm in the kernel's `motion_matrix` and in the
-/// reference evaluator; and, for multi-valued kinds, its columns in the
-/// Jacobian.
+/// multi-valued kinds); its arm in the kernel's `motion_matrix`, in the
+/// batched lanes and in the reference evaluator; and, for multi-valued
+/// kinds, its columns in the Jacobian and its part of `configuration_rate`.
+/// Quaternion-driven kinds ([`Motion::Floating`], [`Motion::Ball`]) say
+/// where their quaternion is through [`Motion::quaternion`], which the
+/// zero-quaternion checks, `nv` and the velocity columns read.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Motion {
