@@ -165,3 +165,29 @@ fn urdf_writer_refuses_a_ball_joint_by_name() {
     );
     assert!(err.to_string().contains("'ball'"), "{err}");
 }
+
+/// Workspace sampling draws each ball's quaternion on the unit sphere, and
+/// the reach bound holds: a ball turns, it does not translate.
+#[cfg(feature = "workspace")]
+#[test]
+fn workspace_samples_ball_joints_on_the_sphere_within_the_reach_bound() {
+    use fkin::workspace::{reach_bound, sample::Sampler, sampling_ranges};
+    let model = one_ball(QuaternionOrder::WXyz);
+    let ranges = sampling_ranges(&model, &[]).unwrap();
+    let tip_frame = model.frame_id("tip").unwrap();
+    let bound = reach_bound(&model, tip_frame, [0.0; 3], &ranges);
+    let base = Transform::from_xyz_rpy([0.1, 0.2, 0.3], [0.4, 0.0, -0.2]).translation;
+    // |placement| + 0.5 for the tip: the ball adds no length.
+    let want = fkin::math::norm(base) + 0.5;
+    assert!((bound - want).abs() < 1e-12, "{bound} vs {want}");
+    let sampler = Sampler::new(&model, &ranges, 7);
+    let mut q = vec![0.0; model.nq()];
+    for i in 0..500 {
+        sampler.configuration(i, &mut q);
+        let n: f64 = q.iter().map(|v| v * v).sum();
+        assert!((n - 1.0).abs() < 1e-12, "{q:?}");
+        let p = tip(&model, &q).translation;
+        let d = fkin::math::norm(fkin::math::sub(p, base));
+        assert!((d - 0.5).abs() < 1e-12, "the tip stays on its sphere: {d}");
+    }
+}
