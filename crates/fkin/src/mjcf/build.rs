@@ -137,11 +137,16 @@ pub(super) fn build(
     // MuJoCo's frames are bodies and sites: no frame per joint (a joint's
     // frame is its body's, or the intermediate `BODY/JOINT` link's).
     b.set_joint_frames(false);
+    // A model error points at the element it names, else at <mujoco>.
+    let located = |e: crate::model::ModelError| {
+        let loc = r.element_of(&e).unwrap_or(root.loc);
+        Raw::new(loc, ErrorKind::Model(e))
+    };
     let mut ids: Vec<BodyId> = vec![b.root()];
     for l in &r.links {
         let id = b
             .add_body(ids[l.parent], l.joint.clone(), l.name.clone())
-            .map_err(|e| Raw::new(root.loc, ErrorKind::Model(e)))?;
+            .map_err(located)?;
         ids.push(id);
     }
     // MuJoCo numbers sites body by body (in body order), in file order
@@ -163,11 +168,9 @@ pub(super) fn build(
         .collect();
     for (site, link, at) in &sites {
         b.add_frame(site.clone(), ids[*link], *at)
-            .map_err(|e| Raw::new(root.loc, ErrorKind::Model(e)))?;
+            .map_err(located)?;
     }
-    let model = b
-        .compile()
-        .map_err(|e| Raw::new(root.loc, ErrorKind::Model(e)))?;
+    let model = b.compile().map_err(located)?;
     Ok(Mjcf {
         name,
         model,
@@ -236,6 +239,32 @@ fn read_compiler(root: &Elem) -> Result<Compiler, Raw> {
 }
 
 impl<'a> Reader<'a> {
+    /// The element a model error names: a joint, a body (also through its
+    /// `BODY/weld` joint or `BODY/JOINT` link) or a site.
+    fn element_of(&self, e: &crate::model::ModelError) -> Option<Loc> {
+        use crate::model::ModelError as M;
+        let name = match e {
+            M::DuplicateJoint(n) | M::DuplicateLink(n) | M::BadMimic(n) => n,
+            M::BadAxis { joint, .. }
+            | M::BadLimits { joint, .. }
+            | M::UnknownMimicMaster { joint, .. }
+            | M::MimicNotScalar { joint, .. }
+            | M::MimicOverflow { joint, .. } => joint,
+            M::BadTransform { name, .. } | M::TooLarge { name, .. } => name,
+            M::MimicCycle(names) => names.first()?,
+            _ => return None,
+        };
+        let body = name.split('/').next().unwrap_or(name);
+        let joint = name.rsplit('/').next().unwrap_or(name);
+        self.first_joint
+            .get(name)
+            .or_else(|| self.first_site.get(name))
+            .or_else(|| self.first_body.get(name))
+            .or_else(|| self.first_joint.get(joint))
+            .or_else(|| self.first_body.get(body))
+            .copied()
+    }
+
     fn at(&self, loc: Loc) -> String {
         where_is(self.files, loc)
     }
