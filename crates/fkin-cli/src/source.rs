@@ -119,7 +119,10 @@ impl ConfigArgs {
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
             }
-            let fix = if self.q.is_none() && self.joint.is_empty() {
+            let fix = if self.q.is_none() && self.joint.is_empty() && robot.mjcf.is_some() {
+                "no --q was given, so this is MuJoCo's qpos0 (each joint at its ref): give values inside \
+                 the limits with --q or --joint NAME=VALUE"
+            } else if self.q.is_none() && self.joint.is_empty() {
                 "no --q was given, so this is the zero configuration: give values inside the limits with \
                  --q or --joint NAME=VALUE"
             } else {

@@ -227,3 +227,22 @@ fn bench_runs_the_batched_engine_on_an_mjcf_model() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("humanoid"), "{out}");
 }
+
+#[test]
+fn regression_a_ref_outside_the_range_warns_of_qpos0_not_of_zeros() {
+    let file = write(
+        "outside.xml",
+        r#"<mujoco><worldbody><body name="b"><joint name="j" ref="100" range="-90 90"/></body></worldbody></mujoco>"#,
+    );
+    let (code, out, err) = fkin(&["pose", "--mjcf", &file, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("joint 'j' = 1.745329 is outside its limits"),
+        "{err}"
+    );
+    assert!(
+        err.contains("MuJoCo's qpos0 (each joint at its ref)"),
+        "{err}"
+    );
+    assert!((json(&out)["q"][0].as_f64().unwrap() - 100f64.to_radians()).abs() < 1e-15);
+}
