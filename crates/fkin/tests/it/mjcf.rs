@@ -449,6 +449,8 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco><worldbody><body><joint type=\"ball\" range=\"-1 1\"/></body></worldbody></mujoco>", (1, 52), "range[0] = 0"),
         ("<mujoco><worldbody><body></worldbody></mujoco>", (1, 26), "malformed XML"),
         ("<mujoco>\0</mujoco>", (1, 9), "not text"),
+        ("<mujoco><worldbody><camera xyaxes=\"1 0 0 2 0 0\"/></worldbody></mujoco>", (1, 36), "parallel"),
+        ("<mujoco><worldbody><body><geom zaxis=\"0 0 0\"/></body></worldbody></mujoco>", (1, 39), "zero length"),
         ("<mujoco><worldbody><body name=\"far\" pos=\"1e200 0 0\"/></worldbody></mujoco>", (1, 32), "far/weld"),
         ("<mujoco><worldbody><body name=\"b\">\n<joint type=\"slide\" ref=\"1e300\"/></body></worldbody></mujoco>", (2, 1), "beyond the"),
         ("<mujoco><default class=\"x\"/></mujoco>", (1, 25), "cannot be renamed"),
