@@ -73,13 +73,17 @@ def sample(model, rng):
 
 def main():
     out, configs, packages = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
+    out = os.path.abspath(out)
     os.makedirs(out, exist_ok=True)
+    packages = [os.path.abspath(p) if p.endswith(".xml") else p for p in packages]
+    # MuJoCo writes MUJOCO_LOG.TXT into the working folder: keep it there.
+    os.chdir(out)
     rng = np.random.default_rng(20261215)
     index = []
     files = []
     for package in packages:
         if package.endswith(".xml"):
-            files.append(("fkin tests", os.path.abspath(package)))
+            files.append(("fkin tests", package))
             continue
         for base in package_dirs(package):
             for folder, dirs, names in sorted(os.walk(base)):
