@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod calibrate;
 pub mod check;
+pub mod check_mjcf;
 pub mod convert;
 pub mod convert_dh;
 pub mod dh;

@@ -23,6 +23,12 @@ mod end_effector;
 mod hardening;
 mod jacobian;
 mod manipulability;
+#[cfg(feature = "mjcf")]
+mod mjcf;
+#[cfg(all(feature = "mjcf", feature = "urdf"))]
+mod mjcf_fuzz;
+#[cfg(feature = "mjcf")]
+mod mjcf_mujoco;
 mod model;
 #[cfg(feature = "urdf")]
 mod urdf;
