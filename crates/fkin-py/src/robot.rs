@@ -637,6 +637,186 @@ impl Robot {
         Ok(robot)
     }
 
+    /// Identifies the robot's true geometry from measured tool positions
+    /// (N × 3, metres) and optionally orientations (N × 3 × 3 rotation
+    /// matrices) at the joint values `q` (N × nq), in the measurement
+    /// frame. Returns the calibrated robot and the report (a dict: errors
+    /// before and after, every parameter with its correction, standard
+    /// deviation and status, rank, observability, predicted accuracy).
+    #[pyo3(signature = (q, positions, orientations=None, *, model="poe", robust=true, sigma_position=20e-6, sigma_rotation=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn calibrate<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        positions: &Bound<'py, PyAny>,
+        orientations: Option<&Bound<'py, PyAny>>,
+        model: &str,
+        robust: bool,
+        sigma_position: f64,
+        sigma_rotation: Option<f64>,
+    ) -> PyResult<(Robot, Bound<'py, PyDict>)> {
+        use fkin::calibrate::{self as cal, Chain, Measurement, Options, Status};
+        let fail = |m: String| err(py, "CalibrationError", m);
+        let nq = self.model.nq();
+        let qa = read_f64(q, "q")?;
+        let pa = read_f64(positions, "positions")?;
+        let (qs, ps) = (qa.as_slice()?, pa.as_slice()?);
+        if qa.shape().len() != 2 || qa.shape()[1] != nq {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!("q: expected shape (N, {nq}), got {:?}", qa.shape()),
+            ));
+        }
+        let n = qa.shape()[0];
+        if pa.shape() != [n, 3] {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!("positions: expected shape ({n}, 3), got {:?}", pa.shape()),
+            ));
+        }
+        let rot = match orientations {
+            None => None,
+            Some(o) => {
+                let oa = read_f64(o, "orientations")?;
+                if oa.shape() != [n, 3, 3] {
+                    return Err(err(
+                        py,
+                        "ShapeError",
+                        format!(
+                            "orientations: expected shape ({n}, 3, 3), got {:?}",
+                            oa.shape()
+                        ),
+                    ));
+                }
+                Some(oa.as_slice()?.to_vec())
+            }
+        };
+        let data: Vec<Measurement> = (0..n)
+            .map(|i| {
+                let mut m = Measurement::position(
+                    qs[i * nq..(i + 1) * nq].to_vec(),
+                    [ps[3 * i], ps[3 * i + 1], ps[3 * i + 2]],
+                );
+                m.line = i + 1;
+                if let Some(r) = &rot {
+                    let r = &r[9 * i..9 * i + 9];
+                    m.orientation = Some(fkin::math::Rotation([
+                        [r[0], r[1], r[2]],
+                        [r[3], r[4], r[5]],
+                        [r[6], r[7], r[8]],
+                    ]));
+                }
+                m
+            })
+            .collect();
+        let poe = || {
+            fkin::poe::PoeChain::from_model(&self.model, self.model.end_effector()).map_err(|e| {
+                fail(format!(
+                    "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
+                     revolute, prismatic or helical joints, each driven by its own variable",
+                    self.model.name()
+                ))
+            })
+        };
+        let chain = match model {
+            "poe" => Chain::poe(&poe()?).map_err(|e| fail(e.to_string()))?,
+            "mdh-hayati" | "dh" => {
+                let table = match &self.dh {
+                    Some(t) => t.clone(),
+                    None => {
+                        fkin::convert::poe_to_dh(&poe()?, fkin::dh::Convention::Modified)
+                            .map_err(|e| fail(format!("no DH table ({e}); use model=\"poe\"")))?
+                            .table
+                    }
+                };
+                Chain::dh(&table, model == "mdh-hayati").map_err(|e| fail(e.to_string()))?
+            }
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "model={other:?}: choose \"poe\", \"mdh-hayati\" or \"dh\""
+                )))
+            }
+        };
+        let defaults = Options::default();
+        let options = Options {
+            robust,
+            sigma_position,
+            sigma_rotation: sigma_rotation.unwrap_or(defaults.sigma_rotation),
+            ..defaults
+        };
+        let c = py
+            .detach(|| cal::calibrate(&chain, &data, &options))
+            .map_err(|e| fail(e.to_string()))?;
+        let calibrated = match (model, c.chain.to_dh_table()) {
+            ("poe", _) | (_, None) => {
+                let m = fkin::convert::poe_to_model(&c.chain.to_poe())
+                    .map_err(|e| fail(e.to_string()))?;
+                Robot::new(m, None, "POE")
+            }
+            (_, Some(t)) => {
+                let m = t.to_model().map_err(|e| fail(e.to_string()))?;
+                Robot::new(m, Some(t), "DH")
+            }
+        };
+        let report = PyDict::new(py);
+        let stats = |f: &cal::FitStats| -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("count", f.count)?;
+            d.set_item("position_rms", f.position_rms)?;
+            d.set_item("position_max", f.position_max)?;
+            d.set_item("rotation_rms", f.rotation_rms)?;
+            d.set_item("rotation_max", f.rotation_max)?;
+            Ok(d)
+        };
+        report.set_item("model", model)?;
+        report.set_item("before", stats(&c.before)?)?;
+        report.set_item("registered", stats(&c.registered)?)?;
+        report.set_item("after", stats(&c.after)?)?;
+        report.set_item("rank", c.rank)?;
+        report.set_item("iterations", c.iterations)?;
+        report.set_item("variance_factor", c.variance_factor)?;
+        report.set_item("outliers", c.outliers.clone())?;
+        report.set_item("singular_values", c.singular_values.clone())?;
+        let o = &c.observability;
+        let obs = PyDict::new(py);
+        for (k, v) in [
+            ("o1", o.o1),
+            ("o2", o.o2),
+            ("o3", o.o3),
+            ("o4", o.o4),
+            ("o5", o.o5),
+            ("condition", o.condition),
+        ] {
+            obs.set_item(k, v)?;
+        }
+        report.set_item("observability", obs)?;
+        let acc = PyDict::new(py);
+        acc.set_item("rms", c.predicted.rms)?;
+        acc.set_item("max", c.predicted.max)?;
+        acc.set_item("samples", c.predicted.samples)?;
+        report.set_item("predicted", acc)?;
+        let mut params = Vec::with_capacity(c.params.len());
+        for p in &c.params {
+            let d = PyDict::new(py);
+            d.set_item("name", &p.param.name)?;
+            let (status, reason) = match &p.status {
+                Status::Free => ("identified", String::new()),
+                Status::Unobservable(r) => ("unobservable", r.clone()),
+                Status::Redundant { reason, .. } => ("redundant", reason.clone()),
+            };
+            d.set_item("status", status)?;
+            d.set_item("reason", reason)?;
+            d.set_item("correction", p.correction)?;
+            d.set_item("sigma", p.sigma)?;
+            params.push(d);
+        }
+        report.set_item("params", params)?;
+        Ok((calibrated, report))
+    }
+
     /// The robot as URDF XML text.
     fn to_urdf(&self, py: Python<'_>) -> PyResult<String> {
         fkin::urdf::writer::model_to_urdf(&self.model)

@@ -10,6 +10,7 @@ configurations ``(N, nq)`` give ``(N, 4, 4)``. Units are radians and metres.
 """
 
 from ._errors import (
+    CalibrationError,
     ConfigurationError,
     ConversionError,
     DhFileError,
@@ -43,6 +44,7 @@ from ._fkin import (
 __all__ = [
     "DH",
     "POE",
+    "CalibrationError",
     "ConfigurationError",
     "ConversionError",
     "Detection",

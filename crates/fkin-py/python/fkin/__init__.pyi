@@ -8,6 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._errors import (
+    CalibrationError as CalibrationError,
     ConfigurationError as ConfigurationError,
     ConversionError as ConversionError,
     DhFileError as DhFileError,
@@ -128,6 +129,17 @@ class Robot:
         base: Optional[str] = None,
         tip: Optional[str] = None,
     ) -> Robot: ...
+    def calibrate(
+        self,
+        q: npt.ArrayLike,
+        positions: npt.ArrayLike,
+        orientations: Optional[npt.ArrayLike] = None,
+        *,
+        model: Literal["poe", "mdh-hayati", "dh"] = "poe",
+        robust: bool = True,
+        sigma_position: float = 2e-05,
+        sigma_rotation: Optional[float] = None,
+    ) -> tuple[Robot, dict[str, object]]: ...
     def to_urdf(self) -> str: ...
     def to_toml(self) -> str: ...
 
@@ -224,6 +236,7 @@ def quaternion(t: npt.ArrayLike) -> _FloatArray: ...
 __all__ = [
     "DH",
     "POE",
+    "CalibrationError",
     "ConfigurationError",
     "ConversionError",
     "Detection",

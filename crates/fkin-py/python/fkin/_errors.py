@@ -78,7 +78,12 @@ class ConversionError(Error, ValueError):
     """A model that cannot be written in the requested form (DH, URDF)."""
 
 
+class CalibrationError(Error, ValueError):
+    """A calibration that cannot run: a robot it cannot model, too few or inconsistent measurements, a fit that diverges."""
+
+
 __all__ = [
+    "CalibrationError",
     "ConfigurationError",
     "ConversionError",
     "DhFileError",

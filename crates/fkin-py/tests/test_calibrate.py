@@ -1,0 +1,88 @@
+"""robot.calibrate: the true geometry found again from simulated measurements."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import fkin
+
+# Universal Robots' UR5 table, standard DH: (d, a, alpha).
+UR5 = [
+    (0.089159, 0.0, math.pi / 2),
+    (0.0, -0.425, 0.0),
+    (0.0, -0.39225, 0.0),
+    (0.10915, 0.0, math.pi / 2),
+    (0.09465, 0.0, -math.pi / 2),
+    (0.0823, 0.0, 0.0),
+]
+
+
+def ur5(errors: np.ndarray | None = None) -> fkin.Robot:
+    rows = []
+    for i, (d, a, alpha) in enumerate(UR5):
+        e = np.zeros(4) if errors is None else errors[i]
+        rows.append({"d": d + e[0], "a": a + e[1], "alpha": alpha + e[2], "theta": e[3], "lower": -math.pi, "upper": math.pi})
+    return fkin.DH(rows, convention="standard", name="ur5")
+
+
+# Errors of 0.5 mm and 0.1° per parameter, fixed by a seed.
+ERRORS = np.random.default_rng(7).normal(size=(6, 4)) * np.array([5e-4, 5e-4, math.radians(0.1), math.radians(0.1)])
+NOMINAL = ur5()
+TRUTH = ur5(ERRORS)
+
+
+def test_position_calibration_recovers_the_true_positions() -> None:
+    Q = NOMINAL.random(40, seed=1)
+    P = TRUTH.fk(Q)[:, :3, 3]
+    robot, report = NOMINAL.calibrate(Q, P)
+    assert report["before"]["position_rms"] > 1e-4
+    assert report["after"]["position_rms"] < 1e-8
+    V = NOMINAL.random(200, seed=2)
+    np.testing.assert_allclose(robot.fk(V)[:, :3, 3], TRUTH.fk(V)[:, :3, 3], atol=1e-7)
+    # The rank report names what position data cannot separate.
+    held = [p for p in report["params"] if p["status"] != "identified"]
+    assert held and all(p["reason"] for p in held)
+    assert report["rank"] == sum(p["status"] == "identified" for p in report["params"])
+    assert report["observability"]["condition"] > 1
+
+
+def test_full_pose_calibration_recovers_poses_and_hayati_agrees() -> None:
+    Q = NOMINAL.random(12, seed=3)
+    T = TRUTH.fk(Q)
+    V = NOMINAL.random(100, seed=4)
+    for model in ("poe", "mdh-hayati"):
+        robot, report = NOMINAL.calibrate(Q, T[:, :3, 3], T[:, :3, :3], model=model)
+        assert report["model"] == model
+        assert report["after"]["position_rms"] < 1e-8, model
+        np.testing.assert_allclose(robot.fk(V), TRUTH.fk(V), atol=1e-7)
+
+
+def test_gross_outliers_are_resisted() -> None:
+    rng = np.random.default_rng(11)
+    Q = NOMINAL.random(40, seed=5)
+    P = TRUTH.fk(Q)[:, :3, 3] + rng.normal(scale=20e-6, size=(40, 3))
+    P[:2] += 5e-3  # 5 % of the poses off by 5 mm
+    robot, report = NOMINAL.calibrate(Q, P)
+    assert set(report["outliers"]) >= {0, 1}
+    V = NOMINAL.random(200, seed=6)
+    err = np.linalg.norm(robot.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
+    assert np.sqrt(np.mean(err**2)) < 1e-4
+    least, _ = NOMINAL.calibrate(Q, P, robust=False)
+    err_ls = np.linalg.norm(least.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
+    assert np.sqrt(np.mean(err_ls**2)) > 3 * np.sqrt(np.mean(err**2))
+
+
+def test_bad_calibration_input_is_a_clear_error() -> None:
+    Q = NOMINAL.random(10, seed=1)
+    P = TRUTH.fk(Q)[:, :3, 3]
+    with pytest.raises(fkin.ShapeError, match="positions"):
+        NOMINAL.calibrate(Q, P[:, :2])
+    with pytest.raises(fkin.ShapeError, match="q"):
+        NOMINAL.calibrate(Q[:, :5], P)
+    with pytest.raises(ValueError, match="model="):
+        NOMINAL.calibrate(Q, P, model="kalman")  # type: ignore[arg-type]
+    with pytest.raises(fkin.CalibrationError):
+        NOMINAL.calibrate(Q[:2], P[:2])
