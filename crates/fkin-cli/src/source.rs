@@ -34,6 +34,15 @@ pub struct RobotArgs {
     /// root link `universe`, 7 values `x y z qx qy qz qw` first in q.
     #[arg(long, requires = "urdf")]
     pub floating_base: bool,
+    /// An SDFormat file (1.4–1.9; see docs/SDF.md). q holds its movable,
+    /// non-mimic joints in document order (universal: axis, then axis2).
+    /// `model://` includes are searched in --package-path, then
+    /// GZ_SIM_RESOURCE_PATH, IGN_GAZEBO_RESOURCE_PATH, SDF_PATH, GAZEBO_MODEL_PATH.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf"])]
+    pub sdf: Option<PathBuf>,
+    /// The model to read from an SDFormat <world> holding several.
+    #[arg(long = "model", value_name = "NAME", requires = "sdf")]
+    pub sdf_model: Option<String>,
 }
 
 /// The configuration options shared by the commands that evaluate one `q`.
@@ -134,6 +143,8 @@ pub struct Robot {
     pub dh: Option<DhTable>,
     /// The URDF document, when the robot came from one.
     pub urdf: Option<Urdf>,
+    /// The SDFormat reading, when the robot came from one.
+    pub sdf: Option<fkin::sdf::Sdf>,
     /// Whether the robot's file gave angles in degrees (messages use them).
     pub degrees: bool,
 }
@@ -162,6 +173,25 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: Some(urdf),
+                sdf: None,
+                degrees: false,
+            });
+        }
+        if let Some(path) = &self.sdf {
+            let sdf = read_sdf(path, &self.package_path, self.sdf_model.as_deref())?;
+            for w in sdf
+                .warnings
+                .iter()
+                .filter(|w| matches!(w.kind, fkin::sdf::WarningKind::LoopClosure { .. }))
+            {
+                eprintln!("{w}");
+            }
+            return Ok(Robot {
+                name: sdf.name.clone(),
+                model: sdf.model.clone(),
+                dh: None,
+                urdf: None,
+                sdf: Some(sdf),
                 degrees: false,
             });
         }
@@ -178,6 +208,7 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: None,
+                sdf: None,
                 degrees,
             });
         }
@@ -192,6 +223,7 @@ impl RobotArgs {
                 model,
                 dh: Some(table),
                 urdf: None,
+                sdf: None,
                 degrees: file.degrees,
             });
         }
@@ -209,9 +241,25 @@ impl RobotArgs {
             model,
             dh: Some(table),
             urdf: None,
+            sdf: None,
             degrees: false,
         })
     }
+}
+
+/// Reads an SDFormat file; `model://` URIs are searched in `package_paths`,
+/// then the folders of [`fkin::sdf::RESOURCE_PATH_VARIABLES`].
+pub fn read_sdf(
+    path: &std::path::Path,
+    package_paths: &[PathBuf],
+    model: Option<&str>,
+) -> Result<fkin::sdf::Sdf, CliError> {
+    let mut options =
+        fkin::sdf::Options::with_paths(package_paths.iter().cloned()).with_environment();
+    if let Some(m) = model {
+        options = options.with_model(m);
+    }
+    fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))
 }
 
 /// Reads and parses a DH table file, with the offending line in the message.

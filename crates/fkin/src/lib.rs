@@ -30,6 +30,7 @@
 //!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
 //! - `parallel`: the batched engine over rayon's thread pool, with `rayon`;
+//! - `sdf`: the SDFormat reader (`fkin::sdf`; turns on `urdf`);
 //! - `workspace`: workspace analysis (`fkin::workspace`; turns on
 //!   `parallel`), with `quickhull` and `glam`;
 //! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
@@ -51,6 +52,8 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+#[cfg(feature = "sdf")]
+pub mod sdf;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 #[cfg(feature = "workspace")]

@@ -24,8 +24,11 @@ pub enum Format {
 /// Options of `fkin check`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The URDF file.
+    /// The URDF file (or xacro, or SDFormat: `.sdf` or an `<sdf>` file).
     file: PathBuf,
+    /// The model to read from an SDFormat <world> holding several.
+    #[arg(long = "model", value_name = "NAME")]
+    model: Option<String>,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
@@ -49,6 +52,16 @@ const MAX_INDENT: usize = 24;
 
 /// Runs `fkin check`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    if super::check_sdf::is_sdf(&args.file) {
+        return super::check_sdf::run(
+            &args.file,
+            &args.package_path,
+            args.model.as_deref(),
+            args.quiet,
+            args.format,
+            out,
+        );
+    }
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     let file = args.file.display().to_string();
     let model = urdf

@@ -28,7 +28,7 @@ pub enum Target {
 pub struct Args {
     /// The robot: a built-in name, a DH table or POE file (`.toml`, told
     /// apart by content) or a URDF (`.urdf`); or use --robot / --dh / --poe / --urdf.
-    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf"])]
+    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "sdf"])]
     input: Option<String>,
     #[command(flatten)]
     robot: RobotArgs,
@@ -68,6 +68,10 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         }
         return Ok(r);
     }
+    if lower.ends_with(".sdf") || lower.ends_with(".world") {
+        r.sdf = Some(PathBuf::from(input));
+        return Ok(r);
+    }
     if lower.ends_with(".urdf") || lower.ends_with(".xml") || lower.ends_with(".xacro") {
         r.urdf = Some(PathBuf::from(input));
         return Ok(r);
@@ -78,7 +82,7 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     }
     if std::path::Path::new(input).exists() {
         return Err(CliError(format!(
-            "'{input}': unknown file type; give a DH table or POE file (.toml) or a URDF (.urdf)"
+            "'{input}': unknown file type; give a DH table or POE file (.toml), a URDF (.urdf) or an SDFormat file (.sdf)"
         )));
     }
     let names: Vec<&str> = fkin::robots::ALL.iter().map(|r| r.0).collect();
@@ -113,11 +117,16 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let robot_args = robot_args(args)?;
     let pending = match &args.output {
         Some(path) => {
-            let inputs: Vec<&std::path::Path> = [&robot_args.dh, &robot_args.poe, &robot_args.urdf]
-                .into_iter()
-                .flatten()
-                .map(|p| p.as_path())
-                .collect();
+            let inputs: Vec<&std::path::Path> = [
+                &robot_args.dh,
+                &robot_args.poe,
+                &robot_args.urdf,
+                &robot_args.sdf,
+            ]
+            .into_iter()
+            .flatten()
+            .map(|p| p.as_path())
+            .collect();
             Some(crate::output::prepare(&inputs, &[("-o", path.as_path())])?.remove(0))
         }
         None => None,
@@ -136,6 +145,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         }
         Target::Poe => convert_dh::run_poe(&robot.model, base, tip, format, &mut buf)?,
         Target::Urdf => {
+            if let Some(sdf) = &robot.sdf {
+                super::convert_sdf::check_urdf_can_hold(sdf)?;
+            }
             let text = match &robot.urdf {
                 // A URDF read as is keeps its visuals, collisions and inertia.
                 Some(urdf) if !robot_args.floating_base => {

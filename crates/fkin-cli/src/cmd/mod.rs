@@ -2,8 +2,10 @@
 
 pub mod bench;
 pub mod check;
+pub mod check_sdf;
 pub mod convert;
 pub mod convert_dh;
+pub mod convert_sdf;
 pub mod dh;
 pub mod graph;
 pub mod jacobian;
