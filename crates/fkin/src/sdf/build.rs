@@ -485,7 +485,7 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
             }
             other => {
                 return Err(ctx.err(
-                    j.at,
+                    j.kind_at,
                     ErrorKind::UnknownJointType {
                         joint: j.name.clone(),
                         kind: other.chars().take(40).collect(),

@@ -91,6 +91,7 @@ pub(crate) struct JointEl {
     pub name: String,
     pub scope: usize,
     pub kind: String,
+    pub kind_at: Pos,
     pub parent: Named,
     pub child: Named,
     pub pose: Option<PoseEl>,
@@ -1036,6 +1037,12 @@ impl<'o> Context<'o> {
         let name = self.req_attr(node, file, "name")?;
         self.check_name(node, file, &name, "joint")?;
         let kind = self.req_attr(node, file, "type")?;
+        let kind_at = node
+            .attribute_node("type")
+            .map_or(self.pos(file, node), |a| Pos {
+                file,
+                offset: a.range_value().start,
+            });
         let link_ref = |role: &'static str| -> Res<Named> {
             match child(node, role) {
                 Some(c) => {
@@ -1091,6 +1098,7 @@ impl<'o> Context<'o> {
             name: format!("{}{name}", doc.scopes[scope].prefix),
             scope,
             kind,
+            kind_at,
             parent,
             child: child_ref,
             pose,

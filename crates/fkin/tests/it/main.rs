@@ -20,6 +20,10 @@ mod hardening;
 mod jacobian;
 mod manipulability;
 mod model;
+#[cfg(feature = "sdf")]
+mod sdf;
+#[cfg(feature = "sdf")]
+mod sdf_fuzz;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]
