@@ -10,6 +10,7 @@ mod inputs;
 mod jacobian;
 mod pose;
 mod readme;
+mod sdf;
 mod urdf;
 mod view;
 mod workspace;

@@ -299,26 +299,19 @@ impl<'c, 'o> Graph<'c, 'o> {
     /// The link `start` moves with (`None`: the world).
     fn body(&mut self, start: Node) -> Res<Option<usize>> {
         let mut chain = Vec::new();
+        let mut on_chain = HashSet::new();
         let mut n = start;
         let found = loop {
             if let Some(&b) = self.bodies.get(&n) {
                 break b;
             }
-            if chain.contains(&n) {
-                let mut names: Vec<String> = chain.iter().map(|&c| self.name(c)).collect();
+            if !on_chain.insert(n) {
+                let k = chain.iter().position(|&c| c == n).unwrap_or(0);
+                let mut names: Vec<String> = chain[k..].iter().map(|&c| self.name(c)).collect();
                 names.push(self.name(n));
                 return Err(self
                     .ctx
                     .err(self.at(n), ErrorKind::FrameCycle("attached_to", names)));
-            }
-            if chain.len()
-                > self.doc.frames.len() + self.doc.scopes.len() + self.doc.joints.len() + 2
-            {
-                // Unreachable: every step visits a new node.
-                return Err(self.ctx.err(
-                    self.at(start),
-                    ErrorKind::FrameCycle("attached_to", vec![self.name(start)]),
-                ));
             }
             chain.push(n);
             n = match n {

@@ -11,6 +11,9 @@ use super::{locate, ErrorKind, Options, SdfError, WarningKind};
 use super::{MAX_FILES, MAX_FILE_BYTES, MAX_INCLUDE_DEPTH, MAX_NESTING};
 use crate::math::{Quaternion, Rotation, Transform, Vec3};
 
+/// The most XML nodes read from one file (a robot needs thousands).
+const MAX_NODES: u32 = 4_000_000;
+
 /// A place: a file read and a byte offset in it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Pos {
@@ -242,7 +245,7 @@ impl<'o> Context<'o> {
         }
         let options = roxmltree::ParsingOptions {
             allow_dtd: true,
-            ..roxmltree::ParsingOptions::default()
+            nodes_limit: MAX_NODES,
         };
         let xml = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
             let p = e.pos();
@@ -625,10 +628,6 @@ impl<'o> Context<'o> {
                 if p.exists() {
                     return Ok(p);
                 }
-            }
-            // The including file's folder's parent holds sibling models.
-            if let Some(p) = base.parent().map(|b| b.join(rest)).filter(|p| p.exists()) {
-                return Ok(p);
             }
             let dirs: Vec<String> = self
                 .options
