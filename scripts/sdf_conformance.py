@@ -43,6 +43,9 @@ TOL = 1e-12
 
 
 def sdf_files():
+    """The wheels' files (named relative to site-packages), then fkin's own
+    test files (crates/fkin/tests/data/sdf: the format's traps, compared
+    with both oracles too)."""
     site = sysconfig.get_paths()["purelib"]
     roots = [os.path.join(site, "pybullet_data"), os.path.join(site, "pydrake", "share", "drake")]
     files = []
@@ -51,7 +54,10 @@ def sdf_files():
             sys.exit(f"sdf_conformance: {root} is missing (pip install pybullet drake)")
         for d, _, names in os.walk(root):
             files += [os.path.join(d, n) for n in names if n.endswith(".sdf")]
-    return site, sorted(files)
+    ours = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crates", "fkin", "tests", "data", "sdf")
+    mine = sorted(os.path.join(d, n) for d in (ours, os.path.join(ours, "broken"))
+                  for n in os.listdir(d) if n.endswith(".sdf"))
+    return site, sorted(files) + [os.path.normpath(p) for p in mine]
 
 
 def model_names(path):
@@ -135,6 +141,23 @@ def drake_plant(path):
             os.remove(copy)
 
 
+def drake_joint(plant, model, inst, local):
+    """Drake's joint `local` of scope `inst`; Drake files a joint between a
+    model's link and a nested model's link under the nested (the child's)
+    model instance, so the other instances of `model` are searched next."""
+    from pydrake.multibody.tree import ModelInstanceIndex
+
+    first = plant.GetModelInstanceByName(inst)
+    if plant.HasJointNamed(local, first):
+        return plant.GetJointByName(local, first)
+    for i in range(plant.num_model_instances()):
+        m = ModelInstanceIndex(i)
+        n = plant.GetModelInstanceName(m)
+        if (n == model or n.startswith(model + "::")) and plant.HasJointNamed(local, m):
+            return plant.GetJointByName(local, m)
+    raise RuntimeError(f"Drake has no joint {local} in model {model}")
+
+
 def split_scope(model, scoped):
     """(Drake model instance name, local name) of a scoped fkin name."""
     if "::" in scoped:
@@ -154,7 +177,7 @@ def main():
     stats = {"files": 0, "agree_accept": 0, "agree_reject": 0, "links_q0": 0,
              "drake_models": 0, "drake_poses": 0, "drake_skipped": []}
     for path in files:
-        rel = os.path.relpath(path, site)
+        rel = os.path.relpath(path, site) if path.startswith(site) else os.path.basename(path)
         stats["files"] += 1
         rc, out, err = run([oracle, path])
         if rc != 0:
@@ -212,7 +235,7 @@ def main():
                 second = v.endswith("::axis2")
                 joint_name = v[: -len("::axis2")] if second else v
                 inst, local = split_scope(name, joint_name)
-                joint = plant.GetJointByName(local, plant.GetModelInstanceByName(inst))
+                joint = drake_joint(plant, name, inst, local)
                 k = 1 if second else 0
                 lo, hi = joint.position_lower_limits()[k], joint.position_upper_limits()[k]
                 if not (math.isfinite(lo) and math.isfinite(hi)):

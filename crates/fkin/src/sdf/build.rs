@@ -488,9 +488,10 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
         }
     }
     if doc.links.is_empty() {
-        return Err(ctx.err(
+        // libsdformat accepts a model without links (a static placeholder).
+        warnings.push((
             doc.scopes[0].at,
-            ErrorKind::NoLinks(doc.scopes[0].name.clone()),
+            WarningKind::NoLinks(doc.scopes[0].name.clone()),
         ));
     }
     // Static scopes (a static model makes its nested models static too).

@@ -270,6 +270,9 @@ pub enum WarningKind {
         /// Upper.
         upper: f64,
     },
+    /// A model without links: the model is the world frame alone.
+    #[error("model '{0}' has no links: there is nothing to place but the world frame")]
+    NoLinks(String),
     /// An element of a version that does not have it, skipped.
     #[error("<{element}> is not part of SDFormat {version}; skipped")]
     NotInVersion {
