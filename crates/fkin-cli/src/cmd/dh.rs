@@ -138,14 +138,21 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         let r = &d.robot;
         let pending = prepare_output(
             &d.output,
-            &[&r.dh, &r.poe, &r.urdf, &d.reference_dh, &d.reference_urdf],
+            &[
+                &r.dh,
+                &r.poe,
+                &r.urdf,
+                &r.sdf,
+                &d.reference_dh,
+                &d.reference_urdf,
+            ],
         )?;
         let mut buf = Vec::new();
         run_detect(d, &mut buf)?;
         return finish(pending, &buf, out);
     }
     let r = &args.robot;
-    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf])?;
+    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf, &r.sdf])?;
     let mut buf: Vec<u8> = Vec::new();
     print_table(args, &mut buf)?;
     finish(pending, &buf, out)

@@ -147,11 +147,16 @@ enum Dest {
 }
 
 fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
-    let inputs: Vec<&Path> = [&args.robot.dh, &args.robot.poe, &args.robot.urdf]
-        .into_iter()
-        .flatten()
-        .map(PathBuf::as_path)
-        .collect();
+    let inputs: Vec<&Path> = [
+        &args.robot.dh,
+        &args.robot.poe,
+        &args.robot.urdf,
+        &args.robot.sdf,
+    ]
+    .into_iter()
+    .flatten()
+    .map(PathBuf::as_path)
+    .collect();
     let ply_format = CloudFormat::Ply(if args.ply_ascii {
         PlyEncoding::Ascii
     } else {
