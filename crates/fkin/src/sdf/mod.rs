@@ -301,8 +301,9 @@ pub enum ErrorKind {
     /// The XML itself is malformed.
     #[error("malformed XML: {0}")]
     Xml(String),
-    /// Elements nested deeper than [`MAX_NESTING`].
-    #[error("elements are nested more than {0} levels deep")]
+    /// Elements nested deeper than [`MAX_NESTING`], or models nested (across
+    /// includes) deeper than 64.
+    #[error("elements (or models, across includes) are nested more than {0} levels deep")]
     TooDeep(usize),
     /// The top element is not `<sdf>`.
     #[error("the top element is <{0}>, expected <sdf version=\"...\">{hint}", hint = if .0 == "robot" { " (this is a URDF: use --urdf)" } else { "" })]

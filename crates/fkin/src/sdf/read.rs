@@ -11,6 +11,9 @@ use super::{locate, ErrorKind, Options, SdfError, WarningKind};
 use super::{MAX_FILES, MAX_FILE_BYTES, MAX_INCLUDE_DEPTH, MAX_NESTING};
 use crate::math::{Quaternion, Rotation, Transform, Vec3};
 
+/// The deepest nesting of models, across includes.
+const MAX_MODEL_DEPTH: usize = 64;
+
 /// The most XML nodes read from one file (a robot needs thousands).
 const MAX_NODES: u32 = 4_000_000;
 
@@ -436,6 +439,15 @@ impl<'o> Context<'o> {
                         .into(),
                 ),
             ));
+        }
+        let mut depth = 0;
+        let mut up = parent;
+        while let Some(p) = up {
+            depth += 1;
+            up = doc.scopes[p].parent;
+        }
+        if depth > MAX_MODEL_DEPTH {
+            return Err(self.err(at, ErrorKind::TooDeep(MAX_MODEL_DEPTH)));
         }
         let (name, prefix) = match parent {
             None => (local.clone(), String::new()),

@@ -559,6 +559,16 @@ fn regression_deeply_nested_elements_are_an_error_not_a_stack_overflow() {
     t.push_str("</sdf>");
     let s = read(&t);
     assert_eq!(s.links, 51);
+    // A file that includes itself through a chain of nested models stops
+    // at the include cycle; one nesting models too deep stops at the depth.
+    let mut t = String::from("<sdf version=\"1.7\"><model name=\"m\"><link name=\"l\"/>");
+    for i in 0..70 {
+        t.push_str(&format!("<model name=\"n{i}\"><link name=\"l\"/>"));
+    }
+    t.push_str(&"</model>".repeat(71));
+    t.push_str("</sdf>");
+    let e = fails(&t);
+    assert!(matches!(&*e.kind, ErrorKind::TooDeep(64)), "{e}");
 }
 
 #[test]
