@@ -19,8 +19,11 @@ then axis2, as fkin does. Every other Drake position keeps its default: the
 floating joints Drake gives links that no joint holds stay at the pose in
 the file, which is where fkin fixes such links. Values are drawn uniformly
 within Drake's position limits where finite, else in [-pi, pi] (revolute)
-or [-1, 1] m (prismatic). Drake reads no ball joints as fkin does (fkin
-rejects them); none of these files has one.
+or [-1, 1] m (prismatic). A ball joint is Drake's BallRpyJoint (3 values,
+roll pitch yaw: R = Rz(yaw) Ry(pitch) Rx(roll)) and fkin's spherical joint
+(4 values J.qx J.qy J.qz J.qw): Drake gets random roll, pitch, yaw in
+[-pi, pi], fkin the quaternion of that rotation (Drake's RollPitchYaw
+ToQuaternion).
 
 Usage: sdf_conformance.py FKIN SDF_LIBSDFORMAT [CONFIGS]
 Exit status 1 on any disagreement, with every one listed.
@@ -37,6 +40,7 @@ import sysconfig
 import xml.etree.ElementTree as ET
 
 import numpy as np
+from pydrake.math import RollPitchYaw
 import logging
 
 TOL = 1e-12
@@ -205,7 +209,8 @@ def main():
         stats["agree_accept"] += 1
         # (a) q = 0 link poses against libsdformat.
         for name, links in lib["models"].items():
-            poses = fkin_poses(fkin, path, name, [0.0] * len(verdicts[name][1]["q"]))
+            # No --q: fkin's neutral configuration (zeros, identity quaternions).
+            poses = fkin_poses(fkin, path, name, [])
             for link, p in links.items():
                 if link not in poses:
                     failures.append(f"{rel} model {name}: fkin has no frame for link {link}")
@@ -230,8 +235,16 @@ def main():
             variables = check["q"]
             links = [t["link"] for t in check["tree"] if t["link"] != "world"]
             context = plant.CreateDefaultContext()
-            slots, ranges = [], []
-            for v in variables:
+            slots, ranges, balls = [], [], []
+            for i, v in enumerate(variables):
+                if v.endswith(".qx"):
+                    # fkin's ball joint: J.qx J.qy J.qz J.qw; Drake's BallRpyJoint: 3 rpy values.
+                    inst, local = split_scope(name, v[: -len(".qx")])
+                    joint = drake_joint(plant, name, inst, local)
+                    balls.append((i, joint.position_start()))
+                    continue
+                if v.endswith((".qy", ".qz", ".qw")):
+                    continue
                 second = v.endswith("::axis2")
                 joint_name = v[: -len("::axis2")] if second else v
                 inst, local = split_scope(name, joint_name)
@@ -249,11 +262,20 @@ def main():
                 bodies.append((link, plant.GetBodyByName(local, plant.GetModelInstanceByName(inst))))
             stats["drake_models"] += 1
             worst = 0.0
+            scalar = [i for i, v in enumerate(variables) if not v.endswith((".qx", ".qy", ".qz", ".qw"))]
             for _ in range(configs if variables else 1):
-                q = [float(rng.uniform(float(lo), float(hi))) for lo, hi in ranges]
+                values = [float(rng.uniform(float(lo), float(hi))) for lo, hi in ranges]
                 full = plant.GetPositions(context).copy()
-                for s, v in zip(slots, q):
+                for s, v in zip(slots, values):
                     full[s] = v
+                q = [0.0] * len(variables)
+                for i, v in zip(scalar, values):
+                    q[i] = v
+                for i, start in balls:
+                    rpy = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+                    full[start:start + 3] = rpy
+                    quat = RollPitchYaw(rpy).ToQuaternion()
+                    q[i:i + 4] = [quat.x(), quat.y(), quat.z(), quat.w()]
                 plant.SetPositions(context, full)
                 poses = fkin_poses(fkin, path, name, q)
                 for link, body in bodies:

@@ -3,8 +3,8 @@
 
 use crate::CliError;
 
-/// Fails with the list of what URDF cannot hold (loop closures, screw
-/// joints); prints a note for what it holds only differently (universal
+/// Fails with the list of what URDF cannot hold (loop closures, screw and
+/// ball joints); prints a note for what it holds only differently (universal
 /// and revolute2 joints as two revolute joints, links fixed to the world by
 /// generated joints, SDFormat frames as links on fixed joints).
 pub fn check_urdf_can_hold(sdf: &fkin::sdf::Sdf) -> Result<(), CliError> {
@@ -15,19 +15,24 @@ pub fn check_urdf_can_hold(sdf: &fkin::sdf::Sdf) -> Result<(), CliError> {
             c.joint, c.kind, c.parent, c.child, c.location
         ));
     }
-    let screws: Vec<&str> = sdf
-        .tree
-        .iter()
-        .filter_map(|t| t.joint.as_ref())
-        .filter(|j| j.1 == "screw")
-        .map(|j| j.0.as_str())
-        .collect();
-    if !screws.is_empty() {
-        cannot.push(format!(
-            "screw joint{} {}: URDF has no screw (helical) joint",
-            if screws.len() == 1 { "" } else { "s" },
-            screws.join(", ")
-        ));
+    for (kind, why) in [
+        ("screw", "URDF has no screw (helical) joint"),
+        ("ball", "URDF has no ball (spherical) joint"),
+    ] {
+        let joints: Vec<&str> = sdf
+            .tree
+            .iter()
+            .filter_map(|t| t.joint.as_ref())
+            .filter(|j| j.1 == kind)
+            .map(|j| j.0.as_str())
+            .collect();
+        if !joints.is_empty() {
+            cannot.push(format!(
+                "{kind} joint{} {}: {why}",
+                if joints.len() == 1 { "" } else { "s" },
+                joints.join(", ")
+            ));
+        }
     }
     if !cannot.is_empty() {
         return Err(CliError(format!(

@@ -199,16 +199,56 @@ fn sdf_errors_are_located_with_exit_code_2() {
     let file = dir.join("ball.sdf");
     std::fs::write(
         &file,
-        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"/>\n  <joint name=\"shoulder\" type=\"ball\"><parent>a</parent><child>b</child></joint>\n</model></sdf>",
+        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"/>\n  <joint name=\"shoulder\" type=\"ball\"><parent>a</parent><child>b</child></joint>\n  <joint name=\"g\" type=\"gearbox\"><parent>a</parent><child>b</child></joint>\n</model></sdf>",
     )
     .unwrap();
     let (code, _, err) = fkin(&["pose", "--sdf", file.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("ball.sdf:2:3: error: joint 'shoulder' is a ball joint"),
+        err.contains("ball.sdf:3:3: error: joint 'g' is a gearbox joint"),
         "{err}"
     );
-    assert!(err.contains("    2 |   <joint name=\"shoulder\""), "{err}");
+    assert!(err.contains("    3 |   <joint name=\"g\""), "{err}");
+    // Without the gearbox the ball joint reads: 4 quaternion values, by name.
+    std::fs::write(
+        &file,
+        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"><pose>1 0 0 0 0 0</pose></link>\n  <joint name=\"shoulder\" type=\"ball\"><parent>a</parent><child>a</child></joint>\n</model></sdf>",
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("ball.sdf:2:3: error: joint 'shoulder': parent and child are the same link"),
+        "{err}"
+    );
+    std::fs::write(
+        &file,
+        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"><pose>1 0 0 0 0 0</pose></link>\n  <joint name=\"shoulder\" type=\"ball\"><pose>-1 0 0 0 0 0</pose><parent>a</parent><child>b</child></joint>\n</model></sdf>",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let h = std::f64::consts::FRAC_PI_4;
+    let (qz, qw) = (
+        format!("shoulder.qz={}", h.sin()),
+        format!("shoulder.qw={}", h.cos()),
+    );
+    let (code, out, err) = fkin(&[
+        "pose", "--sdf", f, "--joint", &qz, "--joint", &qw, "--frame", "b", "--format", "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // A quarter turn about z through the origin takes b from (1, 0, 0) to (0, 1, 0).
+    let m = matrices(&out);
+    let b = frame(&m, "b");
+    assert!(
+        (b[0][3]).abs() < 1e-15 && (b[1][3] - 1.0).abs() < 1e-15,
+        "{out}"
+    );
+    let (code, _, err) = fkin(&["convert", f, "--to", "urdf"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("ball joint shoulder: URDF has no ball (spherical) joint"),
+        "{err}"
+    );
     let world = dir.join("w.sdf");
     std::fs::write(&world, r#"<sdf version="1.6"><world name="w"><model name="a"><link name="l"/></model><model name="b"><link name="l"/></model></world></sdf>"#).unwrap();
     let (code, _, err) = fkin(&["check", world.to_str().unwrap()]);

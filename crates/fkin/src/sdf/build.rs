@@ -9,7 +9,9 @@ use std::collections::{HashMap, HashSet, VecDeque};
 use super::read::{AxisEl, Context, Document, Named, Pos};
 use super::{locate, ErrorKind, LoopClosure, Sdf, SdfError, TreeLink, Warning, WarningKind};
 use crate::math::{Transform, Vec3};
-use crate::model::{BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder};
+use crate::model::{
+    BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder, QuaternionOrder,
+};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Node {
@@ -455,17 +457,7 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
     for j in &doc.joints {
         match j.kind.as_str() {
             "revolute" | "continuous" | "prismatic" | "fixed" | "screw" | "universal"
-            | "revolute2" => {}
-            "ball" => {
-                return Err(ctx.err(
-                    j.at,
-                    ErrorKind::UnsupportedJoint {
-                        joint: j.name.clone(),
-                        kind: "ball".into(),
-                        why: "yet: fkin's model has no spherical joint to hold its three rotations; replace it by three revolute joints, or fix it",
-                    },
-                ))
-            }
+            | "revolute2" | "ball" => {}
             "gearbox" => {
                 return Err(ctx.err(
                     j.at,
@@ -700,9 +692,11 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
                 },
             ));
         };
+        // A ball joint has no axis (its <axis> holds only dynamics).
+        let axial = kind != "fixed" && kind != "ball";
         let axis1 = match &joint.axis {
-            Some(a) if kind != "fixed" => g.axis(j, a, "axis", &x_wj)?,
-            None if kind != "fixed" => {
+            Some(a) if axial => g.axis(j, a, "axis", &x_wj)?,
+            None if axial => {
                 default_axis("axis", &mut warnings);
                 [0.0, 0.0, 1.0]
             }
@@ -718,14 +712,17 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
                 axis: axis1,
                 pitch: joint.pitch,
             },
+            "ball" => JointType::Ball {
+                order: QuaternionOrder::XyzW,
+            },
             _ => JointType::Revolute { axis: axis1 },
         };
         let two = matches!(kind, "universal" | "revolute2");
         let mut spec = JointSpec::new(joint.name.clone(), joint_type, placement);
-        if kind != "fixed" && kind != "continuous" {
+        if axial && kind != "continuous" {
             spec.limits = Some(lim);
         }
-        if kind != "fixed" {
+        if axial {
             spec.mimic = mimic(joint.axis.as_ref(), &mut follows, &joint.name)?;
         }
         let child_name = doc.links[l].name.clone();

@@ -17,8 +17,9 @@
 //!   (helical), and `universal` / `revolute2` as two revolute joints — `J`
 //!   about `<axis>` from the parent to a generated body `J::intermediate`,
 //!   then `J::axis2` about `<axis2>` into the child — so their two values
-//!   come in the order axis, axis2. `ball` is a typed error until the core
-//!   has a spherical joint. `gearbox` is not read.
+//!   come in the order axis, axis2; `ball` as a spherical joint of 4 values
+//!   `J.qx J.qy J.qz J.qw` (a rotation quaternion about the joint frame's
+//!   origin, fkin's order, as for floating joints). `gearbox` is not read.
 //! - A link that is the child of two joints (a closed chain) keeps the
 //!   first joint met breadth-first from the world in file order; the others
 //!   are [`LoopClosure`]s, reported, never dropped silently.

@@ -474,15 +474,52 @@ fn an_error_in_an_included_file_is_located_there_with_the_include_chain() {
 }
 
 #[test]
-fn a_ball_joint_is_a_located_error_naming_the_joint() {
-    let e = fails(
-        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"/>\n  <joint name=\"shoulder\" type=\"ball\"><parent>a</parent><child>b</child></joint></model></sdf>",
+fn a_ball_joint_turns_the_child_about_the_joint_frame_by_its_quaternion() {
+    // The joint frame 1 m along y from the child at (1, 0, 0) (1.6: relative
+    // to the child); q = x y z w of a rotation.
+    let s = read(
+        r#"<sdf version="1.6"><model name="m"><link name="a"/>
+          <link name="c"><pose>1 0 0 0 0 0</pose></link>
+          <joint name="shoulder" type="ball"><pose>0 1 0 0 0 0</pose><parent>a</parent><child>c</child></joint>
+          </model></sdf>"#,
     );
-    assert!(
-        matches!(&*e.kind, ErrorKind::UnsupportedJoint { joint, kind, .. } if joint == "shoulder" && kind == "ball"),
-        "{e}"
+    let names: Vec<&str> = s
+        .model
+        .variables()
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect();
+    assert_eq!(
+        names,
+        ["shoulder.qx", "shoulder.qy", "shoulder.qz", "shoulder.qw"]
     );
-    assert_eq!(at(&e), (2, 3));
+    let h = FRAC_PI_2 / 2.0;
+    let quarter = [0.0, 0.0, h.sin(), h.cos()];
+    let expected = Transform::new(Rotation::rot_z(FRAC_PI_2), [2.0, 1.0, 0.0]);
+    assert_close(
+        &pose(&s.model, &quarter, "c"),
+        &expected,
+        1e-15,
+        "quarter turn",
+    );
+    // Any rotation: about the unit axis n by θ, through the pivot (1, 1, 0).
+    let mut rng = SplitMix64::new(9);
+    for _ in 0..20 {
+        let n = fkin::math::normalize([
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ])
+        .unwrap();
+        let theta = rng.uniform(-PI, PI);
+        let (sn, cs) = (theta / 2.0).sin_cos();
+        let q = [n[0] * sn, n[1] * sn, n[2] * sn, cs];
+        let r = Rotation::from_axis_angle(n, theta);
+        let off = r.apply([0.0, -1.0, 0.0]);
+        let expected = Transform::new(r, [1.0 + off[0], 1.0 + off[1], off[2]]);
+        assert_close(&pose(&s.model, &q, "c"), &expected, 1e-14, "ball");
+    }
+    assert_eq!(s.joint_counts, [("ball", 1)]);
 }
 
 #[test]
