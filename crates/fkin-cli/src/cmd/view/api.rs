@@ -75,6 +75,8 @@ impl State {
     ) -> Result<Self, CliError> {
         let source = if args.urdf.is_some() {
             "urdf"
+        } else if args.sdf.is_some() {
+            "sdf"
         } else if args.poe.is_some() {
             "poe"
         } else if args.dh.is_some() {
