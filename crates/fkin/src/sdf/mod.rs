@@ -511,3 +511,21 @@ pub(crate) fn locate(text: &str, file: &str, offset: usize) -> Location {
         excerpt_column,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_locate_to_lines_and_character_columns() {
+        let text = "<sdf>\r\n  <é a=\"1\"/>\nlast";
+        let at = text.find("a=").unwrap_or(0);
+        let l = locate(text, "f.sdf", at);
+        assert_eq!((l.line, l.column), (2, 6));
+        assert_eq!(l.source_line, "  <é a=\"1\"/>");
+        assert_eq!(locate(text, "f", text.len() + 5).line, 3);
+        // Inside a multi-byte character: the character's start.
+        let l = locate("é", "f", 1);
+        assert_eq!((l.line, l.column), (1, 1));
+    }
+}

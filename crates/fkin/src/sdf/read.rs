@@ -315,11 +315,9 @@ impl<'o> Context<'o> {
                         match m.tag_name().name() {
                             "model" => candidates.push((self.model_name(index, m)?, m)),
                             "include" => {
-                                let name = match child(m, "name") {
-                                    Some(n) => n.text().unwrap_or("").trim().to_string(),
-                                    None => self.included_name(index, m, version)?,
-                                };
-                                candidates.push((name, m));
+                                if let Some(name) = self.included_name(index, m, version)? {
+                                    candidates.push((name, m));
+                                }
                             }
                             _ => {}
                         }
@@ -398,15 +396,20 @@ impl<'o> Context<'o> {
         })
     }
 
-    /// The name of the model an `<include>` without `<name>` brings.
-    fn included_name(&mut self, file: usize, node: Node, version: Version) -> Res<String> {
+    /// The name of the model a world's `<include>` brings (its `<name>`, or
+    /// the included model's); `None` when the file holds no model (Gazebo's
+    /// `model://sun` is a `<light>`), which is no candidate.
+    fn included_name(&mut self, file: usize, node: Node, version: Version) -> Res<Option<String>> {
         let before = self.files.len();
         let (index, _) = self.open_include(file, node, version)?;
         let text = self.files[index].text.clone();
         let (xml, _) = self.parse(index, &text)?;
         let name = match child(xml.root_element(), "model") {
-            Some(m) => self.model_name(index, m)?,
-            None => return Err(self.err(self.pos(index, xml.root_element()), ErrorKind::NoModel)),
+            Some(m) => match child(node, "name") {
+                Some(n) => Some(n.text().unwrap_or("").trim().to_string()),
+                None => Some(self.model_name(index, m)?),
+            },
+            None => None,
         };
         // Read again when chosen: keep the file list to what is used.
         self.files.truncate(before);
@@ -1202,4 +1205,40 @@ fn too_deep(text: &str) -> Option<usize> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_counted_past_comments_cdata_and_quoted_brackets() {
+        let deep = "<a>".repeat(MAX_NESTING + 1);
+        assert_eq!(too_deep(&deep), Some(3 * MAX_NESTING));
+        assert_eq!(too_deep(&"<a>".repeat(MAX_NESTING)), None);
+        let flat = format!(
+            "<sdf>{}</sdf>",
+            "<!-- <a> --><![CDATA[<b>]]><c x=\"<d>\"/>".repeat(1000)
+        );
+        assert_eq!(too_deep(&flat), None);
+        assert_eq!(too_deep("<a><b"), None);
+    }
+
+    #[test]
+    fn xml_rows_and_columns_become_byte_offsets() {
+        let text = "ab\nçd\ne";
+        assert_eq!(offset_of(text, 1, 1), 0);
+        assert_eq!(offset_of(text, 2, 2), 5);
+        assert_eq!(offset_of(text, 3, 1), 7);
+        assert_eq!(offset_of(text, 9, 9), text.len());
+    }
+
+    #[test]
+    fn booleans_are_the_four_words_sdformat_allows() {
+        assert_eq!(bool_word("true"), Some(true));
+        assert_eq!(bool_word("1"), Some(true));
+        assert_eq!(bool_word("false"), Some(false));
+        assert_eq!(bool_word("0"), Some(false));
+        assert_eq!(bool_word("yes"), None);
+    }
 }

@@ -386,10 +386,17 @@ fn includes_resolve_model_uris_through_model_config_with_name_and_pose_overrides
           <sdf version="1.5">old.sdf</sdf><sdf version="1.6">arm.sdf</sdf><sdf version="1.11">new.sdf</sdf></model>"#,
     );
     write(&dir, "models/arm/arm.sdf", ARM_1_6);
+    // Gazebo's sun: an included <light>, no model to choose.
+    write(
+        &dir,
+        "models/sun/model.sdf",
+        r#"<sdf version="1.6"><light name="sun" type="directional"/></sdf>"#,
+    );
     let top = write(
         &dir,
         "world.sdf",
         r#"<sdf version="1.9"><world name="w">
+          <include><uri>model://sun</uri></include>
           <model name="ground"><static>true</static><link name="g"/></model>
           <model name="robot">
             <link name="torso"/>
@@ -425,7 +432,7 @@ fn includes_resolve_model_uris_through_model_config_with_name_and_pose_overrides
     // Without the path the URI is unresolved, at the <uri>.
     let e = sdf::load_file(&top, &Options::default().with_model("robot")).unwrap_err();
     assert!(matches!(&*e.kind, ErrorKind::Unresolved { .. }), "{e}");
-    assert_eq!(e.location.line, 5, "{e}");
+    assert_eq!(e.location.line, 2, "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
