@@ -178,7 +178,7 @@ impl RobotArgs {
             });
         }
         if let Some(path) = &self.sdf {
-            let sdf = read_sdf(path, &self.package_path, self.sdf_model.as_deref())?;
+            let sdf = read_sdf(path, &self.package_path, self.sdf_model.as_deref(), strict)?;
             for w in sdf
                 .warnings
                 .iter()
@@ -248,18 +248,36 @@ impl RobotArgs {
 }
 
 /// Reads an SDFormat file; `model://` URIs are searched in `package_paths`,
-/// then the folders of [`fkin::sdf::RESOURCE_PATH_VARIABLES`].
+/// then the folders of [`fkin::sdf::RESOURCE_PATH_VARIABLES`]. With
+/// `strict`, what the reader reads leniently (an axis left to its default,
+/// limits with lower > upper) is an error.
 pub fn read_sdf(
     path: &std::path::Path,
     package_paths: &[PathBuf],
     model: Option<&str>,
+    strict: bool,
 ) -> Result<fkin::sdf::Sdf, CliError> {
     let mut options =
         fkin::sdf::Options::with_paths(package_paths.iter().cloned()).with_environment();
     if let Some(m) = model {
         options = options.with_model(m);
     }
-    fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))
+    let sdf = fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))?;
+    if strict {
+        if let Some(w) = sdf.warnings.iter().find(|w| w.kind.is_lenience()) {
+            return Err(CliError(format!(
+                "{}: error: {} (an error under --strict)\n{}",
+                w.location,
+                w.kind,
+                fkin::diagnostic::render(
+                    w.location.line,
+                    &w.location.source_line,
+                    w.location.excerpt_column
+                )
+            )));
+        }
+    }
+    Ok(sdf)
 }
 
 /// Reads and parses a DH table file, with the offending line in the message.

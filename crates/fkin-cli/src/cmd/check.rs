@@ -58,6 +58,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             &args.package_path,
             args.model.as_deref(),
             args.quiet,
+            args.strict,
             args.format,
             out,
         );

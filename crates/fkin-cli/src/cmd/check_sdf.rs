@@ -47,10 +47,11 @@ pub fn run(
     package_path: &[std::path::PathBuf],
     model: Option<&str>,
     quiet: bool,
+    strict: bool,
     format: Format,
     out: &mut impl Write,
 ) -> CliResult {
-    let sdf = crate::source::read_sdf(file, package_path, model)?;
+    let sdf = crate::source::read_sdf(file, package_path, model, strict)?;
     let shown = file.display().to_string();
     let m = &sdf.model;
     let names: Vec<&str> = m.variables().iter().map(|v| v.name.as_str()).collect();

@@ -224,6 +224,18 @@ impl std::fmt::Display for Warning {
     }
 }
 
+impl WarningKind {
+    /// Whether this is something read leniently (an axis left to its
+    /// default, limits with lower > upper) rather than a plain fact; the CLI's
+    /// `--strict` makes these errors.
+    pub fn is_lenience(&self) -> bool {
+        matches!(
+            self,
+            WarningKind::DefaultAxis { .. } | WarningKind::LimitOrder { .. }
+        )
+    }
+}
+
 /// What a [`Warning`] is about.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
