@@ -249,6 +249,17 @@ fn sdf_errors_are_located_with_exit_code_2() {
         err.contains("ball joint shoulder: URDF has no ball (spherical) joint"),
         "{err}"
     );
+    // What is read leniently is an error under --strict.
+    let (code, _, err) = fkin(&["check", &data("sdf/default_axes_1_7.sdf")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("joint 'j' has no <axis>"), "{err}");
+    let (code, _, err) = fkin(&["check", &data("sdf/default_axes_1_7.sdf"), "--strict"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("default_axes_1_7.sdf:9:5: error: joint 'j' has no <axis>")
+            && err.contains("--strict"),
+        "{err}"
+    );
     let world = dir.join("w.sdf");
     std::fs::write(&world, r#"<sdf version="1.6"><world name="w"><model name="a"><link name="l"/></model><model name="b"><link name="l"/></model></world></sdf>"#).unwrap();
     let (code, _, err) = fkin(&["check", world.to_str().unwrap()]);
