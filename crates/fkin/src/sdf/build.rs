@@ -136,8 +136,9 @@ impl<'c, 'o> Graph<'c, 'o> {
     }
 
     /// The frame a name written in `scope` refers to. `links_only`: the
-    /// rules before 1.7 (and joint parents and children in 1.7), which
-    /// name links alone; `world_ok`: a joint's parent.
+    /// rules before 1.7, whose joint parents and children name links alone
+    /// (libsdformat reads frames there from 1.7 on); `world_ok`: a joint's
+    /// parent.
     fn resolve(
         &self,
         scope: usize,
@@ -203,7 +204,7 @@ impl<'c, 'o> Graph<'c, 'o> {
     fn joint_child(&self, j: usize) -> Res<Node> {
         let joint = &self.doc.joints[j];
         let v = self.doc.scopes[joint.scope].version;
-        let n = self.resolve(joint.scope, &joint.child, "child", v.0 < 8, true)?;
+        let n = self.resolve(joint.scope, &joint.child, "child", !v.frames(), true)?;
         if n == Node::World {
             return Err(self
                 .ctx
@@ -215,7 +216,7 @@ impl<'c, 'o> Graph<'c, 'o> {
     fn joint_parent(&self, j: usize) -> Res<Node> {
         let joint = &self.doc.joints[j];
         let v = self.doc.scopes[joint.scope].version;
-        self.resolve(joint.scope, &joint.parent, "parent", v.0 < 8, true)
+        self.resolve(joint.scope, &joint.parent, "parent", !v.frames(), true)
     }
 
     /// The frame `n`'s pose is written relative to, and that pose.

@@ -365,6 +365,20 @@ impl<'o> Context<'o> {
         } else {
             self.read_model(&mut doc, node, index, None, Overrides::default(), version)?;
         }
+        if !in_world {
+            if let Some(PoseEl {
+                relative_to: Some((r, at)),
+                ..
+            }) = &doc.scopes[0].pose
+            {
+                return Err(self.err(
+                    *at,
+                    ErrorKind::Unsupported(format!(
+                        "the top model's <pose relative_to=\"{r}\">: relative_to must be left empty there (the pose places the model in the world)"
+                    )),
+                ));
+            }
+        }
         if in_world {
             if let Some(PoseEl {
                 relative_to: Some((r, at)),
