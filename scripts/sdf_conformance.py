@@ -79,8 +79,8 @@ def model_names(path):
     return names
 
 
-def run(cmd):
-    p = subprocess.run(cmd, capture_output=True, text=True)
+def run(cmd, cwd=None):
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -116,7 +116,12 @@ def drake_plant(path):
 
     def load(p):
         plant = MultibodyPlant(0.0)
-        Parser(plant).AddModels(p)
+        here = os.getcwd()
+        os.chdir(os.path.dirname(p))  # relative includes: see main()
+        try:
+            Parser(plant).AddModels(p)
+        finally:
+            os.chdir(here)
         plant.Finalize()
         return plant
 
@@ -183,7 +188,12 @@ def main():
     for path in files:
         rel = os.path.relpath(path, site) if path.startswith(site) else os.path.basename(path)
         stats["files"] += 1
-        rc, out, err = run([oracle, path])
+        # libsdformat 12 and Drake resolve a relative <include><uri> against
+        # the working directory, fkin against the including file's folder:
+        # the oracles run from the file's folder, so that one level of
+        # relative includes means the same file to all three.
+        folder = os.path.dirname(path)
+        rc, out, err = run([oracle, path], cwd=folder)
         if rc != 0:
             failures.append(f"{rel}: libsdformat oracle failed: {err.strip()}")
             continue
