@@ -633,3 +633,50 @@ fn a_world_model_is_chosen_by_name_and_a_wrong_name_lists_the_candidates() {
         "{e}"
     );
 }
+
+#[test]
+fn a_frame_on_the_model_frame_rides_on_the_canonical_link() {
+    // canonical_link="b": the model frame (and frames attached to it) move
+    // with b, though b is not the first link.
+    let text = r#"<sdf version="1.8"><model name="m" canonical_link="b">
+      <link name="a"/><link name="b"><pose>0 0 1 0 0 0</pose></link>
+      <joint name="j" type="revolute"><parent>a</parent><child>b</child><axis><xyz>1 0 0</xyz></axis></joint>
+      <frame name="f"><pose>0 1 0 0 0 0</pose></frame>
+    </model></sdf>"#;
+    let s = read(text);
+    let q = 0.5;
+    // f is 1 m along y from the model origin; b turns about x through (0, 0, 1).
+    let b = Transform::new(Rotation::rot_x(q), [0.0, 0.0, 1.0]);
+    let f0 = Transform::trans_y(1.0);
+    let expected = b * (Transform::trans_z(1.0).inverse() * f0);
+    assert_close(&pose(&s.model, &[q], "f"), &expected, 1e-15, "f on b");
+    // Without canonical_link the first link (a, fixed) carries it.
+    let s = read(&text.replace(" canonical_link=\"b\"", ""));
+    assert_close(&pose(&s.model, &[q], "f"), &f0, 1e-15, "f on a");
+}
+
+#[test]
+fn an_include_can_make_a_model_static() {
+    let dir = temp_dir("static");
+    write(&dir, "arm.sdf", ARM_1_6);
+    let top = write(
+        &dir,
+        "top.sdf",
+        r#"<sdf version="1.7"><model name="m"><link name="t"/>
+          <include><uri>arm.sdf</uri><static>true</static></include></model></sdf>"#,
+    );
+    let s = sdf::load_file(&top, &Options::default()).unwrap();
+    assert_eq!(s.model.nq(), 0);
+    assert!(s
+        .warnings
+        .iter()
+        .any(|w| matches!(&w.kind, WarningKind::StaticJoints { model, .. } if model == "arm")));
+    // The include's pose replaced nothing here: the arm keeps its own.
+    assert_close(
+        &pose(&s.model, &[], "arm::l"),
+        &Transform::from_translation([5.0, 5.0, 6.0]),
+        1e-15,
+        "arm::l",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
