@@ -8,7 +8,9 @@ For every .sdf file in the installed `pybullet_data` and `drake` wheels:
     rotation matrix entries);
 (b) Drake (pydrake's Parser and MultibodyPlant): where both load a model,
     every link's world pose at N random configurations (default 100) must
-    agree within 1e-12.
+    agree within 1e-12; and with fkin's --floating-base, where links float,
+    at N/5 configurations with random free-body poses (Drake's
+    SetFreeBodyPose, fkin's world_to_LINK x y z qx qy qz qw).
 
 How configurations map: fkin's q holds the movable, non-mimic joints in
 document order; each fkin variable names an SDFormat joint (`J`, or
@@ -40,7 +42,7 @@ import sysconfig
 import xml.etree.ElementTree as ET
 
 import numpy as np
-from pydrake.math import RollPitchYaw
+from pydrake.math import RigidTransform, RollPitchYaw
 import logging
 
 TOL = 1e-12
@@ -94,8 +96,10 @@ def quat_matrix(w, x, y, z):
     ])
 
 
-def fkin_poses(fkin, path, model, q):
+def fkin_poses(fkin, path, model, q, floating=False):
     cmd = [fkin, "pose", "--sdf", path, "--model", model, "--all", "--format", "json"]
+    if floating:
+        cmd.append("--floating-base")
     if q:
         cmd += ["--q", ",".join(repr(v) for v in q)]
     rc, out, err = run(cmd)
@@ -184,7 +188,7 @@ def main():
     rng = random.Random(14)
     failures = []
     stats = {"files": 0, "agree_accept": 0, "agree_reject": 0, "links_q0": 0,
-             "drake_models": 0, "drake_poses": 0, "drake_skipped": []}
+             "drake_models": 0, "drake_poses": 0, "drake_floating": 0, "drake_skipped": []}
     for path in files:
         rel = os.path.relpath(path, site) if path.startswith(site) else os.path.basename(path)
         stats["files"] += 1
@@ -298,10 +302,66 @@ def main():
                         break
             print(f"  {rel} [{name}]: {len(variables)} joint values, {len(links)} links, "
                   f"worst difference from Drake {worst:.2e}")
+            # --floating-base: the links no joint moves float, their 7 values
+            # (x y z qx qy qz qw) the pose Drake's SetFreeBodyPose gets.
+            roots = [t["link"] for t in check["tree"] if t["depth"] == 1 and t["type"] == "fixed (generated)"]
+            if not roots:
+                continue
+            rc, out, err = run([fkin, "pose", "--sdf", path, "--model", name, "--floating-base", "--format", "json"])
+            if rc != 0:
+                failures.append(f"{rel} model {name} --floating-base: {err.strip()}")
+                continue
+            floating = (len(json.loads(out)["q"]) - len(variables)) // 7
+            free = []
+            for link in roots:
+                inst, local = split_scope(name, link)
+                if plant.GetBodyByName(local, plant.GetModelInstanceByName(inst)).is_floating_base_body():
+                    free.append(link)
+            if len(free) != floating:
+                failures.append(f"{rel} model {name}: fkin floats {floating} links, Drake {len(free)} ({free})")
+                continue
+            if not free:
+                continue  # a static model: both weld its links
+            stats["drake_floating"] += 1
+            worst = 0.0
+            for _ in range(max(configs // 5, 1)):
+                values = [float(rng.uniform(float(lo), float(hi))) for lo, hi in ranges]
+                full = plant.GetPositions(context).copy()
+                for s_, v in zip(slots, values):
+                    full[s_] = v
+                q = [0.0] * len(variables)
+                for i, v in zip(scalar, values):
+                    q[i] = v
+                for i, start in balls:
+                    rpy = [rng.uniform(-math.pi, math.pi) for _ in range(3)]
+                    full[start:start + 3] = rpy
+                    quat = RollPitchYaw(rpy).ToQuaternion()
+                    q[i:i + 4] = [quat.x(), quat.y(), quat.z(), quat.w()]
+                plant.SetPositions(context, full)
+                head = []
+                for link in free:
+                    inst, local = split_scope(name, link)
+                    body = plant.GetBodyByName(local, plant.GetModelInstanceByName(inst))
+                    quat = RollPitchYaw([rng.uniform(-math.pi, math.pi) for _ in range(3)]).ToQuaternion()
+                    p = [rng.uniform(-1, 1) for _ in range(3)]
+                    plant.SetFreeBodyPose(context, body, RigidTransform(quat, p))
+                    head += p + [quat.x(), quat.y(), quat.z(), quat.w()]
+                poses = fkin_poses(fkin, path, name, head + q, floating=True)
+                for link, body in bodies:
+                    x = plant.EvalBodyPoseInWorld(context, body).GetAsMatrix4()
+                    d = float(np.max(np.abs(x - poses[link])))
+                    worst = max(worst, d)
+                    stats["drake_poses"] += 1
+                    if d > TOL:
+                        failures.append(f"{rel} model {name} --floating-base link {link}: Drake differs by {d:.3e}")
+                        break
+            print(f"  {rel} [{name}] --floating-base: {len(free)} floating links, "
+                  f"worst difference from Drake {worst:.2e}")
     print(f"{stats['files']} files: {stats['agree_accept']} accepted and {stats['agree_reject']} rejected "
           f"by both libsdformat and fkin; {stats['links_q0']} link poses at q=0 against libsdformat; "
           f"{stats['drake_models']} models, {stats['drake_poses']} link poses against Drake "
-          f"({configs} configurations per model with joints)")
+          f"({configs} configurations per model with joints; {stats['drake_floating']} models also "
+          f"with --floating-base, {max(configs // 5, 1)} configurations each)")
     for s in stats["drake_skipped"]:
         print(f"  not compared with Drake (Drake cannot load it): {s}")
     if failures:

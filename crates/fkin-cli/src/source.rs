@@ -24,21 +24,23 @@ pub struct RobotArgs {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf"])]
     pub poe: Option<PathBuf>,
     /// A URDF file. q holds its movable, non-mimic joints in file order.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", group = "floatable")]
     pub urdf: Option<PathBuf>,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
     pub package_path: Vec<PathBuf>,
     /// Put a URDF robot on a floating base: joint `root_joint` from a new
-    /// root link `universe`, 7 values `x y z qx qy qz qw` first in q.
-    #[arg(long, requires = "urdf")]
+    /// root link `universe`, 7 values `x y z qx qy qz qw` first in q. For
+    /// an SDFormat model: its links that no joint moves float, each on a
+    /// joint `world_to_LINK` whose 7 values are the link's world pose.
+    #[arg(long, requires = "floatable")]
     pub floating_base: bool,
     /// An SDFormat file (1.4–1.9; see docs/SDF.md). q holds its movable,
     /// non-mimic joints in document order (universal: axis, then axis2).
     /// `model://` includes are searched in --package-path, then
     /// GZ_SIM_RESOURCE_PATH, IGN_GAZEBO_RESOURCE_PATH, SDF_PATH, GAZEBO_MODEL_PATH.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf"], group = "floatable")]
     pub sdf: Option<PathBuf>,
     /// The model to read from an SDFormat <world> holding several.
     #[arg(long = "model", value_name = "NAME", requires = "sdf")]
@@ -178,7 +180,13 @@ impl RobotArgs {
             });
         }
         if let Some(path) = &self.sdf {
-            let sdf = read_sdf(path, &self.package_path, self.sdf_model.as_deref(), strict)?;
+            let sdf = read_sdf(
+                path,
+                &self.package_path,
+                self.sdf_model.as_deref(),
+                strict,
+                self.floating_base,
+            )?;
             for w in sdf
                 .warnings
                 .iter()
@@ -256,11 +264,15 @@ pub fn read_sdf(
     package_paths: &[PathBuf],
     model: Option<&str>,
     strict: bool,
+    floating_base: bool,
 ) -> Result<fkin::sdf::Sdf, CliError> {
     let mut options =
         fkin::sdf::Options::with_paths(package_paths.iter().cloned()).with_environment();
     if let Some(m) = model {
         options = options.with_model(m);
+    }
+    if floating_base {
+        options = options.with_floating_base();
     }
     let sdf = fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))?;
     if strict {

@@ -51,7 +51,7 @@ pub fn run(
     format: Format,
     out: &mut impl Write,
 ) -> CliResult {
-    let sdf = crate::source::read_sdf(file, package_path, model, strict)?;
+    let sdf = crate::source::read_sdf(file, package_path, model, strict, false)?;
     let shown = file.display().to_string();
     let m = &sdf.model;
     let names: Vec<&str> = m.variables().iter().map(|v| v.name.as_str()).collect();

@@ -100,6 +100,30 @@ fn pose_with_sdf_equals_pose_with_the_same_arm_in_urdf() {
     for link in ["base_link", "link1", "link2"] {
         assert!(max_diff(frame(&s, link), frame(&u, link)) < 1e-12, "{link}");
     }
+    // --floating-base: the base link's world pose comes first in q.
+    let (code, out, err) = fkin(&[
+        "pose",
+        "--sdf",
+        &data("sdf/turned_axis_1_6.sdf"),
+        "--floating-base",
+        "--joint",
+        "world_to_a.z=2",
+        "--joint",
+        "world_to_a.qw=1",
+        "--frame",
+        "a",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a = frame(&matrices(&out), "a").clone();
+    assert!(
+        (a[2][3] - 2.0).abs() < 1e-15 && (a[0][0] - 1.0).abs() < 1e-15,
+        "{out}"
+    );
+    let (code, _, err) = fkin(&["pose", "--robot", "puma560", "--floating-base"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--urdf <FILE>|--sdf <FILE>"), "{err}");
     // By name, as for URDF.
     let (code, by_name, err) = fkin(&[
         "pose",

@@ -593,16 +593,31 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
             joint_of_body.insert(c + 1, j);
         }
     }
+    let mut floating: Vec<String> = Vec::new();
+    let mut fixed_roots: Vec<String> = Vec::new();
     for &bslot in &order {
         let l = bslot - 1;
         let x_wc = g.pose(Node::Link(l))?;
         if let Some(name) = root_joint.get(&l) {
-            let spec = JointSpec::new(name.clone(), JointType::Fixed, x_wc);
+            let floats = ctx.options.floating_base && !is_static[doc.links[l].scope];
+            let spec = if floats {
+                // q holds the link's world pose itself.
+                floating.push(name.clone());
+                JointSpec::new(name.clone(), JointType::Floating, Transform::IDENTITY)
+            } else {
+                fixed_roots.push(doc.links[l].name.clone());
+                JointSpec::new(name.clone(), JointType::Fixed, x_wc)
+            };
             body_id[bslot] = Some(
                 b.add_body(b.root(), spec, doc.links[l].name.clone())
                     .map_err(model_err)?,
             );
-            parent_of[bslot] = Some((0, name.clone(), "fixed (generated)"));
+            let kind = if floats {
+                "floating (generated)"
+            } else {
+                "fixed (generated)"
+            };
+            parent_of[bslot] = Some((0, name.clone(), kind));
             continue;
         }
         let Some(&j) = joint_of_body.get(&bslot) else {
@@ -765,8 +780,9 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
         b.add_frame(f.name.clone(), id, x_wb.inverse() * x_wf)
             .map_err(model_err)?;
     }
-    // Configuration order: document order of the movable, non-mimic joints.
-    let mut variables = Vec::new();
+    // Configuration order: the floating roots, then the document order of
+    // the movable, non-mimic joints.
+    let mut variables = floating;
     for (j, joint) in doc.joints.iter().enumerate() {
         if !tree_joint[j] || joint.kind == "fixed" || is_static[joint.scope] {
             continue;
@@ -780,11 +796,8 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
     b.set_variable_order(variables);
     let model = b.compile().map_err(model_err)?;
     // Findings.
-    if !roots.is_empty() {
-        warnings.push((
-            top.at,
-            WarningKind::FixedRoots(roots.iter().map(|&l| doc.links[l].name.clone()).collect()),
-        ));
+    if !fixed_roots.is_empty() {
+        warnings.push((top.at, WarningKind::FixedRoots(fixed_roots)));
     }
     for (s, joints) in static_joints {
         warnings.push((

@@ -12,7 +12,9 @@
 //! - The tree has a root body `world`. Links that no joint moves (a model
 //!   without a joint to `world`) are fixed to it at their pose, by a
 //!   generated fixed joint `world_to_LINK` (Gazebo and Drake let such a
-//!   link float; fkin reports it as a warning).
+//!   link float; fkin reports it as a warning), or, with
+//!   [`Options::floating_base`], float on a generated floating joint of that
+//!   name whose 7 values are the link's world pose.
 //! - Joints: `revolute`, `continuous`, `prismatic`, `fixed`, `screw`
 //!   (helical), and `universal` / `revolute2` as two revolute joints — `J`
 //!   about `<axis>` from the parent to a generated body `J::intermediate`,
@@ -62,6 +64,11 @@ pub struct Options {
     pub resource_paths: Vec<PathBuf>,
     /// The model to read from a `<world>` (or an `<sdf>`) holding several.
     pub model: Option<String>,
+    /// Links that no joint moves (outside static models) float, as in
+    /// Gazebo and Drake: each gets a floating joint `world_to_LINK` of 7
+    /// values `x y z qx qy qz qw`, the link's pose in the world (first in
+    /// q). Without it they are fixed at their pose in the file.
+    pub floating_base: bool,
 }
 
 /// The environment variables read by [`Options::with_environment`], in
@@ -80,7 +87,14 @@ impl Options {
         Options {
             resource_paths: paths.into_iter().collect(),
             model: None,
+            floating_base: false,
         }
+    }
+
+    /// Links that no joint moves float (see [`Options::floating_base`]).
+    pub fn with_floating_base(mut self) -> Self {
+        self.floating_base = true;
+        self
     }
 
     /// Adds the folders of [`RESOURCE_PATH_VARIABLES`] after the ones given.
@@ -241,7 +255,7 @@ impl WarningKind {
 #[non_exhaustive]
 pub enum WarningKind {
     /// Links no joint moves, fixed to the world at their pose.
-    #[error("{} link{} without a parent joint, fixed to the world at {} pose (Gazebo and Drake let {} float): {}",
+    #[error("{} link{} without a parent joint, fixed to the world at {} pose (Gazebo and Drake let {} float: --floating-base does): {}",
         .0.len(), if .0.len() == 1 { "" } else { "s" }, if .0.len() == 1 { "its" } else { "their" },
         if .0.len() == 1 { "it" } else { "them" }, .0.join(", "))]
     FixedRoots(Vec<String>),

@@ -125,7 +125,7 @@ pub(crate) struct Document {
 }
 
 pub(crate) struct Context<'o> {
-    options: &'o Options,
+    pub options: &'o Options,
     pub files: Vec<SourceFile>,
     /// Files of the include chain being read (indices into `files`).
     stack: Vec<usize>,

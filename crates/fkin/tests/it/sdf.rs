@@ -680,3 +680,49 @@ fn an_include_can_make_a_model_static() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn with_a_floating_base_free_links_take_their_world_pose_from_q() {
+    let text = r#"<sdf version="1.7"><model name="m"><pose>0 0 3 0 0 0</pose>
+      <link name="body"><pose>1 0 0 0 0 0</pose></link><link name="arm"><pose>1 0 1 0 0 0</pose></link>
+      <joint name="j" type="revolute"><parent>body</parent><child>arm</child><axis><xyz>0 1 0</xyz></axis></joint>
+      <model name="crate"><static>true</static><link name="box"/></model>
+    </model></sdf>"#;
+    let s = sdf::parse_str(text, "t.sdf", &Options::default().with_floating_base()).unwrap();
+    let names: Vec<&str> = s
+        .model
+        .variables()
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "world_to_body.x",
+            "world_to_body.y",
+            "world_to_body.z",
+            "world_to_body.qx",
+            "world_to_body.qy",
+            "world_to_body.qz",
+            "world_to_body.qw",
+            "j"
+        ]
+    );
+    // The static crate stays fixed where the file puts it.
+    assert!(s.warnings.iter().any(
+        |w| matches!(&w.kind, WarningKind::FixedRoots(l) if l == &["crate::box".to_string()])
+    ));
+    let h = FRAC_PI_2 / 2.0;
+    let q = [0.5, -0.5, 2.0, 0.0, 0.0, h.sin(), h.cos(), 0.3];
+    let body = Transform::new(Rotation::rot_z(FRAC_PI_2), [0.5, -0.5, 2.0]);
+    assert_close(&pose(&s.model, &q, "body"), &body, 1e-15, "body");
+    // The joint frame is the child's (1.7 default): arm turns about its own origin.
+    let arm = body * Transform::trans_z(1.0) * Transform::rot_y(0.3);
+    assert_close(&pose(&s.model, &q, "arm"), &arm, 1e-15, "arm");
+    assert_close(
+        &pose(&s.model, &q, "crate::box"),
+        &Transform::trans_z(3.0),
+        1e-15,
+        "crate",
+    );
+}
