@@ -97,7 +97,7 @@ def quat_matrix(w, x, y, z):
 
 
 def fkin_poses(fkin, path, model, q, floating=False):
-    cmd = [fkin, "pose", "--sdf", path, "--model", model, "--all", "--format", "json"]
+    cmd = [fkin, "pose", "--sdf", path, "--sdf-model", model, "--all", "--format", "json"]
     if floating:
         cmd.append("--floating-base")
     if q:
@@ -206,7 +206,7 @@ def main():
         # fkin's verdict: every model of the file reads.
         verdicts = {}
         for name in names or [None]:
-            cmd = [fkin, "check", path, "--format", "json"] + (["--model", name] if name else [])
+            cmd = [fkin, "check", path, "--format", "json"] + (["--sdf-model", name] if name else [])
             rc, out, err = run(cmd)
             verdicts[name] = (rc == 0, json.loads(out) if rc == 0 else err.strip().splitlines()[0])
         fkin_ok = all(v[0] for v in verdicts.values())
@@ -307,7 +307,7 @@ def main():
             roots = [t["link"] for t in check["tree"] if t["depth"] == 1 and t["type"] == "fixed (generated)"]
             if not roots:
                 continue
-            rc, out, err = run([fkin, "pose", "--sdf", path, "--model", name, "--floating-base", "--format", "json"])
+            rc, out, err = run([fkin, "pose", "--sdf", path, "--sdf-model", name, "--floating-base", "--format", "json"])
             if rc != 0:
                 failures.append(f"{rel} model {name} --floating-base: {err.strip()}")
                 continue

@@ -26,6 +26,10 @@ pub struct RobotArgs {
     /// A URDF file. q holds its movable, non-mimic joints in file order.
     #[arg(long, value_name = "FILE", group = "floatable")]
     pub urdf: Option<PathBuf>,
+    /// An MJCF (MuJoCo XML) file. q is MuJoCo's qpos (ball: qw qx qy qz,
+    /// free: x y z qw qx qy qz); without --q, MuJoCo's qpos0.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf", "floating_base"])]
+    pub mjcf: Option<PathBuf>,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
@@ -40,10 +44,10 @@ pub struct RobotArgs {
     /// non-mimic joints in document order (universal: axis, then axis2).
     /// `model://` includes are searched in --package-path, then
     /// GZ_SIM_RESOURCE_PATH, IGN_GAZEBO_RESOURCE_PATH, SDF_PATH, GAZEBO_MODEL_PATH.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf"], group = "floatable")]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf"], group = "floatable")]
     pub sdf: Option<PathBuf>,
     /// The model to read from an SDFormat <world> holding several.
-    #[arg(long = "model", value_name = "NAME", requires = "sdf")]
+    #[arg(long = "sdf-model", value_name = "NAME", requires = "sdf")]
     pub sdf_model: Option<String>,
 }
 
@@ -74,7 +78,10 @@ impl ConfigArgs {
     pub fn resolve(&self, robot: &Robot) -> Result<Vec<f64>, CliError> {
         let model = &robot.model;
         let mut q = match &self.q {
-            None => model.neutral(),
+            None => match &robot.mjcf {
+                Some(m) => crate::cmd::check_mjcf::qpos0(m),
+                None => model.neutral(),
+            },
             Some(text) => crate::cmd::parse_values(text, "--q")?,
         };
         if q.len() != model.nq() {
@@ -123,7 +130,10 @@ impl ConfigArgs {
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
             }
-            let fix = if self.q.is_none() && self.joint.is_empty() {
+            let fix = if self.q.is_none() && self.joint.is_empty() && robot.mjcf.is_some() {
+                "no --q was given, so this is MuJoCo's qpos0 (each joint at its ref): give values inside \
+                 the limits with --q or --joint NAME=VALUE"
+            } else if self.q.is_none() && self.joint.is_empty() {
                 "no --q was given, so this is the zero configuration: give values inside the limits with \
                  --q or --joint NAME=VALUE"
             } else {
@@ -145,6 +155,8 @@ pub struct Robot {
     pub dh: Option<DhTable>,
     /// The URDF document, when the robot came from one.
     pub urdf: Option<Urdf>,
+    /// The MJCF reading, when the robot came from one.
+    pub mjcf: Option<fkin::mjcf::Mjcf>,
     /// The SDFormat reading, when the robot came from one.
     pub sdf: Option<fkin::sdf::Sdf>,
     /// Whether the robot's file gave angles in degrees (messages use them).
@@ -160,6 +172,9 @@ impl RobotArgs {
     /// Loads the robot; with `strict`, what the URDF reader reads leniently
     /// is an error (see `fkin::urdf::ParseOptions`).
     pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
+        if let Some(path) = &self.mjcf {
+            return crate::cmd::check_mjcf::load(path);
+        }
         if let Some(path) = &self.urdf {
             let (text, urdf) = read_urdf_with(path, &self.package_path, strict)?;
             let options = if self.floating_base {
@@ -176,6 +191,7 @@ impl RobotArgs {
                 dh: None,
                 urdf: Some(urdf),
                 sdf: None,
+                mjcf: None,
                 degrees: false,
             });
         }
@@ -200,6 +216,7 @@ impl RobotArgs {
                 dh: None,
                 urdf: None,
                 sdf: Some(sdf),
+                mjcf: None,
                 degrees: false,
             });
         }
@@ -216,6 +233,7 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: None,
+                mjcf: None,
                 sdf: None,
                 degrees,
             });
@@ -231,6 +249,7 @@ impl RobotArgs {
                 model,
                 dh: Some(table),
                 urdf: None,
+                mjcf: None,
                 sdf: None,
                 degrees: file.degrees,
             });
@@ -249,6 +268,7 @@ impl RobotArgs {
             model,
             dh: Some(table),
             urdf: None,
+            mjcf: None,
             sdf: None,
             degrees: false,
         })

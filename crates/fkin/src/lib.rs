@@ -29,15 +29,20 @@
 //! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
 //!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
+//! - `mjcf`: the MJCF (MuJoCo XML) reader (`fkin::mjcf`), with `roxmltree`;
 //! - `parallel`: the batched engine over rayon's thread pool, with `rayon`;
 //! - `sdf`: the SDFormat reader (`fkin::sdf`; turns on `urdf`);
 //! - `workspace`: workspace analysis (`fkin::workspace`; turns on
 //!   `parallel`), with `quickhull` and `glam`;
 //! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
 //!   `serde_yaml_ng`;
+//! - `calibrate`: kinematic calibration ([`calibrate`]), with `nalgebra`
+//!   for its singular value decompositions;
 //! - `nalgebra`, `glam`, `mint` (off by default): conversions ([`interop`]).
 
 pub mod batch;
+#[cfg(feature = "calibrate")]
+pub mod calibrate;
 pub mod convert;
 pub mod detect;
 pub mod dh;
@@ -48,6 +53,8 @@ pub mod interop;
 pub mod jacobian;
 mod kernel;
 pub mod math;
+#[cfg(feature = "mjcf")]
+pub mod mjcf;
 pub mod model;
 pub mod poe;
 pub mod random;

@@ -28,7 +28,7 @@ pub enum Target {
 pub struct Args {
     /// The robot: a built-in name, a DH table or POE file (`.toml`, told
     /// apart by content) or a URDF (`.urdf`); or use --robot / --dh / --poe / --urdf.
-    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "sdf"])]
+    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf", "sdf"])]
     input: Option<String>,
     #[command(flatten)]
     robot: RobotArgs,
@@ -70,6 +70,10 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     }
     if lower.ends_with(".sdf") || lower.ends_with(".world") {
         r.sdf = Some(PathBuf::from(input));
+        return Ok(r);
+    }
+    if lower.ends_with(".xml") && super::check_mjcf::is_mjcf(std::path::Path::new(input)) {
+        r.mjcf = Some(PathBuf::from(input));
         return Ok(r);
     }
     if lower.ends_with(".urdf") || lower.ends_with(".xml") || lower.ends_with(".xacro") {
@@ -121,6 +125,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 &robot_args.dh,
                 &robot_args.poe,
                 &robot_args.urdf,
+                &robot_args.mjcf,
                 &robot_args.sdf,
             ]
             .into_iter()
@@ -156,9 +161,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             if let Some(sdf) = &robot.sdf {
                 super::convert_sdf::check_urdf_can_hold(sdf)?;
             }
-            let text = match &robot.urdf {
+            let text = match (&robot.urdf, &robot.mjcf) {
+                (_, Some(m)) => super::check_mjcf::to_urdf(m)?,
                 // A URDF read as is keeps its visuals, collisions and inertia.
-                Some(urdf) if !robot_args.floating_base => {
+                (Some(urdf), _) if !robot_args.floating_base => {
                     fkin::urdf::writer::to_urdf(&urdf.document)
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }

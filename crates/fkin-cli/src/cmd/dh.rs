@@ -142,6 +142,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 &r.dh,
                 &r.poe,
                 &r.urdf,
+                &r.mjcf,
                 &r.sdf,
                 &d.reference_dh,
                 &d.reference_urdf,
@@ -152,7 +153,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         return finish(pending, &buf, out);
     }
     let r = &args.robot;
-    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf, &r.sdf])?;
+    let pending = prepare_output(&args.output, &[&r.dh, &r.poe, &r.urdf, &r.mjcf, &r.sdf])?;
     let mut buf: Vec<u8> = Vec::new();
     print_table(args, &mut buf)?;
     finish(pending, &buf, out)

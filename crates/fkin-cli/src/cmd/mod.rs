@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod calibrate;
 pub mod check;
+pub mod check_mjcf;
 pub mod check_sdf;
 pub mod convert;
 pub mod convert_dh;

@@ -151,6 +151,7 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
         &args.robot.dh,
         &args.robot.poe,
         &args.robot.urdf,
+        &args.robot.mjcf,
         &args.robot.sdf,
     ]
     .into_iter()

@@ -3,11 +3,13 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::expect_used)]
 
 mod bench_batch;
+mod calibrate;
 mod check;
 mod convert;
 mod dh_detect;
 mod inputs;
 mod jacobian;
+mod mjcf;
 mod pose;
 mod readme;
 mod sdf;

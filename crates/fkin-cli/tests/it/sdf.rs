@@ -289,10 +289,10 @@ fn sdf_errors_are_located_with_exit_code_2() {
     let (code, _, err) = fkin(&["check", world.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(
-        err.contains("2 models: a, b; choose one with --model NAME"),
+        err.contains("2 models: a, b; choose one with --sdf-model NAME"),
         "{err}"
     );
-    let (code, out, err) = fkin(&["check", world.to_str().unwrap(), "--model", "b"]);
+    let (code, out, err) = fkin(&["check", world.to_str().unwrap(), "--sdf-model", "b"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("model 'b'"), "{out}");
     std::fs::remove_dir_all(&dir).ok();

@@ -456,7 +456,7 @@ pub enum ErrorKind {
     #[error("the file holds no <model>")]
     NoModel,
     /// A `<world>` or `<sdf>` with several models and none chosen.
-    #[error("the file holds {} models: {}; choose one with --model NAME", .0.len(), .0.join(", "))]
+    #[error("the file holds {} models: {}; choose one with --sdf-model NAME", .0.len(), .0.join(", "))]
     SeveralModels(Vec<String>),
     /// The model asked for is not in the file.
     #[error("no model '{wanted}' here; the models are: {}", .candidates.join(", "))]

@@ -6,6 +6,8 @@
 mod ball;
 #[cfg(all(feature = "urdf", feature = "parallel"))]
 mod batch;
+#[cfg(feature = "calibrate")]
+mod calibrate;
 mod common;
 #[cfg(feature = "urdf")]
 mod conformance;
@@ -21,6 +23,12 @@ mod end_effector;
 mod hardening;
 mod jacobian;
 mod manipulability;
+#[cfg(feature = "mjcf")]
+mod mjcf;
+#[cfg(all(feature = "mjcf", feature = "urdf"))]
+mod mjcf_fuzz;
+#[cfg(feature = "mjcf")]
+mod mjcf_mujoco;
 mod model;
 #[cfg(feature = "sdf")]
 mod sdf;

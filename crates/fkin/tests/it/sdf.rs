@@ -423,7 +423,7 @@ fn includes_resolve_model_uris_through_model_config_with_name_and_pose_overrides
     let right = Transform::new(Rotation::rot_x(-0.25), [0.0, -1.0, 1.0]);
     assert_close(&pose(&s.model, &q, "right::l"), &right, 1e-15, "right");
     assert_eq!(s.files.len(), 3);
-    // Without --model the world is ambiguous; the error names the models.
+    // Without a model chosen the world is ambiguous; the error names the models.
     let e = sdf::load_file(&top, &Options::with_paths([dir.join("models")])).unwrap_err();
     assert!(
         matches!(&*e.kind, ErrorKind::SeveralModels(m) if m == &["ground", "robot"]),
