@@ -113,7 +113,7 @@ pub fn run(
         sdf.name,
         sdf.version,
         if sdf.files.len() > 1 {
-            format!(", {} files with includes", sdf.files.len())
+            format!(", {} files read with its includes", sdf.files.len())
         } else {
             String::new()
         }
