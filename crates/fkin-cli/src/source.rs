@@ -24,7 +24,7 @@ pub struct RobotArgs {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["urdf"])]
     pub poe: Option<PathBuf>,
     /// A URDF file. q holds its movable, non-mimic joints in file order.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", group = "floatable")]
     pub urdf: Option<PathBuf>,
     /// An MJCF (MuJoCo XML) file. q is MuJoCo's qpos (ball: qw qx qy qz,
     /// free: x y z qw qx qy qz); without --q, MuJoCo's qpos0.
@@ -35,9 +35,20 @@ pub struct RobotArgs {
     #[arg(long = "package-path", value_name = "DIR")]
     pub package_path: Vec<PathBuf>,
     /// Put a URDF robot on a floating base: joint `root_joint` from a new
-    /// root link `universe`, 7 values `x y z qx qy qz qw` first in q.
-    #[arg(long, requires = "urdf")]
+    /// root link `universe`, 7 values `x y z qx qy qz qw` first in q. For
+    /// an SDFormat model: its links that no joint moves float, each on a
+    /// joint `world_to_LINK` whose 7 values are the link's world pose.
+    #[arg(long, requires = "floatable")]
     pub floating_base: bool,
+    /// An SDFormat file (1.4–1.9; see docs/SDF.md). q holds its movable,
+    /// non-mimic joints in document order (universal: axis, then axis2).
+    /// `model://` includes are searched in --package-path, then
+    /// GZ_SIM_RESOURCE_PATH, IGN_GAZEBO_RESOURCE_PATH, SDF_PATH, GAZEBO_MODEL_PATH.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf"], group = "floatable")]
+    pub sdf: Option<PathBuf>,
+    /// The model to read from an SDFormat <world> holding several.
+    #[arg(long = "sdf-model", value_name = "NAME", requires = "sdf")]
+    pub sdf_model: Option<String>,
 }
 
 /// The configuration options shared by the commands that evaluate one `q`.
@@ -146,6 +157,8 @@ pub struct Robot {
     pub urdf: Option<Urdf>,
     /// The MJCF reading, when the robot came from one.
     pub mjcf: Option<fkin::mjcf::Mjcf>,
+    /// The SDFormat reading, when the robot came from one.
+    pub sdf: Option<fkin::sdf::Sdf>,
     /// Whether the robot's file gave angles in degrees (messages use them).
     pub degrees: bool,
 }
@@ -177,6 +190,32 @@ impl RobotArgs {
                 model,
                 dh: None,
                 urdf: Some(urdf),
+                sdf: None,
+                mjcf: None,
+                degrees: false,
+            });
+        }
+        if let Some(path) = &self.sdf {
+            let sdf = read_sdf(
+                path,
+                &self.package_path,
+                self.sdf_model.as_deref(),
+                strict,
+                self.floating_base,
+            )?;
+            for w in sdf
+                .warnings
+                .iter()
+                .filter(|w| matches!(w.kind, fkin::sdf::WarningKind::LoopClosure { .. }))
+            {
+                eprintln!("{w}");
+            }
+            return Ok(Robot {
+                name: sdf.name.clone(),
+                model: sdf.model.clone(),
+                dh: None,
+                urdf: None,
+                sdf: Some(sdf),
                 mjcf: None,
                 degrees: false,
             });
@@ -195,6 +234,7 @@ impl RobotArgs {
                 dh: None,
                 urdf: None,
                 mjcf: None,
+                sdf: None,
                 degrees,
             });
         }
@@ -210,6 +250,7 @@ impl RobotArgs {
                 dh: Some(table),
                 urdf: None,
                 mjcf: None,
+                sdf: None,
                 degrees: file.degrees,
             });
         }
@@ -228,9 +269,47 @@ impl RobotArgs {
             dh: Some(table),
             urdf: None,
             mjcf: None,
+            sdf: None,
             degrees: false,
         })
     }
+}
+
+/// Reads an SDFormat file; `model://` URIs are searched in `package_paths`,
+/// then the folders of [`fkin::sdf::RESOURCE_PATH_VARIABLES`]. With
+/// `strict`, what the reader reads leniently (an axis left to its default,
+/// limits with lower > upper) is an error.
+pub fn read_sdf(
+    path: &std::path::Path,
+    package_paths: &[PathBuf],
+    model: Option<&str>,
+    strict: bool,
+    floating_base: bool,
+) -> Result<fkin::sdf::Sdf, CliError> {
+    let mut options =
+        fkin::sdf::Options::with_paths(package_paths.iter().cloned()).with_environment();
+    if let Some(m) = model {
+        options = options.with_model(m);
+    }
+    if floating_base {
+        options = options.with_floating_base();
+    }
+    let sdf = fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))?;
+    if strict {
+        if let Some(w) = sdf.warnings.iter().find(|w| w.kind.is_lenience()) {
+            return Err(CliError(format!(
+                "{}: error: {} (an error under --strict)\n{}",
+                w.location,
+                w.kind,
+                fkin::diagnostic::render(
+                    w.location.line,
+                    &w.location.source_line,
+                    w.location.excerpt_column
+                )
+            )));
+        }
+    }
+    Ok(sdf)
 }
 
 /// Reads and parses a DH table file, with the offending line in the message.

@@ -31,6 +31,7 @@
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;
 //! - `mjcf`: the MJCF (MuJoCo XML) reader (`fkin::mjcf`), with `roxmltree`;
 //! - `parallel`: the batched engine over rayon's thread pool, with `rayon`;
+//! - `sdf`: the SDFormat reader (`fkin::sdf`; turns on `urdf`);
 //! - `workspace`: workspace analysis (`fkin::workspace`; turns on
 //!   `parallel`), with `quickhull` and `glam`;
 //! - `xacro`: xacro expansion (`fkin::xacro`; turns on `urdf`), with
@@ -58,6 +59,8 @@ pub mod model;
 pub mod poe;
 pub mod random;
 pub mod robots;
+#[cfg(feature = "sdf")]
+pub mod sdf;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 #[cfg(feature = "workspace")]

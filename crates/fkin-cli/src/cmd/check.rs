@@ -24,8 +24,12 @@ pub enum Format {
 /// Options of `fkin check`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The URDF or MJCF (MuJoCo XML, told by its <mujoco> element) file.
+    /// The URDF (or xacro), MJCF (MuJoCo XML, told by its <mujoco> element) or
+    /// SDFormat (`.sdf`, or an `<sdf>` file) file.
     file: PathBuf,
+    /// The model to read from an SDFormat <world> holding several.
+    #[arg(long = "sdf-model", value_name = "NAME")]
+    model: Option<String>,
     /// A folder with ROS packages, for package:// URIs (repeatable; also
     /// read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
@@ -51,6 +55,17 @@ const MAX_INDENT: usize = 24;
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if super::check_mjcf::is_mjcf(&args.file) {
         return super::check_mjcf::run(&args.file, args.quiet, args.format == Format::Json, out);
+    }
+    if super::check_sdf::is_sdf(&args.file) {
+        return super::check_sdf::run(
+            &args.file,
+            &args.package_path,
+            args.model.as_deref(),
+            args.quiet,
+            args.strict,
+            args.format,
+            out,
+        );
     }
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     let file = args.file.display().to_string();

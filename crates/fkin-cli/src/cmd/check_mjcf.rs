@@ -102,6 +102,7 @@ pub fn load(path: &Path) -> Result<Robot, CliError> {
         model: m.model.clone(),
         dh: None,
         urdf: None,
+        sdf: None,
         mjcf: Some(m),
         degrees: false,
     })

@@ -152,6 +152,7 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
         &args.robot.poe,
         &args.robot.urdf,
         &args.robot.mjcf,
+        &args.robot.sdf,
     ]
     .into_iter()
     .flatten()

@@ -12,6 +12,7 @@ mod jacobian;
 mod mjcf;
 mod pose;
 mod readme;
+mod sdf;
 mod urdf;
 mod view;
 mod workspace;

@@ -30,6 +30,10 @@ mod mjcf_fuzz;
 #[cfg(feature = "mjcf")]
 mod mjcf_mujoco;
 mod model;
+#[cfg(feature = "sdf")]
+mod sdf;
+#[cfg(feature = "sdf")]
+mod sdf_fuzz;
 #[cfg(feature = "urdf")]
 mod urdf;
 #[cfg(feature = "urdf")]
