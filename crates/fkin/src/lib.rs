@@ -67,6 +67,8 @@ pub mod urdf;
 pub mod workspace;
 #[cfg(feature = "xacro")]
 pub mod xacro;
+#[cfg(any(feature = "urdf", feature = "mjcf"))]
+mod xml_depth;
 
 pub use math::{Quaternion, Rotation, Transform, Twist};
 pub use model::{

@@ -331,58 +331,9 @@ impl Files {
     }
 }
 
-/// The offset of the first start tag nested deeper than `max`, by a scan
-/// that skips comments, CDATA, declarations and quoted attribute values
-/// (malformed text is left to the parser).
+/// The offset of the first start tag nested deeper than `max`.
 fn too_deep(text: &str, max: usize) -> Option<usize> {
-    let b = text.as_bytes();
-    let skip_to = |from: usize, pat: &str| -> usize {
-        text.get(from..)
-            .and_then(|t| t.find(pat))
-            .map_or(b.len(), |p| from + p + pat.len())
-    };
-    let mut i = 0;
-    let mut depth = 0usize;
-    while let Some(p) = text.get(i..).and_then(|t| t.find('<')) {
-        i += p;
-        let rest = &b[i..];
-        if rest.starts_with(b"<!--") {
-            i = skip_to(i + 4, "-->");
-        } else if rest.starts_with(b"<![CDATA[") {
-            i = skip_to(i + 9, "]]>");
-        } else if rest.starts_with(b"<?") {
-            i = skip_to(i + 2, "?>");
-        } else if rest.starts_with(b"<!") {
-            i = skip_to(i + 2, ">");
-        } else if rest.starts_with(b"</") {
-            depth = depth.saturating_sub(1);
-            i += 2;
-        } else {
-            let start = i;
-            i += 1;
-            let mut quote = None;
-            while i < b.len() {
-                match (quote, b[i]) {
-                    (Some(q), c) if c == q => quote = None,
-                    (None, c @ (b'"' | b'\'')) => quote = Some(c),
-                    (None, b'>') => break,
-                    _ => {}
-                }
-                i += 1;
-            }
-            if i >= b.len() || b[i - 1] != b'/' {
-                depth += 1;
-                if depth > max {
-                    return Some(start);
-                }
-            }
-            i += 1;
-        }
-        while i < b.len() && !text.is_char_boundary(i) {
-            i += 1;
-        }
-    }
-    None
+    crate::xml_depth::first_too_deep(text, max)
 }
 
 /// The file's text, or `None` when it is larger than [`MAX_FILE_BYTES`]

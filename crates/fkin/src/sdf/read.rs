@@ -1161,64 +1161,9 @@ fn offset_of(text: &str, row: usize, col: usize) -> usize {
         .map_or(text.len(), |(i, _)| start + i)
 }
 
-/// The offset of the first element nested deeper than [`MAX_NESTING`], by a
-/// light scan before the XML parser (which recurses per level) sees the
-/// text: comments, CDATA, declarations and quoted attribute values are
-/// skipped; exact for well-formed XML.
+/// The offset of the first start tag nested deeper than [`MAX_NESTING`].
 fn too_deep(text: &str) -> Option<usize> {
-    let b = text.as_bytes();
-    let skip_to = |from: usize, pat: &str| -> usize {
-        text.get(from..)
-            .and_then(|t| t.find(pat))
-            .map_or(b.len(), |p| from + p + pat.len())
-    };
-    let mut i = 0;
-    let mut depth = 0usize;
-    while let Some(p) = text.get(i..).and_then(|t| t.find('<')) {
-        i += p;
-        let rest = &b[i..];
-        if rest.starts_with(b"<!--") {
-            i = skip_to(i + 4, "-->");
-        } else if rest.starts_with(b"<![CDATA[") {
-            i = skip_to(i + 9, "]]>");
-        } else if rest.starts_with(b"<?") {
-            i = skip_to(i + 2, "?>");
-        } else if rest.starts_with(b"<!") {
-            i = skip_to(i + 2, ">");
-        } else if rest.starts_with(b"</") {
-            depth = depth.saturating_sub(1);
-            i += 2;
-        } else {
-            let start = i;
-            i += 1;
-            let mut quote = None;
-            while i < b.len() {
-                let c = b[i];
-                match quote {
-                    Some(q) if c == q => quote = None,
-                    Some(_) => {}
-                    None if c == b'"' || c == b'\'' => quote = Some(c),
-                    None if c == b'>' => break,
-                    None => {}
-                }
-                i += 1;
-            }
-            if i >= b.len() || b[i - 1] != b'/' {
-                depth += 1;
-                if depth > MAX_NESTING {
-                    return Some(start);
-                }
-            }
-            i += 1;
-        }
-        while i < b.len() && !text.is_char_boundary(i) {
-            i += 1;
-        }
-        if i >= b.len() {
-            break;
-        }
-    }
-    None
+    crate::xml_depth::first_too_deep(text, MAX_NESTING)
 }
 
 #[cfg(test)]

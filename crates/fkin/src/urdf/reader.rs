@@ -404,67 +404,12 @@ fn mask_prefix(text: &str, prefix: &str) -> String {
 pub const MAX_NESTING: usize = 128;
 
 /// Rejects element nesting deeper than [`MAX_NESTING`] before the XML
-/// parser sees it: the parser recurses per level and would overflow the
-/// stack on a hostile file. A light scan: comments, CDATA, processing
-/// instructions and quoted attribute values are skipped; it is exact for
-/// well-formed XML and leaves malformed XML to the parser.
+/// parser sees it (see [`crate::xml_depth`]).
 fn check_nesting(text: &str) -> Res<()> {
-    let b = text.as_bytes();
-    // `str::find` with a char or a str is memchr-fast; a byte loop is not.
-    let find = |from: usize, pat: &str| -> usize {
-        text.get(from..)
-            .and_then(|t| t.find(pat))
-            .map_or(b.len(), |p| from + p + pat.len())
-    };
-    let mut i = 0;
-    let mut depth = 0usize;
-    while let Some(p) = text.get(i..).and_then(|t| t.find('<')) {
-        i += p;
-        let rest = &b[i..];
-        if rest.starts_with(b"<!--") {
-            i = find(i + 4, "-->");
-        } else if rest.starts_with(b"<![CDATA[") {
-            i = find(i + 9, "]]>");
-        } else if rest.starts_with(b"<?") {
-            i = find(i + 2, "?>");
-        } else if rest.starts_with(b"<!") {
-            i = find(i + 2, ">");
-        } else if rest.starts_with(b"</") {
-            depth = depth.saturating_sub(1);
-            i += 2;
-        } else {
-            let start = i;
-            i += 1;
-            let mut quote = None;
-            while i < b.len() {
-                let c = b[i];
-                match quote {
-                    Some(q) if c == q => quote = None,
-                    Some(_) => {}
-                    None if c == b'"' || c == b'\'' => quote = Some(c),
-                    None if c == b'>' => break,
-                    None => {}
-                }
-                i += 1;
-            }
-            if i >= b.len() || b[i - 1] != b'/' {
-                depth += 1;
-                if depth > MAX_NESTING {
-                    return Err(RawError::new(start, ErrorKind::TooDeep(MAX_NESTING)));
-                }
-            }
-            i += 1;
-        }
-        // Skipped regions may end inside a multi-byte character only in
-        // malformed text; resume at the next character boundary.
-        while i < b.len() && !text.is_char_boundary(i) {
-            i += 1;
-        }
-        if i >= b.len() {
-            break;
-        }
+    match crate::xml_depth::first_too_deep(text, MAX_NESTING) {
+        Some(start) => Err(RawError::new(start, ErrorKind::TooDeep(MAX_NESTING))),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Byte offset of a 1-based row and column (in characters).
