@@ -82,7 +82,11 @@ def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
     import sys
 
     code = (
-        "import time, fkin\n"
+        # A process started from a shell without job control inherits
+        # SIGINT ignored, and Python then installs no handler: restore it,
+        # so the test measures fkin and not how it was launched.
+        "import signal, time, fkin\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "r = fkin.robot('puma560')\n"
         "print('started', flush=True)\n"
         "t = time.perf_counter()\n"
@@ -103,7 +107,13 @@ def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
     time.sleep(1.0)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    interrupted = p.stdout.readline()
+    # Never hang the suite: a run the signal did not stop is killed.
+    watchdog = threading.Timer(20.0, p.kill)
+    watchdog.start()
+    try:
+        interrupted = p.stdout.readline()
+    finally:
+        watchdog.cancel()
     assert interrupted.startswith("interrupted after"), interrupted
     assert time.perf_counter() - sent < 5.0
     out, _ = p.communicate(timeout=30)
