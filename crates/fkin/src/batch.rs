@@ -185,15 +185,19 @@ struct Op {
     post: Option<Const>,
     /// Value slot (for one-valued joints and planar θ).
     value: usize,
-    /// Whether the pose must be stored: a frame or a joint other than the
-    /// next one reads it (the next one takes it from registers).
+    /// Whether the pose must be kept: a frame or a joint other than the
+    /// next one reads it.
     keep: bool,
+    /// Buffer slots of the parent's pose and of this pose (0 is the base;
+    /// a pose only the next joint reads goes to one of two scratch slots).
+    src: usize,
+    dst: usize,
 }
 
 /// One requested frame.
 #[derive(Clone, Debug, PartialEq)]
 struct FrameOp {
-    /// Slot of its joint's pose.
+    /// Buffer slot of its joint's pose.
     slot: usize,
     placement: Option<Const>,
     /// An earlier requested frame with the same joint and placement (a
@@ -236,14 +240,21 @@ pub struct Batch {
     values: Vec<ValueOp>,
     trig: usize,
     ops: Vec<Op>,
-    /// Slot of each model joint's pose (0 for the base and joints not evaluated).
+    /// Buffer slot of each model joint's pose (0 for the base and joints
+    /// not evaluated or not kept).
     slots: Vec<usize>,
+    /// Buffer slots per lane group: the base, the kept poses, two scratch.
+    world_slots: usize,
+    /// Lane groups per block (see [`block`]).
+    groups: usize,
     frames: Vec<FrameOp>,
     frame_ids: Vec<FrameId>,
     layout: Layout,
 }
 
-/// Per-thread buffers of a [`Batch`] (joint poses of one block of lanes).
+/// Per-thread buffers of a [`Batch`] (joint values, sines, cosines and
+/// poses of one block of lane groups, slot by slot: entry `slot · groups +
+/// group`).
 #[derive(Clone, Debug)]
 pub struct BatchData {
     world: Vec<P>,
@@ -255,20 +266,31 @@ pub struct BatchData {
 impl BatchData {
     /// Buffers sized for `batch`.
     pub fn new(batch: &Batch) -> Self {
+        let g = batch.groups;
         BatchData {
-            world: vec![identity(); batch.ops.len() + 1],
-            values: vec![[0.0; LANES]; batch.values.len()],
-            sin: vec![[0.0; LANES]; batch.trig],
-            cos: vec![[0.0; LANES]; batch.trig],
+            // Slot 0, the base, stays the identity.
+            world: vec![identity(); batch.world_slots * g],
+            values: vec![[0.0; LANES]; batch.values.len() * g],
+            sin: vec![[0.0; LANES]; batch.trig * g],
+            cos: vec![[0.0; LANES]; batch.trig * g],
         }
     }
 
     fn fits(&self, batch: &Batch) -> bool {
-        self.world.len() == batch.ops.len() + 1
-            && self.values.len() == batch.values.len()
-            && self.sin.len() == batch.trig
+        let g = batch.groups;
+        self.world.len() == batch.world_slots * g
+            && self.values.len() == batch.values.len() * g
+            && self.sin.len() == batch.trig * g
     }
 }
+
+/// Bytes of a block's buffers ([`BatchData`]) to aim for: within the
+/// second-level cache, so the poses one joint writes are still there when
+/// the next reads them.
+const BLOCK_BYTES: usize = 96 * 1024;
+
+/// At most this many lane groups per block.
+const MAX_GROUPS: usize = 16;
 
 fn m12(t: &Transform) -> [f64; 12] {
     let r = &t.rotation.0;
@@ -341,17 +363,18 @@ impl Batch {
                 count: all.len(),
             });
         }
-        Ok(Self::build(model, frames, layout))
+        Ok(Self::build(model, frames, layout, false))
     }
 
     /// A program for every frame of the model, in [`Model::frames`] order.
     pub fn all_frames(model: &Model, layout: Layout) -> Batch {
         let ids: Vec<FrameId> = (0..model.frames().len()).map(FrameId).collect();
-        Self::build(model, &ids, layout)
+        Self::build(model, &ids, layout, false)
     }
 
-    /// [`Batch::new`] for frame ids known to be in range.
-    fn build(model: &Model, frames: &[FrameId], layout: Layout) -> Batch {
+    /// [`Batch::new`] for frame ids known to be in range; `keep_all` keeps
+    /// every joint pose in its own slot (for the Jacobian's chain).
+    fn build(model: &Model, frames: &[FrameId], layout: Layout, keep_all: bool) -> Batch {
         let all = model.frames();
         let joints = model.joints();
         // The joints needed: every ancestor of a requested frame's joint.
@@ -450,20 +473,36 @@ impl Batch {
                 // Anything else has no motion: a fixed offset.
                 _ => LaneMotion::TransAxis(usize::MAX),
             };
+            // A joint's post transform (standard DH's `Tz(d)·Tx(a)·Rx(α)`)
+            // is folded into its children's placements and its frames', so
+            // that every joint is `parent · A · motion`. Only the Jacobian,
+            // which reads the joint poses themselves, keeps it.
+            let (pre, post) = if keep_all {
+                (j.placement, j.post)
+            } else {
+                (joints[j.parent.0].post * j.placement, Transform::IDENTITY)
+            };
             ops.push(Op {
                 parent: slot[j.parent.0],
-                pre: constant(&j.placement),
+                pre: constant(&pre),
                 motion,
-                post: constant(&j.post),
+                post: constant(&post),
                 value: slot_of_value[i],
                 keep: false,
+                src: 0,
+                dst: 0,
             });
             slot[i] = ops.len();
         }
         let mut frame_ops: Vec<FrameOp> = Vec::with_capacity(frames.len());
         for f in frames {
             let fr = &all[f.0];
-            let (slot, placement) = (slot[fr.joint.0], constant(&fr.placement));
+            let placement = if keep_all {
+                fr.placement
+            } else {
+                joints[fr.joint.0].post * fr.placement
+            };
+            let (slot, placement) = (slot[fr.joint.0], constant(&placement));
             let copy_of = frame_ops
                 .iter()
                 .position(|o| o.copy_of.is_none() && o.slot == slot && o.placement == placement);
@@ -487,9 +526,33 @@ impl Batch {
         for fo in &frame_ops {
             read[fo.slot] = true;
         }
+        // Buffer slots: the base, each kept pose, then two scratch slots
+        // taken in turn by the poses only the next joint reads.
+        let kept = (0..ops.len()).filter(|&i| keep_all || read[i + 1]).count();
+        let scratch = [kept + 1, kept + 2];
+        let mut buffer = vec![0usize; ops.len() + 1];
+        let (mut next, mut turn) = (1, 0);
         for (i, op) in ops.iter_mut().enumerate() {
-            op.keep = read[i + 1];
+            op.keep = keep_all || read[i + 1];
+            op.src = buffer[op.parent];
+            op.dst = if op.keep {
+                next += 1;
+                next - 1
+            } else {
+                turn ^= 1;
+                scratch[turn]
+            };
+            buffer[i + 1] = op.dst;
         }
+        for fo in &mut frame_ops {
+            fo.slot = buffer[fo.slot];
+        }
+        let slots = slot.iter().map(|&s| buffer[s]).collect();
+        let world_slots = kept + 3;
+        let values_len = values.len();
+        let per_group =
+            world_slots * std::mem::size_of::<P>() + (values_len + 2 * trig) * std::mem::size_of::<V>();
+        let groups = (BLOCK_BYTES / per_group).clamp(1, MAX_GROUPS);
         Batch {
             nq: model.nq(),
             variable_names: model.variables().iter().map(|v| v.name.clone()).collect(),
@@ -497,7 +560,9 @@ impl Batch {
             values,
             trig,
             ops,
-            slots: slot,
+            slots,
+            world_slots,
+            groups,
             frames: frame_ops,
             frame_ids: frames.to_vec(),
             layout,
@@ -702,8 +767,8 @@ impl Batch {
     }
 
     /// Lane `lane` of the pose in slot `slot` after [`Batch::eval_block_world`].
-    fn world_pose(work: &BatchData, slot: usize, lane: usize) -> Transform {
-        let p = &work.world[slot];
+    fn world_pose(&self, work: &BatchData, slot: usize, lane: usize) -> Transform {
+        let p = &work.world[slot * self.groups];
         let g = |k: usize| p[k][lane];
         Transform {
             rotation: crate::math::Rotation([
@@ -769,7 +834,9 @@ impl BatchJacobian {
         reference: Reference,
         columns: Columns,
     ) -> Result<Self, BatchError> {
-        let batch = Batch::new(model, &[frame], Layout::Position)?;
+        // Checks the frame id; every pose of the chain is then kept.
+        Batch::new(model, &[frame], Layout::Position)?;
+        let batch = Batch::build(model, &[frame], Layout::Position, true);
         let joint = model.frames()[frame.0].joint;
         let support = model
             .support(joint)
@@ -895,7 +962,7 @@ impl BatchJacobian {
                 let q = &qs[r * nq..(r + 1) * nq];
                 let (batch, wk) = (&self.batch, &work.work);
                 work.data.set_chain(q, self.joint, &self.support, |j| {
-                    Batch::world_pose(wk, batch.slots[j], l)
+                    batch.world_pose(wk, batch.slots[j], l)
                 });
                 crate::jacobian::frame_jacobian(
                     &self.model,
@@ -931,7 +998,7 @@ impl Job<'_> {
     fn run<F: MulAdd>(self, isa: F) {
         match self.out {
             Some(out) => eval_blocks(isa, self.batch, self.work, self.qs, out, self.n),
-            None => block::<F>(self.batch, self.work, self.qs, 0, self.n, true),
+            None => block::<F>(self.batch, self.work, self.qs, self.n),
         }
     }
 }
@@ -1095,6 +1162,15 @@ fn mulk(a: V, k: f64) -> V {
 }
 
 #[inline(always)]
+fn add(a: V, b: V) -> V {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = a[l] + b[l];
+    }
+    r
+}
+
+#[inline(always)]
 fn sub(a: V, b: V) -> V {
     let mut r = [0.0; LANES];
     for l in 0..LANES {
@@ -1117,12 +1193,16 @@ fn mul_pc<F: MulAdd>(p: &mut P, c: &Const) {
         Const::Axis { k: 0, r, t } => mul_axis::<F, 0>(p, r, t),
         Const::Axis { k: 1, r, t } => mul_axis::<F, 1>(p, r, t),
         Const::Axis { r, t, .. } => mul_axis::<F, 2>(p, r, t),
-        Const::Translation(t) => {
-            for r in 0..3 {
-                let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
-                p[4 * r + 3] = translate_row::<F>(a, t);
-            }
-        }
+        Const::Translation(t) => translate::<F>(p, t),
+    }
+}
+
+/// `p = p · Trans(t)`.
+#[inline(always)]
+fn translate<F: MulAdd>(p: &mut P, t: &[f64; 3]) {
+    for r in 0..3 {
+        let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
+        p[4 * r + 3] = translate_row::<F>(a, t);
     }
 }
 
@@ -1258,33 +1338,56 @@ fn axis_rotation<F: MulAdd>(a: [f64; 3], s: V, c: V) -> [V; 9] {
     m
 }
 
-/// Sine and cosine of each lane: bit for bit [`crate::math::sin_cos`] (see
-/// the module docs for the accuracy). No branch unless a lane has
-/// |x| ≥ 1e5 or is not finite.
-#[inline(always)]
+/// Sine and cosine of each lane, in the portable arithmetic (each
+/// multiply-add rounded twice). The batch itself uses the same formulas
+/// with fused multiply-adds where the CPU has them. Both are within
+/// 2.3e-16 of the standard library's values for every finite input (see
+/// the module docs); no branch unless a lane has |x| ≥ 1e5 or is not
+/// finite.
 pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    sin_cos_n::<Plain, LANES>(x)
+}
+
+/// [`sin_cos_lanes`] for `N` lanes with the multiply-adds of `F`: the
+/// Cody–Waite reduction and minimax polynomials of [`crate::math::sin_cos`],
+/// in Horner form (one multiply-add per coefficient), and the quadrant
+/// chosen by bit masks. Written lane by lane; the compiler turns the loop
+/// into vector code, and with `N` = 8 (two registers) each constant is
+/// loaded once for both.
+#[inline(always)]
+fn sin_cos_n<F: MulAdd, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     use crate::math::trig::*;
-    let mut sin = [0.0; LANES];
-    let mut cos = [0.0; LANES];
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
     let mut big = false;
-    for l in 0..LANES {
+    for l in 0..N {
         let x = x[l];
         big |= !(x.abs() < crate::math::SIN_COS_FAST_LIMIT);
         // Round x·2/π to the nearest integer n with the 1.5·2⁵² shift; the
         // low mantissa bits then hold n in two's complement.
-        let shifted = x * INV_PIO2 + SHIFT;
+        let shifted = F::mul_add(x, INV_PIO2, SHIFT);
         let n = shifted - SHIFT;
         let k = shifted.to_bits();
-        let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+        let r = F::mul_add(n, -PIO2_1, x);
+        let r = F::mul_add(n, -PIO2_2, r);
+        let r = F::mul_add(n, -PIO2_3, r);
         let z = r * r;
-        let w = z * z;
-        let ps = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-        let s = r + r * z * (S1 + z * ps);
-        let pc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+        let ps = F::mul_add(z, S6, S5);
+        let ps = F::mul_add(z, ps, S4);
+        let ps = F::mul_add(z, ps, S3);
+        let ps = F::mul_add(z, ps, S2);
+        let ps = F::mul_add(z, ps, S1);
+        let s = F::mul_add(r * z, ps, r);
+        let pc = F::mul_add(z, C6, C5);
+        let pc = F::mul_add(z, pc, C4);
+        let pc = F::mul_add(z, pc, C3);
+        let pc = F::mul_add(z, pc, C2);
+        let pc = F::mul_add(z, pc, C1);
+        // cos = 1 − z/2 + z²·pc, with the rounding of 1 − z/2 carried.
         let hz = 0.5 * z;
-        let one_minus_hz = 1.0 - hz;
-        let c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * pc);
-        // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s), with masks.
+        let w = 1.0 - hz;
+        let c = w + F::mul_add(z * z, pc, (1.0 - w) - hz);
+        // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s).
         let swap = 0u64.wrapping_sub(k & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
         let sin_bits = (sb & !swap) | (cb & swap);
@@ -1293,16 +1396,26 @@ pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
         cos[l] = f64::from_bits(cos_bits ^ ((k.wrapping_add(1) & 2) << 62));
     }
     if big {
-        for l in 0..LANES {
-            if !(x[l].abs() < crate::math::SIN_COS_FAST_LIMIT) {
-                (sin[l], cos[l]) = x[l].sin_cos();
-            }
-        }
+        exact_sin_cos(&x, &mut sin, &mut cos);
     }
     (sin, cos)
 }
 
-/// Evaluates blocks of [`LANES`] configurations and writes their frames.
+/// The standard library's sine and cosine for the lanes with |x| ≥ 1e5 or
+/// not finite. Out of line, so that the compiler cannot speculate the
+/// calls into the common path.
+#[cold]
+#[inline(never)]
+fn exact_sin_cos<const N: usize>(x: &[f64; N], sin: &mut [f64; N], cos: &mut [f64; N]) {
+    for l in 0..N {
+        if !(x[l].abs() < crate::math::SIN_COS_FAST_LIMIT) {
+            (sin[l], cos[l]) = x[l].sin_cos();
+        }
+    }
+}
+
+/// Evaluates `n` configurations block by block (at most
+/// `LANES · groups` rows each) and writes their frames.
 #[inline(always)]
 fn eval_blocks<F: MulAdd>(
     isa: F,
@@ -1313,144 +1426,321 @@ fn eval_blocks<F: MulAdd>(
     n: usize,
 ) {
     let per = b.values_per_configuration();
+    let (nq, block_rows) = (b.nq, LANES * b.groups);
     let mut row = 0;
     while row < n {
-        let rows = (n - row).min(LANES);
-        block::<F>(b, work, qs, row, rows, false);
-        write_frames(isa, b, work, &mut out[row * per..(row + rows) * per], rows);
+        let rows = (n - row).min(block_rows);
+        block::<F>(b, work, &qs[row * nq..(row + rows) * nq], rows);
+        write_frames(isa, b, &work.world, &mut out[row * per..(row + rows) * per], rows);
         row += rows;
     }
 }
 
-/// Joint poses of rows `row .. row + rows` (`rows ≤ LANES`; spare lanes
-/// repeat the last row) into `work.world`.
+/// Lane `l` of group `g` reads row `LANES · g + l` (the last row for the
+/// spare lanes of a partial group).
 #[inline(always)]
-fn block<F: MulAdd>(
-    b: &Batch,
-    work: &mut BatchData,
-    qs: &[f64],
-    row: usize,
-    rows: usize,
-    store_all: bool,
-) {
-    let nq = b.nq;
-    let base = |l: usize| (row + l.min(rows - 1)) * nq;
+fn lane_row(rows: usize, g: usize, l: usize) -> usize {
+    (LANES * g + l).min(rows - 1)
+}
+
+/// Joint values, their sines and cosines, then the joint poses of the
+/// `rows ≤ LANES · groups` configurations of `qs`, into `work`.
+///
+/// The loops run operation by operation, each over all lane groups of the
+/// block: an operation is decoded once per block, its constants stay in
+/// registers, and the lane groups are independent of each other, so the
+/// processor overlaps their dependency chains.
+#[inline(always)]
+fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], rows: usize) {
+    let (nq, gs, groups) = (b.nq, b.groups, rows.div_ceil(LANES));
+    let BatchData {
+        world,
+        values,
+        sin,
+        cos,
+    } = work;
     // Joint values, exactly as the single-call path forms them (a product
-    // and a sum, not fused), a vector of lanes at a time.
-    let lane_rows: [&[f64]; LANES] = std::array::from_fn(|l| &qs[base(l)..base(l) + nq]);
-    for (v, op) in work.values.iter_mut().zip(&b.values) {
-        let i = op.index;
-        let x: V = std::array::from_fn(|l| lane_rows[l][i]);
-        let scaled = mulk(x, op.scale);
-        for l in 0..LANES {
-            v[l] = scaled[l] + op.offset;
+    // and a sum, not fused); the rotating joints' come first, and their
+    // sines and cosines are taken right away.
+    for (k, op) in b.values.iter().enumerate() {
+        let (i, full) = (op.index, rows / LANES);
+        let vals = &mut values[k * gs..][..groups];
+        for (v, c) in vals.iter_mut().zip(qs.chunks_exact(LANES * nq)) {
+            let x: V = std::array::from_fn(|l| c[l * nq + i]);
+            *v = add(mulk(x, op.scale), splat(op.offset));
+        }
+        if full < groups {
+            let x: V = std::array::from_fn(|l| qs[lane_row(rows, full, l) * nq + i]);
+            vals[full] = add(mulk(x, op.scale), splat(op.offset));
+        }
+        if k < b.trig {
+            let s = &mut sin[k * gs..][..groups];
+            let c = &mut cos[k * gs..][..groups];
+            // Two groups at a time.
+            let mut g = 0;
+            while g + 2 <= groups {
+                let x: [f64; 2 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
+                let (s2, c2) = sin_cos_n::<F, { 2 * LANES }>(x);
+                for h in 0..2 {
+                    s[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
+                    c[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
+                }
+                g += 2;
+            }
+            if g < groups {
+                (s[g], c[g]) = sin_cos_n::<F, LANES>(vals[g]);
+            }
         }
     }
-    for k in 0..b.trig {
-        let (s, c) = sin_cos_lanes(work.values[k]);
-        work.sin[k] = s;
-        work.cos[k] = c;
-    }
-    let world = &mut work.world;
-    world[0] = identity();
-    // The pose of the previous joint, still in registers.
-    let mut last = identity();
-    for (i, op) in b.ops.iter().enumerate() {
-        // The pose is built in a local (registers) and stored only when a
-        // frame or a joint other than the next reads it.
-        let mut pose = if op.parent == i {
-            last
-        } else {
-            world[op.parent]
-        };
-        let t = &mut pose;
-        if let Some(a) = &op.pre {
-            mul_pc::<F>(t, a);
-        }
-        let v = op.value;
-        match op.motion {
-            LaneMotion::RotAxis(axis) => post_rot::<F>(t, axis, work.sin[v], work.cos[v]),
-            LaneMotion::Rot(a) => {
-                let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
-                mul_rot::<F>(t, &m);
-            }
-            LaneMotion::TransAxis(0) => post_trans_axis::<F, 0>(t, work.values[v]),
-            LaneMotion::TransAxis(1) => post_trans_axis::<F, 1>(t, work.values[v]),
-            LaneMotion::TransAxis(2) => post_trans_axis::<F, 2>(t, work.values[v]),
-            LaneMotion::TransAxis(_) => {}
-            LaneMotion::Trans(a) => {
-                let d = work.values[v];
-                post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
-            }
-            LaneMotion::Helical(a, pitch) => {
-                let d = mulk(work.values[v], pitch);
-                post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
-                let m = axis_rotation::<F>(a, work.sin[v], work.cos[v]);
-                mul_rot::<F>(t, &m);
-            }
-            LaneMotion::Planar { start } => {
-                let mut x = [0.0; LANES];
-                let mut y = [0.0; LANES];
-                for l in 0..LANES {
-                    x[l] = qs[base(l) + start];
-                    y[l] = qs[base(l) + start + 1];
-                }
-                post_trans::<F>(t, [x, y, splat(0.0)]);
-                post_rot::<F>(t, 2, work.sin[v], work.cos[v]);
-            }
-            LaneMotion::Floating { start, order } => {
-                let mut m = [[0.0; LANES]; 12];
-                for l in 0..LANES {
-                    let q = &qs[base(l) + start..base(l) + start + 7];
-                    // Zero quaternions were rejected before the loop.
-                    let u = order
-                        .read(q, 3)
-                        .normalized()
-                        .unwrap_or(Quaternion::IDENTITY);
-                    let r = u.to_rotation().0;
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            m[4 * i + j][l] = r[i][j];
-                        }
-                        m[4 * i + 3][l] = q[i];
-                    }
-                }
-                *t = mul_pp::<F>(t, &m);
-            }
-            LaneMotion::Ball { start, order } => {
-                let mut m = [[0.0; LANES]; 9];
-                for l in 0..LANES {
-                    let u = order
-                        .read(qs, base(l) + start)
-                        .normalized()
-                        .unwrap_or(Quaternion::IDENTITY);
-                    let r = u.to_rotation().0;
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            m[3 * i + j][l] = r[i][j];
-                        }
-                    }
-                }
-                mul_rot::<F>(t, &m);
-            }
-        }
-        if let Some(c) = &op.post {
-            mul_pc::<F>(t, c);
-        }
-        if store_all || op.keep {
-            world[i + 1] = pose;
-        }
-        last = pose;
+    let lanes = Lanes {
+        values,
+        sin,
+        cos,
+        qs,
+        nq,
+        rows,
+        gs,
+        groups,
+    };
+    for op in &b.ops {
+        joint::<F>(op, world, &lanes);
     }
 }
 
-/// Writes the requested frames of the first `rows` lanes into `out`.
+/// What the joints of one block read besides the poses.
+struct Lanes<'a> {
+    values: &'a [V],
+    sin: &'a [V],
+    cos: &'a [V],
+    qs: &'a [f64],
+    nq: usize,
+    rows: usize,
+    /// Lane groups per buffer slot, and those used by this block.
+    gs: usize,
+    groups: usize,
+}
+
+/// One step of a joint's pose, applied to lane group `g` (a trait, not a
+/// closure, so that it inlines into the AVX2 context).
+trait Step<F: MulAdd> {
+    fn apply(&self, p: &mut P, g: usize);
+}
+
+/// No constant placement.
+struct NoPre;
+impl<F: MulAdd> Step<F> for NoPre {
+    #[inline(always)]
+    fn apply(&self, _: &mut P, _: usize) {}
+}
+
+/// A translation.
+struct PreTrans<'a>(&'a [f64; 3]);
+impl<F: MulAdd> Step<F> for PreTrans<'_> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, _: usize) {
+        translate::<F>(p, self.0)
+    }
+}
+
+/// A rotation about coordinate axis `K` and a translation.
+struct PreAxis<'a, const K: usize>(&'a [f64; 4], &'a [f64; 3]);
+impl<F: MulAdd, const K: usize> Step<F> for PreAxis<'_, K> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, _: usize) {
+        mul_axis::<F, K>(p, self.0, self.1)
+    }
+}
+
+/// Any constant transform.
+struct PreGeneral<'a>(&'a [f64; 12]);
+impl<F: MulAdd> Step<F> for PreGeneral<'_> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, _: usize) {
+        for r in 0..3 {
+            mul_pc_row::<F>(p, r, self.0);
+        }
+    }
+}
+
+/// A revolute joint about coordinate axis `K`: sines and cosines by group.
+struct RotK<'a, const K: usize>(&'a [V], &'a [V]);
+impl<F: MulAdd, const K: usize> Step<F> for RotK<'_, K> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, g: usize) {
+        post_rot_axis::<F, K>(p, self.0[g], self.1[g])
+    }
+}
+
+/// A prismatic joint along coordinate axis `K`: values by group.
+struct TransK<'a, const K: usize>(&'a [V]);
+impl<F: MulAdd, const K: usize> Step<F> for TransK<'_, K> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, g: usize) {
+        post_trans_axis::<F, K>(p, self.0[g])
+    }
+}
+
+/// `world[dst + g] = world[src + g] · a · m` for every lane group `g`.
 #[inline(always)]
-fn write_frames<F: MulAdd>(isa: F, b: &Batch, work: &BatchData, out: &mut [f64], rows: usize) {
+fn each<F: MulAdd>(
+    world: &mut [P],
+    (src, dst, groups): (usize, usize, usize),
+    a: impl Step<F>,
+    m: impl Step<F>,
+) {
+    for g in 0..groups {
+        let mut p = world[src + g];
+        a.apply(&mut p, g);
+        m.apply(&mut p, g);
+        world[dst + g] = p;
+    }
+}
+
+/// [`each`] with the constant placement `pre`, its kind chosen once for
+/// all groups.
+#[inline(always)]
+fn with_pre<F: MulAdd>(
+    pre: &Option<Const>,
+    world: &mut [P],
+    at: (usize, usize, usize),
+    m: impl Step<F>,
+) {
+    match pre {
+        None => each::<F>(world, at, NoPre, m),
+        Some(Const::Translation(t)) => each::<F>(world, at, PreTrans(t), m),
+        Some(Const::Axis { k: 0, r, t }) => each::<F>(world, at, PreAxis::<0>(r, t), m),
+        Some(Const::Axis { k: 1, r, t }) => each::<F>(world, at, PreAxis::<1>(r, t), m),
+        Some(Const::Axis { r, t, .. }) => each::<F>(world, at, PreAxis::<2>(r, t), m),
+        Some(Const::General(c)) => each::<F>(world, at, PreGeneral(c), m),
+    }
+}
+
+/// The pose of joint `op` in every lane group of the block. Revolute and
+/// prismatic joints about a coordinate axis without a post transform (URDF
+/// and DH arms) run in loops specialised for their placement kind and
+/// axis; the other kinds dispatch per group.
+#[inline(always)]
+fn joint<F: MulAdd>(op: &Op, world: &mut [P], x: &Lanes<'_>) {
+    let (gs, groups) = (x.gs, x.groups);
+    let at = (op.src * gs, op.dst * gs, groups);
+    if op.post.is_none() {
+        match op.motion {
+            LaneMotion::RotAxis(k) => {
+                let s = &x.sin[op.value * gs..][..groups];
+                let c = &x.cos[op.value * gs..][..groups];
+                return match k {
+                    0 => with_pre::<F>(&op.pre, world, at, RotK::<0>(s, c)),
+                    1 => with_pre::<F>(&op.pre, world, at, RotK::<1>(s, c)),
+                    _ => with_pre::<F>(&op.pre, world, at, RotK::<2>(s, c)),
+                };
+            }
+            LaneMotion::TransAxis(k) if k < 3 => {
+                let d = &x.values[op.value * gs..][..groups];
+                return match k {
+                    0 => with_pre::<F>(&op.pre, world, at, TransK::<0>(d)),
+                    1 => with_pre::<F>(&op.pre, world, at, TransK::<1>(d)),
+                    _ => with_pre::<F>(&op.pre, world, at, TransK::<2>(d)),
+                };
+            }
+            _ => {}
+        }
+    }
+    each::<F>(world, at, NoPre, Generic(op, x));
+}
+
+/// Any joint, its placement and post transform chosen per group.
+struct Generic<'a, 'b>(&'a Op, &'a Lanes<'b>);
+impl<F: MulAdd> Step<F> for Generic<'_, '_> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, g: usize) {
+        let (op, x) = (self.0, self.1);
+        if let Some(a) = &op.pre {
+            mul_pc::<F>(p, a);
+        }
+        motion::<F>(p, op, g, x);
+        if let Some(c) = &op.post {
+            mul_pc::<F>(p, c);
+        }
+    }
+}
+
+/// `p · motion(q)` of joint `op` in lane group `g`, any joint kind.
+#[inline(always)]
+fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
+    let v = op.value.wrapping_mul(x.gs).wrapping_add(g);
+    let row = |l: usize| &x.qs[lane_row(x.rows, g, l) * x.nq..][..x.nq];
+    match op.motion {
+        LaneMotion::RotAxis(axis) => post_rot::<F>(t, axis, x.sin[v], x.cos[v]),
+        LaneMotion::Rot(a) => {
+            let m = axis_rotation::<F>(a, x.sin[v], x.cos[v]);
+            mul_rot::<F>(t, &m);
+        }
+        LaneMotion::TransAxis(0) => post_trans_axis::<F, 0>(t, x.values[v]),
+        LaneMotion::TransAxis(1) => post_trans_axis::<F, 1>(t, x.values[v]),
+        LaneMotion::TransAxis(2) => post_trans_axis::<F, 2>(t, x.values[v]),
+        LaneMotion::TransAxis(_) => {}
+        LaneMotion::Trans(a) => {
+            let d = x.values[v];
+            post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+        }
+        LaneMotion::Helical(a, pitch) => {
+            let d = mulk(x.values[v], pitch);
+            post_trans::<F>(t, [mulk(d, a[0]), mulk(d, a[1]), mulk(d, a[2])]);
+            let m = axis_rotation::<F>(a, x.sin[v], x.cos[v]);
+            mul_rot::<F>(t, &m);
+        }
+        LaneMotion::Planar { start } => {
+            let xs: V = std::array::from_fn(|l| row(l)[start]);
+            let ys: V = std::array::from_fn(|l| row(l)[start + 1]);
+            post_trans::<F>(t, [xs, ys, splat(0.0)]);
+            post_rot::<F>(t, 2, x.sin[v], x.cos[v]);
+        }
+        LaneMotion::Floating { start, order } => {
+            let mut m = [[0.0; LANES]; 12];
+            for l in 0..LANES {
+                let q = &row(l)[start..start + 7];
+                // Zero quaternions were rejected before the loop.
+                let u = order
+                    .read(q, 3)
+                    .normalized()
+                    .unwrap_or(Quaternion::IDENTITY);
+                let r = u.to_rotation().0;
+                for i in 0..3 {
+                    for j in 0..3 {
+                        m[4 * i + j][l] = r[i][j];
+                    }
+                    m[4 * i + 3][l] = q[i];
+                }
+            }
+            *t = mul_pp::<F>(t, &m);
+        }
+        LaneMotion::Ball { start, order } => {
+            let mut m = [[0.0; LANES]; 9];
+            for l in 0..LANES {
+                let u = order
+                    .read(row(l), start)
+                    .normalized()
+                    .unwrap_or(Quaternion::IDENTITY);
+                let r = u.to_rotation().0;
+                for i in 0..3 {
+                    for j in 0..3 {
+                        m[3 * i + j][l] = r[i][j];
+                    }
+                }
+            }
+            mul_rot::<F>(t, &m);
+        }
+    }
+}
+
+/// Writes the requested frames of the block's `rows` configurations into
+/// `out`.
+#[inline(always)]
+fn write_frames<F: MulAdd>(isa: F, b: &Batch, world: &[P], out: &mut [f64], rows: usize) {
     match b.layout {
-        Layout::Position => write_frames_as::<F, 3>(isa, b, work, out, rows),
-        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, work, out, rows),
-        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, work, out, rows),
+        Layout::Position => write_frames_as::<F, 3>(isa, b, world, out, rows),
+        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, world, out, rows),
+        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, world, out, rows),
     }
 }
 
@@ -1461,71 +1751,70 @@ fn write_frames<F: MulAdd>(isa: F, b: &Batch, work: &BatchData, out: &mut [f64],
 fn write_frames_as<F: MulAdd, const K: usize>(
     isa: F,
     b: &Batch,
-    work: &BatchData,
+    world: &[P],
     out: &mut [f64],
     rows: usize,
 ) {
     let per = b.values_per_configuration();
-    let mut lane_out: [&mut [f64]; LANES] = Default::default();
-    for (slot, chunk) in lane_out.iter_mut().zip(out.chunks_exact_mut(per)) {
-        *slot = chunk;
-    }
+    let (gs, groups) = (b.groups, rows.div_ceil(LANES));
     // Each distinct frame is computed once and stored at its own index and
     // at those of the frames that copy it.
     for (f, fo) in b.frames.iter().enumerate() {
         if fo.copy_of.is_some() {
             continue;
         }
-        let mut m = work.world[fo.slot];
-        let targets = std::iter::once(f).chain(fo.copies.iter().copied());
-        if K == 3 {
-            // Positions: only the translation column of the placed pose.
-            if let Some(c) = &fo.placement {
-                let c = c.translation();
-                for r in 0..3 {
-                    m[4 * r + 3] = translate_row::<F>(
+        let poses = &world[fo.slot * gs..][..groups];
+        for (g, m) in poses.iter().enumerate() {
+            let first = LANES * g;
+            let lanes = (rows - first).min(LANES);
+            let o = &mut out[first * per..(first + lanes) * per];
+            let targets = std::iter::once(f).chain(fo.copies.iter().copied());
+            if K == 3 {
+                // Positions: only the translation column of the placed
+                // pose, read in place.
+                let xyz: [V; 3] = std::array::from_fn(|r| match &fo.placement {
+                    Some(c) => translate_row::<F>(
                         [m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]],
-                        &c,
-                    );
+                        &c.translation(),
+                    ),
+                    None => m[4 * r + 3],
+                });
+                for t in targets {
+                    for l in 0..lanes {
+                        o[l * per + t * K..][..K].copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
+                    }
                 }
+                continue;
             }
-            for g in targets {
-                for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
-                    let o = &mut o[g * K..][..K];
-                    o[0] = m[3][l];
-                    o[1] = m[7][l];
-                    o[2] = m[11][l];
+            let mut m = *m;
+            if let Some(c) = &fo.placement {
+                mul_pc::<F>(&mut m, c);
+            }
+            // Row r of lane l is [m[4r][l] .. m[4r+3][l]].
+            let tr = [
+                isa.transpose4(m[0], m[1], m[2], m[3]),
+                isa.transpose4(m[4], m[5], m[6], m[7]),
+                isa.transpose4(m[8], m[9], m[10], m[11]),
+            ];
+            let store = |o: &mut [f64], at: usize, l: usize| {
+                let o = &mut o[at..][..K];
+                for (r, rows) in tr.iter().enumerate() {
+                    o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
                 }
-            }
-            continue;
-        }
-        if let Some(c) = &fo.placement {
-            mul_pc::<F>(&mut m, c);
-        }
-        // Row r of lane l is [m[4r][l] .. m[4r+3][l]].
-        let t = [
-            isa.transpose4(m[0], m[1], m[2], m[3]),
-            isa.transpose4(m[4], m[5], m[6], m[7]),
-            isa.transpose4(m[8], m[9], m[10], m[11]),
-        ];
-        let store = |o: &mut [f64], g: usize, l: usize| {
-            let o = &mut o[g * K..][..K];
-            for (r, rows) in t.iter().enumerate() {
-                o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
-            }
-            if K == 16 {
-                o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-            }
-        };
-        for g in targets {
-            if rows == LANES {
-                // Unrolled: the lane index is a constant in each copy.
-                for (l, o) in lane_out.iter_mut().enumerate() {
-                    store(o, g, l);
+                if K == 16 {
+                    o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
                 }
-            } else {
-                for (l, o) in lane_out.iter_mut().enumerate().take(rows) {
-                    store(o, g, l);
+            };
+            for t in targets {
+                if lanes == LANES {
+                    // Unrolled: the lane index is a constant in each copy.
+                    for l in 0..LANES {
+                        store(o, l * per + t * K, l);
+                    }
+                } else {
+                    for l in 0..lanes {
+                        store(o, l * per + t * K, l);
+                    }
                 }
             }
         }
@@ -1536,8 +1825,18 @@ fn write_frames_as<F: MulAdd, const K: usize>(
 mod tests {
     use super::*;
 
+    /// `a · b + c` in one rounding, as the AVX2 and NEON paths compute it
+    /// (the standard library's `mul_add` is exact on every CPU).
+    #[derive(Clone, Copy)]
+    struct SoftFused;
+    impl MulAdd for SoftFused {
+        fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+            a.mul_add(b, c)
+        }
+    }
+
     #[test]
-    fn lane_sin_cos_is_bit_identical_to_the_scalar_one_over_the_whole_range() {
+    fn lane_sin_cos_is_within_two_ulp_of_the_standard_library_over_the_whole_range() {
         // Decades from 1e-300 to 1e300, both signs, multiples of π/4 and
         // their neighbours, and the fast path's limit.
         let mut xs = vec![
@@ -1569,19 +1868,25 @@ mod tests {
             let u = (state >> 11) as f64 / (1u64 << 53) as f64;
             xs.push((u - 0.5) * 2.0e5);
         }
+        let mut worst = 0.0f64;
         for chunk in xs.chunks(LANES) {
             let mut x = [0.0; LANES];
             x[..chunk.len()].copy_from_slice(chunk);
-            let (s, c) = sin_cos_lanes(x);
-            for l in 0..LANES {
-                let (s0, c0) = crate::math::sin_cos(x[l]);
-                assert_eq!(s[l].to_bits(), s0.to_bits(), "sin {:e}", x[l]);
-                assert_eq!(c[l].to_bits(), c0.to_bits(), "cos {:e}", x[l]);
-                // And within 2 ulp-sized steps of the standard library.
-                let (s1, c1) = x[l].sin_cos();
-                assert!((s[l] - s1).abs() <= 2.3e-16, "sin {:e}", x[l]);
-                assert!((c[l] - c1).abs() <= 2.3e-16, "cos {:e}", x[l]);
+            for (s, c) in [sin_cos_lanes(x), sin_cos_n::<SoftFused, LANES>(x)] {
+                for l in 0..LANES {
+                    let (s1, c1) = x[l].sin_cos();
+                    for (got, want, what) in [(s[l], s1, "sin"), (c[l], c1, "cos")] {
+                        let d = (got - want).abs();
+                        assert!(d <= 2.3e-16, "{what} {:e}: {got:e} vs {want:e}", x[l]);
+                        if want.abs() >= 1e-9 {
+                            let ulp = f64::EPSILON * want.abs();
+                            assert!(d <= 2.0 * ulp, "{what} {:e}: {d:e}", x[l]);
+                            worst = worst.max(d / ulp);
+                        }
+                    }
+                }
             }
         }
+        eprintln!("largest error: {worst:.2} ulp");
     }
 }
