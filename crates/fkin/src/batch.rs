@@ -377,10 +377,47 @@ impl Batch {
     fn build(model: &Model, frames: &[FrameId], layout: Layout, keep_all: bool) -> Batch {
         let all = model.frames();
         let joints = model.joints();
+        // Each frame as (joint, placement from that joint's pose). A joint's
+        // post transform is folded into the placements after it (see
+        // below). For positions, a revolute joint whose frame origin lies on
+        // its axis does not move that origin: the frame becomes a point in
+        // the parent's pose, and the joint is not evaluated for it.
+        let targets: Vec<(usize, Transform)> = frames
+            .iter()
+            .map(|f| {
+                let fr = &all[f.0];
+                let mut j = fr.joint.0;
+                if keep_all {
+                    return (j, fr.placement);
+                }
+                let mut place = joints[j].post * fr.placement;
+                while layout == Layout::Position && j != 0 {
+                    let jt = &joints[j];
+                    let a = match jt.motion {
+                        Motion::RevoluteX => [1.0, 0.0, 0.0],
+                        Motion::RevoluteY => [0.0, 1.0, 0.0],
+                        Motion::RevoluteZ => [0.0, 0.0, 1.0],
+                        Motion::Revolute(a) => a,
+                        _ => break,
+                    };
+                    let t = place.translation;
+                    let on_axis = t[1] * a[2] == t[2] * a[1]
+                        && t[2] * a[0] == t[0] * a[2]
+                        && t[0] * a[1] == t[1] * a[0];
+                    if !on_axis {
+                        break;
+                    }
+                    let pre = joints[jt.parent.0].post * jt.placement;
+                    place = Transform::from_translation(pre.transform_point(t));
+                    j = jt.parent.0;
+                }
+                (j, place)
+            })
+            .collect();
         // The joints needed: every ancestor of a requested frame's joint.
         let mut needed = vec![false; joints.len()];
-        for f in frames {
-            let mut j = all[f.0].joint.0;
+        for &(j, _) in &targets {
+            let mut j = j;
             while j != 0 && !needed[j] {
                 needed[j] = true;
                 j = joints[j].parent.0;
@@ -495,14 +532,8 @@ impl Batch {
             slot[i] = ops.len();
         }
         let mut frame_ops: Vec<FrameOp> = Vec::with_capacity(frames.len());
-        for f in frames {
-            let fr = &all[f.0];
-            let placement = if keep_all {
-                fr.placement
-            } else {
-                joints[fr.joint.0].post * fr.placement
-            };
-            let (slot, placement) = (slot[fr.joint.0], constant(&placement));
+        for (j, placement) in &targets {
+            let (slot, placement) = (slot[*j], constant(placement));
             let copy_of = frame_ops
                 .iter()
                 .position(|o| o.copy_of.is_none() && o.slot == slot && o.placement == placement);
@@ -550,8 +581,8 @@ impl Batch {
         let slots = slot.iter().map(|&s| buffer[s]).collect();
         let world_slots = kept + 3;
         let values_len = values.len();
-        let per_group =
-            world_slots * std::mem::size_of::<P>() + (values_len + 2 * trig) * std::mem::size_of::<V>();
+        let per_group = world_slots * std::mem::size_of::<P>()
+            + (values_len + 2 * trig) * std::mem::size_of::<V>();
         let groups = (BLOCK_BYTES / per_group).clamp(1, MAX_GROUPS);
         Batch {
             nq: model.nq(),
@@ -1431,7 +1462,13 @@ fn eval_blocks<F: MulAdd>(
     while row < n {
         let rows = (n - row).min(block_rows);
         block::<F>(b, work, &qs[row * nq..(row + rows) * nq], rows);
-        write_frames(isa, b, &work.world, &mut out[row * per..(row + rows) * per], rows);
+        write_frames(
+            isa,
+            b,
+            &work.world,
+            &mut out[row * per..(row + rows) * per],
+            rows,
+        );
         row += rows;
     }
 }
@@ -1781,7 +1818,8 @@ fn write_frames_as<F: MulAdd, const K: usize>(
                 });
                 for t in targets {
                     for l in 0..lanes {
-                        o[l * per + t * K..][..K].copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
+                        o[l * per + t * K..][..K]
+                            .copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
                     }
                 }
                 continue;
@@ -1833,6 +1871,26 @@ mod tests {
         fn mul_add(a: f64, b: f64, c: f64) -> f64 {
             a.mul_add(b, c)
         }
+    }
+
+    #[test]
+    fn positions_skip_the_joints_that_cannot_move_the_frame_origin() {
+        // The Puma's wrist axes meet at link6's origin: its position depends
+        // on the first three joints only; its pose on all six.
+        let puma = crate::robots::by_name("puma560").unwrap();
+        let ee = [puma.end_effector()];
+        assert_eq!(
+            Batch::new(&puma, &ee, Layout::Position).unwrap().ops.len(),
+            3
+        );
+        assert_eq!(Batch::new(&puma, &ee, Layout::Pose34).unwrap().ops.len(), 6);
+        // A frame off the last axis keeps that joint.
+        let arm = crate::robots::by_name("planar2").unwrap();
+        let ee = [arm.end_effector()];
+        assert_eq!(
+            Batch::new(&arm, &ee, Layout::Position).unwrap().ops.len(),
+            2
+        );
     }
 
     #[test]

@@ -140,6 +140,37 @@ fn check_model(model: &Model, what: &str) -> usize {
             }
         }
     }
+    // Positions only (the engine drops joints that cannot move a frame's
+    // origin): every frame, and the end effector alone.
+    for frames in [
+        (0..nf).map(FrameId).collect::<Vec<_>>(),
+        vec![model.end_effector()],
+    ] {
+        let batch = Batch::new(model, &frames, Layout::Position).unwrap();
+        let mut out = vec![f64::NAN; batch.output_len(n)];
+        batch
+            .run(&mut BatchData::new(&batch), &qs, &mut out)
+            .unwrap();
+        for r in 0..n {
+            let q = &qs[r * nq..(r + 1) * nq];
+            forward_kinematics_frames(model, &mut data, q).unwrap();
+            for (i, f) in frames.iter().enumerate() {
+                let t = data.world_from_frame()[f.0].translation;
+                let size = 1.0f64.max(t.iter().fold(0.0, |m, x| m.max(x.abs())));
+                for k in 0..3 {
+                    let d = (out[(r * frames.len() + i) * 3 + k] - t[k]).abs() / size;
+                    worst = worst.max(d);
+                    assert!(
+                        d <= TOLERANCE,
+                        "{what}: row {r} frame '{}' position {k}: batch {} vs {} (q = {q:?})",
+                        model.frames()[f.0].name,
+                        out[(r * frames.len() + i) * 3 + k],
+                        t[k]
+                    );
+                }
+            }
+        }
+    }
     eprintln!("{what}: {n} configurations × {nf} frames, worst {worst:.1e}");
     n * nf
 }
