@@ -1793,18 +1793,21 @@ fn write_frames_as<F: MulAdd, const K: usize>(
     rows: usize,
 ) {
     let per = b.values_per_configuration();
-    let (gs, groups) = (b.groups, rows.div_ceil(LANES));
-    // Each distinct frame is computed once and stored at its own index and
-    // at those of the frames that copy it.
-    for (f, fo) in b.frames.iter().enumerate() {
-        if fo.copy_of.is_some() {
-            continue;
-        }
-        let poses = &world[fo.slot * gs..][..groups];
-        for (g, m) in poses.iter().enumerate() {
-            let first = LANES * g;
-            let lanes = (rows - first).min(LANES);
-            let o = &mut out[first * per..(first + lanes) * per];
+    let gs = b.groups;
+    for (g, block) in out.chunks_mut(LANES * per).enumerate() {
+        // The output rows of the group's lanes, split once.
+        let lanes = block.len() / per;
+        let (l0, rest) = block.split_at_mut(per.min(block.len()));
+        let (l1, rest) = rest.split_at_mut(per.min(rest.len()));
+        let (l2, l3) = rest.split_at_mut(per.min(rest.len()));
+        let mut lane_out: [&mut [f64]; LANES] = [l0, l1, l2, l3];
+        // Each distinct frame is computed once and stored at its own
+        // index and at those of the frames that copy it.
+        for (f, fo) in b.frames.iter().enumerate() {
+            if fo.copy_of.is_some() {
+                continue;
+            }
+            let m = &world[fo.slot * gs + g];
             let targets = std::iter::once(f).chain(fo.copies.iter().copied());
             if K == 3 {
                 // Positions: only the translation column of the placed
@@ -1817,9 +1820,8 @@ fn write_frames_as<F: MulAdd, const K: usize>(
                     None => m[4 * r + 3],
                 });
                 for t in targets {
-                    for l in 0..lanes {
-                        o[l * per + t * K..][..K]
-                            .copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
+                    for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
+                        o[t * K..][..K].copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
                     }
                 }
                 continue;
@@ -1834,8 +1836,7 @@ fn write_frames_as<F: MulAdd, const K: usize>(
                 isa.transpose4(m[4], m[5], m[6], m[7]),
                 isa.transpose4(m[8], m[9], m[10], m[11]),
             ];
-            let store = |o: &mut [f64], at: usize, l: usize| {
-                let o = &mut o[at..][..K];
+            let store = |o: &mut [f64], l: usize| {
                 for (r, rows) in tr.iter().enumerate() {
                     o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
                 }
@@ -1846,17 +1847,18 @@ fn write_frames_as<F: MulAdd, const K: usize>(
             for t in targets {
                 if lanes == LANES {
                     // Unrolled: the lane index is a constant in each copy.
-                    for l in 0..LANES {
-                        store(o, l * per + t * K, l);
+                    for (l, o) in lane_out.iter_mut().enumerate() {
+                        store(&mut o[t * K..][..K], l);
                     }
                 } else {
-                    for l in 0..lanes {
-                        store(o, l * per + t * K, l);
+                    for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
+                        store(&mut o[t * K..][..K], l);
                     }
                 }
             }
         }
     }
+    debug_assert_eq!(out.len(), rows * per);
 }
 
 #[cfg(test)]
