@@ -4,8 +4,10 @@
 //! round runs, the workers drop every point strictly inside the hull built
 //! at the end of the previous round ([`HullFilter::keeps`]); the reducer
 //! keeps, of the others, the farthest from a fixed centre in each direction
-//! bin, and rebuilds the hull of those (3-D: the `quickhull` crate; in a
-//! coordinate plane: Andrew's monotone chain in `f64`, exact).
+//! bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
+//! [`super::convex`], with the `quickhull` crate in `f32` as the fallback
+//! for inputs whose horizon it cannot close; in a coordinate plane:
+//! Andrew's monotone chain in `f64`, exact).
 //!
 //! The inside test is exact and cheap: directions from a centre inside the
 //! hull are binned on the six faces of a cube (a gnomonic projection, so a
@@ -380,6 +382,11 @@ fn hull_3d(pts: &[Vec3], centre: Vec3) -> Option<Vec<[u32; 3]>> {
     if pts.len() < 4 {
         return None;
     }
+    if let Some(tris) = super::convex::hull(pts) {
+        return Some(tris);
+    }
+    // A horizon our f64 quickhull could not close (near-degenerate input):
+    // the `quickhull` crate, in f32 about the centre.
     let keys: Vec<Vec3A> = pts
         .iter()
         .map(|p| {

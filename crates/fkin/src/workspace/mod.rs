@@ -33,6 +33,7 @@
 //! ```
 
 pub mod cloud;
+mod convex;
 pub mod dexterity;
 pub mod grid;
 pub mod hull;
