@@ -38,14 +38,30 @@
 //! single-call [`crate::forward_kinematics_frames`] to within rounding
 //! (≈ 1e-15 m or rad per joint); the tests hold them to 1e-12.
 //!
+//! # Evaluation order
+//!
+//! Configurations are taken in blocks of up to 16 lane groups (64
+//! configurations, fewer for models whose poses would not fit in about
+//! 96 KiB): first every joint value and its sine and cosine, then joint by
+//! joint over all lane groups of the block, then frame by frame. Each joint
+//! is decoded once per block; revolute and prismatic joints about a
+//! coordinate axis run in loops specialised for the kind of their constant
+//! placement (none, translation, rotation about one axis, general), and
+//! the lane groups' dependency chains overlap. Standard DH's post-motion
+//! transform is folded into the children's placements. For
+//! [`Layout::Position`], a revolute joint whose frame origin lies on its
+//! axis cannot move that origin and is not evaluated (the Puma's wrist).
+//!
 //! # Sines and cosines
 //!
-//! [`sin_cos_lanes`] evaluates [`LANES`] angles with the same Cody–Waite
-//! reduction and polynomials as [`crate::math::sin_cos`], without
-//! branches, and returns bit for bit what `math::sin_cos` returns for every
-//! finite input: within 1 ulp of the standard library for |x| < 1e5; for
-//! larger |x| (rare: one test per block) the lanes concerned are
-//! recomputed with the standard library, whose reduction is exact.
+//! [`sin_cos_lanes`] evaluates [`LANES`] angles with the Cody–Waite
+//! reduction and the minimax polynomials of [`crate::math::sin_cos`], in
+//! Horner form, without branches; the batch uses the same formulas with
+//! fused multiply-adds where the CPU has them. Both are within 2.3e-16 of
+//! the standard library's values (2 ulp where |result| ≥ 1e-9; 1.04 ulp
+//! was the largest error measured) for |x| < 1e5; for larger |x| and
+//! non-finite values (rare: one test per lane group) the lanes concerned
+//! are recomputed with the standard library, whose reduction is exact.
 
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;

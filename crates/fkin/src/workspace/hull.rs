@@ -5,7 +5,7 @@
 //! at the end of the previous round ([`HullFilter::keeps`]); the reducer
 //! keeps, of the others, the farthest from a fixed centre in each direction
 //! bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
-//! [`super::convex`], with the `quickhull` crate in `f32` as the fallback
+//! `workspace::convex`, with the `quickhull` crate in `f32` as the fallback
 //! for inputs whose horizon it cannot close; in a coordinate plane:
 //! Andrew's monotone chain in `f64`, exact).
 //!
