@@ -527,10 +527,7 @@ fn batched_jacobian_equals_the_single_call_jacobian() {
 /// sets `FKIN_CONFORMANCE_DIR`), poses and Jacobians.
 #[test]
 fn batch_equals_scalar_on_every_conformance_urdf() {
-    let Some(dir) = std::env::var_os("FKIN_CONFORMANCE_DIR") else {
-        eprintln!(
-            "FKIN_CONFORMANCE_DIR is not set: run scripts/conformance for example-robot-data"
-        );
+    let Some(dir) = crate::common::conformance_dir("FKIN_CONFORMANCE_DIR") else {
         return;
     };
     let index: serde_json::Value = serde_json::from_str(
