@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+use fkin::random::SplitMix64;
 use fkin::Transform;
 
 /// Asserts two transforms agree entry-wise within `tol`.
@@ -41,4 +42,51 @@ pub fn conformance_dir(var: &str) -> Option<std::path::PathBuf> {
         "{var} is not set: nothing compared; run scripts/conformance to compare with Pinocchio"
     );
     None
+}
+
+/// A random mutation of `input` for the fuzz tests: 1 to `rounds` edits,
+/// each a changed or inserted byte, a deleted run (≤ 64 bytes), one of
+/// `tokens` inserted, a duplicated run (≤ `chunk` bytes: repeated
+/// elements, duplicate names), a truncation, or a digit swapped for
+/// another digit or a sign.
+pub fn mutate(
+    rng: &mut SplitMix64,
+    input: &[u8],
+    tokens: &[&str],
+    rounds: u64,
+    chunk: u64,
+) -> Vec<u8> {
+    let mut v = input.to_vec();
+    for _ in 0..1 + rng.next_u64() % rounds {
+        let at = (rng.next_u64() as usize) % v.len().max(1);
+        match rng.next_u64() % 7 {
+            0 if !v.is_empty() => {
+                let k = at.min(v.len() - 1);
+                v[k] = rng.next_u64() as u8;
+            }
+            1 => v.insert(at.min(v.len()), rng.next_u64() as u8),
+            2 if !v.is_empty() => {
+                let end = (at + (rng.next_u64() % 64) as usize).min(v.len());
+                v.drain(at.min(end)..end);
+            }
+            3 => {
+                let t = tokens[(rng.next_u64() as usize) % tokens.len()];
+                let at = at.min(v.len());
+                v.splice(at..at, t.bytes());
+            }
+            4 if !v.is_empty() => {
+                let end = (at + (rng.next_u64() % chunk) as usize).min(v.len());
+                let run: Vec<u8> = v[at.min(end)..end].to_vec();
+                let to = (rng.next_u64() as usize) % v.len();
+                v.splice(to..to, run);
+            }
+            5 => v.truncate(at),
+            _ => {
+                if let Some(p) = v[at.min(v.len())..].iter().position(|b| b.is_ascii_digit()) {
+                    v[at + p] = b"0123456789-.e "[(rng.next_u64() % 14) as usize];
+                }
+            }
+        }
+    }
+    v
 }

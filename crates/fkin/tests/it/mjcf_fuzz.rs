@@ -68,38 +68,7 @@ const TOKENS: &[&str] = &[
 ];
 
 fn mutate(rng: &mut SplitMix64, input: &[u8]) -> Vec<u8> {
-    let mut v = input.to_vec();
-    for _ in 0..1 + (rng.next_u64() % 3) as usize {
-        let at = (rng.next_u64() as usize) % v.len().max(1);
-        match rng.next_u64() % 6 {
-            0 if !v.is_empty() => {
-                let k = at.min(v.len() - 1);
-                v[k] = rng.next_u64() as u8;
-            }
-            1 => {
-                let t = TOKENS[(rng.next_u64() as usize) % TOKENS.len()];
-                let at = at.min(v.len());
-                v.splice(at..at, t.bytes());
-            }
-            2 if !v.is_empty() => {
-                let end = (at + (rng.next_u64() % 64) as usize).min(v.len());
-                v.drain(at.min(end)..end);
-            }
-            3 if !v.is_empty() => {
-                let end = (at + (rng.next_u64() % 400) as usize).min(v.len());
-                let chunk: Vec<u8> = v[at.min(end)..end].to_vec();
-                let to = (rng.next_u64() as usize) % v.len();
-                v.splice(to..to, chunk);
-            }
-            4 => v.truncate(at),
-            _ => {
-                if let Some(p) = v[at.min(v.len())..].iter().position(|b| b.is_ascii_digit()) {
-                    v[at + p] = b"0123456789-.e "[(rng.next_u64() % 14) as usize];
-                }
-            }
-        }
-    }
-    v
+    crate::common::mutate(rng, input, TOKENS, 3, 400)
 }
 
 /// What a user does with a file; panics on a broken promise.

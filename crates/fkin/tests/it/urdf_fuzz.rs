@@ -80,44 +80,7 @@ fn as_text(bytes: &[u8]) -> String {
 }
 
 fn mutate(rng: &mut SplitMix64, input: &[u8]) -> Vec<u8> {
-    let mut v = input.to_vec();
-    let rounds = 1 + (rng.next_u64() % 8) as usize;
-    for _ in 0..rounds {
-        let len = v.len().max(1);
-        let at = (rng.next_u64() as usize) % len;
-        match rng.next_u64() % 7 {
-            0 if !v.is_empty() => {
-                let k = at.min(v.len() - 1);
-                v[k] = rng.next_u64() as u8;
-            }
-            1 => v.insert(at.min(v.len()), rng.next_u64() as u8),
-            2 if !v.is_empty() => {
-                let end = (at + (rng.next_u64() % 64) as usize).min(v.len());
-                v.drain(at.min(end)..end);
-            }
-            3 => {
-                let t = TOKENS[(rng.next_u64() as usize) % TOKENS.len()];
-                let at = at.min(v.len());
-                v.splice(at..at, t.bytes());
-            }
-            4 if !v.is_empty() => {
-                // Duplicate a chunk (repeated elements, duplicate names).
-                let end = (at + (rng.next_u64() % 256) as usize).min(v.len());
-                let chunk: Vec<u8> = v[at.min(end)..end].to_vec();
-                let to = (rng.next_u64() as usize) % v.len();
-                v.splice(to..to, chunk);
-            }
-            5 => v.truncate(at),
-            _ => {
-                // Swap digits for other digits or signs.
-                if let Some(p) = v[at.min(v.len())..].iter().position(|b| b.is_ascii_digit()) {
-                    let p = at + p;
-                    v[p] = b"0123456789-.e "[(rng.next_u64() % 14) as usize];
-                }
-            }
-        }
-    }
-    v
+    crate::common::mutate(rng, input, TOKENS, 8, 256)
 }
 
 /// Everything the reader's users do with a file; panics on a broken promise.
