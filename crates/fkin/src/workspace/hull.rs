@@ -150,7 +150,8 @@ impl Solid {
         let margin = 1e-9 * scale;
         let mut inner = f64::INFINITY;
         let mut planes = Vec::with_capacity(tris.len());
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); 6 * BINS_3D * BINS_3D];
+        // (bin, face) pairs, in face order; sorted by bin below (stable).
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(8 * tris.len());
         for (fi, t) in tris.iter().enumerate() {
             let [a, b, c] = t.map(|i| pts[i as usize]);
             let mut n = math::cross(math::sub(b, a), math::sub(c, a));
@@ -178,13 +179,13 @@ impl Solid {
                     // Directions through this cube face have |d| ≥ h and
                     // sign·d[ax] ≥ |d|/√3: clip the triangle there.
                     let cut = h / 3f64.sqrt() * 0.999;
-                    let poly = clip(&rel, ax, sign, cut);
-                    if poly.is_empty() {
+                    let (poly, n) = clip(&rel, ax, sign, cut);
+                    if n == 0 {
                         continue;
                     }
                     let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
                     let (mut u0, mut u1, mut v0, mut v1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-                    for q in &poly {
+                    for q in &poly[..n] {
                         let m = sign * q[ax];
                         let (u, v) = (q[i] / m, q[j] / m);
                         u0 = u0.min(u);
@@ -200,18 +201,27 @@ impl Solid {
                     let (bv0, bv1) = (bin_of(v0.max(-1.0)), bin_of(v1.min(1.0)));
                     for bu in bu0..=bu1 {
                         for bv in bv0..=bv1 {
-                            lists[(face * BINS_3D + bu) * BINS_3D + bv].push(fi as u32);
+                            pairs.push((((face * BINS_3D + bu) * BINS_3D + bv) as u32, fi as u32));
                         }
                     }
                 }
             }
         }
-        let mut start = Vec::with_capacity(lists.len() + 1);
-        let mut faces = Vec::new();
-        start.push(0u32);
-        for l in &lists {
-            faces.extend_from_slice(l);
-            start.push(u32::try_from(faces.len()).ok()?);
+        // A counting sort: no allocation per bin.
+        let bins = 6 * BINS_3D * BINS_3D;
+        let mut start = vec![0u32; bins + 1];
+        for &(b, _) in &pairs {
+            start[b as usize + 1] += 1;
+        }
+        for b in 0..bins {
+            start[b + 1] = start[b + 1].checked_add(start[b])?;
+        }
+        let mut next = start.clone();
+        let mut faces = vec![0u32; pairs.len()];
+        for &(b, f) in &pairs {
+            let at = &mut next[b as usize];
+            faces[*at as usize] = f;
+            *at += 1;
         }
         let inner = (inner - 2.0 * margin).max(0.0);
         Some(Solid {
@@ -226,21 +236,24 @@ impl Solid {
 }
 
 /// The part of triangle `tri` with `sign · p[ax] ≥ cut` (Sutherland–Hodgman).
-fn clip(tri: &[Vec3; 3], ax: usize, sign: f64, cut: f64) -> Vec<Vec3> {
+fn clip(tri: &[Vec3; 3], ax: usize, sign: f64, cut: f64) -> ([Vec3; 4], usize) {
     let f = |p: &Vec3| sign * p[ax] - cut;
-    let mut out = Vec::with_capacity(4);
+    // A triangle cut by one plane keeps at most four corners.
+    let (mut out, mut n) = ([[0.0; 3]; 4], 0);
     for k in 0..3 {
         let (p, q) = (tri[k], tri[(k + 1) % 3]);
         let (fp, fq) = (f(&p), f(&q));
         if fp >= 0.0 {
-            out.push(p);
+            out[n] = p;
+            n += 1;
         }
         if (fp >= 0.0) != (fq >= 0.0) {
             let t = fp / (fp - fq);
-            out.push(math::add(p, math::scale(math::sub(q, p), t)));
+            out[n] = math::add(p, math::scale(math::sub(q, p), t));
+            n += 1;
         }
     }
-    out
+    (out, n)
 }
 
 /// A monotone "pseudo-angle" of `(x, y)` in `[0, 4)`.
