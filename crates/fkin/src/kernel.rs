@@ -127,6 +127,23 @@ impl M34 {
         }
     }
 
+    /// `self · c` for a constant `c` whose rotation turns about coordinate
+    /// axis `K` only (see [`axis_of`]): the translation column and two
+    /// rotation columns change, 18 products instead of the full 36.
+    #[inline(always)]
+    fn mul_axis<const K: usize>(&mut self, c: &M34) {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let c = &c.0;
+        let (cii, cij, cji, cjj) = (c[i][i], c[i][j], c[j][i], c[j][j]);
+        let t = [c[0][3], c[1][3], c[2][3]];
+        for row in self.0.iter_mut() {
+            let x = *row;
+            row[3] = x[0] * t[0] + x[1] * t[1] + x[2] * t[2] + x[3];
+            row[i] = x[i] * cii + x[j] * cji;
+            row[j] = x[i] * cij + x[j] * cjj;
+        }
+    }
+
     /// `self · Trans(d · e_axis)`.
     #[inline(always)]
     fn post_translate(&mut self, axis: usize, d: f64) {
@@ -162,6 +179,20 @@ pub(crate) struct HotJoint {
     pub offset: f64,
     pub a: M34,
     pub b: M34,
+    /// The coordinate axis `a`'s (and `b`'s) rotation turns about, when it
+    /// turns about one only ([`axis_of`]); 3 otherwise.
+    pub a_axis: u8,
+    pub b_axis: u8,
+}
+
+/// The coordinate axis `k` about which the rotation of `t` turns, when
+/// row and column `k` are exactly those of the identity (URDF origins with
+/// one non-zero angle, DH's `Rx(α)`); 3 otherwise.
+pub(crate) fn axis_of(t: &Transform) -> u8 {
+    let r = &t.rotation.0;
+    (0..3)
+        .find(|&k| r[k][k] == 1.0 && (0..3).all(|m| m == k || (r[k][m] == 0.0 && r[m][k] == 0.0)))
+        .map_or(3, |k| k as u8)
 }
 
 /// One frame, packed for the loop.
@@ -321,6 +352,38 @@ pub(crate) fn run(
     out: &mut [Transform],
     check: bool,
 ) -> bool {
+    // The same arithmetic in AVX2 registers where the CPU has them (the
+    // generic build's baseline is SSE2, whose two-operand forms and narrow
+    // registers cost a fifth more instructions); no fused multiply-adds.
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        struct Job<'a>(
+            &'a [HotJoint],
+            &'a [f64],
+            &'a mut Scratch,
+            &'a mut [Transform],
+            bool,
+        );
+        impl pulp::NullaryFnOnce for Job<'_> {
+            type Output = bool;
+            #[inline(always)]
+            fn call(self) -> bool {
+                run_portable(self.0, self.1, self.2, self.3, self.4)
+            }
+        }
+        return simd.vectorize(Job(joints, q, scratch, out, check));
+    }
+    run_portable(joints, q, scratch, out, check)
+}
+
+#[inline(always)]
+fn run_portable(
+    joints: &[HotJoint],
+    q: &[f64],
+    scratch: &mut Scratch,
+    out: &mut [Transform],
+    check: bool,
+) -> bool {
     if check {
         run_with::<true>(joints, q, scratch, out)
     } else {
@@ -389,6 +452,37 @@ pub(crate) fn run_chain(
     last: usize,
     check: bool,
 ) -> bool {
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        struct Job<'a>(
+            &'a [HotJoint],
+            &'a [f64],
+            &'a mut Scratch,
+            &'a mut [Transform],
+            usize,
+            bool,
+        );
+        impl pulp::NullaryFnOnce for Job<'_> {
+            type Output = bool;
+            #[inline(always)]
+            fn call(self) -> bool {
+                run_chain_portable(self.0, self.1, self.2, self.3, self.4, self.5)
+            }
+        }
+        return simd.vectorize(Job(joints, q, scratch, out, last, check));
+    }
+    run_chain_portable(joints, q, scratch, out, last, check)
+}
+
+#[inline(always)]
+fn run_chain_portable(
+    joints: &[HotJoint],
+    q: &[f64],
+    scratch: &mut Scratch,
+    out: &mut [Transform],
+    last: usize,
+    check: bool,
+) -> bool {
     let n = joints.len().min(scratch.values.len()).min(out.len());
     if last >= n {
         return true;
@@ -403,7 +497,7 @@ pub(crate) fn run_chain(
     // A support that is most of the robot (a serial arm) is faster through
     // the full loop, whose value pass needs no gather.
     if 4 * m >= 3 * (n - 1) {
-        return run(joints, q, scratch, out, check);
+        return run_portable(joints, q, scratch, out, check);
     }
     scratch.chain.reverse();
     // Values and their sines and cosines, packed in chain order, in one pass.
@@ -447,6 +541,50 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
     {
         // The two shapes of nearly every real joint get straight-line code.
         match (j.kind, j.shape) {
+            // Placements that turn about one coordinate axis (URDF origins
+            // with one angle, modified DH's `Rx(α)`): `parent · A` costs 18
+            // products, then the joint's rotation mixes two columns.
+            (Motion::RevoluteZ, Shape::Pre) if j.a_axis < 3 => {
+                let mut t = parent;
+                match j.a_axis {
+                    0 => t.mul_axis::<0>(&j.a),
+                    1 => t.mul_axis::<1>(&j.a),
+                    _ => t.mul_axis::<2>(&j.a),
+                }
+                t.post_rot_z(s, c);
+                t
+            }
+            (Motion::RevoluteY, Shape::Pre) if j.a_axis < 3 => {
+                let mut t = parent;
+                match j.a_axis {
+                    0 => t.mul_axis::<0>(&j.a),
+                    1 => t.mul_axis::<1>(&j.a),
+                    _ => t.mul_axis::<2>(&j.a),
+                }
+                t.post_rot_y(s, c);
+                t
+            }
+            (Motion::RevoluteX, Shape::Pre) if j.a_axis < 3 => {
+                let mut t = parent;
+                match j.a_axis {
+                    0 => t.mul_axis::<0>(&j.a),
+                    1 => t.mul_axis::<1>(&j.a),
+                    _ => t.mul_axis::<2>(&j.a),
+                }
+                t.post_rot_x(s, c);
+                t
+            }
+            // Standard DH: `parent · Rz(θ) · B`, `B = Tz(d)·Tx(a)·Rx(α)`.
+            (Motion::RevoluteZ, Shape::Post) if j.b_axis < 3 => {
+                let mut t = parent;
+                t.post_rot_z(s, c);
+                match j.b_axis {
+                    0 => t.mul_axis::<0>(&j.b),
+                    1 => t.mul_axis::<1>(&j.b),
+                    _ => t.mul_axis::<2>(&j.b),
+                }
+                t
+            }
             (Motion::RevoluteZ, Shape::Pre) => {
                 let mut a = j.a;
                 a.post_rot_z(s, c);
@@ -493,6 +631,23 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
 /// Fills `out` with the world pose of every frame.
 #[inline]
 pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        struct Job<'a>(&'a [HotFrame], &'a [Transform], &'a mut [Transform]);
+        impl pulp::NullaryFnOnce for Job<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn call(self) {
+                frames_portable(self.0, self.1, self.2)
+            }
+        }
+        return simd.vectorize(Job(frames, joints, out));
+    }
+    frames_portable(frames, joints, out)
+}
+
+#[inline(always)]
+fn frames_portable(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
     for (i, f) in frames.iter().enumerate().take(out.len()) {
         out[i] = match (&f.placement, f.copy_of) {
             (_, Some(k)) if k < i => out[k],

@@ -124,6 +124,7 @@ pub(crate) const SIN_COS_FAST_LIMIT: f64 = 1.0e5;
 
 /// `sin_cos` for each entry of `x`, into `s` and `c` (which must be at
 /// least as long). Branch-free in the common case, so the loop vectorises.
+#[inline(always)]
 pub(crate) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
     for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
         let (a, b) = sin_cos_reduced(*xi);
@@ -131,10 +132,19 @@ pub(crate) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
         *ci = b;
     }
     if x.iter().any(|v| !(v.abs() < SIN_COS_FAST_LIMIT)) {
-        for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-            if !(xi.abs() < SIN_COS_FAST_LIMIT) {
-                (*si, *ci) = xi.sin_cos();
-            }
+        exact_sin_cos_slice(x, s, c);
+    }
+}
+
+/// The standard library's values for the entries with |x| ≥ 1e5 or not
+/// finite; out of line, so that the compiler cannot speculate the calls
+/// into the common path.
+#[cold]
+#[inline(never)]
+fn exact_sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        if !(xi.abs() < SIN_COS_FAST_LIMIT) {
+            (*si, *ci) = xi.sin_cos();
         }
     }
 }

@@ -587,6 +587,8 @@ fn hot_joint(j: &Joint) -> kernel::HotJoint {
         offset,
         a: kernel::M34::from_transform(&j.placement),
         b: kernel::M34::from_transform(&j.post),
+        a_axis: kernel::axis_of(&j.placement),
+        b_axis: kernel::axis_of(&j.post),
     }
 }
 
