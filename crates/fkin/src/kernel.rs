@@ -697,5 +697,24 @@ mod tests {
         }
         let u = Transform::from_xyz_rpy([-0.2, 0.3, 0.1], [1.0, -0.4, 0.3]);
         close(&m.mul(&M34::from_transform(&u)), &(t * u));
+        // One-axis constants: the short product equals the full one, and
+        // only they are classified as such.
+        for (k, rpy) in [
+            (0, [0.7, 0.0, 0.0]),
+            (1, [0.0, -1.2, 0.0]),
+            (2, [0.0, 0.0, 2.5]),
+        ] {
+            let c = Transform::from_xyz_rpy([0.1, -0.2, 0.3], rpy);
+            assert_eq!(axis_of(&c), k);
+            let mut a = m;
+            match k {
+                0 => a.mul_axis::<0>(&M34::from_transform(&c)),
+                1 => a.mul_axis::<1>(&M34::from_transform(&c)),
+                _ => a.mul_axis::<2>(&M34::from_transform(&c)),
+            }
+            close(&a, &(t * c));
+        }
+        assert_eq!(axis_of(&u), 3);
+        assert_eq!(axis_of(&Transform::from_translation([1.0, 2.0, 3.0])), 0);
     }
 }
