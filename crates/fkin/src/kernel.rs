@@ -144,6 +144,16 @@ impl M34 {
         }
     }
 
+    /// `self · Trans(t)`, `t` the translation of `c` (whose rotation is
+    /// the identity).
+    #[inline(always)]
+    fn translate(&mut self, c: &M34) {
+        let t = [c.0[0][3], c.0[1][3], c.0[2][3]];
+        for row in self.0.iter_mut() {
+            row[3] += row[0] * t[0] + row[1] * t[1] + row[2] * t[2];
+        }
+    }
+
     /// `self · Trans(d · e_axis)`.
     #[inline(always)]
     fn post_translate(&mut self, axis: usize, d: f64) {
@@ -180,16 +190,23 @@ pub(crate) struct HotJoint {
     pub a: M34,
     pub b: M34,
     /// The coordinate axis `a`'s (and `b`'s) rotation turns about, when it
-    /// turns about one only ([`axis_of`]); 3 otherwise.
+    /// turns about one only, [`PURE_TRANSLATION`] when it does not turn
+    /// ([`axis_of`]); 3 otherwise.
     pub a_axis: u8,
     pub b_axis: u8,
 }
+
+/// [`axis_of`] for a constant transform whose rotation is the identity.
+pub(crate) const PURE_TRANSLATION: u8 = 4;
 
 /// The coordinate axis `k` about which the rotation of `t` turns, when
 /// row and column `k` are exactly those of the identity (URDF origins with
 /// one non-zero angle, DH's `Rx(α)`); 3 otherwise.
 pub(crate) fn axis_of(t: &Transform) -> u8 {
     let r = &t.rotation.0;
+    if t.rotation == Rotation::IDENTITY {
+        return PURE_TRANSLATION;
+    }
     (0..3)
         .find(|&k| r[k][k] == 1.0 && (0..3).all(|m| m == k || (r[k][m] == 0.0 && r[m][k] == 0.0)))
         .map_or(3, |k| k as u8)
@@ -541,36 +558,27 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
     {
         // The two shapes of nearly every real joint get straight-line code.
         match (j.kind, j.shape) {
-            // Placements that turn about one coordinate axis (URDF origins
-            // with one angle, modified DH's `Rx(α)`): `parent · A` costs 18
-            // products, then the joint's rotation mixes two columns.
-            (Motion::RevoluteZ, Shape::Pre) if j.a_axis < 3 => {
+            // A placement that only translates (URDF origins without angles):
+            // `parent · A` changes the translation column alone, and the
+            // joint's rotation mixes two columns of the parent directly.
+            // (A placement that also turns is left to the full product
+            // below: the two dependent column mixes cost more latency than
+            // the product's three-term sums save.)
+            (Motion::RevoluteZ, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
                 let mut t = parent;
-                match j.a_axis {
-                    0 => t.mul_axis::<0>(&j.a),
-                    1 => t.mul_axis::<1>(&j.a),
-                    _ => t.mul_axis::<2>(&j.a),
-                }
+                t.translate(&j.a);
                 t.post_rot_z(s, c);
                 t
             }
-            (Motion::RevoluteY, Shape::Pre) if j.a_axis < 3 => {
+            (Motion::RevoluteY, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
                 let mut t = parent;
-                match j.a_axis {
-                    0 => t.mul_axis::<0>(&j.a),
-                    1 => t.mul_axis::<1>(&j.a),
-                    _ => t.mul_axis::<2>(&j.a),
-                }
+                t.translate(&j.a);
                 t.post_rot_y(s, c);
                 t
             }
-            (Motion::RevoluteX, Shape::Pre) if j.a_axis < 3 => {
+            (Motion::RevoluteX, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
                 let mut t = parent;
-                match j.a_axis {
-                    0 => t.mul_axis::<0>(&j.a),
-                    1 => t.mul_axis::<1>(&j.a),
-                    _ => t.mul_axis::<2>(&j.a),
-                }
+                t.translate(&j.a);
                 t.post_rot_x(s, c);
                 t
             }
@@ -631,18 +639,6 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
 /// Fills `out` with the world pose of every frame.
 #[inline]
 pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
-    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-    if let Some(simd) = pulp::x86::V3::try_new() {
-        struct Job<'a>(&'a [HotFrame], &'a [Transform], &'a mut [Transform]);
-        impl pulp::NullaryFnOnce for Job<'_> {
-            type Output = ();
-            #[inline(always)]
-            fn call(self) {
-                frames_portable(self.0, self.1, self.2)
-            }
-        }
-        return simd.vectorize(Job(frames, joints, out));
-    }
     frames_portable(frames, joints, out)
 }
 
@@ -715,6 +711,10 @@ mod tests {
             close(&a, &(t * c));
         }
         assert_eq!(axis_of(&u), 3);
-        assert_eq!(axis_of(&Transform::from_translation([1.0, 2.0, 3.0])), 0);
+        let p = Transform::from_translation([1.0, 2.0, 3.0]);
+        assert_eq!(axis_of(&p), PURE_TRANSLATION);
+        let mut a = m;
+        a.translate(&M34::from_transform(&p));
+        close(&a, &(t * p));
     }
 }
