@@ -201,11 +201,9 @@ struct Op {
     post: Option<Const>,
     /// Value slot (for one-valued joints and planar θ).
     value: usize,
-    /// Whether the pose must be kept: a frame or a joint other than the
-    /// next one reads it.
-    keep: bool,
     /// Buffer slots of the parent's pose and of this pose (0 is the base;
-    /// a pose only the next joint reads goes to one of two scratch slots).
+    /// a pose kept for a frame or a joint other than the next has its own
+    /// slot, one only the next joint reads goes to one of two scratch slots).
     src: usize,
     dst: usize,
 }
@@ -343,25 +341,25 @@ impl Const {
 
 /// `None` when `t` is exactly the identity (then the product is skipped).
 fn constant(t: &Transform) -> Option<Const> {
+    use crate::kernel::{axis_of, PURE_TRANSLATION};
     if *t == Transform::IDENTITY {
-        None
-    } else if t.rotation == crate::math::Rotation::IDENTITY {
-        Some(Const::Translation(t.translation))
-    } else if let Some(k) = (0..3).find(|&k| {
-        let r = &t.rotation.0;
-        r[k][k] == 1.0 && (0..3).all(|m| m == k || (r[k][m] == 0.0 && r[m][k] == 0.0))
-    }) {
-        // The exact zeros and the one are left out of the product.
-        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        let r = &t.rotation.0;
-        Some(Const::Axis {
-            k,
-            r: [r[i][i], r[i][j], r[j][i], r[j][j]],
-            t: t.translation,
-        })
-    } else {
-        Some(Const::General(m12(t)))
+        return None;
     }
+    Some(match axis_of(t) {
+        PURE_TRANSLATION => Const::Translation(t.translation),
+        k @ 0..=2 => {
+            // The exact zeros and the one are left out of the product.
+            let k = usize::from(k);
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let r = &t.rotation.0;
+            Const::Axis {
+                k,
+                r: [r[i][i], r[i][j], r[j][i], r[j][j]],
+                t: t.translation,
+            }
+        }
+        _ => Const::General(m12(t)),
+    })
 }
 
 impl Batch {
@@ -541,7 +539,6 @@ impl Batch {
                 motion,
                 post: constant(&post),
                 value: slot_of_value[i],
-                keep: false,
                 src: 0,
                 dst: 0,
             });
@@ -580,9 +577,8 @@ impl Batch {
         let mut buffer = vec![0usize; ops.len() + 1];
         let (mut next, mut turn) = (1, 0);
         for (i, op) in ops.iter_mut().enumerate() {
-            op.keep = keep_all || read[i + 1];
             op.src = buffer[op.parent];
-            op.dst = if op.keep {
+            op.dst = if keep_all || read[i + 1] {
                 next += 1;
                 next - 1
             } else {
@@ -1478,13 +1474,7 @@ fn eval_blocks<F: MulAdd>(
     while row < n {
         let rows = (n - row).min(block_rows);
         block::<F>(b, work, &qs[row * nq..(row + rows) * nq], rows);
-        write_frames(
-            isa,
-            b,
-            &work.world,
-            &mut out[row * per..(row + rows) * per],
-            rows,
-        );
+        write_frames(isa, b, &work.world, &mut out[row * per..(row + rows) * per]);
         row += rows;
     }
 }
@@ -1789,11 +1779,11 @@ fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
 /// Writes the requested frames of the block's `rows` configurations into
 /// `out`.
 #[inline(always)]
-fn write_frames<F: MulAdd>(isa: F, b: &Batch, world: &[P], out: &mut [f64], rows: usize) {
+fn write_frames<F: MulAdd>(isa: F, b: &Batch, world: &[P], out: &mut [f64]) {
     match b.layout {
-        Layout::Position => write_frames_as::<F, 3>(isa, b, world, out, rows),
-        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, world, out, rows),
-        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, world, out, rows),
+        Layout::Position => write_frames_as::<F, 3>(isa, b, world, out),
+        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, world, out),
+        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, world, out),
     }
 }
 
@@ -1801,13 +1791,7 @@ fn write_frames<F: MulAdd>(isa: F, b: &Batch, world: &[P], out: &mut [f64], rows
 /// and length below is a compile-time constant, so rows go out as whole
 /// vector stores.
 #[inline(always)]
-fn write_frames_as<F: MulAdd, const K: usize>(
-    isa: F,
-    b: &Batch,
-    world: &[P],
-    out: &mut [f64],
-    rows: usize,
-) {
+fn write_frames_as<F: MulAdd, const K: usize>(isa: F, b: &Batch, world: &[P], out: &mut [f64]) {
     let per = b.values_per_configuration();
     let gs = b.groups;
     for (g, block) in out.chunks_mut(LANES * per).enumerate() {
@@ -1874,7 +1858,6 @@ fn write_frames_as<F: MulAdd, const K: usize>(
             }
         }
     }
-    debug_assert_eq!(out.len(), rows * per);
 }
 
 #[cfg(test)]

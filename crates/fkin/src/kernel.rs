@@ -564,22 +564,16 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
             // (A placement that also turns is left to the full product
             // below: the two dependent column mixes cost more latency than
             // the product's three-term sums save.)
-            (Motion::RevoluteZ, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
+            (Motion::RevoluteX | Motion::RevoluteY | Motion::RevoluteZ, Shape::Pre)
+                if j.a_axis == PURE_TRANSLATION =>
+            {
                 let mut t = parent;
                 t.translate(&j.a);
-                t.post_rot_z(s, c);
-                t
-            }
-            (Motion::RevoluteY, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
-                let mut t = parent;
-                t.translate(&j.a);
-                t.post_rot_y(s, c);
-                t
-            }
-            (Motion::RevoluteX, Shape::Pre) if j.a_axis == PURE_TRANSLATION => {
-                let mut t = parent;
-                t.translate(&j.a);
-                t.post_rot_x(s, c);
+                match j.kind {
+                    Motion::RevoluteX => t.post_rot_x(s, c),
+                    Motion::RevoluteY => t.post_rot_y(s, c),
+                    _ => t.post_rot_z(s, c),
+                }
                 t
             }
             // Standard DH: `parent · Rz(θ) · B`, `B = Tz(d)·Tx(a)·Rx(α)`.
@@ -639,11 +633,6 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
 /// Fills `out` with the world pose of every frame.
 #[inline]
 pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
-    frames_portable(frames, joints, out)
-}
-
-#[inline(always)]
-fn frames_portable(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
     for (i, f) in frames.iter().enumerate().take(out.len()) {
         out[i] = match (&f.placement, f.copy_of) {
             (_, Some(k)) if k < i => out[k],
