@@ -208,17 +208,16 @@ struct Op {
     dst: usize,
 }
 
-/// One requested frame.
+/// One distinct frame pose to write: a joint's pose, times a constant
+/// placement, stored at the output index of every requested frame that
+/// has it (a link and its joint frame, say).
 #[derive(Clone, Debug, PartialEq)]
-struct FrameOp {
+struct FrameWrite {
     /// Buffer slot of its joint's pose.
     slot: usize,
     placement: Option<Const>,
-    /// An earlier requested frame with the same joint and placement (a
-    /// link and its joint frame, say): its written values are copied.
-    copy_of: Option<usize>,
-    /// The later requested frames that copy this one (their output indices).
-    copies: Vec<usize>,
+    /// Output indices (frame order) of the frames that get this pose.
+    targets: Vec<usize>,
 }
 
 /// Where a value slot reads: `scale · q[index] + offset`, exactly as the
@@ -261,7 +260,13 @@ pub struct Batch {
     world_slots: usize,
     /// Lane groups per block (see [`block`]).
     groups: usize,
-    frames: Vec<FrameOp>,
+    /// The distinct frame poses, in the order they are written: those
+    /// of the base first, then each right after its joint's pose is
+    /// computed (while that pose is still in the first-level cache), the
+    /// ones after operation `i` being `writes[write_start[i + 1]..
+    /// write_start[i + 2]]`.
+    writes: Vec<FrameWrite>,
+    write_start: Vec<usize>,
     frame_ids: Vec<FrameId>,
     layout: Layout,
 }
@@ -544,34 +549,44 @@ impl Batch {
             });
             slot[i] = ops.len();
         }
-        let mut frame_ops: Vec<FrameOp> = Vec::with_capacity(frames.len());
-        for (j, placement) in &targets {
+        // Distinct (joint pose, placement) pairs, grouped by the operation
+        // whose pose they read (slot `i + 1` is operation `i`'s; 0 the base).
+        let mut writes: Vec<(usize, FrameWrite)> = Vec::new();
+        for (f, (j, placement)) in targets.iter().enumerate() {
             let (slot, placement) = (slot[*j], constant(placement));
-            let copy_of = frame_ops
-                .iter()
-                .position(|o| o.copy_of.is_none() && o.slot == slot && o.placement == placement);
-            frame_ops.push(FrameOp {
-                slot,
-                placement,
-                copy_of,
-                copies: Vec::new(),
-            });
-            if let Some(e) = copy_of {
-                let f = frame_ops.len() - 1;
-                frame_ops[e].copies.push(f);
+            match writes
+                .iter_mut()
+                .find(|(_, w)| w.slot == slot && w.placement == placement)
+            {
+                Some((_, w)) => w.targets.push(f),
+                None => writes.push((
+                    slot,
+                    FrameWrite {
+                        slot,
+                        placement,
+                        targets: vec![f],
+                    },
+                )),
             }
         }
+        writes.sort_by_key(|(after, _)| *after);
+        let mut write_start = vec![0usize; ops.len() + 2];
+        for (after, _) in &writes {
+            write_start[after + 1] += 1;
+        }
+        for i in 1..write_start.len() {
+            write_start[i] += write_start[i - 1];
+        }
+        let mut writes: Vec<FrameWrite> = writes.into_iter().map(|(_, w)| w).collect();
         let mut read = vec![false; ops.len() + 1];
         for (i, op) in ops.iter().enumerate() {
             if op.parent != i {
                 read[op.parent] = true;
             }
         }
-        for fo in &frame_ops {
-            read[fo.slot] = true;
-        }
         // Buffer slots: the base, each kept pose, then two scratch slots
-        // taken in turn by the poses only the next joint reads.
+        // taken in turn by the poses only the next joint reads (and the
+        // frames, which are written before the next joint runs).
         let kept = (0..ops.len()).filter(|&i| keep_all || read[i + 1]).count();
         let scratch = [kept + 1, kept + 2];
         let mut buffer = vec![0usize; ops.len() + 1];
@@ -587,8 +602,8 @@ impl Batch {
             };
             buffer[i + 1] = op.dst;
         }
-        for fo in &mut frame_ops {
-            fo.slot = buffer[fo.slot];
+        for w in &mut writes {
+            w.slot = buffer[w.slot];
         }
         let slots = slot.iter().map(|&s| buffer[s]).collect();
         let world_slots = kept + 3;
@@ -606,7 +621,8 @@ impl Batch {
             slots,
             world_slots,
             groups,
-            frames: frame_ops,
+            writes,
+            write_start,
             frame_ids: frames.to_vec(),
             layout,
         }
@@ -629,7 +645,7 @@ impl Batch {
 
     /// Values written per configuration: frames × [`Layout::values`].
     pub fn values_per_configuration(&self) -> usize {
-        self.frames.len() * self.layout.values()
+        self.frame_ids.len() * self.layout.values()
     }
 
     /// Length of the output for `n` configurations.
@@ -662,7 +678,7 @@ impl Batch {
                 expected,
                 got: out.len(),
                 configurations: n,
-                frames: self.frames.len(),
+                frames: self.frame_ids.len(),
                 per_frame: self.layout.values(),
             });
         }
@@ -1041,7 +1057,7 @@ impl Job<'_> {
     fn run<F: MulAdd>(self, isa: F) {
         match self.out {
             Some(out) => eval_blocks(isa, self.batch, self.work, self.qs, out, self.n),
-            None => block::<F>(self.batch, self.work, self.qs, self.n),
+            None => block(isa, self.batch, self.work, self.qs, self.n, None),
         }
     }
 }
@@ -1473,8 +1489,8 @@ fn eval_blocks<F: MulAdd>(
     let mut row = 0;
     while row < n {
         let rows = (n - row).min(block_rows);
-        block::<F>(b, work, &qs[row * nq..(row + rows) * nq], rows);
-        write_frames(isa, b, &work.world, &mut out[row * per..(row + rows) * per]);
+        let out = &mut out[row * per..(row + rows) * per];
+        block(isa, b, work, &qs[row * nq..(row + rows) * nq], rows, Some(out));
         row += rows;
     }
 }
@@ -1487,14 +1503,22 @@ fn lane_row(rows: usize, g: usize, l: usize) -> usize {
 }
 
 /// Joint values, their sines and cosines, then the joint poses of the
-/// `rows ≤ LANES · groups` configurations of `qs`, into `work`.
+/// `rows ≤ LANES · groups` configurations of `qs`, into `work`, and (with
+/// `out`) their frames, each written right after its joint.
 ///
 /// The loops run operation by operation, each over all lane groups of the
 /// block: an operation is decoded once per block, its constants stay in
 /// registers, and the lane groups are independent of each other, so the
 /// processor overlaps their dependency chains.
 #[inline(always)]
-fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], rows: usize) {
+fn block<F: MulAdd>(
+    isa: F,
+    b: &Batch,
+    work: &mut BatchData,
+    qs: &[f64],
+    rows: usize,
+    mut out: Option<&mut [f64]>,
+) {
     let (nq, gs, groups) = (b.nq, b.groups, rows.div_ceil(LANES));
     let BatchData {
         world,
@@ -1545,8 +1569,14 @@ fn block<F: MulAdd>(b: &Batch, work: &mut BatchData, qs: &[f64], rows: usize) {
         gs,
         groups,
     };
-    for op in &b.ops {
+    if let Some(out) = out.as_deref_mut() {
+        write_frames(isa, b, 0, world, out, rows);
+    }
+    for (i, op) in b.ops.iter().enumerate() {
         joint::<F>(op, world, &lanes);
+        if let Some(out) = out.as_deref_mut() {
+            write_frames(isa, b, i + 1, world, out, rows);
+        }
     }
 }
 
@@ -1776,84 +1806,97 @@ fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
     }
 }
 
-/// Writes the requested frames of the block's `rows` configurations into
-/// `out`.
+/// Writes the frame poses that read slot `after`'s joint (0: the base) for
+/// the block's `rows` configurations into `out` (the block's rows).
 #[inline(always)]
-fn write_frames<F: MulAdd>(isa: F, b: &Batch, world: &[P], out: &mut [f64]) {
-    match b.layout {
-        Layout::Position => write_frames_as::<F, 3>(isa, b, world, out),
-        Layout::Pose34 => write_frames_as::<F, 12>(isa, b, world, out),
-        Layout::Pose44 => write_frames_as::<F, 16>(isa, b, world, out),
+fn write_frames<F: MulAdd>(
+    isa: F,
+    b: &Batch,
+    after: usize,
+    world: &[P],
+    out: &mut [f64],
+    rows: usize,
+) {
+    let writes = &b.writes[b.write_start[after]..b.write_start[after + 1]];
+    if writes.is_empty() {
+        return;
+    }
+    let nf = b.frame_ids.len();
+    for w in writes {
+        match b.layout {
+            Layout::Position => write_frame::<F, 3>(isa, w, world, b.groups, out, nf, rows),
+            Layout::Pose34 => write_frame::<F, 12>(isa, w, world, b.groups, out, nf, rows),
+            Layout::Pose44 => write_frame::<F, 16>(isa, w, world, b.groups, out, nf, rows),
+        }
     }
 }
 
-/// [`write_frames`] for `K` values per frame (3, 12 or 16): every index
-/// and length below is a compile-time constant, so rows go out as whole
-/// vector stores.
+/// One distinct frame pose of every lane group, `K` values per frame (3,
+/// 12 or 16) at each of its output indices: `out` seen as `[f64; K]` rows,
+/// row `(LANES · g + l) · nf + t` for lane `l` of group `g` and frame `t`,
+/// so that each store is one bounds check and whole vector stores.
 #[inline(always)]
-fn write_frames_as<F: MulAdd, const K: usize>(isa: F, b: &Batch, world: &[P], out: &mut [f64]) {
-    let per = b.values_per_configuration();
-    let gs = b.groups;
-    for (g, block) in out.chunks_mut(LANES * per).enumerate() {
-        // The output rows of the group's lanes, split once.
-        let lanes = block.len() / per;
-        let (l0, rest) = block.split_at_mut(per.min(block.len()));
-        let (l1, rest) = rest.split_at_mut(per.min(rest.len()));
-        let (l2, l3) = rest.split_at_mut(per.min(rest.len()));
-        let mut lane_out: [&mut [f64]; LANES] = [l0, l1, l2, l3];
-        // Each distinct frame is computed once and stored at its own
-        // index and at those of the frames that copy it.
-        for (f, fo) in b.frames.iter().enumerate() {
-            if fo.copy_of.is_some() {
-                continue;
-            }
-            let m = &world[fo.slot * gs + g];
-            let targets = std::iter::once(f).chain(fo.copies.iter().copied());
-            if K == 3 {
-                // Positions: only the translation column of the placed
-                // pose, read in place.
-                let xyz: [V; 3] = std::array::from_fn(|r| match &fo.placement {
-                    Some(c) => translate_row::<F>(
-                        [m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]],
-                        &c.translation(),
-                    ),
-                    None => m[4 * r + 3],
-                });
-                for t in targets {
-                    for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
-                        o[t * K..][..K].copy_from_slice(&[xyz[0][l], xyz[1][l], xyz[2][l]]);
+fn write_frame<F: MulAdd, const K: usize>(
+    isa: F,
+    w: &FrameWrite,
+    world: &[P],
+    gs: usize,
+    out: &mut [f64],
+    nf: usize,
+    rows: usize,
+) {
+    let (out, _) = out.as_chunks_mut::<K>();
+    let full = rows / LANES;
+    let poses = &world[w.slot * gs..][..rows.div_ceil(LANES)];
+    for (g, m) in poses.iter().enumerate() {
+        let lanes = if g < full { LANES } else { rows - LANES * full };
+        let base = LANES * g * nf;
+        if K == 3 {
+            // Positions: only the translation column of the placed pose.
+            let xyz: [V; 3] = std::array::from_fn(|r| match &w.placement {
+                Some(c) => translate_row::<F>(
+                    [m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]],
+                    &c.translation(),
+                ),
+                None => m[4 * r + 3],
+            });
+            for &t in &w.targets {
+                for l in 0..lanes {
+                    let o = &mut out[base + l * nf + t];
+                    for (r, x) in xyz.iter().enumerate() {
+                        o[r] = x[l];
                     }
                 }
-                continue;
             }
-            let mut m = *m;
-            if let Some(c) = &fo.placement {
-                mul_pc::<F>(&mut m, c);
+            continue;
+        }
+        // Row r of lane l is [m[4r][l] .. m[4r+3][l]].
+        let mut m = *m;
+        if let Some(c) = &w.placement {
+            mul_pc::<F>(&mut m, c);
+        }
+        let tr = [
+            isa.transpose4(m[0], m[1], m[2], m[3]),
+            isa.transpose4(m[4], m[5], m[6], m[7]),
+            isa.transpose4(m[8], m[9], m[10], m[11]),
+        ];
+        let store = |o: &mut [f64; K], l: usize| {
+            for (r, rows) in tr.iter().enumerate() {
+                o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
             }
-            // Row r of lane l is [m[4r][l] .. m[4r+3][l]].
-            let tr = [
-                isa.transpose4(m[0], m[1], m[2], m[3]),
-                isa.transpose4(m[4], m[5], m[6], m[7]),
-                isa.transpose4(m[8], m[9], m[10], m[11]),
-            ];
-            let store = |o: &mut [f64], l: usize| {
-                for (r, rows) in tr.iter().enumerate() {
-                    o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
+            if K == 16 {
+                o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+            }
+        };
+        for &t in &w.targets {
+            if lanes == LANES {
+                // Unrolled: the lane index is a constant in each copy.
+                for l in 0..LANES {
+                    store(&mut out[base + l * nf + t], l);
                 }
-                if K == 16 {
-                    o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-                }
-            };
-            for t in targets {
-                if lanes == LANES {
-                    // Unrolled: the lane index is a constant in each copy.
-                    for (l, o) in lane_out.iter_mut().enumerate() {
-                        store(&mut o[t * K..][..K], l);
-                    }
-                } else {
-                    for (l, o) in lane_out.iter_mut().enumerate().take(lanes) {
-                        store(&mut o[t * K..][..K], l);
-                    }
+            } else {
+                for l in 0..lanes {
+                    store(&mut out[base + l * nf + t], l);
                 }
             }
         }
