@@ -659,7 +659,7 @@ impl Batch {
             // A robot without joint values: the output says how many.
             out.len() / self.values_per_configuration().max(1)
         } else {
-            if qs.len() % self.nq != 0 {
+            if !qs.len().is_multiple_of(self.nq) {
                 return Err(BatchError::ConfigurationsLength {
                     nq: self.nq,
                     got: qs.len(),
@@ -939,7 +939,7 @@ impl BatchJacobian {
         let n = if self.batch.nq == 0 {
             out.len() / per.max(1)
         } else {
-            if qs.len() % self.batch.nq != 0 {
+            if !qs.len().is_multiple_of(self.batch.nq) {
                 return Err(BatchError::ConfigurationsLength {
                     nq: self.batch.nq,
                     got: qs.len(),
