@@ -1490,7 +1490,14 @@ fn eval_blocks<F: MulAdd>(
     while row < n {
         let rows = (n - row).min(block_rows);
         let out = &mut out[row * per..(row + rows) * per];
-        block(isa, b, work, &qs[row * nq..(row + rows) * nq], rows, Some(out));
+        block(
+            isa,
+            b,
+            work,
+            &qs[row * nq..(row + rows) * nq],
+            rows,
+            Some(out),
+        );
         row += rows;
     }
 }
@@ -1853,13 +1860,20 @@ fn write_frame<F: MulAdd, const K: usize>(
         let base = LANES * g * nf;
         if K == 3 {
             // Positions: only the translation column of the placed pose.
-            let xyz: [V; 3] = std::array::from_fn(|r| match &w.placement {
-                Some(c) => translate_row::<F>(
-                    [m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]],
-                    &c.translation(),
-                ),
-                None => m[4 * r + 3],
-            });
+            // Spelled out: a closure through `array::from_fn` is not
+            // always inlined, and outside the AVX2 context each lane's
+            // multiply-add becomes a call.
+            let xyz: [V; 3] = match &w.placement {
+                Some(c) => {
+                    let t = c.translation();
+                    [
+                        translate_row::<F>([m[0], m[1], m[2], m[3]], &t),
+                        translate_row::<F>([m[4], m[5], m[6], m[7]], &t),
+                        translate_row::<F>([m[8], m[9], m[10], m[11]], &t),
+                    ]
+                }
+                None => [m[3], m[7], m[11]],
+            };
             for &t in &w.targets {
                 for l in 0..lanes {
                     let o = &mut out[base + l * nf + t];
