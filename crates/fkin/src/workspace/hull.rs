@@ -64,9 +64,20 @@ struct Solid {
     /// `(n, offset)`: inside is `n · p <= offset − margin`.
     planes: Vec<([f64; 3], f64)>,
     margin: f64,
-    /// CSR: bin `b` lists `faces[start[b]..start[b + 1]]`.
-    start: Vec<u32>,
+    /// Per bin, what the test reads, in one record (one cache line).
+    bins: Vec<Bin>,
     faces: Vec<u32>,
+}
+
+/// One direction bin of [`Solid`].
+#[derive(Clone, Copy, Debug)]
+struct Bin {
+    /// The squared radius of a ball about the centre inside the hull in
+    /// the bin's directions: the nearest of its faces' planes.
+    inner2: f64,
+    /// The bin lists `faces[start..end]`.
+    start: u32,
+    end: u32,
 }
 
 #[derive(Clone, Debug)]
@@ -101,6 +112,54 @@ impl HullFilter {
     }
 }
 
+impl HullFilter {
+    /// Appends to `kept` the points of `pts` that [`HullFilter::keeps`],
+    /// in order. For a solid hull, a first pass without branches lists the
+    /// points outside the inner ball (most are inside it, and a branch on
+    /// each would be mispredicted whenever one is not); only those take the
+    /// exact test.
+    pub fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
+        let FilterKind::Solid(s) = &self.kind else {
+            kept.extend(pts.iter().copied().filter(|p| self.keeps(*p)));
+            return;
+        };
+        const PASS: usize = 256;
+        let mut outside = [0u16; PASS];
+        for block in pts.chunks(PASS) {
+            let mut n = 0;
+            for (i, p) in block.iter().enumerate() {
+                let d = math::sub(*p, s.centre);
+                outside[n] = i as u16;
+                n += usize::from(!(math::dot(d, d) < s.inner2));
+            }
+            // Then in stages over those, each without branches on the
+            // data, so that the loads of one point's bin and faces (mostly
+            // outside the first-level cache) overlap with the others'.
+            let mut bin = [0u32; PASS];
+            for (k, &i) in outside[..n].iter().enumerate() {
+                // `u32::MAX`: the centre itself, inside.
+                bin[k] = s.bin(block[usize::from(i)]).map_or(u32::MAX, |b| b as u32);
+            }
+            let mut m = 0;
+            for k in 0..n {
+                let p = block[usize::from(outside[k])];
+                let d = math::sub(p, s.centre);
+                let r2 = s
+                    .bins
+                    .get(bin[k] as usize)
+                    .map_or(f64::INFINITY, |b| b.inner2);
+                outside[m] = outside[k];
+                bin[m] = bin[k];
+                m += usize::from(!(math::dot(d, d) < r2));
+            }
+            kept.extend((0..m).filter_map(|k| {
+                let p = block[usize::from(outside[k])];
+                (!s.inside_faces(bin[k] as usize, p)).then_some(p)
+            }));
+        }
+    }
+}
+
 /// `(axis, u, v)` of direction `d` on the cube map, `u, v` in `[−1, 1]`.
 #[inline]
 fn cube_face(d: Vec3) -> Option<(usize, f64, f64)> {
@@ -130,18 +189,39 @@ impl Solid {
     #[inline]
     fn inside(&self, p: Vec3) -> bool {
         let d = math::sub(p, self.centre);
-        if math::dot(d, d) < self.inner2 {
-            return true;
-        }
-        let Some((face, u, v)) = cube_face(d) else {
+        math::dot(d, d) < self.inner2 || self.inside_beyond_ball(p)
+    }
+
+    /// [`Solid::inside`] without its first test (for points outside the
+    /// inner ball).
+    #[inline]
+    fn inside_beyond_ball(&self, p: Vec3) -> bool {
+        let Some(b) = self.bin(p) else {
             return true;
         };
-        let b = (face * BINS_3D + bin_of(u)) * BINS_3D + bin_of(v);
-        let (s, e) = (self.start[b] as usize, self.start[b + 1] as usize);
-        self.faces[s..e].iter().all(|&f| {
-            let (n, off) = self.planes[f as usize];
-            math::dot(n, p) <= off - self.margin
-        })
+        let d = math::sub(p, self.centre);
+        math::dot(d, d) < self.bins[b].inner2 || self.inside_faces(b, p)
+    }
+
+    /// The direction bin of `p` (`None` at the centre, which is inside).
+    #[inline]
+    fn bin(&self, p: Vec3) -> Option<usize> {
+        let (face, u, v) = cube_face(math::sub(p, self.centre))?;
+        Some((face * BINS_3D + bin_of(u)) * BINS_3D + bin_of(v))
+    }
+
+    /// Whether `p`, seen through bin `b`, is inside the half-spaces of the
+    /// bin's faces (the ray from the centre through `p` leaves the hull
+    /// through one of them).
+    #[inline]
+    fn inside_faces(&self, b: usize, p: Vec3) -> bool {
+        let bin = self.bins[b];
+        self.faces[bin.start as usize..bin.end as usize]
+            .iter()
+            .all(|&f| {
+                let (n, off) = self.planes[f as usize];
+                math::dot(n, p) <= off - self.margin
+            })
     }
 
     /// The filter for a hull given by its triangles over `pts` (a centre
@@ -224,12 +304,30 @@ impl Solid {
             *at += 1;
         }
         let inner = (inner - 2.0 * margin).max(0.0);
+        let bins = (0..bins)
+            .map(|b| {
+                let listed = &faces[start[b] as usize..start[b + 1] as usize];
+                let h = listed
+                    .iter()
+                    .map(|&f| {
+                        let (n, off) = planes[f as usize];
+                        off - math::dot(n, centre)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                let r = (h - 2.0 * margin).max(0.0);
+                Bin {
+                    inner2: r * r,
+                    start: start[b],
+                    end: start[b + 1],
+                }
+            })
+            .collect();
         Some(Solid {
             centre,
             inner2: inner * inner,
             planes,
             margin,
-            start,
+            bins,
             faces,
         })
     }
@@ -515,6 +613,15 @@ impl HullReducer {
     /// The filter for the next round's workers.
     pub fn filter(&self) -> &HullFilter {
         &self.filter
+    }
+
+    /// The centre the filter's directions are taken from (tests).
+    #[cfg(test)]
+    fn filter_centre(&self) -> Vec3 {
+        match &self.filter.kind {
+            FilterKind::Solid(s) => s.centre,
+            _ => [0.0; 3],
+        }
     }
 
     /// Points held now (buffered, or kept in bins).
@@ -845,6 +952,16 @@ mod tests {
             .copied()
             .collect();
         assert!(kept.len() < 15_000, "{}", kept.len());
+        // The staged chunk form keeps exactly the same points, in order
+        // (a chunk that does not divide the pass, and the centre itself).
+        let mut staged = pts[..10_000].to_vec();
+        let mut rest = pts[10_000..].to_vec();
+        rest.insert(777, r.filter_centre());
+        r.filter().keep_into(&rest, &mut staged);
+        let mut one_by_one = pts[..10_000].to_vec();
+        one_by_one.extend(rest.iter().filter(|p| r.filter().keeps(**p)));
+        assert_eq!(staged, one_by_one);
+        assert_eq!(staged, kept);
         let again = hull_volume(&kept).unwrap();
         assert!((again.measure - whole.measure).abs() <= 1e-7 * whole.measure);
         // A point just outside a face is kept, the centre dropped.

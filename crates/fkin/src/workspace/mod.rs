@@ -1078,7 +1078,8 @@ fn run(
                     if let Some(d) = &density {
                         d.add(pts);
                     }
-                    let kept = pts.iter().copied().filter(|p| filter.keeps(*p)).collect();
+                    let mut kept = Vec::new();
+                    filter.keep_into(pts, &mut kept);
                     Ok(ChunkOut {
                         stats: st,
                         kept,
