@@ -33,8 +33,10 @@ pub struct HullSize {
     pub candidates: usize,
 }
 
-/// Cube-map bins per face edge of the 3-D filter.
-const BINS_3D: usize = 48;
+/// Cube-map bins per face edge of the 3-D filter: those of the reducer
+/// ([`KEEP_BINS`]), so that a filter about the reducer's centre also tells
+/// the workers which points their bin would not keep.
+const BINS_3D: usize = KEEP_BINS;
 /// Angular bins of the 2-D filter.
 const BINS_2D: usize = 2048;
 
@@ -75,6 +77,10 @@ struct Bin {
     /// The squared radius of a ball about the centre inside the hull in
     /// the bin's directions: the nearest of its faces' planes.
     inner2: f64,
+    /// The squared distance from the centre of the point the reducer's bin
+    /// holds (when the filter's bins are the reducer's; else −1): a point
+    /// no farther would not replace it.
+    best2: f64,
     /// The bin lists `faces[start..end]`.
     start: u32,
     end: u32,
@@ -113,14 +119,39 @@ impl HullFilter {
 }
 
 impl HullFilter {
-    /// Appends to `kept` the points of `pts` that [`HullFilter::keeps`],
-    /// in order. For a solid hull, a first pass without branches lists the
-    /// points outside the inner ball (most are inside it, and a branch on
-    /// each would be mispredicted whenever one is not); only those take the
-    /// exact test.
+    /// Whether `p` can change what the reducer holds: it is not strictly
+    /// inside the current hull ([`HullFilter::keeps`]) and, when the
+    /// filter's direction bins are the reducer's, it is farther from the
+    /// centre than the point its bin held when the round began (the
+    /// reducer would not take it: [`HullReducer::push`] keeps the farthest
+    /// point per bin).
+    #[inline]
+    pub fn may_change(&self, p: Vec3) -> bool {
+        match &self.kind {
+            FilterKind::Solid(s) => {
+                let d = math::sub(p, s.centre);
+                let r2 = math::dot(d, d);
+                if r2 < s.inner2 {
+                    return false;
+                }
+                let Some(b) = s.bin(p) else {
+                    return false;
+                };
+                let bin = s.bins[b];
+                !(r2 <= bin.best2 || r2 < bin.inner2 || s.inside_faces(b, p))
+            }
+            _ => self.keeps(p),
+        }
+    }
+
+    /// Appends to `kept` the points of `pts` that
+    /// [`HullFilter::may_change`], in order. For a solid hull, a first pass
+    /// without branches lists the points outside the inner ball (most are
+    /// inside it, and a branch on each would be mispredicted whenever one
+    /// is not); only those take the other tests.
     pub fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
         let FilterKind::Solid(s) = &self.kind else {
-            kept.extend(pts.iter().copied().filter(|p| self.keeps(*p)));
+            kept.extend(pts.iter().copied().filter(|p| self.may_change(*p)));
             return;
         };
         const PASS: usize = 256;
@@ -144,13 +175,14 @@ impl HullFilter {
             for k in 0..n {
                 let p = block[usize::from(outside[k])];
                 let d = math::sub(p, s.centre);
-                let r2 = s
+                let (inner2, best2) = s
                     .bins
                     .get(bin[k] as usize)
-                    .map_or(f64::INFINITY, |b| b.inner2);
+                    .map_or((f64::INFINITY, 0.0), |b| (b.inner2, b.best2));
+                let r2 = math::dot(d, d);
                 outside[m] = outside[k];
                 bin[m] = bin[k];
-                m += usize::from(!(math::dot(d, d) < r2));
+                m += usize::from(!(r2 < inner2 || r2 <= best2));
             }
             kept.extend((0..m).filter_map(|k| {
                 let p = block[usize::from(outside[k])];
@@ -317,6 +349,7 @@ impl Solid {
                 let r = (h - 2.0 * margin).max(0.0);
                 Bin {
                     inner2: r * r,
+                    best2: -1.0,
                     start: start[b],
                     end: start[b + 1],
                 }
@@ -598,10 +631,10 @@ pub struct HullReducer {
     last_candidates: usize,
 }
 
+/// The reducer's bin of direction `d` (the filter's, [`Solid::bin`]).
 fn bin_index(d: Vec3) -> Option<usize> {
     let (face, u, v) = cube_face(d)?;
-    let b = |t: f64| (((t + 1.0) * 0.5 * KEEP_BINS as f64) as usize).min(KEEP_BINS - 1);
-    Some((face * KEEP_BINS + b(u)) * KEEP_BINS + b(v))
+    Some((face * KEEP_BINS + bin_of(u)) * KEEP_BINS + bin_of(v))
 }
 
 impl HullReducer {
@@ -707,6 +740,14 @@ impl HullReducer {
         else {
             return;
         };
+        if let FilterKind::Solid(s) = &mut self.filter.kind {
+            if s.centre == *centre {
+                // The workers' next round skips what the bins would not take.
+                for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
+                    b.best2 = slot.0;
+                }
+            }
+        }
         if !(force || *changed > (*occupied / 50).max(64)) {
             return;
         }
@@ -756,9 +797,19 @@ impl HullReducer {
             }
         }
         let m = math::scale(m, 1.0 / k.max(1) as f64);
+        // About the reducer's centre when it is inside (then the bins are
+        // shared), else about the mean of the hull's vertices.
+        let solid = match Solid::new(&pts, &tris, *centre, self.scale) {
+            Some(mut s) => {
+                for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
+                    b.best2 = slot.0;
+                }
+                Some(s)
+            }
+            None => Solid::new(&pts, &tris, m, self.scale),
+        };
         self.filter = HullFilter {
-            kind: Solid::new(&pts, &tris, m, self.scale)
-                .map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
+            kind: solid.map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
         };
     }
 
@@ -896,17 +947,21 @@ mod tests {
 
     /// Feeds `pts` through the reducer in rounds of `round`, filtering as
     /// the pipeline's workers do.
-    fn streamed(pts: &[Vec3], round: usize) -> (HullSize, usize) {
+    /// The reducer fed as the workspace run feeds it (`staged`: through
+    /// [`HullFilter::keep_into`]; else only the points outside the hull).
+    fn streamed_with(pts: &[Vec3], round: usize, staged: bool) -> (HullSize, usize, usize) {
         let mut r = HullReducer::new();
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
-        let mut most = 0;
+        let (mut most, mut pushed) = (0, 0);
         for chunk in pts.chunks(round) {
-            let kept: Vec<Vec3> = chunk
-                .iter()
-                .copied()
-                .filter(|p| r.filter().keeps(*p))
-                .collect();
+            let mut kept = Vec::new();
+            if staged {
+                r.filter().keep_into(chunk, &mut kept);
+            } else {
+                kept.extend(chunk.iter().copied().filter(|p| r.filter().keeps(*p)));
+            }
+            pushed += kept.len();
             for p in chunk {
                 for k in 0..3 {
                     lo[k] = lo[k].min(p[k]);
@@ -917,7 +972,24 @@ mod tests {
             most = most.max(r.held());
             r.end_round(lo, hi, None, false);
         }
-        (r.finish(lo, hi, None).unwrap(), most)
+        (r.finish(lo, hi, None).unwrap(), most, pushed)
+    }
+
+    fn streamed(pts: &[Vec3], round: usize) -> (HullSize, usize) {
+        let (h, most, _) = streamed_with(pts, round, true);
+        (h, most)
+    }
+
+    #[test]
+    fn skipping_what_the_bins_would_not_take_changes_nothing() {
+        // The workers' cut of points no farther than their bin's holds the
+        // reducer to the same bins, so to the same hull, with fewer points
+        // handed over.
+        let pts = ball(200_000, 11);
+        let (staged, _, few) = streamed_with(&pts, 8192, true);
+        let (plain, _, many) = streamed_with(&pts, 8192, false);
+        assert_eq!(staged, plain);
+        assert!(few < many, "{few} vs {many}");
     }
 
     #[test]
@@ -959,9 +1031,11 @@ mod tests {
         rest.insert(777, r.filter_centre());
         r.filter().keep_into(&rest, &mut staged);
         let mut one_by_one = pts[..10_000].to_vec();
-        one_by_one.extend(rest.iter().filter(|p| r.filter().keeps(**p)));
+        one_by_one.extend(rest.iter().filter(|p| r.filter().may_change(**p)));
         assert_eq!(staged, one_by_one);
-        assert_eq!(staged, kept);
+        // Of those the hull test alone keeps, only what the bins take.
+        assert!(staged[10_000..].iter().all(|p| r.filter().keeps(*p)));
+        assert!(staged.len() <= kept.len());
         let again = hull_volume(&kept).unwrap();
         assert!((again.measure - whole.measure).abs() <= 1e-7 * whole.measure);
         // A point just outside a face is kept, the centre dropped.
