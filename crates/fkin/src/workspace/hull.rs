@@ -196,18 +196,17 @@ impl HullFilter {
 #[inline]
 fn cube_face(d: Vec3) -> Option<(usize, f64, f64)> {
     let a = [d[0].abs(), d[1].abs(), d[2].abs()];
-    let ax = if a[0] >= a[1] && a[0] >= a[2] {
-        0
-    } else if a[1] >= a[2] {
-        1
-    } else {
-        2
-    };
+    // The axis of the largest component, without branches (which axis it
+    // is, is random from point to point): x, else y, else z, as
+    // `if a0 ≥ a1 && a0 ≥ a2 { 0 } else if a1 ≥ a2 { 1 } else { 2 }`.
+    let x = (a[0] >= a[1]) & (a[0] >= a[2]);
+    let y = !x & (a[1] >= a[2]);
+    let ax = usize::from(!x) + usize::from(!x & !y);
     let m = a[ax];
     if !(m > 0.0) {
         return None;
     }
-    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+    let (i, j) = ([1, 2, 0][ax], [2, 0, 1][ax]);
     let face = 2 * ax + usize::from(d[ax] < 0.0);
     Some((face, d[i] / m, d[j] / m))
 }

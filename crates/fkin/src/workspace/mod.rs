@@ -1112,7 +1112,8 @@ fn run(
         done = end;
         // The hull's filter is rebuilt at the convergence records only (a
         // doubling schedule: a dozen small hulls for 10⁷ samples).
-        if spec.hull && done == record {
+        // (Not after the last round: no worker reads that filter.)
+        if spec.hull && done == record && done < spec.samples {
             hull.end_round(stats.lo, stats.hi, planar_axis(stats.lo, stats.hi), false);
         }
         progress(done);
