@@ -55,7 +55,15 @@ impl Face {
         math::dot(self.n, p) - self.off
     }
 
-    fn take(&mut self, i: u32, d: f64) {
+    /// Adds point `i` at distance `d` above; an empty outside set takes
+    /// its buffer from `pool` (the dead faces' buffers, so that the hull of
+    /// n points allocates O(depth), not O(faces), times).
+    fn take(&mut self, i: u32, d: f64, pool: &mut Vec<Vec<u32>>) {
+        if self.outside.capacity() == 0 {
+            if let Some(buf) = pool.pop() {
+                self.outside = buf;
+            }
+        }
         self.outside.push(i);
         if d > self.far.0 {
             self.far = (d, i);
@@ -84,6 +92,7 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
     let mut faces = simplex(pts, eps)?;
     // Every other point to the first face it is above.
     let corners: Vec<u32> = faces.iter().flat_map(|f| f.v).collect();
+    let mut pool: Vec<Vec<u32>> = Vec::new();
     for (i, p) in pts.iter().enumerate() {
         let i = i as u32;
         if corners.contains(&i) {
@@ -91,7 +100,7 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
         }
         if let Some(f) = faces.iter_mut().find(|f| f.distance(*p) > eps) {
             let d = f.distance(*p);
-            f.take(i, d);
+            f.take(i, d, &mut pool);
         }
     }
     let mut stack: Vec<u32> = (0..4).collect();
@@ -183,8 +192,8 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
         for &g in &visible {
             let g = &mut faces[g as usize];
             g.alive = false;
-            let outside = std::mem::take(&mut g.outside);
-            for q in outside {
+            let mut outside = std::mem::take(&mut g.outside);
+            for &q in &outside {
                 if q == p {
                     continue;
                 }
@@ -192,10 +201,14 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
                 for &id in &fresh {
                     let d = faces[id as usize].distance(qp);
                     if d > eps {
-                        faces[id as usize].take(q, d);
+                        faces[id as usize].take(q, d, &mut pool);
                         break;
                     }
                 }
+            }
+            if outside.capacity() > 0 {
+                outside.clear();
+                pool.push(outside);
             }
         }
         stack.extend(
