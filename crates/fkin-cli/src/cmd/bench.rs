@@ -126,12 +126,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
 /// The output block the batch is timed into: a size that stays in a core's
 /// L2 cache.
 const OUTPUT_BLOCK_BYTES: usize = 256 * 1024;
+/// The smaller block of the second every-frame line: a first-level cache.
+const L1_BLOCK_BYTES: usize = 32 * 1024;
 
-/// Configurations per output block for `per` values per configuration (a
-/// multiple of the lane count, at least one block of lanes).
-fn block_rows(per: usize) -> usize {
+/// Configurations per output block of `bytes` for `per` values per
+/// configuration (a multiple of the lane count, at least one block of
+/// lanes).
+fn block_rows(bytes: usize, per: usize) -> usize {
     let lanes = fkin::batch::LANES;
-    (OUTPUT_BLOCK_BYTES / (8 * per.max(1)) / lanes * lanes).max(lanes)
+    (bytes / (8 * per.max(1)) / lanes * lanes).max(lanes)
 }
 
 fn batch(
@@ -154,18 +157,27 @@ fn batch(
             frame.name
         )?;
     }
+    let every = model.frames().len();
     let cases = [
         (
             format!("end-effector pose ({})", frame.name),
             Batch::new(model, &[ee], Layout::Pose34),
+            OUTPUT_BLOCK_BYTES,
         ),
         (
             format!("end-effector position ({})", frame.name),
             Batch::new(model, &[ee], Layout::Position),
+            OUTPUT_BLOCK_BYTES,
         ),
         (
-            format!("every frame, poses ({})", model.frames().len()),
+            format!("every frame, poses ({every})"),
             Ok(Batch::all_frames(model, Layout::Pose34)),
+            OUTPUT_BLOCK_BYTES,
+        ),
+        (
+            format!("  same, into {} KiB blocks", L1_BLOCK_BYTES / 1024),
+            Ok(Batch::all_frames(model, Layout::Pose34)),
+            L1_BLOCK_BYTES,
         ),
     ];
     writeln!(
@@ -176,25 +188,38 @@ fn batch(
     )?;
     writeln!(
         out,
-        "  results written chunk by chunk into one output block of at most {} KiB:",
+        "  results written chunk by chunk into one output block of at most {} KiB",
         OUTPUT_BLOCK_BYTES / 1024
     )?;
     writeln!(
         out,
-        "  {:<34}{:>12}{:>12}{:>10}{:>12}",
-        "", "single call", "batch", "speed-up", "batch /s"
+        "  (every frame also into {} KiB, a first-level cache: the stores then do not wait for lines",
+        L1_BLOCK_BYTES / 1024
     )?;
-    for (k, (name, b)) in cases.into_iter().enumerate() {
+    writeln!(out, "  from the second-level cache):")?;
+    // Wide enough for the longest label (a long frame name).
+    let width = cases.iter().map(|c| c.0.chars().count()).max().unwrap_or(0) + 2;
+    writeln!(
+        out,
+        "  {:<w$}{:>12}{:>12}{:>10}{:>12}",
+        "",
+        "single call",
+        "batch",
+        "speed-up",
+        "batch /s",
+        w = width
+    )?;
+    for (k, (name, b, bytes)) in cases.into_iter().enumerate() {
         let b = b?;
         let mut work = BatchData::new(&b);
         // The results go into one cache-sized block, reused chunk after
         // chunk, as a consumer of millions of poses would do: what is timed
         // is the evaluation, not the memory bus.
-        let block = block_rows(b.values_per_configuration()).min(n);
+        let block = block_rows(bytes, b.values_per_configuration()).min(n);
         let mut buf = vec![0.0; b.output_len(block)];
         let single = median_ns(runs, 1, |_| {
             for q in qs.chunks_exact(nq.max(1)).take(n) {
-                if k == 2 {
+                if k >= 2 {
                     let _ = forward_kinematics_frames(model, &mut data, black_box(q));
                     black_box(data.world_from_frame());
                 } else {
@@ -219,12 +244,13 @@ fn batch(
         let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
         writeln!(
             out,
-            "  {:<34}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
+            "  {:<w$}{:>12.1}{:>12.1}{:>9.1}×{:>12.3e}",
             name,
             s,
             t,
             s / t,
-            1e9 / t
+            1e9 / t,
+            w = width
         )?;
     }
     Ok(())

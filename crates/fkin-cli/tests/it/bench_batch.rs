@@ -18,17 +18,18 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
     ] {
         let (code, out, err) = fkin(args);
         assert_eq!(code, 0, "{err}");
-        for line in [
-            "end-effector pose (",
-            "end-effector position (",
-            "every frame, poses (",
+        for (line, end) in [
+            ("end-effector pose (", ")"),
+            ("end-effector position (", ")"),
+            ("every frame, poses (", ")"),
+            ("same, into 32 KiB blocks", "blocks"),
         ] {
             let row = out
                 .lines()
                 .find(|l| l.trim_start().starts_with(line))
                 .unwrap_or_else(|| panic!("no '{line}' in\n{out}"));
             // single call, batch, speed-up, rate: all positive numbers.
-            let numbers: Vec<f64> = row[row.find(')').unwrap() + 1..]
+            let numbers: Vec<f64> = row[row.find(end).unwrap() + end.len()..]
                 .split_whitespace()
                 .map(|w| w.trim_end_matches('×').parse().unwrap())
                 .collect();
