@@ -126,10 +126,33 @@ pub(crate) const SIN_COS_FAST_LIMIT: f64 = 1.0e5;
 /// least as long). Branch-free in the common case, so the loop vectorises.
 #[inline(always)]
 pub(crate) fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-    for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-        let (a, b) = sin_cos_reduced(*xi);
-        *si = a;
-        *ci = b;
+    // Four at a time, as arrays: the compiler turns each group into vector
+    // code (the loop over the slices it left scalar), and a short tail is
+    // padded to a whole group. Each lane is `sin_cos_reduced`, so the bits
+    // are those of `sin_cos`.
+    const W: usize = 4;
+    let n = x.len().min(s.len()).min(c.len());
+    let mut i = 0;
+    while i < n {
+        let m = (n - i).min(W);
+        let xs: [f64; W] = std::array::from_fn(|l| if l < m { x[i + l] } else { 0.0 });
+        let (mut sv, mut cv) = ([0.0; W], [0.0; W]);
+        for l in 0..W {
+            (sv[l], cv[l]) = sin_cos_reduced(xs[l]);
+        }
+        if m == W {
+            s[i..i + W].copy_from_slice(&sv);
+            c[i..i + W].copy_from_slice(&cv);
+        } else {
+            // Element by element: `copy_from_slice` of a length unknown at
+            // compile time is a call to memcpy, a tenth of the whole FK.
+            #[allow(clippy::manual_memcpy)]
+            for l in 0..m {
+                s[i + l] = sv[l];
+                c[i + l] = cv[l];
+            }
+        }
+        i += W;
     }
     if x.iter().any(|v| !(v.abs() < SIN_COS_FAST_LIMIT)) {
         exact_sin_cos_slice(x, s, c);
