@@ -43,8 +43,9 @@
 //! Configurations are taken in blocks of up to 16 lane groups (64
 //! configurations, fewer for models whose poses would not fit in about
 //! 96 KiB): first every joint value and its sine and cosine, then joint by
-//! joint over all lane groups of the block, then frame by frame. Each joint
-//! is decoded once per block; revolute and prismatic joints about a
+//! joint over all lane groups of the block, each joint followed by the
+//! frames that read its pose (written while that pose is still in the
+//! first-level cache). Each joint is decoded once per block; revolute and prismatic joints about a
 //! coordinate axis run in loops specialised for the kind of their constant
 //! placement (none, translation, rotation about one axis, general), and
 //! the lane groups' dependency chains overlap. Standard DH's post-motion
