@@ -340,9 +340,7 @@ pub fn default_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, Workspa
     let mut pts = vec![[0.0; 3]; n];
     positions(model, &mut scratch, &q, &mut pts, None)?;
     let mut s = Stats::EMPTY;
-    for p in &pts {
-        s.add(*p);
-    }
+    s.add_all(&pts);
     let ext = math::sub(s.hi, s.lo);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
     let raw = if big > 0.0 { big } else { bound.max(1e-3) } / DEFAULT_VOXELS_ACROSS;
@@ -670,32 +668,81 @@ pub trait PointSink: Send {
     fn points(&mut self, points: &[Vec3]) -> std::io::Result<()>;
 }
 
-/// Bounding box and reach of a set of positions.
+/// Bounding box and reach of a set of positions (finite: the positions
+/// stage refuses others).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Stats {
     lo: Vec3,
     hi: Vec3,
-    rmin: f64,
-    rmax: f64,
+    /// Least and greatest squared distance from the base origin (the
+    /// square root of the extreme is the extreme of the square roots).
+    r2min: f64,
+    r2max: f64,
 }
 
 impl Stats {
     const EMPTY: Stats = Stats {
         lo: [f64::INFINITY; 3],
         hi: [f64::NEG_INFINITY; 3],
-        rmin: f64::INFINITY,
-        rmax: 0.0,
+        r2min: f64::INFINITY,
+        r2max: 0.0,
     };
 
-    #[inline]
-    fn add(&mut self, p: Vec3) {
-        for k in 0..3 {
-            self.lo[k] = self.lo[k].min(p[k]);
-            self.hi[k] = self.hi[k].max(p[k]);
+    /// Adds every point of `pts`. Four points at a time, each into its own
+    /// accumulators, with plain comparisons (one `min`/`max` instruction
+    /// each; the NaN rules of `f64::min` cost a compare and a blend more),
+    /// so the loop vectorises and no chain waits on the previous point.
+    /// Minimum and maximum are exact, so the grouping changes nothing.
+    fn add_all(&mut self, pts: &[Vec3]) {
+        #[inline(always)]
+        fn lt(a: f64, b: f64) -> f64 {
+            if a < b {
+                a
+            } else {
+                b
+            }
         }
-        let r = math::norm(p);
-        self.rmin = self.rmin.min(r);
-        self.rmax = self.rmax.max(r);
+        #[inline(always)]
+        fn gt(a: f64, b: f64) -> f64 {
+            if a > b {
+                a
+            } else {
+                b
+            }
+        }
+        let mut lo = [f64::INFINITY; 12];
+        let mut hi = [f64::NEG_INFINITY; 12];
+        let mut r2lo = [f64::INFINITY; 4];
+        let mut r2hi = [0.0f64; 4];
+        let (groups, rest) = pts.as_chunks::<4>();
+        for g in groups {
+            for (l, p) in g.iter().enumerate() {
+                for k in 0..3 {
+                    lo[3 * l + k] = lt(p[k], lo[3 * l + k]);
+                    hi[3 * l + k] = gt(p[k], hi[3 * l + k]);
+                }
+                let r2 = math::dot(*p, *p);
+                r2lo[l] = lt(r2, r2lo[l]);
+                r2hi[l] = gt(r2, r2hi[l]);
+            }
+        }
+        for p in rest {
+            for k in 0..3 {
+                lo[k] = lt(p[k], lo[k]);
+                hi[k] = gt(p[k], hi[k]);
+            }
+            let r2 = math::dot(*p, *p);
+            r2lo[0] = lt(r2, r2lo[0]);
+            r2hi[0] = gt(r2, r2hi[0]);
+        }
+        for l in 0..4 {
+            for k in 0..3 {
+                self.lo[k] = lt(lo[3 * l + k], self.lo[k]);
+                self.hi[k] = gt(hi[3 * l + k], self.hi[k]);
+            }
+            self.r2min = lt(r2lo[l], self.r2min);
+            self.r2max = gt(r2hi[l], self.r2max);
+        }
     }
 
     fn merge(&mut self, o: &Stats) {
@@ -703,8 +750,13 @@ impl Stats {
             self.lo[k] = self.lo[k].min(o.lo[k]);
             self.hi[k] = self.hi[k].max(o.hi[k]);
         }
-        self.rmin = self.rmin.min(o.rmin);
-        self.rmax = self.rmax.max(o.rmax);
+        self.r2min = self.r2min.min(o.r2min);
+        self.r2max = self.r2max.max(o.r2max);
+    }
+
+    /// Least and greatest distance from the base origin.
+    fn reach(&self) -> [f64; 2] {
+        [self.r2min.sqrt(), self.r2max.sqrt()]
     }
 }
 
@@ -1057,9 +1109,7 @@ fn run(
                         e => e,
                     })?;
                     let mut st = Stats::EMPTY;
-                    for p in pts.iter() {
-                        st.add(*p);
-                    }
+                    st.add_all(pts);
                     let mut outside = (occupancy.mark(pts) > 0).then_some(c0);
                     if let (Some(g), Some(d)) = (&dex_grid, &spec.dexterity) {
                         let k = d.factor as i32;
@@ -1204,7 +1254,7 @@ fn run(
         ranges: spec.ranges.clone(),
         points,
         bbox: [stats.lo, stats.hi],
-        reach: [stats.rmin, stats.rmax],
+        reach: stats.reach(),
         voxel: spec.voxel,
         voxels,
         voxel_volume,
@@ -1321,4 +1371,40 @@ pub fn stream_points(
     only.density = false;
     only.keep_points = false;
     analyse_into(model, &only, &|_| {}, Some(sink)).map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stats_of_a_batch_are_those_of_its_points_one_by_one() {
+        let mut rng = crate::random::SplitMix64::new(3);
+        for n in [0usize, 1, 3, 4, 5, 8, 11, 1000] {
+            let pts: Vec<Vec3> = (0..n)
+                .map(|_| [0; 3].map(|_: i32| rng.uniform(-2.0, 2.0)))
+                .collect();
+            let mut s = Stats::EMPTY;
+            s.add_all(&pts[..n / 2]);
+            s.add_all(&pts[n / 2..]);
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            let (mut rmin, mut rmax) = (f64::INFINITY, 0.0f64);
+            for p in &pts {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+                rmin = rmin.min(math::norm(*p));
+                rmax = rmax.max(math::norm(*p));
+            }
+            assert_eq!((s.lo, s.hi), (lo, hi), "{n} points");
+            let reach = s.reach();
+            if n == 0 {
+                assert_eq!((s.r2min, s.r2max), (f64::INFINITY, 0.0));
+            } else {
+                assert_eq!(reach, [rmin, rmax], "{n} points");
+            }
+        }
+    }
 }
