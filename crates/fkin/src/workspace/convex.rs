@@ -107,6 +107,8 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
     let mut seen = vec![0u32; 4];
     let mut stamp = 0u32;
     let (mut visible, mut horizon, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
+    // Slots of dead faces, for new ones.
+    let mut free: Vec<u32> = Vec::new();
     while let Some(fi) = stack.pop() {
         let f = &faces[fi as usize];
         if !f.alive || f.outside.is_empty() {
@@ -160,16 +162,26 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
         if steps != horizon.len() {
             return None;
         }
-        // The fan from p.
+        // The fan from p, in the slots of faces that died in earlier steps
+        // where there are any (so the face table stays about the size of
+        // the hull, and in cache, instead of growing with every step).
         fresh.clear();
         for &(a, b, h) in &horizon {
             let mut face = Face::new(pts, [a, b, p])?;
             face.nb[0] = h;
-            let id = u32::try_from(faces.len()).ok()?;
+            let id = match free.pop() {
+                Some(id) => {
+                    faces[id as usize] = face;
+                    id
+                }
+                None => {
+                    faces.push(face);
+                    u32::try_from(faces.len() - 1).ok()?
+                }
+            };
             let outer = &mut faces[h as usize];
             let e = (0..3).find(|&e| outer.v[e] == b && outer.v[(e + 1) % 3] == a)?;
             outer.nb[e] = id;
-            faces.push(face);
             fresh.push(id);
         }
         for &id in &fresh {
@@ -189,8 +201,9 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
             face.nb[2] = prev;
         }
         // The seen faces' outside points go to the new faces (or are inside).
-        for &g in &visible {
-            let g = &mut faces[g as usize];
+        for &gi in &visible {
+            free.push(gi);
+            let g = &mut faces[gi as usize];
             g.alive = false;
             let mut outside = std::mem::take(&mut g.outside);
             for &q in &outside {

@@ -570,6 +570,16 @@ fn hull_3d(pts: &[Vec3], centre: Vec3) -> Option<Vec<[u32; 3]>> {
     )
 }
 
+/// The corners of `tris` (indices below `n`), each once, in increasing
+/// order: a mark per point instead of a sort of the corner list.
+fn vertices(n: usize, tris: &[[u32; 3]]) -> Vec<u32> {
+    let mut used = vec![false; n];
+    for &i in tris.iter().flatten() {
+        used[i as usize] = true;
+    }
+    (0..n as u32).filter(|&i| used[i as usize]).collect()
+}
+
 /// Volume enclosed by triangles over `pts` (a fan from `m`, inside).
 fn volume(pts: &[Vec3], tris: &[[u32; 3]], m: Vec3) -> f64 {
     tris.iter()
@@ -851,9 +861,7 @@ impl HullReducer {
             State::Open => None,
             State::Solid { hull, .. } => {
                 let (pts, tris) = hull.as_ref()?;
-                let mut used: Vec<u32> = tris.iter().flatten().copied().collect();
-                used.sort_unstable();
-                used.dedup();
+                let used = vertices(pts.len(), tris);
                 let mut m = [0.0; 3];
                 for &i in &used {
                     m = math::add(m, pts[i as usize]);
@@ -885,9 +893,7 @@ pub fn hull_volume(points: &[Vec3]) -> Option<HullSize> {
     let centre = math::scale(math::add(lo, hi), 0.5);
     let tris = hull_3d(points, centre)?;
     let v = volume(points, &tris, centre);
-    let mut used: Vec<u32> = tris.iter().flatten().copied().collect();
-    used.sort_unstable();
-    used.dedup();
+    let used = vertices(points.len(), tris.as_slice());
     (v > 0.0 && v.is_finite()).then_some(HullSize {
         measure: v,
         vertices: used.len(),
