@@ -24,6 +24,13 @@
 //! Nothing is allocated per call: the caller owns `out` and a
 //! [`BatchData`] (one per thread, like [`crate::Data`]).
 //!
+//! [`Batch::run_f32`] and [`Batch::run_parallel_f32`] write the same
+//! layout in `f32`: the arithmetic stays in `f64` and each value is the
+//! `f64` result rounded to the nearest `f32` (bit for bit `x as f32`;
+//! relative error at most 2⁻²⁴ ≈ 6·10⁻⁸, 0.06 µm on a 1 m arm). Half the
+//! memory, and the number type of most GPU and learning code. (There is
+//! no `f32` arithmetic with twice the lanes.)
+//!
 //! # Arithmetic and dispatch
 //!
 //! On x86-64 the evaluation runs with AVX2 and FMA when the CPU has them
@@ -655,10 +662,10 @@ impl Batch {
     }
 
     /// Number of configurations in `qs`, checking both buffers' lengths.
-    fn check_lengths(&self, qs: &[f64], out: &[f64]) -> Result<usize, BatchError> {
+    fn check_lengths(&self, qs: &[f64], out_len: usize) -> Result<usize, BatchError> {
         let n = if self.nq == 0 {
             // A robot without joint values: the output says how many.
-            out.len() / self.values_per_configuration().max(1)
+            out_len / self.values_per_configuration().max(1)
         } else {
             if !qs.len().is_multiple_of(self.nq) {
                 return Err(BatchError::ConfigurationsLength {
@@ -674,10 +681,10 @@ impl Batch {
                     configurations: n,
                     nq: self.nq,
                 })?;
-        if out.len() != expected {
+        if out_len != expected {
             return Err(BatchError::OutputLength {
                 expected,
-                got: out.len(),
+                got: out_len,
                 configurations: n,
                 frames: self.frame_ids.len(),
                 per_frame: self.layout.values(),
@@ -760,7 +767,33 @@ impl Batch {
     /// [`BatchError`] for wrong lengths or an invalid configuration (the
     /// first one, by row); `out` is then left untouched.
     pub fn run(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-        let n = self.check_lengths(qs, out)?;
+        self.run_into(work, qs, out)
+    }
+
+    /// [`Batch::run`] with the output in `f32`: each value is the `f64`
+    /// result rounded to the nearest `f32` (relative error ≤ 2⁻²⁴ ≈ 6·10⁻⁸:
+    /// 0.06 µm on a 1 m arm), while the arithmetic stays in `f64`. Half the
+    /// bytes to store, which is what limits the every-frame output of a
+    /// large robot, and what GPU and learning code usually takes.
+    ///
+    /// # Errors
+    /// As [`Batch::run`].
+    pub fn run_f32(
+        &self,
+        work: &mut BatchData,
+        qs: &[f64],
+        out: &mut [f32],
+    ) -> Result<(), BatchError> {
+        self.run_into(work, qs, out)
+    }
+
+    fn run_into<T: Element>(
+        &self,
+        work: &mut BatchData,
+        qs: &[f64],
+        out: &mut [T],
+    ) -> Result<(), BatchError> {
+        let n = self.check_lengths(qs, out.len())?;
         self.validate(qs, 0)?;
         if !work.fits(self) {
             *work = BatchData::new(self);
@@ -777,7 +810,22 @@ impl Batch {
     /// As [`Batch::run`] (the invalid configuration reported is the first by row).
     #[cfg(feature = "parallel")]
     pub fn run_parallel(&self, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
-        let n = self.check_lengths(qs, out)?;
+        self.run_parallel_into(qs, out)
+    }
+
+    /// [`Batch::run_f32`] over rayon's thread pool, bit-identical to it for
+    /// any number of threads.
+    ///
+    /// # Errors
+    /// As [`Batch::run`].
+    #[cfg(feature = "parallel")]
+    pub fn run_parallel_f32(&self, qs: &[f64], out: &mut [f32]) -> Result<(), BatchError> {
+        self.run_parallel_into(qs, out)
+    }
+
+    #[cfg(feature = "parallel")]
+    fn run_parallel_into<T: Element>(&self, qs: &[f64], out: &mut [T]) -> Result<(), BatchError> {
+        let n = self.check_lengths(qs, out.len())?;
         if n == 0 {
             return Ok(());
         }
@@ -805,7 +853,7 @@ impl Batch {
     }
 
     /// Dispatches to the widest instruction set the CPU has.
-    fn eval(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64], n: usize) {
+    fn eval<T: Element>(&self, work: &mut BatchData, qs: &[f64], out: &mut [T], n: usize) {
         dispatch(Job {
             batch: self,
             work,
@@ -817,7 +865,7 @@ impl Batch {
 
     /// The joint poses of one block of up to [`LANES`] rows, for the batched Jacobian.
     fn eval_block_world(&self, work: &mut BatchData, qs: &[f64], rows: usize) {
-        dispatch(Job {
+        dispatch(Job::<f64> {
             batch: self,
             work,
             qs,
@@ -1045,20 +1093,20 @@ impl BatchJacobian {
 
 /// One evaluation: every block into `out`, or (without `out`) the joint
 /// poses of a single block left in `work`.
-struct Job<'a> {
+struct Job<'a, T> {
     batch: &'a Batch,
     work: &'a mut BatchData,
     qs: &'a [f64],
-    out: Option<&'a mut [f64]>,
+    out: Option<&'a mut [T]>,
     n: usize,
 }
 
-impl Job<'_> {
+impl<T: Element> Job<'_, T> {
     #[inline(always)]
     fn run<F: MulAdd>(self, isa: F) {
         match self.out {
             Some(out) => eval_blocks(isa, self.batch, self.work, self.qs, out, self.n),
-            None => block(isa, self.batch, self.work, self.qs, self.n, None),
+            None => block::<F, T>(isa, self.batch, self.work, self.qs, self.n, None),
         }
     }
 }
@@ -1066,10 +1114,10 @@ impl Job<'_> {
 /// [`Job::run`] with fused multiply-adds, inlined into pulp's AVX2/FMA
 /// context (`call` must be `inline(always)` for the features to apply).
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-struct Avx2Job<'a>(Job<'a>, pulp::x86::V3);
+struct Avx2Job<'a, T>(Job<'a, T>, pulp::x86::V3);
 
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-impl pulp::NullaryFnOnce for Avx2Job<'_> {
+impl<T: Element> pulp::NullaryFnOnce for Avx2Job<'_, T> {
     type Output = ();
     #[inline(always)]
     fn call(self) {
@@ -1093,7 +1141,7 @@ pub fn instruction_set() -> &'static str {
 
 /// Runs `job` with AVX2 and FMA where the CPU has them (and the `simd`
 /// feature is on), else portably.
-fn dispatch(job: Job<'_>) {
+fn dispatch<T: Element>(job: Job<'_, T>) {
     #[cfg(all(target_arch = "x86_64", feature = "simd"))]
     if let Some(simd) = pulp::x86::V3::try_new() {
         return simd.vectorize(Avx2Job(job, simd));
@@ -1103,6 +1151,50 @@ fn dispatch(job: Job<'_>) {
     return job.run(Fused);
     #[allow(unreachable_code)]
     job.run(Plain)
+}
+
+/// The number type of an output: `f64`, or `f32` rounded from the `f64`
+/// results. Sealed: implemented here for those two only.
+pub trait Element: Copy + Send + Sync + sealed::Sealed + 'static {
+    /// The bottom row of a 4 × 4 pose.
+    #[doc(hidden)]
+    const LAST_ROW: [Self; 4];
+    /// `x`, rounded to nearest.
+    #[doc(hidden)]
+    fn from_f64(x: f64) -> Self;
+    /// Four values at once (one conversion instruction for `f32`).
+    #[doc(hidden)]
+    fn from_row(r: [f64; 4]) -> [Self; 4];
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for f32 {}
+}
+
+impl Element for f64 {
+    const LAST_ROW: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
+    #[inline(always)]
+    fn from_f64(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn from_row(r: [f64; 4]) -> [f64; 4] {
+        r
+    }
+}
+
+impl Element for f32 {
+    const LAST_ROW: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+    #[inline(always)]
+    fn from_f64(x: f64) -> f32 {
+        x as f32
+    }
+    #[inline(always)]
+    fn from_row(r: [f64; 4]) -> [f32; 4] {
+        [r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]
+    }
 }
 
 /// Multiply-add as the evaluation does it: fused where the CPU has FMA;
@@ -1477,12 +1569,12 @@ fn exact_sin_cos<const N: usize>(x: &[f64; N], sin: &mut [f64; N], cos: &mut [f6
 /// Evaluates `n` configurations block by block (at most
 /// `LANES · groups` rows each) and writes their frames.
 #[inline(always)]
-fn eval_blocks<F: MulAdd>(
+fn eval_blocks<F: MulAdd, T: Element>(
     isa: F,
     b: &Batch,
     work: &mut BatchData,
     qs: &[f64],
-    out: &mut [f64],
+    out: &mut [T],
     n: usize,
 ) {
     let per = b.values_per_configuration();
@@ -1519,13 +1611,13 @@ fn lane_row(rows: usize, g: usize, l: usize) -> usize {
 /// registers, and the lane groups are independent of each other, so the
 /// processor overlaps their dependency chains.
 #[inline(always)]
-fn block<F: MulAdd>(
+fn block<F: MulAdd, T: Element>(
     isa: F,
     b: &Batch,
     work: &mut BatchData,
     qs: &[f64],
     rows: usize,
-    mut out: Option<&mut [f64]>,
+    mut out: Option<&mut [T]>,
 ) {
     let (nq, gs, groups) = (b.nq, b.groups, rows.div_ceil(LANES));
     let BatchData {
@@ -1817,12 +1909,12 @@ fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
 /// Writes the frame poses that read slot `after`'s joint (0: the base) for
 /// the block's `rows` configurations into `out` (the block's rows).
 #[inline(always)]
-fn write_frames<F: MulAdd>(
+fn write_frames<F: MulAdd, T: Element>(
     isa: F,
     b: &Batch,
     after: usize,
     world: &[P],
-    out: &mut [f64],
+    out: &mut [T],
     rows: usize,
 ) {
     let writes = &b.writes[b.write_start[after]..b.write_start[after + 1]];
@@ -1832,9 +1924,9 @@ fn write_frames<F: MulAdd>(
     let nf = b.frame_ids.len();
     for w in writes {
         match b.layout {
-            Layout::Position => write_frame::<F, 3>(isa, w, world, b.groups, out, nf, rows),
-            Layout::Pose34 => write_frame::<F, 12>(isa, w, world, b.groups, out, nf, rows),
-            Layout::Pose44 => write_frame::<F, 16>(isa, w, world, b.groups, out, nf, rows),
+            Layout::Position => write_frame::<F, 3, T>(isa, w, world, b.groups, out, nf, rows),
+            Layout::Pose34 => write_frame::<F, 12, T>(isa, w, world, b.groups, out, nf, rows),
+            Layout::Pose44 => write_frame::<F, 16, T>(isa, w, world, b.groups, out, nf, rows),
         }
     }
 }
@@ -1844,12 +1936,12 @@ fn write_frames<F: MulAdd>(
 /// row `(LANES · g + l) · nf + t` for lane `l` of group `g` and frame `t`,
 /// so that each store is one bounds check and whole vector stores.
 #[inline(always)]
-fn write_frame<F: MulAdd, const K: usize>(
+fn write_frame<F: MulAdd, const K: usize, T: Element>(
     isa: F,
     w: &FrameWrite,
     world: &[P],
     gs: usize,
-    out: &mut [f64],
+    out: &mut [T],
     nf: usize,
     rows: usize,
 ) {
@@ -1879,7 +1971,7 @@ fn write_frame<F: MulAdd, const K: usize>(
                 for l in 0..lanes {
                     let o = &mut out[base + l * nf + t];
                     for (r, x) in xyz.iter().enumerate() {
-                        o[r] = x[l];
+                        o[r] = T::from_f64(x[l]);
                     }
                 }
             }
@@ -1895,12 +1987,12 @@ fn write_frame<F: MulAdd, const K: usize>(
             isa.transpose4(m[4], m[5], m[6], m[7]),
             isa.transpose4(m[8], m[9], m[10], m[11]),
         ];
-        let store = |o: &mut [f64; K], l: usize| {
+        let store = |o: &mut [T; K], l: usize| {
             for (r, rows) in tr.iter().enumerate() {
-                o[4 * r..4 * r + 4].copy_from_slice(&rows[l]);
+                o[4 * r..4 * r + 4].copy_from_slice(&T::from_row(rows[l]));
             }
             if K == 16 {
-                o[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+                o[12..16].copy_from_slice(&T::LAST_ROW);
             }
         };
         for &t in &w.targets {

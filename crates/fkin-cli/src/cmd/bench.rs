@@ -132,9 +132,9 @@ const L1_BLOCK_BYTES: usize = 32 * 1024;
 /// Configurations per output block of `bytes` for `per` values per
 /// configuration (a multiple of the lane count, at least one block of
 /// lanes).
-fn block_rows(bytes: usize, per: usize) -> usize {
+fn block_rows(bytes: usize, per: usize, value_bytes: usize) -> usize {
     let lanes = fkin::batch::LANES;
-    (bytes / (8 * per.max(1)) / lanes * lanes).max(lanes)
+    (bytes / (value_bytes * per.max(1)) / lanes * lanes).max(lanes)
 }
 
 fn batch(
@@ -163,21 +163,31 @@ fn batch(
             format!("end-effector pose ({})", frame.name),
             Batch::new(model, &[ee], Layout::Pose34),
             OUTPUT_BLOCK_BYTES,
+            false,
         ),
         (
             format!("end-effector position ({})", frame.name),
             Batch::new(model, &[ee], Layout::Position),
             OUTPUT_BLOCK_BYTES,
+            false,
         ),
         (
             format!("every frame, poses ({every})"),
             Ok(Batch::all_frames(model, Layout::Pose34)),
             OUTPUT_BLOCK_BYTES,
+            false,
         ),
         (
             format!("  same, into {} KiB blocks", L1_BLOCK_BYTES / 1024),
             Ok(Batch::all_frames(model, Layout::Pose34)),
             L1_BLOCK_BYTES,
+            false,
+        ),
+        (
+            "  same, as f32 (run_f32)".to_string(),
+            Ok(Batch::all_frames(model, Layout::Pose34)),
+            OUTPUT_BLOCK_BYTES,
+            true,
         ),
     ];
     writeln!(
@@ -209,14 +219,16 @@ fn batch(
         "batch /s",
         w = width
     )?;
-    for (k, (name, b, bytes)) in cases.into_iter().enumerate() {
+    for (k, (name, b, bytes, narrow)) in cases.into_iter().enumerate() {
         let b = b?;
         let mut work = BatchData::new(&b);
         // The results go into one cache-sized block, reused chunk after
         // chunk, as a consumer of millions of poses would do: what is timed
         // is the evaluation, not the memory bus.
-        let block = block_rows(bytes, b.values_per_configuration()).min(n);
-        let mut buf = vec![0.0; b.output_len(block)];
+        let value_bytes = if narrow { 4 } else { 8 };
+        let block = block_rows(bytes, b.values_per_configuration(), value_bytes).min(n);
+        let mut buf = vec![0.0; if narrow { 0 } else { b.output_len(block) }];
+        let mut buf32 = vec![0.0f32; if narrow { b.output_len(block) } else { 0 }];
         let single = median_ns(runs, 1, |_| {
             for q in qs.chunks_exact(nq.max(1)).take(n) {
                 if k >= 2 {
@@ -233,11 +245,19 @@ fn batch(
             while row < n {
                 let rows = block.min(n - row);
                 let chunk = &qs[row * nq..(row + rows) * nq];
-                let _ = b.run(
-                    &mut work,
-                    black_box(chunk),
-                    black_box(&mut buf[..b.output_len(rows)]),
-                );
+                let _ = if narrow {
+                    b.run_f32(
+                        &mut work,
+                        black_box(chunk),
+                        black_box(&mut buf32[..b.output_len(rows)]),
+                    )
+                } else {
+                    b.run(
+                        &mut work,
+                        black_box(chunk),
+                        black_box(&mut buf[..b.output_len(rows)]),
+                    )
+                };
                 row += rows;
             }
         });

@@ -23,6 +23,7 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
             ("end-effector position (", ")"),
             ("every frame, poses (", ")"),
             ("same, into 32 KiB blocks", "blocks"),
+            ("same, as f32 (run_f32)", ")"),
         ] {
             let row = out
                 .lines()

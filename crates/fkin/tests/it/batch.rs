@@ -409,6 +409,77 @@ fn parallel_results_are_bit_identical_for_any_thread_count() {
 }
 
 #[test]
+fn f32_output_is_the_f64_output_rounded_in_every_layout_and_thread_count() {
+    // A tree with every joint kind on a floating base, and a 7-joint arm;
+    // 1001 rows: full lane groups, a partial one, several parallel chunks.
+    let n = 1001;
+    for model in [
+        load(&test_urdfs()[0], true),
+        fkin::robots::by_name("panda").unwrap(),
+    ] {
+        let qs: Vec<f64> = fkin::random::configurations(&model, n, 11).concat();
+        let nf = model.frames().len();
+        let some = [model.end_effector(), FrameId(0), FrameId(nf - 1)];
+        for layout in [Layout::Pose34, Layout::Pose44, Layout::Position] {
+            for batch in [
+                Batch::all_frames(&model, layout),
+                Batch::new(&model, &some, layout).unwrap(),
+            ] {
+                let mut wide = vec![0.0; batch.output_len(n)];
+                let mut work = BatchData::new(&batch);
+                batch.run(&mut work, &qs, &mut wide).unwrap();
+                let mut narrow = vec![f32::NAN; batch.output_len(n)];
+                batch.run_f32(&mut work, &qs, &mut narrow).unwrap();
+                let bad = narrow
+                    .iter()
+                    .zip(&wide)
+                    .position(|(a, b)| a.to_bits() != (*b as f32).to_bits());
+                assert_eq!(bad, None, "{layout:?}: value {bad:?}");
+                // Rounded to nearest: within half an f32 ulp of the f64 value.
+                let worst = narrow
+                    .iter()
+                    .zip(&wide)
+                    .map(|(a, b)| (f64::from(*a) - b).abs() / b.abs().max(1e-30))
+                    .fold(0.0f64, f64::max);
+                assert!(worst <= f64::from(f32::EPSILON) / 2.0, "{worst:e}");
+                let mut par = vec![0.0f32; batch.output_len(n)];
+                for threads in [1, 3] {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .unwrap();
+                    pool.install(|| batch.run_parallel_f32(&qs, &mut par))
+                        .unwrap();
+                    assert!(
+                        par.iter()
+                            .zip(&narrow)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{threads} threads"
+                    );
+                }
+                // The same errors as the f64 output, and nothing written.
+                let mut bad_q = qs.clone();
+                bad_q[500 * model.nq()] = f64::NAN;
+                let mut untouched = vec![-7.0f32; batch.output_len(n)];
+                assert!(matches!(
+                    batch.run_f32(&mut work, &bad_q, &mut untouched),
+                    Err(BatchError::Row { row: 500, .. })
+                ));
+                assert!(matches!(
+                    batch.run_parallel_f32(&bad_q, &mut untouched),
+                    Err(BatchError::Row { row: 500, .. })
+                ));
+                assert!(untouched.iter().all(|&v| v == -7.0));
+                assert!(matches!(
+                    batch.run_f32(&mut work, &qs, &mut narrow[1..]),
+                    Err(BatchError::OutputLength { .. })
+                ));
+            }
+        }
+    }
+}
+
+#[test]
 fn bad_rows_are_reported_by_row_and_joint_and_leave_the_output_untouched() {
     let model = load(&test_urdfs()[0], false);
     let nq = model.nq();
