@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
+import numpy.typing as npt
 
 import fkin
 
@@ -32,6 +33,11 @@ def main() -> None:
     P = robot.positions(Q)  # (N, 3), computed with the GIL released
     occupied = np.unique(np.floor(P / w.voxel).astype(np.int64), axis=0)
     print(f"by hand: {len(occupied)} voxels of {w.voxel} m -> {len(occupied) * w.voxel**3:.4f} m^3")
+
+    # Every link pose as float32 (what a learning pipeline takes): the
+    # float64 result rounded once, half the memory.
+    poses: npt.NDArray[np.float32] = robot.fk(Q[:100_000], frames="all", dtype=np.float32)
+    print(f"float32 poses {poses.shape}, {poses.nbytes / 1e6:.0f} MB")
 
 
 if __name__ == "__main__":

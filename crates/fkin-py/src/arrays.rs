@@ -37,17 +37,19 @@ pub(crate) fn read_f64<'py>(
         .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")))
 }
 
-/// The caller's `out=` array: float64, C-contiguous, writeable, of exactly `shape`.
-pub(crate) fn out_f64<'py>(
+/// The caller's `out=` array: of element type `T` (`dtype` names it in the
+/// messages), C-contiguous, writeable, of exactly `shape`.
+pub(crate) fn out_array<'py, T: numpy::Element>(
     out: &Bound<'py, PyAny>,
     shape: &[usize],
-) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    dtype: &str,
+) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
     let py = out.py();
-    let a = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+    let a = out.cast::<PyArrayDyn<T>>().map_err(|_| {
         err(
             py,
             "ShapeError",
-            format!("out= must be a numpy float64 array of shape {shape:?}"),
+            format!("out= must be a numpy {dtype} array of shape {shape:?}"),
         )
     })?;
     if a.shape() != shape {

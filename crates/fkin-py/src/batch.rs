@@ -23,6 +23,13 @@ pub(crate) enum Output {
     Position,
 }
 
+/// Where the batched forward kinematics writes: float64, or float32
+/// rounded from the float64 results.
+pub(crate) enum Values<'a> {
+    F64(&'a mut [f64]),
+    F32(&'a mut [f32]),
+}
+
 /// A built program and what it was built for.
 type Program = (Vec<FrameId>, Output, Arc<Batch>);
 
@@ -77,25 +84,33 @@ pub(crate) fn forward(
     rows: usize,
     frames: &[FrameId],
     output: Output,
-    out: &mut [f64],
+    out: Values<'_>,
     threads: Threads,
 ) -> Result<(), BatchError<FkError>> {
     debug_assert_eq!(qs.len(), rows * model.nq());
     let program = cache.program(model, frames, output).map_err(engine_err)?;
+    let serial = |work: &mut BatchData, out: Values<'_>| match out {
+        Values::F64(o) => program.run(work, qs, o),
+        Values::F32(o) => program.run_f32(work, qs, o),
+    };
+    let parallel = |out: Values<'_>| match out {
+        Values::F64(o) => program.run_parallel(qs, o),
+        Values::F32(o) => program.run_parallel_f32(qs, o),
+    };
     let result = if threads == Some(1) || rows <= CHUNK {
         match cache.work.try_lock() {
             Ok(mut slot) => {
                 let work = slot.get_or_insert_with(|| BatchData::new(&program));
-                program.run(work, qs, out)
+                serial(work, out)
             }
-            Err(_) => program.run(&mut BatchData::new(&program), qs, out),
+            Err(_) => serial(&mut BatchData::new(&program), out),
         }
     } else {
         match threads {
-            None => program.run_parallel(qs, out),
+            None => parallel(out),
             Some(n) => pool(n)
                 .map_err(BatchError::Threads)?
-                .install(|| program.run_parallel(qs, out)),
+                .install(|| parallel(out)),
         }
     };
     result.map_err(engine_err)

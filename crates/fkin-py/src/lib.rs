@@ -289,7 +289,7 @@ fn _bench_forward(
                 rows,
                 &ids,
                 batch::Output::Pose,
-                &mut out,
+                batch::Values::F64(&mut out),
                 Some(1),
             )
             .map_err(|_| "a configuration failed".to_string())?;

@@ -12,7 +12,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::arrays::{out_f64, read_f64};
+use crate::arrays::{out_array, read_f64};
 use crate::batch::{self, BatchError, Output, Threads};
 use crate::errors::{err, fk_err, jacobian_err};
 
@@ -156,8 +156,10 @@ impl Robot {
         output: Output,
         out: Option<&Bound<'py, PyAny>>,
         threads: Option<usize>,
+        dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
+        let single = is_float32(py, dtype)?;
         let (ids, many) = match (frame, frames) {
             (Some(_), Some(_)) => {
                 return Err(PyTypeError::new_err("give frame= or frames=, not both"))
@@ -177,15 +179,26 @@ impl Robot {
             Output::Pose => shape.extend([4, 4]),
             Output::Position => shape.push(3),
         }
-        let mut target = Target::new(out, &shape)?;
         let model = &*self.model;
         let cache = &self.cache;
         let values = qs.as_slice()?;
-        let slice = target.as_mut_slice()?;
-        let mut run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
+        let (mut wide, mut narrow) = match single {
+            false => (Some(Target::<f64>::new(out, &shape)?), None),
+            true => (None, Some(Target::<f32>::new(out, &shape)?)),
+        };
+        let slice = match (&mut wide, &mut narrow) {
+            (Some(t), _) => batch::Values::F64(t.as_mut_slice()?),
+            (_, Some(t)) => batch::Values::F32(t.as_mut_slice()?),
+            _ => unreachable!("one target is made"),
+        };
+        let run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
         let result = if rows > 1 { py.detach(run) } else { run() };
         result.map_err(|e| batch_err(py, e, batched, |py, e, row| fk_err(py, &e, row)))?;
-        target.finish(py)
+        match (wide, narrow) {
+            (Some(t), _) => t.finish(py),
+            (_, Some(t)) => t.finish(py),
+            _ => unreachable!("one target is made"),
+        }
     }
 
     /// Jacobians (`part = None`) or manipulability (`Some(part)`) of each row.
@@ -272,20 +285,25 @@ impl Configurations<'_> {
 
 /// Where results go: the caller's `out=` (checked against the shape), or a
 /// new buffer handed to numpy without a copy when done.
-enum Target<'py> {
-    Caller(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, f64>),
-    Fresh(Vec<f64>, Vec<usize>),
+enum Target<'py, T: numpy::Element = f64> {
+    Caller(Bound<'py, PyAny>, numpy::PyReadwriteArrayDyn<'py, T>),
+    Fresh(Vec<T>, Vec<usize>),
 }
 
-impl<'py> Target<'py> {
+impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
     fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize]) -> PyResult<Self> {
+        let dtype = if std::mem::size_of::<T>() == 4 {
+            "float32"
+        } else {
+            "float64"
+        };
         Ok(match out {
-            Some(o) => Target::Caller(o.clone(), out_f64(o, shape)?),
-            None => Target::Fresh(vec![0.0; shape.iter().product()], shape.to_vec()),
+            Some(o) => Target::Caller(o.clone(), out_array(o, shape, dtype)?),
+            None => Target::Fresh(vec![T::default(); shape.iter().product()], shape.to_vec()),
         })
     }
 
-    fn as_mut_slice(&mut self) -> PyResult<&mut [f64]> {
+    fn as_mut_slice(&mut self) -> PyResult<&mut [T]> {
         match self {
             Target::Caller(_, rw) => Ok(rw.as_slice_mut()?),
             Target::Fresh(v, _) => Ok(v),
@@ -301,6 +319,32 @@ impl<'py> Target<'py> {
                 Ok(PyArrayDyn::from_owned_array(py, a).into_any())
             }
         }
+    }
+}
+
+/// Whether `dtype=` asks for float32 (None and float64: no; anything
+/// numpy does not read as one of the two: a TypeError).
+fn is_float32(py: Python<'_>, dtype: Option<&Bound<'_, PyAny>>) -> PyResult<bool> {
+    let Some(d) = dtype else {
+        return Ok(false);
+    };
+    let name = py
+        .import("numpy")?
+        .call_method1("dtype", (d,))
+        .and_then(|t| t.getattr("name"))
+        .and_then(|n| n.extract::<String>())
+        .map_err(|e| {
+            PyTypeError::new_err(format!(
+                "dtype= must be numpy.float64 or numpy.float32 ({})",
+                e.value(py)
+            ))
+        })?;
+    match name.as_str() {
+        "float64" => Ok(false),
+        "float32" => Ok(true),
+        other => Err(PyTypeError::new_err(format!(
+            "dtype= must be numpy.float64 or numpy.float32, not {other}"
+        ))),
     }
 }
 
@@ -489,9 +533,12 @@ impl Robot {
     /// q: shape (nq,) -> (4, 4); (N, nq) -> (N, 4, 4); or a dict of joint
     /// names (others neutral). frame: a frame name (default: the end
     /// effector); frames: "all" or a list of names -> (..., F, 4, 4).
-    /// out: a float64 C-contiguous array of the result's shape to fill.
+    /// out: a C-contiguous array of the result's shape and dtype to fill.
     /// threads: for batches (None: one per core); results do not depend on it.
-    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None))]
+    /// dtype: float64 (default) or float32, the float64 result rounded to
+    /// nearest (half the memory; the arithmetic stays in float64).
+    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None, dtype=None))]
+    #[allow(clippy::too_many_arguments)]
     fn fk<'py>(
         &self,
         py: Python<'py>,
@@ -500,13 +547,15 @@ impl Robot {
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
         threads: Option<usize>,
+        dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.forward(py, q, frame, frames, Output::Pose, out, threads)
+        self.forward(py, q, frame, frames, Output::Pose, out, threads, dtype)
     }
 
     /// Frame origins in the base frame: (3,) for one q, (N, 3) for a batch,
-    /// (..., F, 3) with frames=.
-    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None))]
+    /// (..., F, 3) with frames=. dtype: float64 (default) or float32.
+    #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None, dtype=None))]
+    #[allow(clippy::too_many_arguments)]
     fn positions<'py>(
         &self,
         py: Python<'py>,
@@ -515,8 +564,9 @@ impl Robot {
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
         threads: Option<usize>,
+        dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.forward(py, q, frame, frames, Output::Position, out, threads)
+        self.forward(py, q, frame, frames, Output::Position, out, threads, dtype)
     }
 
     /// The frame Jacobian, rows [v; w] (linear velocity, then angular), one

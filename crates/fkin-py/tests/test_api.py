@@ -112,6 +112,31 @@ def test_out_fills_the_callers_array() -> None:
         PUMA.fk(Q, out=ro)
 
 
+def test_float32_output_is_the_float64_output_rounded() -> None:
+    Q = PUMA.random(700, seed=9)
+    wide = PUMA.fk(Q, frames="all")
+    narrow = PUMA.fk(Q, frames="all", dtype=np.float32)
+    assert narrow.dtype == np.float32 and narrow.shape == wide.shape
+    np.testing.assert_array_equal(narrow, wide.astype(np.float32))
+    np.testing.assert_array_equal(PUMA.fk(Q, dtype="float32", threads=1), PUMA.fk(Q).astype(np.float32))
+    one = PUMA.positions(Q[3], dtype=np.float32)
+    assert one.dtype == np.float32 and one.shape == (3,)
+    np.testing.assert_array_equal(one, PUMA.positions(Q[3]).astype(np.float32))
+    out = np.empty((700, 3), dtype=np.float32)
+    assert PUMA.positions(Q, out=out, dtype=np.float32) is out
+    np.testing.assert_array_equal(out, PUMA.positions(Q).astype(np.float32))
+    with pytest.raises(fkin.ShapeError, match="float32"):
+        PUMA.positions(Q, out=np.empty((700, 3)), dtype=np.float32)
+    with pytest.raises(TypeError, match="float64 or numpy.float32, not int64"):
+        PUMA.fk(Q, dtype=np.int64)
+    with pytest.raises(TypeError, match="dtype="):
+        PUMA.fk(Q, dtype="no such type")
+    bad = Q.copy()
+    bad[500, 1] = np.nan
+    with pytest.raises(fkin.NonFiniteError, match="500"):
+        PUMA.fk(bad, dtype=np.float32)
+
+
 def test_robot_properties() -> None:
     r = fkin.robot("puma560-sdh")
     assert r.nq == 6 and r.nv == 6 and r.name == "puma560-sdh"

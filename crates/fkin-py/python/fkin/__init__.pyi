@@ -27,6 +27,7 @@ from ._errors import (
 __version__: str
 
 _FloatArray = npt.NDArray[np.float64]
+_Float32Array = npt.NDArray[np.float32]
 
 _Configuration = Union[npt.ArrayLike, Mapping[str, float]]
 _PathLike = Union[str, "os.PathLike[str]"]
@@ -60,16 +61,34 @@ class Robot:
     def source(self) -> str: ...
     def neutral(self) -> _FloatArray: ...
     def random(self, n: Optional[int] = None, seed: int = 0) -> _FloatArray: ...
+    # numpy's float32 and float64 are one generic class to mypy, so the two
+    # overloads look overlapping; they are not.
+    @overload
+    def fk(  # type: ignore[overload-overlap]
+        self,
+        q: _Configuration,
+        frame: Optional[str] = None,
+        *,
+        frames: Union[Literal["all"], Sequence[str], None] = None,
+        out: Optional[_FloatArray] = None,
+        threads: Optional[int] = None,
+        dtype: Union[type[np.float64], Literal["float64"], None] = None,
+    ) -> _FloatArray: ...
+    @overload
     def fk(
         self,
         q: _Configuration,
         frame: Optional[str] = None,
         *,
         frames: Union[Literal["all"], Sequence[str], None] = None,
-        out: Optional[_FloatArray] = None,
+        out: Optional[_Float32Array] = None,
         threads: Optional[int] = None,
-    ) -> _FloatArray: ...
-    def positions(
+        dtype: Union[type[np.float32], Literal["float32"]],
+    ) -> _Float32Array: ...
+    # numpy's float32 and float64 are one generic class to mypy, so the two
+    # overloads look overlapping; they are not.
+    @overload
+    def positions(  # type: ignore[overload-overlap]
         self,
         q: _Configuration,
         frame: Optional[str] = None,
@@ -77,7 +96,19 @@ class Robot:
         frames: Union[Literal["all"], Sequence[str], None] = None,
         out: Optional[_FloatArray] = None,
         threads: Optional[int] = None,
+        dtype: Union[type[np.float64], Literal["float64"], None] = None,
     ) -> _FloatArray: ...
+    @overload
+    def positions(
+        self,
+        q: _Configuration,
+        frame: Optional[str] = None,
+        *,
+        frames: Union[Literal["all"], Sequence[str], None] = None,
+        out: Optional[_Float32Array] = None,
+        threads: Optional[int] = None,
+        dtype: Union[type[np.float32], Literal["float32"]],
+    ) -> _Float32Array: ...
     def jacobian(
         self,
         q: _Configuration,
