@@ -96,3 +96,20 @@ fn single_every_frame(bencher: divan::Bencher, name: &str) {
         }
     });
 }
+
+/// The store floor of the every-frame outputs: filling an output block of
+/// this many KiB with `f64` (divan's byte rate), 32 KiB staying in the
+/// first-level cache, 256 KiB in the second. No kinematics: what a frame's
+/// 96 bytes per configuration cannot go below.
+#[divan::bench(args = [32, 256])]
+fn store_floor(bencher: divan::Bencher, kib: usize) {
+    let mut out = vec![0.0f64; kib * 1024 / 8];
+    let mut x = 0.0;
+    bencher
+        .counter(divan::counter::BytesCount::new(kib * 1024))
+        .bench_local(|| {
+            x += 1.0;
+            out.fill(black_box(x));
+            black_box(&mut out);
+        });
+}
