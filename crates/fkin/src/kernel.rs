@@ -148,7 +148,12 @@ impl M34 {
     /// the identity).
     #[inline(always)]
     fn translate(&mut self, c: &M34) {
-        let t = [c.0[0][3], c.0[1][3], c.0[2][3]];
+        self.translate_by([c.0[0][3], c.0[1][3], c.0[2][3]]);
+    }
+
+    /// `self · Trans(t)`.
+    #[inline(always)]
+    fn translate_by(&mut self, t: [f64; 3]) {
         for row in self.0.iter_mut() {
             row[3] += row[0] * t[0] + row[1] * t[1] + row[2] * t[2];
         }
@@ -576,6 +581,38 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
                 }
                 t
             }
+            // Prismatic joints (grippers' fingers, linear axes): after a
+            // placement that only translates, `parent · Trans(a + e v)`, one
+            // translation; else `parent · (A · Trans(e v))`. The same sums as
+            // the general path, without its out-of-line call.
+            (
+                Motion::PrismaticX | Motion::PrismaticY | Motion::PrismaticZ | Motion::Prismatic(_),
+                Shape::Pre | Shape::Bare,
+            ) => {
+                let e = match j.kind {
+                    Motion::PrismaticX => [1.0, 0.0, 0.0],
+                    Motion::PrismaticY => [0.0, 1.0, 0.0],
+                    Motion::PrismaticZ => [0.0, 0.0, 1.0],
+                    Motion::Prismatic(axis) => axis,
+                    _ => [0.0; 3],
+                };
+                if j.shape == Shape::Bare || j.a_axis == PURE_TRANSLATION {
+                    let mut d = match j.shape {
+                        Shape::Bare => [0.0; 3],
+                        _ => [j.a.0[0][3], j.a.0[1][3], j.a.0[2][3]],
+                    };
+                    for k in 0..3 {
+                        d[k] += e[k] * v;
+                    }
+                    let mut t = parent;
+                    t.translate_by(d);
+                    t
+                } else {
+                    let mut a = j.a;
+                    a.translate_by([e[0] * v, e[1] * v, e[2] * v]);
+                    parent.mul(&a)
+                }
+            }
             // Standard DH: `parent · Rz(θ) · B`, `B = Tz(d)·Tx(a)·Rx(α)`.
             (Motion::RevoluteZ, Shape::Post) if j.b_axis < 3 => {
                 let mut t = parent;
@@ -705,5 +742,53 @@ mod tests {
         let mut a = m;
         a.translate(&M34::from_transform(&p));
         close(&a, &(t * p));
+    }
+
+    #[test]
+    fn prismatic_steps_equal_the_general_product() {
+        let parent =
+            M34::from_transform(&Transform::from_xyz_rpy([0.4, 0.1, -0.3], [0.2, 0.5, -1.0]));
+        let placements = [
+            (Shape::Bare, Transform::IDENTITY),
+            (Shape::Pre, Transform::from_translation([0.0, 0.0, 0.0584])),
+            (
+                Shape::Pre,
+                Transform::from_xyz_rpy([0.1, -0.2, 0.3], [0.0, 0.0, -0.785]),
+            ),
+            (
+                Shape::Pre,
+                Transform::from_xyz_rpy([0.1, -0.2, 0.3], [0.3, -0.4, 1.1]),
+            ),
+        ];
+        let kinds = [
+            Motion::PrismaticX,
+            Motion::PrismaticY,
+            Motion::PrismaticZ,
+            Motion::Prismatic([0.0, -1.0, 0.0]),
+            Motion::Prismatic([0.6, 0.0, 0.8]),
+        ];
+        for (shape, a) in placements {
+            for kind in kinds {
+                let a = M34::from_transform(&a);
+                let j = HotJoint {
+                    parent: 0,
+                    kind,
+                    shape,
+                    index: 0,
+                    scale: 1.0,
+                    offset: 0.0,
+                    a,
+                    b: M34::IDENTITY,
+                    a_axis: axis_of(&a.to_transform()),
+                    b_axis: PURE_TRANSLATION,
+                };
+                for v in [0.037, -1.25, 0.0] {
+                    let fast = step(&j, &parent, &[v], v, 0.0, 1.0);
+                    let general = parent.mul(&local(&j, &[v], v, 0.0, 1.0));
+                    // The same sums: equal to the last bit (zeros' signs aside).
+                    assert_eq!(fast, general, "{kind:?} {shape:?} {v}");
+                }
+            }
+        }
     }
 }
