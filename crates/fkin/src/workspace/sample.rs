@@ -20,6 +20,9 @@ enum Draw {
 #[derive(Clone, Debug)]
 pub struct Sampler {
     draws: Vec<Draw>,
+    /// `(lo, width)` per variable when every draw is uniform (no floating
+    /// joint): the common case, drawn without the per-variable match.
+    uniform: Option<Vec<(f64, f64)>>,
     seed: u64,
 }
 
@@ -41,7 +44,18 @@ impl Sampler {
             }
         }
         draws.truncate(vars.len());
-        Sampler { draws, seed }
+        let uniform = draws
+            .iter()
+            .map(|d| match *d {
+                Draw::Uniform(lo, width) => Some((lo, width)),
+                _ => None,
+            })
+            .collect();
+        Sampler {
+            draws,
+            uniform,
+            seed,
+        }
     }
 
     /// Variables per configuration.
@@ -79,6 +93,16 @@ impl Sampler {
     pub fn fill(&self, start: u64, q: &mut [f64]) {
         let nq = self.nq();
         if nq == 0 {
+            return;
+        }
+        if let Some(u) = &self.uniform {
+            // The same draws as `configuration`, in the same order.
+            for (r, row) in q.chunks_exact_mut(nq).enumerate() {
+                let mut rng = SplitMix64::for_index(self.seed, start + r as u64);
+                for (v, &(lo, width)) in row.iter_mut().zip(u) {
+                    *v = lo + width * rng.next_f64();
+                }
+            }
             return;
         }
         for (r, row) in q.chunks_exact_mut(nq).enumerate() {
