@@ -1154,23 +1154,14 @@ fn dispatch<T: Element>(job: Job<'_, T>) {
 }
 
 /// The number type of an output: `f64`, or `f32` rounded from the `f64`
-/// results. Sealed: implemented here for those two only.
-pub trait Element: Copy + Send + Sync + sealed::Sealed + 'static {
+/// results.
+trait Element: Copy + Send + Sync + 'static {
     /// The bottom row of a 4 × 4 pose.
-    #[doc(hidden)]
     const LAST_ROW: [Self; 4];
     /// `x`, rounded to nearest.
-    #[doc(hidden)]
     fn from_f64(x: f64) -> Self;
     /// Four values at once (one conversion instruction for `f32`).
-    #[doc(hidden)]
     fn from_row(r: [f64; 4]) -> [Self; 4];
-}
-
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for f64 {}
-    impl Sealed for f32 {}
 }
 
 impl Element for f64 {
