@@ -160,6 +160,15 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
         let single = is_float32(py, dtype)?;
+        if let (false, None, Some(o)) = (single, dtype, out) {
+            if o.cast::<numpy::PyArrayDyn<f32>>().is_ok() {
+                return Err(err(
+                    py,
+                    "ShapeError",
+                    "out= is float32: pass dtype=numpy.float32 too (the default result is float64)",
+                ));
+            }
+        }
         let (ids, many) = match (frame, frames) {
             (Some(_), Some(_)) => {
                 return Err(PyTypeError::new_err("give frame= or frames=, not both"))

@@ -127,6 +127,8 @@ def test_float32_output_is_the_float64_output_rounded() -> None:
     np.testing.assert_array_equal(out, PUMA.positions(Q).astype(np.float32))
     with pytest.raises(fkin.ShapeError, match="float32"):
         PUMA.positions(Q, out=np.empty((700, 3)), dtype=np.float32)
+    with pytest.raises(fkin.ShapeError, match="pass dtype=numpy.float32"):
+        PUMA.positions(Q, out=out)
     with pytest.raises(TypeError, match="float64 or numpy.float32, not int64"):
         PUMA.fk(Q, dtype=np.int64)
     with pytest.raises(TypeError, match="dtype="):
