@@ -37,19 +37,21 @@ pub(crate) fn read_f64<'py>(
         .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")))
 }
 
-/// The caller's `out=` array: of element type `T` (`dtype` names it in the
-/// messages), C-contiguous, writeable, of exactly `shape`.
+/// The caller's `out=` array: of element type `T`, C-contiguous,
+/// writeable, of exactly `shape`.
 pub(crate) fn out_array<'py, T: numpy::Element>(
     out: &Bound<'py, PyAny>,
     shape: &[usize],
-    dtype: &str,
 ) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
     let py = out.py();
     let a = out.cast::<PyArrayDyn<T>>().map_err(|_| {
         err(
             py,
             "ShapeError",
-            format!("out= must be a numpy {dtype} array of shape {shape:?}"),
+            format!(
+                "out= must be a numpy {} array of shape {shape:?}",
+                numpy::dtype::<T>(py)
+            ),
         )
     })?;
     if a.shape() != shape {

@@ -191,23 +191,16 @@ impl Robot {
         let model = &*self.model;
         let cache = &self.cache;
         let values = qs.as_slice()?;
-        let (mut wide, mut narrow) = match single {
-            false => (Some(Target::<f64>::new(out, &shape)?), None),
-            true => (None, Some(Target::<f32>::new(out, &shape)?)),
+        let mut target = if single {
+            Poses::F32(Target::new(out, &shape)?)
+        } else {
+            Poses::F64(Target::new(out, &shape)?)
         };
-        let slice = match (&mut wide, &mut narrow) {
-            (Some(t), _) => batch::Values::F64(t.as_mut_slice()?),
-            (_, Some(t)) => batch::Values::F32(t.as_mut_slice()?),
-            _ => unreachable!("one target is made"),
-        };
+        let slice = target.values()?;
         let run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
         let result = if rows > 1 { py.detach(run) } else { run() };
         result.map_err(|e| batch_err(py, e, batched, |py, e, row| fk_err(py, &e, row)))?;
-        match (wide, narrow) {
-            (Some(t), _) => t.finish(py),
-            (_, Some(t)) => t.finish(py),
-            _ => unreachable!("one target is made"),
-        }
+        target.finish(py)
     }
 
     /// Jacobians (`part = None`) or manipulability (`Some(part)`) of each row.
@@ -301,13 +294,8 @@ enum Target<'py, T: numpy::Element = f64> {
 
 impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
     fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize]) -> PyResult<Self> {
-        let dtype = if std::mem::size_of::<T>() == 4 {
-            "float32"
-        } else {
-            "float64"
-        };
         Ok(match out {
-            Some(o) => Target::Caller(o.clone(), out_array(o, shape, dtype)?),
+            Some(o) => Target::Caller(o.clone(), out_array(o, shape)?),
             None => Target::Fresh(vec![T::default(); shape.iter().product()], shape.to_vec()),
         })
     }
@@ -327,6 +315,28 @@ impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
                     .map_err(|e| PyValueError::new_err(e.to_string()))?;
                 Ok(PyArrayDyn::from_owned_array(py, a).into_any())
             }
+        }
+    }
+}
+
+/// The target of `fk` and `positions`: float64, or float32 (`dtype=`).
+enum Poses<'py> {
+    F64(Target<'py, f64>),
+    F32(Target<'py, f32>),
+}
+
+impl<'py> Poses<'py> {
+    fn values(&mut self) -> PyResult<batch::Values<'_>> {
+        Ok(match self {
+            Poses::F64(t) => batch::Values::F64(t.as_mut_slice()?),
+            Poses::F32(t) => batch::Values::F32(t.as_mut_slice()?),
+        })
+    }
+
+    fn finish(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Poses::F64(t) => t.finish(py),
+            Poses::F32(t) => t.finish(py),
         }
     }
 }
