@@ -285,6 +285,22 @@ impl Solid {
             inner = inner.min(h);
             planes.push((n, off));
             let rel = [a, b, c].map(|p| math::sub(p, centre));
+            // Most triangles are seen through one cube face only: when its
+            // three corners' directions are strictly inside that face's
+            // cone (a convex cone), so are all of the triangle's, and the
+            // bins it covers are those of its corners' images (the gnomonic
+            // projection maps it to a triangle) — no clipping, no other
+            // face.
+            if let Some((face, [u0, u1, v0, v1])) = one_cube_face(&rel) {
+                let (bu0, bu1) = (bin_of(u0), bin_of(u1));
+                let (bv0, bv1) = (bin_of(v0), bin_of(v1));
+                for bu in bu0..=bu1 {
+                    for bv in bv0..=bv1 {
+                        pairs.push((((face * BINS_3D + bu) * BINS_3D + bv) as u32, fi as u32));
+                    }
+                }
+                continue;
+            }
             for ax in 0..3 {
                 for sign in [1.0, -1.0] {
                     // Directions through this cube face have |d| ≥ h and
@@ -363,6 +379,27 @@ impl Solid {
             faces,
         })
     }
+}
+
+/// The cube face all three directions `rel` are strictly inside the cone
+/// of (each one's largest component, of the same axis and sign, larger than
+/// the other two in magnitude), with the bounds `[u0, u1, v0, v1]` of their
+/// images on it (as [`cube_face`] computes them); `None` otherwise.
+fn one_cube_face(rel: &[Vec3; 3]) -> Option<(usize, [f64; 4])> {
+    let d = rel[0];
+    let ax = (0..3).max_by(|&x, &y| d[x].abs().total_cmp(&d[y].abs()))?;
+    let negative = d[ax] < 0.0;
+    let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+    let mut b = [f64::MAX, f64::MIN, f64::MAX, f64::MIN];
+    for q in rel {
+        let m = q[ax].abs();
+        if !((q[ax] < 0.0) == negative && m > q[i].abs() && m > q[j].abs()) {
+            return None;
+        }
+        let (u, v) = (q[i] / m, q[j] / m);
+        b = [b[0].min(u), b[1].max(u), b[2].min(v), b[3].max(v)];
+    }
+    Some((2 * ax + usize::from(negative), b))
 }
 
 /// The part of triangle `tri` with `sign · p[ax] ≥ cut` (Sutherland–Hodgman).
