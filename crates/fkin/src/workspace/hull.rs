@@ -1039,7 +1039,8 @@ mod tests {
         let pts = ball(200_000, 5);
         let whole = hull_volume(&pts).unwrap();
         let (h, most) = streamed(&pts, 8192);
-        // The kept points' hull is inside, within 1e-3 (a few 1e-4 here).
+        // The kept points' hull is inside, within 1e-3 (8.9e-4 here: the
+        // surface of a solid ellipsoid of 2·10⁵ uniform points is sparse).
         assert!(h.measure <= whole.measure * (1.0 + 1e-7));
         assert!(
             (h.measure - whole.measure).abs() <= 1e-3 * whole.measure,
