@@ -7,7 +7,9 @@
 //! - an output whose folder is missing or not writable is an error before
 //!   the work starts, and
 //! - a failed run leaves no partial file: data goes to a temporary file in
-//!   the destination's folder, renamed over the destination on success.
+//!   the destination's folder, renamed over the destination on success;
+//! - an existing destination that is not a regular file (`/dev/null`, a
+//!   named pipe, `/dev/stdout`) is written in place, never replaced.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -22,6 +24,17 @@ pub enum Target {
     Stdout,
     /// A file path.
     File(PathBuf),
+}
+
+/// Where a checked output goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Dest {
+    Stdout,
+    /// A regular file (or none yet): replaced by the temporary file.
+    File(PathBuf),
+    /// An existing file that is not a regular one (a device, a named pipe):
+    /// opened for writing when the output is written, not replaced.
+    Device(PathBuf),
 }
 
 impl Target {
@@ -75,11 +88,34 @@ pub fn prepare(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<Vec<Pendin
                 }
                 stdout_by = Some(option);
                 pending.push(Pending {
-                    target: Target::Stdout,
+                    target: Dest::Stdout,
                     temp: None,
                 });
             }
             Target::File(file) => {
+                if std::fs::metadata(&file).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+                    // Not replaceable: renaming over `/dev/null` would turn
+                    // the device into a file, and a reader of a pipe would
+                    // get nothing.
+                    if let Some(first) = seen
+                        .iter()
+                        .find(|(i, _)| identity(&file).as_ref() == Some(i))
+                    {
+                        return Err(CliError(format!(
+                            "{} and {option} both write to {}; give each output its own path",
+                            first.1,
+                            file.display()
+                        )));
+                    }
+                    if let Some(id) = identity(&file) {
+                        seen.push((id, option));
+                    }
+                    pending.push(Pending {
+                        target: Dest::Device(file),
+                        temp: None,
+                    });
+                    continue;
+                }
                 if file.is_dir() {
                     return Err(CliError(format!(
                         "{option} {}: is a folder; give a file name",
@@ -111,7 +147,7 @@ pub fn prepare(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<Vec<Pendin
                     CliError(format!("{option} {}: cannot write: {e}", file.display()))
                 })?;
                 pending.push(Pending {
-                    target: Target::File(id),
+                    target: Dest::File(id),
                     temp: Some(temp),
                 });
             }
@@ -132,7 +168,7 @@ fn temp_path(dest: &Path) -> PathBuf {
 /// [`Pending::write`] or [`Pending::commit`], it removes its temporary file.
 #[derive(Debug)]
 pub struct Pending {
-    target: Target,
+    target: Dest,
     temp: Option<PathBuf>,
 }
 
@@ -153,12 +189,19 @@ impl Pending {
     /// # Errors
     /// When the temporary file cannot be opened.
     pub fn writer(mut self) -> Result<Writer, CliError> {
-        let sink = match &self.temp {
-            Some(temp) => {
+        let sink = match (&self.temp, &self.target) {
+            (Some(temp), _) => {
                 let f = File::create(temp).map_err(|e| self.error_for(e))?;
                 Sink::File(BufWriter::with_capacity(1 << 16, f))
             }
-            None => Sink::Buffer(Vec::new()),
+            (None, Dest::Device(path)) => {
+                let f = File::options()
+                    .write(true)
+                    .open(path)
+                    .map_err(|e| self.error_for(e))?;
+                Sink::Device(BufWriter::with_capacity(1 << 16, f))
+            }
+            (None, _) => Sink::Buffer(Vec::new()),
         };
         let temp = self.temp.take();
         Ok(Writer {
@@ -169,10 +212,7 @@ impl Pending {
     }
 
     fn error_for(&self, e: std::io::Error) -> CliError {
-        match &self.target {
-            Target::Stdout => CliError(format!("writing standard output: {e}")),
-            Target::File(p) => CliError(format!("cannot write {}: {e}", p.display())),
-        }
+        self.target.error(e)
     }
 }
 
@@ -184,15 +224,28 @@ impl Drop for Pending {
     }
 }
 
+impl Dest {
+    fn error(&self, e: std::io::Error) -> CliError {
+        match self {
+            Dest::Stdout => CliError(format!("writing standard output: {e}")),
+            Dest::File(p) | Dest::Device(p) => {
+                CliError(format!("cannot write {}: {e}", p.display()))
+            }
+        }
+    }
+}
+
 enum Sink {
     File(BufWriter<File>),
+    /// Straight into a device or pipe.
+    Device(BufWriter<File>),
     Buffer(Vec<u8>),
 }
 
 /// A streamed output: bytes go to a temporary file (or a buffer for standard
 /// output) until [`Writer::commit`]; dropped uncommitted, nothing is left.
 pub struct Writer {
-    target: Target,
+    target: Dest,
     temp: Option<PathBuf>,
     sink: Sink,
 }
@@ -200,10 +253,7 @@ pub struct Writer {
 impl Writer {
     /// The error for an I/O failure on this output.
     pub fn error(&self, e: std::io::Error) -> CliError {
-        match &self.target {
-            Target::Stdout => CliError(format!("writing standard output: {e}")),
-            Target::File(p) => CliError(format!("cannot write {}: {e}", p.display())),
-        }
+        self.target.error(e)
     }
 
     /// Flushes and renames the temporary file over the destination, or
@@ -215,6 +265,10 @@ impl Writer {
         let sink = std::mem::replace(&mut self.sink, Sink::Buffer(Vec::new()));
         match sink {
             Sink::Buffer(bytes) => stdout.write_all(&bytes).map_err(|e| self.error(e)),
+            Sink::Device(w) => w
+                .into_inner()
+                .map(drop)
+                .map_err(|e| self.error(e.into_error())),
             Sink::File(w) => {
                 let f = w.into_inner().map_err(|e| self.error(e.into_error()))?;
                 f.sync_all().map_err(|e| self.error(e))?;
@@ -223,7 +277,7 @@ impl Writer {
                     .temp
                     .take()
                     .ok_or_else(|| CliError("internal: output committed twice".to_string()))?;
-                let Target::File(dest) = &self.target else {
+                let Dest::File(dest) = &self.target else {
                     return Err(CliError("internal: file output without a path".into()));
                 };
                 std::fs::rename(&temp, dest).map_err(|e| {
@@ -238,13 +292,13 @@ impl Writer {
 impl Write for Writer {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         match &mut self.sink {
-            Sink::File(w) => w.write(buf),
+            Sink::File(w) | Sink::Device(w) => w.write(buf),
             Sink::Buffer(v) => v.write(buf),
         }
     }
     fn flush(&mut self) -> std::io::Result<()> {
         match &mut self.sink {
-            Sink::File(w) => w.flush(),
+            Sink::File(w) | Sink::Device(w) => w.flush(),
             Sink::Buffer(_) => Ok(()),
         }
     }
@@ -322,6 +376,33 @@ mod tests {
         p.remove(0).write(b"new", &mut sink).expect("commit");
         assert_eq!(std::fs::read_to_string(&out).expect("read"), "new");
         assert_eq!(std::fs::read_dir(&dir).expect("list").count(), 1);
+    }
+
+    #[test]
+    fn devices_and_pipes_are_written_in_place_not_replaced() {
+        let null = Path::new("/dev/null");
+        if !std::fs::metadata(null).is_ok_and(|m| !m.is_file()) {
+            return;
+        }
+        let mut p = prepare(&[], &[("-o", null)]).expect("prepare");
+        p.remove(0).write(b"text", &mut Vec::new()).expect("write");
+        assert!(
+            !std::fs::metadata(null).expect("stat").is_file(),
+            "/dev/null replaced"
+        );
+        // A full device is an error with its path, and stays a device.
+        let full = Path::new("/dev/full");
+        if std::fs::metadata(full).is_ok_and(|m| !m.is_file()) {
+            let mut p = prepare(&[], &[("-o", full)]).expect("prepare");
+            let err = p
+                .remove(0)
+                .write(b"text", &mut Vec::new())
+                .expect_err("full");
+            assert!(err.0.contains("/dev/full"), "{}", err.0);
+            assert!(!std::fs::metadata(full).expect("stat").is_file());
+        }
+        // Twice the same device is still refused.
+        assert!(prepare(&[], &[("-o", null), ("--png", null)]).is_err());
     }
 
     #[test]
