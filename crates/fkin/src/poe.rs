@@ -159,6 +159,30 @@ impl PoeChain {
     /// # Errors
     /// [`PoeError`] when the model is not such a serial chain.
     pub fn from_model(model: &Model, tip: FrameId) -> Result<PoeChain, PoeError> {
+        Self::extract(model, tip, true).map(|(chain, _)| chain)
+    }
+
+    /// [`PoeChain::from_model`] for the chain from the universe to `tip` of
+    /// any model: the moving joints off that chain (a gripper's fingers,
+    /// another arm) cannot move the tip and are left out, and are returned
+    /// by name. The chain's variables are then those of its own joints, in
+    /// the model's order ([`PoeChain::joint_names`]), not the model's `q`.
+    ///
+    /// # Errors
+    /// [`PoeError`] when a joint on the chain is not one screw or is a
+    /// mimic joint.
+    pub fn from_model_chain(
+        model: &Model,
+        tip: FrameId,
+    ) -> Result<(PoeChain, Vec<String>), PoeError> {
+        Self::extract(model, tip, false)
+    }
+
+    fn extract(
+        model: &Model,
+        tip: FrameId,
+        whole: bool,
+    ) -> Result<(PoeChain, Vec<String>), PoeError> {
         let frame = model.frame(tip).map_err(|_| PoeError::UnknownFrame {
             frame: tip.0,
             count: model.frames().len(),
@@ -169,9 +193,15 @@ impl PoeChain {
                 frame: tip.0,
                 count: model.frames().len(),
             })?;
+        let mut left_out = Vec::new();
         for (i, j) in model.joints().iter().enumerate().skip(1) {
             if !chain.iter().any(|c| c.0 == i) {
-                return Err(PoeError::NotSerial(j.name.clone()));
+                if whole {
+                    return Err(PoeError::NotSerial(j.name.clone()));
+                }
+                if j.joint_type.nq() > 0 {
+                    left_out.push(j.name.clone());
+                }
             }
         }
         let q0 = model.neutral();
@@ -227,13 +257,14 @@ impl PoeChain {
             names.push(j.name.clone());
             limits.push((j.limits.lower, j.limits.upper));
         }
-        Ok(PoeChain {
+        let chain = PoeChain {
             name: model.name().to_string(),
             space,
             home: data.world_from_frame()[tip.0],
             joint_names: names,
             limits,
-        })
+        };
+        Ok((chain, left_out))
     }
 }
 

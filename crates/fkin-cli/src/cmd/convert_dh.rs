@@ -213,7 +213,19 @@ pub fn run_poe(
                 .into(),
         ));
     }
-    let mut chain = PoeChain::from_model(model, tip_id)?;
+    let (mut chain, left_out) = PoeChain::from_model_chain(model, tip_id)?;
+    if !left_out.is_empty() {
+        eprintln!(
+            "fkin: note: {} not on the chain to '{}' and left out (they cannot move it); \
+             the screws' variables are {}",
+            match left_out.as_slice() {
+                [one] => format!("joint '{one}' is"),
+                many => format!("joints {} are", many.join(", ")),
+            },
+            model.frames()[tip_id.0].name,
+            chain.joint_names.join(", ")
+        );
+    }
     // Re-express in the base frame (identity for the root link itself).
     let root_from_base = {
         let mut data = fkin::Data::new(model);

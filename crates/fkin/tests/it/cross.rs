@@ -220,3 +220,42 @@ fn dh_frames_are_exactly_the_link_frames() {
         ["link0", "link1", "link2", "link3", "link4", "link5", "link6"]
     );
 }
+
+#[test]
+fn the_poe_of_a_chain_leaves_out_the_joints_off_it_and_equals_the_model() {
+    // An arm with a two-finger gripper (one finger mimics the other): the
+    // chain to the hand's tool frame has the arm's joints only.
+    let urdf = r#"<robot name="arm">
+      <link name="base"/><link name="l1"/><link name="l2"/><link name="hand"/>
+      <link name="f1"/><link name="f2"/><link name="tool"/>
+      <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+        <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+        <origin xyz="0.1 0 0.2" rpy="1.5707963 0 0"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+      <joint name="j3" type="prismatic"><parent link="l2"/><child link="hand"/>
+        <origin xyz="0.4 0 0" rpy="0 0.3 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.2" effort="1" velocity="1"/></joint>
+      <joint name="finger" type="prismatic"><parent link="hand"/><child link="f1"/>
+        <axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+      <joint name="finger2" type="prismatic"><parent link="hand"/><child link="f2"/>
+        <axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/><mimic joint="finger"/></joint>
+      <joint name="tcp" type="fixed"><parent link="hand"/><child link="tool"/><origin xyz="0 0 0.1"/></joint>
+    </robot>"#;
+    let model = fkin::urdf::load_model(urdf, "arm.urdf", &Default::default()).unwrap();
+    let tip = model.frame_id("tool").unwrap();
+    assert!(PoeChain::from_model(&model, tip).is_err());
+    let (chain, left_out) = PoeChain::from_model_chain(&model, tip).unwrap();
+    assert_eq!(left_out, ["finger", "finger2"]);
+    assert_eq!(chain.joint_names, ["j1", "j2", "j3"]);
+    let mut data = Data::new(&model);
+    for q in random::configurations(&model, 100, 4) {
+        forward_kinematics_frames(&model, &mut data, &q).unwrap();
+        // q is (j1, j2, j3, finger): the chain's variables are the first three.
+        assert_eq!(q.len(), 4);
+        for pose in [
+            chain.fk_space(&q[..3]).unwrap(),
+            chain.fk_body(&q[..3]).unwrap(),
+        ] {
+            assert_close(&pose, data.frame(tip).unwrap(), 1e-12, "chain POE");
+        }
+    }
+}
