@@ -76,6 +76,8 @@ pub struct Engine {
     frames: Vec<(Frame, bool)>,
     macro_depth: usize,
     nodes: usize,
+    /// Frames held by `contexts`, all together.
+    context_frames: usize,
     /// Bytes of attribute values and text produced so far.
     text_bytes: usize,
     /// Macro and include stacks that produced elements (`Element::ctx` - 1).
@@ -96,6 +98,7 @@ impl Engine {
             frames: Vec::new(),
             macro_depth: 0,
             nodes: 0,
+            context_frames: 0,
             text_bytes: 0,
             contexts: Vec::new(),
             warnings: Vec::new(),
@@ -212,12 +215,28 @@ impl Engine {
     }
 
     /// The current stack as a context id for [`dom::stamp`].
-    fn context(&mut self) -> u32 {
+    fn context(&mut self, pos: Pos) -> R<u32> {
         let frames: Vec<Frame> = self.frames.iter().rev().map(|(f, _)| f.clone()).collect();
         if self.contexts.last() != Some(&frames) {
+            // Each context keeps its whole call stack (a few hundred bytes
+            // a frame): a quarter of the node budget in frames, or a macro
+            // that calls itself twice per level fills the memory with call
+            // stacks before the nodes run out.
+            self.context_frames += frames.len();
+            let most = self.options.max_nodes / 4;
+            if self.context_frames > most {
+                return Err(self.error(
+                    ErrorKind::Limit,
+                    format!(
+                        "the expansion's macro calls, each counted with its callers, exceed \
+                         {most} (a macro that multiplies itself?)"
+                    ),
+                    pos,
+                ));
+            }
             self.contexts.push(frames);
         }
-        u32::try_from(self.contexts.len()).unwrap_or(u32::MAX)
+        Ok(u32::try_from(self.contexts.len()).unwrap_or(u32::MAX))
     }
 
     fn warn(&mut self, message: String, pos: Option<Pos>) {
@@ -1112,7 +1131,7 @@ impl Engine {
             for a in &body.attrs {
                 import_namespace(parent, a);
             }
-            let ctx = self.context();
+            let ctx = self.context(c.pos)?;
             dom::stamp(&mut body.children, ctx);
             out.extend(body.children);
             Ok(())
@@ -1250,7 +1269,7 @@ impl Engine {
                 let mut root = self.parse(idx)?;
                 self.grow(root.count(), c.pos)?;
                 self.eval_all(&mut root, &ns_macros, &ns_symbols)?;
-                let ctx = self.context();
+                let ctx = self.context(c.pos)?;
                 dom::stamp(&mut root.children, ctx);
                 Ok(root)
             })();

@@ -292,7 +292,8 @@ fn recursion_is_bounded() {
     assert_eq!(e.kind, ErrorKind::Limit);
     assert!(e.message.contains("nested deeper than 40"), "{}", e.message);
     assert_eq!(e.stack.len(), 40);
-    // A macro whose output doubles at each level stops at the node bound.
+    // A macro whose output doubles at each level stops at a bound (the one
+    // on call stacks, here: each level's call leaves one).
     let p = write(
         &d,
         "r2.xacro",
@@ -302,11 +303,44 @@ fn recursion_is_bounded() {
     );
     let e = expand(&p, Vec::<(String, String)>::new(), &options).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Limit);
+    assert!(e.message.contains("multiplies itself"), "{}", e.message);
+    // Wide instead of deep: a hundred calls of 500 nodes each stop at the
+    // node bound.
+    let x500 = "<x/>".repeat(500);
+    let ten = |name: &str, inner: &str| {
+        format!(
+            "<xacro:macro name=\"{name}\">{}</xacro:macro>",
+            format!("<xacro:{inner}/>").repeat(10)
+        )
+    };
+    let p = write(
+        &d,
+        "r4.xacro",
+        &format!(
+            "<robot name=\"r\" {NS}>\n<xacro:macro name=\"big\">{x500}</xacro:macro>{}{}\n<xacro:hundred/>\n</robot>",
+            ten("ten", "big"),
+            ten("hundred", "ten")
+        ),
+    );
+    let e = expand(&p, Vec::<(String, String)>::new(), &options).unwrap_err();
     assert!(
         e.message.contains("more than 20000 XML nodes"),
         "{}",
         e.message
     );
+    // One that doubles its calls but outputs a node only at the bottom
+    // stops at the bound on call stacks kept for the source map (a quarter
+    // of the nodes), before the memory fills.
+    let p = write(
+        &d,
+        "r3.xacro",
+        &format!(
+            "<robot name=\"r\" {NS}>\n<xacro:macro name=\"m\" params=\"n\"><xacro:if value=\"${{n > 0}}\"><xacro:m n=\"${{n-1}}\"/><xacro:m n=\"${{n-1}}\"/></xacro:if><xacro:unless value=\"${{n > 0}}\"><x/></xacro:unless></xacro:macro>\n<xacro:m n=\"36\"/>\n</robot>"
+        ),
+    );
+    let e = expand(&p, Vec::<(String, String)>::new(), &options).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Limit);
+    assert!(e.message.contains("exceed 5000"), "{}", e.message);
 }
 
 #[test]
