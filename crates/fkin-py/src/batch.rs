@@ -13,6 +13,16 @@ use rayon::prelude::*;
 
 /// Rows handed to a thread at a time.
 const CHUNK: usize = 256;
+/// The most threads `threads=` may ask for (each is an operating-system
+/// thread, and a pool is kept per count).
+pub(crate) const MAX_THREADS: usize = 1024;
+
+/// The threads worth starting for `rows` rows: no more than one per chunk,
+/// since a pool of thousands of threads takes longer to start than the
+/// work (the results do not depend on the count).
+fn useful(n: usize, rows: usize) -> usize {
+    n.min(rows.div_ceil(CHUNK)).max(1)
+}
 
 /// What the batched forward kinematics writes per frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,7 +118,7 @@ pub(crate) fn forward(
     } else {
         match threads {
             None => parallel(out),
-            Some(n) => pool(n)
+            Some(n) => pool(useful(n, rows))
                 .map_err(BatchError::Threads)?
                 .install(|| parallel(out)),
         }
@@ -181,7 +191,7 @@ where
     };
     let result = match threads {
         None => parallel(out),
-        Some(n) => pool(n)
+        Some(n) => pool(useful(n, rows))
             .map_err(BatchError::Threads)?
             .install(|| parallel(out)),
     };

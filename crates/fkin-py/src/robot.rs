@@ -296,7 +296,7 @@ impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
     fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize]) -> PyResult<Self> {
         Ok(match out {
             Some(o) => Target::Caller(o.clone(), out_array(o, shape)?),
-            None => Target::Fresh(vec![T::default(); shape.iter().product()], shape.to_vec()),
+            None => Target::Fresh(fresh(shape)?, shape.to_vec()),
         })
     }
 
@@ -317,6 +317,30 @@ impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
             }
         }
     }
+}
+
+/// A zeroed buffer for a result of `shape`; a `MemoryError` that gives the
+/// size when it cannot be had (instead of the process aborting).
+fn fresh<T: Copy + Default>(shape: &[usize]) -> PyResult<Vec<T>> {
+    let len = shape.iter().try_fold(1usize, |n, &k| n.checked_mul(k));
+    let bytes = len.and_then(|n| n.checked_mul(std::mem::size_of::<T>()));
+    let too_big = || {
+        let size = bytes.map_or_else(
+            || "more than 2^64 bytes".to_string(),
+            |b| format!("{:.3} GB", b as f64 / 1e9),
+        );
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "cannot allocate the result of shape {shape:?} ({size}); ask for fewer \
+             configurations or frames at a time, or pass out="
+        ))
+    };
+    let (Some(len), Some(_)) = (len, bytes) else {
+        return Err(too_big());
+    };
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_big())?;
+    v.resize(len, T::default());
+    Ok(v)
 }
 
 /// The target of `fk` and `positions`: float64, or float32 (`dtype=`).
@@ -372,6 +396,10 @@ fn check_threads(threads: Option<usize>) -> PyResult<Threads> {
         Some(0) => Err(PyValueError::new_err(
             "threads= must be at least 1 (None: one per core)",
         )),
+        Some(n) if n > crate::batch::MAX_THREADS => Err(PyValueError::new_err(format!(
+            "threads= must be at most {} (None: one per core), got {n}",
+            crate::batch::MAX_THREADS
+        ))),
         t => Ok(t),
     }
 }

@@ -59,12 +59,36 @@ fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
     err(py, class, e.to_string())
 }
 
+/// The most samples one run may ask for (as the command line's `--samples`).
+const MAX_SAMPLES: u64 = 1_000_000_000_000;
+
 /// Builds the spec and runs the analysis on a worker thread; the calling
 /// thread releases the GIL and checks for signals every 50 ms. When a
 /// signal handler raises (KeyboardInterrupt), the run is cancelled and the
 /// worker joined before the exception propagates, so nothing keeps
 /// computing behind the caller's back.
 pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Workspace> {
+    if o.samples > MAX_SAMPLES {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "samples= must be at most 10**12 (about 13 hours on two cores), got {}",
+            o.samples
+        )));
+    }
+    if o.points {
+        // Every position is kept: ask for the memory now, not after hours.
+        let mut probe: Vec<[f64; 3]> = Vec::new();
+        let fits = usize::try_from(o.samples)
+            .ok()
+            .is_some_and(|n| probe.try_reserve_exact(n).is_ok());
+        if !fits {
+            return Err(pyo3::exceptions::PyMemoryError::new_err(format!(
+                "points=True keeps every position: {:.3} GB for {} samples cannot be \
+                 allocated; pass points=False (the volumes, hull and reach need no points)",
+                o.samples as f64 * 24.0 / 1e9,
+                o.samples
+            )));
+        }
+    }
     let overrides: Vec<(String, f64, f64)> = o.ranges;
     let mut spec = WorkspaceSpec::new(model).map_err(|e| ws_err(py, &e))?;
     spec.ranges = ws::sampling_ranges(model, &overrides).map_err(|e| ws_err(py, &e))?;

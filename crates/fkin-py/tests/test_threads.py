@@ -28,6 +28,42 @@ def test_batches_are_identical_for_any_thread_count() -> None:
             assert np.array_equal(robot.fk(Q[i]), fk1[i])
 
 
+def test_thread_counts_are_bounded_and_more_than_useful_costs_nothing() -> None:
+    robot = fkin.robot("puma560")
+    Q = robot.random(1000, seed=3)
+    # Far more threads than chunks of rows: as many as are useful start.
+    t0 = time.perf_counter()
+    assert np.array_equal(robot.fk(Q, threads=1000), robot.fk(Q, threads=1))
+    assert time.perf_counter() - t0 < 2.0
+    for call in (lambda: robot.fk(Q, threads=10**6), lambda: robot.workspace(100, threads=5000)):
+        try:
+            call()
+        except ValueError as e:
+            assert "threads= must be at most 1024" in str(e), e
+        else:
+            raise AssertionError("an absurd thread count was accepted")
+
+
+def test_results_too_large_for_memory_raise_memory_error() -> None:
+    robot = fkin.robot("puma560")
+    for call, words in (
+        (lambda: robot.random(10**12), "cannot allocate the result of shape [1000000000000, 6]"),
+        (lambda: robot.workspace(10**12), "points=False"),
+    ):
+        try:
+            call()
+        except MemoryError as e:
+            assert words in str(e), e
+        else:
+            raise AssertionError("an impossible allocation was attempted")
+    try:
+        robot.workspace(10**13, points=False)
+    except ValueError as e:
+        assert "samples= must be at most 10**12" in str(e), e
+    else:
+        raise AssertionError("10**13 samples were accepted")
+
+
 def test_workspace_is_identical_for_any_thread_count() -> None:
     robot = fkin.robot("puma560")
     one = robot.workspace(samples=30000, voxel=0.05, seed=5, threads=1)
