@@ -185,6 +185,17 @@ impl RobotArgs {
             let model = urdf
                 .build(&text, &path.display().to_string(), &options)
                 .map_err(|e| CliError(e.with_source()))?;
+            // Limits read as "no limit" change what every command accepts:
+            // said on every load, not only by `check`.
+            if !strict {
+                for w in urdf
+                    .warnings
+                    .iter()
+                    .filter(|w| matches!(w.kind, fkin::urdf::WarningKind::LimitOrder { .. }))
+                {
+                    eprintln!("{w}");
+                }
+            }
             return Ok(Robot {
                 name: urdf.document.name.clone(),
                 model,
@@ -206,7 +217,13 @@ impl RobotArgs {
             for w in sdf
                 .warnings
                 .iter()
-                .filter(|w| matches!(w.kind, fkin::sdf::WarningKind::LoopClosure { .. }))
+                .filter(|w| {
+                    matches!(
+                        w.kind,
+                        fkin::sdf::WarningKind::LoopClosure { .. }
+                            | fkin::sdf::WarningKind::LimitOrder { .. }
+                    )
+                })
             {
                 eprintln!("{w}");
             }
