@@ -214,17 +214,13 @@ impl RobotArgs {
                 strict,
                 self.floating_base,
             )?;
-            for w in sdf
-                .warnings
-                .iter()
-                .filter(|w| {
-                    matches!(
-                        w.kind,
-                        fkin::sdf::WarningKind::LoopClosure { .. }
-                            | fkin::sdf::WarningKind::LimitOrder { .. }
-                    )
-                })
-            {
+            for w in sdf.warnings.iter().filter(|w| {
+                matches!(
+                    w.kind,
+                    fkin::sdf::WarningKind::LoopClosure { .. }
+                        | fkin::sdf::WarningKind::LimitOrder { .. }
+                )
+            }) {
                 eprintln!("{w}");
             }
             return Ok(Robot {

@@ -15,13 +15,14 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Number of timed runs; the median is reported.
-    #[arg(long, default_value_t = 31)]
+    #[arg(long, default_value = "31", value_parser = super::positive_count("runs", 100_000))]
     runs: usize,
     /// Calls per run.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value = "10000", value_parser = super::positive_count("calls", 100_000_000))]
     calls: usize,
     /// Also time batched FK over N configurations (default 4096), beside the single call.
-    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096")]
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096",
+          value_parser = super::positive_count("configurations", 10_000_000))]
     batch: Option<usize>,
     /// The end-effector frame timed by --batch (default: the model's end effector).
     #[arg(long, value_name = "NAME", requires = "batch")]
@@ -65,7 +66,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     for q in &qs {
         forward_kinematics_frames(model, &mut data, q)?;
     }
-    let calls = args.calls.max(1);
+    let calls = args.calls;
     let joints = median_ns(args.runs, calls, |i| {
         let q = &qs[i & 1023];
         let _ = forward_kinematics(black_box(model), &mut data, black_box(q));
@@ -82,7 +83,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             "nq": model.nq(),
             "moving_joints": model.joints().len() - 1,
             "frames": model.frames().len(),
-            "runs": args.runs.max(1),
+            "runs": args.runs,
             "calls_per_run": calls,
             "joint_fk_ns": {"median": joints.0, "fastest": joints.1},
             "frame_fk_ns": {"median": frames.0, "fastest": frames.1},

@@ -162,6 +162,18 @@ pub fn count_parser(
     }
 }
 
+/// [`count_parser`] for counts that must be at least 1, as `usize`.
+pub fn positive_count(
+    what: &'static str,
+    max: u64,
+) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    let count = count_parser(what, max);
+    move |s: &str| match count(s)? {
+        0 => Err(format!("at least 1 is needed ({what})")),
+        n => usize::try_from(n).map_err(|_| format!("'{s}' {what} is too large")),
+    }
+}
+
 /// Parses `NAME=LO:HI` (a `--range`-style option) for `model`: angles in
 /// degrees when `deg`, as `--q` reads them; a value may carry its own unit,
 /// `deg` (or `°`) or `rad`. An angle range written without a unit beyond

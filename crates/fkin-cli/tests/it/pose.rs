@@ -260,6 +260,12 @@ fn robots_and_bench() {
         out.contains("all-frame FK") && out.contains("ns per call"),
         "{out}"
     );
+    // No run, no call, no configuration: refused, not timed as one.
+    for flag in ["--runs", "--calls", "--batch"] {
+        let (code, _, err) = fkin(&["bench", "--robot", "planar2", flag, "0"]);
+        assert_eq!(code, 2, "{flag}");
+        assert!(err.contains("at least 1 is needed"), "{err}");
+    }
 }
 
 #[test]
