@@ -32,13 +32,46 @@ fn kind_of(path: &Path, text: &str) -> Kind {
     if xacro_name {
         return Kind::Xacro;
     }
-    if body.starts_with('<') {
+    // By the name first: an empty or broken `.urdf` is a URDF error, not a
+    // DH table's.
+    let xml_name = path.extension().is_some_and(|e| {
+        ["urdf", "xml", "sdf", "world"]
+            .iter()
+            .any(|x| e.eq_ignore_ascii_case(x))
+    });
+    if xml_name || body.starts_with('<') {
         return Kind::Urdf;
     }
     // A product-of-exponentials file has a [home] pose and a screw frame.
     match text.parse::<toml::Table>() {
         Ok(t) if t.contains_key("home") || t.contains_key("frame") => Kind::Poe,
         _ => Kind::Dh,
+    }
+}
+
+/// "MJCF" or "SDFormat" when the document's first element says so.
+fn other_xml(text: &str) -> Option<&'static str> {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    // Past the declaration, comments and processing instructions.
+    loop {
+        rest = rest.trim_start();
+        if let Some(r) = rest.strip_prefix("<?") {
+            rest = r.split_once("?>")?.1;
+        } else if let Some(r) = rest.strip_prefix("<!--") {
+            rest = r.split_once("-->")?.1;
+        } else {
+            break;
+        }
+    }
+    let name: String = rest
+        .strip_prefix('<')?
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':')
+        .collect();
+    match name.as_str() {
+        "mujoco" => Some("MJCF"),
+        "sdf" => Some("SDFormat"),
+        _ => None,
     }
 }
 
@@ -139,6 +172,20 @@ pub(crate) fn load(
     }
     match kind {
         Kind::Urdf | Kind::Xacro => {
+            if let Some(format) = other_xml(&text) {
+                return Err(file_err(
+                    py,
+                    "UrdfError",
+                    format!(
+                        "{file}: error: this is {format}: fkin.load reads URDF, xacro, DH and POE \
+                         files; the command line reads {format} (fkin pose --{} {file})",
+                        if format == "MJCF" { "mjcf" } else { "sdf" }
+                    ),
+                    &file,
+                    None,
+                    None,
+                ));
+            }
             let dirs = package_dirs.unwrap_or_default();
             let (urdf, warnings) = read_urdf(py, &path, &text, &dirs, &xacro_args)?;
             let options = if floating_base {

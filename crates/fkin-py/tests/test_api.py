@@ -538,3 +538,19 @@ def test_c_contiguous_float64_input_is_read_without_a_copy() -> None:
     assert peak(Q) < 100_000
     # numpy's allocations are traced: a converted input shows up.
     assert peak(np.asfortranarray(Q)) > Q.nbytes
+
+
+def test_load_names_the_format_of_empty_and_other_xml_files(tmp_path: Path) -> None:
+    # An empty .urdf is a URDF error (not read as a DH table).
+    empty = tmp_path / "empty.urdf"
+    empty.write_text("")
+    with pytest.raises(fkin.UrdfError):
+        fkin.load(empty)
+    # MJCF and SDFormat: said so, with the command that reads them.
+    for rel, flag in (
+        ("crates/fkin/tests/data/mjcf/humanoid.xml", "--mjcf"),
+        ("crates/fkin/tests/data/sdf/two_link_arm_1_9.sdf", "--sdf"),
+    ):
+        with pytest.raises(fkin.UrdfError) as e:
+            fkin.load(REPO / rel)
+        assert f"fkin pose {flag}" in str(e.value), e.value

@@ -271,6 +271,11 @@ pub fn set_named_values(
         if deg && angle {
             v = v.to_radians();
         }
+        if pairs.iter().any(|(n, _)| *n == name) {
+            return Err(crate::CliError(format!(
+                "--joint {name} is given twice; give each joint once"
+            )));
+        }
         pairs.push((name, v));
     }
     Ok(model.configuration_from_names(&q, pairs)?)

@@ -281,7 +281,14 @@ fn build_spec(
     };
     let mut overrides = Vec::new();
     for r in &args.ranges {
-        overrides.push(super::parse_range(r, model, args.deg, "--range")?);
+        let o = super::parse_range(r, model, args.deg, "--range")?;
+        if overrides.iter().any(|p: &(String, f64, f64)| p.0 == o.0) {
+            return Err(CliError(format!(
+                "--range {} is given twice; give each variable's range once",
+                o.0
+            )));
+        }
+        overrides.push(o);
     }
     let ranges = sampling_ranges(model, &overrides)?;
     let dexterity = if args.dexterity || force_dexterity {

@@ -260,6 +260,27 @@ fn robots_and_bench() {
         out.contains("all-frame FK") && out.contains("ns per call"),
         "{out}"
     );
+    // A joint or range given twice is refused, not the last one taken.
+    for args in [
+        &[
+            "pose", "--robot", "ur5", "--joint", "q1=1", "--joint", "q1=2",
+        ][..],
+        &[
+            "workspace",
+            "--robot",
+            "ur5",
+            "--samples",
+            "100",
+            "--range",
+            "q1=0:1",
+            "--range",
+            "q1=2:3",
+        ],
+    ] {
+        let (code, _, err) = fkin(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(err.contains("is given twice"), "{err}");
+    }
     // No run, no call, no configuration: refused, not timed as one.
     for flag in ["--runs", "--calls", "--batch"] {
         let (code, _, err) = fkin(&["bench", "--robot", "planar2", flag, "0"]);
