@@ -233,6 +233,13 @@ def test_rpy_and_quaternion() -> None:
     np.testing.assert_array_equal(fkin.rpy(T[:, :3, :3]), fkin.rpy(T))
     with pytest.raises(fkin.ShapeError):
         fkin.rpy(np.eye(5))
+    # Not rotations: refused, not converted into numbers.
+    for bad in (np.ones((4, 4)), np.diag([1.0, 1.0, -1.0]), 2 * np.eye(3)):
+        for f in (fkin.rpy, fkin.quaternion):
+            with pytest.raises(fkin.ConversionError, match="is not a rotation"):
+                f(bad)
+    # A rotation rounded to float32 is still one.
+    np.testing.assert_allclose(fkin.rpy(T.astype(np.float32)), fkin.rpy(T), atol=1e-6)
 
 
 def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
