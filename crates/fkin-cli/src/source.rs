@@ -335,6 +335,17 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
 pub fn read_dh_file(path: &std::path::Path) -> Result<DhFile, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
+    if text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<')
+    {
+        return Err(CliError(format!(
+            "{}: error: this is XML, not a DH table (TOML); a URDF or xacro file is read with \
+             --urdf, MJCF with --mjcf, SDFormat with --sdf",
+            path.display()
+        )));
+    }
     let file = DhFile::parse(&text, &path.display().to_string())
         .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
     for w in &file.warnings {

@@ -483,3 +483,29 @@ fn q_header_is_in_the_units_the_values_were_given_in() {
         "{out}"
     );
 }
+
+#[test]
+fn a_file_given_to_the_wrong_reader_says_what_it_is() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../fkin/tests/data");
+    let mjcf = format!("{data}/mjcf/humanoid.xml");
+    let urdf = format!("{data}/urdf/two_link_arm.urdf");
+    let sdf = format!("{data}/sdf/two_link_arm_1_9.sdf");
+    for (flag, file, says) in [
+        (
+            "--urdf",
+            &mjcf,
+            "this is an MJCF (MuJoCo) model, not a URDF",
+        ),
+        ("--urdf", &sdf, "this is an SDFormat file, not a URDF"),
+        ("--mjcf", &urdf, "this is a URDF, not MJCF"),
+        (
+            "--dh",
+            &urdf,
+            "this is XML, not a DH table (TOML); a URDF or xacro file is read with --urdf",
+        ),
+    ] {
+        let (code, _, err) = fkin(&["pose", flag, file]);
+        assert_eq!(code, 2, "{flag} {file}");
+        assert!(err.contains(says), "{flag} {file}: {err}");
+    }
+}

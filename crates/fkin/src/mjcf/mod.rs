@@ -231,7 +231,11 @@ pub enum ErrorKind {
     #[error("a NUL byte here: the file is not text; MJCF is XML text")]
     NotText,
     /// The top element is not `<mujoco>`.
-    #[error("the top element is <{0}>, expected <mujoco> (is this MJCF?)")]
+    #[error("the top element is <{0}>, expected <mujoco> ({hint})", hint = match .0.as_str() {
+        "robot" => "this is a URDF, not MJCF",
+        "sdf" => "this is an SDFormat file, not MJCF",
+        _ => "is this MJCF?",
+    })]
     NotMujoco(String),
     /// A file that could not be read.
     #[error("cannot read '{path}': {message}")]

@@ -358,6 +358,15 @@ pub struct RawWarning {
     pub kind: WarningKind,
 }
 
+/// What a top element other than `<robot>` says the file is.
+fn other_format(top: &str) -> &'static str {
+    match top {
+        "mujoco" => ": this is an MJCF (MuJoCo) model, not a URDF",
+        "sdf" => ": this is an SDFormat file, not a URDF",
+        _ => "",
+    }
+}
+
 /// What is wrong with a URDF file.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -391,7 +400,7 @@ pub enum ErrorKind {
     #[error("elements are nested more than {0} levels deep (URDF needs a handful)")]
     TooDeep(usize),
     /// The top element is not `<robot>`.
-    #[error("the top element is <{0}>, expected <robot>")]
+    #[error("the top element is <{0}>, expected <robot>{hint}", hint = other_format(.0))]
     NotRobot(String),
     /// A required attribute is missing.
     #[error("<{element}> needs a '{attribute}' attribute")]
