@@ -334,7 +334,9 @@ pub fn default_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, Workspa
     let bound = checked_bound(model, spec)?;
     let sampler = Sampler::new(model, &spec.ranges, spec.seed);
     let mut scratch = positions::Scratch::new(model, spec.target())?;
-    let n = FIRST_RECORD.min(spec.samples.max(1)) as usize;
+    // Always the full pilot, even for fewer samples, so that the voxel does
+    // not depend on the count.
+    let n = FIRST_RECORD as usize;
     let mut q = vec![0.0; n * model.nq()];
     sampler.fill(0, &mut q);
     let mut pts = vec![[0.0; 3]; n];

@@ -322,12 +322,19 @@ fn default_voxel_does_not_depend_on_the_sample_count() {
     let model = fkin::robots::by_name("puma560").unwrap();
     let mut spec = WorkspaceSpec::new(&model).unwrap();
     let v = spec.voxel;
-    for n in [10, 5000, 1_000_000_000] {
+    for n in [1, 2, 10, 5000, 1_000_000_000] {
         spec.samples = n;
         assert_eq!(default_voxel(&model, &spec).unwrap(), v);
     }
     // Round and about 1/40 of the reach's extent (1.76 m).
     assert_eq!(v, 0.05);
+    // The UR5's pilot of one or two samples once gave 0.02 and 0.005 m.
+    let ur5 = fkin::robots::by_name("ur5").unwrap();
+    let mut spec = WorkspaceSpec::new(&ur5).unwrap();
+    for n in [1, 2, 100, 1_000_000] {
+        spec.samples = n;
+        assert_eq!(default_voxel(&ur5, &spec).unwrap(), 0.05, "{n} samples");
+    }
 }
 
 #[test]
