@@ -582,7 +582,11 @@ pub enum WorkspaceWarning {
         names: Vec<String>,
     },
     /// Every sample lies at one point.
-    #[error("the sampled point does not move (no moving joint above the frame?): every sample is at one position")]
+    #[error(
+        "every sample is at one position: no joint above the frame moves the sampled point \
+         (it lies on their axes, or none moves); sample a point off the axes, fixed in the \
+         frame (--point X,Y,Z; point= in Python)"
+    )]
     Static,
     /// Few samples per dexterity voxel.
     #[error(
@@ -1309,7 +1313,8 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
     }
     let ext = math::sub(ws.bbox[1], ws.bbox[0]);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
-    if !(big > 0.0) {
+    // (One sample is one position whatever the robot: only unsettled.)
+    if !(big > 0.0) && ws.samples > 1 {
         out.push(WorkspaceWarning::Static);
         return out;
     }
@@ -1336,7 +1341,7 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
             ),
         });
     }
-    if ws.voxel > big / 10.0 {
+    if big > 0.0 && ws.voxel > big / 10.0 {
         out.push(WorkspaceWarning::CoarseVoxel {
             voxel: ws.voxel,
             extent: big,

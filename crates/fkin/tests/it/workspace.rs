@@ -497,3 +497,31 @@ fn cancel_flag_stops_the_run_at_the_next_chunk() {
     let ws = analyse_cancellable(&model, &spec, &|_| {}, None, &AtomicBool::new(false)).unwrap();
     assert_eq!(ws.samples, 5000);
 }
+
+#[test]
+fn a_point_that_cannot_move_is_warned_about_and_one_sample_only_unsettled() {
+    // The frame of a planar arm's first link, at its base: every joint
+    // turns about its origin.
+    let model = planar(0.5, 0.3, None);
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 1000;
+    spec.voxel = 0.05;
+    spec.frame = model.frame_id("link0").unwrap();
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let fixed = ws
+        .warnings
+        .iter()
+        .find(|w| matches!(w, WorkspaceWarning::Static))
+        .expect("a static point is warned about");
+    assert!(fixed.to_string().contains("--point X,Y,Z"), "{fixed}");
+    // One sample is one position of any robot: not called static.
+    let ws = run(&planar(0.5, 0.3, None), 1, 0.05, false);
+    assert!(!ws
+        .warnings
+        .iter()
+        .any(|w| matches!(w, WorkspaceWarning::Static)));
+    assert!(ws
+        .warnings
+        .iter()
+        .any(|w| matches!(w, WorkspaceWarning::NotSettled { .. })));
+}
