@@ -104,9 +104,48 @@ impl ConfigArgs {
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
         // Angles in the unit the user gave them: --deg, or a DH file in degrees.
         let degrees = self.deg || robot.degrees;
+        // A quaternion's components have no limits of their own; what
+        // matters is its norm (the quaternion is normalized).
+        let vars = model.variables();
+        let mut i = 0;
+        while i < vars.len() {
+            if vars[i].kind != fkin::model::VariableKind::Quaternion {
+                i += 1;
+                continue;
+            }
+            let joint_of = |k: usize| {
+                vars[k]
+                    .name
+                    .rsplit_once('.')
+                    .map_or(&*vars[k].name, |p| p.0)
+            };
+            let joint = joint_of(i);
+            let end = (i..vars.len())
+                .find(|&k| {
+                    vars[k].kind != fkin::model::VariableKind::Quaternion || joint_of(k) != joint
+                })
+                .unwrap_or(vars.len());
+            let norm = q[i..end].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
+                let msg = format!(
+                    "the quaternion of joint '{}' has norm {}; it is normalized, so only its \
+                     direction counts",
+                    printable(joint),
+                    people_number(norm, 6)
+                );
+                if self.strict {
+                    return Err(CliError(format!("{msg} (--strict)")));
+                }
+                eprintln!("fkin: warning: {msg}; give a unit quaternion");
+            }
+            i = end;
+        }
         for v in model.limit_violations(&q)? {
-            let angle = model.variables().get(v.index).map(|x| x.kind)
-                == Some(fkin::model::VariableKind::Angle);
+            let kind = model.variables().get(v.index).map(|x| x.kind);
+            if kind == Some(fkin::model::VariableKind::Quaternion) {
+                continue;
+            }
+            let angle = kind == Some(fkin::model::VariableKind::Angle);
             let show = |x: f64| {
                 if angle && degrees {
                     format!("{}°", people_number(x.to_degrees(), 4))

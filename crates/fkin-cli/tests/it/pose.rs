@@ -509,3 +509,39 @@ fn a_file_given_to_the_wrong_reader_says_what_it_is() {
         assert!(err.contains(says), "{flag} {file}: {err}");
     }
 }
+
+#[test]
+fn a_quaternion_that_is_not_unit_is_warned_about_by_its_norm() {
+    let humanoid = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/mjcf/humanoid.xml"
+    );
+    let (code, _, err) = fkin(&["pose", "--mjcf", humanoid, "--joint", "root.qw=2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("the quaternion of joint 'root' has norm 2; it is normalized"),
+        "{err}"
+    );
+    // No component is reported as outside limits in metres.
+    assert!(!err.contains("outside its limits"), "{err}");
+    let (code, _, err) = fkin(&[
+        "pose",
+        "--mjcf",
+        humanoid,
+        "--joint",
+        "root.qw=2",
+        "--strict",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    // A unit quaternion says nothing.
+    let (_, _, err) = fkin(&[
+        "pose",
+        "--mjcf",
+        humanoid,
+        "--joint",
+        "root.qw=0.6",
+        "--joint",
+        "root.qx=0.8",
+    ]);
+    assert!(!err.contains("quaternion"), "{err}");
+}
