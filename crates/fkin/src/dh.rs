@@ -900,12 +900,14 @@ impl fmt::Display for DhTable {
             }
             let q = &printable(&r.name);
             let shown = if angle { deg(base) } else { num(base) };
+            // Spaced, so that a name ending in a digit does not run into
+            // the offset ("joint7 - 45.0°", not "joint7-45.0°").
             if shown == "0" || shown == "0.0°" {
                 q.clone()
-            } else if shown.starts_with('-') {
-                format!("{q}{shown}")
+            } else if let Some(magnitude) = shown.strip_prefix('-') {
+                format!("{q} - {magnitude}")
             } else {
-                format!("{q}+{shown}")
+                format!("{q} + {shown}")
             }
         };
         let header: Vec<&str> = match self.convention {
