@@ -59,7 +59,8 @@ pub struct ConfigArgs {
     #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
     pub q: Option<String>,
     /// A joint value by name, `NAME=VALUE`, on top of --q (repeatable);
-    /// planar and floating joints take `NAME.x=...`, `NAME.qw=...`.
+    /// an angle may carry its unit (`elbow=30deg`, `elbow=0.5rad`); planar
+    /// and floating joints take `NAME.x=...`, `NAME.qw=...`.
     #[arg(long = "joint", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub joint: Vec<String>,
     /// Read revolute values of --q and --joint in degrees.

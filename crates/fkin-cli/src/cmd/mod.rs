@@ -230,12 +230,12 @@ pub fn parse_range(
     let ((lo, lo_unit), (hi, hi_unit)) = (value(lo)?, value(hi)?);
     if angle && !deg && !lo_unit && !hi_unit && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
         eprintln!(
-            "fkin: warning: {option} '{}' is read in radians ({:.1}° to {:.1}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
+            "fkin: warning: {option} '{}' is read in radians ({}° to {}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
             crate::format::printable(text),
-            lo.to_degrees(),
-            hi.to_degrees(),
-            lo,
-            hi
+            fkin::dh::people_number(lo.to_degrees(), 1),
+            fkin::dh::people_number(hi.to_degrees(), 1),
+            fkin::dh::people_number(lo, 6),
+            fkin::dh::people_number(hi, 6)
         );
     }
     Ok((name.to_string(), lo, hi))
@@ -257,7 +257,25 @@ pub fn set_named_values(
         };
         let name = name.trim();
         let what = format!("--joint {name}");
-        let mut v = match parse_values(value, &what)?.as_slice() {
+        let angle = model
+            .variable_index(name)
+            .is_some_and(|i| model.variables()[i].kind == fkin::model::VariableKind::Angle);
+        // An angle may carry its unit, as in --range: 30deg, 30°, 0.5rad.
+        let t = value.trim();
+        let (number, unit) = if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°'))
+        {
+            (n, Some(true))
+        } else if let Some(n) = t.strip_suffix("rad") {
+            (n, Some(false))
+        } else {
+            (t, None)
+        };
+        if unit.is_some() && !angle {
+            return Err(crate::CliError(format!(
+                "--joint '{s}': '{name}' is not an angle: write its value without an angle unit"
+            )));
+        }
+        let mut v = match parse_values(number, &what)?.as_slice() {
             [v] => *v,
             _ => {
                 return Err(crate::CliError(format!(
@@ -265,10 +283,7 @@ pub fn set_named_values(
                 )))
             }
         };
-        let angle = model
-            .variable_index(name)
-            .is_some_and(|i| model.variables()[i].kind == fkin::model::VariableKind::Angle);
-        if deg && angle {
+        if unit.unwrap_or(deg) && angle {
             v = v.to_radians();
         }
         if pairs.iter().any(|(n, _)| *n == name) {

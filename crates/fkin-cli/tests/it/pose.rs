@@ -260,6 +260,23 @@ fn robots_and_bench() {
         out.contains("all-frame FK") && out.contains("ns per call"),
         "{out}"
     );
+    // --joint takes an angle's unit as --range does; a length none.
+    let deg = fkin(&[
+        "pose", "--robot", "ur5", "--joint", "q2=90deg", "--format", "json",
+    ]);
+    let rad = fkin(&[
+        "pose",
+        "--robot",
+        "ur5",
+        "--joint",
+        "q2=1.5707963267948966",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((deg.0, &deg.1), (0, &rad.1), "{}", deg.2);
+    let (code, _, err) = fkin(&["pose", "--robot", "stanford", "--joint", "q3=1deg"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("is not an angle"), "{err}");
     // A joint or range given twice is refused, not the last one taken.
     for args in [
         &[
