@@ -182,7 +182,10 @@ fn main() -> ExitCode {
         }
     }
     let _ = source::XACRO_ARGS.set(xargs);
-    let mut out = std::io::stdout().lock();
+    let mut out = Stdout {
+        inner: std::io::stdout().lock(),
+        failed: None,
+    };
     let result = match cli.command {
         Command::Pose(a) => cmd::pose::run(&a, &mut out),
         Command::Dh(a) => cmd::dh::run(&a, &mut out),
@@ -202,10 +205,15 @@ fn main() -> ExitCode {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Ok(Err(e)) => {
-            eprintln!("fkin: error: writing output: {e}");
+            eprintln!("fkin: error: writing standard output: {e}");
             ExitCode::from(2)
         }
         Err(CliError(msg)) if msg == BROKEN_PIPE => ExitCode::SUCCESS,
+        // A failed write to standard output, passed up as its message.
+        Err(CliError(msg)) if out.failed.as_ref() == Some(&msg) => {
+            eprintln!("fkin: error: writing standard output: {msg}");
+            ExitCode::from(2)
+        }
         // Messages that carry their own `FILE:LINE:COL: error:` are shown as they are.
         Err(CliError(msg)) if msg.lines().next().is_some_and(|l| l.contains(": error: ")) => {
             eprintln!("{msg}");
@@ -215,6 +223,33 @@ fn main() -> ExitCode {
             eprintln!("fkin: error: {msg}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Standard output, remembering the message of its first failed write (so
+/// that the error, passed up as text, can say where it happened).
+struct Stdout<W> {
+    inner: W,
+    failed: Option<String>,
+}
+
+impl<W: Write> Stdout<W> {
+    fn note<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        if let Err(e) = &r {
+            self.failed.get_or_insert_with(|| e.to_string());
+        }
+        r
+    }
+}
+
+impl<W: Write> Write for Stdout<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.note(r)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.note(r)
     }
 }
 

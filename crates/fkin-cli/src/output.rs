@@ -378,12 +378,11 @@ mod tests {
         assert_eq!(std::fs::read_dir(&dir).expect("list").count(), 1);
     }
 
+    #[cfg(target_os = "linux")]
     #[test]
     fn devices_and_pipes_are_written_in_place_not_replaced() {
         let null = Path::new("/dev/null");
-        if !std::fs::metadata(null).is_ok_and(|m| !m.is_file()) {
-            return;
-        }
+        assert!(!std::fs::metadata(null).expect("stat").is_file());
         let mut p = prepare(&[], &[("-o", null)]).expect("prepare");
         p.remove(0).write(b"text", &mut Vec::new()).expect("write");
         assert!(
@@ -392,15 +391,13 @@ mod tests {
         );
         // A full device is an error with its path, and stays a device.
         let full = Path::new("/dev/full");
-        if std::fs::metadata(full).is_ok_and(|m| !m.is_file()) {
-            let mut p = prepare(&[], &[("-o", full)]).expect("prepare");
-            let err = p
-                .remove(0)
-                .write(b"text", &mut Vec::new())
-                .expect_err("full");
-            assert!(err.0.contains("/dev/full"), "{}", err.0);
-            assert!(!std::fs::metadata(full).expect("stat").is_file());
-        }
+        let mut p = prepare(&[], &[("-o", full)]).expect("prepare");
+        let err = p
+            .remove(0)
+            .write(b"text", &mut Vec::new())
+            .expect_err("full");
+        assert!(err.0.contains("/dev/full"), "{}", err.0);
+        assert!(!std::fs::metadata(full).expect("stat").is_file());
         // Twice the same device is still refused.
         assert!(prepare(&[], &[("-o", null), ("--png", null)]).is_err());
     }

@@ -359,15 +359,17 @@ fn dh_lengths_in_millimetres_without_a_unit_warn() {
 
 #[test]
 fn joint_values_with_a_unit_say_to_use_deg() {
-    // `--joint q1=90deg` (as --range accepts) said only "is not a number".
-    for args in [
-        &["pose", "--robot", "planar2", "--joint", "q1=90deg"][..],
-        &["pose", "--robot", "planar2", "--q", "90deg,0"][..],
-    ] {
-        let err = fails_with(args, "('90deg') is not a number");
-        assert!(
-            err.contains("revolute values in degrees with --deg"),
-            "{err}"
-        );
-    }
+    // `--q 90deg,0` said only "is not a number"; `--joint q1=90deg` takes
+    // the unit, as --range does.
+    let err = fails_with(
+        &["pose", "--robot", "planar2", "--q", "90deg,0"],
+        "('90deg') is not a number",
+    );
+    assert!(
+        err.contains("revolute values in degrees with --deg"),
+        "{err}"
+    );
+    let (code, out, err) = fkin(&["pose", "--robot", "planar2", "--joint", "q1=90deg"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("q = [1.570796, 0.000000]"), "{out}");
 }

@@ -562,3 +562,23 @@ fn a_quaternion_that_is_not_unit_is_warned_about_by_its_norm() {
     ]);
     assert!(!err.contains("quaternion"), "{err}");
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_failed_write_to_standard_output_says_so() {
+    let full = std::fs::File::options()
+        .write(true)
+        .open("/dev/full")
+        .expect("Linux has /dev/full");
+    let out = Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args(["pose", "--all"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("writing standard output: No space left"),
+        "{err}"
+    );
+}
