@@ -221,6 +221,7 @@ fn dh_frames_are_exactly_the_link_frames() {
     );
 }
 
+#[cfg(feature = "urdf")]
 #[test]
 fn the_poe_of_a_chain_leaves_out_the_joints_off_it_and_equals_the_model() {
     // An arm with a two-finger gripper (one finger mimics the other): the
