@@ -171,7 +171,22 @@ impl Urdf {
             }
         }
         self.model(options).map_err(|e| {
-            RawError::new(self.document.offset, ErrorKind::Model(e)).locate(text, file)
+            // At the joint the error names, where it names one.
+            use crate::model::ModelError as E;
+            let name = match &e {
+                E::BadAxis { joint, .. }
+                | E::BadLimits { joint, .. }
+                | E::UnknownMimicMaster { joint, .. }
+                | E::MimicNotScalar { joint, .. }
+                | E::MimicOverflow { joint, .. } => Some(joint.as_str()),
+                E::BadTransform { name, .. } | E::TooLarge { name, .. } => Some(name.as_str()),
+                E::BadMimic(joint) | E::DuplicateJoint(joint) => Some(joint.as_str()),
+                _ => None,
+            };
+            let at = name
+                .and_then(|n| self.document.joints.iter().find(|j| j.name == n))
+                .map_or(self.document.offset, |j| j.offset);
+            RawError::new(at, ErrorKind::Model(e)).locate(text, file)
         })
     }
 }

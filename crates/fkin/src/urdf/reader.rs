@@ -215,11 +215,18 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
     // Undeclared namespace prefixes (Drake's `drake:`): read as plain
     // names `drake_...`, which are skipped, with one warning per prefix.
     let xml_error = |e: roxmltree::Error| {
-        let pos = e.pos();
-        RawError::new(
-            offset_of(text, pos.row as usize, pos.col as usize),
-            ErrorKind::Xml(without_positions(&e.to_string())),
-        )
+        // The end of the stream has no position of its own: it is where the
+        // text ends (the last non-blank character), not 1:1.
+        let at = if matches!(
+            e,
+            roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode
+        ) {
+            text.trim_end().len()
+        } else {
+            let pos = e.pos();
+            offset_of(text, pos.row as usize, pos.col as usize)
+        };
+        RawError::new(at, ErrorKind::Xml(without_positions(&e.to_string())))
     };
     let source = patched.as_deref().unwrap_or(text);
     let masked_text: String;

@@ -147,8 +147,17 @@ pub fn parse(text: &str, file: u32) -> Result<Element, (String, usize)> {
                 injected.push(prefix);
             }
             Err(e) => {
-                let p = e.pos();
-                let off = map(offset_of(&src, p.row as usize, p.col as usize));
+                // The end of the stream has no position of its own: where
+                // the text ends, not 1:1.
+                let off = if matches!(
+                    e,
+                    roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode
+                ) {
+                    text.trim_end().len()
+                } else {
+                    let p = e.pos();
+                    map(offset_of(&src, p.row as usize, p.col as usize))
+                };
                 let msg = match &e {
                     roxmltree::Error::UnknownNamespace(..) => e.to_string(),
                     _ => {

@@ -223,3 +223,32 @@ fn lenient_where_kinematics_does_not_care_and_strict_makes_each_an_error() {
     assert_eq!(w, vec![WarningKind::SpaceBeforeDeclaration]);
     assert!(urdf::parse_with(&text, "r.urdf", &ParseOptions::strict()).is_err());
 }
+
+#[test]
+fn a_truncated_file_and_a_model_error_point_where_they_are() {
+    // The end of the stream is where the text stops, not 1:1.
+    let cut = "<robot name=\"r\"><link name=\"a\"/>\n<link name=\"b\"";
+    let e = error(cut, "cut.urdf");
+    assert_eq!(
+        (e.location.line, e.location.column),
+        (2, 15),
+        "{}",
+        e.with_source()
+    );
+    let open = "<robot name=\"r\"><link name=\"a\"/>\n<link";
+    let e = error(open, "open.urdf");
+    assert_eq!(e.location.line, 2, "{}", e.with_source());
+    // An origin too large to compose: at its joint, not at <robot>.
+    let text = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#)
+        .replace("<axis", "<origin xyz=\"1e300 0 0\"/><axis");
+    let doc = urdf::parse(&text, "big.urdf").unwrap();
+    let e = doc
+        .build(&text, "big.urdf", &ModelOptions::default())
+        .expect_err("too large");
+    assert_eq!(
+        (e.location.line, e.location.column),
+        (2, 1),
+        "{}",
+        e.with_source()
+    );
+}
