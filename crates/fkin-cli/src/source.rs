@@ -274,8 +274,7 @@ impl RobotArgs {
             });
         }
         if let Some(path) = &self.poe {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read POE file '{}': {e}", path.display()))?;
+            let text = read_text(path, "POE file")?;
             let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
                 .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
             let degrees = text_says_degrees(&text);
@@ -370,11 +369,34 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
     read_dh_file(path).map(|f| f.table)
 }
 
+/// A file's text; one that is not UTF-8 is an error at the first bad byte,
+/// with its line and column.
+pub fn read_text(path: &std::path::Path, what: &str) -> Result<String, CliError> {
+    let bytes =
+        std::fs::read(path).map_err(|e| format!("cannot read {what} '{}': {e}", path.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        let before = String::from_utf8_lossy(&bytes[..at]);
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        let kind = if bytes.contains(&0) {
+            "this is not a text file"
+        } else {
+            "save the file as UTF-8"
+        };
+        CliError(format!(
+            "{}:{line}:{column}: error: byte 0x{:02x} is not UTF-8 text; {kind} (a {what} is UTF-8 text)",
+            path.display(),
+            bytes[at]
+        ))
+    })
+}
+
 /// Reads a DH table file with its angle unit; prints its warnings (angle
 /// columns that look like the other unit) on stderr.
 pub fn read_dh_file(path: &std::path::Path) -> Result<DhFile, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read DH table '{}': {e}", path.display()))?;
+    let text = read_text(path, "DH table")?;
     if text
         .trim_start_matches('\u{feff}')
         .trim_start()
@@ -448,8 +470,7 @@ pub fn read_urdf_with(
     package_paths: &[PathBuf],
     strict: bool,
 ) -> Result<(String, Urdf), CliError> {
-    let mut text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read URDF '{}': {e}", path.display()))?;
+    let mut text = read_text(path, "URDF")?;
     let mut name = path.display().to_string();
     let mut map = None;
     let by_extension = path

@@ -373,3 +373,22 @@ fn joint_values_with_a_unit_say_to_use_deg() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("q = [1.570796, 0.000000]"), "{out}");
 }
+
+#[test]
+fn a_file_that_is_not_utf8_is_an_error_at_its_first_bad_byte() {
+    let dir = scratch("latin1");
+    let p = dir.join("latin1.urdf");
+    std::fs::write(&p, b"<robot name=\"r\">\n<link name=\"a\xe9\"/></robot>").unwrap();
+    let p = p.to_str().unwrap();
+    let err = fails_with(
+        &["check", p],
+        "latin1.urdf:2:14: error: byte 0xe9 is not UTF-8 text",
+    );
+    assert!(err.contains("save the file as UTF-8"), "{err}");
+    let bin = dir.join("bin.dh.toml");
+    std::fs::write(&bin, b"\x00\x01\x02\xff").unwrap();
+    fails_with(
+        &["pose", "--dh", bin.to_str().unwrap()],
+        "this is not a text file",
+    );
+}
