@@ -462,9 +462,33 @@ fn sample(
     } else {
         None
     };
+    // Without a terminal there is no bar: a long run says once, after two
+    // seconds, about how long it will take.
+    let start = std::time::Instant::now();
+    let told = std::sync::atomic::AtomicBool::new(args.quiet || show);
     let progress = |n: u64| {
         if let Some(pb) = &bar {
             pb.set_position(n);
+        }
+        let elapsed = start.elapsed().as_secs_f64();
+        if n > 0 && elapsed >= 2.0 && !told.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            let total = elapsed * spec.samples as f64 / n as f64;
+            if total > 60.0 {
+                let (v, unit) = if total >= 7200.0 {
+                    (total / 3600.0, "hours")
+                } else {
+                    (total / 60.0, "minutes")
+                };
+                eprintln!(
+                    "fkin: note: {} samples take about {v:.0} {unit} at the rate so far; \
+                     Ctrl-C stops the run (fewer --samples, or --until-stable TOL, end it sooner)",
+                    if spec.samples >= 1_000_000 {
+                        format!("{:e}", spec.samples as f64)
+                    } else {
+                        spec.samples.to_string()
+                    }
+                );
+            }
         }
     };
     let ws = analyse_into(model, spec, &progress, sink);

@@ -537,3 +537,33 @@ fn urdf_limits_without_lower_and_upper_are_named_as_the_reason_nothing_moves() {
     );
     assert!(out.contains("area") || out.contains("volume"), "{out}");
 }
+
+#[test]
+fn a_long_run_without_a_terminal_says_how_long_it_will_take() {
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args([
+            "workspace",
+            "--robot",
+            "puma560",
+            "--samples",
+            "1e11",
+            "--no-hull",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(3500));
+    child.kill().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let _ = child.wait();
+    assert!(err.contains("1e11 samples take about"), "{err}");
+    assert!(err.contains("Ctrl-C stops the run"), "{err}");
+}
