@@ -110,6 +110,7 @@ fn read_urdf(
     let mut warnings: Vec<String> = Vec::new();
     let expanded;
     let mut text = text;
+    let mut map = None;
     if matches!(kind_of(path, text), Kind::Xacro) || fkin::xacro::is_xacro(text) {
         let options = fkin::xacro::Options {
             package_paths: package_dirs.to_vec(),
@@ -127,17 +128,33 @@ fn read_urdf(
         expanded = expansion.xml;
         text = &expanded;
         file.push_str("[xacro]");
+        map = Some(expansion.source_map);
     }
-    let urdf = fkin::urdf::parse(text, &file).map_err(|e| {
+    // Faults in an expansion are shown where the xacro source wrote them,
+    // as the command line shows them.
+    let at_source = |l: &mut fkin::urdf::Location| -> String {
+        match map.as_ref().and_then(|m| m.locate_with_stack(l.offset)) {
+            Some((found, stack)) => {
+                *l = found;
+                stack.iter().map(|f| format!("\n  {f}")).collect()
+            }
+            None => String::new(),
+        }
+    };
+    let mut urdf = fkin::urdf::parse(text, &file).map_err(|mut e| {
+        let stack = at_source(&mut e.location);
         file_err(
             py,
             "UrdfError",
-            e.with_source(),
-            &file,
+            format!("{}{stack}", e.with_source()),
+            &e.location.file,
             Some(e.location.line),
             Some(e.location.column),
         )
     })?;
+    for w in &mut urdf.warnings {
+        at_source(&mut w.location);
+    }
     warnings.extend(urdf.warnings.iter().map(|w| w.to_string()));
     let resolver = Resolver::new(Some(path), package_dirs);
     if let Some(w) = resolver.check(&urdf.document, text, &file) {

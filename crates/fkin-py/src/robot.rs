@@ -155,7 +155,7 @@ impl Robot {
         frames: Option<&Bound<'py, PyAny>>,
         output: Output,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
@@ -213,7 +213,7 @@ impl Robot {
         reference: Reference,
         part: Option<Part>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
         let id = self.frame(py, frame)?;
@@ -391,17 +391,29 @@ fn is_float32(py: Python<'_>, dtype: Option<&Bound<'_, PyAny>>) -> PyResult<bool
     }
 }
 
-fn check_threads(threads: Option<usize>) -> PyResult<Threads> {
+fn check_threads(threads: Option<i128>) -> PyResult<Threads> {
     match threads {
-        Some(0) => Err(PyValueError::new_err(
-            "threads= must be at least 1 (None: one per core)",
-        )),
-        Some(n) if n > crate::batch::MAX_THREADS => Err(PyValueError::new_err(format!(
+        Some(n) if n < 1 => Err(PyValueError::new_err(format!(
+            "threads= must be at least 1 (None: one per core), got {n}"
+        ))),
+        Some(n) if n > crate::batch::MAX_THREADS as i128 => Err(PyValueError::new_err(format!(
             "threads= must be at most {} (None: one per core), got {n}",
             crate::batch::MAX_THREADS
         ))),
-        t => Ok(t),
+        t => Ok(t.map(|n| n as usize)),
     }
+}
+
+/// A count or seed given as a Python int: at least 0 (a ValueError that
+/// names the parameter, not a bare OverflowError).
+pub(crate) fn unsigned(name: &str, v: i128) -> PyResult<u64> {
+    u64::try_from(v).map_err(|_| {
+        PyValueError::new_err(if v < 0 {
+            format!("{name}= must be at least 0, got {v}")
+        } else {
+            format!("{name}= must be at most {}, got {v}", u64::MAX)
+        })
+    })
 }
 
 /// A batch error as an exception; rows are named only for batched input.
@@ -551,9 +563,18 @@ impl Robot {
     fn random<'py>(
         &self,
         py: Python<'py>,
-        n: Option<usize>,
-        seed: u64,
+        n: Option<i128>,
+        seed: i128,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let seed = unsigned("seed", seed)?;
+        let n = n
+            .map(|n| {
+                unsigned("n", n).and_then(|n| {
+                    usize::try_from(n)
+                        .map_err(|_| PyValueError::new_err(format!("n= is too large, got {n}")))
+                })
+            })
+            .transpose()?;
         let nq = self.model.nq();
         let rows = n.unwrap_or(1);
         let shape: Vec<usize> = match n {
@@ -593,7 +614,7 @@ impl Robot {
         frame: Option<&str>,
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.forward(py, q, frame, frames, Output::Pose, out, threads, dtype)
@@ -610,7 +631,7 @@ impl Robot {
         frame: Option<&str>,
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.forward(py, q, frame, frames, Output::Position, out, threads, dtype)
@@ -631,7 +652,7 @@ impl Robot {
         frame: Option<&str>,
         reference: &str,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let reference = parse_reference(reference)?;
         self.jacobians(py, q, frame, reference, None, out, threads)
@@ -648,7 +669,7 @@ impl Robot {
         frame: Option<&str>,
         axes: &str,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<usize>,
+        threads: Option<i128>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let part = parse_axes(axes)?;
         self.jacobians(py, q, frame, Reference::Aligned, Some(part), out, threads)
@@ -662,11 +683,11 @@ impl Robot {
     fn workspace(
         &self,
         py: Python<'_>,
-        samples: u64,
+        samples: i128,
         voxel: Option<f64>,
-        seed: u64,
+        seed: i128,
         dexterity: bool,
-        threads: Option<usize>,
+        threads: Option<i128>,
         frame: Option<&str>,
         point: Option<[f64; 3]>,
         ranges: Option<&Bound<'_, PyDict>>,
@@ -675,9 +696,9 @@ impl Robot {
         until_stable: Option<f64>,
     ) -> PyResult<crate::workspace::Workspace> {
         let options = crate::workspace::Options {
-            samples,
+            samples: unsigned("samples", samples)?,
             voxel,
-            seed,
+            seed: unsigned("seed", seed)?,
             dexterity,
             threads: check_threads(threads)?,
             frame: self.frame(py, frame)?,

@@ -561,3 +561,20 @@ def test_load_names_the_format_of_empty_and_other_xml_files(tmp_path: Path) -> N
         with pytest.raises(fkin.UrdfError) as e:
             fkin.load(REPO / rel)
         assert f"fkin pose {flag}" in str(e.value), e.value
+
+
+def test_warnings_of_a_xacro_expansion_point_into_the_source(tmp_path: Path) -> None:
+    src = tmp_path / "arm.urdf"
+    src.write_text(
+        '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <link name="a"/><link name="b"/>\n'
+        '  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>\n'
+        '    <limit lower="1" upper="-1" effort="1" velocity="1"/></joint>\n'
+        "</robot>\n"
+    )
+    robot = fkin.load(src)
+    order = [w for w in robot.warnings if "is above upper limit" in w]
+    assert order, robot.warnings
+    # Where the command line puts it: the file itself, line 4, not '[xacro]'.
+    assert order[0].startswith(f"{src}:4:"), order[0]
+    assert "[xacro]" not in order[0], order[0]

@@ -156,3 +156,21 @@ def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
     assert p.returncode == 0
     cpu = float(out.split()[1])
     assert cpu < 0.3, out
+
+
+def test_negative_counts_and_seeds_name_their_parameter() -> None:
+    robot = fkin.robot("puma560")
+    Q = robot.random(3)
+    for call, name in (
+        (lambda: robot.random(-1), "n="),
+        (lambda: robot.random(3, seed=-1), "seed="),
+        (lambda: robot.workspace(-5), "samples="),
+        (lambda: robot.workspace(100, seed=-2), "seed="),
+        (lambda: robot.fk(Q, threads=-1), "threads="),
+    ):
+        try:
+            call()
+        except ValueError as e:
+            assert str(e).startswith(name), e
+        else:
+            raise AssertionError(f"a negative {name} was accepted")
