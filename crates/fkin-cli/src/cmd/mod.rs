@@ -48,9 +48,24 @@ pub fn lookup_frame(
             })
             .map(|f| f.name.as_str())
             .collect();
+        let joints = model
+            .frames()
+            .iter()
+            .filter(|f| {
+                matches!(
+                    f.kind,
+                    fkin::model::FrameKind::Joint | fkin::model::FrameKind::FixedJoint
+                )
+            })
+            .count();
         crate::CliError(format!(
-            "robot '{robot}' has no frame '{name}'; frames are: {}",
-            names.join(", ")
+            "robot '{robot}' has no frame '{name}'; frames are: {}{}",
+            names.join(", "),
+            if joints > 0 {
+                format!(", and the {joints} joint frames, by their joints' names")
+            } else {
+                String::new()
+            }
         ))
     })
 }
