@@ -233,6 +233,8 @@ fn malformed_q_and_bad_requests_get_4xx_json_and_the_server_keeps_answering() {
         assert_eq!(got, *status, "{target}: {body}");
         let msg = body["error"].as_str().unwrap();
         assert!(msg.contains(text), "{target}: {msg}");
+        // The API has no command-line options to suggest.
+        assert!(!msg.contains("--deg"), "{target}: {msg}");
     }
     // Percent-encoded commas separate values; q is read as `fkin pose --q` reads it.
     let (status, fk) = v.json("/api/fk?q=0.1%2C-0.5%2C0.8%2C0.2,0.4,-0.3");

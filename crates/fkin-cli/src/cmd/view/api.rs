@@ -206,7 +206,16 @@ impl State {
             None => model.neutral(),
             Some(t) => match crate::cmd::parse_values(&t, "q") {
                 Ok(q) => q,
-                Err(CliError(e)) => return Reply::error(400, e),
+                // The command line's hint names --deg, which the API has not.
+                Err(CliError(e)) => match e.split_once("; write plain numbers") {
+                    Some((what, _)) => {
+                        return Reply::error(
+                            400,
+                            format!("{what}; write plain numbers: radians and metres"),
+                        )
+                    }
+                    None => return Reply::error(400, e),
+                },
             },
         };
         if q.len() != model.nq() {
