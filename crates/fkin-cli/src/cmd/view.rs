@@ -52,8 +52,22 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
         None => None,
     };
     let state = api::State::new(robot, &args.robot, cloud)?;
-    for w in &state.scene.warnings {
+    // A robot whose meshes are all missing gets a few lines, not one per
+    // file (the page lists every one).
+    const SHOWN: usize = 3;
+    let warnings = &state.scene.warnings;
+    for w in warnings.iter().take(if warnings.len() > SHOWN + 1 {
+        SHOWN
+    } else {
+        warnings.len()
+    }) {
         eprintln!("fkin: warning: {w}");
+    }
+    if warnings.len() > SHOWN + 1 {
+        eprintln!(
+            "fkin: warning: … and {} more like these (the page lists them all)",
+            warnings.len() - SHOWN
+        );
     }
     if !assets::BUILT {
         eprintln!("fkin: warning: {}", assets::NOT_BUILT);
