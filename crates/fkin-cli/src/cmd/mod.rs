@@ -253,6 +253,26 @@ pub fn parse_range(
             fkin::dh::people_number(hi, 6)
         );
     }
+    // A range past the joint's own limits samples what the robot cannot do.
+    let var = &model.variables()[index];
+    if (var.lower.is_finite() && lo < var.lower - 1e-12)
+        || (var.upper.is_finite() && hi > var.upper + 1e-12)
+    {
+        let show = |x: f64| {
+            if angle {
+                format!("{}°", fkin::dh::people_number(x.to_degrees(), 1))
+            } else {
+                format!("{} m", fkin::dh::people_number(x, 6))
+            }
+        };
+        eprintln!(
+            "fkin: warning: {option} '{}' goes beyond the limits of '{name}' [{}, {}]: the \
+             samples there are configurations the robot cannot take",
+            crate::format::printable(text),
+            show(var.lower),
+            show(var.upper)
+        );
+    }
     Ok((name.to_string(), lo, hi))
 }
 

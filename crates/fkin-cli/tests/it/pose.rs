@@ -277,6 +277,18 @@ fn robots_and_bench() {
     let (code, _, err) = fkin(&["pose", "--robot", "stanford", "--joint", "q3=1deg"]);
     assert_eq!(code, 2);
     assert!(err.contains("is not an angle"), "{err}");
+    // A range past the joint's limits is sampled, with a warning.
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "ur5",
+        "--samples",
+        "100",
+        "--range",
+        "q2=0:7",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("goes beyond the limits of 'q2'"), "{err}");
     // A joint or range given twice is refused, not the last one taken.
     for args in [
         &[
