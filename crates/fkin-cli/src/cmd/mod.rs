@@ -200,6 +200,7 @@ pub fn parse_range(
     model: &fkin::Model,
     deg: bool,
     option: &str,
+    warnings: &mut Vec<String>,
 ) -> Result<(String, f64, f64), crate::CliError> {
     let bad = || {
         crate::CliError(format!(
@@ -244,14 +245,14 @@ pub fn parse_range(
     };
     let ((lo, lo_unit), (hi, hi_unit)) = (value(lo)?, value(hi)?);
     if angle && !deg && !lo_unit && !hi_unit && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
-        eprintln!(
-            "fkin: warning: {option} '{}' is read in radians ({}° to {}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
+        warnings.push(format!(
+            "{option} '{}' is read in radians ({}° to {}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
             crate::format::printable(text),
             fkin::dh::people_number(lo.to_degrees(), 1),
             fkin::dh::people_number(hi.to_degrees(), 1),
             fkin::dh::people_number(lo, 6),
             fkin::dh::people_number(hi, 6)
-        );
+        ));
     }
     // A range past the joint's own limits samples what the robot cannot do.
     let var = &model.variables()[index];
@@ -265,13 +266,13 @@ pub fn parse_range(
                 format!("{} m", fkin::dh::people_number(x, 6))
             }
         };
-        eprintln!(
-            "fkin: warning: {option} '{}' goes beyond the limits of '{name}' [{}, {}]: the \
-             samples there are configurations the robot cannot take",
+        warnings.push(format!(
+            "{option} '{}' goes beyond the limits of '{name}' [{}, {}]: the samples there are \
+             configurations the robot cannot take",
             crate::format::printable(text),
             show(var.lower),
             show(var.upper)
-        );
+        ));
     }
     Ok((name.to_string(), lo, hi))
 }

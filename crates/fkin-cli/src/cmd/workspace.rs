@@ -232,7 +232,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         };
         return compare(args, &robot.name, table, out);
     }
-    let (spec, frame_name) = build_spec(args, &robot.model, false)?;
+    let (spec, frame_name, said) = build_spec(args, &robot.model, false)?;
     let outputs = prepare_outputs(args)?;
     let Outputs {
         clouds,
@@ -248,10 +248,23 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     }
     let text = match args.format {
         Format::Json => {
-            let doc = summary_json(&robot.name, &frame_name, &robot.model, &spec, &ws);
+            let mut doc = summary_json(&robot.name, &frame_name, &robot.model, &spec, &ws);
+            // The options' warnings first, as on stderr.
+            if let Some(Value::Array(list)) = doc.get_mut("warnings") {
+                let mut all: Vec<Value> = said.iter().map(|w| Value::from(w.as_str())).collect();
+                all.append(list);
+                *list = all;
+            }
             format!("{}\n", serde_json::to_string_pretty(&doc)?)
         }
-        Format::Text => summary_text(&robot.name, &frame_name, &robot.model, &spec, &ws),
+        Format::Text => {
+            let mut text = summary_text(&robot.name, &frame_name, &robot.model, &spec, &ws);
+            let n = said.len() + ws.warnings.len();
+            if n > 0 {
+                text += &format!("warnings        {n} (on stderr)\n");
+            }
+            text
+        }
     };
     if stdout_taken {
         eprint!("{text}");
@@ -265,7 +278,7 @@ fn build_spec(
     args: &Args,
     model: &Model,
     force_dexterity: bool,
-) -> Result<(WorkspaceSpec, String), CliError> {
+) -> Result<(WorkspaceSpec, String, Vec<String>), CliError> {
     let frame = match &args.frame {
         None => model.end_effector(),
         Some(name) => super::lookup_frame(model, model.name(), name)?,
@@ -280,8 +293,9 @@ fn build_spec(
         }
     };
     let mut overrides = Vec::new();
+    let mut said = Vec::new();
     for r in &args.ranges {
-        let o = super::parse_range(r, model, args.deg, "--range")?;
+        let o = super::parse_range(r, model, args.deg, "--range", &mut said)?;
         if overrides.iter().any(|p: &(String, f64, f64)| p.0 == o.0) {
             return Err(CliError(format!(
                 "--range {} is given twice; give each variable's range once",
@@ -328,7 +342,10 @@ fn build_spec(
         d.factor = dex_factor(size, spec.voxel)?;
     }
     fkin::workspace::check(model, &spec)?;
-    Ok((spec, frame_name))
+    for w in &said {
+        eprintln!("fkin: warning: {w}");
+    }
+    Ok((spec, frame_name, said))
 }
 
 /// `--dex-voxel SIZE` as a whole multiple of the voxel.
@@ -781,9 +798,6 @@ fn summary_text(
         );
         s += "                (a lower bound: more samples can only reach more bins)\n";
     }
-    if !ws.warnings.is_empty() {
-        s += &format!("warnings        {} (on stderr)\n", ws.warnings.len());
-    }
     s
 }
 
@@ -903,7 +917,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
     } = prepare_outputs(args)?;
     // One voxel size for every variant, so that volumes compare.
     let base_model = table.to_model()?;
-    let (base_spec, frame_name) = build_spec(args, &base_model, true)?;
+    let (base_spec, frame_name, _) = build_spec(args, &base_model, true)?;
     let mut results: Vec<(String, Workspace)> = Vec::new();
     for combo in &combos {
         let mut t = table.clone();
@@ -919,7 +933,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         }
         let label = label.join(" ");
         let model = t.to_model().map_err(|e| format!("variant {label}: {e}"))?;
-        let (mut spec, _) = build_spec(args, &model, true)?;
+        let (mut spec, _, _) = build_spec(args, &model, true)?;
         spec.voxel = base_spec.voxel;
         spec.dexterity = base_spec.dexterity;
         fkin::workspace::check(&model, &spec).map_err(|e| format!("variant {label}: {e}"))?;

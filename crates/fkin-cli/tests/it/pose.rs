@@ -289,6 +289,34 @@ fn robots_and_bench() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("goes beyond the limits of 'q2'"), "{err}");
+    // The summary counts the options' warnings too, and the JSON lists them.
+    let printed = err.matches("fkin: warning: ").count();
+    let (_, out, _) = fkin(&[
+        "workspace",
+        "--robot",
+        "ur5",
+        "--samples",
+        "100",
+        "--range",
+        "q2=0:7",
+    ]);
+    assert!(
+        out.contains(&format!("warnings        {printed} (on stderr)")),
+        "{out}\n{err}"
+    );
+    let (_, json, _) = fkin(&[
+        "workspace",
+        "--robot",
+        "ur5",
+        "--samples",
+        "100",
+        "--range",
+        "q2=0:7",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["warnings"].as_array().unwrap().len(), printed, "{json}");
     // A joint or range given twice is refused, not the last one taken.
     for args in [
         &[
