@@ -493,13 +493,7 @@ pub fn read_urdf_with(
     }
     // Faults in an expansion are shown where the xacro source wrote them.
     let at_source = |l: &mut fkin::urdf::Location| -> String {
-        match map.as_ref().and_then(|m| m.locate_with_stack(l.offset)) {
-            Some((found, stack)) => {
-                *l = found;
-                stack.iter().map(|f| format!("\n  {f}")).collect()
-            }
-            None => String::new(),
-        }
+        map.as_ref().map_or_else(String::new, |m| m.relocate(l))
     };
     let options = if strict {
         fkin::urdf::ParseOptions::strict()

@@ -133,13 +133,7 @@ fn read_urdf(
     // Faults in an expansion are shown where the xacro source wrote them,
     // as the command line shows them.
     let at_source = |l: &mut fkin::urdf::Location| -> String {
-        match map.as_ref().and_then(|m| m.locate_with_stack(l.offset)) {
-            Some((found, stack)) => {
-                *l = found;
-                stack.iter().map(|f| format!("\n  {f}")).collect()
-            }
-            None => String::new(),
-        }
+        map.as_ref().map_or_else(String::new, |m| m.relocate(l))
     };
     let mut urdf = fkin::urdf::parse(text, &file).map_err(|mut e| {
         let stack = at_source(&mut e.location);

@@ -277,8 +277,9 @@ fn robots_and_bench() {
     let (code, _, err) = fkin(&["pose", "--robot", "stanford", "--joint", "q3=1deg"]);
     assert_eq!(code, 2);
     assert!(err.contains("is not an angle"), "{err}");
-    // A range past the joint's limits is sampled, with a warning.
-    let (code, _, err) = fkin(&[
+    // A range past the joint's limits is sampled, with a warning; the
+    // summary counts the options' warnings too, and the JSON lists them.
+    let args = [
         "workspace",
         "--robot",
         "ur5",
@@ -286,35 +287,16 @@ fn robots_and_bench() {
         "100",
         "--range",
         "q2=0:7",
-    ]);
+    ];
+    let (code, out, err) = fkin(&args);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("goes beyond the limits of 'q2'"), "{err}");
-    // The summary counts the options' warnings too, and the JSON lists them.
     let printed = err.matches("fkin: warning: ").count();
-    let (_, out, _) = fkin(&[
-        "workspace",
-        "--robot",
-        "ur5",
-        "--samples",
-        "100",
-        "--range",
-        "q2=0:7",
-    ]);
     assert!(
         out.contains(&format!("warnings        {printed} (on stderr)")),
         "{out}\n{err}"
     );
-    let (_, json, _) = fkin(&[
-        "workspace",
-        "--robot",
-        "ur5",
-        "--samples",
-        "100",
-        "--range",
-        "q2=0:7",
-        "--format",
-        "json",
-    ]);
+    let (_, json, _) = fkin(&[&args[..], &["--format", "json"]].concat());
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(doc["warnings"].as_array().unwrap().len(), printed, "{json}");
     // A joint or range given twice is refused, not the last one taken.

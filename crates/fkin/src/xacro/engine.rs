@@ -58,6 +58,20 @@ impl SourceMap {
         };
         Some((locate(name, text, pos.offset as usize), stack))
     }
+
+    /// Moves `l`, a place in the expansion, to where the xacro source wrote
+    /// it, and returns the macros and includes that produced it as lines
+    /// (`"\n  in macro …"`, innermost first); leaves `l` and returns `""`
+    /// where the map has no entry.
+    pub fn relocate(&self, l: &mut Location) -> String {
+        match self.locate_with_stack(l.offset) {
+            Some((found, stack)) => {
+                *l = found;
+                stack.iter().map(|f| format!("\n  {f}")).collect()
+            }
+            None => String::new(),
+        }
+    }
 }
 
 struct FileInfo {
