@@ -371,24 +371,14 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
 
 /// A file's text; one that is not UTF-8 is an error at the first bad byte,
 /// with its line and column.
-pub fn read_text(path: &std::path::Path, what: &str) -> Result<String, CliError> {
+pub fn read_text(path: &std::path::Path, kind: &str) -> Result<String, CliError> {
     let bytes =
-        std::fs::read(path).map_err(|e| format!("cannot read {what} '{}': {e}", path.display()))?;
+        std::fs::read(path).map_err(|e| format!("cannot read {kind} '{}': {e}", path.display()))?;
     String::from_utf8(bytes).map_err(|e| {
-        let bytes = e.as_bytes();
-        let at = e.utf8_error().valid_up_to();
-        let before = String::from_utf8_lossy(&bytes[..at]);
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        let kind = if bytes.contains(&0) {
-            "this is not a text file"
-        } else {
-            "save the file as UTF-8"
-        };
+        let (line, column, what) = fkin::diagnostic::not_utf8(&e);
         CliError(format!(
-            "{}:{line}:{column}: error: byte 0x{:02x} is not UTF-8 text; {kind} (a {what} is UTF-8 text)",
-            path.display(),
-            bytes[at]
+            "{}:{line}:{column}: error: {what} (a {kind} is UTF-8 text)",
+            path.display()
         ))
     })
 }

@@ -58,7 +58,8 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
         if r.0.iter().flatten().any(|x| !x.is_finite()) {
             return Err(err(py, "NonFiniteError", "T has a non-finite entry"));
         }
-        // A rotation, to the rounding of float32 data: RᵀR = I, det = +1.
+        // A rotation, to the rounding of printed or float32 data (four
+        // decimals put RᵀR about 1e-4 from I): RᵀR = I, det = +1.
         let off = (0..3)
             .flat_map(|i| (0..3).map(move |j| (i, j)))
             .map(|(i, j)| {
@@ -69,13 +70,13 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
         let det = r.0[0][0] * (r.0[1][1] * r.0[2][2] - r.0[1][2] * r.0[2][1])
             - r.0[0][1] * (r.0[1][0] * r.0[2][2] - r.0[1][2] * r.0[2][0])
             + r.0[0][2] * (r.0[1][0] * r.0[2][1] - r.0[1][1] * r.0[2][0]);
-        if off > 1e-6 || det <= 0.0 {
+        if off > 1e-3 || det <= 0.0 {
             return Err(err(
                 py,
                 "ConversionError",
                 format!(
                     "T[{}] is not a rotation: R^T R differs from the identity by {off:.3e} \
-                     (at most 1e-6) and det R = {det:.6}; give poses or rotation matrices",
+                     (at most 1e-3) and det R = {det:.6}; give poses or rotation matrices",
                     out.len()
                 ),
             ));

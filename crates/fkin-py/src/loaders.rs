@@ -75,14 +75,27 @@ fn other_xml(text: &str) -> Option<&'static str> {
     }
 }
 
-fn read_text(path: &Path) -> PyResult<String> {
-    std::fs::read_to_string(path).map_err(|e| {
+fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {
+    let bytes = std::fs::read(path).map_err(|e| {
         let msg = format!("cannot read '{}': {e}", path.display());
         if e.kind() == std::io::ErrorKind::NotFound {
             PyFileNotFoundError::new_err(msg)
         } else {
             PyOSError::new_err(msg)
         }
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        // At the first bad byte, as the command line reports it.
+        let (line, column, what) = fkin::diagnostic::not_utf8(&e);
+        let file = path.display().to_string();
+        file_err(
+            py,
+            "FileError",
+            format!("{file}:{line}:{column}: error: {what}"),
+            &file,
+            Some(line),
+            Some(column),
+        )
     })
 }
 
@@ -151,7 +164,8 @@ fn read_urdf(
     }
     warnings.extend(urdf.warnings.iter().map(|w| w.to_string()));
     let resolver = Resolver::new(Some(path), package_dirs);
-    if let Some(w) = resolver.check(&urdf.document, text, &file) {
+    if let Some(mut w) = resolver.check(&urdf.document, text, &file) {
+        at_source(&mut w.location);
         warnings.push(w.to_string());
     }
     Ok((urdf, warnings))
@@ -173,7 +187,7 @@ pub(crate) fn load(
     xacro_args: Option<BTreeMap<String, String>>,
 ) -> PyResult<Robot> {
     let xacro_args = args_vec(xacro_args);
-    let text = read_text(&path)?;
+    let text = read_text(py, &path)?;
     let file = path.display().to_string();
     let kind = kind_of(&path, &text);
     if floating_base && !matches!(kind, Kind::Urdf | Kind::Xacro) {
@@ -277,7 +291,7 @@ pub(crate) fn check(
     package_dirs: Option<Vec<PathBuf>>,
     xacro_args: Option<BTreeMap<String, String>>,
 ) -> PyResult<Vec<String>> {
-    let text = read_text(&path)?;
+    let text = read_text(py, &path)?;
     match kind_of(&path, &text) {
         Kind::Urdf | Kind::Xacro => {
             let dirs = package_dirs.unwrap_or_default();

@@ -331,7 +331,7 @@ fn fresh<T: Copy + Default>(shape: &[usize]) -> PyResult<Vec<T>> {
         );
         pyo3::exceptions::PyMemoryError::new_err(format!(
             "cannot allocate the result of shape {shape:?} ({size}); ask for fewer \
-             configurations or frames at a time, or pass out="
+             configurations or frames at a time"
         ))
     };
     let (Some(len), Some(_)) = (len, bytes) else {
@@ -696,7 +696,15 @@ impl Robot {
         until_stable: Option<f64>,
     ) -> PyResult<crate::workspace::Workspace> {
         let options = crate::workspace::Options {
-            samples: unsigned("samples", samples)?,
+            // (0 is the library's WorkspaceError, as on the command line.)
+            samples: match samples {
+                n if n < 0 => {
+                    return Err(PyValueError::new_err(format!(
+                        "samples= must be at least 1, got {n}"
+                    )))
+                }
+                n => unsigned("samples", n)?,
+            },
             voxel,
             seed: unsigned("seed", seed)?,
             dexterity,

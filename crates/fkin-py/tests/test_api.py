@@ -238,8 +238,9 @@ def test_rpy_and_quaternion() -> None:
         for f in (fkin.rpy, fkin.quaternion):
             with pytest.raises(fkin.ConversionError, match="is not a rotation"):
                 f(bad)
-    # A rotation rounded to float32 is still one.
+    # A rotation rounded to float32, or printed with four decimals, is still one.
     np.testing.assert_allclose(fkin.rpy(T.astype(np.float32)), fkin.rpy(T), atol=1e-6)
+    np.testing.assert_allclose(fkin.rpy(np.round(T, 4)), fkin.rpy(T), atol=1e-3)
 
 
 def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
@@ -578,3 +579,12 @@ def test_warnings_of_a_xacro_expansion_point_into_the_source(tmp_path: Path) -> 
     # Where the command line puts it: the file itself, line 4, not '[xacro]'.
     assert order[0].startswith(f"{src}:4:"), order[0]
     assert "[xacro]" not in order[0], order[0]
+
+
+def test_a_file_that_is_not_utf8_is_a_file_error_at_its_first_bad_byte(tmp_path: Path) -> None:
+    bad = tmp_path / "latin1.urdf"
+    bad.write_bytes(b'<robot name="r">\n<link name="a\xe9"/></robot>')
+    with pytest.raises(fkin.FileError) as e:
+        fkin.load(bad)
+    assert e.value.line == 2 and e.value.column == 14, e.value
+    assert "save the file as UTF-8" in str(e.value)

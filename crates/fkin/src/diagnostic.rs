@@ -92,3 +92,44 @@ mod tests {
         assert_eq!(at, 3);
     }
 }
+
+/// Where a file that is not UTF-8 goes wrong: the 1-based line and column
+/// (in characters) of its first bad byte, and what to do — "this is not a
+/// text file" when it holds a NUL byte, else "save the file as UTF-8" —
+/// as `"byte 0xe9 is not UTF-8 text; save the file as UTF-8"`.
+pub fn not_utf8(e: &std::string::FromUtf8Error) -> (usize, usize, String) {
+    let bytes = e.as_bytes();
+    let at = e.utf8_error().valid_up_to();
+    let before = String::from_utf8_lossy(&bytes[..at]);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    let fix = if bytes.contains(&0) {
+        "this is not a text file"
+    } else {
+        "save the file as UTF-8"
+    };
+    let byte = bytes.get(at).copied().unwrap_or(0);
+    (
+        line,
+        column,
+        format!("byte 0x{byte:02x} is not UTF-8 text; {fix}"),
+    )
+}
+
+#[cfg(test)]
+mod utf8_tests {
+    use super::not_utf8;
+
+    #[test]
+    fn the_first_bad_byte_is_placed_by_line_and_character() {
+        let e = String::from_utf8(b"ab\ncd\xc3\xa9e\xe9".to_vec()).unwrap_err();
+        let (line, column, what) = not_utf8(&e);
+        assert_eq!((line, column), (2, 5));
+        assert_eq!(what, "byte 0xe9 is not UTF-8 text; save the file as UTF-8");
+        let e = String::from_utf8(b"\x00\xff".to_vec()).unwrap_err();
+        assert_eq!(
+            not_utf8(&e).2,
+            "byte 0xff is not UTF-8 text; this is not a text file"
+        );
+    }
+}

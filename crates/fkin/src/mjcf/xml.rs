@@ -347,9 +347,13 @@ pub fn read_bounded(path: &Path) -> std::io::Result<Option<String>> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Ok(None);
     }
-    String::from_utf8(bytes)
-        .map(Some)
-        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+    String::from_utf8(bytes).map(Some).map_err(|e| {
+        let (line, column, what) = crate::diagnostic::not_utf8(&e);
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("line {line}, column {column}: {what}"),
+        )
+    })
 }
 
 /// Byte offset of 1-based `row`, `col` (characters) in `text`.
