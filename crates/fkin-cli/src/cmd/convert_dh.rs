@@ -20,7 +20,7 @@ use crate::{CliError, CliResult};
 pub enum Format {
     /// A table for people, with the self-check and warnings.
     Text,
-    /// A DH table file that `--dh` reads (DH targets only).
+    /// The file that `--dh` (DH targets) or `--poe` (the POE target) reads.
     Toml,
     /// Machine-readable.
     Json,

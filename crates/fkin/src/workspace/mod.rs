@@ -541,14 +541,19 @@ pub enum WorkspaceWarning {
     },
     /// The voxel volume has not settled.
     #[error(
-        "the voxel volume is not settled: {per_voxel:.1} samples per occupied voxel and a change \
-         of {change:.1} % at the last doubling; use --samples {suggested_samples:.0e} or a \
-         coarser --voxel (at least {coarser} m)"
+        "the voxel volume is not settled: {per_voxel:.1} samples per occupied voxel and {}; use \
+         --samples {suggested_samples:.0e} or a coarser --voxel (at least {coarser} m)",
+        if change.is_nan() {
+            "no doubling of the samples yet to compare with".to_string()
+        } else {
+            format!("a change of {change:.1} % at the last doubling")
+        }
     )]
     NotSettled {
         /// Samples per occupied voxel.
         per_voxel: f64,
-        /// Relative change at the last doubling, percent.
+        /// Relative change at the last doubling, percent (NaN: no doubling
+        /// yet, at 4096 samples or fewer).
         change: f64,
         /// Samples that would give about 30 per voxel.
         suggested_samples: f64,
@@ -1324,12 +1329,9 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
         .map_or(ws.voxels.count(), |c| c.cells)
         .max(1);
     let per_voxel = ws.samples as f64 / cells as f64;
-    let change = ws
-        .convergence
-        .last()
-        .and_then(|c| c.relative_change)
-        .unwrap_or(1.0);
-    if per_voxel < SETTLED_PER_VOXEL || change > SETTLED_CHANGE {
+    let change = ws.convergence.last().and_then(|c| c.relative_change);
+    if per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > SETTLED_CHANGE) {
+        let change = change.unwrap_or(f64::NAN);
         let dims = if ws.plane.is_some() { 2.0 } else { 3.0 };
         out.push(WorkspaceWarning::NotSettled {
             per_voxel,

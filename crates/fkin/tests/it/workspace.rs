@@ -520,8 +520,16 @@ fn a_point_that_cannot_move_is_warned_about_and_one_sample_only_unsettled() {
         .warnings
         .iter()
         .any(|w| matches!(w, WorkspaceWarning::Static)));
-    assert!(ws
+    let unsettled = ws
         .warnings
         .iter()
-        .any(|w| matches!(w, WorkspaceWarning::NotSettled { .. })));
+        .find(|w| matches!(w, WorkspaceWarning::NotSettled { .. }))
+        .expect("one sample is unsettled");
+    // No doubling has happened to compare with (not "a change of 100 %").
+    assert!(
+        unsettled
+            .to_string()
+            .contains("no doubling of the samples yet"),
+        "{unsettled}"
+    );
 }
