@@ -59,6 +59,15 @@ fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
     err(py, class, e.to_string())
 }
 
+/// The memory available to new allocations, from `/proc/meminfo`'s
+/// `MemAvailable` (Linux); `None` where that cannot be read.
+fn available_bytes() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
 /// The most samples one run may ask for (as the command line's `--samples`).
 const MAX_SAMPLES: u64 = 1_000_000_000_000;
 
@@ -76,15 +85,21 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
     }
     if o.points {
         // Every position is kept: ask for the memory now, not after hours.
+        // The system may promise more than it has (overcommit), so the
+        // memory available now (Linux's MemAvailable) bounds it too.
+        let bytes = o.samples as f64 * 24.0;
         let mut probe: Vec<[f64; 3]> = Vec::new();
         let fits = usize::try_from(o.samples)
             .ok()
-            .is_some_and(|n| probe.try_reserve_exact(n).is_ok());
+            .is_some_and(|n| probe.try_reserve_exact(n).is_ok())
+            && available_bytes().is_none_or(|a| bytes <= a);
+        drop(probe);
         if !fits {
             return Err(pyo3::exceptions::PyMemoryError::new_err(format!(
-                "points=True keeps every position: {:.3} GB for {} samples cannot be \
-                 allocated; pass points=False (the volumes, hull and reach need no points)",
-                o.samples as f64 * 24.0 / 1e9,
+                "points=True keeps every position: {:.3} GB for {} samples, more than this \
+                 machine has free; pass points=False (the volumes, hull and reach need no \
+                 points), or fewer samples",
+                bytes / 1e9,
                 o.samples
             )));
         }

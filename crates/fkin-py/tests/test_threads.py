@@ -56,6 +56,20 @@ def test_results_too_large_for_memory_raise_memory_error() -> None:
             assert words in str(e), e
         else:
             raise AssertionError("an impossible allocation was attempted")
+    # More positions than the memory free now (where the system says how
+    # much that is) is refused before the run, not after it has filled it.
+    try:
+        with open("/proc/meminfo") as f:
+            avail = next(int(l.split()[1]) * 1024 for l in f if l.startswith("MemAvailable:"))
+    except OSError:
+        avail = None
+    if avail is not None:
+        try:
+            robot.workspace(2 * avail // 24 + 1)
+        except MemoryError as e:
+            assert "more than this machine has free" in str(e), e
+        else:
+            raise AssertionError("more points than the free memory were accepted")
     try:
         robot.workspace(10**13, points=False)
     except ValueError as e:
