@@ -97,17 +97,13 @@ pub fn prepare(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<Vec<Pendin
                     // Not replaceable: renaming over `/dev/null` would turn
                     // the device into a file, and a reader of a pipe would
                     // get nothing.
-                    if let Some(first) = seen
-                        .iter()
-                        .find(|(i, _)| identity(&file).as_ref() == Some(i))
-                    {
-                        return Err(CliError(format!(
-                            "{} and {option} both write to {}; give each output its own path",
-                            first.1,
-                            file.display()
-                        )));
-                    }
                     if let Some(id) = identity(&file) {
+                        if let Some((_, other)) = seen.iter().find(|(i, _)| *i == id) {
+                            return Err(CliError(format!(
+                                "{other} and {option} both write to {}; give each output its own path",
+                                file.display()
+                            )));
+                        }
                         seen.push((id, option));
                     }
                     pending.push(Pending {

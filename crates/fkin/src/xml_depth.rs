@@ -61,6 +61,17 @@ pub(crate) fn first_too_deep(text: &str, max: usize) -> Option<usize> {
     None
 }
 
+/// The offset to report a parse error at: where the text ends for the
+/// errors the parser gives no position of its own (the stream ended, the
+/// root was never closed); else `None`, and the error's own position holds.
+pub(crate) fn end_of_text_error(text: &str, e: &roxmltree::Error) -> Option<usize> {
+    matches!(
+        e,
+        roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode
+    )
+    .then(|| text.trim_end().len())
+}
+
 #[cfg(test)]
 mod tests {
     use super::first_too_deep;

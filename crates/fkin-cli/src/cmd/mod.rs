@@ -222,14 +222,7 @@ pub fn parse_range(
     })?;
     let angle = model.variables()[index].kind == fkin::model::VariableKind::Angle;
     let value = |t: &str| -> Result<(f64, bool), crate::CliError> {
-        let t = t.trim();
-        let (num, unit) = if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°')) {
-            (n, Some(true))
-        } else if let Some(n) = t.strip_suffix("rad") {
-            (n, Some(false))
-        } else {
-            (t, None)
-        };
+        let (num, unit) = angle_unit(t);
         let v: f64 = num.trim().parse().map_err(|_| bad())?;
         if !v.is_finite() {
             return Err(bad());
@@ -277,6 +270,19 @@ pub fn parse_range(
     Ok((name.to_string(), lo, hi))
 }
 
+/// A value's number and its angle unit, if it carries one: `Some(true)` for
+/// `deg` or `°`, `Some(false)` for `rad` (`--range` and `--joint`).
+fn angle_unit(text: &str) -> (&str, Option<bool>) {
+    let t = text.trim();
+    if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°')) {
+        (n, Some(true))
+    } else if let Some(n) = t.strip_suffix("rad") {
+        (n, Some(false))
+    } else {
+        (t, None)
+    }
+}
+
 /// Applies `NAME=VALUE` settings (`--joint`) to `q`; angles in degrees when `deg`.
 pub fn set_named_values(
     model: &fkin::Model,
@@ -297,15 +303,7 @@ pub fn set_named_values(
             .variable_index(name)
             .is_some_and(|i| model.variables()[i].kind == fkin::model::VariableKind::Angle);
         // An angle may carry its unit, as in --range: 30deg, 30°, 0.5rad.
-        let t = value.trim();
-        let (number, unit) = if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°'))
-        {
-            (n, Some(true))
-        } else if let Some(n) = t.strip_suffix("rad") {
-            (n, Some(false))
-        } else {
-            (t, None)
-        };
+        let (number, unit) = angle_unit(value);
         if unit.is_some() && !angle {
             return Err(crate::CliError(format!(
                 "--joint '{s}': '{name}' is not an angle: write its value without an angle unit"

@@ -217,15 +217,10 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
     let xml_error = |e: roxmltree::Error| {
         // The end of the stream has no position of its own: it is where the
         // text ends (the last non-blank character), not 1:1.
-        let at = if matches!(
-            e,
-            roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode
-        ) {
-            text.trim_end().len()
-        } else {
+        let at = crate::xml_depth::end_of_text_error(text, &e).unwrap_or_else(|| {
             let pos = e.pos();
             offset_of(text, pos.row as usize, pos.col as usize)
-        };
+        });
         RawError::new(at, ErrorKind::Xml(without_positions(&e.to_string())))
     };
     let source = patched.as_deref().unwrap_or(text);

@@ -149,15 +149,10 @@ pub fn parse(text: &str, file: u32) -> Result<Element, (String, usize)> {
             Err(e) => {
                 // The end of the stream has no position of its own: where
                 // the text ends, not 1:1.
-                let off = if matches!(
-                    e,
-                    roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode
-                ) {
-                    text.trim_end().len()
-                } else {
+                let off = crate::xml_depth::end_of_text_error(text, &e).unwrap_or_else(|| {
                     let p = e.pos();
                     map(offset_of(&src, p.row as usize, p.col as usize))
-                };
+                });
                 let msg = match &e {
                     roxmltree::Error::UnknownNamespace(..) => e.to_string(),
                     _ => {

@@ -303,7 +303,7 @@ fn recursion_is_bounded() {
     );
     let e = expand(&p, Vec::<(String, String)>::new(), &options).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Limit);
-    assert!(e.message.contains("multiplies itself"), "{}", e.message);
+    assert!(e.message.contains("exceed 5000"), "{}", e.message);
     // Wide instead of deep: a hundred calls of 500 nodes each stop at the
     // node bound.
     let x500 = "<x/>".repeat(500);
