@@ -33,20 +33,33 @@ pub struct Args {
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
-fn median_ns(runs: usize, calls: usize, mut f: impl FnMut(usize)) -> (f64, f64) {
+/// When the first run says the rest will take over a minute, a note on
+/// stderr says how long (`what`: the loop timed).
+fn median_ns(runs: usize, calls: usize, what: &str, mut f: impl FnMut(usize)) -> (f64, f64) {
     // Warm up caches and branch predictors.
     for i in 0..calls.min(2000) {
         f(i);
     }
-    let mut times: Vec<f64> = (0..runs.max(1))
-        .map(|_| {
-            let t0 = Instant::now();
-            for i in 0..calls {
-                f(i);
+    let runs = runs.max(1);
+    let mut times: Vec<f64> = Vec::with_capacity(runs);
+    for r in 0..runs {
+        let t0 = Instant::now();
+        for i in 0..calls {
+            f(i);
+        }
+        let elapsed = t0.elapsed();
+        if r == 0 {
+            let rest = elapsed.as_secs_f64() * (runs - 1) as f64;
+            if rest > 60.0 {
+                eprintln!(
+                    "fkin: note: {what}: {runs} timed runs take about {} at this rate; \
+                     Ctrl-C stops it (fewer --runs, --calls or --batch end it sooner)",
+                    super::about_duration(rest)
+                );
             }
-            t0.elapsed().as_nanos() as f64 / calls as f64
-        })
-        .collect();
+        }
+        times.push(elapsed.as_nanos() as f64 / calls as f64);
+    }
     times.sort_by(f64::total_cmp);
     (times[times.len() / 2], times[0])
 }
@@ -67,16 +80,26 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         forward_kinematics_frames(model, &mut data, q)?;
     }
     let calls = args.calls;
-    let joints = median_ns(args.runs, calls, |i| {
-        let q = &qs[i & 1023];
-        let _ = forward_kinematics(black_box(model), &mut data, black_box(q));
-        black_box(&data.world_from_joint());
-    });
-    let frames = median_ns(args.runs, calls, |i| {
-        let q = &qs[i & 1023];
-        let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
-        black_box(&data.world_from_frame());
-    });
+    let joints = median_ns(
+        args.runs,
+        calls,
+        &format!("joint FK, {calls} calls a run"),
+        |i| {
+            let q = &qs[i & 1023];
+            let _ = forward_kinematics(black_box(model), &mut data, black_box(q));
+            black_box(&data.world_from_joint());
+        },
+    );
+    let frames = median_ns(
+        args.runs,
+        calls,
+        &format!("all-frame FK, {calls} calls a run"),
+        |i| {
+            let q = &qs[i & 1023];
+            let _ = forward_kinematics_frames(black_box(model), &mut data, black_box(q));
+            black_box(&data.world_from_frame());
+        },
+    );
     if args.format == crate::cmd::pose::Format::Json {
         let doc = serde_json::json!({
             "robot": robot.name,
@@ -230,38 +253,48 @@ fn batch(
         let block = block_rows(bytes, b.values_per_configuration(), value_bytes).min(n);
         let mut buf = vec![0.0; if narrow { 0 } else { b.output_len(block) }];
         let mut buf32 = vec![0.0f32; if narrow { b.output_len(block) } else { 0 }];
-        let single = median_ns(runs, 1, |_| {
-            for q in qs.chunks_exact(nq.max(1)).take(n) {
-                if k >= 2 {
-                    let _ = forward_kinematics_frames(model, &mut data, black_box(q));
-                    black_box(data.world_from_frame());
-                } else {
-                    let _ = forward_kinematics(model, &mut data, black_box(q));
-                    black_box(data.world_from_joint()[frame.joint.0] * frame.placement);
+        let single = median_ns(
+            runs,
+            1,
+            &format!("{}, {n} single calls a run", name.trim()),
+            |_| {
+                for q in qs.chunks_exact(nq.max(1)).take(n) {
+                    if k >= 2 {
+                        let _ = forward_kinematics_frames(model, &mut data, black_box(q));
+                        black_box(data.world_from_frame());
+                    } else {
+                        let _ = forward_kinematics(model, &mut data, black_box(q));
+                        black_box(data.world_from_joint()[frame.joint.0] * frame.placement);
+                    }
                 }
-            }
-        });
-        let batched = median_ns(runs, 1, |_| {
-            let mut row = 0;
-            while row < n {
-                let rows = block.min(n - row);
-                let chunk = &qs[row * nq..(row + rows) * nq];
-                let _ = if narrow {
-                    b.run_f32(
-                        &mut work,
-                        black_box(chunk),
-                        black_box(&mut buf32[..b.output_len(rows)]),
-                    )
-                } else {
-                    b.run(
-                        &mut work,
-                        black_box(chunk),
-                        black_box(&mut buf[..b.output_len(rows)]),
-                    )
-                };
-                row += rows;
-            }
-        });
+            },
+        );
+        let batched = median_ns(
+            runs,
+            1,
+            &format!("{}, a batch of {n} a run", name.trim()),
+            |_| {
+                let mut row = 0;
+                while row < n {
+                    let rows = block.min(n - row);
+                    let chunk = &qs[row * nq..(row + rows) * nq];
+                    let _ = if narrow {
+                        b.run_f32(
+                            &mut work,
+                            black_box(chunk),
+                            black_box(&mut buf32[..b.output_len(rows)]),
+                        )
+                    } else {
+                        b.run(
+                            &mut work,
+                            black_box(chunk),
+                            black_box(&mut buf[..b.output_len(rows)]),
+                        )
+                    };
+                    row += rows;
+                }
+            },
+        );
         let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
         writeln!(
             out,

@@ -491,19 +491,15 @@ fn sample(
         if n > 0 && elapsed >= 2.0 && !told.swap(true, std::sync::atomic::Ordering::Relaxed) {
             let total = elapsed * spec.samples as f64 / n as f64;
             if total > 60.0 {
-                let (v, unit) = if total >= 7200.0 {
-                    (total / 3600.0, "hours")
-                } else {
-                    (total / 60.0, "minutes")
-                };
                 eprintln!(
-                    "fkin: note: {} samples take about {v:.0} {unit} at the rate so far; \
+                    "fkin: note: {} samples take about {} at the rate so far; \
                      Ctrl-C stops the run (fewer --samples, or --until-stable TOL, end it sooner)",
                     if spec.samples >= 1_000_000 {
                         format!("{:e}", spec.samples as f64)
                     } else {
                         spec.samples.to_string()
-                    }
+                    },
+                    super::about_duration(total)
                 );
             }
         }

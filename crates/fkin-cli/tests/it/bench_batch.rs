@@ -50,3 +50,34 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("nowhere"), "{err}");
 }
+
+#[test]
+fn a_long_bench_says_how_long_it_will_take() {
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args([
+            "bench", "--robot", "puma560", "--runs", "100000", "--calls", "100000",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = std::io::BufReader::new(stderr).read_line(&mut line);
+        let _ = tx.send(line);
+    });
+    // The note comes after the first timed run (10⁵ calls).
+    let line = rx.recv_timeout(std::time::Duration::from_secs(60));
+    child.kill().unwrap();
+    let _ = child.wait();
+    let line = line.unwrap();
+    assert!(
+        line.contains("joint FK, 100000 calls a run: 100000 timed runs take about"),
+        "{line}"
+    );
+    assert!(line.contains("hours"), "{line}");
+    assert!(line.contains("fewer --runs, --calls or --batch"), "{line}");
+}
