@@ -32,7 +32,7 @@ fn strip(mut d: urdf::Document) -> urdf::Document {
         m.offset = 0;
     }
     for j in &mut d.joints {
-        (j.offset, j.parent_at, j.child_at) = (0, 0, 0);
+        (j.offset, j.parent_at, j.child_at, j.origin_at) = (0, 0, 0, 0);
         if let Some(l) = &mut j.limit {
             l.offset = 0;
         }

@@ -224,7 +224,7 @@ impl RobotArgs {
             };
             let model = urdf
                 .build(&text, &path.display().to_string(), &options)
-                .map_err(|e| CliError(e.with_source()))?;
+                .map_err(urdf_error)?;
             // Limits read as "no limit" change what every command accepts:
             // said on every load, not only by `check`.
             if !strict {
@@ -370,15 +370,19 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
 }
 
 /// A file's text; one that is not UTF-8 is an error at the first bad byte,
-/// with its line and column.
+/// with its line and column and that line (read lossily) with a caret, as
+/// the MJCF and SDFormat readers show it.
 pub fn read_text(path: &std::path::Path, kind: &str) -> Result<String, CliError> {
     let bytes =
         std::fs::read(path).map_err(|e| format!("cannot read {kind} '{}': {e}", path.display()))?;
     String::from_utf8(bytes).map_err(|e| {
         let (line, column, what) = fkin::diagnostic::not_utf8(&e);
+        let text = String::from_utf8_lossy(e.as_bytes());
+        let source = text.lines().nth(line - 1).unwrap_or_default();
         CliError(format!(
-            "{}:{line}:{column}: error: {what} (a {kind} is UTF-8 text)",
-            path.display()
+            "{}:{line}:{column}: error: {what} (a {kind} is UTF-8 text)\n{}",
+            path.display(),
+            fkin::diagnostic::caret(line, source, column)
         ))
     })
 }
@@ -434,8 +438,8 @@ pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
 /// `name:=value` words), set once by `main`.
 pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
 
-/// The source map of the last xacro expansion read, for warnings computed
-/// later from its text ([`at_xacro_source`]).
+/// The source map of the last xacro expansion read, for warnings and errors
+/// computed later from its text ([`at_xacro_source`], [`urdf_error`]).
 static LAST_MAP: std::sync::Mutex<Option<fkin::xacro::SourceMap>> = std::sync::Mutex::new(None);
 
 /// A warning about the text [`read_urdf_with`] returned, moved to the xacro
@@ -447,6 +451,19 @@ pub fn at_xacro_source(mut w: fkin::urdf::Warning) -> fkin::urdf::Warning {
         }
     }
     w
+}
+
+/// An error about the text [`read_urdf_with`] returned (building its
+/// model), with the offending line, shown where the xacro source wrote it
+/// with the macros and includes around it (unchanged for plain URDF files).
+pub fn urdf_error(mut e: fkin::urdf::UrdfError) -> CliError {
+    let stack = match LAST_MAP.lock() {
+        Ok(guard) => guard
+            .as_ref()
+            .map_or_else(String::new, |m| m.relocate_error(&mut e)),
+        Err(_) => String::new(),
+    };
+    CliError(format!("{}{stack}", e.with_source()))
 }
 
 /// Reads and checks a URDF file, or a xacro file (by its `.xacro` extension
@@ -491,7 +508,9 @@ pub fn read_urdf_with(
         fkin::urdf::ParseOptions::default()
     };
     let mut urdf = fkin::urdf::parse_with(&text, &name, &options).map_err(|mut e| {
-        let stack = at_source(&mut e.location);
+        let stack = map
+            .as_ref()
+            .map_or_else(String::new, |m| m.relocate_error(&mut e));
         CliError(format!("{}{stack}", e.with_source()))
     })?;
     for w in &mut urdf.warnings {

@@ -149,7 +149,9 @@ fn read_urdf(
         map.as_ref().map_or_else(String::new, |m| m.relocate(l))
     };
     let mut urdf = fkin::urdf::parse(text, &file).map_err(|mut e| {
-        let stack = at_source(&mut e.location);
+        let stack = map
+            .as_ref()
+            .map_or_else(String::new, |m| m.relocate_error(&mut e));
         file_err(
             py,
             "UrdfError",

@@ -71,7 +71,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let file = args.file.display().to_string();
     let model = urdf
         .build(&text, &file, &ModelOptions::default())
-        .map_err(|e| crate::CliError(e.with_source()))?;
+        .map_err(crate::source::urdf_error)?;
     let doc = &urdf.document;
     let tree = &urdf.tree;
     let mut warnings = urdf.warnings.clone();

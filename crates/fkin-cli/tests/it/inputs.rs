@@ -375,6 +375,53 @@ fn joint_values_with_a_unit_say_to_use_deg() {
 }
 
 #[test]
+fn regression_not_utf8_is_located_alike_in_the_urdf_mjcf_and_sdformat_readers() {
+    let dir = scratch("latin1-xml");
+    let cases: [(&str, &[u8], &str, &str); 3] = [
+        (
+            "bad.urdf",
+            b"<robot name=\"r\">\n  <link name=\"a\">\xff</link>\n</robot>\n",
+            "2:18",
+            "a URDF",
+        ),
+        (
+            "bad.xml",
+            b"<mujoco>\n  <worldbody>\xff</worldbody>\n</mujoco>\n",
+            "2:14",
+            "an MJCF file",
+        ),
+        (
+            "bad.sdf",
+            b"<sdf version=\"1.7\">\n  <model name=\"m\">\xff</model>\n</sdf>\n",
+            "2:19",
+            "an SDFormat file",
+        ),
+    ];
+    for (name, bytes, at, what) in cases {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let p = p.to_str().unwrap();
+        let flag = match name {
+            "bad.urdf" => "--urdf",
+            "bad.xml" => "--mjcf",
+            _ => "--sdf",
+        };
+        for args in [vec!["check", p], vec!["pose", flag, p]] {
+            let err = fails_with(
+                &args,
+                &format!(
+                    "{p}:{at}: error: byte 0xff is not UTF-8 text; save the file as UTF-8 \
+                     ({what} is UTF-8 text)\n"
+                ),
+            );
+            // One place, the real one; the line follows with a caret.
+            assert!(!err.contains(":1:1:") && !err.contains("line 2"), "{err}");
+            assert!(err.contains("\u{FFFD}<") && err.contains('^'), "{err}");
+        }
+    }
+}
+
+#[test]
 fn a_file_that_is_not_utf8_is_an_error_at_its_first_bad_byte() {
     let dir = scratch("latin1");
     let p = dir.join("latin1.urdf");

@@ -71,6 +71,54 @@ fn check_failure_shows_file_line_column_and_caret_exit_2() {
 }
 
 #[test]
+fn regression_a_duplicate_name_and_a_too_large_origin_point_at_the_place_at_fault() {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-urdf-faults-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dup = dir.join("dup.urdf");
+    std::fs::write(
+        &dup,
+        "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"a\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let file = dup.display().to_string();
+    let (code, _, err) = fkin(&["check", &file]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        err.lines().next(),
+        Some(
+            format!(
+                "{file}:2:19: error: duplicate link name 'a' (first defined at {file}:2:3); \
+                 rename one of them"
+            )
+            .as_str()
+        ),
+        "{err}"
+    );
+    let big = dir.join("big.urdf");
+    std::fs::write(
+        &big,
+        "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"b\"/>\n  \
+         <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/>\n    \
+         <origin rpy=\"0 0 0\" xyz=\"1e300 0 0\"/>\n  </joint>\n</robot>\n",
+    )
+    .unwrap();
+    let file = big.display().to_string();
+    for args in [vec!["check", &file], vec!["pose", "--urdf", &file]] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{err}");
+        let lines: Vec<&str> = err.lines().collect();
+        assert!(
+            lines[0].starts_with(&format!(
+                "{file}:4:30: error: joint or frame 'j': its origin has a translation of 1e300 m"
+            )),
+            "{err}"
+        );
+        assert_eq!(lines[2].find('^'), Some(8 + 29), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn pose_urdf_by_joint_name_matches_library() {
     let file = data("two_link_arm.urdf");
     let (code, out, err) = fkin(&[

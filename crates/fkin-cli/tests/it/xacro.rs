@@ -190,6 +190,65 @@ fn urdf_faults_in_an_expansion_point_at_the_xacro_source_and_macro() {
     );
 }
 
+/// A xacro file of `text` in a fresh folder.
+fn scratch(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-xacro-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("robot.urdf.xacro");
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn regression_a_duplicate_name_in_an_expansion_gives_both_places_in_the_xacro_source() {
+    let file = scratch(
+        "duplicate",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         <!-- two\n     lines -->\n\
+         <xacro:macro name=\"l\" params=\"n\">\n    <link name=\"${n}\"/>\n</xacro:macro>\n\
+         <xacro:l n=\"a\"/>\n<link name=\"b\"/>\n<xacro:l n=\"a\"/>\n</robot>\n",
+    );
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!(
+            "{file}:5:5: error: duplicate link name 'a' (first defined at {file}:5:5); \
+             rename one of them"
+        )
+    );
+    assert_eq!(lines[3], format!("  in macro 'l' called from {file}:9:1"));
+    assert_eq!(
+        lines[4],
+        format!("  (first definition in macro 'l' called from {file}:7:1)")
+    );
+}
+
+#[test]
+fn regression_a_model_error_in_an_expansion_points_at_the_xacro_source() {
+    let file = scratch(
+        "too-large",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         <xacro:property name=\"far\" value=\"1e300\"/>\n\
+         <link name=\"a\"/><link name=\"b\"/>\n\
+         <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/>\n\
+         <origin rpy=\"0 0 0\" xyz=\"${far} 0 0\"/></joint>\n</robot>\n",
+    );
+    for args in [vec!["check", &file], vec!["pose", "--urdf", &file]] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.starts_with(&format!(
+                "{file}:5:26: error: joint or frame 'j': its origin has a translation of 1e300 m"
+            )),
+            "{err}"
+        );
+        assert!(err.contains("xyz=\"${far} 0 0\""), "{err}");
+    }
+}
+
 #[test]
 fn redefining_a_builtin_says_to_rename_it() {
     // A macro parameter named `len` (xacro's Python built-in) warned only

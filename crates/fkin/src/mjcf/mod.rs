@@ -230,6 +230,9 @@ pub enum ErrorKind {
     /// A NUL byte: not a text file.
     #[error("a NUL byte here: the file is not text; MJCF is XML text")]
     NotText,
+    /// A byte that is not UTF-8 (the first), and what to do.
+    #[error("{0} (an MJCF file is UTF-8 text)")]
+    NotUtf8(String),
     /// The top element is not `<mujoco>`.
     #[error("the top element is <{0}>, expected <mujoco> ({hint})", hint = match .0.as_str() {
         "robot" => "this is a URDF, not MJCF",
@@ -433,7 +436,8 @@ pub fn parse(text: &str, file: &str, options: &Options) -> Result<Mjcf, MjcfErro
 /// Reads an MJCF file and its includes.
 ///
 /// # Errors
-/// As [`parse`]; a file that cannot be read is [`ErrorKind::Io`] at 1:1.
+/// As [`parse`]; a file that cannot be read is [`ErrorKind::Io`] at 1:1,
+/// one that is not UTF-8 [`ErrorKind::NotUtf8`] at its first bad byte.
 pub fn load(path: &Path, options: &Options) -> Result<Mjcf, MjcfError> {
     let display = path.display().to_string();
     let io_error = |message: String| MjcfError {
@@ -447,9 +451,11 @@ pub fn load(path: &Path, options: &Options) -> Result<Mjcf, MjcfError> {
         }),
         included_from: Vec::new(),
     };
-    let text = xml::read_bounded(path)
+    let bytes = xml::read_bounded(path)
         .map_err(|e| io_error(e.to_string()))?
         .ok_or_else(|| io_error("larger than 64 MiB".into()))?;
+    let text =
+        String::from_utf8(bytes).map_err(|e| xml::Files::not_utf8(display.clone(), path, e))?;
     read(text, display, Some(path.to_path_buf()), options)
 }
 

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{ErrorKind, Raw};
+use super::{ErrorKind, MjcfError, Raw};
 
 /// Deepest element nesting accepted (real models need a few dozen).
 pub const MAX_NESTING: usize = 200;
@@ -104,6 +104,21 @@ impl Files {
             return Err((files, e));
         }
         Ok((files, root))
+    }
+
+    /// The error of a main file that is not UTF-8, at its first bad byte.
+    pub fn not_utf8(display: String, path: &Path, e: std::string::FromUtf8Error) -> MjcfError {
+        let (text, offset, kind) = lossy(e);
+        let files = Files {
+            list: vec![SourceFile {
+                display,
+                path: Some(path.to_path_buf()),
+                text,
+                included_from: None,
+            }],
+            total: 0,
+        };
+        Raw::new(Loc { file: 0, offset }, kind).locate(&files)
     }
 
     /// Parses file `index` into an element tree, expanding includes;
@@ -244,21 +259,40 @@ impl Files {
                 },
             )
         };
-        let text = read_bounded(&path).map_err(|e| io(e.to_string()))?;
-        let Some(text) = text.filter(|t| self.total + t.len() as u64 <= MAX_TOTAL_BYTES) else {
+        let bytes = read_bounded(&path).map_err(|e| io(e.to_string()))?;
+        let Some(bytes) = bytes.filter(|b| self.total + b.len() as u64 <= MAX_TOTAL_BYTES) else {
             return Err(Raw::new(
                 vloc,
                 ErrorKind::TooLarge(path.display().to_string()),
             ));
         };
-        self.total += text.len() as u64;
+        self.total += bytes.len() as u64;
         let index = self.list.len();
+        let (text, not_utf8) = match String::from_utf8(bytes) {
+            Ok(text) => (text, None),
+            Err(e) => {
+                let (text, offset, kind) = lossy(e);
+                (
+                    text,
+                    Some(Raw::new(
+                        Loc {
+                            file: index,
+                            offset,
+                        },
+                        kind,
+                    )),
+                )
+            }
+        };
         self.list.push(SourceFile {
             display: path.display().to_string(),
             path: Some(path),
             text,
             included_from: Some(vloc),
         });
+        if let Some(e) = not_utf8 {
+            return Err(e);
+        }
         stack.push(index);
         let root = self.parse(index, stack, depth);
         stack.pop();
@@ -336,9 +370,9 @@ fn too_deep(text: &str, max: usize) -> Option<usize> {
     crate::xml_depth::first_too_deep(text, max)
 }
 
-/// The file's text, or `None` when it is larger than [`MAX_FILE_BYTES`]
+/// The file's bytes, or `None` when it is larger than [`MAX_FILE_BYTES`]
 /// (read at most one byte past the limit, whatever the file claims).
-pub fn read_bounded(path: &Path) -> std::io::Result<Option<String>> {
+pub fn read_bounded(path: &Path) -> std::io::Result<Option<Vec<u8>>> {
     use std::io::Read;
     let mut bytes = Vec::new();
     std::fs::File::open(path)?
@@ -347,13 +381,17 @@ pub fn read_bounded(path: &Path) -> std::io::Result<Option<String>> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Ok(None);
     }
-    String::from_utf8(bytes).map(Some).map_err(|e| {
-        let (line, column, what) = crate::diagnostic::not_utf8(&e);
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("line {line}, column {column}: {what}"),
-        )
-    })
+    Ok(Some(bytes))
+}
+
+/// A file that is not UTF-8: its text read lossily (for the line a message
+/// shows; the same as the file's up to the first bad byte), the offset of
+/// that byte and the error there.
+fn lossy(e: std::string::FromUtf8Error) -> (String, usize, ErrorKind) {
+    let (_, _, what) = crate::diagnostic::not_utf8(&e);
+    let offset = e.utf8_error().valid_up_to();
+    let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+    (text, offset, ErrorKind::NotUtf8(what))
 }
 
 /// Byte offset of 1-based `row`, `col` (characters) in `text`.

@@ -322,6 +322,9 @@ pub enum ErrorKind {
         /// The system's reason.
         why: String,
     },
+    /// A byte that is not UTF-8 (the first), and what to do.
+    #[error("{0} (an SDFormat file is UTF-8 text)")]
+    NotUtf8(String),
     /// A file beyond [`MAX_FILE_BYTES`].
     #[error("the file has {0} bytes, more than the {max} read", max = MAX_FILE_BYTES)]
     TooLarge(u64),

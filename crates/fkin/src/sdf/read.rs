@@ -226,15 +226,34 @@ impl<'o> Context<'o> {
             });
         }
         let bytes = std::fs::read(path).map_err(|e| self.io_error(at, path, e.to_string()))?;
-        let text = String::from_utf8(bytes)
-            .map_err(|_| self.io_error(at, path, "it is not UTF-8 text".to_string()))?;
+        // Not UTF-8: the text read lossily (the same up to the first bad
+        // byte) gives that byte's line for the message.
+        let (text, not_utf8) = match String::from_utf8(bytes) {
+            Ok(text) => (text, None),
+            Err(e) => {
+                let (_, _, what) = crate::diagnostic::not_utf8(&e);
+                let offset = e.utf8_error().valid_up_to();
+                let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+                (text, Some((offset, ErrorKind::NotUtf8(what))))
+            }
+        };
         self.files.push(SourceFile {
             name: path.display().to_string(),
             text: Rc::from(text),
             path: Some(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())),
             included_at: at,
         });
-        Ok(self.files.len() - 1)
+        let index = self.files.len() - 1;
+        if let Some((offset, kind)) = not_utf8 {
+            return Err(self.err(
+                Pos {
+                    file: index,
+                    offset,
+                },
+                kind,
+            ));
+        }
+        Ok(index)
     }
 
     /// Parses file `index` and returns its `<sdf>` element's version.

@@ -321,6 +321,10 @@ pub struct Joint {
     pub parent_at: usize,
     /// Byte offset of `<child>`.
     pub child_at: usize,
+    /// Byte offset of the `xyz` value of `<origin>`, where the translation
+    /// is written (of `<origin>` without one, of `<joint>` without
+    /// `<origin>`).
+    pub origin_at: usize,
 }
 
 impl Joint {
@@ -347,6 +351,7 @@ impl Joint {
             offset: 0,
             parent_at: 0,
             child_at: 0,
+            origin_at: 0,
         }
     }
 }

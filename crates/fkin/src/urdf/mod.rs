@@ -171,22 +171,31 @@ impl Urdf {
             }
         }
         self.model(options).map_err(|e| {
-            // At the joint the error names, where it names one.
+            // At the joint the error names, where it names one: at what
+            // holds the value at fault (the origin's xyz, <limit>, <mimic>)
+            // where the joint writes it.
             use crate::model::ModelError as E;
-            let name = match &e {
-                E::BadAxis { joint, .. }
-                | E::BadLimits { joint, .. }
-                | E::UnknownMimicMaster { joint, .. }
-                | E::MimicNotScalar { joint, .. }
-                | E::MimicOverflow { joint, .. } => Some(joint.as_str()),
-                E::BadTransform { name, .. } | E::TooLarge { name, .. } => Some(name.as_str()),
-                E::BadMimic(joint) | E::DuplicateJoint(joint) => Some(joint.as_str()),
+            let joint = |name: &str| self.document.joints.iter().find(|j| j.name == name);
+            let at = match &e {
+                E::BadTransform { name, .. } | E::TooLarge { name, .. } => {
+                    joint(name).map(|j| j.origin_at)
+                }
+                E::BadLimits { joint: name, .. } => {
+                    joint(name).map(|j| j.limit.map_or(j.offset, |l| l.offset))
+                }
+                E::UnknownMimicMaster { joint: name, .. }
+                | E::MimicNotScalar { joint: name, .. }
+                | E::MimicOverflow { joint: name, .. }
+                | E::BadMimic(name) => {
+                    joint(name).map(|j| j.mimic.as_ref().map_or(j.offset, |m| m.at))
+                }
+                E::BadAxis { joint: name, .. } | E::DuplicateJoint(name) => {
+                    joint(name).map(|j| j.offset)
+                }
                 _ => None,
             };
-            let at = name
-                .and_then(|n| self.document.joints.iter().find(|j| j.name == n))
-                .map_or(self.document.offset, |j| j.offset);
-            RawError::new(at, ErrorKind::Model(e)).locate(text, file)
+            RawError::new(at.unwrap_or(self.document.offset), ErrorKind::Model(e))
+                .locate(text, file)
         })
     }
 }
@@ -348,14 +357,9 @@ impl RawError {
     pub fn locate(self, text: &str, file: &str) -> UrdfError {
         let index = LineIndex::new(text);
         let mut kind = self.kind;
-        // Until now these fields held the byte offset of the first definition.
-        match &mut kind {
-            ErrorKind::DuplicateLink { first_line, .. }
-            | ErrorKind::DuplicateJoint { first_line, .. }
-            | ErrorKind::TwoParents { first_line, .. } => {
-                *first_line = index.locate(file, *first_line).line;
-            }
-            _ => {}
+        // Until now the first definition held its byte offset only.
+        if let Some(first) = kind.first_definition_mut() {
+            *first = index.locate(file, first.offset);
         }
         UrdfError {
             location: index.locate(file, self.offset),
@@ -469,20 +473,20 @@ pub enum ErrorKind {
     #[error("<geometry> needs one of <box>, <cylinder>, <sphere> or <mesh>{0}")]
     BadGeometry(String),
     /// Two links with one name.
-    #[error("duplicate link name '{name}' (first defined on line {first_line})")]
+    #[error("duplicate link name '{name}' (first defined at {first}); rename one of them")]
     DuplicateLink {
         /// The name.
         name: String,
-        /// Line of the first definition.
-        first_line: usize,
+        /// Where the first definition is.
+        first: Box<Location>,
     },
     /// Two joints with one name.
-    #[error("duplicate joint name '{name}' (first defined on line {first_line})")]
+    #[error("duplicate joint name '{name}' (first defined at {first}); rename one of them")]
     DuplicateJoint {
         /// The name.
         name: String,
-        /// Line of the first definition.
-        first_line: usize,
+        /// Where the first definition is.
+        first: Box<Location>,
     },
     /// A joint names a link that does not exist.
     #[error("joint '{joint}': {role} link '{link}' is not defined{}", did_you_mean(.suggestion))]
@@ -497,14 +501,14 @@ pub enum ErrorKind {
         suggestion: Option<String>,
     },
     /// A link is the child of two joints.
-    #[error("link '{link}' has two parents: joint '{second}' and joint '{first}' (line {first_line}) both name it as child")]
+    #[error("link '{link}' has two parents: joint '{second}' and joint '{first}' (at {first_at}) both name it as child")]
     TwoParents {
         /// The link.
         link: String,
         /// The first joint naming it as child.
         first: String,
-        /// Line of the first joint.
-        first_line: usize,
+        /// Where the first joint is.
+        first_at: Box<Location>,
         /// The second joint.
         second: String,
     },
@@ -555,6 +559,21 @@ pub enum ErrorKind {
     /// The model could not be built (a name clash with the floating base, say).
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),
+}
+
+impl ErrorKind {
+    /// The earlier definition a duplicate name or a second parent clashes
+    /// with, which moves with the error's own place (into a xacro source).
+    pub(crate) fn first_definition_mut(&mut self) -> Option<&mut Location> {
+        match self {
+            ErrorKind::DuplicateLink { first, .. }
+            | ErrorKind::DuplicateJoint { first, .. }
+            | ErrorKind::TwoParents {
+                first_at: first, ..
+            } => Some(first.as_mut()),
+            _ => None,
+        }
+    }
 }
 
 /// `12 <gazebo>, 6 <transmission>`, at most ten kinds named.

@@ -663,6 +663,13 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
     j.parent_at = parent_at;
     j.child_at = child_at;
     j.origin = origin(r, node)?;
+    let first_origin = node
+        .children()
+        .find(|c| c.is_element() && c.tag_name().name() == "origin");
+    j.origin_at = match first_origin {
+        Some(o) => attr(o, "xyz").map_or(o.range().start, |x| x.1),
+        None => j.offset,
+    };
     if let Some(a) = r.child(node, "axis") {
         if let Some(axis) = numbers::<3>(a, "xyz")? {
             j.axis_given = true;

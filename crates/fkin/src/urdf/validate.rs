@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use super::document::{Document, JointKind};
-use super::{ErrorKind, RawError, RawWarning, WarningKind};
+use super::{ErrorKind, Location, RawError, RawWarning, WarningKind};
 
 /// The kinematic tree of a checked document (indices into its links and joints).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -21,6 +21,14 @@ pub struct Tree {
     pub depth_first: Vec<usize>,
 }
 
+/// A place known by its byte offset only, until [`RawError::locate`].
+fn at(offset: usize) -> Box<Location> {
+    Box::new(Location {
+        offset,
+        ..Location::default()
+    })
+}
+
 /// Checks the structure of `doc` and returns its tree; appends warnings.
 ///
 /// # Errors
@@ -35,7 +43,7 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                 l.offset,
                 ErrorKind::DuplicateLink {
                     name: l.name.clone(),
-                    first_line: doc.links[first].offset,
+                    first: at(doc.links[first].offset),
                 },
             ));
         }
@@ -48,7 +56,7 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                 j.offset,
                 ErrorKind::DuplicateJoint {
                     name: j.name.clone(),
-                    first_line: doc.joints[first].offset,
+                    first: at(doc.joints[first].offset),
                 },
             ));
         }
@@ -85,7 +93,7 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                 ErrorKind::TwoParents {
                     link: j.child.clone(),
                     first: doc.joints[first].name.clone(),
-                    first_line: doc.joints[first].offset,
+                    first_at: at(doc.joints[first].offset),
                     second: j.name.clone(),
                 },
             ));

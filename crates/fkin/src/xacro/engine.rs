@@ -72,6 +72,25 @@ impl SourceMap {
             None => String::new(),
         }
     }
+
+    /// [`SourceMap::relocate`] for an error found in the expansion: its
+    /// place, and the first definition it names (a duplicate name, a second
+    /// parent), move to the xacro source; returns the macros and includes
+    /// around its place, then those around the first definition
+    /// (`"\n  (first definition in macro …)"`).
+    pub fn relocate_error(&self, e: &mut crate::urdf::UrdfError) -> String {
+        let mut first_stack = String::new();
+        if let Some(first) = e.kind.first_definition_mut() {
+            if let Some((found, stack)) = self.locate_with_stack(first.offset) {
+                *first = found;
+                first_stack = stack
+                    .iter()
+                    .map(|f| format!("\n  (first definition {f})"))
+                    .collect();
+            }
+        }
+        self.relocate(&mut e.location) + &first_stack
+    }
 }
 
 struct FileInfo {

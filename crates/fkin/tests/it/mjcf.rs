@@ -426,6 +426,48 @@ fn includes_are_read_relative_to_the_including_file_and_errors_name_the_chain() 
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn regression_a_file_that_is_not_utf8_is_an_error_at_its_first_bad_byte() {
+    let dir = std::env::temp_dir().join(format!("fkin-mjcf-latin1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let main = dir.join("main.xml");
+    std::fs::write(
+        &main,
+        b"<mujoco>\n  <worldbody>\xff</worldbody>\n</mujoco>\n",
+    )
+    .unwrap();
+    let e = mjcf::load(&main, &Options::default()).unwrap_err();
+    assert_eq!((e.line, e.column), (2, 14), "{e}");
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}:2:14: error: byte 0xff is not UTF-8 text; save the file as UTF-8 \
+             (an MJCF file is UTF-8 text)",
+            main.display()
+        )
+    );
+    // The line is shown with the bad byte replaced, the caret under it.
+    let shown = e.with_source();
+    assert!(
+        shown.ends_with("    2 |   <worldbody>\u{FFFD}</worldbody>\n      |              ^"),
+        "{shown}"
+    );
+    // In an included file: at its bad byte there, with the include chain.
+    let top = dir.join("top.xml");
+    std::fs::write(
+        &top,
+        "<mujoco>\n  <include file=\"main.xml\"/>\n</mujoco>\n",
+    )
+    .unwrap();
+    let e = mjcf::load(&top, &Options::default()).unwrap_err();
+    assert!(e.file.ends_with("main.xml"), "{e}");
+    assert_eq!((e.line, e.column), (2, 14), "{e}");
+    assert!(matches!(&*e.kind, ErrorKind::NotUtf8(_)), "{e}");
+    assert_eq!(e.included_from.len(), 1, "{e}");
+    assert!(e.included_from[0].ends_with("top.xml:2:18"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Each bad file: the error kind and where it points.
 #[test]
 fn errors_are_located_and_say_what_to_fix() {

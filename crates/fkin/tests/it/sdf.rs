@@ -481,6 +481,45 @@ fn an_error_in_an_included_file_is_located_there_with_the_include_chain() {
 }
 
 #[test]
+fn regression_a_file_that_is_not_utf8_is_an_error_at_its_first_bad_byte() {
+    let dir = temp_dir("latin1");
+    let bad = dir.join("bad.sdf");
+    std::fs::write(
+        &bad,
+        b"<sdf version=\"1.7\">\n  <model name=\"m\">\xff<link name=\"l\"/></model>\n</sdf>\n",
+    )
+    .unwrap();
+    let e = sdf::load_file(&bad, &Options::default()).unwrap_err();
+    assert_eq!(at(&e), (2, 19), "{e}");
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}:2:19: error: byte 0xff is not UTF-8 text; save the file as UTF-8 \
+             (an SDFormat file is UTF-8 text)",
+            bad.display()
+        )
+    );
+    let shown = e.with_source();
+    assert!(
+        shown.contains("\n    2 |   <model name=\"m\">\u{FFFD}<link"),
+        "{shown}"
+    );
+    // In an included file: at its bad byte there, with the include chain.
+    let top = write(
+        &dir,
+        "top.sdf",
+        "<sdf version=\"1.7\"><model name=\"top\">\n<link name=\"a\"/>\n  <include><uri>bad.sdf</uri></include>\n</model></sdf>",
+    );
+    let e = sdf::load_file(&top, &Options::default()).unwrap_err();
+    assert!(e.location.file.ends_with("bad.sdf"), "{e}");
+    assert_eq!(at(&e), (2, 19), "{e}");
+    assert!(matches!(&*e.kind, ErrorKind::NotUtf8(_)), "{e}");
+    assert_eq!(e.included_from.len(), 1, "{e}");
+    assert!(e.included_from[0].file.ends_with("top.sdf"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn a_ball_joint_turns_the_child_about_the_joint_frame_by_its_quaternion() {
     // The joint frame 1 m along y from the child at (1, 0, 0) (1.6: relative
     // to the child); q = x y z w of a rotation.

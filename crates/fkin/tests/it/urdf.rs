@@ -317,13 +317,13 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
         "duplicate_link.urdf",
         4,
         3,
-        "duplicate link name 'a' (first defined on line 2)",
+        "duplicate link name 'a' (first defined at ",
     ),
     (
         "duplicate_joint.urdf",
         6,
         3,
-        "duplicate joint name 'j' (first defined on line 5)",
+        "duplicate joint name 'j' (first defined at ",
     ),
     (
         "unknown_link.urdf",
@@ -335,7 +335,7 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
         "two_parents.urdf",
         8,
         5,
-        "link 'c' has two parents: joint 'j2' and joint 'j1' (line 5)",
+        "link 'c' has two parents: joint 'j2' and joint 'j1' (at ",
     ),
     ("cycle.urdf", 7, 3, "the joints form a cycle: b → c → a → b"),
     ("no_root.urdf", 4, 3, "the joints form a cycle: b → a → b"),
@@ -674,6 +674,7 @@ pub fn without_positions(mut d: Document) -> Document {
         j.offset = 0;
         j.parent_at = 0;
         j.child_at = 0;
+        j.origin_at = 0;
         j.axis_given = false;
         if let Some(l) = &mut j.limit {
             l.offset = 0;

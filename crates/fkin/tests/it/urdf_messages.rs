@@ -238,7 +238,7 @@ fn a_truncated_file_and_a_model_error_point_where_they_are() {
     let open = "<robot name=\"r\"><link name=\"a\"/>\n<link";
     let e = error(open, "open.urdf");
     assert_eq!(e.location.line, 2, "{}", e.with_source());
-    // An origin too large to compose: at its joint, not at <robot>.
+    // An origin too large to compose: at its xyz, not at <robot>.
     let text = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#)
         .replace("<axis", "<origin xyz=\"1e300 0 0\"/><axis");
     let doc = urdf::parse(&text, "big.urdf").unwrap();
@@ -247,8 +247,104 @@ fn a_truncated_file_and_a_model_error_point_where_they_are() {
         .expect_err("too large");
     assert_eq!(
         (e.location.line, e.location.column),
-        (2, 1),
+        (2, 81),
         "{}",
         e.with_source()
     );
+}
+
+#[test]
+fn regression_a_duplicate_name_gives_the_first_definition_as_file_line_column() {
+    // Both links on one line: a line alone would not say which is first.
+    let text = "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"a\"/>\n</robot>";
+    let e = error(text, "dup.urdf");
+    assert_eq!((e.location.line, e.location.column), (2, 19));
+    assert_eq!(
+        e.to_string(),
+        "dup.urdf:2:19: error: duplicate link name 'a' (first defined at dup.urdf:2:3); \
+         rename one of them"
+    );
+    let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>\n\
+        <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\
+        <joint name=\"j\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>";
+    let e = error(text, "dup.urdf");
+    assert_eq!(
+        e.to_string(),
+        "dup.urdf:2:73: error: duplicate joint name 'j' (first defined at dup.urdf:2:1); \
+         rename one of them"
+    );
+    let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n\
+        <joint name=\"j1\" type=\"fixed\"><parent link=\"a\"/><child link=\"c\"/></joint>\
+        <joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint></robot>";
+    let e = error(text, "two.urdf");
+    assert!(
+        e.to_string()
+            .ends_with("joint 'j2' and joint 'j1' (at two.urdf:2:1) both name it as child"),
+        "{e}"
+    );
+}
+
+#[test]
+fn regression_a_model_error_points_at_the_value_at_fault_not_at_its_joint() {
+    let built = |text: &str| {
+        urdf::parse(text, "r.urdf")
+            .unwrap_or_else(|e| panic!("{}", e.with_source()))
+            .build(text, "r.urdf", &ModelOptions::default())
+            .expect_err("a model error")
+    };
+    let at = |e: &urdf::UrdfError| (e.location.line, e.location.column);
+    let link = |n: &str| format!("<link name=\"{n}\"/>");
+    let fixed = |name: &str, parent: &str, child: &str, inner: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"fixed\"><parent link=\"{parent}\"/>\
+             <child link=\"{child}\"/>{inner}</joint>"
+        )
+    };
+    // Too large alone: at the xyz value, after rpy.
+    let text = format!(
+        "<robot name=\"r\">{}{}\n{}</robot>",
+        link("a"),
+        link("b"),
+        fixed(
+            "j",
+            "a",
+            "b",
+            "\n  <origin rpy=\"0 0 0\" xyz=\"0 1e200 0\"/>"
+        )
+    );
+    let e = built(&text);
+    assert!(matches!(&*e.kind, ErrorKind::Model(_)), "{e}");
+    assert_eq!(at(&e), (3, 28), "{}", e.with_source());
+    // Too large with the fixed joints above it: at the second one's xyz.
+    let text = format!(
+        "<robot name=\"r\">{}{}{}\n{}\n{}</robot>",
+        link("a"),
+        link("b"),
+        link("c"),
+        fixed("j1", "a", "b", "<origin xyz=\"1e150 0 0\"/>"),
+        fixed("j2", "b", "c", "<origin xyz=\"1e150 0 0\"/>")
+    );
+    let e = built(&text);
+    assert!(e.to_string().contains("'j2'"), "{e}");
+    assert_eq!(at(&e), (3, 79), "{}", e.with_source());
+    // A mimic chain that overflows: at the <mimic> of the joint named.
+    let slide = |name: &str, parent: &str, child: &str, inner: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"prismatic\"><parent link=\"{parent}\"/>\
+             <child link=\"{child}\"/><limit lower=\"-1\" upper=\"1\"/>{inner}</joint>\n"
+        )
+    };
+    let text = format!(
+        "<robot name=\"r\">{}{}{}{}\n{}{}{}</robot>",
+        link("a"),
+        link("b"),
+        link("c"),
+        link("d"),
+        slide("j1", "a", "b", ""),
+        slide("j2", "b", "c", "<mimic joint=\"j1\" multiplier=\"1e200\"/>"),
+        slide("j3", "c", "d", "<mimic joint=\"j2\" multiplier=\"1e200\"/>")
+    );
+    let e = built(&text);
+    assert!(e.to_string().contains("'j3'"), "{e}");
+    assert_eq!(at(&e), (4, 99), "{}", e.with_source());
 }

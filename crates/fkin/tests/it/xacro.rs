@@ -568,6 +568,38 @@ fn xml_errors_have_positions() {
 }
 
 #[test]
+fn regression_a_duplicate_name_in_an_expansion_names_both_definitions_in_the_source() {
+    let d = dir("duplicate");
+    let p = write(
+        &d,
+        "r.urdf.xacro",
+        &format!(
+            "<robot name=\"r\" {NS}>\n  <xacro:macro name=\"l\" params=\"n\">\n    \
+             <link name=\"${{n}}\"/>\n  </xacro:macro>\n  <xacro:l n=\"a\"/>\n  \
+             <xacro:l n=\"a\"/>\n</robot>"
+        ),
+    );
+    let x = expand_document(&p, Vec::<(String, String)>::new(), &Options::default()).unwrap();
+    let mut e = fkin::urdf::parse(&x.xml, "r.urdf[xacro]").unwrap_err();
+    let stack = x.source_map.relocate_error(&mut e);
+    let file = p.display().to_string();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{file}:3:5: error: duplicate link name 'a' (first defined at {file}:3:5); \
+             rename one of them"
+        )
+    );
+    assert_eq!(
+        stack,
+        format!(
+            "\n  in macro 'l' called from {file}:6:3\
+             \n  (first definition in macro 'l' called from {file}:5:3)"
+        )
+    );
+}
+
+#[test]
 fn undeclared_xacro_prefix_still_expands() {
     // minidom, which the reference uses, does not check prefixes.
     let out = run(
