@@ -346,7 +346,13 @@ pub fn read_sdf(
     if floating_base {
         options = options.with_floating_base();
     }
-    let sdf = fkin::sdf::load_file(path, &options).map_err(|e| CliError(e.with_source()))?;
+    let sdf = if is_stream(path) {
+        let text = read_text(path, "SDFormat file")?;
+        fkin::sdf::parse_str(&text, &path.display().to_string(), &options)
+    } else {
+        fkin::sdf::load_file(path, &options)
+    }
+    .map_err(|e| CliError(e.with_source()))?;
     if strict {
         if let Some(w) = sdf.warnings.iter().find(|w| w.kind.is_lenience()) {
             return Err(CliError(format!(
@@ -369,12 +375,68 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
     read_dh_file(path).map(|f| f.table)
 }
 
+/// The most a stream (a pipe, `/dev/stdin`) is read for one file.
+const STREAM_LIMIT: u64 = 64 << 20;
+
+/// What was read of the streams named on the command line.
+static STREAMS: std::sync::Mutex<Vec<(PathBuf, std::sync::Arc<[u8]>)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// Whether `path` is a stream (a pipe, a terminal, `/dev/stdin`, `<(cmd)`):
+/// neither a regular file nor a folder, so readable once only.
+pub fn is_stream(path: &std::path::Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+/// The bytes of a file named on the command line. A stream can be read
+/// once only, while a command may read its file twice (its format, then
+/// its content): a stream's bytes, at most 64 MiB, are kept for the run.
+pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
+    if !is_stream(path) {
+        return std::fs::read(path);
+    }
+    let mut streams = STREAMS
+        .lock()
+        .map_err(|_| std::io::Error::other("an earlier read failed"))?;
+    if let Some((_, b)) = streams.iter().find(|(p, _)| p == path) {
+        return Ok(b.to_vec());
+    }
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(
+        &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
+        &mut bytes,
+    )?;
+    if bytes.len() as u64 > STREAM_LIMIT {
+        return Err(std::io::Error::other(
+            "more than 64 MiB from a stream; save it to a file",
+        ));
+    }
+    streams.push((path.to_path_buf(), bytes.as_slice().into()));
+    Ok(bytes)
+}
+
+/// The first `n` bytes of a file named on the command line (fewer when it
+/// is shorter; none when it cannot be read), without using up a stream.
+pub fn head(path: &std::path::Path, n: usize) -> Vec<u8> {
+    if is_stream(path) {
+        let mut b = read_bytes(path).unwrap_or_default();
+        b.truncate(n);
+        return b;
+    }
+    let mut head = vec![0u8; n];
+    let got = std::fs::File::open(path)
+        .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
+        .unwrap_or(0);
+    head.truncate(got);
+    head
+}
+
 /// A file's text; one that is not UTF-8 is an error at the first bad byte,
 /// with its line and column and that line (read lossily) with a caret, as
 /// the MJCF and SDFormat readers show it.
 pub fn read_text(path: &std::path::Path, kind: &str) -> Result<String, CliError> {
     let bytes =
-        std::fs::read(path).map_err(|e| format!("cannot read {kind} '{}': {e}", path.display()))?;
+        read_bytes(path).map_err(|e| format!("cannot read {kind} '{}': {e}", path.display()))?;
     String::from_utf8(bytes).map_err(|e| {
         let (line, column, what) = fkin::diagnostic::not_utf8(&e);
         let text = String::from_utf8_lossy(e.as_bytes());

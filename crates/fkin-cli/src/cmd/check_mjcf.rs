@@ -15,12 +15,8 @@ use crate::{CliError, CliResult};
 
 /// Whether the file's top element is `<mujoco>` (MJCF rather than URDF).
 pub fn is_mjcf(path: &Path) -> bool {
-    let Ok(mut f) = std::fs::File::open(path) else {
-        return false;
-    };
-    let mut head = vec![0u8; 8192];
-    let n = std::io::Read::read(&mut f, &mut head).unwrap_or(0);
-    let text = String::from_utf8_lossy(&head[..n]);
+    let head = crate::source::head(path, 8192);
+    let text = String::from_utf8_lossy(&head);
     let mut rest: &str = &text;
     // Skip the declaration, comments and processing instructions.
     loop {
@@ -88,7 +84,13 @@ fn unenforced(m: &Mjcf) -> String {
 
 /// Loads `--mjcf FILE`; says on stderr what the tree does not enforce.
 pub fn load(path: &Path) -> Result<Robot, CliError> {
-    let m = fkin::mjcf::load(path, &Options::default()).map_err(|e| CliError(e.with_source()))?;
+    let m = if crate::source::is_stream(path) {
+        let text = crate::source::read_text(path, "MJCF file")?;
+        fkin::mjcf::parse(&text, &path.display().to_string(), &Options::default())
+    } else {
+        fkin::mjcf::load(path, &Options::default())
+    }
+    .map_err(|e| CliError(e.with_source()))?;
     let what = unenforced(&m);
     if !what.is_empty() {
         eprintln!(

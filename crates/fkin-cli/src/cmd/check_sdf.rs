@@ -22,11 +22,8 @@ pub fn is_sdf(path: &Path) -> bool {
     {
         return true;
     }
-    let mut head = [0u8; 512];
-    let n = std::fs::File::open(path)
-        .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
-        .unwrap_or(0);
-    let text = String::from_utf8_lossy(&head[..n]);
+    let head = crate::source::head(path, 512);
+    let text = String::from_utf8_lossy(&head);
     // The first element, past the declaration and comments.
     let mut rest = text.as_ref();
     loop {

@@ -60,8 +60,7 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     let lower = input.to_ascii_lowercase();
     if lower.ends_with(".toml") {
         // A DH table or a product of exponentials: told by the content.
-        let text = std::fs::read_to_string(input)
-            .map_err(|e| CliError(format!("cannot read '{input}': {e}")))?;
+        let text = crate::source::read_text(std::path::Path::new(input), "DH or POE file")?;
         match fkin::dh::file_kind(&text) {
             Some((fkin::dh::FileKind::Poe, _)) => r.poe = Some(PathBuf::from(input)),
             _ => r.dh = Some(PathBuf::from(input)),
@@ -84,7 +83,38 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         r.robot = Some(input.clone());
         return Ok(r);
     }
-    if std::path::Path::new(input).exists() {
+    let path = std::path::Path::new(input);
+    if path.exists() && !path.is_dir() {
+        // No telling extension (a pipe, `/dev/stdin`): told by the content.
+        let head = crate::source::head(path, 8192);
+        let text = String::from_utf8_lossy(&head);
+        let text = text.trim_start_matches('\u{feff}').trim_start();
+        if super::check_mjcf::is_mjcf(path) {
+            r.mjcf = Some(PathBuf::from(input));
+            return Ok(r);
+        }
+        if super::check_sdf::is_sdf(path) {
+            r.sdf = Some(PathBuf::from(input));
+            return Ok(r);
+        }
+        if text.starts_with('<') {
+            r.urdf = Some(PathBuf::from(input));
+            return Ok(r);
+        }
+        let whole = crate::source::read_bytes(path).unwrap_or_default();
+        match std::str::from_utf8(&whole)
+            .ok()
+            .and_then(fkin::dh::file_kind)
+        {
+            Some((fkin::dh::FileKind::Poe, _)) => r.poe = Some(PathBuf::from(input)),
+            Some(_) => r.dh = Some(PathBuf::from(input)),
+            None => {}
+        }
+        if r.poe.is_some() || r.dh.is_some() {
+            return Ok(r);
+        }
+    }
+    if path.exists() {
         return Err(CliError(format!(
             "'{input}': unknown file type; give a DH table or POE file (.toml), a URDF (.urdf) or an SDFormat file (.sdf)"
         )));

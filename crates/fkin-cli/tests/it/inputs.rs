@@ -439,3 +439,69 @@ fn a_file_that_is_not_utf8_is_an_error_at_its_first_bad_byte() {
         "this is not a text file",
     );
 }
+
+/// `fkin ARGS` with `input` on standard input.
+fn fkin_stdin(args: &[&str], input: &[u8]) -> (i32, String, String) {
+    use std::io::Write;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    // A reader that stops early closes the pipe: not an error here.
+    let _ = stdin.write_all(input);
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn regression_a_file_on_standard_input_is_read_once_by_the_commands_that_look_at_its_format() {
+    // `check` and `convert` look at a file's start to tell its format, then
+    // read it: from a pipe, the second read used to get nothing ("the
+    // document does not have a root node", "unknown file type").
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../fkin/tests/data");
+    for (file, check_says, convert_to, convert_says) in [
+        (
+            "urdf/all_joint_types.urdf",
+            "robot 'all_joint_types' (/dev/stdin)",
+            "urdf",
+            "<robot name=\"all_joint_types\">",
+        ),
+        (
+            "mjcf/panda.xml",
+            "MJCF model 'panda' (/dev/stdin)",
+            "mdh",
+            "panda: 7 joints (RRRRRRR), modified DH",
+        ),
+        (
+            "sdf/two_link_arm_1_9.sdf",
+            "model 'two_link_arm' (/dev/stdin, SDFormat 1.9)",
+            "urdf",
+            "<robot name=\"two_link_arm\">",
+        ),
+    ] {
+        let bytes = std::fs::read(format!("{data}/{file}")).unwrap();
+        let (code, out, err) = fkin_stdin(&["check", "/dev/stdin"], &bytes);
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(out.contains(check_says), "{file}: {out}");
+        let (code, out, err) = fkin_stdin(&["convert", "/dev/stdin", "--to", convert_to], &bytes);
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(out.contains(convert_says), "{file}: {out}");
+    }
+    // A DH table, told from a POE file by its keys.
+    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    let (code, out, err) = fkin_stdin(
+        &["convert", "/dev/stdin", "--to", "urdf"],
+        &std::fs::read(puma).unwrap(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("<robot name=\"puma560\">"), "{out}");
+}
