@@ -109,16 +109,17 @@ fn with_caret(message: &str, source_line: &str, column: usize) -> String {
 
 /// Reads a URDF file, or a xacro file (by its `.xacro` extension or the
 /// xacro namespace in its text) expanded in memory with `xacro_args` and
-/// `package_dirs` for `$(find)`, as the CLI does: the checked document and
-/// the warnings. URDF errors in an expansion name `FILE[xacro]` and the line
-/// of the expanded text.
+/// `package_dirs` for `$(find)`, as the CLI does, and builds its model with
+/// `options`: the model and the warnings. Errors and warnings in an
+/// expansion point at the xacro source that wrote what is at fault.
 fn read_urdf(
     py: Python<'_>,
     path: &Path,
     text: &str,
     package_dirs: &[PathBuf],
     xacro_args: &[(String, String)],
-) -> PyResult<(fkin::urdf::Urdf, Vec<String>)> {
+    options: &ModelOptions,
+) -> PyResult<(fkin::Model, Vec<String>)> {
     let mut file = path.display().to_string();
     let mut warnings: Vec<String> = Vec::new();
     let expanded;
@@ -148,7 +149,7 @@ fn read_urdf(
     let at_source = |l: &mut fkin::urdf::Location| -> String {
         map.as_ref().map_or_else(String::new, |m| m.relocate(l))
     };
-    let mut urdf = fkin::urdf::parse(text, &file).map_err(|mut e| {
+    let urdf_err = |mut e: fkin::urdf::UrdfError| {
         let stack = map
             .as_ref()
             .map_or_else(String::new, |m| m.relocate_error(&mut e));
@@ -160,7 +161,8 @@ fn read_urdf(
             Some(e.location.line),
             Some(e.location.column),
         )
-    })?;
+    };
+    let mut urdf = fkin::urdf::parse(text, &file).map_err(urdf_err)?;
     for w in &mut urdf.warnings {
         at_source(&mut w.location);
     }
@@ -170,7 +172,8 @@ fn read_urdf(
         at_source(&mut w.location);
         warnings.push(w.to_string());
     }
-    Ok((urdf, warnings))
+    let model = urdf.build(text, &file, options).map_err(urdf_err)?;
+    Ok((model, warnings))
 }
 
 fn args_vec(args: Option<BTreeMap<String, String>>) -> Vec<(String, String)> {
@@ -214,22 +217,12 @@ pub(crate) fn load(
                 ));
             }
             let dirs = package_dirs.unwrap_or_default();
-            let (urdf, warnings) = read_urdf(py, &path, &text, &dirs, &xacro_args)?;
             let options = if floating_base {
                 ModelOptions::floating()
             } else {
                 ModelOptions::default()
             };
-            let model = urdf.model(&options).map_err(|e| {
-                file_err(
-                    py,
-                    "UrdfError",
-                    format!("{file}: error: {e}"),
-                    &file,
-                    None,
-                    None,
-                )
-            })?;
+            let (model, warnings) = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
             let mut robot = Robot::new(model, None, "URDF");
             robot.warnings = warnings;
             Ok(robot)
@@ -297,18 +290,9 @@ pub(crate) fn check(
     match kind_of(&path, &text) {
         Kind::Urdf | Kind::Xacro => {
             let dirs = package_dirs.unwrap_or_default();
-            let (urdf, warnings) = read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args))?;
-            let file = path.display().to_string();
-            urdf.model(&ModelOptions::default()).map_err(|e| {
-                file_err(
-                    py,
-                    "UrdfError",
-                    format!("{file}: error: {e}"),
-                    &file,
-                    None,
-                    None,
-                )
-            })?;
+            let options = ModelOptions::default();
+            let (_, warnings) =
+                read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args), &options)?;
             Ok(warnings)
         }
         Kind::Dh | Kind::Poe => {

@@ -588,3 +588,27 @@ def test_a_file_that_is_not_utf8_is_a_file_error_at_its_first_bad_byte(tmp_path:
         fkin.load(bad)
     assert e.value.line == 2 and e.value.column == 14, e.value
     assert "save the file as UTF-8" in str(e.value)
+
+
+def test_a_model_error_points_at_the_value_at_fault_as_the_cli_does(tmp_path: Path, fkin_cli: str) -> None:
+    path = tmp_path / "far.urdf"
+    path.write_text(
+        '<robot name="r">\n'
+        '  <link name="a"/><link name="b"/>\n'
+        '  <joint name="j" type="revolute">\n'
+        '    <parent link="a"/><child link="b"/>\n'
+        '    <limit lower="-1" upper="1" effort="1" velocity="1"/>\n'
+        '    <origin xyz="1e300 0 0"/>\n'
+        "  </joint>\n"
+        "</robot>\n"
+    )
+    for call in (fkin.load, fkin.check):
+        with pytest.raises(fkin.UrdfError) as info:
+            call(path)
+        e = info.value
+        # The caret under the translation in xyz, not under <joint>.
+        assert (e.line, e.column) == (6, 18), str(e)
+        assert str(e).startswith(f"{path}:6:18: error: "), str(e)
+    cli = subprocess.run([fkin_cli, "check", str(path)], capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert f"{path}:6:18: error: " in cli.stderr, cli.stderr
