@@ -56,6 +56,15 @@ pub enum PoeError {
         /// Why.
         kind: String,
     },
+    /// The model's `q` does not follow the chain from the root (a URDF
+    /// that declares a joint before the joint above it).
+    #[error("joint '{joint}' is below '{above}' on the chain but before it in q: a product of exponentials takes q in chain order, root first; declare the joints in that order (fkin convert --to poe writes the chain with its own q)")]
+    OutOfOrder {
+        /// The joint that comes first in `q`.
+        joint: String,
+        /// The joint above it on the chain.
+        above: String,
+    },
     /// A frame id beyond the model.
     #[error("frame id {frame} is out of range: the model has {count} frames")]
     UnknownFrame {
@@ -154,7 +163,9 @@ impl PoeChain {
 
     /// Extracts `(S_i, M)` of the serial chain from the universe to `tip`,
     /// at the model's zero configuration. Every moving joint of the model
-    /// must lie on that chain, be one screw and not be a mimic joint.
+    /// must lie on that chain, be one screw and not be a mimic joint, and
+    /// the model's `q` must list them root first (then the chain's `q` is
+    /// the model's).
     ///
     /// # Errors
     /// [`PoeError`] when the model is not such a serial chain.
@@ -165,8 +176,9 @@ impl PoeChain {
     /// [`PoeChain::from_model`] for the chain from the universe to `tip` of
     /// any model: the moving joints off that chain (a gripper's fingers,
     /// another arm) cannot move the tip and are left out, and are returned
-    /// by name. The chain's variables are then those of its own joints, in
-    /// the model's order ([`PoeChain::joint_names`]), not the model's `q`.
+    /// by name. The chain's variables are then those of its own joints in
+    /// chain order, root first ([`PoeChain::joint_names`]), not the model's
+    /// `q`.
     ///
     /// # Errors
     /// [`PoeError`] when a joint on the chain is not one screw or is a
@@ -215,7 +227,7 @@ impl PoeChain {
         let mut space = Vec::new();
         let mut names = Vec::new();
         let mut limits = Vec::new();
-        // The chain in q order, so that q maps onto the screws one to one.
+        // The screws in chain order, root first: the product's order.
         let mut ordered: Vec<(usize, model::JointId, f64)> = Vec::new();
         for &jid in &chain {
             let j = &model.joints()[jid.0];
@@ -238,7 +250,16 @@ impl PoeChain {
             }
             ordered.push((index, jid, scale));
         }
-        ordered.sort_by_key(|o| o.0);
+        if whole {
+            // The model's q must then be the chain's, one value per screw
+            // in the product's order.
+            if let Some(w) = ordered.windows(2).find(|w| w[1].0 < w[0].0) {
+                return Err(PoeError::OutOfOrder {
+                    joint: model.joints()[w[1].1 .0].name.clone(),
+                    above: model.joints()[w[0].1 .0].name.clone(),
+                });
+            }
+        }
         for (_, jid, scale) in ordered {
             let j = &model.joints()[jid.0];
             let Some((axis, point)) = model.joint_axis_in_world(&data, jid) else {

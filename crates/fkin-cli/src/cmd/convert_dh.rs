@@ -40,6 +40,31 @@ pub fn frame_or(
     }
 }
 
+/// Says on stderr when the converted chain takes its joints in another
+/// order than the model's `q` (`variables`: the model's `q` index of each
+/// of the chain's values, root first), so that the same joint values are
+/// not given in the wrong order.
+fn order_note(model: &Model, variables: &[usize], what: &str) {
+    if variables.windows(2).all(|w| w[0] < w[1]) {
+        return;
+    }
+    let names = |order: &[usize]| {
+        order
+            .iter()
+            .map(|&i| model.variables()[i].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut sorted = variables.to_vec();
+    sorted.sort_unstable();
+    eprintln!(
+        "fkin: note: the {what} take the joints in chain order, root first ({}), not in the \
+         input's q order ({}): give their values in that order",
+        names(variables),
+        names(&sorted)
+    );
+}
+
 /// Extracts and prints the DH table of `model` between `base` and `tip`
 /// (default: the root link and the end effector).
 ///
@@ -66,6 +91,7 @@ pub fn run_dh(
     for w in &x.warnings {
         eprintln!("fkin: warning: {w}");
     }
+    order_note(model, &x.variables, "table's rows");
     let base_name = &model.frames()[base_id.0].name;
     let tip_name = &model.frames()[tip_id.0].name;
     if x.residual.is_nan() || x.residual > 1e-9 {
@@ -226,6 +252,15 @@ pub fn run_poe(
             chain.joint_names.join(", ")
         );
     }
+    let indices: Vec<usize> = chain
+        .joint_names
+        .iter()
+        .filter_map(|n| {
+            let j = model.joint_id(n)?;
+            model.variables().iter().position(|v| v.joint == j)
+        })
+        .collect();
+    order_note(model, &indices, "screws");
     // Re-express in the base frame (identity for the root link itself).
     let root_from_base = {
         let mut data = fkin::Data::new(model);

@@ -288,3 +288,66 @@ fn a_table_in_degrees_converts_to_a_table_in_degrees() {
     assert!(toml.contains("angles = \"radians\""), "{toml}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn regression_joints_declared_tip_first_convert_in_chain_order_with_a_note() {
+    let dir = std::env::temp_dir().join(format!("fkin-tip-first-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("rev.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="rev">
+  <link name="l0"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.3 0 0.1" rpy="0.2 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0.1 0" rpy="0 0.3 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j1" type="revolute"><parent link="l0"/><child link="l1"/>
+    <origin xyz="0 0 0.5"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>
+"#,
+    )
+    .unwrap();
+    let u = urdf.to_str().unwrap();
+    let expected = position(&[
+        "pose",
+        "--urdf",
+        u,
+        "--q",
+        "0.3,0.5,0.7",
+        "--frame",
+        "l3",
+        "--format",
+        "json",
+    ]);
+    for (to, flag) in [("poe", "--poe"), ("mdh", "--dh"), ("dh", "--dh")] {
+        let (code, toml, err) =
+            fkin(&["convert", u, "--to", to, "--tip", "l3", "--format", "toml"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            err.contains(
+                "chain order, root first (j1, j2, j3), not in the input's q order (j3, j2, j1)"
+            ),
+            "{to}: {err}"
+        );
+        let path = dir.join(format!("rev-{to}.toml"));
+        std::fs::write(&path, toml).unwrap();
+        // The same joint values, in the chain's order.
+        let got = position(&[
+            "pose",
+            flag,
+            path.to_str().unwrap(),
+            "--q",
+            "0.7,0.5,0.3",
+            "--format",
+            "json",
+        ]);
+        for k in 0..3 {
+            assert!(
+                (got[k] - expected[k]).abs() < 1e-9,
+                "{to}: {got:?} vs {expected:?}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

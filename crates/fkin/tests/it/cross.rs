@@ -260,3 +260,41 @@ fn the_poe_of_a_chain_leaves_out_the_joints_off_it_and_equals_the_model() {
         }
     }
 }
+
+#[test]
+fn regression_the_poe_of_joints_declared_tip_first_is_in_chain_order_and_equals_the_model() {
+    // q is the file's order (j3, j2, j1), the chain's is root first (j1, j2,
+    // j3): the screws used to be multiplied in q order, so the POE of this
+    // arm gave the wrong pose.
+    let urdf = r#"<robot name="rev">
+      <link name="l0"/><link name="l1"/><link name="l2"/><link name="l3"/>
+      <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+        <origin xyz="0.3 0 0.1" rpy="0.2 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+      <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
+        <origin xyz="0.4 0.1 0" rpy="0 0.3 0"/><axis xyz="0 0 1"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+      <joint name="j1" type="revolute"><parent link="l0"/><child link="l1"/>
+        <origin xyz="0 0 0.5"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    </robot>"#;
+    let model = fkin::urdf::load_model(urdf, "rev.urdf", &Default::default()).unwrap();
+    let tip = model.frame_id("l3").unwrap();
+    // The strict form (calibration's): its q would not be the model's.
+    let err = PoeChain::from_model(&model, tip).unwrap_err();
+    assert!(
+        matches!(&err, fkin::poe::PoeError::OutOfOrder { joint, above } if joint == "j2" && above == "j1"),
+        "{err}"
+    );
+    let (chain, left_out) = PoeChain::from_model_chain(&model, tip).unwrap();
+    assert!(left_out.is_empty());
+    assert_eq!(chain.joint_names, ["j1", "j2", "j3"]);
+    let mut data = Data::new(&model);
+    for q in random::configurations(&model, 100, 5) {
+        forward_kinematics_frames(&model, &mut data, &q).unwrap();
+        let chain_q = [q[2], q[1], q[0]];
+        for pose in [
+            chain.fk_space(&chain_q).unwrap(),
+            chain.fk_body(&chain_q).unwrap(),
+        ] {
+            assert_close(&pose, data.frame(tip).unwrap(), 1e-12, "tip-first POE");
+        }
+    }
+}
