@@ -659,9 +659,11 @@ impl Robot {
     }
 
     /// Yoshikawa's manipulability sqrt(det(J J^T)) of the aligned Jacobian's
-    /// rows chosen by axes ("all", "trans", "rot"; with fewer joints than rows,
-    /// the product of the singular values): a float, or (N,) for a batch.
-    #[pyo3(signature = (q, frame=None, *, axes="all", out=None, threads=None))]
+    /// rows chosen by axes ("trans", the default as on the command line: a
+    /// measure in metres; "rot"; "all", Robotics Toolbox's default, which
+    /// mixes metres and radians; with fewer joints than rows, the product
+    /// of the singular values): a float, or (N,) for a batch.
+    #[pyo3(signature = (q, frame=None, *, axes="trans", out=None, threads=None))]
     fn manipulability<'py>(
         &self,
         py: Python<'py>,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 from pathlib import Path
@@ -188,10 +189,12 @@ def test_jacobian_references_and_manipulability_axes() -> None:
         dq[k] = eps
         num = (PUMA.fk(q + dq)[:3, 3] - PUMA.fk(q - dq)[:3, 3]) / (2 * eps)
         np.testing.assert_allclose(ja[:3, k], num, atol=1e-8)
-    w = PUMA.manipulability(q)
+    w = PUMA.manipulability(q, axes="all")
     assert w == pytest.approx(math.sqrt(np.linalg.det(ja @ ja.T)), rel=1e-9)
     wt = PUMA.manipulability(q, axes="trans")
     assert wt == pytest.approx(math.sqrt(np.linalg.det(ja[:3] @ ja[:3].T)), rel=1e-9)
+    # The default is the command line's: the translation rows.
+    assert PUMA.manipulability(q) == wt
     wr = PUMA.manipulability(q, axes="rot")
     assert wr == pytest.approx(math.sqrt(np.linalg.det(ja[3:] @ ja[3:].T)), rel=1e-9)
     with pytest.raises(ValueError, match="axes="):
@@ -612,3 +615,17 @@ def test_a_model_error_points_at_the_value_at_fault_as_the_cli_does(tmp_path: Pa
     cli = subprocess.run([fkin_cli, "check", str(path)], capture_output=True, text=True)
     assert cli.returncode == 2
     assert f"{path}:6:18: error: " in cli.stderr, cli.stderr
+
+
+def test_manipulability_defaults_agree_with_the_cli(fkin_cli: str) -> None:
+    q = [0.1, -0.3, 0.2, -2.0, 0.4, 1.8, 0.7]
+    panda = fkin.robot("panda")
+    cli = subprocess.run(
+        [fkin_cli, "jacobian", "--robot", "panda", "--q", ",".join(map(str, q)), "--format", "json"],
+        capture_output=True,
+        text=True,
+    )
+    assert cli.returncode == 0, cli.stderr
+    m = json.loads(cli.stdout)["manipulability"]
+    assert m["axes"] == "trans"
+    assert panda.manipulability(q) == pytest.approx(m["value"], rel=1e-12)

@@ -72,9 +72,7 @@ def test_puma560_matches_robotics_toolbox() -> None:
         np.testing.assert_allclose(ours.jacobian(q), puma.jacob0(q), atol=1e-9)
         np.testing.assert_allclose(builtin.jacobian(q), puma.jacob0(q), atol=1e-9)
         np.testing.assert_allclose(ours.jacobian(q, reference="body"), puma.jacobe(q), atol=1e-9)
-        assert ours.manipulability(q) == np.float64(puma.manipulability(q)).item() or abs(
-            ours.manipulability(q) - puma.manipulability(q)
-        ) < 1e-9
+        assert abs(ours.manipulability(q, axes="all") - puma.manipulability(q)) < 1e-9
         assert abs(ours.manipulability(q, axes="trans") - puma.manipulability(q, axes="trans")) < 1e-9
     # The batched C path of the toolbox, end pose only.
     np.testing.assert_allclose(builtin.fk(Q), puma.ets().eval(Q), atol=1e-9)

@@ -124,7 +124,7 @@ class Robot:
         q: Union[Sequence[float], Mapping[str, float]],
         frame: Optional[str] = None,
         *,
-        axes: Literal["all", "trans", "rot"] = "all",
+        axes: Literal["all", "trans", "rot"] = "trans",
         out: None = None,
         threads: Optional[int] = None,
     ) -> float: ...
@@ -134,7 +134,7 @@ class Robot:
         q: npt.ArrayLike,
         frame: Optional[str] = None,
         *,
-        axes: Literal["all", "trans", "rot"] = "all",
+        axes: Literal["all", "trans", "rot"] = "trans",
         out: Optional[_FloatArray] = None,
         threads: Optional[int] = None,
     ) -> Union[float, _FloatArray]: ...
