@@ -236,15 +236,33 @@ fn robot_inputs(r: &RobotArgs) -> Vec<&Path> {
 }
 
 /// The nominal product of exponentials of a robot.
+/// Its joints are in chain order, root first; the measurements' columns
+/// are matched by name, so a URDF that declares them in another order is
+/// read alike (a note says so: the calibrated files take q in chain order).
 fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
     let model = &robot.model;
-    PoeChain::from_model(model, model.end_effector()).map_err(|e| {
+    let fail = |e: &dyn std::fmt::Display| {
         CliError(format!(
             "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
              revolute, prismatic or helical joints, each driven by its own variable",
             robot.name
         ))
-    })
+    };
+    let (chain, left_out) =
+        PoeChain::from_model_chain(model, model.end_effector()).map_err(|e| fail(&e))?;
+    if let Some(j) = left_out.first() {
+        return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
+    }
+    let indices: Vec<usize> = chain
+        .joint_names
+        .iter()
+        .filter_map(|n| {
+            let j = model.joint_id(n)?;
+            model.variables().iter().position(|v| v.joint == j)
+        })
+        .collect();
+    super::convert_dh::order_note(model, &indices, "calibrated chain and its files");
+    Ok(chain)
 }
 
 /// The calibration model of a robot.
@@ -711,7 +729,10 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
         if o.outlier_fraction > 0.0 { format!(", {} outliers of {} m", o.outlier_fraction, o.outlier_size) } else { String::new() }
     );
     let mut files = vec![
-        format!("{header}{}", calibrate::write_csv(&data)),
+        format!(
+            "{header}{}",
+            calibrate::write_csv_named(&data, &chain.joint_names)
+        ),
         truth.to_toml(),
     ];
     if let Some(k) = a.validation {
@@ -724,7 +745,7 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
             .map_err(|e| CliError(e.to_string()))?;
         files.push(format!(
             "# validation poses of the same robot, no outliers\n{}",
-            calibrate::write_csv(&v)
+            calibrate::write_csv_named(&v, &chain.joint_names)
         ));
     }
     for (p, text) in pending.into_iter().zip(files) {

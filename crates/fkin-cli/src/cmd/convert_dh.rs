@@ -44,7 +44,7 @@ pub fn frame_or(
 /// order than the model's `q` (`variables`: the model's `q` index of each
 /// of the chain's values, root first), so that the same joint values are
 /// not given in the wrong order.
-fn order_note(model: &Model, variables: &[usize], what: &str) {
+pub fn order_note(model: &Model, variables: &[usize], what: &str) {
     if variables.windows(2).all(|w| w[0] < w[1]) {
         return;
     }

@@ -365,3 +365,78 @@ fn millimetres_read_as_metres_give_a_warning_that_names_the_fix() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("warning"), "{err}");
 }
+
+#[test]
+fn regression_a_urdf_that_declares_its_joints_tip_first_calibrates() {
+    // q is the file's order (j2, j1); the chain's is j1, j2. The nominal
+    // model used to multiply the screws in q order: exact data then
+    // "missed" by hundreds of millimetres.
+    let d = dir("tip-first");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    std::fs::write(
+        p("arm.urdf"),
+        r#"<robot name="arm">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tool"/>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0.1 0.2" rpy="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="tcp" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0.3 0 0"/></joint>
+</robot>
+"#,
+    )
+    .unwrap();
+    let arm = p("arm.urdf");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--urdf",
+        &arm,
+        "--poses",
+        "12",
+        "--errors",
+        "0",
+        "--angle-errors",
+        "0",
+        "--frame-errors",
+        "0",
+        "--noise",
+        "0",
+        "-o",
+        &p("m.csv"),
+        "--truth",
+        &p("truth.toml"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("chain order, root first (j1, j2)"), "{err}");
+    // Columns named by joint, so the file reads in one order only; each row
+    // is the URDF's own pose of the tool.
+    let csv = std::fs::read_to_string(p("m.csv")).unwrap();
+    let mut rows = csv.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(rows.next(), Some("j1,j2,x,y,z"));
+    for row in rows.take(3) {
+        let v: Vec<&str> = row.split(',').collect();
+        let at = end_position(&[
+            "pose",
+            "--urdf",
+            &arm,
+            "--joint",
+            &format!("j1={}", v[0]),
+            "--joint",
+            &format!("j2={}", v[1]),
+            "--frame",
+            "tool",
+            "--format",
+            "json",
+        ]);
+        for k in 0..3 {
+            let want: f64 = v[2 + k].parse().unwrap();
+            assert!((at[k] - want).abs() < 1e-12, "{row}: {at:?}");
+        }
+    }
+    let (code, out, err) = fkin(&["calibrate", "--urdf", &arm, "--measurements", &p("m.csv")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("fitting set, nominal:     RMS 0 mm"), "{out}");
+    assert!(!err.contains("warning"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

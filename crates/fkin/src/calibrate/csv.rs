@@ -337,10 +337,25 @@ fn read_table(
 /// The measurements as a file [`read_csv`] reads back (radians, metres,
 /// full precision), joints named `q1`…`qN`.
 pub fn write_csv(data: &[Measurement]) -> String {
+    write_csv_named(data, &[])
+}
+
+/// [`write_csv`] with the joint columns named `joints` (`q1`…`qN` where
+/// a name is missing or empty), so that the file cannot be read in another
+/// joint order.
+pub fn write_csv_named(data: &[Measurement], joints: &[String]) -> String {
     let n = data.first().map_or(0, |m| m.q.len());
     let quat = data.iter().any(|m| m.orientation.is_some());
     let tool = data.iter().any(|m| m.tool_point != [0.0; 3]);
-    let mut head: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
+    let mut head: Vec<String> = (1..=n)
+        .map(|i| {
+            joints
+                .get(i - 1)
+                .filter(|j| !j.is_empty())
+                .cloned()
+                .unwrap_or_else(|| format!("q{i}"))
+        })
+        .collect();
     head.extend(["x", "y", "z"].map(String::from));
     if quat {
         head.extend(["qx", "qy", "qz", "qw"].map(String::from));
