@@ -13,8 +13,9 @@
 //!    the arm; ties go to the first in depth-first order (file order for
 //!    URDF), and are reported. Limbs that differ only in their last joint
 //!    (two independent fingers) end at the joint before; a *hand* — an arm
-//!    joint with several limbs of at most four joints below it and more
-//!    joints above — ends its limbs there (TIAGo's and G1's fingers).
+//!    joint with several limbs of at most four joints below it, or three
+//!    limbs or more of any length, and more joints above than below — ends
+//!    its limbs there (G1's fingers, and TIAGo's of seven joints each).
 //! 3. The end effector is the frame rigidly attached after the limb's last
 //!    joint: a tool frame if there is one, else the link frame farthest from
 //!    that joint (the tool point sticks out: `panda_hand_tcp`, UR's
@@ -39,6 +40,10 @@ const NAMED_GRIPPER_AFTER: usize = 4;
 
 /// The most joints a finger of a hand has below the palm.
 const HAND_FINGER: usize = 4;
+
+/// Limbs below one joint that make it a hand whatever their length (still
+/// shorter than the arm above).
+const HAND_FINGERS: usize = 3;
 
 /// A candidate end effector: the frame after one limb's last arm joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,11 +145,10 @@ pub fn choose(model: &Model) -> Choice {
         while let Some(k) = a {
             if ends_below[k] >= 2 {
                 let below = deepest[k] - count[k];
-                return if below <= HAND_FINGER && count[k] > below {
-                    k
-                } else {
-                    e
-                };
+                // Two or more short fingers, or three or more fingers
+                // (TIAGo's hand: seven joints each) below a longer arm.
+                let fingers = below <= HAND_FINGER || ends_below[k] >= HAND_FINGERS;
+                return if fingers && count[k] > below { k } else { e };
             }
             a = arm_at[joints[k].parent.0];
         }
@@ -239,13 +243,21 @@ pub fn choose(model: &Model) -> Choice {
             ties.join(", ")
         ));
     }
-    let grippers: Vec<&str> = (1..n)
+    // Each with what marked it: a joint that mimics it, or its name.
+    let grippers: Vec<String> = (1..n)
         .filter(|&k| moving(k) && joints[k].mimic.is_none() && !arm[k])
-        .map(|k| joints[k].name.as_str())
+        .map(|k| {
+            let why = if mimicked[k] {
+                "another joint mimics it"
+            } else {
+                "by its name"
+            };
+            format!("{} ({why})", joints[k].name)
+        })
         .collect();
     if !grippers.is_empty() && grippers.len() <= 4 {
         reason.push_str(&format!(
-            "; {} drive{} a gripper (mimicked) and {} not counted",
+            "; {} drive{} a gripper and {} not counted",
             grippers.join(", "),
             if grippers.len() == 1 { "s" } else { "" },
             if grippers.len() == 1 { "is" } else { "are" }

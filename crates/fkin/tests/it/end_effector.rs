@@ -173,6 +173,43 @@ fn a_hand_with_several_fingers_ends_the_arm_at_the_palm() {
 }
 
 #[test]
+fn regression_a_hand_of_three_long_fingers_ends_the_arm_at_the_palm() {
+    // TIAGo's hand: fingers of seven joints each, no mimic joints, a torso
+    // and a 7-joint arm above. The end effector was a fingertip.
+    let (a, last) = arm("", "base", 8);
+    let palm = joint(
+        "palm_joint",
+        "fixed",
+        &last,
+        "palm",
+        "<origin xyz=\"0 0 0.1\"/>",
+    );
+    let (i, _) = arm("index_", "palm", 7);
+    let (m2, _) = arm("middle_", "palm", 7);
+    let (r, _) = arm("ring_", "palm", 6);
+    let m = model(&format!(
+        "<robot name=\"h\"><link name=\"base\"/>{a}{palm}{i}{m2}{r}</robot>"
+    ));
+    let c = choose(&m);
+    assert_eq!((chosen(&m), c.arm_joints), ("palm", 8), "{}", c.reason);
+    // Two such fingers are a robot's two limbs, not a hand: the longer one.
+    let (a, last) = arm("", "base", 8);
+    let palm = joint(
+        "palm_joint",
+        "fixed",
+        &last,
+        "palm",
+        "<origin xyz=\"0 0 0.1\"/>",
+    );
+    let (i, _) = arm("index_", "palm", 7);
+    let (r, _) = arm("ring_", "palm", 6);
+    let m = model(&format!(
+        "<robot name=\"h\"><link name=\"base\"/>{a}{palm}{i}{r}</robot>"
+    ));
+    assert_eq!(chosen(&m), "index_link7");
+}
+
+#[test]
 fn limbs_of_a_humanoid_tie_to_the_first_and_say_so() {
     let (torso, top) = arm("torso_", "pelvis", 2);
     let (left, _) = arm("left_", &top, 7);
@@ -263,6 +300,12 @@ fn example_robot_data_arms_end_at_their_tool() {
             9,
         ),
         ("solo_description/robots/solo.urdf", "FL_FOOT", 2),
+        // Fingers of seven joints each (no mimic joints): the hand.
+        (
+            "tiago_description/robots/tiago.urdf",
+            "hand_grasping_frame",
+            8,
+        ),
         (
             "kinova_description/robots/kinova.urdf",
             "j2s6s200_end_effector",
