@@ -141,6 +141,32 @@ impl ConfigArgs {
             }
             i = end;
         }
+        // Angles of joints without limits that read like degrees.
+        if !degrees && (self.q.is_some() || !self.joint.is_empty()) {
+            let odd: Vec<String> = vars
+                .iter()
+                .zip(&q)
+                .filter(|(v, x)| {
+                    v.kind == fkin::model::VariableKind::Angle
+                        && !(v.lower.is_finite() && v.upper.is_finite())
+                        && x.abs() > std::f64::consts::TAU
+                })
+                .map(|(v, x)| format!("{} = {}", printable(&v.name), people_number(*x, 6)))
+                .collect();
+            if !odd.is_empty() {
+                eprintln!(
+                    "fkin: warning: {} rad {} more than a full turn (no limits to check against); \
+                     if {} degrees, add --deg",
+                    odd.join(", "),
+                    if odd.len() == 1 { "is" } else { "are" },
+                    if odd.len() == 1 {
+                        "it is in"
+                    } else {
+                        "they are in"
+                    }
+                );
+            }
+        }
         for v in model.limit_violations(&q)? {
             let kind = model.variables().get(v.index).map(|x| x.kind);
             if kind == Some(fkin::model::VariableKind::Quaternion) {

@@ -604,3 +604,24 @@ fn a_failed_write_to_standard_output_says_so() {
         "{err}"
     );
 }
+
+#[test]
+fn regression_angles_that_read_like_degrees_on_joints_without_limits_are_warned_about() {
+    // Craig's Puma has no limits: nothing else would tell.
+    let (code, _, err) = fkin(&["pose", "--q", "30,-45,60,0,45,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("q1 = 30, q2 = -45, q3 = 60, q5 = 45 rad are more than a full turn"),
+        "{err}"
+    );
+    assert!(err.contains("add --deg"), "{err}");
+    for args in [
+        &["pose", "--q", "30,-45,60,0,45,0", "--deg"][..],
+        &["pose", "--q", "0.5,-1,3,0,6,0"][..],
+        &["pose"][..],
+    ] {
+        let (code, _, err) = fkin(args);
+        assert_eq!(code, 0, "{err}");
+        assert!(!err.contains("full turn"), "{args:?}: {err}");
+    }
+}
