@@ -126,8 +126,9 @@ pub fn run_dh(
             );
             writeln!(
                 out,
-                "# DH table of {robot} from '{b}' to '{t}', extracted by fkin convert.\n# FK of this table equals the model's {b}_from_{t} to {:.1e}.",
-                x.residual.max(1e-15)
+                "# DH table of {robot} from '{b}' to '{t}', extracted by fkin convert.\n# FK of this table equals the model's {b}_from_{t} to {:.1e} (largest entry difference over {} configurations).",
+                x.residual.max(1e-15),
+                x.samples + 1
             )?;
             // In the source's angle unit, every number shortened.
             write!(
