@@ -524,6 +524,34 @@ impl Density {
     }
 }
 
+/// Samples after which the voxel volume's change per doubling would be
+/// below [`SETTLED_CHANGE`]: the change taken to fall by `2^-a` per
+/// doubling, `a` a third, or less when the last two doublings fell slower
+/// (at least 0.2). The early doublings fall faster (the volume is still
+/// filling), the late ones slower (only boundary voxels are left to hit),
+/// so a faster rate seen so far is not trusted. At most 10¹²; four times
+/// the samples when no doubling is recorded.
+fn samples_to_settle(samples: u64, convergence: &[ConvergencePoint]) -> f64 {
+    let changes: Vec<f64> = convergence
+        .iter()
+        .filter_map(|c| c.relative_change)
+        .filter(|c| c.is_finite())
+        .collect();
+    let n = samples as f64;
+    let Some(&last) = changes.last() else {
+        return 4.0 * n;
+    };
+    if !(last > SETTLED_CHANGE) {
+        return 2.0 * n;
+    }
+    let rate = match changes.len().checked_sub(2).map(|i| changes[i]) {
+        Some(prev) if prev > 0.0 => (prev / last).log2().clamp(0.2, 1.0 / 3.0),
+        _ => 1.0 / 3.0,
+    };
+    let doublings = ((last / SETTLED_CHANGE).log2() / rate).ceil().max(1.0);
+    (n * doublings.exp2()).min(1e12)
+}
+
 /// Something about a result the caller should know, with what to do.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -555,7 +583,8 @@ pub enum WorkspaceWarning {
         /// Relative change at the last doubling, percent (NaN: no doubling
         /// yet, at 4096 samples or fewer).
         change: f64,
-        /// Samples that would give about 30 per voxel.
+        /// Samples that would give about 30 per voxel and, extrapolated
+        /// from the last doublings, a change below 1 %.
         suggested_samples: f64,
         /// A voxel that would give about 30 samples each now.
         coarser: f64,
@@ -1336,7 +1365,8 @@ pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
         out.push(WorkspaceWarning::NotSettled {
             per_voxel,
             change: 100.0 * change,
-            suggested_samples: (30.0 * cells as f64).max(4.0 * ws.samples as f64),
+            suggested_samples: (30.0 * cells as f64)
+                .max(samples_to_settle(ws.samples, &ws.convergence)),
             coarser: coarser_length(
                 ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
                 ws.voxel,
@@ -1385,6 +1415,39 @@ pub fn stream_points(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_samples_to_settle_assume_a_slow_fall_of_the_change() {
+        let points = |changes: &[f64]| -> Vec<ConvergencePoint> {
+            let mut v = vec![ConvergencePoint {
+                samples: 4096,
+                cells: 1,
+                measure: 1.0,
+                relative_change: None,
+            }];
+            for (k, &c) in changes.iter().enumerate() {
+                v.push(ConvergencePoint {
+                    samples: 8192 << k,
+                    cells: 1,
+                    measure: 1.0,
+                    relative_change: Some(c),
+                });
+            }
+            v
+        };
+        // UR5's history at 10⁶: halving per doubling so far, but the later
+        // doublings fall slower; a third per doubling asks for 8×, where
+        // it settles (4× did not).
+        let ur5 = points(&[0.26, 0.17, 0.09, 0.038, 0.019]);
+        assert_eq!(samples_to_settle(1_000_000, &ur5), 8e6);
+        // A slower fall seen is used: 2⁻⁰·²⁵ per doubling, 1.9 % → 1 % in 4.
+        let slow = points(&[0.0226, 0.019]);
+        assert_eq!(samples_to_settle(1_000_000, &slow), 16e6);
+        // Settled, no doubling yet, and the bound.
+        assert_eq!(samples_to_settle(1000, &points(&[0.005])), 2000.0);
+        assert_eq!(samples_to_settle(1000, &points(&[])), 4000.0);
+        assert_eq!(samples_to_settle(1 << 40, &points(&[0.9])), 1e12);
+    }
 
     #[test]
     fn stats_of_a_batch_are_those_of_its_points_one_by_one() {
