@@ -517,11 +517,6 @@ fn with_caret(
     ))
 }
 
-/// Reads and checks a URDF file; errors show the offending line with a caret.
-pub fn read_urdf(path: &std::path::Path) -> Result<(String, Urdf), CliError> {
-    read_urdf_with(path, &[], false)
-}
-
 /// `name:=value` arguments for xacro files (`--xacro-arg`, or trailing
 /// `name:=value` words), set once by `main`.
 pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();

@@ -8,7 +8,6 @@ use std::path::PathBuf;
 
 use fkin::urdf::{Document, Joint, Tree};
 
-use crate::source::read_urdf;
 use crate::CliResult;
 
 /// Output format.
@@ -31,6 +30,10 @@ pub struct Args {
     /// Write here instead of standard output.
     #[arg(long, short, value_name = "FILE")]
     output: Option<PathBuf>,
+    /// A folder with ROS packages, for `$(find PKG)` in a xacro file
+    /// (repeatable; also read: ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
 }
 
 fn esc(s: &str) -> String {
@@ -239,7 +242,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         None => None,
     };
     let format = output_format(args.format, args.output.as_deref())?;
-    let (_, urdf) = read_urdf(&args.file)?;
+    let (_, urdf) = crate::source::read_urdf_with(&args.file, &args.package_path, false)?;
     let text = match format {
         Format::Dot => dot(&urdf.document),
         Format::Svg => svg(&urdf.document, &urdf.tree),

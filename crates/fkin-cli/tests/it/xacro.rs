@@ -274,3 +274,19 @@ fn redefining_a_builtin_says_to_rename_it() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn regression_graph_takes_the_package_path_its_error_asks_for() {
+    let (code, _, err) = fkin(&["graph", &data("demo_arm.urdf.xacro")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--package-path"), "{err}");
+    let (code, out, err) = fkin(&[
+        "graph",
+        &data("demo_arm.urdf.xacro"),
+        "--package-path",
+        &share(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("digraph"), "{out}");
+    assert!(out.contains("\"base_link\""), "{out}");
+}
