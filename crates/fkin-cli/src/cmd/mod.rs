@@ -70,6 +70,26 @@ pub fn lookup_frame(
     })
 }
 
+/// The default end effector; on stderr, which frame was chosen and how to
+/// pick another, when the choice is not simply the robot's last frame.
+pub fn default_end_effector(model: &fkin::Model) -> fkin::FrameId {
+    let choice = fkin::end_effector::choose(model);
+    let last = model.frames().iter().rposition(|f| {
+        matches!(
+            f.kind,
+            fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+        )
+    });
+    if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
+        eprintln!(
+            "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
+            model.frames()[choice.frame.0].name,
+            choice.reason
+        );
+    }
+    choice.frame
+}
+
 /// The frame called `name`, or the default end effector. On stderr: which
 /// frame was chosen and how to pick another, when the choice is not simply
 /// the robot's last frame; a warning when the frame has no moving joint
@@ -81,23 +101,7 @@ pub fn frame_or_default(
 ) -> Result<fkin::FrameId, crate::CliError> {
     let frame = match name {
         Some(name) => lookup_frame(model, robot, name)?,
-        None => {
-            let choice = fkin::end_effector::choose(model);
-            let last = model.frames().iter().rposition(|f| {
-                matches!(
-                    f.kind,
-                    fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
-                )
-            });
-            if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
-                eprintln!(
-                    "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
-                    model.frames()[choice.frame.0].name,
-                    choice.reason
-                );
-            }
-            choice.frame
-        }
+        None => default_end_effector(model),
     };
     let f = &model.frames()[frame.0];
     if f.joint == fkin::JointId(0) {

@@ -280,7 +280,7 @@ fn build_spec(
     force_dexterity: bool,
 ) -> Result<(WorkspaceSpec, String, Vec<String>), CliError> {
     let frame = match &args.frame {
-        None => model.end_effector(),
+        None => super::default_end_effector(model),
         Some(name) => super::lookup_frame(model, model.name(), name)?,
     };
     let frame_name = model.frames()[frame.0].name.clone();

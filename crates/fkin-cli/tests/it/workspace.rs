@@ -567,3 +567,49 @@ fn a_long_run_without_a_terminal_says_how_long_it_will_take() {
     assert!(err.contains("1e11 samples take about"), "{err}");
     assert!(err.contains("Ctrl-C stops the run"), "{err}");
 }
+
+#[test]
+fn regression_only_the_joints_that_move_the_frame_are_warned_about_and_the_default_frame_is_said() {
+    // A base with a wheel (no limits) and two equal arms: the wheel cannot
+    // move either hand, and which hand is sampled is a tie to say.
+    let dir = std::env::temp_dir().join(format!("fkin-ws-wheel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let arm = |side: &str| {
+        format!(
+            r#"<link name="{side}1"/><link name="{side}2"/><link name="{side}_hand"/>
+  <joint name="{side}_a" type="revolute"><parent link="base"/><child link="{side}1"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="{side}_b" type="revolute"><parent link="{side}1"/><child link="{side}2"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="{side}_tcp" type="fixed"><parent link="{side}2"/><child link="{side}_hand"/><origin xyz="0.2 0 0"/></joint>"#
+        )
+    };
+    let urdf = dir.join("mobile.urdf");
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="mobile"><link name="base"/><link name="wheel"/>
+  <joint name="wheel_joint" type="continuous"><parent link="base"/><child link="wheel"/><axis xyz="0 1 0"/></joint>
+  {}{}
+</robot>"#,
+            arm("left"),
+            arm("right")
+        ),
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "2e4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("wheel_joint"), "{err}");
+    assert!(
+        err.contains("note: end effector 'left_hand'") && err.contains("as long: right_hand"),
+        "{err}"
+    );
+    assert!(out.contains("frame left_hand"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1308,7 +1308,7 @@ fn run(
         bound: plan.bound,
         warnings: Vec::new(),
     };
-    ws.warnings = warnings(model, &ws);
+    ws.warnings = warnings(model, spec.frame, &ws);
     Ok(ws)
 }
 
@@ -1318,29 +1318,48 @@ fn snapshot(g: &grid::Occupancy) -> VoxelSet {
 }
 
 /// The warnings a result deserves.
-pub fn warnings(model: &Model, ws: &Workspace) -> Vec<WorkspaceWarning> {
+pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceWarning> {
     let mut out = Vec::new();
-    let names: Vec<String> = model
-        .variables()
+    // The variables that move the frame: the ranges of the others (a
+    // mobile base's wheels, the other arm, the fingers) change nothing.
+    let vars = model.variables();
+    let mut moves = vec![false; vars.len()];
+    let support = model
+        .frames()
+        .get(frame.0)
+        .and_then(|f| model.support(f.joint).ok())
+        .unwrap_or_default();
+    for j in support {
+        if let Source::Scalar { index, .. } = model.joints()[j.0].source {
+            if let Some(m) = moves.get_mut(index) {
+                *m = true;
+            }
+        }
+        for (m, v) in moves.iter_mut().zip(vars) {
+            *m |= v.joint == j;
+        }
+    }
+    let names: Vec<String> = vars
         .iter()
         .zip(&ws.ranges)
-        .filter(|(v, r)| {
-            v.kind == VariableKind::Angle
+        .zip(&moves)
+        .filter(|((v, r), m)| {
+            **m && v.kind == VariableKind::Angle
                 && !(v.lower.is_finite() && v.upper.is_finite())
                 && r.0 == -std::f64::consts::PI
                 && r.1 == std::f64::consts::PI
         })
-        .map(|(v, _)| v.name.clone())
+        .map(|((v, _), _)| v.name.clone())
         .collect();
     if !names.is_empty() {
         out.push(WorkspaceWarning::UnlimitedAngles { names });
     }
-    let point: Vec<String> = model
-        .variables()
+    let point: Vec<String> = vars
         .iter()
         .zip(&ws.ranges)
-        .filter(|(v, r)| v.lower == v.upper && r.0 == v.lower && r.1 == v.upper)
-        .map(|(v, _)| v.name.clone())
+        .zip(&moves)
+        .filter(|((v, r), m)| **m && v.lower == v.upper && r.0 == v.lower && r.1 == v.upper)
+        .map(|((v, _), _)| v.name.clone())
         .collect();
     if !point.is_empty() {
         out.push(WorkspaceWarning::PointLimits { names: point });
