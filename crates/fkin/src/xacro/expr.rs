@@ -1012,6 +1012,231 @@ fn repeat(v: &Value, n: i64) -> Result<Value, String> {
     }
 }
 
+/// Python's `format % args` (printf-style): the conversions `d i u o x
+/// X e E f F g G c s r a %`, the flags `# 0 - + space`, a width and a
+/// precision; `args` a tuple, or one value. A mapping key (`%(name)s`) or
+/// a `*` width is not supported.
+fn percent_format(format: &str, args: &Value) -> Result<String, String> {
+    let items: Vec<Value> = match args {
+        Value::Tuple(t) => t.to_vec(),
+        v => vec![v.clone()],
+    };
+    let mut next = items.iter();
+    let mut out = String::new();
+    let mut chars = format.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '%' {
+            out.push(c);
+            continue;
+        }
+        let mut flags = String::new();
+        while let Some(&f) = chars.peek() {
+            match f {
+                '#' | '0' | '-' | '+' | ' ' => {
+                    flags.push(f);
+                    chars.next();
+                }
+                '(' => return Err("%-formatting with a mapping key is not supported".into()),
+                _ => break,
+            }
+        }
+        let digits =
+            |chars: &mut std::iter::Peekable<std::str::Chars>| -> Result<Option<usize>, String> {
+                let mut n: Option<usize> = None;
+                while let Some(&d) = chars.peek() {
+                    if d == '*' {
+                        return Err(
+                            "a '*' width or precision in %-formatting is not supported".into()
+                        );
+                    }
+                    let Some(v) = d.to_digit(10) else { break };
+                    n = Some(n.unwrap_or(0).saturating_mul(10).saturating_add(v as usize));
+                    chars.next();
+                }
+                Ok(n)
+            };
+        let width = digits(&mut chars)?.unwrap_or(0).min(1 << 20);
+        let precision = if chars.peek() == Some(&'.') {
+            chars.next();
+            Some(digits(&mut chars)?.unwrap_or(0).min(1 << 10))
+        } else {
+            None
+        };
+        while matches!(chars.peek(), Some('h' | 'l' | 'L')) {
+            chars.next();
+        }
+        let Some(conv) = chars.next() else {
+            return Err("incomplete format".into());
+        };
+        if conv == '%' {
+            out.push('%');
+            continue;
+        }
+        let v = next
+            .next()
+            .ok_or("not enough arguments for format string")?;
+        let number = |what: &str| {
+            v.as_f64()
+                .ok_or_else(|| format!("%{conv} format: {what} is required, not {}", v.type_name()))
+        };
+        let (sign_of, body): (bool, String) = match conv {
+            'd' | 'i' | 'u' | 'o' | 'x' | 'X' => {
+                let x = match v.as_int() {
+                    Some(i) => i,
+                    None => {
+                        let f = number("a real number")?;
+                        if !f.is_finite() {
+                            return Err("cannot convert float infinity or NaN to integer".into());
+                        }
+                        f.trunc() as i64
+                    }
+                };
+                let m = x.unsigned_abs();
+                let alt = flags.contains('#');
+                let digits = match conv {
+                    'o' => format!("{}{m:o}", if alt { "0o" } else { "" }),
+                    'x' => format!("{}{m:x}", if alt { "0x" } else { "" }),
+                    'X' => format!("{}{m:X}", if alt { "0X" } else { "" }),
+                    _ => m.to_string(),
+                };
+                (x < 0, digits)
+            }
+            'e' | 'E' | 'f' | 'F' | 'g' | 'G' => {
+                let x = number("a real number")?;
+                let p = precision.unwrap_or(6);
+                let body = match conv {
+                    'f' | 'F' => format!("{:.p$}", x.abs()),
+                    'e' | 'E' => exp_form(x.abs(), p),
+                    _ => general_form(x.abs(), p, flags.contains('#')),
+                };
+                let body = if conv.is_ascii_uppercase() {
+                    body.to_uppercase()
+                } else {
+                    body
+                };
+                (x.is_sign_negative() && !x.is_nan(), body)
+            }
+            'c' => match v {
+                Value::Str(t) if t.chars().count() == 1 => (false, t.to_string()),
+                _ => {
+                    let code = v
+                        .as_int()
+                        .ok_or("%c requires an int or a single character")?;
+                    let ch = u32::try_from(code)
+                        .ok()
+                        .and_then(char::from_u32)
+                        .ok_or("%c arg not in range")?;
+                    (false, ch.to_string())
+                }
+            },
+            's' | 'r' | 'a' => {
+                let mut t = if conv == 's' {
+                    v.to_py_str()
+                } else {
+                    let mut r = String::new();
+                    v.write_repr(&mut r);
+                    r
+                };
+                if let Some(p) = precision {
+                    t = t.chars().take(p).collect();
+                }
+                let n = t.chars().count();
+                if n < width {
+                    let pad = " ".repeat(width - n);
+                    t = if flags.contains('-') {
+                        t + &pad
+                    } else {
+                        pad + &t
+                    };
+                }
+                out.push_str(&t);
+                continue;
+            }
+            other => return Err(format!("unsupported format character '{other}'")),
+        };
+        let sign = if sign_of {
+            "-"
+        } else if flags.contains('+') {
+            "+"
+        } else if flags.contains(' ') {
+            " "
+        } else {
+            ""
+        };
+        let n = sign.len() + body.chars().count();
+        if n >= width {
+            out.push_str(sign);
+            out.push_str(&body);
+        } else if flags.contains('-') {
+            out.push_str(sign);
+            out.push_str(&body);
+            out.push_str(&" ".repeat(width - n));
+        } else if flags.contains('0') && conv != 'c' {
+            out.push_str(sign);
+            out.push_str(&"0".repeat(width - n));
+            out.push_str(&body);
+        } else {
+            out.push_str(&" ".repeat(width - n));
+            out.push_str(sign);
+            out.push_str(&body);
+        }
+    }
+    if next.next().is_some() {
+        return Err("not all arguments converted during string formatting".into());
+    }
+    Ok(out)
+}
+
+/// `x ≥ 0` as Python's `%.pe`: `1.500000e+00`.
+fn exp_form(x: f64, p: usize) -> String {
+    if !x.is_finite() {
+        return if x.is_nan() {
+            "nan".into()
+        } else {
+            "inf".into()
+        };
+    }
+    let s = format!("{x:.p$e}");
+    let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+    let e: i32 = exp.parse().unwrap_or(0);
+    format!("{mantissa}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+}
+
+/// `x ≥ 0` as Python's `%.pg` (`alt`: `#`, trailing zeros kept).
+fn general_form(x: f64, p: usize, alt: bool) -> String {
+    if !x.is_finite() {
+        return if x.is_nan() {
+            "nan".into()
+        } else {
+            "inf".into()
+        };
+    }
+    let p = p.max(1);
+    // The exponent after rounding to p significant digits.
+    let e: i32 = format!("{x:.*e}", p - 1)
+        .split_once('e')
+        .and_then(|(_, e)| e.parse().ok())
+        .unwrap_or(0);
+    let mut s = if (-4..p as i32).contains(&e) {
+        format!("{x:.*}", (p as i32 - 1 - e).max(0) as usize)
+    } else {
+        exp_form(x, p - 1)
+    };
+    if !alt {
+        let (m, tail) = match s.find('e') {
+            Some(i) => (s[..i].to_string(), s[i..].to_string()),
+            None => (s.clone(), String::new()),
+        };
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            m
+        };
+        s = m + &tail;
+    }
+    s
+}
+
 fn binary(op: &str, a: &Value, b: &Value) -> Result<Value, String> {
     if let Some((x, y)) = int_pair(a, b) {
         let r = match op {
@@ -1111,6 +1336,11 @@ fn binary(op: &str, a: &Value, b: &Value) -> Result<Value, String> {
         };
     }
     match (op, a, b) {
+        ("%", Value::Str(f), args) => {
+            let out = percent_format(f, args)?;
+            check_len(out.len())?;
+            Ok(Value::str(&out))
+        }
         ("+", Value::Str(x), Value::Str(y)) => {
             check_len(x.len() + y.len())?;
             Ok(Value::str(&format!("{x}{y}")))
@@ -1963,6 +2193,47 @@ mod tests {
             ("python.abs(-2)", "2"),
         ] {
             assert_eq!(ev(src), want, "{src}");
+        }
+    }
+
+    #[test]
+    fn percent_formatting_gives_what_python_gives() {
+        // Each expected string is what CPython 3.11 prints.
+        for (src, want) in [
+            ("'%.2f' % 0.3", "0.30"),
+            ("'%d' % 3", "3"),
+            ("'%s_x' % 'a'", "a_x"),
+            ("'%s_%d_%.3f' % ('arm', 2, 0.12345)", "arm_2_0.123"),
+            ("'%5.1f|%-6d|%+d|% d' % (3.14159, 42, 7, 7)", "  3.1|42    |+7| 7"),
+            ("'%05d|%x|%X|%#o|%o' % (-42, 255, 255, 8, 8)", "-0042|ff|FF|0o10|10"),
+            (
+                "'%e|%.2E|%g|%g|%g|%.3g|%#g' % (12345.678, 0.000123, 0.0001, 1e-5, 123456789.0, 2.0/3, 1.5)",
+                "1.234568e+04|1.23E-04|0.0001|1e-05|1.23457e+08|0.667|1.50000",
+            ),
+            ("'%s|%r|%s|%s' % (1.5, 'q', True, [1, 2])", "1.5|'q'|True|[1, 2]"),
+            ("'%d%%' % 50", "50%"),
+            ("'%d' % 3.9", "3"),
+            ("'%.0f' % 2.5", "2"),
+            ("'%f' % -0.0", "-0.000000"),
+            ("'%c%c' % (65, 'b')", "Ab"),
+            ("'%.1s' % 'abc'", "a"),
+            ("'%8.3e' % 1e100", "1.000e+100"),
+        ] {
+            assert_eq!(ev(src), want, "{src}");
+        }
+        for (src, want) in [
+            ("'%d %d' % 1", "not enough arguments"),
+            ("'%d' % (1, 2)", "not all arguments converted"),
+            ("'%(a)s' % 1", "mapping key is not supported"),
+            ("'%*d' % (3, 1)", "'*' width"),
+            ("'%d' % 'a'", "a real number is required, not str"),
+            ("'%y' % 1", "unsupported format character 'y'"),
+        ] {
+            let got = ev(src);
+            assert!(
+                got.starts_with("error:") && got.contains(want),
+                "{src}: {got}"
+            );
         }
     }
 
