@@ -395,6 +395,51 @@ fn only_referenced_meshes_are_served_never_another_path() {
 }
 
 #[test]
+#[cfg(unix)]
+fn regression_a_symlink_install_workspace_serves_its_meshes() {
+    // `colcon build --symlink-install`: install/share/arm/meshes/base.stl is
+    // a link into src/arm, a package (package.xml) outside the package
+    // folder given. Its meshes used to be refused as lying outside.
+    let root = temp_dir("symlink-install");
+    let src = root.join("src/repo/arm");
+    write(
+        &src.join("package.xml"),
+        "<package><name>arm</name></package>",
+    );
+    write(&src.join("meshes/base.stl"), STL);
+    let share = root.join("install/share/arm");
+    std::fs::create_dir_all(share.join("meshes")).unwrap();
+    std::os::unix::fs::symlink(src.join("meshes/base.stl"), share.join("meshes/base.stl")).unwrap();
+    let urdf = share.join("robot.urdf");
+    write(
+        &urdf,
+        r#"<robot name="r">
+  <link name="a">
+    <visual><geometry><mesh filename="package://arm/meshes/base.stl"/></geometry></visual>
+  </link>
+  <link name="b"/>
+  <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
+</robot>"#,
+    );
+    let v = Viewer::start(&[
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--package-path",
+        root.join("install/share").to_str().unwrap(),
+    ]);
+    let (_, model) = v.json("/api/model");
+    assert_eq!(
+        model["visuals"][0]["geometry"]["url"], "/mesh/0.stl",
+        "{model}"
+    );
+    let (status, body) = v.get("/mesh/0.stl");
+    assert_eq!(status, 200);
+    assert_eq!(body, STL.as_bytes());
+    drop(v);
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
 fn concurrent_requests_each_get_their_own_configuration() {
     let v = Viewer::start(&["--robot", "puma560"]);
     let model = fkin::robots::by_name("puma560").unwrap();

@@ -84,7 +84,7 @@ impl Meshes {
         let real = self.check(&found).ok_or_else(|| {
             format!(
                 "mesh '{uri}' is not served: its real path lies outside the package folders \
-                 and the URDF's folder (give --package-path for its folder)"
+                 and the URDF's folder, and in no ROS package (give --package-path for its folder)"
             )
         })?;
         self.files.push(Mesh { path: real, format });
@@ -97,10 +97,28 @@ impl Meshes {
         format!("/mesh/{i}.{}", self.files[i].format)
     }
 
-    /// The real path of `path` when it is a file inside one of the roots.
+    /// The real path of `path` when it is a file inside one of the roots,
+    /// or a mesh file (by its own extension) inside a ROS package: the
+    /// files of a `colcon build --symlink-install` workspace are links into
+    /// the source folders' packages. A link to any other file is not served.
     fn check(&self, path: &Path) -> Option<PathBuf> {
         let real = path.canonicalize().ok()?;
-        (real.is_file() && self.roots.iter().any(|r| real.starts_with(r))).then_some(real)
+        if !real.is_file() {
+            return None;
+        }
+        if self.roots.iter().any(|r| real.starts_with(r)) {
+            return Some(real);
+        }
+        let ext = real
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        let in_package = real
+            .ancestors()
+            .skip(1)
+            .any(|d| d.join("package.xml").is_file());
+        (FORMATS.contains(&ext.as_str()) && in_package).then_some(real)
     }
 
     /// The bytes and content type for a request path `/mesh/N.EXT`, or `None`
