@@ -9,6 +9,89 @@ use std::path::{Path, PathBuf};
 use super::document::{Document, Geometry};
 use super::{Location, Warning, WarningKind};
 
+/// Folders searched below a package folder for a `package.xml`.
+const CRAWL_DEPTH: usize = 6;
+/// Folders looked at, at most, below one package folder.
+const CRAWL_FOLDERS: usize = 20_000;
+
+/// The packages found below each package folder crawled so far.
+type Crawled = Vec<(PathBuf, Vec<(String, PathBuf)>)>;
+static CRAWLED: std::sync::Mutex<Crawled> = std::sync::Mutex::new(Vec::new());
+
+/// The folder of package `name` found below `dir` as rospack and colcon
+/// find packages: a folder whose `package.xml` names it, at most six
+/// levels down, not inside another package nor in a hidden folder or one
+/// holding `CATKIN_IGNORE`, `COLCON_IGNORE` or `AMENT_IGNORE` (for a
+/// workspace's `src` with its repositories, and folders not named as their
+/// package). Each folder is crawled once per process.
+pub fn crawled_package(dir: &Path, name: &str) -> Option<PathBuf> {
+    let mut crawled = CRAWLED.lock().ok()?;
+    if !crawled.iter().any(|(d, _)| d == dir) {
+        let found = crawl(dir);
+        crawled.push((dir.to_path_buf(), found));
+    }
+    crawled
+        .iter()
+        .find(|(d, _)| d == dir)
+        .and_then(|(_, found)| found.iter().find(|(n, _)| n == name))
+        .map(|(_, p)| p.clone())
+}
+
+/// The `(name, folder)` of the packages below `dir`.
+fn crawl(dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut found = Vec::new();
+    let mut queue = std::collections::VecDeque::from([(dir.to_path_buf(), 0usize)]);
+    let mut seen = 0usize;
+    while let Some((d, depth)) = queue.pop_front() {
+        seen += 1;
+        if seen > CRAWL_FOLDERS {
+            break;
+        }
+        if ["CATKIN_IGNORE", "COLCON_IGNORE", "AMENT_IGNORE"]
+            .iter()
+            .any(|f| d.join(f).exists())
+        {
+            continue;
+        }
+        if let Some(name) = package_name(&d.join("package.xml")) {
+            found.push((name, d));
+            continue;
+        }
+        if depth >= CRAWL_DEPTH {
+            continue;
+        }
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        let mut subs: Vec<PathBuf> = entries
+            .filter_map(Result::ok)
+            .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect();
+        // The same order on every file system.
+        subs.sort();
+        queue.extend(subs.into_iter().map(|p| (p, depth + 1)));
+    }
+    found
+}
+
+/// The `<name>` of a package.xml (read up to 1 MiB), if it has one.
+fn package_name(path: &Path) -> Option<String> {
+    let f = std::fs::File::open(path).ok()?;
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut std::io::Read::take(f, 1 << 20), &mut text).ok()?;
+    let doc = roxmltree::Document::parse(&text).ok()?;
+    let name = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("name"))?
+        .text()?
+        .trim()
+        .to_string();
+    (!name.is_empty()).then_some(name)
+}
+
 /// Where to look for `package://` resources and relative paths.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Resolver {
@@ -62,6 +145,15 @@ impl Resolver {
                 }
                 if let Some(c) = candidates.into_iter().find(|c| c.is_file()) {
                     return Ok(c);
+                }
+            }
+            // As rospack finds packages: by the name in a package.xml below.
+            for dir in &self.package_paths {
+                if let Some(p) = crawled_package(dir, name) {
+                    let c = p.join(path);
+                    if c.is_file() {
+                        return Ok(c);
+                    }
                 }
             }
             return Err(format!("not in the package folders of '{name}'"));

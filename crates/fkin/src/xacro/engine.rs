@@ -479,13 +479,19 @@ impl Engine {
                 return Ok(absolute(dir).display().to_string());
             }
         }
+        // As rospack finds packages: by the name in a package.xml below.
+        for dir in &self.package_paths {
+            if let Some(p) = crate::urdf::resources::crawled_package(dir, name) {
+                return Ok(absolute(&p).display().to_string());
+            }
+        }
         let dirs: Vec<String> = self
             .package_paths
             .iter()
             .map(|d| d.display().to_string())
             .collect();
         Err(format!(
-            "package '{name}' not found in the package folders ({}); add its parent folder with --package-path DIR",
+            "package '{name}' not found in the package folders ({}), as a folder of that name or by a package.xml up to 6 levels below; add its parent folder with --package-path DIR",
             dirs.join(", ")
         ))
     }

@@ -261,6 +261,7 @@ fn the_poe_of_a_chain_leaves_out_the_joints_off_it_and_equals_the_model() {
     }
 }
 
+#[cfg(feature = "urdf")]
 #[test]
 fn regression_the_poe_of_joints_declared_tip_first_is_in_chain_order_and_equals_the_model() {
     // q is the file's order (j3, j2, j1), the chain's is root first (j1, j2,

@@ -551,6 +551,76 @@ fn every_element_of_the_format_is_read() {
 }
 
 #[test]
+fn regression_packages_are_found_by_their_package_xml_in_a_workspace() {
+    // ws/src/REPO/FOLDER/package.xml naming the package (a nested
+    // repository, a folder not named as its package): `--package-path
+    // ws/src` used to find neither.
+    let dir = std::env::temp_dir().join(format!("fkin-urdf-crawl-{}", std::process::id()));
+    let src = dir.join("ws/src");
+    let put = |rel: &str, text: &str| {
+        let p = src.join(rel);
+        std::fs::create_dir_all(p.parent().expect("parent")).expect("dirs");
+        std::fs::write(p, text).expect("file");
+    };
+    let xml = |name: &str| {
+        format!("<?xml version=\"1.0\"?>\n<package format=\"3\">\n  <name> {name} </name>\n</package>\n")
+    };
+    put(
+        "franka_ros/qut_description/package.xml",
+        &xml("qut_description"),
+    );
+    put("franka_ros/qut_description/meshes/a.stl", "solid");
+    put(
+        "clearpath/ridgeback_desc/package.xml",
+        &xml("ridgeback_description"),
+    );
+    put("clearpath/ridgeback_desc/meshes/b.stl", "solid");
+    // Ignored, hidden, and inside another package: not packages.
+    put("old/COLCON_IGNORE", "");
+    put("old/stale/package.xml", &xml("stale"));
+    put(".git/hidden/package.xml", &xml("hidden"));
+    put(
+        "clearpath/ridgeback_desc/vendor/inner/package.xml",
+        &xml("inner"),
+    );
+    let r = urdf::resources::Resolver::new(None, std::slice::from_ref(&src));
+    assert_eq!(
+        r.resolve("package://qut_description/meshes/a.stl"),
+        Ok(src.join("franka_ros/qut_description/meshes/a.stl"))
+    );
+    assert_eq!(
+        r.resolve("package://ridgeback_description/meshes/b.stl"),
+        Ok(src.join("clearpath/ridgeback_desc/meshes/b.stl"))
+    );
+    for name in ["stale", "hidden", "inner"] {
+        assert_eq!(urdf::resources::crawled_package(&src, name), None, "{name}");
+    }
+    // `$(find PKG)` in xacro, the same way.
+    #[cfg(feature = "xacro")]
+    {
+        let xacro = dir.join("robot.urdf.xacro");
+        std::fs::write(
+        &xacro,
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="$(find ridgeback_description)"/></robot>"#,
+    )
+    .expect("file");
+        let options = fkin::xacro::Options {
+            package_paths: vec![src.clone()],
+            ..fkin::xacro::Options::default()
+        };
+        let text = std::fs::read_to_string(&xacro).expect("read");
+        let out = fkin::xacro::expand_str(&text, &xacro, Vec::<(String, String)>::new(), &options)
+            .expect("expand");
+        assert!(
+            out.xml.contains("clearpath/ridgeback_desc\""),
+            "{}",
+            out.xml
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn resources_resolve_package_file_and_relative_uris() {
     let dir = std::env::temp_dir().join(format!("fkin-urdf-res-{}", std::process::id()));
     let pkg = dir.join("pkgs/my_robot/meshes");
