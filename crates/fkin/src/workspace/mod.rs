@@ -74,7 +74,16 @@ pub const DENSITY_BINS: usize = 512;
 #[non_exhaustive]
 pub enum WorkspaceError {
     /// A length variable has no limits, so no range to sample.
-    #[error("joint variable '{0}' is a length without limits; give it a range (NAME=LO:HI)")]
+    #[error(
+        "joint variable '{0}' is a length without limits; give it a range (--range {0}=LO:HI; \
+         ranges= in Python){note}",
+        note = if .0.contains('.') {
+            " (a floating or planar joint moves the whole robot: without it, the workspace is \
+             the robot's own)"
+        } else {
+            ""
+        }
+    )]
     UnboundedLength(String),
     /// A range with `lo > hi` or a non-finite end.
     #[error("range of '{name}' is [{lo}, {hi}]; it needs finite ends with lo <= hi")]
@@ -145,7 +154,8 @@ pub enum WorkspaceError {
     /// The positions are not bounded by a usable distance.
     #[error(
         "the sampled point can lie {reach:e} m from the base (a bound from the link lengths and \
-         ranges); at most {max:e} m is supported: check the model's lengths and the ranges"
+         ranges); at most {max:e} m is supported: check the model's lengths, and give \
+         prismatic joints with huge limits a range (--range NAME=LO:HI)"
     )]
     Unbounded {
         /// The reach bound (may be infinite).
@@ -622,6 +632,12 @@ pub enum WorkspaceWarning {
          frame (--point X,Y,Z; point= in Python)"
     )]
     Static,
+    /// The frame has no moving joint above it.
+    #[error(
+        "every sample is at one position: no joint moves frame '{0}' (nothing above it \
+         moves); choose a frame after the robot's joints (--frame NAME; frame= in Python)"
+    )]
+    StaticFrame(String),
     /// Few samples per dexterity voxel.
     #[error(
         "only {per_cell:.0} samples per dexterity voxel for {bins} direction bins: coverage is \
@@ -1368,7 +1384,12 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
     let big = ext.iter().copied().fold(0.0f64, f64::max);
     // (One sample is one position whatever the robot: only unsettled.)
     if !(big > 0.0) && ws.samples > 1 {
-        out.push(WorkspaceWarning::Static);
+        out.push(if moves.iter().any(|m| *m) {
+            WorkspaceWarning::Static
+        } else {
+            let name = model.frames().get(frame.0).map(|f| f.name.clone());
+            WorkspaceWarning::StaticFrame(name.unwrap_or_default())
+        });
         return out;
     }
     let cells = ws

@@ -508,6 +508,21 @@ fn a_point_that_cannot_move_is_warned_about_and_one_sample_only_unsettled() {
     spec.voxel = 0.05;
     spec.frame = model.frame_id("link0").unwrap();
     let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    // The base: no joint above it, so no point of it can move.
+    let fixed = ws
+        .warnings
+        .iter()
+        .find(|w| matches!(w, WorkspaceWarning::StaticFrame(_)))
+        .expect("a frame that nothing moves is warned about");
+    assert!(
+        fixed.to_string().contains("no joint moves frame 'link0'"),
+        "{fixed}"
+    );
+    assert!(fixed.to_string().contains("--frame NAME"), "{fixed}");
+    // A point of link1 on the first joint's axis: joint 1 turns about it.
+    spec.frame = model.frame_id("link1").unwrap();
+    spec.point = [-0.5, 0.0, 0.0];
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
     let fixed = ws
         .warnings
         .iter()
