@@ -253,15 +253,7 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
     if let Some(j) = left_out.first() {
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
     }
-    let indices: Vec<usize> = chain
-        .joint_names
-        .iter()
-        .filter_map(|n| {
-            let j = model.joint_id(n)?;
-            model.variables().iter().position(|v| v.joint == j)
-        })
-        .collect();
-    super::convert_dh::order_note(model, &indices, "calibrated chain and its files");
+    super::convert_dh::poe_order_note(model, &chain, "calibrated chain and its files");
     Ok(chain)
 }
 

@@ -44,7 +44,7 @@ pub fn frame_or(
 /// order than the model's `q` (`variables`: the model's `q` index of each
 /// of the chain's values, root first), so that the same joint values are
 /// not given in the wrong order.
-pub fn order_note(model: &Model, variables: &[usize], what: &str) {
+fn order_note(model: &Model, variables: &[usize], what: &str) {
     if variables.windows(2).all(|w| w[0] < w[1]) {
         return;
     }
@@ -63,6 +63,19 @@ pub fn order_note(model: &Model, variables: &[usize], what: &str) {
         names(variables),
         names(&sorted)
     );
+}
+
+/// [`order_note`] for a product of exponentials of `model`.
+pub fn poe_order_note(model: &Model, chain: &PoeChain, what: &str) {
+    let indices: Vec<usize> = chain
+        .joint_names
+        .iter()
+        .filter_map(|n| {
+            let j = model.joint_id(n)?;
+            model.variables().iter().position(|v| v.joint == j)
+        })
+        .collect();
+    order_note(model, &indices, what);
 }
 
 /// Extracts and prints the DH table of `model` between `base` and `tip`
@@ -253,15 +266,7 @@ pub fn run_poe(
             chain.joint_names.join(", ")
         );
     }
-    let indices: Vec<usize> = chain
-        .joint_names
-        .iter()
-        .filter_map(|n| {
-            let j = model.joint_id(n)?;
-            model.variables().iter().position(|v| v.joint == j)
-        })
-        .collect();
-    order_note(model, &indices, "screws");
+    poe_order_note(model, &chain, "screws");
     // Re-express in the base frame (identity for the root link itself).
     let root_from_base = {
         let mut data = fkin::Data::new(model);
