@@ -189,13 +189,40 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
     };
     match &ws.density {
         Some(d) => {
+            // Each cell the mean of the density bins whose centres fall in
+            // it (the bin under its centre when none does): a sum would
+            // alternate between cells holding one bin and cells holding
+            // two, stripes that are not in the samples.
             let plane = plane_of(a, b);
-            for i in 0..d.bins {
-                for j in 0..d.bins {
-                    let c = d.count(plane, i, j);
-                    if c > 0 {
-                        put(d.centre(i), d.centre(j), c);
+            let bins = d.bins as f64;
+            let width = 2.0 * d.bound / bins;
+            let bin_at = |x: f64| ((x + d.bound) / width).floor().clamp(0.0, bins - 1.0) as usize;
+            // The bins of cell k on an axis spanning `(lo, hi)`.
+            let span = |lo: f64, hi: f64, k: usize| {
+                let step = (hi - lo) / n as f64;
+                let (c0, c1) = (lo + k as f64 * step, lo + (k + 1) as f64 * step);
+                let first = ((c0 + d.bound) / width - 0.5).ceil().max(0.0) as usize;
+                let last = ((c1 + d.bound) / width - 0.5).ceil().min(bins) as usize;
+                if first < last {
+                    first..last
+                } else {
+                    let b = bin_at(0.5 * (c0 + c1));
+                    b..b + 1
+                }
+            };
+            for cj in 0..n {
+                // Row 0 at the top: v from its high end.
+                let vs = span(f.v.0, f.v.1, n - 1 - cj);
+                for ci in 0..n {
+                    let us = span(f.u.0, f.u.1, ci);
+                    let (mut sum, mut k) = (0u64, 0u64);
+                    for i in us.clone() {
+                        for j in vs.clone() {
+                            sum += d.count(plane, i, j);
+                            k += 1;
+                        }
                     }
+                    counts[cj * n + ci] = (sum + k / 2) / k.max(1);
                 }
             }
         }
