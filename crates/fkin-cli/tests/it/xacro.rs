@@ -290,3 +290,31 @@ fn regression_graph_takes_the_package_path_its_error_asks_for() {
     assert!(out.starts_with("digraph"), "{out}");
     assert!(out.contains("\"base_link\""), "{out}");
 }
+
+#[test]
+fn regression_a_mistyped_argument_is_warned_about() {
+    // xacro ignores an argument the file never declares or reads: a typo
+    // (prefx:=) then silently gives the default robot.
+    let (code, out, err) = fkin(&[
+        "xacro",
+        &data("demo_arm.urdf.xacro"),
+        "prefx:=l_",
+        "--package-path",
+        &share(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("<link name=\"base_link\"/>"), "{out}");
+    assert!(
+        err.contains("argument 'prefx' given but neither declared nor read by the file (its arguments: prefix)"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&[
+        "xacro",
+        &data("demo_arm.urdf.xacro"),
+        "prefix:=l_",
+        "--package-path",
+        &share(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("neither declared"), "{err}");
+}

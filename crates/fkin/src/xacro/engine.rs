@@ -117,6 +117,8 @@ pub struct Engine {
     contexts: Vec<Vec<Frame>>,
     warnings: Vec<Warning>,
     package_paths: Vec<PathBuf>,
+    /// Arguments the file declares (`<xacro:arg>`) or reads (`$(arg)`).
+    known_args: std::collections::HashSet<String>,
 }
 
 impl Engine {
@@ -136,6 +138,7 @@ impl Engine {
             contexts: Vec::new(),
             warnings: Vec::new(),
             package_paths,
+            known_args: std::collections::HashSet::new(),
         }
     }
 
@@ -150,7 +153,40 @@ impl Engine {
             root.remove_attr("xacro:targetNamespace");
             root.set_attr("xmlns", ns, root.pos);
         }
+        let given: Vec<String> = self.args.keys().cloned().collect();
         self.eval_all(&mut root, &macros, &symbols)?;
+        // A mistyped name:=value is silently unused (as in xacro): say so.
+        let mut unused: Vec<String> = given
+            .into_iter()
+            .filter(|a| !self.known_args.contains(a))
+            .collect();
+        unused.sort();
+        if !unused.is_empty() {
+            let mut declared: Vec<&String> = self.known_args.iter().collect();
+            declared.sort();
+            self.warn(
+                format!(
+                    "argument{} {} given but neither declared nor read by the file (its \
+                     arguments: {})",
+                    if unused.len() == 1 { "" } else { "s" },
+                    unused
+                        .iter()
+                        .map(|a| format!("'{a}'"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    if declared.is_empty() {
+                        "none".to_string()
+                    } else {
+                        declared
+                            .iter()
+                            .map(|a| a.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                ),
+                Some(root.pos),
+            );
+        }
         let banner = [
             format!(" {} ", "=".repeat(83)),
             format!(
@@ -427,14 +463,17 @@ impl Engine {
         };
         match *cmd {
             "arg" => match args {
-                [name] => self.args.get(*name).cloned().ok_or_else(|| {
+                [name] => {
+                    self.known_args.insert((*name).to_string());
+                    self.args.get(*name).cloned().ok_or_else(|| {
                     bad(
                         self,
                         format!(
                             "undefined argument '{name}' in '$({inner})': give {name}:=VALUE or declare <xacro:arg name=\"{name}\" default=\"...\"/>"
                         ),
                     )
-                }),
+                    })
+                }
                 _ => Err(bad(self, format!("'$(arg NAME)' takes one name: '$({inner})'"))),
             },
             "env" => match args {
@@ -716,6 +755,7 @@ impl Engine {
                             let a = self.check_attrs(&c, &["name", "default"], &[])?;
                             let (n, _) = a[0].clone().unwrap_or_default();
                             let (d, dpos) = a[1].clone().unwrap_or_default();
+                            self.known_args.insert(n.clone());
                             if !self.args.contains_key(&n) {
                                 let v = self.eval_text(&d, symbols, dpos)?.to_py_str();
                                 self.args.insert(n, v);
@@ -1793,6 +1833,7 @@ impl Host for Ctx<'_> {
             }
             "arg" | "$arg" => {
                 let n = s(0)?;
+                self.eng.known_args.insert(n.clone());
                 match self.eng.args.get(&n) {
                     Some(v) if name == "$arg" => Ok(auto_value(v)),
                     Some(v) => Ok(Value::str(v)),
