@@ -675,15 +675,21 @@ fn summary_text(
     let vars: Vec<usize> = (0..model.nq())
         .filter(|&k| model.variables()[k].kind != VariableKind::Quaternion)
         .collect();
+    let moves = fkin::workspace::moving_variables(model, spec.frame);
     for (i, &k) in vars.iter().enumerate() {
         s += &format!(
-            "{}{}\n",
+            "{}{}{}\n",
             if i == 0 {
                 "sampled         "
             } else {
                 "                "
             },
-            range_text(model, k, ws.ranges[k])
+            range_text(model, k, ws.ranges[k]),
+            if moves.get(k).copied().unwrap_or(true) {
+                ""
+            } else {
+                "  (cannot move the frame)"
+            }
         );
     }
     if vars.len() < model.nq() {

@@ -611,5 +611,21 @@ fn regression_only_the_joints_that_move_the_frame_are_warned_about_and_the_defau
         "{err}"
     );
     assert!(out.contains("frame left_hand"), "{out}");
+    // The summary says which sampled joints cannot move the frame.
+    let line = |name: &str| {
+        out.lines()
+            .find(|l| l.contains(name))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert!(
+        line("wheel_joint").ends_with("(cannot move the frame)"),
+        "{out}"
+    );
+    assert!(
+        line("right_a").ends_with("(cannot move the frame)"),
+        "{out}"
+    );
+    assert!(!line("left_a").contains("cannot move"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }

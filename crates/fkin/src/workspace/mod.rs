@@ -1333,11 +1333,10 @@ fn snapshot(g: &grid::Occupancy) -> VoxelSet {
     g.snapshot()
 }
 
-/// The warnings a result deserves.
-pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceWarning> {
-    let mut out = Vec::new();
-    // The variables that move the frame: the ranges of the others (a
-    // mobile base's wheels, the other arm, the fingers) change nothing.
+/// For each variable of `model`, whether it can move `frame`: it drives a
+/// joint above the frame, directly or through a mimic joint (a mobile
+/// base's wheels, the other arm and the fingers do not).
+pub fn moving_variables(model: &Model, frame: FrameId) -> Vec<bool> {
     let vars = model.variables();
     let mut moves = vec![false; vars.len()];
     let support = model
@@ -1355,6 +1354,16 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
             *m |= v.joint == j;
         }
     }
+    moves
+}
+
+/// The warnings a result deserves (`frame`: the frame sampled).
+pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceWarning> {
+    let mut out = Vec::new();
+    // The ranges of the variables that cannot move the frame change
+    // nothing.
+    let vars = model.variables();
+    let moves = moving_variables(model, frame);
     let names: Vec<String> = vars
         .iter()
         .zip(&ws.ranges)
