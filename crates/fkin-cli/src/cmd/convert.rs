@@ -52,6 +52,14 @@ pub struct Args {
 
 /// Maps the positional INPUT onto the robot options: `.toml` is a DH file,
 /// `.urdf` a URDF, a known built-in name a robot.
+/// `input` as the DH table or POE file its content says it is.
+fn set_table(r: &mut RobotArgs, input: &str, kind: fkin::dh::FileKind) {
+    match kind {
+        fkin::dh::FileKind::Poe => r.poe = Some(PathBuf::from(input)),
+        _ => r.dh = Some(PathBuf::from(input)),
+    }
+}
+
 fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     let Some(input) = &args.input else {
         return Ok(args.robot.clone());
@@ -61,10 +69,8 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     if lower.ends_with(".toml") {
         // A DH table or a product of exponentials: told by the content.
         let text = crate::source::read_text(std::path::Path::new(input), "DH or POE file")?;
-        match fkin::dh::file_kind(&text) {
-            Some((fkin::dh::FileKind::Poe, _)) => r.poe = Some(PathBuf::from(input)),
-            _ => r.dh = Some(PathBuf::from(input)),
-        }
+        let kind = fkin::dh::file_kind(&text).map_or(fkin::dh::FileKind::Dh, |k| k.0);
+        set_table(&mut r, input, kind);
         return Ok(r);
     }
     if lower.ends_with(".sdf") || lower.ends_with(".world") {
@@ -102,15 +108,11 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
             return Ok(r);
         }
         let whole = crate::source::read_bytes(path).unwrap_or_default();
-        match std::str::from_utf8(&whole)
+        if let Some((kind, _)) = std::str::from_utf8(&whole)
             .ok()
             .and_then(fkin::dh::file_kind)
         {
-            Some((fkin::dh::FileKind::Poe, _)) => r.poe = Some(PathBuf::from(input)),
-            Some(_) => r.dh = Some(PathBuf::from(input)),
-            None => {}
-        }
-        if r.poe.is_some() || r.dh.is_some() {
+            set_table(&mut r, input, kind);
             return Ok(r);
         }
     }

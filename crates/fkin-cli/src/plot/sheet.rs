@@ -210,11 +210,11 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
                     b..b + 1
                 }
             };
+            let us: Vec<std::ops::Range<usize>> = (0..n).map(|ci| span(f.u.0, f.u.1, ci)).collect();
             for cj in 0..n {
                 // Row 0 at the top: v from its high end.
                 let vs = span(f.v.0, f.v.1, n - 1 - cj);
-                for ci in 0..n {
-                    let us = span(f.u.0, f.u.1, ci);
+                for (ci, us) in us.iter().enumerate() {
                     let (mut sum, mut k) = (0u64, 0u64);
                     for i in us.clone() {
                         for j in vs.clone() {

@@ -1040,25 +1040,10 @@ fn percent_format(format: &str, args: &Value) -> Result<String, String> {
                 _ => break,
             }
         }
-        let digits =
-            |chars: &mut std::iter::Peekable<std::str::Chars>| -> Result<Option<usize>, String> {
-                let mut n: Option<usize> = None;
-                while let Some(&d) = chars.peek() {
-                    if d == '*' {
-                        return Err(
-                            "a '*' width or precision in %-formatting is not supported".into()
-                        );
-                    }
-                    let Some(v) = d.to_digit(10) else { break };
-                    n = Some(n.unwrap_or(0).saturating_mul(10).saturating_add(v as usize));
-                    chars.next();
-                }
-                Ok(n)
-            };
-        let width = digits(&mut chars)?.unwrap_or(0).min(1 << 20);
+        let width = format_digits(&mut chars)?.unwrap_or(0).min(1 << 20);
         let precision = if chars.peek() == Some(&'.') {
             chars.next();
-            Some(digits(&mut chars)?.unwrap_or(0).min(1 << 10))
+            Some(format_digits(&mut chars)?.unwrap_or(0).min(1 << 10))
         } else {
             None
         };
@@ -1185,6 +1170,22 @@ fn percent_format(format: &str, args: &Value) -> Result<String, String> {
         return Err("not all arguments converted during string formatting".into());
     }
     Ok(out)
+}
+
+/// The digits of a %-format's width or precision, if any.
+fn format_digits(
+    chars: &mut std::iter::Peekable<std::str::Chars>,
+) -> Result<Option<usize>, String> {
+    let mut n: Option<usize> = None;
+    while let Some(&d) = chars.peek() {
+        if d == '*' {
+            return Err("a '*' width or precision in %-formatting is not supported".into());
+        }
+        let Some(v) = d.to_digit(10) else { break };
+        n = Some(n.unwrap_or(0).saturating_mul(10).saturating_add(v as usize));
+        chars.next();
+    }
+    Ok(n)
 }
 
 /// `x ≥ 0` as Python's `%.pe`: `1.500000e+00`.
