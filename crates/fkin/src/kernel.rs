@@ -221,9 +221,35 @@ pub(crate) fn axis_of(t: &Transform) -> u8 {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct HotFrame {
     pub joint: usize,
-    pub placement: Option<M34>,
-    /// An earlier frame with the same joint and placement, whose pose this one copies.
-    pub copy_of: Option<usize>,
+    pub placement: FramePlacement,
+}
+
+/// How a frame's pose follows from its joint's: the constant placement,
+/// sorted by what the product needs (a fixed joint's `xyz` alone changes
+/// the translation only; one angle mixes two columns).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum FramePlacement {
+    /// The joint's pose itself.
+    Joint,
+    /// The pose of an earlier frame with the same joint and placement.
+    Copy(usize),
+    /// `joint · Trans(t)`.
+    Translate([f64; 3]),
+    /// `joint · c`, `c` turning about coordinate axis 0, 1 or 2 only.
+    Axis(u8, M34),
+    /// `joint · c`.
+    General(M34),
+}
+
+impl FramePlacement {
+    /// The placement for constant `m` (not the identity, not a copy).
+    pub fn of(m: M34, t: &Transform) -> FramePlacement {
+        match axis_of(t) {
+            PURE_TRANSLATION => FramePlacement::Translate([m.0[0][3], m.0[1][3], m.0[2][3]]),
+            k @ 0..=2 => FramePlacement::Axis(k, m),
+            _ => FramePlacement::General(m),
+        }
+    }
 }
 
 /// The motion as a matrix (general kinds only).
@@ -667,14 +693,35 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
     }
 }
 
-/// Fills `out` with the world pose of every frame.
+/// Fills `out` with the world pose of every frame. The specialised
+/// products give the bits of the full one: the terms they leave out are
+/// products with the placement's exact zeros and ones.
 #[inline]
 pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Transform]) {
     for (i, f) in frames.iter().enumerate().take(out.len()) {
-        out[i] = match (&f.placement, f.copy_of) {
-            (_, Some(k)) if k < i => out[k],
-            (None, _) => joints[f.joint],
-            (Some(p), _) => M34::from_transform(&joints[f.joint]).mul(p).to_transform(),
+        let joint = &joints[f.joint];
+        out[i] = match &f.placement {
+            FramePlacement::Copy(k) if *k < i => out[*k],
+            FramePlacement::Joint | FramePlacement::Copy(_) => *joint,
+            FramePlacement::Translate(t) => {
+                let r = &joint.rotation.0;
+                let p = &joint.translation;
+                let mut moved = *joint;
+                for k in 0..3 {
+                    moved.translation[k] = r[k][0] * t[0] + r[k][1] * t[1] + r[k][2] * t[2] + p[k];
+                }
+                moved
+            }
+            FramePlacement::Axis(axis, c) => {
+                let mut m = M34::from_transform(joint);
+                match axis {
+                    0 => m.mul_axis::<0>(c),
+                    1 => m.mul_axis::<1>(c),
+                    _ => m.mul_axis::<2>(c),
+                }
+                m.to_transform()
+            }
+            FramePlacement::General(c) => M34::from_transform(joint).mul(c).to_transform(),
         };
     }
 }
@@ -686,6 +733,55 @@ mod tests {
     fn close(a: &M34, b: &Transform) {
         let d = a.to_transform().max_abs_diff(b);
         assert!(d < 1e-15, "{d:e}");
+    }
+
+    #[test]
+    fn specialised_frame_placements_give_the_full_products_bits() {
+        let joint = Transform::from_xyz_rpy([0.4, 0.1, -0.3], [0.2, 0.5, -1.0]);
+        let placements = [
+            Transform::from_xyz_rpy([0.1, -0.2, 0.3], [0.0; 3]),
+            Transform::from_xyz_rpy([0.0, 0.0, 0.08], [1.3, 0.0, 0.0]),
+            Transform::from_xyz_rpy([0.2, 0.0, 0.0], [0.0, -0.4, 0.0]),
+            Transform::from_xyz_rpy([0.0, 0.05, 0.0], [0.0, 0.0, 3.1]),
+            Transform::from_xyz_rpy([0.3, 0.2, 0.1], [0.3, -0.2, 0.9]),
+        ];
+        let mut hot = vec![HotFrame {
+            joint: 0,
+            placement: FramePlacement::Joint,
+        }];
+        for t in &placements {
+            hot.push(HotFrame {
+                joint: 0,
+                placement: FramePlacement::of(M34::from_transform(t), t),
+            });
+        }
+        hot.push(HotFrame {
+            joint: 0,
+            placement: FramePlacement::Copy(3),
+        });
+        let kinds: Vec<u8> = hot
+            .iter()
+            .map(|f| match f.placement {
+                FramePlacement::Joint => 0,
+                FramePlacement::Copy(_) => 1,
+                FramePlacement::Translate(_) => 2,
+                FramePlacement::Axis(..) => 3,
+                FramePlacement::General(_) => 4,
+            })
+            .collect();
+        assert_eq!(kinds, [0, 2, 3, 3, 3, 4, 1]);
+        let mut out = vec![Transform::IDENTITY; hot.len()];
+        frames(&hot, &[joint], &mut out);
+        let full = |t: &Transform| {
+            M34::from_transform(&joint)
+                .mul(&M34::from_transform(t))
+                .to_transform()
+        };
+        assert_eq!(out[0], joint);
+        for (k, t) in placements.iter().enumerate() {
+            assert_eq!(out[k + 1], full(t), "placement {k}");
+        }
+        assert_eq!(out[6], out[3]);
     }
 
     #[test]

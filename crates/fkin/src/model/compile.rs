@@ -542,10 +542,14 @@ fn pack(
                     None
                 }
             };
+            let placement = match copy_of {
+                _ if f.identity => kernel::FramePlacement::Joint,
+                Some(k) => kernel::FramePlacement::Copy(k),
+                None => kernel::FramePlacement::of(m, &f.placement),
+            };
             kernel::HotFrame {
                 joint: f.joint.0,
-                placement: (!f.identity).then_some(m),
-                copy_of,
+                placement,
             }
         })
         .collect();
