@@ -2,8 +2,10 @@
 //!
 //! [`HullReducer`] is the hull stage of the workspace pipeline. While a
 //! round runs, the workers drop every point strictly inside the hull built
-//! at the end of the previous round ([`HullFilter::keeps`]); the reducer
-//! keeps, of the others, the farthest from a fixed centre in each direction
+//! before the previous round was merged ([`HullFilter::keeps`]: that merge
+//! runs beside them); the reducer filters their points again with the hull
+//! the round began with ([`HullReducer::push_filtered`]) and keeps, of
+//! those, the farthest from a fixed centre in each direction
 //! bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
 //! `workspace::convex`, with the `quickhull` crate in `f32` as the fallback
 //! for inputs whose horizon it cannot close; in a coordinate plane:
@@ -16,6 +18,8 @@
 //! half-spaces of its bin's faces (one of them is the face its ray leaves
 //! through). Planes are computed in `f64` from the original points, with a
 //! margin, so the filter only drops points that are inside beyond doubt.
+
+use std::sync::Arc;
 
 use glam32::Vec3A;
 use quickhull::ConvexTriangleMesh;
@@ -672,7 +676,9 @@ pub struct HullReducer {
     /// polygon's vertices and new points).
     buffer: Vec<Vec3>,
     state: State,
-    filter: HullFilter,
+    /// Shared with the workers of the rounds that read it; replaced, never
+    /// changed while they may read it (a change clones it first).
+    filter: Arc<HullFilter>,
     scale: f64,
     last_candidates: usize,
 }
@@ -694,6 +700,12 @@ impl HullReducer {
         &self.filter
     }
 
+    /// [`HullReducer::filter`], to hand to workers that run while the
+    /// reducer goes on (it replaces its filter rather than changing it).
+    pub fn shared_filter(&self) -> Arc<HullFilter> {
+        Arc::clone(&self.filter)
+    }
+
     /// The centre the filter's directions are taken from (tests).
     #[cfg(test)]
     fn filter_centre(&self) -> Vec3 {
@@ -708,6 +720,20 @@ impl HullReducer {
         match &self.state {
             State::Solid { occupied, .. } => *occupied,
             _ => self.buffer.len(),
+        }
+    }
+
+    /// Adds points kept by workers that filtered with an older filter, in
+    /// sample order: those the current filter would also keep
+    /// ([`HullFilter::may_change`]), so the bins take what they would have
+    /// taken from workers with the current one (and no point that it, or
+    /// the older filter, shows to be inside the hull).
+    pub fn push_filtered(&mut self, pts: &[Vec3]) {
+        let filter = Arc::clone(&self.filter);
+        for p in pts {
+            if filter.may_change(*p) {
+                self.push(std::slice::from_ref(p));
+            }
         }
     }
 
@@ -786,15 +812,18 @@ impl HullReducer {
         else {
             return;
         };
-        if let FilterKind::Solid(s) = &mut self.filter.kind {
-            if s.centre == *centre {
-                // The workers' next round skips what the bins would not take.
-                for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
-                    b.best2 = slot.0;
+        if !(force || *changed > (*occupied / 50).max(64)) {
+            if let FilterKind::Solid(s) = &self.filter.kind {
+                if s.centre == *centre {
+                    // The workers' next round skips what the bins would not
+                    // take (a copy when workers still read this filter).
+                    if let FilterKind::Solid(s) = &mut Arc::make_mut(&mut self.filter).kind {
+                        for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
+                            b.best2 = slot.0;
+                        }
+                    }
                 }
             }
-        }
-        if !(force || *changed > (*occupied / 50).max(64)) {
             return;
         }
         *changed = 0;
@@ -854,9 +883,9 @@ impl HullReducer {
             }
             None => Solid::new(&pts, &tris, m, self.scale),
         };
-        self.filter = HullFilter {
+        self.filter = Arc::new(HullFilter {
             kind: solid.map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
-        };
+        });
     }
 
     fn rebuild_flat(&mut self, axis: usize, lo: Vec3, hi: Vec3) {
@@ -882,10 +911,10 @@ impl HullReducer {
                 p
             })
             .collect();
-        self.filter = HullFilter {
+        self.filter = Arc::new(HullFilter {
             kind: Flat::new(poly.clone(), axes, self.scale)
                 .map_or(FilterKind::All, |f| FilterKind::Flat(Box::new(f))),
-        };
+        });
         self.state = State::Flat { poly };
     }
 
@@ -1015,6 +1044,60 @@ mod tests {
             r.end_round(lo, hi, None, false);
         }
         (r.finish(lo, hi, None).unwrap(), most, pushed)
+    }
+
+    /// As the workspace run feeds it: the workers of a round filter with
+    /// the filter of two rounds before (the merge of the round before runs
+    /// beside them), and the merge filters again with the filter of the
+    /// round before ([`HullReducer::push_filtered`]).
+    fn streamed_lagging(pts: &[Vec3], round: usize) -> (HullSize, usize) {
+        let mut r = HullReducer::new();
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut pending: Option<(Vec<Vec3>, Vec3, Vec3)> = None;
+        let mut pushed = 0;
+        for chunk in pts.chunks(round) {
+            let older = r.shared_filter();
+            if let Some((kept, l, h)) = pending.take() {
+                r.push_filtered(&kept);
+                r.end_round(l, h, None, false);
+            }
+            let mut kept = Vec::new();
+            older.keep_into(chunk, &mut kept);
+            pushed += kept.len();
+            for p in chunk {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            pending = Some((kept, lo, hi));
+        }
+        if let Some((kept, _, _)) = pending {
+            r.push_filtered(&kept);
+        }
+        (r.finish(lo, hi, None).unwrap(), pushed)
+    }
+
+    #[test]
+    fn a_merge_beside_the_next_round_keeps_the_hull_within_1e_3() {
+        // Workers a round behind let more points through (20 414 against
+        // 12 268 here); the merge's second filter drops them again, so the
+        // bins stay as close (8.75e-4 below, against 8.85e-4).
+        let pts = ball(200_000, 5);
+        let whole = hull_volume(&pts).unwrap();
+        let (serial, _, fresh) = streamed_with(&pts, 8192, true);
+        let (lagging, stale) = streamed_lagging(&pts, 8192);
+        assert!(stale > fresh, "{stale} vs {fresh}");
+        assert!(lagging.measure <= whole.measure * (1.0 + 1e-7));
+        let gap = |h: HullSize| (whole.measure - h.measure) / whole.measure;
+        assert!(gap(lagging) <= 1e-3, "{:e}", gap(lagging));
+        assert!(
+            (gap(lagging) - gap(serial)).abs() <= 1e-4,
+            "{:e} vs {:e}",
+            gap(lagging),
+            gap(serial)
+        );
     }
 
     fn streamed(pts: &[Vec3], round: usize) -> (HullSize, usize) {

@@ -15,7 +15,9 @@
 //!    order, to the caller's [`PointSink`]).
 //!
 //! Chunks run in parallel within a round; between rounds the reducers merge
-//! in sample order, so every result is identical for any number of threads,
+//! in sample order (the hull's merge, the costliest, beside the next round's
+//! sampling, on a fixed schedule), so every result is identical for any
+//! number of threads,
 //! and a run stopped early is a prefix of a longer one. Memory is bounded by
 //! the grids (sized from the reach before sampling starts), the hull's
 //! vertices and one round of points, never by the number of samples.
@@ -1050,6 +1052,16 @@ struct ChunkOut {
     outside: Option<u64>,
 }
 
+/// A round's kept points, waiting for the hull's merge.
+struct PendingHull {
+    kept: Vec<Vec<Vec3>>,
+    /// Whether the round ended at a record (the filter is rebuilt there).
+    rebuild: bool,
+    /// The samples' bounding box after the round.
+    lo: Vec3,
+    hi: Vec3,
+}
+
 /// The record points: 4096 · 2ᵏ, then the total.
 fn next_record(done: u64, total: u64) -> u64 {
     let mut r = FIRST_RECORD;
@@ -1114,7 +1126,7 @@ fn run(
     let dex_grid = plan.dex.map(grid::MaskGrid::new);
     let density = spec.density.then(|| DensityAcc::new(plan.bound));
     let mut hull = hull::HullReducer::new();
-    let nothing = hull::HullFilter::nothing();
+    let nothing = std::sync::Arc::new(hull::HullFilter::nothing());
     let want_cloud = spec.keep_points || sink.is_some();
     if let Some(s) = sink.as_deref_mut() {
         s.begin(spec.samples)
@@ -1125,12 +1137,10 @@ fn run(
     let mut convergence: Vec<ConvergencePoint> = Vec::new();
     let mut stability = spec.until_stable.map(|t| (t, false));
     let mut done = 0u64;
-    while done < spec.samples {
-        let record = next_record(done, spec.samples);
-        let end = record.min(done + ROUND);
-        let filter = if spec.hull { hull.filter() } else { &nothing };
+    // One round of samples, `done..end`, its workers filtering with `filter`.
+    let sample_round = |done: u64, end: u64, filter: &hull::HullFilter| {
         let starts: Vec<u64> = (done..end).step_by(CHUNK as usize).collect();
-        let outs: Vec<Result<ChunkOut, WorkspaceError>> = starts
+        starts
             .par_iter()
             .map_init(
                 || {
@@ -1194,7 +1204,42 @@ fn run(
                     })
                 },
             )
-            .collect();
+            .collect::<Vec<Result<ChunkOut, WorkspaceError>>>()
+    };
+    // The hull's share of a round (merging its kept points into the bins,
+    // and at a record rebuilding the filter) runs while the next round
+    // samples. Those workers filter with the hull before that merge; the
+    // merge filters each point again with the hull as it was when the
+    // round began ([`hull::HullReducer::push_filtered`]), so the bins take
+    // what a merge between rounds would let them take.
+    let mut pending: Option<PendingHull> = None;
+    loop {
+        let round = (done < spec.samples).then(|| {
+            let record = next_record(done, spec.samples);
+            (record, record.min(done + ROUND))
+        });
+        let filter = if spec.hull {
+            hull.shared_filter()
+        } else {
+            std::sync::Arc::clone(&nothing)
+        };
+        let (outs, ()) = rayon::join(
+            || round.map(|(_, end)| sample_round(done, end, &filter)),
+            || {
+                if let Some(p) = pending.take() {
+                    for kept in &p.kept {
+                        hull.push_filtered(kept);
+                    }
+                    if p.rebuild {
+                        hull.end_round(p.lo, p.hi, planar_axis(p.lo, p.hi), false);
+                    }
+                }
+            },
+        );
+        let (Some(outs), Some((record, end))) = (outs, round) else {
+            break;
+        };
+        let mut kept = Vec::with_capacity(outs.len());
         for out in outs {
             let out = out?;
             if let Some(sample) = out.outside {
@@ -1205,7 +1250,7 @@ fn run(
             }
             stats.merge(&out.stats);
             if spec.hull {
-                hull.push(&out.kept);
+                kept.push(out.kept);
             }
             if let Some(s) = sink.as_deref_mut() {
                 s.points(&out.points)
@@ -1219,9 +1264,12 @@ fn run(
         // The hull's filter is rebuilt at the convergence records only (a
         // doubling schedule: a dozen small hulls for 10⁷ samples).
         // (Not after the last round: no worker reads that filter.)
-        if spec.hull && done == record && done < spec.samples {
-            hull.end_round(stats.lo, stats.hi, planar_axis(stats.lo, stats.hi), false);
-        }
+        pending = Some(PendingHull {
+            kept,
+            rebuild: spec.hull && done == record && done < spec.samples,
+            lo: stats.lo,
+            hi: stats.hi,
+        });
         progress(done);
         if done == record {
             let (cells, measure) = match planar_axis(stats.lo, stats.hi) {
@@ -1251,6 +1299,12 @@ fn run(
                     break;
                 }
             }
+        }
+    }
+    // A run that stopped at a stable record has that round still to merge.
+    if let Some(p) = pending.take() {
+        for kept in &p.kept {
+            hull.push_filtered(kept);
         }
     }
     let samples = done;
