@@ -70,7 +70,12 @@ struct Solid {
     /// `(n, offset)`: inside is `n · p <= offset − margin`.
     planes: Vec<([f64; 3], f64)>,
     margin: f64,
-    /// Per bin, what the test reads, in one record (one cache line).
+    /// Per bin, the squared distance from the centre below which its
+    /// points are dropped without looking at its faces ([`threshold`]): the
+    /// one value the workers read for most of the points beyond the ball,
+    /// four bytes a bin so that the table stays in the first-level caches.
+    drop_below: Vec<f32>,
+    /// Per bin, its faces and inner ball.
     bins: Vec<Bin>,
     faces: Vec<u32>,
 }
@@ -81,10 +86,6 @@ struct Bin {
     /// The squared radius of a ball about the centre inside the hull in
     /// the bin's directions: the nearest of its faces' planes.
     inner2: f64,
-    /// The squared distance from the centre of the point the reducer's bin
-    /// holds (when the filter's bins are the reducer's; else −1): a point
-    /// no farther would not replace it.
-    best2: f64,
     /// The bin lists `faces[start..end]`.
     start: u32,
     end: u32,
@@ -141,8 +142,7 @@ impl HullFilter {
                 let Some(b) = s.bin(p) else {
                     return false;
                 };
-                let bin = s.bins[b];
-                !(r2 <= bin.best2 || r2 < bin.inner2 || s.inside_faces(b, p))
+                !(r2 < f64::from(s.drop_below[b]) || s.inside_faces(b, p))
             }
             _ => self.keeps(p),
         }
@@ -179,14 +179,14 @@ impl HullFilter {
             for k in 0..n {
                 let p = block[usize::from(outside[k])];
                 let d = math::sub(p, s.centre);
-                let (inner2, best2) = s
-                    .bins
+                let below = s
+                    .drop_below
                     .get(bin[k] as usize)
-                    .map_or((f64::INFINITY, 0.0), |b| (b.inner2, b.best2));
+                    .map_or(f64::INFINITY, |&t| f64::from(t));
                 let r2 = math::dot(d, d);
                 outside[m] = outside[k];
                 bin[m] = bin[k];
-                m += usize::from(!(r2 < inner2 || r2 <= best2));
+                m += usize::from(!(r2 < below));
             }
             kept.extend((0..m).filter_map(|k| {
                 let p = block[usize::from(outside[k])];
@@ -215,9 +215,29 @@ fn cube_face(d: Vec3) -> Option<(usize, f64, f64)> {
     Some((face, d[i] / m, d[j] / m))
 }
 
+/// The bin of `t` in `[−1, 1]` (a cube-map coordinate). Through `i32`,
+/// whose conversion is one instruction and a clamp (`usize`'s needs more),
+/// with the same result for every `t` in range.
 #[inline]
 fn bin_of(t: f64) -> usize {
-    (((t + 1.0) * 0.5 * BINS_3D as f64) as usize).min(BINS_3D - 1)
+    (((t + 1.0) * 0.5 * BINS_3D as f64) as i32).clamp(0, BINS_3D as i32 - 1) as usize
+}
+
+/// The squared distance below which a point of a bin is dropped: inside
+/// the bin's inner ball (`r² < inner2`, so inside the hull) or no farther
+/// than the point the reducer's bin holds (`r² ≤ best2`, which the bin
+/// would not take; −1 when the filter's bins are not the reducer's), as
+/// one `f32` rounded down, so that a point it drops is dropped by the
+/// `f64` tests too.
+fn threshold(inner2: f64, best2: f64) -> f32 {
+    // r² ≤ best2 ⇔ r² < next_up(best2).
+    let t = inner2.max(best2.next_up());
+    let f = t as f32;
+    if f64::from(f) > t {
+        f.next_down()
+    } else {
+        f
+    }
 }
 
 impl Solid {
@@ -257,6 +277,14 @@ impl Solid {
                 let (n, off) = self.planes[f as usize];
                 math::dot(n, p) <= off - self.margin
             })
+    }
+
+    /// Drops, from now on, the points no farther than what the reducer's
+    /// `bins` hold (squared distance, point; the filter's bins are theirs).
+    fn hold(&mut self, bins: &[(f64, Vec3)]) {
+        for ((t, b), slot) in self.drop_below.iter_mut().zip(&self.bins).zip(bins) {
+            *t = threshold(b.inner2, slot.0);
+        }
     }
 
     /// The filter for a hull given by its triangles over `pts` (a centre
@@ -368,17 +396,18 @@ impl Solid {
                 let r = (h - 2.0 * margin).max(0.0);
                 Bin {
                     inner2: r * r,
-                    best2: -1.0,
                     start: start[b],
                     end: start[b + 1],
                 }
             })
-            .collect();
+            .collect::<Vec<Bin>>();
+        let drop_below = bins.iter().map(|b| threshold(b.inner2, -1.0)).collect();
         Some(Solid {
             centre,
             inner2: inner * inner,
             planes,
             margin,
+            drop_below,
             bins,
             faces,
         })
@@ -818,9 +847,7 @@ impl HullReducer {
                     // The workers' next round skips what the bins would not
                     // take (a copy when workers still read this filter).
                     if let FilterKind::Solid(s) = &mut Arc::make_mut(&mut self.filter).kind {
-                        for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
-                            b.best2 = slot.0;
-                        }
+                        s.hold(bins);
                     }
                 }
             }
@@ -876,9 +903,7 @@ impl HullReducer {
         // shared), else about the mean of the hull's vertices.
         let solid = match Solid::new(&pts, &tris, *centre, self.scale) {
             Some(mut s) => {
-                for (b, slot) in s.bins.iter_mut().zip(bins.iter()) {
-                    b.best2 = slot.0;
-                }
+                s.hold(bins);
                 Some(s)
             }
             None => Solid::new(&pts, &tris, m, self.scale),
@@ -1103,6 +1128,35 @@ mod tests {
     fn streamed(pts: &[Vec3], round: usize) -> (HullSize, usize) {
         let (h, most, _) = streamed_with(pts, round, true);
         (h, most)
+    }
+
+    #[test]
+    fn a_bins_one_threshold_drops_only_what_its_two_tests_drop() {
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..100_000 {
+            let inner2 = rng.uniform(0.0, 1.0);
+            let best2 = if rng.next_f64() < 0.2 {
+                -1.0
+            } else {
+                rng.uniform(0.0, 1.2)
+            };
+            let t = f64::from(threshold(inner2, best2));
+            // Just below the threshold: dropped by the f64 tests too.
+            let below = t.next_down();
+            assert!(below < inner2 || below <= best2, "{inner2} {best2} {t}");
+            // Within an f32 step (2⁻²³ relative) of the larger test.
+            let exact = inner2.max(best2);
+            assert!(t >= exact * (1.0 - 1.2e-7), "{t} vs {exact}");
+        }
+        // Never above the f64 tests' bound, so a point beyond the one held
+        // is never dropped.
+        let t = f64::from(threshold(0.25, 0.5));
+        assert!(t <= 0.5f64.next_up() && t >= 0.5 * (1.0 - 1.2e-7), "{t}");
+        assert_eq!(threshold(f64::INFINITY, -1.0), f32::INFINITY);
+        for k in [0.0, -1.0, 1.0, -0.999, 0.37, 1.0f64.next_down(), -0.0] {
+            let old = (((k + 1.0) * 0.5 * BINS_3D as f64) as usize).min(BINS_3D - 1);
+            assert_eq!(bin_of(k), old, "{k}");
+        }
     }
 
     #[test]
