@@ -6,6 +6,23 @@
 
 use crate::model::{FkError, Model};
 
+/// The increment of [`SplitMix64`]'s counter.
+const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// SplitMix64's output function.
+#[inline]
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// 64 random bits as a double uniform in [0, 1).
+#[inline]
+fn unit(bits: u64) -> f64 {
+    (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
 /// The SplitMix64 generator (Steele, Lea and Flood, 2014).
 #[derive(Clone, Debug)]
 pub struct SplitMix64 {
@@ -28,16 +45,28 @@ impl SplitMix64 {
 
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.state = self.state.wrapping_add(GAMMA);
+        mix(self.state)
+    }
+
+    /// What the `k + 1`-th call of [`SplitMix64::next_u64`] from here would
+    /// return (`k = 0`: the next), without advancing: the generator is a
+    /// counter, so a draw can be taken without the ones before it.
+    pub fn peek(&self, k: u64) -> u64 {
+        mix(self
+            .state
+            .wrapping_add(k.wrapping_add(1).wrapping_mul(GAMMA)))
     }
 
     /// Uniform in [0, 1).
     pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        unit(self.next_u64())
+    }
+
+    /// What the `k + 1`-th call of [`SplitMix64::next_f64`] from here would
+    /// return, without advancing.
+    pub fn peek_f64(&self, k: u64) -> f64 {
+        unit(self.peek(k))
     }
 
     /// Uniform in [lo, hi) for finite bounds. Bounds like ±1e308, whose

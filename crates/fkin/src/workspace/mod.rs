@@ -6,7 +6,9 @@
 //! 1. [`sample`]: configurations drawn uniformly within per-variable ranges
 //!    ([`sampling_ranges`]: the joint limits, `[−π, π)` for unbounded angles,
 //!    or the caller's overrides); sample `i` comes from its own stream
-//!    [`SplitMix64::for_index`](crate::random::SplitMix64::for_index)`(seed, i)`;
+//!    [`SplitMix64::for_index`](crate::random::SplitMix64::for_index)`(seed, i)`,
+//!    the variables that cannot move the frame held at their midpoint
+//!    ([`Sampler::holding`]);
 //! 2. [`positions`]: the sampled point's position (and the frame's z axis);
 //! 3. reducers, each consuming every chunk: the bounding box and reach, the
 //!    voxel occupancy ([`grid`]), the hull candidates ([`hull`]), the
@@ -344,7 +346,8 @@ pub const DEFAULT_VOXELS_ACROSS: f64 = 40.0;
 pub fn default_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
     check_ranges(model, spec)?;
     let bound = checked_bound(model, spec)?;
-    let sampler = Sampler::new(model, &spec.ranges, spec.seed);
+    let sampler =
+        Sampler::new(model, &spec.ranges, spec.seed).holding(&moving_variables(model, spec.frame));
     let mut scratch = positions::Scratch::new(model, spec.target())?;
     // Always the full pilot, even for fewer samples, so that the voxel does
     // not depend on the count.
@@ -1118,7 +1121,10 @@ fn run(
     mut sink: Option<&mut dyn PointSink>,
     cancel: &AtomicBool,
 ) -> Result<Workspace, WorkspaceError> {
-    let sampler = Sampler::new(model, &spec.ranges, spec.seed);
+    // The variables that cannot move the frame are not drawn: they change
+    // no position, and the others keep their values.
+    let sampler =
+        Sampler::new(model, &spec.ranges, spec.seed).holding(&moving_variables(model, spec.frame));
     let target = spec.target();
     positions::Scratch::new(model, target)?;
     let nq = model.nq();

@@ -23,6 +23,10 @@ pub struct Sampler {
     /// `(lo, width)` per variable when every draw is uniform (no floating
     /// joint): the common case, drawn without the per-variable match.
     uniform: Option<Vec<(f64, f64)>>,
+    /// Of those, the variables drawn (`(index, lo, width)`) when some are
+    /// held ([`Sampler::holding`]): each takes the draw it would take if
+    /// every variable were drawn, so the values are the same.
+    drawn: Option<Vec<(usize, f64, f64)>>,
     seed: u64,
 }
 
@@ -54,8 +58,46 @@ impl Sampler {
         Sampler {
             draws,
             uniform,
+            drawn: None,
             seed,
         }
+    }
+
+    /// The same sampler, drawing only the variables with `draw[k]` true and
+    /// holding each other one at its range's midpoint: for a workspace, the
+    /// variables that cannot move the frame
+    /// ([`moving_variables`](super::moving_variables)), which change no
+    /// position. Every drawn variable keeps the value [`Sampler::new`]'s
+    /// draw gives it (the generator jumps over the others' draws), so the
+    /// positions are those of the full draw. A model with a floating joint
+    /// (whose draws are not of a fixed count) is drawn in full.
+    pub fn holding(mut self, draw: &[bool]) -> Self {
+        let Some(u) = &self.uniform else {
+            return self;
+        };
+        if draw.len() != u.len() || draw.iter().all(|&d| d) {
+            return self;
+        }
+        self.drawn = Some(
+            u.iter()
+                .enumerate()
+                .filter(|&(k, _)| draw[k])
+                .map(|(k, &(lo, width))| (k, lo, width))
+                .collect(),
+        );
+        self.uniform = Some(
+            u.iter()
+                .zip(draw)
+                .map(|(&(lo, width), &d)| {
+                    if d {
+                        (lo, width)
+                    } else {
+                        (lo + 0.5 * width, 0.0)
+                    }
+                })
+                .collect(),
+        );
+        self
     }
 
     /// Variables per configuration.
@@ -66,6 +108,10 @@ impl Sampler {
     /// Configuration `i` into `q` (`nq` values).
     #[inline]
     pub fn configuration(&self, i: u64, q: &mut [f64]) {
+        if self.drawn.is_some() {
+            self.fill(i, &mut q[..self.nq()]);
+            return;
+        }
         let mut rng = SplitMix64::for_index(self.seed, i);
         for (k, d) in self.draws.iter().enumerate() {
             match *d {
@@ -93,6 +139,18 @@ impl Sampler {
     pub fn fill(&self, start: u64, q: &mut [f64]) {
         let nq = self.nq();
         if nq == 0 {
+            return;
+        }
+        if let (Some(u), Some(drawn)) = (&self.uniform, &self.drawn) {
+            for (r, row) in q.chunks_exact_mut(nq).enumerate() {
+                for (v, &(lo, _)) in row.iter_mut().zip(u) {
+                    *v = lo;
+                }
+                let rng = SplitMix64::for_index(self.seed, start + r as u64);
+                for &(k, lo, width) in drawn {
+                    row[k] = lo + width * rng.peek_f64(k as u64);
+                }
+            }
             return;
         }
         if let Some(u) = &self.uniform {
@@ -141,6 +199,42 @@ mod tests {
         let mut other = vec![0.0; 6 * 100];
         Sampler::new(&model, &ranges, 43).fill(1000, &mut other);
         assert_ne!(block, other);
+    }
+
+    #[test]
+    fn held_variables_sit_at_their_midpoint_and_the_others_keep_their_draws() {
+        let model = crate::robots::by_name("puma560").unwrap();
+        let ranges: Vec<(f64, f64)> = (0..6).map(|k| (-0.1 * k as f64, 0.3)).collect();
+        let full = Sampler::new(&model, &ranges, 9);
+        let draw = [true, false, true, true, false, false];
+        let held = Sampler::new(&model, &ranges, 9).holding(&draw);
+        let (mut a, mut b) = (vec![0.0; 6 * 50], vec![0.0; 6 * 50]);
+        full.fill(300, &mut a);
+        held.fill(300, &mut b);
+        for (ra, rb) in a.chunks(6).zip(b.chunks(6)) {
+            for k in 0..6 {
+                if draw[k] {
+                    assert_eq!(ra[k].to_bits(), rb[k].to_bits(), "{k}");
+                } else {
+                    let (lo, hi) = ranges[k];
+                    assert_eq!(rb[k], lo + 0.5 * (hi - lo), "{k}");
+                }
+            }
+        }
+        let mut one = [0.0; 6];
+        held.configuration(301, &mut one);
+        assert_eq!(&one, &b[6..12]);
+        // The jump over draws is the sequential generator's.
+        let mut rng = SplitMix64::for_index(9, 12);
+        let ahead = rng.clone();
+        for k in 0..10 {
+            assert_eq!(ahead.peek_f64(k).to_bits(), rng.next_f64().to_bits());
+        }
+        // Drawing everything is drawing everything.
+        let all = Sampler::new(&model, &ranges, 9).holding(&[true; 6]);
+        let mut c = vec![0.0; 6 * 50];
+        all.fill(300, &mut c);
+        assert_eq!(a, c);
     }
 
     #[test]
