@@ -145,6 +145,52 @@ impl Occupancy {
     /// Marks the cells of `points`; returns how many were outside the
     /// lattice (0 when the reach bound holds).
     pub fn mark(&self, points: &[Vec3]) -> u64 {
+        // Where the CPU has AVX2 (and so SSE4.1's `roundsd`), a cell is one
+        // rounding per coordinate; the baseline's `floor` is a library call.
+        #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            struct Job<'a>(&'a Occupancy, &'a [Vec3]);
+            impl pulp::NullaryFnOnce for Job<'_> {
+                type Output = u64;
+                #[inline(always)]
+                fn call(self) -> u64 {
+                    self.0.mark_rounding(self.1)
+                }
+            }
+            return simd.vectorize(Job(self, points));
+        }
+        self.mark_portable(points)
+    }
+
+    /// [`Occupancy::mark`] with `f64::floor` (one instruction in the
+    /// caller's AVX2 context): the cells of [`Lattice::index_of`].
+    #[inline(always)]
+    #[cfg_attr(not(all(target_arch = "x86_64", feature = "simd")), allow(dead_code))]
+    fn mark_rounding(&self, points: &[Vec3]) -> u64 {
+        let l = &self.lattice;
+        let (h, s) = (l.half as f64, l.side as usize);
+        let mut outside = 0;
+        for &p in points {
+            let t = [p[0] * l.inv, p[1] * l.inv, p[2] * l.inv];
+            let inside = t.iter().all(|&t| t >= -h && t < h);
+            if !inside {
+                outside += 1;
+                continue;
+            }
+            // In range, so `floor(t) + half` is an exact integer in
+            // [0, side).
+            let c = t.map(|t| (t.floor() + h) as i32 as usize);
+            let i = (c[0] * s + c[1]) * s + c[2];
+            let w = &self.words[i >> 6];
+            let bit = 1u64 << (i & 63);
+            if w.load(Ordering::Relaxed) & bit == 0 {
+                w.fetch_or(bit, Ordering::Relaxed);
+            }
+        }
+        outside
+    }
+
+    fn mark_portable(&self, points: &[Vec3]) -> u64 {
         let mut outside = 0;
         for &p in points {
             match self.lattice.index_of(p) {
@@ -369,6 +415,32 @@ mod tests {
         assert_eq!(cells, vec![[-4, 0, 2], [0, 0, 0]]);
         assert!(s.contains([0, 0, 0]) && !s.contains([0, 0, 1]));
         assert!(!s.contains([i32::MAX, 0, 0]));
+    }
+
+    #[test]
+    fn rounding_and_portable_marks_agree_at_cell_edges() {
+        let l = Lattice::new(0.05, 0.87, 1 << 24).unwrap();
+        let h = l.half as f64 * 0.05;
+        let mut rng = crate::random::SplitMix64::new(4);
+        let mut pts: Vec<Vec3> = (0..20_000)
+            .map(|_| [0; 3].map(|_| rng.uniform(-1.1 * h, 1.1 * h)))
+            .collect();
+        // On, just below and just above cell edges and the lattice's ends.
+        for k in -20..=20 {
+            let e = f64::from(k) * 0.05;
+            for x in [e, e.next_down(), e.next_up(), -h, h, h.next_down()] {
+                pts.push([x, -x, 0.3 * x]);
+            }
+        }
+        pts.push([f64::NAN, 0.0, 0.0]);
+        let (a, b) = (Occupancy::new(l), Occupancy::new(l));
+        let outside = a.mark_portable(&pts);
+        assert_eq!(b.mark_rounding(&pts), outside);
+        assert!(outside > 0);
+        assert_eq!(b.mark(&pts), outside);
+        let (a, b) = (a.freeze(), b.freeze());
+        assert!(a.count() > 1000);
+        assert!(a.cells().eq(b.cells()));
     }
 
     #[test]
