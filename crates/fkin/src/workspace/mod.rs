@@ -50,7 +50,7 @@ use rayon::prelude::*;
 
 use crate::math::{self, Vec3};
 use crate::model::{FkError, Model, Motion, Source, VariableKind};
-use crate::FrameId;
+use crate::{FrameId, JointId};
 
 pub use dexterity::DirectionBins;
 pub use grid::{Cell, Lattice, VoxelSet};
@@ -158,14 +158,20 @@ pub enum WorkspaceError {
     /// The positions are not bounded by a usable distance.
     #[error(
         "the sampled point can lie {reach:e} m from the base (a bound from the link lengths and \
-         ranges); at most {max:e} m is supported: check the model's lengths, and give \
-         prismatic joints with huge limits a range (--range NAME=LO:HI)"
+         ranges), {part:e} m of it from {largest}; at most {max:e} m is supported: {fix}"
     )]
     Unbounded {
         /// The reach bound (may be infinite).
         reach: f64,
         /// [`MAX_REACH`].
         max: f64,
+        /// The bound's largest term.
+        part: f64,
+        /// Where that term comes from (a joint's placement or travel, or
+        /// the point).
+        largest: String,
+        /// What to do about it.
+        fix: String,
     },
     /// A sampled position overflowed.
     #[error("sample {sample} gives a non-finite position: the model's numbers overflow")]
@@ -419,8 +425,29 @@ pub fn sampling_ranges(
 /// `frame` with `q` within `ranges`: the sum along the chain of the
 /// placements' and motions' largest translations (triangle inequality).
 pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f64)]) -> f64 {
+    reach_terms(model, frame, point, ranges).0
+}
+
+/// What makes up a reach bound's largest term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum ReachPart {
+    /// The point in the frame and the frame's placement on its joint.
+    Point,
+    /// A joint's constant placement.
+    Placement(JointId),
+    /// A joint's motion over its range.
+    Motion(JointId),
+}
+
+/// [`reach_bound`], and its largest term with where it comes from.
+fn reach_terms(
+    model: &Model,
+    frame: FrameId,
+    point: Vec3,
+    ranges: &[(f64, f64)],
+) -> (f64, f64, ReachPart) {
     let Some(f) = model.frames().get(frame.0) else {
-        return f64::INFINITY;
+        return (f64::INFINITY, f64::INFINITY, ReachPart::Point);
     };
     let span = |i: usize| {
         ranges
@@ -428,9 +455,18 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
             .map_or(f64::INFINITY, |(lo, hi)| lo.abs().max(hi.abs()))
     };
     let mut bound = math::norm(f.placement.translation) + math::norm(point);
+    let mut largest = (bound, ReachPart::Point);
+    let mut note = |value: f64, part: ReachPart| {
+        // NaN (∞ − ∞ never arises: terms are non-negative) counts as the largest.
+        if !(value <= largest.0) {
+            largest = (value, part);
+        }
+    };
     for j in model.support(f.joint).into_iter().flatten() {
         let joint = &model.joints()[j.0];
-        bound += math::norm(joint.placement.translation) + math::norm(joint.post.translation);
+        let placed = math::norm(joint.placement.translation) + math::norm(joint.post.translation);
+        bound += placed;
+        note(placed, ReachPart::Placement(j));
         let scalar = match joint.source {
             Source::Scalar {
                 index,
@@ -439,7 +475,7 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
             } => scale.abs() * span(index) + offset.abs(),
             _ => 0.0,
         };
-        bound += match joint.motion {
+        let moved = match joint.motion {
             Motion::PrismaticX | Motion::PrismaticY | Motion::PrismaticZ | Motion::Prismatic(_) => {
                 scalar
             }
@@ -453,8 +489,10 @@ pub fn reach_bound(model: &Model, frame: FrameId, point: Vec3, ranges: &[(f64, f
             },
             _ => 0.0,
         };
+        bound += moved;
+        note(moved, ReachPart::Motion(j));
     }
-    bound
+    (bound, largest.0, largest.1)
 }
 
 /// One point of the convergence record.
@@ -851,11 +889,32 @@ fn check_ranges(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceErro
 }
 
 fn checked_bound(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
-    let bound = reach_bound(model, spec.frame, spec.point, &spec.ranges);
+    let (bound, part, from) = reach_terms(model, spec.frame, spec.point, &spec.ranges);
     if !(bound <= MAX_REACH) {
+        let joint = |j: JointId| model.joints()[j.0].name.clone();
+        let (largest, fix) = match from {
+            ReachPart::Point => (
+                "the sampled point and its frame's placement".to_string(),
+                "check the point and the model's lengths".to_string(),
+            ),
+            ReachPart::Placement(j) => (
+                format!("the placement (xyz) of joint '{}'", joint(j)),
+                "check the model's lengths".to_string(),
+            ),
+            ReachPart::Motion(j) => {
+                let j = joint(j);
+                (
+                    format!("the travel of joint '{j}' over its range"),
+                    format!("give it a range (--range {j}=LO:HI)"),
+                )
+            }
+        };
         return Err(WorkspaceError::Unbounded {
             reach: bound,
             max: MAX_REACH,
+            part,
+            largest,
+            fix,
         });
     }
     Ok(bound)

@@ -402,18 +402,46 @@ fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
 fn huge_lengths_are_an_error_not_a_panic() {
     // A DH row with a = 1e150 (the model's largest), and a point at
     // 1.8e308: refused before sampling, by the reach bound.
+    // The error names the largest part of the bound and what to do.
     let model = planar(1e150, 0.5, None);
-    assert!(matches!(
-        WorkspaceSpec::new(&model),
-        Err(WorkspaceError::Unbounded { .. })
-    ));
+    match WorkspaceSpec::new(&model) {
+        Err(e @ WorkspaceError::Unbounded { part, .. }) => {
+            assert_eq!(part, 1e150);
+            let text = e.to_string();
+            assert!(text.contains("the placement (xyz) of joint"), "{text}");
+            assert!(text.contains("check the model's lengths"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
     let model = planar(1.0, 0.7, None);
     let mut spec = WorkspaceSpec::new(&model).unwrap();
     spec.point = [f64::MAX, f64::MAX, 0.0];
-    assert!(matches!(
-        analyse(&model, &spec, &|_| {}),
-        Err(WorkspaceError::Unbounded { .. })
-    ));
+    match analyse(&model, &spec, &|_| {}) {
+        Err(e @ WorkspaceError::Unbounded { .. }) => {
+            assert!(e.to_string().contains("from the sampled point"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A rail with a huge range: its name, and the option that bounds it.
+    let mut b = fkin::model::ModelBuilder::new("rail", "base");
+    let rail = fkin::model::JointSpec::new(
+        "rail",
+        fkin::model::JointType::Prismatic {
+            axis: [1.0, 0.0, 0.0],
+        },
+        fkin::Transform::IDENTITY,
+    )
+    .with_limits(-1e200, 1e200);
+    b.add_body(b.root(), rail, "carriage").unwrap();
+    let model = b.compile().unwrap();
+    match WorkspaceSpec::new(&model) {
+        Err(e @ WorkspaceError::Unbounded { .. }) => {
+            let text = e.to_string();
+            assert!(text.contains("the travel of joint 'rail'"), "{text}");
+            assert!(text.contains("--range rail=LO:HI"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[derive(Default)]
