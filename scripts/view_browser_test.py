@@ -14,6 +14,7 @@ in the page; see docs/VIEW.md).
 import json
 import math
 import os
+import shlex
 import statistics
 import subprocess
 import sys
@@ -155,7 +156,14 @@ def check_pose(page, robot_args, name):
         # Rounding the shown angles to 1e-10 moves the matrix by about as much.
         w = max(abs(rot[r][c] - expected[r][c]) for r in range(3) for c in range(3))
         check(w <= TOL, f"{name}: displayed {label} is {w:.3g} from fkin pose's rotation")
-    print(f"  {name}: frame {d['frame']} at q={d['q']}: matrix within {worst:.1e} of fkin pose", flush=True)
+    # The panel's command line, run as a shell would split it, gives the
+    # same pose.
+    words = shlex.split(page.text_content("#cmd"))
+    check(words[:2] == ["fkin", "pose"], f"{name}: the panel's command is {words}")
+    out = subprocess.run([FKIN, *words[1:], "--format", "json"], check=True, capture_output=True, text=True).stdout
+    pasted = json.loads(out)["frames"][0]["matrix"]
+    check(pasted == expected, f"{name}: the panel's command {words} gives another pose")
+    print(f"  {name}: frame {d['frame']} at q={d['q']}: matrix within {worst:.1e} of fkin pose (the panel's command too)", flush=True)
     return d
 
 

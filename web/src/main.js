@@ -402,6 +402,12 @@ function showError(msg) {
 // Ten decimals, and no "-0.0000000000".
 const fmt = (x) => (Math.abs(x) < 5e-11 ? 0 : x).toFixed(10);
 
+// One POSIX shell word: as it is when plain, else in single quotes (as
+// the server quotes the robot's options).
+function shellWord(w) {
+  return /^[A-Za-z0-9_\-.\/:=,+@%]+$/.test(w) ? w : `'${w.replace(/'/g, "'\\''")}'`;
+}
+
 function apply(fk, events) {
   showError(fk.warnings.join('\n'));
   fk.joints.forEach((m, i) => place(jointGroups[i], m));
@@ -425,7 +431,7 @@ function apply(fk, events) {
   const qText = fk.q.map(String).join(',');
   $('q').textContent = qText;
   $('q').dataset.q = qText;
-  $('cmd').textContent = `fkin pose … --q=${qText} --frame ${s.name}`;
+  $('cmd').textContent = `${state.model.command} --frame ${shellWord(s.name)} --q=${qText}`;
   if ($('frame').value !== s.name) $('frame').value = s.name;
   const shownAt = performance.now();
   renderer.render(scene, camera);

@@ -229,7 +229,59 @@ pub struct Robot {
     pub degrees: bool,
 }
 
+/// `word` as one POSIX shell word: as it is when made of characters no
+/// shell treats specially, else in single quotes.
+pub fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-./:=,+@%".contains(c));
+    if plain {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
 impl RobotArgs {
+    /// These options as command-line words (shell-quoted), with the
+    /// `--xacro-arg` values given: what another command needs to load the
+    /// same robot (paths as given, so relative to the same folder).
+    pub fn command_line(&self) -> String {
+        let mut words: Vec<String> = Vec::new();
+        let mut opt = |name: &str, value: &str| {
+            words.push(name.to_string());
+            words.push(shell_word(value));
+        };
+        if let Some(r) = &self.robot {
+            opt("--robot", r);
+        }
+        for (name, path) in [
+            ("--dh", &self.dh),
+            ("--poe", &self.poe),
+            ("--urdf", &self.urdf),
+            ("--mjcf", &self.mjcf),
+            ("--sdf", &self.sdf),
+        ] {
+            if let Some(p) = path {
+                opt(name, &p.to_string_lossy());
+            }
+        }
+        if let Some(m) = &self.sdf_model {
+            opt("--sdf-model", m);
+        }
+        for p in &self.package_path {
+            opt("--package-path", &p.to_string_lossy());
+        }
+        for (k, v) in XACRO_ARGS.get().into_iter().flatten() {
+            opt("--xacro-arg", &format!("{k}:={v}"));
+        }
+        if self.floating_base {
+            words.push("--floating-base".to_string());
+        }
+        words.join(" ")
+    }
+
     /// Loads the robot these options name.
     pub fn load(&self) -> Result<Robot, CliError> {
         self.load_with(false)

@@ -139,6 +139,8 @@ fn fk_endpoint_is_exactly_fkin_pose() {
     assert_eq!(model["variables"].as_array().unwrap().len(), 6);
     assert_eq!(model["skeleton"], true);
     assert!(!model["visuals"].as_array().unwrap().is_empty());
+    // The page's command line starts as `fkin pose` for the same robot.
+    assert_eq!(model["command"], "fkin pose --robot puma560");
     for frame in ["link3", model["end_effector"].as_str().unwrap()] {
         let (status, fk) = v.json(&format!("/api/fk?q={q}&frame={frame}"));
         assert_eq!(status, 200, "{fk}");
@@ -163,8 +165,13 @@ fn fk_endpoint_is_exactly_fkin_pose() {
 #[test]
 fn urdf_model_lists_mimic_joints_without_a_variable_and_poses_match_fkin_pose() {
     let file = data("all_joint_types.urdf");
-    let v = Viewer::start(&["--urdf", &file]);
+    let v = Viewer::start(&["--urdf", &file, "--package-path", "some dir"]);
     let (_, model) = v.json("/api/model");
+    // The command line, quoted for a shell, names the file and the folder.
+    assert_eq!(
+        model["command"],
+        format!("fkin pose --urdf {file} --package-path 'some dir'")
+    );
     let names: Vec<&str> = model["variables"]
         .as_array()
         .unwrap()

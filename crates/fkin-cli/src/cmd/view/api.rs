@@ -93,6 +93,9 @@ impl State {
             &mut meshes,
         );
         let mut doc = scene.json.clone();
+        // The start of a `fkin pose` command for the same robot, which the
+        // page completes with the frame and the configuration shown.
+        doc["command"] = json!(format!("fkin pose {}", args.command_line()));
         doc["cloud"] = match &cloud {
             Some(c) => json!({"url": "/api/cloud", "points": c.points}),
             None => Value::Null,
