@@ -154,9 +154,13 @@ impl HullFilter {
     /// inside it, and a branch on each would be mispredicted whenever one
     /// is not); only those take the other tests.
     pub fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
-        let FilterKind::Solid(s) = &self.kind else {
-            kept.extend(pts.iter().copied().filter(|p| self.may_change(*p)));
-            return;
+        let s = match &self.kind {
+            FilterKind::Solid(s) => s,
+            FilterKind::Nothing => return,
+            FilterKind::All => return kept.extend_from_slice(pts),
+            FilterKind::Flat(f) => {
+                return kept.extend(pts.iter().copied().filter(|p| !f.inside(*p)))
+            }
         };
         const PASS: usize = 256;
         let mut outside = [0u16; PASS];
