@@ -763,6 +763,45 @@ impl HullReducer {
     /// the older filter, shows to be inside the hull).
     pub fn push_filtered(&mut self, pts: &[Vec3]) {
         let filter = Arc::clone(&self.filter);
+        if let (
+            State::Solid {
+                centre,
+                bins,
+                changed,
+                occupied,
+                ..
+            },
+            FilterKind::Solid(s),
+        ) = (&mut self.state, &filter.kind)
+        {
+            if s.centre == *centre {
+                // The filter's bins are the reducer's: one binning serves
+                // both, and the inside tests run only for a point that
+                // would improve its bin — the points `may_change` and then
+                // `push` would take.
+                for p in pts {
+                    let d = math::sub(*p, *centre);
+                    let Some(b) = bin_index(d) else {
+                        continue;
+                    };
+                    let r2 = math::dot(d, d);
+                    let slot = &mut bins[b];
+                    if !(r2 > slot.0)
+                        || r2 < s.inner2
+                        || r2 < f64::from(s.drop_below[b])
+                        || s.inside_faces(b, *p)
+                    {
+                        continue;
+                    }
+                    if slot.0 < 0.0 {
+                        *occupied += 1;
+                    }
+                    *slot = (r2, *p);
+                    *changed += 1;
+                }
+                return;
+            }
+        }
         for p in pts {
             if filter.may_change(*p) {
                 self.push(std::slice::from_ref(p));
@@ -1106,6 +1145,39 @@ mod tests {
             r.push_filtered(&kept);
         }
         (r.finish(lo, hi, None).unwrap(), pushed)
+    }
+
+    #[test]
+    fn merging_with_one_binning_takes_what_the_filter_and_push_take() {
+        let pts = ball(60_000, 12);
+        let mut r = HullReducer::new();
+        r.push(&pts[..8192]);
+        let (lo, hi) = bounds(&pts).unwrap();
+        r.end_round(lo, hi, None, false);
+        assert!(matches!(r.filter().kind, FilterKind::Solid(_)));
+        assert_eq!(
+            r.filter_centre(),
+            match &r.state {
+                State::Solid { centre, .. } => *centre,
+                _ => unreachable!(),
+            }
+        );
+        let mut plain = r.clone();
+        r.push_filtered(&pts[8192..]);
+        let f = plain.shared_filter();
+        let kept: Vec<Vec3> = pts[8192..]
+            .iter()
+            .copied()
+            .filter(|p| f.may_change(*p))
+            .collect();
+        plain.push(&kept);
+        let bins = |r: &HullReducer| match &r.state {
+            State::Solid { bins, changed, .. } => (bins.clone(), *changed),
+            _ => unreachable!(),
+        };
+        assert_eq!(bins(&r), bins(&plain));
+        assert!(bins(&r).1 > 0);
+        assert_eq!(r.finish(lo, hi, None), plain.finish(lo, hi, None));
     }
 
     #[test]
