@@ -716,6 +716,33 @@ pub struct HullReducer {
     last_candidates: usize,
 }
 
+/// Offers `p` to `bins` (about `centre`): it takes its bin when farther
+/// than the point held there and not `inside(bin, r²)`.
+#[inline]
+fn offer(
+    bins: &mut [(f64, Vec3)],
+    centre: Vec3,
+    changed: &mut usize,
+    occupied: &mut usize,
+    p: Vec3,
+    inside: impl Fn(usize, f64) -> bool,
+) {
+    let d = math::sub(p, centre);
+    let Some(b) = bin_index(d) else {
+        return;
+    };
+    let r2 = math::dot(d, d);
+    let slot = &mut bins[b];
+    if !(r2 > slot.0) || inside(b, r2) {
+        return;
+    }
+    if slot.0 < 0.0 {
+        *occupied += 1;
+    }
+    *slot = (r2, p);
+    *changed += 1;
+}
+
 /// The reducer's bin of direction `d` (the filter's, [`Solid::bin`]).
 fn bin_index(d: Vec3) -> Option<usize> {
     let (face, u, v) = cube_face(d)?;
@@ -780,24 +807,9 @@ impl HullReducer {
                 // would improve its bin — the points `may_change` and then
                 // `push` would take.
                 for p in pts {
-                    let d = math::sub(*p, *centre);
-                    let Some(b) = bin_index(d) else {
-                        continue;
-                    };
-                    let r2 = math::dot(d, d);
-                    let slot = &mut bins[b];
-                    if !(r2 > slot.0)
-                        || r2 < s.inner2
-                        || r2 < f64::from(s.drop_below[b])
-                        || s.inside_faces(b, *p)
-                    {
-                        continue;
-                    }
-                    if slot.0 < 0.0 {
-                        *occupied += 1;
-                    }
-                    *slot = (r2, *p);
-                    *changed += 1;
+                    offer(bins, *centre, changed, occupied, *p, |b, r2| {
+                        r2 < s.inner2 || r2 < f64::from(s.drop_below[b]) || s.inside_faces(b, *p)
+                    });
                 }
                 return;
             }
@@ -820,19 +832,7 @@ impl HullReducer {
                 ..
             } => {
                 for p in pts {
-                    let d = math::sub(*p, *centre);
-                    let Some(b) = bin_index(d) else {
-                        continue;
-                    };
-                    let r2 = math::dot(d, d);
-                    let slot = &mut bins[b];
-                    if r2 > slot.0 {
-                        if slot.0 < 0.0 {
-                            *occupied += 1;
-                        }
-                        *slot = (r2, *p);
-                        *changed += 1;
-                    }
+                    offer(bins, *centre, changed, occupied, *p, |_, _| false);
                 }
             }
             _ => self.buffer.extend_from_slice(pts),
