@@ -231,7 +231,8 @@ pub(crate) struct HotFrame {
 pub(crate) enum FramePlacement {
     /// The joint's pose itself.
     Joint,
-    /// The pose of an earlier frame with the same joint and placement.
+    /// The pose of an earlier frame (a lower index: the frame pass has
+    /// computed it already) with the same joint and placement.
     Copy(usize),
     /// `joint · Trans(t)`.
     Translate([f64; 3]),
@@ -701,8 +702,8 @@ pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Trans
     for (i, f) in frames.iter().enumerate().take(out.len()) {
         let joint = &joints[f.joint];
         out[i] = match &f.placement {
-            FramePlacement::Copy(k) if *k < i => out[*k],
-            FramePlacement::Joint | FramePlacement::Copy(_) => *joint,
+            FramePlacement::Copy(k) => out[*k],
+            FramePlacement::Joint => *joint,
             FramePlacement::Translate(t) => {
                 let r = &joint.rotation.0;
                 let p = &joint.translation;

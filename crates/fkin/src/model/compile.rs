@@ -535,17 +535,14 @@ fn pack(
                 bits[k] = v.to_bits();
             }
             let key = (f.joint.0, bits);
-            let copy_of = match first_of.get(&key) {
-                Some(&k) if !f.identity => Some(k),
-                _ => {
-                    first_of.insert(key, i);
-                    None
-                }
-            };
-            let placement = match copy_of {
+            let placement = match first_of.get(&key) {
                 _ if f.identity => kernel::FramePlacement::Joint,
-                Some(k) => kernel::FramePlacement::Copy(k),
-                None => kernel::FramePlacement::of(m, &f.placement),
+                // An earlier frame: the frame pass has its pose already.
+                Some(&k) => kernel::FramePlacement::Copy(k),
+                None => {
+                    first_of.insert(key, i);
+                    kernel::FramePlacement::of(m, &f.placement)
+                }
             };
             kernel::HotFrame {
                 joint: f.joint.0,

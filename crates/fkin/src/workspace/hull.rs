@@ -142,7 +142,7 @@ impl HullFilter {
                 let Some(b) = s.bin(p) else {
                     return false;
                 };
-                !(r2 < f64::from(s.drop_below[b]) || s.inside_faces(b, p))
+                !s.drops(b, r2, p)
             }
             _ => self.keeps(p),
         }
@@ -281,6 +281,14 @@ impl Solid {
                 let (n, off) = self.planes[f as usize];
                 math::dot(n, p) <= off - self.margin
             })
+    }
+
+    /// Whether the filter drops `p`, at squared distance `r2` in bin `b`:
+    /// inside the inner ball, below the bin's threshold, or inside its
+    /// faces.
+    #[inline]
+    fn drops(&self, b: usize, r2: f64, p: Vec3) -> bool {
+        r2 < self.inner2 || r2 < f64::from(self.drop_below[b]) || self.inside_faces(b, p)
     }
 
     /// Drops, from now on, the points no farther than what the reducer's
@@ -808,7 +816,7 @@ impl HullReducer {
                 // `push` would take.
                 for p in pts {
                     offer(bins, *centre, changed, occupied, *p, |b, r2| {
-                        r2 < s.inner2 || r2 < f64::from(s.drop_below[b]) || s.inside_faces(b, *p)
+                        s.drops(b, r2, *p)
                     });
                 }
                 return;

@@ -352,8 +352,7 @@ pub const DEFAULT_VOXELS_ACROSS: f64 = 40.0;
 pub fn default_voxel(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceError> {
     check_ranges(model, spec)?;
     let bound = checked_bound(model, spec)?;
-    let sampler =
-        Sampler::new(model, &spec.ranges, spec.seed).holding(&moving_variables(model, spec.frame));
+    let sampler = sampler(model, spec);
     let mut scratch = positions::Scratch::new(model, spec.target())?;
     // Always the full pilot, even for fewer samples, so that the voxel does
     // not depend on the count.
@@ -1124,6 +1123,24 @@ struct PendingHull {
     hi: Vec3,
 }
 
+impl PendingHull {
+    /// Merges the round into `hull`, and rebuilds its filter at a record.
+    fn merge_into(self, hull: &mut hull::HullReducer) {
+        for kept in &self.kept {
+            hull.push_filtered(kept);
+        }
+        if self.rebuild {
+            hull.end_round(self.lo, self.hi, planar_axis(self.lo, self.hi), false);
+        }
+    }
+}
+
+/// The sampler of `spec`: the variables that cannot move the frame are not
+/// drawn (they change no position, and the others keep their values).
+fn sampler(model: &Model, spec: &WorkspaceSpec) -> Sampler {
+    Sampler::new(model, &spec.ranges, spec.seed).holding(&moving_variables(model, spec.frame))
+}
+
 /// The record points: 4096 · 2ᵏ, then the total.
 fn next_record(done: u64, total: u64) -> u64 {
     let mut r = FIRST_RECORD;
@@ -1180,10 +1197,7 @@ fn run(
     mut sink: Option<&mut dyn PointSink>,
     cancel: &AtomicBool,
 ) -> Result<Workspace, WorkspaceError> {
-    // The variables that cannot move the frame are not drawn: they change
-    // no position, and the others keep their values.
-    let sampler =
-        Sampler::new(model, &spec.ranges, spec.seed).holding(&moving_variables(model, spec.frame));
+    let sampler = sampler(model, spec);
     let target = spec.target();
     positions::Scratch::new(model, target)?;
     let nq = model.nq();
@@ -1292,12 +1306,7 @@ fn run(
             || round.map(|(_, end)| sample_round(done, end, &filter)),
             || {
                 if let Some(p) = pending.take() {
-                    for kept in &p.kept {
-                        hull.push_filtered(kept);
-                    }
-                    if p.rebuild {
-                        hull.end_round(p.lo, p.hi, planar_axis(p.lo, p.hi), false);
-                    }
+                    p.merge_into(&mut hull);
                 }
             },
         );
@@ -1366,11 +1375,11 @@ fn run(
             }
         }
     }
-    // A run that stopped at a stable record has that round still to merge.
-    if let Some(p) = pending.take() {
-        for kept in &p.kept {
-            hull.push_filtered(kept);
-        }
+    // A run that stopped at a stable record has that round still to merge
+    // (its filter rebuild, if any, is left to `finish`).
+    if let Some(mut p) = pending.take() {
+        p.rebuild = false;
+        p.merge_into(&mut hull);
     }
     let samples = done;
     let voxels = occupancy.freeze();

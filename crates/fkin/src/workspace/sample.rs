@@ -23,10 +23,11 @@ pub struct Sampler {
     /// `(lo, width)` per variable when every draw is uniform (no floating
     /// joint): the common case, drawn without the per-variable match.
     uniform: Option<Vec<(f64, f64)>>,
-    /// Of those, the variables drawn (`(index, lo, width)`) when some are
-    /// held ([`Sampler::holding`]): each takes the draw it would take if
-    /// every variable were drawn, so the values are the same.
-    drawn: Option<Vec<(usize, f64, f64)>>,
+    /// Of those, the variables drawn when some are held
+    /// ([`Sampler::holding`], which sets the others' width to 0): each takes
+    /// the draw it would take if every variable were drawn, so the values
+    /// are the same.
+    drawn: Option<Vec<usize>>,
     seed: u64,
 }
 
@@ -78,13 +79,7 @@ impl Sampler {
         if draw.len() != u.len() || draw.iter().all(|&d| d) {
             return self;
         }
-        self.drawn = Some(
-            u.iter()
-                .enumerate()
-                .filter(|&(k, _)| draw[k])
-                .map(|(k, &(lo, width))| (k, lo, width))
-                .collect(),
-        );
+        self.drawn = Some((0..u.len()).filter(|&k| draw[k]).collect());
         self.uniform = Some(
             u.iter()
                 .zip(draw)
@@ -147,7 +142,8 @@ impl Sampler {
                     *v = lo;
                 }
                 let rng = SplitMix64::for_index(self.seed, start + r as u64);
-                for &(k, lo, width) in drawn {
+                for &k in drawn {
+                    let (lo, width) = u[k];
                     row[k] = lo + width * rng.peek_f64(k as u64);
                 }
             }
