@@ -1,12 +1,13 @@
 //! Convex hull of a stream of points, in fixed memory.
 //!
 //! [`HullReducer`] is the hull stage of the workspace pipeline. While a
-//! round runs, the workers drop every point strictly inside the hull built
-//! before the previous round was merged ([`HullFilter::keeps`]: that merge
-//! runs beside them); the reducer filters their points again with the hull
-//! the round began with ([`HullReducer::push_filtered`]) and keeps, of
-//! those, the farthest from a fixed centre in each direction
-//! bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
+//! round runs, the workers drop the points that the hull built before the
+//! previous round was merged shows to be useless (that merge runs beside
+//! them): inside its inner ball, or no farther than the point their
+//! direction bin held ([`HullFilter::keep_into`]); the reducer filters
+//! theirs again with the hull the round began with, its faces included
+//! ([`HullReducer::push_filtered`]), and keeps, of those, the farthest
+//! from a fixed centre in each direction bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
 //! `workspace::convex`, with the `quickhull` crate in `f32` as the fallback
 //! for inputs whose horizon it cannot close; in a coordinate plane:
 //! Andrew's monotone chain in `f64`, exact).
@@ -75,6 +76,8 @@ struct Solid {
     /// one value the workers read for most of the points beyond the ball,
     /// four bytes a bin so that the table stays in the first-level caches.
     drop_below: Vec<f32>,
+    /// Whether `drop_below` holds the reducer's bins ([`Solid::hold`]).
+    holds: bool,
     /// Per bin, its faces and inner ball.
     bins: Vec<Bin>,
     faces: Vec<u32>,
@@ -148,83 +151,147 @@ impl HullFilter {
         }
     }
 
-    /// Appends to `kept` the points of `pts` that
-    /// [`HullFilter::may_change`], in order. For a solid hull, a first pass
-    /// without branches lists the points outside the inner ball (most are
-    /// inside it, and a branch on each would be mispredicted whenever one
-    /// is not); only those take the other tests.
+    /// Appends to `kept`, in order, the points of `pts` that
+    /// [`HullFilter::may_change`], and, when the filter's direction bins
+    /// hold the reducer's (its thresholds are the points the reducer's
+    /// bins held when the round began), also those of them that are inside
+    /// the hull's faces: most points beyond their bin's held point are
+    /// outside the hull (76 000 of 86 000 in a default Puma 560 run), and
+    /// the merge ([`HullReducer::push_filtered`]) tests the faces anyway,
+    /// for the points that improve their bin.
     pub fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
-        let s = match &self.kind {
-            FilterKind::Solid(s) => s,
-            FilterKind::Nothing => return,
-            FilterKind::All => return kept.extend_from_slice(pts),
-            FilterKind::Flat(f) => {
-                return kept.extend(pts.iter().copied().filter(|p| !f.inside(*p)))
+        match &self.kind {
+            FilterKind::Solid(s) => s.keep_into(pts, kept),
+            FilterKind::Nothing => {}
+            FilterKind::All => kept.extend_from_slice(pts),
+            FilterKind::Flat(f) => kept.extend(pts.iter().copied().filter(|p| !f.inside(*p))),
+        }
+    }
+}
+
+/// Points per block of [`Solid::keep_staged`].
+const PASS: usize = 64;
+
+/// The cube-map bin of direction `d` (`u32::MAX` for the zero direction):
+/// on the cube face of `d`'s largest component (face `2 · axis`, plus one
+/// when that component is negative), the bins of the other two divided by
+/// its magnitude, `u, v` in `[−1, 1]` ([`bin_of`]). Without branches or
+/// indexing by axis (which axis it is, is random from point to point), so
+/// that a loop of them runs four lanes at a time.
+#[inline(always)]
+fn cube_bin(d: Vec3) -> u32 {
+    let a = [d[0].abs(), d[1].abs(), d[2].abs()];
+    // x, else y, else z, as
+    // `if a0 ≥ a1 && a0 ≥ a2 { 0 } else if a1 ≥ a2 { 1 } else { 2 }`.
+    let x = (a[0] >= a[1]) & (a[0] >= a[2]);
+    let y = !x & (a[1] >= a[2]);
+    // The axis's magnitude and the other two coordinates, in the order
+    // (y, z) for x, (z, x) for y, (x, y) for z.
+    let pick = |ifx: f64, ify: f64, ifz: f64| {
+        if x {
+            ifx
+        } else if y {
+            ify
+        } else {
+            ifz
+        }
+    };
+    let m = pick(a[0], a[1], a[2]);
+    let axis_value = pick(d[0], d[1], d[2]);
+    let (u, v) = (pick(d[1], d[2], d[0]) / m, pick(d[2], d[0], d[1]) / m);
+    let ax = u32::from(!x) + u32::from(!x & !y);
+    let face = 2 * ax + u32::from(axis_value < 0.0);
+    let bin = (face * BINS_3D as u32 + bin_of(u) as u32) * BINS_3D as u32 + bin_of(v) as u32;
+    if m > 0.0 {
+        bin
+    } else {
+        u32::MAX
+    }
+}
+
+impl Solid {
+    /// [`HullFilter::keep_into`] for a solid hull: in blocks, and in stages
+    /// over each block, each a loop without branches on the data: the
+    /// squared distances of all points, the indices of those outside the
+    /// inner ball (most are inside it), their bins, the indices of those
+    /// beyond their bin's threshold, and (when the thresholds are not the
+    /// reducer's) the face tests for the few left.
+    /// The first and third stages run four points at a time where the CPU
+    /// has AVX2 (the same operations in each lane, so the same results);
+    /// the loads of the bins' thresholds and faces (mostly outside the
+    /// first-level cache) overlap with each other.
+    fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
+        #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            struct Job<'a>(&'a Solid, &'a [Vec3], &'a mut Vec<Vec3>);
+            impl pulp::NullaryFnOnce for Job<'_> {
+                type Output = ();
+                #[inline(always)]
+                fn call(self) {
+                    self.0.keep_staged(self.1, self.2);
+                }
             }
-        };
-        const PASS: usize = 256;
-        let mut outside = [0u16; PASS];
+            return simd.vectorize(Job(self, pts, kept));
+        }
+        self.keep_staged(pts, kept);
+    }
+
+    #[inline(always)]
+    fn keep_staged(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
+        let c = self.centre;
+        let faces = !self.holds;
+        let mut r2 = [0.0f64; PASS];
+        let mut at = [0u16; PASS];
+        let mut dirs = [[0.0f64; 3]; PASS];
+        let mut bin = [0u32; PASS];
         for block in pts.chunks(PASS) {
-            let mut n = 0;
-            for (i, p) in block.iter().enumerate() {
-                let d = math::sub(*p, s.centre);
-                outside[n] = i as u16;
-                n += usize::from(!(math::dot(d, d) < s.inner2));
+            let r2 = &mut r2[..block.len()];
+            for (r, p) in r2.iter_mut().zip(block) {
+                let d = math::sub(*p, c);
+                *r = math::dot(d, d);
             }
-            // Then in stages over those, each without branches on the
-            // data, so that the loads of one point's bin and faces (mostly
-            // outside the first-level cache) overlap with the others'.
-            let mut bin = [0u32; PASS];
-            for (k, &i) in outside[..n].iter().enumerate() {
-                // `u32::MAX`: the centre itself, inside.
-                bin[k] = s.bin(block[usize::from(i)]).map_or(u32::MAX, |b| b as u32);
+            let mut n = 0;
+            for (i, r) in r2.iter().enumerate() {
+                at[n] = i as u16;
+                n += usize::from(!(*r < self.inner2));
+            }
+            for (d, &i) in dirs[..n].iter_mut().zip(&at[..n]) {
+                *d = math::sub(block[usize::from(i)], c);
+            }
+            for (b, d) in bin[..n].iter_mut().zip(&dirs[..n]) {
+                *b = cube_bin(*d);
             }
             let mut m = 0;
             for k in 0..n {
-                let p = block[usize::from(outside[k])];
-                let d = math::sub(p, s.centre);
-                let below = s
+                let below = self
                     .drop_below
                     .get(bin[k] as usize)
                     .map_or(f64::INFINITY, |&t| f64::from(t));
-                let r2 = math::dot(d, d);
-                outside[m] = outside[k];
+                at[m] = at[k];
                 bin[m] = bin[k];
-                m += usize::from(!(r2 < below));
+                m += usize::from(!(r2[usize::from(at[k])] < below));
             }
             kept.extend((0..m).filter_map(|k| {
-                let p = block[usize::from(outside[k])];
-                (!s.inside_faces(bin[k] as usize, p)).then_some(p)
+                let p = block[usize::from(at[k])];
+                (!(faces && self.inside_faces(bin[k] as usize, p))).then_some(p)
             }));
         }
     }
 }
 
-/// `(axis, u, v)` of direction `d` on the cube map, `u, v` in `[−1, 1]`.
-#[inline]
-fn cube_face(d: Vec3) -> Option<(usize, f64, f64)> {
-    let a = [d[0].abs(), d[1].abs(), d[2].abs()];
-    // The axis of the largest component, without branches (which axis it
-    // is, is random from point to point): x, else y, else z, as
-    // `if a0 ≥ a1 && a0 ≥ a2 { 0 } else if a1 ≥ a2 { 1 } else { 2 }`.
-    let x = (a[0] >= a[1]) & (a[0] >= a[2]);
-    let y = !x & (a[1] >= a[2]);
-    let ax = usize::from(!x) + usize::from(!x & !y);
-    let m = a[ax];
-    if !(m > 0.0) {
-        return None;
-    }
-    let (i, j) = ([1, 2, 0][ax], [2, 0, 1][ax]);
-    let face = 2 * ax + usize::from(d[ax] < 0.0);
-    Some((face, d[i] / m, d[j] / m))
-}
-
-/// The bin of `t` in `[−1, 1]` (a cube-map coordinate). Through `i32`,
-/// whose conversion is one instruction and a clamp (`usize`'s needs more),
-/// with the same result for every `t` in range.
+/// The bin of `t` in `[−1, 1]` (a cube-map coordinate): the truncation of
+/// `(t + 1) · n / 2`, clamped to `[0, n)`, computed without a conversion
+/// instruction (Rust's saturating one has no four-lane form, which would
+/// leave a loop of bins scalar): the clamped value plus 2⁵² holds its
+/// nearest integer in its low bits, less one when that rounded up.
 #[inline]
 fn bin_of(t: f64) -> usize {
-    (((t + 1.0) * 0.5 * BINS_3D as f64) as i32).clamp(0, BINS_3D as i32 - 1) as usize
+    const SHIFT: f64 = 4_503_599_627_370_496.0; // 2⁵²
+    let x = ((t + 1.0) * 0.5 * BINS_3D as f64)
+        .max(0.0)
+        .min((BINS_3D - 1) as f64);
+    let big = x + SHIFT;
+    (big.to_bits() as u32 - u32::from(big - SHIFT > x)) as usize
 }
 
 /// The squared distance below which a point of a bin is dropped: inside
@@ -265,8 +332,8 @@ impl Solid {
     /// The direction bin of `p` (`None` at the centre, which is inside).
     #[inline]
     fn bin(&self, p: Vec3) -> Option<usize> {
-        let (face, u, v) = cube_face(math::sub(p, self.centre))?;
-        Some((face * BINS_3D + bin_of(u)) * BINS_3D + bin_of(v))
+        let b = cube_bin(math::sub(p, self.centre));
+        (b != u32::MAX).then_some(b as usize)
     }
 
     /// Whether `p`, seen through bin `b`, is inside the half-spaces of the
@@ -297,6 +364,7 @@ impl Solid {
         for ((t, b), slot) in self.drop_below.iter_mut().zip(&self.bins).zip(bins) {
             *t = threshold(b.inner2, slot.0);
         }
+        self.holds = true;
     }
 
     /// The filter for a hull given by its triangles over `pts` (a centre
@@ -420,6 +488,7 @@ impl Solid {
             planes,
             margin,
             drop_below,
+            holds: false,
             bins,
             faces,
         })
@@ -429,7 +498,7 @@ impl Solid {
 /// The cube face all three directions `rel` are strictly inside the cone
 /// of (each one's largest component, of the same axis and sign, larger than
 /// the other two in magnitude), with the bounds `[u0, u1, v0, v1]` of their
-/// images on it (as [`cube_face`] computes them); `None` otherwise.
+/// images on it (the `u, v` of [`cube_bin`]); `None` otherwise.
 fn one_cube_face(rel: &[Vec3; 3]) -> Option<(usize, [f64; 4])> {
     let d = rel[0];
     let ax = (0..3).max_by(|&x, &y| d[x].abs().total_cmp(&d[y].abs()))?;
@@ -753,8 +822,8 @@ fn offer(
 
 /// The reducer's bin of direction `d` (the filter's, [`Solid::bin`]).
 fn bin_index(d: Vec3) -> Option<usize> {
-    let (face, u, v) = cube_face(d)?;
-    Some((face * KEEP_BINS + bin_of(u)) * KEEP_BINS + bin_of(v))
+    let b = cube_bin(d);
+    (b != u32::MAX).then_some(b as usize)
 }
 
 impl HullReducer {
@@ -1115,7 +1184,11 @@ mod tests {
                     hi[k] = hi[k].max(p[k]);
                 }
             }
-            r.push(&kept);
+            if staged {
+                r.push_filtered(&kept);
+            } else {
+                r.push(&kept);
+            }
             most = most.max(r.held());
             r.end_round(lo, hi, None, false);
         }
@@ -1190,9 +1263,11 @@ mod tests {
 
     #[test]
     fn a_merge_beside_the_next_round_keeps_the_hull_within_1e_3() {
-        // Workers a round behind let more points through (20 414 against
-        // 12 268 here); the merge's second filter drops them again, so the
-        // bins stay as close (8.75e-4 below, against 8.85e-4).
+        // Workers a round behind let more points through (60 213 against
+        // 53 508 here); the merge's filter, faces included, drops them
+        // again, so the bins stay as close (8.85e-4 below for both: a point
+        // only the older filter drops, inside its inner ball but not inside
+        // the newer hull, is rare).
         let pts = ball(200_000, 5);
         let whole = hull_volume(&pts).unwrap();
         let (serial, _, fresh) = streamed_with(&pts, 8192, true);
@@ -1237,22 +1312,82 @@ mod tests {
         let t = f64::from(threshold(0.25, 0.5));
         assert!(t <= 0.5f64.next_up() && t >= 0.5 * (1.0 - 1.2e-7), "{t}");
         assert_eq!(threshold(f64::INFINITY, -1.0), f32::INFINITY);
-        for k in [0.0, -1.0, 1.0, -0.999, 0.37, 1.0f64.next_down(), -0.0] {
-            let old = (((k + 1.0) * 0.5 * BINS_3D as f64) as usize).min(BINS_3D - 1);
-            assert_eq!(bin_of(k), old, "{k}");
+    }
+
+    #[test]
+    fn a_directions_bin_is_on_its_largest_components_face() {
+        let n = BINS_3D as u32;
+        let at = |face: u32, u: u32, v: u32| (face * n + u) * n + v;
+        assert_eq!(cube_bin([1.0, 0.0, 0.0]), at(0, 24, 24));
+        assert_eq!(cube_bin([0.0, 0.0, -2.0]), at(5, 24, 24));
+        // y is largest: u from z, v from x.
+        assert_eq!(cube_bin([0.5, -1.0, 0.99]), at(3, 47, 36));
+        // Ties go to the earlier axis.
+        assert_eq!(cube_bin([1.0, 1.0, 0.0]), at(0, 47, 24));
+        assert_eq!(cube_bin([0.0, -3.0, -3.0]), at(3, 0, 24));
+        assert_eq!(cube_bin([0.0; 3]), u32::MAX);
+        assert_eq!(cube_bin([f64::NAN, 0.0, 0.0]), u32::MAX);
+        // As the plain branching form, for random directions.
+        let mut rng = SplitMix64::new(9);
+        for _ in 0..10_000 {
+            let d = [0, 1, 2].map(|_| rng.uniform(-1.0, 1.0));
+            let a = d.map(f64::abs);
+            let ax = if a[0] >= a[1] && a[0] >= a[2] {
+                0
+            } else if a[1] >= a[2] {
+                1
+            } else {
+                2
+            };
+            let (i, j) = ((ax + 1) % 3, (ax + 2) % 3);
+            let face = 2 * ax + usize::from(d[ax] < 0.0);
+            let want = (face * BINS_3D + bin_of(d[i] / a[ax])) * BINS_3D + bin_of(d[j] / a[ax]);
+            assert_eq!(cube_bin(d) as usize, want, "{d:?}");
+        }
+    }
+
+    #[test]
+    fn a_bin_is_the_truncation_at_every_edge_and_beyond_the_range() {
+        let truncated = |t: f64| (((t + 1.0) * 0.5 * BINS_3D as f64) as usize).min(BINS_3D - 1);
+        let mut ts = vec![
+            -1.0,
+            1.0,
+            0.37,
+            -0.0,
+            -1.5,
+            2.0,
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+        ];
+        for k in 0..=BINS_3D {
+            let edge = k as f64 * 2.0 / BINS_3D as f64 - 1.0;
+            ts.extend([
+                edge,
+                edge.next_up(),
+                edge.next_down(),
+                edge + 1e-9,
+                edge - 1e-9,
+            ]);
+            ts.extend((0..50).map(|i| edge + f64::from(i) / (50.0 * BINS_3D as f64)));
+        }
+        for t in ts {
+            assert_eq!(bin_of(t), truncated(t), "{t}");
         }
     }
 
     #[test]
     fn skipping_what_the_bins_would_not_take_changes_nothing() {
         // The workers' cut of points no farther than their bin's holds the
-        // reducer to the same bins, so to the same hull, with fewer points
-        // handed over.
+        // reducer to the same bins as the full inside test followed by the
+        // plain merge, so to the same hull; it hands over a fraction of
+        // the points (a quarter of these sparse 2·10⁵; 86 000 of 10⁷ in a
+        // default Puma 560 run).
         let pts = ball(200_000, 11);
         let (staged, _, few) = streamed_with(&pts, 8192, true);
-        let (plain, _, many) = streamed_with(&pts, 8192, false);
+        let (plain, _, _) = streamed_with(&pts, 8192, false);
         assert_eq!(staged, plain);
-        assert!(few < many, "{few} vs {many}");
+        assert!(few < pts.len() / 3, "{few}");
     }
 
     #[test]
@@ -1288,18 +1423,41 @@ mod tests {
             .copied()
             .collect();
         assert!(kept.len() < 15_000, "{}", kept.len());
-        // The staged chunk form keeps exactly the same points, in order
-        // (a chunk that does not divide the pass, and the centre itself).
-        let mut staged = pts[..10_000].to_vec();
+        // The staged chunk form keeps, in order, the points that may change
+        // the bins, and of the others only some beyond their bin's held
+        // point that its faces show to be inside (the merge tests those);
+        // the bins take the same from both (a chunk that does not divide
+        // the pass, and the centre itself, dropped).
         let mut rest = pts[10_000..].to_vec();
         rest.insert(777, r.filter_centre());
+        let mut staged = Vec::new();
         r.filter().keep_into(&rest, &mut staged);
-        let mut one_by_one = pts[..10_000].to_vec();
-        one_by_one.extend(rest.iter().filter(|p| r.filter().may_change(**p)));
-        assert_eq!(staged, one_by_one);
-        // Of those the hull test alone keeps, only what the bins take.
-        assert!(staged[10_000..].iter().all(|p| r.filter().keeps(*p)));
-        assert!(staged.len() <= kept.len());
+        let one_by_one: Vec<Vec3> = rest
+            .iter()
+            .copied()
+            .filter(|p| r.filter().may_change(*p))
+            .collect();
+        let mut next = one_by_one.iter().peekable();
+        let mut inside = 0;
+        for p in &staged {
+            if next.peek() == Some(&p) {
+                next.next();
+            } else {
+                assert!(!r.filter().keeps(*p), "{p:?}");
+                inside += 1;
+            }
+        }
+        assert_eq!(next.next(), None);
+        assert!(inside > 0, "the faces are left to the merge");
+        assert!(!staged.contains(&r.filter_centre()));
+        let (mut merged, mut plain) = (r.clone(), r.clone());
+        merged.push_filtered(&staged);
+        plain.push(&one_by_one);
+        let bins = |r: &HullReducer| match &r.state {
+            State::Solid { bins, changed, .. } => (bins.clone(), *changed),
+            _ => unreachable!(),
+        };
+        assert_eq!(bins(&merged), bins(&plain));
         let again = hull_volume(&kept).unwrap();
         assert!((again.measure - whole.measure).abs() <= 1e-7 * whole.measure);
         // A point just outside a face is kept, the centre dropped.
