@@ -7,13 +7,17 @@
 use crate::model::{FkError, Model};
 
 /// The increment of [`SplitMix64`]'s counter.
-const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+pub(crate) const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+/// The multiplier of the sample index in [`SplitMix64::for_index`].
+pub(crate) const INDEX_STEP: u64 = 0xD1B5_4A32_D192_ED03;
+/// The multipliers of SplitMix64's output function.
+pub(crate) const MIX: [u64; 2] = [0xBF58_476D_1CE4_E5B9, 0x94D0_49BB_1331_11EB];
 
 /// SplitMix64's output function.
 #[inline]
 fn mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z = (z ^ (z >> 30)).wrapping_mul(MIX[0]);
+    z = (z ^ (z >> 27)).wrapping_mul(MIX[1]);
     z ^ (z >> 31)
 }
 
@@ -38,7 +42,7 @@ impl SplitMix64 {
     /// The generator of sample `index` in stream `seed`: independent of how
     /// samples are split between threads.
     pub fn for_index(seed: u64, index: u64) -> Self {
-        let mut g = SplitMix64::new(seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let mut g = SplitMix64::new(seed ^ index.wrapping_mul(INDEX_STEP));
         g.next_u64();
         g
     }

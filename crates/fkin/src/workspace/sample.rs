@@ -150,6 +150,10 @@ impl Sampler {
             return;
         }
         if let Some(u) = &self.uniform {
+            #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+            if let Some(simd) = pulp::x86::V3::try_new() {
+                return fill_uniform_avx2(simd, self.seed, start, u, q);
+            }
             // The same draws as `configuration`, in the same order.
             for (r, row) in q.chunks_exact_mut(nq).enumerate() {
                 let mut rng = SplitMix64::for_index(self.seed, start + r as u64);
@@ -163,6 +167,101 @@ impl Sampler {
             self.configuration(start + r as u64, row);
         }
     }
+}
+
+/// [`Sampler::fill`] for uniform draws only (`u`: `(lo, width)` per
+/// variable), four rows at a time in AVX2 lanes: the same integer and
+/// floating-point operations as [`SplitMix64::for_index`] and
+/// [`SplitMix64::next_f64`] (the 64-bit products from three 32-bit ones,
+/// the 53-bit integer to a double as its exact high and low halves; the
+/// range as a product and a sum, not fused), so the same values.
+#[cfg(all(target_arch = "x86_64", feature = "simd"))]
+fn fill_uniform_avx2(simd: pulp::x86::V3, seed: u64, start: u64, u: &[(f64, f64)], q: &mut [f64]) {
+    struct Job<'a>(pulp::x86::V3, u64, u64, &'a [(f64, f64)], &'a mut [f64]);
+    impl pulp::NullaryFnOnce for Job<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn call(self) {
+            let Job(simd, seed, start, u, q) = self;
+            use crate::random::{GAMMA, INDEX_STEP, MIX};
+            use pulp::cast;
+            let (avx, avx2) = (simd.avx, simd.avx2);
+            let nq = u.len();
+            let splat = |x: u64| -> pulp::u64x4 { cast([x; 4]) };
+            // a · b mod 2⁶⁴, lane by lane.
+            let mul = |a: pulp::u64x4, b: u64| -> pulp::u64x4 {
+                let (a, b) = (cast(a), cast(splat(b)));
+                let lo = avx2._mm256_mul_epu32(a, b);
+                let cross = avx2._mm256_add_epi64(
+                    avx2._mm256_mul_epu32(avx2._mm256_srli_epi64::<32>(a), b),
+                    avx2._mm256_mul_epu32(a, avx2._mm256_srli_epi64::<32>(b)),
+                );
+                cast(avx2._mm256_add_epi64(lo, avx2._mm256_slli_epi64::<32>(cross)))
+            };
+            let add = |a: pulp::u64x4, b: pulp::u64x4| -> pulp::u64x4 {
+                cast(avx2._mm256_add_epi64(cast(a), cast(b)))
+            };
+            // z ^ (z >> S).
+            macro_rules! xorshift {
+                ($z:expr, $s:literal) => {{
+                    let z = cast($z);
+                    let z: pulp::u64x4 =
+                        cast(avx2._mm256_xor_si256(z, avx2._mm256_srli_epi64::<$s>(z)));
+                    z
+                }};
+            }
+            let mix = |z: pulp::u64x4| -> pulp::u64x4 {
+                let z = mul(xorshift!(z, 30), MIX[0]);
+                let z = mul(xorshift!(z, 27), MIX[1]);
+                xorshift!(z, 31)
+            };
+            // The top 53 bits as a double in [0, 1): each 32-bit half
+            // exactly, through the bits of 2⁵² + half.
+            let exp: pulp::u64x4 = splat(0x4330_0000_0000_0000);
+            let two52: pulp::f64x4 = cast([4_503_599_627_370_496.0f64; 4]);
+            let unit = |z: pulp::u64x4| -> pulp::f64x4 {
+                let x = avx2._mm256_srli_epi64::<11>(cast(z));
+                let hi = avx2._mm256_or_si256(avx2._mm256_srli_epi64::<32>(x), cast(exp));
+                let lo = avx2._mm256_or_si256(
+                    avx2._mm256_and_si256(x, cast(splat(0xFFFF_FFFF))),
+                    cast(exp),
+                );
+                let hi = avx._mm256_sub_pd(cast(hi), cast(two52));
+                let lo = avx._mm256_sub_pd(cast(lo), cast(two52));
+                let x = avx._mm256_add_pd(avx._mm256_mul_pd(hi, cast([4_294_967_296.0f64; 4])), lo);
+                cast(avx._mm256_mul_pd(x, cast([1.0 / (1u64 << 53) as f64; 4])))
+            };
+            let mut rows = q.chunks_exact_mut(4 * nq);
+            let mut r = start;
+            for four in &mut rows {
+                let index: pulp::u64x4 = cast([0, 1, 2, 3].map(|l| r.wrapping_add(l)));
+                // `for_index`: the state after its first draw.
+                let state: pulp::u64x4 =
+                    cast(avx2._mm256_xor_si256(cast(splat(seed)), cast(mul(index, INDEX_STEP))));
+                let mut state = add(state, splat(GAMMA));
+                for (k, &(lo, width)) in u.iter().enumerate() {
+                    state = add(state, splat(GAMMA));
+                    let v = avx._mm256_add_pd(
+                        cast([lo; 4]),
+                        avx._mm256_mul_pd(cast([width; 4]), cast(unit(mix(state)))),
+                    );
+                    let v: [f64; 4] = cast(v);
+                    for (l, v) in v.iter().enumerate() {
+                        four[l * nq + k] = *v;
+                    }
+                }
+                r = r.wrapping_add(4);
+            }
+            for row in rows.into_remainder().chunks_exact_mut(nq) {
+                let mut rng = SplitMix64::for_index(seed, r);
+                for (v, &(lo, width)) in row.iter_mut().zip(u) {
+                    *v = lo + width * rng.next_f64();
+                }
+                r = r.wrapping_add(1);
+            }
+        }
+    }
+    simd.vectorize(Job(simd, seed, start, u, q));
 }
 
 fn normal(rng: &mut SplitMix64) -> f64 {
@@ -189,6 +288,18 @@ mod tests {
             assert_eq!(&block[6 * r..6 * r + 6], &one);
             for (k, v) in one.iter().enumerate() {
                 assert!(*v >= ranges[k].0 && *v < ranges[k].1, "{k}: {v}");
+            }
+        }
+        // Blocks of four rows and the rest, from any start (the last rows
+        // of the index range too), and seeds with high bits: the same draws.
+        for (seed, start, rows) in [(7, 3, 7), (u64::MAX, u64::MAX - 9, 9), (1 << 63, 0, 1)] {
+            let s = Sampler::new(&model, &ranges, seed);
+            let mut block = vec![0.0; 6 * rows];
+            s.fill(start, &mut block);
+            for r in 0..rows {
+                let mut one = [0.0; 6];
+                s.configuration(start.wrapping_add(r as u64), &mut one);
+                assert_eq!(&block[6 * r..6 * r + 6], &one, "{seed} {start} {r}");
             }
         }
         // Another seed, other samples.
