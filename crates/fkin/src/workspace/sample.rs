@@ -136,29 +136,38 @@ impl Sampler {
         if nq == 0 {
             return;
         }
-        if let (Some(u), Some(drawn)) = (&self.uniform, &self.drawn) {
-            for (r, row) in q.chunks_exact_mut(nq).enumerate() {
-                for (v, &(lo, _)) in row.iter_mut().zip(u) {
-                    *v = lo;
-                }
-                let rng = SplitMix64::for_index(self.seed, start + r as u64);
-                for &k in drawn {
-                    let (lo, width) = u[k];
-                    row[k] = lo + width * rng.peek_f64(k as u64);
-                }
-            }
-            return;
-        }
         if let Some(u) = &self.uniform {
+            // Where the CPU has AVX2, whole blocks of four rows in lanes;
+            // the rest (and everything elsewhere) row by row below.
             #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-            if let Some(simd) = pulp::x86::V3::try_new() {
-                return fill_uniform_avx2(simd, self.seed, start, u, q);
-            }
-            // The same draws as `configuration`, in the same order.
+            let (start, q) = match pulp::x86::V3::try_new() {
+                Some(simd) => {
+                    let rows =
+                        fill_uniform_avx2(simd, self.seed, start, u, self.drawn.as_deref(), q);
+                    (start.wrapping_add(rows as u64), &mut q[rows * nq..])
+                }
+                None => (start, q),
+            };
             for (r, row) in q.chunks_exact_mut(nq).enumerate() {
-                let mut rng = SplitMix64::for_index(self.seed, start + r as u64);
-                for (v, &(lo, width)) in row.iter_mut().zip(u) {
-                    *v = lo + width * rng.next_f64();
+                let index = start.wrapping_add(r as u64);
+                match &self.drawn {
+                    Some(drawn) => {
+                        for (v, &(lo, _)) in row.iter_mut().zip(u) {
+                            *v = lo;
+                        }
+                        let rng = SplitMix64::for_index(self.seed, index);
+                        for &k in drawn {
+                            let (lo, width) = u[k];
+                            row[k] = lo + width * rng.peek_f64(k as u64);
+                        }
+                    }
+                    // The same draws as `configuration`, in the same order.
+                    None => {
+                        let mut rng = SplitMix64::for_index(self.seed, index);
+                        for (v, &(lo, width)) in row.iter_mut().zip(u) {
+                            *v = lo + width * rng.next_f64();
+                        }
+                    }
                 }
             }
             return;
@@ -170,19 +179,35 @@ impl Sampler {
 }
 
 /// [`Sampler::fill`] for uniform draws only (`u`: `(lo, width)` per
-/// variable), four rows at a time in AVX2 lanes: the same integer and
+/// variable; of them only `drawn`, when given, the others at their `lo`),
+/// for the whole blocks of four rows of `q` (returns how many rows), each
+/// block in AVX2 lanes: the same integer and
 /// floating-point operations as [`SplitMix64::for_index`] and
 /// [`SplitMix64::next_f64`] (the 64-bit products from three 32-bit ones,
 /// the 53-bit integer to a double as its exact high and low halves; the
 /// range as a product and a sum, not fused), so the same values.
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-fn fill_uniform_avx2(simd: pulp::x86::V3, seed: u64, start: u64, u: &[(f64, f64)], q: &mut [f64]) {
-    struct Job<'a>(pulp::x86::V3, u64, u64, &'a [(f64, f64)], &'a mut [f64]);
+fn fill_uniform_avx2(
+    simd: pulp::x86::V3,
+    seed: u64,
+    start: u64,
+    u: &[(f64, f64)],
+    drawn: Option<&[usize]>,
+    q: &mut [f64],
+) -> usize {
+    struct Job<'a>(
+        pulp::x86::V3,
+        u64,
+        u64,
+        &'a [(f64, f64)],
+        Vec<bool>,
+        &'a mut [f64],
+    );
     impl pulp::NullaryFnOnce for Job<'_> {
-        type Output = ();
+        type Output = usize;
         #[inline(always)]
-        fn call(self) {
-            let Job(simd, seed, start, u, q) = self;
+        fn call(self) -> usize {
+            let Job(simd, seed, start, u, draw, q) = self;
             use crate::random::{GAMMA, INDEX_STEP, MIX};
             use pulp::cast;
             let (avx, avx2) = (simd.avx, simd.avx2);
@@ -231,37 +256,39 @@ fn fill_uniform_avx2(simd: pulp::x86::V3, seed: u64, start: u64, u: &[(f64, f64)
                 let x = avx._mm256_add_pd(avx._mm256_mul_pd(hi, cast([4_294_967_296.0f64; 4])), lo);
                 cast(avx._mm256_mul_pd(x, cast([1.0 / (1u64 << 53) as f64; 4])))
             };
-            let mut rows = q.chunks_exact_mut(4 * nq);
+            let mut blocks = 0;
             let mut r = start;
-            for four in &mut rows {
+            for four in q.chunks_exact_mut(4 * nq) {
                 let index: pulp::u64x4 = cast([0, 1, 2, 3].map(|l| r.wrapping_add(l)));
                 // `for_index`: the state after its first draw.
                 let state: pulp::u64x4 =
                     cast(avx2._mm256_xor_si256(cast(splat(seed)), cast(mul(index, INDEX_STEP))));
                 let mut state = add(state, splat(GAMMA));
-                for (k, &(lo, width)) in u.iter().enumerate() {
+                for (k, (&(lo, width), &draw)) in u.iter().zip(&draw).enumerate() {
+                    // Variable k takes each stream's draw k.
                     state = add(state, splat(GAMMA));
-                    let v = avx._mm256_add_pd(
-                        cast([lo; 4]),
-                        avx._mm256_mul_pd(cast([width; 4]), cast(unit(mix(state)))),
-                    );
-                    let v: [f64; 4] = cast(v);
+                    let v: [f64; 4] = if draw {
+                        cast(avx._mm256_add_pd(
+                            cast([lo; 4]),
+                            avx._mm256_mul_pd(cast([width; 4]), cast(unit(mix(state)))),
+                        ))
+                    } else {
+                        [lo; 4]
+                    };
                     for (l, v) in v.iter().enumerate() {
                         four[l * nq + k] = *v;
                     }
                 }
                 r = r.wrapping_add(4);
+                blocks += 1;
             }
-            for row in rows.into_remainder().chunks_exact_mut(nq) {
-                let mut rng = SplitMix64::for_index(seed, r);
-                for (v, &(lo, width)) in row.iter_mut().zip(u) {
-                    *v = lo + width * rng.next_f64();
-                }
-                r = r.wrapping_add(1);
-            }
+            4 * blocks
         }
     }
-    simd.vectorize(Job(simd, seed, start, u, q));
+    let draw = (0..u.len())
+        .map(|k| drawn.is_none_or(|d| d.binary_search(&k).is_ok()))
+        .collect();
+    simd.vectorize(Job(simd, seed, start, u, draw, q))
 }
 
 fn normal(rng: &mut SplitMix64) -> f64 {
