@@ -107,6 +107,8 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
     let mut seen = vec![0u32; 4];
     let mut stamp = 0u32;
     let (mut visible, mut horizon, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
+    // The horizon's order: each edge's successor and predecessor.
+    let (mut succ, mut pred): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
     // Slots of dead faces, for new ones.
     let mut free: Vec<u32> = Vec::new();
     while let Some(fi) = stack.pop() {
@@ -140,27 +142,38 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
             }
             k += 1;
         }
-        // The horizon must be one simple loop.
-        if horizon.len() < 3 {
+        // The horizon must be one simple loop: from edge 0, each edge's
+        // successor (the first edge starting where it ends) leads through
+        // all of them and back to edge 0. (An edge met twice would repeat a
+        // cycle without edge 0, so the walk would not close in time; so
+        // every vertex starts and ends one edge.)
+        let h = horizon.len();
+        if h < 3 {
             return None;
         }
-        for &(a, b, _) in horizon.iter() {
-            let starts = horizon.iter().filter(|e| e.0 == a).count();
-            let ends = horizon.iter().filter(|e| e.1 == b).count();
-            if starts != 1 || ends != 1 {
-                return None;
-            }
-        }
-        let (mut at, mut steps) = (horizon[0].1, 1);
-        while at != horizon[0].0 {
-            at = horizon.iter().find(|e| e.0 == at)?.1;
+        succ.clear();
+        succ.resize(h, 0);
+        let (mut i, mut steps) = (0, 0);
+        loop {
+            let end = horizon[i].1;
+            let j = horizon.iter().position(|e| e.0 == end)?;
+            succ[i] = j;
             steps += 1;
-            if steps > horizon.len() {
+            if j == 0 {
+                break;
+            }
+            if steps >= h {
                 return None;
             }
+            i = j;
         }
-        if steps != horizon.len() {
+        if steps != h {
             return None;
+        }
+        pred.clear();
+        pred.resize(h, 0);
+        for (i, &j) in succ.iter().enumerate() {
+            pred[j] = i;
         }
         // The fan from p, in the slots of faces that died in earlier steps
         // where there are any (so the face table stays about the size of
@@ -184,21 +197,12 @@ pub(crate) fn hull(pts: &[Vec3]) -> Option<Vec<[u32; 3]>> {
             outer.nb[e] = id;
             fresh.push(id);
         }
-        for &id in &fresh {
-            let [a, b, _] = faces[id as usize].v;
-            // Across (b, p): the new face starting at b; across (p, a): the
-            // new face ending at a.
-            let next = fresh
-                .iter()
-                .copied()
-                .find(|&o| faces[o as usize].v[0] == b)?;
-            let prev = fresh
-                .iter()
-                .copied()
-                .find(|&o| faces[o as usize].v[1] == a)?;
+        for (i, &id) in fresh.iter().enumerate() {
+            // Across (b, p): the new face on the edge after; across (p, a):
+            // the one on the edge before.
             let face = &mut faces[id as usize];
-            face.nb[1] = next;
-            face.nb[2] = prev;
+            face.nb[1] = fresh[succ[i]];
+            face.nb[2] = fresh[pred[i]];
         }
         // The seen faces' outside points go to the new faces (or are inside).
         for &gi in &visible {
