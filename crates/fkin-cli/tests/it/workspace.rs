@@ -540,7 +540,7 @@ fn urdf_limits_without_lower_and_upper_are_named_as_the_reason_nothing_moves() {
 
 #[test]
 fn a_long_run_without_a_terminal_says_how_long_it_will_take() {
-    use std::io::Read;
+    use std::io::BufRead;
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
         .args([
             "workspace",
@@ -554,15 +554,34 @@ fn a_long_run_without_a_terminal_says_how_long_it_will_take() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(3500));
-    child.kill().unwrap();
+    // The note comes at the first round after two seconds of sampling;
+    // on a loaded machine (the other tests beside this one) that can take
+    // longer, so the lines are read as they come, for up to a minute.
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
     let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
+    while !err.contains("samples take about") {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        match rx.recv_timeout(left) {
+            Ok(line) => {
+                err.push_str(&line);
+                err.push('\n');
+            }
+            Err(_) => break,
+        }
+    }
+    child.kill().unwrap();
     let _ = child.wait();
     assert!(err.contains("1e11 samples take about"), "{err}");
     assert!(err.contains("Ctrl-C stops the run"), "{err}");
