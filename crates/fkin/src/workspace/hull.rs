@@ -7,10 +7,11 @@
 //! direction bin held ([`HullFilter::keep_into`]); the reducer filters
 //! theirs again with the hull the round began with, its faces included
 //! ([`HullReducer::push_filtered`]), and keeps, of those, the farthest
-//! from a fixed centre in each direction bin, and rebuilds the hull of those (3-D: our own quickhull in `f64`,
-//! `workspace::convex`, with the `quickhull` crate in `f32` as the fallback
-//! for inputs whose horizon it cannot close; in a coordinate plane:
-//! Andrew's monotone chain in `f64`, exact).
+//! from a fixed centre in each direction bin, and rebuilds the hull of
+//! those (3-D: our own quickhull in `f64`, `workspace::convex`, with the
+//! `quickhull` crate in `f32` as the fallback for inputs whose horizon it
+//! cannot close; in a coordinate plane: Andrew's monotone chain in `f64`,
+//! exact).
 //!
 //! The inside test is exact and cheap: directions from a centre inside the
 //! hull are binned on the six faces of a cube (a gnomonic projection, so a
@@ -216,8 +217,8 @@ impl Solid {
     /// inner ball (most are inside it), their bins, the indices of those
     /// beyond their bin's threshold, and (when the thresholds are not the
     /// reducer's) the face tests for the few left.
-    /// The first and third stages run four points at a time where the CPU
-    /// has AVX2 (the same operations in each lane, so the same results);
+    /// The squared distances and the bins run four points at a time where
+    /// the CPU has AVX2 (the same operations in each lane, so the same results);
     /// the loads of the bins' thresholds and faces (mostly outside the
     /// first-level cache) overlap with each other.
     fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
@@ -332,8 +333,7 @@ impl Solid {
     /// The direction bin of `p` (`None` at the centre, which is inside).
     #[inline]
     fn bin(&self, p: Vec3) -> Option<usize> {
-        let b = cube_bin(math::sub(p, self.centre));
-        (b != u32::MAX).then_some(b as usize)
+        bin_index(math::sub(p, self.centre))
     }
 
     /// Whether `p`, seen through bin `b`, is inside the half-spaces of the
@@ -820,7 +820,8 @@ fn offer(
     *changed += 1;
 }
 
-/// The reducer's bin of direction `d` (the filter's, [`Solid::bin`]).
+/// The bin of direction `d`, for the reducer and the filter alike
+/// (`None` for the zero direction).
 fn bin_index(d: Vec3) -> Option<usize> {
     let b = cube_bin(d);
     (b != u32::MAX).then_some(b as usize)
