@@ -173,6 +173,37 @@ impl HullFilter {
 /// Points per block of [`Solid::keep_staged`].
 const PASS: usize = 64;
 
+/// For each mask of four lanes, the lanes set in it, in order, a byte
+/// each from the lowest (the rest of the four zero): the compaction of a
+/// group of four.
+const OUTSIDE_LANES: [u32; 16] = {
+    let mut t = [0u32; 16];
+    let mut m = 0;
+    while m < 16 {
+        let (mut k, mut n) = (0, 0);
+        while k < 4 {
+            if m >> k & 1 == 1 {
+                t[m] |= (k as u32) << (8 * n);
+                n += 1;
+            }
+            k += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+/// The number of lanes set in each mask of four.
+const OUTSIDE_COUNT: [usize; 16] = {
+    let mut t = [0usize; 16];
+    let mut m = 0;
+    while m < 16 {
+        t[m] = (m as u32).count_ones() as usize;
+        m += 1;
+    }
+    t
+};
+
 /// The cube-map bin of direction `d` (`u32::MAX` for the zero direction):
 /// on the cube face of `d`'s largest component (face `2 · axis`, plus one
 /// when that component is negative), the bins of the other two divided by
@@ -242,7 +273,8 @@ impl Solid {
         let c = self.centre;
         let faces = !self.holds;
         let mut r2 = [0.0f64; PASS];
-        let mut at = [0u16; PASS];
+        // Four slots of room: a group of four writes all its lanes.
+        let mut at = [0u8; PASS + 4];
         let mut dirs = [[0.0f64; 3]; PASS];
         let mut bin = [0u32; PASS];
         for block in pts.chunks(PASS) {
@@ -251,9 +283,22 @@ impl Solid {
                 let d = math::sub(*p, c);
                 *r = math::dot(d, d);
             }
+            // The indices of the points outside the ball, four at a time:
+            // the lanes' mask picks their offsets from a table (most groups
+            // have none).
             let mut n = 0;
-            for (i, r) in r2.iter().enumerate() {
-                at[n] = i as u16;
+            let groups = r2.chunks_exact(4);
+            let tail = groups.remainder();
+            for (g, r) in groups.enumerate() {
+                let out = |k: usize| usize::from(!(r[k] < self.inner2)) << k;
+                let mask = out(0) | out(1) | out(2) | out(3);
+                // The group's first index in each byte (below 64: no carry).
+                let lanes = OUTSIDE_LANES[mask] + (4 * g as u32) * 0x0101_0101;
+                at[n..n + 4].copy_from_slice(&lanes.to_le_bytes());
+                n += OUTSIDE_COUNT[mask];
+            }
+            for (i, r) in tail.iter().enumerate() {
+                at[n] = (block.len() - tail.len() + i) as u8;
                 n += usize::from(!(*r < self.inner2));
             }
             for (d, &i) in dirs[..n].iter_mut().zip(&at[..n]) {
