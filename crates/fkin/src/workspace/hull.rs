@@ -420,6 +420,9 @@ impl Solid {
         let mut planes = Vec::with_capacity(tris.len());
         // (bin, face) pairs, in face order; sorted by bin below (stable).
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(8 * tris.len());
+        // Per bin, the nearest plane of its faces so far.
+        let bins = 6 * BINS_3D * BINS_3D;
+        let mut nearest = vec![f64::INFINITY; bins];
         for (fi, t) in tris.iter().enumerate() {
             let [a, b, c] = t.map(|i| pts[i as usize]);
             let mut n = math::cross(math::sub(b, a), math::sub(c, a));
@@ -453,7 +456,9 @@ impl Solid {
                 let (bv0, bv1) = (bin_of(v0), bin_of(v1));
                 for bu in bu0..=bu1 {
                     for bv in bv0..=bv1 {
-                        pairs.push((((face * BINS_3D + bu) * BINS_3D + bv) as u32, fi as u32));
+                        let b = (face * BINS_3D + bu) * BINS_3D + bv;
+                        pairs.push((b as u32, fi as u32));
+                        nearest[b] = nearest[b].min(h);
                     }
                 }
                 continue;
@@ -485,14 +490,15 @@ impl Solid {
                     let (bv0, bv1) = (bin_of(v0.max(-1.0)), bin_of(v1.min(1.0)));
                     for bu in bu0..=bu1 {
                         for bv in bv0..=bv1 {
-                            pairs.push((((face * BINS_3D + bu) * BINS_3D + bv) as u32, fi as u32));
+                            let b = (face * BINS_3D + bu) * BINS_3D + bv;
+                            pairs.push((b as u32, fi as u32));
+                            nearest[b] = nearest[b].min(h);
                         }
                     }
                 }
             }
         }
         // A counting sort: no allocation per bin.
-        let bins = 6 * BINS_3D * BINS_3D;
         let mut start = vec![0u32; bins + 1];
         for &(b, _) in &pairs {
             start[b as usize + 1] += 1;
@@ -508,21 +514,15 @@ impl Solid {
             *at += 1;
         }
         let inner = (inner - 2.0 * margin).max(0.0);
-        let bins = (0..bins)
-            .map(|b| {
-                let listed = &faces[start[b] as usize..start[b + 1] as usize];
-                let h = listed
-                    .iter()
-                    .map(|&f| {
-                        let (n, off) = planes[f as usize];
-                        off - math::dot(n, centre)
-                    })
-                    .fold(f64::INFINITY, f64::min);
+        let bins = nearest
+            .iter()
+            .zip(start.windows(2))
+            .map(|(&h, w)| {
                 let r = (h - 2.0 * margin).max(0.0);
                 Bin {
                     inner2: r * r,
-                    start: start[b],
-                    end: start[b + 1],
+                    start: w[0],
+                    end: w[1],
                 }
             })
             .collect::<Vec<Bin>>();
