@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use crate::math::{Rotation, Transform, Vec3};
 use crate::model::{
-    BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder, QuaternionOrder,
+    BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder, QuaternionOrder, MAX_CONSTANT,
 };
 
 use super::orient::{self, Compiler, FORMS};
@@ -238,6 +238,25 @@ fn read_compiler(root: &Elem) -> Result<Compiler, Raw> {
     Ok(c)
 }
 
+/// The point of a `pos` attribute of element `name`, refused there when a
+/// coordinate is beyond what composes without overflow (else the error
+/// would come when the model is compiled, pointing at the body).
+fn position(a: &Attr, name: &str) -> Result<Vec3, Raw> {
+    let v = orient::vec3(a)?;
+    let value = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if value > MAX_CONSTANT {
+        return Err(Raw::new(
+            a.loc,
+            ErrorKind::Model(crate::model::ModelError::TooLarge {
+                name: name.to_string(),
+                what: "pos",
+                value,
+            }),
+        ));
+    }
+    Ok(v)
+}
+
 impl<'a> Reader<'a> {
     /// The element a model error names: a joint, a body (also through its
     /// `BODY/weld` joint or `BODY/JOINT` link) or a site.
@@ -391,7 +410,7 @@ impl<'a> Reader<'a> {
             }
         }
         let pos = match self.get(e, kind, class, "pos") {
-            Some(a) => orient::vec3(a)?,
+            Some(a) => position(a, e.attr("name").map_or(kind, |n| n.value.as_str()))?,
             None => [0.0; 3],
         };
         Ok(Transform::new(self.rotation(e, kind, class)?, pos))
@@ -571,7 +590,7 @@ impl<'a> Reader<'a> {
                 }
             };
             let pos = match jget("pos") {
-                Some(a) => frame.transform_point(orient::vec3(a)?),
+                Some(a) => frame.transform_point(position(a, &jname)?),
                 None => frame.translation,
             };
             let axis = match jget("axis") {

@@ -493,7 +493,11 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco>\0</mujoco>", (1, 9), "not text"),
         ("<mujoco><worldbody><camera xyaxes=\"1 0 0 2 0 0\"/></worldbody></mujoco>", (1, 36), "parallel"),
         ("<mujoco><worldbody><body><geom zaxis=\"0 0 0\"/></body></worldbody></mujoco>", (1, 39), "zero length"),
-        ("<mujoco><worldbody><body name=\"far\" pos=\"1e200 0 0\"/></worldbody></mujoco>", (1, 32), "far/weld"),
+        ("<mujoco><worldbody><body name=\"far\" pos=\"1e200 0 0\"/></worldbody></mujoco>", (1, 42), "'far': its pos has a translation of 1e200 m"),
+        ("<mujoco><worldbody><body><joint name=\"j\" pos=\"0 -1e200 0\"/></body></worldbody></mujoco>", (1, 47), "'j': its pos has a translation of 1e200 m"),
+        ("<mujoco><worldbody><site pos=\"0 0 1e151\"/></worldbody></mujoco>", (1, 31), "'site': its pos"),
+        // Each in range, too far together: the composition, at the body.
+        ("<mujoco><worldbody><body name=\"a\" pos=\"1e150 0 0\"><body name=\"far\" pos=\"1e150 0 0\"/></body></worldbody></mujoco>", (1, 63), "far/weld"),
         ("<mujoco><worldbody><body name=\"b\">\n<joint type=\"slide\" ref=\"1e300\"/></body></worldbody></mujoco>", (2, 1), "beyond the"),
         ("<mujoco><default class=\"x\"/></mujoco>", (1, 25), "cannot be renamed"),
         ("<mujoco><worldbody><frame><joint/></frame></worldbody></mujoco>", (1, 27), "the world does not move"),
