@@ -28,6 +28,9 @@ pub struct Sampler {
     /// the draw it would take if every variable were drawn, so the values
     /// are the same.
     drawn: Option<Vec<usize>>,
+    /// Per variable, whether it is drawn (false: held), for the four-lane
+    /// fill.
+    draw: Vec<bool>,
     seed: u64,
 }
 
@@ -57,6 +60,7 @@ impl Sampler {
             })
             .collect();
         Sampler {
+            draw: vec![true; draws.len()],
             draws,
             uniform,
             drawn: None,
@@ -80,6 +84,7 @@ impl Sampler {
             return self;
         }
         self.drawn = Some((0..u.len()).filter(|&k| draw[k]).collect());
+        self.draw = draw.to_vec();
         self.uniform = Some(
             u.iter()
                 .zip(draw)
@@ -142,8 +147,7 @@ impl Sampler {
             #[cfg(all(target_arch = "x86_64", feature = "simd"))]
             let (start, q) = match pulp::x86::V3::try_new() {
                 Some(simd) => {
-                    let rows =
-                        fill_uniform_avx2(simd, self.seed, start, u, self.drawn.as_deref(), q);
+                    let rows = fill_uniform_avx2(simd, self.seed, start, u, &self.draw, q);
                     (start.wrapping_add(rows as u64), &mut q[rows * nq..])
                 }
                 None => (start, q),
@@ -179,7 +183,7 @@ impl Sampler {
 }
 
 /// [`Sampler::fill`] for uniform draws only (`u`: `(lo, width)` per
-/// variable; of them only `drawn`, when given, the others at their `lo`),
+/// variable; of them only those with `draw[k]`, the others at their `lo`),
 /// for the whole blocks of four rows of `q` (returns how many rows), each
 /// block in AVX2 lanes: the same integer and
 /// floating-point operations as [`SplitMix64::for_index`] and
@@ -192,7 +196,7 @@ fn fill_uniform_avx2(
     seed: u64,
     start: u64,
     u: &[(f64, f64)],
-    drawn: Option<&[usize]>,
+    draw: &[bool],
     q: &mut [f64],
 ) -> usize {
     struct Job<'a>(
@@ -200,7 +204,7 @@ fn fill_uniform_avx2(
         u64,
         u64,
         &'a [(f64, f64)],
-        Vec<bool>,
+        &'a [bool],
         &'a mut [f64],
     );
     impl pulp::NullaryFnOnce for Job<'_> {
@@ -264,7 +268,7 @@ fn fill_uniform_avx2(
                 let state: pulp::u64x4 =
                     cast(avx2._mm256_xor_si256(cast(splat(seed)), cast(mul(index, INDEX_STEP))));
                 let mut state = add(state, splat(GAMMA));
-                for (k, (&(lo, width), &draw)) in u.iter().zip(&draw).enumerate() {
+                for (k, (&(lo, width), &draw)) in u.iter().zip(draw).enumerate() {
                     // Variable k takes each stream's draw k.
                     state = add(state, splat(GAMMA));
                     let v: [f64; 4] = if draw {
@@ -285,9 +289,6 @@ fn fill_uniform_avx2(
             4 * blocks
         }
     }
-    let draw = (0..u.len())
-        .map(|k| drawn.is_none_or(|d| d.binary_search(&k).is_ok()))
-        .collect();
     simd.vectorize(Job(simd, seed, start, u, draw, q))
 }
 
