@@ -3,7 +3,7 @@
 //! a signal that raises cancels the run, and the call returns once the
 //! worker has stopped (within a chunk of samples per thread).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -17,6 +17,42 @@ use crate::errors::err;
 
 /// How often the waiting Python thread looks for signals.
 const POLL: Duration = Duration::from_millis(50);
+
+/// After how long a run estimates its duration, and from what estimate on
+/// it says so (as the command line does without a terminal).
+const ESTIMATE_AFTER: Duration = Duration::from_secs(2);
+const LONG_RUN_S: f64 = 60.0;
+
+/// A duration for a person: minutes, or hours from two hours on.
+fn about_duration(seconds: f64) -> String {
+    if seconds >= 7200.0 {
+        format!("{:.0} hours", seconds / 3600.0)
+    } else {
+        format!("{:.0} minutes", (seconds / 60.0).max(1.0))
+    }
+}
+
+/// The note of a run of `samples` that has done `done` in `elapsed`
+/// seconds, when it will take over [`LONG_RUN_S`] at that rate.
+fn long_run_note(samples: u64, done: u64, elapsed: f64) -> Option<String> {
+    if done == 0 {
+        return None;
+    }
+    let total = elapsed * samples as f64 / done as f64;
+    (total > LONG_RUN_S).then(|| {
+        format!(
+            "workspace: {} samples take about {} at the rate so far; Ctrl-C \
+             (KeyboardInterrupt) stops the run (fewer samples=, or until_stable=TOL, end it \
+             sooner)",
+            if samples >= 1_000_000 {
+                format!("{:e}", samples as f64)
+            } else {
+                samples.to_string()
+            },
+            about_duration(total)
+        )
+    })
+}
 
 /// The options of `robot.workspace`.
 pub(crate) struct Options {
@@ -75,7 +111,9 @@ const MAX_SAMPLES: u64 = 1_000_000_000_000;
 /// thread releases the GIL and checks for signals every 50 ms. When a
 /// signal handler raises (KeyboardInterrupt), the run is cancelled and the
 /// worker joined before the exception propagates, so nothing keeps
-/// computing behind the caller's back.
+/// computing behind the caller's back. After two seconds, a run that will
+/// take over a minute at its rate so far says so once, as a `UserWarning`
+/// (a warnings filter that makes it an error cancels the run the same way).
 pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Workspace> {
     if o.samples > MAX_SAMPLES {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -129,6 +167,9 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
+    let done = Arc::new(AtomicU64::new(0));
+    let counter = Arc::clone(&done);
+    let samples = spec.samples;
     let worker = std::thread::Builder::new()
         .name("fkin-workspace".into())
         .spawn(move || {
@@ -138,7 +179,8 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
                 } else {
                     spec.voxel = ws::default_voxel(&model, &spec)?;
                 }
-                ws::analyse_cancellable(&model, &spec, &|_| {}, None, &stop)
+                let progress = |n: u64| counter.store(n, Ordering::Relaxed);
+                ws::analyse_cancellable(&model, &spec, &progress, None, &stop)
                     .map(|w| (w, spec.frame))
             })();
             // The receiver is gone when the caller was interrupted.
@@ -152,13 +194,26 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
             )
         })?;
     let mut rx = rx;
+    let start = std::time::Instant::now();
+    let mut told = false;
     let (w, frame) = loop {
         let (got, back) = py.detach(move || (rx.recv_timeout(POLL), rx));
         rx = back;
         match got {
             Ok(result) => break result.map_err(|e| ws_err(py, &e))?,
             Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-                if let Err(e) = py.check_signals() {
+                let elapsed = start.elapsed();
+                let mut said = Ok(());
+                if !told && elapsed >= ESTIMATE_AFTER {
+                    let n = done.load(Ordering::Relaxed);
+                    if n > 0 {
+                        told = true;
+                        if let Some(note) = long_run_note(samples, n, elapsed.as_secs_f64()) {
+                            said = crate::warn(py, &note);
+                        }
+                    }
+                }
+                if let Err(e) = said.and_then(|()| py.check_signals()) {
                     cancel.store(true, Ordering::Relaxed);
                     // A panic on the worker is already reported by Rust's hook.
                     let _ = py.detach(move || worker.join());

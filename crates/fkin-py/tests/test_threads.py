@@ -172,6 +172,30 @@ def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
     assert cpu < 0.3, out
 
 
+def test_a_long_workspace_run_says_how_long_it_will_take() -> None:
+    import re
+    import warnings
+
+    r = fkin.robot("puma560")
+    t = time.perf_counter()
+    # As an error, the note also stops the run (as Ctrl-C does).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        try:
+            r.workspace(samples=10**11, voxel=0.05, hull=False, points=False)
+            raise AssertionError("a run of 10**11 samples finished")
+        except UserWarning as w:
+            note = str(w)
+    elapsed = time.perf_counter() - t
+    assert re.search(r"1e11 samples take about \d+ (minutes|hours) at the rate so far", note), note
+    assert "KeyboardInterrupt" in note, note
+    assert 2.0 <= elapsed < 10.0, elapsed
+    # A short run says nothing.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        r.workspace(samples=10**5, voxel=0.05, hull=False, points=False)
+
+
 def test_negative_counts_and_seeds_name_their_parameter() -> None:
     robot = fkin.robot("puma560")
     Q = robot.random(3)
