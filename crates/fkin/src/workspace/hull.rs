@@ -20,6 +20,11 @@
 //! half-spaces of its bin's faces (one of them is the face its ray leaves
 //! through). Planes are computed in `f64` from the original points, with a
 //! margin, so the filter only drops points that are inside beyond doubt.
+//!
+//! A long run begins its final hull early ([`HullReducer::snapshot`]):
+//! built from the bins beside the last full round's sampling, it is given
+//! at the end only the points that improved a bin since
+//! (`convex::Growing`).
 
 use std::sync::Arc;
 
@@ -805,10 +810,20 @@ enum State {
         occupied: usize,
         /// The last rebuilt hull: its points and triangles.
         hull: Option<(Vec<Vec3>, Vec<[u32; 3]>)>,
+        /// The final hull begun early ([`HullReducer::snapshot`]).
+        snapshot: Option<Box<Snapshot>>,
     },
     Flat {
         poly: Vec<[f64; 2]>,
     },
+}
+
+/// The final hull of the points the bins held at some point of the run,
+/// and what each bin held then.
+#[derive(Clone, Debug)]
+struct Snapshot {
+    held: Vec<f64>,
+    hull: super::convex::Growing,
 }
 
 /// Cube-map bins per face edge for the kept points.
@@ -993,6 +1008,7 @@ impl HullReducer {
                 changed: 0,
                 occupied: 0,
                 hull: None,
+                snapshot: None,
             };
             let buf = std::mem::take(&mut self.buffer);
             self.push(&buf);
@@ -1003,6 +1019,7 @@ impl HullReducer {
             changed,
             occupied,
             hull,
+            snapshot,
         } = &mut self.state
         else {
             return;
@@ -1021,7 +1038,21 @@ impl HullReducer {
         }
         *changed = 0;
         if force {
-            // The reported hull: of every kept point.
+            // The reported hull: the one begun early, given the points
+            // that improved a bin since; else of every kept point.
+            if let Some(s) = snapshot.take() {
+                let mut grown = s.hull;
+                let taken = bins
+                    .iter()
+                    .zip(&s.held)
+                    .filter(|(b, held)| b.0 > **held)
+                    .all(|(b, _)| grown.insert(b.1).is_some());
+                if taken {
+                    self.last_candidates = grown.points().len();
+                    *hull = Some((grown.points().to_vec(), grown.triangles()));
+                    return;
+                }
+            }
             let pts: Vec<Vec3> = bins.iter().filter(|b| b.0 >= 0.0).map(|b| b.1).collect();
             self.last_candidates = pts.len();
             *hull = hull_3d(&pts, *centre).map(|tris| (pts, tris));
@@ -1077,6 +1108,22 @@ impl HullReducer {
         self.filter = Arc::new(HullFilter {
             kind: solid.map_or(FilterKind::All, |s| FilterKind::Solid(Box::new(s))),
         });
+    }
+
+    /// Begins the final hull now, with the points the bins hold, so that
+    /// most of its work can run beside the last rounds' sampling;
+    /// [`HullReducer::finish`] then adds the points that improve a bin
+    /// from here on. That hull holds the bins' final points and some they
+    /// replaced, so it is no smaller than theirs and still inside the hull
+    /// of every sample. Nothing happens before the first rebuild or in a
+    /// plane.
+    pub fn snapshot(&mut self) {
+        if let State::Solid { bins, snapshot, .. } = &mut self.state {
+            let pts: Vec<Vec3> = bins.iter().filter(|b| b.0 >= 0.0).map(|b| b.1).collect();
+            let held = bins.iter().map(|b| b.0).collect();
+            *snapshot =
+                super::convex::Growing::new(pts).map(|hull| Box::new(Snapshot { held, hull }));
+        }
     }
 
     fn rebuild_flat(&mut self, axis: usize, lo: Vec3, hi: Vec3) {
@@ -1434,6 +1481,51 @@ mod tests {
         let (plain, _, _) = streamed_with(&pts, 8192, false);
         assert_eq!(staged, plain);
         assert!(few < pts.len() / 3, "{few}");
+    }
+
+    #[test]
+    fn a_final_hull_begun_early_is_the_hull_of_its_points_and_no_smaller() {
+        let pts = ball(200_000, 5);
+        let whole = hull_volume(&pts).unwrap();
+        let (plain, _, _) = streamed_with(&pts, 8192, true);
+        // The same stream, the final hull begun after three quarters.
+        let mut r = HullReducer::new();
+        let (lo, hi) = bounds(&pts).unwrap();
+        for (k, chunk) in pts.chunks(8192).enumerate() {
+            let mut kept = Vec::new();
+            r.filter().keep_into(chunk, &mut kept);
+            r.push_filtered(&kept);
+            r.end_round(lo, hi, None, false);
+            if k == 18 {
+                r.snapshot();
+                assert!(matches!(
+                    &r.state,
+                    State::Solid {
+                        snapshot: Some(_),
+                        ..
+                    }
+                ));
+            }
+        }
+        let early = r.finish(lo, hi, None).unwrap();
+        let State::Solid {
+            hull: Some((points, _)),
+            snapshot: None,
+            ..
+        } = &r.state
+        else {
+            unreachable!()
+        };
+        // It holds the points of the bins then, and those that improved a
+        // bin after: more candidates, a hull at least as large, still
+        // inside the hull of every point.
+        assert!(early.candidates > plain.candidates, "{early:?} {plain:?}");
+        assert!(early.measure >= plain.measure * (1.0 - 1e-12));
+        assert!(early.measure <= whole.measure * (1.0 + 1e-7));
+        assert!((whole.measure - early.measure) / whole.measure <= 1e-3);
+        let again = hull_volume(points).unwrap();
+        assert!((again.measure - early.measure).abs() <= 1e-12 * early.measure);
+        assert_eq!(again.vertices, early.vertices);
     }
 
     #[test]

@@ -1118,6 +1118,8 @@ struct PendingHull {
     kept: Vec<Vec<Vec3>>,
     /// Whether the round ended at a record (the filter is rebuilt there).
     rebuild: bool,
+    /// Whether the final hull begins after this merge.
+    snapshot: bool,
     /// The samples' bounding box after the round.
     lo: Vec3,
     hi: Vec3,
@@ -1131,6 +1133,9 @@ impl PendingHull {
         }
         if self.rebuild {
             hull.end_round(self.lo, self.hi, planar_axis(self.lo, self.hi), false);
+        }
+        if self.snapshot {
+            hull.snapshot();
         }
     }
 }
@@ -1292,11 +1297,23 @@ fn run(
     // round began ([`hull::HullReducer::push_filtered`]), so the bins take
     // what a merge between rounds would let them take.
     let mut pending: Option<PendingHull> = None;
+    // The final hull begins with the merge beside the round after which
+    // less than a round is left (the hull of ≈ 14 000 points is then built
+    // beside that round's sampling, not alone after it; the points that
+    // improve a bin later are added at the end). Only in runs of four
+    // rounds or more, so that few points are left to add.
+    let mut begun = !(spec.hull && spec.samples >= 4 * ROUND);
     loop {
         let round = (done < spec.samples).then(|| {
             let record = next_record(done, spec.samples);
             (record, record.min(done + ROUND))
         });
+        if let (Some((_, end)), Some(p), false) = (round, pending.as_mut(), begun) {
+            if spec.samples - end < ROUND {
+                p.snapshot = true;
+                begun = true;
+            }
+        }
         let filter = if spec.hull {
             hull.shared_filter()
         } else {
@@ -1340,6 +1357,7 @@ fn run(
         // (Not after the last round: no worker reads that filter.)
         pending = Some(PendingHull {
             kept,
+            snapshot: false,
             rebuild: spec.hull && done == record && done < spec.samples,
             lo: stats.lo,
             hi: stats.hi,
@@ -1379,6 +1397,7 @@ fn run(
     // (its filter rebuild, if any, is left to `finish`).
     if let Some(mut p) = pending.take() {
         p.rebuild = false;
+        p.snapshot = false;
         p.merge_into(&mut hull);
     }
     let samples = done;

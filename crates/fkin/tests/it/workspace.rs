@@ -170,6 +170,25 @@ fn same_seed_gives_identical_results_for_any_thread_count() {
 }
 
 #[test]
+fn a_long_runs_early_final_hull_is_the_same_for_any_thread_count() {
+    // Four rounds and more: the final hull is begun beside the last full
+    // round and then given the points that improved a bin, so it holds
+    // more candidates than there are bins.
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&model).unwrap();
+    spec.samples = 4 * fkin::workspace::ROUND + 1000;
+    spec.voxel = 0.1;
+    spec.threads = Some(1);
+    let one = analyse(&model, &spec, &|_| {}).unwrap();
+    spec.threads = Some(2);
+    let two = analyse(&model, &spec, &|_| {}).unwrap();
+    assert!(one == two, "2 threads differ from one");
+    let h = one.hull.unwrap();
+    assert!(h.candidates > 6 * 48 * 48, "{h:?}");
+    assert!(h.vertices <= h.candidates);
+}
+
+#[test]
 fn points_stay_within_the_reach_bound() {
     let model = fkin::robots::by_name("stanford").unwrap();
     let ws = run(&model, 20_000, 0.05, true);
