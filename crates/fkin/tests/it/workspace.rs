@@ -174,7 +174,15 @@ fn a_long_runs_early_final_hull_is_the_same_for_any_thread_count() {
     // Four rounds and more: the final hull is begun beside the last full
     // round and then given the points that improved a bin, so it holds
     // more candidates than there are bins.
-    let model = fkin::robots::by_name("puma560").unwrap();
+    // An elbow arm of three joints: the cheapest solid workspace.
+    let rows = vec![
+        DhRow::revolute(0.0, PI / 2.0, 0.3, 0.0),
+        DhRow::revolute(0.5, 0.0, 0.0, 0.0),
+        DhRow::revolute(0.4, 0.0, 0.0, 0.0),
+    ];
+    let model = DhTable::new("elbow", Convention::Standard, rows)
+        .to_model()
+        .unwrap();
     let mut spec = WorkspaceSpec::new(&model).unwrap();
     spec.samples = 4 * fkin::workspace::ROUND + 1000;
     spec.voxel = 0.1;
