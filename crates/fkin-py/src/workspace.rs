@@ -23,15 +23,6 @@ const POLL: Duration = Duration::from_millis(50);
 const ESTIMATE_AFTER: Duration = Duration::from_secs(2);
 const LONG_RUN_S: f64 = 60.0;
 
-/// A duration for a person: minutes, or hours from two hours on.
-fn about_duration(seconds: f64) -> String {
-    if seconds >= 7200.0 {
-        format!("{:.0} hours", seconds / 3600.0)
-    } else {
-        format!("{:.0} minutes", (seconds / 60.0).max(1.0))
-    }
-}
-
 /// The note of a run of `samples` that has done `done` in `elapsed`
 /// seconds, when it will take over [`LONG_RUN_S`] at that rate.
 fn long_run_note(samples: u64, done: u64, elapsed: f64) -> Option<String> {
@@ -49,7 +40,7 @@ fn long_run_note(samples: u64, done: u64, elapsed: f64) -> Option<String> {
             } else {
                 samples.to_string()
             },
-            about_duration(total)
+            fkin::diagnostic::about_duration(total)
         )
     })
 }

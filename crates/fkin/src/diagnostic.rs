@@ -133,3 +133,18 @@ mod utf8_tests {
         );
     }
 }
+
+/// A long duration as people say it, for estimates of long runs:
+/// minutes, or hours from two hours on.
+///
+/// ```
+/// assert_eq!(fkin::diagnostic::about_duration(200.0), "3 minutes");
+/// assert_eq!(fkin::diagnostic::about_duration(18_000.0), "5 hours");
+/// ```
+pub fn about_duration(seconds: f64) -> String {
+    if seconds >= 7200.0 {
+        format!("{:.0} hours", seconds / 3600.0)
+    } else {
+        format!("{:.0} minutes", (seconds / 60.0).max(1.0))
+    }
+}

@@ -18,6 +18,8 @@
 //! - [`forward_kinematics_frames`] does both.
 
 mod compile;
+#[cfg(feature = "mjcf")]
+pub(crate) use compile::check_size;
 
 use crate::kernel;
 use crate::math::{self, Quaternion, Rotation, Transform, Vec3};

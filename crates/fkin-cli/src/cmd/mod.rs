@@ -181,14 +181,7 @@ pub fn count_parser(
     }
 }
 
-/// A long duration as people say it: `"3 minutes"`, `"5 hours"`.
-pub fn about_duration(seconds: f64) -> String {
-    if seconds >= 7200.0 {
-        format!("{:.0} hours", seconds / 3600.0)
-    } else {
-        format!("{:.0} minutes", (seconds / 60.0).max(1.0))
-    }
-}
+pub use fkin::diagnostic::about_duration;
 
 /// [`count_parser`] for counts that must be at least 1, as `usize`.
 pub fn positive_count(

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use crate::math::{Rotation, Transform, Vec3};
 use crate::model::{
-    BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder, QuaternionOrder, MAX_CONSTANT,
+    BodyId, JointSpec, JointType, Limits, MimicSpec, ModelBuilder, QuaternionOrder,
 };
 
 use super::orient::{self, Compiler, FORMS};
@@ -243,17 +243,8 @@ fn read_compiler(root: &Elem) -> Result<Compiler, Raw> {
 /// would come when the model is compiled, pointing at the body).
 fn position(a: &Attr, name: &str) -> Result<Vec3, Raw> {
     let v = orient::vec3(a)?;
-    let value = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if value > MAX_CONSTANT {
-        return Err(Raw::new(
-            a.loc,
-            ErrorKind::Model(crate::model::ModelError::TooLarge {
-                name: name.to_string(),
-                what: "pos",
-                value,
-            }),
-        ));
-    }
+    crate::model::check_size(&Transform::new(Rotation::IDENTITY, v), name, "pos")
+        .map_err(|e| Raw::new(a.loc, ErrorKind::Model(e)))?;
     Ok(v)
 }
 

@@ -107,7 +107,7 @@ fn check_transform(t: &Transform, name: &str, what: &'static str) -> Result<(), 
 /// The translation of a (composed) constant transform is at most
 /// [`MAX_CONSTANT`] in each coordinate, so that no product of it with a
 /// pose that passed the loop's check can overflow.
-fn check_size(t: &Transform, name: &str, what: &'static str) -> Result<(), ModelError> {
+pub(crate) fn check_size(t: &Transform, name: &str, what: &'static str) -> Result<(), ModelError> {
     let largest = t
         .translation
         .iter()

@@ -23,14 +23,11 @@ pub struct Sampler {
     /// `(lo, width)` per variable when every draw is uniform (no floating
     /// joint): the common case, drawn without the per-variable match.
     uniform: Option<Vec<(f64, f64)>>,
-    /// Of those, the variables drawn when some are held
-    /// ([`Sampler::holding`], which sets the others' width to 0): each takes
-    /// the draw it would take if every variable were drawn, so the values
-    /// are the same.
-    drawn: Option<Vec<usize>>,
-    /// Per variable, whether it is drawn (false: held), for the four-lane
-    /// fill.
-    draw: Vec<bool>,
+    /// Of those, per variable, whether it is drawn, when some are held
+    /// ([`Sampler::holding`], which sets the others' width to 0): each
+    /// drawn one takes the draw it would take if every variable were
+    /// drawn, so the values are the same.
+    draw: Option<Vec<bool>>,
     seed: u64,
 }
 
@@ -60,10 +57,9 @@ impl Sampler {
             })
             .collect();
         Sampler {
-            draw: vec![true; draws.len()],
             draws,
             uniform,
-            drawn: None,
+            draw: None,
             seed,
         }
     }
@@ -83,8 +79,7 @@ impl Sampler {
         if draw.len() != u.len() || draw.iter().all(|&d| d) {
             return self;
         }
-        self.drawn = Some((0..u.len()).filter(|&k| draw[k]).collect());
-        self.draw = draw.to_vec();
+        self.draw = Some(draw.to_vec());
         self.uniform = Some(
             u.iter()
                 .zip(draw)
@@ -108,7 +103,7 @@ impl Sampler {
     /// Configuration `i` into `q` (`nq` values).
     #[inline]
     pub fn configuration(&self, i: u64, q: &mut [f64]) {
-        if self.drawn.is_some() {
+        if self.draw.is_some() {
             self.fill(i, &mut q[..self.nq()]);
             return;
         }
@@ -147,20 +142,21 @@ impl Sampler {
             #[cfg(all(target_arch = "x86_64", feature = "simd"))]
             let (start, q) = match pulp::x86::V3::try_new() {
                 Some(simd) => {
-                    let rows = fill_uniform_avx2(simd, self.seed, start, u, &self.draw, q);
+                    let rows =
+                        fill_uniform_avx2(simd, self.seed, start, u, self.draw.as_deref(), q);
                     (start.wrapping_add(rows as u64), &mut q[rows * nq..])
                 }
                 None => (start, q),
             };
             for (r, row) in q.chunks_exact_mut(nq).enumerate() {
                 let index = start.wrapping_add(r as u64);
-                match &self.drawn {
-                    Some(drawn) => {
+                match &self.draw {
+                    Some(draw) => {
                         for (v, &(lo, _)) in row.iter_mut().zip(u) {
                             *v = lo;
                         }
                         let rng = SplitMix64::for_index(self.seed, index);
-                        for &k in drawn {
+                        for k in (0..nq).filter(|&k| draw[k]) {
                             let (lo, width) = u[k];
                             row[k] = lo + width * rng.peek_f64(k as u64);
                         }
@@ -183,7 +179,8 @@ impl Sampler {
 }
 
 /// [`Sampler::fill`] for uniform draws only (`u`: `(lo, width)` per
-/// variable; of them only those with `draw[k]`, the others at their `lo`),
+/// variable; of them only those with `draw[k]` when given, the others at
+/// their `lo`),
 /// for the whole blocks of four rows of `q` (returns how many rows), each
 /// block in AVX2 lanes: the same integer and
 /// floating-point operations as [`SplitMix64::for_index`] and
@@ -196,7 +193,7 @@ fn fill_uniform_avx2(
     seed: u64,
     start: u64,
     u: &[(f64, f64)],
-    draw: &[bool],
+    draw: Option<&[bool]>,
     q: &mut [f64],
 ) -> usize {
     struct Job<'a>(
@@ -204,7 +201,7 @@ fn fill_uniform_avx2(
         u64,
         u64,
         &'a [(f64, f64)],
-        &'a [bool],
+        Option<&'a [bool]>,
         &'a mut [f64],
     );
     impl pulp::NullaryFnOnce for Job<'_> {
@@ -268,7 +265,8 @@ fn fill_uniform_avx2(
                 let state: pulp::u64x4 =
                     cast(avx2._mm256_xor_si256(cast(splat(seed)), cast(mul(index, INDEX_STEP))));
                 let mut state = add(state, splat(GAMMA));
-                for (k, (&(lo, width), &draw)) in u.iter().zip(draw).enumerate() {
+                for (k, &(lo, width)) in u.iter().enumerate() {
+                    let draw = draw.is_none_or(|d| d[k]);
                     // Variable k takes each stream's draw k.
                     state = add(state, splat(GAMMA));
                     let v: [f64; 4] = if draw {
