@@ -289,29 +289,29 @@ impl DhTable {
                 (Convention::Standard, DhJoint::Revolute) => (
                     JointType::Revolute { axis: z },
                     Transform::IDENTITY,
-                    Transform::rot_z(r.theta)
+                    turn_z(r.theta)
                         * Transform::trans_z(r.d)
                         * Transform::trans_x(r.a)
-                        * Transform::rot_x(r.alpha),
+                        * turn_x(r.alpha),
                 ),
                 (Convention::Standard, DhJoint::Prismatic) => (
                     JointType::Prismatic { axis: z },
-                    Transform::rot_z(r.theta),
-                    Transform::trans_z(r.d) * Transform::trans_x(r.a) * Transform::rot_x(r.alpha),
+                    turn_z(r.theta),
+                    Transform::trans_z(r.d) * Transform::trans_x(r.a) * turn_x(r.alpha),
                 ),
                 (Convention::Modified, DhJoint::Revolute) => (
                     JointType::Revolute { axis: z },
-                    Transform::rot_x(r.alpha)
+                    turn_x(r.alpha)
                         * Transform::trans_x(r.a)
-                        * Transform::rot_z(r.theta)
+                        * turn_z(r.theta)
                         * Transform::trans_z(r.d),
                     Transform::IDENTITY,
                 ),
                 (Convention::Modified, DhJoint::Prismatic) => (
                     JointType::Prismatic { axis: z },
-                    Transform::rot_x(r.alpha)
+                    turn_x(r.alpha)
                         * Transform::trans_x(r.a)
-                        * Transform::rot_z(r.theta)
+                        * turn_z(r.theta)
                         * Transform::trans_z(r.d),
                     Transform::IDENTITY,
                 ),
@@ -378,6 +378,17 @@ const MILLIMETRE_HINT_M: f64 = 20.0;
 
 #[cfg(feature = "toml-files")]
 /// The TOML reader's message, with what to write for a missing column or key.
+/// `Rx(α)` of a table's constant α; within 4 ε of a multiple of π/2 it is
+/// that multiple's exact turn ([`crate::math::sin_cos_of_constant`]).
+fn turn_x(alpha: f64) -> Transform {
+    Transform::from_rotation(Rotation::from_rpy(alpha, 0.0, 0.0))
+}
+
+/// `Rz(θ)` of a table's constant θ, as [`turn_x`].
+fn turn_z(theta: f64) -> Transform {
+    Transform::from_rotation(Rotation::from_rpy(0.0, 0.0, theta))
+}
+
 fn with_fix(message: &str) -> String {
     let fix = match message {
         "missing field `angles`" => "; state the angle unit: angles = \"degrees\" or angles = \"radians\"",

@@ -730,6 +730,7 @@ pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Trans
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     fn close(a: &M34, b: &Transform) {
         let d = a.to_transform().max_abs_diff(b);
@@ -745,6 +746,7 @@ mod tests {
             Transform::from_xyz_rpy([0.2, 0.0, 0.0], [0.0, -0.4, 0.0]),
             Transform::from_xyz_rpy([0.0, 0.05, 0.0], [0.0, 0.0, 3.1]),
             Transform::from_xyz_rpy([0.3, 0.2, 0.1], [0.3, -0.2, 0.9]),
+            Transform::from_xyz_rpy([0.0, -0.316, 0.0], [FRAC_PI_2, 0.0, 0.0]),
         ];
         let mut hot = vec![HotFrame {
             joint: 0,
@@ -770,7 +772,7 @@ mod tests {
                 FramePlacement::General(_) => 4,
             })
             .collect();
-        assert_eq!(kinds, [0, 2, 3, 3, 3, 4, 1]);
+        assert_eq!(kinds, [0, 2, 3, 3, 3, 4, 3, 1]);
         let mut out = vec![Transform::IDENTITY; hot.len()];
         frames(&hot, &[joint], &mut out);
         let full = |t: &Transform| {
@@ -782,7 +784,7 @@ mod tests {
         for (k, t) in placements.iter().enumerate() {
             assert_eq!(out[k + 1], full(t), "placement {k}");
         }
-        assert_eq!(out[6], out[3]);
+        assert_eq!(out[7], out[3]);
     }
 
     #[test]

@@ -122,6 +122,25 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// Below this magnitude [`sin_cos`] uses its own reduction and polynomials.
 pub(crate) const SIN_COS_FAST_LIMIT: f64 = 1.0e5;
 
+/// [`sin_cos`] for a constant angle of a description (an origin's roll,
+/// pitch or yaw, a DH table's α or θ): an angle within 4 ε (8.9e-16 rad)
+/// of a multiple of π/2 gets the exact 0 and ±1 of that multiple. Such an
+/// angle is the multiple rounded to a double (`1.5707963267948966` is
+/// π/2 to 17 digits), whose cosine would otherwise be 6.1e-17 instead of
+/// 0; the exact entries keep zeros in the poses and let the loops skip
+/// the products by 0 and 1. Any other angle gets [`sin_cos`] unchanged.
+pub fn sin_cos_of_constant(x: f64) -> (f64, f64) {
+    const TINY: f64 = 4.0 * f64::EPSILON;
+    let (s, c) = sin_cos(x);
+    if s.abs() <= TINY {
+        (0.0, c.signum())
+    } else if c.abs() <= TINY {
+        (s.signum(), 0.0)
+    } else {
+        (s, c)
+    }
+}
+
 /// `sin_cos` for each entry of `x`, into `s` and `c` (which must be at
 /// least as long). Branch-free in the common case, so the loop vectorises.
 #[inline(always)]
@@ -274,11 +293,13 @@ impl Rotation {
         Rotation([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     }
 
-    /// URDF roll-pitch-yaw: `Rz(yaw) · Ry(pitch) · Rx(roll)`.
+    /// URDF roll-pitch-yaw: `Rz(yaw) · Ry(pitch) · Rx(roll)`. Angles
+    /// within 4 ε of a multiple of π/2 are taken as that multiple
+    /// ([`sin_cos_of_constant`]).
     pub fn from_rpy(roll: f64, pitch: f64, yaw: f64) -> Self {
-        let (sr, cr) = sin_cos(roll);
-        let (sp, cp) = sin_cos(pitch);
-        let (sy, cy) = sin_cos(yaw);
+        let (sr, cr) = sin_cos_of_constant(roll);
+        let (sp, cp) = sin_cos_of_constant(pitch);
+        let (sy, cy) = sin_cos_of_constant(yaw);
         Rotation([
             [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
             [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
@@ -967,6 +988,40 @@ mod tests {
                 ((s >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
             })
             .collect()
+    }
+
+    #[test]
+    // The short spellings of π/2 and π are the point of the test.
+    #[allow(clippy::approx_constant)]
+    fn constant_angles_at_multiples_of_a_quarter_turn_are_exact() {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        // As files write them: the double nearest each multiple, and the
+        // neighbours of that double.
+        for (x, want) in [
+            (0.0, (0.0, 1.0)),
+            (FRAC_PI_2, (1.0, 0.0)),
+            (-FRAC_PI_2, (-1.0, 0.0)),
+            (PI, (0.0, -1.0)),
+            (-PI, (0.0, -1.0)),
+            (4.71238898038469, (-1.0, 0.0)),
+            (-4.71238898038469, (1.0, 0.0)),
+            (2.0 * PI, (0.0, 1.0)),
+            (f64::from_bits(FRAC_PI_2.to_bits() + 1), (1.0, 0.0)),
+            (f64::from_bits(PI.to_bits() - 1), (0.0, -1.0)),
+        ] {
+            assert_eq!(sin_cos_of_constant(x), want, "{x}");
+        }
+        // Anything farther off is left alone: π/2 to 12 digits (a common
+        // spelling, 4.9e-12 short) and ordinary angles.
+        for x in [1.57079632679, 3.14159265359, 1e-9, 0.3, -2.0, 1e4] {
+            assert_eq!(sin_cos_of_constant(x), sin_cos(x), "{x}");
+        }
+        // Roll-pitch-yaw built from them holds exact zeros and ones.
+        let r = Rotation::from_rpy(FRAC_PI_2, 0.0, -FRAC_PI_2);
+        assert!(
+            r.0.iter().flatten().all(|&e| e == 0.0 || e.abs() == 1.0),
+            "{r:?}"
+        );
     }
 
     #[test]
