@@ -376,8 +376,6 @@ pub struct DhWarning {
 /// that the table may be in millimetres.
 const MILLIMETRE_HINT_M: f64 = 20.0;
 
-#[cfg(feature = "toml-files")]
-/// The TOML reader's message, with what to write for a missing column or key.
 /// `Rx(α)` of a table's constant α; within 4 ε of a multiple of π/2 it is
 /// that multiple's exact turn ([`crate::math::sin_cos_of_constant`]).
 fn turn_x(alpha: f64) -> Transform {
@@ -389,6 +387,8 @@ fn turn_z(theta: f64) -> Transform {
     Transform::from_rotation(Rotation::from_rpy(0.0, 0.0, theta))
 }
 
+#[cfg(feature = "toml-files")]
+/// The TOML reader's message, with what to write for a missing column or key.
 fn with_fix(message: &str) -> String {
     let fix = match message {
         "missing field `angles`" => "; state the angle unit: angles = \"degrees\" or angles = \"radians\"",

@@ -143,9 +143,11 @@ impl Files {
             nodes_limit: 20_000_000,
         };
         let doc = roxmltree::Document::parse_with_options(&text, options).map_err(|e| {
+            // A file cut short is reported where its text ends, not at 1:1.
+            let end = crate::xml_depth::end_of_text_error(&text, &e);
             let pos = e.pos();
             Raw::new(
-                at(offset_of(&text, pos.row as usize, pos.col as usize)),
+                at(end.unwrap_or_else(|| offset_of(&text, pos.row as usize, pos.col as usize))),
                 ErrorKind::Xml(strip_position(&e.to_string())),
             )
         })?;

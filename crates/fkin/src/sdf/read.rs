@@ -270,8 +270,10 @@ impl<'o> Context<'o> {
             nodes_limit: MAX_NODES,
         };
         let xml = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
+            // A file cut short is reported where its text ends, not at 1:1.
             let p = e.pos();
-            let offset = offset_of(text, p.row as usize, p.col as usize);
+            let offset = crate::xml_depth::end_of_text_error(text, &e)
+                .unwrap_or_else(|| offset_of(text, p.row as usize, p.col as usize));
             self.err(at(offset), ErrorKind::Xml(e.to_string()))
         })?;
         let root = xml.root_element();

@@ -490,6 +490,8 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco><compiler angle=\"grad\"/></mujoco>", (1, 26), "not one of degree|radian"),
         ("<mujoco><worldbody><body><joint type=\"ball\" range=\"-1 1\"/></body></worldbody></mujoco>", (1, 52), "range[0] = 0"),
         ("<mujoco><worldbody><body></worldbody></mujoco>", (1, 26), "malformed XML"),
+        // A file cut short: where its text ends, not 1:1.
+        ("<mujoco model=\"m\">\n  <worldbody>\n    <body name=\"a\">\n", (3, 20), "never closed"),
         ("<mujoco>\0</mujoco>", (1, 9), "not text"),
         ("<mujoco><worldbody><camera xyaxes=\"1 0 0 2 0 0\"/></worldbody></mujoco>", (1, 36), "parallel"),
         ("<mujoco><worldbody><body><geom zaxis=\"0 0 0\"/></body></worldbody></mujoco>", (1, 39), "zero length"),

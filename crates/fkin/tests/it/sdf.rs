@@ -572,6 +572,12 @@ fn a_ball_joint_turns_the_child_about_the_joint_frame_by_its_quaternion() {
 fn bad_files_are_located_errors() {
     type Case = (&'static str, (usize, usize), fn(&ErrorKind) -> bool);
     let cases: &[Case] = &[
+        // A file cut short: where its text ends, not 1:1.
+        (
+            "<sdf version=\"1.9\">\n  <model name=\"m\">\n    <link name=\"a\"/>\n",
+            (3, 21),
+            |k| matches!(k, ErrorKind::Xml(m) if m.contains("never closed")),
+        ),
         (
             "<sdf version=\"1.7\"><model name=\"m\"><link name=\"a\"/>\n<joint name=\"j\" type=\"revolute\"><parent>a</parent><child>bb</child></joint></model></sdf>",
             (2, 58),
