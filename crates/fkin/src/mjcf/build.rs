@@ -397,7 +397,12 @@ impl<'a> Reader<'a> {
                 if let Some(p) = ["pos"].iter().chain(FORMS.iter()).find_map(|f| e.attr(f)) {
                     return Err(Raw::new(p.loc, ErrorKind::FromtoAndPose(p.name.clone())));
                 }
-                return orient::fromto(a);
+                // A midpoint too far to compose is an error at `fromto`.
+                let t = orient::fromto(a)?;
+                let name = e.attr("name").map_or(kind, |n| n.value.as_str());
+                crate::model::check_size(&t, name, "fromto")
+                    .map_err(|err| Raw::new(a.loc, ErrorKind::Model(err)))?;
+                return Ok(t);
             }
         }
         let pos = match self.get(e, kind, class, "pos") {

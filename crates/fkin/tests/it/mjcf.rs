@@ -498,6 +498,7 @@ fn errors_are_located_and_say_what_to_fix() {
         ("<mujoco><worldbody><body name=\"far\" pos=\"1e200 0 0\"/></worldbody></mujoco>", (1, 42), "'far': its pos has a translation of 1e200 m"),
         ("<mujoco><worldbody><body><joint name=\"j\" pos=\"0 -1e200 0\"/></body></worldbody></mujoco>", (1, 47), "'j': its pos has a translation of 1e200 m"),
         ("<mujoco><worldbody><site pos=\"0 0 1e151\"/></worldbody></mujoco>", (1, 31), "'site': its pos"),
+        ("<mujoco><worldbody><site name=\"s\" type=\"capsule\" size=\"0.1\" fromto=\"1e200 0 0 1e200 0 1\"/></worldbody></mujoco>", (1, 69), "'s': its fromto has a translation of 1e200 m"),
         // Each in range, too far together: the composition, at the body.
         ("<mujoco><worldbody><body name=\"a\" pos=\"1e150 0 0\"><body name=\"far\" pos=\"1e150 0 0\"/></body></worldbody></mujoco>", (1, 63), "far/weld"),
         ("<mujoco><worldbody><body name=\"b\">\n<joint type=\"slide\" ref=\"1e300\"/></body></worldbody></mujoco>", (2, 1), "beyond the"),
