@@ -1,25 +1,34 @@
 //! The forward-kinematics hot loop.
 //!
-//! Transforms are kept here as 3×4 row-major matrices `[R | t]` so that one
-//! product is three rows of 4-wide multiply-adds, which the compiler turns
-//! into vector code. Per joint the local transform `A · M(q) · B` is built
-//! off the dependency chain (sin/cos and one cheap row or column rotation),
-//! leaving a single matrix product on the chain from parent to child. The
-//! previous joint's pose stays in registers, so a serial chain never reads
-//! its own results back from memory.
+//! The joint loop keeps transforms `[R | t]` by columns, each a 4-wide
+//! vector (`[x, y, z, 0]`): a joint's rotation about a coordinate axis
+//! mixes two columns, a translation adds the columns' multiples to the
+//! last, and a placement that turns by a quarter (panda's `Rx(±π/2)`, DH's
+//! α = ±π/2) only renames columns, so the common joints take a handful of
+//! vector multiply-adds and no product. A general placement is a product
+//! of four columns, each three 4-wide multiply-adds. Per joint the
+//! constant parts are folded off the dependency chain where they can be;
+//! the previous joint's pose stays in registers, so a serial chain never
+//! reads its own results back from memory. The frame pass, which only
+//! multiplies stored poses by constants, works by rows.
 
 use crate::math::{self, Rotation, Transform};
 use crate::model::Motion;
 
-/// `[R | t]`, row-major.
+/// `[R | t]` by columns: `self.0[k]` is column `k` as `[x, y, z, 0]`, so
+/// that a joint's rotation, which mixes two columns, and a translation,
+/// which adds the columns' multiples to the last one, are a few 4-wide
+/// multiply-adds each, and a quarter turn only renames columns. A product
+/// with a constant is four columns of 4-wide multiply-adds.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct M34(pub [[f64; 4]; 3]);
+pub(crate) struct M34(pub [[f64; 4]; 4]);
 
 impl M34 {
     pub const IDENTITY: M34 = M34([
         [1.0, 0.0, 0.0, 0.0],
         [0.0, 1.0, 0.0, 0.0],
         [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
     ]);
 
     #[inline(always)]
@@ -27,6 +36,206 @@ impl M34 {
         let r = &t.rotation.0;
         let p = &t.translation;
         M34([
+            [r[0][0], r[1][0], r[2][0], 0.0],
+            [r[0][1], r[1][1], r[2][1], 0.0],
+            [r[0][2], r[1][2], r[2][2], 0.0],
+            [p[0], p[1], p[2], 0.0],
+        ])
+    }
+
+    #[inline(always)]
+    pub fn to_transform(self) -> Transform {
+        let m = &self.0;
+        Transform {
+            rotation: Rotation([
+                [m[0][0], m[1][0], m[2][0]],
+                [m[0][1], m[1][1], m[2][1]],
+                [m[0][2], m[1][2], m[2][2]],
+            ]),
+            translation: [m[3][0], m[3][1], m[3][2]],
+        }
+    }
+
+    /// The translation column.
+    #[inline(always)]
+    pub fn translation(&self) -> [f64; 3] {
+        [self.0[3][0], self.0[3][1], self.0[3][2]]
+    }
+
+    /// `self · b`: entry `(i, k)` is `a_i0 b_0k + a_i1 b_1k + a_i2 b_2k`
+    /// (`+ a_i3` in the translation column), summed in that order.
+    #[inline(always)]
+    pub fn mul(&self, b: &M34) -> M34 {
+        let a = &self.0;
+        let mut c = [[0.0; 4]; 4];
+        for k in 0..4 {
+            let bk = b.0[k];
+            let t = if k == 3 { a[3] } else { [0.0; 4] };
+            for l in 0..4 {
+                c[k][l] = a[0][l] * bk[0] + a[1][l] * bk[1] + a[2][l] * bk[2] + t[l];
+            }
+        }
+        M34(c)
+    }
+
+    /// `Rz(θ) · self`: mixes rows 0 and 1.
+    #[inline(always)]
+    fn pre_rot_z(&mut self, s: f64, c: f64) {
+        for col in self.0.iter_mut() {
+            let (x, y) = (col[0], col[1]);
+            col[0] = c * x - s * y;
+            col[1] = s * x + c * y;
+        }
+    }
+
+    /// `Rx(θ) · self`: mixes rows 1 and 2.
+    #[inline(always)]
+    fn pre_rot_x(&mut self, s: f64, c: f64) {
+        for col in self.0.iter_mut() {
+            let (y, z) = (col[1], col[2]);
+            col[1] = c * y - s * z;
+            col[2] = s * y + c * z;
+        }
+    }
+
+    /// `Ry(θ) · self`: mixes rows 0 and 2.
+    #[inline(always)]
+    fn pre_rot_y(&mut self, s: f64, c: f64) {
+        for col in self.0.iter_mut() {
+            let (x, z) = (col[0], col[2]);
+            col[0] = c * x + s * z;
+            col[2] = c * z - s * x;
+        }
+    }
+
+    /// `Trans(d · e_axis) · self`.
+    #[inline(always)]
+    fn pre_translate(&mut self, axis: usize, d: f64) {
+        self.0[3][axis] += d;
+    }
+
+    /// `self · Rz(θ)`: mixes columns 0 and 1.
+    #[inline(always)]
+    fn post_rot_z(&mut self, s: f64, c: f64) {
+        self.post_rot_k::<2>(s, c);
+    }
+
+    /// `self · Rx(θ)`: mixes columns 1 and 2.
+    #[inline(always)]
+    fn post_rot_x(&mut self, s: f64, c: f64) {
+        self.post_rot_k::<0>(s, c);
+    }
+
+    /// `self · Ry(θ)`: mixes columns 2 and 0.
+    #[inline(always)]
+    fn post_rot_y(&mut self, s: f64, c: f64) {
+        self.post_rot_k::<1>(s, c);
+    }
+
+    /// `self · R_K(θ)`: columns `(u, w)` = `(K + 1, K + 2)` (mod 3) become
+    /// `(u c + w s, w c − u s)`.
+    #[inline(always)]
+    fn post_rot_k<const K: usize>(&mut self, s: f64, c: f64) {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let (u, w) = (self.0[i], self.0[j]);
+        for l in 0..4 {
+            self.0[i][l] = u[l] * c + w[l] * s;
+            self.0[j][l] = w[l] * c - u[l] * s;
+        }
+    }
+
+    /// `self · c` for a constant `c` whose rotation turns about coordinate
+    /// axis `K` only (see [`axis_of`]): the translation column and two
+    /// rotation columns change, 18 products instead of the full 36.
+    #[inline(always)]
+    fn mul_axis<const K: usize>(&mut self, c: &M34) {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let c = &c.0;
+        // Entry (row, column) of `c` is `c[column][row]`.
+        let (cii, cij, cji, cjj) = (c[i][i], c[j][i], c[i][j], c[j][j]);
+        let t = [c[3][0], c[3][1], c[3][2]];
+        let x = self.0;
+        for l in 0..4 {
+            self.0[3][l] = x[0][l] * t[0] + x[1][l] * t[1] + x[2][l] * t[2] + x[3][l];
+            self.0[i][l] = x[i][l] * cii + x[j][l] * cji;
+            self.0[j][l] = x[i][l] * cij + x[j][l] * cjj;
+        }
+    }
+
+    /// `self · Trans(t)`, `t` the translation of `c`.
+    #[inline(always)]
+    fn translate(&mut self, c: &M34) {
+        self.translate_by(c.translation());
+    }
+
+    /// `self · Trans(t)`.
+    #[inline(always)]
+    fn translate_by(&mut self, t: [f64; 3]) {
+        for l in 0..4 {
+            self.0[3][l] += self.0[0][l] * t[0] + self.0[1][l] * t[1] + self.0[2][l] * t[2];
+        }
+    }
+
+    /// `self · Trans(d · e_axis)`.
+    #[inline(always)]
+    fn post_translate(&mut self, axis: usize, d: f64) {
+        for l in 0..4 {
+            self.0[3][l] += self.0[axis][l] * d;
+        }
+    }
+
+    /// `self · R` for a quarter turn `R` ([`quarter_of`]'s code, not 0):
+    /// two rotation columns exchanged and negated, no products.
+    #[inline(always)]
+    fn quarter(&mut self, code: u8) {
+        match code {
+            1 => self.quarter_k::<0, 1>(),
+            2 => self.quarter_k::<0, 2>(),
+            3 => self.quarter_k::<0, 3>(),
+            4 => self.quarter_k::<1, 1>(),
+            5 => self.quarter_k::<1, 2>(),
+            6 => self.quarter_k::<1, 3>(),
+            7 => self.quarter_k::<2, 1>(),
+            8 => self.quarter_k::<2, 2>(),
+            _ => self.quarter_k::<2, 3>(),
+        }
+    }
+
+    /// `self · R_K(Q π/2)`: [`M34::post_rot_k`] with `(s, c)` exactly
+    /// `(1, 0)`, `(0, −1)` or `(−1, 0)`.
+    #[inline(always)]
+    fn quarter_k<const K: usize, const Q: u8>(&mut self) {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let neg = |v: [f64; 4]| v.map(|e| -e);
+        let (u, w) = (self.0[i], self.0[j]);
+        (self.0[i], self.0[j]) = match Q {
+            1 => (w, neg(u)),
+            2 => (neg(u), neg(w)),
+            _ => (neg(w), u),
+        };
+    }
+
+    /// `self · c` for a constant `c` whose rotation is a quarter turn
+    /// (`code` from [`quarter_of`]): its translation, then the turn.
+    #[inline(always)]
+    fn mul_quarter(&mut self, c: &M34, code: u8) {
+        self.translate(c);
+        self.quarter(code);
+    }
+}
+
+/// `[R | t]` by rows, for the frame pass: a frame's pose is its joint's
+/// (a [`Transform`], whose rows load as they are) times a constant, with no
+/// joint rotation to mix columns, so rows need no transposes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct R34(pub [[f64; 4]; 3]);
+
+impl R34 {
+    #[inline(always)]
+    pub fn from_transform(t: &Transform) -> R34 {
+        let r = &t.rotation.0;
+        let p = &t.translation;
+        R34([
             [r[0][0], r[0][1], r[0][2], p[0]],
             [r[1][0], r[1][1], r[1][2], p[1]],
             [r[2][0], r[2][1], r[2][2], p[2]],
@@ -46,9 +255,9 @@ impl M34 {
         }
     }
 
-    /// `self · b`.
+    /// `self · b`, each entry summed as [`M34::mul`] sums it.
     #[inline(always)]
-    pub fn mul(&self, b: &M34) -> M34 {
+    pub fn mul(&self, b: &R34) -> R34 {
         let a = &self.0;
         let b = &b.0;
         let mut c = [[0.0; 4]; 3];
@@ -58,80 +267,12 @@ impl M34 {
                 c[i][k] = a[i][0] * b[0][k] + a[i][1] * b[1][k] + a[i][2] * b[2][k] + t[k];
             }
         }
-        M34(c)
+        R34(c)
     }
 
-    /// `Rz(θ) · self`: mixes rows 0 and 1.
+    /// [`M34::mul_axis`] by rows.
     #[inline(always)]
-    fn pre_rot_z(&mut self, s: f64, c: f64) {
-        let (r0, r1) = (self.0[0], self.0[1]);
-        for k in 0..4 {
-            self.0[0][k] = c * r0[k] - s * r1[k];
-            self.0[1][k] = s * r0[k] + c * r1[k];
-        }
-    }
-
-    /// `Rx(θ) · self`: mixes rows 1 and 2.
-    #[inline(always)]
-    fn pre_rot_x(&mut self, s: f64, c: f64) {
-        let (r1, r2) = (self.0[1], self.0[2]);
-        for k in 0..4 {
-            self.0[1][k] = c * r1[k] - s * r2[k];
-            self.0[2][k] = s * r1[k] + c * r2[k];
-        }
-    }
-
-    /// `Ry(θ) · self`: mixes rows 0 and 2.
-    #[inline(always)]
-    fn pre_rot_y(&mut self, s: f64, c: f64) {
-        let (r0, r2) = (self.0[0], self.0[2]);
-        for k in 0..4 {
-            self.0[0][k] = c * r0[k] + s * r2[k];
-            self.0[2][k] = c * r2[k] - s * r0[k];
-        }
-    }
-
-    /// `Trans(d · e_axis) · self`.
-    #[inline(always)]
-    fn pre_translate(&mut self, axis: usize, d: f64) {
-        self.0[axis][3] += d;
-    }
-
-    /// `self · Rz(θ)`: mixes columns 0 and 1.
-    #[inline(always)]
-    fn post_rot_z(&mut self, s: f64, c: f64) {
-        for row in self.0.iter_mut() {
-            let (x, y) = (row[0], row[1]);
-            row[0] = x * c + y * s;
-            row[1] = y * c - x * s;
-        }
-    }
-
-    /// `self · Rx(θ)`: mixes columns 1 and 2.
-    #[inline(always)]
-    fn post_rot_x(&mut self, s: f64, c: f64) {
-        for row in self.0.iter_mut() {
-            let (y, z) = (row[1], row[2]);
-            row[1] = y * c + z * s;
-            row[2] = z * c - y * s;
-        }
-    }
-
-    /// `self · Ry(θ)`: mixes columns 0 and 2.
-    #[inline(always)]
-    fn post_rot_y(&mut self, s: f64, c: f64) {
-        for row in self.0.iter_mut() {
-            let (x, z) = (row[0], row[2]);
-            row[0] = x * c - z * s;
-            row[2] = x * s + z * c;
-        }
-    }
-
-    /// `self · c` for a constant `c` whose rotation turns about coordinate
-    /// axis `K` only (see [`axis_of`]): the translation column and two
-    /// rotation columns change, 18 products instead of the full 36.
-    #[inline(always)]
-    fn mul_axis<const K: usize>(&mut self, c: &M34) {
+    fn mul_axis<const K: usize>(&mut self, c: &R34) {
         let (i, j) = ((K + 1) % 3, (K + 2) % 3);
         let c = &c.0;
         let (cii, cij, cji, cjj) = (c[i][i], c[i][j], c[j][i], c[j][j]);
@@ -141,29 +282,6 @@ impl M34 {
             row[3] = x[0] * t[0] + x[1] * t[1] + x[2] * t[2] + x[3];
             row[i] = x[i] * cii + x[j] * cji;
             row[j] = x[i] * cij + x[j] * cjj;
-        }
-    }
-
-    /// `self · Trans(t)`, `t` the translation of `c` (whose rotation is
-    /// the identity).
-    #[inline(always)]
-    fn translate(&mut self, c: &M34) {
-        self.translate_by([c.0[0][3], c.0[1][3], c.0[2][3]]);
-    }
-
-    /// `self · Trans(t)`.
-    #[inline(always)]
-    fn translate_by(&mut self, t: [f64; 3]) {
-        for row in self.0.iter_mut() {
-            row[3] += row[0] * t[0] + row[1] * t[1] + row[2] * t[2];
-        }
-    }
-
-    /// `self · Trans(d · e_axis)`.
-    #[inline(always)]
-    fn post_translate(&mut self, axis: usize, d: f64) {
-        for row in self.0.iter_mut() {
-            row[3] += row[axis] * d;
         }
     }
 }
@@ -199,6 +317,10 @@ pub(crate) struct HotJoint {
     /// ([`axis_of`]); 3 otherwise.
     pub a_axis: u8,
     pub b_axis: u8,
+    /// [`quarter_of`] `a` and `b`: non-zero when the rotation is a quarter
+    /// turn, whose product only renames columns.
+    pub a_quarter: u8,
+    pub b_quarter: u8,
 }
 
 /// [`axis_of`] for a constant transform whose rotation is the identity.
@@ -215,6 +337,36 @@ pub(crate) fn axis_of(t: &Transform) -> u8 {
     (0..3)
         .find(|&k| r[k][k] == 1.0 && (0..3).all(|m| m == k || (r[k][m] == 0.0 && r[m][k] == 0.0)))
         .map_or(3, |k| k as u8)
+}
+
+/// `1 + 3 k + (n − 1)` when the rotation of `t` is exactly a turn by
+/// `n π/2` (`n` = 1, 2 or 3) about coordinate axis `k` (URDF origins such
+/// as `rpy="1.5707963267948966 0 0"`, DH's α = ±π/2, whose angles are
+/// exact: see [`math::sin_cos_of_constant`]); 0 otherwise. Multiplying by
+/// such a rotation only renames and negates columns.
+pub(crate) fn quarter_of(t: &Transform) -> u8 {
+    let k = axis_of(t);
+    if k > 2 {
+        return 0;
+    }
+    let k = usize::from(k);
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let r = &t.rotation.0;
+    // R_ii = R_jj = c, R_ji = −R_ij = s.
+    let (c, s) = (r[i][i], r[j][i]);
+    if r[j][j] != c || r[i][j] != -s {
+        return 0;
+    }
+    let n = if s == 1.0 && c == 0.0 {
+        1
+    } else if s == 0.0 && c == -1.0 {
+        2
+    } else if s == -1.0 && c == 0.0 {
+        3
+    } else {
+        return 0;
+    };
+    1 + 3 * k as u8 + (n - 1)
 }
 
 /// One frame, packed for the loop.
@@ -236,17 +388,20 @@ pub(crate) enum FramePlacement {
     Copy(usize),
     /// `joint · Trans(t)`.
     Translate([f64; 3]),
-    /// `joint · c`, `c` turning about coordinate axis 0, 1 or 2 only.
-    Axis(u8, M34),
+    /// `joint · c`, `c` turning about coordinate axis 0, 1 or 2 only
+    /// (a quarter turn too: its exact zeros and ones give the full
+    /// product's bits).
+    Axis(u8, R34),
     /// `joint · c`.
-    General(M34),
+    General(R34),
 }
 
 impl FramePlacement {
-    /// The placement for constant `m` (not the identity, not a copy).
-    pub fn of(m: M34, t: &Transform) -> FramePlacement {
+    /// The placement for constant `t` (not the identity, not a copy).
+    pub fn of(t: &Transform) -> FramePlacement {
+        let m = R34::from_transform(t);
         match axis_of(t) {
-            PURE_TRANSLATION => FramePlacement::Translate([m.0[0][3], m.0[1][3], m.0[2][3]]),
+            PURE_TRANSLATION => FramePlacement::Translate(t.translation),
             k @ 0..=2 => FramePlacement::Axis(k, m),
             _ => FramePlacement::General(m),
         }
@@ -263,7 +418,7 @@ fn motion_matrix(kind: Motion, v: f64, q: &[f64], index: usize) -> M34 {
         Motion::Prismatic(axis) => {
             let mut m = M34::IDENTITY;
             for k in 0..3 {
-                m.0[k][3] = axis[k] * v;
+                m.0[3][k] = axis[k] * v;
             }
             m
         }
@@ -272,16 +427,17 @@ fn motion_matrix(kind: Motion, v: f64, q: &[f64], index: usize) -> M34 {
                 axis, v,
             )));
             for k in 0..3 {
-                m.0[k][3] = axis[k] * pitch * v;
+                m.0[3][k] = axis[k] * pitch * v;
             }
             m
         }
         Motion::Planar => {
             let (s, c) = math::sin_cos(q[index + 2]);
             M34([
-                [c, -s, 0.0, q[index]],
-                [s, c, 0.0, q[index + 1]],
+                [c, s, 0.0, 0.0],
+                [-s, c, 0.0, 0.0],
                 [0.0, 0.0, 1.0, 0.0],
+                [q[index], q[index + 1], 0.0, 0.0],
             ])
         }
         Motion::Floating(order) => {
@@ -371,8 +527,9 @@ pub(crate) const MAX_MAGNITUDE: f64 = 1e300;
 /// ∞ propagate; a sum above [`MAX_MAGNITUDE`] means some entry overflowed.
 #[inline(always)]
 fn accumulate(acc: &mut [f64; 4], t: &M34) {
-    for k in 0..4 {
-        acc[k] += t.0[0][k].abs() + t.0[1][k].abs() + t.0[2][k].abs();
+    let m = &t.0;
+    for l in 0..4 {
+        acc[l] += m[0][l].abs() + m[1][l].abs() + m[2][l].abs() + m[3][l].abs();
     }
 }
 
@@ -608,6 +765,21 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
                 }
                 t
             }
+            // A placement that turns by a quarter (most of panda's): its
+            // translation, its columns renamed, then the joint's two columns
+            // mixed; the full product's sums without its products by 0 and 1.
+            (Motion::RevoluteX | Motion::RevoluteY | Motion::RevoluteZ, Shape::Pre)
+                if j.a_quarter != 0 =>
+            {
+                let mut t = parent;
+                t.mul_quarter(&j.a, j.a_quarter);
+                match j.kind {
+                    Motion::RevoluteX => t.post_rot_x(s, c),
+                    Motion::RevoluteY => t.post_rot_y(s, c),
+                    _ => t.post_rot_z(s, c),
+                }
+                t
+            }
             // Prismatic joints (grippers' fingers, linear axes): after a
             // placement that only translates, `parent · Trans(a + e v)`, one
             // translation; else `parent · (A · Trans(e v))`. The same sums as
@@ -626,7 +798,7 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
                 if j.shape == Shape::Bare || j.a_axis == PURE_TRANSLATION {
                     let mut d = match j.shape {
                         Shape::Bare => [0.0; 3],
-                        _ => [j.a.0[0][3], j.a.0[1][3], j.a.0[2][3]],
+                        _ => j.a.translation(),
                     };
                     for k in 0..3 {
                         d[k] += e[k] * v;
@@ -641,6 +813,14 @@ fn step(j: &HotJoint, parent: &M34, q: &[f64], v: f64, s: f64, c: f64) -> M34 {
                 }
             }
             // Standard DH: `parent · Rz(θ) · B`, `B = Tz(d)·Tx(a)·Rx(α)`.
+            // Standard DH with α = ±π/2 (most arms' rows): the turn renames
+            // columns.
+            (Motion::RevoluteZ, Shape::Post) if j.b_quarter != 0 => {
+                let mut t = parent;
+                t.post_rot_z(s, c);
+                t.mul_quarter(&j.b, j.b_quarter);
+                t
+            }
             (Motion::RevoluteZ, Shape::Post) if j.b_axis < 3 => {
                 let mut t = parent;
                 t.post_rot_z(s, c);
@@ -714,7 +894,7 @@ pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Trans
                 moved
             }
             FramePlacement::Axis(axis, c) => {
-                let mut m = M34::from_transform(joint);
+                let mut m = R34::from_transform(joint);
                 match axis {
                     0 => m.mul_axis::<0>(c),
                     1 => m.mul_axis::<1>(c),
@@ -722,7 +902,7 @@ pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Trans
                 }
                 m.to_transform()
             }
-            FramePlacement::General(c) => M34::from_transform(joint).mul(c).to_transform(),
+            FramePlacement::General(c) => R34::from_transform(joint).mul(c).to_transform(),
         };
     }
 }
@@ -730,7 +910,7 @@ pub(crate) fn frames(frames: &[HotFrame], joints: &[Transform], out: &mut [Trans
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::FRAC_PI_2;
+    use std::f64::consts::{FRAC_PI_2, PI};
 
     fn close(a: &M34, b: &Transform) {
         let d = a.to_transform().max_abs_diff(b);
@@ -747,6 +927,7 @@ mod tests {
             Transform::from_xyz_rpy([0.0, 0.05, 0.0], [0.0, 0.0, 3.1]),
             Transform::from_xyz_rpy([0.3, 0.2, 0.1], [0.3, -0.2, 0.9]),
             Transform::from_xyz_rpy([0.0, -0.316, 0.0], [FRAC_PI_2, 0.0, 0.0]),
+            Transform::from_xyz_rpy([0.088, 0.0, 0.0], [0.0, 0.0, PI]),
         ];
         let mut hot = vec![HotFrame {
             joint: 0,
@@ -755,7 +936,7 @@ mod tests {
         for t in &placements {
             hot.push(HotFrame {
                 joint: 0,
-                placement: FramePlacement::of(M34::from_transform(t), t),
+                placement: FramePlacement::of(t),
             });
         }
         hot.push(HotFrame {
@@ -772,7 +953,7 @@ mod tests {
                 FramePlacement::General(_) => 4,
             })
             .collect();
-        assert_eq!(kinds, [0, 2, 3, 3, 3, 4, 3, 1]);
+        assert_eq!(kinds, [0, 2, 3, 3, 3, 4, 3, 3, 1]);
         let mut out = vec![Transform::IDENTITY; hot.len()];
         frames(&hot, &[joint], &mut out);
         let full = |t: &Transform| {
@@ -784,7 +965,96 @@ mod tests {
         for (k, t) in placements.iter().enumerate() {
             assert_eq!(out[k + 1], full(t), "placement {k}");
         }
-        assert_eq!(out[7], out[3]);
+        assert_eq!(out[8], out[3]);
+    }
+
+    #[test]
+    fn quarter_turns_are_found_and_only_they() {
+        let quarter = |rpy: [f64; 3]| quarter_of(&Transform::from_xyz_rpy([0.1, 0.2, 0.3], rpy));
+        let h = FRAC_PI_2;
+        for (k, rpy) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+            .into_iter()
+            .enumerate()
+        {
+            for (n, angle) in [h, PI, -h].into_iter().enumerate() {
+                let code = quarter(rpy.map(|e| e * angle));
+                assert_eq!(code, 1 + 3 * k as u8 + n as u8, "axis {k}, angle {angle}");
+                // 3π/2 is −π/2, as a file may write it.
+                if n == 2 {
+                    assert_eq!(quarter(rpy.map(|e| e * 3.0 * h)), code);
+                }
+            }
+        }
+        // Not quarter turns: none, other angles, π/2 to 12 digits, two axes.
+        #[allow(clippy::approx_constant)]
+        let short = 1.57079632679;
+        for rpy in [
+            [0.0; 3],
+            [0.7, 0.0, 0.0],
+            [short, 0.0, 0.0],
+            [h, 0.0, h],
+            [0.0, -0.5, PI],
+        ] {
+            assert_eq!(quarter(rpy), 0, "{rpy:?}");
+        }
+    }
+
+    #[test]
+    fn quarter_turn_steps_give_the_full_products_bits() {
+        let parent =
+            M34::from_transform(&Transform::from_xyz_rpy([0.4, 0.1, -0.3], [0.2, 0.5, -1.0]));
+        let h = FRAC_PI_2;
+        for rpy in [
+            [h, 0.0, 0.0],
+            [-h, 0.0, 0.0],
+            [PI, 0.0, 0.0],
+            [0.0, h, 0.0],
+            [0.0, 3.0 * h, 0.0],
+            [0.0, PI, 0.0],
+            [0.0, 0.0, h],
+            [0.0, 0.0, -h],
+            [0.0, 0.0, PI],
+        ] {
+            let c = Transform::from_xyz_rpy([0.0825, -0.316, 0.107], rpy);
+            assert_ne!(quarter_of(&c), 0, "{rpy:?}");
+            let m = M34::from_transform(&c);
+            for kind in [Motion::RevoluteX, Motion::RevoluteY, Motion::RevoluteZ] {
+                for (shape, a, b) in [
+                    (Shape::Pre, m, M34::IDENTITY),
+                    (Shape::Post, M34::IDENTITY, m),
+                ] {
+                    let j = HotJoint {
+                        parent: 0,
+                        kind,
+                        shape,
+                        index: 0,
+                        scale: 1.0,
+                        offset: 0.0,
+                        a,
+                        b,
+                        a_axis: axis_of(&a.to_transform()),
+                        b_axis: axis_of(&b.to_transform()),
+                        a_quarter: quarter_of(&a.to_transform()),
+                        b_quarter: quarter_of(&b.to_transform()),
+                    };
+                    for v in [0.37, -2.5, 0.0] {
+                        let (sv, cv) = math::sin_cos(v);
+                        let fast = step(&j, &parent, &[v], v, sv, cv);
+                        let general = parent.mul(&local(&j, &[v], v, sv, cv));
+                        // Zeros' signs aside, equal to the last bit.
+                        assert_eq!(fast, general, "{rpy:?} {kind:?} {shape:?} {v}");
+                    }
+                }
+            }
+            // A frame on the joint: its pose times the placement.
+            let mut out = [Transform::IDENTITY];
+            let hot = [HotFrame {
+                joint: 0,
+                placement: FramePlacement::of(&c),
+            }];
+            frames(&hot, &[parent.to_transform()], &mut out);
+            assert_eq!(out[0], parent.mul(&m).to_transform(), "{rpy:?}");
+        }
     }
 
     #[test]
@@ -880,6 +1150,8 @@ mod tests {
                     b: M34::IDENTITY,
                     a_axis: axis_of(&a.to_transform()),
                     b_axis: PURE_TRANSLATION,
+                    a_quarter: quarter_of(&a.to_transform()),
+                    b_quarter: 0,
                 };
                 for v in [0.037, -1.25, 0.0] {
                     let fast = step(&j, &parent, &[v], v, 0.0, 1.0);

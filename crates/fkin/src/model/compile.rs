@@ -524,13 +524,13 @@ fn pack(
     let hot = joints.iter().map(hot_joint).collect();
     // A fixed joint's frame and its child link's frame are the same pose:
     // compute it once and copy it for the second.
-    let mut first_of: HashMap<(usize, [u64; 12]), usize> = HashMap::new();
+    let mut first_of: HashMap<(usize, [u64; 16]), usize> = HashMap::new();
     let hot_frames = frames
         .iter()
         .enumerate()
         .map(|(i, f)| {
             let m = kernel::M34::from_transform(&f.placement);
-            let mut bits = [0u64; 12];
+            let mut bits = [0u64; 16];
             for (k, v) in m.0.iter().flatten().enumerate() {
                 bits[k] = v.to_bits();
             }
@@ -541,7 +541,7 @@ fn pack(
                 Some(&k) => kernel::FramePlacement::Copy(k),
                 None => {
                     first_of.insert(key, i);
-                    kernel::FramePlacement::of(m, &f.placement)
+                    kernel::FramePlacement::of(&f.placement)
                 }
             };
             kernel::HotFrame {
@@ -590,6 +590,8 @@ fn hot_joint(j: &Joint) -> kernel::HotJoint {
         b: kernel::M34::from_transform(&j.post),
         a_axis: kernel::axis_of(&j.placement),
         b_axis: kernel::axis_of(&j.post),
+        a_quarter: kernel::quarter_of(&j.placement),
+        b_quarter: kernel::quarter_of(&j.post),
     }
 }
 
