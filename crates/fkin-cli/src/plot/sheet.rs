@@ -178,9 +178,9 @@ fn plane_of(a: usize, b: usize) -> usize {
 /// Sample counts of the projection on axes `(a, b)`, resampled to `n × n`
 /// cells over the frame's window (row 0 at the top). From the density
 /// projections when the run kept them, else from the occupied voxels.
-fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64> {
-    let mut counts = vec![0u64; n * n];
-    let mut put = |u: f64, v: f64, c: u64| {
+fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<f64> {
+    let mut counts = vec![0.0; n * n];
+    let mut put = |u: f64, v: f64, c: f64| {
         let i = ((u - f.u.0) / (f.u.1 - f.u.0) * n as f64).floor();
         let j = ((f.v.1 - v) / (f.v.1 - f.v.0) * n as f64).floor();
         if i >= 0.0 && j >= 0.0 && i < n as f64 && j < n as f64 {
@@ -192,7 +192,9 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
             // Each cell the mean of the density bins whose centres fall in
             // it (the bin under its centre when none does): a sum would
             // alternate between cells holding one bin and cells holding
-            // two, stripes that are not in the samples.
+            // two, stripes that are not in the samples. The mean stays
+            // fractional: with few samples most bins hold 0 or 1, and a
+            // rounded mean would blank every cell but the densest.
             let plane = plane_of(a, b);
             let bins = d.bins as f64;
             let width = 2.0 * d.bound / bins;
@@ -203,10 +205,14 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
                 let (c0, c1) = (lo + k as f64 * step, lo + (k + 1) as f64 * step);
                 let first = ((c0 + d.bound) / width - 0.5).ceil().max(0.0) as usize;
                 let last = ((c1 + d.bound) / width - 0.5).ceil().min(bins) as usize;
+                let mid = 0.5 * (c0 + c1);
                 if first < last {
                     first..last
+                } else if mid.abs() > d.bound {
+                    // Beyond the bins (the picture's margin): no samples.
+                    0..0
                 } else {
-                    let b = bin_at(0.5 * (c0 + c1));
+                    let b = bin_at(mid);
                     b..b + 1
                 }
             };
@@ -222,7 +228,7 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
                             k += 1;
                         }
                     }
-                    counts[cj * n + ci] = (sum + k / 2) / k.max(1);
+                    counts[cj * n + ci] = sum as f64 / k.max(1) as f64;
                 }
             }
         }
@@ -231,7 +237,7 @@ fn counts_in(ws: &Workspace, a: usize, b: usize, f: &Frame, n: usize) -> Vec<u64
                 put(
                     (f64::from(c[a]) + 0.5) * ws.voxel,
                     (f64::from(c[b]) + 0.5) * ws.voxel,
-                    1,
+                    1.0,
                 );
             }
         }
@@ -296,17 +302,18 @@ fn density_panel(s: &mut Scene, ws: &Workspace, a: usize, b: usize, col: usize) 
     );
     let n = 160usize;
     let counts = counts_in(ws, a, b, &f, n);
-    let max = counts.iter().copied().max().unwrap_or(1).max(1);
+    let max = counts.iter().copied().fold(1.0, f64::max);
     let cells = counts
         .iter()
         .map(|&c| {
-            if c == 0 {
+            if c == 0.0 {
                 [0, 0, 0, 0]
             } else {
                 // 32 levels: smooth to the eye, and runs of equal cells
-                // keep the SVG small.
-                let t = (1.0 + c as f64).ln() / (1.0 + max as f64).ln();
-                colormap((t * 31.0).round() / 31.0)
+                // keep the SVG small. A cell with any sample is at least
+                // the first level, never blank.
+                let t = (1.0 + c).ln() / (1.0 + max).ln();
+                colormap(((t * 31.0).round() / 31.0).max(1.0 / 31.0))
             }
         })
         .collect();
@@ -321,7 +328,7 @@ fn density_panel(s: &mut Scene, ws: &Workspace, a: usize, b: usize, col: usize) 
     });
     let (ua, ub) = (AXES[a], AXES[b]);
     f.axes(s, &format!("{ua} (m)"), &format!("{ub} (m)"), false);
-    colour_scale(s, x + side + 8.0, y, side, max);
+    colour_scale(s, x + side + 8.0, y, side, max.ceil() as u64);
     title(
         s,
         x,
@@ -645,7 +652,10 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
         let f = Frame::square(x, y, side, (lo[a], hi[a]), (lo[b], hi[b]));
         let n = 150usize;
         for (di, (_, ws)) in designs.iter().enumerate() {
-            let occ: Vec<bool> = counts_in(ws, a, b, &f, n).iter().map(|&c| c > 0).collect();
+            let occ: Vec<bool> = counts_in(ws, a, b, &f, n)
+                .iter()
+                .map(|&c| c > 0.0)
+                .collect();
             // Closing (dilate, then erode) fills pixels that few samples missed.
             let occ = morph(&morph(&occ, n, true), n, false);
             let c = PALETTE[di % PALETTE.len()];
@@ -756,5 +766,51 @@ mod tests {
         assert_eq!(tick_label(0.25, 0.05), "0.25");
         assert_eq!(short_count(4096.0), "4.1k");
         assert_eq!(short_count(1048576.0), "1M");
+    }
+
+    #[test]
+    fn few_samples_still_fill_the_density_picture_where_they_fall() {
+        // planar2 reaches the ring 0.5 m ≤ r ≤ 1.5 m. With 10⁴ samples most
+        // density bins hold 0 or 1; every picture cell with a sample in it
+        // must still show, and none outside the ring may.
+        let model = fkin::robots::planar2().to_model().unwrap();
+        let mut spec = fkin::workspace::WorkspaceSpec::new(&model).unwrap();
+        spec.samples = 10_000;
+        spec.density = true;
+        spec.hull = false;
+        spec.keep_points = true;
+        let ws = fkin::workspace::analyse(&model, &spec, &|_| {}).unwrap();
+        let n = 160;
+        let f = Frame::square(0.0, 0.0, 400.0, (-1.5, 1.5), (-1.5, 1.5));
+        let counts = counts_in(&ws, 0, 1, &f, n);
+        let shown = counts.iter().filter(|&&c| c > 0.0).count();
+        // The cells the samples fall in, at the picture's resolution.
+        let cell = |x: f64, lo: f64, hi: f64| ((x - lo) / (hi - lo) * n as f64).floor() as usize;
+        let mut hit = vec![false; n * n];
+        for p in &ws.points {
+            let (i, j) = (
+                cell(p[0], f.u.0, f.u.1),
+                cell(f.v.1 - p[1], 0.0, f.v.1 - f.v.0),
+            );
+            hit[j.min(n - 1) * n + i.min(n - 1)] = true;
+        }
+        let hits = hit.iter().filter(|&&h| h).count();
+        assert!(
+            shown * 10 >= hits * 9,
+            "{shown} cells shown for {hits} with samples"
+        );
+        let size = (f.u.1 - f.u.0) / n as f64;
+        for (k, _) in counts.iter().enumerate().filter(|(_, &c)| c > 0.0) {
+            let (i, j) = (k % n, k / n);
+            let (x, y) = (
+                f.u.0 + (i as f64 + 0.5) * size,
+                f.v.1 - (j as f64 + 0.5) * size,
+            );
+            let r = x.hypot(y);
+            assert!(
+                r < 1.5 + 2.0 * size && r > 0.5 - 2.0 * size,
+                "cell at r = {r}"
+            );
+        }
     }
 }
