@@ -59,6 +59,10 @@ pub(crate) fn jacobian_err(
 ) -> PyErr {
     match e {
         fkin::jacobian::JacobianError::Fk(fk) => fk_err(py, fk, row),
+        fkin::jacobian::JacobianError::NonFinite { .. } => {
+            let at = row.map_or_else(String::new, |r| format!("configuration {r}: "));
+            err(py, "NonFiniteError", format!("{at}{e}"))
+        }
         other => err(py, "Error", other.to_string()),
     }
 }

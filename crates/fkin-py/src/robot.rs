@@ -252,7 +252,11 @@ impl Robot {
                     jacobian::compute_frame_jacobian(model, data, q, id, jac)?;
                     match part {
                         None => o.copy_from_slice(jac.as_slice()),
-                        Some(p) => o[0] = jac.manipulability_of(p),
+                        Some(p) => {
+                            o[0] = jac
+                                .try_manipulability_of(p)
+                                .map_err(|e| e.at_configuration(model, q))?
+                        }
                     }
                     Ok(())
                 },

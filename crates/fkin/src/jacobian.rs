@@ -133,6 +133,16 @@ pub enum JacobianError {
         /// Entries in the buffer.
         got: usize,
     },
+    /// The Jacobian, or a measure of it, is beyond what an `f64` holds at
+    /// this configuration (a joint value or a length is far too large).
+    #[error("the {what} at this configuration is not a finite number (it overflows f64){}; give joint values of a physical size (metres and radians)", culprit_text(.culprit))]
+    NonFinite {
+        /// What overflowed: `"Jacobian"` or `"manipulability of …"`.
+        what: String,
+        /// The largest joint value, when it is large enough to be the
+        /// cause (name, value); `None` when the lengths of the model are.
+        culprit: Option<(String, f64)>,
+    },
     /// The [`Jacobian`] was made for a different model.
     #[error("the Jacobian was created for a model with {jacobian_nq} joint variables, this one has {model_nq}")]
     ModelMismatch {
@@ -141,6 +151,54 @@ pub enum JacobianError {
         /// `nq` of the model given.
         model_nq: usize,
     },
+}
+
+/// The end of [`JacobianError::NonFinite`]'s message.
+fn culprit_text(culprit: &Option<(String, f64)>) -> String {
+    match culprit {
+        Some((name, value)) => format!(": joint '{name}' = {value:e} is too large"),
+        None => ": the model's lengths are too large".to_string(),
+    }
+}
+
+/// A joint value at least this large is named as the likely cause of an
+/// overflow; when every value is smaller, the model's lengths are.
+const LARGE_VALUE: f64 = 1e6;
+
+impl JacobianError {
+    /// Names the cause of a [`JacobianError::NonFinite`] that does not yet
+    /// name one: the largest entry of `q` (when it is at least 10⁶), else
+    /// the model's lengths. Other errors are returned as they are.
+    pub fn at_configuration(self, model: &Model, q: &[f64]) -> Self {
+        match self {
+            JacobianError::NonFinite {
+                what,
+                culprit: None,
+            } => JacobianError::NonFinite {
+                what,
+                culprit: largest_value(model, q),
+            },
+            other => other,
+        }
+    }
+}
+
+/// The entry of `q` of largest magnitude, by variable name, when it is at
+/// least [`LARGE_VALUE`] (or not finite).
+fn largest_value(model: &Model, q: &[f64]) -> Option<(String, f64)> {
+    let (k, v) = q
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    if v.abs() < LARGE_VALUE && v.is_finite() {
+        return None;
+    }
+    let name = model
+        .variables()
+        .get(k)
+        .map_or_else(|| format!("q[{k}]"), |var| var.name.clone());
+    Some((name, v))
 }
 
 /// Number of velocity degrees of freedom: `nq` minus one per
@@ -359,13 +417,34 @@ impl Jacobian {
         self.manipulability_of(Part::All)
     }
 
-    /// Manipulability of the chosen rows (product of their singular values).
+    /// Manipulability of the chosen rows (product of their singular values):
+    /// ∞ when that product overflows `f64` (see
+    /// [`Jacobian::try_manipulability_of`], which says so instead).
     pub fn manipulability_of(&self, part: Part) -> f64 {
         let (vals, n) = singular_values(&self.values, self.ncols, part);
         if n == 0 {
             return 0.0;
         }
         vals[..n].iter().product()
+    }
+
+    /// As [`Jacobian::manipulability_of`], but a product of singular values
+    /// beyond `f64` is an error.
+    ///
+    /// # Errors
+    /// [`JacobianError::NonFinite`] (naming no joint:
+    /// [`JacobianError::at_configuration`] adds it) when the manipulability
+    /// is not finite.
+    pub fn try_manipulability_of(&self, part: Part) -> Result<f64, JacobianError> {
+        let value = self.manipulability_of(part);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(JacobianError::NonFinite {
+                what: format!("manipulability of {}", part.describe()),
+                culprit: None,
+            })
+        }
     }
 
     /// The 2-norm condition number `σ_max / σ_min` of all six rows (∞ at a
@@ -398,6 +477,17 @@ pub enum Part {
     Linear,
     /// Rows 3–5, the angular velocity.
     Angular,
+}
+
+impl Part {
+    /// `"all six rows"`, `"the translation rows"` or `"the rotation rows"`.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Part::All => "all six rows",
+            Part::Linear => "the translation rows",
+            Part::Angular => "the rotation rows",
+        }
+    }
 }
 
 /// Fills `jac` with the Jacobian of `frame`, reading `data.world_from_joint`
@@ -691,7 +781,7 @@ fn fill(
     }
     out.fill(0.0);
     // One copy of the loop per reference, so the conversion is not a branch per column.
-    match reference {
+    let filled = match reference {
         Reference::Space => fill_with::<SPACE>(
             model, data, q, start, target, columns, map, axes, out, ncols,
         ),
@@ -701,6 +791,17 @@ fn fill(
         Reference::Aligned => fill_with::<ALIGNED>(
             model, data, q, start, target, columns, map, axes, out, ncols,
         ),
+    };
+    filled?;
+    // Poses that passed the overflow check keep their products finite, but
+    // a scale factor may still push a column beyond f64.
+    if out.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(JacobianError::NonFinite {
+            what: "Jacobian".to_string(),
+            culprit: largest_value(model, q),
+        })
     }
 }
 
@@ -992,7 +1093,8 @@ pub fn poe_body(body: &[Twist], q: &[f64], out: &mut [Twist]) -> Result<(), FkEr
 /// translation rows ([`Part::Linear`]) are the measure in metres.
 ///
 /// # Errors
-/// As [`compute_frame_jacobian`].
+/// As [`compute_frame_jacobian`], and [`JacobianError::NonFinite`] when the
+/// manipulability overflows `f64` (a joint value or a length far too large).
 pub fn manipulability(
     model: &Model,
     q: &[f64],
@@ -1002,7 +1104,8 @@ pub fn manipulability(
     let mut data = Data::new(model);
     let mut jac = Jacobian::new(model, Reference::Aligned);
     compute_frame_jacobian(model, &mut data, q, frame, &mut jac)?;
-    Ok(jac.manipulability_of(part))
+    jac.try_manipulability_of(part)
+        .map_err(|e| e.at_configuration(model, q))
 }
 
 /// Singular values (largest first) of the chosen rows of a row-major 6 × n
@@ -1016,6 +1119,18 @@ fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
         Part::Angular => &[3, 4, 5],
     };
     let m = rows.len();
+    // Scaled by the power of two nearest the largest entry (exact both
+    // ways), so that squares of entries beyond 1e154 do not overflow; the
+    // singular values scale back linearly.
+    let largest = rows
+        .iter()
+        .flat_map(|&r| &values[r * n..(r + 1) * n])
+        .fold(0.0f64, |acc, v| acc.max(v.abs()));
+    let scale = if largest > 0.0 && largest.is_finite() {
+        2f64.powi((largest.log2().round() as i32).clamp(-1000, 1000))
+    } else {
+        1.0
+    };
     // Orthogonalise the k = min(m, n) vectors: the columns when n ≤ m, else the rows.
     let (k, len) = if n <= m { (n, m) } else { (m, n) };
     let mut vecs: Vec<Vec<f64>> = (0..k)
@@ -1023,9 +1138,9 @@ fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
             (0..len)
                 .map(|b| {
                     if n <= m {
-                        values[rows[b] * n + a]
+                        values[rows[b] * n + a] / scale
                     } else {
-                        values[rows[a] * n + b]
+                        values[rows[a] * n + b] / scale
                     }
                 })
                 .collect()
@@ -1064,7 +1179,7 @@ fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
     }
     let mut out = [0.0; 6];
     for (o, v) in out.iter_mut().zip(&vecs) {
-        *o = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        *o = v.iter().map(|x| x * x).sum::<f64>().sqrt() * scale;
     }
     out[..k].sort_by(|a, b| b.total_cmp(a));
     (out, k)

@@ -191,7 +191,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let mut aligned = Jacobian::with_columns(model, Reference::Aligned, columns);
     compute_frame_jacobian(model, &mut data, &q, fid, &mut aligned)?;
     let part = args.axes.part();
-    let measure = aligned.manipulability_of(part);
+    let measure = aligned
+        .try_manipulability_of(part)
+        .map_err(|e| e.at_configuration(model, &q))?;
     let cond = aligned.condition_number_of(part);
     let few = aligned.ncols() < args.axes.rows();
     let definition = if few {
@@ -277,7 +279,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             } else {
                 writeln!(
                     out,
-                    "condition number σmax/σmin (--axes {}): none, the Jacobian is singular (σmin = 0)",
+                    "condition number σmax/σmin (--axes {}): none, the Jacobian is singular (σmin ≤ 1e-15·σmax)",
                     args.axes.name()
                 )?;
             }

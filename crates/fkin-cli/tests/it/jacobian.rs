@@ -205,3 +205,25 @@ fn puma_manipulability_is_zero_at_the_wrist_singularity_in_every_reference() {
     let (w, _) = manipulability(&["--q", "0.1,-0.5,0.8,0.2,0,-0.3"]);
     assert!(w > 1e-3, "{w}");
 }
+
+#[test]
+fn an_overflowing_manipulability_is_an_error_naming_the_joint_not_nan() {
+    for (q, axes) in [
+        ("0.3,0.5,1e200,0,0,0", "trans"),
+        ("0.3,0.5,1e160,0,0,0", "all"),
+    ] {
+        for format in ["text", "json"] {
+            let (code, out, err) = fkin(&[
+                "jacobian", "--robot", "stanford", "--q", q, "--axes", axes, "--format", format,
+            ]);
+            assert_eq!(code, 2, "{q} {axes} {format}: {out}");
+            assert!(!out.contains("NaN") && !out.contains("null"), "{out}");
+            assert!(
+                err.contains("fkin: error: the manipulability")
+                    && err.contains("joint 'q3' = 1e")
+                    && err.contains("give joint values of a physical size"),
+                "{err}"
+            );
+        }
+    }
+}

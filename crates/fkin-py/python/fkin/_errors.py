@@ -63,7 +63,7 @@ class ConfigurationError(Error, ValueError):
 
 
 class NonFiniteError(ConfigurationError):
-    """A NaN or infinite joint value; the message names the configuration row and the joint."""
+    """A NaN or infinite joint value, or a result that overflows (a joint value far too large); the message names the configuration row and the joint."""
 
 
 class UnknownNameError(Error, LookupError):

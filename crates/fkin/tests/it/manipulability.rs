@@ -70,3 +70,32 @@ fn puma560_matches_robotics_toolbox() {
     }
     assert_eq!(rows, 21);
 }
+
+#[test]
+fn huge_joint_values_give_an_error_or_a_finite_measure_never_nan() {
+    use fkin::jacobian::{compute_frame_jacobian, Jacobian, JacobianError, Reference};
+    let model = robots::by_name("stanford").unwrap();
+    let ee = model.end_effector();
+    // A prismatic value of 1e200 m: the lever arms are finite, their
+    // squares are not, and the product of singular values overflows.
+    for (d3, part) in [(1e200, Part::Linear), (1e160, Part::All)] {
+        let q = [0.3, 0.5, d3, 0.0, 0.0, 0.0];
+        let e = manipulability(&model, &q, ee, part).unwrap_err();
+        assert!(
+            matches!(&e, JacobianError::NonFinite { culprit: Some((name, v)), .. }
+                if name == "q3" && *v == d3),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("joint 'q3' = "), "{e}");
+    }
+    // At 1e100 the measure is finite, and the singular values are too.
+    let q = [0.3, 0.5, 1e100, 0.0, 0.0, 0.0];
+    let w = manipulability(&model, &q, ee, Part::Linear).unwrap();
+    assert!(w.is_finite() && w > 0.0, "{w}");
+    let mut data = fkin::Data::new(&model);
+    let mut jac = Jacobian::new(&model, Reference::Aligned);
+    compute_frame_jacobian(&model, &mut data, &q, ee, &mut jac).unwrap();
+    let s = jac.singular_values(Part::All);
+    assert!(s.iter().all(|v| v.is_finite()), "{s:?}");
+    assert!((s[0] / 1e100 - 1.0).abs() < 0.5, "{s:?}");
+}
