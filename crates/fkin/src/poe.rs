@@ -305,6 +305,18 @@ pub struct PoeFileError {
     pub source_line: String,
 }
 
+/// How far from 1 the length of a file's unit axis, or of a screw's ω
+/// (or v, prismatic), may be.
+#[cfg(feature = "toml-files")]
+const UNIT_TOLERANCE: f64 = 1e-9;
+
+/// `[a, b, c]` as a file would write it.
+#[cfg(feature = "toml-files")]
+fn list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
 #[cfg(feature = "toml-files")]
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -333,7 +345,7 @@ struct RawHome {
 struct RawScrew {
     name: Option<String>,
     r#type: Option<String>,
-    axis: Option<[f64; 3]>,
+    axis: Option<toml::Spanned<[f64; 3]>>,
     point: Option<[f64; 3]>,
     pitch: Option<f64>,
     screw: Option<[f64; 6]>,
@@ -372,7 +384,7 @@ impl PoeChain {
     ///
     /// # Errors
     /// [`PoeFileError`] with line and column for syntax errors, unknown or
-    /// missing keys, units not stated, zero or non-unit screws, and
+    /// missing keys, units not stated, zero or non-unit axes and screws, and
     /// `lower > upper`.
     pub fn from_toml(text: &str, file: &str) -> Result<PoeChain, PoeFileError> {
         let err_at = |offset: usize, message: String| {
@@ -443,13 +455,28 @@ impl PoeChain {
             let at = sp.span().start;
             let j = sp.get_ref();
             let n = i + 1;
-            let unit = |v: [f64; 3], what: &str| -> Result<Vec3, PoeFileError> {
-                math::normalize(v).ok_or_else(|| {
+            // An axis as written: a unit vector (to the screw's tolerance),
+            // else an error at its value that gives the unit vector.
+            let unit = |axis: &toml::Spanned<[f64; 3]>| -> Result<Vec3, PoeFileError> {
+                let (v, at) = (*axis.get_ref(), axis.span().start);
+                let u = math::normalize(v).ok_or_else(|| {
                     err_at(
                         at,
-                        format!("joint {n}: {what} must be a non-zero finite vector"),
+                        format!("joint {n}: axis must be a non-zero finite vector"),
                     )
-                })
+                })?;
+                let len = math::norm(v);
+                if (len - 1.0).abs() > UNIT_TOLERANCE {
+                    return Err(err_at(
+                        at,
+                        format!(
+                            "joint {n}: axis = {} must be a unit vector, |axis| = {len}; write axis = {}",
+                            list(&v),
+                            list(&u)
+                        ),
+                    ));
+                }
+                Ok(u)
             };
             let (screw, prismatic) = match (j.r#type.as_deref(), j.screw) {
                 (None, Some(s)) => {
@@ -477,13 +504,13 @@ impl PoeChain {
                         return Err(err_at(at, format!("joint {n}: screw must be finite")));
                     }
                     let (wn, vn) = (math::norm(w), math::norm(v));
-                    if wn >= 1e-12 && (wn - 1.0).abs() > 1e-9 {
+                    if wn >= 1e-12 && (wn - 1.0).abs() > UNIT_TOLERANCE {
                         return Err(err_at(
                             at,
                             format!("joint {n}: screw = [ω; v] needs ω of length 0 (prismatic) or 1 (revolute or helical), |ω| = {wn}"),
                         ));
                     }
-                    if wn < 1e-12 && (vn - 1.0).abs() > 1e-9 {
+                    if wn < 1e-12 && (vn - 1.0).abs() > UNIT_TOLERANCE {
                         return Err(err_at(
                             at,
                             format!("joint {n}: a prismatic screw [0, 0, 0; v] needs a unit v, |v| = {vn}"),
@@ -492,7 +519,7 @@ impl PoeChain {
                     (Twist::new(w, v), wn < 1e-12)
                 }
                 (Some("revolute") | Some("helical"), None) => {
-                    let w = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs axis")))?, "axis")?;
+                    let w = unit(j.axis.as_ref().ok_or_else(|| err_at(at, format!("joint {n}: revolute needs axis")))?)?;
                     let p = j.point.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs point (a point on the axis)")))?;
                     let pitch = j.pitch.unwrap_or(0.0) * scale_len;
                     (screw_revolute(w, p.map(|x| x * scale_len), pitch), false)
@@ -504,7 +531,7 @@ impl PoeChain {
                             format!("joint {n}: a prismatic joint is a direction only: remove point and pitch"),
                         ));
                     }
-                    let v = unit(j.axis.ok_or_else(|| err_at(at, format!("joint {n}: prismatic needs axis")))?, "axis")?;
+                    let v = unit(j.axis.as_ref().ok_or_else(|| err_at(at, format!("joint {n}: prismatic needs axis")))?)?;
                     (screw_prismatic(v), true)
                 }
                 (Some(other), None) => {
@@ -785,7 +812,7 @@ upper = 0.2
             e.message.contains("joint 2: axis must be a non-zero"),
             "{e}"
         );
-        assert_eq!(e.line, 17, "{e}"); // its [[joint]] table
+        assert_eq!((e.line, e.column), (19, 8), "{e}"); // its value
         let e = PoeChain::from_toml(&RRP.replace("frame = \"space\"", "frame = \"world\""), "f")
             .unwrap_err();
         assert!(e.message.contains("\"space\""), "{e}");
@@ -823,6 +850,26 @@ upper = 0.2
         );
         let e = PoeChain::from_toml(&text, "f").unwrap_err();
         assert!(e.message.contains("needs a unit v"), "{e}");
+    }
+
+    #[test]
+    fn non_unit_axes_are_errors_at_their_value() {
+        for (from, to, line) in [
+            ("axis = [0, 1, 0]", "axis = [0, 2, 0]", 19),
+            ("axis = [1, 0, 0]", "axis = [5, 0, 0]", 24),
+        ] {
+            let e = PoeChain::from_toml(&RRP.replace(from, to), "f").unwrap_err();
+            assert_eq!((e.line, e.column), (line, 8), "{e}");
+            assert!(
+                e.message.contains("must be a unit vector")
+                    && e.message.contains("|axis| = ")
+                    && e.message.contains("write axis = ["),
+                "{e}"
+            );
+        }
+        // Within the screw's tolerance of 1 an axis is read as given.
+        let near = RRP.replace("axis = [0, 1, 0]", "axis = [0, 1.0000000001, 0]");
+        assert!(PoeChain::from_toml(&near, "f").is_ok());
     }
 
     #[test]

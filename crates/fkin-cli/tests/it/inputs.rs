@@ -159,6 +159,32 @@ fn poe_pitch_beside_a_screw_and_duplicate_names_are_errors_with_position() {
 }
 
 #[test]
+fn poe_axes_that_are_not_unit_vectors_are_errors_at_the_axis() {
+    let dir = scratch("poe-axis");
+    let base = "name = \"p\"\nframe = \"space\"\nangles = \"radians\"\n\n[home]\nxyz = [1, 0, 0]\n\n[[joint]]\n";
+    let revolute = write(
+        &dir,
+        "r.toml",
+        &format!("{base}type = \"revolute\"\naxis = [0, 0, 2]\npoint = [0, 0, 0]\n"),
+    );
+    let err = fails_with(
+        &["pose", "--poe", &revolute],
+        "r.toml:10:8: error: joint 1: axis = [0, 0, 2] must be a unit vector, |axis| = 2",
+    );
+    assert!(err.contains("write axis = [0, 0, 1]"), "{err}");
+    let prismatic = write(
+        &dir,
+        "p.toml",
+        &format!("{base}type = \"prismatic\"\naxis = [0, 0, 5]\n"),
+    );
+    fails_with(
+        &["pose", "--poe", &prismatic],
+        "p.toml:10:8: error: joint 1: axis = [0, 0, 5] must be a unit vector, |axis| = 5",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn dh_and_poe_files_given_to_the_other_option_say_which_they_are() {
     let dir = scratch("kinds");
     let dh = write(&dir, "t.toml", DEG_TABLE);
