@@ -346,8 +346,8 @@ struct RawScrew {
     name: Option<String>,
     r#type: Option<String>,
     axis: Option<toml::Spanned<[f64; 3]>>,
-    point: Option<[f64; 3]>,
-    pitch: Option<f64>,
+    point: Option<toml::Spanned<[f64; 3]>>,
+    pitch: Option<toml::Spanned<f64>>,
     screw: Option<[f64; 6]>,
     lower: Option<f64>,
     upper: Option<f64>,
@@ -520,9 +520,25 @@ impl PoeChain {
                 }
                 (Some("revolute") | Some("helical"), None) => {
                     let w = unit(j.axis.as_ref().ok_or_else(|| err_at(at, format!("joint {n}: revolute needs axis")))?)?;
-                    let p = j.point.ok_or_else(|| err_at(at, format!("joint {n}: revolute needs point (a point on the axis)")))?;
-                    let pitch = j.pitch.unwrap_or(0.0) * scale_len;
-                    (screw_revolute(w, p.map(|x| x * scale_len), pitch), false)
+                    let p = j.point.as_ref().ok_or_else(|| err_at(at, format!("joint {n}: revolute needs point (a point on the axis)")))?;
+                    let point = p.get_ref().map(|x| x * scale_len);
+                    if point.iter().any(|x| !x.is_finite()) {
+                        return Err(err_at(
+                            p.span().start,
+                            format!("joint {n}: point = {} is not a finite point: give three finite coordinates", list(p.get_ref())),
+                        ));
+                    }
+                    let pitch = match &j.pitch {
+                        Some(h) if !(h.get_ref() * scale_len).is_finite() => {
+                            return Err(err_at(
+                                h.span().start,
+                                format!("joint {n}: pitch = {} is not a finite number: give the pitch in length units per radian (0 for a revolute joint)", h.get_ref()),
+                            ))
+                        }
+                        Some(h) => h.get_ref() * scale_len,
+                        None => 0.0,
+                    };
+                    (screw_revolute(w, point, pitch), false)
                 }
                 (Some("prismatic"), None) => {
                     if j.point.is_some() || j.pitch.is_some() {
@@ -870,6 +886,35 @@ upper = 0.2
         // Within the screw's tolerance of 1 an axis is read as given.
         let near = RRP.replace("axis = [0, 1, 0]", "axis = [0, 1.0000000001, 0]");
         assert!(PoeChain::from_toml(&near, "f").is_ok());
+    }
+
+    #[test]
+    fn a_pitch_or_point_that_is_not_finite_is_an_error_at_its_value() {
+        for pitch in ["nan", "inf", "-inf"] {
+            let text = RRP.replace(
+                "point = [0.5, 0, 0.5]",
+                &format!("point = [0.5, 0, 0.5]\npitch = {pitch}"),
+            );
+            let e = PoeChain::from_toml(&text, "f").unwrap_err();
+            assert!(
+                e.message.contains("joint 2: pitch = ")
+                    && e.message.contains("is not a finite number"),
+                "{pitch}: {e}"
+            );
+            assert_eq!(e.source_line, format!("pitch = {pitch}"), "{e}");
+            assert_eq!(e.column, 9, "{e}");
+        }
+        let e = PoeChain::from_toml(
+            &RRP.replace("point = [0.5, 0, 0.5]", "point = [nan, 0, 0]"),
+            "f",
+        )
+        .unwrap_err();
+        assert!(
+            e.message
+                .contains("joint 2: point = [NaN, 0, 0] is not a finite point"),
+            "{e}"
+        );
+        assert_eq!((e.line, e.column), (20, 9), "{e}");
     }
 
     #[test]

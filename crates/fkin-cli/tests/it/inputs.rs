@@ -185,6 +185,22 @@ fn poe_axes_that_are_not_unit_vectors_are_errors_at_the_axis() {
 }
 
 #[test]
+fn a_poe_pitch_that_is_not_finite_is_an_error_at_the_pitch() {
+    let dir = scratch("poe-pitch");
+    let hp = write(
+        &dir,
+        "hp.toml",
+        "name = \"p\"\nframe = \"space\"\nangles = \"radians\"\n\n[home]\nxyz = [1, 0, 0]\n\n[[joint]]\ntype = \"revolute\"\naxis = [0, 0, 1]\npoint = [0, 0, 0]\npitch = nan\n",
+    );
+    let err = fails_with(
+        &["pose", "--poe", &hp],
+        "hp.toml:12:9: error: joint 1: pitch = NaN is not a finite number",
+    );
+    assert!(!err.contains("origin"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn dh_and_poe_files_given_to_the_other_option_say_which_they_are() {
     let dir = scratch("kinds");
     let dh = write(&dir, "t.toml", DEG_TABLE);
