@@ -10,7 +10,7 @@ use fkin::urdf::{JointKind, ModelOptions};
 use serde_json::json;
 
 use crate::source::read_urdf_with;
-use crate::CliResult;
+use crate::{CliError, CliResult};
 
 /// Output format.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,7 +43,9 @@ pub struct Args {
     #[arg(long)]
     strict: bool,
     /// Output format: text, or json
-    /// `{"robot", "file", "root", "links", "joints", "mimic", "q", "end_effector", "tree", "warnings"}`.
+    /// `{"ok": true, "robot", "file", "root", "links", "joints", "mimic", "q", "end_effector", "tree", "warnings"}`;
+    /// a file with an error gives `{"ok": false, "file", "error": {"file", "line", "column", "message"}}`
+    /// (and the error on stderr, exit code 2).
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
 }
@@ -51,8 +53,42 @@ pub struct Args {
 /// Deepest indentation drawn; deeper links show their depth instead.
 const MAX_INDENT: usize = 24;
 
-/// Runs `fkin check`.
+/// Runs `fkin check`. With `--format json`, an error is also one JSON
+/// object on stdout, so that a program reading it always gets one.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
+    let result = check(args, out);
+    if let (Format::Json, Err(CliError(message))) = (args.format, &result) {
+        if message != crate::BROKEN_PIPE {
+            let file = args.file.display().to_string();
+            let doc = json!({"ok": false, "file": file, "error": error_json(message, &file)});
+            // Standard output may be what failed: the error stays on stderr.
+            let _ = writeln!(out, "{}", crate::format::json_pretty(&doc));
+        }
+    }
+    result
+}
+
+/// `{"file", "line", "column", "message"}` of an error message: its first
+/// line is `FILE:LINE:COL: error: MESSAGE` when it has a place (the file may
+/// be one the checked file includes), else the message alone, about `file`.
+fn error_json(message: &str, file: &str) -> serde_json::Value {
+    let first = message.lines().next().unwrap_or_default();
+    if let Some((place, text)) = first.split_once(": error: ") {
+        let mut parts = place.rsplitn(3, ':');
+        let (column, line, at) = (parts.next(), parts.next(), parts.next());
+        if let (Some(Ok(column)), Some(Ok(line)), Some(at)) = (
+            column.map(str::parse::<usize>),
+            line.map(str::parse::<usize>),
+            at,
+        ) {
+            return json!({"file": at, "line": line, "column": column, "message": text});
+        }
+    }
+    json!({"file": file, "line": null, "column": null, "message": message})
+}
+
+/// `fkin check` proper.
+fn check(args: &Args, out: &mut impl Write) -> CliResult {
     if super::check_mjcf::is_mjcf(&args.file) {
         return super::check_mjcf::run(&args.file, args.quiet, args.format == Format::Json, out);
     }
@@ -130,6 +166,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             .map(|w| json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()}))
             .collect();
         let doc_json = json!({
+            "ok": true,
             "robot": doc.name,
             "file": file,
             "root": doc.links[urdf.tree.root].name,

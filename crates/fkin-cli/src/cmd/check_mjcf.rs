@@ -163,6 +163,7 @@ pub fn run(file: &Path, quiet: bool, json_out: bool, out: &mut impl Write) -> Cl
             .map(|(k, n)| (k.to_string(), json!(n)))
             .collect();
         let doc = json!({
+            "ok": true,
             "robot": m.name,
             "format": "mjcf",
             "file": file.display().to_string(),

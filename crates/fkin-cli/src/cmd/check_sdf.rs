@@ -87,6 +87,7 @@ pub fn run(
             .map(|w| json!({"file": w.location.file, "line": w.location.line, "column": w.location.column, "message": w.kind.to_string()}))
             .collect();
         let doc = json!({
+            "ok": true,
             "format": "sdformat",
             "version": sdf.version,
             "model": sdf.name,

@@ -67,6 +67,7 @@ fn check_format_json_is_one_object_with_every_part() {
     let (code, out, err) = fkin(&["check", "--format", "json", &file]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["ok"], true);
     assert_eq!(v["robot"], "g");
     assert_eq!(v["root"], "base");
     assert_eq!(v["links"], 7);
@@ -163,4 +164,52 @@ fn regression_graph_svg_sibling_labels_do_not_overlap_and_edges_have_arrowheads(
         let need = 3.0 * (w[0].1 + w[1].1) as f64;
         assert!(w[1].0 - w[0].0 >= need, "labels overlap: {w:?}");
     }
+}
+
+#[test]
+fn check_format_json_of_a_bad_file_is_one_object_with_the_error() {
+    let file = write(
+        "malformed_json.urdf",
+        "<robot name=\"x\"><link name=\"a\"/>\n<joint name=\"j\" type=\"revolute\"",
+    );
+    let (code, out, err) = fkin(&["check", "--format", "json", &file]);
+    assert_eq!(code, 2, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["ok"], false, "{v}");
+    assert_eq!(v["file"], file.as_str());
+    let e = &v["error"];
+    assert_eq!(e["file"], file.as_str(), "{v}");
+    assert_eq!(
+        (e["line"].as_u64(), e["column"].as_u64()),
+        (Some(2), Some(32)),
+        "{v}"
+    );
+    assert!(
+        e["message"]
+            .as_str()
+            .is_some_and(|m| m.starts_with("malformed XML")),
+        "{v}"
+    );
+    // The text error is still on stderr.
+    assert!(
+        err.contains(&format!("{file}:2:32: error: malformed XML")),
+        "{err}"
+    );
+    // An error without a place (a file that cannot be read) has null line and column.
+    let missing = format!("{file}.missing");
+    let (code, out, err) = fkin(&["check", "--format", "json", &missing]);
+    assert_eq!(code, 2, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["ok"], false, "{v}");
+    assert!(
+        v["error"]["line"].is_null() && v["error"]["column"].is_null(),
+        "{v}"
+    );
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("cannot read")),
+        "{v}"
+    );
+    assert!(err.starts_with("fkin: error: cannot read"), "{err}");
 }
