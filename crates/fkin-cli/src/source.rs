@@ -588,6 +588,20 @@ pub fn at_xacro_source(mut w: fkin::urdf::Warning) -> fkin::urdf::Warning {
     w
 }
 
+/// A xacro error for the user: with its place and line when it has one,
+/// else its message alone (the `fkin: error:` prefix is added on output,
+/// so the library's own `error:` would be said twice).
+pub fn xacro_error(e: &fkin::xacro::XacroError) -> CliError {
+    if e.location.is_some() {
+        return CliError(e.with_source());
+    }
+    let mut s = e.message.clone();
+    for frame in &e.stack {
+        s.push_str(&format!("\n  {frame}"));
+    }
+    CliError(s)
+}
+
 /// An error about the text [`read_urdf_with`] returned (building its
 /// model), with the offending line, shown where the xacro source wrote it
 /// with the macros and includes around it (unchanged for plain URDF files).
@@ -624,8 +638,8 @@ pub fn read_urdf_with(
             ..fkin::xacro::Options::default()
         };
         let args = XACRO_ARGS.get().cloned().unwrap_or_default();
-        let expansion = fkin::xacro::expand_str(&text, path, args, &options)
-            .map_err(|e| CliError(e.with_source()))?;
+        let expansion =
+            fkin::xacro::expand_str(&text, path, args, &options).map_err(|e| xacro_error(&e))?;
         for w in &expansion.warnings {
             eprintln!("{w}");
         }

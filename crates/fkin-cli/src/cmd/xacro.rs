@@ -46,7 +46,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         ..fkin::xacro::Options::default()
     };
     let expansion = fkin::xacro::expand_document(&args.file, xargs, &options)
-        .map_err(|e| CliError(e.with_source()))?;
+        .map_err(|e| crate::source::xacro_error(&e))?;
     for w in &expansion.warnings {
         eprintln!("{w}");
     }

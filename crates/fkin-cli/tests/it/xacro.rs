@@ -163,6 +163,17 @@ fn missing_package_says_how_to_fix() {
 }
 
 #[test]
+fn a_missing_file_says_error_once() {
+    let (code, out, err) = fkin(&["xacro", "missing.urdf"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        err.starts_with("fkin: error: cannot read 'missing.urdf': "),
+        "{err}"
+    );
+    assert_eq!(err.matches("error:").count(), 1, "{err}");
+}
+
+#[test]
 fn bad_argument_words_are_rejected() {
     let (code, _, err) = fkin(&["xacro", &data("demo_arm.urdf.xacro"), "prefix=l_"]);
     assert_eq!(code, 2);
