@@ -117,6 +117,10 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         }
     }
     if path.exists() {
+        // A folder, or a file that cannot be read: said as the other commands say it.
+        if let Err(e) = crate::source::read_bytes(path) {
+            return Err(CliError(format!("cannot read '{input}': {e}")));
+        }
         return Err(CliError(format!(
             "'{input}': unknown file type; give a DH table or POE file (.toml), a URDF (.urdf) or an SDFormat file (.sdf)"
         )));

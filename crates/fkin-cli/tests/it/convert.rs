@@ -65,6 +65,25 @@ fn convert_text_reports_the_check_and_json_the_residual() {
 }
 
 #[test]
+fn convert_of_a_folder_says_it_cannot_read_it_as_the_other_commands_do() {
+    let dir = std::env::temp_dir().join(format!("fkin-convert-dir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    let (code, _, err) = fkin(&["convert", d, "--to", "dh"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains("unknown file type"), "{err}");
+    // Word for word what `fkin xacro` says, the OS's reason included.
+    let (xcode, _, xerr) = fkin(&["xacro", d]);
+    assert_eq!(xcode, 2, "{xerr}");
+    assert!(
+        xerr.starts_with(&format!("fkin: error: cannot read '{d}': ")),
+        "{xerr}"
+    );
+    assert_eq!(err, xerr);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn convert_errors_exit_2() {
     for (args, want) in [
         (
