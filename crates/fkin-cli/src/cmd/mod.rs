@@ -304,7 +304,6 @@ pub fn set_named_values(
             )));
         };
         let name = name.trim();
-        let what = format!("--joint {name}");
         let angle = model
             .variable_index(name)
             .is_some_and(|i| model.variables()[i].kind == fkin::model::VariableKind::Angle);
@@ -315,14 +314,26 @@ pub fn set_named_values(
                 "--joint '{s}': '{name}' is not an angle: write its value without an angle unit"
             )));
         }
-        let mut v = match parse_values(number, &what)?.as_slice() {
-            [v] => *v,
-            _ => {
-                return Err(crate::CliError(format!(
-                    "--joint '{s}': expected one number after '='"
-                )))
-            }
-        };
+        let number = number.trim();
+        if number.is_empty() || number.contains(',') || number.split_whitespace().nth(1).is_some() {
+            return Err(crate::CliError(format!(
+                "--joint '{s}': expected one number after '='"
+            )));
+        }
+        // The setting itself says where: a list's "value 1" would not.
+        let at = format!("--joint {}", crate::format::printable(s.trim()));
+        let shown = crate::format::printable(number);
+        let mut v: f64 = number.parse().map_err(|_| {
+            crate::CliError(format!(
+                "{at}: '{shown}' is not a number; write a plain number: radians or metres, or \
+                 an angle in degrees with --deg or a unit (30deg)"
+            ))
+        })?;
+        if !v.is_finite() {
+            return Err(crate::CliError(format!(
+                "{at}: '{shown}' is not a finite number; give {name} a finite value"
+            )));
+        }
         if unit.unwrap_or(deg) && angle {
             v = v.to_radians();
         }

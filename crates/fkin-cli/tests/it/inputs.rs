@@ -400,6 +400,28 @@ fn dh_lengths_in_millimetres_without_a_unit_warn() {
 }
 
 #[test]
+fn a_joint_setting_that_is_not_a_finite_number_is_named_as_written() {
+    let err = fails_with(
+        &["pose", "--joint", "q2=nan"],
+        "--joint q2=nan: 'nan' is not a finite number; give q2 a finite value",
+    );
+    assert!(!err.contains("value 1"), "{err}");
+    fails_with(
+        &["pose", "--joint", "q2=-inf"],
+        "--joint q2=-inf: '-inf' is not a finite number",
+    );
+    let err = fails_with(
+        &["pose", "--joint", "q2=abc"],
+        "--joint q2=abc: 'abc' is not a number",
+    );
+    assert!(!err.contains("value 1"), "{err}");
+    fails_with(
+        &["pose", "--joint", "q2=1,2"],
+        "--joint 'q2=1,2': expected one number after '='",
+    );
+}
+
+#[test]
 fn joint_values_with_a_unit_say_to_use_deg() {
     // `--q 90deg,0` said only "is not a number"; `--joint q1=90deg` takes
     // the unit, as --range does.
