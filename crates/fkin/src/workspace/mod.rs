@@ -635,8 +635,9 @@ pub enum WorkspaceWarning {
         /// Relative change at the last doubling, percent (NaN: no doubling
         /// yet, at 4096 samples or fewer).
         change: f64,
-        /// Samples that would give about 30 per voxel and, extrapolated
-        /// from the last doublings, a change below 1 %.
+        /// Samples that would give about 30 per voxel seen so far and,
+        /// once there are 20, a change below 1 % extrapolated from the
+        /// last doublings.
         suggested_samples: f64,
         /// A voxel that would give about 30 samples each now.
         coarser: f64,
@@ -1558,11 +1559,21 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
     if per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > SETTLED_CHANGE) {
         let change = change.unwrap_or(f64::NAN);
         let dims = if ws.plane.is_some() { 2.0 } else { 3.0 };
+        // While most voxels have few samples, the volume grows because
+        // voxels are still being found, and its change falls fast once
+        // they fill: extrapolating it at the slow rate of the later
+        // doublings asked for 100× too many (10⁸ for the Puma at 10⁵,
+        // which settles by 10⁶). Then ask for about 30 samples a voxel;
+        // past that, the change's own extrapolation.
+        let suggested_samples = if per_voxel < SETTLED_PER_VOXEL {
+            30.0 * cells as f64
+        } else {
+            (30.0 * cells as f64).max(samples_to_settle(ws.samples, &ws.convergence))
+        };
         out.push(WorkspaceWarning::NotSettled {
             per_voxel,
             change: 100.0 * change,
-            suggested_samples: (30.0 * cells as f64)
-                .max(samples_to_settle(ws.samples, &ws.convergence)),
+            suggested_samples,
             coarser: coarser_length(
                 ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
                 ws.voxel,

@@ -382,9 +382,25 @@ fn unreliable_volumes_and_unlimited_joints_are_warned() {
         _ => None,
     });
     assert_eq!(names.unwrap().len(), 6);
+    // At 10⁵ the voxels are still filling: the advice is samples of the
+    // order that settles (10⁶, below), not the 10⁸ that extrapolating the
+    // early, fast-falling change at the late, slow rate asked for.
+    spec.samples = 100_000;
+    spec.hull = false;
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    let suggested = ws.warnings.iter().find_map(|w| match w {
+        WorkspaceWarning::NotSettled {
+            suggested_samples, ..
+        } => Some(*suggested_samples),
+        _ => None,
+    });
+    let suggested = suggested.expect("10⁵ samples are not settled");
+    assert!(
+        (2e5..=2e6).contains(&suggested),
+        "suggested {suggested:e} samples"
+    );
     // Settled at the default: no volume warning.
     spec.samples = 1_000_000;
-    spec.hull = false;
     let ws = analyse(&model, &spec, &|_| {}).unwrap();
     assert!(!ws
         .warnings
