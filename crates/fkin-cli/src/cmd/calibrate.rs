@@ -389,6 +389,24 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
             mm(c.after.position_rms)
         );
     }
+    // A pose set that pins down only a few parameters: say so, since the
+    // report's accuracy covers the identified ones alone.
+    let total = c.params.len();
+    if c.rank * 2 < total {
+        let mut distinct: Vec<&[f64]> = data.iter().map(|m| m.q.as_slice()).collect();
+        distinct.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+        distinct.dedup();
+        eprintln!(
+            "fkin: warning: only {} of {total} parameters are identified from {} measurements at {} \
+             distinct configuration{}: the others stay nominal, and the predicted accuracy covers \
+             the identified ones alone; measure at more, varied poses (`fkin calibrate select` \
+             chooses them)",
+            c.rank,
+            data.len(),
+            distinct.len(),
+            if distinct.len() == 1 { "" } else { "s" }
+        );
+    }
     let val = match &validation {
         Some(v) => Some((
             calibrate::fit_stats(&chain, v).map_err(|e| CliError(e.to_string()))?,

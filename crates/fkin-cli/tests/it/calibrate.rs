@@ -367,6 +367,33 @@ fn millimetres_read_as_metres_give_a_warning_that_names_the_fix() {
 }
 
 #[test]
+fn one_pose_measured_thirty_times_is_warned_about_and_not_exact() {
+    let d = dir("same");
+    let f = d.join("same.csv");
+    let mut csv = String::from("q1,q2,q3,q4,q5,q6,x,y,z\n");
+    for _ in 0..30 {
+        csv.push_str("0,0,0,0,0,0,0.1,0.2,0.3\n");
+    }
+    std::fs::write(&f, csv).unwrap();
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: only 3 of 42 parameters are identified from 30 measurements at 1 distinct configuration")
+            && err.contains("fkin calibrate select"),
+        "{err}"
+    );
+    // σ of a mean of 30 measurements of 20 µm: 0.004 mm, not 0.
+    assert!(!out.contains("± 0 mm"), "{out}");
+    assert!(out.contains("± 0.0037 mm"), "{out}");
+}
+
+#[test]
 fn regression_a_urdf_that_declares_its_joints_tip_first_calibrates() {
     // q is the file's order (j2, j1); the chain's is j1, j2. The nominal
     // model used to multiply the screws in q order: exact data then

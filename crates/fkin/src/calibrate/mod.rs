@@ -9,7 +9,8 @@
 //! Jacobian gives its rank; parameters with no effect on the measurements
 //! or redundant with others are held at their nominal values and named in
 //! the report with the reason. After it: parameter standard deviations
-//! (residual variance × (JᵀWJ)⁻¹ on the identifiable subspace), the
+//! (residual variance factor, at least 1, × (JᵀWJ)⁻¹ on the identifiable
+//! subspace), the
 //! predicted position accuracy over the workspace, the observability
 //! indices and the condition number of the pose set.
 //!
@@ -808,9 +809,18 @@ pub fn calibrate(
             }
         }
     }
+    // The residuals' variance scales the covariance, but never below the
+    // measurements' own: a fit closer than the stated σ (an exact fit of
+    // repeated poses) does not make the parameters surer than the
+    // measurements are. No estimate (no redundancy) stays NaN.
+    let scale = if variance_factor.is_nan() {
+        f64::NAN
+    } else {
+        variance_factor.max(1.0)
+    };
     for a in 0..k {
         for b in 0..k {
-            cov[(a, b)] *= variance_factor / (col[a] * col[b]);
+            cov[(a, b)] *= scale / (col[a] * col[b]);
         }
     }
     let predicted = predicted_accuracy(&chain, &free, &cov, data, options);

@@ -491,6 +491,38 @@ fn measurements_file_round_trips_and_reports_positions() {
 }
 
 #[test]
+fn an_exact_fit_of_repeated_poses_is_not_surer_than_the_measurements() {
+    // Thirty copies of one measurement: three parameters (the tool point)
+    // fit them exactly, residual variance 0. Their σ is still that of a
+    // mean of 30 measurements of σ = 20 µm per coordinate, not 0, and so
+    // is the predicted accuracy.
+    let chain = model("ur5", ModelKind::Poe);
+    let q = vec![0.0; 6];
+    let data: Vec<Measurement> = (0..30)
+        .map(|_| Measurement::position(q.clone(), [0.1, 0.2, 0.3]))
+        .collect();
+    let fit = calibrate(&chain, &data, &Options::default()).unwrap();
+    assert_eq!(fit.rank, 3);
+    assert!(fit.after.position_rms < 1e-12);
+    assert!(fit.variance_factor < 1e-12);
+    let floor = 20e-6 / 30f64.sqrt();
+    let sigmas: Vec<f64> = fit
+        .params
+        .iter()
+        .filter(|p| p.status == Status::Free)
+        .map(|p| p.sigma)
+        .collect();
+    assert_eq!(sigmas.len(), 3);
+    for s in sigmas {
+        assert!(
+            (s - floor).abs() < 1e-3 * floor,
+            "σ = {s:e}, want {floor:e}"
+        );
+    }
+    assert!(fit.predicted.rms >= floor, "{:?}", fit.predicted);
+}
+
+#[test]
 fn bad_inputs_are_typed_errors() {
     let chain = model("ur5", ModelKind::Poe);
     let (_, fit, _) = campaign("ur5", 5, &SimulateOptions::default(), 81);
