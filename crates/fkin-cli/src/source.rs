@@ -434,7 +434,7 @@ pub fn read_sdf(
     if strict {
         if let Some(w) = sdf.warnings.iter().find(|w| w.kind.is_lenience()) {
             return Err(CliError(format!(
-                "{}: error: {} (an error under --strict)\n{}",
+                "{}: error: {} without --strict; --strict makes it an error\n{}",
                 w.location,
                 w.kind,
                 fkin::diagnostic::render(

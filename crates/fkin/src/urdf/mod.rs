@@ -403,7 +403,7 @@ pub enum ErrorKind {
     #[error("this is a xacro file (<{0}...>), not URDF: expand it first, e.g. `xacro robot.urdf.xacro > robot.urdf` (pip install xacro)")]
     Xacro(String),
     /// A finding that is a warning, made an error by [`ParseOptions::strict`].
-    #[error("{0} (an error under --strict)")]
+    #[error("{0} without --strict; --strict makes it an error")]
     Strict(WarningKind),
     /// A name the floating base needs is taken by the robot.
     #[error("{what} '{name}' clashes with the floating base, which adds a root link '{}' and a joint '{joint}': rename it in the file", FLOATING_BASE_ROOT)]
@@ -720,6 +720,17 @@ pub enum WarningKind {
     /// A namespace prefix used but never declared (Drake's `drake:`).
     #[error("namespace prefix '{0}:' is not declared (xmlns:{0}=\"...\"); its elements and attributes are skipped")]
     UndeclaredPrefix(String),
+    /// An origin angle beyond a full turn: likely degrees where URDF
+    /// wants radians.
+    #[error("rpy=\"{value}\": {angle} rad is more than a full turn; URDF angles are radians (if {angle} is in degrees, write {radians:.6})")]
+    AngleInDegrees {
+        /// The attribute as written.
+        value: String,
+        /// The angle.
+        angle: f64,
+        /// The angle read as degrees, in radians.
+        radians: f64,
+    },
     /// `<inertial>` without `<inertia>`: read as zero inertia.
     #[error("link '{0}': <inertial> without <inertia>; read as zero inertia (kinematics does not use it)")]
     InertiaMissing(String),

@@ -173,9 +173,23 @@ fn origin(r: &mut Reader, parent: Node) -> Res<Origin> {
     let Some(o) = r.child(parent, "origin") else {
         return Ok(Origin::default());
     };
+    let rpy = numbers::<3>(o, "rpy")?.unwrap_or([0.0; 3]);
+    // 90 where π/2 was meant: beyond a full turn, warn (one per origin).
+    if let Some(&angle) = rpy.iter().find(|a| a.abs() > std::f64::consts::TAU + 1e-6) {
+        if let Some((value, at)) = attr(o, "rpy") {
+            r.warn(
+                at,
+                WarningKind::AngleInDegrees {
+                    value: value.chars().take(60).collect(),
+                    angle,
+                    radians: angle.to_radians(),
+                },
+            );
+        }
+    }
     Ok(Origin {
         xyz: numbers::<3>(o, "xyz")?.unwrap_or([0.0; 3]),
-        rpy: numbers::<3>(o, "rpy")?.unwrap_or([0.0; 3]),
+        rpy,
     })
 }
 

@@ -348,3 +348,35 @@ fn regression_a_model_error_points_at_the_value_at_fault_not_at_its_joint() {
     assert!(e.to_string().contains("'j3'"), "{e}");
     assert_eq!(at(&e), (4, 99), "{}", e.with_source());
 }
+
+#[test]
+fn an_origin_angle_beyond_a_full_turn_warns_that_urdf_wants_radians() {
+    let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/><origin rpy=\"0 90 0\"/></joint></robot>";
+    let parsed = urdf::parse(text, "r.urdf").unwrap();
+    let w = parsed
+        .warnings
+        .iter()
+        .find(|w| matches!(w.kind, WarningKind::AngleInDegrees { .. }))
+        .unwrap_or_else(|| panic!("{:?}", parsed.warnings));
+    let shown = w.to_string();
+    assert!(
+        shown.starts_with("r.urdf:2:")
+            && shown.contains("90 rad is more than a full turn")
+            && shown.contains("write 1.570796"),
+        "{shown}"
+    );
+    assert!(
+        !w.kind.is_lenience(),
+        "a valid file: not an error under --strict"
+    );
+    // A full turn, or a little under, is no warning.
+    for rpy in ["0 6.283185307179586 0", "-6.2 3.1 0", "0 0 0"] {
+        let t = text.replace("0 90 0", rpy);
+        assert!(
+            !warnings(&t)
+                .iter()
+                .any(|k| matches!(k, WarningKind::AngleInDegrees { .. })),
+            "{rpy}"
+        );
+    }
+}
