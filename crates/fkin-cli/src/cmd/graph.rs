@@ -201,8 +201,9 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
 }
 
 /// The format to write: `--format`, else the `-o` extension (`.dot`, `.gv`,
-/// `.svg`; none or `-`: DOT). An extension of another format (`.png`) is
-/// refused rather than filled with text of the wrong kind.
+/// `.svg`; none or `-`: DOT). Without `--format`, another extension is
+/// refused rather than guessed; with it, any extension but a picture's
+/// (`.png`, `.pdf`, …, which text would mislabel) takes that format.
 fn output_format(
     given: Option<Format>,
     output: Option<&std::path::Path>,
@@ -215,6 +216,15 @@ fn output_format(
         None => None,
         Some("dot" | "gv") => Some(Format::Dot),
         Some("svg") => Some(Format::Svg),
+        Some(other)
+            if given.is_some()
+                && !matches!(
+                    other,
+                    "png" | "jpg" | "jpeg" | "gif" | "bmp" | "tif" | "tiff" | "webp" | "pdf" | "ps" | "eps"
+                ) =>
+        {
+            None
+        }
         Some(other) => {
             return Err(crate::CliError(format!(
                 "-o: fkin graph writes DOT (.dot, .gv) or SVG (.svg), not .{other}; for a picture write .svg and convert it (e.g. `resvg graph.svg graph.png`), or render the DOT with Graphviz (`dot -Tpng`)"

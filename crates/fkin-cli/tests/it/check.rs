@@ -124,6 +124,17 @@ fn regression_graph_refuses_to_write_dot_into_a_png() {
         &png.replace(".png", ".svg"),
     ]);
     assert_eq!(code, 2, "{err}");
+    // An explicit format wins over an extension of no picture kind, but
+    // still not over .png.
+    let txt = png.replace(".png", ".txt");
+    let (code, _, err) = fkin(&["graph", &file, "--format", "dot", "-o", &txt]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&txt)
+        .unwrap()
+        .starts_with("digraph"));
+    let (code, _, err) = fkin(&["graph", &file, "--format", "dot", "-o", &png]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!std::path::Path::new(&png).exists());
 }
 
 #[test]
