@@ -463,7 +463,12 @@ static STREAMS: std::sync::Mutex<Vec<(PathBuf, std::sync::Arc<[u8]>)>> =
 /// Whether `path` is a stream (a pipe, a terminal, `/dev/stdin`, `<(cmd)`):
 /// neither a regular file nor a folder, so readable once only.
 pub fn is_stream(path: &std::path::Path) -> bool {
-    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+    is_stdin(path) || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+/// `-`: the standard input, as a robot file.
+fn is_stdin(path: &std::path::Path) -> bool {
+    path.as_os_str() == "-"
 }
 
 /// The bytes of a file named on the command line. A stream can be read
@@ -480,10 +485,17 @@ pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
         return Ok(b.to_vec());
     }
     let mut bytes = Vec::new();
-    std::io::Read::read_to_end(
-        &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
-        &mut bytes,
-    )?;
+    if is_stdin(path) {
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(std::io::stdin().lock(), STREAM_LIMIT + 1),
+            &mut bytes,
+        )?;
+    } else {
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
+            &mut bytes,
+        )?;
+    }
     if bytes.len() as u64 > STREAM_LIMIT {
         return Err(std::io::Error::other(
             "more than 64 MiB from a stream; save it to a file",

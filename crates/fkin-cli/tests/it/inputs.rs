@@ -568,4 +568,12 @@ fn regression_a_file_on_standard_input_is_read_once_by_the_commands_that_look_at
     );
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("<robot name=\"puma560\">"), "{out}");
+    // `-` is the standard input too, as `-o -` is the standard output.
+    let bytes = std::fs::read(format!("{data}/urdf/all_joint_types.urdf")).unwrap();
+    let (code, out, err) = fkin_stdin(&["check", "-"], &bytes);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("robot 'all_joint_types' (-)"), "{out}");
+    let (code, out, err) = fkin_stdin(&["pose", "--urdf", "-", "--format", "json"], &bytes);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"robot\": \"all_joint_types\""), "{out}");
 }
