@@ -84,6 +84,12 @@ fn unenforced(m: &Mjcf) -> String {
 
 /// Loads `--mjcf FILE`; says on stderr what the tree does not enforce.
 pub fn load(path: &Path) -> Result<Robot, CliError> {
+    load_with(path, true)
+}
+
+/// [`load`]; with `note`, the note on what is not enforced (`fkin check`
+/// lists it itself).
+fn load_with(path: &Path, note: bool) -> Result<Robot, CliError> {
     let m = if crate::source::is_stream(path) {
         let text = crate::source::read_text(path, "MJCF file")?;
         fkin::mjcf::parse(&text, &path.display().to_string(), &Options::default())
@@ -92,7 +98,7 @@ pub fn load(path: &Path) -> Result<Robot, CliError> {
     }
     .map_err(|e| CliError(e.with_source()))?;
     let what = unenforced(&m);
-    if !what.is_empty() {
+    if note && !what.is_empty() {
         eprintln!(
             "fkin: note: {}: {what}: reported, not enforced (q is MuJoCo's qpos; see `fkin check {}`)",
             path.display(),
@@ -118,7 +124,7 @@ fn name(n: &Option<String>) -> String {
 
 /// `fkin check` on an MJCF file.
 pub fn run(file: &Path, quiet: bool, json_out: bool, out: &mut impl Write) -> CliResult {
-    let robot = load(file)?;
+    let robot = load_with(file, false)?;
     let Some(m) = &robot.mjcf else {
         return Ok(());
     };

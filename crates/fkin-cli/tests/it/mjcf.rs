@@ -90,6 +90,11 @@ fn check_lists_the_tree_closures_couplings_and_tendons() {
     let (code, out, err) = fkin(&["check", &data("features.xml")]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("MJCF model 'features'"), "{out}");
+    // check lists what is not enforced itself: no note sending to check.
+    assert!(!err.contains("see `fkin check"), "{err}");
+    let (code, _, err) = fkin(&["pose", "--mjcf", &data("features.xml")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("reported, not enforced"), "{err}");
     assert!(
         out.contains("base --[yaw (hinge), pitch (hinge)]--> turret"),
         "{out}"
