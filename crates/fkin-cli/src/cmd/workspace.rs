@@ -133,7 +133,8 @@ fn parse_count(s: &str) -> Result<u64, String> {
 
 /// The outputs of a run, checked before any sampling.
 struct Outputs {
-    clouds: Vec<(CloudFormat, Dest)>,
+    /// Each cloud's format, destination, and its option and path as given.
+    clouds: Vec<(CloudFormat, Dest, String)>,
     png: Option<crate::output::Pending>,
     svg: Option<crate::output::Pending>,
     /// Some output is standard output: the summary goes to stderr.
@@ -191,7 +192,8 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
                 } else {
                     Dest::File(p.writer()?)
                 };
-                out.clouds.push((f, dest));
+                out.clouds
+                    .push((f, dest, format!("{option} {}", path.display())));
             }
             (None, "--png") => out.png = Some(p),
             (None, _) => out.svg = Some(p),
@@ -367,15 +369,16 @@ fn sample_with_clouds(
     args: &Args,
     model: &Model,
     spec: &WorkspaceSpec,
-    clouds: Vec<(CloudFormat, Dest)>,
+    clouds: Vec<(CloudFormat, Dest, String)>,
     out: &mut dyn Write,
 ) -> Result<Workspace, CliError> {
     if clouds.is_empty() {
         return sample(args, model, spec, None);
     }
+    let names: Vec<String> = clouds.iter().map(|(_, _, n)| n.clone()).collect();
     let mut writers: Vec<CloudWriter<DestWriter>> = clouds
         .into_iter()
-        .map(|(f, d)| CloudWriter::new(f, DestWriter(d, Vec::new())))
+        .map(|(f, d, _)| CloudWriter::new(f, DestWriter(d, Vec::new())))
         .collect();
     let (tx, rx) = mpsc::sync_channel::<Msg>(4);
     let mut failed: Option<CliError> = None;
@@ -388,13 +391,13 @@ fn sample_with_clouds(
             if failed.is_some() {
                 continue;
             }
-            for w in &mut writers {
+            for (w, name) in writers.iter_mut().zip(&names) {
                 let r = match &msg {
                     Msg::Begin(n) => w.begin(*n),
                     Msg::Points(p) => w.points(p),
                 };
                 if let Err(e) = r {
-                    failed = Some(CliError(format!("writing a point cloud: {e}")));
+                    failed = Some(CliError(format!("writing the point cloud of {name}: {e}")));
                     break;
                 }
                 // Standard output: flush each round, so memory stays bounded.
@@ -412,10 +415,10 @@ fn sample_with_clouds(
         return Err(e);
     }
     let ws = ws?;
-    for w in writers {
+    for (w, name) in writers.into_iter().zip(&names) {
         let dest = w
             .finish()
-            .map_err(|e| CliError(format!("writing a point cloud: {e}")))?;
+            .map_err(|e| CliError(format!("writing the point cloud of {name}: {e}")))?;
         dest.commit(out)?;
     }
     Ok(ws)

@@ -648,3 +648,22 @@ fn regression_only_the_joints_that_move_the_frame_are_warned_about_and_the_defau
     assert!(!line("left_a").contains("cannot move"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_cloud_that_cannot_be_written_is_named_in_the_error() {
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "-q",
+        "--samples",
+        "5000",
+        "--csv",
+        "/dev/null",
+        "--npy",
+        "/dev/full",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("writing the point cloud of --npy /dev/full: No space left on device"),
+        "{err}"
+    );
+}
