@@ -608,8 +608,8 @@ pub fn xacro_error(e: &fkin::xacro::XacroError) -> CliError {
         return CliError(e.with_source());
     }
     let mut s = e.message.clone();
-    for frame in &e.stack {
-        s.push_str(&format!("\n  {frame}"));
+    for line in e.stack_lines() {
+        s.push_str(&format!("\n  {line}"));
     }
     CliError(s)
 }

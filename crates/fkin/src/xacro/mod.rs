@@ -153,8 +153,8 @@ impl std::fmt::Display for XacroError {
             Some(l) => write!(f, "{l}: error: {}", self.message)?,
             None => write!(f, "error: {}", self.message)?,
         }
-        for frame in &self.stack {
-            write!(f, "\n  {frame}")?;
+        for line in self.stack_lines() {
+            write!(f, "\n  {line}")?;
         }
         Ok(())
     }
@@ -172,10 +172,31 @@ impl XacroError {
             ),
             None => format!("error: {}", self.message),
         };
-        for frame in &self.stack {
-            s.push_str(&format!("\n  {frame}"));
+        for line in self.stack_lines() {
+            s.push_str(&format!("\n  {line}"));
         }
         s
+    }
+
+    /// The stack as lines for people, innermost first: a run of the same
+    /// frame (a macro calling itself at one place) is one line with its
+    /// count, not hundreds of copies.
+    pub fn stack_lines(&self) -> Vec<String> {
+        let mut lines = Vec::new();
+        let mut i = 0;
+        while i < self.stack.len() {
+            let run = self.stack[i..]
+                .iter()
+                .take_while(|f| **f == self.stack[i])
+                .count();
+            lines.push(if run == 1 {
+                self.stack[i].to_string()
+            } else {
+                format!("{} ({run} times in a row)", self.stack[i])
+            });
+            i += run;
+        }
+        lines
     }
 }
 

@@ -292,6 +292,16 @@ fn recursion_is_bounded() {
     assert_eq!(e.kind, ErrorKind::Limit);
     assert!(e.message.contains("nested deeper than 40"), "{}", e.message);
     assert_eq!(e.stack.len(), 40);
+    // For people, the 39 calls from inside the macro are one line, the
+    // top-level call another.
+    let lines = e.stack_lines();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    assert!(
+        lines[0].ends_with("r.xacro:2:23 (39 times in a row)"),
+        "{lines:?}"
+    );
+    assert!(lines[1].ends_with("r.xacro:3:1"), "{lines:?}");
+    assert_eq!(e.to_string().lines().count(), 3, "{e}");
     // A macro whose output doubles at each level stops at a bound (the one
     // on call stacks, here: each level's call leaves one).
     let p = write(
