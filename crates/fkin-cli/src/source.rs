@@ -424,6 +424,15 @@ pub fn read_sdf(
     if floating_base {
         options = options.with_floating_base();
     }
+    // A file that cannot be opened has no line to point at.
+    if let Err(e) = std::fs::metadata(path) {
+        if !is_stream(path) {
+            return Err(CliError(format!(
+                "cannot read SDFormat file '{}': {e}",
+                path.display()
+            )));
+        }
+    }
     let sdf = if is_stream(path) {
         let text = read_text(path, "SDFormat file")?;
         fkin::sdf::parse_str(&text, &path.display().to_string(), &options)

@@ -237,9 +237,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             writeln!(out, "reference {}", reference.describe())?;
             writeln!(
                 out,
-                "rows [linear; angular]: v in m, ω in rad, per unit of each column's variable{}",
+                "rows [linear; angular]: v in m, ω in rad, per unit of each column's variable{}{}",
                 if columns == Columns::Velocity {
                     " (velocity space)"
+                } else {
+                    ""
+                },
+                if args.config.deg {
+                    " (per radian for angles, though q is shown in degrees)"
                 } else {
                     ""
                 }

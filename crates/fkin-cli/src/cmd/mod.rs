@@ -231,7 +231,12 @@ pub fn parse_range(
         let (num, unit) = angle_unit(t);
         let v: f64 = num.trim().parse().map_err(|_| bad())?;
         if !v.is_finite() {
-            return Err(bad());
+            return Err(crate::CliError(format!(
+                "{option} '{}': '{}' is not a finite number; give finite bounds (a joint \
+                 without limits is sampled over a full turn when --range leaves it out)",
+                crate::format::printable(text),
+                crate::format::printable(t.trim())
+            )));
         }
         if unit.is_some() && !angle {
             return Err(crate::CliError(format!(

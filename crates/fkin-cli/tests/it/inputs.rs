@@ -577,3 +577,24 @@ fn regression_a_file_on_standard_input_is_read_once_by_the_commands_that_look_at
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\"robot\": \"all_joint_types\""), "{out}");
 }
+
+#[test]
+fn a_missing_mjcf_or_sdf_file_is_one_line_not_a_made_up_place() {
+    for (option, kind) in [("--mjcf", "MJCF file"), ("--sdf", "SDFormat file")] {
+        let (code, _, err) = fkin(&["pose", option, "/nonexistent/robot.file"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.starts_with(&format!(
+                "fkin: error: cannot read {kind} '/nonexistent/robot.file': "
+            )) && !err.contains(":1:1:"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn an_infinite_range_bound_is_said_to_be_not_finite() {
+    let (code, _, err) = fkin(&["workspace", "--range", "q1=-inf:1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("'-inf' is not a finite number"), "{err}");
+}

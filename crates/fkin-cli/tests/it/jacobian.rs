@@ -177,6 +177,11 @@ fn planar2_manipulability_is_zero_stretched_and_folded() {
             && out.contains("product of the singular values of the translation rows, √det(Jᵀ·J): 2 columns < 3 rows"),
         "{out}"
     );
+    // The columns are per radian, whatever unit q is shown in.
+    assert!(
+        out.contains("per radian for angles, though q is shown in degrees"),
+        "{out}"
+    );
 }
 
 #[test]
