@@ -162,9 +162,21 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
 fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
     let robot = args.robot.load()?;
     let Some(table) = &robot.dh else {
+        // A file of another description: say how to get its table.
+        let r = &args.robot;
+        let file = [&r.poe, &r.urdf, &r.mjcf, &r.sdf]
+            .into_iter()
+            .find_map(|p| p.as_ref());
+        let convert = match file {
+            Some(f) => format!(
+                "`fkin convert {} --to dh` (or --to mdh) extracts one where the joint axes allow",
+                f.display()
+            ),
+            None => "`fkin convert FILE --to dh` extracts one".to_string(),
+        };
         return Err(crate::CliError(format!(
-            "robot '{}' has no DH table (try `fkin convert --to dh`)",
-            robot.name
+            "robot '{}' is not described by a DH table, so `fkin dh` has none to print; {convert}",
+            crate::format::printable(&robot.name)
         )));
     };
     match args.format {

@@ -370,3 +370,18 @@ fn regression_joints_declared_tip_first_convert_in_chain_order_with_a_note() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn dh_of_a_urdf_names_the_convert_command_for_that_file() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    let (code, _, err) = fkin(&["dh", "--urdf", file]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("is not described by a DH table")
+            && err.contains(&format!("`fkin convert {file} --to dh`")),
+        "{err}"
+    );
+}
