@@ -236,6 +236,14 @@ fn bad_measurements_are_errors_with_their_position() {
     let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);
     assert_eq!(code, 2);
     assert!(err.contains(":1:1: error: no column for joint q3"), "{err}");
+    // Comments alone: the error is after them, and shows the last.
+    std::fs::write(&f, "# fkin calibrate simulate\n\n# seed 1\n").unwrap();
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with(&format!("{file}:3:9: error: no header")) && err.contains("3 | # seed 1"),
+        "{err}"
+    );
     // Too few measurements for the model.
     std::fs::write(&f, "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,0.1,0.2,0.3\n").unwrap();
     let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", file]);

@@ -129,12 +129,17 @@ fn read_table(
         .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let Some((hline, header)) = lines.next() else {
+        // Only comments and blank lines (or nothing): after the last line.
+        let last = text.lines().count().max(1);
+        let shown = text.lines().last().unwrap_or("");
+        let shown = shown.strip_suffix('\r').unwrap_or(shown);
         return Err(err(
-            1,
-            1,
-            "",
+            last,
+            shown.chars().count() + 1,
+            shown,
             format!(
-                "no header: the first line must name the columns, e.g. {},x,y,z",
+                "no header: the file holds no line but comments and blank ones; the first \
+                 other line must name the columns, e.g. {},x,y,z",
                 (1..=n)
                     .map(|i| format!("q{i}"))
                     .collect::<Vec<_>>()
