@@ -1745,7 +1745,12 @@ impl<F: MulAdd, const K: usize> Step<F> for TransK<'_, K> {
 }
 
 /// `world[dst + g] = world[src + g] · a · m` for every lane group `g`.
-#[inline(always)]
+/// Inlined into the dispatched context in release builds; a call of its
+/// own in debug builds, whose frames do not share slots between the
+/// match arms of [`joint`]: inlined there, the dozens of loops' poses
+/// made one frame of more than a megabyte.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline(never))]
 fn each<F: MulAdd>(
     world: &mut [P],
     (src, dst, groups): (usize, usize, usize),
