@@ -277,6 +277,11 @@ pub struct Batch {
     write_start: Vec<usize>,
     frame_ids: Vec<FrameId>,
     layout: Layout,
+    /// For models whose poses can overflow at finite joint values
+    /// (translations driven by `q`, mimic factors above 1): the name of
+    /// the joint each requested frame rides on, for the error that names
+    /// it. `None` for the others, whose outputs are never checked.
+    overflow_joints: Option<Vec<String>>,
 }
 
 /// Per-thread buffers of a [`Batch`] (joint values, sines, cosines and
@@ -633,6 +638,37 @@ impl Batch {
             write_start,
             frame_ids: frames.to_vec(),
             layout,
+            overflow_joints: model.overflow_check().then(|| {
+                frames
+                    .iter()
+                    .map(|f| joints[all[f.0].joint.0].name.clone())
+                    .collect()
+            }),
+        }
+    }
+
+    /// The first configuration (by row) of `out` (holding `first..` rows)
+    /// with a value that is not finite or beyond [`kernel::MAX_MAGNITUDE`]
+    /// (for `f32`, beyond its range), as the single-call path's
+    /// [`FkError::NonFiniteResult`] naming the frame's joint. Only models
+    /// that can overflow are checked.
+    fn overflowing<T: Element>(&self, out: &[T], first: usize) -> Result<(), BatchError> {
+        let Some(names) = &self.overflow_joints else {
+            return Ok(());
+        };
+        let per_frame = self.layout.values();
+        let per = self.values_per_configuration();
+        if per == 0 {
+            return Ok(());
+        }
+        match out.iter().position(|v| !v.in_range()) {
+            None => Ok(()),
+            Some(at) => Err(BatchError::Row {
+                row: first + at / per,
+                source: FkError::NonFiniteResult {
+                    joint: names[(at % per) / per_frame].clone(),
+                },
+            }),
         }
     }
 
@@ -765,7 +801,11 @@ impl Batch {
     ///
     /// # Errors
     /// [`BatchError`] for wrong lengths or an invalid configuration (the
-    /// first one, by row); `out` is then left untouched.
+    /// first one, by row); `out` is then left untouched. A configuration
+    /// whose pose overflows (a prismatic value of 1e308; only models that
+    /// can overflow are checked) is found after the evaluation:
+    /// [`BatchError::Row`] with [`FkError::NonFiniteResult`], as the
+    /// single call says it, and `out` holds unspecified values.
     pub fn run(&self, work: &mut BatchData, qs: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
         self.run_into(work, qs, out)
     }
@@ -799,7 +839,7 @@ impl Batch {
             *work = BatchData::new(self);
         }
         self.eval(work, qs, out, n);
-        Ok(())
+        self.overflowing(out, 0)
     }
 
     /// [`Batch::run`] over rayon's thread pool (feature `parallel`, on by default). The result is bit-identical
@@ -849,6 +889,13 @@ impl Batch {
                 self.eval(work, q, o, rows);
             },
         );
+        if self.overflow_joints.is_some() {
+            out.par_chunks(CHUNK * per)
+                .enumerate()
+                .map(|(c, o)| self.overflowing(o, c * CHUNK))
+                .find_first(|r| r.is_err())
+                .unwrap_or(Ok(()))?;
+        }
         Ok(())
     }
 
@@ -1162,6 +1209,8 @@ trait Element: Copy + Send + Sync + 'static {
     fn from_f64(x: f64) -> Self;
     /// Four values at once (one conversion instruction for `f32`).
     fn from_row(r: [f64; 4]) -> [Self; 4];
+    /// Finite and within what the single-call path accepts.
+    fn in_range(self) -> bool;
 }
 
 impl Element for f64 {
@@ -1174,6 +1223,10 @@ impl Element for f64 {
     fn from_row(r: [f64; 4]) -> [f64; 4] {
         r
     }
+    #[inline(always)]
+    fn in_range(self) -> bool {
+        self.abs() <= crate::kernel::MAX_MAGNITUDE
+    }
 }
 
 impl Element for f32 {
@@ -1185,6 +1238,10 @@ impl Element for f32 {
     #[inline(always)]
     fn from_row(r: [f64; 4]) -> [f32; 4] {
         [r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]
+    }
+    #[inline(always)]
+    fn in_range(self) -> bool {
+        self.is_finite()
     }
 }
 

@@ -892,6 +892,12 @@ pub struct Model {
 }
 
 impl Model {
+    /// Whether some finite configuration can make a pose overflow (see the
+    /// field): the loops then check their results.
+    pub(crate) fn overflow_check(&self) -> bool {
+        self.overflow_check
+    }
+
     /// The robot's name.
     pub fn name(&self) -> &str {
         &self.name

@@ -322,6 +322,63 @@ fn zero_ball_quaternion_is_reported_by_row_and_joint() {
     assert!(out.iter().all(|v| *v == 0.0), "output written on error");
 }
 
+#[test]
+fn an_overflowing_pose_is_an_error_by_row_as_in_the_single_call() {
+    use fkin::dh::{Convention, DhRow, DhTable};
+    let table = DhTable::new(
+        "slides",
+        Convention::Standard,
+        vec![
+            DhRow::prismatic(0.0, 0.0, 0.0, 0.0),
+            DhRow::prismatic(0.0, 0.0, 0.0, 0.0),
+        ],
+    );
+    let model = table.to_model().unwrap();
+    let qs = [0.1, 0.2, 1.0, 2.0, 1e308, 1e308, 0.3, 0.4];
+    // The single call refuses row 2.
+    let mut data = Data::new(&model);
+    let single = forward_kinematics(&model, &mut data, &qs[4..6]).unwrap_err();
+    assert!(
+        matches!(single, FkError::NonFiniteResult { .. }),
+        "{single}"
+    );
+    for layout in [Layout::Position, Layout::Pose34, Layout::Pose44] {
+        let batch = Batch::all_frames(&model, layout);
+        let mut out = vec![0.0; batch.output_len(4)];
+        let err = batch
+            .run(&mut BatchData::new(&batch), &qs, &mut out)
+            .unwrap_err();
+        assert!(
+            matches!(
+                &err,
+                BatchError::Row {
+                    row: 2,
+                    source: FkError::NonFiniteResult { .. }
+                }
+            ),
+            "{err}"
+        );
+        let mut par = vec![0.0; batch.output_len(4)];
+        assert_eq!(batch.run_parallel(&qs, &mut par).unwrap_err(), err);
+        // f32 output: beyond its range is refused too (1e39 m).
+        let big = [0.1, 0.2, 1e39, 0.0];
+        let mut o32 = vec![0.0f32; batch.output_len(2)];
+        let e32 = batch
+            .run_f32(&mut BatchData::new(&batch), &big, &mut o32)
+            .unwrap_err();
+        assert!(matches!(e32, BatchError::Row { row: 1, .. }), "{e32}");
+    }
+    // Rows in range: no error, and revolute arms are never checked.
+    let mut out = vec![0.0; Batch::all_frames(&model, Layout::Position).output_len(2)];
+    Batch::all_frames(&model, Layout::Position)
+        .run(
+            &mut BatchData::new(&Batch::all_frames(&model, Layout::Position)),
+            &[1e10, 1e10, -3.0, 4.0],
+            &mut out,
+        )
+        .unwrap();
+}
+
 /// One frame, a list with repeats, every frame; 3 × 4, 4 × 4 and positions:
 /// the same numbers in the documented places.
 #[test]
