@@ -143,6 +143,18 @@ pub enum CalibError {
         /// Its line.
         line: usize,
     },
+    /// A measured orientation that is not a rotation matrix.
+    #[error("measurement {} (line {line}): its orientation is not a rotation (RᵀR differs from the identity by {error:.1e}, determinant {determinant:.3}); give a rotation matrix (or a unit quaternion qx, qy, qz, qw)", .index + 1)]
+    NotRotation {
+        /// 0-based measurement index.
+        index: usize,
+        /// Its line.
+        line: usize,
+        /// Largest entry of `RᵀR − I`.
+        error: f64,
+        /// `det R`.
+        determinant: f64,
+    },
     /// A standard deviation that is zero, negative or not finite.
     #[error("a measurement standard deviation must be a positive number, got {0}")]
     BadSigma(f64),
@@ -346,6 +358,18 @@ impl<'a> Problem<'a> {
                     index: i,
                     line: m.line,
                 });
+            }
+            // As `Transform::from_matrix` accepts a rotation.
+            if let Some(r) = &m.orientation {
+                let (error, determinant) = (r.orthonormality_error(), r.determinant());
+                if !(error <= 1e-6 && determinant > 0.0) {
+                    return Err(CalibError::NotRotation {
+                        index: i,
+                        line: m.line,
+                        error,
+                        determinant,
+                    });
+                }
             }
             let sp = m.sigma_position.unwrap_or(o.sigma_position);
             let sr = m.sigma_rotation.unwrap_or(o.sigma_rotation);

@@ -552,6 +552,21 @@ fn bad_inputs_are_typed_errors() {
         calibrate(&chain, &[], &Options::default()),
         Err(calibrate::CalibError::NoMeasurements)
     ));
+    // Orientations that are no rotation: scaled, a reflection, zero.
+    for bad in [
+        fkin::math::Rotation([[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]]),
+        fkin::math::Rotation([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]),
+        fkin::math::Rotation([[0.0; 3]; 3]),
+    ] {
+        let mut skew = fit.clone();
+        skew[3].orientation = Some(bad);
+        let e = calibrate(&chain, &skew, &Options::default()).unwrap_err();
+        assert!(
+            matches!(e, calibrate::CalibError::NotRotation { index: 3, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().contains("is not a rotation"), "{e}");
+    }
     // A screw that scales its variable (a mimic or geared joint) has no joint frame.
     let mut geared = nominal("ur5");
     geared.space[3] = geared.space[3].scaled(2.0);
