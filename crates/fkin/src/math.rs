@@ -312,9 +312,16 @@ impl Rotation {
     pub fn to_rpy(&self) -> Vec3 {
         let m = &self.0;
         let sp = (-m[2][0]).clamp(-1.0, 1.0);
-        let cp = (m[0][0] * m[0][0] + m[1][0] * m[1][0]).sqrt();
-        if cp > 1e-10 {
-            [m[2][1].atan2(m[2][2]), sp.atan2(cp), m[1][0].atan2(m[0][0])]
+        if m[0][0] != 0.0 || m[1][0] != 0.0 {
+            // Yaw first, then pitch and roll from Rz(−yaw)·R = Ry(p)·Rx(r):
+            // near gimbal lock the yaw of two tiny entries is inexact, and
+            // the roll taken after it makes up for it, so the angles still
+            // give R back to rounding (atan2(m21, m22) alone lost 1e-9).
+            let yaw = m[1][0].atan2(m[0][0]);
+            let (sy, cy) = yaw.sin_cos();
+            let pitch = (-m[2][0]).atan2(cy * m[0][0] + sy * m[1][0]);
+            let roll = (sy * m[0][2] - cy * m[1][2]).atan2(cy * m[1][1] - sy * m[0][1]);
+            [roll, pitch, yaw]
         } else {
             // Gimbal lock: only yaw − roll (pitch = +π/2) or yaw + roll is defined.
             let pitch = sp.signum() * PI / 2.0;
@@ -1102,6 +1109,19 @@ mod tests {
         let [a, b, c] = g.to_rpy();
         let back = Rotation::from_rpy(a, b, c);
         assert!(Transform::from_rotation(g).max_abs_diff(&Transform::from_rotation(back)) < 1e-9);
+        // Near gimbal lock the angles still give the rotation back to
+        // rounding, and a pitch of 1.57079632679 (UR's files) stays that,
+        // not π/2.
+        #[allow(clippy::approx_constant)]
+        let near = [PI / 2.0 - 1e-8, 1.57079632679, -PI / 2.0 + 1e-12, 1.0];
+        for pitch in near {
+            let r = Rotation::from_rpy(0.3, pitch, -0.2);
+            let [a, b, c] = r.to_rpy();
+            let back = Rotation::from_rpy(a, b, c);
+            let d = Transform::from_rotation(r).max_abs_diff(&Transform::from_rotation(back));
+            assert!(d < 1e-15, "pitch {pitch}: {d:e}");
+            assert!((b - pitch).abs() < 1e-15, "pitch {pitch} read as {b}");
+        }
     }
 
     #[test]
