@@ -228,7 +228,8 @@ pub(crate) fn load(
             Ok(robot)
         }
         Kind::Dh => {
-            let table = DhTable::from_toml(&text, &file).map_err(|e| {
+            // With its warnings: angle columns that look like the other unit.
+            let parsed = fkin::dh::DhFile::parse(&text, &file).map_err(|e| {
                 file_err(
                     py,
                     "DhFileError",
@@ -238,6 +239,8 @@ pub(crate) fn load(
                     Some(e.column),
                 )
             })?;
+            let warnings: Vec<String> = parsed.warnings.iter().map(|w| w.to_string()).collect();
+            let table = parsed.table;
             let model = table.to_model().map_err(|e| {
                 file_err(
                     py,
@@ -248,7 +251,9 @@ pub(crate) fn load(
                     None,
                 )
             })?;
-            Ok(Robot::new(model, Some(table), "DH"))
+            let mut robot = Robot::new(model, Some(table), "DH");
+            robot.warnings = warnings;
+            Ok(robot)
         }
         Kind::Poe => {
             let chain = PoeChain::from_toml(&text, &file).map_err(|e| {
@@ -295,10 +300,7 @@ pub(crate) fn check(
                 read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args), &options)?;
             Ok(warnings)
         }
-        Kind::Dh | Kind::Poe => {
-            load(py, path, None, false, None)?;
-            Ok(Vec::new())
-        }
+        Kind::Dh | Kind::Poe => Ok(load(py, path, None, false, None)?.warnings),
     }
 }
 

@@ -375,6 +375,15 @@ def test_check_returns_the_warnings(tmp_path: Path) -> None:
     assert warnings[0].startswith(f"{path}:1:")
     assert fkin.load(path).warnings == warnings
     assert fkin.check(REPO / "examples/puma560.toml") == []
+    # A DH file whose angles read like the other unit warns, as the CLI does.
+    dh = tmp_path / "deg.toml"
+    dh.write_text(
+        (REPO / "examples/puma560.toml").read_text().replace('angles = "degrees"', 'angles = "radians"')
+    )
+    warnings = fkin.check(dh)
+    assert warnings and all(": warning: " in w for w in warnings), warnings
+    assert any("alpha" in w for w in warnings), warnings
+    assert fkin.load(dh).warnings == warnings
 
 
 def test_shape_nan_and_name_errors() -> None:
