@@ -508,6 +508,11 @@ def test_workspace_result_and_ply(tmp_path: Path) -> None:
     assert none.points.shape == (0, 3)
     with pytest.raises(fkin.WorkspaceError, match="no points"):
         none.to_ply(tmp_path / "x.ply")
+    # A folder that does not exist: FileNotFoundError naming the file.
+    missing = tmp_path / "no" / "x.ply"
+    with pytest.raises(FileNotFoundError) as e:
+        w.to_ply(missing)
+    assert e.value.filename == str(missing)
 
 
 def test_workspace_points_are_the_fk_of_the_samples() -> None:
