@@ -91,6 +91,12 @@ impl Robot {
     ) -> PyResult<(usize, bool, Configurations<'py>)> {
         let py = q.py();
         let nq = self.model.nq();
+        // numpy reads None as NaN: say what it is instead.
+        if q.is_none() {
+            return Err(PyTypeError::new_err(format!(
+                "q is None; give {nq} joint values (robot.neutral() for the neutral configuration)"
+            )));
+        }
         if let Ok(d) = q.cast::<PyDict>() {
             let mut pairs = Vec::with_capacity(d.len());
             for (k, v) in d.iter() {

@@ -391,6 +391,8 @@ def test_shape_nan_and_name_errors() -> None:
         PUMA.fk([0.0] * 5)
     with pytest.raises(fkin.ShapeError):
         PUMA.fk(np.zeros((2, 3, 6)))
+    with pytest.raises(TypeError, match="q is None; give 6 joint values"):
+        PUMA.fk(None)
     Q = PUMA.random(2000, seed=0)
     Q[1500, 2] = np.nan
     Q[700, 4] = np.inf
