@@ -75,8 +75,9 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
                 py,
                 "ConversionError",
                 format!(
-                    "T[{}] is not a rotation: R^T R differs from the identity by {off:.3e} \
-                     (at most 1e-3) and det R = {det:.6}; give poses or rotation matrices",
+                    "T[{}] is not a rotation: R^T R differs from the identity by {off:.6e} \
+                     (more than the 1e-3 allowed), det R = {det:.6}; give poses or rotation \
+                     matrices",
                     out.len()
                 ),
             ));

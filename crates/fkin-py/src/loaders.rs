@@ -524,21 +524,26 @@ pub(crate) fn poe(
             }
         });
     }
-    let joint_names = joint_names.unwrap_or_else(|| (1..=n).map(|i| format!("q{i}")).collect());
-    let lower = lower.unwrap_or_else(|| vec![f64::NEG_INFINITY; n]);
-    let upper = upper.unwrap_or_else(|| vec![f64::INFINITY; n]);
-    if joint_names.len() != n || lower.len() != n || upper.len() != n {
+    // Only what was given is named when its length is wrong.
+    let given = [
+        ("joint_names", joint_names.as_ref().map(Vec::len)),
+        ("lower", lower.as_ref().map(Vec::len)),
+        ("upper", upper.as_ref().map(Vec::len)),
+    ];
+    let wrong: Vec<String> = given
+        .iter()
+        .filter_map(|(what, len)| len.filter(|&l| l != n).map(|l| format!("{what}= has {l}")))
+        .collect();
+    if !wrong.is_empty() {
         return Err(err(
             py,
             "ShapeError",
-            format!(
-                "{n} screws but {} joint names, {} lower and {} upper limits",
-                joint_names.len(),
-                lower.len(),
-                upper.len()
-            ),
+            format!("{n} screws, but {}: give one per screw", wrong.join(", ")),
         ));
     }
+    let joint_names = joint_names.unwrap_or_else(|| (1..=n).map(|i| format!("q{i}")).collect());
+    let lower = lower.unwrap_or_else(|| vec![f64::NEG_INFINITY; n]);
+    let upper = upper.unwrap_or_else(|| vec![f64::INFINITY; n]);
     let chain = PoeChain {
         name: name.to_string(),
         space,

@@ -838,7 +838,6 @@ impl Robot {
                     qs[i * nq..(i + 1) * nq].to_vec(),
                     [ps[3 * i], ps[3 * i + 1], ps[3 * i + 2]],
                 );
-                m.line = i + 1;
                 if let Some(r) = &rot {
                     let r = &r[9 * i..9 * i + 9];
                     m.orientation = Some(fkin::math::Rotation([

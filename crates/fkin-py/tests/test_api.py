@@ -241,6 +241,9 @@ def test_rpy_and_quaternion() -> None:
         for f in (fkin.rpy, fkin.quaternion):
             with pytest.raises(fkin.ConversionError, match="is not a rotation"):
                 f(bad)
+    # Just past the bound: the message shows that it is past it.
+    with pytest.raises(fkin.ConversionError, match=r"by 1\.000\d+e-3 \(more than the 1e-3 allowed\)"):
+        fkin.rpy(np.eye(3) * 1.0005)
     # A rotation rounded to float32, or printed with four decimals, is still one.
     np.testing.assert_allclose(fkin.rpy(T.astype(np.float32)), fkin.rpy(T), atol=1e-6)
     np.testing.assert_allclose(fkin.rpy(np.round(T, 4)), fkin.rpy(T), atol=1e-3)
@@ -259,6 +262,9 @@ def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
     np.testing.assert_allclose(file_robot.fk(q), want, atol=1e-6)
     with pytest.raises(fkin.ShapeError):
         fkin.POE(s[:, :5], m)
+    # Only what was given, and is of the wrong length, is named.
+    with pytest.raises(fkin.ShapeError, match=r"^3 screws, but joint_names= has 1: give one per screw$"):
+        fkin.POE(s, m, joint_names=["a"])
 
 
 def test_load_recognises_files_by_content(tmp_path: Path) -> None:

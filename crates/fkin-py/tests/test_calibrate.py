@@ -86,3 +86,11 @@ def test_bad_calibration_input_is_a_clear_error() -> None:
         NOMINAL.calibrate(Q, P, model="kalman")  # type: ignore[arg-type]
     with pytest.raises(fkin.CalibrationError):
         NOMINAL.calibrate(Q[:2], P[:2])
+    # A NaN is named by its row of the arrays, with no file line.
+    bad = P.copy()
+    bad[5, 1] = np.nan
+    with pytest.raises(fkin.CalibrationError, match=r"measurement 6 \(row 5 of the data\) has a value that is not a finite number"):
+        NOMINAL.calibrate(Q, bad)
+    # Orientations that are no rotations are refused.
+    with pytest.raises(fkin.CalibrationError, match="is not a rotation"):
+        NOMINAL.calibrate(Q, P, 2.0 * np.broadcast_to(np.eye(3), (10, 3, 3)))

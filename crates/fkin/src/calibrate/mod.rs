@@ -124,7 +124,7 @@ pub enum CalibError {
     #[error("no measurements: give at least one line of data")]
     NoMeasurements,
     /// A measurement with the wrong number of joint values.
-    #[error("measurement {} (line {line}) has {got} joint values but the robot has {expected} joints", .index + 1)]
+    #[error("{} has {got} joint values but the robot has {expected} joints", which(*.index, *.line))]
     Length {
         /// 0-based measurement index.
         index: usize,
@@ -136,7 +136,7 @@ pub enum CalibError {
         got: usize,
     },
     /// A NaN or infinite value in a measurement.
-    #[error("measurement {} (line {line}) has a value that is not a finite number", .index + 1)]
+    #[error("{} has a value that is not a finite number", which(*.index, *.line))]
     NonFinite {
         /// 0-based measurement index.
         index: usize,
@@ -144,7 +144,7 @@ pub enum CalibError {
         line: usize,
     },
     /// A measured orientation that is not a rotation matrix.
-    #[error("measurement {} (line {line}): its orientation is not a rotation (RᵀR differs from the identity by {error:.1e}, determinant {determinant:.3}); give a rotation matrix (or a unit quaternion qx, qy, qz, qw)", .index + 1)]
+    #[error("{}: its orientation is not a rotation (RᵀR differs from the identity by {error:.1e}, determinant {determinant:.3}); give a rotation matrix (or a unit quaternion qx, qy, qz, qw)", which(*.index, *.line))]
     NotRotation {
         /// 0-based measurement index.
         index: usize,
@@ -173,6 +173,16 @@ pub enum CalibError {
     /// The solution left the range where numbers are finite.
     #[error("the fit diverged (non-finite values); check the measurement units (--mm, --deg) and frames")]
     Diverged,
+}
+
+/// "measurement 6 (line 7)" for one read from a file; "measurement 6
+/// (row 5 of the data)" for one given in memory (line 0).
+fn which(index: usize, line: usize) -> String {
+    if line > 0 {
+        format!("measurement {} (line {line})", index + 1)
+    } else {
+        format!("measurement {} (row {index} of the data)", index + 1)
+    }
 }
 
 /// Whether a parameter was identified, and if not why.
