@@ -282,6 +282,11 @@ pub struct Batch {
     /// the joint each requested frame rides on, for the error that names
     /// it. `None` for the others, whose outputs are never checked.
     overflow_joints: Option<Vec<String>>,
+    /// For those models, bounds on any pose entry: `a + b · max|q|`, `a`
+    /// from the constant translations, `b` from the joints that translate
+    /// by a multiple of their value. Below the output's range, no output
+    /// is scanned.
+    entry_bound: (f64, f64),
 }
 
 /// Per-thread buffers of a [`Batch`] (joint values, sines, cosines and
@@ -355,6 +360,54 @@ impl Const {
             Const::General(m) => [m[3], m[7], m[11]],
         }
     }
+}
+
+/// The largest `|x|` of finite values, in eight independent lanes (one
+/// running maximum would be a chain of dependent comparisons).
+fn max_abs(xs: &[f64]) -> f64 {
+    let bigger = |m: f64, v: f64| if v > m { v } else { m };
+    let mut m = [0.0f64; 8];
+    let mut it = xs.chunks_exact(8);
+    for c in &mut it {
+        for k in 0..8 {
+            m[k] = bigger(m[k], c[k].abs());
+        }
+    }
+    let tail = it.remainder().iter().fold(0.0, |x, v| bigger(x, v.abs()));
+    m.iter().fold(tail, |x, &v| bigger(x, v))
+}
+
+/// `(a, b)` with every pose entry at most `a + b · max|q|` in magnitude:
+/// rotation entries are at most 1, and a translation is a sum of rotated
+/// constant translations (`a`: their lengths, the largest frame placement
+/// and 3 for the rotation entries) and of joint displacements along unit
+/// axes (`b`: `|scale| · max(1, |pitch|)` summed over the joints, and
+/// `|offset|` folded into `a`). Floating joints' translations are `q`.
+fn entry_bound(model: &Model) -> (f64, f64) {
+    let len = |t: &Transform| t.translation.iter().map(|v| v.abs()).sum::<f64>();
+    let mut a = 3.0;
+    let mut b = 0.0;
+    for j in model.joints() {
+        a += len(&j.placement) + len(&j.post);
+        let pitch = match j.motion {
+            crate::model::Motion::Helical(_, p) => p.abs().max(1.0),
+            _ => 1.0,
+        };
+        match j.source {
+            crate::model::Source::Scalar { scale, offset, .. } => {
+                b += scale.abs() * pitch * 3.0;
+                a += offset.abs() * pitch * 3.0;
+            }
+            crate::model::Source::Block { .. } => b += 3.0,
+            crate::model::Source::None => {}
+        }
+    }
+    a += model
+        .frames()
+        .iter()
+        .map(|f| len(&f.placement))
+        .fold(0.0, f64::max);
+    (a, b)
 }
 
 /// `None` when `t` is exactly the identity (then the product is skipped).
@@ -644,7 +697,18 @@ impl Batch {
                     .map(|f| joints[all[f.0].joint.0].name.clone())
                     .collect()
             }),
+            entry_bound: entry_bound(model),
         }
+    }
+
+    /// Whether some output of `qs` may be beyond `limit`: only then are the
+    /// outputs scanned (a vectorised pass over `qs` decides).
+    fn may_overflow(&self, qs: &[f64], limit: f64) -> bool {
+        if self.overflow_joints.is_none() {
+            return false;
+        }
+        let (a, b) = self.entry_bound;
+        !(a + b * max_abs(qs) <= limit)
     }
 
     /// The first configuration (by row) of `out` (holding `first..` rows)
@@ -652,7 +716,7 @@ impl Batch {
     /// (for `f32`, beyond its range), as the single-call path's
     /// [`FkError::NonFiniteResult`] naming the frame's joint. Only models
     /// that can overflow are checked.
-    fn overflowing<T: Element>(&self, out: &[T], first: usize) -> Result<(), BatchError> {
+    fn overflowing<T: InRange>(&self, out: &[T], first: usize) -> Result<(), BatchError> {
         let Some(names) = &self.overflow_joints else {
             return Ok(());
         };
@@ -839,6 +903,16 @@ impl Batch {
             *work = BatchData::new(self);
         }
         self.eval(work, qs, out, n);
+        self.check_overflow(qs, out)
+    }
+
+    /// After a run: the first configuration of `out` whose pose overflowed,
+    /// when any can have (out of line: the run's own code stays as it was).
+    #[inline(never)]
+    fn check_overflow<T: InRange>(&self, qs: &[f64], out: &[T]) -> Result<(), BatchError> {
+        if !self.may_overflow(qs, T::LIMIT) {
+            return Ok(());
+        }
         self.overflowing(out, 0)
     }
 
@@ -889,14 +963,7 @@ impl Batch {
                 self.eval(work, q, o, rows);
             },
         );
-        if self.overflow_joints.is_some() {
-            out.par_chunks(CHUNK * per)
-                .enumerate()
-                .map(|(c, o)| self.overflowing(o, c * CHUNK))
-                .find_first(|r| r.is_err())
-                .unwrap_or(Ok(()))?;
-        }
-        Ok(())
+        self.check_overflow(qs, out)
     }
 
     /// Dispatches to the widest instruction set the CPU has.
@@ -1202,15 +1269,21 @@ fn dispatch<T: Element>(job: Job<'_, T>) {
 
 /// The number type of an output: `f64`, or `f32` rounded from the `f64`
 /// results.
-trait Element: Copy + Send + Sync + 'static {
+trait Element: InRange + Copy + Send + Sync + 'static {
     /// The bottom row of a 4 × 4 pose.
     const LAST_ROW: [Self; 4];
     /// `x`, rounded to nearest.
     fn from_f64(x: f64) -> Self;
     /// Four values at once (one conversion instruction for `f32`).
     fn from_row(r: [f64; 4]) -> [Self; 4];
+}
+
+/// The range of an output type, for the overflow check after a run.
+trait InRange: Copy + Send + Sync {
     /// Finite and within what the single-call path accepts.
     fn in_range(self) -> bool;
+    /// A bound on pose entries below which every output is in range.
+    const LIMIT: f64;
 }
 
 impl Element for f64 {
@@ -1223,10 +1296,13 @@ impl Element for f64 {
     fn from_row(r: [f64; 4]) -> [f64; 4] {
         r
     }
-    #[inline(always)]
+}
+
+impl InRange for f64 {
     fn in_range(self) -> bool {
         self.abs() <= crate::kernel::MAX_MAGNITUDE
     }
+    const LIMIT: f64 = crate::kernel::MAX_MAGNITUDE;
 }
 
 impl Element for f32 {
@@ -1239,10 +1315,13 @@ impl Element for f32 {
     fn from_row(r: [f64; 4]) -> [f32; 4] {
         [r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]
     }
-    #[inline(always)]
+}
+
+impl InRange for f32 {
     fn in_range(self) -> bool {
         self.is_finite()
     }
+    const LIMIT: f64 = 1e37;
 }
 
 /// Multiply-add as the evaluation does it: fused where the CPU has FMA;
