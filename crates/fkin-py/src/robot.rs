@@ -763,6 +763,28 @@ impl Robot {
                 x.samples + 1
             ));
         }
+        // Joints off the base-to-tip chain (a gripper's fingers) are not in
+        // the table: say which, since q loses them.
+        let kept: Vec<&str> = x.table.rows.iter().map(|r| r.name.as_str()).collect();
+        let left: Vec<&str> = self
+            .model
+            .variables()
+            .iter()
+            .map(|v| v.name.as_str())
+            .filter(|n| !kept.contains(n))
+            .collect();
+        if !left.is_empty() {
+            warnings.push(format!(
+                "the DH table holds the {} joints from the base to '{}'; {} {} not on that chain \
+                 and left out (nq {} → {})",
+                kept.len(),
+                self.model.frames()[tip.0].name,
+                left.join(", "),
+                if left.len() == 1 { "is" } else { "are" },
+                self.model.nq(),
+                kept.len()
+            ));
+        }
         for w in &warnings {
             crate::warn(py, w)?;
         }

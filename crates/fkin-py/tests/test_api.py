@@ -465,6 +465,26 @@ def test_to_dh_to_urdf_to_toml_round_trips(tmp_path: Path) -> None:
         fkin.load(urdf).to_toml()
 
 
+GRIPPER_ARM = """<robot name="g">
+<link name="base"/><link name="l1"/><link name="l2"/><link name="tool"/><link name="f1"/><link name="f2"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="t" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0.3 0 0"/></joint>
+<joint name="finger1" type="prismatic"><parent link="l2"/><child link="f1"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+<joint name="finger2" type="prismatic"><parent link="l2"/><child link="f2"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/><mimic joint="finger1"/></joint>
+</robot>"""
+
+
+def test_to_dh_says_which_joints_it_leaves_out(tmp_path: Path) -> None:
+    path = tmp_path / "g.urdf"
+    path.write_text(GRIPPER_ARM)
+    arm = fkin.load(path)
+    assert arm.nq == 3
+    with pytest.warns(UserWarning, match=r"the DH table holds the 2 joints from the base to '\w+'; finger1 is not on that chain and left out \(nq 3 → 2\)"):
+        table = arm.to_dh()
+    assert table.nq == 2
+
+
 def test_detect_finds_a_standard_table_labelled_modified() -> None:
     sdh = fkin.robot("puma560-sdh")
     Q = sdh.random(6, seed=2)
