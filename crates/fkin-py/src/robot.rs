@@ -986,11 +986,18 @@ impl Robot {
     fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
         match &self.dh {
             Some(t) => Ok(t.to_toml()),
+            // A POE robot (a POE file, fkin.POE) writes its POE file.
+            None if self.source == "POE" => {
+                fkin::poe::PoeChain::from_model(&self.model, self.model.end_effector())
+                    .map(|c| c.to_toml())
+                    .map_err(|e| err(py, "ConversionError", e.to_string()))
+            }
             None => Err(err(
                 py,
                 "ConversionError",
                 format!(
-                    "robot '{}' is not a DH table; robot.to_dh() gives one",
+                    "robot '{}' is neither a DH table nor a POE chain; robot.to_dh() gives a DH \
+                     table to write",
                     self.model.name()
                 ),
             )),

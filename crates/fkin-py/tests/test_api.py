@@ -249,7 +249,7 @@ def test_rpy_and_quaternion() -> None:
     np.testing.assert_allclose(fkin.rpy(np.round(T, 4)), fkin.rpy(T), atol=1e-3)
 
 
-def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
+def test_poe_space_and_body_give_modern_robotics_fkinspace_example(tmp_path: Path) -> None:
     m = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]], dtype=float)
     s = np.array([[0, 0, 1, 4, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, -1, -6, 0, -0.1]], dtype=float)
     b = np.array([[0, 0, -1, 2, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 1, 0, 0, 0.1]], dtype=float)
@@ -260,6 +260,13 @@ def test_poe_space_and_body_give_modern_robotics_fkinspace_example() -> None:
     file_robot = fkin.load(REPO / "examples/mr-3r.toml")
     assert file_robot.source == "POE"
     np.testing.assert_allclose(file_robot.fk(q), want, atol=1e-6)
+    # A POE robot writes its POE file, which loads back to the same poses.
+    for robot in (file_robot, fkin.POE(s, m)):
+        path = tmp_path / "written.toml"
+        path.write_text(robot.to_toml())
+        again = fkin.load(path)
+        assert again.source == "POE"
+        np.testing.assert_allclose(again.fk(q), robot.fk(q), atol=1e-12)
     with pytest.raises(fkin.ShapeError):
         fkin.POE(s[:, :5], m)
     # Only what was given, and is of the wrong length, is named.
