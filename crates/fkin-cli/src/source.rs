@@ -424,15 +424,7 @@ pub fn read_sdf(
     if floating_base {
         options = options.with_floating_base();
     }
-    // A file that cannot be opened has no line to point at.
-    if let Err(e) = std::fs::metadata(path) {
-        if !is_stream(path) {
-            return Err(CliError(format!(
-                "cannot read SDFormat file '{}': {e}",
-                path.display()
-            )));
-        }
-    }
+    check_readable(path, "SDFormat file")?;
     let sdf = if is_stream(path) {
         let text = read_text(path, "SDFormat file")?;
         fkin::sdf::parse_str(&text, &path.display().to_string(), &options)
@@ -473,6 +465,19 @@ static STREAMS: std::sync::Mutex<Vec<(PathBuf, std::sync::Arc<[u8]>)>> =
 /// neither a regular file nor a folder, so readable once only.
 pub fn is_stream(path: &std::path::Path) -> bool {
     is_stdin(path) || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+/// For the readers that open their file themselves (MJCF and SDFormat,
+/// which follow includes): a file that cannot be opened is one `cannot
+/// read` line, as [`read_text`] says it, not an error at a made-up line.
+pub fn check_readable(path: &std::path::Path, kind: &str) -> Result<(), CliError> {
+    match std::fs::metadata(path) {
+        Err(e) if !is_stream(path) => Err(CliError(format!(
+            "cannot read {kind} '{}': {e}",
+            path.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// `-`: the standard input, as a robot file.

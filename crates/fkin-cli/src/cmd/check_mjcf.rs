@@ -90,15 +90,7 @@ pub fn load(path: &Path) -> Result<Robot, CliError> {
 /// [`load`]; with `note`, the note on what is not enforced (`fkin check`
 /// lists it itself).
 fn load_with(path: &Path, note: bool) -> Result<Robot, CliError> {
-    // A file that cannot be opened has no line to point at.
-    if let Err(e) = std::fs::metadata(path) {
-        if !crate::source::is_stream(path) {
-            return Err(CliError(format!(
-                "cannot read MJCF file '{}': {e}",
-                path.display()
-            )));
-        }
-    }
+    crate::source::check_readable(path, "MJCF file")?;
     let m = if crate::source::is_stream(path) {
         let text = crate::source::read_text(path, "MJCF file")?;
         fkin::mjcf::parse(&text, &path.display().to_string(), &Options::default())

@@ -368,11 +368,12 @@ fn an_overflowing_pose_is_an_error_by_row_as_in_the_single_call() {
             .unwrap_err();
         assert!(matches!(e32, BatchError::Row { row: 1, .. }), "{e32}");
     }
-    // Rows in range: no error, and revolute arms are never checked.
-    let mut out = vec![0.0; Batch::all_frames(&model, Layout::Position).output_len(2)];
-    Batch::all_frames(&model, Layout::Position)
+    // Large rows still in range: no error.
+    let batch = Batch::all_frames(&model, Layout::Position);
+    let mut out = vec![0.0; batch.output_len(2)];
+    batch
         .run(
-            &mut BatchData::new(&Batch::all_frames(&model, Layout::Position)),
+            &mut BatchData::new(&batch),
             &[1e10, 1e10, -3.0, 4.0],
             &mut out,
         )
