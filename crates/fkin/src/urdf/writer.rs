@@ -415,7 +415,9 @@ impl Names {
 /// A URDF document for any model: links for its link and tool frames,
 /// joints for its moving joints, fixed joints for the rest (see the module
 /// docs for joints with a post transform). Movable joints are written in
-/// configuration order, so the document's `q` is the model's.
+/// configuration order, so the document's `q` is the model's, and the
+/// joints in the model's frame order where that allows, so that the model
+/// read back lists its frames in the same order.
 ///
 /// # Errors
 /// [`WriteError::Unsupported`] for helical joints.
@@ -500,7 +502,17 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
     };
     let mut order: Vec<usize> = (1..joints.len()).collect();
     order.sort_by_key(|&id| (first_var(id), id));
-    for id in order {
+    // Where each joint's first frame is: the document is written in the
+    // model's frame order when that keeps the configuration order, so that
+    // reading it back gives the frames in the same order.
+    let mut first_frame = vec![usize::MAX; joints.len()];
+    for (i, f) in frames.iter().enumerate().rev() {
+        first_frame[f.joint.0] = i;
+    }
+    // Per written joint: its first frame, and its first variable (none for
+    // fixed and mimic joints).
+    let mut keys: Vec<(usize, Option<usize>)> = Vec::with_capacity(frames.len());
+    for &id in &order {
         let j = &joints[id];
         let parent_post = joints[j.parent.0].post;
         let o = parent_post * j.placement;
@@ -548,12 +560,17 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
             at: 0,
         });
         doc.joints.push(joint);
+        keys.push((
+            first_frame[id],
+            Some(first_var(id)).filter(|&v| v != usize::MAX),
+        ));
     }
     // Fixed joints for every other link and tool frame.
     for (i, f) in frames.iter().enumerate() {
         if !is_link(f.kind) || i == root || primary[f.joint.0] == Some(i) {
             continue;
         }
+        keys.push((i, None));
         let name = match i.checked_sub(1).map(|p| &frames[p]) {
             Some(p)
                 if p.kind == FrameKind::FixedJoint
@@ -574,7 +591,62 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
         joint.origin = Origin::from_transform(&(post * f.placement));
         doc.joints.push(joint);
     }
+    in_frame_order(&mut doc.joints, &keys);
     Ok(doc)
+}
+
+/// Orders `joints` as the model's frames when that keeps the configuration
+/// order. `keys` holds, per joint, the index of its first frame in the
+/// model and its first variable (none for fixed and mimic joints).
+///
+/// The URDF reader numbers the variables in document order and lists the
+/// frames depth first, each link's children in document order. So the
+/// model read back has the frames of `model` in its order when the
+/// document lists the moving joints in configuration order and each link's
+/// child joints in frame order: the first order here that meets both, the
+/// earliest frame first. When none does (variables in an order that no
+/// URDF can give, as an MJCF or SDFormat file may have), the configuration
+/// order wins and `joints` is left as it is.
+fn in_frame_order(joints: &mut Vec<Joint>, keys: &[(usize, Option<usize>)]) {
+    use std::cmp::Reverse;
+    let n = joints.len();
+    let mut next: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut before = vec![0usize; n];
+    let mut chain = |mut order: Vec<usize>, by: &dyn Fn(usize) -> usize| {
+        order.sort_by_key(|&i| by(i));
+        for w in order.windows(2) {
+            next[w[0]].push(w[1]);
+            before[w[1]] += 1;
+        }
+    };
+    chain((0..n).filter(|&i| keys[i].1.is_some()).collect(), &|i| {
+        keys[i].1.unwrap_or(usize::MAX)
+    });
+    let mut children: std::collections::BTreeMap<&str, Vec<usize>> = Default::default();
+    for (i, j) in joints.iter().enumerate() {
+        children.entry(j.parent.as_str()).or_default().push(i);
+    }
+    for (_, c) in children {
+        chain(c, &|i| keys[i].0);
+    }
+    let mut ready: std::collections::BinaryHeap<Reverse<(usize, usize)>> = (0..n)
+        .filter(|&i| before[i] == 0)
+        .map(|i| Reverse((keys[i].0, i)))
+        .collect();
+    let mut order = Vec::with_capacity(n);
+    while let Some(Reverse((_, i))) = ready.pop() {
+        order.push(i);
+        for &k in &next[i] {
+            before[k] -= 1;
+            if before[k] == 0 {
+                ready.push(Reverse((keys[k].0, k)));
+            }
+        }
+    }
+    if order.len() == n {
+        let mut taken: Vec<Option<Joint>> = joints.drain(..).map(Some).collect();
+        joints.extend(order.iter().filter_map(|&i| taken[i].take()));
+    }
 }
 
 /// The URDF XML of a model (see [`document_from_model`]).

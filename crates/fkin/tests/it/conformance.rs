@@ -97,6 +97,19 @@ fn every_example_robot_data_urdf_matches_pinocchio_or_is_rejected_precisely() {
                 let exported =
                     urdf::load_model(&exported, "exported.urdf", &ModelOptions::default())
                         .expect("exported model loads");
+                // Read back, the export has the same frames and variables
+                // in the same order.
+                let names = |m: &fkin::Model| {
+                    let frames: Vec<String> = m.frames().iter().map(|f| f.name.clone()).collect();
+                    let vars: Vec<String> = m.variables().iter().map(|v| v.name.clone()).collect();
+                    (frames, vars)
+                };
+                if names(&model) != names(&exported) {
+                    failures.push(format!(
+                        "{name}: the exported URDF reads back with its frames or variables in \
+                         another order"
+                    ));
+                }
                 let Some(reference) = case["reference"].as_str() else {
                     failures.push(format!(
                         "{name}: no Pinocchio reference ({})",

@@ -811,6 +811,55 @@ fn model_to_urdf_keeps_kinematics_of_every_link() {
     assert_same_links(&model, &back, 100, "all_joint_types");
 }
 
+/// Frame and variable names of a model, in its order.
+fn frame_and_variable_names(m: &Model) -> (Vec<String>, Vec<String>) {
+    (
+        m.frames().iter().map(|f| f.name.clone()).collect(),
+        m.variables().iter().map(|v| v.name.clone()).collect(),
+    )
+}
+
+#[test]
+fn an_exported_urdf_reads_back_with_the_frames_and_variables_in_their_order() {
+    // Fixed joints between moving ones (a tool flange, then a finger) and
+    // trees: the export used to put every fixed joint last, so the frames
+    // read back came in another order.
+    for name in [
+        "all_joint_types.urdf",
+        "wide_tree.urdf",
+        "two_link_arm.urdf",
+    ] {
+        let (text, file) = read(name);
+        let model = urdf::load_model(&text, &file, &ModelOptions::default()).expect("model");
+        let written = urdf::writer::model_to_urdf(&model).expect("write");
+        let back = urdf::load_model(&written, "written.urdf", &ModelOptions::default())
+            .unwrap_or_else(|e| panic!("{}\n{written}", e.with_source()));
+        assert_eq!(
+            frame_and_variable_names(&model),
+            frame_and_variable_names(&back),
+            "{name}\n{written}"
+        );
+    }
+    // A link whose first child is fixed and whose second moves.
+    let text = r#"<robot name="r">
+  <link name="base"/><link name="a"/><link name="flange"/><link name="b"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="flange_joint" type="fixed"><parent link="a"/><child link="flange"/>
+    <origin xyz="0 0 0.1"/></joint>
+  <joint name="j2" type="prismatic"><parent link="a"/><child link="b"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let model = urdf::load_model(text, "r.urdf", &ModelOptions::default()).expect("model");
+    let written = urdf::writer::model_to_urdf(&model).expect("write");
+    let back = urdf::load_model(&written, "written.urdf", &ModelOptions::default()).expect("back");
+    assert_eq!(
+        frame_and_variable_names(&model),
+        frame_and_variable_names(&back),
+        "{written}"
+    );
+}
+
 #[test]
 fn every_builtin_dh_robot_exports_to_urdf_with_identical_fk() {
     for (name, _) in fkin::robots::ALL {
