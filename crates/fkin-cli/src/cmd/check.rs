@@ -89,6 +89,19 @@ fn error_json(message: &str, file: &str) -> serde_json::Value {
 
 /// `fkin check` proper.
 fn check(args: &Args, out: &mut impl Write) -> CliResult {
+    // A file that cannot be opened cannot say what it is: only a name that
+    // says it names the format.
+    let ext = args
+        .file
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let kind = match ext.as_deref() {
+        Some("urdf" | "xacro") => "URDF",
+        Some("sdf" | "world") => "SDFormat file",
+        Some("mjcf") => "MJCF file",
+        _ => "robot file",
+    };
+    crate::source::check_readable(&args.file, kind)?;
     if super::check_mjcf::is_mjcf(&args.file) {
         return super::check_mjcf::run(&args.file, args.quiet, args.format == Format::Json, out);
     }

@@ -593,6 +593,23 @@ fn a_missing_mjcf_or_sdf_file_is_one_line_not_a_made_up_place() {
 }
 
 #[test]
+fn check_of_a_missing_file_names_a_format_only_when_the_name_does() {
+    for (file, kind) in [
+        ("/nonexistent/robot.xml", "robot file"),
+        ("/nonexistent/robot", "robot file"),
+        ("/nonexistent/robot.urdf", "URDF"),
+        ("/nonexistent/robot.sdf", "SDFormat file"),
+    ] {
+        let (code, _, err) = fkin(&["check", file]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.starts_with(&format!("fkin: error: cannot read {kind} '{file}': ")),
+            "{file}: {err}"
+        );
+    }
+}
+
+#[test]
 fn an_infinite_range_bound_is_said_to_be_not_finite() {
     let (code, _, err) = fkin(&["workspace", "--range", "q1=-inf:1"]);
     assert_eq!(code, 2, "{err}");
