@@ -1,5 +1,7 @@
-//! numpy in and out: float64 C-contiguous arrays are read in place, anything
-//! else array-like is converted once by `numpy.ascontiguousarray`.
+//! numpy in and out: float64 C-contiguous arrays are read in place, any
+//! other array-like of real numbers (floats, integers) is converted once by
+//! `numpy.ascontiguousarray`; complex, boolean, string and object arrays
+//! are a `TypeError`.
 
 use numpy::{
     PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
@@ -21,15 +23,35 @@ pub(crate) fn read_f64<'py>(
                 .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")));
         }
     }
-    let converted = py
-        .import("numpy")?
-        .call_method1("ascontiguousarray", (obj, "float64"))
-        .map_err(|e| {
-            pyo3::exceptions::PyTypeError::new_err(format!(
-                "{what}: cannot be read as an array of numbers ({})",
-                e.value(py)
-            ))
-        })?;
+    let numpy = py.import("numpy")?;
+    let not_numbers = |e: PyErr| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what}: cannot be read as an array of numbers ({})",
+            e.value(py)
+        ))
+    };
+    // Real numbers only: numpy would take the real part of complex values
+    // (with a warning), parse strings and read booleans as 0 and 1.
+    let array = numpy.call_method1("asarray", (obj,)).map_err(not_numbers)?;
+    let dtype = array.getattr("dtype")?;
+    let kind: String = dtype.getattr("kind")?.extract()?;
+    let why = match kind.as_str() {
+        "f" | "i" | "u" => None,
+        "c" => Some("holds complex numbers; joint values and poses are real (pass .real if the imaginary parts are zero)"),
+        "b" => Some("holds booleans, not numbers"),
+        "U" | "S" => Some("holds strings, not numbers; convert them first, e.g. numpy.asarray(x, dtype=float)"),
+        "O" => Some("holds Python objects (mixed or non-numeric entries); pass numbers, e.g. numpy.asarray(x, dtype=float)"),
+        _ => Some("does not hold numbers"),
+    };
+    if let Some(why) = why {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what}: {why} (dtype {})",
+            dtype.str()?
+        )));
+    }
+    let converted = numpy
+        .call_method1("ascontiguousarray", (array, "float64"))
+        .map_err(not_numbers)?;
     let a = converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|e| pyo3::exceptions::PyTypeError::new_err(format!("{what}: {e}")))?;

@@ -9,6 +9,7 @@ mod arrays;
 mod batch;
 mod errors;
 mod loaders;
+mod pickle;
 mod robot;
 mod workspace;
 
@@ -340,6 +341,7 @@ fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(detect, m)?)?;
     m.add_function(wrap_pyfunction!(_bench_forward, m)?)?;
+    m.add_function(wrap_pyfunction!(pickle::_restore_robot, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -14,6 +14,7 @@ use pyo3::types::{PyDict, PySequence};
 
 use crate::arrays::read_f64;
 use crate::errors::{err, file_err, model_err};
+use crate::pickle::Recipe;
 use crate::robot::Robot;
 
 /// What a robot file holds, judged from its content.
@@ -119,7 +120,7 @@ fn read_urdf(
     package_dirs: &[PathBuf],
     xacro_args: &[(String, String)],
     options: &ModelOptions,
-) -> PyResult<(fkin::Model, Vec<String>)> {
+) -> PyResult<(fkin::Model, Vec<String>, Recipe)> {
     let mut file = path.display().to_string();
     let mut warnings: Vec<String> = Vec::new();
     let expanded;
@@ -173,7 +174,12 @@ fn read_urdf(
         warnings.push(w.to_string());
     }
     let model = urdf.build(text, &file, options).map_err(urdf_err)?;
-    Ok((model, warnings))
+    let recipe = Recipe::Urdf {
+        text: text.to_string(),
+        file,
+        floating_base: options.floating_base.clone(),
+    };
+    Ok((model, warnings, recipe))
 }
 
 fn args_vec(args: Option<BTreeMap<String, String>>) -> Vec<(String, String)> {
@@ -222,8 +228,9 @@ pub(crate) fn load(
             } else {
                 ModelOptions::default()
             };
-            let (model, warnings) = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
-            let mut robot = Robot::new(model, None, "URDF");
+            let (model, warnings, recipe) =
+                read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
+            let mut robot = Robot::new(model, None, "URDF").with_recipe(recipe);
             robot.warnings = warnings;
             Ok(robot)
         }
@@ -276,7 +283,7 @@ pub(crate) fn load(
                     None,
                 )
             })?;
-            Ok(Robot::new(model, None, "POE"))
+            Ok(Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain)))
         }
     }
 }
@@ -296,7 +303,7 @@ pub(crate) fn check(
         Kind::Urdf | Kind::Xacro => {
             let dirs = package_dirs.unwrap_or_default();
             let options = ModelOptions::default();
-            let (_, warnings) =
+            let (_, warnings, _) =
                 read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args), &options)?;
             Ok(warnings)
         }
@@ -553,5 +560,5 @@ pub(crate) fn poe(
     };
     let model =
         fkin::convert::poe_to_model(&chain).map_err(|e| err(py, "ModelError", e.to_string()))?;
-    Ok(Robot::new(model, None, "POE"))
+    Ok(Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain)))
 }

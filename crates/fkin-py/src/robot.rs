@@ -15,6 +15,7 @@ use pyo3::types::{PyDict, PyString};
 use crate::arrays::{out_array, read_f64};
 use crate::batch::{self, BatchError, Output, Threads};
 use crate::errors::{err, fk_err, jacobian_err};
+use crate::pickle::Recipe;
 
 /// A robot: its compiled kinematic model, from a built-in, a DH table, a
 /// product of exponentials or a URDF file. Immutable; share it freely
@@ -30,6 +31,8 @@ pub(crate) struct Robot {
     pub(crate) warnings: Vec<String>,
     /// Batch programs and buffers reused between calls.
     pub(crate) cache: batch::Cache,
+    /// What it is rebuilt from when unpickled.
+    pub(crate) recipe: Recipe,
 }
 
 impl Robot {
@@ -40,7 +43,15 @@ impl Robot {
             dh,
             source,
             warnings: Vec::new(),
+            recipe: Recipe::Dh,
         }
+    }
+
+    /// The robot rebuilt from `recipe` when unpickled (a DH robot's is its
+    /// table).
+    pub(crate) fn with_recipe(mut self, recipe: Recipe) -> Self {
+        self.recipe = recipe;
+        self
     }
 
     /// The frame called `name`, or the end effector.
@@ -911,9 +922,9 @@ impl Robot {
             .map_err(|e| fail(e.to_string()))?;
         let calibrated = match (model, c.chain.to_dh_table()) {
             ("poe", _) | (_, None) => {
-                let m = fkin::convert::poe_to_model(&c.chain.to_poe())
-                    .map_err(|e| fail(e.to_string()))?;
-                Robot::new(m, None, "POE")
+                let chain = c.chain.to_poe();
+                let m = fkin::convert::poe_to_model(&chain).map_err(|e| fail(e.to_string()))?;
+                Robot::new(m, None, "POE").with_recipe(Recipe::Poe(chain))
             }
             (_, Some(t)) => {
                 let m = t.to_model().map_err(|e| fail(e.to_string()))?;
@@ -1041,6 +1052,15 @@ impl Robot {
         }
         s.push_str(&format!("end effector: {}", self.end_effector()));
         s
+    }
+
+    /// Pickling (multiprocessing, joblib, dask): the robot is rebuilt from
+    /// its DH table, screws or URDF text, to the same poses bit for bit.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        crate::pickle::reduce(py, self)
     }
 
     fn __repr__(&self) -> String {

@@ -425,6 +425,22 @@ def test_shape_nan_and_name_errors() -> None:
     assert issubclass(fkin.UnknownNameError, LookupError)
     with pytest.raises(TypeError):
         PUMA.fk(["a"] * 6)
+    # Real numbers only: numpy alone would drop imaginary parts (with a
+    # warning), parse strings and read booleans as 0 and 1.
+    for q, why in [
+        (np.array([0.1 + 2j, 0, 0, 0, 0, 0]), "holds complex numbers"),
+        (np.array(["0.1", "0", "0", "0", "0", "0"]), "holds strings"),
+        (["0.1", 0, 0, 0, 0, 0], "holds strings"),
+        (np.array([True] * 6), "holds booleans"),
+        (np.array([0.1, None, 0, 0, 0, 0], dtype=object), "holds Python objects"),
+    ]:
+        with pytest.raises(TypeError, match=f"^q: {why}"):
+            PUMA.fk(q)
+    with pytest.raises(TypeError, match="^positions: holds complex numbers"):
+        PUMA.calibrate(PUMA.random(20, seed=1), np.zeros((20, 3), dtype=complex))
+    # Integers and float32 are numbers.
+    assert np.array_equal(PUMA.fk(np.zeros(6, dtype=np.int64)), PUMA.fk(np.zeros(6)))
+    assert np.array_equal(PUMA.fk(np.zeros(6, dtype=np.float32)), PUMA.fk(np.zeros(6)))
     with pytest.raises(TypeError, match="not both"):
         PUMA.fk(Q[0], "link1", frames="all")
     with pytest.raises(ValueError, match="threads="):
@@ -678,3 +694,63 @@ def test_manipulability_defaults_agree_with_the_cli(fkin_cli: str) -> None:
     m = json.loads(cli.stdout)["manipulability"]
     assert m["axes"] == "trans"
     assert panda.manipulability(q) == pytest.approx(m["value"], rel=1e-12)
+
+
+def _fk_of_spawned_process(robot: fkin.Robot, q: np.ndarray) -> np.ndarray:
+    return robot.fk(q, frames="all")
+
+
+def test_a_pickled_robot_gives_the_same_poses_bit_for_bit(erd_share: Path) -> None:
+    import pickle
+
+    robots_dir = erd_share / "example-robot-data" / "robots"
+    m = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]], dtype=float)
+    s = np.array([[0, 0, 1, 4, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, -1, -6, 0, -0.1]], dtype=float)
+    panda = fkin.load(robots_dir / "panda_description/urdf/panda.urdf")
+    with pytest.warns(UserWarning, match="left out"):
+        panda_dh = panda.to_dh()
+    robots = [
+        fkin.robot("puma560"),
+        fkin.robot("stanford"),
+        PUMA,
+        fkin.DH([{"a": 0.3, "alpha": 0.1, "d": 0.2, "type": "prismatic"}], convention="standard",
+                base=np.diag([1.0, -1.0, -1.0, 1.0]), tool=np.eye(4)),
+        fkin.load(REPO / "examples/mr-3r.toml"),
+        fkin.POE(s, m, joint_names=["a", "b", "c"], lower=[-1, -2, -3], upper=[1, 2, 3]),
+        panda,
+        panda_dh,
+        fkin.load(robots_dir / "talos_data/robots/talos_reduced.urdf", floating_base=True),
+        fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=[XACRO / "share"], xacro_args={"prefix": "left_"}),
+    ]
+    for robot in robots:
+        again = pickle.loads(pickle.dumps(robot))
+        assert repr(again) == repr(robot)
+        assert (again.source, again.warnings) == (robot.source, robot.warnings)
+        assert (again.frame_names, again.joint_names) == (robot.frame_names, robot.joint_names)
+        np.testing.assert_array_equal(again.lower, robot.lower)
+        np.testing.assert_array_equal(again.upper, robot.upper)
+        Q = robot.random(64, seed=5)
+        assert np.array_equal(again.fk(Q, frames="all"), robot.fk(Q, frames="all")), repr(robot)
+        assert np.array_equal(again.jacobian(Q), robot.jacobian(Q)), repr(robot)
+    with pytest.raises(ValueError, match="not a pickled fkin.Robot"):
+        fkin._fkin._restore_robot(("something else", 1, "DH", [], "dh", ()))
+    # Through a process pool that spawns fresh interpreters.
+    import concurrent.futures
+    import multiprocessing
+
+    Q = panda.random(8, seed=2)
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        there = pool.submit(_fk_of_spawned_process, panda, Q).result()
+    assert np.array_equal(there, panda.fk(Q, frames="all"))
+
+
+def test_to_urdf_reads_back_with_the_frames_in_their_order(tmp_path: Path, erd_share: Path) -> None:
+    robots_dir = erd_share / "example-robot-data" / "robots"
+    for name in ("panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_robot.urdf"):
+        robot = fkin.load(robots_dir / name)
+        path = tmp_path / "written.urdf"
+        path.write_text(robot.to_urdf())
+        again = fkin.load(path)
+        assert (again.frame_names, again.joint_names) == (robot.frame_names, robot.joint_names)
+        Q = robot.random(16, seed=1)
+        np.testing.assert_allclose(again.fk(Q, frames="all"), robot.fk(Q, frames="all"), atol=1e-12)
