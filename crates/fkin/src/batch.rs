@@ -349,6 +349,11 @@ enum Const {
     /// 21 multiply-adds. URDF origins with one non-zero roll, pitch or yaw
     /// and DH's `Rx(α)·Tx(a)` are of this kind.
     Axis { k: usize, r: [f64; 4], t: [f64; 3] },
+    /// An exact quarter turn `n` · 90° (`n` = 1, 2, 3) about coordinate axis
+    /// `k` and a translation: the two columns are renamed and negated, no
+    /// product (9 multiply-adds, for the translation). Panda's `Rx(±π/2)`
+    /// origins and DH's α = ±π/2 are of this kind.
+    Quarter { k: usize, n: usize, t: [f64; 3] },
     /// Any rigid transform, 3 × 4 row-major: 36.
     General([f64; 12]),
 }
@@ -356,7 +361,7 @@ enum Const {
 impl Const {
     fn translation(&self) -> [f64; 3] {
         match self {
-            Const::Translation(t) | Const::Axis { t, .. } => *t,
+            Const::Translation(t) | Const::Axis { t, .. } | Const::Quarter { t, .. } => *t,
             Const::General(m) => [m[3], m[7], m[11]],
         }
     }
@@ -377,17 +382,18 @@ fn max_abs(xs: &[f64]) -> f64 {
     m.iter().fold(tail, |x, &v| bigger(x, v))
 }
 
-/// `(a, b)` with every pose entry at most `a + b · max|q|` in magnitude:
+/// `(a, b)` with every pose entry at most `a + b · max|q|` in magnitude
+/// (over the `needed` joints, those the batch evaluates):
 /// rotation entries are at most 1, and a translation is a sum of rotated
 /// constant translations (`a`: their lengths, the largest frame placement
 /// and 3 for the rotation entries) and of joint displacements along unit
 /// axes (`b`: `|scale| · max(1, |pitch|)` summed over the joints, and
 /// `|offset|` folded into `a`). Floating joints' translations are `q`.
-fn entry_bound(model: &Model) -> (f64, f64) {
+fn entry_bound(model: &Model, needed: &[bool]) -> (f64, f64) {
     let len = |t: &Transform| t.translation.iter().map(|v| v.abs()).sum::<f64>();
     let mut a = 3.0;
     let mut b = 0.0;
-    for j in model.joints() {
+    for (j, _) in model.joints().iter().zip(needed).filter(|(_, n)| **n) {
         a += len(&j.placement) + len(&j.post);
         let pitch = match j.motion {
             crate::model::Motion::Helical(_, p) => p.abs().max(1.0),
@@ -412,9 +418,17 @@ fn entry_bound(model: &Model) -> (f64, f64) {
 
 /// `None` when `t` is exactly the identity (then the product is skipped).
 fn constant(t: &Transform) -> Option<Const> {
-    use crate::kernel::{axis_of, PURE_TRANSLATION};
+    use crate::kernel::{axis_of, quarter_of, PURE_TRANSLATION};
     if *t == Transform::IDENTITY {
         return None;
+    }
+    let quarter = usize::from(quarter_of(t));
+    if quarter > 0 {
+        return Some(Const::Quarter {
+            k: (quarter - 1) / 3,
+            n: (quarter - 1) % 3 + 1,
+            t: t.translation,
+        });
     }
     Some(match axis_of(t) {
         PURE_TRANSLATION => Const::Translation(t.translation),
@@ -691,13 +705,22 @@ impl Batch {
             write_start,
             frame_ids: frames.to_vec(),
             layout,
-            overflow_joints: model.overflow_check().then(|| {
+            // Only the joints evaluated can overflow an output: panda's
+            // fingers, prismatic, do not move its hand.
+            overflow_joints: crate::model::needs_overflow_check(
+                joints
+                    .iter()
+                    .zip(&needed)
+                    .filter(|(_, n)| **n)
+                    .map(|(j, _)| j),
+            )
+            .then(|| {
                 frames
                     .iter()
                     .map(|f| joints[all[f.0].joint.0].name.clone())
                     .collect()
             }),
-            entry_bound: entry_bound(model),
+            entry_bound: entry_bound(model, &needed),
         }
     }
 
@@ -1472,7 +1495,39 @@ fn mul_pc<F: MulAdd>(p: &mut P, c: &Const) {
         Const::Axis { k: 0, r, t } => mul_axis::<F, 0>(p, r, t),
         Const::Axis { k: 1, r, t } => mul_axis::<F, 1>(p, r, t),
         Const::Axis { r, t, .. } => mul_axis::<F, 2>(p, r, t),
+        Const::Quarter { k, n, t } => match (k, n) {
+            (0, 1) => mul_quarter::<F, 0, 1>(p, t),
+            (0, 2) => mul_quarter::<F, 0, 2>(p, t),
+            (0, _) => mul_quarter::<F, 0, 3>(p, t),
+            (1, 1) => mul_quarter::<F, 1, 1>(p, t),
+            (1, 2) => mul_quarter::<F, 1, 2>(p, t),
+            (1, _) => mul_quarter::<F, 1, 3>(p, t),
+            (_, 1) => mul_quarter::<F, 2, 1>(p, t),
+            (_, 2) => mul_quarter::<F, 2, 2>(p, t),
+            _ => mul_quarter::<F, 2, 3>(p, t),
+        },
         Const::Translation(t) => translate::<F>(p, t),
+    }
+}
+
+/// `p = p · c` for a [`Const::Quarter`] of `N` quarter turns about axis
+/// `K`: with `R_ii = R_jj = c` and `R_ji = −R_ij = s` exactly 0 or ±1, the
+/// columns `a_i c + a_j s` and `a_j c − a_i s` are `a_j` and `−a_i` (N =
+/// 1), `−a_i` and `−a_j` (N = 2), `−a_j` and `a_i` (N = 3): the products
+/// of [`mul_axis`] without the terms that are exactly zero.
+#[inline(always)]
+fn mul_quarter<F: MulAdd, const K: usize, const N: usize>(p: &mut P, t: &[f64; 3]) {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let neg = |v: V| -> V { std::array::from_fn(|l| -v[l]) };
+    for r in 0..3 {
+        let a = [p[4 * r], p[4 * r + 1], p[4 * r + 2], p[4 * r + 3]];
+        p[4 * r + 3] = translate_row::<F>(a, t);
+        let (ai, aj) = (a[i], a[j]);
+        (p[4 * r + i], p[4 * r + j]) = match N {
+            1 => (aj, neg(ai)),
+            2 => (neg(ai), neg(aj)),
+            _ => (neg(aj), ai),
+        };
     }
 }
 
@@ -1851,6 +1906,15 @@ impl<F: MulAdd, const K: usize> Step<F> for PreAxis<'_, K> {
     }
 }
 
+/// `N` quarter turns about coordinate axis `K` and a translation.
+struct PreQuarter<'a, const K: usize, const N: usize>(&'a [f64; 3]);
+impl<F: MulAdd, const K: usize, const N: usize> Step<F> for PreQuarter<'_, K, N> {
+    #[inline(always)]
+    fn apply(&self, p: &mut P, _: usize) {
+        mul_quarter::<F, K, N>(p, self.0)
+    }
+}
+
 /// Any constant transform.
 struct PreGeneral<'a>(&'a [f64; 12]);
 impl<F: MulAdd> Step<F> for PreGeneral<'_> {
@@ -1916,6 +1980,17 @@ fn with_pre<F: MulAdd>(
         Some(Const::Axis { k: 0, r, t }) => each::<F>(world, at, PreAxis::<0>(r, t), m),
         Some(Const::Axis { k: 1, r, t }) => each::<F>(world, at, PreAxis::<1>(r, t), m),
         Some(Const::Axis { r, t, .. }) => each::<F>(world, at, PreAxis::<2>(r, t), m),
+        Some(Const::Quarter { k, n, t }) => match (k, n) {
+            (0, 1) => each::<F>(world, at, PreQuarter::<0, 1>(t), m),
+            (0, 2) => each::<F>(world, at, PreQuarter::<0, 2>(t), m),
+            (0, _) => each::<F>(world, at, PreQuarter::<0, 3>(t), m),
+            (1, 1) => each::<F>(world, at, PreQuarter::<1, 1>(t), m),
+            (1, 2) => each::<F>(world, at, PreQuarter::<1, 2>(t), m),
+            (1, _) => each::<F>(world, at, PreQuarter::<1, 3>(t), m),
+            (_, 1) => each::<F>(world, at, PreQuarter::<2, 1>(t), m),
+            (_, 2) => each::<F>(world, at, PreQuarter::<2, 2>(t), m),
+            _ => each::<F>(world, at, PreQuarter::<2, 3>(t), m),
+        },
         Some(Const::General(c)) => each::<F>(world, at, PreGeneral(c), m),
     }
 }

@@ -20,6 +20,7 @@
 mod compile;
 #[cfg(feature = "mjcf")]
 pub(crate) use compile::check_size;
+pub(crate) use compile::needs_overflow_check;
 
 use crate::kernel;
 use crate::math::{self, Quaternion, Rotation, Transform, Vec3};
@@ -892,12 +893,6 @@ pub struct Model {
 }
 
 impl Model {
-    /// Whether some finite configuration can make a pose overflow (see the
-    /// field): the loops then check their results.
-    pub(crate) fn overflow_check(&self) -> bool {
-        self.overflow_check
-    }
-
     /// The robot's name.
     pub fn name(&self) -> &str {
         &self.name

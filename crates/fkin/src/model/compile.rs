@@ -38,7 +38,7 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
     let order = variable_order(b.variable_order.as_deref(), &joints, &joint_of_name)?;
     let variables = name_variables(&mut joints, &order, &root);
     let (hot, hot_frames, floating) = pack(&joints, &frames);
-    let overflow_check = needs_overflow_check(&joints);
+    let overflow_check = needs_overflow_check(joints.iter().skip(1));
     Ok(Model {
         name: b.name.clone(),
         parents: joints.iter().map(|j| j.parent.0).collect(),
@@ -60,8 +60,8 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
 /// driven in translation by `q` (prismatic, helical, planar, floating),
 /// mimic factors above 1 and offsets may overflow; ball joints, turned by
 /// a normalised quaternion, cannot.
-fn needs_overflow_check(joints: &[Joint]) -> bool {
-    joints.iter().skip(1).any(|j| {
+pub(crate) fn needs_overflow_check<'a>(mut joints: impl Iterator<Item = &'a Joint>) -> bool {
+    joints.any(|j| {
         // A ball joint turns by a unit quaternion: bounded whatever q.
         if matches!(j.motion, Motion::Ball(_)) {
             return false;

@@ -368,6 +368,37 @@ fn an_overflowing_pose_is_an_error_by_row_as_in_the_single_call() {
             .unwrap_err();
         assert!(matches!(e32, BatchError::Row { row: 1, .. }), "{e32}");
     }
+    // Only the joints a batch evaluates are checked: a frame that the
+    // overflowing slide does not move is finite, and not an error.
+    let arm = DhTable::new(
+        "arm",
+        Convention::Standard,
+        vec![
+            DhRow::revolute(0.5, 0.0, 0.0, 0.0),
+            DhRow::prismatic(0.0, 0.0, 0.0, 0.0),
+        ],
+    )
+    .to_model()
+    .unwrap();
+    let link1 = arm.frame_id("link1").unwrap();
+    let link2 = arm.frame_id("link2").unwrap();
+    let rows = [0.3, 1e308, -0.2, 0.1];
+    let batch = Batch::new(&arm, &[link1], Layout::Pose34).unwrap();
+    let mut out = vec![0.0; batch.output_len(2)];
+    batch
+        .run(&mut BatchData::new(&batch), &rows, &mut out)
+        .unwrap();
+    let mut data = Data::new(&arm);
+    let single = forward_kinematics(&arm, &mut data, &rows[..2]);
+    assert!(single.is_err(), "the single call checks every joint");
+    assert!((out[3] - 0.5 * 0.3f64.cos()).abs() < 1e-15, "{out:?}");
+    assert!(out.iter().all(|v| v.is_finite()), "{out:?}");
+    let batch = Batch::new(&arm, &[link2], Layout::Pose34).unwrap();
+    let mut out = vec![0.0; batch.output_len(2)];
+    let err = batch
+        .run(&mut BatchData::new(&batch), &rows, &mut out)
+        .unwrap_err();
+    assert!(matches!(err, BatchError::Row { row: 0, .. }), "{err}");
     // Large rows still in range: no error.
     let batch = Batch::all_frames(&model, Layout::Position);
     let mut out = vec![0.0; batch.output_len(2)];
