@@ -169,6 +169,23 @@ pub struct Pending {
 }
 
 impl Pending {
+    /// An error when this output is one of `read`, the files a run read
+    /// besides those named on the command line (a xacro file's includes):
+    /// writing it would replace what the run was made from.
+    pub fn check_not_read(&self, option: &str, read: &[PathBuf]) -> Result<(), CliError> {
+        let Dest::File(target) = &self.target else {
+            return Ok(());
+        };
+        match read.iter().find(|p| identity(p).as_ref() == Some(target)) {
+            Some(p) => Err(CliError(format!(
+                "{option} {} would overwrite {}, which the expansion read; choose another output path",
+                target.display(),
+                p.display()
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// Writes `bytes` and puts the file in place (or writes to `stdout`).
     ///
     /// # Errors

@@ -457,9 +457,11 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
 /// The most a stream (a pipe, `/dev/stdin`) is read for one file.
 const STREAM_LIMIT: u64 = 64 << 20;
 
-/// What was read of the streams named on the command line.
-static STREAMS: std::sync::Mutex<Vec<(PathBuf, std::sync::Arc<[u8]>)>> =
-    std::sync::Mutex::new(Vec::new());
+/// What was read of the streams named on the command line: their bytes,
+/// or why they could not be read (a stream read in part is not read again:
+/// its rest is not the file).
+type StreamRead = Result<std::sync::Arc<[u8]>, String>;
+static STREAMS: std::sync::Mutex<Vec<(PathBuf, StreamRead)>> = std::sync::Mutex::new(Vec::new());
 
 /// Whether `path` is a stream (a pipe, a terminal, `/dev/stdin`, `<(cmd)`):
 /// neither a regular file nor a folder, so readable once only.
@@ -495,9 +497,24 @@ pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
     let mut streams = STREAMS
         .lock()
         .map_err(|_| std::io::Error::other("an earlier read failed"))?;
-    if let Some((_, b)) = streams.iter().find(|(p, _)| p == path) {
-        return Ok(b.to_vec());
+    if let Some((_, read)) = streams.iter().find(|(p, _)| p == path) {
+        return read
+            .as_ref()
+            .map(|b| b.to_vec())
+            .map_err(|e| std::io::Error::other(e.clone()));
     }
+    let read = read_stream(path);
+    streams.push((
+        path.to_path_buf(),
+        read.as_ref()
+            .map(|b| b.as_slice().into())
+            .map_err(|e| e.to_string()),
+    ));
+    read
+}
+
+/// A stream's bytes, at most [`STREAM_LIMIT`].
+fn read_stream(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     if is_stdin(path) {
         std::io::Read::read_to_end(
@@ -515,7 +532,6 @@ pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
             "more than 64 MiB from a stream; save it to a file",
         ));
     }
-    streams.push((path.to_path_buf(), bytes.as_slice().into()));
     Ok(bytes)
 }
 

@@ -45,8 +45,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         package_paths: args.package_path.clone(),
         ..fkin::xacro::Options::default()
     };
-    let expansion = fkin::xacro::expand_document(&args.file, xargs, &options)
+    // Read as every robot file is (a stream at most 64 MiB, a byte that is
+    // not UTF-8 shown at its line and column).
+    let text = crate::source::read_text(&args.file, "xacro file")?;
+    let expansion = fkin::xacro::expand_str(&text, &args.file, xargs, &options)
         .map_err(|e| crate::source::xacro_error(&e))?;
+    if let Some(p) = &pending {
+        p.check_not_read("-o", &expansion.files)?;
+    }
     for w in &expansion.warnings {
         eprintln!("{w}");
     }

@@ -615,3 +615,52 @@ fn an_infinite_range_bound_is_said_to_be_not_finite() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("'-inf' is not a finite number"), "{err}");
 }
+
+#[test]
+fn a_stream_past_64_mib_is_one_error_for_every_reader_not_a_parse_of_its_rest() {
+    let mut big = b"<robot name=\"b\"><link name=\"a\"/>\n".to_vec();
+    big.resize(65 << 20, b' ');
+    big.extend_from_slice(b"</robot>\n");
+    for args in [
+        &["check", "-"][..],
+        &["xacro", "-"],
+        &["pose", "--urdf", "-"],
+    ] {
+        let (code, _, err) = fkin_stdin(args, &big);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains("more than 64 MiB from a stream"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn an_sdformat_include_of_an_endless_device_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-zero-sdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("z.sdf");
+    std::fs::write(
+        &file,
+        r#"<sdf version="1.9"><model name="top"><include><uri>/dev/zero</uri></include><link name="x"/></model></sdf>"#,
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["check", &file.display().to_string()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("more than 64 MiB"), "{err}");
+}
+
+#[test]
+fn an_mjcf_include_of_a_folder_says_so_not_that_it_is_missing() {
+    let dir = std::env::temp_dir().join(format!("fkin-cli-mjcf-folder-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("parts")).unwrap();
+    let file = dir.join("m.xml");
+    std::fs::write(
+        &file,
+        r#"<mujoco><include file="parts"/><worldbody/></mujoco>"#,
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&["check", &file.display().to_string()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("is a folder, not a file"), "{err}");
+}

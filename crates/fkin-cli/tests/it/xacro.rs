@@ -329,3 +329,55 @@ fn regression_a_mistyped_argument_is_warned_about() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("neither declared"), "{err}");
 }
+
+#[test]
+fn an_output_onto_a_file_the_expansion_included_is_refused() {
+    let main = scratch(
+        "overwrite",
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:include filename="part.xacro"/><xacro:part/></robot>"#,
+    );
+    let dir = Path::new(&main).parent().unwrap().to_path_buf();
+    let part = dir.join("part.xacro");
+    let text = r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:macro name="part"><link name="a"/></xacro:macro></robot>"#;
+    std::fs::write(&part, text).unwrap();
+    let (code, _, err) = fkin(&["xacro", &main, "-o", &part.display().to_string()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("which the expansion read"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&part).unwrap(),
+        text,
+        "the include was replaced"
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn endless_includes_and_deep_nesting_are_errors_not_unbounded_memory() {
+    let main = scratch(
+        "zero",
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:include filename="/dev/zero"/></robot>"#,
+    );
+    let (code, _, err) = fkin(&["xacro", &main]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("more than 64 MiB"), "{err}");
+    let (code, _, err) = fkin(&["xacro", "/dev/zero"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("more than 64 MiB"), "{err}");
+    let n = 20_000;
+    let deep = format!(
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/>{}{}</robot>"#,
+        "<x>".repeat(n),
+        "</x>".repeat(n)
+    );
+    let main = scratch("deep", &deep);
+    for command in ["xacro", "check"] {
+        let (code, _, err) = fkin(&[command, &main]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("nested more than 128 levels deep"), "{err}");
+    }
+}

@@ -224,6 +224,22 @@ impl Files {
         }
         let path = self.resolve(file, attr.value());
         let Some(path) = path else {
+            // Something is there but is not a file to read: say what.
+            let tried = self.candidates(file, attr.value());
+            if let Some(p) = tried.iter().find(|p| std::fs::symlink_metadata(p).is_ok()) {
+                let message = match std::fs::metadata(p) {
+                    Err(e) => e.to_string(),
+                    Ok(m) if m.is_dir() => "is a folder, not a file".to_string(),
+                    Ok(_) => "is not a regular file".to_string(),
+                };
+                return Err(Raw::new(
+                    vloc,
+                    ErrorKind::Io {
+                        path: p.display().to_string(),
+                        message,
+                    },
+                ));
+            }
             return Err(Raw::new(
                 vloc,
                 ErrorKind::IncludeMissing {
@@ -375,15 +391,7 @@ fn too_deep(text: &str, max: usize) -> Option<usize> {
 /// The file's bytes, or `None` when it is larger than [`MAX_FILE_BYTES`]
 /// (read at most one byte past the limit, whatever the file claims).
 pub fn read_bounded(path: &Path) -> std::io::Result<Option<Vec<u8>>> {
-    use std::io::Read;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Ok(None);
-    }
-    Ok(Some(bytes))
+    crate::files::read_bounded(path, MAX_FILE_BYTES)
 }
 
 /// A file that is not UTF-8: its text read lossily (for the line a message

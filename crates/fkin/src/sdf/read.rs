@@ -225,7 +225,15 @@ impl<'o> Context<'o> {
                 }
             });
         }
-        let bytes = std::fs::read(path).map_err(|e| self.io_error(at, path, e.to_string()))?;
+        let bytes = crate::files::read_bounded(path, MAX_FILE_BYTES as u64)
+            .map_err(|e| self.io_error(at, path, e.to_string()))?
+            .ok_or_else(|| {
+                let why = format!(
+                    "more than {} MiB (a device or an endless stream?)",
+                    MAX_FILE_BYTES >> 20
+                );
+                self.io_error(at, path, why)
+            })?;
         // Not UTF-8: the text read lossily (the same up to the first bad
         // byte) gives that byte's line for the message.
         let (text, not_utf8) = match String::from_utf8(bytes) {

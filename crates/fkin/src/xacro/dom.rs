@@ -106,6 +106,17 @@ impl Element {
 /// does not check them) are declared on the root element before a second
 /// try, with offsets mapped back to the file.
 pub fn parse(text: &str, file: u32) -> Result<Element, (String, usize)> {
+    // Deeper nesting would overflow the parser's stack and make the
+    // output's indentation grow as its square.
+    if let Some(at) = crate::xml_depth::first_too_deep(text, super::MAX_NESTING) {
+        return Err((
+            format!(
+                "elements are nested more than {} levels deep",
+                super::MAX_NESTING
+            ),
+            at,
+        ));
+    }
     let mut injected: Vec<String> = Vec::new();
     loop {
         let (src, at, extra) = if injected.is_empty() {

@@ -1326,7 +1326,7 @@ impl Engine {
                     c.pos,
                 ));
             }
-            let text = match std::fs::read_to_string(&file) {
+            let text = match crate::files::read_text_bounded(&file, super::MAX_FILE_BYTES) {
                 Ok(t) => t,
                 Err(_) if optional => continue,
                 Err(e) => {
@@ -1370,7 +1370,7 @@ impl Engine {
         } else {
             self.current_dir().join(p)
         };
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let text = crate::files::read_text_bounded(&path, super::MAX_FILE_BYTES).map_err(|e| {
             self.error(
                 ErrorKind::Io,
                 format!("xacro.load_yaml: cannot read '{}': {e}", path.display()),

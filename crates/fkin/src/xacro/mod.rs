@@ -41,6 +41,12 @@ pub use engine::{Expansion, SourceMap};
 /// large frames in debug builds.
 const STACK_BYTES: usize = 1 << 30;
 
+/// Largest file an expansion reads (the top file, includes, YAML).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
+/// Deepest element nesting of a file read, as the URDF reader's.
+pub const MAX_NESTING: usize = 128;
+
 /// Options of an expansion.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -252,7 +258,7 @@ where
     V: Into<String>,
 {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| XacroError {
+    let text = crate::files::read_text_bounded(path, MAX_FILE_BYTES).map_err(|e| XacroError {
         kind: ErrorKind::Io,
         message: format!("cannot read '{}': {e}", path.display()),
         location: None,
