@@ -931,6 +931,15 @@ impl Robot {
                 Robot::new(m, Some(t), "DH")
             }
         };
+        if let Some(why) = c.implausible() {
+            crate::warn(
+                py,
+                &format!(
+                    "calibrate: {why}: check the units (metres and radians), the joint order \
+                     of q, and sigma_position"
+                ),
+            )?;
+        }
         let report = PyDict::new(py);
         let stats = |f: &cal::FitStats| -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);

@@ -90,9 +90,10 @@ struct FitArgs {
     model: ModelArg,
     #[command(flatten)]
     units: UnitArgs,
-    /// σ of each measured coordinate where the file gives none (m; with --mm, mm).
-    #[arg(long, value_name = "SIGMA", default_value = "20e-6")]
-    sigma_position: String,
+    /// σ of each measured coordinate where the file gives none (m; with --mm, mm)
+    /// [default: 20 µm, that is 20e-6, or 0.02 with --mm]
+    #[arg(long, value_name = "SIGMA")]
+    sigma_position: Option<String>,
     /// σ of each measured rotation component where the file gives none (degrees).
     #[arg(long, value_name = "DEG", default_value = "0.002")]
     sigma_rotation: String,
@@ -371,7 +372,11 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     let len = if a.units.mm { 1e-3 } else { 1.0 };
     let options = Options {
         robust: !a.least_squares,
-        sigma_position: number(&a.sigma_position, "--sigma-position", false)? * len,
+        // The default is 20 µm in either unit.
+        sigma_position: match &a.sigma_position {
+            Some(s) => number(s, "--sigma-position", false)? * len,
+            None => 20e-6,
+        },
         sigma_rotation: number(&a.sigma_rotation, "--sigma-rotation", false)?.to_radians(),
         ..Options::default()
     };
@@ -387,6 +392,13 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
              units (--mm for millimetres, --deg for joint values in degrees), the joint column order \
              and the tool point",
             mm(c.after.position_rms)
+        );
+    }
+    if let Some(why) = c.implausible() {
+        eprintln!(
+            "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
+             millimetres, --deg for joint values in degrees), the joint column order and \
+             --sigma-position"
         );
     }
     // A pose set that pins down only a few parameters: say so, since the
@@ -687,19 +699,44 @@ fn json_report(
     })
 }
 
+/// The most poses a simulated campaign writes, and the most candidates a
+/// selection scans (each about 3 kB, every one scanned per pose chosen).
+const MAX_SIMULATED: usize = 1_000_000;
+const MAX_CANDIDATES: usize = 100_000;
+
+/// `number`, at most `max` (a simulated error or noise beyond any robot:
+/// its truth file would be one fkin refuses to read).
+fn bounded(text: &str, option: &str, max: f64, unit: &str) -> Result<f64, CliError> {
+    let v = number(text, option, true)?;
+    if v > max {
+        return Err(CliError(format!(
+            "{option} {text}: at most {max} {unit} (a standard deviation of the simulated errors)"
+        )));
+    }
+    Ok(v)
+}
+
 fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     if a.poses == 0 {
         return Err(CliError("--poses must be at least 1".into()));
     }
+    for (option, n) in [("--poses", Some(a.poses)), ("--validation", a.validation)] {
+        if n.is_some_and(|n| n > MAX_SIMULATED) {
+            return Err(CliError(format!(
+                "{option} {}: at most {MAX_SIMULATED} poses are simulated",
+                n.unwrap_or_default()
+            )));
+        }
+    }
     let o = SimulateOptions {
-        length_sigma: number(&a.errors, "--errors", true)?,
-        angle_sigma: number(&a.angle_errors, "--angle-errors", true)?.to_radians(),
-        frame_sigma: number(&a.frame_errors, "--frame-errors", true)?,
-        noise: number(&a.noise, "--noise", true)?,
-        angle_noise: number(&a.angle_noise, "--angle-noise", true)?.to_radians(),
+        length_sigma: bounded(&a.errors, "--errors", 1.0, "m")?,
+        angle_sigma: bounded(&a.angle_errors, "--angle-errors", 45.0, "°")?.to_radians(),
+        frame_sigma: bounded(&a.frame_errors, "--frame-errors", 10.0, "m")?,
+        noise: bounded(&a.noise, "--noise", 1.0, "m")?,
+        angle_noise: bounded(&a.angle_noise, "--angle-noise", 45.0, "°")?.to_radians(),
         full_pose: a.full_pose,
         outlier_fraction: number(&a.outliers, "--outliers", true)?,
-        outlier_size: number(&a.outlier_size, "--outlier-size", true)?,
+        outlier_size: bounded(&a.outlier_size, "--outlier-size", 10.0, "m")?,
     };
     if o.outlier_fraction > 1.0 {
         return Err(CliError(format!(
@@ -781,6 +818,12 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     let chain = chain_of(&robot, a.model)?;
     let candidates = match (&a.candidates, a.random) {
         (Some(path), _) => read_configurations(path, &chain, a.units.units())?,
+        (None, Some(n)) if n > MAX_CANDIDATES => {
+            return Err(CliError(format!(
+                "--random {n}: at most {MAX_CANDIDATES} candidates (each takes about 3 kB, and \
+                 every one is scanned for each pose chosen)"
+            )))
+        }
         (None, Some(n)) => calibrate::random_configurations(&chain, n, a.seed),
         (None, None) => {
             return Err(CliError(

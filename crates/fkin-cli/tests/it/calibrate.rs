@@ -475,3 +475,99 @@ fn regression_a_urdf_that_declares_its_joints_tip_first_calibrates() {
     assert!(!err.contains("warning"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
+    let d = dir("absurd");
+    let csv = d.join("p.csv");
+    std::fs::write(
+        &csv,
+        "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,1e200,0,0\n0.1,0.2,0,0,0,0,0,1e200,0\n",
+    )
+    .unwrap();
+    let csv = csv.to_str().unwrap();
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", csv]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("a position coordinate 1e200 is beyond"),
+        "{err}"
+    );
+    let sim = d.join("fit.csv");
+    let sim = sim.to_str().unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "15",
+        "-o",
+        sim,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        sim,
+        "--sigma-position",
+        "1e300",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("at most 1e3"), "{err}");
+    // Metres and radians read as millimetres and degrees: a fit, and a
+    // warning that it is not to be believed; the right units: none.
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        sim,
+        "--mm",
+        "--deg",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("this fit is not plausible"), "{err}");
+    let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", sim]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("plausible"), "{err}");
+    for (args, says) in [
+        (
+            &[
+                "select",
+                "--robot",
+                "ur5",
+                "--random",
+                "100000000",
+                "--select",
+                "5",
+            ][..],
+            "at most 100000 candidates",
+        ),
+        (
+            &[
+                "simulate", "--robot", "ur5", "--poses", "3", "--errors", "1e308", "-o", "-",
+            ],
+            "--errors 1e308: at most 1 m",
+        ),
+        (
+            &[
+                "simulate",
+                "--robot",
+                "ur5",
+                "--poses",
+                "1000000000",
+                "-o",
+                "-",
+            ],
+            "at most 1000000 poses",
+        ),
+    ] {
+        let mut all = vec!["calibrate"];
+        all.extend_from_slice(args);
+        let (code, _, err) = fkin(&all);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}

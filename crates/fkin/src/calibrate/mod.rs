@@ -155,9 +155,22 @@ pub enum CalibError {
         /// `det R`.
         determinant: f64,
     },
-    /// A standard deviation that is zero, negative or not finite.
-    #[error("a measurement standard deviation must be a positive number, got {0}")]
+    /// A standard deviation that is zero, negative, not finite or beyond
+    /// [`MAX_SIGMA`].
+    #[error("a measurement standard deviation must be a positive number of at most {MAX_SIGMA:e} (metres or radians), got {0:?}")]
     BadSigma(f64),
+    /// A measured length or joint value far beyond any robot.
+    #[error("{}: {what} {value:e} is beyond ±{MAX_MEASURED:e}; check the units (metres and radians unless --mm or --deg) and the columns", which(*.index, *.line))]
+    OutOfRange {
+        /// 0-based measurement index.
+        index: usize,
+        /// Its line.
+        line: usize,
+        /// "a position coordinate", "a joint value", "a tool point coordinate".
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// Fewer measured values than identifiable parameters.
     #[error(
         "{values} measured values are too few for the {params} or more identifiable parameters \
@@ -174,6 +187,14 @@ pub enum CalibError {
     #[error("the fit diverged (non-finite values); check the measurement units (--mm, --deg) and frames")]
     Diverged,
 }
+
+/// The largest measured coordinate or joint value taken (metres or
+/// radians): far beyond any robot, and small enough that squares and
+/// products of the fit stay finite.
+pub const MAX_MEASURED: f64 = 1e6;
+
+/// The largest measurement standard deviation taken (metres or radians).
+pub const MAX_SIGMA: f64 = 1e3;
 
 /// "measurement 6 (line 7)" for one read from a file; "measurement 6
 /// (row 5 of the data)" for one given in memory (line 0).
@@ -302,6 +323,48 @@ pub struct Calibration {
 }
 
 impl Calibration {
+    /// Why this fit is not to be believed, when it is not: the residuals
+    /// far beyond the stated σ (a variance factor over 10⁴, residuals 100 ×
+    /// σ), or joint corrections no manufacturing error makes (over 0.1 m
+    /// or 10° for a joint's geometry or zero offset). Both come from wrong
+    /// units (millimetres read as metres, degrees as radians), a wrong
+    /// joint column order or σ, far more often than from the robot.
+    pub fn implausible(&self) -> Option<String> {
+        let mut why = Vec::new();
+        if self.variance_factor > 1e4 {
+            why.push(format!(
+                "the residuals are {:.0} times the stated σ (variance factor {:.2e})",
+                self.variance_factor.sqrt(),
+                self.variance_factor
+            ));
+        }
+        let joint =
+            |p: &ParamReport| matches!(p.param.group, ParamGroup::Joint(_) | ParamGroup::Offset(_));
+        let identified = |p: &&ParamReport| p.status == Status::Free && joint(p);
+        let length = self
+            .params
+            .iter()
+            .filter(identified)
+            .filter(|p| p.param.kind == ParamKind::Length)
+            .map(|p| p.correction.abs())
+            .fold(0.0, f64::max);
+        let angle = self
+            .params
+            .iter()
+            .filter(identified)
+            .filter(|p| p.param.kind == ParamKind::Angle)
+            .map(|p| p.correction.abs())
+            .fold(0.0, f64::max);
+        if length > 0.1 || angle > 10f64.to_radians() {
+            why.push(format!(
+                "joint corrections reach {:.0} mm and {:.1}°, far beyond manufacturing errors",
+                length * 1e3,
+                angle.to_degrees()
+            ));
+        }
+        (!why.is_empty()).then(|| why.join("; "))
+    }
+
     /// The predicted standard deviation (m, √trace of the covariance) of
     /// the calibrated position of `tool_point` at `q`.
     pub fn position_sigma(&self, q: &[f64], tool_point: Vec3) -> f64 {
@@ -337,8 +400,9 @@ impl<'a> Problem<'a> {
         if data.is_empty() {
             return Err(CalibError::NoMeasurements);
         }
+        let sigma_ok = |s: f64| s.is_finite() && s > 0.0 && s <= MAX_SIGMA;
         for s in [o.sigma_position, o.sigma_rotation] {
-            if !(s.is_finite() && s > 0.0) {
+            if !sigma_ok(s) {
                 return Err(CalibError::BadSigma(s));
             }
         }
@@ -369,6 +433,21 @@ impl<'a> Problem<'a> {
                     line: m.line,
                 });
             }
+            let groups: [(&'static str, &[f64]); 3] = [
+                ("a joint value", &m.q),
+                ("a position coordinate", &m.position),
+                ("a tool point coordinate", &m.tool_point),
+            ];
+            for (what, values) in groups {
+                if let Some(&value) = values.iter().find(|v| v.abs() > MAX_MEASURED) {
+                    return Err(CalibError::OutOfRange {
+                        index: i,
+                        line: m.line,
+                        what,
+                        value,
+                    });
+                }
+            }
             // As `Transform::from_matrix` accepts a rotation.
             if let Some(r) = &m.orientation {
                 let (error, determinant) = (r.orthonormality_error(), r.determinant());
@@ -384,7 +463,7 @@ impl<'a> Problem<'a> {
             let sp = m.sigma_position.unwrap_or(o.sigma_position);
             let sr = m.sigma_rotation.unwrap_or(o.sigma_rotation);
             for s in [sp, sr] {
-                if !(s.is_finite() && s > 0.0) {
+                if !sigma_ok(s) {
                     return Err(CalibError::BadSigma(s));
                 }
             }
@@ -569,7 +648,10 @@ fn register(from: &[Vec3], to: &[Vec3]) -> Option<Transform> {
             }
         }
     }
-    let svd = h.svd(true, true);
+    if !h.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let svd = h.try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)?;
     let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
     s.sort_by(|a, b| b.total_cmp(a));
     if !(s[1] > 1e-9 * s[0]) {
@@ -677,13 +759,14 @@ fn identifiability(
         let sub = DMatrix::from_fn(jac.nrows(), kept.len(), |r, k| {
             jac[(r, kept[k])] / norms[kept[k]]
         });
-        let svd = sub.svd(true, true);
+        let svd = checked_svd(sub, true, true);
         for &j in &redundant {
             let p = &params[j];
             let target = jac.column(j).into_owned() / norms[j];
             let coef = svd
-                .solve(&target, 1e-12)
-                .unwrap_or_else(|_| DVector::zeros(kept.len()));
+                .as_ref()
+                .and_then(|s| s.solve(&target, 1e-12).ok())
+                .unwrap_or_else(|| DVector::zeros(kept.len()));
             let mut order: Vec<usize> = (0..kept.len()).collect();
             order.sort_by(|a, b| coef[*b].abs().total_cmp(&coef[*a].abs()));
             let top = coef.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -818,9 +901,8 @@ pub fn calibrate(
             }
         }
     }
-    let mut sv: Vec<f64> = scaled
-        .clone()
-        .svd(false, false)
+    let mut sv: Vec<f64> = checked_svd(scaled.clone(), false, false)
+        .ok_or(CalibError::Diverged)?
         .singular_values
         .iter()
         .copied()
@@ -828,7 +910,7 @@ pub fn calibrate(
     sv.sort_by(|a, b| b.total_cmp(a));
     let observability = observability(&sv, data.len());
     // Covariance of the free parameters: s²·D (Vᵀ S⁻² V) D.
-    let wsvd = wscaled.svd(false, true);
+    let wsvd = checked_svd(wscaled, false, true).ok_or(CalibError::Diverged)?;
     let mut cov = DMatrix::zeros(k, k);
     if let Some(vt) = wsvd.v_t.as_ref() {
         let smax = wsvd.singular_values.iter().fold(0.0f64, |m, v| m.max(*v));
@@ -1063,6 +1145,24 @@ pub fn identification_jacobian(
         .collect())
 }
 
+/// Most iterations of an SVD: nalgebra's `svd` iterates without a bound,
+/// which a matrix with non-finite or extreme entries can make endless.
+const SVD_ITERATIONS: usize = 10_000;
+
+/// The SVD of `m`, or `None` for an empty matrix, one with a value that
+/// is not finite, or one that does not converge (nalgebra's `svd` panics
+/// on the first and may not end on the others).
+fn checked_svd(
+    m: DMatrix<f64>,
+    u: bool,
+    v: bool,
+) -> Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    if m.is_empty() || !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    m.try_svd(u, v, f64::EPSILON, SVD_ITERATIONS)
+}
+
 /// Condition number of the identification Jacobian over the parameters
 /// `columns` with unit-length columns.
 pub fn condition_number(jac: &[Vec<f64>], columns: &[usize]) -> f64 {
@@ -1074,7 +1174,9 @@ pub fn condition_number(jac: &[Vec<f64>], columns: &[usize]) -> f64 {
             a.column_mut(c).scale_mut(1.0 / n);
         }
     }
-    let sv = a.svd(false, false).singular_values;
+    let Some(sv) = checked_svd(a, false, false).map(|s| s.singular_values) else {
+        return f64::INFINITY;
+    };
     let max = sv.iter().fold(0.0f64, |m, v| m.max(*v));
     let min = sv.iter().fold(f64::INFINITY, |m, v| m.min(*v));
     max / min

@@ -156,12 +156,9 @@ pub fn select_next_poses(
             unit.column_mut(c).scale_mut(1.0 / nrm);
         }
     }
-    let sv: Vec<f64> = unit
-        .svd(false, false)
-        .singular_values
-        .iter()
-        .copied()
-        .collect();
+    let sv: Vec<f64> = super::checked_svd(unit, false, false)
+        .map(|s| s.singular_values.iter().copied().collect())
+        .unwrap_or_default();
     let info = stacked.transpose() * &stacked;
     // The rows are divided by σ (Problem::eval), W's are not: divide by σ²
     // for the variance per unit measurement variance. A campaign that
