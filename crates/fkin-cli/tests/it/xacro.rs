@@ -381,3 +381,39 @@ fn endless_includes_and_deep_nesting_are_errors_not_unbounded_memory() {
         assert!(err.contains("nested more than 128 levels deep"), "{err}");
     }
 }
+
+#[test]
+fn a_computed_element_or_attribute_name_that_is_not_an_xml_name_is_an_error() {
+    for (body, says) in [
+        (
+            r#"<link name="a"><xacro:attribute name="x y" value="1"/></link>"#,
+            "invalid attribute name 'x y'",
+        ),
+        (
+            r#"<xacro:element xacro:name="b&lt;c"/>"#,
+            "invalid element name 'b<c'",
+        ),
+        (
+            r#"<xacro:element xacro:name="1bad"/>"#,
+            "invalid element name '1bad'",
+        ),
+    ] {
+        let file = scratch(
+            "names",
+            &format!(
+                r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">{body}</robot>"#
+            ),
+        );
+        let (code, out, err) = fkin(&["xacro", &file]);
+        assert_eq!(code, 2, "{body}: {out}");
+        assert!(err.contains(says), "{body}: {err}");
+    }
+    // Names that are XML names pass.
+    let file = scratch(
+        "good-names",
+        r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:element xacro:name="link"><xacro:attribute name="name" value="a"/></xacro:element></robot>"#,
+    );
+    let (code, out, err) = fkin(&["xacro", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains(r#"<link name="a"/>"#), "{out}");
+}

@@ -778,6 +778,13 @@ impl Engine {
                                     a.pos,
                                 ));
                             }
+                            if !is_xml_name(&n) {
+                                return Err(self.error(
+                                    ErrorKind::Tag,
+                                    format!("xacro:element: invalid element name '{n}'"),
+                                    a.pos,
+                                ));
+                            }
                             c.remove_attr("xacro:name");
                             c.name = n;
                             queue.push_front(Node::Element(c));
@@ -799,6 +806,17 @@ impl Engine {
                                     ErrorKind::Tag,
                                     "xacro:attribute: empty name".into(),
                                     c.pos,
+                                ));
+                            }
+                            if !is_xml_name(&vals[0]) {
+                                let at = c.attr("name").map_or(c.pos, |a| a.pos);
+                                return Err(self.error(
+                                    ErrorKind::Tag,
+                                    format!(
+                                        "xacro:attribute: invalid attribute name '{}'",
+                                        vals[0]
+                                    ),
+                                    at,
                                 ));
                             }
                             el.set_attr(&vals[0], vals[1].clone(), c.pos);
@@ -1935,4 +1953,15 @@ mod tests {
         assert!(wildcard("a?[0-9]", "ab7"));
         assert!(!wildcard("a[!0-9]", "a7"));
     }
+}
+
+/// Whether `s` is an XML name (XML 1.0: a letter, `_` or `:`, then
+/// letters, digits, `-`, `.`, `_`, `:`; characters beyond ASCII are
+/// taken as letters), as ROS xacro checks the names `xacro:element` and
+/// `xacro:attribute` compute.
+fn is_xml_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    let start = |c: char| c.is_ascii_alphabetic() || c == '_' || c == ':' || !c.is_ascii();
+    chars.next().is_some_and(start)
+        && chars.all(|c| start(c) || c.is_ascii_digit() || c == '-' || c == '.')
 }
