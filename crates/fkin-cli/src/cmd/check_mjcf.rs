@@ -348,14 +348,24 @@ pub fn to_urdf(m: &Mjcf) -> Result<String, CliError> {
             free.join(", ")
         ));
     }
-    if m.joints
+    let refs: Vec<String> = m
+        .joints
         .iter()
-        .any(|j| j.qpos0.iter().any(|v| *v != 0.0) && matches!(j.kind, "hinge" | "slide"))
-    {
-        lost.push(
-            "joint ref values are folded into the joint origins: q = 0 in the URDF is qpos = ref"
-                .into(),
-        );
+        .filter(|j| j.qpos0.iter().any(|v| *v != 0.0) && matches!(j.kind, "hinge" | "slide"))
+        .map(|j| format!("{}={}", j.name, j.qpos0[0]))
+        .collect();
+    if !refs.is_empty() {
+        let shown = refs.len().min(6);
+        lost.push(format!(
+            "URDF has no joint ref: its q is MuJoCo's qpos (the origins are turned back by ref), \
+             so the file's pose (qpos0) is at q = ref, not at q = 0: {}{}",
+            refs[..shown].join(", "),
+            if refs.len() > shown {
+                format!(" and {} more", refs.len() - shown)
+            } else {
+                String::new()
+            }
+        ));
     }
     for c in &m.closures {
         lost.push(format!(

@@ -251,3 +251,46 @@ fn regression_a_ref_outside_the_range_warns_of_qpos0_not_of_zeros() {
     );
     assert!((json(&out)["q"][0].as_f64().unwrap() - 100f64.to_radians()).abs() < 1e-15);
 }
+
+#[test]
+fn a_converted_urdf_takes_qpos_and_its_note_says_where_the_file_pose_is() {
+    let xml = write(
+        "ref.xml",
+        r#"<mujoco><worldbody><body name="a" pos="0 0 0.1" euler="0 0 90"><joint name="j1" axis="0 0 1" ref="30"/><body name="b" pos="0.3 0 0"><joint name="j2" axis="0 1 0"/><site name="tip" pos="0.2 0 0"/></body></body></worldbody></mujoco>"#,
+    );
+    let urdf = xml.replace(".xml", ".urdf");
+    let (code, _, err) = fkin(&["convert", &xml, "--to", "urdf", "-o", &urdf]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("its q is MuJoCo's qpos")
+            && err.contains("at q = ref, not at q = 0: j1=0.5235987755982988"),
+        "{err}"
+    );
+    let position = |args: &[&str]| -> String {
+        let (code, out, err) = fkin(args);
+        assert_eq!(code, 0, "{err}");
+        out.lines()
+            .find(|l| l.contains("position"))
+            .unwrap_or_default()
+            .to_string()
+    };
+    // The same q gives the same pose; the MJCF default (qpos0) is q = ref.
+    for q in ["0,0", "0.4,-0.3"] {
+        assert_eq!(
+            position(&["pose", "--mjcf", &xml, "--frame", "tip", "--q", q]),
+            position(&["pose", "--urdf", &urdf, "--frame", "tip", "--q", q]),
+        );
+    }
+    assert_eq!(
+        position(&["pose", "--mjcf", &xml, "--frame", "tip"]),
+        position(&[
+            "pose",
+            "--urdf",
+            &urdf,
+            "--frame",
+            "tip",
+            "--q",
+            "0.5235987755982988,0"
+        ]),
+    );
+}
