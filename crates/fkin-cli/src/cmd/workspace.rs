@@ -857,10 +857,18 @@ fn parse_set(s: &str, table: &DhTable, deg: bool) -> Result<Param, CliError> {
     if values.is_empty() {
         return Err(CliError(format!("--set '{name}': no values")));
     }
-    if deg && (field == "alpha" || field == "theta") {
+    let angle = field == "alpha" || field == "theta";
+    if deg && angle {
         for v in &mut values {
             *v = v.to_radians();
         }
+    }
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if angle && !deg && largest > std::f64::consts::TAU {
+        eprintln!(
+            "fkin: warning: --set '{s}' is read in radians (up to {}°): add --deg if you meant degrees",
+            fkin::dh::people_number(largest.to_degrees(), 1)
+        );
     }
     Ok(Param {
         field,
@@ -886,6 +894,18 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         .iter()
         .map(|s| parse_set(s, table, args.deg))
         .collect::<Result<_, _>>()?;
+    // Two --set of one parameter: the last would silently win.
+    for (i, p) in params.iter().enumerate() {
+        if let Some(q) = params[..i]
+            .iter()
+            .find(|q| q.field == p.field && q.row == p.row)
+        {
+            return Err(CliError(format!(
+                "--set {} and --set {} set the same parameter; give its values once (--set {}=V1,V2,...)",
+                q.text, p.text, p.text
+            )));
+        }
+    }
     let count = params
         .iter()
         .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))

@@ -297,6 +297,49 @@ fn compare_refuses_too_many_variants_before_building_them() {
 }
 
 #[test]
+fn compare_refuses_a_parameter_set_twice_and_warns_of_angles_read_in_radians() {
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--samples",
+        "1e3",
+        "--compare",
+        "--set",
+        "a2=0.4,0.5",
+        "--set",
+        "a2=0.1",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--set a2 and --set a2 set the same parameter"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--samples",
+        "1e3",
+        "--compare",
+        "--set",
+        "alpha2=90,45",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("is read in radians (up to 5156.6°): add --deg"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--samples",
+        "1e3",
+        "--compare",
+        "--set",
+        "alpha2=90,45",
+        "--deg",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("read in radians"), "{err}");
+}
+
+#[test]
 fn compare_table_gives_each_variant_its_own_unit() {
     let (code, out, err) = fkin(&[
         "workspace",
