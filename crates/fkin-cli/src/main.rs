@@ -201,6 +201,23 @@ fn main() -> ExitCode {
         Command::Calibrate(a) => cmd::calibrate::run(&a, &mut out),
     };
     let flushed = out.flush();
+    // `name:=value` words with no xacro file to take them: most often a
+    // joint value written the xacro way.
+    if result.is_ok() && !source::XACRO_ARGS_USED.load(std::sync::atomic::Ordering::Relaxed) {
+        let given: Vec<String> = source::XACRO_ARGS
+            .get()
+            .into_iter()
+            .flatten()
+            .map(|(k, v)| format!("{k}:={v}"))
+            .collect();
+        if !given.is_empty() {
+            eprintln!(
+                "fkin: warning: {} ignored: no xacro file was read (a xacro argument sets a xacro \
+                 property; a joint value is --joint NAME=VALUE or --q)",
+                given.join(" ")
+            );
+        }
+    }
     match result.map(|_| flushed) {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,

@@ -615,6 +615,10 @@ fn with_caret(
 /// `name:=value` words), set once by `main`.
 pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
 
+/// Whether a xacro file was expanded with [`XACRO_ARGS`] in this run.
+pub static XACRO_ARGS_USED: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
 /// The source map of the last xacro expansion read, for warnings and errors
 /// computed later from its text ([`at_xacro_source`], [`urdf_error`]).
 static LAST_MAP: std::sync::Mutex<Option<fkin::xacro::SourceMap>> = std::sync::Mutex::new(None);
@@ -680,6 +684,7 @@ pub fn read_urdf_with(
             ..fkin::xacro::Options::default()
         };
         let args = XACRO_ARGS.get().cloned().unwrap_or_default();
+        XACRO_ARGS_USED.store(true, std::sync::atomic::Ordering::Relaxed);
         let expansion =
             fkin::xacro::expand_str(&text, path, args, &options).map_err(|e| xacro_error(&e))?;
         for w in &expansion.warnings {

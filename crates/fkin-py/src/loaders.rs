@@ -144,6 +144,17 @@ fn read_urdf(
         text = &expanded;
         file.push_str("[xacro]");
         map = Some(expansion.source_map);
+    } else if !xacro_args.is_empty() {
+        let given: Vec<String> = xacro_args
+            .iter()
+            .map(|(k, v)| format!("{k}:={v}"))
+            .collect();
+        let w = format!(
+            "{file}: warning: xacro_args {} ignored: this is not a xacro file",
+            given.join(" ")
+        );
+        crate::warn(py, &w)?;
+        warnings.push(w);
     }
     // Faults in an expansion are shown where the xacro source wrote them,
     // as the command line shows them.

@@ -754,3 +754,9 @@ def test_to_urdf_reads_back_with_the_frames_in_their_order(tmp_path: Path, erd_s
         assert (again.frame_names, again.joint_names) == (robot.frame_names, robot.joint_names)
         Q = robot.random(16, seed=1)
         np.testing.assert_allclose(again.fk(Q, frames="all"), robot.fk(Q, frames="all"), atol=1e-12)
+
+
+def test_xacro_args_for_a_file_that_is_not_xacro_are_warned_about() -> None:
+    with pytest.warns(UserWarning, match="xacro_args nope:=1 ignored: this is not a xacro file"):
+        robot = fkin.load(REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf", xacro_args={"nope": "1"})
+    assert any("xacro_args nope:=1 ignored" in w for w in robot.warnings)

@@ -27,6 +27,7 @@ pub struct Args {
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let mut xargs: Vec<(String, String)> =
         crate::source::XACRO_ARGS.get().cloned().unwrap_or_default();
+    crate::source::XACRO_ARGS_USED.store(true, std::sync::atomic::Ordering::Relaxed);
     for a in &args.args {
         let Some(kv) = fkin::xacro::parse_arg(a) else {
             return Err(CliError(format!(

@@ -664,3 +664,13 @@ fn an_mjcf_include_of_a_folder_says_so_not_that_it_is_missing() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("is a folder, not a file"), "{err}");
 }
+
+#[test]
+fn xacro_arguments_with_no_xacro_file_to_take_them_are_warned_about() {
+    let (code, _, err) = fkin(&["pose", "--robot", "ur5", "q1:=0.5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("q1:=0.5 ignored: no xacro file was read") && err.contains("--joint"),
+        "{err}"
+    );
+}
