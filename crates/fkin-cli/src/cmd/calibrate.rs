@@ -288,8 +288,9 @@ fn read_configurations(
     chain: &Chain,
     units: CsvUnits,
 ) -> Result<Vec<Vec<f64>>, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError(format!("cannot read poses '{}': {e}", path.display())))?;
+    // As every input file: a stream at most 64 MiB, '-' the standard
+    // input, a byte that is not UTF-8 shown at its place.
+    let text = crate::source::read_text(path, "poses file")?;
     let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
     calibrate::read_configurations(
         &text,
@@ -311,12 +312,7 @@ fn read_measurements(
     chain: &Chain,
     units: CsvUnits,
 ) -> Result<Vec<Measurement>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError(format!(
-            "cannot read measurements '{}': {e}",
-            path.display()
-        ))
-    })?;
+    let text = crate::source::read_text(path, "measurements file")?;
     let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
     calibrate::read_csv(
         &text,

@@ -123,6 +123,8 @@ fn read_table(
         source_line: src.to_string(),
     };
     let n = joints.len();
+    // A byte-order mark (Excel's "CSV UTF-8") is not part of the first name.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()

@@ -461,6 +461,10 @@ fn measurements_file_round_trips_and_reports_positions() {
     assert_eq!(m[0].position, [1.0, -0.002, 0.0035]);
     assert_eq!(m[0].sigma_position, Some(2e-5));
     assert_eq!(m[0].line, 3);
+    // A byte-order mark (Excel's CSV UTF-8) before the header is no part of it.
+    let bom = format!("\u{feff}{}", text.trim_start_matches("# a comment\n"));
+    let b = calibrate::read_csv(&bom, "m.csv", &named, &[false, true], units).unwrap();
+    assert_eq!(b[0].q, m[0].q);
     let err = |text: &str| {
         let e = calibrate::read_csv(text, "m.csv", &named, &[false; 2], Default::default())
             .unwrap_err();
