@@ -25,6 +25,14 @@ pub(crate) fn read_f64<'py>(
     }
     let numpy = py.import("numpy")?;
     let not_numbers = |e: PyErr| {
+        // A copy that cannot be allocated (a broadcast view of 10⁹ rows) is
+        // a MemoryError, as every allocation is.
+        if e.is_instance_of::<pyo3::exceptions::PyMemoryError>(py) {
+            return pyo3::exceptions::PyMemoryError::new_err(format!(
+                "{what}: cannot be copied to a float64 C-contiguous array ({})",
+                e.value(py)
+            ));
+        }
         pyo3::exceptions::PyTypeError::new_err(format!(
             "{what}: cannot be read as an array of numbers ({})",
             e.value(py)

@@ -193,8 +193,70 @@ fn read_urdf(
     Ok((model, warnings, recipe))
 }
 
-fn args_vec(args: Option<BTreeMap<String, String>>) -> Vec<(String, String)> {
-    args.unwrap_or_default().into_iter().collect()
+/// `xacro_args`: a mapping of argument names to values; a number is
+/// written as Python writes it (`str(value)`), as on a xacro command line.
+fn args_vec(args: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> {
+    let Some(args) = args else {
+        return Ok(Vec::new());
+    };
+    let type_name = |o: &Bound<'_, PyAny>| {
+        o.get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".into())
+    };
+    let items = args.call_method0("items").map_err(|_| {
+        PyTypeError::new_err(format!(
+            "xacro_args: expected a dict of argument names to values, got {}",
+            type_name(args)
+        ))
+    })?;
+    let mut out = BTreeMap::new();
+    for item in items.try_iter()? {
+        let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item?.extract()?;
+        let key: String = k.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "xacro_args: argument names are str, got {}",
+                type_name(&k)
+            ))
+        })?;
+        let value = if let Ok(s) = v.extract::<String>() {
+            s
+        } else if v.is_instance_of::<pyo3::types::PyInt>() || v.is_instance_of::<pyo3::types::PyFloat>() {
+            v.str()?.to_string()
+        } else {
+            return Err(PyTypeError::new_err(format!(
+                "xacro_args['{key}']: expected a str (or a number), got {}",
+                type_name(&v)
+            )));
+        };
+        out.insert(key, value);
+    }
+    Ok(out.into_iter().collect())
+}
+
+/// `package_dirs`: one folder (str or os.PathLike) or a sequence of them.
+fn dirs_vec(dirs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PathBuf>> {
+    let Some(dirs) = dirs else {
+        return Ok(Vec::new());
+    };
+    if let Ok(one) = dirs.extract::<PathBuf>() {
+        return Ok(vec![one]);
+    }
+    let fail = || {
+        PyTypeError::new_err(format!(
+            "package_dirs: expected a folder or a list of folders (str or os.PathLike), got {}",
+            dirs.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_else(|_| "?".into())
+        ))
+    };
+    let mut out = Vec::new();
+    for d in dirs.try_iter().map_err(|_| fail())? {
+        out.push(d?.extract::<PathBuf>().map_err(|_| fail())?);
+    }
+    Ok(out)
 }
 
 /// Loads a robot file: URDF or xacro (XML), a DH table or a product of
@@ -204,11 +266,12 @@ fn args_vec(args: Option<BTreeMap<String, String>>) -> Vec<(String, String)> {
 pub(crate) fn load(
     py: Python<'_>,
     path: PathBuf,
-    package_dirs: Option<Vec<PathBuf>>,
+    package_dirs: Option<Bound<'_, PyAny>>,
     floating_base: bool,
-    xacro_args: Option<BTreeMap<String, String>>,
+    xacro_args: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Robot> {
-    let xacro_args = args_vec(xacro_args);
+    let xacro_args = args_vec(xacro_args.as_ref())?;
+    let package_dirs = dirs_vec(package_dirs.as_ref())?;
     let text = read_text(py, &path)?;
     let file = path.display().to_string();
     let kind = kind_of(&path, &text);
@@ -233,7 +296,7 @@ pub(crate) fn load(
                     None,
                 ));
             }
-            let dirs = package_dirs.unwrap_or_default();
+            let dirs = package_dirs;
             let options = if floating_base {
                 ModelOptions::floating()
             } else {
@@ -306,16 +369,16 @@ pub(crate) fn load(
 pub(crate) fn check(
     py: Python<'_>,
     path: PathBuf,
-    package_dirs: Option<Vec<PathBuf>>,
-    xacro_args: Option<BTreeMap<String, String>>,
+    package_dirs: Option<Bound<'_, PyAny>>,
+    xacro_args: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Vec<String>> {
+    let xacro_args = args_vec(xacro_args.as_ref())?;
+    let dirs = dirs_vec(package_dirs.as_ref())?;
     let text = read_text(py, &path)?;
     match kind_of(&path, &text) {
         Kind::Urdf | Kind::Xacro => {
-            let dirs = package_dirs.unwrap_or_default();
             let options = ModelOptions::default();
-            let (_, warnings, _) =
-                read_urdf(py, &path, &text, &dirs, &args_vec(xacro_args), &options)?;
+            let (_, warnings, _) = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
             Ok(warnings)
         }
         Kind::Dh | Kind::Poe => Ok(load(py, path, None, false, None)?.warnings),

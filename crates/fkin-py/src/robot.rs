@@ -936,7 +936,7 @@ impl Robot {
                 py,
                 &format!(
                     "calibrate: {why}: check the units (metres and radians), the joint order \
-                     of q, and sigma_position"
+                     of q, sigma_position, outliers (robust=True) and the nominal model"
                 ),
             )?;
         }

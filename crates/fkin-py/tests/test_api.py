@@ -760,3 +760,17 @@ def test_xacro_args_for_a_file_that_is_not_xacro_are_warned_about() -> None:
     with pytest.warns(UserWarning, match="xacro_args nope:=1 ignored: this is not a xacro file"):
         robot = fkin.load(REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf", xacro_args={"nope": "1"})
     assert any("xacro_args nope:=1 ignored" in w for w in robot.warnings)
+
+
+def test_argument_types_are_taken_widely_and_refused_by_name() -> None:
+    share = XACRO / "share"
+    one = fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=share, xacro_args={"prefix": "left_"})
+    many = fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=[str(share)], xacro_args={"prefix": "left_"})
+    assert one.frame_names == many.frame_names
+    with pytest.raises(TypeError, match="package_dirs: expected a folder or a list of folders"):
+        fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=3)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match=r"xacro_args\['prefix'\]: expected a str \(or a number\), got list"):
+        fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=share, xacro_args={"prefix": []})  # type: ignore[dict-item]
+    # A copy that cannot be allocated is a MemoryError.
+    with pytest.raises(MemoryError, match="^q: cannot be copied"):
+        PUMA.fk(np.broadcast_to(np.zeros(6, dtype=np.float32), (10**12, 6)))

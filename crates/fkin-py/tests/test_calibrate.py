@@ -70,7 +70,10 @@ def test_gross_outliers_are_resisted() -> None:
     V = NOMINAL.random(200, seed=6)
     err = np.linalg.norm(robot.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
     assert np.sqrt(np.mean(err**2)) < 1e-4
-    least, _ = NOMINAL.calibrate(Q, P, robust=False)
+    # Without the Huber loss the two outliers drag the fit far off, which
+    # the fit's plausibility check says.
+    with pytest.warns(UserWarning, match="far beyond manufacturing errors"):
+        least, _ = NOMINAL.calibrate(Q, P, robust=False)
     err_ls = np.linalg.norm(least.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
     assert np.sqrt(np.mean(err_ls**2)) > 3 * np.sqrt(np.mean(err**2))
 

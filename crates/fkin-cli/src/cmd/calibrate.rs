@@ -393,8 +393,8 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     if let Some(why) = c.implausible() {
         eprintln!(
             "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
-             millimetres, --deg for joint values in degrees), the joint column order and \
-             --sigma-position"
+             millimetres, --deg for joint values in degrees), the joint column order, \
+             --sigma-position, outliers (without --least-squares) and the nominal model"
         );
     }
     // A pose set that pins down only a few parameters: say so, since the

@@ -230,15 +230,15 @@ class Detection:
 def load(
     path: _PathLike,
     *,
-    package_dirs: Optional[Sequence[_PathLike]] = None,
+    package_dirs: Optional[Union[_PathLike, Sequence[_PathLike]]] = None,
     floating_base: bool = False,
-    xacro_args: Optional[Mapping[str, str]] = None,
+    xacro_args: Optional[Mapping[str, Union[str, int, float]]] = None,
 ) -> Robot: ...
 def check(
     path: _PathLike,
     *,
-    package_dirs: Optional[Sequence[_PathLike]] = None,
-    xacro_args: Optional[Mapping[str, str]] = None,
+    package_dirs: Optional[Union[_PathLike, Sequence[_PathLike]]] = None,
+    xacro_args: Optional[Mapping[str, Union[str, int, float]]] = None,
 ) -> list[str]: ...
 def robot(name: str) -> Robot: ...
 def robots() -> list[tuple[str, str]]: ...
