@@ -541,7 +541,8 @@ impl Engine {
             Value::Str(s) => match &**s {
                 "true" | "True" => Some(true),
                 "false" | "False" => Some(false),
-                s if !s.contains('_') => parse_py_int(s).map(|i| i != 0),
+                // As the reference's `bool(float(value))`: any number.
+                s if !s.contains('_') => parse_py_float(s).map(|f| f != 0.0),
                 _ => None,
             },
             v => Some(v.truthy()),
@@ -550,7 +551,7 @@ impl Engine {
             self.error(
                 ErrorKind::Condition,
                 format!(
-                    "condition \"{text}\" evaluated to \"{}\", which is not a boolean (true, false, 1, 0)",
+                    "condition \"{text}\" evaluated to \"{}\", which is not a boolean (true, false or a number)",
                     v.to_py_str()
                 ),
                 pos,

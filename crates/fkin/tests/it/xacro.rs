@@ -383,10 +383,14 @@ fn conditions_accept_python_booleans_and_reject_others() {
   <xacro:if value="0"><b/></xacro:if>
   <xacro:unless value="${{1 == 2}}"><c/></xacro:unless>
   <xacro:if value="${{'x' in 'xyz' and 3 > 2}}"><d/></xacro:if>
+  <xacro:if value="0.5"><e/></xacro:if>
+  <xacro:if value=" 0.0 "><f/></xacro:if>
+  <xacro:unless value="1e-3"><g/></xacro:unless>
 </robot>"#
         ),
     );
-    assert_eq!(out, r#"<robot name="r"><a></a><c></c><d></d></robot>"#);
+    // Numbers as the reference reads them, bool(float(text)).
+    assert_eq!(out, r#"<robot name="r"><a></a><c></c><d></d><e></e></robot>"#);
     let e = fail(
         "cond-bad",
         &format!("<robot name=\"r\" {NS}>\n  <xacro:if value=\"maybe\"><a/></xacro:if>\n</robot>"),
