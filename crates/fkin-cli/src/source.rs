@@ -554,9 +554,16 @@ pub fn head(path: &std::path::Path, n: usize) -> Vec<u8> {
 /// A file's text; one that is not UTF-8 is an error at the first bad byte,
 /// with its line and column and that line (read lossily) with a caret, as
 /// the MJCF and SDFormat readers show it.
+/// An empty `kind` names no format ("cannot read 'FILE'").
 pub fn read_text(path: &std::path::Path, kind: &str) -> Result<String, CliError> {
+    let named = if kind.is_empty() {
+        String::new()
+    } else {
+        format!("{kind} ")
+    };
     let bytes =
-        read_bytes(path).map_err(|e| format!("cannot read {kind} '{}': {e}", path.display()))?;
+        read_bytes(path).map_err(|e| format!("cannot read {named}'{}': {e}", path.display()))?;
+    let kind = if kind.is_empty() { "file" } else { kind };
     String::from_utf8(bytes).map_err(|e| {
         let (line, column, what) = fkin::diagnostic::not_utf8(&e);
         let text = String::from_utf8_lossy(e.as_bytes());

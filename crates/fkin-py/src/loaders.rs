@@ -222,7 +222,9 @@ fn args_vec(args: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> 
         })?;
         let value = if let Ok(s) = v.extract::<String>() {
             s
-        } else if v.is_instance_of::<pyo3::types::PyInt>() || v.is_instance_of::<pyo3::types::PyFloat>() {
+        } else if v.is_instance_of::<pyo3::types::PyInt>()
+            || v.is_instance_of::<pyo3::types::PyFloat>()
+        {
             v.str()?.to_string()
         } else {
             return Err(PyTypeError::new_err(format!(

@@ -48,7 +48,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     };
     // Read as every robot file is (a stream at most 64 MiB, a byte that is
     // not UTF-8 shown at its line and column).
-    let text = crate::source::read_text(&args.file, "xacro file")?;
+    let text = crate::source::read_text(&args.file, "")?;
     let expansion = fkin::xacro::expand_str(&text, &args.file, xargs, &options)
         .map_err(|e| crate::source::xacro_error(&e))?;
     if let Some(p) = &pending {

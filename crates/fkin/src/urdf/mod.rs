@@ -731,6 +731,15 @@ pub enum WarningKind {
         /// The angle read as degrees, in radians.
         radians: f64,
     },
+    /// A joint named like a link that is not its child: two frames of one
+    /// name at different places.
+    #[error("joint '{name}' has the name of a link that is not its child: a frame named '{name}' is the link; the joint's frame is that of its child link '{child}'")]
+    SharedName {
+        /// The shared name.
+        name: String,
+        /// The joint's child link.
+        child: String,
+    },
     /// `<inertial>` without `<inertia>`: read as zero inertia.
     #[error("link '{0}': <inertial> without <inertia>; read as zero inertia (kinematics does not use it)")]
     InertiaMissing(String),

@@ -250,6 +250,20 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
         }
     }
 
+    // A joint whose child is the link of its name has that link's frame:
+    // one place, one name. Any other joint named like a link is a second
+    // frame of that name, which lookups by name do not reach.
+    for (ji, j) in doc.joints.iter().enumerate() {
+        if link_of.contains_key(j.name.as_str()) && doc.links[joint_links[ji].1].name != j.name {
+            warnings.push(RawWarning {
+                offset: j.offset,
+                kind: WarningKind::SharedName {
+                    name: j.name.clone(),
+                    child: j.child.clone(),
+                },
+            });
+        }
+    }
     if let Some(i) = &doc.links[root].inertial {
         warnings.push(RawWarning {
             offset: i.offset,

@@ -881,3 +881,36 @@ fn every_builtin_dh_robot_exports_to_urdf_with_identical_fk() {
         }
     }
 }
+
+#[test]
+fn a_joint_named_like_a_link_that_is_not_its_child_is_warned_about() {
+    let text = r#"<robot name="r">
+  <link name="base"/><link name="hip"/><link name="thigh"/>
+  <joint name="hip" type="revolute"><parent link="hip"/><child link="thigh"/>
+    <origin xyz="0.1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="base_hip" type="fixed"><parent link="base"/><child link="hip"/></joint>
+</robot>"#;
+    let parsed = urdf::parse(text, "r.urdf").expect("parse");
+    let shared: Vec<_> = parsed
+        .warnings
+        .iter()
+        .filter(|w| matches!(w.kind, WarningKind::SharedName { .. }))
+        .collect();
+    assert_eq!(shared.len(), 1, "{:?}", parsed.warnings);
+    assert!(
+        shared[0].to_string().contains("child link 'thigh'"),
+        "{}",
+        shared[0]
+    );
+    // A joint named like its own child link is one place: no warning.
+    let same = text.replace(r#"<joint name="hip""#, r#"<joint name="thigh""#);
+    let parsed = urdf::parse(&same, "r.urdf").expect("parse");
+    assert!(
+        !parsed
+            .warnings
+            .iter()
+            .any(|w| matches!(w.kind, WarningKind::SharedName { .. })),
+        "{:?}",
+        parsed.warnings
+    );
+}

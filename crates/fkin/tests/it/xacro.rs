@@ -390,7 +390,10 @@ fn conditions_accept_python_booleans_and_reject_others() {
         ),
     );
     // Numbers as the reference reads them, bool(float(text)).
-    assert_eq!(out, r#"<robot name="r"><a></a><c></c><d></d><e></e></robot>"#);
+    assert_eq!(
+        out,
+        r#"<robot name="r"><a></a><c></c><d></d><e></e></robot>"#
+    );
     let e = fail(
         "cond-bad",
         &format!("<robot name=\"r\" {NS}>\n  <xacro:if value=\"maybe\"><a/></xacro:if>\n</robot>"),
