@@ -205,6 +205,12 @@ struct Op {
     /// Slot of the parent joint's pose (0 is the base, identity).
     parent: usize,
     pre: Option<Const>,
+    /// `pre` when it is an exact quarter turn: `(k, n, t)` for `n` · 90°
+    /// about axis `k` and the translation `t`, for the loops of revolute
+    /// and prismatic joints, which rename and negate columns instead of
+    /// multiplying (a separate field, not a `Const` kind: the frame writes
+    /// match on `Const` per group, and a larger enum slowed them).
+    quarter: Option<(usize, usize, [f64; 3])>,
     motion: LaneMotion,
     post: Option<Const>,
     /// Value slot (for one-valued joints and planar θ).
@@ -349,11 +355,6 @@ enum Const {
     /// 21 multiply-adds. URDF origins with one non-zero roll, pitch or yaw
     /// and DH's `Rx(α)·Tx(a)` are of this kind.
     Axis { k: usize, r: [f64; 4], t: [f64; 3] },
-    /// An exact quarter turn `n` · 90° (`n` = 1, 2, 3) about coordinate axis
-    /// `k` and a translation: the two columns are renamed and negated, no
-    /// product (9 multiply-adds, for the translation). Panda's `Rx(±π/2)`
-    /// origins and DH's α = ±π/2 are of this kind.
-    Quarter { k: usize, n: usize, t: [f64; 3] },
     /// Any rigid transform, 3 × 4 row-major: 36.
     General([f64; 12]),
 }
@@ -361,7 +362,7 @@ enum Const {
 impl Const {
     fn translation(&self) -> [f64; 3] {
         match self {
-            Const::Translation(t) | Const::Axis { t, .. } | Const::Quarter { t, .. } => *t,
+            Const::Translation(t) | Const::Axis { t, .. } => *t,
             Const::General(m) => [m[3], m[7], m[11]],
         }
     }
@@ -416,19 +417,20 @@ fn entry_bound(model: &Model, needed: &[bool]) -> (f64, f64) {
     (a, b)
 }
 
+/// `(k, n, t)` when the rotation of `t` is exactly `n` quarter turns
+/// about coordinate axis `k` (`n` = 1, 2, 3), with translation `t`:
+/// the placements [`mul_quarter`] applies without products. Panda's
+/// `Rx(±π/2)` origins and DH's α = ±π/2 are of this kind.
+fn quarter(t: &Transform) -> Option<(usize, usize, [f64; 3])> {
+    let q = usize::from(crate::kernel::quarter_of(t));
+    (q > 0).then(|| ((q - 1) / 3, (q - 1) % 3 + 1, t.translation))
+}
+
 /// `None` when `t` is exactly the identity (then the product is skipped).
 fn constant(t: &Transform) -> Option<Const> {
-    use crate::kernel::{axis_of, quarter_of, PURE_TRANSLATION};
+    use crate::kernel::{axis_of, PURE_TRANSLATION};
     if *t == Transform::IDENTITY {
         return None;
-    }
-    let quarter = usize::from(quarter_of(t));
-    if quarter > 0 {
-        return Some(Const::Quarter {
-            k: (quarter - 1) / 3,
-            n: (quarter - 1) % 3 + 1,
-            t: t.translation,
-        });
     }
     Some(match axis_of(t) {
         PURE_TRANSLATION => Const::Translation(t.translation),
@@ -621,6 +623,7 @@ impl Batch {
             ops.push(Op {
                 parent: slot[j.parent.0],
                 pre: constant(&pre),
+                quarter: quarter(&pre),
                 motion,
                 post: constant(&post),
                 value: slot_of_value[i],
@@ -1495,22 +1498,11 @@ fn mul_pc<F: MulAdd>(p: &mut P, c: &Const) {
         Const::Axis { k: 0, r, t } => mul_axis::<F, 0>(p, r, t),
         Const::Axis { k: 1, r, t } => mul_axis::<F, 1>(p, r, t),
         Const::Axis { r, t, .. } => mul_axis::<F, 2>(p, r, t),
-        Const::Quarter { k, n, t } => match (k, n) {
-            (0, 1) => mul_quarter::<F, 0, 1>(p, t),
-            (0, 2) => mul_quarter::<F, 0, 2>(p, t),
-            (0, _) => mul_quarter::<F, 0, 3>(p, t),
-            (1, 1) => mul_quarter::<F, 1, 1>(p, t),
-            (1, 2) => mul_quarter::<F, 1, 2>(p, t),
-            (1, _) => mul_quarter::<F, 1, 3>(p, t),
-            (_, 1) => mul_quarter::<F, 2, 1>(p, t),
-            (_, 2) => mul_quarter::<F, 2, 2>(p, t),
-            _ => mul_quarter::<F, 2, 3>(p, t),
-        },
         Const::Translation(t) => translate::<F>(p, t),
     }
 }
 
-/// `p = p · c` for a [`Const::Quarter`] of `N` quarter turns about axis
+/// `p = p · c` for a placement of `N` quarter turns about axis
 /// `K`: with `R_ii = R_jj = c` and `R_ji = −R_ij = s` exactly 0 or ±1, the
 /// columns `a_i c + a_j s` and `a_j c − a_i s` are `a_j` and `−a_i` (N =
 /// 1), `−a_i` and `−a_j` (N = 2), `−a_j` and `a_i` (N = 3): the products
@@ -1968,19 +1960,9 @@ fn each<F: MulAdd>(
 /// [`each`] with the constant placement `pre`, its kind chosen once for
 /// all groups.
 #[inline(always)]
-fn with_pre<F: MulAdd>(
-    pre: &Option<Const>,
-    world: &mut [P],
-    at: (usize, usize, usize),
-    m: impl Step<F>,
-) {
-    match pre {
-        None => each::<F>(world, at, NoPre, m),
-        Some(Const::Translation(t)) => each::<F>(world, at, PreTrans(t), m),
-        Some(Const::Axis { k: 0, r, t }) => each::<F>(world, at, PreAxis::<0>(r, t), m),
-        Some(Const::Axis { k: 1, r, t }) => each::<F>(world, at, PreAxis::<1>(r, t), m),
-        Some(Const::Axis { r, t, .. }) => each::<F>(world, at, PreAxis::<2>(r, t), m),
-        Some(Const::Quarter { k, n, t }) => match (k, n) {
+fn with_pre<F: MulAdd>(op: &Op, world: &mut [P], at: (usize, usize, usize), m: impl Step<F>) {
+    if let Some((k, n, t)) = &op.quarter {
+        return match (k, n) {
             (0, 1) => each::<F>(world, at, PreQuarter::<0, 1>(t), m),
             (0, 2) => each::<F>(world, at, PreQuarter::<0, 2>(t), m),
             (0, _) => each::<F>(world, at, PreQuarter::<0, 3>(t), m),
@@ -1990,7 +1972,14 @@ fn with_pre<F: MulAdd>(
             (_, 1) => each::<F>(world, at, PreQuarter::<2, 1>(t), m),
             (_, 2) => each::<F>(world, at, PreQuarter::<2, 2>(t), m),
             _ => each::<F>(world, at, PreQuarter::<2, 3>(t), m),
-        },
+        };
+    }
+    match &op.pre {
+        None => each::<F>(world, at, NoPre, m),
+        Some(Const::Translation(t)) => each::<F>(world, at, PreTrans(t), m),
+        Some(Const::Axis { k: 0, r, t }) => each::<F>(world, at, PreAxis::<0>(r, t), m),
+        Some(Const::Axis { k: 1, r, t }) => each::<F>(world, at, PreAxis::<1>(r, t), m),
+        Some(Const::Axis { r, t, .. }) => each::<F>(world, at, PreAxis::<2>(r, t), m),
         Some(Const::General(c)) => each::<F>(world, at, PreGeneral(c), m),
     }
 }
@@ -2009,17 +1998,17 @@ fn joint<F: MulAdd>(op: &Op, world: &mut [P], x: &Lanes<'_>) {
                 let s = &x.sin[op.value * gs..][..groups];
                 let c = &x.cos[op.value * gs..][..groups];
                 return match k {
-                    0 => with_pre::<F>(&op.pre, world, at, RotK::<0>(s, c)),
-                    1 => with_pre::<F>(&op.pre, world, at, RotK::<1>(s, c)),
-                    _ => with_pre::<F>(&op.pre, world, at, RotK::<2>(s, c)),
+                    0 => with_pre::<F>(op, world, at, RotK::<0>(s, c)),
+                    1 => with_pre::<F>(op, world, at, RotK::<1>(s, c)),
+                    _ => with_pre::<F>(op, world, at, RotK::<2>(s, c)),
                 };
             }
             LaneMotion::TransAxis(k) if k < 3 => {
                 let d = &x.values[op.value * gs..][..groups];
                 return match k {
-                    0 => with_pre::<F>(&op.pre, world, at, TransK::<0>(d)),
-                    1 => with_pre::<F>(&op.pre, world, at, TransK::<1>(d)),
-                    _ => with_pre::<F>(&op.pre, world, at, TransK::<2>(d)),
+                    0 => with_pre::<F>(op, world, at, TransK::<0>(d)),
+                    1 => with_pre::<F>(op, world, at, TransK::<1>(d)),
+                    _ => with_pre::<F>(op, world, at, TransK::<2>(d)),
                 };
             }
             _ => {}

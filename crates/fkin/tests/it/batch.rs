@@ -250,6 +250,39 @@ fn batch_equals_scalar_on_helical_and_general_axes() {
 }
 
 #[test]
+fn batch_equals_scalar_on_exact_quarter_turn_origins_about_every_axis() {
+    // Origins of 90°, 180° and -90° about x, y and z (the batch renames
+    // and negates columns for them), before revolute and prismatic joints
+    // along each axis, and a fixed joint's quarter turn for a frame.
+    let turns = ["1.5707963267948966", "3.141592653589793", "-1.5707963267948966"];
+    let mut links = String::from(r#"<link name="l0"/>"#);
+    let mut joints = String::new();
+    let mut i = 0;
+    for axis in 0..3 {
+        for turn in turns {
+            let mut rpy = ["0"; 3];
+            rpy[axis] = turn;
+            let kind = if i % 4 == 3 { "prismatic" } else { "revolute" };
+            let dir = ["1 0 0", "0 1 0", "0 0 1"][(i + 1) % 3];
+            links.push_str(&format!(r#"<link name="l{}"/>"#, i + 1));
+            joints.push_str(&format!(
+                r#"<joint name="j{i}" type="{kind}"><parent link="l{i}"/><child link="l{}"/><origin xyz="0.1 -0.2 0.3" rpy="{}"/><axis xyz="{dir}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"#,
+                i + 1,
+                rpy.join(" ")
+            ));
+            i += 1;
+        }
+    }
+    links.push_str(r#"<link name="tool"/>"#);
+    joints.push_str(&format!(
+        r#"<joint name="tool_joint" type="fixed"><parent link="l{i}"/><child link="tool"/><origin xyz="0 0 0.05" rpy="0 1.5707963267948966 0"/></joint>"#
+    ));
+    let text = format!(r#"<robot name="quarters">{links}{joints}</robot>"#);
+    let model = urdf::load_model(&text, "quarters.urdf", &ModelOptions::default()).unwrap();
+    assert!(check_model(&model, "quarters") > 0);
+}
+
+#[test]
 fn batch_equals_scalar_on_ball_and_mujoco_free_joints() {
     let model = crate::jacobian::synthetic_ball();
     let checked = check_model(&model, "balls");
