@@ -1919,6 +1919,17 @@ fn auto_value(v: &str) -> Value {
     }
 }
 
+/// Whether `s` is an XML name (XML 1.0: a letter, `_` or `:`, then
+/// letters, digits, `-`, `.`, `_`, `:`; characters beyond ASCII are
+/// taken as letters), as ROS xacro checks the names `xacro:element` and
+/// `xacro:attribute` compute.
+fn is_xml_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    let start = |c: char| c.is_ascii_alphabetic() || c == '_' || c == ':' || !c.is_ascii();
+    chars.next().is_some_and(start)
+        && chars.all(|c| start(c) || c.is_ascii_digit() || c == '-' || c == '.')
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1954,15 +1965,4 @@ mod tests {
         assert!(wildcard("a?[0-9]", "ab7"));
         assert!(!wildcard("a[!0-9]", "a7"));
     }
-}
-
-/// Whether `s` is an XML name (XML 1.0: a letter, `_` or `:`, then
-/// letters, digits, `-`, `.`, `_`, `:`; characters beyond ASCII are
-/// taken as letters), as ROS xacro checks the names `xacro:element` and
-/// `xacro:attribute` compute.
-fn is_xml_name(s: &str) -> bool {
-    let mut chars = s.chars();
-    let start = |c: char| c.is_ascii_alphabetic() || c == '_' || c == ':' || !c.is_ascii();
-    chars.next().is_some_and(start)
-        && chars.all(|c| start(c) || c.is_ascii_digit() || c == '-' || c == '.')
 }

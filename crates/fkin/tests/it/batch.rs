@@ -254,7 +254,11 @@ fn batch_equals_scalar_on_exact_quarter_turn_origins_about_every_axis() {
     // Origins of 90°, 180° and -90° about x, y and z (the batch renames
     // and negates columns for them), before revolute and prismatic joints
     // along each axis, and a fixed joint's quarter turn for a frame.
-    let turns = ["1.5707963267948966", "3.141592653589793", "-1.5707963267948966"];
+    let turns = [
+        "1.5707963267948966",
+        "3.141592653589793",
+        "-1.5707963267948966",
+    ];
     let mut links = String::from(r#"<link name="l0"/>"#);
     let mut joints = String::new();
     let mut i = 0;
