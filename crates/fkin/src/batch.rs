@@ -284,10 +284,11 @@ pub struct Batch {
     frame_ids: Vec<FrameId>,
     layout: Layout,
     /// For models whose poses can overflow at finite joint values
-    /// (translations driven by `q`, mimic factors above 1): the name of
+    /// (translations driven by `q`, mimic factors above 1): the model and
     /// the joint each requested frame rides on, for the error that names
-    /// it. `None` for the others, whose outputs are never checked.
-    overflow_joints: Option<Vec<String>>,
+    /// the joint to blame. `None` for the others, whose outputs are never
+    /// checked.
+    overflow_joints: Option<(std::sync::Arc<Model>, Vec<usize>)>,
     /// For those models, bounds on any pose entry: `a + b · max|q|`, `a`
     /// from the constant translations, `b` from the joints that translate
     /// by a multiple of their value. Below the output's range, no output
@@ -718,10 +719,8 @@ impl Batch {
                     .map(|(j, _)| j),
             )
             .then(|| {
-                frames
-                    .iter()
-                    .map(|f| joints[all[f.0].joint.0].name.clone())
-                    .collect()
+                let on: Vec<usize> = frames.iter().map(|f| all[f.0].joint.0).collect();
+                (std::sync::Arc::new(model.clone()), on)
             }),
             entry_bound: entry_bound(model, &needed),
         }
@@ -742,8 +741,13 @@ impl Batch {
     /// (for `f32`, beyond its range), as the single-call path's
     /// [`FkError::NonFiniteResult`] naming the frame's joint. Only models
     /// that can overflow are checked.
-    fn overflowing<T: InRange>(&self, out: &[T], first: usize) -> Result<(), BatchError> {
-        let Some(names) = &self.overflow_joints else {
+    fn overflowing<T: InRange>(
+        &self,
+        qs: &[f64],
+        out: &[T],
+        first: usize,
+    ) -> Result<(), BatchError> {
+        let Some((model, on)) = &self.overflow_joints else {
             return Ok(());
         };
         let per_frame = self.layout.values();
@@ -753,12 +757,19 @@ impl Batch {
         }
         match out.iter().position(|v| !v.in_range()) {
             None => Ok(()),
-            Some(at) => Err(BatchError::Row {
-                row: first + at / per,
-                source: FkError::NonFiniteResult {
-                    joint: names[(at % per) / per_frame].clone(),
-                },
-            }),
+            Some(at) => {
+                let row = at / per;
+                let q = qs
+                    .get(row * self.nq..(row + 1) * self.nq)
+                    .unwrap_or_default();
+                let joint = model.overflow_culprit(q, on[(at % per) / per_frame]);
+                Err(BatchError::Row {
+                    row: first + row,
+                    source: FkError::NonFiniteResult {
+                        joint: model.joints()[joint].name.clone(),
+                    },
+                })
+            }
         }
     }
 
@@ -939,7 +950,7 @@ impl Batch {
         if !self.may_overflow(qs, T::LIMIT) {
             return Ok(());
         }
-        self.overflowing(out, 0)
+        self.overflowing(qs, out, 0)
     }
 
     /// [`Batch::run`] over rayon's thread pool (feature `parallel`, on by default). The result is bit-identical

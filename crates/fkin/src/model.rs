@@ -713,7 +713,8 @@ pub enum FkError {
     /// not be composed) at this configuration.
     #[error("joint '{joint}': its pose overflows at this configuration (not finite, or translations summing beyond 1e300 m): a joint value or factor is too large")]
     NonFiniteResult {
-        /// The first joint whose pose overflowed.
+        /// The joint to blame: of the first joint whose pose overflowed and
+        /// its ancestors, the one translated by the largest value.
         joint: String,
     },
     /// A frame id beyond the model's frames.
@@ -1318,8 +1319,13 @@ fn zero_quaternion(model: &Model, j: usize) -> FkError {
 
 /// After a failed overflow check: the first joint on `joints` (root first)
 /// whose pose has a non-finite or too-large entry, cumulatively as the
-/// kernel sums them.
-fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = usize>) -> FkError {
+/// kernel sums them, then [`Model::overflow_culprit`] of it.
+fn overflowing_joint(
+    model: &Model,
+    data: &Data,
+    q: &[f64],
+    joints: impl Iterator<Item = usize>,
+) -> FkError {
     let mut acc = [0.0; 4];
     let mut last = 0;
     for i in joints {
@@ -1330,7 +1336,47 @@ fn overflowing_joint(model: &Model, data: &Data, joints: impl Iterator<Item = us
         }
     }
     FkError::NonFiniteResult {
-        joint: model.joints[last].name.clone(),
+        joint: model.joints[model.overflow_culprit(q, last)].name.clone(),
+    }
+}
+
+impl Model {
+    /// The joint to blame when the pose of joint `last` overflows at `q`:
+    /// of `last` and its ancestors, the one that translates by the largest
+    /// value (a prismatic value of 1e300 makes the poses of the joints
+    /// after it overflow, not its own), else `last`.
+    pub(crate) fn overflow_culprit(&self, q: &[f64], last: usize) -> usize {
+        let mut best = (0.0f64, last);
+        let mut j = last;
+        while j != 0 {
+            let joint = &self.joints[j];
+            let size = match (joint.motion, joint.source) {
+                (
+                    Motion::PrismaticX
+                    | Motion::PrismaticY
+                    | Motion::PrismaticZ
+                    | Motion::Prismatic(_)
+                    | Motion::Helical(..),
+                    Source::Scalar {
+                        index,
+                        scale,
+                        offset,
+                    },
+                ) => q.get(index).map_or(0.0, |v| (scale * v + offset).abs()),
+                (Motion::Planar, Source::Block { start }) => q
+                    .get(start..start + 2)
+                    .map_or(0.0, |v| v[0].abs().max(v[1].abs())),
+                (Motion::Floating(_), Source::Block { start }) => q
+                    .get(start..start + 3)
+                    .map_or(0.0, |v| v.iter().fold(0.0f64, |m, x| m.max(x.abs()))),
+                _ => 0.0,
+            };
+            if size > best.0 {
+                best = (size, j);
+            }
+            j = joint.parent.0;
+        }
+        best.1
     }
 }
 
@@ -1355,7 +1401,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
         &mut data.world_from_joint,
         model.overflow_check,
     ) {
-        return Err(overflowing_joint(model, data, 1..model.joints.len()));
+        return Err(overflowing_joint(model, data, q, 1..model.joints.len()));
     }
     data.q.copy_from_slice(q);
     data.filled = Filled::All;
@@ -1394,6 +1440,7 @@ pub fn forward_kinematics_chain(
         return Err(overflowing_joint(
             model,
             data,
+            q,
             support.into_iter().map(|j| j.0),
         ));
     }
@@ -1462,7 +1509,7 @@ pub fn forward_kinematics_reference(
         kernel::accumulate_transform(&mut magnitude, &world[i]);
         if !kernel::bounded(&magnitude) {
             return Err(FkError::NonFiniteResult {
-                joint: j.name.clone(),
+                joint: model.joints[model.overflow_culprit(q, i)].name.clone(),
             });
         }
     }

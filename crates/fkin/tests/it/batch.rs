@@ -436,6 +436,30 @@ fn an_overflowing_pose_is_an_error_by_row_as_in_the_single_call() {
         .run(&mut BatchData::new(&batch), &rows, &mut out)
         .unwrap_err();
     assert!(matches!(err, BatchError::Row { row: 0, .. }), "{err}");
+    // The joint blamed is the one whose value is too large, not the first
+    // whose pose overflowed after it: the Stanford arm's prismatic q3.
+    let stanford = fkin::robots::dh("stanford").unwrap().to_model().unwrap();
+    let q = [0.3, 0.4, 1e300, 0.2, 0.1, 0.3];
+    let mut data = Data::new(&stanford);
+    let single = forward_kinematics(&stanford, &mut data, &q).unwrap_err();
+    assert_eq!(single, FkError::NonFiniteResult { joint: "q3".into() });
+    let reference =
+        fkin::model::forward_kinematics_reference(&stanford, &mut data, &q).unwrap_err();
+    assert_eq!(reference, single);
+    // The batch's outputs overflow at 1e308; its hand frame rides on q6.
+    let q = [0.3, 0.4, 1e308, 0.2, 0.1, 0.3];
+    let batch = Batch::new(&stanford, &[stanford.end_effector()], Layout::Pose34).unwrap();
+    let mut out = vec![0.0; batch.output_len(1)];
+    let err = batch
+        .run(&mut BatchData::new(&batch), &q, &mut out)
+        .unwrap_err();
+    assert_eq!(
+        err,
+        BatchError::Row {
+            row: 0,
+            source: single
+        }
+    );
     // Large rows still in range: no error.
     let batch = Batch::all_frames(&model, Layout::Position);
     let mut out = vec![0.0; batch.output_len(2)];
