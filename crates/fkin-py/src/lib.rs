@@ -212,6 +212,11 @@ fn detect(
             "detect needs a DH robot (fkin.DH, a DH file or a built-in)",
         ));
     };
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "tolerance= must be a positive number of metres, got {tolerance}"
+        )));
+    }
     let n = dh.rows.len();
     let qa = read_f64(q, "q")?;
     let qshape = qa.shape().to_vec();
@@ -244,6 +249,21 @@ fn detect(
     let pv = pa
         .as_slice()
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    // NaN or ±inf: named by row, as fk names them.
+    let per_pose = if orientation { 16 } else { 3 };
+    for (what, values, per) in [("q", qv, n), ("poses", pv, per_pose)] {
+        if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+            return Err(err(
+                py,
+                "NonFiniteError",
+                format!(
+                    "{what}: row {} has a value that is not finite ({})",
+                    at / per.max(1),
+                    values[at]
+                ),
+            ));
+        }
+    }
     let mut samples = Vec::with_capacity(rows);
     for i in 0..rows {
         let pose = if orientation {

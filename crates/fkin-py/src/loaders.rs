@@ -555,7 +555,46 @@ pub(crate) fn dh(
         table.tool = Some(transform(py, t, "tool")?);
     }
     let model = table.to_model().map_err(|e| model_err(py, &e))?;
-    Ok(Robot::new(model, Some(table), "DH"))
+    let warnings = unit_warnings(&table);
+    for w in &warnings {
+        crate::warn(py, w)?;
+    }
+    let mut robot = Robot::new(model, Some(table), "DH");
+    robot.warnings = warnings;
+    Ok(robot)
+}
+
+/// The unit checks of a DH file, for rows given in Python (radians and
+/// metres): an angle beyond a full turn reads as degrees, a length beyond
+/// 20 m as millimetres. One warning per kind, at the first such row.
+fn unit_warnings(table: &DhTable) -> Vec<String> {
+    let mut out = Vec::new();
+    let angles = table.rows.iter().enumerate().find_map(|(i, r)| {
+        [("alpha", r.alpha), ("theta", r.theta)]
+            .into_iter()
+            .find(|(_, v)| v.abs() > std::f64::consts::TAU + 1e-9)
+            .map(|(c, v)| (i, c, v))
+    });
+    if let Some((i, column, v)) = angles {
+        out.push(format!(
+            "fkin.DH row {i}: {column} = {v} rad is {:.1}°; fkin.DH takes radians (if the table is \
+             in degrees, pass numpy.radians of its angles)",
+            v.to_degrees()
+        ));
+    }
+    let lengths = table.rows.iter().enumerate().find_map(|(i, r)| {
+        [("a", r.a), ("d", r.d)]
+            .into_iter()
+            .find(|(_, v)| v.abs() > 20.0)
+            .map(|(c, v)| (i, c, v))
+    });
+    if let Some((i, column, v)) = lengths {
+        out.push(format!(
+            "fkin.DH row {i}: {column} = {v} m; fkin.DH takes metres (if the table is in \
+             millimetres, divide its lengths by 1000)"
+        ));
+    }
+    out
 }
 
 /// A robot from a product of exponentials: screws (n, 6) as [w; v] (Modern

@@ -784,6 +784,25 @@ impl Robot {
             .map(|v| v.name.as_str())
             .filter(|n| !kept.contains(n))
             .collect();
+        // The table takes its joints root first, which need not be this
+        // robot's q order: the same q would then give other poses.
+        if !x.variables.windows(2).all(|w| w[0] < w[1]) {
+            let names = |order: &[usize]| {
+                order
+                    .iter()
+                    .map(|&i| self.model.variables()[i].name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let mut sorted = x.variables.clone();
+            sorted.sort_unstable();
+            warnings.push(format!(
+                "the DH table takes its joints in chain order, root first ({}), not in this \
+                 robot's q order ({}): reorder q for it",
+                names(&x.variables),
+                names(&sorted)
+            ));
+        }
         if !left.is_empty() {
             warnings.push(format!(
                 "the DH table holds the {} joints from the base to '{}'; {} {} not on that chain \
@@ -932,13 +951,14 @@ impl Robot {
             }
         };
         if let Some(why) = c.implausible() {
-            crate::warn(
-                py,
-                &format!(
-                    "calibrate: {why}: check the units (metres and radians), the joint order \
-                     of q, sigma_position, outliers (robust=True) and the nominal model"
-                ),
-            )?;
+            let advice = if model == "dh" {
+                "the plain DH model is ill-conditioned where consecutive axes are nearly \
+                 parallel: use model=\"mdh-hayati\" or model=\"poe\""
+            } else {
+                "check the units (metres and radians), the joint order of q, sigma_position, \
+                 outliers (robust=True) and the nominal model"
+            };
+            crate::warn(py, &format!("calibrate: {why}: {advice}"))?;
         }
         let report = PyDict::new(py);
         let stats = |f: &cal::FitStats| -> PyResult<Bound<'py, PyDict>> {

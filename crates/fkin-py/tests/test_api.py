@@ -774,3 +774,51 @@ def test_argument_types_are_taken_widely_and_refused_by_name() -> None:
     # A copy that cannot be allocated is a MemoryError.
     with pytest.raises(MemoryError, match="^q: cannot be copied"):
         PUMA.fk(np.broadcast_to(np.zeros(6, dtype=np.float32), (10**12, 6)))
+
+
+def test_to_dh_warns_when_its_q_order_is_not_the_robots(tmp_path: Path) -> None:
+    urdf = tmp_path / "o.urdf"
+    urdf.write_text(
+        """<robot name="o"><link name="b"/><link name="l1"/><link name="l2"/><link name="l3"/>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="j3" type="prismatic"><parent link="l2"/><child link="l3"/><origin xyz="0.2 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+<joint name="j1" type="revolute"><parent link="b"/><child link="l1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint></robot>"""
+    )
+    robot = fkin.load(urdf)
+    assert robot.joint_names == ["j2", "j3", "j1"]
+    with pytest.warns(UserWarning, match=r"chain order, root first \(j1, j2, j3\), not in this robot's q order \(j2, j3, j1\)"):
+        dh = robot.to_dh()
+    assert any("reorder q" in w for w in dh.warnings)
+    # Reordered, the same joint values give the same poses.
+    Q = robot.random(20, seed=3)
+    np.testing.assert_allclose(dh.fk(Q[:, [2, 0, 1]]), robot.fk(Q), atol=1e-12)
+
+
+def test_detect_refuses_non_finite_data_and_a_bad_tolerance() -> None:
+    r = fkin.robot("puma560")
+    Q = r.random(5, seed=1)
+    P = r.fk(Q)
+    with pytest.raises(fkin.NonFiniteError, match="q: row 0 has a value that is not finite"):
+        fkin.detect(r, Q * np.nan, P)
+    bad = P.copy()
+    bad[2, 0, 3] = np.inf
+    with pytest.raises(fkin.NonFiniteError, match="poses: row 2"):
+        fkin.detect(r, Q, bad)
+    for t in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="tolerance= must be a positive number"):
+            fkin.detect(r, Q, P, tolerance=t)
+    assert fkin.detect(r, Q, P).explained
+
+
+def test_dh_rows_in_degrees_or_millimetres_are_warned_about() -> None:
+    with pytest.warns(UserWarning, match=r"row 1: alpha = -90 rad is -5156.6°; fkin.DH takes radians"):
+        r = fkin.DH([(0, 0, 0), (-90, 0, 0), (90, 0, 0)])
+    assert len(r.warnings) == 1
+    with pytest.warns(UserWarning, match=r"row 0: a = 431.8 m; fkin.DH takes metres"):
+        fkin.DH([(0, 431.8, 0), (-1.5708, 20.3, 433.1)])
+    # Radians and metres: no warning.
+    import warnings as w
+
+    with w.catch_warnings():
+        w.simplefilter("error")
+        assert fkin.DH([(0, 0.4318, 0), (-1.5708, 0.0203, 0.4331)]).warnings == []

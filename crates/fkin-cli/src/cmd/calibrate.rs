@@ -391,11 +391,19 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         );
     }
     if let Some(why) = c.implausible() {
-        eprintln!(
-            "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
+        if matches!(a.model, ModelArg::Dh) {
+            eprintln!(
+                "fkin: warning: this fit is not plausible: {why}: the plain DH model is \
+                 ill-conditioned where consecutive axes are nearly parallel (a UR's shoulder, \
+                 elbow and wrist); use --model mdh-hayati or --model poe"
+            );
+        } else {
+            eprintln!(
+                "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
              millimetres, --deg for joint values in degrees), the joint column order, \
              --sigma-position, outliers (without --least-squares) and the nominal model"
-        );
+            );
+        }
     }
     // A pose set that pins down only a few parameters: say so, since the
     // report's accuracy covers the identified ones alone.

@@ -173,8 +173,9 @@ pub enum CalibError {
     },
     /// Fewer measured values than identifiable parameters.
     #[error(
-        "{values} measured values are too few for the {params} or more identifiable parameters \
-         of this model: give at least {} position measurements (or a third fewer with orientation)",
+        "{values} measured values are too few for the {params} identifiable parameters of this \
+         model: give at least {} position measurements at varied poses (or a third fewer with \
+         orientation)",
         (params + 1).div_ceil(3)
     )]
     TooFew {
@@ -857,9 +858,21 @@ pub fn calibrate(
             has_tool_points,
         );
         if f.len() >= problem.rows {
+            // So few rows bound the rank: count what varied poses identify,
+            // so that the message gives the number needed, not a bound
+            // that moves with each added measurement.
+            let params = identifiable_in_general(
+                &chain,
+                options,
+                reach,
+                &all,
+                has_orientation,
+                has_tool_points,
+            )
+            .max(f.len());
             return Err(CalibError::TooFew {
                 values: problem.rows,
-                params: f.len(),
+                params,
             });
         }
         if f == free {
@@ -1143,6 +1156,56 @@ pub fn identification_jacobian(
     Ok((0..j.nrows())
         .map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect())
         .collect())
+}
+
+/// The parameters of `chain` that many varied poses identify (measured as
+/// the data are: with or without orientation), for the message that says
+/// how many measurements are needed.
+fn identifiable_in_general(
+    chain: &Chain,
+    options: &Options,
+    reach: f64,
+    all: &[usize],
+    has_orientation: bool,
+    has_tool_points: bool,
+) -> usize {
+    let n = 2 * all.len() + 8;
+    // At a geometry a little off the nominal one, as the fit sees it after
+    // its first pass (a wrist seen from its exact centre hides its tool).
+    let mut chain = chain.clone();
+    let mut rng = crate::random::SplitMix64::new(0x5eed);
+    let delta: Vec<f64> = chain
+        .params()
+        .iter()
+        .map(|_| 1e-3 * (2.0 * rng.next_f64() - 1.0))
+        .collect();
+    chain.apply(&delta);
+    let chain = &chain;
+    let data: Vec<Measurement> = random_configurations(chain, n, 0x5eed)
+        .into_iter()
+        .map(|q| {
+            let t = chain.pose(&q, None);
+            let mut m = Measurement::position(q, t.translation);
+            m.orientation = has_orientation.then_some(t.rotation);
+            m
+        })
+        .collect();
+    let Ok(problem) = Problem::new(chain, &data, options) else {
+        return 0;
+    };
+    match problem.eval(chain, Some(all)) {
+        (_, Some(full)) => identifiability(
+            chain,
+            &full,
+            reach,
+            options.rank_tolerance,
+            has_orientation,
+            has_tool_points,
+        )
+        .0
+        .len(),
+        _ => 0,
+    }
 }
 
 /// Most iterations of an SVD: nalgebra's `svd` iterates without a bound,

@@ -530,10 +530,21 @@ fn an_exact_fit_of_repeated_poses_is_not_surer_than_the_measurements() {
 fn bad_inputs_are_typed_errors() {
     let chain = model("ur5", ModelKind::Poe);
     let (_, fit, _) = campaign("ur5", 5, &SimulateOptions::default(), 81);
-    // 15 values for 27 parameters.
+    // 15 values for 27 parameters: the message says so, whatever the count
+    // given (so few rows identify fewer, which it once reported instead).
     assert!(matches!(
         calibrate(&chain, &fit, &Options::default()),
-        Err(calibrate::CalibError::TooFew { values: 15, .. })
+        Err(calibrate::CalibError::TooFew {
+            values: 15,
+            params: 27
+        })
+    ));
+    assert!(matches!(
+        calibrate(&chain, &fit[..1], &Options::default()),
+        Err(calibrate::CalibError::TooFew {
+            values: 3,
+            params: 27
+        })
     ));
     let mut short = fit.clone();
     short[2].q.pop();
