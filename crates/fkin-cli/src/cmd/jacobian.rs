@@ -17,8 +17,10 @@ use crate::{CliError, CliResult};
 pub enum Format {
     /// A labelled matrix with manipulability and condition number.
     Text,
-    /// `{"robot", "frame", "reference", "rows": "linear-angular", "q", "matrix",
-    /// "manipulability": {"axes", "value", "definition"}, "condition_number"}`.
+    /// `{"robot", "frame", "reference", "rows": "linear-angular", "columns",
+    /// "q", "matrix", "manipulability": {"axes", "value", "definition"},
+    /// "condition_number"}`; `columns` names each column's variable (a
+    /// floating base's velocity columns: `root.vx` …).
     Json,
 }
 
@@ -216,10 +218,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 .collect::<Result<_, serde_json::Error>>()?;
             writeln!(
                 out,
-                "{{\n  \"robot\": {},\n  \"frame\": {},\n  \"reference\": {},\n  \"rows\": \"linear-angular\",\n  \"q\": {},\n  \"matrix\": [\n{}\n  ],\n  \"manipulability\": {},\n  \"condition_number\": {}\n}}",
+                "{{\n  \"robot\": {},\n  \"frame\": {},\n  \"reference\": {},\n  \"rows\": \"linear-angular\",\n  \"columns\": {},\n  \"q\": {},\n  \"matrix\": [\n{}\n  ],\n  \"manipulability\": {},\n  \"condition_number\": {}\n}}",
                 json!(robot.name),
                 json!(frame_name),
                 json!(reference.as_str()),
+                json!(column_names(model, columns)),
                 json!(q),
                 rows.join(",\n"),
                 json!({"axes": args.axes.name(), "value": measure, "definition": definition}),

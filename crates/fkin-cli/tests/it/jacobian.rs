@@ -27,6 +27,7 @@ fn jacobian_json_has_the_documented_keys_and_matches_differences_of_fk() {
     assert_eq!(
         sorted,
         [
+            "columns",
             "condition_number",
             "frame",
             "manipulability",
@@ -43,6 +44,7 @@ fn jacobian_json_has_the_documented_keys_and_matches_differences_of_fk() {
         "\"frame\"",
         "\"reference\"",
         "\"rows\"",
+        "\"columns\"",
         "\"q\"",
         "\"matrix\"",
     ]
@@ -52,6 +54,14 @@ fn jacobian_json_has_the_documented_keys_and_matches_differences_of_fk() {
     assert!(pos.windows(2).all(|w| w[0] < w[1]), "{out}");
     assert_eq!(v["reference"], "aligned");
     assert_eq!(v["rows"], "linear-angular");
+    // Each column's variable, as the text output labels them.
+    let names: Vec<&str> = v["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["q1", "q2", "q3", "q4", "q5", "q6", "q7"]);
     assert_eq!(v["frame"], "tool");
     let m = v["matrix"].as_array().unwrap();
     assert_eq!(m.len(), 6);
