@@ -71,7 +71,7 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
         let det = r.0[0][0] * (r.0[1][1] * r.0[2][2] - r.0[1][2] * r.0[2][1])
             - r.0[0][1] * (r.0[1][0] * r.0[2][2] - r.0[1][2] * r.0[2][0])
             + r.0[0][2] * (r.0[1][0] * r.0[2][1] - r.0[1][1] * r.0[2][0]);
-        if off > 1e-3 || det <= 0.0 {
+        if off > 1e-3 {
             return Err(err(
                 py,
                 "ConversionError",
@@ -79,6 +79,17 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
                     "T[{}] is not a rotation: R^T R differs from the identity by {off:.6e} \
                      (more than the 1e-3 allowed), det R = {det:.6}; give poses or rotation \
                      matrices",
+                    out.len()
+                ),
+            ));
+        }
+        if det <= 0.0 {
+            return Err(err(
+                py,
+                "ConversionError",
+                format!(
+                    "T[{}] is not a rotation: det R = {det:.6}, a reflection (a left-handed \
+                     frame); give poses or rotation matrices",
                     out.len()
                 ),
             ));

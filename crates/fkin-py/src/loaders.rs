@@ -100,6 +100,12 @@ fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {
     })
 }
 
+/// A library message as Python callers give the option it names: the
+/// command line's `--package-path DIR` is `package_dirs=[DIR]` here.
+fn for_python(message: &str) -> String {
+    message.replace("--package-path DIR", "package_dirs=[DIR]")
+}
+
 /// A `FILE:LINE:COL: error: ...` message with the offending line and a caret.
 fn with_caret(message: &str, source_line: &str, column: usize) -> String {
     format!(
@@ -137,7 +143,14 @@ fn read_urdf(
                 Some(l) => (l.file.clone(), Some(l.line), Some(l.column)),
                 None => (file.clone(), None, None),
             };
-            file_err(py, "XacroError", e.with_source(), &at, line, column)
+            file_err(
+                py,
+                "XacroError",
+                for_python(&e.with_source()),
+                &at,
+                line,
+                column,
+            )
         })?;
         warnings.extend(expansion.warnings.iter().map(|w| w.to_string()));
         expanded = expansion.xml;
@@ -182,7 +195,7 @@ fn read_urdf(
     let resolver = Resolver::new(Some(path), package_dirs);
     if let Some(mut w) = resolver.check(&urdf.document, text, &file) {
         at_source(&mut w.location);
-        warnings.push(w.to_string());
+        warnings.push(for_python(&w.to_string()));
     }
     let model = urdf.build(text, &file, options).map_err(urdf_err)?;
     let recipe = Recipe::Urdf {

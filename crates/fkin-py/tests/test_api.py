@@ -241,6 +241,9 @@ def test_rpy_and_quaternion() -> None:
         for f in (fkin.rpy, fkin.quaternion):
             with pytest.raises(fkin.ConversionError, match="is not a rotation"):
                 f(bad)
+    # A reflection is named as one, not as a distance from the identity.
+    with pytest.raises(fkin.ConversionError, match=r"det R = -1.000000, a reflection"):
+        fkin.quaternion(np.diag([1.0, 1.0, -1.0, 1.0]))
     # Just past the bound: the message shows that it is past it.
     with pytest.raises(fkin.ConversionError, match=r"by 1\.000\d+e-3 \(more than the 1e-3 allowed\)"):
         fkin.rpy(np.eye(3) * 1.0005)
@@ -822,3 +825,9 @@ def test_dh_rows_in_degrees_or_millimetres_are_warned_about() -> None:
     with w.catch_warnings():
         w.simplefilter("error")
         assert fkin.DH([(0, 0.4318, 0), (-1.5708, 0.0203, 0.4331)]).warnings == []
+
+
+def test_a_missing_xacro_package_names_the_python_argument() -> None:
+    with pytest.raises(fkin.XacroError, match=r"package_dirs=\[DIR\]") as e:
+        fkin.load(XACRO / "demo_arm.urdf.xacro", xacro_args={"prefix": "left_"})
+    assert "--package-path" not in str(e.value)
