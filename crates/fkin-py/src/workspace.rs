@@ -154,6 +154,7 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         });
     }
     let voxel = o.voxel;
+    let name = model.frames()[o.frame.0].name.clone();
     let model = Arc::clone(model);
     let (tx, rx) = std::sync::mpsc::channel();
     let cancel = Arc::new(AtomicBool::new(false));
@@ -220,7 +221,35 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
             }
         }
     };
-    Ok(Workspace::new(py, w, frame))
+    // What the command line says on stderr, with this API's names.
+    let mut warnings: Vec<String> = w
+        .warnings
+        .iter()
+        .map(|x| python_words(&x.to_string()))
+        .collect();
+    if let Some((tolerance, false)) = w.stability {
+        warnings.push(format!(
+            "until_stable={tolerance}: the change stayed above {:.2} % within the {} samples \
+             asked for; ask for more samples= or a larger tolerance",
+            100.0 * tolerance,
+            w.requested
+        ));
+    }
+    for m in &warnings {
+        crate::warn(py, m)?;
+    }
+    Ok(Workspace::new(py, w, frame, name, warnings))
+}
+
+/// A command-line workspace message with the keyword arguments of
+/// `Robot.workspace` for the options it names.
+fn python_words(message: &str) -> String {
+    message
+        .replace("(--range NAME=LO:HI)", "(ranges={NAME: (LO, HI)})")
+        .replace("--samples ", "samples=")
+        .replace("more --samples", "more samples=")
+        .replace("--voxel ", "voxel=")
+        .replace("coarser --voxel", "coarser voxel=")
 }
 
 /// The result of `robot.workspace(...)`: sampled positions, volumes, hull,
@@ -230,10 +259,18 @@ pub(crate) struct Workspace {
     inner: ws::Workspace,
     points: Py<PyArray2<f64>>,
     frame: usize,
+    frame_name: String,
+    warnings: Vec<String>,
 }
 
 impl Workspace {
-    fn new(py: Python<'_>, mut inner: ws::Workspace, frame: FrameId) -> Self {
+    fn new(
+        py: Python<'_>,
+        mut inner: ws::Workspace,
+        frame: FrameId,
+        frame_name: String,
+        warnings: Vec<String>,
+    ) -> Self {
         let pts = std::mem::take(&mut inner.points);
         let n = pts.len();
         let flat: Vec<f64> = pts.into_iter().flatten().collect();
@@ -246,6 +283,8 @@ impl Workspace {
             inner,
             points,
             frame: frame.0,
+            frame_name,
+            warnings,
         }
     }
 }
@@ -286,6 +325,20 @@ impl Workspace {
     #[getter]
     fn frame(&self) -> usize {
         self.frame
+    }
+
+    /// Name of the frame sampled.
+    #[getter]
+    fn frame_name(&self) -> &str {
+        &self.frame_name
+    }
+
+    /// What the run found worth saying (also given as UserWarning): joints
+    /// sampled over a full turn, a volume not settled, an unmet
+    /// until_stable, ...
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
 
     /// Volume of the occupied voxels, m^3 (an upper estimate of the reachable volume).
@@ -430,6 +483,16 @@ impl Workspace {
             Some(d) => format!(", dexterous {:.6} m^3", d.dexterous_volume),
             None => String::new(),
         };
+        if let Some(p) = &w.plane {
+            let hull = match p.hull_area {
+                Some(a) => format!(", hull {a:.6} m^2"),
+                None => String::new(),
+            };
+            return format!(
+                "<fkin.Workspace {} samples, voxel {} m: planar, area {:.6} m^2 (interior {:.6}){hull}, reach [{:.4}, {:.4}] m>",
+                w.samples, w.voxel, p.area, p.interior_area, w.reach[0], w.reach[1]
+            );
+        }
         format!(
             "<fkin.Workspace {} samples, voxel {} m: volume {:.6} m^3 (interior {:.6}){hull}{dex}, reach [{:.4}, {:.4}] m>",
             w.samples, w.voxel, w.voxel_volume, w.interior_volume, w.reach[0], w.reach[1]

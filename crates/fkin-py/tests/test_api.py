@@ -831,3 +831,23 @@ def test_a_missing_xacro_package_names_the_python_argument() -> None:
     with pytest.raises(fkin.XacroError, match=r"package_dirs=\[DIR\]") as e:
         fkin.load(XACRO / "demo_arm.urdf.xacro", xacro_args={"prefix": "left_"})
     assert "--package-path" not in str(e.value)
+
+
+def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
+    puma = fkin.robot("puma560")
+    with pytest.warns(UserWarning) as said:
+        w = puma.workspace(20000, until_stable=0.0001, points=False, hull=False)
+    messages = [str(m.message) for m in said]
+    assert any("until_stable=0.0001" in m and "samples=" in m for m in messages), messages
+    assert any("without limits" in m and "ranges={NAME: (LO, HI)}" in m for m in messages), messages
+    assert not any("--" in m for m in messages), messages
+    assert w.warnings == [m for m in messages if m in w.warnings] and w.warnings
+    assert w.frame_name == "link6" and puma.frame_names[w.frame] == "link6"
+    # A planar workspace is an area.
+    planar = fkin.robot("planar2")
+    import warnings as warn_mod
+
+    with warn_mod.catch_warnings():
+        warn_mod.simplefilter("ignore")
+        p = planar.workspace(20000, points=False)
+    assert "planar, area" in repr(p) and "m^2" in repr(p), repr(p)

@@ -190,9 +190,11 @@ def test_a_long_workspace_run_says_how_long_it_will_take() -> None:
     assert re.search(r"1e11 samples take about \d+ (minutes|hours) at the rate so far", note), note
     assert "KeyboardInterrupt" in note, note
     assert 2.0 <= elapsed < 10.0, elapsed
-    # A short run says nothing.
+    # A short run says nothing of its time (its result's warnings, the
+    # unlimited joints and the unsettled volume, are another matter).
     with warnings.catch_warnings():
-        warnings.simplefilter("error", UserWarning)
+        warnings.filterwarnings("error", message=".*samples take about", category=UserWarning)
+        warnings.filterwarnings("ignore", message=".*(without limits|not settled)", category=UserWarning)
         r.workspace(samples=10**5, voxel=0.05, hull=False, points=False)
 
 
