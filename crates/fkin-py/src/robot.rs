@@ -884,10 +884,97 @@ impl Robot {
                 Some(oa.as_slice()?.to_vec())
             }
         };
+        // The chain to the end effector; joints off it (a gripper's fingers)
+        // are left out, and q's columns are taken in the chain's order, as
+        // the command line does.
+        let poe = || -> PyResult<(fkin::poe::PoeChain, Vec<usize>)> {
+            let model = &self.model;
+            let cannot = |e: &dyn std::fmt::Display| {
+                fail(format!(
+                    "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
+                     revolute, prismatic or helical joints, each driven by its own variable",
+                    model.name()
+                ))
+            };
+            let (chain, left_out) =
+                fkin::poe::PoeChain::from_model_chain(model, model.end_effector())
+                    .map_err(|e| cannot(&e))?;
+            let column = |name: &str| {
+                let j = model.joint_id(name)?;
+                model.variables().iter().position(|v| v.joint == j)
+            };
+            let columns: Vec<usize> = chain.joint_names.iter().filter_map(|n| column(n)).collect();
+            // A joint left out that follows one on the chain: the chain goes on
+            // through it, and the measured point most likely lies beyond.
+            let follows_chain = |name: &String| {
+                model
+                    .joint_id(name)
+                    .and_then(|j| model.joints()[j.0].mimic)
+                    .is_some_and(|(leader, _, _)| {
+                        chain
+                            .joint_names
+                            .iter()
+                            .any(|n| *n == model.joints()[leader.0].name)
+                    })
+            };
+            if let Some(j) = left_out.iter().find(|j| follows_chain(j)) {
+                return Err(cannot(&fkin::poe::PoeError::NotSerial(j.clone())));
+            }
+            if !left_out.is_empty() {
+                crate::warn(
+                    py,
+                    &format!(
+                        "calibrate: the calibration covers the chain to '{}'; {} not on it and \
+                         left out: the calibrated robot has no such joints",
+                        model.frames()[model.end_effector().0].name,
+                        left_out.join(", ")
+                    ),
+                )?;
+            }
+            if !columns.windows(2).all(|w| w[0] < w[1]) {
+                crate::warn(
+                    py,
+                    &format!(
+                        "calibrate: the calibrated robot takes its joints in chain order, root \
+                         first ({}), not in this robot's q order",
+                        chain.joint_names.join(", ")
+                    ),
+                )?;
+            }
+            Ok((chain, columns))
+        };
+        let (chain, columns) = match model {
+            "poe" => {
+                let (p, columns) = poe()?;
+                (Chain::poe(&p).map_err(|e| fail(e.to_string()))?, columns)
+            }
+            "mdh-hayati" | "dh" => {
+                let (table, columns) = match &self.dh {
+                    Some(t) => (t.clone(), (0..nq).collect()),
+                    None => {
+                        let (p, columns) = poe()?;
+                        let table = fkin::convert::poe_to_dh(&p, fkin::dh::Convention::Modified)
+                            .map_err(|e| fail(format!("no DH table ({e}); use model=\"poe\"")))?
+                            .table;
+                        (table, columns)
+                    }
+                };
+                (
+                    Chain::dh(&table, model == "mdh-hayati").map_err(|e| fail(e.to_string()))?,
+                    columns,
+                )
+            }
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "model={other:?}: choose \"poe\", \"mdh-hayati\" or \"dh\""
+                )))
+            }
+        };
         let data: Vec<Measurement> = (0..n)
             .map(|i| {
+                let row = &qs[i * nq..(i + 1) * nq];
                 let mut m = Measurement::position(
-                    qs[i * nq..(i + 1) * nq].to_vec(),
+                    columns.iter().map(|&c| row[c]).collect(),
                     [ps[3 * i], ps[3 * i + 1], ps[3 * i + 2]],
                 );
                 if let Some(r) = &rot {
@@ -901,34 +988,6 @@ impl Robot {
                 m
             })
             .collect();
-        let poe = || {
-            fkin::poe::PoeChain::from_model(&self.model, self.model.end_effector()).map_err(|e| {
-                fail(format!(
-                    "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
-                     revolute, prismatic or helical joints, each driven by its own variable",
-                    self.model.name()
-                ))
-            })
-        };
-        let chain = match model {
-            "poe" => Chain::poe(&poe()?).map_err(|e| fail(e.to_string()))?,
-            "mdh-hayati" | "dh" => {
-                let table = match &self.dh {
-                    Some(t) => t.clone(),
-                    None => {
-                        fkin::convert::poe_to_dh(&poe()?, fkin::dh::Convention::Modified)
-                            .map_err(|e| fail(format!("no DH table ({e}); use model=\"poe\"")))?
-                            .table
-                    }
-                };
-                Chain::dh(&table, model == "mdh-hayati").map_err(|e| fail(e.to_string()))?
-            }
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "model={other:?}: choose \"poe\", \"mdh-hayati\" or \"dh\""
-                )))
-            }
-        };
         let defaults = Options::default();
         let options = Options {
             robust,

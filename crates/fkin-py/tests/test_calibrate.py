@@ -102,3 +102,27 @@ def test_bad_calibration_input_is_a_clear_error() -> None:
     # Orientations that are no rotations are refused.
     with pytest.raises(fkin.CalibrationError, match="is not a rotation"):
         NOMINAL.calibrate(Q, P, 2.0 * np.broadcast_to(np.eye(3), (10, 3, 3)))
+
+
+def test_a_urdf_with_joints_off_the_chain_or_out_of_order_calibrates_as_on_the_command_line(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    # Joints declared tip first, and a finger off the chain to the tip.
+    urdf = tmp_path / "o.urdf"
+    urdf.write_text(
+        """<robot name="o"><link name="b"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="finger"/>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.2 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="f" type="prismatic"><parent link="l1"/><child link="finger"/><origin xyz="0.05 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+<joint name="j1" type="revolute"><parent link="b"/><child link="l1"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint></robot>"""
+    )
+    robot = fkin.load(urdf)
+    assert robot.joint_names == ["j2", "j3", "f", "j1"]
+    Q = robot.random(40, seed=2)
+    P = robot.fk(Q)[:, :3, 3]
+    with pytest.warns(UserWarning) as said:
+        calibrated, report = robot.calibrate(Q, P)
+    text = " ".join(str(w.message) for w in said)
+    assert "f not on it and left out" in text and "chain order, root first (j1, j2, j3)" in text, text
+    assert calibrated.joint_names == ["j1", "j2", "j3"]
+    # The measurements were exact: the calibrated robot gives them back.
+    np.testing.assert_allclose(calibrated.fk(Q[:, [3, 0, 1]])[:, :3, 3], P, atol=1e-9)
+    assert report["after"]["position_rms"] < 1e-9

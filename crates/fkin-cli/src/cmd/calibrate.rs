@@ -251,8 +251,34 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
     };
     let (chain, left_out) =
         PoeChain::from_model_chain(model, model.end_effector()).map_err(|e| fail(&e))?;
-    if let Some(j) = left_out.first() {
+    // Joints off the chain to the end effector (a gripper's fingers) cannot
+    // move it and are left out, as `fkin convert --to poe` leaves them. A
+    // joint left out that mimics one on the chain is an error: the chain
+    // goes on through it (the end effector stopped before it), and the
+    // measured point most likely lies beyond.
+    let on_chain = |j: fkin::JointId| {
+        chain
+            .joint_names
+            .iter()
+            .any(|n| *n == model.joints()[j.0].name)
+    };
+    let follows_chain = |name: &String| {
+        model
+            .joint_id(name)
+            .and_then(|j| model.joints()[j.0].mimic)
+            .is_some_and(|(leader, _, _)| on_chain(leader))
+    };
+    if let Some(j) = left_out.iter().find(|j| follows_chain(j)) {
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
+    }
+    if !left_out.is_empty() {
+        eprintln!(
+            "fkin: note: the calibration covers the chain to '{}'; {} {} not on it and left out: \
+             the files have a column for each joint on the chain",
+            model.frames()[model.end_effector().0].name,
+            left_out.join(", "),
+            if left_out.len() == 1 { "is" } else { "are" }
+        );
     }
     super::convert_dh::poe_order_note(model, &chain, "calibrated chain and its files");
     Ok(chain)

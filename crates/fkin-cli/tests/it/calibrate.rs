@@ -571,3 +571,40 @@ fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn joints_off_the_chain_to_the_tip_are_left_out_with_a_note() {
+    // An arm with a finger on its first link, off the chain to the tip.
+    let urdf = r#"<robot name="g">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="finger"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="f" type="prismatic"><parent link="a"/><child link="finger"/><origin xyz="0.1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+</robot>"#;
+    let d = dir("offchain");
+    let u = d.join("g.urdf");
+    std::fs::write(&u, urdf).unwrap();
+    let u = u.to_str().unwrap();
+    let m = d.join("g.csv");
+    let m = m.to_str().unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--urdf",
+        u,
+        "--poses",
+        "30",
+        "-o",
+        m,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("f is not on it and left out"), "{err}");
+    let (code, out, err) = fkin(&["calibrate", "--urdf", u, "--measurements", m]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("calibration of g"), "{out}");
+}
