@@ -249,7 +249,7 @@ fn python_words(message: &str) -> String {
         .replace("--samples ", "samples=")
         .replace("more --samples", "more samples=")
         .replace("--voxel ", "voxel=")
-        .replace("coarser --voxel", "coarser voxel=")
+        .replace("coarser --voxel (", "coarser voxel= (")
 }
 
 /// The result of `robot.workspace(...)`: sampled positions, volumes, hull,
