@@ -472,10 +472,15 @@ impl DhFile {
                 }
             };
             let vals = [j.a, j.alpha, j.d, j.theta.unwrap_or(0.0)];
-            if vals.iter().any(|v| !v.is_finite()) {
+            if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
+                let name = ["a", "alpha", "d", "theta"][k];
                 return Err(err_at(
-                    at,
-                    format!("joint {}: parameters must be finite numbers", i + 1),
+                    value_offset(text, sp.span(), name).unwrap_or(at),
+                    format!(
+                        "joint {}: {name} = {} is not a finite number; give a number",
+                        i + 1,
+                        vals[k]
+                    ),
                 ));
             }
             let conv = |v: f64| match joint {
@@ -603,7 +608,9 @@ impl DhFile {
                     line,
                     column: col,
                     message: format!(
-                        "{column} = {v} is read as {v} m (no lengths stated): if the table is in millimetres, write lengths = \"millimetres\"; if metres are meant, write lengths = \"metres\""
+                        "{column} = {} is read as {} m (no lengths stated): if the table is in millimetres, write lengths = \"millimetres\"; if metres are meant, write lengths = \"metres\"",
+                        short_number(v),
+                        short_number(v)
                     ),
                 });
             }
@@ -620,6 +627,37 @@ impl DhFile {
             warnings,
         })
     }
+}
+
+#[cfg(feature = "toml-files")]
+/// `v` as written for people: plain, or with an exponent when it is
+/// very large or small (1e308, not 309 digits).
+fn short_number(v: f64) -> String {
+    if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(feature = "toml-files")]
+/// The offset of the value of `key = value` within `span` of `text` (a
+/// `[[joint]]` table's lines), for messages about one field of a row.
+fn value_offset(text: &str, span: std::ops::Range<usize>, key: &str) -> Option<usize> {
+    let body = text.get(span.clone())?;
+    let mut at = span.start;
+    for line in body.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if let Some(rest) = trimmed.strip_prefix(key) {
+            let rest_trim = rest.trim_start();
+            if let Some(value) = rest_trim.strip_prefix('=') {
+                let lead = line.len() - value.trim_start().len();
+                return Some(at + lead);
+            }
+        }
+        at += line.len();
+    }
+    None
 }
 
 #[cfg(feature = "toml-files")]
@@ -647,7 +685,8 @@ fn unit_mismatch(column: &str, values: &[(f64, usize)], degrees: bool) -> Option
         let (v, at) = values.iter().find(|(v, _)| v.abs() > TAU + 1e-9)?;
         Some((
             format!(
-                "{column} = {v} under angles = \"radians\" is {:.1}°: if the table is in degrees, write angles = \"degrees\"",
+                "{column} = {} under angles = \"radians\" is {:.1}°: if the table is in degrees, write angles = \"degrees\"",
+                short_number(*v),
                 v.to_degrees()
             ),
             *at,
@@ -1080,6 +1119,24 @@ alpha = -90
 a = 0
 d = 0
 "#;
+
+    #[test]
+    fn a_row_value_that_is_not_finite_is_named_at_its_place_and_huge_ones_print_short() {
+        let text = "convention = \"standard\"\nangles = \"radians\"\n[[joint]]\na = 0.1\nalpha = nan\nd = 0\n";
+        let e = DhFile::parse(text, "n.toml").unwrap_err();
+        assert_eq!((e.line, e.column), (5, 9), "{e}");
+        assert!(
+            e.message.contains("alpha = NaN is not a finite number"),
+            "{e}"
+        );
+        let text = "convention = \"standard\"\nangles = \"radians\"\n[[joint]]\na = 1e18\nalpha = 0\nd = 0\n";
+        let w = DhFile::parse(text, "b.toml").unwrap().warnings;
+        assert!(
+            w[0].message.starts_with("a = 1e18 is read as 1e18 m"),
+            "{}",
+            w[0].message
+        );
+    }
 
     #[test]
     fn parses_degrees_and_limits() {
