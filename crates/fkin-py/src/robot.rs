@@ -906,18 +906,7 @@ impl Robot {
             let columns: Vec<usize> = chain.joint_names.iter().filter_map(|n| column(n)).collect();
             // A joint left out that follows one on the chain: the chain goes on
             // through it, and the measured point most likely lies beyond.
-            let follows_chain = |name: &String| {
-                model
-                    .joint_id(name)
-                    .and_then(|j| model.joints()[j.0].mimic)
-                    .is_some_and(|(leader, _, _)| {
-                        chain
-                            .joint_names
-                            .iter()
-                            .any(|n| *n == model.joints()[leader.0].name)
-                    })
-            };
-            if let Some(j) = left_out.iter().find(|j| follows_chain(j)) {
+            if let Some(j) = chain.left_out_following(model, &left_out) {
                 return Err(cannot(&fkin::poe::PoeError::NotSerial(j.clone())));
             }
             if !left_out.is_empty() {

@@ -190,6 +190,27 @@ impl PoeChain {
         Self::extract(model, tip, false)
     }
 
+    /// Of the joints `left_out` by [`PoeChain::from_model_chain`], the first
+    /// that mimics a joint of this chain: the chain goes on through it (the
+    /// end effector stopped before it), so a point measured beyond it is
+    /// not this chain's. Joints that follow one off the chain (a gripper's
+    /// second finger) are harmless.
+    pub fn left_out_following<'a>(
+        &self,
+        model: &Model,
+        left_out: &'a [String],
+    ) -> Option<&'a String> {
+        left_out.iter().find(|name| {
+            model
+                .joint_id(name)
+                .and_then(|j| model.joints()[j.0].mimic)
+                .is_some_and(|(leader, _, _)| {
+                    let leader = &model.joints()[leader.0].name;
+                    self.joint_names.iter().any(|n| n == leader)
+                })
+        })
+    }
+
     fn extract(
         model: &Model,
         tip: FrameId,

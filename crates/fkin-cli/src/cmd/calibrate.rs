@@ -256,19 +256,7 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
     // joint left out that mimics one on the chain is an error: the chain
     // goes on through it (the end effector stopped before it), and the
     // measured point most likely lies beyond.
-    let on_chain = |j: fkin::JointId| {
-        chain
-            .joint_names
-            .iter()
-            .any(|n| *n == model.joints()[j.0].name)
-    };
-    let follows_chain = |name: &String| {
-        model
-            .joint_id(name)
-            .and_then(|j| model.joints()[j.0].mimic)
-            .is_some_and(|(leader, _, _)| on_chain(leader))
-    };
-    if let Some(j) = left_out.iter().find(|j| follows_chain(j)) {
+    if let Some(j) = chain.left_out_following(model, &left_out) {
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
     }
     if !left_out.is_empty() {
