@@ -212,12 +212,6 @@ fn args_vec(args: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> 
     let Some(args) = args else {
         return Ok(Vec::new());
     };
-    let type_name = |o: &Bound<'_, PyAny>| {
-        o.get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "?".into())
-    };
     let items = args.call_method0("items").map_err(|_| {
         PyTypeError::new_err(format!(
             "xacro_args: expected a dict of argument names to values, got {}",
@@ -250,6 +244,14 @@ fn args_vec(args: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> 
     Ok(out.into_iter().collect())
 }
 
+/// The Python type name of `o`, for messages.
+fn type_name(o: &Bound<'_, PyAny>) -> String {
+    o.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
 /// `package_dirs`: one folder (str or os.PathLike) or a sequence of them.
 fn dirs_vec(dirs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PathBuf>> {
     let Some(dirs) = dirs else {
@@ -261,10 +263,7 @@ fn dirs_vec(dirs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PathBuf>> {
     let fail = || {
         PyTypeError::new_err(format!(
             "package_dirs: expected a folder or a list of folders (str or os.PathLike), got {}",
-            dirs.get_type()
-                .name()
-                .map(|n| n.to_string())
-                .unwrap_or_else(|_| "?".into())
+            type_name(dirs)
         ))
     };
     let mut out = Vec::new();

@@ -899,11 +899,7 @@ impl Robot {
             let (chain, left_out) =
                 fkin::poe::PoeChain::from_model_chain(model, model.end_effector())
                     .map_err(|e| cannot(&e))?;
-            let column = |name: &str| {
-                let j = model.joint_id(name)?;
-                model.variables().iter().position(|v| v.joint == j)
-            };
-            let columns: Vec<usize> = chain.joint_names.iter().filter_map(|n| column(n)).collect();
+            let columns = chain.variable_columns(model);
             // A joint left out that follows one on the chain: the chain goes on
             // through it, and the measured point most likely lies beyond.
             if let Some(j) = chain.left_out_following(model, &left_out) {

@@ -190,6 +190,18 @@ impl PoeChain {
         Self::extract(model, tip, false)
     }
 
+    /// The `q` index in `model` of each of this chain's joints, in chain
+    /// order: how a configuration of `model` reads as one of this chain.
+    pub fn variable_columns(&self, model: &Model) -> Vec<usize> {
+        self.joint_names
+            .iter()
+            .filter_map(|n| {
+                let j = model.joint_id(n)?;
+                model.variables().iter().position(|v| v.joint == j)
+            })
+            .collect()
+    }
+
     /// Of the joints `left_out` by [`PoeChain::from_model_chain`], the first
     /// that mimics a joint of this chain: the chain goes on through it (the
     /// end effector stopped before it), so a point measured beyond it is

@@ -67,15 +67,7 @@ fn order_note(model: &Model, variables: &[usize], what: &str) {
 
 /// [`order_note`] for a product of exponentials of `model`.
 pub fn poe_order_note(model: &Model, chain: &PoeChain, what: &str) {
-    let indices: Vec<usize> = chain
-        .joint_names
-        .iter()
-        .filter_map(|n| {
-            let j = model.joint_id(n)?;
-            model.variables().iter().position(|v| v.joint == j)
-        })
-        .collect();
-    order_note(model, &indices, what);
+    order_note(model, &chain.variable_columns(model), what);
 }
 
 /// Extracts and prints the DH table of `model` between `base` and `tip`
