@@ -70,6 +70,9 @@
 //! was the largest error measured) for |x| < 1e5; for larger |x| and
 //! non-finite values (rare: one test per lane group) the lanes concerned
 //! are recomputed with the standard library, whose reduction is exact.
+//! The batch takes four lane groups at a time, so that four independent
+//! polynomial chains hide each other's latency, and writes the results
+//! straight to its buffers, fixing the rare lanes after the loop.
 
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
@@ -1685,14 +1688,27 @@ pub fn sin_cos_lanes(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     sin_cos_n::<Plain, LANES>(x)
 }
 
-/// [`sin_cos_lanes`] for `N` lanes with the multiply-adds of `F`: the
-/// Cody–Waite reduction and minimax polynomials of [`crate::math::sin_cos`],
-/// in Horner form (one multiply-add per coefficient), and the quadrant
-/// chosen by bit masks. Written lane by lane; the compiler turns the loop
-/// into vector code, and with `N` = 8 (two registers) each constant is
-/// loaded once for both.
+/// [`sin_cos_lanes`] for `N` lanes with the multiply-adds of `F`, the
+/// lanes with |x| ≥ 1e5 or not finite taken from the standard library.
 #[inline(always)]
 fn sin_cos_n<F: MulAdd, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut sin, mut cos, big) = sin_cos_fast::<F, N>(x);
+    if big {
+        exact_sin_cos(&x, &mut sin, &mut cos);
+    }
+    (sin, cos)
+}
+
+/// The fast path of [`sin_cos_n`]: the Cody–Waite reduction and minimax
+/// polynomials of [`crate::math::sin_cos`], in Horner form (one
+/// multiply-add per coefficient), and the quadrant chosen by selects.
+/// Written lane by lane; the compiler turns the loop into vector code, and
+/// with `N` = 16 (four registers) each constant is loaded once for all.
+/// Also says whether a lane has |x| ≥ 1e5 or is not finite, whose values
+/// here are meaningless; the caller fixes those lanes after its loop, so
+/// that the results go straight from registers to its buffers.
+#[inline(always)]
+fn sin_cos_fast<F: MulAdd, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N], bool) {
     use crate::math::trig::*;
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
@@ -1724,18 +1740,55 @@ fn sin_cos_n<F: MulAdd, const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         let hz = 0.5 * z;
         let w = 1.0 - hz;
         let c = w + F::mul_add(z * z, pc, (1.0 - w) - hz);
-        // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s).
-        let swap = 0u64.wrapping_sub(k & 1);
-        let (sb, cb) = (s.to_bits(), c.to_bits());
-        let sin_bits = (sb & !swap) | (cb & swap);
-        let cos_bits = (cb & !swap) | (sb & swap);
-        sin[l] = f64::from_bits(sin_bits ^ ((k & 2) << 62));
-        cos[l] = f64::from_bits(cos_bits ^ ((k.wrapping_add(1) & 2) << 62));
+        // Quadrant n mod 4 → (s, c), (c, −s), (−s, −c), (−c, s): a select
+        // (one blend each) on n's low bit, then the signs.
+        let (s, c) = if k & 1 != 0 { (c, s) } else { (s, c) };
+        sin[l] = f64::from_bits(s.to_bits() ^ ((k & 2) << 62));
+        cos[l] = f64::from_bits(c.to_bits() ^ ((k.wrapping_add(1) & 2) << 62));
+    }
+    (sin, cos, big)
+}
+
+/// Sines and cosines of the lane groups `vals` into `sin` and `cos`, four
+/// groups at a time (with two, the polynomials' latency showed: 41 % of
+/// panda's batched hand pose sat in this loop), then two, then one, with
+/// the standard library's values for the lanes the fast path does not
+/// take, fixed after the loop.
+#[inline(always)]
+fn sin_cos_groups<F: MulAdd>(vals: &[V], sin: &mut [V], cos: &mut [V]) {
+    let groups = vals.len().min(sin.len()).min(cos.len());
+    let mut big = false;
+    let mut g = 0;
+    while g + 4 <= groups {
+        let x: [f64; 4 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
+        let (s2, c2, b) = sin_cos_fast::<F, { 4 * LANES }>(x);
+        big |= b;
+        for h in 0..4 {
+            sin[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
+            cos[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
+        }
+        g += 4;
+    }
+    while g + 2 <= groups {
+        let x: [f64; 2 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
+        let (s2, c2, b) = sin_cos_fast::<F, { 2 * LANES }>(x);
+        big |= b;
+        for h in 0..2 {
+            sin[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
+            cos[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
+        }
+        g += 2;
+    }
+    if g < groups {
+        let (s, c, b) = sin_cos_fast::<F, LANES>(vals[g]);
+        big |= b;
+        (sin[g], cos[g]) = (s, c);
     }
     if big {
-        exact_sin_cos(&x, &mut sin, &mut cos);
+        for ((x, s), c) in vals.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+            exact_sin_cos(x, s, c);
+        }
     }
-    (sin, cos)
 }
 
 /// The standard library's sine and cosine for the lanes with |x| ≥ 1e5 or
@@ -1826,22 +1879,11 @@ fn block<F: MulAdd, T: Element>(
             vals[full] = add(mulk(x, op.scale), splat(op.offset));
         }
         if k < b.trig {
-            let s = &mut sin[k * gs..][..groups];
-            let c = &mut cos[k * gs..][..groups];
-            // Two groups at a time.
-            let mut g = 0;
-            while g + 2 <= groups {
-                let x: [f64; 2 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
-                let (s2, c2) = sin_cos_n::<F, { 2 * LANES }>(x);
-                for h in 0..2 {
-                    s[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
-                    c[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
-                }
-                g += 2;
-            }
-            if g < groups {
-                (s[g], c[g]) = sin_cos_n::<F, LANES>(vals[g]);
-            }
+            sin_cos_groups::<F>(
+                vals,
+                &mut sin[k * gs..][..groups],
+                &mut cos[k * gs..][..groups],
+            );
         }
     }
     let lanes = Lanes {
@@ -2304,5 +2346,41 @@ mod tests {
             }
         }
         eprintln!("largest error: {worst:.2} ulp");
+    }
+
+    #[test]
+    fn sines_of_lane_groups_equal_lane_by_lane_in_every_position_of_the_loop() {
+        // 1 to 9 groups take the four-group, two-group and one-group loops;
+        // a lane beyond the fast range (or infinite) sits in each of them.
+        let special = [1.5e5, -3.0e7, 1e300, f64::INFINITY];
+        for groups in 1..=9 {
+            for at in 0..groups * LANES {
+                let vals: Vec<V> = (0..groups)
+                    .map(|g| {
+                        std::array::from_fn(|l| {
+                            let i = g * LANES + l;
+                            if i == at {
+                                special[at % special.len()]
+                            } else {
+                                (i as f64 - 7.5) * 0.93
+                            }
+                        })
+                    })
+                    .collect();
+                let (mut sin, mut cos) = (vec![[0.0; LANES]; groups], vec![[0.0; LANES]; groups]);
+                sin_cos_groups::<Plain>(&vals, &mut sin, &mut cos);
+                for g in 0..groups {
+                    let (s, c) = sin_cos_lanes(vals[g]);
+                    for l in 0..LANES {
+                        let what = format!("{groups} groups, lane {g}.{l}");
+                        assert_eq!(sin[g][l].to_bits(), s[l].to_bits(), "{what}");
+                        assert_eq!(cos[g][l].to_bits(), c[l].to_bits(), "{what}");
+                    }
+                }
+                let (s, _) = vals[at / LANES][at % LANES].sin_cos();
+                let got = sin[at / LANES][at % LANES];
+                assert!(got.to_bits() == s.to_bits() || (got.is_nan() && s.is_nan()));
+            }
+        }
     }
 }
