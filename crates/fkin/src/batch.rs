@@ -2244,13 +2244,21 @@ fn write_frame<F: MulAdd, const K: usize, T: Element>(
                 o[12..16].copy_from_slice(&T::LAST_ROW);
             }
         };
-        for &t in &w.targets {
-            if lanes == LANES {
-                // Unrolled: the lane index is a constant in each copy.
-                for l in 0..LANES {
-                    store(&mut out[base + l * nf + t], l);
-                }
-            } else {
+        if lanes == LANES {
+            // One output row per lane, split once per group: each store
+            // is then a check of `t` and an offset from the lane's row
+            // (indexing `out` itself took five instructions a lane).
+            let (front, back) = out[base..base + LANES * nf].split_at_mut(2 * nf);
+            let (r0, r1) = front.split_at_mut(nf);
+            let (r2, r3) = back.split_at_mut(nf);
+            for &t in &w.targets {
+                store(&mut r0[t], 0);
+                store(&mut r1[t], 1);
+                store(&mut r2[t], 2);
+                store(&mut r3[t], 3);
+            }
+        } else {
+            for &t in &w.targets {
                 for l in 0..lanes {
                     store(&mut out[base + l * nf + t], l);
                 }
