@@ -373,6 +373,7 @@ fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(detect, m)?)?;
     m.add_function(wrap_pyfunction!(_bench_forward, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::_restore_robot, m)?)?;
+    m.add_function(wrap_pyfunction!(workspace::_restore_workspace, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use fkin::workspace::{self as ws, DexteritySpec, DirectionBins, WorkspaceError, WorkspaceSpec};
 use fkin::{FrameId, Model};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -252,11 +252,81 @@ fn python_words(message: &str) -> String {
         .replace("coarser --voxel (", "coarser voxel= (")
 }
 
+/// What a workspace run gives Python: the numbers its getters return (the
+/// voxel grid, dexterity cells and density counts of the library's result
+/// are not exposed, so they are not kept).
+#[derive(Clone, Debug, PartialEq)]
+struct Summary {
+    samples: u64,
+    requested: u64,
+    seed: u64,
+    voxel: f64,
+    voxel_volume: f64,
+    interior_volume: f64,
+    hull_volume: Option<f64>,
+    /// (normal axis, offset, area, interior area, hull area).
+    plane: Option<(usize, f64, f64, f64, Option<f64>)>,
+    reach: (f64, f64),
+    bbox: [[f64; 3]; 2],
+    /// (samples, cells, measure, relative change).
+    convergence: Vec<(u64, u64, f64, Option<f64>)>,
+    /// (dexterous volume, mean coverage).
+    dexterity: Option<(f64, f64)>,
+}
+
+impl Summary {
+    fn of(w: &ws::Workspace) -> Self {
+        Summary {
+            samples: w.samples,
+            requested: w.requested,
+            seed: w.seed,
+            voxel: w.voxel,
+            voxel_volume: w.voxel_volume,
+            interior_volume: w.interior_volume,
+            hull_volume: w.hull.map(|h| h.measure),
+            plane: w.plane.map(|p| {
+                (
+                    p.normal_axis,
+                    p.offset,
+                    p.area,
+                    p.interior_area,
+                    p.hull_area,
+                )
+            }),
+            reach: (w.reach[0], w.reach[1]),
+            bbox: w.bbox,
+            convergence: w
+                .convergence
+                .iter()
+                .map(|c| (c.samples, c.cells, c.measure, c.relative_change))
+                .collect(),
+            dexterity: w
+                .dexterity
+                .as_ref()
+                .map(|d| (d.dexterous_volume, d.mean_coverage)),
+        }
+    }
+}
+
+/// The pickled state's tag and format.
+const TAG: &str = "fkin.Workspace";
+const VERSION: u32 = 1;
+
+type Counts = (u64, u64, u64, f64, f64, f64);
+type Measures = (
+    Option<f64>,
+    Option<(usize, f64, f64, f64, Option<f64>)>,
+    (f64, f64),
+    [[f64; 3]; 2],
+    Vec<(u64, u64, f64, Option<f64>)>,
+    Option<(f64, f64)>,
+);
+
 /// The result of `robot.workspace(...)`: sampled positions, volumes, hull,
 /// convergence and (optionally) dexterity.
 #[pyclass(frozen, module = "fkin", name = "Workspace")]
 pub(crate) struct Workspace {
-    inner: ws::Workspace,
+    summary: Summary,
     points: Py<PyArray2<f64>>,
     frame: usize,
     frame_name: String,
@@ -280,13 +350,64 @@ impl Workspace {
             .unwrap_or_else(|_| PyArray2::zeros(py, [0, 3], false))
             .unbind();
         Workspace {
-            inner,
+            summary: Summary::of(&inner),
             points,
             frame: frame.0,
             frame_name,
             warnings,
         }
     }
+}
+
+/// Rebuilds a pickled workspace result (the callable of
+/// `Workspace.__reduce__`).
+#[pyfunction]
+pub(crate) fn _restore_workspace(state: &Bound<'_, pyo3::types::PyTuple>) -> PyResult<Workspace> {
+    use pyo3::exceptions::PyValueError;
+    let not_ours = || PyValueError::new_err("not a pickled fkin.Workspace");
+    let (tag, version, rest): (String, u32, Bound<'_, PyAny>) =
+        state.extract().map_err(|_| not_ours())?;
+    if tag != TAG {
+        return Err(not_ours());
+    }
+    if version != VERSION {
+        return Err(PyValueError::new_err(format!(
+            "a fkin.Workspace pickled in format {version}; this fkin reads format {VERSION}"
+        )));
+    }
+    let (counts, measures, points, frame, frame_name, warnings): (
+        Counts,
+        Measures,
+        Bound<'_, PyArray2<f64>>,
+        usize,
+        String,
+        Vec<String>,
+    ) = rest.extract().map_err(|_| not_ours())?;
+    let (samples, requested, seed, voxel, voxel_volume, interior_volume) = counts;
+    let (hull_volume, plane, reach, bbox, convergence, dexterity) = measures;
+    if points.shape()[1] != 3 {
+        return Err(not_ours());
+    }
+    Ok(Workspace {
+        summary: Summary {
+            samples,
+            requested,
+            seed,
+            voxel,
+            voxel_volume,
+            interior_volume,
+            hull_volume,
+            plane,
+            reach,
+            bbox,
+            convergence,
+            dexterity,
+        },
+        points: points.unbind(),
+        frame,
+        frame_name,
+        warnings,
+    })
 }
 
 #[pymethods]
@@ -300,25 +421,25 @@ impl Workspace {
     /// Samples drawn (fewer than asked for when until_stable stopped early).
     #[getter]
     fn samples(&self) -> u64 {
-        self.inner.samples
+        self.summary.samples
     }
 
     /// Samples asked for.
     #[getter]
     fn requested(&self) -> u64 {
-        self.inner.requested
+        self.summary.requested
     }
 
     /// The seed.
     #[getter]
     fn seed(&self) -> u64 {
-        self.inner.seed
+        self.summary.seed
     }
 
     /// The occupancy voxel edge in metres.
     #[getter]
     fn voxel(&self) -> f64 {
-        self.inner.voxel
+        self.summary.voxel
     }
 
     /// Index of the frame sampled.
@@ -344,46 +465,38 @@ impl Workspace {
     /// Volume of the occupied voxels, m^3 (an upper estimate of the reachable volume).
     #[getter]
     fn voxel_volume(&self) -> f64 {
-        self.inner.voxel_volume
+        self.summary.voxel_volume
     }
 
     /// Volume of the voxels whose six neighbours are occupied too, m^3 (a lower estimate).
     #[getter]
     fn interior_volume(&self) -> f64 {
-        self.inner.interior_volume
+        self.summary.interior_volume
     }
 
     /// Convex-hull volume in m^3 (None without the hull or for a flat workspace).
     #[getter]
     fn hull_volume(&self) -> Option<f64> {
-        self.inner.hull.map(|h| h.measure)
+        self.summary.hull_volume
     }
 
     /// For a planar workspace: (normal axis 0/1/2, offset, area m^2, interior
     /// area m^2, hull area m^2 or None); None otherwise.
     #[getter]
     fn plane(&self) -> Option<(usize, f64, f64, f64, Option<f64>)> {
-        self.inner.plane.as_ref().map(|p| {
-            (
-                p.normal_axis,
-                p.offset,
-                p.area,
-                p.interior_area,
-                p.hull_area,
-            )
-        })
+        self.summary.plane
     }
 
     /// Least and greatest distance of a sample from the base origin, m.
     #[getter]
     fn reach(&self) -> (f64, f64) {
-        (self.inner.reach[0], self.inner.reach[1])
+        self.summary.reach
     }
 
     /// Bounding box of the samples: [[xmin, ymin, zmin], [xmax, ymax, zmax]].
     #[getter]
     fn bbox<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let b = self.inner.bbox;
+        let b = self.summary.bbox;
         let v = vec![b[0][0], b[0][1], b[0][2], b[1][0], b[1][1], b[1][2]];
         PyArray1::from_vec(py, v)
             .reshape([2, 3])
@@ -394,11 +507,7 @@ impl Workspace {
     /// (samples, occupied cells, measure, relative change or None).
     #[getter]
     fn convergence(&self) -> Vec<(u64, u64, f64, Option<f64>)> {
-        self.inner
-            .convergence
-            .iter()
-            .map(|c| (c.samples, c.cells, c.measure, c.relative_change))
-            .collect()
+        self.summary.convergence.clone()
     }
 
     /// Volume of the occupancy voxels whose dexterity voxel (2 x 2 x 2 of
@@ -406,13 +515,49 @@ impl Workspace {
     /// voxel_volume); None without dexterity.
     #[getter]
     fn dexterous_volume(&self) -> Option<f64> {
-        self.inner.dexterity.as_ref().map(|d| d.dexterous_volume)
+        self.summary.dexterity.map(|d| d.0)
     }
 
     /// Mean fraction of directions reached over the reachable dexterity voxels.
     #[getter]
     fn mean_coverage(&self) -> Option<f64> {
-        self.inner.dexterity.as_ref().map(|d| d.mean_coverage)
+        self.summary.dexterity.map(|d| d.1)
+    }
+
+    /// Pickling (multiprocessing, joblib, dask): every value the getters
+    /// return, and the points array as numpy pickles it.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, pyo3::types::PyTuple>)> {
+        let restore = py.import("fkin._fkin")?.getattr("_restore_workspace")?;
+        let s = &self.summary;
+        let counts: Counts = (
+            s.samples,
+            s.requested,
+            s.seed,
+            s.voxel,
+            s.voxel_volume,
+            s.interior_volume,
+        );
+        let measures: Measures = (
+            s.hull_volume,
+            s.plane,
+            s.reach,
+            s.bbox,
+            s.convergence.clone(),
+            s.dexterity,
+        );
+        let rest = (
+            counts,
+            measures,
+            self.points.clone_ref(py),
+            self.frame,
+            self.frame_name.clone(),
+            self.warnings.clone(),
+        );
+        let state = (TAG, VERSION, rest).into_pyobject(py)?;
+        Ok((restore, pyo3::types::PyTuple::new(py, [state])?))
     }
 
     /// Writes the points as PLY (binary little-endian, or ASCII with
@@ -474,28 +619,28 @@ impl Workspace {
     }
 
     fn __repr__(&self) -> String {
-        let w = &self.inner;
-        let hull = match w.hull {
-            Some(h) => format!(", hull {:.6} m^3", h.measure),
+        let w = &self.summary;
+        let hull = match w.hull_volume {
+            Some(v) => format!(", hull {v:.6} m^3"),
             None => String::new(),
         };
-        let dex = match &w.dexterity {
-            Some(d) => format!(", dexterous {:.6} m^3", d.dexterous_volume),
+        let dex = match w.dexterity {
+            Some((v, _)) => format!(", dexterous {v:.6} m^3"),
             None => String::new(),
         };
-        if let Some(p) = &w.plane {
-            let hull = match p.hull_area {
+        if let Some((_, _, area, interior_area, hull_area)) = w.plane {
+            let hull = match hull_area {
                 Some(a) => format!(", hull {a:.6} m^2"),
                 None => String::new(),
             };
             return format!(
                 "<fkin.Workspace {} samples, voxel {} m: planar, area {:.6} m^2 (interior {:.6}){hull}, reach [{:.4}, {:.4}] m>",
-                w.samples, w.voxel, p.area, p.interior_area, w.reach[0], w.reach[1]
+                w.samples, w.voxel, area, interior_area, w.reach.0, w.reach.1
             );
         }
         format!(
             "<fkin.Workspace {} samples, voxel {} m: volume {:.6} m^3 (interior {:.6}){hull}{dex}, reach [{:.4}, {:.4}] m>",
-            w.samples, w.voxel, w.voxel_volume, w.interior_volume, w.reach[0], w.reach[1]
+            w.samples, w.voxel, w.voxel_volume, w.interior_volume, w.reach.0, w.reach.1
         )
     }
 }

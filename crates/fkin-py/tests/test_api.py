@@ -747,6 +747,56 @@ def test_a_pickled_robot_gives_the_same_poses_bit_for_bit(erd_share: Path) -> No
     assert np.array_equal(there, panda.fk(Q, frames="all"))
 
 
+WORKSPACE_GETTERS = (
+    "samples", "requested", "seed", "voxel", "frame", "frame_name", "warnings", "voxel_volume",
+    "interior_volume", "hull_volume", "plane", "reach", "convergence", "dexterous_volume",
+    "mean_coverage",
+)
+
+
+def _workspace_of_spawned_process(robot: fkin.Robot) -> fkin.Workspace:
+    return robot.workspace(samples=20000, voxel=0.05, seed=3, until_stable=0.5)
+
+
+def test_a_pickled_workspace_result_gives_every_value_back() -> None:
+    import pickle
+    import warnings
+
+    puma, planar = fkin.robot("puma560"), fkin.robot("planar2")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        results = [
+            puma.workspace(samples=20000, voxel=0.05, seed=1, dexterity=True),
+            puma.workspace(samples=5000, voxel=0.05, points=False, hull=False),
+            planar.workspace(samples=20000, voxel=0.05, seed=2),
+        ]
+    assert results[0].dexterous_volume is not None and results[0].warnings
+    assert results[2].plane is not None and results[0].plane is None
+    for w in results:
+        again = pickle.loads(pickle.dumps(w))
+        assert type(again) is fkin.Workspace and repr(again) == repr(w)
+        for name in WORKSPACE_GETTERS:
+            assert getattr(again, name) == getattr(w, name), name
+        assert np.array_equal(again.points, w.points) and again.points.shape == w.points.shape
+        assert np.array_equal(again.bbox, w.bbox)
+    with pytest.raises(ValueError, match="not a pickled fkin.Workspace"):
+        fkin._fkin._restore_workspace(("fkin.Robot", 1, ()))
+    with pytest.raises(ValueError, match="format 9"):
+        fkin._fkin._restore_workspace(("fkin.Workspace", 9, ()))
+    # Returned from a process pool that spawns fresh interpreters.
+    import concurrent.futures
+    import multiprocessing
+
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        there = pool.submit(_workspace_of_spawned_process, puma).result()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        here = _workspace_of_spawned_process(puma)
+    assert repr(there) == repr(here) and np.array_equal(there.points, here.points)
+    for name in WORKSPACE_GETTERS:
+        assert getattr(there, name) == getattr(here, name), name
+
+
 def test_to_urdf_reads_back_with_the_frames_in_their_order(tmp_path: Path, erd_share: Path) -> None:
     robots_dir = erd_share / "example-robot-data" / "robots"
     for name in ("panda_description/urdf/panda.urdf", "ur_description/urdf/ur5_robot.urdf"):
