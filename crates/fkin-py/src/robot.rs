@@ -833,7 +833,10 @@ impl Robot {
     /// frame. Returns the calibrated robot and the report (a dict: errors
     /// before and after, every parameter with its correction, standard
     /// deviation and status, rank, observability, predicted accuracy).
-    #[pyo3(signature = (q, positions, orientations=None, *, model="poe", robust=true, sigma_position=20e-6, sigma_rotation=None))]
+    /// `frame` names the frame measured (default: the end effector): the
+    /// chain from the base to it is calibrated, and q has a column per
+    /// joint of the robot (those off that chain are ignored).
+    #[pyo3(signature = (q, positions, orientations=None, *, model="poe", robust=true, sigma_position=20e-6, sigma_rotation=None, frame=None))]
     #[allow(clippy::too_many_arguments)]
     fn calibrate<'py>(
         &self,
@@ -845,8 +848,10 @@ impl Robot {
         robust: bool,
         sigma_position: f64,
         sigma_rotation: Option<f64>,
+        frame: Option<&str>,
     ) -> PyResult<(Robot, Bound<'py, PyDict>)> {
         use fkin::calibrate::{self as cal, Chain, Measurement, Options, Status};
+        let tip = self.frame(py, frame)?;
         let fail = |m: String| err(py, "CalibrationError", m);
         let nq = self.model.nq();
         let qa = read_f64(q, "q")?;
@@ -884,7 +889,7 @@ impl Robot {
                 Some(oa.as_slice()?.to_vec())
             }
         };
-        // The chain to the end effector; joints off it (a gripper's fingers)
+        // The chain to the frame measured; joints off it (a gripper's fingers)
         // are left out, and q's columns are taken in the chain's order, as
         // the command line does.
         let poe = || -> PyResult<(fkin::poe::PoeChain, Vec<usize>)> {
@@ -897,8 +902,7 @@ impl Robot {
                 ))
             };
             let (chain, left_out) =
-                fkin::poe::PoeChain::from_model_chain(model, model.end_effector())
-                    .map_err(|e| cannot(&e))?;
+                fkin::poe::PoeChain::from_model_chain(model, tip).map_err(|e| cannot(&e))?;
             let columns = chain.variable_columns(model);
             // A joint left out that follows one on the chain: the chain goes on
             // through it, and the measured point most likely lies beyond.
@@ -911,7 +915,7 @@ impl Robot {
                     &format!(
                         "calibrate: the calibration covers the chain to '{}'; {} not on it and \
                          left out: the calibrated robot has no such joints",
-                        model.frames()[model.end_effector().0].name,
+                        model.frames()[tip.0].name,
                         left_out.join(", ")
                     ),
                 )?;
@@ -934,7 +938,13 @@ impl Robot {
                 (Chain::poe(&p).map_err(|e| fail(e.to_string()))?, columns)
             }
             "mdh-hayati" | "dh" => {
-                let (table, columns) = match &self.dh {
+                // The robot's own table ends at its end effector; the chain
+                // to another frame is converted from its screws.
+                let own = self
+                    .dh
+                    .as_ref()
+                    .filter(|_| tip == self.model.end_effector());
+                let (table, columns) = match own {
                     Some(t) => (t.clone(), (0..nq).collect()),
                     None => {
                         let (p, columns) = poe()?;

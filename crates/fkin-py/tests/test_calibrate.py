@@ -60,6 +60,21 @@ def test_full_pose_calibration_recovers_poses_and_hayati_agrees() -> None:
         np.testing.assert_allclose(robot.fk(V), TRUTH.fk(V), atol=1e-7)
 
 
+def test_a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() -> None:
+    # link5 of the UR5: the chain of its first five joints. q keeps a column
+    # per joint of the robot; the calibrated robot has the five.
+    Q = NOMINAL.random(40, seed=8)
+    P = TRUTH.fk(Q, frames=["link5"])[:, 0, :3, 3]
+    V = NOMINAL.random(100, seed=9)
+    want = TRUTH.fk(V, frames=["link5"])[:, 0, :3, 3]
+    for model in ("poe", "mdh-hayati"):
+        robot, report = NOMINAL.calibrate(Q, P, model=model, frame="link5")
+        assert robot.nq == 5 and report["after"]["position_rms"] < 1e-8, model
+        np.testing.assert_allclose(robot.fk(V[:, :5])[:, :3, 3], want, atol=1e-7)
+    with pytest.raises(fkin.UnknownNameError, match="no frame 'tip'; frames are: link0"):
+        NOMINAL.calibrate(Q, P, frame="tip")
+
+
 def test_gross_outliers_are_resisted() -> None:
     rng = np.random.default_rng(11)
     Q = NOMINAL.random(40, seed=5)

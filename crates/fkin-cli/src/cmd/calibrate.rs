@@ -78,6 +78,10 @@ impl UnitArgs {
 struct FitArgs {
     #[command(flatten)]
     robot: RobotArgs,
+    /// The frame measured: the chain from the base to it is calibrated
+    /// (default: the model's end effector; `fkin check` lists the frames).
+    #[arg(long, value_name = "NAME")]
+    frame: Option<String>,
     /// The measurements (CSV: a header naming q1..qN or the joint names, x,y,z
     /// and optionally qx,qy,qz,qw, tx,ty,tz, sigma, sigma_rot).
     #[arg(long, value_name = "FILE.csv")]
@@ -115,6 +119,10 @@ struct FitArgs {
 struct SimArgs {
     #[command(flatten)]
     robot: RobotArgs,
+    /// The frame measured: the chain from the base to it is calibrated
+    /// (default: the model's end effector; `fkin check` lists the frames).
+    #[arg(long, value_name = "NAME")]
+    frame: Option<String>,
     /// σ of each joint-axis offset (m).
     #[arg(long, value_name = "SIGMA", default_value = "0.0005")]
     errors: String,
@@ -164,6 +172,10 @@ struct SimArgs {
 struct SelectArgs {
     #[command(flatten)]
     robot: RobotArgs,
+    /// The frame measured: the chain from the base to it is calibrated
+    /// (default: the model's end effector; `fkin check` lists the frames).
+    #[arg(long, value_name = "NAME")]
+    frame: Option<String>,
     /// The candidate poses (CSV with the joint columns, as for --measurements).
     #[arg(long, value_name = "FILE.csv", conflicts_with = "random")]
     candidates: Option<PathBuf>,
@@ -240,8 +252,9 @@ fn robot_inputs(r: &RobotArgs) -> Vec<&Path> {
 /// Its joints are in chain order, root first; the measurements' columns
 /// are matched by name, so a URDF that declares them in another order is
 /// read alike (a note says so: the calibrated files take q in chain order).
-fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
+fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError> {
     let model = &robot.model;
+    let tip = measured_frame(robot, frame)?;
     let fail = |e: &dyn std::fmt::Display| {
         CliError(format!(
             "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
@@ -249,8 +262,7 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
             robot.name
         ))
     };
-    let (chain, left_out) =
-        PoeChain::from_model_chain(model, model.end_effector()).map_err(|e| fail(&e))?;
+    let (chain, left_out) = PoeChain::from_model_chain(model, tip).map_err(|e| fail(&e))?;
     // Joints off the chain to the end effector (a gripper's fingers) cannot
     // move it and are left out, as `fkin convert --to poe` leaves them. A
     // joint left out that mimics one on the chain is an error: the chain
@@ -263,7 +275,7 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
         eprintln!(
             "fkin: note: the calibration covers the chain to '{}'; {} {} not on it and left out: \
              the files have a column for each joint on the chain",
-            model.frames()[model.end_effector().0].name,
+            model.frames()[tip.0].name,
             left_out.join(", "),
             if left_out.len() == 1 { "is" } else { "are" }
         );
@@ -272,16 +284,30 @@ fn nominal_poe(robot: &Robot) -> Result<PoeChain, CliError> {
     Ok(chain)
 }
 
-/// The calibration model of a robot.
-fn chain_of(robot: &Robot, kind: ModelArg) -> Result<Chain, CliError> {
+/// The frame `--frame` names, or the model's end effector.
+fn measured_frame(robot: &Robot, frame: Option<&str>) -> Result<fkin::FrameId, CliError> {
+    match frame {
+        Some(_) => super::frame_or_default(&robot.model, &robot.name, frame),
+        None => Ok(robot.model.end_effector()),
+    }
+}
+
+/// The calibration model of a robot, for the chain to `frame`.
+fn chain_of(robot: &Robot, kind: ModelArg, frame: Option<&str>) -> Result<Chain, CliError> {
     let fail = |e: &dyn std::fmt::Display| CliError(format!("robot '{}': {e}", robot.name));
     match kind {
-        ModelArg::Poe => Chain::poe(&nominal_poe(robot)?).map_err(|e| fail(&e)),
+        ModelArg::Poe => Chain::poe(&nominal_poe(robot, frame)?).map_err(|e| fail(&e)),
         ModelArg::MdhHayati | ModelArg::Dh => {
-            let table = match &robot.dh {
+            // The robot's own table ends at its end effector (its tool);
+            // the chain to another frame is converted from its screws.
+            let own = robot
+                .dh
+                .as_ref()
+                .filter(|_| measured_frame(robot, frame).ok() == Some(robot.model.end_effector()));
+            let table = match own {
                 Some(t) => t.clone(),
                 None => {
-                    let poe = nominal_poe(robot)?;
+                    let poe = nominal_poe(robot, frame)?;
                     fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified)
                         .map_err(|e| {
                             CliError(format!(
@@ -372,7 +398,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     }
     let pending = output::prepare(&inputs, &outs)?;
     let robot = a.robot.load()?;
-    let chain = chain_of(&robot, a.model)?;
+    let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     let units = a.units.units();
     let data = read_measurements(mpath, &chain, units)?;
     let validation = match &a.validate {
@@ -780,7 +806,7 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     }
     let pending = output::prepare(&robot_inputs(&a.robot), &outs)?;
     let robot = a.robot.load()?;
-    let nominal = nominal_poe(&robot)?;
+    let nominal = nominal_poe(&robot, a.frame.as_deref())?;
     let chain =
         Chain::poe(&nominal).map_err(|e| CliError(format!("robot '{}': {e}", robot.name)))?;
     let truth = calibrate::perturb(&nominal, &o, a.seed).map_err(|e| CliError(e.to_string()))?;
@@ -788,9 +814,9 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     let data = calibrate::simulate(&truth, &qs, &o, a.seed.wrapping_add(2))
         .map_err(|e| CliError(e.to_string()))?;
     let header = format!(
-        "# fkin calibrate simulate --robot {} --poses {} --seed {}: errors σ {} m / {}°, base and tool σ {} m, \
+        "# fkin calibrate simulate --robot {}{} --poses {} --seed {}: errors σ {} m / {}°, base and tool σ {} m, \
          noise σ {} m{}\n",
-        robot.name, a.poses, a.seed, o.length_sigma, o.angle_sigma.to_degrees(), o.frame_sigma, o.noise,
+        robot.name, a.frame.as_ref().map(|f| format!(" --frame {f}")).unwrap_or_default(), a.poses, a.seed, o.length_sigma, o.angle_sigma.to_degrees(), o.frame_sigma, o.noise,
         if o.outlier_fraction > 0.0 { format!(", {} outliers of {} m", o.outlier_fraction, o.outlier_size) } else { String::new() }
     );
     let mut files = vec![
@@ -833,7 +859,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     let outs: Vec<(&str, &Path)> = a.output.iter().map(|o| ("-o", o.as_path())).collect();
     let pending = output::prepare(&inputs, &outs)?;
     let robot = a.robot.load()?;
-    let chain = chain_of(&robot, a.model)?;
+    let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     let candidates = match (&a.candidates, a.random) {
         (Some(path), _) => read_configurations(path, &chain, a.units.units())?,
         (None, Some(n)) if n > MAX_CANDIDATES => {

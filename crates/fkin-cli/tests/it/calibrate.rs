@@ -608,3 +608,80 @@ fn joints_off_the_chain_to_the_tip_are_left_out_with_a_note() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("calibration of g"), "{out}");
 }
+
+#[test]
+fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
+    // ur5's link5 is a joint short of the tool: the campaign measures
+    // it, its files have a column per joint of the chain to it, and both
+    // the screw model and the DH model (converted from the screws, since
+    // the robot's own table ends at the tool) take it.
+    let d = dir("frame");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link5",
+        "--poses",
+        "40",
+        "--seed",
+        "3",
+        "-o",
+        &p("fit.csv"),
+        "--validation",
+        "60",
+        "--validation-out",
+        &p("val.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(d.join("fit.csv")).unwrap();
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert!(header.starts_with("q1,q2,q3,q4,q5,x,y,z"), "{header}");
+    assert!(
+        csv.starts_with("# fkin calibrate simulate --robot ur5 --frame link5 "),
+        "{csv}"
+    );
+    for model in ["poe", "mdh-hayati"] {
+        let (code, out, err) = fkin(&[
+            "calibrate",
+            "--robot",
+            "ur5",
+            "--frame",
+            "link5",
+            "--model",
+            model,
+            "--measurements",
+            &p("fit.csv"),
+            "--validate",
+            &p("val.csv"),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{model}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let after = v["validation"]["calibrated"]["position_rms_m"]
+            .as_f64()
+            .unwrap();
+        let before = v["validation"]["nominal"]["position_rms_m"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            before > 5e-4 && after < 0.06e-3,
+            "{model}: {before} → {after}"
+        );
+    }
+    // A frame the robot does not have is named, with the frames it has.
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "nowhere",
+        "--measurements",
+        &p("fit.csv"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nowhere") && err.contains("link4"), "{err}");
+}
