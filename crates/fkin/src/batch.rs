@@ -1760,35 +1760,39 @@ fn sin_cos_groups<F: MulAdd>(vals: &[V], sin: &mut [V], cos: &mut [V]) {
     let mut big = false;
     let mut g = 0;
     while g + 4 <= groups {
-        let x: [f64; 4 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
-        let (s2, c2, b) = sin_cos_fast::<F, { 4 * LANES }>(x);
-        big |= b;
-        for h in 0..4 {
-            sin[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
-            cos[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
-        }
+        big |= sin_cos_step::<F, 4, { 4 * LANES }>(vals, sin, cos, g);
         g += 4;
     }
     while g + 2 <= groups {
-        let x: [f64; 2 * LANES] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
-        let (s2, c2, b) = sin_cos_fast::<F, { 2 * LANES }>(x);
-        big |= b;
-        for h in 0..2 {
-            sin[g + h] = std::array::from_fn(|l| s2[h * LANES + l]);
-            cos[g + h] = std::array::from_fn(|l| c2[h * LANES + l]);
-        }
+        big |= sin_cos_step::<F, 2, { 2 * LANES }>(vals, sin, cos, g);
         g += 2;
     }
     if g < groups {
-        let (s, c, b) = sin_cos_fast::<F, LANES>(vals[g]);
-        big |= b;
-        (sin[g], cos[g]) = (s, c);
+        big |= sin_cos_step::<F, 1, LANES>(vals, sin, cos, g);
     }
     if big {
         for ((x, s), c) in vals.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
             exact_sin_cos(x, s, c);
         }
     }
+}
+
+/// One step of [`sin_cos_groups`]: the `K` groups from `g` (`N` = `K` ·
+/// [`LANES`] lanes); whether a lane needs the standard library.
+#[inline(always)]
+fn sin_cos_step<F: MulAdd, const K: usize, const N: usize>(
+    vals: &[V],
+    sin: &mut [V],
+    cos: &mut [V],
+    g: usize,
+) -> bool {
+    let x: [f64; N] = std::array::from_fn(|l| vals[g + l / LANES][l % LANES]);
+    let (s, c, big) = sin_cos_fast::<F, N>(x);
+    for h in 0..K {
+        sin[g + h] = std::array::from_fn(|l| s[h * LANES + l]);
+        cos[g + h] = std::array::from_fn(|l| c[h * LANES + l]);
+    }
+    big
 }
 
 /// The standard library's sine and cosine for the lanes with |x| ≥ 1e5 or
