@@ -116,12 +116,9 @@ pub(crate) fn forward(
             Err(_) => serial(&mut BatchData::new(&program), out),
         }
     } else {
-        match threads {
-            None => parallel(out),
-            Some(n) => pool(useful(n, rows))
-                .map_err(BatchError::Threads)?
-                .install(|| parallel(out)),
-        }
+        pool(threads.map(|n| useful(n, rows)))
+            .map_err(BatchError::Threads)?
+            .install(|| parallel(out))
     };
     result.map_err(engine_err)
 }
@@ -189,12 +186,9 @@ where
             .enumerate()
             .try_for_each_init(&init, |state, (c, o)| chunk(state, c * CHUNK, o))
     };
-    let result = match threads {
-        None => parallel(out),
-        Some(n) => pool(useful(n, rows))
-            .map_err(BatchError::Threads)?
-            .install(|| parallel(out)),
-    };
+    let result = pool(threads.map(|n| useful(n, rows)))
+        .map_err(BatchError::Threads)?
+        .install(|| parallel(out));
     match result {
         // Another thread may have failed first on a later row: find the lowest.
         Err(BatchError::Row(row, e)) => {
@@ -209,12 +203,26 @@ where
     }
 }
 
-/// A thread pool of `n` threads, built once per size and kept.
-fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>, String> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    let pools = POOLS.get_or_init(|| Mutex::new(HashMap::new()));
+/// The thread pool for `threads` (`None`: rayon's default size, one
+/// thread per core or `RAYON_NUM_THREADS`), built once per size and
+/// process and kept. Every parallel run of the package goes through one of
+/// these, never rayon's global pool: a process forked from one that ran
+/// fkin (`multiprocessing`'s default start method on Linux) has none of the
+/// parent's threads, and a pool built there would wait for them for ever.
+/// A new process id starts with no pools; the parent's are forgotten, not
+/// dropped (their threads do not exist in the child).
+pub(crate) fn pool(threads: Option<usize>) -> Result<Arc<rayon::ThreadPool>, String> {
+    type Pools = (u32, HashMap<usize, Arc<rayon::ThreadPool>>);
+    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
+    let pools = POOLS.get_or_init(|| Mutex::new((std::process::id(), HashMap::new())));
     let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(p) = pools.get(&n) {
+    let pid = std::process::id();
+    if pools.0 != pid {
+        std::mem::forget(std::mem::take(&mut pools.1));
+        pools.0 = pid;
+    }
+    let n = threads.unwrap_or(0);
+    if let Some(p) = pools.1.get(&n) {
         return Ok(p.clone());
     }
     let built = rayon::ThreadPoolBuilder::new()
@@ -222,6 +230,6 @@ fn pool(n: usize) -> Result<Arc<rayon::ThreadPool>, String> {
         .build()
         .map_err(|e| format!("cannot start {n} threads: {e}"))?;
     let p = Arc::new(built);
-    pools.insert(n, p.clone());
+    pools.1.insert(n, p.clone());
     Ok(p)
 }

@@ -143,7 +143,10 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
     spec.until_stable = o.until_stable;
     spec.keep_points = o.points;
     spec.hull = o.hull;
-    spec.threads = o.threads;
+    // The run goes into the package's pool for this process (see
+    // `batch::pool`), not rayon's global one.
+    spec.threads = None;
+    let pool = crate::batch::pool(o.threads).map_err(|m| err(py, "WorkspaceError", m))?;
     if o.dexterity {
         let bins = DirectionBins::new(4)
             .ok_or_else(|| err(py, "WorkspaceError", "no direction bins for 4 bands"))?;
@@ -172,7 +175,7 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
                     spec.voxel = ws::default_voxel(&model, &spec)?;
                 }
                 let progress = |n: u64| counter.store(n, Ordering::Relaxed);
-                ws::analyse_cancellable(&model, &spec, &progress, None, &stop)
+                pool.install(|| ws::analyse_cancellable(&model, &spec, &progress, None, &stop))
                     .map(|w| (w, spec.frame))
             })();
             // The receiver is gone when the caller was interrupted.
@@ -244,12 +247,18 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
 /// A command-line workspace message with the keyword arguments of
 /// `Robot.workspace` for the options it names.
 fn python_words(message: &str) -> String {
+    // The longer phrases first: "--samples " alone would also eat the
+    // space of "more --samples or".
     message
         .replace("(--range NAME=LO:HI)", "(ranges={NAME: (LO, HI)})")
-        .replace("--samples ", "samples=")
-        .replace("more --samples", "more samples=")
-        .replace("--voxel ", "voxel=")
+        .replace(
+            "more --samples or a larger --dex-voxel",
+            "more samples= or a larger voxel= (the dexterity voxel is twice it)",
+        )
         .replace("coarser --voxel (", "coarser voxel= (")
+        .replace("more --samples", "more samples=")
+        .replace("--samples ", "samples=")
+        .replace("--voxel ", "voxel=")
 }
 
 /// What a workspace run gives Python: the numbers its getters return (the
@@ -385,8 +394,32 @@ pub(crate) fn _restore_workspace(state: &Bound<'_, pyo3::types::PyTuple>) -> PyR
     ) = rest.extract().map_err(|_| not_ours())?;
     let (samples, requested, seed, voxel, voxel_volume, interior_volume) = counts;
     let (hull_volume, plane, reach, bbox, convergence, dexterity) = measures;
-    if points.shape()[1] != 3 {
-        return Err(not_ours());
+    // What a run cannot have given.
+    let measure = |v: f64| v.is_finite() && v >= 0.0;
+    let rows = points.shape()[0] as u64;
+    let wrong = if points.shape()[1] != 3 || !points.is_c_contiguous() {
+        Some("the points are not a C-ordered (N, 3) array")
+    } else if rows != 0 && rows != samples {
+        Some("the points are not one per sample")
+    } else if samples > requested {
+        Some("more samples than were asked for")
+    } else if !(voxel.is_finite() && voxel > 0.0) {
+        Some("the voxel is not a positive length")
+    } else if ![voxel_volume, interior_volume]
+        .into_iter()
+        .chain(hull_volume)
+        .all(measure)
+    {
+        Some("a volume is negative or not finite")
+    } else if plane.is_some_and(|p| p.0 > 2) {
+        Some("the plane's normal axis is not 0, 1 or 2")
+    } else {
+        None
+    };
+    if let Some(what) = wrong {
+        return Err(PyValueError::new_err(format!(
+            "not a pickled fkin.Workspace: {what}"
+        )));
     }
     Ok(Workspace {
         summary: Summary {
@@ -569,10 +602,13 @@ impl Workspace {
             .bind(py)
             .try_readonly()
             .map_err(|e| err(py, "Error", format!("points: {e}")))?;
-        let flat = points
-            .as_slice()
-            .map_err(|e| err(py, "Error", format!("points: {e}")))?;
-        let pts: Vec<[f64; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        // Row by row, whatever the array's memory order.
+        let pts: Vec<[f64; 3]> = points
+            .as_array()
+            .rows()
+            .into_iter()
+            .map(|r| [r[0], r[1], r[2]])
+            .collect();
         if pts.is_empty() {
             return Err(err(
                 py,

@@ -783,6 +783,18 @@ def test_a_pickled_workspace_result_gives_every_value_back() -> None:
         fkin._fkin._restore_workspace(("fkin.Robot", 1, ()))
     with pytest.raises(ValueError, match="format 9"):
         fkin._fkin._restore_workspace(("fkin.Workspace", 9, ()))
+    # A state no run gives is refused, and says why.
+    _, (state,) = results[0].__reduce__()
+    tag, version, (counts, measures, points, *rest) = state
+    for bad, why in [
+        ((counts, measures, np.asfortranarray(points), *rest), "C-ordered"),
+        ((counts, measures, points[:-1], *rest), "one per sample"),
+        (((counts[0], counts[0] - 1, *counts[2:]), measures, points, *rest), "more samples"),
+        (((*counts[:3], float("nan"), *counts[4:]), measures, points, *rest), "voxel"),
+        (((*counts[:4], -1.0, counts[5]), measures, points, *rest), "volume"),
+    ]:
+        with pytest.raises(ValueError, match=why):
+            fkin._fkin._restore_workspace((tag, version, bad))
     # Returned from a process pool that spawns fresh interpreters.
     import concurrent.futures
     import multiprocessing
@@ -893,6 +905,13 @@ def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
     assert not any("--" in m for m in messages), messages
     assert w.warnings == [m for m in messages if m in w.warnings] and w.warnings
     assert w.frame_name == "link6" and puma.frame_names[w.frame] == "link6"
+    # Too few samples for the voxels and for dexterity: Python's keywords,
+    # each with its space.
+    with pytest.warns(UserWarning) as said:
+        fkin.robot("ur5").workspace(3000, dexterity=True, points=False)
+    text = " ".join(str(m.message) for m in said)
+    assert "more samples= or a larger voxel= (the dexterity voxel is twice it)" in text, text
+    assert "or a coarser voxel= (at least" in text and "--" not in text, text
     # A planar workspace is an area.
     planar = fkin.robot("planar2")
     import warnings as warn_mod

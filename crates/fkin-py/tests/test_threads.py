@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 
 import numpy as np
+import pytest
 
 import fkin
 
@@ -214,3 +216,28 @@ def test_negative_counts_and_seeds_name_their_parameter() -> None:
             assert str(e).startswith(name), e
         else:
             raise AssertionError(f"a negative {name} was accepted")
+
+
+def _parallel_work_in_a_child(_: int) -> tuple[float, float]:
+    import warnings
+
+    robot = fkin.robot("ur5")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        w = robot.workspace(20000, voxel=0.05, points=False)
+    return float(robot.fk(np.zeros((100000, 6)))[:, 0, 3].sum()), w.voxel_volume
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="fork is the default start method on Linux only")
+def test_a_forked_process_runs_batches_and_workspaces_after_its_parent_did() -> None:
+    # The parent starts its thread pools first; a child forked from it has
+    # none of their threads ("fork" is multiprocessing's default on Linux).
+    import multiprocessing
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        here = _parallel_work_in_a_child(0)
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        there = pool.map_async(_parallel_work_in_a_child, range(2)).get(timeout=60)
+    assert there == [here, here]
