@@ -857,14 +857,21 @@ impl Robot {
         let qa = read_f64(q, "q")?;
         let pa = read_f64(positions, "positions")?;
         let (qs, ps) = (qa.as_slice()?, pa.as_slice()?);
-        if qa.shape().len() != 2 || qa.shape()[1] != nq {
+        if qa.shape().len() != 2 {
             return Err(err(
                 py,
                 "ShapeError",
                 format!("q: expected shape (N, {nq}), got {:?}", qa.shape()),
             ));
         }
-        let n = qa.shape()[0];
+        let (n, width) = (qa.shape()[0], qa.shape()[1]);
+        let tip_name = self.model.frames()[tip.0].name.clone();
+        if self.model.frames()[tip.0].joint == fkin::JointId(0) {
+            return Err(fail(format!(
+                "frame '{tip_name}' has no joint above it: nothing moves it, so there is \
+                 nothing to calibrate; choose a frame after the robot's joints (frame=)"
+            )));
+        }
         if pa.shape() != [n, 3] {
             return Err(err(
                 py,
@@ -889,6 +896,7 @@ impl Robot {
                 Some(oa.as_slice()?.to_vec())
             }
         };
+        let left_out_names = std::cell::RefCell::new(Vec::<String>::new());
         // The chain to the frame measured; joints off it (a gripper's fingers)
         // are left out, and q's columns are taken in the chain's order, as
         // the command line does.
@@ -905,21 +913,15 @@ impl Robot {
                 fkin::poe::PoeChain::from_model_chain(model, tip).map_err(|e| cannot(&e))?;
             let columns = chain.variable_columns(model);
             // A joint left out that follows one on the chain: the chain goes on
-            // through it, and the measured point most likely lies beyond.
-            if let Some(j) = chain.left_out_following(model, &left_out) {
+            // through it, and the measured point most likely lies beyond the
+            // end effector (not when the frame was chosen).
+            if let (None, Some(j)) = (frame, chain.left_out_following(model, &left_out)) {
                 return Err(cannot(&fkin::poe::PoeError::NotSerial(j.clone())));
             }
-            if !left_out.is_empty() {
-                crate::warn(
-                    py,
-                    &format!(
-                        "calibrate: the calibration covers the chain to '{}'; {} not on it and \
-                         left out: the calibrated robot has no such joints",
-                        model.frames()[tip.0].name,
-                        left_out.join(", ")
-                    ),
-                )?;
-            }
+            // The joints left out (a gripper's fingers) are in the report,
+            // not a warning: q keeps their columns, and they cannot move the
+            // frame measured.
+            *left_out_names.borrow_mut() = left_out;
             if !columns.windows(2).all(|w| w[0] < w[1]) {
                 crate::warn(
                     py,
@@ -965,9 +967,27 @@ impl Robot {
                 )))
             }
         };
+        // q has a column per variable of the robot, or one per joint of
+        // the chain (as the command line's files have).
+        let columns: Vec<usize> = if width == nq {
+            columns
+        } else if width == columns.len() {
+            (0..width).collect()
+        } else {
+            return Err(err(
+                py,
+                "ShapeError",
+                format!(
+                    "q: expected shape (N, {nq}) (a column per variable of the robot) or (N, {}) \
+                     (one per joint of the chain to '{tip_name}'), got {:?}",
+                    columns.len(),
+                    qa.shape()
+                ),
+            ));
+        };
         let data: Vec<Measurement> = (0..n)
             .map(|i| {
-                let row = &qs[i * nq..(i + 1) * nq];
+                let row = &qs[i * width..(i + 1) * width];
                 let mut m = Measurement::position(
                     columns.iter().map(|&c| row[c]).collect(),
                     [ps[3 * i], ps[3 * i + 1], ps[3 * i + 2]],
@@ -1025,6 +1045,8 @@ impl Robot {
             Ok(d)
         };
         report.set_item("model", model)?;
+        report.set_item("frame", &tip_name)?;
+        report.set_item("left_out", left_out_names.take())?;
         report.set_item("before", stats(&c.before)?)?;
         report.set_item("registered", stats(&c.registered)?)?;
         report.set_item("after", stats(&c.after)?)?;

@@ -71,8 +71,16 @@ def test_a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() -> N
         robot, report = NOMINAL.calibrate(Q, P, model=model, frame="link5")
         assert robot.nq == 5 and report["after"]["position_rms"] < 1e-8, model
         np.testing.assert_allclose(robot.fk(V[:, :5])[:, :3, 3], want, atol=1e-7)
+    # q may also have one column per joint of the chain, as the command
+    # line's files do; any other width names both.
+    robot, report = NOMINAL.calibrate(Q[:, :5], P, frame="link5")
+    assert report["frame"] == "link5" and report["after"]["position_rms"] < 1e-8
+    with pytest.raises(fkin.ShapeError, match=r"\(N, 6\) .* or \(N, 5\) \(one per joint of the chain to 'link5'\)"):
+        NOMINAL.calibrate(Q[:, :4], P, frame="link5")
     with pytest.raises(fkin.UnknownNameError, match="no frame 'tip'; frames are: link0"):
         NOMINAL.calibrate(Q, P, frame="tip")
+    with pytest.raises(fkin.CalibrationError, match="frame 'link0' has no joint above it"):
+        NOMINAL.calibrate(Q, P, frame="link0")
 
 
 def test_gross_outliers_are_resisted() -> None:
@@ -136,7 +144,9 @@ def test_a_urdf_with_joints_off_the_chain_or_out_of_order_calibrates_as_on_the_c
     with pytest.warns(UserWarning) as said:
         calibrated, report = robot.calibrate(Q, P)
     text = " ".join(str(w.message) for w in said)
-    assert "f not on it and left out" in text and "chain order, root first (j1, j2, j3)" in text, text
+    assert "chain order, root first (j1, j2, j3)" in text and "left out" not in text, text
+    # The finger cannot move the tip: the report says it was left out.
+    assert (report["frame"], report["left_out"]) == ("l3", ["f"])
     assert calibrated.joint_names == ["j1", "j2", "j3"]
     # The measurements were exact: the calibrated robot gives them back.
     np.testing.assert_allclose(calibrated.fk(Q[:, [3, 0, 1]])[:, :3, 3], P, atol=1e-9)
