@@ -79,7 +79,7 @@ struct FitArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// The frame measured: the chain from the base to it is calibrated
-    /// (default: the model's end effector; `fkin check` lists the frames).
+    /// (default: the model's end effector; `fkin pose --all` lists the frames).
     #[arg(long, value_name = "NAME")]
     frame: Option<String>,
     /// The measurements (CSV: a header naming q1..qN or the joint names, x,y,z
@@ -120,7 +120,7 @@ struct SimArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// The frame measured: the chain from the base to it is calibrated
-    /// (default: the model's end effector; `fkin check` lists the frames).
+    /// (default: the model's end effector; `fkin pose --all` lists the frames).
     #[arg(long, value_name = "NAME")]
     frame: Option<String>,
     /// σ of each joint-axis offset (m).
@@ -173,7 +173,7 @@ struct SelectArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// The frame measured: the chain from the base to it is calibrated
-    /// (default: the model's end effector; `fkin check` lists the frames).
+    /// (default: the model's end effector; `fkin pose --all` lists the frames).
     #[arg(long, value_name = "NAME")]
     frame: Option<String>,
     /// The candidate poses (CSV with the joint columns, as for --measurements).
@@ -255,6 +255,13 @@ fn robot_inputs(r: &RobotArgs) -> Vec<&Path> {
 fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError> {
     let model = &robot.model;
     let tip = measured_frame(robot, frame)?;
+    if model.frames()[tip.0].joint == fkin::JointId(0) {
+        return Err(CliError(format!(
+            "frame '{}' has no joint above it: nothing moves it, so there is nothing to \
+             calibrate; choose a frame after the robot's joints (--frame NAME)",
+            model.frames()[tip.0].name
+        )));
+    }
     let fail = |e: &dyn std::fmt::Display| {
         CliError(format!(
             "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
@@ -268,13 +275,15 @@ fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError>
     // joint left out that mimics one on the chain is an error: the chain
     // goes on through it (the end effector stopped before it), and the
     // measured point most likely lies beyond.
-    if let Some(j) = chain.left_out_following(model, &left_out) {
+    // (Not when --frame chose the frame: a finger's chain leaves out the
+    // finger that mimics it.)
+    if let (None, Some(j)) = (frame, chain.left_out_following(model, &left_out)) {
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
     }
     if !left_out.is_empty() {
         eprintln!(
             "fkin: note: the calibration covers the chain to '{}'; {} {} not on it and left out: \
-             the files have a column for each joint on the chain",
+             the files need a column for each joint on the chain (columns of the others are ignored)",
             model.frames()[tip.0].name,
             left_out.join(", "),
             if left_out.len() == 1 { "is" } else { "are" }
@@ -287,7 +296,7 @@ fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError>
 /// The frame `--frame` names, or the model's end effector.
 fn measured_frame(robot: &Robot, frame: Option<&str>) -> Result<fkin::FrameId, CliError> {
     match frame {
-        Some(_) => super::frame_or_default(&robot.model, &robot.name, frame),
+        Some(name) => super::lookup_frame(&robot.model, &robot.name, name),
         None => Ok(robot.model.end_effector()),
     }
 }
@@ -323,23 +332,30 @@ fn chain_of(robot: &Robot, kind: ModelArg, frame: Option<&str>) -> Result<Chain,
     }
 }
 
-fn read_configurations(
+/// The robot's joint variables that are not on `chain` (a gripper's
+/// fingers, the joints after the frame measured): their columns in a file
+/// are read and ignored, so that a log of every joint can be used.
+fn off_chain(robot: &Robot, chain: &Chain) -> Vec<String> {
+    robot
+        .model
+        .variables()
+        .iter()
+        .map(|v| v.name.clone())
+        .filter(|n| !chain.joint_names.contains(n))
+        .collect()
+}
+
+/// A CSV file of the chain's joint values (and, with `measured`, the
+/// measured points), as every input file is read: a stream at most
+/// 64 MiB, '-' the standard input, a byte that is not UTF-8 shown at its
+/// place; an error shows its line with a caret.
+fn read_table<T>(
     path: &Path,
-    chain: &Chain,
-    units: CsvUnits,
-) -> Result<Vec<Vec<f64>>, CliError> {
-    // As every input file: a stream at most 64 MiB, '-' the standard
-    // input, a byte that is not UTF-8 shown at its place.
-    let text = crate::source::read_text(path, "poses file")?;
-    let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
-    calibrate::read_configurations(
-        &text,
-        &path.display().to_string(),
-        &chain.joint_names,
-        &prismatic,
-        units,
-    )
-    .map_err(|e| {
+    what: &str,
+    read: impl FnOnce(&str, &str) -> Result<T, calibrate::CsvError>,
+) -> Result<T, CliError> {
+    let text = crate::source::read_text(path, what)?;
+    read(&text, &path.display().to_string()).map_err(|e| {
         CliError(format!(
             "{e}\n{}",
             fkin::diagnostic::caret(e.line, &e.source_line, e.column)
@@ -347,25 +363,29 @@ fn read_configurations(
     })
 }
 
+fn read_configurations(
+    path: &Path,
+    robot: &Robot,
+    chain: &Chain,
+    units: CsvUnits,
+) -> Result<Vec<Vec<f64>>, CliError> {
+    let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
+    let others = off_chain(robot, chain);
+    read_table(path, "poses file", |text, file| {
+        calibrate::read_configurations(text, file, &chain.joint_names, &others, &prismatic, units)
+    })
+}
+
 fn read_measurements(
     path: &Path,
+    robot: &Robot,
     chain: &Chain,
     units: CsvUnits,
 ) -> Result<Vec<Measurement>, CliError> {
-    let text = crate::source::read_text(path, "measurements file")?;
     let prismatic: Vec<bool> = (0..chain.dof()).map(|i| chain.is_prismatic(i)).collect();
-    calibrate::read_csv(
-        &text,
-        &path.display().to_string(),
-        &chain.joint_names,
-        &prismatic,
-        units,
-    )
-    .map_err(|e| {
-        CliError(format!(
-            "{e}\n{}",
-            fkin::diagnostic::caret(e.line, &e.source_line, e.column)
-        ))
+    let others = off_chain(robot, chain);
+    read_table(path, "measurements file", |text, file| {
+        calibrate::read_csv_of_chain(text, file, &chain.joint_names, &others, &prismatic, units)
     })
 }
 
@@ -400,9 +420,9 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     let robot = a.robot.load()?;
     let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     let units = a.units.units();
-    let data = read_measurements(mpath, &chain, units)?;
+    let data = read_measurements(mpath, &robot, &chain, units)?;
     let validation = match &a.validate {
-        Some(p) => Some(read_measurements(p, &chain, units)?),
+        Some(p) => Some(read_measurements(p, &robot, &chain, units)?),
         None => None,
     };
     let len = if a.units.mm { 1e-3 } else { 1.0 };
@@ -861,7 +881,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     let robot = a.robot.load()?;
     let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     let candidates = match (&a.candidates, a.random) {
-        (Some(path), _) => read_configurations(path, &chain, a.units.units())?,
+        (Some(path), _) => read_configurations(path, &robot, &chain, a.units.units())?,
         (None, Some(n)) if n > MAX_CANDIDATES => {
             return Err(CliError(format!(
                 "--random {n}: at most {MAX_CANDIDATES} candidates (each takes about 3 kB, and \
@@ -883,7 +903,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
         )));
     }
     let measured = match &a.measured {
-        Some(path) => read_configurations(path, &chain, a.units.units())?,
+        Some(path) => read_configurations(path, &robot, &chain, a.units.units())?,
         None => Vec::new(),
     };
     let s = calibrate::select_next_poses(

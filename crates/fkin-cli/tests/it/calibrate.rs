@@ -685,3 +685,68 @@ fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
     assert_eq!(code, 2);
     assert!(err.contains("nowhere") && err.contains("link4"), "{err}");
 }
+
+#[test]
+fn a_log_of_every_joint_fits_a_shorter_chain_and_the_base_is_refused() {
+    // The campaign of link5, its file given a column for q6 too (a
+    // controller's log of every joint): the column is read and ignored.
+    let d = dir("log");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link5",
+        "--poses",
+        "30",
+        "-o",
+        &p("fit.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(d.join("fit.csv")).unwrap();
+    let widened: Vec<String> = text
+        .lines()
+        .map(|l| match l {
+            l if l.starts_with('#') => l.to_string(),
+            l if l.starts_with("q1,") => l.replacen(",x,", ",q6,x,", 1),
+            l => {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f.insert(5, "0.25");
+                f.join(",")
+            }
+        })
+        .collect();
+    std::fs::write(d.join("log.csv"), widened.join("\n")).unwrap();
+    let fit = |file: &str| {
+        let (code, out, err) = fkin(&[
+            "calibrate",
+            "--robot",
+            "ur5",
+            "--frame",
+            "link5",
+            "--measurements",
+            &p(file),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{file}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["fit"]["calibrated"]["position_rms_m"].as_f64().unwrap()
+    };
+    assert_eq!(fit("log.csv"), fit("fit.csv"));
+    // The base frame has nothing above it to calibrate.
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link0",
+        "--measurements",
+        &p("fit.csv"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("frame 'link0' has no joint above it"), "{err}");
+    assert!(!err.contains("left out"), "{err}");
+}

@@ -44,6 +44,8 @@ pub struct CsvError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Col {
     Joint(usize),
+    /// A joint of the robot that is not on the chain calibrated.
+    Ignored(usize),
     P(usize),
     Quat(usize),
     Tool(usize),
@@ -85,12 +87,30 @@ pub fn read_csv(
     prismatic: &[bool],
     units: CsvUnits,
 ) -> Result<Vec<Measurement>, CsvError> {
-    read_table(text, file, joints, prismatic, units, true)
+    read_table(text, file, joints, &[], prismatic, units, true)
+}
+
+/// [`read_csv`] for a chain that leaves some of the robot's joints out
+/// (`others`: their names): a column naming one of them is read as a
+/// number and ignored, so that a log of every joint can be fitted.
+///
+/// # Errors
+/// As [`read_csv`].
+pub fn read_csv_of_chain(
+    text: &str,
+    file: &str,
+    joints: &[String],
+    others: &[String],
+    prismatic: &[bool],
+    units: CsvUnits,
+) -> Result<Vec<Measurement>, CsvError> {
+    read_table(text, file, joints, others, prismatic, units, true)
 }
 
 /// Reads joint configurations (candidate poses): a file like
 /// [`read_csv`]'s in which `x, y, z` may be absent; measured columns, if
-/// any, are checked and ignored.
+/// any, are checked and ignored, and so are the columns of `others`, the
+/// robot's joints off the chain (as in [`read_csv_of_chain`]).
 ///
 /// # Errors
 /// As [`read_csv`], except that no measured point is required.
@@ -98,19 +118,23 @@ pub fn read_configurations(
     text: &str,
     file: &str,
     joints: &[String],
+    others: &[String],
     prismatic: &[bool],
     units: CsvUnits,
 ) -> Result<Vec<Vec<f64>>, CsvError> {
-    Ok(read_table(text, file, joints, prismatic, units, false)?
-        .into_iter()
-        .map(|m| m.q)
-        .collect())
+    Ok(
+        read_table(text, file, joints, others, prismatic, units, false)?
+            .into_iter()
+            .map(|m| m.q)
+            .collect(),
+    )
 }
 
 fn read_table(
     text: &str,
     file: &str,
     joints: &[String],
+    others: &[String],
     prismatic: &[bool],
     units: CsvUnits,
     need_point: bool,
@@ -158,6 +182,8 @@ fn read_table(
     for (column, name) in fields(header) {
         let c = if let Some(j) = joints.iter().position(|j| j == name) {
             Col::Joint(j)
+        } else if let Some(k) = others.iter().position(|j| j == name) {
+            Col::Ignored(k)
         } else {
             match name.to_ascii_lowercase().as_str() {
                 "x" => Col::P(0),
@@ -209,7 +235,8 @@ fn read_table(
             1,
             header,
             format!(
-                "no column for joint {}; the robot has {n} joints: name them q1..q{n} or by name",
+                "no column for joint {}; the chain calibrated has {n} joints: name them q1..q{n} \
+                 or by name",
                 missing.join(", ")
             ),
         ));
@@ -281,6 +308,7 @@ fn read_table(
                         ang
                     }
                 }
+                Col::Ignored(_) => {}
                 Col::P(k) => m.position[k] = v * len,
                 Col::Quat(k) => quat[k] = v,
                 Col::Tool(k) => tool[k] = v * len,

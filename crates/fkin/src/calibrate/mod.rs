@@ -31,7 +31,10 @@ mod select;
 mod simulate;
 
 pub use chain::{Chain, ChainError, ModelKind, Param, ParamGroup, ParamKind, HAYATI_PARALLEL};
-pub use csv::{read_configurations, read_csv, write_csv, write_csv_named, CsvError, CsvUnits};
+pub use csv::{
+    read_configurations, read_csv, read_csv_of_chain, write_csv, write_csv_named, CsvError,
+    CsvUnits,
+};
 pub use select::{select_next_poses, select_poses, Selection};
 pub use simulate::{perturb, random_configurations, simulate, SimulateOptions};
 
