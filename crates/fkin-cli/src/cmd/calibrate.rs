@@ -833,11 +833,45 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     let qs = calibrate::random_configurations(&chain, a.poses, a.seed.wrapping_add(1));
     let data = calibrate::simulate(&truth, &qs, &o, a.seed.wrapping_add(2))
         .map_err(|e| CliError(e.to_string()))?;
+    // The command that makes this campaign again (less its outputs), then
+    // what its options mean.
+    let mut again = format!("fkin calibrate simulate {}", a.robot.command_line());
+    if let Some(f) = &a.frame {
+        again.push_str(&format!(" --frame {}", crate::source::shell_word(f)));
+    }
+    // The numbers as given (a degree turned into radians and back need not
+    // print the same).
+    let w = |s: &String| crate::source::shell_word(s.trim());
+    again.push_str(&format!(
+        " --poses {} --seed {} --errors {} --angle-errors {} --frame-errors {} --noise {}",
+        a.poses,
+        a.seed,
+        w(&a.errors),
+        w(&a.angle_errors),
+        w(&a.frame_errors),
+        w(&a.noise)
+    ));
+    if o.full_pose {
+        again.push_str(&format!(" --full-pose --angle-noise {}", w(&a.angle_noise)));
+    }
+    if o.outlier_fraction > 0.0 {
+        again.push_str(&format!(
+            " --outliers {} --outlier-size {}",
+            w(&a.outliers),
+            w(&a.outlier_size)
+        ));
+    }
     let header = format!(
-        "# fkin calibrate simulate --robot {}{} --poses {} --seed {}: errors σ {} m / {}°, base and tool σ {} m, \
-         noise σ {} m{}\n",
-        robot.name, a.frame.as_ref().map(|f| format!(" --frame {f}")).unwrap_or_default(), a.poses, a.seed, o.length_sigma, o.angle_sigma.to_degrees(), o.frame_sigma, o.noise,
-        if o.outlier_fraction > 0.0 { format!(", {} outliers of {} m", o.outlier_fraction, o.outlier_size) } else { String::new() }
+        "# {again}\n# errors σ {} m / {}°, base and tool σ {} m, noise σ {} m{}\n",
+        o.length_sigma,
+        o.angle_sigma.to_degrees(),
+        o.frame_sigma,
+        o.noise,
+        if o.outlier_fraction > 0.0 {
+            format!(", {} outliers of {} m", o.outlier_fraction, o.outlier_size)
+        } else {
+            String::new()
+        }
     );
     let mut files = vec![
         format!(

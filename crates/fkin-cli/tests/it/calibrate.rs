@@ -750,3 +750,42 @@ fn a_log_of_every_joint_fits_a_shorter_chain_and_the_base_is_refused() {
     assert!(err.contains("frame 'link0' has no joint above it"), "{err}");
     assert!(!err.contains("left out"), "{err}");
 }
+
+#[test]
+fn a_simulated_files_header_is_the_command_that_makes_it_again() {
+    let d = dir("again");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link5",
+        "--poses",
+        "12",
+        "--seed",
+        "7",
+        "--full-pose",
+        "--outliers",
+        "0.2",
+        "--angle-errors",
+        "0.3",
+        "-o",
+        &p("a.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let first = std::fs::read_to_string(d.join("a.csv")).unwrap();
+    let header = first.lines().next().unwrap();
+    let words: Vec<&str> = header.strip_prefix("# fkin ").unwrap().split(' ').collect();
+    assert!(
+        words.contains(&"--full-pose") && words.contains(&"--outliers"),
+        "{header}"
+    );
+    let mut args = words.clone();
+    let (b, truth) = (p("b.csv"), p("b.truth.toml"));
+    args.extend(["-o", &b, "--truth", &truth]);
+    let (code, _, err) = fkin(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    assert_eq!(std::fs::read_to_string(d.join("b.csv")).unwrap(), first);
+}
