@@ -896,11 +896,12 @@ impl Robot {
                 Some(oa.as_slice()?.to_vec())
             }
         };
-        let left_out_names = std::cell::RefCell::new(Vec::<String>::new());
         // The chain to the frame measured; joints off it (a gripper's fingers)
         // are left out, and q's columns are taken in the chain's order, as
-        // the command line does.
-        let poe = || -> PyResult<(fkin::poe::PoeChain, Vec<usize>)> {
+        // the command line does. The joints left out go in the report, not a
+        // warning: q keeps their columns, and they cannot move the frame.
+        type Nominal = (fkin::poe::PoeChain, Vec<usize>, Vec<String>);
+        let poe = || -> PyResult<Nominal> {
             let model = &self.model;
             let cannot = |e: &dyn std::fmt::Display| {
                 fail(format!(
@@ -918,10 +919,6 @@ impl Robot {
             if let (None, Some(j)) = (frame, chain.left_out_following(model, &left_out)) {
                 return Err(cannot(&fkin::poe::PoeError::NotSerial(j.clone())));
             }
-            // The joints left out (a gripper's fingers) are in the report,
-            // not a warning: q keeps their columns, and they cannot move the
-            // frame measured.
-            *left_out_names.borrow_mut() = left_out;
             if !columns.windows(2).all(|w| w[0] < w[1]) {
                 crate::warn(
                     py,
@@ -932,12 +929,16 @@ impl Robot {
                     ),
                 )?;
             }
-            Ok((chain, columns))
+            Ok((chain, columns, left_out))
         };
-        let (chain, columns) = match model {
+        let (chain, columns, left_out) = match model {
             "poe" => {
-                let (p, columns) = poe()?;
-                (Chain::poe(&p).map_err(|e| fail(e.to_string()))?, columns)
+                let (p, columns, left_out) = poe()?;
+                (
+                    Chain::poe(&p).map_err(|e| fail(e.to_string()))?,
+                    columns,
+                    left_out,
+                )
             }
             "mdh-hayati" | "dh" => {
                 // The robot's own table ends at its end effector; the chain
@@ -946,19 +947,20 @@ impl Robot {
                     .dh
                     .as_ref()
                     .filter(|_| tip == self.model.end_effector());
-                let (table, columns) = match own {
-                    Some(t) => (t.clone(), (0..nq).collect()),
+                let (table, columns, left_out) = match own {
+                    Some(t) => (t.clone(), (0..nq).collect(), Vec::new()),
                     None => {
-                        let (p, columns) = poe()?;
+                        let (p, columns, left_out) = poe()?;
                         let table = fkin::convert::poe_to_dh(&p, fkin::dh::Convention::Modified)
                             .map_err(|e| fail(format!("no DH table ({e}); use model=\"poe\"")))?
                             .table;
-                        (table, columns)
+                        (table, columns, left_out)
                     }
                 };
                 (
                     Chain::dh(&table, model == "mdh-hayati").map_err(|e| fail(e.to_string()))?,
                     columns,
+                    left_out,
                 )
             }
             other => {
@@ -1046,7 +1048,7 @@ impl Robot {
         };
         report.set_item("model", model)?;
         report.set_item("frame", &tip_name)?;
-        report.set_item("left_out", left_out_names.take())?;
+        report.set_item("left_out", left_out)?;
         report.set_item("before", stats(&c.before)?)?;
         report.set_item("registered", stats(&c.registered)?)?;
         report.set_item("after", stats(&c.after)?)?;

@@ -248,13 +248,23 @@ fn robot_inputs(r: &RobotArgs) -> Vec<&Path> {
         .collect()
 }
 
-/// The nominal product of exponentials of a robot.
-/// Its joints are in chain order, root first; the measurements' columns
-/// are matched by name, so a URDF that declares them in another order is
-/// read alike (a note says so: the calibrated files take q in chain order).
-fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError> {
+/// The frame measured: the one `--frame` named, or the model's end
+/// effector.
+#[derive(Clone, Copy)]
+struct Measured {
+    tip: fkin::FrameId,
+    /// Whether `--frame` chose it.
+    chosen: bool,
+}
+
+/// The frame `--frame` names, or the model's end effector; a frame that
+/// nothing moves is an error.
+fn measured_frame(robot: &Robot, frame: Option<&str>) -> Result<Measured, CliError> {
     let model = &robot.model;
-    let tip = measured_frame(robot, frame)?;
+    let tip = match frame {
+        Some(name) => super::lookup_frame(model, &robot.name, name)?,
+        None => model.end_effector(),
+    };
     if model.frames()[tip.0].joint == fkin::JointId(0) {
         return Err(CliError(format!(
             "frame '{}' has no joint above it: nothing moves it, so there is nothing to \
@@ -262,6 +272,19 @@ fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError>
             model.frames()[tip.0].name
         )));
     }
+    Ok(Measured {
+        tip,
+        chosen: frame.is_some(),
+    })
+}
+
+/// The nominal product of exponentials of a robot, to the frame measured.
+/// Its joints are in chain order, root first; the measurements' columns
+/// are matched by name, so a URDF that declares them in another order is
+/// read alike (a note says so: the calibrated files take q in chain order).
+fn nominal_poe(robot: &Robot, measured: Measured) -> Result<PoeChain, CliError> {
+    let model = &robot.model;
+    let tip = measured.tip;
     let fail = |e: &dyn std::fmt::Display| {
         CliError(format!(
             "robot '{}' cannot be calibrated: {e}; calibration needs a serial chain of \
@@ -277,7 +300,7 @@ fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError>
     // measured point most likely lies beyond.
     // (Not when --frame chose the frame: a finger's chain leaves out the
     // finger that mimics it.)
-    if let (None, Some(j)) = (frame, chain.left_out_following(model, &left_out)) {
+    if let (false, Some(j)) = (measured.chosen, chain.left_out_following(model, &left_out)) {
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
     }
     if !left_out.is_empty() {
@@ -293,30 +316,23 @@ fn nominal_poe(robot: &Robot, frame: Option<&str>) -> Result<PoeChain, CliError>
     Ok(chain)
 }
 
-/// The frame `--frame` names, or the model's end effector.
-fn measured_frame(robot: &Robot, frame: Option<&str>) -> Result<fkin::FrameId, CliError> {
-    match frame {
-        Some(name) => super::lookup_frame(&robot.model, &robot.name, name),
-        None => Ok(robot.model.end_effector()),
-    }
-}
-
 /// The calibration model of a robot, for the chain to `frame`.
 fn chain_of(robot: &Robot, kind: ModelArg, frame: Option<&str>) -> Result<Chain, CliError> {
     let fail = |e: &dyn std::fmt::Display| CliError(format!("robot '{}': {e}", robot.name));
+    let measured = measured_frame(robot, frame)?;
     match kind {
-        ModelArg::Poe => Chain::poe(&nominal_poe(robot, frame)?).map_err(|e| fail(&e)),
+        ModelArg::Poe => Chain::poe(&nominal_poe(robot, measured)?).map_err(|e| fail(&e)),
         ModelArg::MdhHayati | ModelArg::Dh => {
             // The robot's own table ends at its end effector (its tool);
             // the chain to another frame is converted from its screws.
             let own = robot
                 .dh
                 .as_ref()
-                .filter(|_| measured_frame(robot, frame).ok() == Some(robot.model.end_effector()));
+                .filter(|_| measured.tip == robot.model.end_effector());
             let table = match own {
                 Some(t) => t.clone(),
                 None => {
-                    let poe = nominal_poe(robot, frame)?;
+                    let poe = nominal_poe(robot, measured)?;
                     fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified)
                         .map_err(|e| {
                             CliError(format!(
@@ -826,7 +842,7 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     }
     let pending = output::prepare(&robot_inputs(&a.robot), &outs)?;
     let robot = a.robot.load()?;
-    let nominal = nominal_poe(&robot, a.frame.as_deref())?;
+    let nominal = nominal_poe(&robot, measured_frame(&robot, a.frame.as_deref())?)?;
     let chain =
         Chain::poe(&nominal).map_err(|e| CliError(format!("robot '{}': {e}", robot.name)))?;
     let truth = calibrate::perturb(&nominal, &o, a.seed).map_err(|e| CliError(e.to_string()))?;

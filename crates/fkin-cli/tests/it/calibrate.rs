@@ -609,6 +609,15 @@ fn joints_off_the_chain_to_the_tip_are_left_out_with_a_note() {
     assert!(out.contains("calibration of g"), "{out}");
 }
 
+/// The JSON report of `fkin calibrate ARGS --format json`, which must succeed.
+fn json_report(args: &[&str]) -> serde_json::Value {
+    let mut args = args.to_vec();
+    args.extend(["--format", "json"]);
+    let (code, out, err) = fkin(&args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
 #[test]
 fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
     // ur5's link5 is a joint short of the tool: the campaign measures
@@ -644,7 +653,7 @@ fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
         "{csv}"
     );
     for model in ["poe", "mdh-hayati"] {
-        let (code, out, err) = fkin(&[
+        let v = json_report(&[
             "calibrate",
             "--robot",
             "ur5",
@@ -656,11 +665,7 @@ fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
             &p("fit.csv"),
             "--validate",
             &p("val.csv"),
-            "--format",
-            "json",
         ]);
-        assert_eq!(code, 0, "{model}: {err}");
-        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         let after = v["validation"]["calibrated"]["position_rms_m"]
             .as_f64()
             .unwrap();
@@ -720,7 +725,7 @@ fn a_log_of_every_joint_fits_a_shorter_chain_and_the_base_is_refused() {
         .collect();
     std::fs::write(d.join("log.csv"), widened.join("\n")).unwrap();
     let fit = |file: &str| {
-        let (code, out, err) = fkin(&[
+        let v = json_report(&[
             "calibrate",
             "--robot",
             "ur5",
@@ -728,11 +733,7 @@ fn a_log_of_every_joint_fits_a_shorter_chain_and_the_base_is_refused() {
             "link5",
             "--measurements",
             &p(file),
-            "--format",
-            "json",
         ]);
-        assert_eq!(code, 0, "{file}: {err}");
-        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         v["fit"]["calibrated"]["position_rms_m"].as_f64().unwrap()
     };
     assert_eq!(fit("log.csv"), fit("fit.csv"));
