@@ -1312,9 +1312,7 @@ fn dispatch<T: Element>(job: Job<'_, T>) {
 trait Element: InRange + Copy + Send + Sync + 'static {
     /// The bottom row of a 4 × 4 pose.
     const LAST_ROW: [Self; 4];
-    /// `x`, rounded to nearest.
-    fn from_f64(x: f64) -> Self;
-    /// Four values at once (one conversion instruction for `f32`).
+    /// Four values, rounded to nearest, at once (one conversion instruction for `f32`).
     fn from_row(r: [f64; 4]) -> [Self; 4];
 }
 
@@ -1328,10 +1326,6 @@ trait InRange: Copy + Send + Sync {
 
 impl Element for f64 {
     const LAST_ROW: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
-    #[inline(always)]
-    fn from_f64(x: f64) -> f64 {
-        x
-    }
     #[inline(always)]
     fn from_row(r: [f64; 4]) -> [f64; 4] {
         r
@@ -1347,10 +1341,6 @@ impl InRange for f64 {
 
 impl Element for f32 {
     const LAST_ROW: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
-    #[inline(always)]
-    fn from_f64(x: f64) -> f32 {
-        x as f32
-    }
     #[inline(always)]
     fn from_row(r: [f64; 4]) -> [f32; 4] {
         [r[0] as f32, r[1] as f32, r[2] as f32, r[3] as f32]
@@ -2220,12 +2210,12 @@ fn write_frame<F: MulAdd, const K: usize, T: Element>(
                 }
                 None => [m[3], m[7], m[11]],
             };
+            // Through the transpose's shuffles: read lane by lane, the
+            // compiler evaluated the placement above in scalar code.
+            let tr = isa.transpose4(xyz[0], xyz[1], xyz[2], xyz[2]);
             for &t in &w.targets {
-                for l in 0..lanes {
-                    let o = &mut out[base + l * nf + t];
-                    for (r, x) in xyz.iter().enumerate() {
-                        o[r] = T::from_f64(x[l]);
-                    }
+                for (l, row) in tr.iter().enumerate().take(lanes) {
+                    out[base + l * nf + t].copy_from_slice(&T::from_row(*row)[..K]);
                 }
             }
             continue;
