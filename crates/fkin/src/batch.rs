@@ -78,7 +78,7 @@
 use rayon::prelude::*;
 
 use crate::jacobian::{Columns, Jacobian, JacobianError, Reference};
-use crate::math::{Quaternion, Transform};
+use crate::math::Transform;
 use crate::model::{Data, FkError, FrameId, JointId, Model, Motion, QuaternionOrder, Source};
 
 /// Configurations evaluated together (one AVX2 register of `f64`).
@@ -2112,41 +2112,74 @@ fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
             post_rot::<F>(t, 2, x.sin[v], x.cos[v]);
         }
         LaneMotion::Floating { start, order } => {
+            let r = quaternion_rotation(order, x, g, start + 3);
             let mut m = [[0.0; LANES]; 12];
-            for l in 0..LANES {
-                let q = &row(l)[start..start + 7];
-                // Zero quaternions were rejected before the loop.
-                let u = order
-                    .read(q, 3)
-                    .normalized()
-                    .unwrap_or(Quaternion::IDENTITY);
-                let r = u.to_rotation().0;
-                for i in 0..3 {
-                    for j in 0..3 {
-                        m[4 * i + j][l] = r[i][j];
-                    }
-                    m[4 * i + 3][l] = q[i];
+            for i in 0..3 {
+                for j in 0..3 {
+                    m[4 * i + j] = r[3 * i + j];
+                }
+                for l in 0..LANES {
+                    m[4 * i + 3][l] = row(l)[start + i];
                 }
             }
             *t = mul_pp::<F>(t, &m);
         }
         LaneMotion::Ball { start, order } => {
-            let mut m = [[0.0; LANES]; 9];
-            for l in 0..LANES {
-                let u = order
-                    .read(row(l), start)
-                    .normalized()
-                    .unwrap_or(Quaternion::IDENTITY);
-                let r = u.to_rotation().0;
-                for i in 0..3 {
-                    for j in 0..3 {
-                        m[3 * i + j][l] = r[i][j];
-                    }
-                }
-            }
+            let m = quaternion_rotation(order, x, g, start);
             mul_rot::<F>(t, &m);
         }
     }
+}
+
+/// The rotation matrix (row-major) of the quaternions stored at
+/// `q[at..at + 4]` of lane group `g`'s rows, normalised: in lanes, the
+/// operations of [`crate::math::Quaternion::normalized`] and
+/// [`crate::math::Quaternion::to_rotation`] (divisions and square roots
+/// are correctly rounded, so each lane is the single call's to the bit).
+/// Zero and non-finite quaternions were rejected before the loop. Taken
+/// lane by lane, this was about 40 ns of a floating-base robot's
+/// configuration.
+#[inline(always)]
+fn quaternion_rotation(order: QuaternionOrder, x: &Lanes<'_>, g: usize, at: usize) -> [V; 9] {
+    let [iw, ix, iy, iz] = order.offsets();
+    let mut c = [[0.0; LANES]; 4];
+    for l in 0..LANES {
+        let q = &x.qs[lane_row(x.rows, g, l) * x.nq + at..][..4];
+        c[0][l] = q[iw];
+        c[1][l] = q[ix];
+        c[2][l] = q[iy];
+        c[3][l] = q[iz];
+    }
+    let mut m = [0.0; LANES];
+    for l in 0..LANES {
+        m[l] = c.iter().fold(0.0f64, |m, v| m.max(v[l].abs()));
+    }
+    let div = |a: V, b: V| -> V {
+        let mut r = [0.0; LANES];
+        for l in 0..LANES {
+            r[l] = a[l] / b[l];
+        }
+        r
+    };
+    let [w, x, y, z] = c.map(|v| div(v, m));
+    let mut n = add(add(add(mul(w, w), mul(x, x)), mul(y, y)), mul(z, z));
+    for v in &mut n {
+        *v = v.sqrt();
+    }
+    let [w, x, y, z] = [w, x, y, z].map(|v| div(v, n));
+    let (one, two) = (splat(1.0), splat(2.0));
+    let twice = |a: V| mul(two, a);
+    [
+        sub(one, twice(add(mul(y, y), mul(z, z)))),
+        twice(sub(mul(x, y), mul(w, z))),
+        twice(add(mul(x, z), mul(w, y))),
+        twice(add(mul(x, y), mul(w, z))),
+        sub(one, twice(add(mul(x, x), mul(z, z)))),
+        twice(sub(mul(y, z), mul(w, x))),
+        twice(sub(mul(x, z), mul(w, y))),
+        twice(add(mul(y, z), mul(w, x))),
+        sub(one, twice(add(mul(x, x), mul(y, y)))),
+    ]
 }
 
 /// Writes the frame poses that read slot `after`'s joint (0: the base) for
@@ -2348,6 +2381,58 @@ mod tests {
             }
         }
         eprintln!("largest error: {worst:.2} ulp");
+    }
+
+    #[test]
+    fn quaternion_rotations_in_lanes_equal_the_single_call_to_the_bit() {
+        use crate::math::Quaternion;
+        // Rows `[pad, w, x, y, z]`: unit and non-unit, huge and tiny (the
+        // scaling by the largest component), negative, and one row in a
+        // partial group (lanes past it read the last row).
+        let rows: [[f64; 4]; 6] = [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.3, -0.5, 0.7, 0.1],
+            [2e200, -3e200, 1e199, 5e200],
+            [1e-200, 4e-201, -7e-200, 2e-200],
+            [-0.9, 0.0, 0.4, -1e-9],
+            [0.0, 0.0, 0.0, 3.0],
+        ];
+        for order in [QuaternionOrder::WXyz, QuaternionOrder::XyzW] {
+            let mut qs = Vec::new();
+            for [w, x, y, z] in rows {
+                let mut q = [0.0; 5];
+                order.write(Quaternion { w, x, y, z }, &mut q, 1);
+                qs.extend_from_slice(&q);
+            }
+            let lanes = Lanes {
+                values: &[],
+                sin: &[],
+                cos: &[],
+                qs: &qs,
+                nq: 5,
+                rows: rows.len(),
+                gs: 2,
+                groups: 2,
+            };
+            for g in 0..2 {
+                let m = quaternion_rotation(order, &lanes, g, 1);
+                for l in 0..LANES {
+                    let [w, x, y, z] = rows[(LANES * g + l).min(rows.len() - 1)];
+                    let want = Quaternion { w, x, y, z }
+                        .normalized()
+                        .unwrap()
+                        .to_rotation()
+                        .0;
+                    for (k, got) in m.iter().enumerate() {
+                        assert_eq!(
+                            got[l].to_bits(),
+                            want[k / 3][k % 3].to_bits(),
+                            "{order:?}, group {g}, lane {l}, entry {k}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]
