@@ -533,6 +533,36 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                         x.residual
                     )));
                 }
+                // Calibrated axes that were parallel are now a fraction of
+                // a degree apart: the table is exact, but its common
+                // normals lie metres away (a UR's d of ±100 m).
+                let far: Vec<String> = x
+                    .warnings
+                    .iter()
+                    .filter_map(|w| match w {
+                        fkin::dh_extract::DhWarning::NearlyParallel {
+                            joint,
+                            next,
+                            angle,
+                            d,
+                        } => Some(format!(
+                            "{joint} and {next} ({:.3}° apart: d = {d:.3} m)",
+                            angle.to_degrees()
+                        )),
+                        _ => None,
+                    })
+                    .collect();
+                if !far.is_empty() {
+                    eprintln!(
+                        "fkin: warning: --dh-out: the calibrated axes of {} are nearly parallel, \
+                         where a plain DH table is ill-conditioned. The table reproduces the \
+                         calibrated chain (to {:.0e} m), but its rows are not the report's \
+                         parameters, and a tool that rounds them is far off; to use the \
+                         calibrated robot elsewhere, write -o FILE.urdf or -o FILE.toml",
+                        far.join(", "),
+                        x.residual.max(f64::MIN_POSITIVE)
+                    );
+                }
                 x.table
             }
         };

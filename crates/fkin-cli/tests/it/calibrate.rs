@@ -57,6 +57,15 @@ fn simulated_campaign_calibrates_and_the_outputs_load_back() {
         &p("cal.dh.toml"),
     ]);
     assert_eq!(code, 0, "{err}");
+    // The UR5's parallel shoulder, elbow and wrist axes are calibrated a
+    // fraction of a degree apart: the DH file is exact but ill-conditioned,
+    // and the warning says so and what to write instead.
+    assert!(
+        err.contains("--dh-out: the calibrated axes of q2 and q3 (")
+            && err.contains("nearly parallel")
+            && err.contains("write -o FILE.urdf or -o FILE.toml"),
+        "{err}"
+    );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["rank"], 27);
     let before = v["validation"]["nominal"]["position_rms_m"]
