@@ -854,17 +854,9 @@ impl Batch {
         if self.nq == 0 {
             return Ok(());
         }
-        // `x · 0` is 0 for finite x and NaN otherwise: one vectorisable
-        // pass finds whether any value is bad; rows are searched only then.
-        let mut acc = [0.0f64; 8];
-        let mut it = qs.chunks_exact(8);
-        for c in &mut it {
-            for k in 0..8 {
-                acc[k] += c[k] * 0.0;
-            }
-        }
-        let tail: f64 = it.remainder().iter().map(|x| x * 0.0).sum();
-        if (acc.iter().sum::<f64>() + tail) == 0.0 {
+        // One vectorisable pass finds whether any value is bad; rows are
+        // searched only then.
+        if crate::math::all_finite(qs) {
             // Every value is finite: only a zero quaternion can be wrong.
             if let Some((r, name)) = self.first_zero_quaternion(qs) {
                 return Err(BatchError::Row {

@@ -981,6 +981,21 @@ pub fn log_se3(t: &Transform) -> Twist {
     }
 }
 
+/// Whether every value is finite, in one pass the compiler vectorises:
+/// `x · 0` is 0 for finite `x` and NaN otherwise (a search by row that
+/// stops at the first bad value branches on every coordinate).
+pub(crate) fn all_finite(xs: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut it = xs.chunks_exact(8);
+    for c in &mut it {
+        for k in 0..8 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    let tail: f64 = it.remainder().iter().map(|x| x * 0.0).sum();
+    acc.iter().sum::<f64>() + tail == 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1229,6 +1244,20 @@ mod tests {
         let lhs = t * exp_se3(&tw) * t.inverse();
         let rhs = exp_se3(&t.act_twist(&tw));
         assert!(lhs.max_abs_diff(&rhs) < 1e-12);
+    }
+
+    #[test]
+    fn a_bad_value_is_found_in_every_position() {
+        for n in [1, 7, 8, 9, 24, 31] {
+            assert!(all_finite(&vec![1e308; n]));
+            for at in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut xs = vec![-2.5; n];
+                    xs[at] = bad;
+                    assert!(!all_finite(&xs), "{n} values, {bad} at {at}");
+                }
+            }
+        }
     }
 
     #[test]

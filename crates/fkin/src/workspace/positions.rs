@@ -106,27 +106,12 @@ pub fn positions(
             }
         }
     }
-    if !all_finite(out.as_flattened()) {
+    if !crate::math::all_finite(out.as_flattened()) {
         if let Some(r) = out.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
             return Err(WorkspaceError::NonFinitePosition { sample: r as u64 });
         }
     }
     Ok(())
-}
-
-/// Whether every value is finite, in one pass the compiler vectorises:
-/// `x · 0` is 0 for finite `x` and NaN otherwise (a search by row that
-/// stops at the first bad value branches on every coordinate).
-fn all_finite(xs: &[f64]) -> bool {
-    let mut acc = [0.0f64; 8];
-    let mut it = xs.chunks_exact(8);
-    for c in &mut it {
-        for k in 0..8 {
-            acc[k] += c[k] * 0.0;
-        }
-    }
-    let tail: f64 = it.remainder().iter().map(|x| x * 0.0).sum();
-    acc.iter().sum::<f64>() + tail == 0.0
 }
 
 #[cfg(test)]
@@ -171,19 +156,5 @@ mod tests {
         let mut out = vec![[0.0; 3]; 2];
         let e = positions(&model, &mut s, &[0.0, 0.0, 0.5, 0.0], &mut out, None).unwrap_err();
         assert_eq!(e, WorkspaceError::NonFinitePosition { sample: 1 });
-    }
-
-    #[test]
-    fn a_bad_value_is_found_in_every_position() {
-        for n in [1, 7, 8, 9, 24, 31] {
-            assert!(all_finite(&vec![1e308; n]));
-            for at in 0..n {
-                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                    let mut xs = vec![-2.5; n];
-                    xs[at] = bad;
-                    assert!(!all_finite(&xs), "{n} values, {bad} at {at}");
-                }
-            }
-        }
     }
 }
