@@ -124,8 +124,10 @@ def test_batched_fk_releases_the_gil() -> None:
     assert elapsed > 0.03, (n, elapsed)
     # A call that held the GIL would stop the counting thread for its whole
     # duration (a C call is not interrupted by the switch interval): at most
-    # a tick or two would land, against about one per millisecond here.
-    assert during >= max(10, int(elapsed * 250)), (during, elapsed)
+    # a tick or two would land. Free, it ticks about once a millisecond on an
+    # idle machine, and 200 a second were seen on a loaded one, so the bound
+    # asks for 50 a second: far above a held GIL, well below a free one.
+    assert during >= max(10, int(elapsed * 50)), (during, elapsed)
 
 
 def test_ctrl_c_interrupts_a_long_workspace_run_and_stops_its_work() -> None:
