@@ -701,6 +701,63 @@ fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
 }
 
 #[test]
+fn a_parameter_held_only_at_the_fitted_geometry_is_reported_with_its_correction() {
+    // ur5's chain to link3, Hayati rows: a3 is free in the first fit and
+    // redundant at the fitted geometry, so it keeps a correction. The
+    // report must not call it held at nominal; every other held
+    // parameter has no correction.
+    let d = dir("held");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link3",
+        "--poses",
+        "40",
+        "-o",
+        &p("fit.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let args = [
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--frame",
+        "link3",
+        "--model",
+        "mdh-hayati",
+        "--measurements",
+        &p("fit.csv"),
+    ];
+    let v = json_report(&args);
+    let held: Vec<(&str, f64)> = v["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["status"] != "identified")
+        .map(|p| {
+            (
+                p["name"].as_str().unwrap(),
+                p["correction"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let moved: Vec<&str> = held.iter().filter(|h| h.1 != 0.0).map(|h| h.0).collect();
+    assert_eq!(moved, ["a3"], "{held:?}");
+    let (code, out, err) = fkin(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("held (at nominal, unless a correction is shown):")
+            && out.contains("(held at a correction of 0.")
+            && !out.contains("held at nominal:"),
+        "{out}"
+    );
+}
+
+#[test]
 fn a_log_of_every_joint_fits_a_shorter_chain_and_the_base_is_refused() {
     // The campaign of link5, its file given a column for q6 too (a
     // controller's log of every joint): the column is read and ignored.

@@ -8,7 +8,9 @@
 //! singular value decomposition of the column-scaled identification
 //! Jacobian gives its rank; parameters with no effect on the measurements
 //! or redundant with others are held at their nominal values and named in
-//! the report with the reason. After it: parameter standard deviations
+//! the report with the reason (the rank is found again at the fitted
+//! geometry, and a parameter redundant only there keeps the correction the
+//! first fit gave it). After it: parameter standard deviations
 //! (residual variance factor, at least 1, × (JᵀWJ)⁻¹ on the identifiable
 //! subspace), the
 //! predicted position accuracy over the workspace, the observability
