@@ -1480,6 +1480,15 @@ fn sub(a: V, b: V) -> V {
     r
 }
 
+#[inline(always)]
+fn div(a: V, b: V) -> V {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = a[l] / b[l];
+    }
+    r
+}
+
 /// `p = p · c`, `c` a constant pose. The coordinate axis of
 /// [`Const::Axis`] becomes a compile-time constant, so every index below is
 /// static and the pose stays in registers.
@@ -2128,9 +2137,7 @@ fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
 /// operations of [`crate::math::Quaternion::normalized`] and
 /// [`crate::math::Quaternion::to_rotation`] (divisions and square roots
 /// are correctly rounded, so each lane is the single call's to the bit).
-/// Zero and non-finite quaternions were rejected before the loop. Taken
-/// lane by lane, this was about 40 ns of a floating-base robot's
-/// configuration.
+/// Zero and non-finite quaternions were rejected before the loop.
 #[inline(always)]
 fn quaternion_rotation(order: QuaternionOrder, x: &Lanes<'_>, g: usize, at: usize) -> [V; 9] {
     let [iw, ix, iy, iz] = order.offsets();
@@ -2146,13 +2153,6 @@ fn quaternion_rotation(order: QuaternionOrder, x: &Lanes<'_>, g: usize, at: usiz
     for l in 0..LANES {
         m[l] = c.iter().fold(0.0f64, |m, v| m.max(v[l].abs()));
     }
-    let div = |a: V, b: V| -> V {
-        let mut r = [0.0; LANES];
-        for l in 0..LANES {
-            r[l] = a[l] / b[l];
-        }
-        r
-    };
     let [w, x, y, z] = c.map(|v| div(v, m));
     let mut n = add(add(add(mul(w, w), mul(x, x)), mul(y, y)), mul(z, z));
     for v in &mut n {
@@ -2237,10 +2237,12 @@ fn write_frame<F: MulAdd, const K: usize, T: Element>(
             };
             // Through the transpose's shuffles: read lane by lane, the
             // compiler evaluated the placement above in scalar code.
-            let tr = isa.transpose4(xyz[0], xyz[1], xyz[2], xyz[2]);
+            let tr = isa
+                .transpose4(xyz[0], xyz[1], xyz[2], xyz[2])
+                .map(T::from_row);
             for &t in &w.targets {
                 for (l, row) in tr.iter().enumerate().take(lanes) {
-                    out[base + l * nf + t].copy_from_slice(&T::from_row(*row)[..K]);
+                    out[base + l * nf + t].copy_from_slice(&row[..K]);
                 }
             }
             continue;
