@@ -1,11 +1,13 @@
 //! `fkin`: forward kinematics from the command line.
 //!
 //! Each subcommand parses its arguments, resolves the robot source, calls
-//! the `fkin` library and formats the result. Exit codes: 0 ok, 2 error;
-//! a closed output pipe is not an error.
+//! the `fkin` library and formats the result. Exit codes: 0 ok, 2 error,
+//! 130 stopped by Ctrl-C or SIGTERM (no partial output is left); a closed
+//! output pipe is not an error.
 
 mod cmd;
 mod format;
+mod interrupt;
 mod output;
 mod plot;
 mod source;
@@ -182,6 +184,7 @@ fn main() -> ExitCode {
         }
     }
     let _ = source::XACRO_ARGS.set(xargs);
+    interrupt::install();
     let mut out = Stdout {
         inner: std::io::stdout().lock(),
         failed: None,

@@ -7,7 +7,8 @@
 //! - an output whose folder is missing or not writable is an error before
 //!   the work starts, and
 //! - a failed run leaves no partial file: data goes to a temporary file in
-//!   the destination's folder, renamed over the destination on success;
+//!   the destination's folder, renamed over the destination on success
+//!   (and removed when a signal stops the run, see [`crate::interrupt`]);
 //! - an existing destination that is not a regular file (`/dev/null`, a
 //!   named pipe, `/dev/stdout`) is written in place, never replaced.
 
@@ -142,6 +143,7 @@ pub fn prepare(inputs: &[&Path], outputs: &[(&str, &Path)]) -> Result<Vec<Pendin
                 File::create(&temp).map_err(|e| {
                     CliError(format!("{option} {}: cannot write: {e}", file.display()))
                 })?;
+                crate::interrupt::register(&temp);
                 pending.push(Pending {
                     target: Dest::File(id),
                     temp: Some(temp),
@@ -232,7 +234,8 @@ impl Pending {
 impl Drop for Pending {
     fn drop(&mut self) {
         if let Some(temp) = self.temp.take() {
-            let _ = std::fs::remove_file(temp);
+            let _ = std::fs::remove_file(&temp);
+            crate::interrupt::unregister(&temp);
         }
     }
 }
@@ -293,10 +296,12 @@ impl Writer {
                 let Dest::File(dest) = &self.target else {
                     return Err(CliError("internal: file output without a path".into()));
                 };
-                std::fs::rename(&temp, dest).map_err(|e| {
+                let renamed = std::fs::rename(&temp, dest).map_err(|e| {
                     let _ = std::fs::remove_file(&temp);
                     self.error(e)
-                })
+                });
+                crate::interrupt::unregister(&temp);
+                renamed
             }
         }
     }
@@ -320,7 +325,8 @@ impl Write for Writer {
 impl Drop for Writer {
     fn drop(&mut self) {
         if let Some(temp) = self.temp.take() {
-            let _ = std::fs::remove_file(temp);
+            let _ = std::fs::remove_file(&temp);
+            crate::interrupt::unregister(&temp);
         }
     }
 }

@@ -100,12 +100,7 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
     )?;
     out.flush()?;
 
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
-            .map_err(|e| CliError(format!("cannot handle Ctrl-C: {e}")))?;
-    }
+    let stop: &'static AtomicBool = crate::interrupt::on_signal_set();
     if args.open {
         open_browser(&url);
     }
@@ -114,8 +109,8 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
     let server = Arc::new(server);
     let workers: Vec<_> = (0..WORKERS)
         .map(|_| {
-            let (server, state, stop) = (server.clone(), state.clone(), stop.clone());
-            std::thread::spawn(move || serve(&server, &state, &stop))
+            let (server, state) = (server.clone(), state.clone());
+            std::thread::spawn(move || serve(&server, &state, stop))
         })
         .collect();
     for w in workers {

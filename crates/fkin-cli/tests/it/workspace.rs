@@ -710,3 +710,49 @@ fn a_cloud_that_cannot_be_written_is_named_in_the_error() {
         "{err}"
     );
 }
+
+#[test]
+fn a_run_stopped_by_a_signal_leaves_no_partial_output() {
+    // Cloud files grow while sampling; SIGINT (Ctrl-C) and SIGTERM must
+    // remove them, not leave hundreds of MB of hidden temporary files.
+    let dir = std::env::temp_dir().join(format!("fkin-ws-signal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for signal in ["-INT", "-TERM"] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+            .args(["workspace", "-q", "--samples", "1e12"])
+            .args(["--csv", "w.csv", "--ply", "w.ply", "--png", "w.png"])
+            .current_dir(&dir)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Until the cloud's temporary file has data: the run is sampling.
+        let growing = || {
+            std::fs::read_dir(&dir).unwrap().flatten().any(|e| {
+                e.file_name().to_string_lossy().starts_with(".w.csv")
+                    && e.metadata().is_ok_and(|m| m.len() > 0)
+            })
+        };
+        let start = std::time::Instant::now();
+        while !growing() {
+            assert!(start.elapsed().as_secs() < 60, "no cloud written");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let sent = std::process::Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{signal}: {err}");
+        assert!(err.contains("interrupted"), "{err}");
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
+        assert!(left.is_empty(), "{signal} left {left:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
