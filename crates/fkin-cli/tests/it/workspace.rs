@@ -718,7 +718,7 @@ fn a_run_stopped_by_a_signal_leaves_no_partial_output() {
     let dir = std::env::temp_dir().join(format!("fkin-ws-signal-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for signal in ["-INT", "-TERM"] {
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
             .args(["workspace", "-q", "--samples", "1e12"])
             .args(["--csv", "w.csv", "--ply", "w.ply", "--png", "w.png"])
             .current_dir(&dir)
