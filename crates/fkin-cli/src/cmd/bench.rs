@@ -27,8 +27,8 @@ pub struct Args {
     /// The end-effector frame timed by --batch (default: the model's end effector).
     #[arg(long, value_name = "NAME", requires = "batch")]
     frame: Option<String>,
-    /// Output format: text, or JSON with the same figures.
-    #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text)]
+    /// Output format: `text`, or `json` with the same figures.
+    #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text, hide_possible_values = true)]
     format: crate::cmd::pose::Format,
 }
 

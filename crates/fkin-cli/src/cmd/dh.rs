@@ -20,9 +20,9 @@ pub struct Args {
     action: Option<Action>,
     #[command(flatten)]
     robot: RobotArgs,
-    /// Output format: the table for people, or JSON (radians and metres,
-    /// as `fkin convert --to dh --format json` writes it).
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    /// Output format: `text`, the table for people, or `json` (radians and
+    /// metres, as `fkin convert --to dh --format json` writes it).
+    #[arg(long, value_enum, default_value_t = Format::Text, hide_possible_values = true)]
     format: Format,
     /// Write here instead of standard output (`-`: standard output); never
     /// over the table read.
