@@ -927,6 +927,23 @@ struct Plan {
     dex: Option<Lattice>,
 }
 
+/// The largest 1, 2 or 5 × 10ᵏ that is at most `x` (for `x` > 0), so that
+/// the value an error suggests is one the check accepts.
+fn nice_at_most(x: f64) -> f64 {
+    let base = 10f64.powf(x.log10().floor());
+    let nice = [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * base)
+        .find(|&v| v <= x)
+        .unwrap_or(base / 2.0);
+    // `powf` may round 10ᵏ up past `x` itself.
+    if nice <= x {
+        nice
+    } else {
+        nice / 2.0
+    }
+}
+
 /// The finest voxel whose lattice over `bound` has at most `max` cells.
 fn finest_voxel(bound: f64, max: u64) -> f64 {
     let mut v = round_length(2.0 * bound / (max as f64).cbrt());
@@ -954,11 +971,11 @@ fn plan(model: &Model, spec: &WorkspaceSpec) -> Result<Plan, WorkspaceError> {
         return Err(WorkspaceError::BadVoxel(spec.voxel));
     }
     let bound = checked_bound(model, spec)?;
-    if bound > 0.0 && spec.voxel > 2.0 * bound {
+    if bound > 0.0 && spec.voxel > bound {
         return Err(WorkspaceError::VoxelTooCoarse {
             voxel: spec.voxel,
             reach: bound,
-            max_voxel: round_length(bound),
+            max_voxel: nice_at_most(bound),
         });
     }
     let lattice =

@@ -430,10 +430,22 @@ fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
         }
     }
     spec.voxel = 1e300;
-    assert!(matches!(
-        analyse(&model, &spec, &|_| {}),
-        Err(WorkspaceError::VoxelTooCoarse { .. })
-    ));
+    let Err(WorkspaceError::VoxelTooCoarse { reach, .. }) = analyse(&model, &spec, &|_| {}) else {
+        panic!("a voxel of 1e300 m was accepted");
+    };
+    // Just past the reach is refused too, and the voxel the error suggests
+    // is accepted: the check and its message agree.
+    spec.voxel = reach * 1.01;
+    let Err(WorkspaceError::VoxelTooCoarse { max_voxel, .. }) = analyse(&model, &spec, &|_| {})
+    else {
+        panic!("a voxel past the reach {reach} was accepted");
+    };
+    assert!(
+        max_voxel <= reach && max_voxel > reach / 2.5,
+        "{max_voxel} for {reach}"
+    );
+    spec.voxel = max_voxel;
+    assert!(fkin::workspace::check(&model, &spec).is_ok());
     spec.voxel = f64::NAN;
     assert!(matches!(
         analyse(&model, &spec, &|_| {}),
