@@ -954,7 +954,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
             } else {
                 *v
             };
-            label.push(format!("{}={shown}", p.text));
+            label.push(format!("{}={}", p.text, crate::format::short(shown)));
         }
         let label = label.join(" ");
         let model = t.to_model().map_err(|e| format!("variant {label}: {e}"))?;
