@@ -126,13 +126,29 @@ impl ConfigArgs {
                     vars[k].kind != fkin::model::VariableKind::Quaternion || joint_of(k) != joint
                 })
                 .unwrap_or(vars.len());
-            let norm = q[i..end].iter().map(|x| x * x).sum::<f64>().sqrt();
+            // Scaled by the largest component, as FK normalises it: the sum
+            // of squares of 1e300 components overflows, of 1e-300 ones
+            // underflows to 0.
+            let m = q[i..end].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let norm = if m > 0.0 {
+                m * q[i..end]
+                    .iter()
+                    .map(|x| (x / m) * (x / m))
+                    .sum::<f64>()
+                    .sqrt()
+            } else {
+                0.0
+            };
             if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
                 let msg = format!(
                     "the quaternion of joint '{}' has norm {}; it is normalized, so only its \
                      direction counts",
                     printable(joint),
-                    people_number(norm, 6)
+                    if (1e-4..1e6).contains(&norm) {
+                        people_number(norm, 6)
+                    } else {
+                        format!("{norm:.3e}")
+                    }
                 );
                 if self.strict {
                     return Err(CliError(format!("{msg} (--strict)")));

@@ -331,6 +331,14 @@ impl BatchData {
     }
 }
 
+/// A quaternion the single call cannot normalise (its
+/// [`crate::math::Quaternion::normalized`] is `None`): every component zero.
+/// A tiny one (1e-300) is a direction like any other, and its sum of
+/// squares, which underflows, must not decide.
+fn is_zero_quaternion(q: &[f64]) -> bool {
+    q.iter().all(|v| *v == 0.0)
+}
+
 /// Bytes of a block's buffers ([`BatchData`]) to aim for: within the
 /// second-level cache, so the poses one joint writes are still there when
 /// the next reads them.
@@ -842,10 +850,7 @@ impl Batch {
         qs.chunks_exact(self.nq).enumerate().find_map(|(r, q)| {
             self.floating
                 .iter()
-                .find(|(at, _, _)| {
-                    let n2: f64 = q[*at..*at + 4].iter().map(|v| v * v).sum();
-                    !(n2.sqrt() > 1e-12)
-                })
+                .find(|(at, _, _)| is_zero_quaternion(&q[*at..*at + 4]))
                 .map(|(_, _, name)| (r, name.as_str()))
         })
     }
@@ -868,10 +873,10 @@ impl Batch {
         }
         for (r, q) in qs.chunks_exact(self.nq).enumerate() {
             if q.iter().all(|v| v.is_finite()) {
-                let zero = self.floating.iter().find(|(at, _, _)| {
-                    let n2: f64 = q[*at..*at + 4].iter().map(|v| v * v).sum();
-                    !(n2.sqrt() > 1e-12)
-                });
+                let zero = self
+                    .floating
+                    .iter()
+                    .find(|(at, _, _)| is_zero_quaternion(&q[*at..*at + 4]));
                 if let Some((_, _, name)) = zero {
                     return Err(BatchError::Row {
                         row: first + r,

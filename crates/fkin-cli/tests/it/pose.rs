@@ -563,6 +563,24 @@ fn a_quaternion_that_is_not_unit_is_warned_about_by_its_norm() {
     );
     // No component is reported as outside limits in metres.
     assert!(!err.contains("outside its limits"), "{err}");
+    // Tiny and huge quaternions: their sums of squares underflow and
+    // overflow, their norms do not; the poses are those of the unit ones.
+    let (_, unit, _) = fkin(&["pose", "--mjcf", humanoid, "--all"]);
+    for (args, norm) in [
+        (vec!["root.qw=1e-300"], "norm 1.000e-300;"),
+        (vec!["root.qw=1e-320"], "norm 1.000e-320;"),
+        (vec!["root.qw=1e300"], "norm 1.000e300;"),
+    ] {
+        let mut all = vec!["pose", "--mjcf", humanoid, "--all"];
+        for a in &args {
+            all.extend(["--joint", a]);
+        }
+        let (code, out, err) = fkin(&all);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(err.contains(norm), "{args:?}: {err}");
+        let frames = |s: &str| s.lines().skip(1).collect::<Vec<_>>().join("\n");
+        assert_eq!(frames(&out), frames(&unit), "{args:?}");
+    }
     let (code, _, err) = fkin(&[
         "pose",
         "--mjcf",

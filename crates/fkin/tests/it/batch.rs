@@ -96,6 +96,26 @@ fn configurations(model: &Model) -> Vec<f64> {
     rows.concat()
 }
 
+/// [`configurations`], and quaternions of any length, which are directions
+/// to FK (not to a Jacobian by quaternion component, which grows as
+/// 1 / length): tiny (their sum of squares underflows, subnormal
+/// components too) and huge (it overflows).
+fn fk_configurations(model: &Model) -> Vec<f64> {
+    let mut rows = vec![configurations(model)];
+    for (r, mut q) in fkin::random::configurations(model, 3, 13)
+        .into_iter()
+        .enumerate()
+    {
+        for (k, v) in model.variables().iter().enumerate() {
+            if v.kind == VariableKind::Quaternion {
+                q[k] *= [1e-300, 1e-310, 1e300][r];
+            }
+        }
+        rows.push(q);
+    }
+    rows.concat()
+}
+
 /// Configurations in `qs` (a robot without joint values gets 5 empty ones).
 fn count(model: &Model, qs: &[f64]) -> usize {
     qs.len().checked_div(model.nq()).unwrap_or(5)
@@ -104,7 +124,7 @@ fn count(model: &Model, qs: &[f64]) -> usize {
 /// The batch (every frame, 3 × 4) equals `forward_kinematics_frames`, row by row.
 fn check_model(model: &Model, what: &str) -> usize {
     let nq = model.nq();
-    let qs = configurations(model);
+    let qs = fk_configurations(model);
     let n = count(model, &qs);
     let batch = Batch::all_frames(model, Layout::Pose34);
     let mut out = vec![f64::NAN; batch.output_len(n)];
