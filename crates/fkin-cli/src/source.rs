@@ -369,8 +369,12 @@ impl RobotArgs {
         }
         if let Some(path) = &self.poe {
             let text = read_text(path, "POE file")?;
-            let chain = fkin::poe::PoeChain::from_toml(&text, &path.display().to_string())
-                .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
+            let (chain, warnings) =
+                fkin::poe::PoeChain::from_toml_with_warnings(&text, &path.display().to_string())
+                    .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
+            for w in &warnings {
+                eprintln!("{w}");
+            }
             let degrees = text_says_degrees(&text);
             let model = fkin::convert::poe_to_model(&chain)
                 .map_err(|e| format!("{}: {e}", path.display()))?;

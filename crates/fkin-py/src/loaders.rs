@@ -351,16 +351,17 @@ pub(crate) fn load(
             Ok(robot)
         }
         Kind::Poe => {
-            let chain = PoeChain::from_toml(&text, &file).map_err(|e| {
-                file_err(
-                    py,
-                    "PoeFileError",
-                    with_caret(&e.to_string(), &e.source_line, e.column),
-                    &file,
-                    Some(e.line),
-                    Some(e.column),
-                )
-            })?;
+            let (chain, warnings) =
+                PoeChain::from_toml_with_warnings(&text, &file).map_err(|e| {
+                    file_err(
+                        py,
+                        "PoeFileError",
+                        with_caret(&e.to_string(), &e.source_line, e.column),
+                        &file,
+                        Some(e.line),
+                        Some(e.column),
+                    )
+                })?;
             let model = fkin::convert::poe_to_model(&chain).map_err(|e| {
                 file_err(
                     py,
@@ -371,7 +372,9 @@ pub(crate) fn load(
                     None,
                 )
             })?;
-            Ok(Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain)))
+            let mut robot = Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain));
+            robot.warnings = warnings.iter().map(|w| w.to_string()).collect();
+            Ok(robot)
         }
     }
 }

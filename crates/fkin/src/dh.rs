@@ -453,8 +453,9 @@ impl DhFile {
         }
         let mut rows = Vec::with_capacity(raw.joint.len());
         let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-        // (value as written, offset of its row) of the alpha and theta columns.
-        let mut angle_values: [Vec<(f64, usize)>; 2] = [Vec::new(), Vec::new()];
+        // (value as written, offset of its row) of the alpha and theta
+        // columns, the revolute limits, and the base and tool rpy.
+        let mut angle_values: [Vec<(f64, usize)>; 5] = Default::default();
         for (i, sp) in raw.joint.iter().enumerate() {
             let at = sp.span().start;
             let j = sp.get_ref();
@@ -510,6 +511,10 @@ impl DhFile {
                                 i + 1
                             ),
                         ));
+                    }
+                    if joint == DhJoint::Revolute {
+                        angle_values[2].push((lo, lo_s.span().start));
+                        angle_values[2].push((hi, hi_s.span().start));
                     }
                     Some((conv(lo), conv(hi)))
                 }
@@ -579,18 +584,19 @@ impl DhFile {
             None => None,
             Some(_) => Some(to_tf(&raw.tool)?),
         };
-        let mut warnings = Vec::new();
-        for (column, values) in ["alpha", "theta"].iter().zip(&angle_values) {
-            if let Some((message, at)) = unit_mismatch(column, values, deg) {
-                let (line, col, _) = line_col(text, at);
-                warnings.push(DhWarning {
-                    file: file.to_string(),
-                    line,
-                    column: col,
-                    message,
-                });
+        for (k, o) in [(3, &raw.base), (4, &raw.tool)] {
+            if let Some(o) = o {
+                let rpy = o.get_ref().rpy.unwrap_or([0.0; 3]);
+                angle_values[k].extend(rpy.map(|v| (v, o.span().start)));
             }
         }
+        let mut warnings = unit_warnings(
+            text,
+            file,
+            &["alpha", "theta", "limit", "[base] rpy", "[tool] rpy"],
+            &angle_values,
+            deg,
+        );
         // Lengths default to metres: a table written in millimetres without
         // saying so reads as an arm hundreds of metres long.
         if raw.lengths.is_none() {
@@ -658,6 +664,33 @@ fn value_offset(text: &str, span: std::ops::Range<usize>, key: &str) -> Option<u
         at += line.len();
     }
     None
+}
+
+#[cfg(feature = "toml-files")]
+/// The warnings of [`unit_mismatch`] for each angle column of a DH or POE
+/// file: `values[k]` holds column `names[k]`'s values as written, each
+/// with the offset the warning points at.
+pub(crate) fn unit_warnings(
+    text: &str,
+    file: &str,
+    names: &[&str],
+    values: &[Vec<(f64, usize)>],
+    degrees: bool,
+) -> Vec<DhWarning> {
+    names
+        .iter()
+        .zip(values)
+        .filter_map(|(column, values)| {
+            let (message, at) = unit_mismatch(column, values, degrees)?;
+            let (line, col, _) = line_col(text, at);
+            Some(DhWarning {
+                file: file.to_string(),
+                line,
+                column: col,
+                message,
+            })
+        })
+        .collect()
 }
 
 #[cfg(feature = "toml-files")]

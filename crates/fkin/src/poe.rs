@@ -420,6 +420,20 @@ impl PoeChain {
     /// missing keys, units not stated, zero or non-unit axes and screws, and
     /// `lower > upper`.
     pub fn from_toml(text: &str, file: &str) -> Result<PoeChain, PoeFileError> {
+        Self::from_toml_with_warnings(text, file).map(|(chain, _)| chain)
+    }
+
+    /// [`PoeChain::from_toml`], with warnings about angles that read like
+    /// the other unit: `[home] rpy` or revolute limits beyond a full turn
+    /// under `angles = "radians"` (`rpy = [0, 0, 90]`), or only small
+    /// fractions under `angles = "degrees"` (`lower = -3.14`).
+    ///
+    /// # Errors
+    /// As [`PoeChain::from_toml`].
+    pub fn from_toml_with_warnings(
+        text: &str,
+        file: &str,
+    ) -> Result<(PoeChain, Vec<crate::dh::DhWarning>), PoeFileError> {
         let err_at = |offset: usize, message: String| {
             let (line, column, source_line) = crate::dh::line_col(text, offset);
             PoeFileError {
@@ -456,6 +470,11 @@ impl PoeChain {
         let ang = |v: f64| if deg { v.to_radians() } else { v };
         let h = raw.home.get_ref();
         let home_at = raw.home.span().start;
+        // Angles as written, for the unit check: [home] rpy, revolute limits.
+        let mut angle_values: [Vec<(f64, usize)>; 2] = Default::default();
+        if let Some(rpy) = h.rpy {
+            angle_values[0].extend(rpy.map(|v| (v, home_at)));
+        }
         let home = match (h.matrix, h.xyz, h.rpy) {
             (Some(m), None, None) => {
                 let mut m = m;
@@ -594,6 +613,9 @@ impl PoeChain {
                 }
             };
             let conv = |v: f64| if prismatic { v * scale_len } else { ang(v) };
+            if !prismatic {
+                angle_values[1].extend([j.lower, j.upper].into_iter().flatten().map(|v| (v, at)));
+            }
             for v in [j.lower, j.upper].into_iter().flatten() {
                 if !v.is_finite() || !conv(v).is_finite() {
                     return Err(err_at(
@@ -638,13 +660,16 @@ impl PoeChain {
         } else {
             screws
         };
-        Ok(PoeChain {
+        let warnings =
+            crate::dh::unit_warnings(text, file, &["[home] rpy", "limit"], &angle_values, deg);
+        let chain = PoeChain {
             name: raw.name.unwrap_or_else(|| "robot".to_string()),
             space,
             home,
             joint_names: names,
             limits,
-        })
+        };
+        Ok((chain, warnings))
     }
 }
 

@@ -263,6 +263,59 @@ fn angle_columns_in_the_other_unit_warn_with_their_line() {
     );
     let (_, _, err) = fkin(&["dh", "--dh", &write(&dir, "ok.toml", DEG_TABLE)]);
     assert!(!err.contains("warning"), "{err}");
+    // Limits and the base and tool rpy are angles too.
+    let table =
+        "convention = \"standard\"\nangles = \"radians\"\n[[joint]]\na = 1\nalpha = 0\nd = 0\n";
+    for (extra, says) in [
+        (
+            "lower = -180\nupper = 180\n",
+            "t.toml:7:9: warning: limit = -180 under angles = \"radians\" is -10313.2°",
+        ),
+        (
+            "[base]\nrpy = [0, 0, 90]\n",
+            "t.toml:7:1: warning: [base] rpy = 90 under angles = \"radians\"",
+        ),
+        (
+            "[tool]\nrpy = [180, 0, 0]\n",
+            "t.toml:7:1: warning: [tool] rpy = 180 under angles = \"radians\"",
+        ),
+    ] {
+        let (code, _, err) = fkin(&[
+            "pose",
+            "--dh",
+            &write(&dir, "t.toml", &format!("{table}{extra}")),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains(says), "{extra}: {err}");
+    }
+    let deg = table.replace("radians", "degrees") + "lower = -3.14\nupper = 3.14\n";
+    let (_, _, err) = fkin(&["pose", "--dh", &write(&dir, "t.toml", &deg)]);
+    assert!(
+        err.contains("warning: every non-zero limit is a small fraction (limit = -3.14)"),
+        "{err}"
+    );
+    // And in a product-of-exponentials file: the home rpy and the limits.
+    let poe = "frame = \"space\"\nangles = \"radians\"\n[home]\nxyz = [1, 0, 0]\nrpy = [0, 0, 90]\n[[joint]]\ntype = \"revolute\"\naxis = [0, 0, 1]\npoint = [0, 0, 0]\nlower = -170\nupper = 170\n";
+    let (code, _, err) = fkin(&["pose", "--poe", &write(&dir, "p.toml", poe)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("p.toml:3:1: warning: [home] rpy = 90 under angles = \"radians\""),
+        "{err}"
+    );
+    assert!(
+        err.contains("p.toml:6:1: warning: limit = -170 under angles = \"radians\""),
+        "{err}"
+    );
+    let (_, _, err) = fkin(&[
+        "pose",
+        "--poe",
+        &write(
+            &dir,
+            "p.toml",
+            &poe.replace("90", "1.5").replace("170", "3"),
+        ),
+    ]);
+    assert!(!err.contains("warning"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
