@@ -435,7 +435,7 @@ impl DhFile {
         })?;
         let deg = angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let convention = match raw.convention.get_ref().as_str() {
-            "standard" | "sdh" => Convention::Standard,
+            "standard" | "sdh" | "dh" => Convention::Standard,
             "modified" | "mdh" | "craig" => Convention::Modified,
             other => {
                 return Err(err_at(
@@ -1169,6 +1169,31 @@ d = 0
             "{}",
             w[0].message
         );
+    }
+
+    #[test]
+    fn convention_aliases_are_the_names_people_use() {
+        for (name, want) in [
+            ("standard", Convention::Standard),
+            ("dh", Convention::Standard),
+            ("sdh", Convention::Standard),
+            ("modified", Convention::Modified),
+            ("mdh", Convention::Modified),
+            ("craig", Convention::Modified),
+        ] {
+            let text = format!(
+                "convention = \"{name}\"\nangles = \"radians\"\n[[joint]]\na = 0.1\nalpha = 0\nd = 0\n"
+            );
+            assert_eq!(
+                DhFile::parse(&text, "c.toml").unwrap().table.convention,
+                want,
+                "{name}"
+            );
+        }
+        let text =
+            "convention = \"dhx\"\nangles = \"radians\"\n[[joint]]\na = 0.1\nalpha = 0\nd = 0\n";
+        let e = DhFile::parse(text, "c.toml").unwrap_err().to_string();
+        assert!(e.contains("write \"standard\""), "{e}");
     }
 
     #[test]
