@@ -138,6 +138,9 @@ pub struct Detection {
     pub tolerance: f64,
     /// Whether base/tool fits were possible (full poses at ≥ 3 configurations).
     pub fit_possible: bool,
+    /// Whether any sample gives an orientation: without one, every rotation
+    /// error is 0 because nothing was compared, and the text leaves it out.
+    pub oriented: bool,
 }
 
 impl Detection {
@@ -151,11 +154,18 @@ impl fmt::Display for Detection {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let l = self.labelled;
         let err = |c: &Candidate| {
-            format!(
-                "position error {} m, rotation error {} rad",
-                crate::dh::people_error(c.position_error),
-                crate::dh::people_error(c.rotation_error)
-            )
+            let position = format!(
+                "position error {} m",
+                crate::dh::people_error(c.position_error)
+            );
+            if self.oriented {
+                format!(
+                    "{position}, rotation error {} rad",
+                    crate::dh::people_error(c.rotation_error)
+                )
+            } else {
+                position
+            }
         };
         writeln!(
             f,
@@ -852,6 +862,7 @@ pub fn detect(
         as_labelled,
         tolerance: options.tolerance,
         fit_possible,
+        oriented: samples.iter().any(|s| s.orientation),
     })
 }
 

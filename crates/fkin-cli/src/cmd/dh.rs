@@ -350,6 +350,9 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                 "degrees": c.reading.degrees,
                 "flipped": c.reading.flipped.iter().map(|i| i + 1).collect::<Vec<_>>(),
                 "fitted": c.reading.fitted,
+                // Without orientations in the reference, rotation errors are 0
+                // because nothing was compared.
+                "oriented": d.oriented,
                 "position_error": c.position_error,
                 "rotation_error": c.rotation_error,
                 "as_labelled": {

@@ -62,6 +62,30 @@ fn detect_finds_the_convention_of_a_mislabelled_table() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("verdict: modified DH"), "{out}");
+    assert!(out.contains("rotation error"), "{out}");
+    // A position alone compares no rotation, and says none.
+    let position_only = [
+        "dh",
+        "detect",
+        "--dh",
+        p,
+        "--pose",
+        "0.307,0,0.590",
+        "--deg",
+        "--q",
+        "0,-45,0,-135,0,90,45",
+        "--tolerance",
+        "1e-3",
+    ];
+    let (code, out, err) = fkin(&position_only);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("position error") && !out.contains("rotation error"),
+        "{out}"
+    );
+    let (_, out, _) = fkin(&[&position_only[..], &["--format", "json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["oriented"], false, "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
