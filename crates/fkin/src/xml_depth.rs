@@ -61,6 +61,17 @@ pub(crate) fn first_too_deep(text: &str, max: usize) -> Option<usize> {
     None
 }
 
+/// A parse error's message, with the way out where the parser's own words
+/// give none.
+pub(crate) fn message(e: &roxmltree::Error) -> String {
+    match e {
+        roxmltree::Error::DtdDetected => "a <!DOCTYPE> declaration (DTD) is not read (its entities \
+             could expand without bound): remove it, and write any entity (&name;) out as its value"
+            .to_string(),
+        _ => e.to_string(),
+    }
+}
+
 /// The offset to report a parse error at: where the text ends for the
 /// errors the parser gives no position of its own (the stream ended, the
 /// root was never closed); else `None`, and the error's own position holds.

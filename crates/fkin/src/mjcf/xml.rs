@@ -148,7 +148,7 @@ impl Files {
             let pos = e.pos();
             Raw::new(
                 at(end.unwrap_or_else(|| offset_of(&text, pos.row as usize, pos.col as usize))),
-                ErrorKind::Xml(strip_position(&e.to_string())),
+                ErrorKind::Xml(strip_position(&crate::xml_depth::message(&e))),
             )
         })?;
         self.convert(doc.root_element(), index, stack, depth)

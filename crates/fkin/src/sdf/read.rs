@@ -282,7 +282,7 @@ impl<'o> Context<'o> {
             let p = e.pos();
             let offset = crate::xml_depth::end_of_text_error(text, &e)
                 .unwrap_or_else(|| offset_of(text, p.row as usize, p.col as usize));
-            self.err(at(offset), ErrorKind::Xml(e.to_string()))
+            self.err(at(offset), ErrorKind::Xml(crate::xml_depth::message(&e)))
         })?;
         let root = xml.root_element();
         if root.tag_name().name() != "sdf" {

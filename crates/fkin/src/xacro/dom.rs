@@ -167,7 +167,7 @@ pub fn parse(text: &str, file: u32) -> Result<Element, (String, usize)> {
                 let msg = match &e {
                     roxmltree::Error::UnknownNamespace(..) => e.to_string(),
                     _ => {
-                        let s = e.to_string();
+                        let s = crate::xml_depth::message(&e);
                         // roxmltree appends " at R:C"; the location is reported separately.
                         match s.rfind(" at ") {
                             Some(i) => s[..i].to_string(),
