@@ -65,9 +65,11 @@ pub(crate) fn first_too_deep(text: &str, max: usize) -> Option<usize> {
 /// give none.
 pub(crate) fn message(e: &roxmltree::Error) -> String {
     match e {
-        roxmltree::Error::DtdDetected => "a <!DOCTYPE> declaration (DTD) is not read (its entities \
+        roxmltree::Error::DtdDetected => {
+            "a <!DOCTYPE> declaration (DTD) is not read (its entities \
              could expand without bound): remove it, and write any entity (&name;) out as its value"
-            .to_string(),
+                .to_string()
+        }
         _ => e.to_string(),
     }
 }

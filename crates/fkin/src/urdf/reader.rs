@@ -235,7 +235,10 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
             let pos = e.pos();
             offset_of(text, pos.row as usize, pos.col as usize)
         });
-        RawError::new(at, ErrorKind::Xml(without_positions(&crate::xml_depth::message(&e))))
+        RawError::new(
+            at,
+            ErrorKind::Xml(without_positions(&crate::xml_depth::message(&e))),
+        )
     };
     let source = patched.as_deref().unwrap_or(text);
     let masked_text: String;

@@ -914,3 +914,24 @@ fn a_joint_named_like_a_link_that_is_not_its_child_is_warned_about() {
         parsed.warnings
     );
 }
+
+#[test]
+fn a_dtd_is_refused_with_the_way_out_in_every_xml_reader() {
+    let head = "<?xml version=\"1.0\"?>\n<!DOCTYPE r [ <!ENTITY L \"0.5\"> ]>\n";
+    let urdf = format!("{head}<robot name=\"r\"><link name=\"a\"/></robot>");
+    let e = urdf::load_model(&urdf, "d.urdf", &ModelOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("d.urdf:1:1:") && e.contains("remove it"),
+        "{e}"
+    );
+    let mjcf = format!("{head}<mujoco><worldbody/></mujoco>");
+    let e = fkin::mjcf::parse(&mjcf, "d.xml", &Default::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("(DTD) is not read") && e.contains("remove it"),
+        "{e}"
+    );
+}
