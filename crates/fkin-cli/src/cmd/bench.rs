@@ -15,13 +15,13 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Number of timed runs; the median is reported.
-    #[arg(long, default_value = "31", value_parser = super::positive_count("runs", 100_000))]
+    #[arg(allow_negative_numbers = true, long, default_value = "31", value_parser = super::positive_count("runs", 100_000))]
     runs: usize,
     /// Calls per run.
-    #[arg(long, default_value = "10000", value_parser = super::positive_count("calls", 100_000_000))]
+    #[arg(allow_negative_numbers = true, long, default_value = "10000", value_parser = super::positive_count("calls", 100_000_000))]
     calls: usize,
     /// Also time batched FK over N configurations (default 4096), beside the single call.
-    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "4096",
+    #[arg(allow_negative_numbers = true, long, value_name = "N", num_args = 0..=1, default_missing_value = "4096",
           value_parser = super::positive_count("configurations", 10_000_000))]
     batch: Option<usize>,
     /// The end-effector frame timed by --batch (default: the model's end effector).

@@ -148,10 +148,10 @@ struct SimArgs {
     #[arg(long, value_name = "M", default_value = "0.005")]
     outlier_size: String,
     /// Number of measurements (random poses within the joint limits).
-    #[arg(long, value_name = "K")]
+    #[arg(allow_negative_numbers = true, long, value_name = "K")]
     poses: usize,
     /// Seed of the errors, poses and noise.
-    #[arg(long, default_value_t = 1)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 1)]
     seed: u64,
     /// The measurements file to write (`-`: standard output).
     #[arg(long, short, value_name = "FILE.csv")]
@@ -161,7 +161,12 @@ struct SimArgs {
     #[arg(long, value_name = "FILE.toml")]
     truth: Option<PathBuf>,
     /// Also write this many fresh poses of the same robot, for validation.
-    #[arg(long, value_name = "K", requires = "validation_out")]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "K",
+        requires = "validation_out"
+    )]
     validation: Option<usize>,
     /// Where to write the validation measurements.
     #[arg(long, value_name = "FILE.csv", requires = "validation")]
@@ -180,13 +185,13 @@ struct SelectArgs {
     #[arg(long, value_name = "FILE.csv", conflicts_with = "random")]
     candidates: Option<PathBuf>,
     /// Draw this many random candidates within the joint limits instead.
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     random: Option<usize>,
     /// Seed of the random candidates.
-    #[arg(long, default_value_t = 1)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 1)]
     seed: u64,
     /// How many poses to choose.
-    #[arg(long, value_name = "K")]
+    #[arg(allow_negative_numbers = true, long, value_name = "K")]
     select: usize,
     /// Poses already measured (a measurements or candidates CSV): choose
     /// the ones to measure next.

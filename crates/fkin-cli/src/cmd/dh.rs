@@ -80,11 +80,11 @@ pub struct DetectArgs {
     tip: Option<String>,
     /// Random configurations compared against a reference description
     /// (at most 10 000).
-    #[arg(long, default_value = "12", value_parser = super::count_parser("samples", MAX_SAMPLES))]
+    #[arg(allow_negative_numbers = true, long, default_value = "12", value_parser = super::count_parser("samples", MAX_SAMPLES))]
     samples: u64,
     /// Largest error (m or rad) that counts as explained: a positive,
     /// finite number.
-    #[arg(long, default_value_t = 1e-6, value_parser = parse_tolerance)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 1e-6, value_parser = parse_tolerance)]
     tolerance: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]

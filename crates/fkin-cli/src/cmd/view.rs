@@ -27,7 +27,7 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Port to listen on (default: a free port chosen by the system).
-    #[arg(long, default_value_t = 0)]
+    #[arg(allow_negative_numbers = true, long, default_value_t = 0)]
     port: u16,
     /// Address to listen on (default 127.0.0.1). Any other address lets other
     /// machines see the robot and its mesh files; a warning says so.

@@ -41,13 +41,18 @@ pub struct Args {
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     point: Option<String>,
     /// Number of samples (e.g. 1e6); the most, with --until-stable.
-    #[arg(long, value_name = "N", default_value = "1e6", value_parser = parse_count)]
+    #[arg(allow_negative_numbers = true, long, value_name = "N", default_value = "1e6", value_parser = parse_count)]
     samples: u64,
     /// Random seed: the same seed gives the same samples on any number of threads.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "N",
+        default_value_t = 0
+    )]
     seed: u64,
     /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(allow_negative_numbers = true, long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
     threads: Option<u64>,
     /// Sampling range of one joint variable, overriding its limits (radians
     /// and metres; degrees for angles with --deg). Repeatable.
@@ -76,7 +81,12 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     dex_voxel: Option<f64>,
     /// Bands of the direction sphere: 2·B² equal-area bins (1 to 5).
-    #[arg(long, value_name = "B", default_value_t = 4)]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "B",
+        default_value_t = 4
+    )]
     dex_bands: u32,
     /// Coverage (fraction of direction bins) from which a voxel is dexterous.
     #[arg(

@@ -727,3 +727,15 @@ fn xacro_arguments_with_no_xacro_file_to_take_them_are_warned_about() {
         "{err}"
     );
 }
+
+#[test]
+fn a_negative_count_is_a_bad_value_not_an_unknown_option() {
+    for (args, says) in [
+        (vec!["workspace", "--samples", "-5"], "'-5' is not a whole number of samples"),
+        (vec!["bench", "--runs", "-3"], "invalid value '-3' for '--runs"),
+        (vec!["workspace", "--seed", "-1"], "invalid value '-1' for '--seed"),
+    ] {
+        let err = fails_with(&args, says);
+        assert!(!err.contains("unexpected argument"), "{err}");
+    }
+}
