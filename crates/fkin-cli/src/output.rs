@@ -243,6 +243,10 @@ impl Drop for Pending {
 impl Dest {
     fn error(&self, e: std::io::Error) -> CliError {
         match self {
+            // A reader that closed the pipe (`| head`) took what it wanted.
+            Dest::Stdout if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                CliError(crate::BROKEN_PIPE.to_string())
+            }
             Dest::Stdout => CliError(format!("writing standard output: {e}")),
             Dest::File(p) | Dest::Device(p) => {
                 CliError(format!("cannot write {}: {e}", p.display()))

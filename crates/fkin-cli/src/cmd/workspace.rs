@@ -456,18 +456,25 @@ impl DestWriter {
     fn commit(self, out: &mut dyn Write) -> Result<(), CliError> {
         match self.0 {
             Dest::File(w) => w.commit(out),
-            Dest::Stdout => out
-                .write_all(&self.1)
-                .map_err(|e| CliError(format!("writing standard output: {e}"))),
+            Dest::Stdout => out.write_all(&self.1).map_err(stdout_error),
         }
+    }
+}
+
+/// A failed write of a cloud to standard output; a reader that closed the
+/// pipe (`| head`) took what it wanted, and the run ends quietly.
+fn stdout_error(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        CliError(crate::BROKEN_PIPE.to_string())
+    } else {
+        CliError(format!("writing standard output: {e}"))
     }
 }
 
 fn w_flush_stdout(w: &mut CloudWriter<DestWriter>, out: &mut dyn Write) -> Result<(), CliError> {
     let d = w.get_mut();
     if let Dest::Stdout = d.0 {
-        out.write_all(&d.1)
-            .map_err(|e| CliError(format!("writing standard output: {e}")))?;
+        out.write_all(&d.1).map_err(stdout_error)?;
         d.1.clear();
     }
     Ok(())

@@ -332,26 +332,30 @@ fn robots_and_bench() {
 fn closed_pipe_is_not_an_error() {
     use std::io::Read;
     use std::process::Stdio;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_fkin"))
-        .args(["pose", "--all", "--format", "json"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(child.stdout.take());
-    let status = child.wait().unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    assert!(
-        status.success() || status.code() == Some(0),
-        "{status:?} {err}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
+    // A pose, and clouds streamed to standard output (`| head`).
+    for args in [
+        &["pose", "--all", "--format", "json"][..],
+        &["workspace", "-q", "--samples", "1e5", "--csv", "-"],
+        &["workspace", "-q", "--samples", "1e5", "--npy", "-"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_fkin"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let status = child.wait().unwrap();
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        assert_eq!(status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("error"), "{args:?}: {err}");
+    }
 }
 
 /// Modern Robotics' FKinSpace example, given as a product-of-exponentials file.
