@@ -157,8 +157,9 @@ impl ConfigArgs {
             }
             i = end;
         }
-        // Angles of joints without limits that read like degrees.
-        if !degrees && (self.q.is_some() || !self.joint.is_empty()) {
+        // Angles of joints without limits that read like degrees (read in
+        // radians without --deg, whatever unit the robot's file uses).
+        if !self.deg && (self.q.is_some() || !self.joint.is_empty()) {
             let odd: Vec<String> = vars
                 .iter()
                 .zip(&q)
@@ -218,6 +219,13 @@ impl ConfigArgs {
             } else if self.q.is_none() && self.joint.is_empty() {
                 "no --q was given, so this is the zero configuration: give values inside the limits with \
                  --q or --joint NAME=VALUE"
+            } else if angle
+                && !self.deg
+                && v.value.abs() > std::f64::consts::TAU
+                && (v.lower..=v.upper).contains(&v.value.to_radians())
+            {
+                // 90 read as radians is outside; as degrees it is inside.
+                "the value was read in radians: if it is in degrees, add --deg"
             } else {
                 "give a value inside the limits (--strict makes this an error)"
             };

@@ -739,3 +739,18 @@ fn a_negative_count_is_a_bad_value_not_an_unknown_option() {
         assert!(!err.contains("unexpected argument"), "{err}");
     }
 }
+
+#[test]
+fn degrees_typed_without_deg_get_the_hint_on_a_table_in_degrees() {
+    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    // 90 read as radians is far outside ±160°; as degrees it is inside.
+    let (code, _, err) = fkin(&["pose", "--dh", puma, "--q", "90,0,0,0,0,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("outside its limits") && err.contains("add --deg"), "{err}");
+    // 3 rad is outside as radians and would be inside as degrees, but it is
+    // no full turn: no hint.
+    let (_, _, err) = fkin(&["pose", "--dh", puma, "--q", "3,0,0,0,0,0"]);
+    assert!(err.contains("outside its limits") && !err.contains("--deg"), "{err}");
+    let (_, _, err) = fkin(&["pose", "--dh", puma, "--q", "90,0,0,0,0,0", "--deg"]);
+    assert!(!err.contains("warning"), "{err}");
+}
