@@ -1008,7 +1008,15 @@ impl Model {
                             variables: self.variables.iter().map(|v| v.name.clone()).collect(),
                         },
                     },
-                    None if name == "universe" => ConfigurationError::Fixed { name },
+                    // Fixed joints are folded into frames: one of those.
+                    None if name == "universe"
+                        || self
+                            .frames
+                            .iter()
+                            .any(|f| f.kind == FrameKind::FixedJoint && f.name == name) =>
+                    {
+                        ConfigurationError::Fixed { name }
+                    }
                     None => ConfigurationError::Unknown {
                         name,
                         variables: self.variables.iter().map(|v| v.name.clone()).collect(),
@@ -1136,7 +1144,7 @@ pub enum ConfigurationError {
         master: String,
     },
     /// The name is a fixed joint, which takes no value.
-    #[error("unknown joint variable '{name}' (it is fixed)")]
+    #[error("'{name}' is a fixed joint: it takes no value")]
     Fixed {
         /// The name given.
         name: String,

@@ -731,9 +731,18 @@ fn xacro_arguments_with_no_xacro_file_to_take_them_are_warned_about() {
 #[test]
 fn a_negative_count_is_a_bad_value_not_an_unknown_option() {
     for (args, says) in [
-        (vec!["workspace", "--samples", "-5"], "'-5' is not a whole number of samples"),
-        (vec!["bench", "--runs", "-3"], "invalid value '-3' for '--runs"),
-        (vec!["workspace", "--seed", "-1"], "invalid value '-1' for '--seed"),
+        (
+            vec!["workspace", "--samples", "-5"],
+            "'-5' is not a whole number of samples",
+        ),
+        (
+            vec!["bench", "--runs", "-3"],
+            "invalid value '-3' for '--runs",
+        ),
+        (
+            vec!["workspace", "--seed", "-1"],
+            "invalid value '-1' for '--seed",
+        ),
     ] {
         let err = fails_with(&args, says);
         assert!(!err.contains("unexpected argument"), "{err}");
@@ -746,11 +755,17 @@ fn degrees_typed_without_deg_get_the_hint_on_a_table_in_degrees() {
     // 90 read as radians is far outside ±160°; as degrees it is inside.
     let (code, _, err) = fkin(&["pose", "--dh", puma, "--q", "90,0,0,0,0,0"]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("outside its limits") && err.contains("add --deg"), "{err}");
+    assert!(
+        err.contains("outside its limits") && err.contains("add --deg"),
+        "{err}"
+    );
     // 3 rad is outside as radians and would be inside as degrees, but it is
     // no full turn: no hint.
     let (_, _, err) = fkin(&["pose", "--dh", puma, "--q", "3,0,0,0,0,0"]);
-    assert!(err.contains("outside its limits") && !err.contains("--deg"), "{err}");
+    assert!(
+        err.contains("outside its limits") && !err.contains("--deg"),
+        "{err}"
+    );
     let (_, _, err) = fkin(&["pose", "--dh", puma, "--q", "90,0,0,0,0,0", "--deg"]);
     assert!(!err.contains("warning"), "{err}");
 }

@@ -296,6 +296,22 @@ fn regression_configuration_from_names_with_an_empty_base_is_an_error() {
         .configuration_from_names(&m.neutral(), [("elbow", 0.1)])
         .unwrap_err();
     assert!(matches!(e, ConfigurationError::Unknown { ref name, .. } if name == "elbow"));
+    // A URDF's fixed joint is folded into a frame, and named as fixed.
+    let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+          <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        <joint name="weld" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"#;
+    let m = fkin::urdf::load_model(urdf, "r.urdf", &Default::default()).unwrap();
+    let e = m
+        .configuration_from_names(&m.neutral(), [("weld", 0.1)])
+        .unwrap_err();
+    assert_eq!(
+        e,
+        ConfigurationError::Fixed {
+            name: "weld".into()
+        }
+    );
+    assert_eq!(e.to_string(), "'weld' is a fixed joint: it takes no value");
 }
 
 #[test]
