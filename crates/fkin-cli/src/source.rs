@@ -742,7 +742,17 @@ pub fn read_urdf_with(
         let stack = map
             .as_ref()
             .map_or_else(String::new, |m| m.relocate_error(&mut e));
-        CliError(format!("{}{stack}", e.with_source()))
+        // A DH table or POE file given where a URDF was expected.
+        let hint = match (&*e.kind, fkin::dh::file_kind(&text)) {
+            (fkin::urdf::ErrorKind::NotXml, Some((fkin::dh::FileKind::Dh, _))) => {
+                "\nthis is a DH table (it has `convention`): read it with --dh (as in `fkin pose --dh FILE`)"
+            }
+            (fkin::urdf::ErrorKind::NotXml, Some((fkin::dh::FileKind::Poe, _))) => {
+                "\nthis is a product-of-exponentials file (it has `frame` or `[home]`): read it with --poe (as in `fkin pose --poe FILE`)"
+            }
+            _ => "",
+        };
+        CliError(format!("{}{stack}{hint}", e.with_source()))
     })?;
     for w in &mut urdf.warnings {
         at_source(&mut w.location);

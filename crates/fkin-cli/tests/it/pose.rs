@@ -533,6 +533,11 @@ fn a_file_given_to_the_wrong_reader_says_what_it_is() {
     let mjcf = format!("{data}/mjcf/humanoid.xml");
     let urdf = format!("{data}/urdf/two_link_arm.urdf");
     let sdf = format!("{data}/sdf/two_link_arm_1_9.sdf");
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let (dh, poe) = (
+        format!("{examples}/puma560.toml"),
+        format!("{examples}/mr-3r.toml"),
+    );
     for (flag, file, says) in [
         (
             "--urdf",
@@ -546,6 +551,8 @@ fn a_file_given_to_the_wrong_reader_says_what_it_is() {
             &urdf,
             "this is XML, not a DH table (TOML); a URDF or xacro file is read with --urdf",
         ),
+        ("--urdf", &dh, "this is a DH table (it has `convention`): read it with --dh"),
+        ("--urdf", &poe, "this is a product-of-exponentials file (it has `frame` or `[home]`): read it with --poe"),
     ] {
         let (code, _, err) = fkin(&["pose", flag, file]);
         assert_eq!(code, 2, "{flag} {file}");
