@@ -41,8 +41,9 @@ pub struct Args {
     /// Last frame of the chain (default: the end effector); DH and POE targets.
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
-    /// Output format of the DH and POE targets (default text; TOML: the
-    /// file that `--dh` or `--poe` reads). URDF is XML and takes none.
+    /// Output format of the DH and POE targets (default: from the `-o`
+    /// file's extension, `.toml` or `.json`, else text; TOML: the file that
+    /// `--dh` or `--poe` reads). URDF is XML and takes none.
     #[arg(long, value_enum)]
     format: Option<Format>,
     /// Write here instead of standard output.
@@ -153,7 +154,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             )));
         }
     }
-    let format = args.format.unwrap_or(Format::Text);
+    let format = output_format(args);
     let robot_args = robot_args(args)?;
     let pending = match &args.output {
         Some(path) => {
@@ -215,6 +216,62 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         None => out.write_all(&buf)?,
     }
     Ok(())
+}
+
+/// `--format`, else what the `-o` file's extension says (`.toml`: the file
+/// that `--dh` or `--poe` reads, `.json`), else the text table. An extension
+/// that names another format than the one written gets a warning: the file
+/// would not read back as its name says.
+fn output_format(args: &Args) -> Format {
+    let ext = args
+        .output
+        .as_ref()
+        .filter(|p| p.as_os_str() != "-")
+        .and_then(|p| p.extension())
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let by_ext = match ext.as_deref() {
+        Some("toml") => Some(Format::Toml),
+        Some("json") => Some(Format::Json),
+        _ => None,
+    };
+    let format = args.format.or(by_ext).unwrap_or(Format::Text);
+    let (Some(ext), Some(path)) = (ext.as_deref(), &args.output) else {
+        return format;
+    };
+    let written = match args.to {
+        Target::Urdf => "URDF XML",
+        _ => match format {
+            Format::Text => "the text table",
+            Format::Toml => "TOML",
+            Format::Json => "JSON",
+        },
+    };
+    let fits = match args.to {
+        Target::Urdf => matches!(ext, "urdf" | "xml"),
+        _ => match format {
+            Format::Text => !matches!(ext, "toml" | "json" | "urdf" | "xml"),
+            Format::Toml => ext == "toml",
+            Format::Json => ext == "json",
+        },
+    };
+    if !fits {
+        eprintln!(
+            "fkin: warning: -o {} gets {written}, which its extension does not say; {}",
+            path.display(),
+            match args.to {
+                Target::Urdf => "name it .urdf".to_string(),
+                _ => format!(
+                    "name it .{}, or give the --format its name says",
+                    match format {
+                        Format::Text => "txt",
+                        Format::Toml => "toml",
+                        Format::Json => "json",
+                    }
+                ),
+            }
+        );
+    }
+    format
 }
 
 fn format_name(f: Format) -> &'static str {

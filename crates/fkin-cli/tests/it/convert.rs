@@ -385,3 +385,67 @@ fn dh_of_a_urdf_names_the_convert_command_for_that_file() {
         "{err}"
     );
 }
+
+#[test]
+fn the_output_files_extension_chooses_the_format_and_a_contradiction_warns() {
+    let dir = std::env::temp_dir().join(format!("fkin-convert-ext-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let toml = dir.join("ur5.toml");
+    let toml = toml.to_str().unwrap();
+    // No --format: `.toml` is the file --dh reads, not the text table.
+    let (code, _, err) = fkin(&["convert", "--robot", "ur5", "--to", "dh", "-o", toml]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning"), "{err}");
+    let q = "0.1,-0.7,1.2,0.3,-0.4,0.5";
+    let (code, from_file, err) = fkin(&["pose", "--dh", toml, "--q", q, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let (_, built_in, _) = fkin(&["pose", "--robot", "ur5", "--q", q, "--format", "json"]);
+    let position = |s: &str| -> Vec<f64> {
+        let v: serde_json::Value = serde_json::from_str(s).unwrap();
+        v["frames"][0]["position"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (a, b) = (position(&from_file), position(&built_in));
+    assert!(
+        a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-12),
+        "{a:?} {b:?}"
+    );
+    let json = dir.join("ur5.json");
+    let (code, _, err) = fkin(&[
+        "convert",
+        "--robot",
+        "ur5",
+        "--to",
+        "poe",
+        "-o",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&json)
+        .unwrap()
+        .trim_start()
+        .starts_with('{'));
+    // An explicit --format the name contradicts is written, with a warning.
+    let urdf = dir.join("ur5.urdf");
+    let (code, _, err) = fkin(&[
+        "convert",
+        "--robot",
+        "ur5",
+        "--to",
+        "dh",
+        "--format",
+        "toml",
+        "-o",
+        urdf.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("gets TOML, which its extension does not say"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
