@@ -52,8 +52,21 @@ impl Target {
 /// The absolute, symlink-free form of `path` where it exists, or of its
 /// folder joined with its name where only the folder exists.
 fn identity(path: &Path) -> Option<PathBuf> {
+    identity_within(path, 8)
+}
+
+/// [`identity`], following at most `links` dangling symbolic links: a link
+/// to a file not made yet is written through, as `cp` does, not replaced.
+fn identity_within(path: &Path, links: usize) -> Option<PathBuf> {
     if let Ok(p) = path.canonicalize() {
         return Some(p);
+    }
+    if let (Ok(target), Some(more)) = (std::fs::read_link(path), links.checked_sub(1)) {
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        return identity_within(&folder.join(target), more);
     }
     let name = path.file_name()?;
     let parent = match path.parent() {
@@ -370,6 +383,27 @@ mod tests {
         assert!(err.0.contains("both write to"), "{}", err.0);
         let dash = Path::new("-");
         assert!(prepare(&[], &[("--csv", dash), ("--ply", dash)]).is_err());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_written_through_even_before_its_file_exists() {
+        let dir = scratch("link");
+        for existing in [true, false] {
+            let target = dir.join(format!("target-{existing}.toml"));
+            let link = dir.join(format!("link-{existing}.toml"));
+            if existing {
+                std::fs::write(&target, "old").expect("write");
+            }
+            std::os::unix::fs::symlink(target.file_name().expect("name"), &link).expect("link");
+            let mut p = prepare(&[], &[("-o", &link)]).expect("prepare");
+            p.remove(0).write(b"new", &mut Vec::new()).expect("write");
+            assert!(std::fs::symlink_metadata(&link)
+                .expect("link")
+                .file_type()
+                .is_symlink());
+            assert_eq!(std::fs::read_to_string(&target).expect("target"), "new");
+        }
     }
 
     #[test]
