@@ -87,6 +87,12 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
         return Ok(r);
     }
     if fkin::robots::dh(input).is_some() {
+        if std::path::Path::new(input).exists() {
+            eprintln!(
+                "fkin: note: '{input}' is the built-in robot; to read the file of that name, give it \
+                 as ./{input}"
+            );
+        }
         r.robot = Some(input.clone());
         return Ok(r);
     }

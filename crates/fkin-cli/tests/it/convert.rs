@@ -449,3 +449,32 @@ fn the_output_files_extension_chooses_the_format_and_a_contradiction_warns() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_file_named_like_a_built_in_robot_is_pointed_out() {
+    let dir = std::env::temp_dir().join(format!("fkin-convert-name-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("panda"),
+        "<robot name=\"p\"><link name=\"a\"/></robot>",
+    )
+    .unwrap();
+    let run = |input: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_fkin"))
+            .args(["convert", input, "--to", "urdf"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (out, err) = run("panda");
+    assert!(err.contains("give it as ./panda"), "{err}");
+    assert!(out.contains("<robot name=\"panda\""), "the built-in robot: {out}");
+    let (out, err) = run("./panda");
+    assert!(!err.contains("built-in"), "{err}");
+    assert!(out.contains("<robot name=\"p\""), "the file: {out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
