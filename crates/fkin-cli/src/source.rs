@@ -231,6 +231,42 @@ impl ConfigArgs {
             };
             eprintln!("fkin: warning: {msg}; {fix}");
         }
+        for v in model.mimic_limit_violations(&q)? {
+            let angle = model.joint_id(&v.joint).is_some_and(|j| {
+                matches!(
+                    model.joints()[j.0].joint_type,
+                    fkin::model::JointType::Revolute { .. }
+                        | fkin::model::JointType::Continuous { .. }
+                )
+            });
+            let show = |x: f64| {
+                if angle && degrees {
+                    format!("{}°", people_number(x.to_degrees(), 4))
+                } else {
+                    people_number(x, 6)
+                }
+            };
+            let unit = match (angle, degrees) {
+                (true, true) => "",
+                (true, false) => " rad",
+                (false, _) => " m",
+            };
+            let msg = format!(
+                "mimic joint '{}' = {} (following '{}') is outside its own limits [{}, {}]{unit}",
+                printable(&v.joint),
+                show(v.value),
+                printable(&v.master),
+                show(v.lower),
+                show(v.upper)
+            );
+            if self.strict {
+                return Err(CliError(format!("{msg} (--strict)")));
+            }
+            eprintln!(
+                "fkin: warning: {msg}; give '{}' a value that keeps it inside",
+                printable(&v.master)
+            );
+        }
         Ok(q)
     }
 }

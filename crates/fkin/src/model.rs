@@ -582,6 +582,22 @@ pub struct LimitViolation {
     pub upper: f64,
 }
 
+/// A mimic joint driven outside its own limits (see
+/// [`Model::mimic_limit_violations`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MimicViolation {
+    /// The mimic joint.
+    pub joint: String,
+    /// The joint it follows.
+    pub master: String,
+    /// Its value (`multiplier · master + offset`).
+    pub value: f64,
+    /// Lower limit.
+    pub lower: f64,
+    /// Upper limit.
+    pub upper: f64,
+}
+
 /// Why a builder could not be compiled.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -1052,6 +1068,59 @@ impl Model {
                 value: x,
                 lower: v.lower,
                 upper: v.upper,
+            })
+            .collect())
+    }
+
+    /// The mimic joints whose own value at `q` (`multiplier · master +
+    /// offset`, a mimic of a mimic followed to its root) lies outside their
+    /// own limits: a URDF may bound a follower more tightly than its
+    /// master's range implies (a gripper finger driven past its stop).
+    ///
+    /// # Errors
+    /// [`FkError::ConfigurationLength`] when `q` has the wrong length.
+    pub fn mimic_limit_violations(&self, q: &[f64]) -> Result<Vec<MimicViolation>, FkError> {
+        if q.len() != self.nq() {
+            return Err(FkError::ConfigurationLength {
+                expected: self.nq(),
+                got: q.len(),
+            });
+        }
+        // The value of joint `j` as its description states it.
+        let value = |mut j: usize| -> Option<f64> {
+            let (mut scale, mut offset) = (1.0, 0.0);
+            for _ in 0..self.joints.len() {
+                match self.joints[j].mimic {
+                    Some((m, k, o)) => {
+                        offset += scale * o;
+                        scale *= k;
+                        j = m.0;
+                    }
+                    None => {
+                        let Source::Scalar { index, .. } = self.joints[j].source else {
+                            return None;
+                        };
+                        return Some(scale * q[index] + offset);
+                    }
+                }
+            }
+            None
+        };
+        Ok(self
+            .joints
+            .iter()
+            .enumerate()
+            .filter_map(|(j, joint)| {
+                let (master, _, _) = joint.mimic?;
+                let Limits { lower, upper, .. } = joint.limits;
+                let v = value(j)?;
+                (!(v >= lower - 1e-12 && v <= upper + 1e-12)).then(|| MimicViolation {
+                    joint: joint.name.clone(),
+                    master: self.joints[master.0].name.clone(),
+                    value: v,
+                    lower,
+                    upper,
+                })
             })
             .collect())
     }

@@ -472,7 +472,10 @@ fn a_file_named_like_a_built_in_robot_is_pointed_out() {
     };
     let (out, err) = run("panda");
     assert!(err.contains("give it as ./panda"), "{err}");
-    assert!(out.contains("<robot name=\"panda\""), "the built-in robot: {out}");
+    assert!(
+        out.contains("<robot name=\"panda\""),
+        "the built-in robot: {out}"
+    );
     let (out, err) = run("./panda");
     assert!(!err.contains("built-in"), "{err}");
     assert!(out.contains("<robot name=\"p\""), "the file: {out}");

@@ -769,3 +769,32 @@ fn degrees_typed_without_deg_get_the_hint_on_a_table_in_degrees() {
     let (_, _, err) = fkin(&["pose", "--dh", puma, "--q", "90,0,0,0,0,0", "--deg"]);
     assert!(!err.contains("warning"), "{err}");
 }
+
+#[test]
+fn a_mimic_joint_past_its_own_limits_warns_and_strict_refuses() {
+    let dir = scratch("mimic-limits");
+    let urdf = write(
+        &dir,
+        "m.urdf",
+        r#"<robot name="t"><link name="a"/><link name="b"/><link name="c"/>
+        <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+          <mimic joint="j2" multiplier="2"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        <joint name="j2" type="prismatic"><parent link="b"/><child link="c"/>
+          <limit lower="0" upper="2" effort="1" velocity="1"/></joint></robot>"#,
+    );
+    let (code, _, err) = fkin(&["pose", "--urdf", &urdf, "--q", "0.9"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "mimic joint 'j1' = 1.8 (following 'j2') is outside its own limits [-1, 1] rad"
+        ),
+        "{err}"
+    );
+    fails_with(
+        &["pose", "--urdf", &urdf, "--q", "0.9", "--strict"],
+        "(--strict)",
+    );
+    let (_, _, err) = fkin(&["pose", "--urdf", &urdf, "--q", "0.4", "--strict"]);
+    assert!(!err.contains("mimic"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

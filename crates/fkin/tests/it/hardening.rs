@@ -491,3 +491,23 @@ fn regression_revolute_arms_skip_the_overflow_check_yet_stay_finite_at_any_finit
         want
     );
 }
+
+#[test]
+fn mimic_joints_outside_their_own_limits_are_found() {
+    // j1 = 2 · j2 + 0.1, bounded to [-1, 1] while j2 may go to 2.
+    let urdf = r#"<robot name="t"><link name="a"/><link name="b"/><link name="c"/>
+        <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+          <mimic joint="j2" multiplier="2" offset="0.1"/>
+          <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        <joint name="j2" type="prismatic"><parent link="b"/><child link="c"/>
+          <limit lower="0" upper="2" effort="1" velocity="1"/></joint></robot>"#;
+    let m = fkin::urdf::load_model(urdf, "t.urdf", &Default::default()).unwrap();
+    assert!(m.mimic_limit_violations(&[0.4]).unwrap().is_empty());
+    let v = m.mimic_limit_violations(&[0.9]).unwrap();
+    assert_eq!(v.len(), 1);
+    assert_eq!((v[0].joint.as_str(), v[0].master.as_str()), ("j1", "j2"));
+    assert!((v[0].value - 1.9).abs() < 1e-15 && v[0].lower == -1.0 && v[0].upper == 1.0);
+    // At the limit itself, nothing.
+    assert!(m.mimic_limit_violations(&[0.45]).unwrap().is_empty());
+    assert!(m.mimic_limit_violations(&[]).is_err());
+}
