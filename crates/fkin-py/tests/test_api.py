@@ -400,6 +400,15 @@ def test_check_returns_the_warnings(tmp_path: Path) -> None:
     assert warnings and all(": warning: " in w for w in warnings), warnings
     assert any("alpha" in w for w in warnings), warnings
     assert fkin.load(dh).warnings == warnings
+    # A product-of-exponentials file: its home rpy and revolute limits.
+    poe = tmp_path / "p.toml"
+    poe.write_text(
+        'frame = "space"\nangles = "radians"\n[home]\nxyz = [1, 0, 0]\nrpy = [0, 0, 90]\n'
+        '[[joint]]\ntype = "revolute"\naxis = [0, 0, 1]\npoint = [0, 0, 0]\nlower = -170\nupper = 170\n'
+    )
+    warnings = fkin.check(poe)
+    assert len(warnings) == 2 and "[home] rpy = 90" in warnings[0] and "limit = -170" in warnings[1], warnings
+    assert fkin.load(poe).warnings == warnings
 
 
 def test_shape_nan_and_name_errors() -> None:
