@@ -296,6 +296,11 @@ fn regression_configuration_from_names_with_an_empty_base_is_an_error() {
         .configuration_from_names(&m.neutral(), [("elbow", 0.1)])
         .unwrap_err();
     assert!(matches!(e, ConfigurationError::Unknown { ref name, .. } if name == "elbow"));
+}
+
+#[cfg(feature = "urdf")]
+#[test]
+fn a_urdf_fixed_joint_given_a_value_is_named_as_fixed() {
     // A URDF's fixed joint is folded into a frame, and named as fixed.
     let urdf = r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
         <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
@@ -492,6 +497,7 @@ fn regression_revolute_arms_skip_the_overflow_check_yet_stay_finite_at_any_finit
     );
 }
 
+#[cfg(feature = "urdf")]
 #[test]
 fn mimic_joints_outside_their_own_limits_are_found() {
     // j1 = 2 · j2 + 0.1, bounded to [-1, 1] while j2 may go to 2.

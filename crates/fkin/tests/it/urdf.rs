@@ -926,12 +926,15 @@ fn a_dtd_is_refused_with_the_way_out_in_every_xml_reader() {
         e.starts_with("d.urdf:1:1:") && e.contains("remove it"),
         "{e}"
     );
-    let mjcf = format!("{head}<mujoco><worldbody/></mujoco>");
-    let e = fkin::mjcf::parse(&mjcf, "d.xml", &Default::default())
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("(DTD) is not read") && e.contains("remove it"),
-        "{e}"
-    );
+    #[cfg(feature = "mjcf")]
+    {
+        let mjcf = format!("{head}<mujoco><worldbody/></mujoco>");
+        let e = fkin::mjcf::parse(&mjcf, "d.xml", &Default::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("(DTD) is not read") && e.contains("remove it"),
+            "{e}"
+        );
+    }
 }
