@@ -92,6 +92,8 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
         addr
     };
     let url = format!("http://{shown}/");
+    // Before the address is shown: a Ctrl-C right after it stops cleanly.
+    let stop: &'static AtomicBool = crate::interrupt::on_signal_set();
     writeln!(
         out,
         "fkin view: {url}  (robot {}, {} joint variables; Ctrl-C to stop)",
@@ -100,7 +102,6 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
     )?;
     out.flush()?;
 
-    let stop: &'static AtomicBool = crate::interrupt::on_signal_set();
     if args.open {
         open_browser(&url);
     }
