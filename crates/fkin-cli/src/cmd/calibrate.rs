@@ -707,38 +707,20 @@ fn text_report(
             lines.join(", ")
         ));
     }
-    // A parameter found redundant only at the fitted geometry keeps what
-    // the fit before gave it.
-    let moved = |p: &fkin::calibrate::ParamReport| p.status != Status::Free && p.correction != 0.0;
     s.push_str(&format!(
-        "rank: {} of {} parameters identified; held {}:\n",
+        "rank: {} of {} parameters identified; held at nominal:\n",
         c.rank,
         c.params.len(),
-        if c.params.iter().any(moved) {
-            "(at nominal, unless a correction is shown)"
-        } else {
-            "at nominal"
-        }
     ));
     for p in &c.params {
-        let kept = if moved(p) {
-            format!(
-                " (held at a correction of {}: free in the first fit, not at the fitted geometry)",
-                value_with_unit(p.correction, p.param.kind)
-            )
-        } else {
-            String::new()
-        };
         match &p.status {
             Status::Free => {}
-            Status::Unobservable(why) => s.push_str(&format!(
-                "  {:<22} unobservable: {why}{kept}\n",
-                p.param.name
-            )),
-            Status::Redundant { reason, .. } => s.push_str(&format!(
-                "  {:<22} redundant: {reason}{kept}\n",
-                p.param.name
-            )),
+            Status::Unobservable(why) => {
+                s.push_str(&format!("  {:<22} unobservable: {why}\n", p.param.name))
+            }
+            Status::Redundant { reason, .. } => {
+                s.push_str(&format!("  {:<22} redundant: {reason}\n", p.param.name))
+            }
         }
     }
     s.push_str("identified parameters (correction ± 1σ):\n");

@@ -701,11 +701,11 @@ fn a_frame_before_the_end_effector_is_calibrated_with_its_own_chain() {
 }
 
 #[test]
-fn a_parameter_held_only_at_the_fitted_geometry_is_reported_with_its_correction() {
+fn a_parameter_held_only_at_the_fitted_geometry_is_held_at_nominal() {
     // ur5's chain to link3, Hayati rows: a3 is free in the first fit and
-    // redundant at the fitted geometry, so it keeps a correction. The
-    // report must not call it held at nominal; every other held
-    // parameter has no correction.
+    // redundant at the fitted geometry. The fit runs again from the start
+    // with it held, so that, like every held parameter, it is at nominal
+    // (it used to keep the first fit's 0.124 mm) and the fit is as good.
     let d = dir("held");
     let p = |n: &str| d.join(n).to_str().unwrap().to_string();
     let (code, _, err) = fkin(&[
@@ -745,14 +745,14 @@ fn a_parameter_held_only_at_the_fitted_geometry_is_reported_with_its_correction(
             )
         })
         .collect();
-    let moved: Vec<&str> = held.iter().filter(|h| h.1 != 0.0).map(|h| h.0).collect();
-    assert_eq!(moved, ["a3"], "{held:?}");
+    assert!(held.iter().any(|h| h.0 == "a3"), "{held:?}");
+    assert!(held.iter().all(|h| h.1 == 0.0), "{held:?}");
+    let rms = v["fit"]["calibrated"]["position_rms_m"].as_f64().unwrap();
+    assert!(rms < 5e-5, "calibrated RMS {rms} m");
     let (code, out, err) = fkin(&args);
     assert_eq!(code, 0, "{err}");
     assert!(
-        out.contains("held (at nominal, unless a correction is shown):")
-            && out.contains("(held at a correction of 0.")
-            && !out.contains("held at nominal:"),
+        out.contains("held at nominal:") && !out.contains("held at a correction"),
         "{out}"
     );
 }

@@ -698,6 +698,67 @@ fn keep_order(chain: &Chain) -> Vec<usize> {
 
 /// Column scale for comparing parameters of both units: angles act through
 /// the lever arm `reach`.
+/// Takes out of `kept` the parameters that the measurements do not
+/// determine (1σ past [`plausible`], from the kept columns of `jac`, whose
+/// rows are in units of the measurements' σ), the most uncertain first;
+/// returns them with the σ they had.
+fn hold_undetermined(
+    jac: &DMatrix<f64>,
+    norms: &[f64],
+    params: &[Param],
+    kept: &mut Vec<usize>,
+) -> Vec<(usize, f64)> {
+    let mut weak = Vec::new();
+    while !kept.is_empty() {
+        let sub = DMatrix::from_fn(jac.nrows(), kept.len(), |r, k| {
+            jac[(r, kept[k])] / norms[kept[k]]
+        });
+        let Some(svd) = checked_svd(sub, false, true) else {
+            break;
+        };
+        let Some(vt) = svd.v_t.as_ref() else {
+            break;
+        };
+        let s = &svd.singular_values;
+        let smax = s.iter().fold(0.0f64, |m, v| m.max(*v));
+        // σ of parameter k: √((JᵀJ)⁻¹)ₖₖ, unscaled from unit columns.
+        let sigma = |k: usize| -> f64 {
+            let var: f64 = (0..s.len())
+                .map(|i| {
+                    if s[i] > 1e-12 * smax {
+                        (vt[(i, k)] / s[i]).powi(2)
+                    } else if vt[(i, k)].abs() > 1e-9 {
+                        f64::INFINITY
+                    } else {
+                        0.0
+                    }
+                })
+                .sum();
+            var.sqrt() / norms[kept[k]]
+        };
+        let worst = (0..kept.len())
+            .map(|k| (k, sigma(k)))
+            .map(|(k, sd)| (k, sd, sd / plausible(&params[kept[k]])))
+            .filter(|(_, _, ratio)| *ratio > 1.0)
+            .max_by(|a, b| a.2.total_cmp(&b.2));
+        let Some((k, sd, _)) = worst else {
+            break;
+        };
+        weak.push((kept.remove(k), sd));
+    }
+    weak
+}
+
+/// The largest uncertainty (1σ) a parameter may have and still count as
+/// identified: the corrections no manufacturing error exceeds (as
+/// [`Calibration::implausible`] judges them), 0.1 m and 10°.
+fn plausible(p: &Param) -> f64 {
+    match p.kind {
+        ParamKind::Length => 0.1,
+        ParamKind::Angle => 10f64.to_radians(),
+    }
+}
+
 fn unit_scale(p: &Param, reach: f64) -> f64 {
     match p.kind {
         ParamKind::Length => 1.0,
@@ -759,6 +820,14 @@ fn identifiability(
             kept.push(j);
         }
     }
+    // The rank test passes columns barely out of the span of the others (a
+    // wrist seen from its centre, after a fit has moved the geometry by
+    // noise), whose parameters the measurements do not determine: their σ
+    // (the rows are in units of the measurements' σ) is past any plausible
+    // correction. The most uncertain of them is held, and the σ of the rest
+    // found again, until every kept parameter is determined.
+    let weak = hold_undetermined(jac, &norms, params, &mut kept);
+    redundant.extend(weak.iter().map(|(j, _)| *j));
     if !redundant.is_empty() {
         // Each held column as a least-squares combination of the kept ones
         // (one decomposition for all of them), to name its partners.
@@ -782,7 +851,18 @@ fn identifiability(
                 .filter(|&&k| coef[k].abs() > 0.1 * top)
                 .map(|&k| params[kept[k]].name.clone())
                 .collect();
+            let weakly = weak.iter().find(|(k, _)| *k == j).map(|(_, s)| *s);
             let reason = match (chain.kind, p.group) {
+                _ if weakly.is_some() => format!(
+                    "the measurements leave it uncertain by ±{} (they see it mostly in a \
+                     combination with {}): more poses that move it, or measured orientations, \
+                     would identify it",
+                    match p.kind {
+                        ParamKind::Length => format!("{:.3} m", weakly.unwrap_or(0.0)),
+                        ParamKind::Angle => format!("{:.3}°", weakly.unwrap_or(0.0).to_degrees()),
+                    },
+                    with.join(", ")
+                ),
                 (ModelKind::Poe, ParamGroup::Base) => {
                     "the screws and home pose are identified in the measurement frame, so they carry the base".to_string()
                 }
@@ -836,6 +916,7 @@ pub fn calibrate(
         }
     }
     let registered = stats(&chain, data);
+    let start = chain.clone();
     let reach = data
         .iter()
         .map(|m| math::norm(m.position))
@@ -882,6 +963,14 @@ pub fn calibrate(
         }
         if f == free {
             break;
+        }
+        // A parameter free in the last fit and held now (the measurements do
+        // not determine it at the fitted geometry) may have wandered along
+        // the direction they do not see: fit again from the start, so that
+        // it is held at nominal, not where it wandered to.
+        if free.iter().any(|p| !f.contains(p)) {
+            chain = start.clone();
+            correction.fill(0.0);
         }
         free = f;
         fixed = x;

@@ -663,3 +663,52 @@ fn next_poses_complete_a_campaign_better_than_random_ones() {
     let b = calibrate::select_next_poses(&chain, &[], &cand, 5, false, &options).unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn a_wrist_seen_from_its_centre_is_held_not_fitted_to_noise() {
+    // The toolbox's Puma ends at the wrist centre, where the last three
+    // axes meet: positions there do not see the wrist. The exact robot with
+    // 10 µm noise must not come back with wrist parameters "identified" at
+    // σ of kilometres and a 22° zero offset.
+    let chain = model("puma560-sdh", ModelKind::Poe);
+    let truth = nominal("puma560-sdh");
+    let q = calibrate::random_configurations(&chain, 60, 0);
+    let sim = SimulateOptions {
+        noise: 1e-5,
+        length_sigma: 0.0,
+        angle_sigma: 0.0,
+        frame_sigma: 0.0,
+        ..SimulateOptions::default()
+    };
+    let data = calibrate::simulate(&truth, &q, &sim, 1).unwrap();
+    let c = calibrate(&chain, &data, &Options::default()).unwrap();
+    for p in &c.params {
+        if p.status == Status::Free {
+            let bound = match p.param.kind {
+                calibrate::ParamKind::Length => 0.1,
+                calibrate::ParamKind::Angle => 10f64.to_radians(),
+            };
+            assert!(
+                p.sigma <= bound,
+                "{} identified at ±{}",
+                p.param.name,
+                p.sigma
+            );
+        }
+    }
+    assert!(c.implausible().is_none(), "{:?}", c.implausible());
+    let largest = c
+        .params
+        .iter()
+        .map(|p| p.correction.abs())
+        .fold(0.0, f64::max);
+    assert!(largest < 1e-3, "a correction of {largest} on exact data");
+    assert!(c.predicted.rms < 1e-4, "predicted {} m", c.predicted.rms);
+    // And the held wrist parameters say why.
+    let weak = c
+        .params
+        .iter()
+        .filter(|p| matches!(&p.status, Status::Redundant { reason, .. } if reason.contains("leave it uncertain by")))
+        .count();
+    assert!(weak > 0, "{}", report(&c));
+}
