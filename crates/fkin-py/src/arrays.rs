@@ -95,12 +95,17 @@ pub(crate) fn out_array<'py, T: numpy::Element>(
         return Err(err(py, "ShapeError", "out= must be C-contiguous"));
     }
     a.try_readwrite().map_err(|e| {
+        let why = if !matches!(e, numpy::BorrowError::NotWriteable) {
+            // numpy's borrow checking: another call holds the array.
+            "it is in use by another call (another thread writing it, or an input of this call); \
+             give each call an array of its own"
+        } else {
+            "it is read-only; pass a writeable array"
+        };
         err(
             py,
             "ShapeError",
-            format!(
-                "out= cannot be written ({e}); pass a writeable array that is not also an input"
-            ),
+            format!("out= cannot be written ({e}): {why}"),
         )
     })
 }

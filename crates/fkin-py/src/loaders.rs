@@ -10,7 +10,7 @@ use fkin::urdf::{resources::Resolver, ModelOptions};
 use fkin::Transform;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PySequence};
+use pyo3::types::PyDict;
 
 use crate::arrays::read_f64;
 use crate::errors::{err, file_err, model_err};
@@ -77,12 +77,25 @@ fn other_xml(text: &str) -> Option<&'static str> {
 }
 
 fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        let msg = format!("cannot read '{}': {e}", path.display());
-        if e.kind() == std::io::ErrorKind::NotFound {
-            PyFileNotFoundError::new_err(msg)
-        } else {
-            PyOSError::new_err(msg)
+    let bytes = std::fs::read(path).map_err(|e| match e.raw_os_error() {
+        // OSError(errno, strerror, filename), as Python's own open() raises
+        // it: the subclass (FileNotFoundError, IsADirectoryError, …) and
+        // `.errno`, `.filename` follow.
+        Some(code) => {
+            let text = e.to_string();
+            let strerror = text
+                .strip_suffix(&format!(" (os error {code})"))
+                .unwrap_or(&text)
+                .to_string();
+            PyOSError::new_err((code, strerror, path.display().to_string()))
+        }
+        None => {
+            let msg = format!("cannot read '{}': {e}", path.display());
+            if e.kind() == std::io::ErrorKind::NotFound {
+                PyFileNotFoundError::new_err(msg)
+            } else {
+                PyOSError::new_err(msg)
+            }
         }
     })?;
     String::from_utf8(bytes).map_err(|e| {
@@ -191,7 +204,14 @@ fn read_urdf(
     for w in &mut urdf.warnings {
         at_source(&mut w.location);
     }
-    warnings.extend(urdf.warnings.iter().map(|w| w.to_string()));
+    // The root's inertia matters exactly when the base floats, as asked.
+    let floating = options.floating_base.is_some();
+    warnings.extend(
+        urdf.warnings
+            .iter()
+            .filter(|w| !(floating && matches!(w.kind, fkin::urdf::WarningKind::RootInertia(_))))
+            .map(|w| w.to_string()),
+    );
     let resolver = Resolver::new(Some(path), package_dirs);
     if let Some(mut w) = resolver.check(&urdf.document, text, &file) {
         at_source(&mut w.location);
@@ -552,11 +572,18 @@ pub(crate) fn dh(
     tool: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Robot> {
     let convention = parse_convention(convention)?;
-    let seq = rows
-        .cast::<PySequence>()
-        .map_err(|_| PyTypeError::new_err("rows must be a sequence of DH rows"))?;
+    // Any iterable of rows: a list, a tuple, a 2-D numpy array.
+    let not_rows = || {
+        PyTypeError::new_err(
+            "rows must be a sequence of DH rows (a list, or an N × 3 or N × 4 array)",
+        )
+    };
+    if rows.is_instance_of::<pyo3::types::PyString>() || rows.is_instance_of::<PyDict>() {
+        return Err(not_rows());
+    }
+    let iter = rows.try_iter().map_err(|_| not_rows())?;
     let mut out = Vec::new();
-    for (i, item) in seq.try_iter()?.enumerate() {
+    for (i, item) in iter.enumerate() {
         out.push(dh_row(py, i, &item?)?);
     }
     if out.is_empty() {

@@ -234,6 +234,16 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
         let id = self.frame(py, frame)?;
+        if self.model.frames()[id.0].joint == fkin::JointId(0) {
+            crate::warn(
+                py,
+                &format!(
+                    "frame '{}' has no moving joint above it: its pose does not depend on q, and its \
+                     Jacobian is zero",
+                    self.model.frames()[id.0].name
+                ),
+            )?;
+        }
         let (rows, batched, qs) = self.configurations(q)?;
         let nv = jacobian::nv(&self.model);
         let mut shape = Vec::with_capacity(3);
@@ -427,6 +437,32 @@ fn check_threads(threads: Option<i128>) -> PyResult<Threads> {
 
 /// A count or seed given as a Python int: at least 0 (a ValueError that
 /// names the parameter, not a bare OverflowError).
+/// `samples=`: an integer, or a float that is one (`5e5`, as the
+/// workspace's advice and the command line write sample counts).
+fn samples_count(v: &Bound<'_, PyAny>) -> PyResult<i128> {
+    whole_number("samples", v)
+}
+
+/// An integer, or a float that is one.
+fn whole_number(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i128> {
+    if let Ok(n) = v.extract::<i128>() {
+        return Ok(n);
+    }
+    match v.extract::<f64>() {
+        Ok(x) if x.is_finite() && x.fract() == 0.0 && x.abs() < 1e30 => Ok(x as i128),
+        Ok(x) => Err(PyValueError::new_err(format!(
+            "{name}= must be a whole number, got {x}"
+        ))),
+        Err(_) => Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{name}= must be a whole number, got {}",
+            v.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ))),
+    }
+}
+
 pub(crate) fn unsigned(name: &str, v: i128) -> PyResult<u64> {
     u64::try_from(v).map_err(|_| {
         PyValueError::new_err(if v < 0 {
@@ -560,10 +596,25 @@ impl Robot {
             .clone()
     }
 
-    /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...).
+    /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...),
+    /// and a note when the default end effector is one of several equally
+    /// long limbs' ends (a quadruped's feet).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.warnings.clone()
+        let mut all = self.warnings.clone();
+        let choice = fkin::end_effector::choose(&self.model);
+        let tied = choice
+            .candidates
+            .get(1)
+            .is_some_and(|c| c.arm_joints == choice.arm_joints);
+        if tied {
+            all.push(format!(
+                "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
+                self.model.frames()[choice.frame.0].name,
+                choice.reason
+            ));
+        }
+        all
     }
 
     /// "built-in", "DH", "POE" or "URDF".
@@ -706,7 +757,7 @@ impl Robot {
     fn workspace(
         &self,
         py: Python<'_>,
-        samples: i128,
+        #[pyo3(from_py_with = samples_count)] samples: i128,
         voxel: Option<f64>,
         seed: i128,
         dexterity: bool,

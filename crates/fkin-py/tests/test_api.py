@@ -109,7 +109,7 @@ def test_out_fills_the_callers_array() -> None:
         PUMA.fk(Q, out=np.empty((300, 4, 4), order="F"))
     ro = np.empty((300, 4, 4))
     ro.setflags(write=False)
-    with pytest.raises(fkin.ShapeError, match="cannot be written"):
+    with pytest.raises(fkin.ShapeError, match="cannot be written .*: it is read-only"):
         PUMA.fk(Q, out=ro)
 
 
@@ -378,9 +378,13 @@ def test_xacro_errors_carry_the_position_and_the_clis_message(fkin_cli: str) -> 
     assert str(e).strip() in cli.stderr
 
 
-def test_missing_file_is_file_not_found() -> None:
-    with pytest.raises(FileNotFoundError, match="nope.urdf"):
+def test_missing_file_is_file_not_found(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError, match="nope.urdf") as e:
         fkin.load("nope.urdf")
+    # As Python's own open() raises it.
+    assert e.value.errno == 2 and e.value.filename == "nope.urdf" and e.value.strerror
+    with pytest.raises(IsADirectoryError):
+        fkin.load(tmp_path)
 
 
 def test_check_returns_the_warnings(tmp_path: Path) -> None:
@@ -409,6 +413,37 @@ def test_check_returns_the_warnings(tmp_path: Path) -> None:
     warnings = fkin.check(poe)
     assert len(warnings) == 2 and "[home] rpy = 90" in warnings[0] and "limit = -170" in warnings[1], warnings
     assert fkin.load(poe).warnings == warnings
+
+
+def test_the_root_inertia_warning_is_for_fixed_bases_only(tmp_path: Path) -> None:
+    path = tmp_path / "r.urdf"
+    path.write_text(
+        '<robot name="r"><link name="base"><inertial><mass value="1"/>'
+        '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>'
+    )
+    assert any("has an <inertial>" in w for w in fkin.load(path).warnings)
+    assert not any("has an <inertial>" in w for w in fkin.load(path, floating_base=True).warnings)
+
+
+def test_a_tied_end_effector_is_noted_and_a_fixed_frames_jacobian_warns(tmp_path: Path) -> None:
+    legs = "".join(
+        f'<link name="{s}_thigh"/><link name="{s}_foot"/>'
+        f'<joint name="{s}_hip" type="revolute"><parent link="body"/><child link="{s}_thigh"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        f'<joint name="{s}_knee" type="revolute"><parent link="{s}_thigh"/><child link="{s}_foot"/>'
+        '<origin xyz="0 0 -0.3"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        for s in ("left", "right")
+    )
+    path = tmp_path / "legs.urdf"
+    path.write_text(f'<robot name="legs"><link name="body"/>{legs}</robot>')
+    robot = fkin.load(path)
+    notes = [w for w in robot.warnings if w.startswith("note: end effector")]
+    assert len(notes) == 1 and "frame=NAME" in notes[0] and robot.end_effector in notes[0], robot.warnings
+    # One limb: no note.
+    assert not any("end effector" in w for w in fkin.robot("ur5").warnings)
+    with pytest.warns(UserWarning, match="frame 'body' has no moving joint above it"):
+        J = robot.jacobian(np.zeros(robot.nq), frame="body")
+    assert not J.any()
 
 
 def test_shape_nan_and_name_errors() -> None:
@@ -477,6 +512,12 @@ def test_dh_rows_as_dicts_with_types_names_and_limits() -> None:
         fkin.DH([{"alpha": 0, "a": 0, "d": 0, "lower": 1, "upper": -1}])
     with pytest.raises(ValueError, match="convention="):
         fkin.DH(PUMA560_MDH, convention="craig2")  # type: ignore[arg-type]
+    # A numpy table, N × 3 or N × 4, is rows too.
+    table = np.array(PUMA560_MDH, dtype=float)
+    Q = PUMA.random(5, seed=2)
+    np.testing.assert_array_equal(fkin.DH(table, name="puma560").fk(Q), PUMA.fk(Q))
+    with pytest.raises(TypeError, match="rows must be a sequence of DH rows"):
+        fkin.DH("0 0 0")  # type: ignore[arg-type]
     base = np.eye(4)
     base[2, 3] = 0.5
     lifted = fkin.DH(PUMA560_MDH, base=base, tool=np.eye(4))
@@ -921,6 +962,20 @@ def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
     text = " ".join(str(m.message) for m in said)
     assert "more samples= or a larger voxel= (the dexterity voxel is twice it)" in text, text
     assert "or a coarser voxel= (at least" in text and "--" not in text, text
+    # The advice's counts are written as 6e5: a whole float is a count.
+    import re
+
+    advised = re.search(r"samples=([0-9.e+]+)", text)
+    assert advised, text
+    import warnings as warn_mod
+
+    with warn_mod.catch_warnings():
+        warn_mod.simplefilter("ignore")
+        assert fkin.robot("ur5").workspace(float(advised.group(1)) / 100, points=False).samples > 0
+    with pytest.raises(ValueError, match=r"samples= must be a whole number, got 0.5"):
+        fkin.robot("ur5").workspace(0.5)
+    with pytest.raises(TypeError, match=r"samples= must be a whole number, got str"):
+        fkin.robot("ur5").workspace("1000")  # type: ignore[arg-type]
     # A planar workspace is an area.
     planar = fkin.robot("planar2")
     import warnings as warn_mod

@@ -140,7 +140,7 @@ class Robot:
     ) -> Union[float, _FloatArray]: ...
     def workspace(
         self,
-        samples: int = 1000000,
+        samples: int | float = 1000000,
         *,
         voxel: Optional[float] = None,
         seed: int = 0,
@@ -248,7 +248,7 @@ def check(
 def robot(name: str) -> Robot: ...
 def robots() -> list[tuple[str, str]]: ...
 def DH(
-    rows: Sequence[_DhRowLike],
+    rows: Union[Sequence[_DhRowLike], npt.NDArray[np.float64]],
     convention: Literal["modified", "standard", "mdh", "dh", "craig"] = "modified",
     *,
     name: str = "dh",
