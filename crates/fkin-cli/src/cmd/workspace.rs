@@ -149,6 +149,8 @@ struct Outputs {
     svg: Option<crate::output::Pending>,
     /// Some output is standard output: the summary goes to stderr.
     stdout_taken: bool,
+    /// Warnings about the outputs (already on stderr), for the summary.
+    warnings: Vec<String>,
 }
 
 /// Where a cloud goes.
@@ -186,11 +188,29 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
     .collect();
     let list: Vec<(&str, &Path)> = named.iter().map(|(o, p, _)| (*o, *p)).collect();
     let pending = crate::output::prepare(&inputs, &list)?;
+    // Each option writes one format: a name that says another is kept (the
+    // option is explicit) but would mislead whoever opens the file.
+    let mut warnings = Vec::new();
+    for (option, path) in &list {
+        let want = &option[2..];
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if *path != Path::new("-") && ext.as_deref() != Some(want) {
+            let w = format!(
+                "{option} {} gets a .{want} file, which its name does not say; name it .{want}",
+                path.display()
+            );
+            eprintln!("fkin: warning: {w}");
+            warnings.push(w);
+        }
+    }
     let mut out = Outputs {
         clouds: Vec::new(),
         png: None,
         svg: None,
         stdout_taken: false,
+        warnings,
     };
     for ((option, path, format), p) in named.into_iter().zip(pending) {
         let stdout = path == Path::new("-");
@@ -244,14 +264,16 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         };
         return compare(args, &robot.name, table, out);
     }
-    let (spec, frame_name, said) = build_spec(args, &robot.model, false)?;
+    let (spec, frame_name, mut said) = build_spec(args, &robot.model, false)?;
     let outputs = prepare_outputs(args)?;
     let Outputs {
         clouds,
         png,
         svg,
         stdout_taken,
+        warnings,
     } = outputs;
+    said.extend(warnings);
     let ws = sample_with_clouds(args, &robot.model, &spec, clouds, out)?;
     let heading = format!("{} workspace, frame {frame_name}", robot.name);
     write_pictures(png, svg, out, || workspace_sheet(&heading, &ws))?;

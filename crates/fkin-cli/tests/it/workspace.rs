@@ -756,3 +756,27 @@ fn a_run_stopped_by_a_signal_leaves_no_partial_output() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_output_named_for_another_format_warns_and_is_counted() {
+    let ply = tmp("cloud.txt");
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--samples",
+        "2000",
+        "--ply",
+        ply.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("cloud.txt gets a .ply file, which its name does not say"),
+        "{err}"
+    );
+    let on_stderr = err.matches("fkin: warning:").count();
+    assert!(
+        out.contains(&format!("warnings        {on_stderr} (on stderr)")),
+        "{out}\n{err}"
+    );
+    assert!(std::fs::read(&ply).unwrap().starts_with(b"ply\n"));
+    std::fs::remove_file(&ply).unwrap();
+}
