@@ -190,25 +190,10 @@ impl ConfigArgs {
                 continue;
             }
             let angle = kind == Some(fkin::model::VariableKind::Angle);
-            let show = |x: f64| {
-                if angle && degrees {
-                    format!("{}°", people_number(x.to_degrees(), 4))
-                } else {
-                    people_number(x, 6)
-                }
-            };
-            // Degrees carry their sign; radians and metres are named after the limits.
-            let unit = match (angle, degrees) {
-                (true, true) => "",
-                (true, false) => " rad",
-                (false, _) => " m",
-            };
             let msg = format!(
-                "joint '{}' = {} is outside its limits [{}, {}]{unit}",
+                "joint '{}' = {}",
                 printable(&v.name),
-                show(v.value),
-                show(v.lower),
-                show(v.upper)
+                outside(angle, degrees, v.value, v.lower, v.upper)
             );
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
@@ -239,25 +224,12 @@ impl ConfigArgs {
                         | fkin::model::JointType::Continuous { .. }
                 )
             });
-            let show = |x: f64| {
-                if angle && degrees {
-                    format!("{}°", people_number(x.to_degrees(), 4))
-                } else {
-                    people_number(x, 6)
-                }
-            };
-            let unit = match (angle, degrees) {
-                (true, true) => "",
-                (true, false) => " rad",
-                (false, _) => " m",
-            };
             let msg = format!(
-                "mimic joint '{}' = {} (following '{}') is outside its own limits [{}, {}]{unit}",
+                "mimic joint '{}' (following '{}') = {}",
                 printable(&v.joint),
-                show(v.value),
                 printable(&v.master),
-                show(v.lower),
-                show(v.upper)
+                outside(angle, degrees, v.value, v.lower, v.upper)
+                    .replace("its limits", "its own limits")
             );
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
@@ -269,6 +241,29 @@ impl ConfigArgs {
         }
         Ok(q)
     }
+}
+
+/// `VALUE is outside its limits [LO, HI] UNIT`: angles in degrees (which
+/// carry their sign) when `degrees`, else radians; lengths in metres.
+fn outside(angle: bool, degrees: bool, value: f64, lower: f64, upper: f64) -> String {
+    let show = |x: f64| {
+        if angle && degrees {
+            format!("{}°", people_number(x.to_degrees(), 4))
+        } else {
+            people_number(x, 6)
+        }
+    };
+    let unit = match (angle, degrees) {
+        (true, true) => "",
+        (true, false) => " rad",
+        (false, _) => " m",
+    };
+    format!(
+        "{} is outside its limits [{}, {}]{unit}",
+        show(value),
+        show(lower),
+        show(upper)
+    )
 }
 
 /// A resolved robot.

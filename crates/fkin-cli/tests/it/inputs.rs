@@ -786,7 +786,7 @@ fn a_mimic_joint_past_its_own_limits_warns_and_strict_refuses() {
     assert_eq!(code, 0, "{err}");
     assert!(
         err.contains(
-            "mimic joint 'j1' = 1.8 (following 'j2') is outside its own limits [-1, 1] rad"
+            "mimic joint 'j1' (following 'j2') = 1.8 is outside its own limits [-1, 1] rad"
         ),
         "{err}"
     );
