@@ -629,7 +629,8 @@ impl Robot {
     }
 
     /// Configurations drawn uniformly within the limits (unbounded angles in
-    /// [-pi, pi), unbounded lengths in [-1, 1) m, uniform quaternions):
+    /// [-pi, pi), unbounded lengths in [-1, 1) m with a warning naming them,
+    /// uniform quaternions):
     /// shape (nq,) for n=None, else (n, nq). Row i depends on seed and i only.
     #[pyo3(signature = (n=None, seed=0))]
     fn random<'py>(
@@ -647,6 +648,30 @@ impl Robot {
                 })
             })
             .transpose()?;
+        // Lengths without limits (a prismatic joint, a floating base's
+        // position) have no range to be drawn from: say what was used.
+        let unbounded: Vec<&str> = self
+            .model
+            .variables()
+            .iter()
+            .filter(|v| {
+                v.kind == fkin::model::VariableKind::Length
+                    && !(v.lower.is_finite() && v.upper.is_finite())
+            })
+            .map(|v| v.name.as_str())
+            .collect();
+        if !unbounded.is_empty() {
+            crate::warn(
+                py,
+                &format!(
+                    "{} without limits {} drawn from [-1, 1) m; where another range matters, draw \
+                     {} yourself (or give the joint limits in the robot file)",
+                    unbounded.join(", "),
+                    if unbounded.len() == 1 { "is" } else { "are" },
+                    if unbounded.len() == 1 { "it" } else { "them" }
+                ),
+            )?;
+        }
         let nq = self.model.nq();
         let rows = n.unwrap_or(1);
         let shape: Vec<usize> = match n {

@@ -446,6 +446,18 @@ def test_a_tied_end_effector_is_noted_and_a_fixed_frames_jacobian_warns(tmp_path
     assert not J.any()
 
 
+def test_random_says_which_lengths_it_drew_without_limits(tmp_path: Path) -> None:
+    slide = fkin.POE([[0, 0, 0, 1, 0, 0]], np.eye(4))
+    with pytest.warns(UserWarning, match=r"q1 without limits is drawn from \[-1, 1\) m"):
+        Q = slide.random(100, seed=1)
+    assert (np.abs(Q) <= 1).all()
+    import warnings as w
+
+    with w.catch_warnings():
+        w.simplefilter("error")
+        fkin.robot("ur5").random(3)
+
+
 def test_shape_nan_and_name_errors() -> None:
     with pytest.raises(fkin.ShapeError, match=r"q has shape \[5\]; robot 'puma560' takes \(6,\) or \(N, 6\)"):
         PUMA.fk([0.0] * 5)
