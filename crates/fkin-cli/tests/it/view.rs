@@ -603,3 +603,28 @@ fn limit_warnings_name_the_unit_and_the_way_back() {
     assert_eq!(status, 200, "{fk}");
     assert_eq!(fk["warnings"].as_array().map(Vec::len), Some(0), "{fk}");
 }
+
+#[test]
+fn an_mjcf_robot_starts_where_fkin_pose_puts_it() {
+    // Without q, `fkin pose --mjcf` uses MuJoCo's qpos0 (the humanoid's free
+    // body 1 m up, head_z at its ref): the page and the API start there.
+    let humanoid = format!(
+        "{}/../fkin/tests/data/mjcf/humanoid.xml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let v = Viewer::start(&["--mjcf", &humanoid]);
+    let (status, model) = v.json("/api/model");
+    assert_eq!(status, 200);
+    assert_eq!(model["source"], "mjcf");
+    let (status, fk) = v.json("/api/fk?frame=torso");
+    assert_eq!(status, 200, "{fk}");
+    let expected = pose_matrix(&[
+        "pose", "--mjcf", &humanoid, "--frame", "torso", "--format", "json",
+    ]);
+    assert_eq!(fk["selected"]["matrix"], expected);
+    assert_eq!(model["neutral"], fk["q"], "{}", model["neutral"]);
+    // A parameter given twice is refused, not read as its last value.
+    let (status, body) = v.get("/api/fk?frame=torso&frame=head");
+    assert_eq!(status, 400, "{}", String::from_utf8_lossy(&body));
+    assert!(String::from_utf8_lossy(&body).contains("given twice"));
+}

@@ -57,6 +57,8 @@ pub struct State {
     pub robot_name: String,
     /// The model.
     pub model: Model,
+    /// The configuration without `q`: `fkin pose`'s (MuJoCo's qpos0 for MJCF).
+    initial: Vec<f64>,
     /// The page's view of it.
     pub scene: Scene,
     model_json: Vec<u8>,
@@ -81,14 +83,23 @@ impl State {
             "poe"
         } else if args.dh.is_some() {
             "dh"
+        } else if args.mjcf.is_some() {
+            "mjcf"
         } else {
             "builtin"
+        };
+        // As `fkin pose` without --q: MuJoCo's qpos0 for MJCF (a free body at
+        // its place, joints at their ref), else the zero configuration.
+        let initial = match &robot.mjcf {
+            Some(m) => crate::cmd::check_mjcf::qpos0(m),
+            None => robot.model.neutral(),
         };
         let mut meshes = Meshes::new(args.urdf.as_deref(), &args.package_path);
         let scene = scene::build(
             &robot.name,
             source,
             &robot.model,
+            &initial,
             robot.urdf.as_ref().map(|u| &u.document),
             &mut meshes,
         );
@@ -103,6 +114,7 @@ impl State {
         Ok(State {
             robot_name: robot.name,
             model: robot.model,
+            initial,
             model_json: doc.to_string().into_bytes(),
             scene,
             meshes,
@@ -198,15 +210,19 @@ impl State {
                     )
                 }
             };
-            match k {
-                "q" => q_text = Some(v),
-                "frame" => frame = Some(v),
+            let slot = match k {
+                "q" => &mut q_text,
+                "frame" => &mut frame,
                 _ => return Reply::error(400, format!("unknown parameter '{k}' (q, frame)")),
+            };
+            if slot.is_some() {
+                return Reply::error(400, format!("parameter '{k}' is given twice; give it once"));
             }
+            *slot = Some(v);
         }
         let model = &self.model;
         let q = match q_text {
-            None => model.neutral(),
+            None => self.initial.clone(),
             Some(t) => match crate::cmd::parse_values(&t, "q") {
                 Ok(q) => q,
                 // The command line's hint names --deg, which the API has not.

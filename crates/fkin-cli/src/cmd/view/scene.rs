@@ -72,6 +72,7 @@ pub fn build(
     name: &str,
     source: &str,
     model: &Model,
+    initial: &[f64],
     urdf: Option<&Document>,
     meshes: &mut Meshes,
 ) -> Scene {
@@ -84,10 +85,10 @@ pub fn build(
         .map(|(i, _)| i)
         .collect();
 
-    // The robot's size at the zero configuration sets the skeleton's and the
-    // frame axes' proportions.
+    // The robot's size at the configuration it is shown in first sets the
+    // skeleton's and the frame axes' proportions.
     let mut data = Data::new(model);
-    let size = match fkin::forward_kinematics_frames(model, &mut data, &model.neutral()) {
+    let size = match fkin::forward_kinematics_frames(model, &mut data, initial) {
         Ok(()) => data
             .world_from_frame()
             .iter()
@@ -150,7 +151,9 @@ pub fn build(
         "source": source,
         "size": size,
         "variables": variables,
-        "neutral": model.neutral(),
+        // Where the page starts and what its reset returns to: `fkin pose`'s
+        // configuration without --q (MuJoCo's qpos0 for MJCF).
+        "neutral": initial,
         "joints": joints,
         "frames": frame_list,
         "end_effector": model.frames()[end.0].name,
