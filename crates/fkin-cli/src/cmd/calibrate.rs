@@ -435,6 +435,13 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         outs.push(("-o", o));
     }
     if let Some(d) = &a.dh_out {
+        // A DH table file: read back with --dh, which takes TOML only.
+        if !d.to_string_lossy().to_ascii_lowercase().ends_with(".toml") && d != Path::new("-") {
+            return Err(CliError(format!(
+                "--dh-out {}: the DH table is a TOML file (read back with --dh); name it .toml",
+                d.display()
+            )));
+        }
         outs.push(("--dh-out", d));
     }
     let pending = output::prepare(&inputs, &outs)?;

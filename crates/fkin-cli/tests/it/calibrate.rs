@@ -856,3 +856,24 @@ fn a_simulated_files_header_is_the_command_that_makes_it_again() {
     assert_eq!(code, 0, "{args:?}: {err}");
     assert_eq!(std::fs::read_to_string(d.join("b.csv")).unwrap(), first);
 }
+
+#[test]
+fn a_dh_table_output_not_named_toml_is_refused_before_the_work() {
+    let d = dir("dh-out-name");
+    let out = d.join("table.urdf");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        d.join("not-read.csv").to_str().unwrap(),
+        "--dh-out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("is a TOML file (read back with --dh); name it .toml"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
