@@ -693,12 +693,13 @@ fn text_report(
     let o = &c.observability;
     s.push_str(&format!(
         "  pose set: condition number {}, O1 {}, O2 {}, O3 {}, O4 {}, O5 {}\n",
-        fkin::dh::people_number(o.condition, 2),
-        fkin::dh::people_number(o.o1, 4),
-        fkin::dh::people_number(o.o2, 6),
-        fkin::dh::people_number(o.o3, 4),
-        fkin::dh::people_number(o.o4, 6),
-        fkin::dh::people_number(o.o5, 6),
+        // Four significant digits: fixed decimals printed small indices as 0.
+        super::workspace::sig(o.condition),
+        super::workspace::sig(o.o1),
+        super::workspace::sig(o.o2),
+        super::workspace::sig(o.o3),
+        super::workspace::sig(o.o4),
+        super::workspace::sig(o.o5),
     ));
     if !c.outliers.is_empty() {
         let lines: Vec<String> = c

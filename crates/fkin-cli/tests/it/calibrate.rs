@@ -877,3 +877,32 @@ fn a_dh_table_output_not_named_toml_is_refused_before_the_work() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn the_text_reports_observability_indices_as_the_json_gives_them() {
+    let d = dir("observability");
+    let csv = d.join("pu.csv");
+    let csv = csv.to_str().unwrap();
+    let (code, _, err) = fkin(&["calibrate", "simulate", "--poses", "20", "-o", csv]);
+    assert_eq!(code, 0, "{err}");
+    let v = json_report(&["calibrate", "--measurements", csv]);
+    let (code, out, err) = fkin(&["calibrate", "--measurements", csv]);
+    assert_eq!(code, 0, "{err}");
+    let line = out.lines().find(|l| l.contains("pose set:")).unwrap();
+    for (label, key) in [("O4 ", "o4"), ("O5 ", "o5"), ("O2 ", "o2")] {
+        let text: f64 = line
+            .split(label)
+            .nth(1)
+            .unwrap()
+            .split([',', ' '])
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let json = v["observability"][key].as_f64().unwrap();
+        assert!(
+            json > 0.0 && (text / json - 1.0).abs() < 1e-3,
+            "{label}{text} vs {json}: {line}"
+        );
+    }
+}
