@@ -332,20 +332,52 @@ fn escape(s: &str, attr: bool, out: &mut String) {
     }
 }
 
-/// Writes `root` as a document, after `banner` comments; `map` gets the
-/// output offset of every element, attribute value and text with the
-/// source position it came from, in output order.
+/// The comments of a well-formed `text` outside its root element: those
+/// before it (a licence header) and those after it, which the reference
+/// writes around the root as they are.
+pub fn outer_comments(text: &str) -> (Vec<String>, Vec<String>) {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let (mut before, mut after) = (Vec::new(), Vec::new());
+    if let Ok(doc) = roxmltree::Document::parse_with_options(text, opts) {
+        let mut seen_root = false;
+        for n in doc.root().children() {
+            if n.is_element() {
+                seen_root = true;
+            } else if n.is_comment() {
+                let c = n.text().unwrap_or_default().to_string();
+                if seen_root {
+                    after.push(c)
+                } else {
+                    before.push(c)
+                }
+            }
+        }
+    }
+    (before, after)
+}
+
+/// Writes `root` as a document, after `banner` comments and the comments
+/// `outer` holds before and after it; `map` gets the output offset of
+/// every element, attribute value and text with the source position it
+/// came from, in output order.
 pub fn write_document(
     root: &Element,
     banner: &[String],
+    outer: &(Vec<String>, Vec<String>),
     out: &mut String,
     map: &mut Vec<(usize, Pos, u32)>,
 ) {
     out.push_str("<?xml version=\"1.0\" ?>\n");
-    for b in banner {
+    for b in banner.iter().chain(&outer.0) {
         let _ = writeln!(out, "<!--{b}-->");
     }
     write_element(root, "", out, map);
+    for c in &outer.1 {
+        let _ = writeln!(out, "<!--{c}-->");
+    }
 }
 
 fn write_element(e: &Element, indent: &str, out: &mut String, map: &mut Vec<(usize, Pos, u32)>) {

@@ -201,7 +201,8 @@ impl Engine {
         ];
         let mut xml = String::new();
         let mut entries = Vec::new();
-        dom::write_document(&root, &banner, &mut xml, &mut entries);
+        let outer = dom::outer_comments(&self.files[file as usize].text);
+        dom::write_document(&root, &banner, &outer, &mut xml, &mut entries);
         if xml.len() > self.options.max_output_bytes {
             return Err(XacroError {
                 kind: ErrorKind::Limit,

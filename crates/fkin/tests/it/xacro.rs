@@ -714,3 +714,30 @@ fn truncated_and_mangled_files_give_errors_not_panics() {
     }
     assert!(errors > 100, "{errors}");
 }
+
+#[test]
+fn comments_outside_the_root_are_kept_where_they_were() {
+    // A licence header before the root and a note after it, as the
+    // reference writes them: after the banner, and after the root.
+    let d = dir("outer-comments");
+    let p = write(
+        &d,
+        "robot.urdf.xacro",
+        "<?xml version=\"1.0\"?>\n<!-- licence -->\n<!-- second -->\n\
+         <robot name=\"t\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"a\"/></robot>\n\
+         <!-- trailing -->\n",
+    );
+    let xml = expand(&p, Vec::<(String, String)>::new(), &Options::default()).unwrap();
+    let lines: Vec<&str> = xml.lines().collect();
+    let banner_end = lines
+        .iter()
+        .rposition(|l| l.starts_with("<!-- ===="))
+        .unwrap();
+    assert_eq!(
+        lines[banner_end + 1..banner_end + 3],
+        ["<!-- licence -->", "<!-- second -->"],
+        "{xml}"
+    );
+    assert_eq!(lines[banner_end + 3], "<robot name=\"t\">", "{xml}");
+    assert_eq!(*lines.last().unwrap(), "<!-- trailing -->", "{xml}");
+}
