@@ -435,16 +435,19 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         outs.push(("-o", o));
     }
     if let Some(d) = &a.dh_out {
-        // A DH table file: read back with --dh, which takes TOML only.
+        outs.push(("--dh-out", d));
+    }
+    let pending = output::prepare(&inputs, &outs)?;
+    // A DH table file: read back with --dh, which takes TOML only (checked
+    // after an output over an input, the worse mistake).
+    if let Some(d) = &a.dh_out {
         if !d.to_string_lossy().to_ascii_lowercase().ends_with(".toml") && d != Path::new("-") {
             return Err(CliError(format!(
                 "--dh-out {}: the DH table is a TOML file (read back with --dh); name it .toml",
                 d.display()
             )));
         }
-        outs.push(("--dh-out", d));
     }
-    let pending = output::prepare(&inputs, &outs)?;
     let robot = a.robot.load()?;
     let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     let units = a.units.units();

@@ -906,3 +906,35 @@ fn the_text_reports_observability_indices_as_the_json_gives_them() {
         );
     }
 }
+
+#[test]
+fn a_value_beyond_any_robot_is_pointed_at_in_the_file() {
+    let d = dir("beyond");
+    let f = d.join("m.csv");
+    std::fs::write(&f, "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,0,2e6,0\n").unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("m.csv:2:15: error: a position coordinate 2e6 is beyond ±1e6"),
+        "{err}"
+    );
+    // A joint value, at its own column.
+    std::fs::write(&f, "q1,q2,q3,q4,q5,q6,x,y,z\n1e7,0,0,0,0,0,0,0,0\n").unwrap();
+    let (_, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        f.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("m.csv:2:1: error: a joint value 1e7 is beyond"),
+        "{err}"
+    );
+}

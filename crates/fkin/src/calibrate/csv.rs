@@ -300,6 +300,29 @@ fn read_table(
                 .ok()
                 .filter(|v: &f64| v.is_finite())
                 .ok_or_else(|| err(ln, column, line, format!("'{text}' is not a finite number")))?;
+            // Beyond any robot (the fit refuses it too, without the column).
+            let what = match c {
+                Col::Joint(_) => Some("a joint value"),
+                Col::P(_) => Some("a position coordinate"),
+                Col::Tool(_) => Some("a tool point coordinate"),
+                _ => None,
+            };
+            let scale = match c {
+                Col::Joint(j) if !prismatic.get(j).copied().unwrap_or(false) => ang,
+                _ => len,
+            };
+            if let Some(what) = what.filter(|_| !((v * scale).abs() <= super::MAX_MEASURED)) {
+                return Err(err(
+                    ln,
+                    column,
+                    line,
+                    format!(
+                        "{what} {text} is beyond ±{:e}; check the units (metres and radians unless \
+                         --mm or --deg) and the columns",
+                        super::MAX_MEASURED
+                    ),
+                ));
+            }
             match c {
                 Col::Joint(j) => {
                     m.q[j] = v * if prismatic.get(j).copied().unwrap_or(false) {
