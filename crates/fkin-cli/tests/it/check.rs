@@ -224,3 +224,17 @@ fn check_format_json_of_a_bad_file_is_one_object_with_the_error() {
     );
     assert!(err.starts_with("fkin: error: cannot read"), "{err}");
 }
+
+#[test]
+fn graph_of_an_mjcf_or_sdformat_file_says_how_to_draw_it() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../fkin/tests/data");
+    for file in ["mjcf/humanoid.xml", "sdf/two_link_arm_1_9.sdf"] {
+        let path = format!("{data}/{file}");
+        let (code, _, err) = fkin(&["graph", &path]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("--to urdf -o robot.urdf`), then `fkin graph robot.urdf`"),
+            "{err}"
+        );
+    }
+}
