@@ -472,8 +472,20 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         .map_err(|e| CliError(format!("{}: {e}", mpath.display())))?;
     let solve_seconds = started.elapsed().as_secs_f64();
     // A fit that still misses by millimetres is a wrong unit, joint order
-    // or frame far more often than a robot that bad.
-    if c.after.position_rms > 1e-3 {
+    // or frame far more often than a robot that bad; unless only the
+    // outliers the robust fit weighted down miss (the report lists them).
+    let inliers: Vec<calibrate::Measurement> = data
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !c.outliers.contains(i))
+        .map(|(_, m)| m.clone())
+        .collect();
+    let inlier_rms = if c.outliers.is_empty() || inliers.is_empty() {
+        c.after.position_rms
+    } else {
+        calibrate::fit_stats(&c.chain, &inliers).map_or(c.after.position_rms, |s| s.position_rms)
+    };
+    if inlier_rms > 1e-3 {
         eprintln!(
             "fkin: warning: the calibrated model still misses the measurements by {} mm RMS: check the \
              units (--mm for millimetres, --deg for joint values in degrees), the joint column order \

@@ -938,3 +938,55 @@ fn a_value_beyond_any_robot_is_pointed_at_in_the_file() {
         "{err}"
     );
 }
+
+#[test]
+fn outliers_the_fit_weighted_down_do_not_make_it_look_wrong() {
+    // One gross outlier in 12 full poses: the Huber loss finds it; the
+    // RMS over all rows (1.4 mm) is that outlier, not a unit mistake.
+    let d = dir("outlier-rms");
+    let csv = d.join("o.csv");
+    let csv = csv.to_str().unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "12",
+        "--full-pose",
+        "--seed",
+        "5",
+        "--outliers",
+        "0.1",
+        "-o",
+        csv,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--model",
+        "mdh-hayati",
+        "--measurements",
+        csv,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("outliers (weighted down by the Huber loss): line"),
+        "{out}"
+    );
+    assert!(!err.contains("still misses the measurements"), "{err}");
+    // Without the robust loss the same row is a miss, and said.
+    let (_, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--model",
+        "mdh-hayati",
+        "--measurements",
+        csv,
+        "--least-squares",
+    ]);
+    assert!(err.contains("still misses the measurements"), "{err}");
+}
