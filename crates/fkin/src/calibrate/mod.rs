@@ -696,8 +696,6 @@ fn keep_order(chain: &Chain) -> Vec<usize> {
     idx
 }
 
-/// Column scale for comparing parameters of both units: angles act through
-/// the lever arm `reach`.
 /// Takes out of `kept` the parameters that the measurements do not
 /// determine (1σ past [`plausible`], from the kept columns of `jac`, whose
 /// rows are in units of the measurements' σ), the most uncertain first;
@@ -759,6 +757,8 @@ fn plausible(p: &Param) -> f64 {
     }
 }
 
+/// Column scale for comparing parameters of both units: angles act through
+/// the lever arm `reach`.
 fn unit_scale(p: &Param, reach: f64) -> f64 {
     match p.kind {
         ParamKind::Length => 1.0,
@@ -854,14 +854,17 @@ fn identifiability(
             let weakly = weak.iter().find(|(k, _)| *k == j).map(|(_, s)| *s);
             let reason = match (chain.kind, p.group) {
                 _ if weakly.is_some() => format!(
-                    "the measurements leave it uncertain by ±{} (they see it mostly in a \
-                     combination with {}): more poses that move it, or measured orientations, \
-                     would identify it",
+                    "the measurements leave it uncertain by ±{} ({}): more poses that move it, \
+                     or measured orientations, would identify it",
                     match p.kind {
                         ParamKind::Length => format!("{:.3} m", weakly.unwrap_or(0.0)),
                         ParamKind::Angle => format!("{:.3}°", weakly.unwrap_or(0.0).to_degrees()),
                     },
-                    with.join(", ")
+                    if with.is_empty() {
+                        "they see it only in combination with the others".to_string()
+                    } else {
+                        format!("they see it mostly in a combination with {}", with.join(", "))
+                    }
                 ),
                 (ModelKind::Poe, ParamGroup::Base) => {
                     "the screws and home pose are identified in the measurement frame, so they carry the base".to_string()
