@@ -55,17 +55,6 @@ pub fn num(v: f64) -> String {
     }
 }
 
-/// A value as the user might have typed it: the shortest digits that give
-/// it back, in scientific notation when very large or small (`1e300`, not
-/// 301 digits).
-pub fn short(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
-
 /// `v` with `decimals` decimals and no negative zero (`-0.000` is `0.000`).
 pub fn fixed(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");

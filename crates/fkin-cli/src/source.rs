@@ -126,18 +126,12 @@ impl ConfigArgs {
                     vars[k].kind != fkin::model::VariableKind::Quaternion || joint_of(k) != joint
                 })
                 .unwrap_or(vars.len());
-            // Scaled by the largest component, as FK normalises it: the sum
+            // As FK normalises it (scaled by the largest component: the sum
             // of squares of 1e300 components overflows, of 1e-300 ones
-            // underflows to 0.
-            let m = q[i..end].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let norm = if m > 0.0 {
-                m * q[i..end]
-                    .iter()
-                    .map(|x| (x / m) * (x / m))
-                    .sum::<f64>()
-                    .sqrt()
-            } else {
-                0.0
+            // underflows to 0); the order of the components does not matter.
+            let norm = match q[i..end] {
+                [w, x, y, z] => fkin::math::Quaternion { w, x, y, z }.norm(),
+                _ => q[i..end].iter().map(|x| x * x).sum::<f64>().sqrt(),
             };
             if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
                 let msg = format!(

@@ -638,7 +638,7 @@ impl DhFile {
 #[cfg(feature = "toml-files")]
 /// `v` as written for people: plain, or with an exponent when it is
 /// very large or small (1e308, not 309 digits).
-fn short_number(v: f64) -> String {
+pub fn short_number(v: f64) -> String {
     if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
         format!("{v:e}")
     } else {

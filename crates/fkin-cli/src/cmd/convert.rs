@@ -244,37 +244,27 @@ fn output_format(args: &Args) -> Format {
     let (Some(ext), Some(path)) = (ext.as_deref(), &args.output) else {
         return format;
     };
-    let written = match args.to {
-        Target::Urdf => "URDF XML",
-        _ => match format {
-            Format::Text => "the text table",
-            Format::Toml => "TOML",
-            Format::Json => "JSON",
-        },
-    };
-    let fits = match args.to {
-        Target::Urdf => matches!(ext, "urdf" | "xml"),
-        _ => match format {
-            Format::Text => !matches!(ext, "toml" | "json" | "urdf" | "xml"),
-            Format::Toml => ext == "toml",
-            Format::Json => ext == "json",
-        },
+    // What is written, whether the extension says it, and the one that would.
+    let (written, fits, wanted) = match (args.to, format) {
+        (Target::Urdf, _) => ("URDF XML", matches!(ext, "urdf" | "xml"), "urdf"),
+        (_, Format::Text) => (
+            "the text table",
+            !matches!(ext, "toml" | "json" | "urdf" | "xml"),
+            "txt",
+        ),
+        (_, Format::Toml) => ("TOML", ext == "toml", "toml"),
+        (_, Format::Json) => ("JSON", ext == "json", "json"),
     };
     if !fits {
+        let also = if args.to == Target::Urdf {
+            ""
+        } else {
+            ", or give the --format its name says"
+        };
         eprintln!(
-            "fkin: warning: -o {} gets {written}, which its extension does not say; {}",
+            "fkin: warning: -o {} gets {written}, which its extension does not say; name it \
+             .{wanted}{also}",
             path.display(),
-            match args.to {
-                Target::Urdf => "name it .urdf".to_string(),
-                _ => format!(
-                    "name it .{}, or give the --format its name says",
-                    match format {
-                        Format::Text => "txt",
-                        Format::Toml => "toml",
-                        Format::Json => "json",
-                    }
-                ),
-            }
         );
     }
     format

@@ -993,7 +993,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
             } else {
                 *v
             };
-            label.push(format!("{}={}", p.text, crate::format::short(shown)));
+            label.push(format!("{}={}", p.text, fkin::dh::short_number(shown)));
         }
         let label = label.join(" ");
         let model = t.to_model().map_err(|e| format!("variant {label}: {e}"))?;
