@@ -36,7 +36,7 @@ pub fn install() {
         for p in temps().drain(..) {
             let _ = std::fs::remove_file(p);
         }
-        eprintln!("fkin: interrupted; no partial output was left");
+        warnln!("fkin: interrupted; no partial output was left");
         std::process::exit(i32::from(EXIT_INTERRUPTED));
     });
 }

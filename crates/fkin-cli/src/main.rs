@@ -5,6 +5,23 @@
 //! 130 stopped by Ctrl-C or SIGTERM (no partial output is left); a closed
 //! output pipe is not an error.
 
+/// `eprintln!` that ignores a failed write: a closed or full standard
+/// error (`fkin ... 2>&1 | head -1`) must not turn a result into a panic.
+macro_rules! warnln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
+/// `eprint!` that ignores a failed write (see [`warnln!`]).
+macro_rules! warn_print {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod cmd;
 mod format;
 mod interrupt;
@@ -169,7 +186,7 @@ fn main() -> ExitCode {
             ) {
                 e.exit();
             }
-            eprintln!("{}", one_line(&e));
+            warnln!("{}", one_line(&e));
             return ExitCode::from(2);
         }
     };
@@ -178,7 +195,7 @@ fn main() -> ExitCode {
         match fkin::xacro::parse_arg(a) {
             Some(kv) => xargs.push(kv),
             None => {
-                eprintln!("fkin: error: --xacro-arg '{a}': expected NAME:=VALUE");
+                warnln!("fkin: error: --xacro-arg '{a}': expected NAME:=VALUE");
                 return ExitCode::from(2);
             }
         }
@@ -214,7 +231,7 @@ fn main() -> ExitCode {
             .map(|(k, v)| format!("{k}:={v}"))
             .collect();
         if !given.is_empty() {
-            eprintln!(
+            warnln!(
                 "fkin: warning: {} ignored: no xacro file was read (a xacro argument sets a xacro \
                  property; a joint value is --joint NAME=VALUE or --q)",
                 given.join(" ")
@@ -225,22 +242,22 @@ fn main() -> ExitCode {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Ok(Err(e)) => {
-            eprintln!("fkin: error: writing standard output: {e}");
+            warnln!("fkin: error: writing standard output: {e}");
             ExitCode::from(2)
         }
         Err(CliError(msg)) if msg == BROKEN_PIPE => ExitCode::SUCCESS,
         // A failed write to standard output, passed up as its message.
         Err(CliError(msg)) if out.failed.as_ref() == Some(&msg) => {
-            eprintln!("fkin: error: writing standard output: {msg}");
+            warnln!("fkin: error: writing standard output: {msg}");
             ExitCode::from(2)
         }
         // Messages that carry their own `FILE:LINE:COL: error:` are shown as they are.
         Err(CliError(msg)) if msg.lines().next().is_some_and(|l| l.contains(": error: ")) => {
-            eprintln!("{msg}");
+            warnln!("{msg}");
             ExitCode::from(2)
         }
         Err(CliError(msg)) => {
-            eprintln!("fkin: error: {msg}");
+            warnln!("fkin: error: {msg}");
             ExitCode::from(2)
         }
     }

@@ -147,7 +147,7 @@ impl ConfigArgs {
                 if self.strict {
                     return Err(CliError(format!("{msg} (--strict)")));
                 }
-                eprintln!("fkin: warning: {msg}; give a unit quaternion");
+                warnln!("fkin: warning: {msg}; give a unit quaternion");
             }
             i = end;
         }
@@ -165,7 +165,7 @@ impl ConfigArgs {
                 .map(|(v, x)| format!("{} = {}", printable(&v.name), people_number(*x, 6)))
                 .collect();
             if !odd.is_empty() {
-                eprintln!(
+                warnln!(
                     "fkin: warning: {} rad {} more than a full turn (no limits to check against); \
                      if {} degrees, add --deg",
                     odd.join(", "),
@@ -208,7 +208,7 @@ impl ConfigArgs {
             } else {
                 "give a value inside the limits (--strict makes this an error)"
             };
-            eprintln!("fkin: warning: {msg}; {fix}");
+            warnln!("fkin: warning: {msg}; {fix}");
         }
         for v in model.mimic_limit_violations(&q)? {
             let angle = model.joint_id(&v.joint).is_some_and(|j| {
@@ -228,7 +228,7 @@ impl ConfigArgs {
             if self.strict {
                 return Err(CliError(format!("{msg} (--strict)")));
             }
-            eprintln!(
+            warnln!(
                 "fkin: warning: {msg}; give '{}' a value that keeps it inside",
                 printable(&v.master)
             );
@@ -360,7 +360,7 @@ impl RobotArgs {
                     .iter()
                     .filter(|w| matches!(w.kind, fkin::urdf::WarningKind::LimitOrder { .. }))
                 {
-                    eprintln!("{w}");
+                    warnln!("{w}");
                 }
             }
             return Ok(Robot {
@@ -388,7 +388,7 @@ impl RobotArgs {
                         | fkin::sdf::WarningKind::LimitOrder { .. }
                 )
             }) {
-                eprintln!("{w}");
+                warnln!("{w}");
             }
             return Ok(Robot {
                 name: sdf.name.clone(),
@@ -406,7 +406,7 @@ impl RobotArgs {
                 fkin::poe::PoeChain::from_toml_with_warnings(&text, &path.display().to_string())
                     .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
             for w in &warnings {
-                eprintln!("{w}");
+                warnln!("{w}");
             }
             let degrees = text_says_degrees(&text);
             let model = fkin::convert::poe_to_model(&chain)
@@ -647,7 +647,7 @@ pub fn read_dh_file(path: &std::path::Path) -> Result<DhFile, CliError> {
     let file = DhFile::parse(&text, &path.display().to_string())
         .map_err(|e| with_caret(&e, e.line, &e.source_line, e.column))?;
     for w in &file.warnings {
-        eprintln!("{w}");
+        warnln!("{w}");
     }
     Ok(file)
 }
@@ -748,7 +748,7 @@ pub fn read_urdf_with(
         let expansion =
             fkin::xacro::expand_str(&text, path, args, &options).map_err(|e| xacro_error(&e))?;
         for w in &expansion.warnings {
-            eprintln!("{w}");
+            warnln!("{w}");
         }
         text = expansion.xml;
         name.push_str("[xacro]");

@@ -51,7 +51,7 @@ fn median_ns(runs: usize, calls: usize, what: &str, mut f: impl FnMut(usize)) ->
         if r == 0 {
             let rest = elapsed.as_secs_f64() * (runs - 1) as f64;
             if rest > 60.0 {
-                eprintln!(
+                warnln!(
                     "fkin: note: {what}: {runs} timed runs take about {} at this rate; \
                      Ctrl-C stops it (fewer --runs, --calls or --batch end it sooner)",
                     super::about_duration(rest)

@@ -309,7 +309,7 @@ fn nominal_poe(robot: &Robot, measured: Measured) -> Result<PoeChain, CliError> 
         return Err(fail(&fkin::poe::PoeError::NotSerial(j.clone())));
     }
     if !left_out.is_empty() {
-        eprintln!(
+        warnln!(
             "fkin: note: the calibration covers the chain to '{}'; {} {} not on it and left out: \
              the files need a column for each joint on the chain (columns of the others are ignored)",
             model.frames()[tip.0].name,
@@ -486,7 +486,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         calibrate::fit_stats(&c.chain, &inliers).map_or(c.after.position_rms, |s| s.position_rms)
     };
     if inlier_rms > 1e-3 {
-        eprintln!(
+        warnln!(
             "fkin: warning: the calibrated model still misses the measurements by {} mm RMS: check the \
              units (--mm for millimetres, --deg for joint values in degrees), the joint column order \
              and the tool point",
@@ -495,13 +495,13 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     }
     if let Some(why) = c.implausible() {
         if matches!(a.model, ModelArg::Dh) {
-            eprintln!(
+            warnln!(
                 "fkin: warning: this fit is not plausible: {why}: the plain DH model is \
                  ill-conditioned where consecutive axes are nearly parallel (a UR's shoulder, \
                  elbow and wrist); use --model mdh-hayati or --model poe"
             );
         } else {
-            eprintln!(
+            warnln!(
                 "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
              millimetres, --deg for joint values in degrees), the joint column order, \
              --sigma-position, outliers (without --least-squares) and the nominal model"
@@ -515,7 +515,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         let mut distinct: Vec<&[f64]> = data.iter().map(|m| m.q.as_slice()).collect();
         distinct.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
         distinct.dedup();
-        eprintln!(
+        warnln!(
             "fkin: warning: only {} of {total} parameters are identified from {} measurements at {} \
              distinct configuration{}: the others stay nominal, and the predicted accuracy covers \
              the identified ones alone; measure at more, varied poses (`fkin calibrate select` \
@@ -580,7 +580,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                     })
                     .collect();
                 if !far.is_empty() {
-                    eprintln!(
+                    warnln!(
                         "fkin: warning: --dh-out: the calibrated axes of {} are nearly parallel, \
                          where a plain DH table is ill-conditioned. The table reproduces the \
                          calibrated chain (to {:.0e} m), but its rows are not the report's \
@@ -1106,7 +1106,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
                 .as_ref()
                 .is_some_and(|o| o.as_path() == Path::new("-"))
             {
-                eprint!("{report}");
+                warn_print!("{report}");
             } else {
                 out.write_all(report.as_bytes())?;
             }

@@ -292,7 +292,7 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
         if warnings.len() == 1 { "" } else { "s" }
     )?;
     for w in &warnings {
-        eprintln!("{w}");
+        warnln!("{w}");
     }
     Ok(())
 }

@@ -100,7 +100,7 @@ fn load_with(path: &Path, note: bool) -> Result<Robot, CliError> {
     .map_err(|e| CliError(e.with_source()))?;
     let what = unenforced(&m);
     if note && !what.is_empty() {
-        eprintln!(
+        warnln!(
             "fkin: note: {}: {what}: reported, not enforced (q is MuJoCo's qpos; see `fkin check {}`)",
             path.display(),
             path.display()
@@ -395,12 +395,12 @@ pub fn to_urdf(m: &Mjcf) -> Result<String, CliError> {
     lost.push("geoms, meshes, inertia and actuators are not written (kinematics only)".into());
     let text = fkin::urdf::writer::model_to_urdf(&m.model)
         .map_err(|e| CliError(format!("{}: {e}", printable(&m.name))))?;
-    eprintln!(
+    warnln!(
         "fkin: URDF cannot hold all of MJCF model '{}':",
         printable(&m.name)
     );
     for l in &lost {
-        eprintln!("  - {l}");
+        warnln!("  - {l}");
     }
     Ok(text)
 }

@@ -174,7 +174,7 @@ pub fn run(
         if sdf.warnings.len() == 1 { "" } else { "s" }
     )?;
     for w in &sdf.warnings {
-        eprintln!("{w}");
+        warnln!("{w}");
     }
     Ok(())
 }

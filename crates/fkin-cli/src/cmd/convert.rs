@@ -88,7 +88,7 @@ fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
     }
     if fkin::robots::dh(input).is_some() {
         if std::path::Path::new(input).exists() {
-            eprintln!(
+            warnln!(
                 "fkin: note: '{input}' is the built-in robot; to read the file of that name, give it \
                  as ./{input}"
             );
@@ -261,7 +261,7 @@ fn output_format(args: &Args) -> Format {
         } else {
             ", or give the --format its name says"
         };
-        eprintln!(
+        warnln!(
             "fkin: warning: -o {} gets {written}, which its extension does not say; name it \
              .{wanted}{also}",
             path.display(),

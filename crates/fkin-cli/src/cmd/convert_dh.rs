@@ -57,7 +57,7 @@ fn order_note(model: &Model, variables: &[usize], what: &str) {
     };
     let mut sorted = variables.to_vec();
     sorted.sort_unstable();
-    eprintln!(
+    warnln!(
         "fkin: note: the {what} take the joints in chain order, root first ({}), not in the \
          input's q order ({}): give their values in that order",
         names(variables),
@@ -94,13 +94,13 @@ pub fn run_dh(
         &ExtractOptions::default(),
     )?;
     for w in &x.warnings {
-        eprintln!("fkin: warning: {w}");
+        warnln!("fkin: warning: {w}");
     }
     order_note(model, &x.variables, "table's rows");
     let base_name = &model.frames()[base_id.0].name;
     let tip_name = &model.frames()[tip_id.0].name;
     if x.residual.is_nan() || x.residual > 1e-9 {
-        eprintln!(
+        warnln!(
             "fkin: warning: the table reproduces the model only to {} (worst entry over {} configurations)",
             fkin::dh::people_error(x.residual),
             x.samples + 1
@@ -247,7 +247,7 @@ pub fn run_poe(
     }
     let (mut chain, left_out) = PoeChain::from_model_chain(model, tip_id)?;
     if !left_out.is_empty() {
-        eprintln!(
+        warnln!(
             "fkin: note: {} not on the chain to '{}' and left out (they cannot move it); \
              the screws' variables are {}",
             match left_out.as_slice() {

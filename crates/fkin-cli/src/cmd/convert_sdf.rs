@@ -65,7 +65,7 @@ pub fn check_urdf_can_hold(sdf: &fkin::sdf::Sdf) -> Result<(), CliError> {
         ));
     }
     for n in notes {
-        eprintln!("fkin: note: {n}");
+        warnln!("fkin: note: {n}");
     }
     Ok(())
 }

@@ -81,7 +81,7 @@ pub fn default_end_effector(model: &fkin::Model) -> fkin::FrameId {
         )
     });
     if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
-        eprintln!(
+        warnln!(
             "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
             model.frames()[choice.frame.0].name,
             choice.reason
@@ -105,7 +105,7 @@ pub fn frame_or_default(
     };
     let f = &model.frames()[frame.0];
     if f.joint == fkin::JointId(0) {
-        eprintln!(
+        warnln!(
             "fkin: warning: frame '{}' has no moving joint above it: its pose does not depend on q",
             f.name
         );

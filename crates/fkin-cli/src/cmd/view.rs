@@ -61,21 +61,21 @@ pub fn run(args: &Args, out: &mut impl std::io::Write) -> CliResult {
     } else {
         warnings.len()
     }) {
-        eprintln!("fkin: warning: {w}");
+        warnln!("fkin: warning: {w}");
     }
     if warnings.len() > SHOWN + 1 {
-        eprintln!(
+        warnln!(
             "fkin: warning: … and {} more like these (the page lists them all)",
             warnings.len() - SHOWN
         );
     }
     if !assets::BUILT {
-        eprintln!("fkin: warning: {}", assets::NOT_BUILT);
+        warnln!("fkin: warning: {}", assets::NOT_BUILT);
     }
 
     let ip = args.bind.unwrap_or(IpAddr::V4(Ipv4Addr::LOCALHOST));
     if !ip.is_loopback() {
-        eprintln!(
+        warnln!(
             "fkin: warning: listening on {ip}: anyone who can reach this machine can load the \
              page, the robot model and its mesh files (use the default 127.0.0.1 to keep it local)"
         );
@@ -197,6 +197,6 @@ fn open_browser(url: &str) {
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null());
     if let Err(e) = cmd.spawn() {
-        eprintln!("fkin: warning: cannot open a browser ({e}); open {url} yourself");
+        warnln!("fkin: warning: cannot open a browser ({e}); open {url} yourself");
     }
 }

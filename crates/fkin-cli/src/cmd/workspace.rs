@@ -201,7 +201,7 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
                 "{option} {} gets a .{want} file, which its name does not say; name it .{want}",
                 path.display()
             );
-            eprintln!("fkin: warning: {w}");
+            warnln!("fkin: warning: {w}");
             warnings.push(w);
         }
     }
@@ -278,7 +278,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let heading = format!("{} workspace, frame {frame_name}", robot.name);
     write_pictures(png, svg, out, || workspace_sheet(&heading, &ws))?;
     for w in &ws.warnings {
-        eprintln!("fkin: warning: {w}");
+        warnln!("fkin: warning: {w}");
     }
     let text = match args.format {
         Format::Json => {
@@ -301,7 +301,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         }
     };
     if stdout_taken {
-        eprint!("{text}");
+        warn_print!("{text}");
     } else {
         write!(out, "{text}")?;
     }
@@ -377,7 +377,7 @@ fn build_spec(
     }
     fkin::workspace::check(model, &spec)?;
     for w in &said {
-        eprintln!("fkin: warning: {w}");
+        warnln!("fkin: warning: {w}");
     }
     Ok((spec, frame_name, said))
 }
@@ -533,7 +533,7 @@ fn sample(
         if n > 0 && elapsed >= 2.0 && !told.swap(true, std::sync::atomic::Ordering::Relaxed) {
             let total = elapsed * spec.samples as f64 / n as f64;
             if total > 60.0 {
-                eprintln!(
+                warnln!(
                     "fkin: note: {} samples take about {} at the rate so far; \
                      Ctrl-C stops the run (fewer --samples, or --until-stable TOL, end it sooner)",
                     if spec.samples >= 1_000_000 {
@@ -904,7 +904,7 @@ fn parse_set(s: &str, table: &DhTable, deg: bool) -> Result<Param, CliError> {
     }
     let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if angle && !deg && largest > std::f64::consts::TAU {
-        eprintln!(
+        warnln!(
             "fkin: warning: --set '{s}' is read in radians (up to {}°): add --deg if you meant degrees",
             fkin::dh::people_number(largest.to_degrees(), 1)
         );
@@ -1003,7 +1003,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         fkin::workspace::check(&model, &spec).map_err(|e| format!("variant {label}: {e}"))?;
         let ws = sample(args, &model, &spec, None)?;
         for w in &ws.warnings {
-            eprintln!("fkin: warning: variant {label}: {w}");
+            warnln!("fkin: warning: variant {label}: {w}");
         }
         results.push((label, ws));
     }
@@ -1105,7 +1105,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         }
     }
     if stdout_taken {
-        eprint!("{text}");
+        warn_print!("{text}");
     } else {
         write!(out, "{text}")?;
     }

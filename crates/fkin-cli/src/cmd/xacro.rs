@@ -55,7 +55,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         p.check_not_read("-o", &expansion.files)?;
     }
     for w in &expansion.warnings {
-        eprintln!("{w}");
+        warnln!("{w}");
     }
     match pending {
         Some(p) => p.write(expansion.xml.as_bytes(), out)?,

@@ -358,6 +358,28 @@ fn closed_pipe_is_not_an_error() {
     }
 }
 
+#[test]
+fn a_closed_standard_error_keeps_the_exit_code() {
+    // `fkin ... 2>&1 | head -1`: standard error closed before the first
+    // warning or error is written. That is no panic (101): an error still
+    // exits 2 and a result 0.
+    for (args, code) in [
+        (&["pose", "--q", "1,2"][..], 2),
+        (&["pose", "--nonsense"], 2),
+        (&["pose", "--q", "100,0,0,0,0,0"], 0),
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let status = Command::new(env!("CARGO_BIN_EXE_fkin"))
+            .args(args)
+            .stdout(std::process::Stdio::null())
+            .stderr(writer)
+            .status()
+            .unwrap();
+        assert_eq!(status.code(), Some(code), "{args:?}");
+    }
+}
+
 /// Modern Robotics' FKinSpace example, given as a product-of-exponentials file.
 #[test]
 fn poe_file_gives_the_modern_robotics_pose() {
