@@ -73,6 +73,28 @@ pub struct Choice {
 
 /// Chooses the end effector of `model` by the rule of the module docs.
 pub fn choose(model: &Model) -> Choice {
+    let choice = choose_marking(model, true);
+    if choice.last_joint.is_some() {
+        return choice;
+    }
+    // Every independent joint drives a gripper (a robot whose only joint
+    // moves mimic joints): those joints are then its arm.
+    let mut arm = choose_marking(model, false);
+    if let Some(j) = arm.last_joint {
+        arm.reason = format!(
+            "the frame after '{}', the end of the longest chain of moving joints ({}): every \
+             independent joint drives mimic joints, so those are taken as the arm",
+            model.joints()[j.0].name,
+            arm.arm_joints
+        );
+        return arm;
+    }
+    choice
+}
+
+/// [`choose`], with (`grippers`) or without the joints that drive a gripper
+/// left out of the arm.
+fn choose_marking(model: &Model, grippers: bool) -> Choice {
     let joints = model.joints();
     let frames = model.frames();
     let n = joints.len();
@@ -85,7 +107,8 @@ pub fn choose(model: &Model) -> Choice {
     }
     // Independent moving joints strictly above each joint, and whether any
     // moving joint lies below it.
-    let independent = |j: usize| moving(j) && joints[j].mimic.is_none();
+    // (Without gripper marking, mimic joints count as arm joints too.)
+    let independent = |j: usize| moving(j) && (joints[j].mimic.is_none() || !grippers);
     let mut above = vec![0usize; n];
     let mut moving_below = vec![false; n];
     for j in 1..n {
@@ -103,7 +126,7 @@ pub fn choose(model: &Model) -> Choice {
         let named = !moving_below[j]
             && above[j] >= NAMED_GRIPPER_AFTER
             && GRIPPER_WORDS.iter().any(|w| name.contains(w));
-        let drives_gripper = (mimicked[j] || named) && !arm_below[j];
+        let drives_gripper = grippers && (mimicked[j] || named) && !arm_below[j];
         arm[j] = independent(j) && !drives_gripper;
         let p = joints[j].parent.0;
         if p != j {
@@ -155,9 +178,11 @@ pub fn choose(model: &Model) -> Choice {
         e
     };
     let mut ends: Vec<usize> = Vec::new();
+    let mut listed = vec![false; n];
     for e in (1..n).filter(|&j| is_end[j]) {
         let h = hand(e);
-        if !ends.contains(&h) {
+        if !listed[h] {
+            listed[h] = true;
             ends.push(h);
         }
     }
@@ -172,19 +197,25 @@ pub fn choose(model: &Model) -> Choice {
             let first = above(tied[0]);
             if first.is_some() && tied.iter().all(|&j| above(j) == first) {
                 if let Some(a) = first {
-                    ends.retain(|j| !tied.contains(j));
+                    let mut is_tied = vec![false; n];
+                    for &j in &tied {
+                        is_tied[j] = true;
+                    }
+                    ends.retain(|&j| !is_tied[j]);
                     ends.insert(0, a);
                 }
             }
         }
     }
+    // The link and tool frames on each joint, in frame order.
+    let mut on_joint: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (f, frame) in frames.iter().enumerate() {
+        if matches!(frame.kind, FrameKind::Link | FrameKind::Tool) && frame.joint.0 < n {
+            on_joint[frame.joint.0].push(f);
+        }
+    }
     let tool_after = |j: usize| -> FrameId {
-        let on: Vec<usize> = (0..frames.len())
-            .filter(|&f| {
-                frames[f].joint == JointId(j)
-                    && matches!(frames[f].kind, FrameKind::Link | FrameKind::Tool)
-            })
-            .collect();
+        let on = &on_joint[j];
         if let Some(&t) = on
             .iter()
             .rev()
@@ -197,7 +228,7 @@ pub fn choose(model: &Model) -> Choice {
             (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()
         };
         let mut best: Option<(usize, f64)> = None;
-        for &f in &on {
+        for &f in on {
             let d = dist(f);
             match best {
                 Some((_, bd)) if d < bd - 1e-12 => {}
@@ -238,9 +269,14 @@ pub fn choose(model: &Model) -> Choice {
         .map(|c| frames[c.frame.0].name.as_str())
         .collect();
     if !ties.is_empty() {
+        // A handful by name: a star of thousands of limbs is not listed.
+        const NAMED: usize = 8;
+        let mut named = ties[..ties.len().min(NAMED)].join(", ");
+        if ties.len() > NAMED {
+            named.push_str(&format!(" and {} more", ties.len() - NAMED));
+        }
         reason.push_str(&format!(
-            "; as long: {} (the first in file order is taken)",
-            ties.join(", ")
+            "; as long: {named} (the first in file order is taken)"
         ));
     }
     // Each with what marked it: a joint that mimics it, or its name.

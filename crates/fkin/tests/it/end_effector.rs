@@ -231,6 +231,46 @@ fn limbs_of_a_humanoid_tie_to_the_first_and_say_so() {
 }
 
 #[test]
+fn a_star_of_many_limbs_is_chosen_in_linear_time_and_named_briefly() {
+    // 20 000 one-joint limbs on one link: the choice used to compare every
+    // limb end with every other (23 s); the tie list named all of them.
+    let limbs: String = (1..20_000)
+        .map(|i| joint(&format!("j{i}"), "revolute", "l0", &format!("l{i}"), ""))
+        .collect();
+    let m = model(&format!(
+        "<robot name=\"r\"><link name=\"l0\"/>{limbs}</robot>"
+    ));
+    let t = std::time::Instant::now();
+    let c = choose(&m);
+    // Generous: the quadratic form took seconds even in release builds.
+    assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}", t.elapsed());
+    assert_eq!(chosen(&m), "l1");
+    assert_eq!(c.candidates.len(), 19_999);
+    assert!(c.reason.contains("l2, l3"), "{}", c.reason);
+    assert!(c.reason.contains("and 19990 more"), "{}", c.reason);
+    assert!(c.reason.len() < 300, "{}", c.reason);
+}
+
+#[test]
+fn a_chain_moved_by_one_mimicked_joint_ends_at_its_last_link() {
+    // j1 drives j2..j4 (each mimics the one before): j1 would be a
+    // gripper's joint, but nothing else moves, so the chain is the arm.
+    let mimic = |m: &str| format!("<mimic joint=\"{m}\" multiplier=\"2\"/>");
+    let text = format!(
+        "<robot name=\"r\"><link name=\"l0\"/>{}{}{}{}</robot>",
+        joint("j1", "revolute", "l0", "l1", ""),
+        joint("j2", "revolute", "l1", "l2", &mimic("j1")),
+        joint("j3", "revolute", "l2", "l3", &mimic("j2")),
+        joint("j4", "revolute", "l3", "l4", &mimic("j3")),
+    );
+    let m = model(&text);
+    let c = choose(&m);
+    assert_eq!(chosen(&m), "l4");
+    assert!(!c.reason.contains("no independent"), "{}", c.reason);
+    assert!(c.reason.contains("mimic"), "{}", c.reason);
+}
+
+#[test]
 fn a_robot_that_does_not_move_gets_its_last_link() {
     let text = format!(
         "<robot name=\"r\"><link name=\"a\"/>{}</robot>",
