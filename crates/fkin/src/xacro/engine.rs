@@ -119,6 +119,9 @@ pub struct Engine {
     package_paths: Vec<PathBuf>,
     /// Arguments the file declares (`<xacro:arg>`) or reads (`$(arg)`).
     known_args: std::collections::HashSet<String>,
+    /// Non-zero while an attribute or text of the output is evaluated (not
+    /// inside an expression, where an `inf` may be compared or clamped).
+    writing: u32,
 }
 
 impl Engine {
@@ -137,6 +140,7 @@ impl Engine {
             text_bytes: 0,
             contexts: Vec::new(),
             warnings: Vec::new(),
+            writing: 0,
             package_paths,
             known_args: std::collections::HashSet::new(),
         }
@@ -366,7 +370,20 @@ impl Engine {
                 let inner = &rest[2..end];
                 let p = at(rest);
                 let v = if b[1] == b'{' {
-                    self.expression(inner, scope, p)?
+                    let v = self.expression(inner, scope, p)?;
+                    if let (Value::Float(f), true) = (&v, self.writing > 0) {
+                        if !f.is_finite() {
+                            self.warn(
+                                format!(
+                                    "'${{{inner}}}' is {}, written as xacro writes it; no URDF \
+                                     reader takes a non-finite number as a length, angle or limit",
+                                    v.to_py_str()
+                                ),
+                                Some(p),
+                            );
+                        }
+                    }
+                    v
                 } else {
                     let inner = self.eval_text(inner, scope, p)?.to_py_str();
                     Value::str(&self.substitution(&inner, scope, p)?)
@@ -409,6 +426,13 @@ impl Engine {
     }
 
     fn expression(&mut self, src: &str, scope: &ScopeRef, pos: Pos) -> R<Value> {
+        let writing = std::mem::take(&mut self.writing);
+        let v = self.expression_value(src, scope, pos);
+        self.writing = writing;
+        v
+    }
+
+    fn expression_value(&mut self, src: &str, scope: &ScopeRef, pos: Pos) -> R<Value> {
         let src = self.eval_text(src, scope, pos)?.to_py_str();
         let mut ctx = Ctx {
             eng: self,
@@ -703,7 +727,10 @@ impl Engine {
         el.attrs.retain(|a| !a.name.starts_with("xacro:"));
         for i in 0..el.attrs.len() {
             let (value, pos) = (el.attrs[i].value.clone(), el.attrs[i].pos);
-            el.attrs[i].value = self.eval_text(&value, symbols, pos)?.to_py_str();
+            self.writing += 1;
+            let v = self.eval_text(&value, symbols, pos);
+            self.writing -= 1;
+            el.attrs[i].value = v?.to_py_str();
             self.produced(el.attrs[i].value.len(), pos)?;
         }
         el.remove_attr("xmlns:xacro");
@@ -851,7 +878,10 @@ impl Engine {
                     }
                 }
                 Node::Text(t, pos) => {
-                    let v = self.eval_text(&t, symbols, pos)?.to_py_str();
+                    self.writing += 1;
+                    let v = self.eval_text(&t, symbols, pos);
+                    self.writing -= 1;
+                    let v = v?.to_py_str();
                     self.produced(v.len(), pos)?;
                     if !v.trim().is_empty() {
                         eval_comments = false;

@@ -645,6 +645,41 @@ fn unprefixed_tags_stay_and_warn() {
 }
 
 #[test]
+fn a_non_finite_number_written_out_warns_at_its_expression() {
+    // Written as xacro writes it, but said: `inf` is no URDF number. An
+    // `inf` inside an expression (a bound clamped by min) is not.
+    let d = dir("nonfinite");
+    let p = write(
+        &d,
+        "r.xacro",
+        &format!(
+            "<robot name=\"r\" {NS}>\n  <xacro:property name=\"big\" value=\"${{float('inf')}}\"/>\n  \
+             <a v=\"${{min(big, 3)}}\"/>\n  <b xyz=\"${{big}} 0 0\">${{math.nan}}</b>\n</robot>"
+        ),
+    );
+    let x = expand_document(&p, Vec::<(String, String)>::new(), &Options::default()).unwrap();
+    assert_eq!(
+        body(&x.xml),
+        r#"<robot name="r"><a v="3"></a><b xyz="inf 0 0">nan</b></robot>"#
+    );
+    let at: Vec<(usize, usize)> = x
+        .warnings
+        .iter()
+        .map(|w| {
+            let l = w.location.as_ref().unwrap();
+            (l.line, l.column)
+        })
+        .collect();
+    assert_eq!(at, [(4, 11), (4, 23)], "{:?}", x.warnings);
+    assert!(
+        x.warnings[0].message.contains("'${big}' is inf"),
+        "{:?}",
+        x.warnings
+    );
+    assert!(x.warnings[1].message.contains("is nan"), "{:?}", x.warnings);
+}
+
+#[test]
 fn env_optenv_dirname_and_call() {
     let d = dir("env");
     let p = write(
