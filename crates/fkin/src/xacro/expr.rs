@@ -1040,10 +1040,23 @@ fn percent_format(format: &str, args: &Value) -> Result<String, String> {
                 _ => break,
             }
         }
-        let width = format_digits(&mut chars)?.unwrap_or(0).min(1 << 20);
+        // Python's, up to the length of any result (no silent cut).
+        let bounded = |n: usize, what: &str| {
+            if n > MAX_LEN {
+                Err(format!(
+                    "%-format {what} {n} is beyond the {MAX_LEN} characters a result may have"
+                ))
+            } else {
+                Ok(n)
+            }
+        };
+        let width = bounded(format_digits(&mut chars)?.unwrap_or(0), "width")?;
         let precision = if chars.peek() == Some(&'.') {
             chars.next();
-            Some(format_digits(&mut chars)?.unwrap_or(0).min(1 << 10))
+            Some(bounded(
+                format_digits(&mut chars)?.unwrap_or(0),
+                "precision",
+            )?)
         } else {
             None
         };
@@ -2219,6 +2232,10 @@ mod tests {
             ("'%c%c' % (65, 'b')", "Ab"),
             ("'%.1s' % 'abc'", "a"),
             ("'%8.3e' % 1e100", "1.000e+100"),
+            ("len('%.2000f' % 1)", "2002"),
+            ("len('%2000000d' % 7)", "2000000"),
+            ("len('%.1100e' % 1)", "1106"),
+            ("('%.30f' % 0.1)[-10:]", "1115123126"),
         ] {
             assert_eq!(ev(src), want, "{src}");
         }
