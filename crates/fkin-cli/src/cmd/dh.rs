@@ -190,8 +190,37 @@ fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
     Ok(())
 }
 
+/// Largest position component and angle a `--pose` may have: beyond, a
+/// pose's error overflows or means nothing.
+const POSE_LENGTH_LIMIT: f64 = 1e6;
+const POSE_ANGLE_LIMIT: f64 = 1e6;
+
 fn parse_pose(text: &str, deg: bool) -> Result<(Transform, bool), CliError> {
     let v = super::parse_values(text, "--pose")?;
+    let position = match v.len() {
+        16 => vec![v[3], v[7], v[11]],
+        n => v[..n.min(3)].to_vec(),
+    };
+    if let Some(x) = position.iter().find(|x| x.abs() > POSE_LENGTH_LIMIT) {
+        return Err(CliError(format!(
+            "--pose '{text}': position {} m is beyond {POSE_LENGTH_LIMIT:e} m; give the position in metres",
+            fkin::dh::short_number(*x)
+        )));
+    }
+    if v.len() == 6 {
+        let limit = if deg {
+            POSE_ANGLE_LIMIT.to_degrees()
+        } else {
+            POSE_ANGLE_LIMIT
+        };
+        if let Some(a) = v[3..].iter().find(|a| a.abs() > limit) {
+            return Err(CliError(format!(
+                "--pose '{text}': angle {} is beyond {limit:e}{}; give roll, pitch and yaw within a turn or a few",
+                fkin::dh::short_number(*a),
+                if deg { "°" } else { " rad" }
+            )));
+        }
+    }
     let ang = |x: f64| if deg { x.to_radians() } else { x };
     match v.len() {
         3 => Ok((Transform::from_translation([v[0], v[1], v[2]]), false)),
@@ -350,14 +379,14 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                 "degrees": c.reading.degrees,
                 "flipped": c.reading.flipped.iter().map(|i| i + 1).collect::<Vec<_>>(),
                 "fitted": c.reading.fitted,
-                // Without orientations in the reference, rotation errors are 0
-                // because nothing was compared.
+                // Without orientations in the reference, no rotation was
+                // compared: its errors are null.
                 "oriented": d.oriented,
                 "position_error": c.position_error,
-                "rotation_error": c.rotation_error,
+                "rotation_error": d.oriented.then_some(c.rotation_error),
                 "as_labelled": {
                     "position_error": d.as_labelled.position_error,
-                    "rotation_error": d.as_labelled.rotation_error,
+                    "rotation_error": d.oriented.then_some(d.as_labelled.rotation_error),
                 },
                 "corrected": super::convert_dh::table_json(&c.table),
             });

@@ -86,7 +86,25 @@ fn detect_finds_the_convention_of_a_mislabelled_table() {
     let (_, out, _) = fkin(&[&position_only[..], &["--format", "json"]].concat());
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["oriented"], false, "{out}");
+    // Nothing compared: no number.
+    assert!(v["rotation_error"].is_null(), "{out}");
+    assert!(v["as_labelled"]["rotation_error"].is_null(), "{out}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_pose_beyond_a_physical_size_is_refused_not_an_infinite_error() {
+    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    for (pose, what) in [
+        ("1e200,0,0", "position 1e200 m is beyond 1e6 m"),
+        ("0,0,0,1e308,0,0", "angle 1e308 is beyond 1e6 rad"),
+        ("1,0,0,0,0,1,0,0,0,0,1,-1e300,0,0,0,1", "position -1e300 m"),
+    ] {
+        let (code, out, err) = fkin(&["dh", "detect", "--dh", puma, "--pose", pose]);
+        assert_eq!(code, 2, "{pose}: {out}{err}");
+        assert!(err.contains(what), "{pose}: {err}");
+        assert!(!out.contains("inf"), "{out}");
+    }
 }
 
 #[test]
