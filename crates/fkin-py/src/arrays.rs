@@ -1,6 +1,6 @@
 //! numpy in and out: float64 C-contiguous arrays are read in place, any
 //! other array-like of real numbers (floats, integers) is converted once by
-//! `numpy.ascontiguousarray`; complex, boolean, string and object arrays
+//! `numpy.require(x, "float64", "CA")`; complex, boolean, string and object arrays
 //! are a `TypeError`.
 
 use numpy::{
@@ -57,8 +57,9 @@ pub(crate) fn read_f64<'py>(
             dtype.str()?
         )));
     }
+    // C order and aligned (a view at an odd byte offset is copied too).
     let converted = numpy
-        .call_method1("ascontiguousarray", (array, "float64"))
+        .call_method1("require", (array, "float64", "CA"))
         .map_err(not_numbers)?;
     let a = converted
         .cast_into::<PyArrayDyn<f64>>()
@@ -72,6 +73,7 @@ pub(crate) fn read_f64<'py>(
 pub(crate) fn out_array<'py, T: numpy::Element>(
     out: &Bound<'py, PyAny>,
     shape: &[usize],
+    input: &[f64],
 ) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
     let py = out.py();
     let a = out.cast::<PyArrayDyn<T>>().map_err(|_| {
@@ -93,6 +95,22 @@ pub(crate) fn out_array<'py, T: numpy::Element>(
     }
     if !a.is_c_contiguous() {
         return Err(err(py, "ShapeError", "out= must be C-contiguous"));
+    }
+    // numpy's borrow checks see an overlap only through a common base
+    // object; two views of one buffer made apart (`frombuffer` twice) are
+    // caught here, by their addresses.
+    let (o0, i0) = (a.data() as usize, input.as_ptr() as usize);
+    let (o1, i1) = (
+        o0 + a.len() * std::mem::size_of::<T>(),
+        i0 + std::mem::size_of_val(input),
+    );
+    if !input.is_empty() && a.len() > 0 && o0 < i1 && i0 < o1 {
+        return Err(err(
+            py,
+            "ShapeError",
+            "out= shares memory with q: the results would overwrite the configurations being \
+             read; give out= an array of its own",
+        ));
     }
     a.try_readwrite().map_err(|e| {
         let why = if !matches!(e, numpy::BorrowError::NotWriteable) {

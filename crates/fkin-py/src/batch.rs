@@ -4,7 +4,6 @@
 //! number of threads (and an error names the first failing row whatever
 //! the thread count). The GIL is released by the callers around these.
 
-use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use fkin::batch::{Batch, BatchData, Layout};
@@ -141,6 +140,8 @@ pub(crate) enum BatchError<E> {
 
 /// Runs `f(state, q_row, out_row)` for every row: `qs` holds `rows × nq`
 /// values, `out` `rows × per_row`. Each thread's `state` comes from `init`.
+/// A row with a value that is not finite is found before anything is
+/// written, so that `out` is then left as it was (as `fk` leaves it).
 ///
 /// # Errors
 /// The lowest failing row and its error, or a pool that cannot start.
@@ -163,6 +164,16 @@ where
     debug_assert_eq!(qs.len(), rows * nq);
     debug_assert_eq!(out.len(), rows * per_row);
     let q_of = |row: usize| &qs[row * nq..(row + 1) * nq];
+    if let Some(i) = qs.iter().position(|v| !v.is_finite()) {
+        // The error of the lowest failing row, from the rows up to this
+        // one evaluated into a scratch row.
+        let bad = i / nq.max(1);
+        let mut state = init();
+        let mut scratch = vec![0.0; per_row];
+        for r in 0..=bad {
+            f(&mut state, q_of(r), &mut scratch).map_err(|e| BatchError::Row(r, e))?;
+        }
+    }
     // Rows first..first + o.len() / per_row of one chunk.
     let chunk = |state: &mut S, first: usize, o: &mut [f64]| -> Result<(), BatchError<E>> {
         for (r, o) in o.chunks_exact_mut(per_row).enumerate() {
@@ -212,9 +223,13 @@ where
 /// A new process id starts with no pools; the parent's are forgotten, not
 /// dropped (their threads do not exist in the child).
 pub(crate) fn pool(threads: Option<usize>) -> Result<Arc<rayon::ThreadPool>, String> {
-    type Pools = (u32, HashMap<usize, Arc<rayon::ThreadPool>>);
+    // The most recently used first; a scan over `threads=` values keeps at
+    // most this many pools (the others' threads end when their last call
+    // returns), not a pool of idle threads per value ever asked for.
+    const KEPT: usize = 4;
+    type Pools = (u32, Vec<(usize, Arc<rayon::ThreadPool>)>);
     static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
-    let pools = POOLS.get_or_init(|| Mutex::new((std::process::id(), HashMap::new())));
+    let pools = POOLS.get_or_init(|| Mutex::new((std::process::id(), Vec::new())));
     let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
     let pid = std::process::id();
     if pools.0 != pid {
@@ -222,14 +237,17 @@ pub(crate) fn pool(threads: Option<usize>) -> Result<Arc<rayon::ThreadPool>, Str
         pools.0 = pid;
     }
     let n = threads.unwrap_or(0);
-    if let Some(p) = pools.1.get(&n) {
-        return Ok(p.clone());
+    if let Some(i) = pools.1.iter().position(|(k, _)| *k == n) {
+        let hit = pools.1.remove(i);
+        pools.1.insert(0, hit.clone());
+        return Ok(hit.1);
     }
     let built = rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
         .map_err(|e| format!("cannot start {n} threads: {e}"))?;
     let p = Arc::new(built);
-    pools.1.insert(n, p.clone());
+    pools.1.insert(0, (n, p.clone()));
+    pools.1.truncate(KEPT);
     Ok(p)
 }

@@ -209,9 +209,9 @@ impl Robot {
         let cache = &self.cache;
         let values = qs.as_slice()?;
         let mut target = if single {
-            Poses::F32(Target::new(out, &shape)?)
+            Poses::F32(Target::new(out, &shape, values)?)
         } else {
-            Poses::F64(Target::new(out, &shape)?)
+            Poses::F64(Target::new(out, &shape, values)?)
         };
         let slice = target.values()?;
         let run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
@@ -257,9 +257,9 @@ impl Robot {
             }
             Some(_) => 1,
         };
-        let mut target = Target::new(out, &shape)?;
         let model = &*self.model;
         let values = qs.as_slice()?;
+        let mut target = Target::new(out, &shape, values)?;
         let slice = target.as_mut_slice()?;
         let mut run = || {
             batch::run_rows(
@@ -324,9 +324,10 @@ enum Target<'py, T: numpy::Element = f64> {
 }
 
 impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
-    fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize]) -> PyResult<Self> {
+    /// `input`: the values the call reads, which `out=` must not overlap.
+    fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize], input: &[f64]) -> PyResult<Self> {
         Ok(match out {
-            Some(o) => Target::Caller(o.clone(), out_array(o, shape)?),
+            Some(o) => Target::Caller(o.clone(), out_array(o, shape, input)?),
             None => Target::Fresh(fresh(shape)?, shape.to_vec()),
         })
     }
@@ -678,7 +679,7 @@ impl Robot {
             None => vec![nq],
             Some(n) => vec![n, nq],
         };
-        let mut target = Target::new(None, &shape)?;
+        let mut target = Target::new(None, &shape, &[])?;
         let model = &*self.model;
         for (i, q) in target
             .as_mut_slice()?

@@ -113,6 +113,39 @@ def test_out_fills_the_callers_array() -> None:
         PUMA.fk(Q, out=ro)
 
 
+def test_out_sharing_memory_with_q_is_refused_and_errors_leave_out_untouched() -> None:
+    # Two views of one buffer made apart (no common numpy base): the
+    # results would overwrite the rows still to be read.
+    n = 300
+    buf = bytearray(8 * n * 36)
+    q = np.frombuffer(buf, np.float64, count=n * 6).reshape(n, 6)
+    q[:] = PUMA.random(n, seed=5)
+    for call, shape in ((PUMA.fk, (n, 4, 4)), (PUMA.jacobian, (n, 6, 6)), (PUMA.positions, (n, 3))):
+        out = np.frombuffer(buf, np.float64, count=int(np.prod(shape))).reshape(shape)
+        with pytest.raises(fkin.ShapeError, match="out= shares memory with q"):
+            call(q, out=out)
+    # Memory next to q's is not an overlap.
+    after = np.frombuffer(buf, np.float64, offset=8 * n * 6, count=n * 3).reshape(n, 3)
+    np.testing.assert_array_equal(PUMA.positions(q, out=after), PUMA.positions(q.copy()))
+    # A bad row is found before anything is written.
+    Q = PUMA.random(1000, seed=6)
+    Q[500, 2] = np.nan
+    for call, shape in ((PUMA.jacobian, (1000, 6, 6)), (PUMA.manipulability, (1000,)), (PUMA.fk, (1000, 4, 4))):
+        o = np.full(shape, 7.0)
+        with pytest.raises(fkin.NonFiniteError, match="500"):
+            call(Q, out=o)
+        assert (o == 7.0).all(), call
+
+
+def test_an_unaligned_q_is_copied_not_refused() -> None:
+    Q = PUMA.random(4, seed=7)
+    raw = bytearray(8 * Q.size + 1)
+    q = np.frombuffer(raw, np.float64, offset=1, count=Q.size).reshape(Q.shape)
+    q[:] = Q
+    assert not q.flags.aligned
+    np.testing.assert_array_equal(PUMA.fk(q), PUMA.fk(Q))
+
+
 def test_float32_output_is_the_float64_output_rounded() -> None:
     Q = PUMA.random(700, seed=9)
     wide = PUMA.fk(Q, frames="all")

@@ -243,3 +243,23 @@ def test_a_forked_process_runs_batches_and_workspaces_after_its_parent_did() -> 
     with multiprocessing.get_context("fork").Pool(2) as pool:
         there = pool.map_async(_parallel_work_in_a_child, range(2)).get(timeout=60)
     assert there == [here, here]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="counts threads in /proc")
+def test_a_scan_over_thread_counts_leaves_a_bounded_number_of_threads() -> None:
+    import os
+
+    def threads_now() -> int:
+        return len(os.listdir("/proc/self/task"))
+
+    robot = fkin.robot("ur5")
+    Q = robot.random(64 * 256, seed=1)
+    for n in range(2, 41):
+        robot.fk(Q, threads=n)
+    # Kept pools: the 4 most recent sizes, at most 37 + 38 + 39 + 40 threads
+    # (a pool per size ever asked for held 819). Dropped pools' threads
+    # end soon after; allow them a moment.
+    deadline = time.monotonic() + 5.0
+    while threads_now() > 200 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert threads_now() <= 200, threads_now()

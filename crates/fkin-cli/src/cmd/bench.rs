@@ -73,6 +73,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     }
     let robot = args.robot.load()?;
     let model = &robot.model;
+    // The frame is checked before anything is timed or printed.
+    let ee = match args.batch {
+        Some(_) => Some(super::jacobian::frame(
+            model,
+            &robot.name,
+            args.frame.as_deref(),
+        )?),
+        None => None,
+    };
     let qs = fkin::random::configurations(model, 1024, 42);
     let mut data = Data::new(model);
     // Time the calls only if they succeed (an error path is not the work).
@@ -138,8 +147,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         "  (median of {} runs × {} calls, random q within limits)",
         args.runs, calls
     )?;
-    if let Some(n) = args.batch {
-        let ee = super::jacobian::frame(model, &robot.name, args.frame.as_deref())?;
+    if let (Some(n), Some(ee)) = (args.batch, ee) {
         batch(model, ee, n, args.runs, out)?;
     }
     Ok(())

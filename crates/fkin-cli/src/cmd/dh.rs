@@ -21,9 +21,10 @@ pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
     /// Output format: `text`, the table for people, or `json` (radians and
-    /// metres, as `fkin convert --to dh --format json` writes it).
-    #[arg(long, value_enum, default_value_t = Format::Text, hide_possible_values = true)]
-    format: Format,
+    /// metres, as `fkin convert --to dh --format json` writes it). Default:
+    /// `json` for `-o FILE.json`, else `text`.
+    #[arg(long, value_enum, hide_possible_values = true)]
+    format: Option<Format>,
     /// Write here instead of standard output (`-`: standard output); never
     /// over the table read.
     #[arg(long, short, value_name = "FILE")]
@@ -132,6 +133,27 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The format `fkin dh` writes: the one asked for (a `.json` file
+/// written as text is warned about), else `json` for a `.json` file.
+fn table_format(asked: Option<Format>, output: Option<&std::path::Path>) -> Format {
+    let json_file = output
+        .and_then(|p| p.extension())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    match asked {
+        Some(Format::Text) if json_file => {
+            warnln!(
+                "fkin: warning: -o {}: writing the text table into a .json file as --format text \
+                 asks (leave out --format for JSON)",
+                output.map_or(String::new(), |p| p.display().to_string())
+            );
+            Format::Text
+        }
+        Some(f) => f,
+        None if json_file => Format::Json,
+        None => Format::Text,
+    }
+}
+
 /// Runs `fkin dh` (prints the table) or its subcommand.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if let Some(Action::Detect(d)) = &args.action {
@@ -179,7 +201,7 @@ fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
             crate::format::printable(&robot.name)
         )));
     };
-    match args.format {
+    match table_format(args.format, args.output.as_deref()) {
         Format::Text => write!(out, "{table}")?,
         Format::Json => writeln!(
             out,

@@ -80,22 +80,14 @@ pub struct Args {
     /// (default: 2 × --voxel).
     #[arg(long, allow_hyphen_values = true, value_name = "SIZE")]
     dex_voxel: Option<f64>,
-    /// Bands of the direction sphere: 2·B² equal-area bins (1 to 5).
-    #[arg(
-        allow_negative_numbers = true,
-        long,
-        value_name = "B",
-        default_value_t = 4
-    )]
-    dex_bands: u32,
-    /// Coverage (fraction of direction bins) from which a voxel is dexterous.
-    #[arg(
-        long,
-        value_name = "T",
-        default_value_t = 0.5,
-        allow_hyphen_values = true
-    )]
-    dexterous_threshold: f64,
+    /// Bands of the direction sphere: 2·B² equal-area bins (1 to 5;
+    /// default 4).
+    #[arg(allow_negative_numbers = true, long, value_name = "B")]
+    dex_bands: Option<u32>,
+    /// Coverage (fraction of direction bins) from which a voxel is dexterous
+    /// (default 0.5).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    dexterous_threshold: Option<f64>,
     /// Write the position cloud as PLY (binary little-endian).
     #[arg(long, value_name = "FILE")]
     ply: Option<PathBuf>,
@@ -339,18 +331,36 @@ fn build_spec(
         overrides.push(o);
     }
     let ranges = sampling_ranges(model, &overrides)?;
+    if !(args.dexterity || force_dexterity) {
+        let given: Vec<&str> = [
+            ("--dex-voxel", args.dex_voxel.is_some()),
+            ("--dex-bands", args.dex_bands.is_some()),
+            ("--dexterous-threshold", args.dexterous_threshold.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, set)| set.then_some(name))
+        .collect();
+        if !given.is_empty() {
+            return Err(CliError(format!(
+                "{} set{} the dexterity estimate, which is off: add --dexterity",
+                given.join(", "),
+                if given.len() == 1 { "s" } else { "" }
+            )));
+        }
+    }
     let dexterity = if args.dexterity || force_dexterity {
-        let bins = DirectionBins::new(args.dex_bands).ok_or_else(|| {
+        let bands = args.dex_bands.unwrap_or(4);
+        let bins = DirectionBins::new(bands).ok_or_else(|| {
             CliError(format!(
                 "--dex-bands must be 1 to {}, got {}",
                 fkin::workspace::dexterity::MAX_BANDS,
-                args.dex_bands
+                bands
             ))
         })?;
         Some(DexteritySpec {
             factor: 2,
             bins,
-            threshold: args.dexterous_threshold,
+            threshold: args.dexterous_threshold.unwrap_or(0.5),
         })
     } else {
         None

@@ -323,3 +323,33 @@ fn detect_text_prints_errors_for_people() {
     assert_eq!(code, 0, "{err}");
     assert!(!out.contains("e0 ") && !out.contains("e0\n"), "{out}");
 }
+
+#[test]
+fn dh_to_a_json_file_writes_json_and_a_text_one_is_warned_about() {
+    let dir = std::env::temp_dir().join(format!("fkin-dh-json-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("puma.json");
+    let f = file.to_str().unwrap();
+    let (code, _, err) = fkin(&["dh", "--robot", "puma560", "-o", f]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert_eq!(v["robot"], "puma560");
+    let (code, _, err) = fkin(&["dh", "--robot", "puma560", "-o", f, "--format", "text"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("writing the text table into a .json file"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bench_checks_its_frame_before_timing_anything() {
+    let (code, out, err) = fkin(&[
+        "bench", "--robot", "ur5", "--batch", "10", "--frame", "nosuch",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no frame 'nosuch'"), "{err}");
+    assert!(out.is_empty(), "{out}");
+}

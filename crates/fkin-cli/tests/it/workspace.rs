@@ -200,6 +200,16 @@ fn bad_options_exit_2_with_a_message() {
             vec!["--dexterity", "--dexterous-threshold", "2"],
             "threshold",
         ),
+        // Dexterity settings without the estimate they set.
+        (
+            vec!["--dex-voxel", "0.07", "--dex-bands", "3"],
+            "--dex-voxel, --dex-bands set the dexterity estimate, which is off: add --dexterity",
+        ),
+        // A width that overflows, not a joint value "not finite".
+        (
+            vec!["--range", "q2=-1e308:1e308"],
+            "range of 'q2' is [-1e308, 1e308]: its width overflows",
+        ),
     ] {
         let mut all = vec!["workspace"];
         if !args.contains(&"--samples") {
@@ -211,6 +221,33 @@ fn bad_options_exit_2_with_a_message() {
         assert!(err.contains(want), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
+}
+
+#[test]
+fn a_mimic_joint_that_travels_too_far_names_its_master_variable() {
+    // j2 follows j1 with a factor of 1e308: the hint names the variable
+    // that can take a range (j1), not the mimic joint, which is none.
+    let urdf = tmp("mimic_huge.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="m"><link name="l0"/><link name="l1"/><link name="l2"/>
+<joint name="j1" type="revolute"><parent link="l0"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1" multiplier="1e308"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--samples",
+        "100",
+        "-q",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("which follows 'j1' times 1e308"), "{err}");
+    assert!(err.contains("--range j1=LO:HI"), "{err}");
+    assert!(!err.contains("--range j2"), "{err}");
 }
 
 fn no_panic(code: i32, err: &str) {

@@ -99,6 +99,16 @@ pub enum WorkspaceError {
         /// Upper end given.
         hi: f64,
     },
+    /// A range whose width `hi − lo` overflows (limits of ±1e308).
+    #[error("range of '{name}' is [{lo:e}, {hi:e}]: its width overflows; give a range of a physical size (--range {name}=LO:HI)")]
+    RangeTooWide {
+        /// Variable name.
+        name: String,
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
     /// A range override for a variable the model does not have.
     #[error("no joint variable '{name}' to set a range for; variables are: {known}")]
     UnknownVariable {
@@ -874,6 +884,13 @@ fn check_ranges(model: &Model, spec: &WorkspaceSpec) -> Result<(), WorkspaceErro
                 hi,
             });
         }
+        if !(hi - lo).is_finite() {
+            return Err(WorkspaceError::RangeTooWide {
+                name: v.name.clone(),
+                lo,
+                hi,
+            });
+        }
     }
     if model.frames().get(spec.frame.0).is_none() {
         return Err(WorkspaceError::UnknownFrame(spec.frame.0));
@@ -902,11 +919,32 @@ fn checked_bound(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceEr
                 "check the model's lengths".to_string(),
             ),
             ReachPart::Motion(j) => {
-                let j = joint(j);
-                (
-                    format!("the travel of joint '{j}' over its range"),
-                    format!("give it a range (--range {j}=LO:HI)"),
-                )
+                let name = joint(j);
+                // A mimic joint's range is its master's variable's, times
+                // its factor.
+                let var = match model.joints()[j.0].source {
+                    Source::Scalar { index, scale, .. } => model
+                        .variables()
+                        .get(index)
+                        .map(|v| (v.name.clone(), scale)),
+                    _ => None,
+                };
+                match var {
+                    Some((v, scale)) if v != name => (
+                        format!(
+                            "the travel of joint '{name}', which follows '{v}' times {scale:e}, over \
+                             its range"
+                        ),
+                        format!(
+                            "check the mimic multiplier of '{name}', or give '{v}' a smaller range \
+                             (--range {v}=LO:HI)"
+                        ),
+                    ),
+                    _ => (
+                        format!("the travel of joint '{name}' over its range"),
+                        format!("give it a range (--range {name}=LO:HI)"),
+                    ),
+                }
             }
         };
         return Err(WorkspaceError::Unbounded {
