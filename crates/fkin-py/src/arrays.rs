@@ -17,7 +17,8 @@ pub(crate) fn read_f64<'py>(
 ) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     let py = obj.py();
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        if a.is_c_contiguous() {
+        // In place only when aligned (a view at an odd byte offset is copied).
+        if a.is_c_contiguous() && (a.data() as usize).is_multiple_of(std::mem::align_of::<f64>()) {
             return a
                 .try_readonly()
                 .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")));

@@ -140,7 +140,9 @@ pub enum JacobianError {
         /// What overflowed: `"Jacobian"` or `"manipulability of …"`.
         what: String,
         /// The largest joint value, when it is large enough to be the
-        /// cause (name, value); `None` when the lengths of the model are.
+        /// cause (name, value), or a quaternion-driven joint whose
+        /// quaternion is nearly zero (joint name, norm below 1e-6: its
+        /// columns scale as 1/norm); `None` when the lengths of the model are.
         culprit: Option<(String, f64)>,
     },
     /// The [`Jacobian`] was made for a different model.
@@ -156,6 +158,10 @@ pub enum JacobianError {
 /// The end of [`JacobianError::NonFinite`]'s message.
 fn culprit_text(culprit: &Option<(String, f64)>) -> String {
     match culprit {
+        Some((name, norm)) if norm.abs() < TINY_NORM => format!(
+            ": joint '{name}' has a quaternion of norm {norm:e} where a unit one is expected, and \
+             its columns scale as 1/norm"
+        ),
         Some((name, value)) => format!(": joint '{name}' = {value:e} is too large"),
         None => ": the model's lengths are too large".to_string(),
     }
@@ -164,6 +170,9 @@ fn culprit_text(culprit: &Option<(String, f64)>) -> String {
 /// A joint value at least this large is named as the likely cause of an
 /// overflow; when every value is smaller, the model's lengths are.
 const LARGE_VALUE: f64 = 1e6;
+
+/// A quaternion of smaller norm is named as the cause of an overflow.
+const TINY_NORM: f64 = 1e-6;
 
 impl JacobianError {
     /// Names the cause of a [`JacobianError::NonFinite`] that does not yet
@@ -186,6 +195,26 @@ impl JacobianError {
 /// The entry of `q` of largest magnitude, by variable name, when it is at
 /// least [`LARGE_VALUE`] (or not finite).
 fn largest_value(model: &Model, q: &[f64]) -> Option<(String, f64)> {
+    // A nearly zero quaternion first: normalised, it is a rotation like
+    // any other, but the Jacobian's columns of its components grow as 1/norm.
+    for j in model.joints() {
+        if let (Some((at, _)), crate::model::Source::Block { start }) =
+            (j.motion.quaternion(), j.source)
+        {
+            if let Some(c) = q.get(start + at..start + at + 4) {
+                // Scaled, so that a norm of 1e-300 does not underflow.
+                let m = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let norm = if m > 0.0 {
+                    m * c.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
+                } else {
+                    0.0
+                };
+                if norm < TINY_NORM {
+                    return Some((j.name.clone(), norm));
+                }
+            }
+        }
+    }
     let (k, v) = q
         .iter()
         .copied()

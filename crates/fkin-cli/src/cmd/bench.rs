@@ -251,6 +251,7 @@ fn batch(
         "batch /s",
         w = width
     )?;
+    let mut stores_alone = None;
     for (k, (name, b, bytes, narrow)) in cases.into_iter().enumerate() {
         let b = b?;
         let mut work = BatchData::new(&b);
@@ -303,6 +304,29 @@ fn batch(
                 }
             },
         );
+        if k == 2 {
+            // What limits every frame: the same bytes stored into the same
+            // block with no kinematics (each configuration's rows in turn).
+            let per = b.values_per_configuration();
+            let stored = median_ns(
+                runs,
+                1,
+                &format!("stores of {n} configurations' frames a run"),
+                |_| {
+                    let v = black_box([1.0f64, 2.0, 3.0, 4.0]);
+                    let mut row = 0;
+                    while row < n {
+                        let rows = block.min(n - row);
+                        for c in buf[..rows * per].chunks_exact_mut(4) {
+                            c.copy_from_slice(&v);
+                        }
+                        black_box(&mut buf);
+                        row += rows;
+                    }
+                },
+            );
+            stores_alone = Some((stored.0 / n as f64, per * 8));
+        }
         let (s, t) = (single.0 / n as f64, batched.0 / n as f64);
         writeln!(
             out,
@@ -313,6 +337,13 @@ fn batch(
             s / t,
             1e9 / t,
             w = width
+        )?;
+    }
+    if let Some((ns, bytes)) = stores_alone {
+        writeln!(
+            out,
+            "  every frame's {bytes} bytes a configuration stored alone into the same block (no \
+             kinematics): {ns:.1} ns"
         )?;
     }
     Ok(())

@@ -242,3 +242,26 @@ fn an_overflowing_manipulability_is_an_error_naming_the_joint_not_nan() {
         }
     }
 }
+
+#[test]
+fn an_overflow_from_a_nearly_zero_quaternion_names_it_not_the_lengths() {
+    // Normalised, the quaternion is a rotation like any other (pose takes
+    // it with a warning); the Jacobian's quaternion columns grow as 1/norm.
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    let (code, _, err) = fkin(&[
+        "jacobian",
+        "--urdf",
+        urdf,
+        "--q",
+        "0,0,0,1e-300,0,0,0,0,0,0,0,0,0,0,0",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("joint 'float' has a quaternion of norm 1e-300"),
+        "{err}"
+    );
+    assert!(!err.contains("lengths are too large"), "{err}");
+}
