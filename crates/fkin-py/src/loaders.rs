@@ -340,6 +340,10 @@ pub(crate) fn load(
                 read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
             let mut robot = Robot::new(model, None, "URDF").with_recipe(recipe);
             robot.warnings = warnings;
+            // A default frame picked among equals is said, not only listed.
+            if let Some(note) = robot.tie_note() {
+                crate::warn(py, &note)?;
+            }
             Ok(robot)
         }
         Kind::Dh => {
@@ -366,6 +370,11 @@ pub(crate) fn load(
                     None,
                 )
             })?;
+            // Angle columns that look like the other unit change the
+            // numbers: said as fkin.DH says them.
+            for w in &warnings {
+                crate::warn(py, w)?;
+            }
             let mut robot = Robot::new(model, Some(table), "DH");
             robot.warnings = warnings;
             Ok(robot)
@@ -394,6 +403,9 @@ pub(crate) fn load(
             })?;
             let mut robot = Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain));
             robot.warnings = warnings.iter().map(|w| w.to_string()).collect();
+            for w in &robot.warnings {
+                crate::warn(py, w)?;
+            }
             Ok(robot)
         }
     }

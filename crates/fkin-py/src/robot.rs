@@ -33,12 +33,15 @@ pub(crate) struct Robot {
     pub(crate) cache: batch::Cache,
     /// What it is rebuilt from when unpickled.
     pub(crate) recipe: Recipe,
+    /// The default frame, chosen once (the choice walks the whole tree).
+    end_effector: FrameId,
 }
 
 impl Robot {
     pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
         Robot {
             cache: batch::Cache::default(),
+            end_effector: model.end_effector(),
             model: Arc::new(model),
             dh,
             source,
@@ -54,10 +57,27 @@ impl Robot {
         self
     }
 
+    /// A note when the default end effector is one of several equally long
+    /// limbs' ends (a quadruped's feet, a humanoid's hands).
+    pub(crate) fn tie_note(&self) -> Option<String> {
+        let choice = fkin::end_effector::choose(&self.model);
+        let tied = choice
+            .candidates
+            .get(1)
+            .is_some_and(|c| c.arm_joints == choice.arm_joints);
+        tied.then(|| {
+            format!(
+                "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
+                self.model.frames()[choice.frame.0].name,
+                choice.reason
+            )
+        })
+    }
+
     /// The frame called `name`, or the end effector.
     pub(crate) fn frame(&self, py: Python<'_>, name: Option<&str>) -> PyResult<FrameId> {
         let Some(name) = name else {
-            return Ok(self.model.end_effector());
+            return Ok(self.end_effector);
         };
         self.model.frame_id(name).ok_or_else(|| {
             unknown(
@@ -592,9 +612,7 @@ impl Robot {
     /// The name of the default frame of fk, positions, jacobian and workspace.
     #[getter]
     fn end_effector(&self) -> String {
-        self.model.frames()[self.model.end_effector().0]
-            .name
-            .clone()
+        self.model.frames()[self.end_effector.0].name.clone()
     }
 
     /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...),
@@ -603,18 +621,7 @@ impl Robot {
     #[getter]
     fn warnings(&self) -> Vec<String> {
         let mut all = self.warnings.clone();
-        let choice = fkin::end_effector::choose(&self.model);
-        let tied = choice
-            .candidates
-            .get(1)
-            .is_some_and(|c| c.arm_joints == choice.arm_joints);
-        if tied {
-            all.push(format!(
-                "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
-                self.model.frames()[choice.frame.0].name,
-                choice.reason
-            ));
-        }
+        all.extend(self.tie_note());
         all
     }
 
@@ -1020,10 +1027,7 @@ impl Robot {
             "mdh-hayati" | "dh" => {
                 // The robot's own table ends at its end effector; the chain
                 // to another frame is converted from its screws.
-                let own = self
-                    .dh
-                    .as_ref()
-                    .filter(|_| tip == self.model.end_effector());
+                let own = self.dh.as_ref().filter(|_| tip == self.end_effector);
                 let (table, columns, left_out) = match own {
                     Some(t) => (t.clone(), (0..nq).collect(), Vec::new()),
                     None => {
@@ -1183,7 +1187,7 @@ impl Robot {
             Some(t) => Ok(t.to_toml()),
             // A POE robot (a POE file, fkin.POE) writes its POE file.
             None if self.source == "POE" => {
-                fkin::poe::PoeChain::from_model(&self.model, self.model.end_effector())
+                fkin::poe::PoeChain::from_model(&self.model, self.end_effector)
                     .map(|c| c.to_toml())
                     .map_err(|e| err(py, "ConversionError", e.to_string()))
             }

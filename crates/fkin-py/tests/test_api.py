@@ -469,7 +469,8 @@ def test_a_tied_end_effector_is_noted_and_a_fixed_frames_jacobian_warns(tmp_path
     )
     path = tmp_path / "legs.urdf"
     path.write_text(f'<robot name="legs"><link name="body"/>{legs}</robot>')
-    robot = fkin.load(path)
+    with pytest.warns(UserWarning, match="note: end effector 'left_foot'.*as long: right_foot"):
+        robot = fkin.load(path)
     notes = [w for w in robot.warnings if w.startswith("note: end effector")]
     assert len(notes) == 1 and "frame=NAME" in notes[0] and robot.end_effector in notes[0], robot.warnings
     # One limb: no note.
@@ -477,6 +478,18 @@ def test_a_tied_end_effector_is_noted_and_a_fixed_frames_jacobian_warns(tmp_path
     with pytest.warns(UserWarning, match="frame 'body' has no moving joint above it"):
         J = robot.jacobian(np.zeros(robot.nq), frame="body")
     assert not J.any()
+
+
+def test_a_dh_file_in_the_other_unit_warns_at_load(tmp_path: Path) -> None:
+    path = tmp_path / "deg.toml"
+    path.write_text(
+        'name = "deg"\nconvention = "standard"\nangles = "radians"\n'
+        "[[joint]]\na = 0.1\nalpha = -90\nd = 0\ntheta = 0\n"
+        "[[joint]]\na = 0.1\nalpha = 0\nd = 0\ntheta = 0\n"
+    )
+    with pytest.warns(UserWarning, match="alpha"):
+        robot = fkin.load(path)
+    assert any("alpha" in w for w in robot.warnings), robot.warnings
 
 
 def test_random_says_which_lengths_it_drew_without_limits(tmp_path: Path) -> None:
