@@ -103,7 +103,14 @@ pub fn not_utf8(e: &std::string::FromUtf8Error) -> (usize, usize, String) {
     let before = String::from_utf8_lossy(&bytes[..at]);
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    let fix = if bytes.contains(&0) {
+    // UTF-16 (a Windows editor's "Unicode"): a byte-order mark, or every
+    // other byte zero in ASCII text.
+    let utf16 = bytes.starts_with(&[0xff, 0xfe])
+        || bytes.starts_with(&[0xfe, 0xff])
+        || (bytes.len() >= 4 && (bytes[1] == 0 && bytes[3] == 0 || bytes[0] == 0 && bytes[2] == 0));
+    let fix = if utf16 {
+        "this is UTF-16 text; save it as UTF-8 (e.g. iconv -f UTF-16 -t UTF-8 IN > OUT)"
+    } else if bytes.contains(&0) {
         "this is not a text file"
     } else {
         "save the file as UTF-8"
@@ -126,11 +133,21 @@ mod utf8_tests {
         let (line, column, what) = not_utf8(&e);
         assert_eq!((line, column), (2, 5));
         assert_eq!(what, "byte 0xe9 is not UTF-8 text; save the file as UTF-8");
-        let e = String::from_utf8(b"\x00\xff".to_vec()).unwrap_err();
+        let e = String::from_utf8(b"\x00\xff\x01\x00".to_vec()).unwrap_err();
         assert_eq!(
             not_utf8(&e).2,
             "byte 0xff is not UTF-8 text; this is not a text file"
         );
+        // UTF-16, little-endian with its mark and big-endian without.
+        for bytes in [&b"\xff\xfe<\x00r\x00"[..], b"\x00<\x00r\xff"] {
+            let e = String::from_utf8(bytes.to_vec()).unwrap_err();
+            assert!(
+                not_utf8(&e)
+                    .2
+                    .contains("this is UTF-16 text; save it as UTF-8"),
+                "{bytes:?}"
+            );
+        }
     }
 }
 
