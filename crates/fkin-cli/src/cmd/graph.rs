@@ -252,19 +252,22 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         None => None,
     };
     let format = output_format(args.format, args.output.as_deref())?;
-    let (_, urdf) = crate::source::read_urdf_with(&args.file, &args.package_path, false)
-        .map_err(|crate::CliError(e)| {
+    let (_, urdf) = crate::source::read_urdf_with(&args.file, &args.package_path, false).map_err(
+        |crate::CliError(e)| {
             // MJCF and SDFormat: their tree as a URDF is one command away.
             if e.contains("this is an MJCF") || e.contains("this is an SDFormat") {
+                let file = crate::source::shell_word(&args.file.display().to_string());
                 crate::CliError(format!(
-                    "{e}\ngraph draws a URDF's tree: convert it first (`fkin convert {} --to urdf -o \
-                     robot.urdf`), then `fkin graph robot.urdf`",
-                    crate::source::shell_word(&args.file.display().to_string())
+                    "{e}\ngraph draws a URDF's tree: `fkin check {file}` prints this model's tree; \
+                     for a picture, convert it first where URDF has its joint kinds (no ball \
+                     joints): `fkin convert {file} --to urdf -o robot.urdf`, then `fkin graph \
+                     robot.urdf`"
                 ))
             } else {
                 crate::CliError(e)
             }
-        })?;
+        },
+    )?;
     let text = match format {
         Format::Dot => dot(&urdf.document),
         Format::Svg => svg(&urdf.document, &urdf.tree),

@@ -233,8 +233,17 @@ fn graph_of_an_mjcf_or_sdformat_file_says_how_to_draw_it() {
         let (code, _, err) = fkin(&["graph", &path]);
         assert_eq!(code, 2, "{err}");
         assert!(
-            err.contains("--to urdf -o robot.urdf`), then `fkin graph robot.urdf`"),
+            err.contains("--to urdf -o robot.urdf`, then `fkin graph robot.urdf`"),
             "{err}"
         );
+        // A way that works whatever its joint kinds (humanoid's ball joints
+        // have no URDF form).
+        assert!(
+            err.contains(&format!("`fkin check {path}` prints")),
+            "{err}"
+        );
+        let (code, out, err) = fkin(&["check", &path]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("--["), "{out}");
     }
 }
