@@ -636,15 +636,7 @@ impl DhFile {
 }
 
 #[cfg(feature = "toml-files")]
-/// `v` as written for people: plain, or with an exponent when it is
-/// very large or small (1e308, not 309 digits).
-pub fn short_number(v: f64) -> String {
-    if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+pub use crate::math::short_number;
 
 #[cfg(feature = "toml-files")]
 /// The offset of the value of `key = value` within `span` of `text` (a
@@ -716,14 +708,21 @@ fn unit_mismatch(column: &str, values: &[(f64, usize)], degrees: bool) -> Option
         None
     } else {
         let (v, at) = values.iter().find(|(v, _)| v.abs() > TAU + 1e-9)?;
-        Some((
+        // Beyond 10⁶ rad no unit makes it an angle of a real joint.
+        let said = if v.abs() > 1e6 {
+            format!(
+                "{column} = {} under angles = \"radians\" is over 10⁵ turns, in radians or degrees: \
+                 check the value",
+                short_number(*v)
+            )
+        } else {
             format!(
                 "{column} = {} under angles = \"radians\" is {:.1}°: if the table is in degrees, write angles = \"degrees\"",
                 short_number(*v),
                 v.to_degrees()
-            ),
-            *at,
-        ))
+            )
+        };
+        Some((said, *at))
     }
 }
 

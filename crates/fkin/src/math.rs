@@ -1277,3 +1277,13 @@ mod tests {
         assert_eq!(Transform::from_matrix(&m), Err(TransformError::NotFinite));
     }
 }
+
+/// `v` as written for people: plain, or with an exponent when it is
+/// very large or small (1e308, not 309 digits).
+pub fn short_number(v: f64) -> String {
+    if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}

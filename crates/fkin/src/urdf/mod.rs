@@ -722,7 +722,7 @@ pub enum WarningKind {
     UndeclaredPrefix(String),
     /// An origin angle beyond a full turn: likely degrees where URDF
     /// wants radians.
-    #[error("rpy=\"{value}\": {angle} rad is more than a full turn; URDF angles are radians (if {angle} is in degrees, write {radians:.6})")]
+    #[error("rpy=\"{value}\": {} rad is more than a full turn; URDF angles are radians{}", crate::math::short_number(*.angle), degrees_hint(*.angle, *.radians))]
     AngleInDegrees {
         /// The attribute as written.
         value: String,
@@ -841,5 +841,18 @@ mod tests {
         for (w, &o) in locate_warnings(text, "f", raw).iter().zip(&offsets) {
             assert_eq!(w.location, index.locate("f", o), "offset {o}");
         }
+    }
+}
+
+/// The end of [`WarningKind::AngleInDegrees`]'s message: what to write if
+/// the angle is in degrees (nothing for an angle too large for either unit).
+fn degrees_hint(angle: f64, radians: f64) -> String {
+    if angle.abs() > 1e6 {
+        " (and over 10⁵ turns in degrees too: check the value)".to_string()
+    } else {
+        format!(
+            " (if {} is in degrees, write {radians:.6})",
+            crate::math::short_number(angle)
+        )
     }
 }

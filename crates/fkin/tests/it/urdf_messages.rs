@@ -369,6 +369,15 @@ fn an_origin_angle_beyond_a_full_turn_warns_that_urdf_wants_radians() {
         !w.kind.is_lenience(),
         "a valid file: not an error under --strict"
     );
+    // Too large for either unit: short, and no degrees to write.
+    let huge = text.replace("0 90 0", "1e308 0 0");
+    let parsed = urdf::parse(&huge, "r.urdf").unwrap();
+    let shown = parsed.warnings[0].to_string();
+    assert!(
+        shown.contains("1e308 rad is more than a full turn") && shown.contains("check the value"),
+        "{shown}"
+    );
+    assert!(shown.len() < 200 && !shown.contains("write"), "{shown}");
     // A full turn, or a little under, is no warning.
     for rpy in ["0 6.283185307179586 0", "-6.2 3.1 0", "0 0 0"] {
         let t = text.replace("0 90 0", rpy);
