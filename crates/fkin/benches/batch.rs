@@ -109,7 +109,9 @@ fn store_floor(bencher: divan::Bencher, kib: usize) {
         .counter(divan::counter::BytesCount::new(kib * 1024))
         .bench_local(|| {
             x += 1.0;
-            out.fill(black_box(x));
+            // The evaluation's own stores (32 bytes each with AVX2), not
+            // `fill`'s, which the generic build makes 16-byte stores.
+            fkin::batch::store_only(&mut out, black_box(x));
             black_box(&mut out);
         });
 }

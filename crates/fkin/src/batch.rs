@@ -1276,6 +1276,37 @@ impl<T: Element> pulp::NullaryFnOnce for Avx2Job<'_, T> {
     }
 }
 
+/// Writes `v` into every entry of `out` with the vector stores the
+/// evaluation uses (AVX2's 32-byte stores where the CPU has them): the
+/// stores of [`Batch::run`] without its arithmetic, which `fkin bench
+/// --batch` times as the floor of an every-frame output.
+#[doc(hidden)]
+pub fn store_only(out: &mut [f64], v: f64) {
+    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        struct Fill<'a>(&'a mut [f64], f64);
+        impl pulp::NullaryFnOnce for Fill<'_> {
+            type Output = ();
+            #[inline(always)]
+            fn call(self) {
+                fill_lanes(self.0, self.1);
+            }
+        }
+        simd.vectorize(Fill(out, v));
+        return;
+    }
+    fill_lanes(out, v);
+}
+
+#[inline(always)]
+fn fill_lanes(out: &mut [f64], v: f64) {
+    let mut groups = out.chunks_exact_mut(LANES);
+    for c in &mut groups {
+        c.copy_from_slice(&[v; LANES]);
+    }
+    groups.into_remainder().fill(v);
+}
+
 /// The instruction set the batch runs with on this CPU: `"AVX2+FMA"`,
 /// `"NEON+FMA"` or `"portable"` (always on x86-64 without the `simd`
 /// feature).
@@ -2296,6 +2327,15 @@ fn write_frame<F: MulAdd, const K: usize, T: Element>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn store_only_writes_every_entry() {
+        for n in [0, 3, 4, 10, 1001] {
+            let mut v = vec![0.0; n];
+            store_only(&mut v, 2.5);
+            assert!(v.iter().all(|&x| x == 2.5), "{n}");
+        }
+    }
 
     /// `a · b + c` in one rounding, as the AVX2 and NEON paths compute it
     /// (the standard library's `mul_add` is exact on every CPU).

@@ -313,13 +313,10 @@ fn batch(
                 1,
                 &format!("stores of {n} configurations' frames a run"),
                 |_| {
-                    let v = black_box([1.0f64, 2.0, 3.0, 4.0]);
                     let mut row = 0;
                     while row < n {
                         let rows = block.min(n - row);
-                        for c in buf[..rows * per].chunks_exact_mut(4) {
-                            c.copy_from_slice(&v);
-                        }
+                        fkin::batch::store_only(&mut buf[..rows * per], black_box(1.0));
                         black_box(&mut buf);
                         row += rows;
                     }

@@ -45,6 +45,17 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
             assert!(numbers[2] >= 0.0, "{row}");
         }
         assert!(out.contains("configurations ("), "{out}");
+        // What limits every frame: its bytes stored alone, a positive time.
+        let alone = out
+            .lines()
+            .find(|l| l.contains("stored alone into the same block"))
+            .unwrap_or_else(|| panic!("no stores-alone line in\n{out}"));
+        let ns: f64 = alone
+            .rsplit(": ")
+            .next()
+            .and_then(|t| t.trim_end_matches(" ns").parse().ok())
+            .unwrap_or_else(|| panic!("{alone}"));
+        assert!(ns > 0.0 && ns.is_finite(), "{alone}");
     }
     let (code, _, err) = fkin(&["bench", "--robot", "ur5", "--batch", "--frame", "nowhere"]);
     assert_eq!(code, 2, "{err}");
