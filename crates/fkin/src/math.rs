@@ -996,6 +996,16 @@ pub(crate) fn all_finite(xs: &[f64]) -> bool {
     acc.iter().sum::<f64>() + tail == 0.0
 }
 
+/// `v` as written for people: plain, or with an exponent when it is
+/// very large or small (1e308, not 309 digits).
+pub fn short_number(v: f64) -> String {
+    if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1275,15 +1285,5 @@ mod tests {
         let mut m = Transform::IDENTITY.to_matrix();
         m[1][3] = f64::NAN;
         assert_eq!(Transform::from_matrix(&m), Err(TransformError::NotFinite));
-    }
-}
-
-/// `v` as written for people: plain, or with an exponent when it is
-/// very large or small (1e308, not 309 digits).
-pub fn short_number(v: f64) -> String {
-    if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
     }
 }

@@ -788,6 +788,19 @@ pub enum WarningKind {
     UnresolvedResources(Vec<(String, String)>),
 }
 
+/// The end of [`WarningKind::AngleInDegrees`]'s message: what to write if
+/// the angle is in degrees (nothing for an angle too large for either unit).
+fn degrees_hint(angle: f64, radians: f64) -> String {
+    if angle.abs() > 1e6 {
+        " (and over 10⁵ turns in degrees too: check the value)".to_string()
+    } else {
+        format!(
+            " (if {} is in degrees, write {radians:.6})",
+            crate::math::short_number(angle)
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -841,18 +854,5 @@ mod tests {
         for (w, &o) in locate_warnings(text, "f", raw).iter().zip(&offsets) {
             assert_eq!(w.location, index.locate("f", o), "offset {o}");
         }
-    }
-}
-
-/// The end of [`WarningKind::AngleInDegrees`]'s message: what to write if
-/// the angle is in degrees (nothing for an angle too large for either unit).
-fn degrees_hint(angle: f64, radians: f64) -> String {
-    if angle.abs() > 1e6 {
-        " (and over 10⁵ turns in degrees too: check the value)".to_string()
-    } else {
-        format!(
-            " (if {} is in degrees, write {radians:.6})",
-            crate::math::short_number(angle)
-        )
     }
 }
