@@ -87,9 +87,9 @@ pub struct DetectArgs {
     /// finite number.
     #[arg(allow_negative_numbers = true, long, default_value_t = 1e-6, value_parser = parse_tolerance)]
     tolerance: f64,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
+    /// Output format (default: `json` for `-o FILE.json`, else `text`).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
     /// Write here instead of standard output (`-`: standard output); never
     /// over a file read.
     #[arg(long, short, value_name = "FILE")]
@@ -133,8 +133,9 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
     }
 }
 
-/// The format `fkin dh` writes: the one asked for (a `.json` file
-/// written as text is warned about), else `json` for a `.json` file.
+/// The format `fkin dh` and `fkin dh detect` write: the one asked for (a
+/// `.json` file written as text is warned about), else `json` for a
+/// `.json` file.
 fn table_format(asked: Option<Format>, output: Option<&std::path::Path>) -> Format {
     let json_file = output
         .and_then(|p| p.extension())
@@ -142,8 +143,8 @@ fn table_format(asked: Option<Format>, output: Option<&std::path::Path>) -> Form
     match asked {
         Some(Format::Text) if json_file => {
             warnln!(
-                "fkin: warning: -o {}: writing the text table into a .json file as --format text \
-                 asks (leave out --format for JSON)",
+                "fkin: warning: -o {}: writing text into a .json file as --format text asks \
+                 (leave out --format for JSON)",
                 output.map_or(String::new(), |p| p.display().to_string())
             );
             Format::Text
@@ -373,7 +374,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         ..DetectOptions::default()
     };
     let d = detect(&table, &samples, &options)?;
-    match args.format {
+    match table_format(args.format, args.output.as_deref()) {
         Format::Text => {
             writeln!(
                 out,

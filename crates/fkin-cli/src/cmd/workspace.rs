@@ -314,6 +314,12 @@ fn build_spec(
         None => [0.0; 3],
         Some(text) => {
             let v = super::parse_values(text, "--point")?;
+            if let Some(c) = v.iter().find(|c| c.abs() > 1e6) {
+                return Err(CliError(format!(
+                    "--point '{text}': {} m is beyond 1e6 m; give the point's offset from its frame in metres",
+                    fkin::dh::short_number(*c)
+                )));
+            }
             <[f64; 3]>::try_from(v.as_slice())
                 .map_err(|_| CliError(format!("--point needs 3 values (x,y,z), got {}", v.len())))?
         }

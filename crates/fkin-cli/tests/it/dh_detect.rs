@@ -338,9 +338,26 @@ fn dh_to_a_json_file_writes_json_and_a_text_one_is_warned_about() {
     let (code, _, err) = fkin(&["dh", "--robot", "puma560", "-o", f, "--format", "text"]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("writing the text table into a .json file"),
+        err.contains("writing text into a .json file"),
         "{err}"
     );
+    // dh detect picks JSON from the name too.
+    let report = dir.join("detect.json");
+    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    let (code, _, err) = fkin(&[
+        "dh",
+        "detect",
+        "--dh",
+        puma,
+        "--reference-robot",
+        "puma560",
+        "-o",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert!(v["verdict"].is_string(), "{v}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
