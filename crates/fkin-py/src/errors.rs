@@ -71,3 +71,21 @@ pub(crate) fn jacobian_err(
 pub(crate) fn model_err(py: Python<'_>, e: &fkin::ModelError) -> PyErr {
     err(py, "ModelError", e.to_string())
 }
+
+/// `OSError(errno, strerror, filename)` for an I/O error with an OS code,
+/// as Python's own `open()` raises it: the subclass (FileNotFoundError,
+/// PermissionError, …), `.errno` and `.filename` follow, and the message
+/// says the errno once. `None` for an error without a code.
+pub(crate) fn os_error(e: &std::io::Error, path: &std::path::Path) -> Option<PyErr> {
+    let code = e.raw_os_error()?;
+    let text = e.to_string();
+    let strerror = text
+        .strip_suffix(&format!(" (os error {code})"))
+        .unwrap_or(&text)
+        .to_string();
+    Some(pyo3::exceptions::PyOSError::new_err((
+        code,
+        strerror,
+        path.display().to_string(),
+    )))
+}

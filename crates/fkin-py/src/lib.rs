@@ -299,8 +299,16 @@ fn detect(
         tolerance,
         ..DetectOptions::default()
     };
-    let inner = fkin::detect::detect(dh, &samples, &options)
-        .map_err(|e| err(py, "Error", e.to_string()))?;
+    // Wrong inputs (no rows, wrong lengths) are a ShapeError, a ValueError.
+    let inner = fkin::detect::detect(dh, &samples, &options).map_err(|e| {
+        let class = match e {
+            fkin::detect::DetectError::NoSamples | fkin::detect::DetectError::Length { .. } => {
+                "ShapeError"
+            }
+            _ => "Error",
+        };
+        err(py, class, e.to_string())
+    })?;
     Ok(Detection { inner })
 }
 

@@ -77,18 +77,8 @@ fn other_xml(text: &str) -> Option<&'static str> {
 }
 
 fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {
-    let bytes = std::fs::read(path).map_err(|e| match e.raw_os_error() {
-        // OSError(errno, strerror, filename), as Python's own open() raises
-        // it: the subclass (FileNotFoundError, IsADirectoryError, …) and
-        // `.errno`, `.filename` follow.
-        Some(code) => {
-            let text = e.to_string();
-            let strerror = text
-                .strip_suffix(&format!(" (os error {code})"))
-                .unwrap_or(&text)
-                .to_string();
-            PyOSError::new_err((code, strerror, path.display().to_string()))
-        }
+    let bytes = std::fs::read(path).map_err(|e| match crate::errors::os_error(&e, path) {
+        Some(os) => os,
         None => {
             let msg = format!("cannot read '{}': {e}", path.display());
             if e.kind() == std::io::ErrorKind::NotFound {

@@ -159,16 +159,27 @@ impl Robot {
         let (rows, batched) = match shape.as_slice() {
             [n] if *n == nq => (1, false),
             [n, m] if *m == nq => (*n, true),
+            // A 0-d array, as a Python number: one joint's value.
+            [] if nq == 1 => (1, false),
             _ => {
+                let number = shape.iter().product::<usize>() == 1
+                    && (shape.is_empty()
+                        || q.is_instance_of::<pyo3::types::PyFloat>()
+                        || q.is_instance_of::<pyo3::types::PyInt>());
+                let what = if number {
+                    "q is a single number".to_string()
+                } else {
+                    format!("q has shape {shape:?}")
+                };
                 return Err(err(
                     py,
                     "ShapeError",
                     format!(
-                        "q has shape {shape:?}; robot '{}' takes ({nq},) or (N, {nq}) ({})",
+                        "{what}; robot '{}' takes ({nq},) or (N, {nq}) ({})",
                         self.model.name(),
                         self.variable_names().join(", ")
                     ),
-                ))
+                ));
             }
         };
         Ok((rows, batched, Configurations::Array(a)))
@@ -980,6 +991,28 @@ impl Robot {
                 Some(oa.as_slice()?.to_vec())
             }
         };
+        // NaN or ±inf: named by row, as fk and detect name them.
+        let per_row = [width.max(1), 3, 9];
+        let inputs = [
+            ("q", qs),
+            ("positions", ps),
+            ("orientations", rot.as_deref().unwrap_or(&[])),
+        ];
+        for ((what, values), per) in inputs.into_iter().zip(per_row) {
+            if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+                return Err(err(
+                    py,
+                    "NonFiniteError",
+                    format!(
+                        "{what}: measurement {} (row {} of the data) has a value that is not a \
+                         finite number ({})",
+                        at / per + 1,
+                        at / per,
+                        values[at]
+                    ),
+                ));
+            }
+        }
         // The chain to the frame measured; joints off it (a gripper's fingers)
         // are left out, and q's columns are taken in the chain's order, as
         // the command line does. The joints left out go in the report, not a

@@ -637,15 +637,8 @@ impl Workspace {
         };
         write().map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
-            // OSError(errno, strerror, filename): Python picks the subclass
-            // (FileNotFoundError, PermissionError, …) and the message and
-            // `.filename` name the file.
-            match e.raw_os_error() {
-                Some(code) => pyo3::exceptions::PyOSError::new_err((
-                    code,
-                    e.to_string(),
-                    path.display().to_string(),
-                )),
+            match crate::errors::os_error(&e, &path) {
+                Some(os) => os,
                 None => pyo3::exceptions::PyOSError::new_err(format!(
                     "cannot write '{}': {e}",
                     path.display()

@@ -675,6 +675,8 @@ def test_workspace_result_and_ply(tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError) as e:
         w.to_ply(missing)
     assert e.value.filename == str(missing)
+    # The errno said once, as Python's open() says it.
+    assert "os error" not in str(e.value), str(e.value)
 
 
 def test_workspace_points_are_the_fk_of_the_samples() -> None:
@@ -981,6 +983,9 @@ def test_detect_refuses_non_finite_data_and_a_bad_tolerance() -> None:
         with pytest.raises(ValueError, match="tolerance= must be a positive number"):
             fkin.detect(r, Q, P, tolerance=t)
     assert fkin.detect(r, Q, P).explained
+    # No rows: a ShapeError, which is a ValueError.
+    with pytest.raises(fkin.ShapeError, match="no reference poses"):
+        fkin.detect(r, Q[:0], P[:0])
 
 
 def test_dh_rows_in_degrees_or_millimetres_are_warned_about() -> None:
@@ -1042,3 +1047,20 @@ def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
         warn_mod.simplefilter("ignore")
         p = planar.workspace(20000, points=False)
     assert "planar, area" in repr(p) and "m^2" in repr(p), repr(p)
+
+
+def test_a_number_or_0d_array_is_one_joints_value(tmp_path: Path) -> None:
+    path = tmp_path / "one.urdf"
+    path.write_text(
+        '<robot name="one"><link name="a"/><link name="b"/>'
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+        '<origin xyz="1 0 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint></robot>'
+    )
+    one = fkin.load(path)
+    want = one.fk([0.5])
+    for q in (0.5, np.float32(0.5), np.array(0.5)):
+        np.testing.assert_allclose(one.fk(q), want, atol=1e-7)
+    with pytest.raises(fkin.ShapeError, match=r"q is a single number; robot 'ur5' takes \(6,\)"):
+        fkin.robot("ur5").fk(0.5)
+    with pytest.raises(fkin.ShapeError, match=r"q is a single number"):
+        fkin.robot("ur5").fk(np.array(0.5))

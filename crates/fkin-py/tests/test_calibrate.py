@@ -115,8 +115,13 @@ def test_bad_calibration_input_is_a_clear_error() -> None:
     # A NaN is named by its row of the arrays, with no file line.
     bad = P.copy()
     bad[5, 1] = np.nan
-    with pytest.raises(fkin.CalibrationError, match=r"measurement 6 \(row 5 of the data\) has a value that is not a finite number"):
+    # (A NonFiniteError, as fk and detect raise.)
+    with pytest.raises(fkin.NonFiniteError, match=r"positions: measurement 6 \(row 5 of the data\) has a value that is not a finite number"):
         NOMINAL.calibrate(Q, bad)
+    badq = Q.copy()
+    badq[3, 0] = np.inf
+    with pytest.raises(fkin.NonFiniteError, match=r"q: measurement 4 \(row 3"):
+        NOMINAL.calibrate(badq, P)
     # Lengths far beyond any robot are refused (they once made the SVD panic).
     with pytest.raises(fkin.CalibrationError, match="a position coordinate 1e\\+?200 is beyond"):
         NOMINAL.calibrate(Q[:2], np.full((2, 3), 1e200))

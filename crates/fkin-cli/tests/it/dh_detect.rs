@@ -337,10 +337,7 @@ fn dh_to_a_json_file_writes_json_and_a_text_one_is_warned_about() {
     assert_eq!(v["robot"], "puma560");
     let (code, _, err) = fkin(&["dh", "--robot", "puma560", "-o", f, "--format", "text"]);
     assert_eq!(code, 0, "{err}");
-    assert!(
-        err.contains("writing text into a .json file"),
-        "{err}"
-    );
+    assert!(err.contains("writing text into a .json file"), "{err}");
     // dh detect picks JSON from the name too.
     let report = dir.join("detect.json");
     let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
