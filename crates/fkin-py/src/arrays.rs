@@ -69,6 +69,17 @@ pub(crate) fn read_f64<'py>(
         .map_err(|e| err(py, "ShapeError", format!("{what}: {e}")))
 }
 
+/// The first value that is not finite (NaN, ±inf) among `inputs`, each
+/// `(name, values, values per row)`: its input's name, row and value.
+pub(crate) fn first_non_finite<'a>(
+    inputs: &[(&'a str, &[f64], usize)],
+) -> Option<(&'a str, usize, f64)> {
+    inputs.iter().find_map(|&(what, values, per)| {
+        let at = values.iter().position(|v| !v.is_finite())?;
+        Some((what, at / per.max(1), values[at]))
+    })
+}
+
 /// The caller's `out=` array: of element type `T`, C-contiguous,
 /// writeable, of exactly `shape`.
 pub(crate) fn out_array<'py, T: numpy::Element>(

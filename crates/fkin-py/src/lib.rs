@@ -262,18 +262,14 @@ fn detect(
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
     // NaN or ±inf: named by row, as fk names them.
     let per_pose = if orientation { 16 } else { 3 };
-    for (what, values, per) in [("q", qv, n), ("poses", pv, per_pose)] {
-        if let Some(at) = values.iter().position(|v| !v.is_finite()) {
-            return Err(err(
-                py,
-                "NonFiniteError",
-                format!(
-                    "{what}: row {} has a value that is not finite ({})",
-                    at / per.max(1),
-                    values[at]
-                ),
-            ));
-        }
+    if let Some((what, row, v)) =
+        crate::arrays::first_non_finite(&[("q", qv, n), ("poses", pv, per_pose)])
+    {
+        return Err(err(
+            py,
+            "NonFiniteError",
+            format!("{what}: row {row} has a value that is not finite ({v})"),
+        ));
     }
     let mut samples = Vec::with_capacity(rows);
     for i in 0..rows {

@@ -332,7 +332,7 @@ pub(crate) fn load(
             robot.warnings = warnings;
             // A default frame picked among equals is said, not only listed.
             if let Some(note) = robot.tie_note() {
-                crate::warn(py, &note)?;
+                crate::warn(py, note)?;
             }
             Ok(robot)
         }

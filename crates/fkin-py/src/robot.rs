@@ -33,15 +33,30 @@ pub(crate) struct Robot {
     pub(crate) cache: batch::Cache,
     /// What it is rebuilt from when unpickled.
     pub(crate) recipe: Recipe,
-    /// The default frame, chosen once (the choice walks the whole tree).
+    /// The default frame, chosen once (the choice walks the whole tree),
+    /// and the note when it was tied with other limbs' ends.
     end_effector: FrameId,
+    tie_note: Option<String>,
 }
 
 impl Robot {
     pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
+        let choice = fkin::end_effector::choose(&model);
+        let tied = choice
+            .candidates
+            .get(1)
+            .is_some_and(|c| c.arm_joints == choice.arm_joints);
+        let tie_note = tied.then(|| {
+            format!(
+                "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
+                model.frames()[choice.frame.0].name,
+                choice.reason
+            )
+        });
         Robot {
             cache: batch::Cache::default(),
-            end_effector: model.end_effector(),
+            end_effector: choice.frame,
+            tie_note,
             model: Arc::new(model),
             dh,
             source,
@@ -59,19 +74,8 @@ impl Robot {
 
     /// A note when the default end effector is one of several equally long
     /// limbs' ends (a quadruped's feet, a humanoid's hands).
-    pub(crate) fn tie_note(&self) -> Option<String> {
-        let choice = fkin::end_effector::choose(&self.model);
-        let tied = choice
-            .candidates
-            .get(1)
-            .is_some_and(|c| c.arm_joints == choice.arm_joints);
-        tied.then(|| {
-            format!(
-                "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
-                self.model.frames()[choice.frame.0].name,
-                choice.reason
-            )
-        })
+    pub(crate) fn tie_note(&self) -> Option<&str> {
+        self.tie_note.as_deref()
     }
 
     /// The frame called `name`, or the end effector.
@@ -632,7 +636,7 @@ impl Robot {
     #[getter]
     fn warnings(&self) -> Vec<String> {
         let mut all = self.warnings.clone();
-        all.extend(self.tie_note());
+        all.extend(self.tie_note().map(str::to_string));
         all
     }
 
@@ -992,26 +996,20 @@ impl Robot {
             }
         };
         // NaN or ±inf: named by row, as fk and detect name them.
-        let per_row = [width.max(1), 3, 9];
-        let inputs = [
-            ("q", qs),
-            ("positions", ps),
-            ("orientations", rot.as_deref().unwrap_or(&[])),
-        ];
-        for ((what, values), per) in inputs.into_iter().zip(per_row) {
-            if let Some(at) = values.iter().position(|v| !v.is_finite()) {
-                return Err(err(
-                    py,
-                    "NonFiniteError",
-                    format!(
-                        "{what}: measurement {} (row {} of the data) has a value that is not a \
-                         finite number ({})",
-                        at / per + 1,
-                        at / per,
-                        values[at]
-                    ),
-                ));
-            }
+        if let Some((what, row, v)) = crate::arrays::first_non_finite(&[
+            ("q", qs, width),
+            ("positions", ps, 3),
+            ("orientations", rot.as_deref().unwrap_or(&[]), 9),
+        ]) {
+            return Err(err(
+                py,
+                "NonFiniteError",
+                format!(
+                    "{what}: measurement {} (row {row} of the data) has a value that is not a \
+                     finite number ({v})",
+                    row + 1
+                ),
+            ));
         }
         // The chain to the frame measured; joints off it (a gripper's fingers)
         // are left out, and q's columns are taken in the chain's order, as

@@ -198,17 +198,12 @@ fn largest_value(model: &Model, q: &[f64]) -> Option<(String, f64)> {
     // A nearly zero quaternion first: normalised, it is a rotation like
     // any other, but the Jacobian's columns of its components grow as 1/norm.
     for j in model.joints() {
-        if let (Some((at, _)), crate::model::Source::Block { start }) =
+        if let (Some((at, order)), crate::model::Source::Block { start }) =
             (j.motion.quaternion(), j.source)
         {
-            if let Some(c) = q.get(start + at..start + at + 4) {
-                // Scaled, so that a norm of 1e-300 does not underflow.
-                let m = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let norm = if m > 0.0 {
-                    m * c.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
-                } else {
-                    0.0
-                };
+            if q.len() >= start + at + 4 {
+                // Scaled by its largest component: 1e-300 does not underflow.
+                let norm = order.read(q, start + at).norm();
                 if norm < TINY_NORM {
                     return Some((j.name.clone(), norm));
                 }

@@ -314,9 +314,10 @@ fn build_spec(
         None => [0.0; 3],
         Some(text) => {
             let v = super::parse_values(text, "--point")?;
-            if let Some(c) = v.iter().find(|c| c.abs() > 1e6) {
+            let max = fkin::workspace::MAX_REACH;
+            if let Some(c) = v.iter().find(|c| c.abs() > max) {
                 return Err(CliError(format!(
-                    "--point '{text}': {} m is beyond 1e6 m; give the point's offset from its frame in metres",
+                    "--point '{text}': {} m is beyond {max:e} m; give the point's offset from its frame in metres",
                     fkin::dh::short_number(*c)
                 )));
             }

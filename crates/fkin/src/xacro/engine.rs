@@ -425,6 +425,15 @@ impl Engine {
         Ok(Value::str(&s))
     }
 
+    /// An attribute or text of the output, evaluated (a non-finite number
+    /// written into it is warned about, see [`Engine::eval_text`]).
+    fn eval_output(&mut self, text: &str, scope: &ScopeRef, pos: Pos) -> R<String> {
+        self.writing += 1;
+        let v = self.eval_text(text, scope, pos);
+        self.writing -= 1;
+        Ok(v?.to_py_str())
+    }
+
     fn expression(&mut self, src: &str, scope: &ScopeRef, pos: Pos) -> R<Value> {
         let writing = std::mem::take(&mut self.writing);
         let v = self.expression_value(src, scope, pos);
@@ -727,10 +736,7 @@ impl Engine {
         el.attrs.retain(|a| !a.name.starts_with("xacro:"));
         for i in 0..el.attrs.len() {
             let (value, pos) = (el.attrs[i].value.clone(), el.attrs[i].pos);
-            self.writing += 1;
-            let v = self.eval_text(&value, symbols, pos);
-            self.writing -= 1;
-            el.attrs[i].value = v?.to_py_str();
+            el.attrs[i].value = self.eval_output(&value, symbols, pos)?;
             self.produced(el.attrs[i].value.len(), pos)?;
         }
         el.remove_attr("xmlns:xacro");
@@ -878,10 +884,7 @@ impl Engine {
                     }
                 }
                 Node::Text(t, pos) => {
-                    self.writing += 1;
-                    let v = self.eval_text(&t, symbols, pos);
-                    self.writing -= 1;
-                    let v = v?.to_py_str();
+                    let v = self.eval_output(&t, symbols, pos)?;
                     self.produced(v.len(), pos)?;
                     if !v.trim().is_empty() {
                         eval_comments = false;
