@@ -35,12 +35,9 @@ where
     }
 }
 
-/// A forward-kinematics error; `row` is the configuration's index in a batch.
-pub(crate) fn fk_err(py: Python<'_>, e: &FkError, row: Option<usize>) -> PyErr {
-    let at = match row {
-        Some(r) => format!("configuration {r}: "),
-        None => String::new(),
-    };
+/// A forward-kinematics error; `at` names the configuration in a batch
+/// (`"configuration 5: "`), empty for one configuration.
+pub(crate) fn fk_err(py: Python<'_>, e: &FkError, at: &str) -> PyErr {
     let class = match e {
         FkError::ConfigurationLength { .. } => "ShapeError",
         FkError::NonFinite { .. } | FkError::NonFiniteResult { .. } => "NonFiniteError",
@@ -52,15 +49,10 @@ pub(crate) fn fk_err(py: Python<'_>, e: &FkError, row: Option<usize>) -> PyErr {
 }
 
 /// A Jacobian error (only forward-kinematics failures are expected here).
-pub(crate) fn jacobian_err(
-    py: Python<'_>,
-    e: &fkin::jacobian::JacobianError,
-    row: Option<usize>,
-) -> PyErr {
+pub(crate) fn jacobian_err(py: Python<'_>, e: &fkin::jacobian::JacobianError, at: &str) -> PyErr {
     match e {
-        fkin::jacobian::JacobianError::Fk(fk) => fk_err(py, fk, row),
+        fkin::jacobian::JacobianError::Fk(fk) => fk_err(py, fk, at),
         fkin::jacobian::JacobianError::NonFinite { .. } => {
-            let at = row.map_or_else(String::new, |r| format!("configuration {r}: "));
             err(py, "NonFiniteError", format!("{at}{e}"))
         }
         other => err(py, "Error", other.to_string()),

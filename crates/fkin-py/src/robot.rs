@@ -118,12 +118,14 @@ impl Robot {
         Ok(ids)
     }
 
-    /// `q` as configurations: `(rows, batched, values)`; a dict sets joints by
-    /// name on top of the neutral configuration.
+    /// `q` as configurations: `(rows, batch shape, values)`, the batch shape
+    /// being `q`'s leading dimensions (none for one configuration; `rows` is
+    /// their product); a dict sets joints by name on top of the neutral
+    /// configuration.
     fn configurations<'py>(
         &self,
         q: &Bound<'py, PyAny>,
-    ) -> PyResult<(usize, bool, Configurations<'py>)> {
+    ) -> PyResult<(usize, Vec<usize>, Configurations<'py>)> {
         let py = q.py();
         let nq = self.model.nq();
         // numpy reads None as NaN: say what it is instead.
@@ -156,15 +158,21 @@ impl Robot {
                     };
                     err(py, class, e.to_string())
                 })?;
-            return Ok((1, false, Configurations::Owned(values)));
+            return Ok((1, Vec::new(), Configurations::Owned(values)));
         }
         let a = read_f64(q, "q")?;
         let shape = a.shape().to_vec();
-        let (rows, batched) = match shape.as_slice() {
-            [n] if *n == nq => (1, false),
-            [n, m] if *m == nq => (*n, true),
+        let (rows, lead) = match shape.as_slice() {
+            [n] if *n == nq => (1, Vec::new()),
+            // Any number of batch dimensions, as numpy broadcasts: (N, nq),
+            // (A, B, nq), … The array is C-contiguous, so its rows are in
+            // the order of the flattened batch. The product cannot overflow:
+            // numpy bounds an array's size by isize::MAX.
+            [lead @ .., m] if *m == nq && !lead.is_empty() => {
+                (lead.iter().product(), lead.to_vec())
+            }
             // A 0-d array, as a Python number: one joint's value.
-            [] if nq == 1 => (1, false),
+            [] if nq == 1 => (1, Vec::new()),
             _ => {
                 let number = shape.iter().product::<usize>() == 1
                     && (shape.is_empty()
@@ -179,14 +187,14 @@ impl Robot {
                     py,
                     "ShapeError",
                     format!(
-                        "{what}; robot '{}' takes ({nq},) or (N, {nq}) ({})",
+                        "{what}; robot '{}' takes ({nq},), (N, {nq}) or (..., {nq}) ({})",
                         self.model.name(),
                         self.variable_names().join(", ")
                     ),
                 ));
             }
         };
-        Ok((rows, batched, Configurations::Array(a)))
+        Ok((rows, lead, Configurations::Array(a)))
     }
 
     fn variable_names(&self) -> Vec<&str> {
@@ -228,11 +236,8 @@ impl Robot {
             (_, Some(fs)) => (self.frame_list(py, fs)?, true),
             (f, None) => (vec![self.frame(py, f)?], false),
         };
-        let (rows, batched, qs) = self.configurations(q)?;
-        let mut shape = Vec::with_capacity(4);
-        if batched {
-            shape.push(rows);
-        }
+        let (rows, lead, qs) = self.configurations(q)?;
+        let mut shape = lead.clone();
         if many {
             shape.push(ids.len());
         }
@@ -251,7 +256,7 @@ impl Robot {
         let slice = target.values()?;
         let run = || batch::forward(model, cache, values, rows, &ids, output, slice, threads);
         let result = if rows > 1 { py.detach(run) } else { run() };
-        result.map_err(|e| batch_err(py, e, batched, |py, e, row| fk_err(py, &e, row)))?;
+        result.map_err(|e| batch_err(py, e, &lead, |py, e, at| fk_err(py, &e, at)))?;
         target.finish(py)
     }
 
@@ -279,12 +284,9 @@ impl Robot {
                 ),
             )?;
         }
-        let (rows, batched, qs) = self.configurations(q)?;
+        let (rows, lead, qs) = self.configurations(q)?;
         let nv = jacobian::nv(&self.model);
-        let mut shape = Vec::with_capacity(3);
-        if batched {
-            shape.push(rows);
-        }
+        let mut shape = lead.clone();
         let per_row = match part {
             None => {
                 shape.extend([6, nv]);
@@ -325,8 +327,8 @@ impl Robot {
             )
         };
         let result = if rows > 1 { py.detach(run) } else { run() };
-        result.map_err(|e| batch_err(py, e, batched, |py, e, row| jacobian_err(py, &e, row)))?;
-        if part.is_some() && !batched && out.is_none() {
+        result.map_err(|e| batch_err(py, e, &lead, |py, e, at| jacobian_err(py, &e, at)))?;
+        if part.is_some() && lead.is_empty() && out.is_none() {
             let value = target.as_mut_slice()?[0];
             return Ok(pyo3::types::PyFloat::new(py, value).into_any());
         }
@@ -509,16 +511,37 @@ pub(crate) fn unsigned(name: &str, v: i128) -> PyResult<u64> {
     })
 }
 
-/// A batch error as an exception; rows are named only for batched input.
+/// A batch error as an exception; rows are named only for batched input,
+/// by their index in `q`'s batch shape `lead`.
 fn batch_err<E>(
     py: Python<'_>,
     e: BatchError<E>,
-    batched: bool,
-    map: impl Fn(Python<'_>, E, Option<usize>) -> PyErr,
+    lead: &[usize],
+    map: impl Fn(Python<'_>, E, &str) -> PyErr,
 ) -> PyErr {
     match e {
-        BatchError::Row(row, e) => map(py, e, batched.then_some(row)),
+        BatchError::Row(row, e) => map(py, e, &row_label(row, lead)),
         BatchError::Threads(msg) => err(py, "Error", msg),
+    }
+}
+
+/// `"configuration 5: "` for row 5 of an `(N, nq)` batch, `"configuration
+/// (1, 2): "` for the row at `q[1, 2]` of an `(A, B, nq)` one, and nothing
+/// for one configuration.
+fn row_label(row: usize, lead: &[usize]) -> String {
+    match lead {
+        [] => String::new(),
+        [_] => format!("configuration {row}: "),
+        _ => {
+            let mut index = vec![0; lead.len()];
+            let mut rest = row;
+            for (i, &n) in index.iter_mut().zip(lead).rev() {
+                *i = rest % n.max(1);
+                rest /= n.max(1);
+            }
+            let index: Vec<String> = index.iter().map(usize::to_string).collect();
+            format!("configuration ({}): ", index.join(", "))
+        }
     }
 }
 
@@ -710,15 +733,15 @@ impl Robot {
             .enumerate()
         {
             let mut rng = SplitMix64::for_index(seed, i as u64);
-            uniform_configuration(model, &mut rng, &mut q[..nq])
-                .map_err(|e| fk_err(py, &e, None))?;
+            uniform_configuration(model, &mut rng, &mut q[..nq]).map_err(|e| fk_err(py, &e, ""))?;
         }
         target.finish(py)
     }
 
     /// Poses `world_from_frame` as 4x4 float64 matrices.
     ///
-    /// q: shape (nq,) -> (4, 4); (N, nq) -> (N, 4, 4); or a dict of joint
+    /// q: shape (nq,) -> (4, 4); (N, nq) -> (N, 4, 4), any batch shape
+    /// (..., nq) -> (..., 4, 4); or a dict of joint
     /// names (others neutral). frame: a frame name (default: the end
     /// effector); frames: "all" or a list of names -> (..., F, 4, 4).
     /// out: a C-contiguous array of the result's shape and dtype to fill.
@@ -740,7 +763,7 @@ impl Robot {
         self.forward(py, q, frame, frames, Output::Pose, out, threads, dtype)
     }
 
-    /// Frame origins in the base frame: (3,) for one q, (N, 3) for a batch,
+    /// Frame origins in the base frame: (3,) for one q, (..., 3) for a batch,
     /// (..., F, 3) with frames=. dtype: float64 (default) or float32.
     #[pyo3(signature = (q, frame=None, *, frames=None, out=None, threads=None, dtype=None))]
     #[allow(clippy::too_many_arguments)]
@@ -758,7 +781,7 @@ impl Robot {
     }
 
     /// The frame Jacobian, rows [v; w] (linear velocity, then angular), one
-    /// column per velocity degree of freedom: (6, nv), or (N, 6, nv).
+    /// column per velocity degree of freedom: (6, nv), or (..., 6, nv).
     ///
     /// reference: "aligned" (twist at the frame origin in base axes; Pinocchio
     /// LOCAL_WORLD_ALIGNED, the geometric Jacobian), "space" (at the base
@@ -782,7 +805,7 @@ impl Robot {
     /// rows chosen by axes ("trans", the default as on the command line: a
     /// measure in metres; "rot"; "all", Robotics Toolbox's default, which
     /// mixes metres and radians; with fewer joints than rows, the product
-    /// of the singular values): a float, or (N,) for a batch.
+    /// of the singular values): a float, or q's batch shape (N,), (A, B), ….
     #[pyo3(signature = (q, frame=None, *, axes="trans", out=None, threads=None))]
     fn manipulability<'py>(
         &self,

@@ -80,7 +80,7 @@ pub(crate) fn ranges(d: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64
 fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
     let class = match e {
         WorkspaceError::UnknownVariable { .. } => "UnknownNameError",
-        WorkspaceError::Fk(fk) => return crate::errors::fk_err(py, fk, None),
+        WorkspaceError::Fk(fk) => return crate::errors::fk_err(py, fk, ""),
         _ => "WorkspaceError",
     };
     err(py, class, e.to_string())

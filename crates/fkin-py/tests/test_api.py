@@ -77,6 +77,38 @@ def test_shapes_and_dtypes_of_fk_positions_jacobian() -> None:
     np.testing.assert_array_equal(PUMA.fk(Q, "link3"), PUMA.fk(Q, frames="all")[:, 3])
 
 
+def test_any_batch_shape_is_the_flat_batch_reshaped() -> None:
+    """q of shape (A, B, nq) gives (A, B, ...) results equal, bit for bit,
+    to the (A*B, nq) batch reshaped; errors name the row by its index."""
+    Q = PUMA.random(24, seed=5)
+    G = Q.reshape(2, 3, 4, 6)
+    for name, frames_kw in (("fk", {}), ("fk", {"frames": "all"}), ("positions", {}), ("positions", {"frames": ["link2", "link6"]})):
+        flat = getattr(PUMA, name)(Q, **frames_kw)
+        got = getattr(PUMA, name)(G, **frames_kw)
+        assert got.shape == (2, 3, 4) + flat.shape[1:], (name, frames_kw)
+        np.testing.assert_array_equal(got, flat.reshape(got.shape))
+    np.testing.assert_array_equal(PUMA.jacobian(G), PUMA.jacobian(Q).reshape(2, 3, 4, 6, 6))
+    np.testing.assert_array_equal(PUMA.manipulability(G), PUMA.manipulability(Q).reshape(2, 3, 4))
+    out = np.empty((2, 3, 4, 4, 4))
+    assert PUMA.fk(G, out=out) is out
+    np.testing.assert_array_equal(out, PUMA.fk(Q).reshape(out.shape))
+    with pytest.raises(fkin.ShapeError, match=r"out= has shape \[24, 4, 4\], expected \[2, 3, 4, 4, 4\]"):
+        PUMA.fk(G, out=np.empty((24, 4, 4)))
+    assert PUMA.fk(np.zeros((0, 5, 6))).shape == (0, 5, 4, 4)
+    # A float32 batch of any shape, and the row named by its numpy index.
+    assert PUMA.fk(G, dtype=np.float32).shape == (2, 3, 4, 4, 4)
+    bad = G.copy()
+    bad[1, 2, 3, 4] = np.nan
+    for threads in (1, 2):
+        with pytest.raises(fkin.NonFiniteError, match=r"configuration \(1, 2, 3\): joint value 5 \('q5'\) is not finite"):
+            PUMA.fk(bad, threads=threads)
+        with pytest.raises(fkin.NonFiniteError, match=r"configuration \(1, 2, 3\): "):
+            PUMA.jacobian(bad, threads=threads)
+    # A batch of one dimension still names the row by its number.
+    with pytest.raises(fkin.NonFiniteError, match=r"configuration 23: "):
+        PUMA.fk(bad.reshape(24, 6))
+
+
 def test_inputs_of_any_layout_and_dtype_give_the_same_result() -> None:
     Q = PUMA.random(8, seed=2)
     want = PUMA.fk(Q)
@@ -505,10 +537,10 @@ def test_random_says_which_lengths_it_drew_without_limits(tmp_path: Path) -> Non
 
 
 def test_shape_nan_and_name_errors() -> None:
-    with pytest.raises(fkin.ShapeError, match=r"q has shape \[5\]; robot 'puma560' takes \(6,\) or \(N, 6\)"):
+    with pytest.raises(fkin.ShapeError, match=r"q has shape \[5\]; robot 'puma560' takes \(6,\), \(N, 6\) or \(\.\.\., 6\)"):
         PUMA.fk([0.0] * 5)
-    with pytest.raises(fkin.ShapeError):
-        PUMA.fk(np.zeros((2, 3, 6)))
+    with pytest.raises(fkin.ShapeError, match=r"q has shape \[2, 3, 5\]"):
+        PUMA.fk(np.zeros((2, 3, 5)))
     with pytest.raises(TypeError, match="q is None; give 6 joint values"):
         PUMA.fk(None)
     Q = PUMA.random(2000, seed=0)
