@@ -125,8 +125,10 @@ def test_bad_calibration_input_is_a_clear_error() -> None:
     # Lengths far beyond any robot are refused (they once made the SVD panic).
     with pytest.raises(fkin.CalibrationError, match="a position coordinate 1e\\+?200 is beyond"):
         NOMINAL.calibrate(Q[:2], np.full((2, 3), 1e200))
-    with pytest.raises(fkin.CalibrationError, match="at most 1e3"):
+    with pytest.raises(fkin.CalibrationError, match="from 1e-12 to 1e3"):
         NOMINAL.calibrate(Q, P, sigma_position=1e300)
+    with pytest.raises(fkin.CalibrationError, match="from 1e-12 to 1e3"):
+        NOMINAL.calibrate(Q, P, sigma_position=1e-300)
     # Orientations that are no rotations are refused.
     with pytest.raises(fkin.CalibrationError, match="is not a rotation"):
         NOMINAL.calibrate(Q, P, 2.0 * np.broadcast_to(np.eye(3), (10, 3, 3)))

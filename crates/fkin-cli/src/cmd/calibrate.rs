@@ -205,7 +205,11 @@ struct SelectArgs {
     model: ModelArg,
     #[command(flatten)]
     units: UnitArgs,
-    /// Write the chosen poses here (CSV with q1..qN; `-`: standard output).
+    /// Write the chosen poses here (CSV with q1..qN; `-`: standard output,
+    /// the report then going to standard error). Without it the CSV follows
+    /// the text report; the JSON report holds the poses instead (`poses`,
+    /// one row of joint values each, and `chosen`, their 0-based indices
+    /// among the candidates).
     #[arg(long, short, value_name = "FILE.csv")]
     output: Option<PathBuf>,
     /// Report format.
@@ -450,6 +454,40 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     }
     let robot = a.robot.load()?;
     let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
+    // What URDF cannot describe (a helical joint) is known from the nominal
+    // chain: say so before the fit, not after it.
+    let nominal_urdf = fkin::convert::poe_to_model(&chain.to_poe())
+        .map_err(|e| e.to_string())
+        .and_then(|m| fkin::urdf::writer::model_to_urdf(&m).map_err(|e| e.to_string()));
+    if let (Err(e), Some(o)) = (
+        &nominal_urdf,
+        a.output
+            .iter()
+            .find(|o| o.to_string_lossy().to_ascii_lowercase().ends_with(".urdf")),
+    ) {
+        return Err(CliError(format!(
+            "-o {}: {e}; write the calibrated robot as a POE file instead (-o NAME.toml)",
+            o.display()
+        )));
+    }
+    if a.dh_out.is_some() && chain.to_dh_table().is_none() {
+        if let Err(e) = fkin::convert::poe_to_dh(&chain.to_poe(), fkin::dh::Convention::Modified) {
+            return Err(CliError(format!(
+                "--dh-out: the chain has no DH table ({e}); write the calibrated robot with -o \
+                 FILE.toml{}",
+                if nominal_urdf.is_ok() {
+                    " or FILE.urdf"
+                } else {
+                    ""
+                }
+            )));
+        }
+    }
+    let other_outputs = if nominal_urdf.is_ok() {
+        "use -o FILE.toml or FILE.urdf"
+    } else {
+        "use -o FILE.toml"
+    };
     let units = a.units.units();
     let data = read_measurements(mpath, &robot, &chain, units)?;
     let validation = match &a.validate {
@@ -548,15 +586,17 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         let table = match c.chain.to_dh_table() {
             Some(t) => t,
             None => {
-                let x = fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified).map_err(|e| {
-                    CliError(format!(
-                        "--dh-out: the calibrated chain has no DH table ({e}); use -o FILE.toml or FILE.urdf"
-                    ))
-                })?;
+                let x = fkin::convert::poe_to_dh(&poe, fkin::dh::Convention::Modified).map_err(
+                    |e| {
+                        CliError(format!(
+                            "--dh-out: the calibrated chain has no DH table ({e}); {other_outputs}"
+                        ))
+                    },
+                )?;
                 if !(x.residual < 1e-9) {
                     return Err(CliError(format!(
                         "--dh-out: the DH table of the calibrated chain reproduces it only to {:e}; \
-                         use -o FILE.toml or FILE.urdf",
+                         {other_outputs}",
                         x.residual
                     )));
                 }
@@ -767,8 +807,9 @@ fn stats_json(s: &FitStats) -> Value {
         "count": s.count,
         "position_rms_m": s.position_rms,
         "position_max_m": s.position_max,
-        "rotation_rms_rad": s.rotation_rms,
-        "rotation_max_rad": s.rotation_max,
+        // Without an orientation measured, a 0 would read as a perfect fit.
+        "rotation_rms_rad": if s.oriented > 0 { json!(s.rotation_rms) } else { Value::Null },
+        "rotation_max_rad": if s.oriented > 0 { json!(s.rotation_max) } else { Value::Null },
     })
 }
 
@@ -1087,8 +1128,14 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
             )
         }
         Format::Json => {
+            // The chosen poses themselves go into the report: standard output
+            // then holds one JSON document, and random candidates, which no
+            // file lists, can be read back.
+            let poses: Vec<&[f64]> = chosen.iter().map(|m| m.q.as_slice()).collect();
             let mut t = serde_json::to_string_pretty(&json!({
                 "chosen": s.indices,
+                "joints": chain.joint_names,
+                "poses": poses,
                 "candidates": candidates.len(),
                 "rank": s.rank,
                 "condition_number": num(o.condition),
@@ -1113,7 +1160,9 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
         }
         None => {
             out.write_all(report.as_bytes())?;
-            out.write_all(csv.as_bytes())?;
+            if a.format == Format::Text {
+                out.write_all(csv.as_bytes())?;
+            }
         }
     }
     Ok(())

@@ -524,7 +524,22 @@ fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
         "1e300",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("at most 1e3"), "{err}");
+    assert!(err.contains("from 1e-12 to 1e3"), "{err}");
+    // So small a σ that the normalised residuals overflow: refused by name
+    // (it was "the fit diverged … check the units").
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        sim,
+        "--sigma-position=1e-300",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("from 1e-12 to 1e3") && err.contains("1e-300"),
+        "{err}"
+    );
     // Metres and radians read as millimetres and degrees: a fit, and a
     // warning that it is not to be believed; the right units: none.
     let (code, _, err) = fkin(&[
@@ -989,4 +1004,231 @@ fn outliers_the_fit_weighted_down_do_not_make_it_look_wrong() {
         "--least-squares",
     ]);
     assert!(err.contains("still misses the measurements"), "{err}");
+}
+
+#[test]
+fn the_base_correction_is_from_the_nominal_base_and_rotations_unmeasured_are_null() {
+    // Exact measurements of the Puma with its base moved 1 mm along x,
+    // fitted from the nominal table: the registration finds the 1 mm, and
+    // the report says so (it said 0, the fit's increments after the
+    // registration, while the written table moved the base 1 mm).
+    let d = dir("base");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let table = |base: &str| {
+        format!(
+            "name = \"p\"\nconvention = \"modified\"\nangles = \"degrees\"\nlengths = \"metres\"\n{base}\
+             [[joint]]\nalpha = 0\na = 0\nd = 0\n[[joint]]\nalpha = -90\na = 0\nd = 0\n\
+             [[joint]]\nalpha = 0\na = 0.4318\nd = 0.1491\n[[joint]]\nalpha = -90\na = 0.0203\nd = 0.4331\n\
+             [[joint]]\nalpha = 90\na = 0\nd = 0\n[[joint]]\nalpha = -90\na = 0\nd = 0\n"
+        )
+    };
+    std::fs::write(d.join("nominal.toml"), table("")).unwrap();
+    std::fs::write(
+        d.join("moved.toml"),
+        table("[base]\nxyz = [0.001, 0, 0]\nrpy = [0, 0, 0]\n"),
+    )
+    .unwrap();
+    for (csv, full) in [("full.csv", true), ("positions.csv", false)] {
+        let mut args = vec![
+            "calibrate",
+            "simulate",
+            "--dh",
+            "MOVED",
+            "--errors",
+            "0",
+            "--angle-errors",
+            "0",
+            "--frame-errors",
+            "0",
+            "--noise",
+            "0",
+            "--angle-noise",
+            "0",
+            "--poses",
+            "30",
+            "-o",
+            "OUT",
+        ];
+        if full {
+            args.push("--full-pose");
+        }
+        let (moved, out) = (p("moved.toml"), p(csv));
+        let args: Vec<&str> = args
+            .iter()
+            .map(|&a| match a {
+                "MOVED" => moved.as_str(),
+                "OUT" => out.as_str(),
+                a => a,
+            })
+            .collect();
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 0, "{err}");
+        let v = json_report(&[
+            "calibrate",
+            "--dh",
+            &p("nominal.toml"),
+            "--model",
+            "mdh-hayati",
+            "--measurements",
+            &out,
+        ]);
+        let base: Vec<(&str, f64, f64)> = v["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["name"].as_str().unwrap().starts_with("base "))
+            .map(|p| {
+                (
+                    p["name"].as_str().unwrap(),
+                    p["correction"].as_f64().unwrap(),
+                    p["value"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        assert_eq!(base.len(), 6, "{v}");
+        for (name, correction, value) in base {
+            let want = if name == "base x" { 1e-3 } else { 0.0 };
+            assert!(
+                (correction - want).abs() < 1e-12 && (value - want).abs() < 1e-12,
+                "{csv}: {name} {correction} (now {value})"
+            );
+        }
+        let rotation = &v["fit"]["calibrated"]["rotation_rms_rad"];
+        assert_eq!(rotation.is_null(), !full, "{csv}: {v}");
+    }
+    // σ beyond the bounds in a row is pointed at, with its column.
+    let csv = std::fs::read_to_string(d.join("positions.csv")).unwrap();
+    let mut lines: Vec<String> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(String::from)
+        .collect();
+    lines[0].push_str(",sigma");
+    for l in &mut lines[1..] {
+        l.push_str(",1e-5");
+    }
+    lines[3] = lines[3].replace(",1e-5", ",1e4");
+    std::fs::write(d.join("sigma.csv"), lines.join("\n") + "\n").unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--dh",
+        &p("nominal.toml"),
+        "--measurements",
+        &p("sigma.csv"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let column = lines[3].rfind(',').unwrap() + 2;
+    assert!(
+        err.starts_with(&format!(
+            "{}:4:{column}: error: σ must be a positive number from 1e-12 to 1e3 m, got 1e4 (check the units",
+            p("sigma.csv")
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn select_as_json_is_one_document_holding_the_chosen_poses() {
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "ur5",
+        "--random",
+        "60",
+        "--select",
+        "5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let poses = v["poses"].as_array().unwrap();
+    assert_eq!(poses.len(), 5, "{v}");
+    assert!(
+        poses.iter().all(|q| q.as_array().unwrap().len() == 6),
+        "{v}"
+    );
+    assert_eq!(v["joints"].as_array().unwrap().len(), 6, "{v}");
+    assert_eq!(v["chosen"].as_array().unwrap().len(), 5, "{v}");
+    // The text report is followed by the CSV, as before.
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "ur5",
+        "--random",
+        "60",
+        "--select",
+        "5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.split(',').all(|v| v.parse::<f64>().is_ok()))
+            .count(),
+        5,
+        "{out}"
+    );
+}
+
+#[test]
+fn outputs_a_helical_joint_cannot_take_are_refused_before_the_fit() {
+    let d = dir("helical");
+    let p = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let sdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/sdf/screw_1_9.sdf"
+    );
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--sdf",
+        sdf,
+        "--poses",
+        "20",
+        "-o",
+        &p("m.csv"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--sdf",
+        sdf,
+        "--measurements",
+        &p("m.csv"),
+        "-o",
+        &p("c.urdf"),
+        "-o",
+        &p("c.toml"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    // Refused by option and with the fix, before the fit (whose warnings
+    // came first before), and nothing written.
+    assert!(
+        err.starts_with(&format!(
+            "fkin: error: -o {}: joint 'thread' is helical, which URDF cannot describe; write the \
+             calibrated robot as a POE file instead (-o NAME.toml)",
+            p("c.urdf")
+        )),
+        "{err}"
+    );
+    assert!(!d.join("c.urdf").exists() && !d.join("c.toml").exists());
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--sdf",
+        sdf,
+        "--measurements",
+        &p("m.csv"),
+        "--dh-out",
+        &p("c.dh.toml"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("fkin: error: --dh-out: the chain has no DH table")
+            && err
+                .trim_end()
+                .ends_with("write the calibrated robot with -o FILE.toml"),
+        "{err}"
+    );
 }

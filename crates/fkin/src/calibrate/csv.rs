@@ -336,18 +336,33 @@ fn read_table(
                 Col::Quat(k) => quat[k] = v,
                 Col::Tool(k) => tool[k] = v * len,
                 Col::Sigma | Col::SigmaRot => {
-                    if !(v > 0.0) {
+                    let (s, unit) = if c == Col::Sigma {
+                        (v * len, "m")
+                    } else {
+                        (v * ang, "rad")
+                    };
+                    // The fit's own bounds, checked here with the column.
+                    if !(v > 0.0) || !(super::MIN_SIGMA..=super::MAX_SIGMA).contains(&s) {
                         return Err(err(
                             ln,
                             column,
                             line,
-                            format!("σ must be positive, got {text}"),
+                            format!(
+                                "σ must be a positive number from {:e} to {:e} {unit}, got {text}{}",
+                                super::MIN_SIGMA,
+                                super::MAX_SIGMA,
+                                if v > 0.0 && s > super::MAX_SIGMA {
+                                    " (check the units: metres and radians unless --mm or --deg)"
+                                } else {
+                                    ""
+                                }
+                            ),
                         ));
                     }
                     if c == Col::Sigma {
-                        m.sigma_position = Some(v * len);
+                        m.sigma_position = Some(s);
                     } else {
-                        m.sigma_rotation = Some(v * ang);
+                        m.sigma_rotation = Some(s);
                     }
                 }
             }

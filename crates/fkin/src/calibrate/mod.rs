@@ -162,7 +162,7 @@ pub enum CalibError {
     },
     /// A standard deviation that is zero, negative, not finite or beyond
     /// [`MAX_SIGMA`].
-    #[error("a measurement standard deviation must be a positive number of at most {MAX_SIGMA:e} (metres or radians), got {0:?}")]
+    #[error("a measurement standard deviation must be a positive number from {MIN_SIGMA:e} to {MAX_SIGMA:e} (metres or radians), got {0:e}")]
     BadSigma(f64),
     /// A measured length or joint value far beyond any robot.
     #[error("{}: {what} {value:e} is beyond ±{MAX_MEASURED:e}; check the units (metres and radians unless --mm or --deg) and the columns", which(*.index, *.line))]
@@ -202,6 +202,11 @@ pub const MAX_MEASURED: f64 = 1e6;
 /// The largest measurement standard deviation taken (metres or radians).
 pub const MAX_SIGMA: f64 = 1e3;
 
+/// The smallest measurement standard deviation taken (metres or radians):
+/// a picometre, far below any measuring instrument. Much smaller σ make the
+/// normalised residuals overflow (σ = 1e-300 made the fit diverge).
+pub const MIN_SIGMA: f64 = 1e-12;
+
 /// "measurement 6 (line 7)" for one read from a file; "measurement 6
 /// (row 5 of the data)" for one given in memory (line 0).
 fn which(index: usize, line: usize) -> String {
@@ -236,12 +241,16 @@ pub struct ParamReport {
     pub param: Param,
     /// Identified or held, and why.
     pub status: Status,
-    /// The correction found (in the parameter's unit: m or rad).
+    /// The correction found (in the parameter's unit: m or rad). For the
+    /// base's parameters, the change from the nominal base, the initial
+    /// registration included: `x y z` the base origin's displacement, `rx
+    /// ry rz` the rotation vector of `R · R_nominalᵀ`.
     pub correction: f64,
     /// Its standard deviation (0 for held parameters; NaN when the
     /// residual variance cannot be estimated).
     pub sigma: f64,
-    /// The calibrated value, for DH-row parameters.
+    /// The calibrated value, for DH-row parameters and the base (its
+    /// origin `x y z` and the rotation vector `rx ry rz` of its rotation).
     pub value: Option<f64>,
 }
 
@@ -258,6 +267,9 @@ pub struct FitStats {
     pub rotation_rms: f64,
     /// Largest rotation error (rad).
     pub rotation_max: f64,
+    /// How many of the measurements are full poses (with an orientation):
+    /// with none, the rotation errors are not measured, not zero.
+    pub oriented: usize,
 }
 
 /// Observability of the pose set: the indices of Borm & Menq (O1),
@@ -339,8 +351,8 @@ impl Calibration {
         let mut why = Vec::new();
         if self.variance_factor > 1e4 {
             why.push(format!(
-                "the residuals are {:.0} times the stated σ (variance factor {:.2e})",
-                self.variance_factor.sqrt(),
+                "the residuals are {} times the stated σ (variance factor {:.2e})",
+                crate::dh::people_number(self.variance_factor.sqrt().round(), 0),
                 self.variance_factor
             ));
         }
@@ -406,7 +418,7 @@ impl<'a> Problem<'a> {
         if data.is_empty() {
             return Err(CalibError::NoMeasurements);
         }
-        let sigma_ok = |s: f64| s.is_finite() && s > 0.0 && s <= MAX_SIGMA;
+        let sigma_ok = |s: f64| (MIN_SIGMA..=MAX_SIGMA).contains(&s);
         for s in [o.sigma_position, o.sigma_rotation] {
             if !sigma_ok(s) {
                 return Err(CalibError::BadSigma(s));
@@ -570,6 +582,7 @@ fn stats(chain: &Chain, data: &[Measurement]) -> FitStats {
         position_max: mp,
         rotation_rms: if nr > 0 { (sr / nr as f64).sqrt() } else { 0.0 },
         rotation_max: mr,
+        oriented: nr,
     }
 }
 
@@ -1066,6 +1079,7 @@ pub fn calibrate(
     for (k, &p) in free.iter().enumerate() {
         params[p].sigma = cov[(k, k)].max(0.0).sqrt();
     }
+    base_from_nominal(&mut params, &nominal.base(), &chain.base());
     for (p, st) in fixed {
         params[p].status = st;
     }
@@ -1094,6 +1108,33 @@ pub fn calibrate(
             .collect(),
         free,
     })
+}
+
+/// The base parameters' corrections and values against the nominal base.
+/// The fit's increments start from the registered base, so summed they
+/// leave out the registration: a base measured 1 mm off, and found so,
+/// read as a correction of 0 while the written model moved it 1 mm.
+fn base_from_nominal(params: &mut [ParamReport], nominal: &Transform, fitted: &Transform) {
+    let Some(first) = params
+        .iter()
+        .position(|p| p.param.group == ParamGroup::Base)
+    else {
+        return;
+    };
+    let turn = math::log_so3(&(fitted.rotation * nominal.rotation.transpose()));
+    let now = math::log_so3(&fitted.rotation);
+    let shift = math::sub(fitted.translation, nominal.translation);
+    for k in 0..3 {
+        for (i, correction, value) in [
+            (first + k, turn[k], now[k]),
+            (first + 3 + k, shift[k], fitted.translation[k]),
+        ] {
+            if let Some(p) = params.get_mut(i) {
+                p.correction = correction;
+                p.value = Some(value);
+            }
+        }
+    }
 }
 
 /// Levenberg–Marquardt with Huber weights over the parameters `free`,
