@@ -154,3 +154,20 @@ fn write_json(v: &Value, depth: usize, out: &mut String) {
         other => out.push_str(&other.to_string()),
     }
 }
+
+/// `n` and the noun, singular for one: `1 joint`, `2 joints`, `0 joints`.
+pub fn counted(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// `q has N values: a, b` (`1 value`; `no values` when nothing moves).
+pub fn q_values(what: &str, names: &[&str]) -> String {
+    match names.len() {
+        0 => format!("{what} has no values (no joint moves)"),
+        n => format!(
+            "{what} has {}: {}",
+            counted(n, "value", "values"),
+            names.join(", ")
+        ),
+    }
+}

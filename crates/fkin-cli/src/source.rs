@@ -140,6 +140,9 @@ impl ConfigArgs {
                     printable(joint),
                     if (1e-4..1e6).contains(&norm) {
                         people_number(norm, 6)
+                    } else if norm.is_infinite() {
+                        // Components near 1e308: finite, their norm is not.
+                        format!("above {:.1e}", f64::MAX)
                     } else {
                         format!("{norm:.3e}")
                     }
@@ -180,9 +183,6 @@ impl ConfigArgs {
         }
         for v in model.limit_violations(&q)? {
             let kind = model.variables().get(v.index).map(|x| x.kind);
-            if kind == Some(fkin::model::VariableKind::Quaternion) {
-                continue;
-            }
             let angle = kind == Some(fkin::model::VariableKind::Angle);
             let msg = format!(
                 "joint '{}' = {}",

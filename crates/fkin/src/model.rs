@@ -940,8 +940,11 @@ impl Model {
         self.joints.iter().position(|j| j.name == name).map(JointId)
     }
 
-    /// The frame with this name. Where a link and a joint share a name the
-    /// link wins; use [`Model::frame_id_of_kind`] to choose.
+    /// The frame with this name. Where frames of several kinds share a name
+    /// (a URDF link and joint, an MJCF body and site) the link wins, then
+    /// the tool frame, then the joint's; `KIND:NAME` chooses (`link:`,
+    /// `joint:`, `tool:` or `site:`), as [`Model::frame_label`] writes the
+    /// others. A frame named exactly so is found first.
     pub fn frame_id(&self, name: &str) -> Option<FrameId> {
         let rank = |k: FrameKind| match k {
             FrameKind::Link => 0,
@@ -949,12 +952,39 @@ impl Model {
             FrameKind::Joint => 2,
             FrameKind::FixedJoint => 3,
         };
-        self.frames
+        let exact = self
+            .frames
             .iter()
             .enumerate()
             .filter(|(_, f)| f.name == name)
             .min_by_key(|(_, f)| rank(f.kind))
-            .map(|(i, _)| FrameId(i))
+            .map(|(i, _)| FrameId(i));
+        exact.or_else(|| {
+            let (kind, rest) = name.split_once(':')?;
+            let kinds: &[FrameKind] = match kind {
+                "link" | "body" => &[FrameKind::Link],
+                "joint" => &[FrameKind::Joint, FrameKind::FixedJoint],
+                "tool" | "site" => &[FrameKind::Tool],
+                _ => return None,
+            };
+            kinds.iter().find_map(|&k| self.frame_id_of_kind(rest, k))
+        })
+    }
+
+    /// How to name frame `id` so that [`Model::frame_id`] finds it: its name,
+    /// or `KIND:NAME` (`joint:LF_HAA`, `tool:a`) where a frame of another
+    /// kind has the name and is found by it first.
+    pub fn frame_label(&self, id: FrameId) -> String {
+        let f = &self.frames[id.0];
+        if self.frame_id(&f.name) == Some(id) {
+            return f.name.clone();
+        }
+        let kind = match f.kind {
+            FrameKind::Link => "link",
+            FrameKind::Joint | FrameKind::FixedJoint => "joint",
+            FrameKind::Tool => "tool",
+        };
+        format!("{kind}:{}", f.name)
     }
 
     /// The frame with this name and kind.
@@ -1045,6 +1075,8 @@ impl Model {
     }
 
     /// The values of `q` outside their limits (NaN values count as outside).
+    /// A quaternion's components are not checked: their ±1 bounds are the
+    /// unit sphere's, and `q` may hold any non-zero quaternion.
     ///
     /// # Errors
     /// [`FkError::ConfigurationLength`] when `q.len() != nq`: a shorter `q`
@@ -1061,7 +1093,10 @@ impl Model {
             .iter()
             .zip(q)
             .enumerate()
-            .filter(|(_, (v, &x))| !(x >= v.lower - 1e-12 && x <= v.upper + 1e-12))
+            .filter(|(_, (v, &x))| {
+                v.kind != VariableKind::Quaternion
+                    && !(x >= v.lower - 1e-12 && x <= v.upper + 1e-12)
+            })
             .map(|(i, (v, &x))| LimitViolation {
                 index: i,
                 name: v.name.clone(),

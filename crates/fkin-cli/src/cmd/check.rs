@@ -132,7 +132,7 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
     );
 
     let choice = fkin::end_effector::choose(&model);
-    let frame_name = |f: fkin::FrameId| model.frames()[f.0].name.as_str();
+    let frame_name = |f: fkin::FrameId| model.frame_label(f);
     let counts: Vec<(&str, usize)> = JointKind::ALL
         .iter()
         .map(|k| {
@@ -242,9 +242,9 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
     let listed: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
     writeln!(
         out,
-        "{} links, {} joints{}",
-        doc.links.len(),
-        doc.joints.len(),
+        "{}, {}{}",
+        crate::format::counted(doc.links.len(), "link", "links"),
+        crate::format::counted(doc.joints.len(), "joint", "joints"),
         if listed.is_empty() {
             String::new()
         } else {
@@ -259,7 +259,7 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             if mimic == 1 { "" } else { "s" }
         )?;
     }
-    writeln!(out, "q has {} values: {}", model.nq(), names.join(", "))?;
+    writeln!(out, "{}", crate::format::q_values("q", &names))?;
     writeln!(
         out,
         "end effector: {} ({})",

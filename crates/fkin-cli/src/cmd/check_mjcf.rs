@@ -231,10 +231,10 @@ pub fn run(file: &Path, quiet: bool, json_out: bool, out: &mut impl Write) -> Cl
     let listed: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
     writeln!(
         out,
-        "{} bodies, {} sites, {} joints{}",
-        m.bodies.len(),
-        m.sites.len(),
-        m.joints.len(),
+        "{}, {}, {}{}",
+        crate::format::counted(m.bodies.len(), "body", "bodies"),
+        crate::format::counted(m.sites.len(), "site", "sites"),
+        crate::format::counted(m.joints.len(), "joint", "joints"),
         if listed.is_empty() {
             String::new()
         } else {
@@ -243,9 +243,8 @@ pub fn run(file: &Path, quiet: bool, json_out: bool, out: &mut impl Write) -> Cl
     )?;
     writeln!(
         out,
-        "q (MuJoCo's qpos) has {} values: {}",
-        model.nq(),
-        names.join(", ")
+        "{}",
+        crate::format::q_values("q (MuJoCo's qpos)", &names)
     )?;
     for c in &m.closures {
         writeln!(

@@ -33,7 +33,10 @@ pub fn is_sdf(path: &Path) -> bool {
         } else if let Some(r) = rest.strip_prefix("<!--") {
             rest = r.split_once("-->").map_or("", |p| p.1);
         } else {
-            return rest.starts_with("<sdf");
+            // `<sdf` as a whole name: `<sdfx>` is no SDFormat root.
+            return rest.strip_prefix("<sdf").is_some_and(|r| {
+                r.starts_with(|c: char| c.is_whitespace() || c == '>' || c == '/') || r.is_empty()
+            });
         }
     }
 }
@@ -140,15 +143,16 @@ pub fn run(
         .collect();
     writeln!(
         out,
-        "{} links, {joints} joints{}",
-        sdf.links,
+        "{}, {}{}",
+        crate::format::counted(sdf.links, "link", "links"),
+        crate::format::counted(joints, "joint", "joints"),
         if listed.is_empty() {
             String::new()
         } else {
             format!(": {}", listed.join(", "))
         }
     )?;
-    writeln!(out, "q has {} values: {}", m.nq(), names.join(", "))?;
+    writeln!(out, "{}", crate::format::q_values("q", &names))?;
     writeln!(out, "end effector: {end} ({})", choice.reason)?;
     if sdf.closures.is_empty() {
         writeln!(out, "no loop closures (the joints form a tree)")?;

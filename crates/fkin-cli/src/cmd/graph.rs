@@ -47,7 +47,16 @@ fn dot_esc(s: &str) -> String {
     s.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
+/// A label number: 6 decimals from 10⁻⁴ to 10⁶, else 6 significant
+/// digits in scientific form (`1e-7` was `0`, `1e20` 21 digits).
 fn num(v: f64) -> String {
+    let a = v.abs();
+    if v != 0.0 && !(1e-4..1e6).contains(&a) {
+        let s = format!("{v:.5e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
+    }
     let r = (v * 1e6).round() / 1e6;
     if r == 0.0 {
         "0".into()

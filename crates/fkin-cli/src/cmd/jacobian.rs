@@ -187,7 +187,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     let mut jac = Jacobian::with_columns(model, reference, columns);
     let mut data = Data::new(model);
     compute_frame_jacobian(model, &mut data, &q, fid, &mut jac)?;
-    let frame_name = &model.frames()[fid.0].name;
+    let frame_name = &model.frame_label(fid);
     // The measure is taken in world axes at the frame (the toolbox's jacob0),
     // whatever reference the matrix is printed in.
     let mut aligned = Jacobian::with_columns(model, Reference::Aligned, columns);

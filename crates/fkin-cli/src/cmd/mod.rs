@@ -83,7 +83,7 @@ pub fn default_end_effector(model: &fkin::Model) -> fkin::FrameId {
     if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
         warnln!(
             "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
-            model.frames()[choice.frame.0].name,
+            model.frame_label(choice.frame),
             choice.reason
         );
     }

@@ -66,7 +66,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                 let t = data.frame(f)?;
                 let quat = t.rotation.to_quaternion();
                 list.push(json!({
-                    "name": model.frame(f)?.name,
+                    "name": model.frame_label(f),
                     "matrix": matrix_json(t),
                     "position": t.translation,
                     "rpy": t.rotation.to_rpy(),
@@ -88,7 +88,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                     out,
                     "{}",
                     pose_text(
-                        &crate::format::printable(&model.frame(f)?.name),
+                        &crate::format::printable(&model.frame_label(f)),
                         data.frame(f)?
                     )
                 )?;

@@ -309,7 +309,7 @@ fn build_spec(
         None => super::default_end_effector(model),
         Some(name) => super::lookup_frame(model, model.name(), name)?,
     };
-    let frame_name = model.frames()[frame.0].name.clone();
+    let frame_name = model.frame_label(frame);
     let point = match &args.point {
         None => [0.0; 3],
         Some(text) => {

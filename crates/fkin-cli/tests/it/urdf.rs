@@ -359,3 +359,78 @@ fn package_uris_resolve_through_ros_package_path_and_ament_prefix_path() {
     assert!(!run(&[("AMENT_PREFIX_PATH", ament)]).contains("not found"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_link_and_a_joint_of_one_name_are_told_apart_by_kind() {
+    // As anymal_c's LF_HAA: a link and the revolute joint after it share a
+    // name. The name finds the link (which the joint does not move);
+    // `joint:LF_HAA` the joint's frame, which turns with it.
+    let dir = std::env::temp_dir().join(format!("fkin-same-name-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("same.urdf");
+    std::fs::write(
+        &file,
+        r#"<robot name="same"><link name="base"/><link name="LF_HAA"/><link name="hip"/>
+  <joint name="mount" type="fixed"><parent link="base"/><child link="LF_HAA"/><origin xyz="1 0 0"/></joint>
+  <joint name="LF_HAA" type="revolute"><parent link="LF_HAA"/><child link="hip"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let yaw = |args: &[&str]| -> (String, f64) {
+        let mut all = vec!["pose", "--urdf", f, "--q", "0.5", "--format", "json"];
+        all.extend(args);
+        let (code, out, err) = fkin(&all);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let frame = &v["frames"][0];
+        (
+            frame["name"].as_str().unwrap().to_string(),
+            frame["rpy"][2].as_f64().unwrap(),
+        )
+    };
+    assert_eq!(yaw(&["--frame", "LF_HAA"]), ("LF_HAA".to_string(), 0.0));
+    assert_eq!(
+        yaw(&["--frame", "link:LF_HAA"]),
+        ("LF_HAA".to_string(), 0.0)
+    );
+    let (name, turn) = yaw(&["--frame", "joint:LF_HAA"]);
+    assert_eq!(name, "joint:LF_HAA");
+    assert!((turn - 0.5).abs() < 1e-15, "{turn}");
+    let (code, _, err) = fkin(&["pose", "--urdf", f, "--frame", "joint:nowhere"]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn graph_labels_give_tiny_and_huge_offsets_in_scientific_form() {
+    let dir = std::env::temp_dir().join(format!("fkin-graph-num-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("nums.urdf");
+    std::fs::write(
+        &file,
+        r#"<robot name="n"><link name="a"/><link name="b"/>
+  <joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="1e-7 1e20 0.5" rpy="0 0 -0.25"/></joint></robot>"#,
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&["graph", file.to_str().unwrap(), "--format", "dot"]);
+    assert_eq!(code, 0, "{err}");
+    // 1e-7 was "0", 1e20 twenty-one digits.
+    assert!(out.contains("xyz: 1e-7 1e20 0.5"), "{out}");
+    assert!(out.contains("rpy: 0 0 -0.25"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_quaternion_of_components_near_the_largest_double_has_its_norm_said_finitely() {
+    let file = data("all_joint_types.urdf");
+    let (code, _, err) = fkin(&[
+        "pose",
+        "--urdf",
+        &file,
+        "--q=0,0,0,1e308,1e308,1e308,1e308,0,0,0,0,0,0,0,0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("has norm above 1.8e308"), "{err}");
+    assert!(!err.contains("inf"), "{err}");
+}

@@ -1,7 +1,7 @@
 //! The element tree → a [`Model`]: compiler settings, default classes, the
 //! body tree in MuJoCo's order, then equalities and tendons.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use crate::math::{Rotation, Transform, Vec3};
 use crate::model::{
@@ -28,6 +28,9 @@ struct LinkSpec {
     parent: usize,
     joint: JointSpec,
     name: String,
+    /// An intermediate `BODY/JOINT` link of a body with several joints,
+    /// named here, not in the file.
+    generated: bool,
 }
 
 /// A joint as read, before couplings.
@@ -137,6 +140,7 @@ pub(super) fn build(
     // MuJoCo's frames are bodies and sites: no frame per joint (a joint's
     // frame is its body's, or the intermediate `BODY/JOINT` link's).
     b.set_joint_frames(false);
+    r.rename_clashes();
     // A model error points at the element it names, else at <mujoco>.
     let located = |e: crate::model::ModelError| {
         let loc = r.element_of(&e).unwrap_or(root.loc);
@@ -166,11 +170,23 @@ pub(super) fn build(
             (name, link, at)
         })
         .collect();
+    // MuJoCo keeps sites and bodies apart; here both are frames, and a
+    // frame's name finds the body first.
+    let mut site_notes = Vec::new();
+    for (site, _, _) in &sites {
+        if site == "world" || r.links.iter().any(|l| l.name == *site) {
+            site_notes.push(format!(
+                "site '{site}' has the name of a body: '{site}' is the body's frame, \
+                 'tool:{site}' the site's"
+            ));
+        }
+    }
     for (site, link, at) in &sites {
         b.add_frame(site.clone(), ids[*link], *at)
             .map_err(located)?;
     }
     let model = b.compile().map_err(located)?;
+    r.notes.extend(site_notes);
     Ok(Mjcf {
         name,
         model,
@@ -248,7 +264,41 @@ fn position(a: &Attr, name: &str) -> Result<Vec3, Raw> {
     Ok(v)
 }
 
+/// `base`, or `base#2`, `base#3`, … : the first not in `taken`.
+fn fresh_name(base: &str, taken: &HashSet<String>) -> String {
+    if !taken.contains(base) {
+        return base.to_string();
+    }
+    (2..)
+        .map(|k| format!("{base}#{k}"))
+        .find(|n| !taken.contains(n))
+        .unwrap_or_default()
+}
+
 impl<'a> Reader<'a> {
+    /// Renames the intermediate `BODY/JOINT` links whose name a body of
+    /// the file has (a body named `x/j1` beside a body `x` with joints `j1`
+    /// and `j2`): MuJoCo has no such links, so the file's name stays.
+    fn rename_clashes(&mut self) {
+        let mut taken: HashSet<String> = self.bodies.iter().cloned().collect();
+        taken.extend(self.links.iter().map(|l| l.name.clone()));
+        for i in 0..self.links.len() {
+            let l = &self.links[i];
+            if !l.generated || !self.bodies.contains(&l.name) {
+                continue;
+            }
+            let fresh = fresh_name(&l.name, &taken);
+            self.notes.push(format!(
+                "the link between the joints of body '{}' would be called '{}', the name of a \
+                 body: it is called '{fresh}' here",
+                self.bodies[self.link_body[i + 1]],
+                l.name
+            ));
+            taken.insert(fresh.clone());
+            self.links[i].name = fresh;
+        }
+    }
+
     /// The element a model error names: a joint, a body (also through its
     /// `BODY/weld` joint or `BODY/JOINT` link) or a site.
     fn element_of(&self, e: &crate::model::ModelError) -> Option<Loc> {
@@ -394,8 +444,14 @@ impl<'a> Reader<'a> {
                         ErrorKind::FromtoType(shape.chars().take(40).collect()),
                     ));
                 }
-                if let Some(p) = ["pos"].iter().chain(FORMS.iter()).find_map(|f| e.attr(f)) {
-                    return Err(Raw::new(p.loc, ErrorKind::FromtoAndPose(p.name.clone())));
+                // As MuJoCo: a `pos` other than zero, the element's or its
+                // class's, is an error ("both pos and fromto defined"); an
+                // orientation, or `pos="0 0 0"`, yields to the segment.
+                if let Some(p) = self.get(e, kind, class, "pos") {
+                    let at = position(p, e.attr("name").map_or(kind, |n| n.value.as_str()))?;
+                    if at != [0.0; 3] {
+                        return Err(Raw::new(p.loc, ErrorKind::FromtoAndPose(p.name.clone())));
+                    }
                 }
                 // A midpoint too far to compose is an error at `fromto`.
                 let t = orient::fromto(a)?;
@@ -556,6 +612,7 @@ impl<'a> Reader<'a> {
                 parent,
                 joint: JointSpec::new(format!("{name}/weld"), JointType::Fixed, pose),
                 name: name.clone(),
+                generated: false,
             });
             self.link_body.push(id);
             link = self.links.len();
@@ -672,6 +729,7 @@ impl<'a> Reader<'a> {
                 parent: link,
                 joint: spec,
                 name: link_name,
+                generated: k + 1 < count,
             });
             self.link_body.push(id);
             link = self.links.len();

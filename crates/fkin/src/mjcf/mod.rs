@@ -358,8 +358,8 @@ pub enum ErrorKind {
     /// `fromto` on a shape that has no axis.
     #[error("fromto needs a capsule, cylinder, box or ellipsoid, not a {0}")]
     FromtoType(String),
-    /// `fromto` with `pos` or an orientation on the same element.
-    #[error("fromto and '{0}' both give the pose: keep one")]
+    /// `fromto` with a `pos` other than zero (the element's or its class's).
+    #[error("fromto and '{0}' both give the position (MuJoCo refuses both): keep one")]
     FromtoAndPose(String),
     /// `limited="auto"` with a range while `autolimits` is off.
     #[error("joint '{0}' has a range and limited=\"auto\", but <compiler autolimits=\"false\">: say limited=\"true\" or \"false\"")]

@@ -388,16 +388,18 @@ impl<'c, 'o> Graph<'c, 'o> {
                     .apply(x_wf.rotation.apply(axis.xyz))
             }
         };
-        if crate::math::normalize(v).is_none() {
-            return Err(self.ctx.err(
+        // Scaled before it is normalised: `0 0 1e160` and `0 0 1e-160` are
+        // directions (their squared lengths overflow or underflow), as
+        // SDFormat and the MJCF reader take them.
+        crate::math::direction(v).ok_or_else(|| {
+            self.ctx.err(
                 axis.xyz_at,
                 ErrorKind::ZeroAxis {
                     joint: joint.name.clone(),
                     axis: which,
                 },
-            ));
-        }
-        Ok(v)
+            )
+        })
     }
 }
 
@@ -570,7 +572,37 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
     // The model.
     let top = &doc.scopes[0];
     let mut b = ModelBuilder::new(top.name.clone(), "world");
-    let model_err = |e: crate::model::ModelError| ctx.err(top.at, ErrorKind::Model(e));
+    // A model error points at the joint, link or frame it names (a link's
+    // huge <pose> is named through the joint that places it), else at the
+    // model.
+    let model_err = |e: crate::model::ModelError| {
+        use crate::model::ModelError as M;
+        let name = match &e {
+            M::DuplicateJoint(n) | M::DuplicateLink(n) | M::BadMimic(n) => Some(n),
+            M::BadAxis { joint, .. }
+            | M::BadLimits { joint, .. }
+            | M::UnknownMimicMaster { joint, .. }
+            | M::MimicNotScalar { joint, .. }
+            | M::MimicOverflow { joint, .. } => Some(joint),
+            M::BadTransform { name, .. } | M::TooLarge { name, .. } => Some(name),
+            _ => None,
+        };
+        let at = name
+            .and_then(|n| {
+                let joint = doc.joints.iter().find(|j| j.name == *n).map(|j| {
+                    // Placed by its child link's pose when it has none.
+                    match (&j.pose, doc.links.iter().find(|l| l.name == j.child.0)) {
+                        (None, Some(l)) if l.pose.is_some() => l.at,
+                        _ => j.at,
+                    }
+                });
+                joint
+                    .or_else(|| doc.links.iter().find(|l| l.name == *n).map(|l| l.at))
+                    .or_else(|| doc.frames.iter().find(|f| f.name == *n).map(|f| f.at))
+            })
+            .unwrap_or(top.at);
+        ctx.err(at, ErrorKind::Model(e))
+    };
     let joint_index = g.joints.clone();
     let mut body_id: Vec<Option<BodyId>> = vec![None; nb];
     body_id[0] = Some(b.root());

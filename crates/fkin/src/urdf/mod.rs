@@ -515,6 +515,16 @@ pub enum ErrorKind {
     /// Joints forming a closed loop.
     #[error("the joints form a cycle: {}", .0.join(" → "))]
     Cycle(Vec<String>),
+    /// A joint whose parent and child are one link.
+    #[error(
+        "joint '{joint}' has link '{link}' as both parent and child; a joint connects two links"
+    )]
+    SelfJoint {
+        /// The joint.
+        joint: String,
+        /// The link.
+        link: String,
+    },
     /// More than one link without a parent.
     #[error("{} root links (links that are no joint's child): {}; a URDF is one tree", .0.len(), .0.join(", "))]
     SeveralRoots(Vec<String>),
@@ -672,6 +682,9 @@ impl WarningKind {
                 | WarningKind::UnknownGeometry { .. }
                 | WarningKind::ScaleCount { .. }
                 | WarningKind::LimitOrder { .. }
+                | WarningKind::LimitMissing { .. }
+                | WarningKind::DuplicateMaterial { .. }
+                | WarningKind::EmptyDynamics(_)
         )
     }
 }
@@ -714,6 +727,17 @@ pub enum WarningKind {
     /// A visual material naming no robot-level material and defining nothing.
     #[error("material '{0}' is not defined at robot level")]
     UndefinedMaterial(String),
+    /// A robot-level material defined again (urdfdom refuses the file).
+    #[error("material '{name}' is defined twice at robot level (first on line {first_line}); the first definition is used, and check_urdf refuses the file: rename or remove one")]
+    DuplicateMaterial {
+        /// The material.
+        name: String,
+        /// The line of the first definition.
+        first_line: usize,
+    },
+    /// `<dynamics/>` with neither damping nor friction (urdfdom refuses it).
+    #[error("joint '{0}': <dynamics> has neither 'damping' nor 'friction'; read as zero, and check_urdf refuses the file: give one or remove the element")]
+    EmptyDynamics(String),
     /// Whitespace before `<?xml ...?>`, which XML forbids; ignored.
     #[error("whitespace before the <?xml ...?> declaration (XML wants it first); ignored")]
     SpaceBeforeDeclaration,

@@ -311,7 +311,21 @@ pub fn parse_unchecked(text: &str) -> Result<(Document, Vec<RawWarning>), RawErr
         match node.tag_name().name() {
             "link" => doc.links.push(link(&mut r, node)?),
             "joint" => doc.joints.push(joint(&mut r, node)?),
-            "material" => doc.materials.push(material(&mut r, node)?),
+            "material" => {
+                let m = material(&mut r, node)?;
+                if let Some(first) = doc.materials.iter().find(|g| g.name == m.name) {
+                    let first_line = 1 + text[..first.offset.min(text.len())].matches('\n').count();
+                    r.warn(
+                        m.offset,
+                        WarningKind::DuplicateMaterial {
+                            name: m.name.clone(),
+                            first_line,
+                        },
+                    );
+                } else {
+                    doc.materials.push(m);
+                }
+            }
             _ => r.skip(node),
         }
     }
@@ -721,9 +735,13 @@ fn joint(r: &mut Reader, node: Node) -> Res<Joint> {
             "origin" | "parent" | "child" | "axis" => {}
             "limit" if j.limit.is_none() => j.limit = Some(limit(r, c, &j.name, kind)?),
             "dynamics" if j.dynamics.is_none() => {
+                let (damping, friction) = (number(c, "damping")?, number(c, "friction")?);
+                if damping.is_none() && friction.is_none() {
+                    r.warn(c.range().start, WarningKind::EmptyDynamics(j.name.clone()));
+                }
                 j.dynamics = Some(Dynamics {
-                    damping: number(c, "damping")?.unwrap_or(0.0),
-                    friction: number(c, "friction")?.unwrap_or(0.0),
+                    damping: damping.unwrap_or(0.0),
+                    friction: friction.unwrap_or(0.0),
                 })
             }
             "mimic" if j.mimic.is_none() => {

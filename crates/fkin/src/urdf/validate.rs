@@ -87,6 +87,15 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
         };
         let p = find(&j.parent, "parent", j.parent_at)?;
         let c = find(&j.child, "child", j.child_at)?;
+        if p == c {
+            return Err(RawError::new(
+                j.child_at,
+                ErrorKind::SelfJoint {
+                    joint: j.name.clone(),
+                    link: j.child.clone(),
+                },
+            ));
+        }
         if let Some(first) = parent_joint[c] {
             return Err(RawError::new(
                 j.child_at,
@@ -180,10 +189,14 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
                 ErrorKind::UnknownMimic {
                     joint: j.name.clone(),
                     master: m.joint.clone(),
+                    // Not the joint itself: following it is a cycle.
                     suggestion: super::suggest(
                         &m.joint,
                         &j.name,
-                        doc.joints.iter().map(|k| k.name.as_str()),
+                        doc.joints
+                            .iter()
+                            .map(|k| k.name.as_str())
+                            .filter(|k| *k != j.name),
                     ),
                 },
             ));

@@ -572,3 +572,95 @@ fn regression_a_site_named_like_a_body_exports_as_its_own_urdf_link() {
     let want = pose(&m.model, &qm, "root", FrameKind::Tool);
     assert_close(&site, &want, 1e-15, "site");
 }
+
+#[test]
+fn a_site_named_like_a_body_is_tool_colon_name_and_a_body_named_like_a_joints_link_is_read() {
+    // MuJoCo keeps bodies and sites apart: a site `a` in body `a` is legal.
+    // As frames of one name, `a` gave the body and the default end effector
+    // the site, both printed as `a`. The name stays MuJoCo's; the site is
+    // `tool:a` (or `site:a`), and is labelled so.
+    let m = ok(
+        r#"<mujoco><worldbody><body name="a" pos="1 0 0"><joint name="j" axis="0 0 1"/>
+        <site name="a" pos="0 1 0"/></body></worldbody></mujoco>"#,
+    );
+    let q = [0.5];
+    let (s, c) = (0.5f64.sin(), 0.5f64.cos());
+    near(body(&m.model, &q, "a").translation, [1.0, 0.0, 0.0]);
+    let site = pose(&m.model, &q, "a", FrameKind::Tool);
+    near(site.translation, [1.0 - s, c, 0.0]);
+    assert_eq!(m.sites, ["a"]);
+    let (by_kind, by_alias) = (m.model.frame_id("tool:a"), m.model.frame_id("site:a"));
+    assert_eq!(by_kind, m.model.frame_id_of_kind("a", FrameKind::Tool));
+    assert_eq!(by_kind, by_alias);
+    assert_eq!(m.model.frame_id("body:a"), m.model.frame_id("a"));
+    assert!(
+        m.notes
+            .iter()
+            .any(|n| n.contains("site 'a' has the name of a body") && n.contains("'tool:a'")),
+        "{:?}",
+        m.notes
+    );
+    let ee = m.model.end_effector();
+    assert_eq!(Some(ee), by_kind);
+    assert_eq!(
+        m.model.frame_label(ee),
+        "tool:a",
+        "the default end effector is labelled as frame_id finds it"
+    );
+    assert_eq!(m.model.frame_label(m.model.frame_id("a").unwrap()), "a");
+    // A body `x/j1` beside body `x` of joints j1 and j2, whose link between
+    // the two was `x/j1` too: MuJoCo compiles it; it was a duplicate link.
+    let m = ok(r#"<mujoco><worldbody>
+        <body name="x" pos="1 0 0"><joint name="j1" axis="0 0 1"/><joint name="j2" axis="0 1 0"/></body>
+        <body name="x/j1" pos="0 5 0"/></worldbody></mujoco>"#);
+    near(
+        body(&m.model, &[0.0, 0.0], "x/j1").translation,
+        [0.0, 5.0, 0.0],
+    );
+    near(
+        body(&m.model, &[0.3, 0.2], "x").translation,
+        [1.0, 0.0, 0.0],
+    );
+    assert!(m.model.frame_id("x/j1#2").is_some());
+    assert!(
+        m.notes
+            .iter()
+            .any(|n| n.contains("body 'x'") && n.contains("'x/j1#2'")),
+        "{:?}",
+        m.notes
+    );
+}
+
+#[test]
+fn fromto_takes_an_orientation_or_a_zero_pos_and_refuses_any_other_pos_as_mujoco_does() {
+    // MuJoCo 4.2: "both pos and fromto defined" for a pos other than zero,
+    // the element's or its class's; an orientation yields to the segment.
+    let site = |default: &str, attrs: &str| {
+        format!(
+            r#"<mujoco><default><site {default}/></default><worldbody><body name="b"><joint name="j"/>
+            <site name="s" {attrs} fromto="0 0 0 0 0 1" type="capsule" size="0.1"/></body></worldbody></mujoco>"#
+        )
+    };
+    for (default, attrs) in [
+        ("", ""),
+        ("", r#"quat="0 1 0 0""#),
+        ("", r#"pos="0 0 0""#),
+        (r#"pos="0 0 0""#, ""),
+    ] {
+        let m = ok(&site(default, attrs));
+        let t = pose(&m.model, &[0.0], "s", FrameKind::Tool);
+        near(t.translation, [0.0, 0.0, 0.5]);
+    }
+    for (default, attrs) in [("", r#"pos="5 5 5""#), (r#"pos="5 5 5""#, "")] {
+        let e = err(&site(default, attrs));
+        assert!(
+            matches!(&*e.kind, ErrorKind::FromtoAndPose(p) if p == "pos"),
+            "{e}"
+        );
+    }
+}
+
+/// Two points equal within 1e-15 m.
+fn near(a: [f64; 3], b: [f64; 3]) {
+    assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-15), "{a:?} ≠ {b:?}");
+}

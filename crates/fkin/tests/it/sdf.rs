@@ -771,3 +771,42 @@ fn with_a_floating_base_free_links_take_their_world_pose_from_q() {
         "crate",
     );
 }
+
+#[test]
+fn an_axis_of_huge_or_tiny_length_is_a_direction_not_zero() {
+    // `0 0 1e160` squared overflows, `0 0 1e-160` squared underflows: both
+    // were "<axis><xyz> is zero"; the MJCF reader took them.
+    for xyz in ["0 0 1e160", "0 0 1e-160", "0 0 1", "0 0 7"] {
+        let s = read(&format!(
+            "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"><pose>1 0 0 0 0 0</pose></link>\
+             <joint name=\"j\" type=\"revolute\"><parent>a</parent><child>b</child><axis><xyz>{xyz}</xyz></axis></joint></model></sdf>"
+        ));
+        // b turns about its own origin: its x axis onto y.
+        let t = pose(&s.model, &[FRAC_PI_2], "b");
+        near(t.rotation.apply([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0]);
+    }
+    let s = read(
+        "<sdf version=\"1.9\"><model name=\"m\"><link name=\"a\"/><link name=\"b\"><pose>1 0 0 0 0 0</pose></link>\
+         <joint name=\"j\" type=\"revolute\"><parent>a</parent><child>b</child><axis><xyz>1e-300 1e-300 0</xyz></axis></joint></model></sdf>",
+    );
+    let t = pose(&s.model, &[PI], "b");
+    near(t.rotation.apply([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0]);
+}
+
+#[test]
+fn a_pose_too_far_is_pointed_at_in_its_link_not_at_the_model() {
+    // Joint f places link l, which has no pose of its own: the 1e200 m is
+    // l's <pose>, on line 3 (the error pointed at <model>).
+    let e = fails(
+        "<sdf version=\"1.9\"><model name=\"a\">\n <link name=\"l\"><pose>1e200 0 0 0 0 0</pose></link>\n\
+         <link name=\"m\"/>\n <joint name=\"f\" type=\"fixed\"><parent>world</parent><child>l</child></joint>\n\
+         <joint name=\"j\" type=\"revolute\"><parent>l</parent><child>m</child><axis><xyz>0 0 1</xyz></axis></joint>\n\
+         </model></sdf>",
+    );
+    assert_eq!(at(&e), (2, 2), "{}", e.with_source());
+}
+
+/// Two points equal within 1e-15 m.
+fn near(a: [f64; 3], b: [f64; 3]) {
+    assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-15), "{a:?} ≠ {b:?}");
+}

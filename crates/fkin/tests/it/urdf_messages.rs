@@ -389,3 +389,74 @@ fn an_origin_angle_beyond_a_full_turn_warns_that_urdf_wants_radians() {
         );
     }
 }
+
+#[test]
+fn what_check_urdf_refuses_warns_and_is_an_error_under_strict() {
+    // urdfdom (check_urdf) refuses each of these files; fkin reads them,
+    // says so, and `strict` refuses them too.
+    let limit = arm(r#"<limit lower="-1" upper="1" velocity="1"/>"#);
+    let dynamics = arm(r#"<limit lower="-1" upper="1" effort="1" velocity="1"/><dynamics/>"#);
+    let materials = r#"<robot name="r">
+<material name="m"><color rgba="1 0 0 1"/></material>
+<material name="m"><color rgba="0 0 1 1"/></material>
+<link name="a"><visual><geometry><box size="1 1 1"/></geometry><material name="m"/></visual></link></robot>"#;
+    let cases: [(&str, &str, usize); 3] = [
+        (&limit, "no 'effort'", 2),
+        (
+            &dynamics,
+            "<dynamics> has neither 'damping' nor 'friction'",
+            2,
+        ),
+        (
+            materials,
+            "material 'm' is defined twice at robot level (first on line 2)",
+            3,
+        ),
+    ];
+    for (text, words, line) in cases {
+        let parsed = urdf::parse(text, "r.urdf").unwrap_or_else(|e| panic!("{e}"));
+        let w: Vec<_> = parsed
+            .warnings
+            .iter()
+            .filter(|w| w.kind.is_lenience())
+            .collect();
+        assert!(
+            w.len() == 1 && w[0].to_string().contains(words) && w[0].location.line == line,
+            "{words}: {:?}",
+            parsed.warnings
+        );
+        let e = urdf::parse_with(text, "r.urdf", &ParseOptions::strict()).expect_err("strict");
+        assert!(
+            matches!(&*e.kind, ErrorKind::Strict(_)) && e.location.line == line,
+            "{e}"
+        );
+    }
+    // The first definition of the material is the one used.
+    let doc = urdf::parse(materials, "r.urdf").expect("ok").document;
+    assert_eq!(doc.materials.len(), 1);
+    assert_eq!(doc.materials[0].color, Some([1.0, 0.0, 0.0, 1.0]));
+}
+
+#[test]
+fn a_joint_from_a_link_to_itself_and_a_mimic_of_an_unknown_joint_say_what_they_are() {
+    let e = error(
+        r#"<robot name="r"><link name="a"/><joint name="j" type="fixed"><parent link="a"/><child link="a"/></joint></robot>"#,
+        "r.urdf",
+    );
+    assert!(
+        matches!(&*e.kind, ErrorKind::SelfJoint { joint, link } if joint == "j" && link == "a"),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .contains("has link 'a' as both parent and child"),
+        "{e}"
+    );
+    // `jj` is nearest `j`, the joint itself: following it is a cycle, so it
+    // is not suggested.
+    let e = error(
+        r#"<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/><mimic joint="jj"/></joint></robot>"#,
+        "r.urdf",
+    );
+    assert!(!e.to_string().contains("did you mean"), "{e}");
+}
