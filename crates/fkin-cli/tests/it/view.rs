@@ -605,6 +605,28 @@ fn limit_warnings_name_the_unit_and_the_way_back() {
 }
 
 #[test]
+fn a_quaternion_is_not_limit_checked_huge_angles_stay_finite_and_a_long_path_is_not_echoed() {
+    // A floating joint's qw = 2 was "2 m is outside its limits [-1, 1] m":
+    // the URDF sets no limit, and `fkin pose` says nothing.
+    let v = Viewer::start(&["--urdf", &data("all_joint_types.urdf")]);
+    let (status, fk) = v.json("/api/fk?q=0,0,0,0,0,0,2,0,0,0,0,0,0,0,0");
+    assert_eq!(status, 200, "{fk}");
+    let w = fk["warnings"].to_string();
+    assert!(!w.contains("float"), "{w}");
+    drop(v);
+    // 1e308 rad has no value in degrees: not "inf°".
+    let v = Viewer::start(&["--robot", "ur5"]);
+    let (status, fk) = v.json("/api/fk?q=1e308,0,0,0,0,0");
+    assert_eq!(status, 200, "{fk}");
+    let w = fk["warnings"].to_string();
+    assert!(w.contains("1.000000e308 rad") && !w.contains("inf"), "{w}");
+    // A path of 100 kB is answered 404 with a short body.
+    let (status, body) = v.get(&format!("/{}", "a".repeat(100_000)));
+    assert_eq!(status, 404);
+    assert!(body.len() < 1000, "{} bytes", body.len());
+}
+
+#[test]
 fn an_mjcf_robot_starts_where_fkin_pose_puts_it() {
     // Without q, `fkin pose --mjcf` uses MuJoCo's qpos0 (the humanoid's free
     // body 1 m up, head_z at its ref): the page and the API start there.

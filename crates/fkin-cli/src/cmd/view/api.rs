@@ -187,7 +187,8 @@ impl State {
                         "text/plain; charset=utf-8",
                         format!("fkin view: {}\n", assets::NOT_BUILT).into_bytes(),
                     ),
-                    None => Reply::error(404, format!("not found: {path}")),
+                    // The path as asked, cut short: a 20 MB path is not echoed.
+                    None => Reply::error(404, format!("not found: {}", short_path(path))),
                 }
             }
         }
@@ -258,12 +259,31 @@ impl State {
         if let Err(e) = fkin::forward_kinematics_frames(model, data, &q) {
             return Reply::error(400, e.to_string());
         }
-        let warnings: Vec<String> = model
+        let mut warnings: Vec<String> = model
             .limit_violations(&q)
             .unwrap_or_default()
             .iter()
             .map(|v| limit_warning(model, v))
             .collect();
+        // As `fkin pose` warns: a mimic joint driven past its own limits.
+        warnings.extend(
+            model
+                .mimic_limit_violations(&q)
+                .unwrap_or_default()
+                .iter()
+                .map(|v| {
+                    format!(
+                        "mimic joint '{}' (following '{}') = {} is outside its own limits [{}, {}]: \
+                         move '{}' back",
+                        crate::format::printable(&v.joint),
+                        crate::format::printable(&v.master),
+                        fkin::dh::people_number(v.value, 6),
+                        fkin::dh::people_number(v.lower, 6),
+                        fkin::dh::people_number(v.upper, 6),
+                        crate::format::printable(&v.master),
+                    )
+                }),
+        );
         let frames: Vec<Vec<f64>> = self
             .scene
             .frames
@@ -319,6 +339,14 @@ fn decode(s: &str) -> Option<String> {
     String::from_utf8(out).ok()
 }
 
+/// At most 200 characters of a requested path, for messages.
+fn short_path(path: &str) -> String {
+    match path.char_indices().nth(200) {
+        Some((i, _)) => format!("{}… ({} bytes)", &path[..i], path.len()),
+        None => path.to_string(),
+    }
+}
+
 /// A limit violation for the page: the value and limits in their unit
 /// (radians with degrees beside them for angles, metres otherwise) and how
 /// to get back inside.
@@ -328,7 +356,15 @@ fn limit_warning(model: &Model, v: &fkin::model::LimitViolation) -> String {
         model.variables().get(v.index).map(|x| x.kind) == Some(fkin::model::VariableKind::Angle);
     let name = crate::format::printable(&v.name);
     if angle {
-        let deg = |x: f64| format!("{}°", people_number(x.to_degrees(), 4));
+        // 1e308 rad has no finite value in degrees: shown as radians alone.
+        let deg = |x: f64| {
+            let d = x.to_degrees();
+            if d.is_finite() {
+                format!("{}°", people_number(d, 4))
+            } else {
+                "beyond any angle in degrees".to_string()
+            }
+        };
         format!(
             "joint '{name}' = {} rad ({}) is outside its limits [{}, {}] rad ([{}, {}]): move its slider back inside the range",
             people_number(v.value, 6),
