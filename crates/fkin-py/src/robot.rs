@@ -49,7 +49,7 @@ impl Robot {
         let tie_note = tied.then(|| {
             format!(
                 "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
-                model.frames()[choice.frame.0].name,
+                model.frame_label(choice.frame),
                 choice.reason
             )
         });
@@ -197,6 +197,68 @@ impl Robot {
         Ok((rows, lead, Configurations::Array(a)))
     }
 
+    /// One warning for the joint values of `qs` outside their limits, as
+    /// the command line gives (the poses are computed all the same): the
+    /// first such value, and how many configurations have one. Angles
+    /// beyond a full turn are said to read like degrees.
+    fn warn_outside_limits(&self, py: Python<'_>, qs: &[f64], lead: &[usize]) -> PyResult<()> {
+        let bounded: Vec<(usize, f64, f64)> = self
+            .model
+            .variables()
+            .iter()
+            .enumerate()
+            // A quaternion's components are bounded by its norm, not limits.
+            .filter(|(_, v)| v.kind != fkin::model::VariableKind::Quaternion)
+            .filter(|(_, v)| v.lower.is_finite() || v.upper.is_finite())
+            .map(|(i, v)| (i, v.lower, v.upper))
+            .collect();
+        let nq = self.model.nq();
+        if bounded.is_empty() || nq == 0 {
+            return Ok(());
+        }
+        let outside = |row: &[f64]| {
+            bounded
+                .iter()
+                .find(|&&(i, lo, hi)| !(row[i] >= lo && row[i] <= hi) && row[i].is_finite())
+                .copied()
+        };
+        let mut rows = qs
+            .chunks_exact(nq)
+            .enumerate()
+            .filter_map(|(r, row)| outside(row).map(|(i, lo, hi)| (r, i, row[i], lo, hi)));
+        let Some((r, i, value, lo, hi)) = rows.next() else {
+            return Ok(());
+        };
+        let others = rows.count();
+        let v = &self.model.variables()[i];
+        let angle = v.kind == fkin::model::VariableKind::Angle;
+        let unit = if angle { "rad" } else { "m" };
+        let show = |x: f64| fkin::dh::people_number(x, 6);
+        let degrees = if angle && value.abs() > std::f64::consts::TAU {
+            " (beyond a full turn: degrees? pass numpy.radians(q))"
+        } else {
+            ""
+        };
+        let more = match others {
+            0 => String::new(),
+            1 => " (and 1 other configuration)".to_string(),
+            n => format!(" (and {n} other configurations)"),
+        };
+        crate::warn(
+            py,
+            &format!(
+                "{}joint value {} ('{}') = {} {unit} is outside its limits [{}, {}] {unit}{degrees}{more}; \
+                 the poses are computed all the same",
+                row_label(r, lead),
+                i + 1,
+                v.name,
+                show(value),
+                show(lo),
+                show(hi)
+            ),
+        )
+    }
+
     fn variable_names(&self) -> Vec<&str> {
         self.model
             .variables()
@@ -237,6 +299,7 @@ impl Robot {
             (f, None) => (vec![self.frame(py, f)?], false),
         };
         let (rows, lead, qs) = self.configurations(q)?;
+        self.warn_outside_limits(py, qs.as_slice()?, &lead)?;
         let mut shape = lead.clone();
         if many {
             shape.push(ids.len());
@@ -285,6 +348,7 @@ impl Robot {
             )?;
         }
         let (rows, lead, qs) = self.configurations(q)?;
+        self.warn_outside_limits(py, qs.as_slice()?, &lead)?;
         let nv = jacobian::nv(&self.model);
         let mut shape = lead.clone();
         let per_row = match part {
@@ -650,7 +714,7 @@ impl Robot {
     /// The name of the default frame of fk, positions, jacobian and workspace.
     #[getter]
     fn end_effector(&self) -> String {
-        self.model.frames()[self.end_effector.0].name.clone()
+        self.model.frame_label(self.end_effector)
     }
 
     /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...),
@@ -1177,8 +1241,10 @@ impl Robot {
             d.set_item("count", f.count)?;
             d.set_item("position_rms", f.position_rms)?;
             d.set_item("position_max", f.position_max)?;
-            d.set_item("rotation_rms", f.rotation_rms)?;
-            d.set_item("rotation_max", f.rotation_max)?;
+            // None without an orientation measured (0 would read as exact).
+            let rotation = |v: f64| (f.oriented > 0).then_some(v);
+            d.set_item("rotation_rms", rotation(f.rotation_rms))?;
+            d.set_item("rotation_max", rotation(f.rotation_max))?;
             Ok(d)
         };
         report.set_item("model", model)?;

@@ -1096,3 +1096,32 @@ def test_a_number_or_0d_array_is_one_joints_value(tmp_path: Path) -> None:
         fkin.robot("ur5").fk(0.5)
     with pytest.raises(fkin.ShapeError, match=r"q is a single number"):
         fkin.robot("ur5").fk(np.array(0.5))
+
+
+def test_values_outside_the_joint_limits_warn_once_as_on_the_command_line() -> None:
+    import warnings as w
+
+    panda = fkin.robot("panda")
+    inside = panda.random(5, seed=1)
+    with w.catch_warnings():
+        w.simplefilter("error")
+        panda.fk(inside)
+        panda.jacobian(inside)
+    # Panda joint 4 is limited to [-3.0718, -0.0698] rad: 0 is outside.
+    with pytest.warns(UserWarning, match=r"joint value 4 \('q4'\) = 0 rad is outside its limits \[-3\.0718, -0\.0698\] rad; the poses are computed all the same"):
+        panda.fk(np.zeros(7))
+    bad = inside.copy()
+    bad[2, 0] = 90.0
+    bad[4, 0] = 90.0
+    with pytest.warns(UserWarning, match=r"configuration 2: joint value 1 \('q1'\) = 90 rad .*degrees\? pass numpy\.radians\(q\).*\(and 1 other configuration\)"):
+        got = panda.fk(bad)
+    with pytest.warns(UserWarning, match="90 rad is outside"):
+        np.testing.assert_array_equal(got[2], panda.fk(bad[2]))
+    # A floating base's quaternion is not checked against limits (its
+    # components' ±1 bounds are the unit sphere's; q may hold any norm).
+    free = fkin.load(REPO / "crates/fkin/tests/data/urdf/two_link_arm.urdf", floating_base=True)
+    q = np.zeros(free.nq)
+    q[6] = 2.0
+    with w.catch_warnings():
+        w.simplefilter("error")
+        free.fk(q)
