@@ -205,10 +205,12 @@ struct SelectArgs {
     model: ModelArg,
     #[command(flatten)]
     units: UnitArgs,
-    /// Write the chosen poses here (CSV with q1..qN; `-`: standard output,
+    /// Write the chosen poses here (CSV with q1..qN, in the units --deg and
+    /// --mm give the files; `-`: standard output,
     /// the report then going to standard error). Without it the CSV follows
     /// the text report; the JSON report holds the poses instead (`poses`,
-    /// one row of joint values each, and `chosen`, their 0-based indices
+    /// one row of joint values each in the files' units, `angles` and
+    /// `lengths` saying which, and `chosen`, their 0-based indices
     /// among the candidates).
     #[arg(long, short, value_name = "FILE.csv")]
     output: Option<PathBuf>,
@@ -1067,7 +1069,22 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     let chosen: Vec<Measurement> = s
         .indices
         .iter()
-        .map(|&i| Measurement::position(candidates[i].clone(), [0.0; 3]))
+        .map(|&i| {
+            // In the files' units (--deg, --mm), as the candidates were
+            // read: the chosen file is read back with the same options.
+            let q = candidates[i]
+                .iter()
+                .enumerate()
+                .map(
+                    |(j, &v)| match (chain.is_prismatic(j), a.units.mm, a.units.deg) {
+                        (true, true, _) => v * 1e3,
+                        (false, _, true) => v.to_degrees(),
+                        _ => v,
+                    },
+                )
+                .collect();
+            Measurement::position(q, [0.0; 3])
+        })
         .collect();
     let mut csv = String::new();
     let n = chain.dof();
@@ -1136,6 +1153,8 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
                 "chosen": s.indices,
                 "joints": chain.joint_names,
                 "poses": poses,
+                "angles": if a.units.deg { "degrees" } else { "radians" },
+                "lengths": if a.units.mm { "millimetres" } else { "metres" },
                 "candidates": candidates.len(),
                 "rank": s.rank,
                 "condition_number": num(o.condition),

@@ -1232,3 +1232,57 @@ fn outputs_a_helical_joint_cannot_take_are_refused_before_the_fit() {
         "{err}"
     );
 }
+
+#[test]
+fn select_writes_the_chosen_poses_in_the_units_it_read_them() {
+    // Candidates in degrees (--deg) come back in degrees: the chosen file
+    // is read with the same options. They came back in radians.
+    let d = dir("select-deg");
+    let cands = d.join("c.csv");
+    let rows: Vec<String> = (0..40)
+        .map(|k| {
+            (0..6)
+                .map(|j| format!("{}", ((k * 7 + j * 13) % 90) as f64 - 45.0))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    std::fs::write(&cands, format!("q1,q2,q3,q4,q5,q6\n{}\n", rows.join("\n"))).unwrap();
+    let c = cands.to_str().unwrap();
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "ur5",
+        "--candidates",
+        c,
+        "--select",
+        "5",
+        "--deg",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["angles"], "degrees", "{v}");
+    for (pose, &i) in v["poses"].as_array().unwrap().iter().zip(
+        &v["chosen"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_u64().unwrap() as usize)
+            .collect::<Vec<_>>(),
+    ) {
+        let want: Vec<f64> = rows[i].split(',').map(|x| x.parse().unwrap()).collect();
+        let got: Vec<f64> = pose
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            want.iter().zip(&got).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{want:?} vs {got:?}"
+        );
+    }
+}
