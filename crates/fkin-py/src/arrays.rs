@@ -16,6 +16,24 @@ pub(crate) fn read_f64<'py>(
     what: &str,
 ) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     let py = obj.py();
+    // A masked array is an ndarray whose mask every read below would
+    // ignore: masked entries would be computed as the values under them.
+    if obj.get_type().name().is_ok_and(|n| n == "MaskedArray") {
+        let numpy = py.import("numpy")?;
+        let masked: bool = numpy
+            .getattr("ma")?
+            .call_method1("getmaskarray", (obj,))?
+            .call_method0("any")?
+            .extract()?;
+        if masked {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "{what}: a masked array with masked entries; their values would be used as if \
+                 unmasked: pass {what}.filled(VALUE), or the rows to keep"
+            )));
+        }
+        let data = obj.getattr("data")?;
+        return read_f64(&data, what);
+    }
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         // In place only when aligned (a view at an odd byte offset is copied).
         if a.is_c_contiguous() && (a.data() as usize).is_multiple_of(std::mem::align_of::<f64>()) {
@@ -143,4 +161,29 @@ pub(crate) fn out_array<'py, T: numpy::Element>(
 /// A new zero-filled float64 array of `shape` (C order).
 pub(crate) fn new_f64<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
     numpy::PyArray::zeros(py, numpy::IxDyn(shape), false)
+}
+
+/// A Python number as a real value: a bool (Python's or numpy's) or a
+/// complex number is a `TypeError` naming `what`, as the arrays refuse
+/// them (float() would read True as 1, and numpy's complex as its real part).
+pub(crate) fn real_number(v: &Bound<'_, PyAny>, what: &str) -> PyResult<f64> {
+    let kind = v
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    let why = if v.is_instance_of::<pyo3::types::PyBool>() || kind == "bool" || kind == "bool_" {
+        Some("is a boolean, not a number")
+    } else if v.is_instance_of::<pyo3::types::PyComplex>() || kind.starts_with("complex") {
+        Some("is a complex number; give a real one (.real if the imaginary part is zero)")
+    } else {
+        None
+    };
+    if let Some(why) = why {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what} {why}"
+        )));
+    }
+    v.extract::<f64>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("{what} must be a number")))
 }

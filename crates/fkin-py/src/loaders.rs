@@ -490,9 +490,7 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
         for (k, v) in d.iter() {
             let k: String = k.extract()?;
             let num = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
-                v.extract::<f64>().map_err(|_| {
-                    PyTypeError::new_err(format!("DH row {i}: '{k}' must be a number"))
-                })
+                crate::arrays::real_number(v, &format!("DH row {i}: '{k}'"))
             };
             match k.as_str() {
                 "alpha" => alpha = Some(num(&v)?),
@@ -541,11 +539,20 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
         }
         return Ok(row);
     }
-    let values: Vec<f64> = item.extract().map_err(|_| {
+    let shape = || {
         PyTypeError::new_err(format!(
             "DH row {i}: a tuple (alpha, a, d) or (alpha, a, d, theta) of numbers, or a dict"
         ))
-    })?;
+    };
+    let values: Vec<f64> = item
+        .try_iter()
+        .map_err(|_| shape())?
+        .enumerate()
+        .map(|(k, v)| {
+            let v = v?;
+            crate::arrays::real_number(&v, &format!("DH row {i}: value {k}"))
+        })
+        .collect::<PyResult<_>>()?;
     match values.as_slice() {
         [alpha, a, d] => Ok(DhRow::revolute(*a, *alpha, *d, 0.0)),
         [alpha, a, d, theta] => Ok(DhRow::revolute(*a, *alpha, *d, *theta)),

@@ -140,9 +140,7 @@ impl Robot {
                 let k: String = k.extract().map_err(|_| {
                     PyTypeError::new_err("q as a dict maps joint names (str) to values")
                 })?;
-                let v: f64 = v
-                    .extract()
-                    .map_err(|_| PyTypeError::new_err(format!("q['{k}'] must be a number")))?;
+                let v = crate::arrays::real_number(&v, &format!("q['{k}']"))?;
                 pairs.push((k, v));
             }
             let values = self

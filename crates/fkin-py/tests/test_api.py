@@ -1125,3 +1125,25 @@ def test_values_outside_the_joint_limits_warn_once_as_on_the_command_line() -> N
     with w.catch_warnings():
         w.simplefilter("error")
         free.fk(q)
+
+
+def test_masked_arrays_and_boolean_joint_values_are_not_read_as_numbers_silently() -> None:
+    Q = PUMA.random(4, seed=3)
+    # Nothing masked: the values themselves.
+    np.testing.assert_array_equal(PUMA.fk(np.ma.masked_array(Q, mask=False)), PUMA.fk(Q))
+    hidden = np.ma.masked_array(Q, mask=np.zeros_like(Q, dtype=bool))
+    hidden.mask[1, 2] = True
+    with pytest.raises(TypeError, match=r"q: a masked array with masked entries.*q\.filled\(VALUE\)"):
+        PUMA.fk(hidden)
+    with pytest.raises(TypeError, match=r"q\['q2'\] is a boolean"):
+        PUMA.fk({"q2": True})
+    with pytest.raises(TypeError, match=r"q\['q2'\] is a complex number"):
+        PUMA.fk({"q2": 1 + 0j})
+    # DH rows: booleans and complex numbers are refused as the arrays are.
+    with pytest.raises(TypeError, match=r"DH row 0: value 1 is a boolean"):
+        fkin.DH([(0.0, True, 0.0)])
+    with pytest.raises(TypeError, match=r"DH row 0: 'a' is a complex number"):
+        fkin.DH([{"alpha": 0.0, "a": np.complex128(0.5), "d": 0.0}])
+    with pytest.raises(TypeError, match=r"DH row 0: 'd' is a boolean"):
+        fkin.DH([{"alpha": 0.0, "a": 0.5, "d": np.bool_(True)}])
+    assert fkin.DH([(0.0, 0.5, 0.0)]).nq == 1
