@@ -200,35 +200,71 @@ impl Robot {
     /// first such value, and how many configurations have one. Angles
     /// beyond a full turn are said to read like degrees.
     fn warn_outside_limits(&self, py: Python<'_>, qs: &[f64], lead: &[usize]) -> PyResult<()> {
-        let bounded: Vec<(usize, f64, f64)> = self
-            .model
-            .variables()
+        let vars = self.model.variables();
+        // A quaternion's components are bounded by its norm, not limits.
+        let bounds = |quaternion: f64| {
+            move |v: &fkin::model::Variable| {
+                if v.kind == fkin::model::VariableKind::Quaternion {
+                    quaternion
+                } else if quaternion < 0.0 {
+                    v.lower
+                } else {
+                    v.upper
+                }
+            }
+        };
+        // With the command line's 1e-12 of slack (a limit read from text).
+        let lo: Vec<f64> = vars
             .iter()
-            .enumerate()
-            // A quaternion's components are bounded by its norm, not limits.
-            .filter(|(_, v)| v.kind != fkin::model::VariableKind::Quaternion)
-            .filter(|(_, v)| v.lower.is_finite() || v.upper.is_finite())
-            .map(|(i, v)| (i, v.lower, v.upper))
+            .map(bounds(f64::NEG_INFINITY))
+            .map(|b| b - 1e-12)
             .collect();
-        let nq = self.model.nq();
-        if bounded.is_empty() || nq == 0 {
+        let hi: Vec<f64> = vars
+            .iter()
+            .map(bounds(f64::INFINITY))
+            .map(|b| b + 1e-12)
+            .collect();
+        let nq = lo.len();
+        if nq == 0 || lo.iter().chain(&hi).all(|b| b.is_infinite()) {
             return Ok(());
         }
-        let outside = |row: &[f64]| {
-            bounded
-                .iter()
-                .find(|&&(i, lo, hi)| !(row[i] >= lo && row[i] <= hi) && row[i].is_finite())
-                .copied()
+        // Branch-free over blocks of whole rows against the bounds repeated
+        // (the compiler vectorises it), rows looked at one by one only in a
+        // block that has a value outside: a pass over q costs little beside
+        // the batch. NaN compares false: it is an error later.
+        let per_block = 64usize.div_ceil(nq);
+        let (lo_block, hi_block): (Vec<f64>, Vec<f64>) = (0..per_block * nq)
+            .map(|k| (lo[k % nq], hi[k % nq]))
+            .unzip();
+        let outside = |values: &[f64], lo: &[f64], hi: &[f64]| {
+            let mut bad = 0u64;
+            for ((x, l), h) in values.iter().zip(lo).zip(hi) {
+                bad |= u64::from(*x < *l) | u64::from(*x > *h);
+            }
+            bad != 0
+        };
+        let block = nq * per_block;
+        let first_row = qs
+            .chunks(block)
+            .position(|c| outside(c, &lo_block, &hi_block))
+            .map(|b| b * per_block);
+        let Some(from) = first_row else {
+            return Ok(());
         };
         let mut rows = qs
             .chunks_exact(nq)
             .enumerate()
-            .filter_map(|(r, row)| outside(row).map(|(i, lo, hi)| (r, i, row[i], lo, hi)));
-        let Some((r, i, value, lo, hi)) = rows.next() else {
+            .skip(from)
+            .filter(|(_, row)| outside(row, &lo, &hi));
+        let Some((r, row)) = rows.next() else {
+            return Ok(());
+        };
+        let Some(i) = (0..nq).find(|&i| row[i] < lo[i] || row[i] > hi[i]) else {
             return Ok(());
         };
         let others = rows.count();
-        let v = &self.model.variables()[i];
+        let v = &vars[i];
+        let (value, lo, hi) = (row[i], v.lower, v.upper);
         let angle = v.kind == fkin::model::VariableKind::Angle;
         let unit = if angle { "rad" } else { "m" };
         let show = |x: f64| fkin::dh::people_number(x, 6);
