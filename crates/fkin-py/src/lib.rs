@@ -171,10 +171,14 @@ impl Detection {
         self.inner.best.position_error
     }
 
-    /// Worst rotation error of the best reading, radians.
+    /// Worst rotation error of the best reading, radians; None when the
+    /// reference gave positions only (nothing was compared, as the command
+    /// line's JSON gives null).
     #[getter]
-    fn rotation_error(&self) -> f64 {
-        self.inner.best.rotation_error
+    fn rotation_error(&self) -> Option<f64> {
+        self.inner
+            .oriented
+            .then_some(self.inner.best.rotation_error)
     }
 
     /// The table as the best reading reads it, as a robot.

@@ -668,6 +668,9 @@ def test_detect_finds_a_standard_table_labelled_modified() -> None:
     assert "standard" in str(found)
     position_only = fkin.detect(mislabelled, Q, poses[:, :3, 3])
     assert position_only.explained
+    # No orientation was compared: None, as the command line's JSON null.
+    assert position_only.rotation_error is None
+    assert found.rotation_error is not None and found.rotation_error < 1e-9
     assert len(rows) == 6
     with pytest.raises(fkin.ShapeError):
         fkin.detect(mislabelled, Q[:, :5], poses)
