@@ -201,29 +201,15 @@ impl Robot {
     /// beyond a full turn are said to read like degrees.
     fn warn_outside_limits(&self, py: Python<'_>, qs: &[f64], lead: &[usize]) -> PyResult<()> {
         let vars = self.model.variables();
-        // A quaternion's components are bounded by its norm, not limits.
-        let bounds = |quaternion: f64| {
-            move |v: &fkin::model::Variable| {
-                if v.kind == fkin::model::VariableKind::Quaternion {
-                    quaternion
-                } else if quaternion < 0.0 {
-                    v.lower
-                } else {
-                    v.upper
-                }
-            }
-        };
-        // With the command line's 1e-12 of slack (a limit read from text).
-        let lo: Vec<f64> = vars
+        // A quaternion's components are bounded by its norm, not limits;
+        // the others with the command line's 1e-12 of slack.
+        let (lo, hi): (Vec<f64>, Vec<f64>) = vars
             .iter()
-            .map(bounds(f64::NEG_INFINITY))
-            .map(|b| b - 1e-12)
-            .collect();
-        let hi: Vec<f64> = vars
-            .iter()
-            .map(bounds(f64::INFINITY))
-            .map(|b| b + 1e-12)
-            .collect();
+            .map(|v| match v.kind {
+                fkin::model::VariableKind::Quaternion => (f64::NEG_INFINITY, f64::INFINITY),
+                _ => (v.lower - 1e-12, v.upper + 1e-12),
+            })
+            .unzip();
         let nq = lo.len();
         if nq == 0 || lo.iter().chain(&hi).all(|b| b.is_infinite()) {
             return Ok(());

@@ -458,7 +458,8 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     let chain = chain_of(&robot, a.model, a.frame.as_deref())?;
     // What URDF cannot describe (a helical joint) is known from the nominal
     // chain: say so before the fit, not after it.
-    let nominal_urdf = fkin::convert::poe_to_model(&chain.to_poe())
+    let nominal_poe = chain.to_poe();
+    let nominal_urdf = fkin::convert::poe_to_model(&nominal_poe)
         .map_err(|e| e.to_string())
         .and_then(|m| fkin::urdf::writer::model_to_urdf(&m).map_err(|e| e.to_string()));
     if let (Err(e), Some(o)) = (
@@ -473,7 +474,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         )));
     }
     if a.dh_out.is_some() && chain.to_dh_table().is_none() {
-        if let Err(e) = fkin::convert::poe_to_dh(&chain.to_poe(), fkin::dh::Convention::Modified) {
+        if let Err(e) = fkin::convert::poe_to_dh(&nominal_poe, fkin::dh::Convention::Modified) {
             return Err(CliError(format!(
                 "--dh-out: the chain has no DH table ({e}); write the calibrated robot with -o \
                  FILE.toml{}",

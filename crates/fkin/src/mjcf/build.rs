@@ -172,9 +172,12 @@ pub(super) fn build(
         .collect();
     // MuJoCo keeps sites and bodies apart; here both are frames, and a
     // frame's name finds the body first.
+    let link_names: HashSet<&str> = std::iter::once("world")
+        .chain(r.links.iter().map(|l| l.name.as_str()))
+        .collect();
     let mut site_notes = Vec::new();
     for (site, _, _) in &sites {
-        if site == "world" || r.links.iter().any(|l| l.name == *site) {
+        if link_names.contains(site.as_str()) {
             site_notes.push(format!(
                 "site '{site}' has the name of a body: '{site}' is the body's frame, \
                  'tool:{site}' the site's"
