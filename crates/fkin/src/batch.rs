@@ -35,7 +35,9 @@
 //!
 //! On x86-64 the evaluation runs with AVX2 and FMA when the CPU has them
 //! (detected at run time, through the `pulp` crate, so the generic build
-//! needs no `-C target-cpu`; the `simd` feature, on by default), else in
+//! needs no `-C target-cpu`; the `simd` feature, on by default; where the
+//! CPU has AVX-512 too, the same code in its 32 registers, with the same
+//! results: see [`crate::simd`]), else in
 //! portable code that the compiler vectorises for the baseline (SSE2: the
 //! same lanes, the same formulas, each multiply-add rounded twice, so the
 //! results differ from the AVX2 path only by rounding); aarch64 uses NEON and FMA, which
@@ -1262,17 +1264,18 @@ impl<T: Element> Job<'_, T> {
     }
 }
 
-/// [`Job::run`] with fused multiply-adds, inlined into pulp's AVX2/FMA
-/// context (`call` must be `inline(always)` for the features to apply).
+/// [`Job::run`] with fused multiply-adds, inlined into an AVX2/FMA
+/// context ([`crate::simd::avx2`]; `call` must be `inline(always)` for the
+/// features to apply).
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-struct Avx2Job<'a, T>(Job<'a, T>, pulp::x86::V3);
+struct Avx2Job<'a, T>(Job<'a, T>);
 
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-impl<T: Element> pulp::NullaryFnOnce for Avx2Job<'_, T> {
+impl<T: Element> crate::simd::Avx2Fn for Avx2Job<'_, T> {
     type Output = ();
     #[inline(always)]
-    fn call(self) {
-        self.0.run(Fused(self.1))
+    fn call<const AVX512: bool>(self, simd: pulp::x86::V3) {
+        self.0.run(Fused::<AVX512>(simd))
     }
 }
 
@@ -1283,18 +1286,20 @@ impl<T: Element> pulp::NullaryFnOnce for Avx2Job<'_, T> {
 #[doc(hidden)]
 pub fn store_only(out: &mut [f64], v: f64) {
     #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-    if let Some(simd) = pulp::x86::V3::try_new() {
+    let (out, v) = {
         struct Fill<'a>(&'a mut [f64], f64);
-        impl pulp::NullaryFnOnce for Fill<'_> {
+        impl crate::simd::Avx2Fn for Fill<'_> {
             type Output = ();
             #[inline(always)]
-            fn call(self) {
+            fn call<const AVX512: bool>(self, _: pulp::x86::V3) {
                 fill_lanes(self.0, self.1);
             }
         }
-        simd.vectorize(Fill(out, v));
-        return;
-    }
+        match crate::simd::avx2(Fill(out, v)) {
+            Ok(()) => return,
+            Err(Fill(out, v)) => (out, v),
+        }
+    };
     fill_lanes(out, v);
 }
 
@@ -1307,27 +1312,26 @@ fn fill_lanes(out: &mut [f64], v: f64) {
     groups.into_remainder().fill(v);
 }
 
-/// The instruction set the batch runs with on this CPU: `"AVX2+FMA"`,
-/// `"NEON+FMA"` or `"portable"` (always on x86-64 without the `simd`
-/// feature).
+/// The instruction set the batch runs with on this CPU:
+/// `"AVX2+FMA in AVX-512 registers"`, `"AVX2+FMA"` (x86-64, see
+/// [`crate::simd`]), `"NEON+FMA"` or `"portable"` (always on x86-64
+/// without the `simd` feature).
 pub fn instruction_set() -> &'static str {
-    #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-    if pulp::x86::V3::try_new().is_some() {
-        return "AVX2+FMA";
-    }
     #[cfg(target_arch = "aarch64")]
     return "NEON+FMA";
     #[allow(unreachable_code)]
-    "portable"
+    crate::simd::current().name()
 }
 
 /// Runs `job` with AVX2 and FMA where the CPU has them (and the `simd`
-/// feature is on), else portably.
+/// feature is on; in AVX-512 registers where it has those too), else
+/// portably.
 fn dispatch<T: Element>(job: Job<'_, T>) {
     #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-    if let Some(simd) = pulp::x86::V3::try_new() {
-        return simd.vectorize(Avx2Job(job, simd));
-    }
+    let job = match crate::simd::avx2(Avx2Job(job)) {
+        Ok(()) => return,
+        Err(Avx2Job(job)) => job,
+    };
     // Every aarch64 CPU has NEON and FMA.
     #[cfg(target_arch = "aarch64")]
     return job.run(Fused);
@@ -1400,11 +1404,13 @@ trait MulAdd: Copy {
 }
 
 /// `a · b + c` in one rounding (an FMA instruction); AVX2 shuffles.
+/// `AVX512`: which context it runs in (see [`crate::simd::Avx2Fn`]), so
+/// that the two contexts share no function.
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
 #[derive(Clone, Copy)]
-struct Fused(pulp::x86::V3);
+struct Fused<const AVX512: bool>(pulp::x86::V3);
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-impl MulAdd for Fused {
+impl<const AVX512: bool> MulAdd for Fused<AVX512> {
     #[inline(always)]
     fn mul_add(a: f64, b: f64, c: f64) -> f64 {
         a.mul_add(b, c)

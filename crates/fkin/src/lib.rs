@@ -63,6 +63,7 @@ pub mod random;
 pub mod robots;
 #[cfg(feature = "sdf")]
 pub mod sdf;
+pub mod simd;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 #[cfg(feature = "workspace")]

@@ -27,9 +27,22 @@ pub struct Args {
     /// The end-effector frame timed by --batch (default: the model's end effector).
     #[arg(long, value_name = "NAME", requires = "batch")]
     frame: Option<String>,
+    /// The most the batch may use, to compare instruction sets: `avx512`
+    /// (the AVX2 code in AVX-512 registers), `avx2` or `portable` (default:
+    /// the best this CPU has).
+    #[arg(long, value_enum, value_name = "SET", requires = "batch")]
+    simd: Option<Simd>,
     /// Output format: `text`, or `json` with the same figures.
     #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text, hide_possible_values = true)]
     format: crate::cmd::pose::Format,
+}
+
+/// An instruction set of `--simd`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum Simd {
+    Avx512,
+    Avx2,
+    Portable,
 }
 
 /// `(median, fastest)` ns per call over `runs` timed runs of `calls` calls.
@@ -70,6 +83,13 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         return Err(crate::CliError(
             "--batch prints text only; leave out --format json".into(),
         ));
+    }
+    if let Some(set) = args.simd {
+        fkin::simd::limit(Some(match set {
+            Simd::Avx512 => fkin::simd::InstructionSet::Avx512,
+            Simd::Avx2 => fkin::simd::InstructionSet::Avx2,
+            Simd::Portable => fkin::simd::InstructionSet::Portable,
+        }));
     }
     let robot = args.robot.load()?;
     let model = &robot.model;

@@ -148,16 +148,18 @@ impl Occupancy {
         // Where the CPU has AVX2 (and so SSE4.1's `roundsd`), a cell is one
         // rounding per coordinate; the baseline's `floor` is a library call.
         #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        {
             struct Job<'a>(&'a Occupancy, &'a [Vec3]);
-            impl pulp::NullaryFnOnce for Job<'_> {
+            impl crate::simd::Avx2Fn for Job<'_> {
                 type Output = u64;
                 #[inline(always)]
-                fn call(self) -> u64 {
+                fn call<const AVX512: bool>(self, _: pulp::x86::V3) -> u64 {
                     self.0.mark_rounding(self.1)
                 }
             }
-            return simd.vectorize(Job(self, points));
+            if let Ok(n) = crate::simd::avx2(Job(self, points)) {
+                return n;
+            }
         }
         self.mark_portable(points)
     }

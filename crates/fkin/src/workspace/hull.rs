@@ -259,17 +259,20 @@ impl Solid {
     /// first-level cache) overlap with each other.
     fn keep_into(&self, pts: &[Vec3], kept: &mut Vec<Vec3>) {
         #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        let kept = {
             struct Job<'a>(&'a Solid, &'a [Vec3], &'a mut Vec<Vec3>);
-            impl pulp::NullaryFnOnce for Job<'_> {
+            impl crate::simd::Avx2Fn for Job<'_> {
                 type Output = ();
                 #[inline(always)]
-                fn call(self) {
+                fn call<const AVX512: bool>(self, _: pulp::x86::V3) {
                     self.0.keep_staged(self.1, self.2);
                 }
             }
-            return simd.vectorize(Job(self, pts, kept));
-        }
+            match crate::simd::avx2(Job(self, pts, kept)) {
+                Ok(()) => return,
+                Err(j) => j.2,
+            }
+        };
         self.keep_staged(pts, kept);
     }
 

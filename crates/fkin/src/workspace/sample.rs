@@ -140,13 +140,9 @@ impl Sampler {
             // Where the CPU has AVX2, whole blocks of four rows in lanes;
             // the rest (and everything elsewhere) row by row below.
             #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-            let (start, q) = match pulp::x86::V3::try_new() {
-                Some(simd) => {
-                    let rows =
-                        fill_uniform_avx2(simd, self.seed, start, u, self.draw.as_deref(), q);
-                    (start.wrapping_add(rows as u64), &mut q[rows * nq..])
-                }
-                None => (start, q),
+            let (start, q) = match fill_uniform_avx2(self.seed, start, u, self.draw.as_deref(), q) {
+                Ok((rows, q)) => (start.wrapping_add(rows as u64), &mut q[rows * nq..]),
+                Err(q) => (start, q),
             };
             for (r, row) in q.chunks_exact_mut(nq).enumerate() {
                 let index = start.wrapping_add(r as u64);
@@ -188,27 +184,25 @@ impl Sampler {
 /// the 53-bit integer to a double as its exact high and low halves; the
 /// range as a product and a sum, not fused), so the same values.
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
-fn fill_uniform_avx2(
-    simd: pulp::x86::V3,
+fn fill_uniform_avx2<'q>(
     seed: u64,
     start: u64,
     u: &[(f64, f64)],
     draw: Option<&[bool]>,
-    q: &mut [f64],
-) -> usize {
-    struct Job<'a>(
-        pulp::x86::V3,
+    q: &'q mut [f64],
+) -> Result<(usize, &'q mut [f64]), &'q mut [f64]> {
+    struct Job<'a, 'q>(
         u64,
         u64,
         &'a [(f64, f64)],
         Option<&'a [bool]>,
-        &'a mut [f64],
+        &'q mut [f64],
     );
-    impl pulp::NullaryFnOnce for Job<'_> {
-        type Output = usize;
+    impl<'q> crate::simd::Avx2Fn for Job<'_, 'q> {
+        type Output = (usize, &'q mut [f64]);
         #[inline(always)]
-        fn call(self) -> usize {
-            let Job(simd, seed, start, u, draw, q) = self;
+        fn call<const AVX512: bool>(self, simd: pulp::x86::V3) -> (usize, &'q mut [f64]) {
+            let Job(seed, start, u, draw, q) = self;
             use crate::random::{GAMMA, INDEX_STEP, MIX};
             use pulp::cast;
             let (avx, avx2) = (simd.avx, simd.avx2);
@@ -284,10 +278,10 @@ fn fill_uniform_avx2(
                 r = r.wrapping_add(4);
                 blocks += 1;
             }
-            4 * blocks
+            (4 * blocks, q)
         }
     }
-    simd.vectorize(Job(simd, seed, start, u, draw, q))
+    crate::simd::avx2(Job(seed, start, u, draw, q)).map_err(|j| j.4)
 }
 
 fn normal(rng: &mut SplitMix64) -> f64 {

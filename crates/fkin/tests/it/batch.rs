@@ -226,6 +226,81 @@ fn batch_equals_scalar_on_the_test_urdfs_with_every_joint_kind() {
     assert!(model.joints().iter().any(|j| j.mimic.is_some()));
 }
 
+/// The AVX2 code compiled in AVX-512 registers (where the CPU has them)
+/// gives the AVX2 context's bits: every frame in each layout, `f32`, and
+/// the batched Jacobian, on every joint kind. Only these two levels are
+/// switched here: the limit is process-wide, other tests compare runs with
+/// each other bit for bit, and the portable code rounds differently.
+#[test]
+fn the_avx512_context_gives_the_avx2_contexts_bits() {
+    use fkin::simd::{self, InstructionSet};
+    let best = simd::current();
+    let mut models: Vec<(String, Model)> = Vec::new();
+    for path in test_urdfs() {
+        for floating in [false, true] {
+            models.push((
+                format!("{} ({floating})", path.display()),
+                load(&path, floating),
+            ));
+        }
+    }
+    models.extend(dh_robots().into_iter().map(|m| (m.name().to_string(), m)));
+    let run = |model: &Model, set: InstructionSet| -> (Vec<u64>, Vec<u32>, InstructionSet) {
+        simd::limit(Some(set));
+        let used = simd::current();
+        let qs = fk_configurations(model);
+        let n = count(model, &qs);
+        let mut bits = Vec::new();
+        for layout in [Layout::Pose34, Layout::Pose44, Layout::Position] {
+            let batch = Batch::all_frames(model, layout);
+            let mut out = vec![0.0; batch.output_len(n)];
+            batch
+                .run(&mut BatchData::new(&batch), &qs, &mut out)
+                .unwrap();
+            bits.extend(out.iter().map(|v| v.to_bits()));
+        }
+        let batch = Batch::all_frames(model, Layout::Pose34);
+        let mut single = vec![0.0f32; batch.output_len(n)];
+        batch
+            .run_f32(&mut BatchData::new(&batch), &qs, &mut single)
+            .unwrap();
+        if model.nq() > 0 {
+            let qs = configurations(model);
+            let n = count(model, &qs);
+            let jac = BatchJacobian::new(
+                model,
+                model.end_effector(),
+                Reference::Space,
+                Columns::Velocity,
+            )
+            .unwrap();
+            let mut out = vec![0.0; jac.output_len(n)];
+            jac.run(&mut BatchJacobianData::new(&jac), &qs, &mut out)
+                .unwrap();
+            bits.extend(out.iter().map(|v| v.to_bits()));
+        }
+        simd::limit(None);
+        (bits, single.iter().map(|v| v.to_bits()).collect(), used)
+    };
+    for (what, model) in &models {
+        let (wide, wide32, used) = run(model, InstructionSet::Avx512);
+        assert_eq!(used, best.min(InstructionSet::Avx512));
+        let (narrow, narrow32, used) = run(model, InstructionSet::Avx2);
+        assert_eq!(used, best.min(InstructionSet::Avx2));
+        assert!(wide == narrow, "{what}: the AVX-512 context's poses differ");
+        assert!(
+            wide32 == narrow32,
+            "{what}: the AVX-512 context's f32 poses differ"
+        );
+    }
+    if best < InstructionSet::Avx512 {
+        eprintln!(
+            "note: this CPU has no AVX-512, so both runs took the {} path",
+            best.name()
+        );
+    }
+}
+
 #[test]
 fn batch_equals_scalar_on_helical_and_general_axes() {
     use fkin::model::{JointSpec, JointType, ModelBuilder};

@@ -169,6 +169,25 @@ fn same_seed_gives_identical_results_for_any_thread_count() {
     assert!(one.hull.is_some() && one.dexterity.is_some());
 }
 
+/// The sampler, the voxel marking and the hull filter compiled in AVX-512
+/// registers (where the CPU has them) give what their AVX2 context gives,
+/// bit for bit (only these two levels: see the batch test of the same
+/// name).
+#[test]
+fn the_avx512_context_gives_the_avx2_contexts_workspace() {
+    use fkin::simd::{self, InstructionSet};
+    let model = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = puma_spec(&model, 2);
+    spec.samples = 3 * fkin::workspace::ROUND;
+    simd::limit(Some(InstructionSet::Avx512));
+    let wide = analyse(&model, &spec, &|_| {}).unwrap();
+    simd::limit(Some(InstructionSet::Avx2));
+    let narrow = analyse(&model, &spec, &|_| {}).unwrap();
+    simd::limit(None);
+    assert!(wide == narrow, "the AVX-512 context's workspace differs");
+    assert!(wide.hull.is_some() && wide.points.len() as u64 == spec.samples);
+}
+
 #[test]
 fn a_long_runs_early_final_hull_is_the_same_for_any_thread_count() {
     // Four rounds and more: the final hull is begun beside the last full
