@@ -24,8 +24,10 @@
 //! (models, forward kinematics, Jacobians, DH and POE tables in memory,
 //! conversions, the built-in robots, the batched engine on one thread),
 //! which depends on `thiserror` alone.
-//! - `simd`: AVX2 and FMA for the batched engine on x86-64, chosen at run
-//!   time (without it the engine runs its portable lanes), with `pulp`;
+//! - `simd`: AVX2 and FMA for the batched engine and the workspace stages
+//!   on x86-64, in AVX-512's registers where the CPU has those, chosen at
+//!   run time ([`simd`]; without it the engine runs its portable lanes),
+//!   with `pulp`;
 //! - `toml-files`: DH and POE table files ([`dh::DhTable::from_toml`],
 //!   [`poe::PoeChain::from_toml`]), with `toml` and `serde`;
 //! - `urdf`: the URDF reader and writer (`fkin::urdf`), with `roxmltree`;

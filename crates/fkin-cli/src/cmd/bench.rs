@@ -244,7 +244,7 @@ fn batch(
     ];
     writeln!(
         out,
-        "  batch of {n} configurations ({} lanes of {}), one core, ns per configuration,",
+        "  batch of {n} configurations ({}, lanes of {}), one core, ns per configuration,",
         fkin::batch::instruction_set(),
         fkin::batch::LANES
     )?;

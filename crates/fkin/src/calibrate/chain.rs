@@ -467,7 +467,7 @@ impl Chain {
         })
     }
 
-    /// The parameters, in the order of [`Chain::jacobian`]'s columns.
+    /// The parameters, in the order of the twists of [`Chain::pose`].
     pub fn params(&self) -> &[Param] {
         &self.params
     }

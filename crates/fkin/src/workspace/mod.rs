@@ -9,7 +9,7 @@
 //!    [`SplitMix64::for_index`](crate::random::SplitMix64::for_index)`(seed, i)`,
 //!    the variables that cannot move the frame held at their midpoint
 //!    ([`Sampler::holding`]);
-//! 2. [`positions`]: the sampled point's position (and the frame's z axis);
+//! 2. [`positions()`]: the sampled point's position (and the frame's z axis);
 //! 3. reducers, each consuming every chunk: the bounding box and reach, the
 //!    voxel occupancy ([`grid`]), the hull candidates ([`hull`]), the
 //!    direction bins of the dexterous workspace ([`dexterity`]), sample
