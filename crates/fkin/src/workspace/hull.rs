@@ -834,6 +834,13 @@ pub const KEEP_BINS: usize = 48;
 /// Bins per block edge merged for the filter's hull.
 const FILTER_BLOCK: usize = 3;
 
+/// Rounds shorter than this are not worth a rebuilt filter: a rebuild
+/// (the hull of ≈ 1 500 points and the bins' face lists) takes about 2 ms,
+/// more than the merge of the extra points the older filter lets through
+/// in such a round costs. The thresholds are still updated
+/// ([`HullReducer::end_short_round`]).
+pub const REBUILD_BEFORE: u64 = 1 << 16;
+
 /// The hull stage of the pipeline. The workers drop the points strictly
 /// inside the hull built at the end of the previous round
 /// ([`HullReducer::filter`]); the reducer keeps, of the rest, the farthest
@@ -978,6 +985,26 @@ impl HullReducer {
             }
             _ => self.buffer.extend_from_slice(pts),
         }
+    }
+
+    /// Ends a round before a short one (see [`REBUILD_BEFORE`]): once the
+    /// bins exist, the filter keeps its hull and only takes the bins'
+    /// current points as its thresholds, as [`HullReducer::end_round`] does
+    /// when too few bins changed; before that, it is `end_round`.
+    pub fn end_short_round(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>) {
+        if let (State::Solid { centre, bins, .. }, FilterKind::Solid(s)) =
+            (&self.state, &self.filter.kind)
+        {
+            if s.centre == *centre && flat_axis.is_none() {
+                let ext = math::sub(hi, lo);
+                self.scale = ext.iter().copied().fold(0.0f64, f64::max);
+                if let FilterKind::Solid(s) = &mut Arc::make_mut(&mut self.filter).kind {
+                    s.hold(bins);
+                }
+                return;
+            }
+        }
+        self.end_round(lo, hi, flat_axis, false);
     }
 
     /// Ends a round: rebuilds the hull (and the filter) when enough has
@@ -1355,6 +1382,42 @@ mod tests {
         assert_eq!(bins(&r), bins(&plain));
         assert!(bins(&r).1 > 0);
         assert_eq!(r.finish(lo, hi, None), plain.finish(lo, hi, None));
+    }
+
+    #[test]
+    fn a_short_round_keeps_the_filters_hull_and_takes_the_bins_thresholds() {
+        let pts = ball(60_000, 12);
+        let (lo, hi) = bounds(&pts).unwrap();
+        let mut r = HullReducer::new();
+        r.push(&pts[..8192]);
+        r.end_round(lo, hi, None, false);
+        let planes = |r: &HullReducer| match &r.filter().kind {
+            FilterKind::Solid(s) => (s.planes.clone(), s.drop_below.clone()),
+            _ => unreachable!(),
+        };
+        let (before, below_before) = planes(&r);
+        r.push_filtered(&pts[8192..40_000]);
+        // A full end of round would rebuild here (enough bins changed) ...
+        let mut full = r.clone();
+        full.end_round(lo, hi, None, false);
+        assert_ne!(planes(&full).0, before);
+        // ... the end of a short one keeps the hull and raises thresholds.
+        r.end_short_round(lo, hi, None);
+        let (after, below_after) = planes(&r);
+        assert_eq!(after, before);
+        assert!(below_after.iter().zip(&below_before).all(|(a, b)| a >= b));
+        assert!(below_after.iter().zip(&below_before).any(|(a, b)| a > b));
+        // And the streamed hull is still within 1e-3 of the exact one.
+        r.push_filtered(&pts[40_000..]);
+        let whole = hull_volume(&pts).unwrap();
+        let h = r.finish(lo, hi, None).unwrap();
+        assert!(h.measure <= whole.measure * (1.0 + 1e-7));
+        assert!(
+            h.measure >= whole.measure * (1.0 - 1e-3),
+            "{} vs {}",
+            h.measure,
+            whole.measure
+        );
     }
 
     #[test]

@@ -1174,6 +1174,8 @@ struct PendingHull {
     kept: Vec<Vec<Vec3>>,
     /// Whether the round ended at a record (the filter is rebuilt there).
     rebuild: bool,
+    /// Samples of the round after it (0: none).
+    next: u64,
     /// Whether the final hull begins after this merge.
     snapshot: bool,
     /// The samples' bounding box after the round.
@@ -1188,7 +1190,12 @@ impl PendingHull {
             hull.push_filtered(kept);
         }
         if self.rebuild {
-            hull.end_round(self.lo, self.hi, planar_axis(self.lo, self.hi), false);
+            let flat = planar_axis(self.lo, self.hi);
+            if self.next < hull::REBUILD_BEFORE {
+                hull.end_short_round(self.lo, self.hi, flat);
+            } else {
+                hull.end_round(self.lo, self.hi, flat, false);
+            }
         }
         if self.snapshot {
             hull.snapshot();
@@ -1415,6 +1422,7 @@ fn run(
             kept,
             snapshot: false,
             rebuild: spec.hull && done == record && done < spec.samples,
+            next: next_record(done, spec.samples).min(done + ROUND) - done,
             lo: stats.lo,
             hi: stats.hi,
         });
