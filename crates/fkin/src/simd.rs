@@ -55,15 +55,16 @@ pub fn limit(max: Option<InstructionSet>) {
 /// The instruction set the loops of this module run with now: the best the
 /// CPU has, within [`limit`].
 pub fn current() -> InstructionSet {
-    let cap = LIMIT.load(Ordering::Relaxed);
-    let best = detected();
-    if (best as u8) <= cap {
-        return best;
+    detected().min(cap())
+}
+
+/// The level [`limit`] allows.
+fn cap() -> InstructionSet {
+    match LIMIT.load(Ordering::Relaxed) {
+        0 => InstructionSet::Portable,
+        1 => InstructionSet::Avx2,
+        _ => InstructionSet::Avx512,
     }
-    [InstructionSet::Avx2, InstructionSet::Portable]
-        .into_iter()
-        .find(|&s| (s as u8) <= cap && s <= best)
-        .unwrap_or(InstructionSet::Portable)
 }
 
 /// The best instruction set of this CPU and build.
@@ -90,8 +91,9 @@ pub(crate) trait Avx2Fn {
     fn call<const AVX512: bool>(self, simd: pulp::x86::V3) -> Self::Output;
 }
 
-/// Runs `f` in the best context of [`current`] (AVX-512 or AVX2); gives
-/// it back when the level is portable.
+/// Runs `f` in the best context that the CPU has and [`limit`] allows
+/// (AVX-512 or AVX2, what [`current`] says); gives it back when that is
+/// portable.
 #[cfg(all(target_arch = "x86_64", feature = "simd"))]
 #[inline(always)]
 pub(crate) fn avx2<F: Avx2Fn>(f: F) -> Result<F::Output, F> {
@@ -103,7 +105,8 @@ pub(crate) fn avx2<F: Avx2Fn>(f: F) -> Result<F::Output, F> {
             self.0.call::<AVX512>(self.1)
         }
     }
-    let level = current();
+    // The token's own detection is the CPU's check: no `current()` first.
+    let level = cap();
     if level == InstructionSet::Avx512 {
         if let Some(v4) = pulp::x86::V4::try_new() {
             return Ok(v4.vectorize(In::<F, true>(f, *v4)));

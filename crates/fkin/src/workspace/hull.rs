@@ -841,6 +841,28 @@ const FILTER_BLOCK: usize = 3;
 /// ([`HullReducer::end_short_round`]).
 pub const REBUILD_BEFORE: u64 = 1 << 16;
 
+/// The largest side of the box `lo..hi`.
+fn extent(lo: Vec3, hi: Vec3) -> f64 {
+    math::sub(hi, lo).iter().copied().fold(0.0f64, f64::max)
+}
+
+/// Makes the workers' next round skip what the reducer's bins would not
+/// take: the filter's thresholds become the bins' points (a copy when
+/// workers still read this filter). `false`, and nothing done, unless the
+/// state is solid and the filter's bins are the reducer's.
+fn hold_bins(state: &State, filter: &mut Arc<HullFilter>) -> bool {
+    let (State::Solid { centre, bins, .. }, FilterKind::Solid(s)) = (state, &filter.kind) else {
+        return false;
+    };
+    if s.centre != *centre {
+        return false;
+    }
+    if let FilterKind::Solid(s) = &mut Arc::make_mut(filter).kind {
+        s.hold(bins);
+    }
+    true
+}
+
 /// The hull stage of the pipeline. The workers drop the points strictly
 /// inside the hull built at the end of the previous round
 /// ([`HullReducer::filter`]); the reducer keeps, of the rest, the farthest
@@ -992,17 +1014,9 @@ impl HullReducer {
     /// current points as its thresholds, as [`HullReducer::end_round`] does
     /// when too few bins changed; before that, it is `end_round`.
     pub fn end_short_round(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>) {
-        if let (State::Solid { centre, bins, .. }, FilterKind::Solid(s)) =
-            (&self.state, &self.filter.kind)
-        {
-            if s.centre == *centre && flat_axis.is_none() {
-                let ext = math::sub(hi, lo);
-                self.scale = ext.iter().copied().fold(0.0f64, f64::max);
-                if let FilterKind::Solid(s) = &mut Arc::make_mut(&mut self.filter).kind {
-                    s.hold(bins);
-                }
-                return;
-            }
+        if flat_axis.is_none() && hold_bins(&self.state, &mut self.filter) {
+            self.scale = extent(lo, hi);
+            return;
         }
         self.end_round(lo, hi, flat_axis, false);
     }
@@ -1011,8 +1025,7 @@ impl HullReducer {
     /// changed, or when `force`; `lo`, `hi` are the samples' bounding box so
     /// far and `flat_axis` the axis normal to their plane, when flat.
     pub fn end_round(&mut self, lo: Vec3, hi: Vec3, flat_axis: Option<usize>, force: bool) {
-        let ext = math::sub(hi, lo);
-        self.scale = ext.iter().copied().fold(0.0f64, f64::max);
+        self.scale = extent(lo, hi);
         if !(self.scale > 0.0) {
             return;
         }
@@ -1055,15 +1068,7 @@ impl HullReducer {
             return;
         };
         if !(force || *changed > (*occupied / 50).max(64)) {
-            if let FilterKind::Solid(s) = &self.filter.kind {
-                if s.centre == *centre {
-                    // The workers' next round skips what the bins would not
-                    // take (a copy when workers still read this filter).
-                    if let FilterKind::Solid(s) = &mut Arc::make_mut(&mut self.filter).kind {
-                        s.hold(bins);
-                    }
-                }
-            }
+            hold_bins(&self.state, &mut self.filter);
             return;
         }
         *changed = 0;
