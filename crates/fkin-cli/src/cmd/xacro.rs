@@ -21,6 +21,12 @@ pub struct Args {
     /// ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
     package_path: Vec<PathBuf>,
+    /// Write a non-finite number that an expression gives (`inf`, `nan`)
+    /// into the output as the ROS xacro does, with a warning. Without it
+    /// such a file is refused (exit 2): no URDF reader takes one as a
+    /// length, an angle or a limit.
+    #[arg(long)]
+    allow_non_finite: bool,
 }
 
 /// Runs `fkin xacro`.
@@ -54,6 +60,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if let Some(p) = &pending {
         p.check_not_read("-o", &expansion.files)?;
     }
+    if !args.allow_non_finite {
+        if let Some(w) = expansion
+            .warnings
+            .iter()
+            .find(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber)
+        {
+            return Err(non_finite_error(w));
+        }
+    }
     for w in &expansion.warnings {
         warnln!("{w}");
     }
@@ -62,4 +77,22 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         None => out.write_all(expansion.xml.as_bytes())?,
     }
     Ok(())
+}
+
+/// The refusal of a non-finite number written out: where, the line with a
+/// caret under the expression, and the two ways on.
+fn non_finite_error(w: &fkin::xacro::Warning) -> CliError {
+    // The warning reads "'${EXPR}' is VALUE, written as xacro writes it; ...".
+    let what = w.message.split(", written").next().unwrap_or(&w.message);
+    let message = format!(
+        "{what}: no URDF reader takes a non-finite number as a length, angle or limit; fix the \
+         expression, or pass --allow-non-finite to write it as the ROS xacro does"
+    );
+    CliError(match &w.location {
+        Some(l) => format!(
+            "{l}: error: {message}\n{}",
+            fkin::diagnostic::render(l.line, &l.source_line, l.excerpt_column)
+        ),
+        None => message,
+    })
 }

@@ -417,3 +417,37 @@ fn a_computed_element_or_attribute_name_that_is_not_an_xml_name_is_an_error() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains(r#"<link name="a"/>"#), "{out}");
 }
+
+#[test]
+fn a_non_finite_number_written_out_is_refused_unless_allowed() {
+    let file = scratch(
+        "nonfinite",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  \
+         <xacro:property name=\"big\" value=\"${float('inf')}\"/>\n  \
+         <link name=\"a\"/>\n  <a v=\"${min(big, 3)}\"/>\n  \
+         <b xyz=\"${big} 0 0\"/>\n</robot>\n",
+    );
+    let out = Path::new(&file).with_file_name("out.urdf");
+    let o = out.display().to_string();
+    let (code, stdout, err) = fkin(&["xacro", &file, "-o", &o]);
+    assert_eq!(code, 2, "{err}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        err.contains(&format!(
+            "{file}:5:11: error: '${{big}}' is inf: no URDF reader"
+        )),
+        "{err}"
+    );
+    assert!(err.contains("--allow-non-finite"), "{err}");
+    // The line, with a caret under the expression.
+    assert!(err.contains("<b xyz=\"${big} 0 0\"/>"), "{err}");
+    assert!(!out.exists(), "an output was left behind");
+    // Allowed: written as the ROS xacro writes it, with the warning.
+    let (code, _, err) = fkin(&["xacro", &file, "-o", &o, "--allow-non-finite"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: '${big}' is inf"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("<b xyz=\"inf 0 0\"/>"), "{text}");
+    // An inf inside an expression (clamped by min) is no fault.
+    assert!(text.contains("<a v=\"3\"/>"), "{text}");
+}

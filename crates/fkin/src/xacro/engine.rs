@@ -10,7 +10,7 @@ use super::dom::{self, Element, Node, Pos};
 use super::expr::{self, Host};
 use super::scope::{self, Entry, Macro, MacroEntry, Macros, MacrosRef, Scope, ScopeRef};
 use super::value::{parse_py_float, parse_py_int, Value};
-use super::{ErrorKind, Frame, Location, Options, Warning, XacroError};
+use super::{ErrorKind, Frame, Location, Options, Warning, WarningKind, XacroError};
 
 /// The result of an expansion.
 #[derive(Clone, Debug)]
@@ -314,8 +314,16 @@ impl Engine {
     }
 
     fn warn(&mut self, message: String, pos: Option<Pos>) {
+        self.warn_kind(message, pos, WarningKind::Other);
+    }
+
+    fn warn_kind(&mut self, message: String, pos: Option<Pos>, kind: WarningKind) {
         let location = pos.map(|p| self.location(p));
-        self.warnings.push(Warning { message, location });
+        self.warnings.push(Warning {
+            message,
+            location,
+            kind,
+        });
     }
 
     fn current_file(&self) -> &FileInfo {
@@ -373,13 +381,14 @@ impl Engine {
                     let v = self.expression(inner, scope, p)?;
                     if let (Value::Float(f), true) = (&v, self.writing > 0) {
                         if !f.is_finite() {
-                            self.warn(
+                            self.warn_kind(
                                 format!(
                                     "'${{{inner}}}' is {}, written as xacro writes it; no URDF \
                                      reader takes a non-finite number as a length, angle or limit",
                                     v.to_py_str()
                                 ),
                                 Some(p),
+                                WarningKind::NonFiniteNumber,
                             );
                         }
                     }

@@ -214,6 +214,22 @@ pub struct Warning {
     pub message: String,
     /// Where, when known.
     pub location: Option<Location>,
+    /// Which kind of warning it is.
+    pub kind: WarningKind,
+}
+
+/// The kind of a [`Warning`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// A non-finite number (`inf`, `-inf`, `nan`) written into the output,
+    /// as the ROS `xacro` writes it: no URDF reader takes it as a length,
+    /// an angle or a limit, so `fkin xacro` refuses the file unless told
+    /// to write it.
+    NonFiniteNumber,
+    /// Anything else (unknown attributes, unprefixed xacro tags, redefined
+    /// globals, `xacro.warning(...)`, ...).
+    Other,
 }
 
 impl std::fmt::Display for Warning {

@@ -677,6 +677,13 @@ fn a_non_finite_number_written_out_warns_at_its_expression() {
         x.warnings
     );
     assert!(x.warnings[1].message.contains("is nan"), "{:?}", x.warnings);
+    assert!(
+        x.warnings
+            .iter()
+            .all(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber),
+        "{:?}",
+        x.warnings
+    );
 }
 
 #[test]
