@@ -113,6 +113,11 @@ struct FitArgs {
     /// Write the calibrated robot as a DH table file (when the chain has one).
     #[arg(long, value_name = "FILE.toml")]
     dh_out: Option<PathBuf>,
+    /// Report and write a fit that is not plausible (corrections of
+    /// decimetres or tens of degrees), with a warning, instead of refusing
+    /// it (exit 2, nothing written).
+    #[arg(long)]
+    accept_implausible: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -497,6 +502,17 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         Some(p) => Some(read_measurements(p, &robot, &chain, units)?),
         None => None,
     };
+    if let (Some(p), Some(v)) = (&a.validate, &validation) {
+        if *v == data {
+            warnln!(
+                "fkin: warning: --validate {} holds the measurements fitted (--measurements {}): \
+                 its accuracy is the fit's own, not an independent check; validate on \
+                 measurements left out of the fit",
+                p.display(),
+                mpath.display()
+            );
+        }
+    }
     let len = if a.units.mm { 1e-3 } else { 1.0 };
     let options = Options {
         robust: !a.least_squares,
@@ -535,19 +551,26 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         );
     }
     if let Some(why) = c.implausible() {
-        if matches!(a.model, ModelArg::Dh) {
-            warnln!(
-                "fkin: warning: this fit is not plausible: {why}: the plain DH model is \
-                 ill-conditioned where consecutive axes are nearly parallel (a UR's shoulder, \
-                 elbow and wrist); use --model mdh-hayati or --model poe"
-            );
+        let what = if matches!(a.model, ModelArg::Dh) {
+            format!(
+                "this fit is not plausible: {why}: the plain DH model is ill-conditioned where \
+                 consecutive axes are nearly parallel (a UR's shoulder, elbow and wrist); use \
+                 --model mdh-hayati or --model poe"
+            )
         } else {
-            warnln!(
-                "fkin: warning: this fit is not plausible: {why}: check the units (--mm for \
-             millimetres, --deg for joint values in degrees), the joint column order, \
-             --sigma-position, outliers (without --least-squares) and the nominal model"
-            );
+            format!(
+                "this fit is not plausible: {why}: check the units (--mm for millimetres, --deg \
+                 for joint values in degrees), the joint column order, --sigma-position, outliers \
+                 (without --least-squares) and the nominal model"
+            )
+        };
+        if !a.accept_implausible {
+            return Err(CliError(format!(
+                "{}: {what}; nothing was written (--accept-implausible reports and writes it anyway)",
+                mpath.display()
+            )));
         }
+        warnln!("fkin: warning: {what}");
     }
     // A pose set that pins down only a few parameters: say so, since the
     // report's accuracy covers the identified ones alone.
@@ -941,6 +964,38 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
     let mut outs: Vec<(&str, &Path)> = vec![("-o", &a.output), ("--truth", &truth_path)];
     if let Some(v) = &a.validation_out {
         outs.push(("--validation-out", v));
+    }
+    // Named for what they hold, so that a robot file is not replaced by a
+    // table (or a table written where a robot file is expected).
+    for (option, path, ext, what) in [
+        (
+            "-o",
+            Some(a.output.as_path()),
+            ".csv",
+            "the measurements are a CSV table",
+        ),
+        (
+            "--validation-out",
+            a.validation_out.as_deref(),
+            ".csv",
+            "the measurements are a CSV table",
+        ),
+        (
+            "--truth",
+            Some(truth_path.as_path()),
+            ".toml",
+            "the true robot is a POE file (TOML)",
+        ),
+    ] {
+        let Some(path) = path.filter(|p| *p != Path::new("-")) else {
+            continue;
+        };
+        if !path.to_string_lossy().to_ascii_lowercase().ends_with(ext) {
+            return Err(CliError(format!(
+                "{option} {}: {what}; name it {ext}",
+                path.display()
+            )));
+        }
     }
     let pending = output::prepare(&robot_inputs(&a.robot), &outs)?;
     let robot = a.robot.load()?;

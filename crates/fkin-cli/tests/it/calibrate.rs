@@ -330,7 +330,7 @@ fn mimic_joints_cannot_be_calibrated() {
 }
 
 #[test]
-fn millimetres_read_as_metres_give_a_warning_that_names_the_fix() {
+fn millimetres_read_as_metres_are_refused_with_the_fix_named() {
     let d = dir("units");
     let f = d.join("m.csv");
     let (code, csv, err) = fkin(&[
@@ -366,9 +366,12 @@ fn millimetres_read_as_metres_give_a_warning_that_names_the_fix() {
         "--measurements",
         f.to_str().unwrap(),
     ]);
-    assert_eq!(code, 0, "{err}");
+    // Refused as not plausible, after the warning that names the fix.
+    assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("warning: the calibrated model still misses") && err.contains("--mm"),
+        err.contains("warning: the calibrated model still misses")
+            && err.contains("this fit is not plausible")
+            && err.contains("--mm"),
         "{err}"
     );
     let (code, _, err) = fkin(&[
@@ -540,9 +543,12 @@ fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
         err.contains("from 1e-12 to 1e3") && err.contains("1e-300"),
         "{err}"
     );
-    // Metres and radians read as millimetres and degrees: a fit, and a
-    // warning that it is not to be believed; the right units: none.
-    let (code, _, err) = fkin(&[
+    // Metres and radians read as millimetres and degrees: a fit not to be
+    // believed, refused with nothing written; reported and written with a
+    // warning when accepted; the right units: no word of it.
+    let bad = d.join("bad.urdf");
+    let bad_s = bad.to_str().unwrap();
+    let (code, out, err) = fkin(&[
         "calibrate",
         "--robot",
         "ur5",
@@ -550,12 +556,86 @@ fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
         sim,
         "--mm",
         "--deg",
+        "-o",
+        bad_s,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(
+        err.contains("this fit is not plausible") && err.contains("--accept-implausible"),
+        "{err}"
+    );
+    assert!(!bad.exists(), "a refused fit was written");
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        sim,
+        "--mm",
+        "--deg",
+        "-o",
+        bad_s,
+        "--accept-implausible",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("this fit is not plausible"), "{err}");
+    assert!(err.contains("warning: this fit is not plausible"), "{err}");
+    assert!(out.contains("calibrated"), "{out}");
+    assert!(bad.exists());
     let (code, _, err) = fkin(&["calibrate", "--robot", "ur5", "--measurements", sim]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("plausible"), "{err}");
+    // The fitted measurements given again as the validation set: said.
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--measurements",
+        sim,
+        "--validate",
+        sim,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("holds the measurements fitted") && err.contains("not an independent check"),
+        "{err}"
+    );
+    // A simulated campaign is written under names that say what they hold:
+    // a robot file is not replaced by a table.
+    let robot_file = d.join("robot.urdf");
+    std::fs::write(&robot_file, "<robot name=\"r\"/>").unwrap();
+    for (args, says) in [
+        (
+            vec!["-o", robot_file.to_str().unwrap()],
+            "the measurements are a CSV table; name it .csv",
+        ),
+        (
+            vec!["-o", sim, "--truth", robot_file.to_str().unwrap()],
+            "the true robot is a POE file (TOML); name it .toml",
+        ),
+        (
+            vec![
+                "-o",
+                sim,
+                "--validation",
+                "5",
+                "--validation-out",
+                robot_file.to_str().unwrap(),
+            ],
+            "--validation-out",
+        ),
+    ] {
+        let mut all = vec!["calibrate", "simulate", "--robot", "ur5", "--poses", "5"];
+        all.extend(args);
+        let (code, _, err) = fkin(&all);
+        assert_eq!(code, 2, "{all:?}: {err}");
+        assert!(err.contains(says), "{all:?}: {err}");
+        assert_eq!(
+            std::fs::read_to_string(&robot_file).unwrap(),
+            "<robot name=\"r\"/>",
+            "{all:?}"
+        );
+    }
     for (args, says) in [
         (
             &[
