@@ -617,8 +617,12 @@ fn check_len(n: usize) -> Result<(), String> {
     }
 }
 
-fn finite(f: f64, what: &str) -> Result<Value, String> {
-    if f.is_infinite() {
+/// `f`, the result of `what` on `args`: an error when it overflowed (an
+/// infinity from finite arguments, where Python's float arithmetic writes
+/// `inf`, which no URDF reader takes as a length). An infinite argument
+/// gives its infinite result, as in Python (`inf / 2` is `inf`).
+fn finite(f: f64, args: &[f64], what: &str) -> Result<Value, String> {
+    if f.is_infinite() && args.iter().all(|a| a.is_finite()) {
         Err(format!("{what}: result too large"))
     } else {
         Ok(Value::Float(f))
@@ -1308,14 +1312,14 @@ fn binary(op: &str, a: &Value, b: &Value) -> Result<Value, String> {
     }
     if let Some((x, y)) = num_pair(a, b) {
         return match op {
-            "+" => finite(x + y, "+"),
-            "-" => finite(x - y, "-"),
-            "*" => finite(x * y, "*"),
+            "+" => finite(x + y, &[x, y], "+"),
+            "-" => finite(x - y, &[x, y], "-"),
+            "*" => finite(x * y, &[x, y], "*"),
             "/" => {
                 if y == 0.0 {
                     Err("float division by zero".into())
                 } else {
-                    finite(x / y, "/")
+                    finite(x / y, &[x, y], "/")
                 }
             }
             "//" => {
@@ -1344,7 +1348,7 @@ fn binary(op: &str, a: &Value, b: &Value) -> Result<Value, String> {
                 if x < 0.0 && y.fract() != 0.0 {
                     return Err("complex results are not supported".into());
                 }
-                finite(x.powf(y), "**")
+                finite(x.powf(y), &[x, y], "**")
             }
             _ => Err(type_err(op, a, b)),
         };
@@ -1633,7 +1637,7 @@ fn builtin(name: &str, args: &[Value]) -> Result<Value, String> {
         if r.is_nan() && !x.is_nan() {
             Err("math domain error".into())
         } else {
-            finite(r, short)
+            finite(r, &[x], short)
         }
     };
     match short {
@@ -1705,7 +1709,7 @@ fn builtin(name: &str, args: &[Value]) -> Result<Value, String> {
             if r.is_nan() {
                 return Err("math domain error".into());
             }
-            finite(r, short)
+            finite(r, &[x, y], short)
         }
         "isnan" => Ok(Value::Bool(f1(args)?.is_nan())),
         "isinf" => Ok(Value::Bool(f1(args)?.is_infinite())),

@@ -687,6 +687,49 @@ fn a_non_finite_number_written_out_warns_at_its_expression() {
 }
 
 #[test]
+fn arithmetic_on_an_infinity_gives_the_infinity_and_an_overflow_is_an_error() {
+    // As in Python: `inf / 2` is `inf` (written out, then warned about);
+    // finite numbers that overflow are an error here, where Python writes
+    // `inf`.
+    let d = dir("infarith");
+    let p = write(
+        &d,
+        "r.xacro",
+        &format!(
+            "<robot name=\"r\" {NS}>\n  <xacro:property name=\"L\" value=\"inf\"/>\n  \
+             <a v=\"${{L/2}} ${{-L*3}} ${{L+1}} ${{math.sqrt(L)}} ${{max(L, 2) ** 2}}\"/>\n</robot>"
+        ),
+    );
+    let x = expand_document(&p, Vec::<(String, String)>::new(), &Options::default()).unwrap();
+    assert_eq!(
+        body(&x.xml),
+        r#"<robot name="r"><a v="inf -inf inf inf inf"></a></robot>"#
+    );
+    assert_eq!(x.warnings.len(), 5, "{:?}", x.warnings);
+    assert!(x
+        .warnings
+        .iter()
+        .all(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber));
+    for (expr, op) in [
+        ("1e300*1e10", "*"),
+        ("1e300/1e-10", "/"),
+        ("10.0**400", "**"),
+    ] {
+        let p = write(
+            &d,
+            "o.xacro",
+            &format!("<robot name=\"r\" {NS}><a v=\"${{{expr}}}\"/></robot>"),
+        );
+        let e =
+            expand_document(&p, Vec::<(String, String)>::new(), &Options::default()).unwrap_err();
+        assert!(
+            e.message.contains(&format!("{op}: result too large")),
+            "{expr}: {e}"
+        );
+    }
+}
+
+#[test]
 fn env_optenv_dirname_and_call() {
     let d = dir("env");
     let p = write(
