@@ -16,8 +16,9 @@ mod workspace;
 use fkin::detect::{DetectOptions, Sample};
 use fkin::math::Rotation;
 use fkin::Transform;
-use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 use crate::arrays::{new_f64, read_f64};
 use crate::errors::err;
@@ -143,6 +144,11 @@ fn quaternion<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py
 #[pyclass(frozen, module = "fkin", name = "Detection")]
 struct Detection {
     inner: fkin::detect::Detection,
+    /// What `fkin.detect` was given: the table, copies of `q` and the
+    /// poses, the tolerance. A detection is pickled as these and detected
+    /// again when unpickled, which gives the same result (the search is
+    /// deterministic).
+    args: Py<PyTuple>,
 }
 
 #[pymethods]
@@ -193,6 +199,16 @@ impl Detection {
         self.inner.to_string()
     }
 
+    /// Pickling (multiprocessing, joblib, dask): detected again from the
+    /// same inputs when unpickled.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let restore = py.import("fkin._fkin")?.getattr("_restore_detection")?;
+        Ok((restore, self.args.bind(py).clone()))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "<fkin.Detection {}: {} (position error {:.3e} m)>",
@@ -215,12 +231,12 @@ impl Detection {
 #[pyo3(signature = (table, q, poses, *, tolerance=1e-6))]
 fn detect(
     py: Python<'_>,
-    table: &Robot,
+    table: &Bound<'_, Robot>,
     q: &Bound<'_, PyAny>,
     poses: &Bound<'_, PyAny>,
     tolerance: f64,
 ) -> PyResult<Detection> {
-    let Some(dh) = &table.dh else {
+    let Some(dh) = &table.get().dh else {
         return Err(err(
             py,
             "ConversionError",
@@ -309,7 +325,30 @@ fn detect(
         };
         err(py, class, e.to_string())
     })?;
-    Ok(Detection { inner })
+    let args = PyTuple::new(
+        py,
+        [
+            table.clone().into_any(),
+            qa.as_array().to_pyarray(py).into_any(),
+            pa.as_array().to_pyarray(py).into_any(),
+            tolerance.into_pyobject(py)?.into_any(),
+        ],
+    )?
+    .unbind();
+    Ok(Detection { inner, args })
+}
+
+/// Detects again what a pickled `fkin.Detection` found (the callable of
+/// `Detection.__reduce__`).
+#[pyfunction]
+fn _restore_detection(
+    py: Python<'_>,
+    table: &Bound<'_, Robot>,
+    q: &Bound<'_, PyAny>,
+    poses: &Bound<'_, PyAny>,
+    tolerance: f64,
+) -> PyResult<Detection> {
+    detect(py, table, q, poses, tolerance)
 }
 
 /// For scripts/bench_python.py: seconds per run of the batched forward
@@ -379,6 +418,7 @@ fn _fkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rpy, m)?)?;
     m.add_function(wrap_pyfunction!(quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(detect, m)?)?;
+    m.add_function(wrap_pyfunction!(_restore_detection, m)?)?;
     m.add_function(wrap_pyfunction!(_bench_forward, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::_restore_robot, m)?)?;
     m.add_function(wrap_pyfunction!(workspace::_restore_workspace, m)?)?;

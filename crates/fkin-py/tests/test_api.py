@@ -678,6 +678,37 @@ def test_detect_finds_a_standard_table_labelled_modified() -> None:
         fkin.detect(fkin.load(REPO / "examples/mr-3r.toml"), Q, poses)
 
 
+def test_a_pickled_detection_gives_the_same_result() -> None:
+    import pickle
+
+    sdh = fkin.robot("puma560-sdh")
+    Q = sdh.random(6, seed=2)
+    poses = sdh.fk(Q)
+    d = [0.67183, 0, 0.15005, 0.4318, 0, 0]
+    a = [0, 0.4318, 0.0203, 0, 0, 0]
+    al = [math.pi / 2, 0, -math.pi / 2, math.pi / 2, -math.pi / 2, 0]
+    mislabelled = fkin.DH([(al[i], a[i], d[i]) for i in range(6)], convention="modified")
+    # A list of rows for q, as detect takes it too.
+    found = [
+        fkin.detect(mislabelled, Q, poses),
+        fkin.detect(mislabelled, Q.tolist(), poses[:, :3, 3], tolerance=1e-3),
+        fkin.detect(fkin.robot("puma560"), Q, poses),
+    ]
+    assert found[0].explained and found[1].explained and found[1].rotation_error is None
+    for f in found:
+        again = pickle.loads(pickle.dumps(f))
+        assert type(again) is fkin.Detection
+        assert (str(again), repr(again)) == (str(f), repr(f))
+        for name in ("explained", "convention", "description", "position_error", "rotation_error"):
+            assert getattr(again, name) == getattr(f, name), name
+        assert np.array_equal(again.robot.fk(Q), f.robot.fk(Q))
+    # The inputs are copied when detecting: changed afterwards, they change no pickle.
+    Qc = Q.copy()
+    f = fkin.detect(mislabelled, Qc, poses)
+    Qc[:] = 0.0
+    assert pickle.loads(pickle.dumps(f)).position_error == f.position_error
+
+
 def test_workspace_result_and_ply(tmp_path: Path) -> None:
     planar = fkin.robot("planar2")
     w = planar.workspace(samples=20000, voxel=0.05, seed=1)
