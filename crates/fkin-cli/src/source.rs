@@ -352,16 +352,17 @@ impl RobotArgs {
             let model = urdf
                 .build(&text, &path.display().to_string(), &options)
                 .map_err(urdf_error)?;
-            // Limits read as "no limit" change what every command accepts:
-            // said on every load, not only by `check`.
-            if !strict {
-                for w in urdf
-                    .warnings
-                    .iter()
-                    .filter(|w| matches!(w.kind, fkin::urdf::WarningKind::LimitOrder { .. }))
-                {
-                    warnln!("{w}");
-                }
+            // Limits read as "no limit" change what every command accepts,
+            // and angles that look like degrees every pose: said on every
+            // load, not only by `check` (under --strict a lenience is an
+            // error already).
+            for w in urdf.warnings.iter().filter(|w| match w.kind {
+                fkin::urdf::WarningKind::LimitOrder { .. } => !strict,
+                fkin::urdf::WarningKind::AngleInDegrees { .. }
+                | fkin::urdf::WarningKind::LimitInDegrees { .. } => true,
+                _ => false,
+            }) {
+                warnln!("{w}");
             }
             return Ok(Robot {
                 name: urdf.document.name.clone(),

@@ -676,3 +676,39 @@ fn regression_angles_that_read_like_degrees_on_joints_without_limits_are_warned_
         assert!(!err.contains("full turn"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn angles_that_look_like_degrees_in_a_urdf_are_said_by_every_command_that_loads_it() {
+    // `check` listed them; `pose` and `workspace` said nothing, and the
+    // poses were those of 90 rad and of limits of ±170 rad.
+    let dir = std::env::temp_dir().join(format!("fkin-cli-degrees-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("deg.urdf");
+    std::fs::write(
+        &f,
+        "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin rpy=\"0 0 90\"/><axis xyz=\"0 0 1\"/><limit lower=\"-170\" upper=\"170\" effort=\"1\" velocity=\"1\"/></joint>\n\
+         <joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/><origin xyz=\"0.5 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n",
+    )
+    .unwrap();
+    let f = f.to_str().unwrap();
+    for args in [
+        vec!["pose", "--urdf", f, "--q", "0.1,0.2"],
+        vec!["pose", "--urdf", f, "--q", "0.1,0.2", "--strict"],
+        vec!["jacobian", "--urdf", f, "--q", "0.1,0.2"],
+        vec!["workspace", "--urdf", f, "--samples", "5000", "-q"],
+    ] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("{f}:2:"))
+                && err.contains("rpy=\"0 0 90\": 90 rad is more than a full turn")
+                && err.contains("write 1.570796"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            err.contains("joint 'j1': limits -170 .. 170 rad are more than two full turns"),
+            "{args:?}: {err}"
+        );
+    }
+}

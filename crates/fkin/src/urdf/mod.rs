@@ -797,6 +797,18 @@ pub enum WarningKind {
         /// Upper.
         upper: f64,
     },
+    /// A revolute joint's limits beyond two full turns and at most 3600 (ten
+    /// turns in degrees): likely degrees where URDF wants radians. Larger
+    /// limits (±1e16) are the usual way to write "no limit", and no warning.
+    #[error("joint '{joint}': limits {} .. {} rad are more than two full turns; URDF angles are radians{}", crate::math::short_number(*.lower), crate::math::short_number(*.upper), limit_degrees_hint(*.lower, *.upper))]
+    LimitInDegrees {
+        /// The joint.
+        joint: String,
+        /// Lower.
+        lower: f64,
+        /// Upper.
+        upper: f64,
+    },
     /// A revolute or prismatic joint whose limits allow one value only.
     #[error("joint '{joint}': {why}, so the joint cannot move; give lower and upper (or type=\"continuous\" for a rotation without limits)")]
     CannotMove {
@@ -823,6 +835,16 @@ fn degrees_hint(angle: f64, radians: f64) -> String {
             crate::math::short_number(angle)
         )
     }
+}
+
+/// The end of [`WarningKind::LimitInDegrees`]'s message: the limits in
+/// radians, if they are degrees.
+fn limit_degrees_hint(lower: f64, upper: f64) -> String {
+    format!(
+        " (if they are in degrees, write lower=\"{:.6}\" upper=\"{:.6}\")",
+        lower.to_radians(),
+        upper.to_radians()
+    )
 }
 
 #[cfg(test)]

@@ -248,6 +248,23 @@ pub fn validate(doc: &Document, warnings: &mut Vec<RawWarning>) -> Result<Tree, 
             j.limit,
             matches!(j.kind, JointKind::Revolute | JointKind::Prismatic),
         ) {
+            // 170 where 2.97 was meant. Beyond two turns, not one: real arms
+            // have wrists of ±400° (6.98 rad) and more; and not beyond ten
+            // turns in degrees, where ±1e16 means "no limit".
+            let (m, turns2) = (
+                l.lower.abs().max(l.upper.abs()),
+                2.0 * std::f64::consts::TAU,
+            );
+            if j.kind == JointKind::Revolute && m > turns2 + 1e-6 && m <= 3600.0 {
+                warnings.push(RawWarning {
+                    offset: l.offset,
+                    kind: WarningKind::LimitInDegrees {
+                        joint: j.name.clone(),
+                        lower: l.lower,
+                        upper: l.upper,
+                    },
+                });
+            }
             if l.lower > l.upper {
                 // PyBullet's files write lower > upper for "no limit";
                 // the model builder reads it the same way.

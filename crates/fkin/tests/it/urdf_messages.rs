@@ -391,6 +391,50 @@ fn an_origin_angle_beyond_a_full_turn_warns_that_urdf_wants_radians() {
 }
 
 #[test]
+fn revolute_limits_beyond_two_turns_warn_that_urdf_wants_radians() {
+    let limit = |lo: &str, hi: &str| {
+        format!("<limit lower=\"{lo}\" upper=\"{hi}\" effort=\"1\" velocity=\"1\"/>")
+    };
+    let text = arm(&limit("-170", "170"));
+    let parsed = urdf::parse(&text, "r.urdf").unwrap();
+    let w = parsed
+        .warnings
+        .iter()
+        .find(|w| matches!(w.kind, WarningKind::LimitInDegrees { .. }))
+        .unwrap_or_else(|| panic!("{:?}", parsed.warnings));
+    let shown = w.to_string();
+    assert!(
+        shown.starts_with("r.urdf:2:")
+            && shown.contains("joint 'j': limits -170 .. 170 rad are more than two full turns")
+            && shown.contains("write lower=\"-2.967060\" upper=\"2.967060\""),
+        "{shown}"
+    );
+    assert!(
+        !w.kind.is_lenience(),
+        "a valid file: not an error under --strict"
+    );
+    // A wrist of ±400° (6.98 rad), two turns, ±1e16 for "no limit" (as
+    // example-robot-data's iris rotors), a prismatic joint's metres and a
+    // continuous joint's ignored limits are no warning.
+    for (kind, lo, hi) in [
+        ("revolute", "-1e16", "1e16"),
+        ("revolute", "0", "3600.5"),
+        ("revolute", "-6.98", "6.98"),
+        ("revolute", "-12.566370614359172", "0"),
+        ("prismatic", "-170", "170"),
+        ("continuous", "-170", "170"),
+    ] {
+        let t = arm(&limit(lo, hi)).replace("type=\"revolute\"", &format!("type=\"{kind}\""));
+        assert!(
+            !warnings(&t)
+                .iter()
+                .any(|k| matches!(k, WarningKind::LimitInDegrees { .. })),
+            "{kind} {lo} {hi}"
+        );
+    }
+}
+
+#[test]
 fn what_check_urdf_refuses_warns_and_is_an_error_under_strict() {
     // urdfdom (check_urdf) refuses each of these files; fkin reads them,
     // says so, and `strict` refuses them too.
