@@ -684,6 +684,20 @@ pub static XACRO_ARGS_USED: std::sync::atomic::AtomicBool =
 /// computed later from its text ([`at_xacro_source`], [`urdf_error`]).
 static LAST_MAP: std::sync::Mutex<Option<fkin::xacro::SourceMap>> = std::sync::Mutex::new(None);
 
+/// The warnings of the last xacro expansion read (printed as it was read),
+/// for `check`'s count.
+static LAST_XACRO_WARNINGS: std::sync::Mutex<Vec<fkin::xacro::Warning>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// The warnings of the xacro expansion [`read_urdf_with`] read last (none
+/// for a plain URDF file).
+pub fn last_xacro_warnings() -> Vec<fkin::xacro::Warning> {
+    LAST_XACRO_WARNINGS
+        .lock()
+        .map(|w| w.clone())
+        .unwrap_or_default()
+}
+
 /// A warning about the text [`read_urdf_with`] returned, moved to the xacro
 /// source that wrote it (unchanged for plain URDF files).
 pub fn at_xacro_source(mut w: fkin::urdf::Warning) -> fkin::urdf::Warning {
@@ -736,6 +750,9 @@ pub fn read_urdf_with(
     let mut text = read_text(path, "URDF")?;
     let mut name = path.display().to_string();
     let mut map = None;
+    if let Ok(mut last) = LAST_XACRO_WARNINGS.lock() {
+        last.clear();
+    }
     let by_extension = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
@@ -750,6 +767,9 @@ pub fn read_urdf_with(
             fkin::xacro::expand_str(&text, path, args, &options).map_err(|e| xacro_error(&e))?;
         for w in &expansion.warnings {
             warnln!("{w}");
+        }
+        if let Ok(mut last) = LAST_XACRO_WARNINGS.lock() {
+            last.clone_from(&expansion.warnings);
         }
         text = expansion.xml;
         name.push_str("[xacro]");

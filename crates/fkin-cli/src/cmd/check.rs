@@ -117,6 +117,8 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
         );
     }
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
+    // Printed as the file was expanded; counted with the others.
+    let xacro_warnings = crate::source::last_xacro_warnings();
     let file = args.file.display().to_string();
     let model = urdf
         .build(&text, &file, &ModelOptions::default())
@@ -174,9 +176,15 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             .iter()
             .map(|c| json!({"frame": frame_name(c.frame), "joints": c.arm_joints}))
             .collect();
-        let warns: Vec<_> = warnings
+        let warns: Vec<_> = xacro_warnings
             .iter()
-            .map(|w| json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()}))
+            .map(|w| {
+                let at = w.location.as_ref();
+                json!({"line": at.map(|l| l.line), "column": at.map(|l| l.column), "message": w.message})
+            })
+            .chain(warnings
+            .iter()
+            .map(|w| json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()})))
             .collect();
         let doc_json = json!({
             "ok": true,
@@ -285,11 +293,15 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             }
         )?;
     }
+    let total = warnings.len() + xacro_warnings.len();
     writeln!(
         out,
-        "{} warning{}",
-        warnings.len(),
-        if warnings.len() == 1 { "" } else { "s" }
+        "{total} warning{}{}",
+        if total == 1 { "" } else { "s" },
+        match xacro_warnings.len() {
+            0 => String::new(),
+            k => format!(" ({k} from the xacro expansion, printed above)"),
+        }
     )?;
     for w in &warnings {
         warnln!("{w}");

@@ -247,3 +247,34 @@ fn graph_of_an_mjcf_or_sdformat_file_says_how_to_draw_it() {
         assert!(out.contains("--["), "{out}");
     }
 }
+
+#[test]
+fn check_counts_the_xacro_expansions_warnings_with_the_files() {
+    // It printed the expansion's warnings, then "0 warnings".
+    let file = write(
+        "warns.urdf.xacro",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  \
+         <xacro:property name=\"len\" value=\"0.5\"/>\n  <link name=\"a\"/><link name=\"b\"/>\n  \
+         <joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>\
+         <origin xyz=\"${len} 0 0\"/></joint>\n</robot>\n",
+    );
+    let (code, out, err) = fkin(&["check", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("redefining global symbol: len"), "{err}");
+    assert!(
+        out.contains("1 warning (1 from the xacro expansion, printed above)"),
+        "{out}"
+    );
+    let (code, out, err) = fkin(&["check", "--format", "json", &file]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let w = &v["warnings"];
+    assert_eq!(w.as_array().map(Vec::len), Some(1), "{v}");
+    assert!(
+        w[0]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("redefining global symbol: len")),
+        "{v}"
+    );
+    assert_eq!(w[0]["line"], 2, "{v}");
+}
