@@ -176,16 +176,14 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             .iter()
             .map(|c| json!({"frame": frame_name(c.frame), "joints": c.arm_joints}))
             .collect();
-        let warns: Vec<_> = xacro_warnings
-            .iter()
-            .map(|w| {
-                let at = w.location.as_ref();
-                json!({"line": at.map(|l| l.line), "column": at.map(|l| l.column), "message": w.message})
-            })
-            .chain(warnings
-            .iter()
-            .map(|w| json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()})))
-            .collect();
+        let expansion = xacro_warnings.iter().map(|w| {
+            let at = w.location.as_ref();
+            json!({"line": at.map(|l| l.line), "column": at.map(|l| l.column), "message": w.message})
+        });
+        let file_warnings = warnings.iter().map(|w| {
+            json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()})
+        });
+        let warns: Vec<_> = expansion.chain(file_warnings).collect();
         let doc_json = json!({
             "ok": true,
             "robot": doc.name,

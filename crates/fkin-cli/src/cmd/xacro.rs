@@ -61,12 +61,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         p.check_not_read("-o", &expansion.files)?;
     }
     if !args.allow_non_finite {
-        if let Some(w) = expansion
-            .warnings
-            .iter()
-            .find(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber)
-        {
-            return Err(non_finite_error(w));
+        for w in &expansion.warnings {
+            if let fkin::xacro::WarningKind::NonFiniteNumber { expression, value } = &w.kind {
+                return Err(non_finite_error(w, expression, value));
+            }
         }
     }
     for w in &expansion.warnings {
@@ -81,11 +79,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
 
 /// The refusal of a non-finite number written out: where, the line with a
 /// caret under the expression, and the two ways on.
-fn non_finite_error(w: &fkin::xacro::Warning) -> CliError {
-    // The warning reads "'${EXPR}' is VALUE, written as xacro writes it; ...".
-    let what = w.message.split(", written").next().unwrap_or(&w.message);
+fn non_finite_error(w: &fkin::xacro::Warning, expression: &str, value: &str) -> CliError {
     let message = format!(
-        "{what}: no URDF reader takes a non-finite number as a length, angle or limit; fix the \
+        "'{expression}' is {value}: no URDF reader takes a non-finite number as a length, angle or limit; fix the \
          expression, or pass --allow-non-finite to write it as the ROS xacro does"
     );
     CliError(match &w.location {

@@ -381,14 +381,15 @@ impl Engine {
                     let v = self.expression(inner, scope, p)?;
                     if let (Value::Float(f), true) = (&v, self.writing > 0) {
                         if !f.is_finite() {
+                            let (expression, value) = (format!("${{{inner}}}"), v.to_py_str());
                             self.warn_kind(
                                 format!(
-                                    "'${{{inner}}}' is {}, written as xacro writes it; no URDF \
-                                     reader takes a non-finite number as a length, angle or limit",
-                                    v.to_py_str()
+                                    "'{expression}' is {value}, written as xacro writes it; no \
+                                     URDF reader takes a non-finite number as a length, angle or \
+                                     limit"
                                 ),
                                 Some(p),
-                                WarningKind::NonFiniteNumber,
+                                WarningKind::NonFiniteNumber { expression, value },
                             );
                         }
                     }

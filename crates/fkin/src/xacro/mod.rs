@@ -219,14 +219,19 @@ pub struct Warning {
 }
 
 /// The kind of a [`Warning`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum WarningKind {
     /// A non-finite number (`inf`, `-inf`, `nan`) written into the output,
     /// as the ROS `xacro` writes it: no URDF reader takes it as a length,
     /// an angle or a limit, so `fkin xacro` refuses the file unless told
     /// to write it.
-    NonFiniteNumber,
+    NonFiniteNumber {
+        /// The expression, as written (`${big}`).
+        expression: String,
+        /// What it gave, as written out (`inf`, `-inf`, `nan`).
+        value: String,
+    },
     /// Anything else (unknown attributes, unprefixed xacro tags, redefined
     /// globals, `xacro.warning(...)`, ...).
     Other,

@@ -680,7 +680,7 @@ fn a_non_finite_number_written_out_warns_at_its_expression() {
     assert!(
         x.warnings
             .iter()
-            .all(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber),
+            .all(|w| matches!(w.kind, fkin::xacro::WarningKind::NonFiniteNumber { .. })),
         "{:?}",
         x.warnings
     );
@@ -709,7 +709,7 @@ fn arithmetic_on_an_infinity_gives_the_infinity_and_an_overflow_is_an_error() {
     assert!(x
         .warnings
         .iter()
-        .all(|w| w.kind == fkin::xacro::WarningKind::NonFiniteNumber));
+        .all(|w| matches!(w.kind, fkin::xacro::WarningKind::NonFiniteNumber { .. })));
     for (expr, op) in [
         ("1e300*1e10", "*"),
         ("1e300/1e-10", "/"),
