@@ -54,8 +54,8 @@ pub struct RobotArgs {
 /// The configuration options shared by the commands that evaluate one `q`.
 #[derive(ClapArgs, Debug, Clone)]
 pub struct ConfigArgs {
-    /// Joint values in q order, comma-separated (radians and metres);
-    /// omitted: the zero configuration.
+    /// Joint values in q order, comma-separated (radians and metres; an
+    /// angle may carry its unit, `90deg`); omitted: the zero configuration.
     #[arg(long, value_name = "V1,V2,...", allow_hyphen_values = true)]
     pub q: Option<String>,
     /// A joint value by name, `NAME=VALUE`, on top of --q (repeatable);
@@ -78,12 +78,20 @@ impl ConfigArgs {
     /// the limits warn on stderr, or fail with `--strict`.
     pub fn resolve(&self, robot: &Robot) -> Result<Vec<f64>, CliError> {
         let model = &robot.model;
+        // The angle unit each --q value carries (`30deg`), if any.
+        let mut units: Vec<Option<bool>> = Vec::new();
         let mut q = match &self.q {
             None => match &robot.mjcf {
                 Some(m) => crate::cmd::check_mjcf::qpos0(m),
                 None => model.neutral(),
             },
-            Some(text) => crate::cmd::parse_values(text, "--q")?,
+            Some(text) => crate::cmd::parse_joint_values(text, "--q")?
+                .into_iter()
+                .map(|(v, unit)| {
+                    units.push(unit);
+                    v
+                })
+                .collect(),
         };
         if q.len() != model.nq() {
             let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
@@ -95,16 +103,30 @@ impl ConfigArgs {
                 names.join(", ")
             )));
         }
-        if self.deg {
-            for (v, var) in q.iter_mut().zip(model.variables()) {
-                if var.kind == fkin::model::VariableKind::Angle {
-                    *v = v.to_radians();
-                }
+        units.resize(q.len(), None);
+        for (i, ((v, var), unit)) in q.iter_mut().zip(model.variables()).zip(&units).enumerate() {
+            let angle = var.kind == fkin::model::VariableKind::Angle;
+            if unit.is_some() && !angle {
+                return Err(CliError(format!(
+                    "--q: value {} is '{}', which is not an angle: write its value without an \
+                     angle unit",
+                    i + 1,
+                    printable(&var.name)
+                )));
+            }
+            if angle && unit.unwrap_or(self.deg) {
+                *v = v.to_radians();
             }
         }
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
-        // Angles in the unit the user gave them: --deg, or a DH file in degrees.
-        let degrees = self.deg || robot.degrees;
+        // Angles in the unit the user gave them: --deg, a value written in
+        // degrees (`30deg`), or a DH file in degrees.
+        let written_deg = units.contains(&Some(true))
+            || self.joint.iter().any(|s| {
+                s.split_once('=')
+                    .is_some_and(|(_, v)| crate::cmd::angle_unit(v).1 == Some(true))
+            });
+        let degrees = self.deg || written_deg || robot.degrees;
         // A quaternion's components have no limits of their own; what
         // matters is its norm (the quaternion is normalized).
         let vars = model.variables();

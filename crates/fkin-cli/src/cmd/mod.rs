@@ -117,6 +117,28 @@ pub fn frame_or_default(
 /// it has no comma). An empty item (`0.1,,-0.5`, a trailing comma) is an
 /// error naming its position: dropping it would shift every later value.
 pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError> {
+    Ok(parse_listed(text, what, false)?
+        .into_iter()
+        .map(|(v, _)| v)
+        .collect())
+}
+
+/// [`parse_values`] for joint values: an item may carry an angle unit
+/// (`30deg`, `30°`, `0.5rad`), as `--joint` and `--range` take, returned
+/// beside the number (`Some(true)` degrees, `Some(false)` radians, the number
+/// as written).
+pub fn parse_joint_values(
+    text: &str,
+    what: &str,
+) -> Result<Vec<(f64, Option<bool>)>, crate::CliError> {
+    parse_listed(text, what, true)
+}
+
+fn parse_listed(
+    text: &str,
+    what: &str,
+    units: bool,
+) -> Result<Vec<(f64, Option<bool>)>, crate::CliError> {
     let text = text.trim();
     if text.is_empty() {
         return Ok(Vec::new());
@@ -137,16 +159,18 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>, crate::CliError>
                     crate::format::printable(text)
                 )));
             }
-            let v: f64 = s.parse().map_err(|_| {
+            let (number, unit) = if units { angle_unit(s) } else { (*s, None) };
+            let v: f64 = number.trim().parse().map_err(|_| {
                 crate::CliError(format!(
                     "{what}: value {} ('{}') is not a number; write plain numbers: radians and \
-                     metres, or revolute values in degrees with --deg",
+                     metres, or revolute values in degrees with --deg{}",
                     i + 1,
-                    crate::format::printable(s)
+                    crate::format::printable(s),
+                    if units { " or a unit (30deg)" } else { "" }
                 ))
             })?;
             if v.is_finite() {
-                Ok(v)
+                Ok((v, unit))
             } else {
                 Err(crate::CliError(format!(
                     "{what}: value {} ('{s}') is not finite",
@@ -282,8 +306,8 @@ pub fn parse_range(
 }
 
 /// A value's number and its angle unit, if it carries one: `Some(true)` for
-/// `deg` or `°`, `Some(false)` for `rad` (`--range` and `--joint`).
-fn angle_unit(text: &str) -> (&str, Option<bool>) {
+/// `deg` or `°`, `Some(false)` for `rad` (`--range`, `--joint` and `--q`).
+pub(crate) fn angle_unit(text: &str) -> (&str, Option<bool>) {
     let t = text.trim();
     if let Some(n) = t.strip_suffix("deg").or_else(|| t.strip_suffix('°')) {
         (n, Some(true))

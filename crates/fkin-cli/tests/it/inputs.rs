@@ -476,19 +476,25 @@ fn a_joint_setting_that_is_not_a_finite_number_is_named_as_written() {
 
 #[test]
 fn joint_values_with_a_unit_say_to_use_deg() {
-    // `--q 90deg,0` said only "is not a number"; `--joint q1=90deg` takes
-    // the unit, as --range does.
+    // `--q 90deg,0` said only "is not a number"; now --q takes an angle's
+    // unit as --joint and --range do, and a value that is no number says
+    // both ways of giving degrees.
     let err = fails_with(
-        &["pose", "--robot", "planar2", "--q", "90deg,0"],
-        "('90deg') is not a number",
+        &["pose", "--robot", "planar2", "--q", "90x,0"],
+        "('90x') is not a number",
     );
     assert!(
-        err.contains("revolute values in degrees with --deg"),
+        err.contains("revolute values in degrees with --deg or a unit (30deg)"),
         "{err}"
     );
-    let (code, out, err) = fkin(&["pose", "--robot", "planar2", "--joint", "q1=90deg"]);
-    assert_eq!(code, 0, "{err}");
-    assert!(out.contains("q = [1.570796, 0.000000]"), "{out}");
+    for args in [
+        &["pose", "--robot", "planar2", "--joint", "q1=90deg"][..],
+        &["pose", "--robot", "planar2", "--q", "90deg,0"][..],
+    ] {
+        let (code, out, err) = fkin(args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("q = [1.570796, 0.000000]"), "{out}");
+    }
 }
 
 #[test]

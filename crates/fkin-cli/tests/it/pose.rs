@@ -277,6 +277,40 @@ fn robots_and_bench() {
     let (code, _, err) = fkin(&["pose", "--robot", "stanford", "--joint", "q3=1deg"]);
     assert_eq!(code, 2);
     assert!(err.contains("is not an angle"), "{err}");
+    // So does --q, value by value (the others stay radians without --deg).
+    let listed = fkin(&[
+        "pose",
+        "--robot",
+        "ur5",
+        "--q",
+        "0,90deg,0,0,0,0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((listed.0, &listed.1), (0, &rad.1), "{}", listed.2);
+    let sign = fkin(&[
+        "pose",
+        "--robot",
+        "ur5",
+        "--q",
+        "0,90°,0,0,0,0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((sign.0, &sign.1), (0, &rad.1), "{}", sign.2);
+    let (code, _, err) = fkin(&["pose", "--robot", "stanford", "--q", "0,0,1deg,0,0,0"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--q: value 3 is 'q3', which is not an angle"),
+        "{err}"
+    );
+    // A limit warning after a value written in degrees is in degrees.
+    let (code, _, err) = fkin(&["pose", "--robot", "panda", "--joint", "q4=10deg"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("joint 'q4' = 10° is outside its limits"),
+        "{err}"
+    );
     // A range past the joint's limits is sampled, with a warning; the
     // summary counts the options' warnings too, and the JSON lists them.
     let args = [
