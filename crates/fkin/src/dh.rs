@@ -400,7 +400,7 @@ fn with_fix(message: &str) -> String {
         }
         _ => "",
     };
-    format!("{message}{fix}")
+    format!("{}{fix}", crate::diagnostic::toml_type_error(message))
 }
 
 #[cfg(feature = "toml-files")]

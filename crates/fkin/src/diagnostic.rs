@@ -68,6 +68,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn toml_type_errors_name_what_to_write() {
+        assert_eq!(
+            toml_type_error("invalid type: string \"zero\", expected f64"),
+            "string \"zero\" where a number is expected: write it without quotes, as 0.5, -90 or 1e-3"
+        );
+        assert_eq!(
+            toml_type_error("invalid type: sequence, expected f64"),
+            "a list where a number is expected: write it without quotes, as 0.5, -90 or 1e-3"
+        );
+        assert_eq!(
+            toml_type_error("invalid type: integer `3`, expected a sequence"),
+            "integer `3` where a list is expected, in brackets: [0, 0, 1]"
+        );
+        assert_eq!(toml_type_error("missing field `a`"), "missing field `a`");
+    }
+
+    #[test]
     fn short_lines_are_shown_whole() {
         assert_eq!(excerpt("abc", 2), ("abc".to_string(), 2));
         assert_eq!(excerpt("abc", 9), ("abc".to_string(), 4));
@@ -91,6 +108,33 @@ mod tests {
         assert_eq!(text, "a\u{FFFD}b c\u{FFFD}[31m");
         assert_eq!(at, 3);
     }
+}
+
+/// A TOML reader's type error in a robot file's words: serde's
+/// `invalid type: string "zero", expected f64` says what Rust wanted, not
+/// what to write, so the expected type is named as the file's author knows
+/// it (`string "zero" where a number is expected: write it without quotes,
+/// as 0.5, -90 or 1e-3`). Other messages pass unchanged.
+pub fn toml_type_error(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("invalid type: ") else {
+        return message.to_string();
+    };
+    let Some((got, want)) = rest.rsplit_once(", expected ") else {
+        return message.to_string();
+    };
+    let (want, hint) = match want {
+        "f64" | "f32" => ("a number", ": write it without quotes, as 0.5, -90 or 1e-3"),
+        "i64" | "u64" | "u32" | "usize" | "i32" => ("a whole number", ": write it without quotes"),
+        "a sequence" => ("a list", ", in brackets: [0, 0, 1]"),
+        "a boolean" => ("true or false", ""),
+        other => (other, ""),
+    };
+    let got = match got {
+        "sequence" => "a list",
+        "map" => "a table",
+        g => g,
+    };
+    format!("{got} where {want} is expected{hint}")
 }
 
 /// Where a file that is not UTF-8 goes wrong: the 1-based line and column

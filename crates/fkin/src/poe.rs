@@ -452,7 +452,7 @@ impl PoeChain {
         }
         let raw: RawChain = toml::from_str(text).map_err(|e| {
             let off = e.span().map(|s| s.start).unwrap_or(0);
-            err_at(off, e.message().trim().to_string())
+            err_at(off, crate::diagnostic::toml_type_error(e.message().trim()))
         })?;
         let deg = crate::dh::angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
         let body = match raw.frame.get_ref().as_str() {

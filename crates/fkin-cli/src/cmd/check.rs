@@ -25,7 +25,8 @@ pub enum Format {
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The URDF (or xacro), MJCF (MuJoCo XML, told by its <mujoco> element) or
-    /// SDFormat (`.sdf`, or an `<sdf>` file) file.
+    /// SDFormat (`.sdf`, or an `<sdf>` file) file, or a DH table or POE file
+    /// (TOML, as --dh and --poe read them).
     file: PathBuf,
     /// The model to read from an SDFormat <world> holding several.
     #[arg(long = "sdf-model", value_name = "NAME")]
@@ -115,6 +116,22 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             args.format,
             out,
         );
+    }
+    // A DH table or POE file (TOML) is checked as `--dh` / `--poe` read it.
+    let xml_name = matches!(
+        ext.as_deref(),
+        Some("urdf" | "xacro" | "xml" | "sdf" | "world" | "mjcf")
+    );
+    if !xml_name && args.file.as_os_str() != "-" {
+        let text = crate::source::read_text(&args.file, "robot file")?;
+        // By its keys; a `.toml` file without them is read as a DH table,
+        // whose reader says what is missing.
+        let kind = fkin::dh::file_kind(&text)
+            .map(|(k, _)| k)
+            .or((ext.as_deref() == Some("toml")).then_some(fkin::dh::FileKind::Dh));
+        if let Some(kind) = kind {
+            return check_table(args, &text, kind, out);
+        }
     }
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     // Printed as the file was expanded; counted with the others.
@@ -304,5 +321,99 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
     for w in &warnings {
         warnln!("{w}");
     }
+    Ok(())
+}
+
+/// `fkin check` of a DH table or POE file: read as `--dh` / `--poe` read it
+/// (the same errors, at FILE:LINE:COL), then its summary and warnings.
+fn check_table(
+    args: &Args,
+    text: &str,
+    kind: fkin::dh::FileKind,
+    out: &mut impl Write,
+) -> CliResult {
+    let file = args.file.display().to_string();
+    let caret = |e: &dyn std::fmt::Display, line: usize, source: &str, column: usize| {
+        CliError(format!(
+            "{e}\n{}",
+            fkin::diagnostic::caret(line, source, column)
+        ))
+    };
+    let (what, name, detail, model, warnings) = match kind {
+        fkin::dh::FileKind::Dh => {
+            let parsed = fkin::dh::DhFile::parse(text, &file)
+                .map_err(|e| caret(&e, e.line, &e.source_line, e.column))?;
+            let t = &parsed.table;
+            let model = t
+                .to_model()
+                .map_err(|e| CliError(format!("{file}: error: {e}")))?;
+            let detail = format!(
+                "{} convention, angles in {}",
+                t.convention.as_str(),
+                if parsed.degrees { "degrees" } else { "radians" }
+            );
+            ("DH table", t.name.clone(), detail, model, parsed.warnings)
+        }
+        // Poe (the kinds are non-exhaustive).
+        _ => {
+            let (chain, warnings) = fkin::poe::PoeChain::from_toml_with_warnings(text, &file)
+                .map_err(|e| caret(&e, e.line, &e.source_line, e.column))?;
+            let model = fkin::convert::poe_to_model(&chain)
+                .map_err(|e| CliError(format!("{file}: error: {e}")))?;
+            let detail = format!(
+                "angles in {}",
+                if fkin::dh::stated_degrees(text) == Some(true) {
+                    "degrees"
+                } else {
+                    "radians"
+                }
+            );
+            (
+                "product-of-exponentials file",
+                chain.name.clone(),
+                detail,
+                model,
+                warnings,
+            )
+        }
+    };
+    let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
+    let tip = model.frame_label(model.end_effector());
+    if args.format == Format::Json {
+        let warns: Vec<_> = warnings
+            .iter()
+            .map(|w| json!({"line": w.line, "column": w.column, "message": w.message}))
+            .collect();
+        let doc = json!({
+            "ok": true,
+            "kind": if kind == fkin::dh::FileKind::Dh { "dh" } else { "poe" },
+            "robot": name,
+            "file": file,
+            "joints": model.nq(),
+            "detail": detail,
+            "q": names,
+            "end_effector": {"frame": tip},
+            "warnings": warns,
+        });
+        writeln!(out, "{}", crate::format::json_pretty(&doc))?;
+        return Ok(());
+    }
+    for w in &warnings {
+        warnln!("{w}");
+    }
+    writeln!(out, "robot '{name}' ({file}): a {what}")?;
+    writeln!(
+        out,
+        "{}, {detail}",
+        crate::format::counted(model.nq(), "joint", "joints")
+    )?;
+    writeln!(out, "{}", crate::format::q_values("q", &names))?;
+    writeln!(out, "end effector: {tip}")?;
+    writeln!(
+        out,
+        "{} warning{}",
+        warnings.len(),
+        if warnings.len() == 1 { "" } else { "s" }
+    )?;
     Ok(())
 }

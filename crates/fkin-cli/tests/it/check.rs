@@ -278,3 +278,49 @@ fn check_counts_the_xacro_expansions_warnings_with_the_files() {
     );
     assert_eq!(w[0]["line"], 2, "{v}");
 }
+
+#[test]
+fn check_reads_a_dh_table_or_poe_file_as_dh_and_poe_read_it() {
+    let examples = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let (code, out, err) = fkin(&["check", &format!("{examples}/puma560.toml")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("a DH table") && out.contains("6 joints") && out.contains("0 warnings"),
+        "{out}"
+    );
+    let (code, out, err) = fkin(&[
+        "check",
+        &format!("{examples}/mr-3r.toml"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(
+        (v["ok"].as_bool(), v["kind"].as_str()),
+        (Some(true), Some("poe")),
+        "{out}"
+    );
+    // Its unit warnings, as --dh gives them, counted.
+    let deg = write(
+        "deg.toml",
+        "name = \"d\"\nconvention = \"standard\"\nangles = \"radians\"\n[[joint]]\nalpha = 90\na = 0\nd = 0\n",
+    );
+    let (code, out, err) = fkin(&["check", &deg]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("deg.toml:4:1: warning: alpha = 90 under angles = \"radians\""),
+        "{err}"
+    );
+    assert!(out.contains("1 warning"), "{out}");
+    // Its errors at FILE:LINE:COL, in the file's words, exit 2; a .toml
+    // file without the keys of either kind is read as a DH table.
+    let typo = write("typo.toml", "[[joint]]\nalpha = 0\na = \"zero\"\nd = 0\n");
+    let (code, _, err) = fkin(&["check", &typo]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("typo.toml:3:5: error: string \"zero\" where a number is expected")
+            && err.contains("    3 | a = \"zero\""),
+        "{err}"
+    );
+}
