@@ -665,7 +665,7 @@ fn summary_json(
             "angular_resolution_deg": d.spec.bins.resolution_deg(),
             "threshold": d.spec.threshold,
             "reached_cells": d.cells.len(),
-            "reachable_volume_m3": ws.voxel_volume,
+            "reachable_volume_m3": ws.plane.is_none().then_some(ws.voxel_volume),
             "dexterous_volume_m3": d.dexterous_volume,
             "mean_coverage": d.mean_coverage,
             "samples_per_cell": d.samples_per_cell,
@@ -700,8 +700,9 @@ fn summary_json(
         "voxel": {
             "size_m": ws.voxel,
             "cells": ws.voxels.count(),
-            "volume_m3": ws.voxel_volume,
-            "interior_volume_m3": ws.interior_volume,
+            // A planar workspace has an area (`plane`), not a volume.
+            "volume_m3": ws.plane.is_none().then_some(ws.voxel_volume),
+            "interior_volume_m3": ws.plane.is_none().then_some(ws.interior_volume),
         },
         "plane": plane,
         "convex_hull": hull,
@@ -791,9 +792,13 @@ fn summary_text(
         }
         None => {
             s += &format!(
-                "voxel volume    {} m³ ({} voxels of {} m)\n",
+                "voxel volume    {} m³ ({} of {} m)\n",
                 f(ws.voxel_volume),
-                ws.voxels.count(),
+                crate::format::counted(
+                    usize::try_from(ws.voxels.count()).unwrap_or(usize::MAX),
+                    "voxel",
+                    "voxels"
+                ),
                 ws.voxel
             );
             s += &format!(

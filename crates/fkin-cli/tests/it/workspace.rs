@@ -25,6 +25,10 @@ fn planar_summary_reports_the_annulus_area() {
     let area = v["plane"]["area_m2"].as_f64().unwrap();
     assert!((area - 2.0 * std::f64::consts::PI).abs() < 0.04 * 2.0 * std::f64::consts::PI);
     assert_eq!(v["plane"]["normal_axis"], "z");
+    // An area, not a volume: the text says so, and the JSON has no volume
+    // (the voxels' would be pixels times a voxel's volume).
+    assert!(v["voxel"]["volume_m3"].is_null() && v["voxel"]["interior_volume_m3"].is_null());
+    assert!(v["voxel"]["cells"].as_u64().unwrap() > 0);
     assert!((v["reach"]["max_m"].as_f64().unwrap() - 1.5).abs() < 0.01);
     assert!((v["reach"]["min_m"].as_f64().unwrap() - 0.5).abs() < 0.01);
     assert_eq!(v["samples"], 200_000);

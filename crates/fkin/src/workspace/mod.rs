@@ -685,6 +685,18 @@ pub enum WorkspaceWarning {
          frame (--point X,Y,Z; point= in Python)"
     )]
     Static,
+    /// Every variable that moves the frame was sampled at one value.
+    #[error(
+        "every sample is at one position: {} {} sampled at one value (a range LO:HI with \
+         LO = HI); give {} a range that moves (--range NAME=LO:HI; ranges= in Python)",
+        names.join(", "),
+        if names.len() == 1 { "is" } else { "are" },
+        if names.len() == 1 { "it" } else { "them" }
+    )]
+    PinnedRanges {
+        /// The variables.
+        names: Vec<String>,
+    },
     /// The frame has no moving joint above it.
     #[error(
         "every sample is at one position: no joint moves frame '{0}' (nothing above it \
@@ -1597,14 +1609,31 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
         .filter(|((v, r), m)| **m && v.lower == v.upper && r.0 == v.lower && r.1 == v.upper)
         .map(|((v, _), _)| v.name.clone())
         .collect();
-    if !point.is_empty() {
+    let point_limits = !point.is_empty();
+    if point_limits {
         out.push(WorkspaceWarning::PointLimits { names: point });
     }
     let ext = math::sub(ws.bbox[1], ws.bbox[0]);
     let big = ext.iter().copied().fold(0.0f64, f64::max);
     // (One sample is one position whatever the robot: only unsettled.)
     if !(big > 0.0) && ws.samples > 1 {
-        out.push(if moves.iter().any(|m| *m) {
+        // The variables that move the frame, sampled at one value each,
+        // by the caller's ranges (not the file's point limits, said above).
+        let pinned: Vec<String> = vars
+            .iter()
+            .zip(&ws.ranges)
+            .zip(&moves)
+            .filter(|((_, r), m)| **m && r.0 == r.1)
+            .map(|((v, _), _)| v.name.clone())
+            .collect();
+        let all_pinned = moves.iter().zip(&ws.ranges).all(|(m, r)| !*m || r.0 == r.1);
+        out.push(if moves.iter().any(|m| *m) && all_pinned {
+            if !point_limits {
+                WorkspaceWarning::PinnedRanges { names: pinned }
+            } else {
+                return out;
+            }
+        } else if moves.iter().any(|m| *m) {
             WorkspaceWarning::Static
         } else {
             let name = model.frames().get(frame.0).map(|f| f.name.clone());

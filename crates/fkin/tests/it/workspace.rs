@@ -631,6 +631,28 @@ fn a_point_that_cannot_move_is_warned_about_and_one_sample_only_unsettled() {
         .find(|w| matches!(w, WorkspaceWarning::Static))
         .expect("a static point is warned about");
     assert!(fixed.to_string().contains("--point X,Y,Z"), "{fixed}");
+    // The tip, with every joint's range pinned to one value: the ranges
+    // are at fault, not the point (no --point would move it).
+    spec.frame = model.end_effector();
+    spec.point = [0.0; 3];
+    spec.ranges = vec![(0.0, 0.0), (0.3, 0.3)];
+    let ws = analyse(&model, &spec, &|_| {}).unwrap();
+    assert!(!ws
+        .warnings
+        .iter()
+        .any(|w| matches!(w, WorkspaceWarning::Static)));
+    let pinned = ws
+        .warnings
+        .iter()
+        .find(|w| matches!(w, WorkspaceWarning::PinnedRanges { .. }))
+        .expect("pinned ranges are warned about");
+    assert!(
+        pinned
+            .to_string()
+            .contains("q1, q2 are sampled at one value")
+            && pinned.to_string().contains("--range NAME=LO:HI"),
+        "{pinned}"
+    );
     // One sample is one position of any robot: not called static.
     let ws = run(&planar(0.5, 0.3, None), 1, 0.05, false);
     assert!(!ws
