@@ -20,6 +20,8 @@ def main() -> None:
 
     w = robot.workspace(samples=1_000_000, seed=0, dexterity=True)
     print(w)
+    # A volume (None only for a planar workspace, which has an area).
+    assert w.voxel_volume is not None and w.interior_volume is not None
     print(f"voxel {w.voxel} m: volume {w.voxel_volume:.4f} m^3 (interior {w.interior_volume:.4f}), hull {w.hull_volume}")
     print(f"dexterous volume {w.dexterous_volume} m^3 of {w.voxel_volume} m^3 reached")
     for samples, cells, volume, change in w.convergence:

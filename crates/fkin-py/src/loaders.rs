@@ -109,11 +109,12 @@ fn for_python(message: &str) -> String {
     message.replace("--package-path DIR", "package_dirs=[DIR]")
 }
 
-/// A `FILE:LINE:COL: error: ...` message with the offending line and a caret.
-fn with_caret(message: &str, source_line: &str, column: usize) -> String {
+/// A `FILE:LINE:COL: error: ...` message with the offending line, numbered,
+/// and a caret, as the command line shows it.
+fn with_caret(message: &str, line: usize, source_line: &str, column: usize) -> String {
     format!(
-        "{message}\n  | {source_line}\n  | {}^",
-        " ".repeat(column.saturating_sub(1))
+        "{message}\n{}",
+        fkin::diagnostic::caret(line, source_line, column)
     )
 }
 
@@ -122,6 +123,8 @@ fn with_caret(message: &str, source_line: &str, column: usize) -> String {
 /// `package_dirs` for `$(find)`, as the CLI does, and builds its model with
 /// `options`: the model and the warnings. Errors and warnings in an
 /// expansion point at the xacro source that wrote what is at fault.
+/// Besides the warnings, those the command line prints on every load (see
+/// [`Loaded::said`]).
 fn read_urdf(
     py: Python<'_>,
     path: &Path,
@@ -129,9 +132,10 @@ fn read_urdf(
     package_dirs: &[PathBuf],
     xacro_args: &[(String, String)],
     options: &ModelOptions,
-) -> PyResult<(fkin::Model, Vec<String>, Recipe)> {
+) -> PyResult<Loaded> {
     let mut file = path.display().to_string();
     let mut warnings: Vec<String> = Vec::new();
+    let mut said: Vec<String> = Vec::new();
     let expanded;
     let mut text = text;
     let mut map = None;
@@ -156,6 +160,7 @@ fn read_urdf(
             )
         })?;
         warnings.extend(expansion.warnings.iter().map(|w| w.to_string()));
+        said.extend(expansion.warnings.iter().map(|w| w.to_string()));
         expanded = expansion.xml;
         text = &expanded;
         file.push_str("[xacro]");
@@ -196,6 +201,21 @@ fn read_urdf(
     }
     // The root's inertia matters exactly when the base floats, as asked.
     let floating = options.floating_base.is_some();
+    // Limits read as "no limit", and angles that look like degrees: what
+    // the command line prints on every load.
+    said.extend(
+        urdf.warnings
+            .iter()
+            .filter(|w| {
+                matches!(
+                    w.kind,
+                    fkin::urdf::WarningKind::LimitOrder { .. }
+                        | fkin::urdf::WarningKind::AngleInDegrees { .. }
+                        | fkin::urdf::WarningKind::LimitInDegrees { .. }
+                )
+            })
+            .map(|w| w.to_string()),
+    );
     warnings.extend(
         urdf.warnings
             .iter()
@@ -213,7 +233,25 @@ fn read_urdf(
         file,
         floating_base: options.floating_base.clone(),
     };
-    Ok((model, warnings, recipe))
+    Ok(Loaded {
+        model,
+        warnings,
+        recipe,
+        said,
+    })
+}
+
+/// What [`read_urdf`] read.
+struct Loaded {
+    model: fkin::Model,
+    /// Every warning, as `fkin check` lists them.
+    warnings: Vec<String>,
+    recipe: Recipe,
+    /// The warnings `fkin.load` gives as `UserWarning`, as the command line
+    /// prints them whenever it loads the file: the xacro expansion's (an
+    /// argument given but not used), limits read as "no limit", angles that
+    /// look like degrees.
+    said: Vec<String>,
 }
 
 /// `xacro_args`: a mapping of argument names to values; a number is
@@ -326,10 +364,12 @@ pub(crate) fn load(
             } else {
                 ModelOptions::default()
             };
-            let (model, warnings, recipe) =
-                read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
-            let mut robot = Robot::new(model, None, "URDF").with_recipe(recipe);
-            robot.warnings = warnings;
+            let loaded = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
+            for w in &loaded.said {
+                crate::warn(py, w)?;
+            }
+            let mut robot = Robot::new(loaded.model, None, "URDF").with_recipe(loaded.recipe);
+            robot.warnings = loaded.warnings;
             // A default frame picked among equals is said, not only listed.
             if let Some(note) = robot.tie_note() {
                 crate::warn(py, note)?;
@@ -342,7 +382,7 @@ pub(crate) fn load(
                 file_err(
                     py,
                     "DhFileError",
-                    with_caret(&e.to_string(), &e.source_line, e.column),
+                    with_caret(&e.to_string(), e.line, &e.source_line, e.column),
                     &file,
                     Some(e.line),
                     Some(e.column),
@@ -375,7 +415,7 @@ pub(crate) fn load(
                     file_err(
                         py,
                         "PoeFileError",
-                        with_caret(&e.to_string(), &e.source_line, e.column),
+                        with_caret(&e.to_string(), e.line, &e.source_line, e.column),
                         &file,
                         Some(e.line),
                         Some(e.column),
@@ -417,7 +457,7 @@ pub(crate) fn check(
     match kind_of(&path, &text) {
         Kind::Urdf | Kind::Xacro => {
             let options = ModelOptions::default();
-            let (_, warnings, _) = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?;
+            let warnings = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?.warnings;
             Ok(warnings)
         }
         Kind::Dh | Kind::Poe => Ok(load(py, path, None, false, None)?.warnings),
@@ -490,7 +530,7 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
         for (k, v) in d.iter() {
             let k: String = k.extract()?;
             let num = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
-                crate::arrays::real_number(v, &format!("DH row {i}: '{k}'"))
+                crate::arrays::real_number(v, &format!("rows[{i}]['{k}']"))
             };
             match k.as_str() {
                 "alpha" => alpha = Some(num(&v)?),
@@ -507,20 +547,20 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
                         "prismatic" => DhJoint::Prismatic,
                         other => {
                             return Err(PyValueError::new_err(format!(
-                                "DH row {i}: type is \"revolute\" or \"prismatic\", got {other:?}"
+                                "rows[{i}]['type']: \"revolute\" or \"prismatic\", got {other:?}"
                             )))
                         }
                     };
                 }
                 other => {
                     return Err(PyValueError::new_err(format!(
-                        "DH row {i}: unknown key '{other}' (keys: alpha, a, d, theta, type, name, lower, upper)"
+                        "rows[{i}]: unknown key '{other}' (keys: alpha, a, d, theta, type, name, lower, upper)"
                     )))
                 }
             }
         }
         let need = |v: Option<f64>, key: &str| {
-            v.ok_or_else(|| PyValueError::new_err(format!("DH row {i}: '{key}' is missing")))
+            v.ok_or_else(|| PyValueError::new_err(format!("rows[{i}]: '{key}' is missing")))
         };
         let mut row = DhRow {
             name,
@@ -541,7 +581,7 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
     }
     let shape = || {
         PyTypeError::new_err(format!(
-            "DH row {i}: a tuple (alpha, a, d) or (alpha, a, d, theta) of numbers, or a dict"
+            "rows[{i}]: expected a tuple (alpha, a, d) or (alpha, a, d, theta) of numbers, or a dict"
         ))
     };
     let values: Vec<f64> = item
@@ -550,7 +590,7 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
         .enumerate()
         .map(|(k, v)| {
             let v = v?;
-            crate::arrays::real_number(&v, &format!("DH row {i}: value {k}"))
+            crate::arrays::real_number(&v, &format!("rows[{i}][{k}]"))
         })
         .collect::<PyResult<_>>()?;
     match values.as_slice() {
@@ -560,7 +600,7 @@ fn dh_row(py: Python<'_>, i: usize, item: &Bound<'_, PyAny>) -> PyResult<DhRow> 
             py,
             "ShapeError",
             format!(
-                "DH row {i} has {} numbers; give (alpha, a, d) or (alpha, a, d, theta)",
+                "rows[{i}] has {} numbers; give (alpha, a, d) or (alpha, a, d, theta)",
                 values.len()
             ),
         )),
@@ -628,7 +668,7 @@ fn unit_warnings(table: &DhTable) -> Vec<String> {
     });
     if let Some((i, column, v)) = angles {
         out.push(format!(
-            "fkin.DH row {i}: {column} = {v} rad is {:.1}°; fkin.DH takes radians (if the table is \
+            "fkin.DH rows[{i}]: {column} = {v} rad is {:.1}°; fkin.DH takes radians (if the table is \
              in degrees, pass numpy.radians of its angles)",
             v.to_degrees()
         ));
@@ -641,7 +681,7 @@ fn unit_warnings(table: &DhTable) -> Vec<String> {
     });
     if let Some((i, column, v)) = lengths {
         out.push(format!(
-            "fkin.DH row {i}: {column} = {v} m; fkin.DH takes metres (if the table is in \
+            "fkin.DH rows[{i}]: {column} = {v} m; fkin.DH takes metres (if the table is in \
              millimetres, divide its lengths by 1000)"
         ));
     }

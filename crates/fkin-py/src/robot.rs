@@ -198,85 +198,79 @@ impl Robot {
     /// One warning for the joint values of `qs` outside their limits, as
     /// the command line gives (the poses are computed all the same): the
     /// first such value, and how many configurations have one. Angles
-    /// beyond a full turn are said to read like degrees.
+    /// beyond a full turn are said to read like degrees; so are those of
+    /// joints without limits (nothing else to check them against), as the
+    /// command line says of them.
     fn warn_outside_limits(&self, py: Python<'_>, qs: &[f64], lead: &[usize]) -> PyResult<()> {
+        use fkin::model::VariableKind;
         let vars = self.model.variables();
+        let limited = |v: &fkin::model::Variable| v.lower.is_finite() && v.upper.is_finite();
         // A quaternion's components are bounded by its norm, not limits;
         // the others with the command line's 1e-12 of slack.
         let (lo, hi): (Vec<f64>, Vec<f64>) = vars
             .iter()
             .map(|v| match v.kind {
-                fkin::model::VariableKind::Quaternion => (f64::NEG_INFINITY, f64::INFINITY),
+                VariableKind::Quaternion => (f64::NEG_INFINITY, f64::INFINITY),
                 _ => (v.lower - 1e-12, v.upper + 1e-12),
             })
             .unzip();
-        let nq = lo.len();
-        if nq == 0 || lo.iter().chain(&hi).all(|b| b.is_infinite()) {
-            return Ok(());
-        }
-        // Branch-free over blocks of whole rows against the bounds repeated
-        // (the compiler vectorises it), rows looked at one by one only in a
-        // block that has a value outside: a pass over q costs little beside
-        // the batch. NaN compares false: it is an error later.
-        let per_block = 64usize.div_ceil(nq);
-        let (lo_block, hi_block): (Vec<f64>, Vec<f64>) = (0..per_block * nq)
-            .map(|k| (lo[k % nq], hi[k % nq]))
-            .unzip();
-        let outside = |values: &[f64], lo: &[f64], hi: &[f64]| {
-            let mut bad = 0u64;
-            for ((x, l), h) in values.iter().zip(lo).zip(hi) {
-                bad |= u64::from(*x < *l) | u64::from(*x > *h);
-            }
-            bad != 0
-        };
-        let block = nq * per_block;
-        let first_row = qs
-            .chunks(block)
-            .position(|c| outside(c, &lo_block, &hi_block))
-            .map(|b| b * per_block);
-        let Some(from) = first_row else {
-            return Ok(());
-        };
-        let mut rows = qs
-            .chunks_exact(nq)
-            .enumerate()
-            .skip(from)
-            .filter(|(_, row)| outside(row, &lo, &hi));
-        let Some((r, row)) = rows.next() else {
-            return Ok(());
-        };
-        let Some(i) = (0..nq).find(|&i| row[i] < lo[i] || row[i] > hi[i]) else {
-            return Ok(());
-        };
-        let others = rows.count();
-        let v = &vars[i];
-        let (value, lo, hi) = (row[i], v.lower, v.upper);
-        let angle = v.kind == fkin::model::VariableKind::Angle;
-        let unit = if angle { "rad" } else { "m" };
         let show = |x: f64| fkin::dh::people_number(x, 6);
-        let degrees = if angle && value.abs() > std::f64::consts::TAU {
-            " (beyond a full turn: degrees? pass numpy.radians(q))"
-        } else {
-            ""
-        };
-        let more = match others {
+        let more = |others: usize| match others {
             0 => String::new(),
             1 => " (and 1 other configuration)".to_string(),
             n => format!(" (and {n} other configurations)"),
         };
-        crate::warn(
-            py,
-            &format!(
-                "{}joint value {} ('{}') = {} {unit} is outside its limits [{}, {}] {unit}{degrees}{more}; \
-                 the poses are computed all the same",
-                row_label(r, lead),
-                i + 1,
-                v.name,
-                show(value),
-                show(lo),
-                show(hi)
-            ),
-        )
+        if let Some((r, i, others)) = first_outside(qs, &lo, &hi) {
+            let v = &vars[i];
+            let (value, lo, hi) = (qs[r * lo.len() + i], v.lower, v.upper);
+            let angle = v.kind == VariableKind::Angle;
+            let unit = if angle { "rad" } else { "m" };
+            let degrees = if angle && value.abs() > std::f64::consts::TAU {
+                " (beyond a full turn: degrees? pass numpy.radians(q))"
+            } else {
+                ""
+            };
+            crate::warn(
+                py,
+                &format!(
+                    "{}joint value {} ('{}') = {} {unit} is outside its limits [{}, {}] {unit}{degrees}{}; \
+                     the poses are computed all the same",
+                    row_label(r, lead),
+                    i + 1,
+                    v.name,
+                    show(value),
+                    show(lo),
+                    show(hi),
+                    more(others)
+                ),
+            )?;
+        }
+        // Angles of joints without limits beyond a full turn.
+        let tau = std::f64::consts::TAU;
+        let (lo, hi): (Vec<f64>, Vec<f64>) = vars
+            .iter()
+            .map(|v| match v.kind {
+                VariableKind::Angle if !limited(v) => (-tau, tau),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            })
+            .unzip();
+        if let Some((r, i, others)) = first_outside(qs, &lo, &hi) {
+            let v = &vars[i];
+            crate::warn(
+                py,
+                &format!(
+                    "{}joint value {} ('{}') = {} rad is more than a full turn (the joint has no \
+                     limits to check against){}: if q is in degrees, pass numpy.radians(q); the poses \
+                     are computed all the same",
+                    row_label(r, lead),
+                    i + 1,
+                    v.name,
+                    show(qs[r * lo.len() + i]),
+                    more(others)
+                ),
+            )?;
+        }
+        Ok(())
     }
 
     fn variable_names(&self) -> Vec<&str> {
@@ -612,6 +606,42 @@ fn batch_err<E>(
 /// `"configuration 5: "` for row 5 of an `(N, nq)` batch, `"configuration
 /// (1, 2): "` for the row at `q[1, 2]` of an `(A, B, nq)` one, and nothing
 /// for one configuration.
+/// The first row of `qs` (rows of `lo.len()` values) with a value below
+/// `lo` or above `hi`, that value's index, and how many rows after it have
+/// one. Branch-free over blocks of whole rows against the bounds repeated
+/// (the compiler vectorises it); rows are looked at one by one only in a
+/// block that has a value outside, so a pass over q costs little beside
+/// the batch. NaN compares false: it is an error later.
+fn first_outside(qs: &[f64], lo: &[f64], hi: &[f64]) -> Option<(usize, usize, usize)> {
+    let nq = lo.len();
+    if nq == 0 || lo.iter().chain(hi).all(|b| b.is_infinite()) {
+        return None;
+    }
+    let per_block = 64usize.div_ceil(nq);
+    let (lo_block, hi_block): (Vec<f64>, Vec<f64>) = (0..per_block * nq)
+        .map(|k| (lo[k % nq], hi[k % nq]))
+        .unzip();
+    let outside = |values: &[f64], lo: &[f64], hi: &[f64]| {
+        let mut bad = 0u64;
+        for ((x, l), h) in values.iter().zip(lo).zip(hi) {
+            bad |= u64::from(*x < *l) | u64::from(*x > *h);
+        }
+        bad != 0
+    };
+    let from = qs
+        .chunks(nq * per_block)
+        .position(|c| outside(c, &lo_block, &hi_block))?
+        * per_block;
+    let mut rows = qs
+        .chunks_exact(nq)
+        .enumerate()
+        .skip(from)
+        .filter(|(_, row)| outside(row, lo, hi));
+    let (r, row) = rows.next()?;
+    let i = (0..nq).find(|&i| row[i] < lo[i] || row[i] > hi[i])?;
+    Some((r, i, rows.count()))
+}
+
 fn row_label(row: usize, lead: &[usize]) -> String {
     match lead {
         [] => String::new(),
@@ -1041,8 +1071,11 @@ impl Robot {
     /// deviation and status, rank, observability, predicted accuracy).
     /// `frame` names the frame measured (default: the end effector): the
     /// chain from the base to it is calibrated, and q has a column per
-    /// joint of the robot (those off that chain are ignored).
-    #[pyo3(signature = (q, positions, orientations=None, *, model="poe", robust=true, sigma_position=20e-6, sigma_rotation=None, frame=None))]
+    /// joint of the robot (those off that chain are ignored). A fit that
+    /// is not plausible (corrections far beyond manufacturing errors)
+    /// raises `CalibrationError`, as the command line refuses it;
+    /// `accept_implausible=True` returns it with a warning.
+    #[pyo3(signature = (q, positions, orientations=None, *, model="poe", robust=true, sigma_position=20e-6, sigma_rotation=None, frame=None, accept_implausible=false))]
     #[allow(clippy::too_many_arguments)]
     fn calibrate<'py>(
         &self,
@@ -1055,6 +1088,7 @@ impl Robot {
         sigma_position: f64,
         sigma_rotation: Option<f64>,
         frame: Option<&str>,
+        accept_implausible: bool,
     ) -> PyResult<(Robot, Bound<'py, PyDict>)> {
         use fkin::calibrate::{self as cal, Chain, Measurement, Options, Status};
         let tip = self.frame(py, frame)?;
@@ -1253,7 +1287,13 @@ impl Robot {
                 "check the units (metres and radians), the joint order of q, sigma_position, \
                  outliers (robust=True) and the nominal model"
             };
-            crate::warn(py, &format!("calibrate: {why}: {advice}"))?;
+            let what = format!("this fit is not plausible: {why}: {advice}");
+            if !accept_implausible {
+                return Err(fail(format!(
+                    "{what}; accept_implausible=True returns it anyway"
+                )));
+            }
+            crate::warn(py, &format!("calibrate: {what}"))?;
         }
         let report = PyDict::new(py);
         let stats = |f: &cal::FitStats| -> PyResult<Bound<'py, PyDict>> {

@@ -495,16 +495,24 @@ impl Workspace {
         self.warnings.clone()
     }
 
-    /// Volume of the occupied voxels, m^3 (an upper estimate of the reachable volume).
+    /// Volume of the occupied voxels, m^3 (an upper estimate of the reachable
+    /// volume); None for a planar workspace, which has an area (plane).
     #[getter]
-    fn voxel_volume(&self) -> f64 {
-        self.summary.voxel_volume
+    fn voxel_volume(&self) -> Option<f64> {
+        self.summary
+            .plane
+            .is_none()
+            .then_some(self.summary.voxel_volume)
     }
 
-    /// Volume of the voxels whose six neighbours are occupied too, m^3 (a lower estimate).
+    /// Volume of the voxels whose six neighbours are occupied too, m^3 (a
+    /// lower estimate); None for a planar workspace, which has an area (plane).
     #[getter]
-    fn interior_volume(&self) -> f64 {
-        self.summary.interior_volume
+    fn interior_volume(&self) -> Option<f64> {
+        self.summary
+            .plane
+            .is_none()
+            .then_some(self.summary.interior_volume)
     }
 
     /// Convex-hull volume in m^3 (None without the hull or for a flat workspace).

@@ -393,7 +393,18 @@ def test_urdf_errors_carry_path_line_column_and_the_clis_message(tmp_path: Path,
         fkin.check(path)
 
 
-def test_dh_file_errors_carry_their_position(tmp_path: Path) -> None:
+def test_dh_file_errors_carry_their_position(tmp_path: Path, fkin_cli: str) -> None:
+    # The message is the command line's: the numbered line, a caret, and a
+    # type error in the file's words (not serde's "expected f64").
+    typo = tmp_path / "typo.toml"
+    typo.write_text('name = "x"\nconvention = "modified"\nangles = "degrees"\n\n[[joint]]\nalpha = 0\na = "zero"\nd = 0\n')
+    with pytest.raises(fkin.DhFileError) as tinfo:
+        fkin.load(typo)
+    shown = str(tinfo.value)
+    assert 'string "zero" where a number is expected: write it without quotes' in shown, shown
+    assert '    7 | a = "zero"\n      |     ^' in shown, shown
+    cli = subprocess.run([fkin_cli, "pose", "--dh", str(typo)], capture_output=True, text=True)
+    assert cli.returncode == 2 and shown.strip() in cli.stderr, (shown, cli.stderr)
     path = tmp_path / "bad.toml"
     path.write_text('name = "x"\nconvention = "modified"\nangles = "degrees"\n\n[[joint]]\nalpha = 0\na = 0\nd = 0\nspeed = 3\n')
     with pytest.raises(fkin.DhFileError) as info:
@@ -718,6 +729,9 @@ def test_workspace_result_and_ply(tmp_path: Path) -> None:
     assert w.reach[1] <= 1.5 + 1e-12
     plane = w.plane
     assert plane is not None and plane[0] == 2
+    # An area, not a volume: the voxels' volume would be pixels times a
+    # voxel's volume, a number that means nothing (the JSON's is null).
+    assert w.voxel_volume is None and w.interior_volume is None and w.hull_volume is None
     assert w.bbox.shape == (2, 3)
     assert w.convergence[0][0] == 4096
     assert w.dexterous_volume is None
@@ -1003,6 +1017,33 @@ def test_xacro_args_for_a_file_that_is_not_xacro_are_warned_about() -> None:
     assert any("xacro_args nope:=1 ignored" in w for w in robot.warnings)
 
 
+def test_loading_says_what_the_command_line_says_on_every_load(tmp_path: Path) -> None:
+    # A xacro argument the file does not use (a typo of one it does).
+    share = XACRO / "share"
+    with pytest.warns(UserWarning, match=r"argument 'prefx' given but neither declared nor read by the file \(its arguments: .*prefix"):
+        fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=[share], xacro_args={"prefix": "left_", "prefx": "x"})
+    # Limits that look like degrees, and an origin angle beyond a full turn.
+    path = tmp_path / "deg.urdf"
+    path.write_text(
+        '<robot name="d"><link name="a"/><link name="b"/>'
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin rpy="0 0 90"/>'
+        '<axis xyz="0 0 1"/><limit lower="-170" upper="170" effort="1" velocity="1"/></joint></robot>'
+    )
+    with pytest.warns(UserWarning) as said:
+        robot = fkin.load(path)
+    shown = [str(w.message) for w in said]
+    assert any("limits" in m and "radians" in m for m in shown), shown
+    assert any('rpy="0 0 90"' in m and "more than a full turn" in m for m in shown), shown
+    assert all(any(m in w for w in robot.warnings) for m in shown)
+    # fkin.check lists them and warns nothing.
+    import warnings as w
+
+    with w.catch_warnings():
+        w.simplefilter("error")
+        listed = fkin.check(path)
+    assert any("more than a full turn" in m for m in listed)
+
+
 def test_argument_types_are_taken_widely_and_refused_by_name() -> None:
     share = XACRO / "share"
     one = fkin.load(XACRO / "demo_arm.urdf.xacro", package_dirs=share, xacro_args={"prefix": "left_"})
@@ -1055,10 +1096,10 @@ def test_detect_refuses_non_finite_data_and_a_bad_tolerance() -> None:
 
 
 def test_dh_rows_in_degrees_or_millimetres_are_warned_about() -> None:
-    with pytest.warns(UserWarning, match=r"row 1: alpha = -90 rad is -5156.6°; fkin.DH takes radians"):
+    with pytest.warns(UserWarning, match=r"fkin.DH rows\[1\]: alpha = -90 rad is -5156.6°; fkin.DH takes radians"):
         r = fkin.DH([(0, 0, 0), (-90, 0, 0), (90, 0, 0)])
     assert len(r.warnings) == 1
-    with pytest.warns(UserWarning, match=r"row 0: a = 431.8 m; fkin.DH takes metres"):
+    with pytest.warns(UserWarning, match=r"fkin.DH rows\[0\]: a = 431.8 m; fkin.DH takes metres"):
         fkin.DH([(0, 431.8, 0), (-1.5708, 20.3, 433.1)])
     # Radians and metres: no warning.
     import warnings as w
@@ -1161,6 +1202,28 @@ def test_values_outside_the_joint_limits_warn_once_as_on_the_command_line() -> N
         free.fk(q)
 
 
+def test_angles_beyond_a_full_turn_of_joints_without_limits_warn_as_on_the_command_line() -> None:
+    import warnings as w
+
+    # The Puma 560's built-in table has no limits: nothing to check
+    # against, but 90 rad reads like degrees (`fkin pose --q 90,0,0,0,0,0`
+    # warns the same).
+    q = np.zeros(6)
+    with w.catch_warnings():
+        w.simplefilter("error")
+        PUMA.fk(q + 6.0)
+    q[0] = 90.0
+    said = r"joint value 1 \('q1'\) = 90 rad is more than a full turn \(the joint has no limits to check against\): if q is in degrees, pass numpy\.radians\(q\)"
+    for call in (PUMA.fk, PUMA.jacobian, PUMA.manipulability, PUMA.positions):
+        with pytest.warns(UserWarning, match=said):
+            call(q)
+    many = np.zeros((5, 6))
+    many[1, 2] = -400.0
+    many[3, 2] = 1e300
+    with pytest.warns(UserWarning, match=r"configuration 1: joint value 3 \('q3'\) = -400 rad is more than a full turn .*\(and 1 other configuration\)"):
+        PUMA.fk(many)
+
+
 def test_masked_arrays_and_boolean_joint_values_are_not_read_as_numbers_silently() -> None:
     Q = PUMA.random(4, seed=3)
     # Nothing masked: the values themselves.
@@ -1174,10 +1237,10 @@ def test_masked_arrays_and_boolean_joint_values_are_not_read_as_numbers_silently
     with pytest.raises(TypeError, match=r"q\['q2'\] is a complex number"):
         PUMA.fk({"q2": 1 + 0j})
     # DH rows: booleans and complex numbers are refused as the arrays are.
-    with pytest.raises(TypeError, match=r"DH row 0: value 1 is a boolean"):
+    with pytest.raises(TypeError, match=r"rows\[0\]\[1\] is a boolean"):
         fkin.DH([(0.0, True, 0.0)])
-    with pytest.raises(TypeError, match=r"DH row 0: 'a' is a complex number"):
+    with pytest.raises(TypeError, match=r"rows\[0\]\['a'\] is a complex number"):
         fkin.DH([{"alpha": 0.0, "a": np.complex128(0.5), "d": 0.0}])
-    with pytest.raises(TypeError, match=r"DH row 0: 'd' is a boolean"):
+    with pytest.raises(TypeError, match=r"rows\[0\]\['d'\] is a boolean"):
         fkin.DH([{"alpha": 0.0, "a": 0.5, "d": np.bool_(True)}])
     assert fkin.DH([(0.0, 0.5, 0.0)]).nq == 1

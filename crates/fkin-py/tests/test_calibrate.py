@@ -94,9 +94,13 @@ def test_gross_outliers_are_resisted() -> None:
     err = np.linalg.norm(robot.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
     assert np.sqrt(np.mean(err**2)) < 1e-4
     # Without the Huber loss the two outliers drag the fit far off, which
-    # the fit's plausibility check says.
-    with pytest.warns(UserWarning, match="far beyond manufacturing errors"):
-        least, _ = NOMINAL.calibrate(Q, P, robust=False)
+    # the fit's plausibility check refuses, as the command line does;
+    # accept_implausible=True returns the fit with the same words as a
+    # warning.
+    with pytest.raises(fkin.CalibrationError, match=r"this fit is not plausible: .*far beyond manufacturing errors.*; accept_implausible=True returns it anyway"):
+        NOMINAL.calibrate(Q, P, robust=False)
+    with pytest.warns(UserWarning, match="calibrate: this fit is not plausible: .*far beyond manufacturing errors"):
+        least, _ = NOMINAL.calibrate(Q, P, robust=False, accept_implausible=True)
     err_ls = np.linalg.norm(least.fk(V)[:, :3, 3] - TRUTH.fk(V)[:, :3, 3], axis=1)
     assert np.sqrt(np.mean(err_ls**2)) > 3 * np.sqrt(np.mean(err**2))
 
