@@ -682,7 +682,7 @@ fn text_says_degrees(text: &str) -> bool {
 
 /// A `FILE:LINE:COL: error: …` message followed by the offending line (a
 /// bounded window of it) and a caret under the column.
-fn with_caret(
+pub(crate) fn with_caret(
     e: &dyn std::fmt::Display,
     line: usize,
     source_line: &str,

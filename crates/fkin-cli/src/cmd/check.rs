@@ -333,12 +333,7 @@ fn check_table(
     out: &mut impl Write,
 ) -> CliResult {
     let file = args.file.display().to_string();
-    let caret = |e: &dyn std::fmt::Display, line: usize, source: &str, column: usize| {
-        CliError(format!(
-            "{e}\n{}",
-            fkin::diagnostic::caret(line, source, column)
-        ))
-    };
+    let caret = crate::source::with_caret;
     let (what, name, detail, model, warnings) = match kind {
         fkin::dh::FileKind::Dh => {
             let parsed = fkin::dh::DhFile::parse(text, &file)
