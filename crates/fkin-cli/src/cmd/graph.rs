@@ -167,6 +167,7 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
         s,
         "<defs><marker id=\"arrow-moving\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#1f5fa8\"/></marker><marker id=\"arrow-fixed\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#888888\"/></marker></defs>"
     );
+    let mut labels = String::with_capacity(300 * n);
     for (ji, j) in doc.joints.iter().enumerate() {
         let (p, c) = tree.joint_links[ji];
         let (x1, y1, x2, y2) = (cx(p), cy(p) + NODE_H / 2.0, cx(c), cy(c) - NODE_H / 2.0);
@@ -180,19 +181,30 @@ pub fn svg(doc: &Document, tree: &Tree) -> String {
             "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{color}\" stroke-width=\"1.5\" marker-end=\"url(#{marker})\"/>"
         );
         // The label sits in the child's column, just above it: siblings'
-        // labels are a slot apart; a white halo keeps crossing lines legible.
+        // labels are a slot apart. Labels are drawn after every edge, each
+        // on a white box, so that no edge runs through one.
         let (mx, my) = (x2, y2 - 44.0);
-        let _ = write!(s, "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"{color}\" stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">");
-        for (k, line) in joint_lines(j).iter().enumerate() {
+        let lines = joint_lines(j);
+        let chars = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+        let (bw, bh) = (chars as f64 * 5.6 + 6.0, lines.len() as f64 * 12.0 + 3.0);
+        let _ = write!(
+            labels,
+            "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{bw:.1}\" height=\"{bh:.1}\" fill=\"white\" fill-opacity=\"0.9\"/>",
+            mx - bw / 2.0,
+            my - 10.0
+        );
+        let _ = write!(labels, "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"10\" text-anchor=\"middle\" fill=\"{color}\">");
+        for (k, line) in lines.iter().enumerate() {
             let _ = write!(
-                s,
+                labels,
                 "<tspan x=\"{mx:.1}\" dy=\"{}\">{}</tspan>",
                 if k == 0 { 0 } else { 12 },
                 esc(line)
             );
         }
-        s.push_str("</text>\n");
+        labels.push_str("</text>\n");
     }
+    s.push_str(&labels);
     for (l, link) in doc.links.iter().enumerate() {
         let w = (link.name.chars().count() as f64 * 7.0 + 16.0).min(slot - 6.0);
         let _ = writeln!(

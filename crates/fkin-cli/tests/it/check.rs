@@ -175,6 +175,21 @@ fn regression_graph_svg_sibling_labels_do_not_overlap_and_edges_have_arrowheads(
         let need = 3.0 * (w[0].1 + w[1].1) as f64;
         assert!(w[1].0 - w[0].0 >= need, "labels overlap: {w:?}");
     }
+    // No edge is drawn over a label: every label comes after every line,
+    // on a white box of its own.
+    let order: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("line") || n.has_tag_name("text"))
+        .map(|n| n.tag_name().name())
+        .collect();
+    let last_line = order.iter().rposition(|t| *t == "line").expect("lines");
+    let first_text = order.iter().position(|t| *t == "text").expect("labels");
+    assert!(last_line < first_text, "{order:?}");
+    let boxes = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("white"))
+        .count();
+    assert_eq!(boxes, 1 + 6, "the page and one box a label");
 }
 
 #[test]
