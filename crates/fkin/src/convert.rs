@@ -78,6 +78,7 @@ pub fn poe_to_model(chain: &PoeChain) -> Result<Model, ConvertError> {
         });
     }
     let mut b = ModelBuilder::new(&chain.name, "link0");
+    b.set_ends_at_last_frame(true);
     let mut parent = b.root();
     let mut prev = [0.0; 3];
     for (i, s) in chain.space.iter().enumerate() {

@@ -271,6 +271,7 @@ impl DhTable {
     pub fn to_model(&self) -> Result<Model, ModelError> {
         let has_base = !self.base.is_identity();
         let mut b = ModelBuilder::new(&self.name, if has_base { "world" } else { "link0" });
+        b.set_ends_at_last_frame(true);
         b.set_joint_frames(false);
         let mut parent = b.root();
         if has_base {

@@ -21,7 +21,9 @@
 //!    that joint (the tool point sticks out: `panda_hand_tcp`, UR's
 //!    `tool0`), the later one when several are as far.
 //!
-//! A robot without moving joints gets its last link frame.
+//! A robot without moving joints gets its last link frame. A DH table or a
+//! product of exponentials marks no gripper joint (its rows are the arm to
+//! the frame it was written for: [`crate::model::ModelBuilder::set_ends_at_last_frame`]).
 //!
 //! ```
 //! let model = fkin::robots::by_name("puma560").unwrap();
@@ -73,6 +75,10 @@ pub struct Choice {
 
 /// Chooses the end effector of `model` by the rule of the module docs.
 pub fn choose(model: &Model) -> Choice {
+    // A table's rows are all arm joints: none is a gripper's by its name.
+    if model.ends_at_last_frame() {
+        return choose_marking(model, false);
+    }
     let choice = choose_marking(model, true);
     if choice.last_joint.is_some() {
         return choice;

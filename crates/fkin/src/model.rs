@@ -783,6 +783,7 @@ pub struct ModelBuilder {
     frames: Vec<FrameSpec>,
     variable_order: Option<Vec<String>>,
     joint_frames: bool,
+    ends_at_last_frame: bool,
 }
 
 impl ModelBuilder {
@@ -797,6 +798,7 @@ impl ModelBuilder {
             frames: Vec::new(),
             variable_order: None,
             joint_frames: true,
+            ends_at_last_frame: false,
         }
     }
 
@@ -859,6 +861,16 @@ impl ModelBuilder {
         self.joint_frames = on;
     }
 
+    /// Whether every moving joint is an arm joint, so that the end effector
+    /// is the frame after the last of them (off by default). A DH table or
+    /// a product of exponentials turns it on: its rows are the arm to the
+    /// frame it was written for, so no joint there is taken for a gripper's
+    /// by its name ([`crate::end_effector`]), as a URDF's last joint
+    /// `gripper_roll` would be.
+    pub fn set_ends_at_last_frame(&mut self, on: bool) {
+        self.ends_at_last_frame = on;
+    }
+
     /// Orders the configuration vector by these joint names (every free,
     /// non-mimic moving joint exactly once). Without it the order is the
     /// order in which joints were added.
@@ -902,6 +914,8 @@ pub struct Model {
     /// `(q index of the quaternion, its order, joint)` of each
     /// quaternion-driven joint (floating, ball), checked before the loop.
     floating: Vec<(usize, QuaternionOrder, usize)>,
+    /// Every moving joint is an arm joint ([`ModelBuilder::set_ends_at_last_frame`]).
+    ends_at_last_frame: bool,
     /// Whether forward kinematics must check its poses for overflow: false
     /// when every moving joint rotates with a value of at most |q| (no
     /// translation driven by q, mimic factors at most 1, no offsets), so
@@ -993,6 +1007,12 @@ impl Model {
             .iter()
             .position(|f| f.name == name && f.kind == kind)
             .map(FrameId)
+    }
+
+    /// Whether every moving joint is an arm joint, as in a DH table or a
+    /// product of exponentials ([`ModelBuilder::set_ends_at_last_frame`]).
+    pub fn ends_at_last_frame(&self) -> bool {
+        self.ends_at_last_frame
     }
 
     /// The end effector, by the rule of [`crate::end_effector`] (the tool

@@ -48,6 +48,7 @@ pub(super) fn compile(b: &ModelBuilder) -> Result<Model, ModelError> {
         hot,
         hot_frames,
         floating,
+        ends_at_last_frame: b.ends_at_last_frame,
         overflow_check,
     })
 }

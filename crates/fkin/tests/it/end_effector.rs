@@ -413,3 +413,36 @@ fn example_robot_data_ur5_equals_the_built_in_ur5_from_its_base_frame() {
         );
     }
 }
+
+#[test]
+fn a_dh_table_or_product_of_exponentials_ends_at_its_last_row_whatever_its_name() {
+    use fkin::dh::{Convention, DhRow, DhTable};
+    // A table's last row named like a gripper's joint is still the arm's:
+    // the table was written for the frame after it (a URDF's
+    // `LeftGripperYaw` converted to a table kept its tip, and lost it again
+    // when the table was read back).
+    let mut rows: Vec<DhRow> = (0..5)
+        .map(|_| DhRow::revolute(0.1, 0.0, 0.0, 0.0))
+        .collect();
+    rows[4].name = "finger_roll".into();
+    let table = DhTable::new("g5", Convention::Standard, rows);
+    let m = table.to_model().unwrap();
+    assert!(m.ends_at_last_frame());
+    let c = choose(&m);
+    assert_eq!((chosen(&m), c.arm_joints), ("link5", 5), "{}", c.reason);
+    let tip = fkin::model::frame_pose(&m, &[0.0; 5], m.end_effector()).unwrap();
+    assert!((tip.translation[0] - 0.5).abs() < 1e-15);
+    // Its product of exponentials too.
+    let poe = fkin::poe::PoeChain::from_model(&m, m.end_effector()).unwrap();
+    let back = fkin::convert::poe_to_model(&poe).unwrap();
+    assert_eq!((chosen(&back), choose(&back).arm_joints), ("tool", 5));
+    // A URDF with that chain still takes the named joint for a gripper's.
+    let (a, last) = arm("", "base", 4);
+    let text = format!(
+        "<robot name=\"u\"><link name=\"base\"/>{a}{}</robot>",
+        joint("finger_roll", "revolute", &last, "tip", "")
+    );
+    let u = model(&text);
+    assert_eq!((chosen(&u), choose(&u).arm_joints), ("link4", 4));
+    assert!(!u.ends_at_last_frame());
+}
