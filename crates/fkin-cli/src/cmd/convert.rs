@@ -28,7 +28,7 @@ pub enum Target {
 pub struct Args {
     /// The robot: a built-in name, a DH table or POE file (`.toml`, told
     /// apart by content) or a URDF (`.urdf`); or use --robot / --dh / --poe / --urdf.
-    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf", "sdf"])]
+    #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf", "sdf"], group = "floatable")]
     input: Option<String>,
     #[command(flatten)]
     robot: RobotArgs,
@@ -62,6 +62,28 @@ fn set_table(r: &mut RobotArgs, input: &str, kind: fkin::dh::FileKind) {
 }
 
 fn robot_args(args: &Args) -> Result<RobotArgs, CliError> {
+    let r = input_args(args)?;
+    // --floating-base may come with the positional INPUT (clap checks it
+    // only against --urdf and --sdf): only a URDF or SDFormat robot floats.
+    if r.floating_base && r.urdf.is_none() && r.sdf.is_none() {
+        return Err(CliError(format!(
+            "--floating-base puts a URDF or SDFormat robot on a floating base; '{}' is {}",
+            args.input.as_deref().unwrap_or_default(),
+            if r.robot.is_some() {
+                "a built-in robot"
+            } else if r.dh.is_some() {
+                "a DH table"
+            } else if r.poe.is_some() {
+                "a product-of-exponentials file"
+            } else {
+                "an MJCF file (its free joints are in the model already)"
+            }
+        )));
+    }
+    Ok(r)
+}
+
+fn input_args(args: &Args) -> Result<RobotArgs, CliError> {
     let Some(input) = &args.input else {
         return Ok(args.robot.clone());
     };

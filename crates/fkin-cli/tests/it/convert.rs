@@ -481,3 +481,50 @@ fn a_file_named_like_a_built_in_robot_is_pointed_out() {
     assert!(out.contains("<robot name=\"p\""), "the file: {out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn floating_base_takes_the_positional_input_and_refuses_what_cannot_float() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/two_link_arm.urdf"
+    );
+    let dir = crate::inputs::scratch("convert-float");
+    let out = dir.join("floating.urdf");
+    let out = out.to_str().unwrap();
+    // Positional, as every other option takes it (clap asked for --urdf).
+    let (code, _, err) = fkin(&[
+        "convert",
+        urdf,
+        "--floating-base",
+        "--to",
+        "urdf",
+        "-o",
+        out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let written = std::fs::read_to_string(out).unwrap();
+    assert!(
+        written.contains("root_joint") && written.contains("floating"),
+        "{written}"
+    );
+    // A DH table or a built-in robot does not float: said, nothing written.
+    let table = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    let other = dir.join("table.urdf");
+    for input in [table, "puma560"] {
+        let (code, _, err) = fkin(&[
+            "convert",
+            input,
+            "--floating-base",
+            "--to",
+            "urdf",
+            "-o",
+            other.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{input}: {err}");
+        assert!(
+            err.contains("--floating-base puts a URDF or SDFormat robot on a floating base"),
+            "{err}"
+        );
+        assert!(!other.exists());
+    }
+}
