@@ -1113,6 +1113,29 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
         Some(path) => read_configurations(path, &robot, &chain, a.units.units())?,
         None => Vec::new(),
     };
+    // Orientations measured before, positions planned now: said, since the
+    // choice (and the count of identifiable parameters) differs.
+    if let (Some(path), false) = (&a.measured, a.full_pose) {
+        let header = crate::source::head(path, 4096);
+        let header = String::from_utf8_lossy(&header);
+        let columns: Vec<String> = header
+            .lines()
+            .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+            .unwrap_or_default()
+            .split(',')
+            .map(|c| c.trim().to_ascii_lowercase())
+            .collect();
+        if ["qx", "qy", "qz", "qw"]
+            .iter()
+            .all(|c| columns.iter().any(|h| h == c))
+        {
+            warnln!(
+                "fkin: warning: {} has orientations (qx, qy, qz, qw), but the poses are chosen for \
+                 positions only; add --full-pose if the next measurements have orientations too",
+                path.display()
+            );
+        }
+    }
     let s = calibrate::select_next_poses(
         &chain,
         &measured,

@@ -223,6 +223,47 @@ fn select_writes_the_chosen_poses() {
         4,
         "{out}"
     );
+    assert!(!err.contains("orientations"), "{err}");
+    // Poses measured with orientations, the next planned for positions:
+    // said (the choice and the parameters identified differ).
+    let full = d.join("full.csv");
+    let full = full.to_str().unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "panda",
+        "--poses",
+        "12",
+        "--full-pose",
+        "-o",
+        full,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let args = [
+        "calibrate",
+        "select",
+        "--robot",
+        "panda",
+        "--random",
+        "100",
+        "--select",
+        "4",
+        "--measured",
+        full,
+    ];
+    let (code, _, err) = fkin(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("has orientations (qx, qy, qz, qw), but the poses are chosen for positions only; add --full-pose"),
+        "{err}"
+    );
+    let (code, out, err) = fkin(&[&args[..], &["--full-pose"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("orientations") && out.contains("full poses"),
+        "{err}\n{out}"
+    );
 }
 
 #[test]
