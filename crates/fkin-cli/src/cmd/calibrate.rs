@@ -422,6 +422,12 @@ fn read_measurements(
 }
 
 fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
+    // The fit's warnings: printed as they come, and listed in the JSON.
+    let mut warnings: Vec<String> = Vec::new();
+    let mut warn = |message: String| {
+        warnln!("fkin: warning: {message}");
+        warnings.push(message);
+    };
     let Some(mpath) = &a.measurements else {
         return Err(CliError(
             "give the measurements with --measurements FILE.csv (or see 'fkin calibrate simulate --help' \
@@ -504,13 +510,13 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     };
     if let (Some(p), Some(v)) = (&a.validate, &validation) {
         if *v == data {
-            warnln!(
-                "fkin: warning: --validate {} holds the measurements fitted (--measurements {}): \
+            warn(format!(
+                "--validate {} holds the measurements fitted (--measurements {}): \
                  its accuracy is the fit's own, not an independent check; validate on \
                  measurements left out of the fit",
                 p.display(),
                 mpath.display()
-            );
+            ));
         }
     }
     let len = if a.units.mm { 1e-3 } else { 1.0 };
@@ -543,12 +549,12 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         calibrate::fit_stats(&c.chain, &inliers).map_or(c.after.position_rms, |s| s.position_rms)
     };
     if inlier_rms > 1e-3 {
-        warnln!(
-            "fkin: warning: the calibrated model still misses the measurements by {} mm RMS: check the \
+        warn(format!(
+            "the calibrated model still misses the measurements by {} mm RMS: check the \
              units (--mm for millimetres, --deg for joint values in degrees), the joint column order \
              and the tool point",
             mm(c.after.position_rms)
-        );
+        ));
     }
     if let Some(why) = c.implausible() {
         let what = if matches!(a.model, ModelArg::Dh) {
@@ -570,7 +576,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                 mpath.display()
             )));
         }
-        warnln!("fkin: warning: {what}");
+        warn(what);
     }
     // A pose set that pins down only a few parameters: say so, since the
     // report's accuracy covers the identified ones alone.
@@ -579,8 +585,8 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
         let mut distinct: Vec<&[f64]> = data.iter().map(|m| m.q.as_slice()).collect();
         distinct.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
         distinct.dedup();
-        warnln!(
-            "fkin: warning: only {} of {total} parameters are identified from {} measurements at {} \
+        warn(format!(
+            "only {} of {total} parameters are identified from {} measurements at {} \
              distinct configuration{}: the others stay nominal, and the predicted accuracy covers \
              the identified ones alone; measure at more, varied poses (`fkin calibrate select` \
              chooses them)",
@@ -588,7 +594,7 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
             data.len(),
             distinct.len(),
             if distinct.len() == 1 { "" } else { "s" }
-        );
+        ));
     }
     let val = match &validation {
         Some(v) => Some((
@@ -646,15 +652,15 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                     })
                     .collect();
                 if !far.is_empty() {
-                    warnln!(
-                        "fkin: warning: --dh-out: the calibrated axes of {} are nearly parallel, \
+                    warn(format!(
+                        "--dh-out: the calibrated axes of {} are nearly parallel, \
                          where a plain DH table is ill-conditioned. The table reproduces the \
                          calibrated chain (to {:.0e} m), but its rows are not the report's \
                          parameters, and a tool that rounds them is far off; to use the \
                          calibrated robot elsewhere, write -o FILE.urdf or -o FILE.toml",
                         far.join(", "),
                         x.residual.max(f64::MIN_POSITIVE)
-                    );
+                    ));
                 }
                 x.table
             }
@@ -664,14 +670,10 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     let report = match a.format {
         Format::Text => text_report(&robot.name, a.model, &c, &data, val.as_ref()),
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(&json_report(
-                &robot.name,
-                a.model,
-                &c,
-                &data,
-                val.as_ref(),
-                solve_seconds,
-            ))?;
+            let mut report =
+                json_report(&robot.name, a.model, &c, &data, val.as_ref(), solve_seconds);
+            report["warnings"] = json!(warnings);
+            let mut s = serde_json::to_string_pretty(&report)?;
             s.push('\n');
             s
         }

@@ -641,6 +641,36 @@ fn absurd_measurements_sigmas_and_counts_are_errors_not_panics() {
         err.contains("holds the measurements fitted") && err.contains("not an independent check"),
         "{err}"
     );
+    // The JSON report lists the same warnings (and none without them).
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let args = [
+            &[
+                "calibrate",
+                "--robot",
+                "ur5",
+                "--measurements",
+                sim,
+                "--format",
+                "json",
+            ][..],
+            extra,
+        ]
+        .concat();
+        let (code, out, err) = fkin(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).expect("json")
+    };
+    let listed = json(&["--validate", sim]);
+    let w = listed["warnings"].as_array().expect("warnings");
+    assert!(
+        w.len() == 1
+            && w[0]
+                .as_str()
+                .unwrap()
+                .contains("holds the measurements fitted"),
+        "{w:?}"
+    );
+    assert_eq!(json(&[])["warnings"], serde_json::json!([]));
     // A simulated campaign is written under names that say what they hold:
     // a robot file is not replaced by a table.
     let robot_file = d.join("robot.urdf");
