@@ -537,6 +537,28 @@ fn unsettled_warning_suggests_a_voxel_coarser_than_the_one_in_use() {
 }
 
 #[test]
+fn an_unsettled_volume_with_full_voxels_is_advised_samples_only() {
+    // The UR5 at 10⁶ samples: 33 samples a voxel, and still a 1.9 % change,
+    // from its rarely reached edges. A coarser voxel was advised (0.1 m),
+    // which changed it to 1.8 % and advised 0.2 m: only samples settle it.
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "ur5",
+        "--samples",
+        "1e6",
+        "--no-hull",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("not settled") && err.contains("use --samples 8e6"),
+        "{err}"
+    );
+    assert!(!err.contains("coarser"), "{err}");
+}
+
+#[test]
 fn interior_volume_line_is_a_whole_sentence() {
     // The line under the voxel volume ended "the volume lies about between"
     // with nothing after it.

@@ -632,12 +632,13 @@ pub enum WorkspaceWarning {
     /// The voxel volume has not settled.
     #[error(
         "the voxel volume is not settled: {per_voxel:.1} samples per occupied voxel and {}; use \
-         --samples {suggested_samples:.0e} or a coarser --voxel (at least {coarser} m)",
+         --samples {suggested_samples:.0e}{}",
         if change.is_nan() {
             "no doubling of the samples yet to compare with".to_string()
         } else {
             format!("a change of {change:.1} % at the last doubling")
-        }
+        },
+        coarser.map_or(String::new(), |v| format!(" or a coarser --voxel (at least {v} m)"))
     )]
     NotSettled {
         /// Samples per occupied voxel.
@@ -649,8 +650,12 @@ pub enum WorkspaceWarning {
         /// once there are 20, a change below 1 % extrapolated from the
         /// last doublings.
         suggested_samples: f64,
-        /// A voxel that would give about 30 samples each now.
-        coarser: f64,
+        /// A voxel that would give about 30 samples each now, while the
+        /// voxels have fewer than that; `None` once they have them, when
+        /// the change is what is left: it comes from the rarely reached
+        /// edges of the workspace, which a coarser voxel does not settle
+        /// (a UR5 at 10⁶ samples: 1.9 % at 0.05 m, 1.8 % at 0.1 m).
+        coarser: Option<f64>,
     },
     /// The voxel is coarse against the workspace.
     #[error(
@@ -1666,10 +1671,12 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
             per_voxel,
             change: 100.0 * change,
             suggested_samples,
-            coarser: coarser_length(
-                ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
-                ws.voxel,
-            ),
+            coarser: (per_voxel < SETTLED_PER_VOXEL).then(|| {
+                coarser_length(
+                    ws.voxel * (30.0 / per_voxel).max(2.0).powf(1.0 / dims),
+                    ws.voxel,
+                )
+            }),
         });
     }
     if big > 0.0 && ws.voxel > big / 10.0 {
