@@ -298,6 +298,9 @@ pub struct Robot {
     pub sdf: Option<fkin::sdf::Sdf>,
     /// Whether the robot's file gave angles in degrees (messages use them).
     pub degrees: bool,
+    /// The URDF's text (a xacro file's expansion), when the robot came
+    /// from one: what a calibrated URDF is written from.
+    pub urdf_text: Option<String>,
 }
 
 /// `word` as one POSIX shell word: as it is when made of characters no
@@ -394,6 +397,7 @@ impl RobotArgs {
                 sdf: None,
                 mjcf: None,
                 degrees: false,
+                urdf_text: Some(text),
             });
         }
         if let Some(path) = &self.sdf {
@@ -421,6 +425,7 @@ impl RobotArgs {
                 sdf: Some(sdf),
                 mjcf: None,
                 degrees: false,
+                urdf_text: None,
             });
         }
         if let Some(path) = &self.poe {
@@ -442,6 +447,7 @@ impl RobotArgs {
                 mjcf: None,
                 sdf: None,
                 degrees,
+                urdf_text: None,
             });
         }
         if let Some(path) = &self.dh {
@@ -458,6 +464,7 @@ impl RobotArgs {
                 mjcf: None,
                 sdf: None,
                 degrees: file.degrees,
+                urdf_text: None,
             });
         }
         let name = self.robot.as_deref().unwrap_or(robots::DEFAULT);
@@ -477,6 +484,7 @@ impl RobotArgs {
             mjcf: None,
             sdf: None,
             degrees: false,
+            urdf_text: None,
         })
     }
 }

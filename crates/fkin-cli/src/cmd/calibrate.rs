@@ -605,11 +605,57 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
     };
     // The outputs, all made before any is written.
     let poe = c.chain.to_poe();
+    let urdf_out = a
+        .output
+        .iter()
+        .any(|o| o.to_string_lossy().to_ascii_lowercase().ends_with(".urdf"));
+    // A URDF robot's calibrated URDF is its own file with the calibrated
+    // joint origins (every name, mesh and limit kept, in its root frame);
+    // any other robot's, or where that cannot be, the chain's own links.
+    let urdf_text = if !urdf_out {
+        None
+    } else if let (Some(text), false) = (&robot.urdf_text, a.robot.floating_base) {
+        let tip = &robot.model.frames()[measured_frame(&robot, a.frame.as_deref())?.tip.0].name;
+        let file = a
+            .robot
+            .urdf
+            .as_deref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
+        match calibrate::calibrated_urdf(text, &file, &chain, &c.chain, tip) {
+            Ok(u) => {
+                if u.end_effector != *tip {
+                    warn(format!(
+                        "the calibrated URDF's default end effector is '{}', not the measured \
+                         '{tip}' (the calibrated pose of '{tip}' changed which frame lies \
+                         farthest after the last joint): give --frame {tip} when you use it",
+                        u.end_effector
+                    ));
+                }
+                Some(u.text)
+            }
+            Err(e) => {
+                warn(format!(
+                    "the calibrated URDF names its links link0 … link{}, tool (the measured \
+                     frame), not the input's: {e}",
+                    c.chain.joint_names.len()
+                ));
+                None
+            }
+        }
+    } else {
+        None
+    };
     let mut files: Vec<Vec<u8>> = Vec::new();
     for o in &a.output {
         if o.to_string_lossy().to_ascii_lowercase().ends_with(".urdf") {
-            let model = fkin::convert::poe_to_model(&poe)?;
-            files.push(fkin::urdf::writer::model_to_urdf(&model)?.into_bytes());
+            match &urdf_text {
+                Some(t) => files.push(t.clone().into_bytes()),
+                None => {
+                    let model = fkin::convert::poe_to_model(&poe)?;
+                    files.push(fkin::urdf::writer::model_to_urdf(&model)?.into_bytes());
+                }
+            }
         } else {
             files.push(poe.to_toml().into_bytes());
         }

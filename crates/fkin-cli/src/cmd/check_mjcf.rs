@@ -114,6 +114,7 @@ fn load_with(path: &Path, note: bool) -> Result<Robot, CliError> {
         sdf: None,
         mjcf: Some(m),
         degrees: false,
+        urdf_text: None,
     })
 }
 

@@ -1437,3 +1437,210 @@ fn select_writes_the_chosen_poses_in_the_units_it_read_them() {
         );
     }
 }
+
+/// A six-joint arm in URDF with a UR's names, a tool frame, a sibling
+/// frame as far as it, and a camera on the forearm (off the chain).
+const NAMED_ARM: &str = r#"<?xml version="1.0"?>
+<robot name="named_arm">
+  <link name="base_link"><visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
+  <link name="shoulder_link"/><link name="upper_arm_link"/><link name="forearm_link"/>
+  <link name="wrist_1_link"/><link name="wrist_2_link"/><link name="wrist_3_link"/>
+  <link name="tool0"/><link name="camera_link"/>
+  <joint name="shoulder_pan_joint" type="revolute"><parent link="base_link"/><child link="shoulder_link"/>
+    <origin xyz="0 0 0.089" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="shoulder_lift_joint" type="revolute"><parent link="shoulder_link"/><child link="upper_arm_link"/>
+    <origin xyz="0 0.136 0" rpy="0 1.5707963267948966 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow_joint" type="revolute"><parent link="upper_arm_link"/><child link="forearm_link"/>
+    <origin xyz="0 -0.12 0.425"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="wrist_1_joint" type="revolute"><parent link="forearm_link"/><child link="wrist_1_link"/>
+    <origin xyz="0 0 0.392" rpy="0 1.5707963267948966 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="wrist_2_joint" type="revolute"><parent link="wrist_1_link"/><child link="wrist_2_link"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/><origin xyz="0 0.093 0"/></joint>
+  <joint name="wrist_3_joint" type="continuous"><parent link="wrist_2_link"/><child link="wrist_3_link"/>
+    <axis xyz="0 1 0"/></joint>
+  <joint name="tool_fixed" type="fixed"><parent link="wrist_3_link"/><child link="tool0"/>
+    <origin xyz="0 0.0823 0.0946" rpy="-1.5707963267948966 0 0"/></joint>
+  <joint name="camera_fixed" type="fixed"><parent link="forearm_link"/><child link="camera_link"/>
+    <origin xyz="0.05 0 0.2" rpy="0 0 0.3"/></joint>
+</robot>
+"#;
+
+fn matrix(args: &[&str]) -> [[f64; 4]; 4] {
+    let (code, out, err) = fkin(&[&["pose", "--format", "json"][..], args].concat());
+    assert_eq!(code, 0, "{args:?}: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let m = &v["frames"][0]["matrix"];
+    std::array::from_fn(|i| std::array::from_fn(|j| m[i][j].as_f64().unwrap()))
+}
+
+fn mul(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..4).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// The inverse of a rigid transform.
+fn rigid_inverse(a: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    let mut r = [[0.0; 4]; 4];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = a[j][i];
+        }
+        r[i][3] = -(0..3).map(|k| a[k][i] * a[k][3]).sum::<f64>();
+    }
+    r[3][3] = 1.0;
+    r
+}
+
+fn largest_difference(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> f64 {
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_urdf_robots_calibrated_urdf_keeps_its_names_and_gives_the_calibrated_poses() {
+    let d = dir("named-urdf");
+    let urdf = d.join("arm.urdf");
+    std::fs::write(&urdf, NAMED_ARM).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    let m = d.join("m.csv");
+    let m = m.to_str().unwrap();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--urdf",
+        urdf,
+        "--frame",
+        "tool0",
+        "--poses",
+        "40",
+        "--seed",
+        "5",
+        "-o",
+        m,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (cal_urdf, cal_toml) = (d.join("cal.urdf"), d.join("cal.toml"));
+    let (cal_urdf, cal_toml) = (cal_urdf.to_str().unwrap(), cal_toml.to_str().unwrap());
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--urdf",
+        urdf,
+        "--frame",
+        "tool0",
+        "--measurements",
+        m,
+        "-o",
+        cal_urdf,
+        "-o",
+        cal_toml,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("names its links link0"), "{err}");
+    let text = std::fs::read_to_string(cal_urdf).unwrap();
+    // The input's names, its visual, and a comment on what changed.
+    let names = |t: &str| -> Vec<String> {
+        let doc = roxmltree::Document::parse(t).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("link") || n.has_tag_name("joint"))
+            .filter_map(|n| n.attribute("name").map(String::from))
+            .collect()
+    };
+    assert_eq!(names(&text), names(NAMED_ARM));
+    assert!(text.contains("<box size=\"0.1 0.1 0.1\"/>"), "{text}");
+    assert!(
+        text.contains("fkin calibrate: the origins of shoulder_pan_joint"),
+        "{text}"
+    );
+    assert!(
+        text.contains("tool_fixed hold the calibrated geometry"),
+        "{text}"
+    );
+    // The measured frame's poses are the calibrated chain's, up to the
+    // base (the measurement frame's pose of the root), at any q.
+    let qs = [
+        "0,0,0,0,0,0",
+        "0.4,-1.1,0.9,0.3,-0.7,1.2",
+        "-2,0.5,-1.5,2.5,1,-0.2",
+    ];
+    let ours = |q: &str| matrix(&["--urdf", cal_urdf, "--frame", "tool0", "--q", q]);
+    let poe = |q: &str| matrix(&["--poe", cal_toml, "--q", q]);
+    let base = mul(&poe(qs[0]), &rigid_inverse(&ours(qs[0])));
+    for q in &qs[1..] {
+        let gap = largest_difference(&mul(&base, &ours(q)), &poe(q));
+        assert!(gap < 1e-9, "q {q}: {gap:e}");
+    }
+    // The camera, off the chain, keeps its place on the forearm.
+    let q = qs[1];
+    let on_forearm = |file: &str| {
+        let forearm = matrix(&["--urdf", file, "--frame", "forearm_link", "--q", q]);
+        let camera = matrix(&["--urdf", file, "--frame", "camera_link", "--q", q]);
+        mul(&rigid_inverse(&forearm), &camera)
+    };
+    assert!(largest_difference(&on_forearm(cal_urdf), &on_forearm(urdf)) < 1e-12);
+    // The calibrated URDF, read as the nominal robot, is the fit: the
+    // registration alone takes it to the fit's residual.
+    let fit = |file: &str| {
+        let (code, out, err) = fkin(&[
+            "calibrate",
+            "--urdf",
+            file,
+            "--frame",
+            "tool0",
+            "--measurements",
+            m,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        (
+            v["fit"]["registered"]["position_rms_m"].as_f64().unwrap(),
+            v["fit"]["calibrated"]["position_rms_m"].as_f64().unwrap(),
+        )
+    };
+    let (_, after) = fit(urdf);
+    let (registered, _) = fit(cal_urdf);
+    assert!(
+        (registered - after).abs() < 1e-3 * after.max(1e-6),
+        "{registered} against {after}"
+    );
+    // A joint's own child link measured: a URDF cannot put it at the
+    // calibrated tool pose and keep the joint's axis through it; the URDF
+    // is the chain's own, said.
+    let (wm, wu) = (d.join("w.csv"), d.join("w.urdf"));
+    let (wm, wu) = (wm.to_str().unwrap(), wu.to_str().unwrap());
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--urdf",
+        urdf,
+        "--frame",
+        "wrist_3_link",
+        "--poses",
+        "40",
+        "-o",
+        wm,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "--urdf",
+        urdf,
+        "--frame",
+        "wrist_3_link",
+        "--measurements",
+        wm,
+        "-o",
+        wu,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("names its links link0 … link6, tool (the measured frame), not the input's: the measured frame 'wrist_3_link' is the child link of joint 'wrist_3_joint'"),
+        "{err}"
+    );
+    assert!(std::fs::read_to_string(wu)
+        .unwrap()
+        .contains("<link name=\"link6\""));
+}

@@ -31,6 +31,8 @@ mod chain;
 mod csv;
 mod select;
 mod simulate;
+#[cfg(feature = "urdf")]
+mod urdf_out;
 
 pub use chain::{Chain, ChainError, ModelKind, Param, ParamGroup, ParamKind, HAYATI_PARALLEL};
 pub use csv::{
@@ -39,6 +41,8 @@ pub use csv::{
 };
 pub use select::{select_next_poses, select_poses, Selection};
 pub use simulate::{perturb, random_configurations, simulate, SimulateOptions};
+#[cfg(feature = "urdf")]
+pub use urdf_out::{calibrated_urdf, CalibratedUrdf, CalibratedUrdfError};
 
 use nalgebra::{DMatrix, DVector};
 
