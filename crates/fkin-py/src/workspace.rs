@@ -134,6 +134,7 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         }
     }
     let overrides: Vec<(String, f64, f64)> = o.ranges;
+    let range_warnings = range_warnings(model, &overrides);
     let mut spec = WorkspaceSpec::new(model).map_err(|e| ws_err(py, &e))?;
     spec.ranges = ws::sampling_ranges(model, &overrides).map_err(|e| ws_err(py, &e))?;
     spec.frame = o.frame;
@@ -225,11 +226,8 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         }
     };
     // What the command line says on stderr, with this API's names.
-    let mut warnings: Vec<String> = w
-        .warnings
-        .iter()
-        .map(|x| python_words(&x.to_string()))
-        .collect();
+    let mut warnings: Vec<String> = range_warnings;
+    warnings.extend(w.warnings.iter().map(|x| python_words(&x.to_string())));
     if let Some((tolerance, false)) = w.stability {
         warnings.push(format!(
             "until_stable={tolerance}: the change stayed above {:.2} % within the {} samples \
@@ -242,6 +240,41 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
         crate::warn(py, m)?;
     }
     Ok(Workspace::new(py, w, frame, name, warnings))
+}
+
+/// What the command line says of its `--range` options, for `ranges=`: an
+/// angle's range beyond a full turn reads like degrees, and a range past
+/// the joint's limits samples configurations the robot cannot take.
+fn range_warnings(model: &fkin::Model, ranges: &[(String, f64, f64)]) -> Vec<String> {
+    let mut out = Vec::new();
+    let show = |x: f64| fkin::dh::people_number(x, 6);
+    for (name, lo, hi) in ranges {
+        let Some(v) = model.variables().iter().find(|v| &v.name == name) else {
+            continue;
+        };
+        let angle = v.kind == fkin::model::VariableKind::Angle;
+        let given = format!("ranges['{name}'] = ({}, {})", show(*lo), show(*hi));
+        if angle && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
+            out.push(format!(
+                "{given} is read in radians ({}° to {}°): pass numpy.radians of it if you meant \
+                 degrees",
+                fkin::dh::people_number(lo.to_degrees(), 1),
+                fkin::dh::people_number(hi.to_degrees(), 1)
+            ));
+        }
+        if (v.lower.is_finite() && *lo < v.lower - 1e-12)
+            || (v.upper.is_finite() && *hi > v.upper + 1e-12)
+        {
+            let unit = if angle { "rad" } else { "m" };
+            out.push(format!(
+                "{given} goes beyond the limits of '{name}' [{}, {}] {unit}: the samples there are \
+                 configurations the robot cannot take",
+                show(v.lower),
+                show(v.upper)
+            ));
+        }
+    }
+    out
 }
 
 /// A command-line workspace message with the keyword arguments of

@@ -1125,6 +1125,15 @@ def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
     assert not any("--" in m for m in messages), messages
     assert w.warnings == [m for m in messages if m in w.warnings] and w.warnings
     assert w.frame_name == "link6" and puma.frame_names[w.frame] == "link6"
+    # ranges= as --range: a range that reads like degrees, or beyond the
+    # joint's limits (Panda's q1: ±166°), is said.
+    import re
+    with pytest.warns(UserWarning) as said:
+        r = fkin.robot("panda").workspace(5000, ranges={"q1": (0.0, 100.0)}, points=False, hull=False)
+    messages = [str(m.message) for m in said]
+    assert any(m.startswith("ranges['q1'] = (0, 100) is read in radians (0° to 5729.6°)") for m in messages), messages
+    assert any(re.search(r"ranges\['q1'\] = \(0, 100\) goes beyond the limits of 'q1' \[-2\.897\d*, 2\.897\d*\] rad", m) for m in messages), messages
+    assert all(m in r.warnings for m in messages if "ranges[" in m)
     # Too few samples for the voxels and for dexterity: Python's keywords,
     # each with its space.
     with pytest.warns(UserWarning) as said:
@@ -1133,7 +1142,6 @@ def test_workspace_warns_as_the_command_line_does_and_names_its_frame() -> None:
     assert "more samples= or a larger voxel= (the dexterity voxel is twice it)" in text, text
     assert "or a coarser voxel= (at least" in text and "--" not in text, text
     # The advice's counts are written as 6e5: a whole float is a count.
-    import re
 
     advised = re.search(r"samples=([0-9.e+]+)", text)
     assert advised, text
@@ -1222,6 +1230,14 @@ def test_angles_beyond_a_full_turn_of_joints_without_limits_warn_as_on_the_comma
     many[3, 2] = 1e300
     with pytest.warns(UserWarning, match=r"configuration 1: joint value 3 \('q3'\) = -400 rad is more than a full turn .*\(and 1 other configuration\)"):
         PUMA.fk(many)
+
+
+def test_a_dh_table_ends_at_its_last_row_whatever_its_name() -> None:
+    rows = [dict(alpha=0.0, a=0.1, d=0.0, name=n) for n in ("j1", "j2", "j3", "j4", "gripper_roll")]
+    robot = fkin.DH(rows, convention="standard")
+    assert robot.end_effector == "link5"
+    assert robot.fk(np.zeros(5))[0, 3] == pytest.approx(0.5)
+    assert np.abs(robot.jacobian(np.zeros(5))[:, 4]).max() > 0.09
 
 
 def test_masked_arrays_and_boolean_joint_values_are_not_read_as_numbers_silently() -> None:
