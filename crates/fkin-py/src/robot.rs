@@ -1318,6 +1318,24 @@ impl Robot {
         report.set_item("variance_factor", c.variance_factor)?;
         report.set_item("outliers", c.outliers.clone())?;
         report.set_item("singular_values", c.singular_values.clone())?;
+        // A URDF robot's calibrated URDF: its own file with the calibrated
+        // joint origins (names, meshes and limits kept), in its root frame,
+        // as `fkin calibrate -o FILE.urdf` writes it; None for other robots,
+        // or where a URDF cannot hold the fit (the measured frame is a
+        // joint's own child link: report["urdf_note"] says so).
+        let (urdf, note) = match &self.recipe {
+            Recipe::Urdf {
+                text,
+                file,
+                floating_base: None,
+            } => match cal::calibrated_urdf(text, file, &chain, &c.chain, &tip_name) {
+                Ok(u) => (Some(u.text), None),
+                Err(e) => (None, Some(e.to_string())),
+            },
+            _ => (None, None),
+        };
+        report.set_item("urdf", urdf)?;
+        report.set_item("urdf_note", note)?;
         let o = &c.observability;
         let obs = PyDict::new(py);
         for (k, v) in [

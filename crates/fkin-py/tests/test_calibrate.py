@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -162,3 +163,45 @@ def test_a_urdf_with_joints_off_the_chain_or_out_of_order_calibrates_as_on_the_c
     # The measurements were exact: the calibrated robot gives them back.
     np.testing.assert_allclose(calibrated.fk(Q[:, [3, 0, 1]])[:, :3, 3], P, atol=1e-9)
     assert report["after"]["position_rms"] < 1e-9
+
+
+ARM = """<robot name="arm">
+  <link name="base_link"/><link name="shoulder_link"/><link name="upper_arm_link"/>
+  <link name="forearm_link"/><link name="wrist_link"/><link name="tool0"/>
+  <joint name="pan" type="revolute"><parent link="base_link"/><child link="shoulder_link"/>
+    <origin xyz="0 0 0.09"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="lift" type="revolute"><parent link="shoulder_link"/><child link="upper_arm_link"/>
+    <origin xyz="0 0.13 0" rpy="0 1.5707963267948966 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper_arm_link"/><child link="forearm_link"/>
+    <origin xyz="0 -0.12 0.42{e}"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="wrist" type="revolute"><parent link="forearm_link"/><child link="wrist_link"/>
+    <origin xyz="0 0 0.39"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="tool_fixed" type="fixed"><parent link="wrist_link"/><child link="tool0"/>
+    <origin xyz="0.05 0 0.1"/></joint>
+</robot>
+"""
+
+
+def test_a_urdf_robots_report_holds_its_calibrated_urdf_with_its_names(tmp_path: Path) -> None:
+    nominal_file, truth_file = tmp_path / "arm.urdf", tmp_path / "truth.urdf"
+    nominal_file.write_text(ARM.replace("{e}", ""))
+    truth_file.write_text(ARM.replace("{e}", "2"))  # the elbow 2 mm off
+    nominal, truth = fkin.load(nominal_file), fkin.load(truth_file)
+    Q = nominal.random(40, seed=3)
+    robot, report = nominal.calibrate(Q, truth.fk(Q, frame="tool0")[:, :3, 3], frame="tool0")
+    assert report["urdf_note"] is None
+    written = tmp_path / "calibrated.urdf"
+    written.write_text(report["urdf"])
+    calibrated = fkin.load(written)
+    assert calibrated.link_names == nominal.link_names
+    # Its tool0 is the calibrated chain's, up to the base (the measurement
+    # frame's pose of the root), which is the truth's.
+    V = nominal.random(50, seed=4)
+    ours, chain = calibrated.fk(V, frame="tool0"), robot.fk(V)
+    base = chain[0] @ np.linalg.inv(ours[0])
+    np.testing.assert_allclose(base @ ours, chain, atol=1e-9)
+    np.testing.assert_allclose(chain[:, :3, 3], truth.fk(V, frame="tool0")[:, :3, 3], atol=1e-6)
+    # A DH robot has no URDF of its own: None, and no note.
+    Qd = NOMINAL.random(40, seed=3)
+    _, dh = NOMINAL.calibrate(Qd, TRUTH.fk(Qd)[:, :3, 3])
+    assert dh["urdf"] is None and dh["urdf_note"] is None
