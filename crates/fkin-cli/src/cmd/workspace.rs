@@ -188,7 +188,10 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
-        if *path != Path::new("-") && ext.as_deref() != Some(want) {
+        // (A pipe or device, `/dev/stdout`, has no name to say it.)
+        let stream = *path == Path::new("-")
+            || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        if !stream && ext.as_deref() != Some(want) {
             let w = format!(
                 "{option} {} gets a .{want} file, which its name does not say; name it .{want}",
                 path.display()

@@ -843,4 +843,8 @@ fn an_output_named_for_another_format_warns_and_is_counted() {
     );
     assert!(std::fs::read(&ply).unwrap().starts_with(b"ply\n"));
     std::fs::remove_file(&ply).unwrap();
+    // A device has no name to say it.
+    let (code, _, err) = fkin(&["workspace", "--samples", "2000", "--csv", "/dev/null"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("does not say"), "{err}");
 }
