@@ -1164,19 +1164,8 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
     // Orientations measured before, positions planned now: said, since the
     // choice (and the count of identifiable parameters) differs.
     if let (Some(path), false) = (&a.measured, a.full_pose) {
-        let header = crate::source::head(path, 4096);
-        let header = String::from_utf8_lossy(&header);
-        let columns: Vec<String> = header
-            .lines()
-            .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-            .unwrap_or_default()
-            .split(',')
-            .map(|c| c.trim().to_ascii_lowercase())
-            .collect();
-        if ["qx", "qy", "qz", "qw"]
-            .iter()
-            .all(|c| columns.iter().any(|h| h == c))
-        {
+        let head = crate::source::head(path, 1 << 16);
+        if calibrate::has_orientation_columns(&String::from_utf8_lossy(&head)) {
             warnln!(
                 "fkin: warning: {} has orientations (qx, qy, qz, qw), but the poses are chosen for \
                  positions only; add --full-pose if the next measurements have orientations too",

@@ -189,9 +189,7 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
         // (A pipe or device, `/dev/stdout`, has no name to say it.)
-        let stream = *path == Path::new("-")
-            || std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
-        if !stream && ext.as_deref() != Some(want) {
+        if !crate::source::is_stream(path) && ext.as_deref() != Some(want) {
             let w = format!(
                 "{option} {} gets a .{want} file, which its name does not say; name it .{want}",
                 path.display()

@@ -72,6 +72,36 @@ fn fields(line: &str) -> Vec<(usize, &str)> {
         .collect()
 }
 
+/// `text` without a byte-order mark (Excel's "CSV UTF-8"), which is not
+/// part of the first name.
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// The lines that are neither blank nor comments, with their 1-based
+/// numbers: the header, then the rows.
+fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+}
+
+/// Whether the header of a measurements or poses file names the
+/// orientation columns `qx, qy, qz, qw`, read as [`read_csv`] reads it.
+pub fn has_orientation_columns(text: &str) -> bool {
+    let Some((_, header)) = content_lines(without_bom(text)).next() else {
+        return false;
+    };
+    let names: Vec<String> = fields(header)
+        .into_iter()
+        .map(|(_, n)| n.to_ascii_lowercase())
+        .collect();
+    ["qx", "qy", "qz", "qw"]
+        .iter()
+        .all(|c| names.iter().any(|n| n == c))
+}
+
 /// Reads measurements. `joints` are the robot's joint names (q order) and
 /// `prismatic` which of them are lengths; `file` labels errors.
 ///
@@ -147,13 +177,8 @@ fn read_table(
         source_line: src.to_string(),
     };
     let n = joints.len();
-    // A byte-order mark (Excel's "CSV UTF-8") is not part of the first name.
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let text = without_bom(text);
+    let mut lines = content_lines(text);
     let Some((hline, header)) = lines.next() else {
         // Only comments and blank lines (or nothing): after the last line.
         let last = text.lines().count().max(1);
