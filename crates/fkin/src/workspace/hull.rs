@@ -841,6 +841,15 @@ const FILTER_BLOCK: usize = 3;
 /// ([`HullReducer::end_short_round`]).
 pub const REBUILD_BEFORE: u64 = 1 << 16;
 
+/// Records after this many samples (the first full round) do not rebuild
+/// the filter either; they only raise its bins' thresholds
+/// ([`HullReducer::end_short_round`]). The later rebuilds (five in a run of
+/// 10⁷ samples, ≈ 1.5 ms each) changed nothing measurable: the default
+/// Puma 560 run's hull is the same without them (2.833 601 5 m³, 14 033
+/// vertices), and as near the exact hull of every sample at 10⁶ and
+/// 3 × 10⁶ samples (1.97 and 2.85 × 10⁻⁴ of its volume below it).
+pub const REBUILD_UNTIL: u64 = super::ROUND;
+
 /// The largest side of the box `lo..hi`.
 fn extent(lo: Vec3, hi: Vec3) -> f64 {
     math::sub(hi, lo).iter().copied().fold(0.0f64, f64::max)

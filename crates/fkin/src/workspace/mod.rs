@@ -1193,6 +1193,8 @@ struct PendingHull {
     rebuild: bool,
     /// Samples of the round after it (0: none).
     next: u64,
+    /// Samples drawn by the end of the round.
+    samples: u64,
     /// Whether the final hull begins after this merge.
     snapshot: bool,
     /// The samples' bounding box after the round.
@@ -1208,7 +1210,7 @@ impl PendingHull {
         }
         if self.rebuild {
             let flat = planar_axis(self.lo, self.hi);
-            if self.next < hull::REBUILD_BEFORE {
+            if self.next < hull::REBUILD_BEFORE || self.samples > hull::REBUILD_UNTIL {
                 hull.end_short_round(self.lo, self.hi, flat);
             } else {
                 hull.end_round(self.lo, self.hi, flat, false);
@@ -1432,14 +1434,15 @@ fn run(
             }
         }
         done = end;
-        // The hull's filter is rebuilt at the convergence records only (a
-        // doubling schedule: a dozen small hulls for 10⁷ samples).
+        // The hull's filter is rebuilt at the convergence records only, up
+        // to [`hull::REBUILD_UNTIL`] samples (three small hulls for 10⁷).
         // (Not after the last round: no worker reads that filter.)
         pending = Some(PendingHull {
             kept,
             snapshot: false,
             rebuild: spec.hull && done == record && done < spec.samples,
             next: next_record(done, spec.samples).min(done + ROUND) - done,
+            samples: done,
             lo: stats.lo,
             hi: stats.hi,
         });
