@@ -345,6 +345,7 @@ impl Robot {
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         reference: Reference,
+        columns: Columns,
         part: Option<Part>,
         out: Option<&Bound<'py, PyAny>>,
         threads: Option<i128>,
@@ -363,7 +364,10 @@ impl Robot {
         }
         let (rows, lead, qs) = self.configurations(q)?;
         self.warn_outside_limits(py, qs.as_slice()?, &lead)?;
-        let nv = jacobian::nv(&self.model);
+        let nv = match columns {
+            Columns::Velocity => jacobian::nv(&self.model),
+            Columns::Configuration => self.model.nq(),
+        };
         let mut shape = lead.clone();
         let per_row = match part {
             None => {
@@ -387,7 +391,7 @@ impl Robot {
                 || {
                     (
                         Data::new(model),
-                        Jacobian::with_columns(model, reference, Columns::Velocity),
+                        Jacobian::with_columns(model, reference, columns),
                     )
                 },
                 |(data, jac), q, o| {
@@ -689,6 +693,16 @@ fn parse_reference(reference: &str) -> PyResult<Reference> {
     }
 }
 
+fn parse_columns(columns: &str) -> PyResult<Columns> {
+    match columns {
+        "velocity" => Ok(Columns::Velocity),
+        "configuration" => Ok(Columns::Configuration),
+        other => Err(PyValueError::new_err(format!(
+            "columns= is \"velocity\" (one per degree of freedom, nv, as Pinocchio) or \"configuration\" (one per entry of q, nq, as `fkin jacobian`'s default), got {other:?}"
+        ))),
+    }
+}
+
 fn parse_axes(axes: &str) -> PyResult<Part> {
     match axes {
         "all" => Ok(Part::All),
@@ -901,18 +915,27 @@ impl Robot {
     /// LOCAL_WORLD_ALIGNED, the geometric Jacobian), "space" (at the base
     /// origin; Pinocchio WORLD, Modern Robotics J_s with its rows swapped) or
     /// "body" (frame axes; Pinocchio LOCAL, Modern Robotics J_b, rows swapped).
-    #[pyo3(signature = (q, frame=None, *, reference="aligned", out=None, threads=None))]
+    ///
+    /// columns: "velocity" (the default, as Pinocchio: one column per degree
+    /// of freedom, nv; a planar joint's in its moving frame, a floating or
+    /// ball joint's angular ones a body rate) or "configuration" (one column
+    /// per entry of q, nq: d(pose)/dq, the `fkin jacobian` command's default).
+    /// They differ only for planar, ball and floating joints.
+    #[pyo3(signature = (q, frame=None, *, reference="aligned", columns="velocity", out=None, threads=None))]
+    #[allow(clippy::too_many_arguments)]
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         reference: &str,
+        columns: &str,
         out: Option<&Bound<'py, PyAny>>,
         threads: Option<i128>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let reference = parse_reference(reference)?;
-        self.jacobians(py, q, frame, reference, None, out, threads)
+        let columns = parse_columns(columns)?;
+        self.jacobians(py, q, frame, reference, columns, None, out, threads)
     }
 
     /// Yoshikawa's manipulability sqrt(det(J J^T)) of the aligned Jacobian's
@@ -931,7 +954,16 @@ impl Robot {
         threads: Option<i128>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let part = parse_axes(axes)?;
-        self.jacobians(py, q, frame, Reference::Aligned, Some(part), out, threads)
+        self.jacobians(
+            py,
+            q,
+            frame,
+            Reference::Aligned,
+            Columns::Velocity,
+            Some(part),
+            out,
+            threads,
+        )
     }
 
     /// Monte Carlo reachable (and optionally dexterous) workspace of a frame
@@ -1329,7 +1361,21 @@ impl Robot {
                 file,
                 floating_base: None,
             } => match cal::calibrated_urdf(text, file, &chain, &c.chain, &tip_name) {
-                Ok(u) => (Some(u.text), None),
+                Ok(u) => {
+                    if u.end_effector != tip_name {
+                        crate::warn(
+                            py,
+                            &format!(
+                                "calibrate: the calibrated URDF's default end effector is \
+                                 '{}', not the measured '{tip_name}' (the calibrated pose of \
+                                 '{tip_name}' changed which frame lies farthest after the last \
+                                 joint): pass frame='{tip_name}' when you use report[\"urdf\"]",
+                                u.end_effector
+                            ),
+                        )?;
+                    }
+                    (Some(u.text), None)
+                }
                 Err(e) => (None, Some(e.to_string())),
             },
             _ => (None, None),

@@ -112,7 +112,10 @@ pub struct Args {
     /// Where the twists are taken and in which axes.
     #[arg(long, value_enum, default_value_t = RefArg::Aligned)]
     reference: RefArg,
-    /// Columns per configuration entry or per velocity degree of freedom.
+    /// Columns per configuration entry (d(pose)/dq) or per velocity degree
+    /// of freedom (Pinocchio's, and Python's `jacobian` default); they
+    /// differ for planar, ball and floating joints only. The manipulability
+    /// is taken on the velocity columns either way.
     #[arg(long, value_enum, default_value_t = ColArg::Configuration)]
     columns: ColArg,
     /// Task rows of the manipulability and condition number (Yoshikawa's
@@ -189,8 +192,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     compute_frame_jacobian(model, &mut data, &q, fid, &mut jac)?;
     let frame_name = &model.frame_label(fid);
     // The measure is taken in world axes at the frame (the toolbox's jacob0),
-    // whatever reference the matrix is printed in.
-    let mut aligned = Jacobian::with_columns(model, Reference::Aligned, columns);
+    // whatever reference the matrix is printed in, and on the velocity
+    // columns whatever columns it is printed with: a floating or ball
+    // joint's four quaternion columns would make it depend on how the
+    // rotation is written (Python's `manipulability` takes the same).
+    let mut aligned = Jacobian::with_columns(model, Reference::Aligned, Columns::Velocity);
     compute_frame_jacobian(model, &mut data, &q, fid, &mut aligned)?;
     let part = args.axes.part();
     let measure = aligned
@@ -198,15 +204,21 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         .map_err(|e| e.at_configuration(model, &q))?;
     let cond = aligned.condition_number_of(part);
     let few = aligned.ncols() < args.axes.rows();
+    // Said where the printed columns are not the measure's.
+    let on = if columns == Columns::Configuration && model.nq() != aligned.ncols() {
+        ", on the velocity columns (one per degree of freedom)"
+    } else {
+        ""
+    };
     let definition = if few {
         format!(
-            "product of the singular values of {}, √det(Jᵀ·J): {} columns < {} rows",
+            "product of the singular values of {}, √det(Jᵀ·J): {} columns < {} rows{on}",
             args.axes.describe(),
             aligned.ncols(),
             args.axes.rows()
         )
     } else {
-        format!("Yoshikawa's √det(J·Jᵀ) of {}", args.axes.describe())
+        format!("Yoshikawa's √det(J·Jᵀ) of {}{on}", args.axes.describe())
     };
     match args.format {
         Format::Json => {

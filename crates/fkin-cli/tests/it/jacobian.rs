@@ -246,7 +246,9 @@ fn an_overflowing_manipulability_is_an_error_naming_the_joint_not_nan() {
 #[test]
 fn an_overflow_from_a_nearly_zero_quaternion_names_it_not_the_lengths() {
     // Normalised, the quaternion is a rotation like any other (pose takes
-    // it with a warning); the Jacobian's quaternion columns grow as 1/norm.
+    // it with a warning); the Jacobian's quaternion columns grow as 1/norm
+    // (at 1e-300 they are 1e300, finite, and the warning says why; at
+    // 1e-320 they overflow).
     let urdf = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../fkin/tests/data/urdf/all_joint_types.urdf"
@@ -256,12 +258,62 @@ fn an_overflow_from_a_nearly_zero_quaternion_names_it_not_the_lengths() {
         "--urdf",
         urdf,
         "--q",
-        "0,0,0,1e-300,0,0,0,0,0,0,0,0,0,0,0",
+        "0,0,0,1e-320,0,0,0,0,0,0,0,0,0,0,0",
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("joint 'float' has a quaternion of norm 1e-300"),
+        err.contains("joint 'float' has a quaternion of norm 1e-320"),
         "{err}"
     );
     assert!(!err.contains("lengths are too large"), "{err}");
+}
+
+#[test]
+fn the_manipulability_is_the_velocity_columns_whatever_columns_are_printed() {
+    // A floating base's quaternion columns would make it depend on how the
+    // rotation is written; Python's `manipulability` takes the same.
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    let q = "0.1,-0.2,0.3,0.5,0.5,0.5,0.5,0.4,0.2,-0.3,0.5,0.1,0.2,0.3,0.4";
+    let run = |columns: &str, axes: &str| {
+        let (code, out, err) = fkin(&[
+            "jacobian",
+            "--urdf",
+            urdf,
+            "--q",
+            q,
+            "--columns",
+            columns,
+            "--axes",
+            axes,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        (
+            v["columns"].as_array().unwrap().len(),
+            v["manipulability"]["value"].as_f64().unwrap(),
+            v["manipulability"]["definition"]
+                .as_str()
+                .unwrap()
+                .to_string(),
+        )
+    };
+    for axes in ["trans", "rot", "all"] {
+        let (nq, m_q, def_q) = run("configuration", axes);
+        let (nv, m_v, def_v) = run("velocity", axes);
+        assert!(nq > nv, "{nq} {nv}");
+        assert!(
+            m_v > 0.0 && (m_q - m_v).abs() <= 1e-12 * m_v,
+            "{axes}: {m_q} vs {m_v}"
+        );
+        assert!(
+            def_q.ends_with("on the velocity columns (one per degree of freedom)"),
+            "{def_q}"
+        );
+        assert!(!def_v.contains("velocity columns"), "{def_v}");
+    }
 }

@@ -115,6 +115,7 @@ class Robot:
         frame: Optional[str] = None,
         *,
         reference: Literal["aligned", "space", "body"] = "aligned",
+        columns: Literal["velocity", "configuration"] = "velocity",
         out: Optional[_FloatArray] = None,
         threads: Optional[int] = None,
     ) -> _FloatArray: ...
