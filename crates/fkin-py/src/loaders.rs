@@ -76,8 +76,31 @@ fn other_xml(text: &str) -> Option<&'static str> {
     }
 }
 
+/// Most bytes read from a stream (a pipe, a device such as `/dev/zero`):
+/// the command line's limit.
+const STREAM_LIMIT: u64 = 64 << 20;
+
+/// A file's bytes; a stream's only up to [`STREAM_LIMIT`], so that one
+/// that never ends is an error, not a read that fills the memory.
+fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
+    if std::fs::metadata(path)?.is_file() {
+        return std::fs::read(path);
+    }
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(
+        &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
+        &mut bytes,
+    )?;
+    if bytes.len() as u64 > STREAM_LIMIT {
+        return Err(std::io::Error::other(
+            "more than 64 MiB from a stream; save it to a file",
+        ));
+    }
+    Ok(bytes)
+}
+
 fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {
-    let bytes = std::fs::read(path).map_err(|e| match crate::errors::os_error(&e, path) {
+    let bytes = read_bounded(path).map_err(|e| match crate::errors::os_error(&e, path) {
         Some(os) => os,
         None => {
             let msg = format!("cannot read '{}': {e}", path.display());
@@ -685,7 +708,33 @@ fn unit_warnings(table: &DhTable) -> Vec<String> {
              millimetres, divide its lengths by 1000)"
         ));
     }
+    // A revolute row's limits beyond a full turn read as degrees, as the
+    // file's `limit` check has them (±170 rad would never be reached, and
+    // sampling would draw over ±27 turns).
+    let limits = table.rows.iter().enumerate().find_map(|(i, r)| {
+        let (lo, hi) = r.limits.filter(|_| r.joint == DhJoint::Revolute)?;
+        [("lower", lo), ("upper", hi)]
+            .into_iter()
+            .find(|(_, v)| v.is_finite() && v.abs() > std::f64::consts::TAU + 1e-9)
+            .map(|(c, v)| (i, c, v))
+    });
+    if let Some((i, column, v)) = limits {
+        out.push(limit_warning(
+            &format!("fkin.DH rows[{i}]['{column}']"),
+            v,
+            "fkin.DH",
+        ));
+    }
     out
+}
+
+/// The warning for a revolute joint's limit beyond a full turn.
+fn limit_warning(what: &str, v: f64, taker: &str) -> String {
+    format!(
+        "{what} = {v} rad is {:.1}°; {taker} takes radians (if the limits are in degrees, pass \
+         numpy.radians of them)",
+        v.to_degrees()
+    )
 }
 
 /// A robot from a product of exponentials: screws (n, 6) as [w; v] (Modern
@@ -764,7 +813,33 @@ pub(crate) fn poe(
         joint_names,
         limits: lower.into_iter().zip(upper).collect(),
     };
+    // Revolute screws' limits beyond a full turn read as degrees.
+    let mut warnings = Vec::new();
+    let degrees_like = chain
+        .space
+        .iter()
+        .zip(&chain.limits)
+        .enumerate()
+        .find_map(|(i, (t, l))| {
+            let revolute = fkin::math::norm(t.angular) > 0.0;
+            [("lower", l.0), ("upper", l.1)]
+                .into_iter()
+                .find(|(_, v)| revolute && v.is_finite() && v.abs() > std::f64::consts::TAU + 1e-9)
+                .map(|(c, v)| (i, c, v))
+        });
+    if let Some((i, column, v)) = degrees_like {
+        warnings.push(limit_warning(
+            &format!("fkin.POE {column}[{i}]"),
+            v,
+            "fkin.POE",
+        ));
+    }
     let model =
         fkin::convert::poe_to_model(&chain).map_err(|e| err(py, "ModelError", e.to_string()))?;
-    Ok(Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain)))
+    for w in &warnings {
+        crate::warn(py, w)?;
+    }
+    let mut robot = Robot::new(model, None, "POE").with_recipe(Recipe::Poe(chain));
+    robot.warnings = warnings;
+    Ok(robot)
 }

@@ -463,6 +463,13 @@ def test_missing_file_is_file_not_found(tmp_path: Path) -> None:
         fkin.load(tmp_path)
 
 
+def test_a_stream_that_never_ends_is_an_error_not_a_read_that_fills_the_memory() -> None:
+    # As the command line reads a stream: at most 64 MiB.
+    for call in (fkin.load, fkin.check):
+        with pytest.raises(OSError, match="more than 64 MiB from a stream; save it to a file"):
+            call("/dev/zero")
+
+
 def test_check_returns_the_warnings(tmp_path: Path) -> None:
     path = tmp_path / "w.urdf"
     path.write_text('<robot name="r"><link name="a"/><gazebo/></robot>')
@@ -1107,6 +1114,22 @@ def test_dh_rows_in_degrees_or_millimetres_are_warned_about() -> None:
     with w.catch_warnings():
         w.simplefilter("error")
         assert fkin.DH([(0, 0.4318, 0), (-1.5708, 0.0203, 0.4331)]).warnings == []
+    # Limits in degrees, as a DH or POE file's `limit` check has them; a
+    # prismatic row's limits are metres.
+    with pytest.warns(UserWarning, match=r"fkin.DH rows\[0\]\['lower'\] = -170 rad is -9740.3°; fkin.DH takes radians"):
+        r = fkin.DH([{"alpha": 0, "a": 0, "d": 0.1, "lower": -170, "upper": 170}])
+    assert len(r.warnings) == 1
+    with w.catch_warnings():
+        w.simplefilter("error")
+        fkin.DH([{"alpha": 0, "a": 0, "d": 0.1, "lower": -2.9, "upper": 2.9}])
+        fkin.DH([{"alpha": 0, "a": 0, "d": 0.1, "type": "prismatic", "lower": 0, "upper": 8}])
+    screw = np.array([[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]])
+    with pytest.warns(UserWarning, match=r"fkin.POE lower\[0\] = -170 rad is -9740.3°; fkin.POE takes radians"):
+        p = fkin.POE(screw, np.eye(4), lower=[-170], upper=[170])
+    assert len(p.warnings) == 1
+    with w.catch_warnings():
+        w.simplefilter("error")
+        fkin.POE(np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]]), np.eye(4), lower=[0], upper=[8])
 
 
 def test_a_missing_xacro_package_names_the_python_argument() -> None:
@@ -1260,3 +1283,27 @@ def test_masked_arrays_and_boolean_joint_values_are_not_read_as_numbers_silently
     with pytest.raises(TypeError, match=r"rows\[0\]\['d'\] is a boolean"):
         fkin.DH([{"alpha": 0.0, "a": 0.5, "d": np.bool_(True)}])
     assert fkin.DH([(0.0, 0.5, 0.0)]).nq == 1
+
+
+def test_jacobian_columns_and_manipulability_agree_with_the_command_line(fkin_cli: str) -> None:
+    # Planar and floating joints: velocity columns (Pinocchio's, the default
+    # here) and configuration columns (d(pose)/dq, the command's default)
+    # differ; each equals the command's with the same --columns, and the
+    # manipulability is the velocity columns' in both.
+    path = REPO / "crates/fkin/tests/data/urdf/all_joint_types.urdf"
+    robot = fkin.load(path)
+    q = [0.1, -0.2, 0.3, 0.5, 0.5, 0.5, 0.5, 0.4, 0.2, -0.3, 0.5, 0.1, 0.2, 0.3, 0.4]
+    assert robot.jacobian(q).shape == (6, robot.nv)
+    assert robot.jacobian(q, columns="configuration").shape == (6, robot.nq)
+    for columns in ("velocity", "configuration"):
+        for axes in ("trans", "rot", "all"):
+            cli = subprocess.run(
+                [fkin_cli, "jacobian", "--urdf", str(path), "--q", ",".join(map(str, q)),
+                 "--columns", columns, "--axes", axes, "--format", "json"],
+                capture_output=True, text=True, check=True,
+            )
+            v = json.loads(cli.stdout)
+            np.testing.assert_allclose(robot.jacobian(q, columns=columns), v["matrix"], rtol=0, atol=1e-12)
+            assert abs(robot.manipulability(q, axes=axes) - v["manipulability"]["value"]) <= 1e-12
+    with pytest.raises(ValueError, match='columns= is "velocity"'):
+        robot.jacobian(q, columns="q")

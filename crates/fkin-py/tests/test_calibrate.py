@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -205,3 +206,22 @@ def test_a_urdf_robots_report_holds_its_calibrated_urdf_with_its_names(tmp_path:
     Qd = NOMINAL.random(40, seed=3)
     _, dh = NOMINAL.calibrate(Qd, TRUTH.fk(Qd)[:, :3, 3])
     assert dh["urdf"] is None and dh["urdf_note"] is None
+
+
+def test_a_calibrated_urdf_whose_default_end_effector_changed_is_warned(tmp_path: Path, erd_share: Path) -> None:
+    # UR5's ee_link and tool0 lie equally far after the last joint; the
+    # calibration moves tool0, and with it which one is the default.
+    path = erd_share / "example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ur5 = fkin.load(path, package_dirs=[erd_share])
+    assert ur5.end_effector == "tool0"
+    Q = ur5.random(40, seed=1)
+    P = ur5.positions(Q) + np.random.default_rng(0).normal(0.0, 2e-5, (40, 3))
+    with pytest.warns(UserWarning, match="default end effector is 'ee_link', not the measured 'tool0'.*frame='tool0'"):
+        _, report = ur5.calibrate(Q, P)
+    written = tmp_path / "ur5_calibrated.urdf"
+    written.write_text(report["urdf"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert fkin.load(written, package_dirs=[erd_share]).end_effector == "ee_link"
