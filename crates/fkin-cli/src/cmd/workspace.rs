@@ -405,11 +405,25 @@ fn dex_factor(size: f64, voxel: f64) -> Result<u32, CliError> {
     let k = (size / voxel).round();
     let whole = size.is_finite() && size > 0.0 && (1.0..=64.0).contains(&k);
     if !whole || (k * voxel - size).abs() > 1e-9 * size {
-        let near = k.clamp(1.0, 64.0);
+        // The multiples on either side (a finer dexterity voxel holds fewer
+        // samples, so the one above is often the one to take).
+        let ratio = if size.is_finite() { size / voxel } else { 64.0 };
+        let (below, above) = (
+            ratio.floor().clamp(1.0, 64.0),
+            ratio.ceil().clamp(1.0, 64.0),
+        );
+        let near = if below == above {
+            format!("{}", fkin::dh::short_number(below * voxel))
+        } else {
+            format!(
+                "{} or {}",
+                fkin::dh::short_number(below * voxel),
+                fkin::dh::short_number(above * voxel)
+            )
+        };
         return Err(CliError(format!(
             "--dex-voxel {size} must be a whole multiple (1 to 64) of the voxel {voxel} m, so \
-             that dexterity voxels are unions of reached voxels; e.g. --dex-voxel {}",
-            near * voxel
+             that dexterity voxels are unions of reached voxels; e.g. --dex-voxel {near}"
         )));
     }
     Ok(k as u32)

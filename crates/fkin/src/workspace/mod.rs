@@ -152,14 +152,15 @@ pub enum WorkspaceError {
     /// A voxel larger than the whole reach.
     #[error(
         "a voxel of {voxel} m is larger than the reach ({reach:.4} m): the volume would be \
-         meaningless; use a voxel of at most {max_voxel} m"
+         meaningless; use a voxel smaller than the reach, e.g. {max_voxel} m (a tenth of it or \
+         finer for a volume worth reading)"
     )]
     VoxelTooCoarse {
         /// Voxel asked for.
         voxel: f64,
-        /// The reach bound.
+        /// The reach bound: the coarsest voxel allowed.
         reach: f64,
-        /// The coarsest voxel allowed.
+        /// A round voxel below the reach, to suggest.
         max_voxel: f64,
     },
     /// The dexterity voxel is not a whole multiple of the voxel.
@@ -708,6 +709,26 @@ pub enum WorkspaceWarning {
          moves); choose a frame after the robot's joints (--frame NAME; frame= in Python)"
     )]
     StaticFrame(String),
+    /// The samples lie on a surface or a curve (or in a layer thinner
+    /// than the voxels), not in a coordinate plane: almost no voxel is
+    /// interior, so the voxel volume is a layer of voxels over the set.
+    #[error(
+        "the samples lie on a surface or a curve, not in a volume: {interior} of the {voxels} \
+         voxels reached {} all six neighbours reached too, so the voxel volume is about the \
+         surface's area times the voxel and shrinks with --voxel{}; if the set has a thickness, \
+         use a --voxel (voxel= in Python) finer than it, else read no volume from this run",
+        if *interior == 1 { "has" } else { "have" },
+        if *flat_hull { ", and the convex hull is flat" } else { "" }
+    )]
+    Thin {
+        /// Occupied voxels.
+        voxels: u64,
+        /// Of those, the interior ones.
+        interior: u64,
+        /// Whether the convex hull's volume is nearly zero too (a plane
+        /// that is not a coordinate plane).
+        flat_hull: bool,
+    },
     /// Few samples per dexterity voxel.
     #[error(
         "only {per_cell:.0} samples per dexterity voxel for {bins} direction bins: coverage is \
@@ -723,6 +744,15 @@ pub enum WorkspaceWarning {
 
 /// Samples per occupied voxel below which a volume is called unsettled.
 pub const SETTLED_PER_VOXEL: f64 = 20.0;
+/// Occupied voxels from which a set without interior voxels is called
+/// thin ([`WorkspaceWarning::Thin`]); fewer are the coarse voxel's case.
+const THIN_MIN_VOXELS: u64 = 200;
+/// The interior share of the occupied voxels below which a settled set is
+/// called thin: a solid's is far above (the Puma 560, UR5, Panda and
+/// Stanford arm at the default voxel: 84–88 %), a surface's far below (a
+/// tilted planar arm: 0; the Puma's `link3`, a point at a fixed distance
+/// from the shoulder: 2–3 %).
+const THIN_INTERIOR: f64 = 0.1;
 /// Relative change at the last doubling above which a volume is unsettled.
 pub const SETTLED_CHANGE: f64 = 0.01;
 
@@ -959,7 +989,7 @@ fn checked_bound(model: &Model, spec: &WorkspaceSpec) -> Result<f64, WorkspaceEr
                     ),
                     _ => (
                         format!("the travel of joint '{name}' over its range"),
-                        format!("give it a range (--range {name}=LO:HI)"),
+                        format!("give it a smaller range (--range {name}=LO:HI)"),
                     ),
                 }
             }
@@ -1680,6 +1710,24 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
                     ws.voxel,
                 )
             }),
+        });
+    }
+    // Settled, so a solid's voxels would be filled: a set with next to no
+    // interior voxels has no thickness (a tilted planar arm, a point that
+    // keeps its distance from a joint), and its "volume" is the voxel's.
+    let (voxels, interior) = (ws.voxels.count(), ws.voxels.interior_count());
+    if ws.plane.is_none()
+        && voxels >= THIN_MIN_VOXELS
+        && per_voxel >= SETTLED_PER_VOXEL
+        && (interior as f64) < THIN_INTERIOR * voxels as f64
+    {
+        let box_volume = ext.iter().product::<f64>();
+        out.push(WorkspaceWarning::Thin {
+            voxels,
+            interior,
+            flat_hull: ws
+                .hull
+                .is_none_or(|h| !(h.measure > 1e-6 * box_volume.max(ws.voxel.powi(3)))),
         });
     }
     if big > 0.0 && ws.voxel > big / 10.0 {

@@ -672,3 +672,58 @@ fn a_point_that_cannot_move_is_warned_about_and_one_sample_only_unsettled() {
         "{unsettled}"
     );
 }
+
+#[test]
+fn a_surface_that_is_no_coordinate_plane_is_warned_about_and_a_solid_is_not() {
+    let thin = |ws: &Workspace| {
+        ws.warnings.iter().find_map(|w| match w {
+            WorkspaceWarning::Thin {
+                voxels,
+                interior,
+                flat_hull,
+            } => Some((*voxels, *interior, *flat_hull)),
+            _ => None,
+        })
+    };
+    // The planar arm tilted 45° about x: a disc in a slanted plane, whose
+    // voxel "volume" is its area times the voxel.
+    let mut table = DhTable::new(
+        "tilted",
+        Convention::Standard,
+        vec![
+            DhRow::revolute(1.0, 0.0, 0.0, 0.0),
+            DhRow::revolute(0.5, 0.0, 0.0, 0.0),
+        ],
+    );
+    table.base = Transform::from_xyz_rpy([0.0; 3], [PI / 4.0, 0.0, 0.0]);
+    let tilted = table.to_model().unwrap();
+    let ws = run(&tilted, 200_000, 0.1, false);
+    assert!(ws.plane.is_none());
+    let (voxels, interior, flat) = thin(&ws).expect("warned");
+    assert!(
+        voxels >= 200 && interior == 0 && flat,
+        "{voxels} {interior} {flat}"
+    );
+    let text = ws
+        .warnings
+        .iter()
+        .map(|w| w.to_string())
+        .collect::<String>();
+    assert!(
+        text.contains("on a surface or a curve") && text.contains("the convex hull is flat"),
+        "{text}"
+    );
+    // A point at a fixed distance from the Puma's shoulder: a sphere.
+    let puma = fkin::robots::by_name("puma560").unwrap();
+    let mut spec = WorkspaceSpec::new(&puma).unwrap();
+    spec.frame = puma.frame_id("link3").unwrap();
+    spec.samples = 500_000;
+    let ws = analyse(&puma, &spec, &|_| {}).unwrap();
+    let (_, _, flat) = thin(&ws).expect("warned");
+    assert!(!flat);
+    // The Puma's own workspace is a solid.
+    let mut spec = WorkspaceSpec::new(&puma).unwrap();
+    spec.samples = 500_000;
+    let ws = analyse(&puma, &spec, &|_| {}).unwrap();
+    assert!(thin(&ws).is_none(), "{:?}", ws.warnings);
+}
