@@ -152,12 +152,21 @@ pub enum ExtractError {
         tip: String,
     },
     /// A joint DH cannot describe.
-    #[error("joint '{joint}' is {kind}: DH rows describe only revolute, continuous and prismatic joints")]
+    #[error(
+        "joint '{joint}' is {kind}: DH rows describe only revolute, continuous and prismatic \
+         joints{}",
+        after.as_ref().map_or(String::new(), |a| format!(
+            "; the chain after it has a table: start there, with --base {a} (base= in Python)"
+        ))
+    )]
     Unsupported {
         /// The joint.
         joint: String,
         /// Its type.
         kind: &'static str,
+        /// The frame the joint moves (its child link), where a chain past
+        /// it could begin.
+        after: Option<String>,
     },
     /// A mimic joint on the chain.
     #[error("joint '{joint}' mimics '{master}': a DH row has its own variable, so a mimic joint has no DH row (make it independent, or cut the chain before it)")]
@@ -207,6 +216,15 @@ impl DhExtraction {
             })
             .collect()
     }
+}
+
+/// The first frame joint `j` moves (its child link), by name.
+fn moved_frame(model: &Model, j: JointId) -> Option<String> {
+    model
+        .frames()
+        .iter()
+        .find(|f| f.joint == j && f.kind == model::FrameKind::Link)
+        .map(|f| f.name.clone())
 }
 
 /// A joint axis line: unit direction and a point.
@@ -402,6 +420,7 @@ fn extract_with(
             return Err(ExtractError::Unsupported {
                 joint: joints[j.0].name.clone(),
                 kind: joints[j.0].joint_type.urdf_name(),
+                after: moved_frame(model, j),
             });
         };
         let scale = match joints[j.0].source {
@@ -574,6 +593,7 @@ pub fn serial_chain(
                 return Err(ExtractError::Unsupported {
                     joint: joint.name.clone(),
                     kind: other.urdf_name(),
+                    after: moved_frame(model, j),
                 })
             }
         };
@@ -581,6 +601,7 @@ pub fn serial_chain(
             return Err(ExtractError::Unsupported {
                 joint: joint.name.clone(),
                 kind: joint.joint_type.urdf_name(),
+                after: moved_frame(model, j),
             });
         };
         variables.push(index);

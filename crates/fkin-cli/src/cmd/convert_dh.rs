@@ -75,6 +75,66 @@ pub fn poe_order_note(model: &Model, chain: &PoeChain, what: &str) {
 ///
 /// # Errors
 /// Unknown frames, a chain DH cannot describe, output errors.
+/// Warns of each frame of the table named like a frame of the source but
+/// not at its pose (at the source's neutral configuration, about the
+/// chain's base): a table's frames are its own DH frames, so a script that
+/// asks the table for the source's `link7` would silently get another
+/// frame (Panda's frame 7 is moved along its axis to the flange: d7 holds
+/// the 0.107 m).
+fn moved_names_note(model: &Model, base_id: FrameId, x: &DhExtraction) {
+    let Ok(table) = x.table.to_model() else {
+        return;
+    };
+    let q = model.neutral();
+    let (Ok(qt), Ok(base)) = (
+        x.dh_configuration(&q),
+        fkin::model::frame_pose(model, &q, base_id),
+    ) else {
+        return;
+    };
+    let base_inv = base.inverse();
+    let (mut moved, mut far, mut turned) = (Vec::new(), 0.0f64, 0.0f64);
+    for (i, f) in table.frames().iter().enumerate() {
+        let Some(sid) = model.frame_id(&f.name) else {
+            continue;
+        };
+        let (Ok(ours), Ok(theirs)) = (
+            fkin::model::frame_pose(&table, &qt, FrameId(i)),
+            fkin::model::frame_pose(model, &q, sid),
+        ) else {
+            continue;
+        };
+        let rel = ours.inverse() * (base_inv * theirs);
+        let dist = fkin::math::norm(rel.translation);
+        let c = rel.rotation.columns();
+        let angle = ((c[0][0] + c[1][1] + c[2][2] - 1.0) / 2.0)
+            .clamp(-1.0, 1.0)
+            .acos();
+        if dist > 1e-9 || angle > 1e-9 {
+            moved.push(format!("'{}'", printable(&f.name)));
+            far = far.max(dist);
+            turned = turned.max(angle);
+        }
+    }
+    if moved.is_empty() {
+        return;
+    }
+    let (these, are) = if moved.len() == 1 {
+        ("frame", "is")
+    } else {
+        ("frames", "are")
+    };
+    warnln!(
+        "fkin: warning: the table's {these} {} {are} not the source's of the same name (up to {} m \
+         and {:.1}° apart): a DH table's frames are its own, placed by its convention (the last \
+         one at the tip's foot on the last joint's axis), so ask the table for {} knowing that",
+        moved.join(", "),
+        num(far),
+        turned.to_degrees(),
+        if moved.len() == 1 { "it" } else { "them" },
+    );
+}
+
 pub fn run_dh(
     model: &Model,
     degrees: bool,
@@ -97,6 +157,7 @@ pub fn run_dh(
         warnln!("fkin: warning: {w}");
     }
     order_note(model, &x.variables, "table's rows");
+    moved_names_note(model, base_id, &x);
     let base_name = &model.frames()[base_id.0].name;
     let tip_name = &model.frames()[tip_id.0].name;
     if x.residual.is_nan() || x.residual > 1e-9 {

@@ -20,9 +20,10 @@ pub struct Args {
     action: Option<Action>,
     #[command(flatten)]
     robot: RobotArgs,
-    /// Output format: `text`, the table for people, or `json` (radians and
-    /// metres, as `fkin convert --to dh --format json` writes it). Default:
-    /// `json` for `-o FILE.json`, else `text`.
+    /// Output format: `text`, the table for people, `json` (radians and
+    /// metres, as `fkin convert --to dh --format json` writes it) or `toml`
+    /// (the file `--dh` reads). Default: `json` for `-o FILE.json`, `toml`
+    /// for `-o FILE.toml`, else `text`.
     #[arg(long, value_enum, hide_possible_values = true)]
     format: Option<Format>,
     /// Write here instead of standard output (`-`: standard output); never
@@ -46,6 +47,8 @@ pub enum Format {
     Text,
     /// Machine-readable verdict and corrected table.
     Json,
+    /// The table as the TOML file `--dh` reads (`fkin dh` only).
+    Toml,
 }
 
 /// Options of `fkin dh detect`.
@@ -137,21 +140,34 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
 /// `.json` file written as text is warned about), else `json` for a
 /// `.json` file.
 fn table_format(asked: Option<Format>, output: Option<&std::path::Path>) -> Format {
-    let json_file = output
+    let ext = output
         .and_then(|p| p.extension())
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    match asked {
-        Some(Format::Text) if json_file => {
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let by_ext = match ext.as_deref() {
+        Some("json") => Some(Format::Json),
+        Some("toml") => Some(Format::Toml),
+        _ => None,
+    };
+    match (asked, by_ext) {
+        (Some(f), Some(e)) if f != e => {
+            let name = |f: Format| match f {
+                Format::Text => "text",
+                Format::Json => "JSON",
+                Format::Toml => "TOML",
+            };
             warnln!(
-                "fkin: warning: -o {}: writing text into a .json file as --format text asks \
-                 (leave out --format for JSON)",
-                output.map_or(String::new(), |p| p.display().to_string())
+                "fkin: warning: -o {}: writing {} into a .{} file as --format asks (leave out \
+                 --format for {})",
+                output.map_or(String::new(), |p| p.display().to_string()),
+                name(f),
+                ext.as_deref().unwrap_or_default(),
+                name(e)
             );
-            Format::Text
+            f
         }
-        Some(f) => f,
-        None if json_file => Format::Json,
-        None => Format::Text,
+        (Some(f), _) => f,
+        (None, Some(e)) => e,
+        (None, None) => Format::Text,
     }
 }
 
@@ -209,6 +225,7 @@ fn print_table(args: &Args, out: &mut impl Write) -> CliResult {
             "{}",
             crate::format::json_pretty(&super::convert_dh::table_json(table))
         )?,
+        Format::Toml => write!(out, "{}", table.to_toml_with(robot.degrees, &|v| v))?,
     }
     Ok(())
 }
@@ -282,6 +299,17 @@ fn reference_table(args: &DetectArgs) -> Result<Option<DhTable>, CliError> {
 }
 
 fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
+    let format = match table_format(args.format, args.output.as_deref()) {
+        Format::Toml => {
+            return Err(CliError(
+                "`fkin dh detect` writes a verdict, as text or JSON (--format text|json; \
+                 name the file .txt or .json); the corrected table as TOML is `fkin dh --dh \
+                 FILE -o TABLE.toml` once the file is corrected"
+                    .into(),
+            ))
+        }
+        f => f,
+    };
     let robot = args.robot.load()?;
     let Some(table) = robot.dh else {
         return Err(CliError(format!(
@@ -374,8 +402,8 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         ..DetectOptions::default()
     };
     let d = detect(&table, &samples, &options)?;
-    match table_format(args.format, args.output.as_deref()) {
-        Format::Text => {
+    match format {
+        Format::Text | Format::Toml => {
             writeln!(
                 out,
                 "table {} ({} DH, {n} joints) against {} reference pose(s)",

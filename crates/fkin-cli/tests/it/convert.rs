@@ -528,3 +528,44 @@ fn floating_base_takes_the_positional_input_and_refuses_what_cannot_float() {
         assert!(!other.exists());
     }
 }
+
+#[test]
+fn a_table_frame_named_like_the_sources_but_elsewhere_is_warned_about() {
+    // Panda's modified table puts frame 7 at the flange (d7 = 0.107 m), the
+    // built-in's link7 is 0.107 m before it: same convention, same name.
+    let (code, _, err) = fkin(&["convert", "--robot", "panda", "--to", "mdh"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("the table's frame 'link7' is not the source's of the same name (up to 0.107")
+            && err.contains("ask the table for it knowing that"),
+        "{err}"
+    );
+    // The Puma 560's modified table is its own: nothing to warn of.
+    let (code, _, err) = fkin(&["convert", "--robot", "puma560", "--to", "mdh"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("not the source's"), "{err}");
+}
+
+#[test]
+fn a_joint_no_dh_row_can_hold_names_the_base_to_start_after_it() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/all_joint_types.urdf"
+    );
+    let (code, _, err) = fkin(&["convert", urdf, "--to", "dh"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("joint 'float' is floating") && err.contains("--base base "),
+        "{err}"
+    );
+    // And the hint is the way on: past the planar joint, the arm's table.
+    let (code, _, err) = fkin(&["convert", urdf, "--to", "dh", "--base", "base"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("joint 'slider' is planar") && err.contains("--base table "),
+        "{err}"
+    );
+    let (code, out, err) = fkin(&["convert", urdf, "--to", "dh", "--base", "table"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("chain table → hand"), "{out}");
+}

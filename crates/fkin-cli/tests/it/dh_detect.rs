@@ -367,3 +367,70 @@ fn bench_checks_its_frame_before_timing_anything() {
     assert!(err.contains("no frame 'nosuch'"), "{err}");
     assert!(out.is_empty(), "{out}");
 }
+
+#[test]
+fn dh_to_a_toml_file_writes_the_table_dh_reads_with_its_tool_and_base() {
+    let dir = std::env::temp_dir().join(format!("fkin-dh-toml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let q = "0.1,0.2,0.3,-1,0.5,1,0.7";
+    for robot in ["panda", "ur5"] {
+        let file = dir.join(format!("{robot}.toml"));
+        let f = file.to_str().unwrap();
+        let (code, _, err) = fkin(&["dh", "--robot", robot, "-o", f]);
+        assert_eq!(code, 0, "{err}");
+        let n = if robot == "panda" { 7 } else { 6 };
+        let q: Vec<&str> = q.split(',').take(n).collect();
+        let q = q.join(",");
+        // Every frame, the tool's included, as the built-in's.
+        let all = |src: &[&str]| {
+            let mut args = vec!["pose", "--q", &q, "--all", "--format", "json"];
+            args.extend_from_slice(src);
+            let (code, out, err) = fkin(&args);
+            assert_eq!(code, 0, "{err}");
+            let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+            v["frames"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|fr| {
+                    (
+                        fr["name"].as_str().unwrap().to_string(),
+                        fr["matrix"].clone(),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        let (ours, theirs) = (all(&["--dh", f]), all(&["--robot", robot]));
+        assert_eq!(ours.len(), theirs.len(), "{robot}");
+        for ((na, a), (nb, b)) in ours.iter().zip(&theirs) {
+            assert_eq!(na, nb);
+            for r in 0..4 {
+                for c in 0..4 {
+                    let (x, y) = (a[r][c].as_f64().unwrap(), b[r][c].as_f64().unwrap());
+                    assert!((x - y).abs() < 1e-12, "{robot} {na}: {x} vs {y}");
+                }
+            }
+        }
+    }
+    // Text asked for into a .toml file is warned about; detect refuses TOML.
+    let f = dir.join("t.toml");
+    let f = f.to_str().unwrap();
+    let (code, _, err) = fkin(&["dh", "--robot", "ur5", "-o", f, "--format", "text"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("writing text into a .toml file"), "{err}");
+    let (code, _, err) = fkin(&[
+        "dh",
+        "detect",
+        "--robot",
+        "ur5",
+        "--pose",
+        "0,0,1",
+        "--q",
+        "0,0,0,0,0,0",
+        "-o",
+        f,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("writes a verdict, as text or JSON"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
