@@ -32,7 +32,8 @@ pub struct Args {
     /// the best this CPU has).
     #[arg(long, value_enum, value_name = "SET", requires = "batch")]
     simd: Option<Simd>,
-    /// Output format: `text`, or `json` with the same figures.
+    /// Output format: `text`, or `json` with the same figures (the single
+    /// call's only: `--batch` prints text).
     #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text, hide_possible_values = true)]
     format: crate::cmd::pose::Format,
 }
@@ -258,7 +259,15 @@ fn batch(
         "  (every frame also into {} KiB, a first-level cache: the stores then do not wait for lines",
         L1_BLOCK_BYTES / 1024
     )?;
-    writeln!(out, "  from the second-level cache):")?;
+    writeln!(out, "  from the second-level cache);")?;
+    writeln!(
+        out,
+        "  the single call does the same work: the end effector's chain only (forward_kinematics_chain),"
+    )?;
+    writeln!(
+        out,
+        "  or every joint and frame (forward_kinematics_frames):"
+    )?;
     // Wide enough for the longest label (a long frame name).
     let width = cases.iter().map(|c| c.0.chars().count()).max().unwrap_or(0) + 2;
     writeln!(
@@ -292,7 +301,15 @@ fn batch(
                         let _ = forward_kinematics_frames(model, &mut data, black_box(q));
                         black_box(data.world_from_frame());
                     } else {
-                        let _ = forward_kinematics(model, &mut data, black_box(q));
+                        // The end effector's chain only, as the batch
+                        // evaluates it (on a tree, the whole model's joint
+                        // FK would be more work than the batch does).
+                        let _ = fkin::model::forward_kinematics_chain(
+                            model,
+                            &mut data,
+                            black_box(q),
+                            frame.joint,
+                        );
                         black_box(data.world_from_joint()[frame.joint.0] * frame.placement);
                     }
                 }

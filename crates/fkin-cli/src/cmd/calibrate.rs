@@ -153,7 +153,8 @@ struct SimArgs {
     #[arg(long, value_name = "M", default_value = "0.005")]
     outlier_size: String,
     /// Number of measurements (random poses within the joint limits).
-    #[arg(allow_negative_numbers = true, long, value_name = "K")]
+    #[arg(allow_negative_numbers = true, long, value_name = "K",
+          value_parser = super::positive_count("poses", u64::MAX))]
     poses: usize,
     /// Seed of the errors, poses and noise.
     #[arg(allow_negative_numbers = true, long, default_value_t = 1)]
@@ -170,7 +171,8 @@ struct SimArgs {
         allow_negative_numbers = true,
         long,
         value_name = "K",
-        requires = "validation_out"
+        requires = "validation_out",
+        value_parser = super::positive_count("validation poses", u64::MAX)
     )]
     validation: Option<usize>,
     /// Where to write the validation measurements.
@@ -190,13 +192,15 @@ struct SelectArgs {
     #[arg(long, value_name = "FILE.csv", conflicts_with = "random")]
     candidates: Option<PathBuf>,
     /// Draw this many random candidates within the joint limits instead.
-    #[arg(allow_negative_numbers = true, long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N",
+          value_parser = super::positive_count("candidates", u64::MAX))]
     random: Option<usize>,
     /// Seed of the random candidates.
     #[arg(allow_negative_numbers = true, long, default_value_t = 1)]
     seed: u64,
     /// How many poses to choose.
-    #[arg(allow_negative_numbers = true, long, value_name = "K")]
+    #[arg(allow_negative_numbers = true, long, value_name = "K",
+          value_parser = super::positive_count("poses to choose", u64::MAX))]
     select: usize,
     /// Poses already measured (a measurements or candidates CSV): choose
     /// the ones to measure next.

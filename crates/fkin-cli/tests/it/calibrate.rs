@@ -1644,3 +1644,67 @@ fn a_urdf_robots_calibrated_urdf_keeps_its_names_and_gives_the_calibrated_poses(
         .unwrap()
         .contains("<link name=\"link6\""));
 }
+
+#[test]
+fn counts_read_as_every_count_does_1e3_and_zero_named() {
+    // As --samples and --calls: 1e3 is a count, 0 is refused by name.
+    let d = dir("counts");
+    let m = d.join("m.csv");
+    let v = d.join("v.csv");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "1e2",
+        "--validation",
+        "2e1",
+        "--validation-out",
+        v.to_str().unwrap(),
+        "-o",
+        m.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&v)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .count(),
+        21
+    );
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "ur5",
+        "--random",
+        "1e3",
+        "--select",
+        "1e1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("chose 10 of 1000"), "{out}");
+    for (opt, what) in [("--random", "candidates"), ("--select", "poses to choose")] {
+        let mut args = vec![
+            "calibrate",
+            "select",
+            "--robot",
+            "ur5",
+            "--random",
+            "50",
+            "--select",
+            "5",
+        ];
+        let i = args.iter().position(|a| *a == opt).unwrap();
+        args[i + 1] = "0";
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains(&format!("at least 1 is needed ({what})")),
+            "{err}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
