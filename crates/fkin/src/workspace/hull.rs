@@ -75,7 +75,7 @@ struct Solid {
     /// answer for most points).
     inner2: f64,
     /// `(n, offset)`: inside is `n · p <= offset − margin`.
-    planes: Vec<([f64; 3], f64)>,
+    planes: Arc<[([f64; 3], f64)]>,
     margin: f64,
     /// Per bin, the squared distance from the centre below which its
     /// points are dropped without looking at its faces ([`threshold`]): the
@@ -85,9 +85,12 @@ struct Solid {
     /// Whether `drop_below` holds the reducer's bins ([`Solid::hold`]).
     holds: bool,
     /// Per bin, its faces and inner ball.
-    bins: Vec<Bin>,
-    faces: Vec<u32>,
+    bins: Arc<[Bin]>,
+    faces: Arc<[u32]>,
 }
+// (The hull's tables are shared between copies: a copy made to raise the
+// thresholds while workers still read the filter ([`hold_bins`]) copies
+// `drop_below` alone.)
 
 /// One direction bin of [`Solid`].
 #[derive(Clone, Copy, Debug)]
@@ -414,7 +417,7 @@ impl Solid {
     /// Drops, from now on, the points no farther than what the reducer's
     /// `bins` hold (squared distance, point; the filter's bins are theirs).
     fn hold(&mut self, bins: &[(f64, Vec3)]) {
-        for ((t, b), slot) in self.drop_below.iter_mut().zip(&self.bins).zip(bins) {
+        for ((t, b), slot) in self.drop_below.iter_mut().zip(self.bins.iter()).zip(bins) {
             *t = threshold(b.inner2, slot.0);
         }
         self.holds = true;
@@ -538,12 +541,12 @@ impl Solid {
         Some(Solid {
             centre,
             inner2: inner * inner,
-            planes,
+            planes: planes.into(),
             margin,
             drop_below,
             holds: false,
-            bins,
-            faces,
+            bins: bins.into(),
+            faces: faces.into(),
         })
     }
 }
