@@ -50,6 +50,15 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
     let v = a
         .as_slice()
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    // A single matrix is "T", one of a batch "T[i]" (flat index).
+    let single = shape.len() == 2;
+    let which = |i: usize| {
+        if single {
+            "T".to_string()
+        } else {
+            format!("T[{i}]")
+        }
+    };
     let mut out = Vec::with_capacity(v.len() / (k * k));
     for m in v.chunks_exact(k * k) {
         let r = Rotation([
@@ -77,10 +86,10 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
                 py,
                 "ConversionError",
                 format!(
-                    "T[{}] is not a rotation: R^T R differs from the identity by {off:.6e} \
+                    "{} is not a rotation: R^T R differs from the identity by {off:.6e} \
                      (more than the 1e-3 allowed), det R = {det:.6}; give poses or rotation \
                      matrices",
-                    out.len()
+                    which(out.len())
                 ),
             ));
         }
@@ -89,9 +98,9 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
                 py,
                 "ConversionError",
                 format!(
-                    "T[{}] is not a rotation: det R = {det:.6}, a reflection (a left-handed \
+                    "{} is not a rotation: det R = {det:.6}, a reflection (a left-handed \
                      frame); give poses or rotation matrices",
-                    out.len()
+                    which(out.len())
                 ),
             ));
         }

@@ -34,9 +34,12 @@ pub(crate) struct Robot {
     /// What it is rebuilt from when unpickled.
     pub(crate) recipe: Recipe,
     /// The default frame, chosen once (the choice walks the whole tree),
-    /// and the note when it was tied with other limbs' ends.
+    /// the note that says why where it is not simply the last frame (as
+    /// the command line prints it), and whether it was tied with other
+    /// limbs' ends (then the note is also a warning at load).
     end_effector: FrameId,
-    tie_note: Option<String>,
+    choice_note: Option<String>,
+    tied: bool,
 }
 
 impl Robot {
@@ -46,7 +49,14 @@ impl Robot {
             .candidates
             .get(1)
             .is_some_and(|c| c.arm_joints == choice.arm_joints);
-        let tie_note = tied.then(|| {
+        let last = model.frames().iter().rposition(|f| {
+            matches!(
+                f.kind,
+                fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+            )
+        });
+        let noted = choice.candidates.len() > 1 || last != Some(choice.frame.0);
+        let choice_note = noted.then(|| {
             format!(
                 "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
                 model.frame_label(choice.frame),
@@ -56,7 +66,8 @@ impl Robot {
         Robot {
             cache: batch::Cache::default(),
             end_effector: choice.frame,
-            tie_note,
+            choice_note,
+            tied,
             model: Arc::new(model),
             dh,
             source,
@@ -75,7 +86,7 @@ impl Robot {
     /// A note when the default end effector is one of several equally long
     /// limbs' ends (a quadruped's feet, a humanoid's hands).
     pub(crate) fn tie_note(&self) -> Option<&str> {
-        self.tie_note.as_deref()
+        self.choice_note.as_deref().filter(|_| self.tied)
     }
 
     /// The frame called `name`, or the end effector.
@@ -782,12 +793,14 @@ impl Robot {
     }
 
     /// Warnings found when the robot's file was read (FILE:LINE:COL: warning: ...),
-    /// and a note when the default end effector is one of several equally
-    /// long limbs' ends (a quadruped's feet).
+    /// and a note that says why the default end effector is the one it is,
+    /// where it is not simply the last frame (one of several equally long
+    /// limbs' ends, a gripper's joints not counted), as the command line
+    /// prints it.
     #[getter]
     fn warnings(&self) -> Vec<String> {
         let mut all = self.warnings.clone();
-        all.extend(self.tie_note().map(str::to_string));
+        all.extend(self.choice_note.clone());
         all
     }
 
@@ -1261,13 +1274,20 @@ impl Robot {
         } else if width == columns.len() {
             (0..width).collect()
         } else {
+            let chain = if columns.len() == nq {
+                String::new()
+            } else {
+                format!(
+                    " or (N, {}) (one per joint of the chain to '{tip_name}')",
+                    columns.len()
+                )
+            };
             return Err(err(
                 py,
                 "ShapeError",
                 format!(
-                    "q: expected shape (N, {nq}) (a column per variable of the robot) or (N, {}) \
-                     (one per joint of the chain to '{tip_name}'), got {:?}",
-                    columns.len(),
+                    "q: expected shape (N, {nq}) (a column per variable of the robot){chain}, \
+                     got {:?}",
                     qa.shape()
                 ),
             ));

@@ -304,8 +304,11 @@ def test_rpy_and_quaternion() -> None:
     # Not rotations: refused, not converted into numbers.
     for bad in (np.ones((4, 4)), np.diag([1.0, 1.0, -1.0]), 2 * np.eye(3)):
         for f in (fkin.rpy, fkin.quaternion):
-            with pytest.raises(fkin.ConversionError, match="is not a rotation"):
+            with pytest.raises(fkin.ConversionError, match="^T is not a rotation"):
                 f(bad)
+    # One of a batch is named by its index.
+    with pytest.raises(fkin.ConversionError, match=r"^T\[1\] is not a rotation"):
+        fkin.rpy(np.stack([np.eye(3), 2 * np.eye(3)]))
     # A reflection is named as one, not as a distance from the identity.
     with pytest.raises(fkin.ConversionError, match=r"det R = -1.000000, a reflection"):
         fkin.quaternion(np.diag([1.0, 1.0, -1.0, 1.0]))
@@ -667,6 +670,26 @@ def test_to_dh_says_which_joints_it_leaves_out(tmp_path: Path) -> None:
     with pytest.warns(UserWarning, match=r"the DH table holds the 2 joints from the base to '\w+'; finger1 is not on that chain and left out \(nq 3 → 2\)"):
         table = arm.to_dh()
     assert table.nq == 2
+
+
+def test_a_default_end_effector_that_is_not_the_last_frame_says_why(tmp_path: Path, fkin_cli: str) -> None:
+    # The gripper's fingers are not counted: 'tool', not 'f2', the last link.
+    # The note is listed, as the command line prints it, without a warning
+    # (only a tie among limbs warns at load).
+    path = tmp_path / "g.urdf"
+    path.write_text(GRIPPER_ARM)
+    import warnings as w
+
+    with w.catch_warnings():
+        w.simplefilter("error")
+        arm = fkin.load(path)
+    assert arm.end_effector == "tool"
+    notes = [m for m in arm.warnings if m.startswith("note: end effector 'tool'")]
+    assert len(notes) == 1 and "gripper" in notes[0], arm.warnings
+    cli = subprocess.run([fkin_cli, "pose", "--urdf", str(path)], capture_output=True, text=True)
+    assert "note: end effector 'tool'" in cli.stderr
+    reason = notes[0].split(": ", 2)[2].split("; give frame=")[0]
+    assert reason in cli.stderr, (reason, cli.stderr)
 
 
 def test_detect_finds_a_standard_table_labelled_modified() -> None:
