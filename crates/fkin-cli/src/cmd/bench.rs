@@ -245,7 +245,8 @@ fn batch(
     ];
     writeln!(
         out,
-        "  batch of {n} configurations ({}, lanes of {}), one core, ns per configuration,",
+        "  batch of {n} configuration{} ({}, lanes of {}), one core, ns per configuration,",
+        if n == 1 { "" } else { "s" },
         fkin::batch::instruction_set(),
         fkin::batch::LANES
     )?;

@@ -1013,7 +1013,13 @@ fn simulate(a: &SimArgs, out: &mut impl Write) -> CliResult {
             ))
         }
     };
-    let mut outs: Vec<(&str, &Path)> = vec![("-o", &a.output), ("--truth", &truth_path)];
+    // The default truth file is not the user's --truth: say where it came from.
+    let truth_label = if a.truth.is_some() {
+        "--truth"
+    } else {
+        "the default --truth (named after -o)"
+    };
+    let mut outs: Vec<(&str, &Path)> = vec![("-o", &a.output), (truth_label, &truth_path)];
     if let Some(v) = &a.validation_out {
         outs.push(("--validation-out", v));
     }

@@ -294,7 +294,14 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
         let others: Vec<String> = choice.candidates[1..]
             .iter()
             .take(SHOWN)
-            .map(|c| format!("{} ({} joints)", frame_name(c.frame), c.arm_joints))
+            .map(|c| {
+                format!(
+                    "{} ({} joint{})",
+                    frame_name(c.frame),
+                    c.arm_joints,
+                    if c.arm_joints == 1 { "" } else { "s" }
+                )
+            })
             .collect();
         let more = choice.candidates.len().saturating_sub(1 + SHOWN);
         writeln!(

@@ -413,7 +413,7 @@ fn dex_factor(size: f64, voxel: f64) -> Result<u32, CliError> {
             ratio.ceil().clamp(1.0, 64.0),
         );
         let near = if below == above {
-            format!("{}", fkin::dh::short_number(below * voxel))
+            fkin::dh::short_number(below * voxel).to_string()
         } else {
             format!(
                 "{} or {}",
@@ -868,11 +868,22 @@ fn summary_text(
             d.spec.bins.resolution_deg(),
             d.voxel
         );
+        // A planar workspace has an area: the dexterous share of its
+        // voxels, of the area reached.
+        let (what, dexterous, reached, unit) = match &ws.plane {
+            Some(p) if ws.voxel_volume > 0.0 => (
+                "area",
+                d.dexterous_volume / ws.voxel_volume * p.area,
+                p.area,
+                "m²",
+            ),
+            _ => ("volume", d.dexterous_volume, ws.voxel_volume, "m³"),
+        };
         s += &format!(
-            "                dexterous volume {} m³ (coverage ≥ {}) of the {} m³ reached, both counted on the {} m voxels; mean coverage {:.2}; {:.0} samples per dexterity voxel\n",
-            f(d.dexterous_volume),
+            "                dexterous {what} {} {unit} (coverage ≥ {}) of the {} {unit} reached, both counted on the {} m voxels; mean coverage {:.2}; {:.0} samples per dexterity voxel\n",
+            f(dexterous),
             d.spec.threshold,
-            f(ws.voxel_volume),
+            f(reached),
             ws.voxel,
             d.mean_coverage,
             d.samples_per_cell

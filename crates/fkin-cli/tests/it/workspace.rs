@@ -848,3 +848,22 @@ fn an_output_named_for_another_format_warns_and_is_counted() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("does not say"), "{err}");
 }
+
+#[test]
+fn a_planar_workspaces_dexterity_is_an_area_as_its_reach_is() {
+    let (code, out, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "planar2",
+        "--dexterity",
+        "--samples",
+        "2e5",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains(" m²") && out.contains("dexterous area "),
+        "{out}"
+    );
+    assert!(!out.contains("m³"), "{out}");
+}

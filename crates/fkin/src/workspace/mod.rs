@@ -130,7 +130,10 @@ pub enum WorkspaceError {
         got: usize,
     },
     /// Voxel size not positive and finite.
-    #[error("voxel size must be a positive length in metres, got {0}")]
+    #[error(
+        "the voxel size (--voxel; voxel= in Python) must be a positive length in metres, got {}",
+        math::short_number(*.0)
+    )]
     BadVoxel(f64),
     /// Voxels so small that the grid over the reach would be too large.
     #[error(
@@ -151,9 +154,10 @@ pub enum WorkspaceError {
     },
     /// A voxel larger than the whole reach.
     #[error(
-        "a voxel of {voxel} m is larger than the reach ({reach:.4} m): the volume would be \
+        "a voxel of {} m is larger than the reach ({reach:.4} m): the volume would be \
          meaningless; use a voxel smaller than the reach, e.g. {max_voxel} m (a tenth of it or \
-         finer for a volume worth reading)"
+         finer for a volume worth reading)",
+        math::short_number(*voxel)
     )]
     VoxelTooCoarse {
         /// Voxel asked for.
@@ -199,7 +203,7 @@ pub enum WorkspaceError {
         reach: f64,
     },
     /// Zero samples asked for.
-    #[error("at least one sample is needed")]
+    #[error("at least one sample is needed (--samples N; samples= in Python)")]
     NoSamples,
     /// A tolerance or threshold outside its range.
     #[error("{what} must be {range}, got {value}")]
