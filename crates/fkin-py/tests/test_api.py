@@ -1330,3 +1330,12 @@ def test_jacobian_columns_and_manipulability_agree_with_the_command_line(fkin_cl
             assert abs(robot.manipulability(q, axes=axes) - v["manipulability"]["value"]) <= 1e-12
     with pytest.raises(ValueError, match='columns= is "velocity"'):
         robot.jacobian(q, columns="q")
+
+
+def test_a_workspace_on_a_slanted_plane_warns_that_it_has_no_volume() -> None:
+    c, s = math.cos(math.pi / 4), math.sin(math.pi / 4)
+    base = np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+    tilted = fkin.DH([(0.0, 1.0, 0.0), (0.0, 0.5, 0.0)], convention="standard", base=base)
+    with pytest.warns(UserWarning, match=r"on a surface or a curve.*the convex hull is flat.*\(--voxel; voxel= in Python\)"):
+        ws = tilted.workspace(200_000, voxel=0.1, points=False)
+    assert ws.plane is None and ws.voxel_volume is not None

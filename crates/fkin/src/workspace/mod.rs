@@ -203,7 +203,7 @@ pub enum WorkspaceError {
         reach: f64,
     },
     /// Zero samples asked for.
-    #[error("at least one sample is needed (--samples N; samples= in Python)")]
+    #[error("at least one sample is needed (--samples; samples= in Python)")]
     NoSamples,
     /// A tolerance or threshold outside its range.
     #[error("{what} must be {range}, got {value}")]
@@ -719,8 +719,9 @@ pub enum WorkspaceWarning {
     #[error(
         "the samples lie on a surface or a curve, not in a volume: {interior} of the {voxels} \
          voxels reached {} all six neighbours reached too, so the voxel volume is about the \
-         surface's area times the voxel and shrinks with --voxel{}; if the set has a thickness, \
-         use a --voxel (voxel= in Python) finer than it, else read no volume from this run",
+         surface's area times the voxel and shrinks with it{}; if the set has a thickness, \
+         choose a voxel finer than it (--voxel; voxel= in Python), else read no volume from \
+         this run",
         if *interior == 1 { "has" } else { "have" },
         if *flat_hull { ", and the convex hull is flat" } else { "" }
     )]
