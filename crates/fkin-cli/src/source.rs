@@ -599,24 +599,12 @@ pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
 
 /// A stream's bytes, at most [`STREAM_LIMIT`].
 fn read_stream(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    if is_stdin(path) {
-        std::io::Read::read_to_end(
-            &mut std::io::Read::take(std::io::stdin().lock(), STREAM_LIMIT + 1),
-            &mut bytes,
-        )?;
+    let got = if is_stdin(path) {
+        fkin::files::read_at_most(std::io::stdin().lock(), STREAM_LIMIT)?
     } else {
-        std::io::Read::read_to_end(
-            &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
-            &mut bytes,
-        )?;
-    }
-    if bytes.len() as u64 > STREAM_LIMIT {
-        return Err(std::io::Error::other(
-            "more than 64 MiB from a stream; save it to a file",
-        ));
-    }
-    Ok(bytes)
+        fkin::files::read_bounded(path, STREAM_LIMIT)?
+    };
+    got.ok_or_else(|| std::io::Error::other("more than 64 MiB from a stream; save it to a file"))
 }
 
 /// The first `n` bytes of a file named on the command line (fewer when it

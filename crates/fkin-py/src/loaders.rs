@@ -86,17 +86,8 @@ fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
     if std::fs::metadata(path)?.is_file() {
         return std::fs::read(path);
     }
-    let mut bytes = Vec::new();
-    std::io::Read::read_to_end(
-        &mut std::io::Read::take(std::fs::File::open(path)?, STREAM_LIMIT + 1),
-        &mut bytes,
-    )?;
-    if bytes.len() as u64 > STREAM_LIMIT {
-        return Err(std::io::Error::other(
-            "more than 64 MiB from a stream; save it to a file",
-        ));
-    }
-    Ok(bytes)
+    fkin::files::read_bounded(path, STREAM_LIMIT)?
+        .ok_or_else(|| std::io::Error::other("more than 64 MiB from a stream; save it to a file"))
 }
 
 fn read_text(py: Python<'_>, path: &Path) -> PyResult<String> {

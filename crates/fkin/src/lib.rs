@@ -51,8 +51,7 @@ pub mod dh;
 pub mod dh_extract;
 pub mod diagnostic;
 pub mod end_effector;
-#[cfg(any(feature = "xacro", feature = "sdf", feature = "mjcf"))]
-mod files;
+pub mod files;
 pub mod interop;
 pub mod jacobian;
 mod kernel;
