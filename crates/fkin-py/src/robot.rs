@@ -45,18 +45,8 @@ pub(crate) struct Robot {
 impl Robot {
     pub(crate) fn new(model: Model, dh: Option<DhTable>, source: &'static str) -> Self {
         let choice = fkin::end_effector::choose(&model);
-        let tied = choice
-            .candidates
-            .get(1)
-            .is_some_and(|c| c.arm_joints == choice.arm_joints);
-        let last = model.frames().iter().rposition(|f| {
-            matches!(
-                f.kind,
-                fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
-            )
-        });
-        let noted = choice.candidates.len() > 1 || last != Some(choice.frame.0);
-        let choice_note = noted.then(|| {
+        let tied = choice.tied();
+        let choice_note = choice.needs_note(&model).then(|| {
             format!(
                 "note: end effector '{}': {}; give frame=NAME for another (robot.frame_names lists them)",
                 model.frame_label(choice.frame),

@@ -73,6 +73,26 @@ pub struct Choice {
     pub reason: String,
 }
 
+impl Choice {
+    /// Whether the choice needs saying: there were other limbs' ends, or
+    /// the frame is not simply the model's last link or tool frame (the
+    /// front ends then print or keep [`Choice::reason`]).
+    pub fn needs_note(&self, model: &Model) -> bool {
+        let last = model
+            .frames()
+            .iter()
+            .rposition(|f| matches!(f.kind, FrameKind::Link | FrameKind::Tool));
+        self.candidates.len() > 1 || last != Some(self.frame.0)
+    }
+
+    /// Whether the chosen limb's end was one of several equally long ones.
+    pub fn tied(&self) -> bool {
+        self.candidates
+            .get(1)
+            .is_some_and(|c| c.arm_joints == self.arm_joints)
+    }
+}
+
 /// Chooses the end effector of `model` by the rule of the module docs.
 pub fn choose(model: &Model) -> Choice {
     // A table's rows are all arm joints: none is a gripper's by its name.

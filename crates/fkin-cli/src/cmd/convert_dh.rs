@@ -70,11 +70,6 @@ pub fn poe_order_note(model: &Model, chain: &PoeChain, what: &str) {
     order_note(model, &chain.variable_columns(model), what);
 }
 
-/// Extracts and prints the DH table of `model` between `base` and `tip`
-/// (default: the root link and the end effector).
-///
-/// # Errors
-/// Unknown frames, a chain DH cannot describe, output errors.
 /// Warns of each frame of the table named like a frame of the source but
 /// not at its pose (at the source's neutral configuration, about the
 /// chain's base): a table's frames are its own DH frames, so a script that
@@ -135,6 +130,11 @@ fn moved_names_note(model: &Model, base_id: FrameId, x: &DhExtraction) {
     );
 }
 
+/// Extracts and prints the DH table of `model` between `base` and `tip`
+/// (default: the root link and the end effector).
+///
+/// # Errors
+/// Unknown frames, a chain DH cannot describe, output errors.
 pub fn run_dh(
     model: &Model,
     degrees: bool,

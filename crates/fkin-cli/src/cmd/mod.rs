@@ -74,13 +74,7 @@ pub fn lookup_frame(
 /// pick another, when the choice is not simply the robot's last frame.
 pub fn default_end_effector(model: &fkin::Model) -> fkin::FrameId {
     let choice = fkin::end_effector::choose(model);
-    let last = model.frames().iter().rposition(|f| {
-        matches!(
-            f.kind,
-            fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
-        )
-    });
-    if choice.candidates.len() > 1 || last != Some(choice.frame.0) {
+    if choice.needs_note(model) {
         warnln!(
             "fkin: note: end effector '{}': {}; choose another with --frame NAME (`fkin check` lists the candidates)",
             model.frame_label(choice.frame),
