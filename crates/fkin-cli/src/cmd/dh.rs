@@ -299,7 +299,8 @@ fn reference_table(args: &DetectArgs) -> Result<Option<DhTable>, CliError> {
 }
 
 fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
-    let format = match table_format(args.format, args.output.as_deref()) {
+    // A verdict is text or JSON; TOML is refused here, before any work.
+    let json = match table_format(args.format, args.output.as_deref()) {
         Format::Toml => {
             return Err(CliError(
                 "`fkin dh detect` writes a verdict, as text or JSON (--format text|json; \
@@ -308,7 +309,8 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                     .into(),
             ))
         }
-        f => f,
+        Format::Json => true,
+        Format::Text => false,
     };
     let robot = args.robot.load()?;
     let Some(table) = robot.dh else {
@@ -402,8 +404,8 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
         ..DetectOptions::default()
     };
     let d = detect(&table, &samples, &options)?;
-    match format {
-        Format::Text | Format::Toml => {
+    match json {
+        false => {
             writeln!(
                 out,
                 "table {} ({} DH, {n} joints) against {} reference pose(s)",
@@ -417,7 +419,7 @@ fn run_detect(args: &DetectArgs, out: &mut impl Write) -> CliResult {
                 write!(out, "{}", d.best.table)?;
             }
         }
-        Format::Json => {
+        true => {
             let c = &d.best;
             let doc = json!({
                 "table": table.name,
