@@ -246,32 +246,31 @@ pub(crate) fn run(py: Python<'_>, model: &Arc<Model>, o: Options) -> PyResult<Wo
 /// angle's range beyond a full turn reads like degrees, and a range past
 /// the joint's limits samples configurations the robot cannot take.
 fn range_warnings(model: &fkin::Model, ranges: &[(String, f64, f64)]) -> Vec<String> {
+    use fkin::workspace::RangeConcern;
     let mut out = Vec::new();
     let show = |x: f64| fkin::dh::people_number(x, 6);
     for (name, lo, hi) in ranges {
-        let Some(v) = model.variables().iter().find(|v| &v.name == name) else {
+        let Some(index) = model.variable_index(name) else {
             continue;
         };
-        let angle = v.kind == fkin::model::VariableKind::Angle;
+        let angle = model.variables()[index].kind == fkin::model::VariableKind::Angle;
         let given = format!("ranges['{name}'] = ({}, {})", show(*lo), show(*hi));
-        if angle && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
-            out.push(format!(
-                "{given} is read in radians ({}° to {}°): pass numpy.radians of it if you meant \
-                 degrees",
-                fkin::dh::people_number(lo.to_degrees(), 1),
-                fkin::dh::people_number(hi.to_degrees(), 1)
-            ));
-        }
-        if (v.lower.is_finite() && *lo < v.lower - 1e-12)
-            || (v.upper.is_finite() && *hi > v.upper + 1e-12)
-        {
-            let unit = if angle { "rad" } else { "m" };
-            out.push(format!(
-                "{given} goes beyond the limits of '{name}' [{}, {}] {unit}: the samples there are \
-                 configurations the robot cannot take",
-                show(v.lower),
-                show(v.upper)
-            ));
+        for concern in fkin::workspace::range_concerns(model, index, *lo, *hi) {
+            out.push(match concern {
+                RangeConcern::DegreesLike => format!(
+                    "{given} is read in radians ({}° to {}°): pass numpy.radians of it if you \
+                     meant degrees",
+                    fkin::dh::people_number(lo.to_degrees(), 1),
+                    fkin::dh::people_number(hi.to_degrees(), 1)
+                ),
+                RangeConcern::BeyondLimits { lower, upper } => format!(
+                    "{given} goes beyond the limits of '{name}' [{}, {}] {}: the samples there \
+                     are configurations the robot cannot take",
+                    show(lower),
+                    show(upper),
+                    if angle { "rad" } else { "m" }
+                ),
+            });
         }
     }
     out

@@ -266,35 +266,37 @@ pub fn parse_range(
         Ok((if in_degrees { v.to_radians() } else { v }, unit.is_some()))
     };
     let ((lo, lo_unit), (hi, hi_unit)) = (value(lo)?, value(hi)?);
-    if angle && !deg && !lo_unit && !hi_unit && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
-        warnings.push(format!(
-            "{option} '{}' is read in radians ({}° to {}°): add --deg, or write {name}={}deg:{}deg, if you meant degrees",
-            crate::format::printable(text),
-            fkin::dh::people_number(lo.to_degrees(), 1),
-            fkin::dh::people_number(hi.to_degrees(), 1),
-            fkin::dh::people_number(lo, 6),
-            fkin::dh::people_number(hi, 6)
-        ));
-    }
-    // A range past the joint's own limits samples what the robot cannot do.
-    let var = &model.variables()[index];
-    if (var.lower.is_finite() && lo < var.lower - 1e-12)
-        || (var.upper.is_finite() && hi > var.upper + 1e-12)
-    {
-        let show = |x: f64| {
-            if angle {
-                format!("{}°", fkin::dh::people_number(x.to_degrees(), 1))
-            } else {
-                format!("{} m", fkin::dh::people_number(x, 6))
+    for concern in fkin::workspace::range_concerns(model, index, lo, hi) {
+        match concern {
+            // A bound written with its unit says what it means.
+            fkin::workspace::RangeConcern::DegreesLike if !deg && !lo_unit && !hi_unit => warnings
+                .push(format!(
+                    "{option} '{}' is read in radians ({}° to {}°): add --deg, or write \
+                     {name}={}deg:{}deg, if you meant degrees",
+                    crate::format::printable(text),
+                    fkin::dh::people_number(lo.to_degrees(), 1),
+                    fkin::dh::people_number(hi.to_degrees(), 1),
+                    fkin::dh::people_number(lo, 6),
+                    fkin::dh::people_number(hi, 6)
+                )),
+            fkin::workspace::RangeConcern::DegreesLike => {}
+            fkin::workspace::RangeConcern::BeyondLimits { lower, upper } => {
+                let show = |x: f64| {
+                    if angle {
+                        format!("{}°", fkin::dh::people_number(x.to_degrees(), 1))
+                    } else {
+                        format!("{} m", fkin::dh::people_number(x, 6))
+                    }
+                };
+                warnings.push(format!(
+                    "{option} '{}' goes beyond the limits of '{name}' [{}, {}]: the samples \
+                     there are configurations the robot cannot take",
+                    crate::format::printable(text),
+                    show(lower),
+                    show(upper)
+                ));
             }
-        };
-        warnings.push(format!(
-            "{option} '{}' goes beyond the limits of '{name}' [{}, {}]: the samples there are \
-             configurations the robot cannot take",
-            crate::format::printable(text),
-            show(var.lower),
-            show(var.upper)
-        ));
+        }
     }
     Ok((name.to_string(), lo, hi))
 }

@@ -435,6 +435,47 @@ pub fn sampling_ranges(
         .collect()
 }
 
+/// What may be wrong with a sampling range that a user gave for one joint
+/// variable: found by [`range_concerns`], worded by each front end in its
+/// own option names.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RangeConcern {
+    /// An angle range reaching past a full turn (|bound| > 2π): likely
+    /// degrees given as radians.
+    DegreesLike,
+    /// The range goes past the variable's own limits `[lower, upper]`
+    /// (radians or metres): those samples are configurations the robot
+    /// cannot take.
+    BeyondLimits {
+        /// The variable's lower limit.
+        lower: f64,
+        /// The variable's upper limit.
+        upper: f64,
+    },
+}
+
+/// The [`RangeConcern`]s of the range `[lo, hi]` (radians or metres) for
+/// variable `index` of `model`, in that order; none for an index out of
+/// range.
+pub fn range_concerns(model: &Model, index: usize, lo: f64, hi: f64) -> Vec<RangeConcern> {
+    let Some(v) = model.variables().get(index) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    if v.kind == VariableKind::Angle && lo.abs().max(hi.abs()) > std::f64::consts::TAU {
+        out.push(RangeConcern::DegreesLike);
+    }
+    if (v.lower.is_finite() && lo < v.lower - 1e-12)
+        || (v.upper.is_finite() && hi > v.upper + 1e-12)
+    {
+        out.push(RangeConcern::BeyondLimits {
+            lower: v.lower,
+            upper: v.upper,
+        });
+    }
+    out
+}
+
 /// An upper bound on `|p|` for every reachable position `p` of `point` in
 /// `frame` with `q` within `ranges`: the sum along the chain of the
 /// placements' and motions' largest translations (triangle inequality).
@@ -1777,6 +1818,36 @@ pub fn stream_points(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_range_like_degrees_or_past_the_limits_is_a_concern_and_a_plain_one_is_not() {
+        let model = crate::robots::by_name("panda").expect("built-in");
+        // q1's limits are within ±π; q1 is an angle.
+        let v = &model.variables()[0];
+        assert!(v.lower.is_finite() && v.upper.is_finite());
+        assert_eq!(range_concerns(&model, 0, v.lower, v.upper), vec![]);
+        assert_eq!(range_concerns(&model, 0, -0.5, 0.5), vec![]);
+        assert_eq!(
+            range_concerns(&model, 0, -90.0, 90.0),
+            vec![
+                RangeConcern::DegreesLike,
+                RangeConcern::BeyondLimits {
+                    lower: v.lower,
+                    upper: v.upper
+                }
+            ]
+        );
+        // Past the limits but within a turn: one concern.
+        assert_eq!(
+            range_concerns(&model, 0, v.lower - 0.1, 0.0),
+            vec![RangeConcern::BeyondLimits {
+                lower: v.lower,
+                upper: v.upper
+            }]
+        );
+        // No such variable: nothing to say.
+        assert_eq!(range_concerns(&model, 99, -90.0, 90.0), vec![]);
+    }
 
     #[test]
     fn the_samples_to_settle_assume_a_slow_fall_of_the_change() {
