@@ -1732,7 +1732,14 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
         .max(1);
     let per_voxel = ws.samples as f64 / cells as f64;
     let change = ws.convergence.last().and_then(|c| c.relative_change);
-    if per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > SETTLED_CHANGE) {
+    // A run that stopped at a looser `until_stable` tolerance it asked for
+    // is settled to that tolerance: warning of its change, with more
+    // samples advised, would contradict the stop it asked for.
+    let settled_change = match ws.stability {
+        Some((tolerance, true)) => tolerance.max(SETTLED_CHANGE),
+        _ => SETTLED_CHANGE,
+    };
+    if per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > settled_change) {
         let change = change.unwrap_or(f64::NAN);
         let dims = if ws.plane.is_some() { 2.0 } else { 3.0 };
         // While most voxels have few samples, the volume grows because

@@ -245,6 +245,28 @@ fn until_stable_stops_early_on_a_prefix_of_the_samples() {
     for w in full.convergence.windows(2) {
         assert_eq!(w[1].samples, 2 * w[0].samples);
     }
+    // Stopped at a looser tolerance it asked for, a run is not warned to be
+    // unsettled by its change (with more samples advised, against the
+    // stop it asked for); the same run without that tolerance is. The
+    // full run has ≈ 47 samples a voxel; its last change is set to 3 %.
+    let frame = model.end_effector();
+    let unsettled = |ws: &fkin::workspace::Workspace| {
+        fkin::workspace::warnings(&model, frame, ws)
+            .iter()
+            .any(|w| matches!(w, fkin::workspace::WorkspaceWarning::NotSettled { .. }))
+    };
+    let mut loose = full.clone();
+    let last = loose.convergence.last_mut().unwrap();
+    assert!(loose.samples as f64 >= 20.0 * last.cells as f64, "{last:?}");
+    last.relative_change = Some(0.03);
+    assert!(unsettled(&loose));
+    loose.stability = Some((0.05, true));
+    assert!(!unsettled(&loose));
+    // Not met, or met at a tighter tolerance than the change: warned.
+    loose.stability = Some((0.05, false));
+    assert!(unsettled(&loose));
+    loose.stability = Some((0.02, true));
+    assert!(unsettled(&loose));
 }
 
 #[test]
