@@ -1214,12 +1214,9 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
         .collect();
     let mut csv = String::new();
     let n = chain.dof();
-    csv.push_str(
-        &(1..=n)
-            .map(|i| format!("q{i}"))
-            .collect::<Vec<_>>()
-            .join(","),
-    );
+    // Named as `simulate` names its columns, so that the file cannot be
+    // read in another joint order.
+    csv.push_str(&calibrate::joint_columns(n, &chain.joint_names).join(","));
     csv.push('\n');
     for m in &chosen {
         csv.push_str(

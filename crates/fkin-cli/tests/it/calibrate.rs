@@ -183,6 +183,25 @@ fn select_writes_the_chosen_poses() {
     let text = std::fs::read_to_string(&out_path).unwrap();
     assert_eq!(text.lines().count(), 13);
     assert!(text.starts_with("q1,q2,q3,q4,q5,q6,q7\n"));
+    // A URDF robot's columns are its joints' names, as `simulate` writes
+    // them (they were q1, q2: a file that reads in any joint order).
+    let arm = concat!(env!("CARGO_MANIFEST_DIR"), "/../fkin/tests/data/urdf/two_link_arm.urdf");
+    let named = d.join("named.csv");
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--urdf",
+        arm,
+        "--random",
+        "50",
+        "--select",
+        "6",
+        "-o",
+        named.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&named).unwrap();
+    assert!(text.starts_with("joint1,joint2\n"), "{text}");
     // The chosen file is a candidates file too.
     let (code, out, err) = fkin(&[
         "calibrate",

@@ -438,14 +438,12 @@ pub fn write_csv(data: &[Measurement]) -> String {
     write_csv_named(data, &[])
 }
 
-/// [`write_csv`] with the joint columns named `joints` (`q1`…`qN` where
-/// a name is missing or empty), so that the file cannot be read in another
-/// joint order.
-pub fn write_csv_named(data: &[Measurement], joints: &[String]) -> String {
-    let n = data.first().map_or(0, |m| m.q.len());
-    let quat = data.iter().any(|m| m.orientation.is_some());
-    let tool = data.iter().any(|m| m.tool_point != [0.0; 3]);
-    let mut head: Vec<String> = (1..=n)
+/// The header of `n` joint columns as the files written here name them:
+/// the joint's name from `joints`, `q1`…`qN` where a name is missing or
+/// empty (both read back by [`read_csv_of_chain`] and
+/// [`read_configurations`]).
+pub fn joint_columns(n: usize, joints: &[String]) -> Vec<String> {
+    (1..=n)
         .map(|i| {
             joints
                 .get(i - 1)
@@ -453,7 +451,17 @@ pub fn write_csv_named(data: &[Measurement], joints: &[String]) -> String {
                 .cloned()
                 .unwrap_or_else(|| format!("q{i}"))
         })
-        .collect();
+        .collect()
+}
+
+/// [`write_csv`] with the joint columns named `joints` (`q1`…`qN` where
+/// a name is missing or empty), so that the file cannot be read in another
+/// joint order.
+pub fn write_csv_named(data: &[Measurement], joints: &[String]) -> String {
+    let n = data.first().map_or(0, |m| m.q.len());
+    let quat = data.iter().any(|m| m.orientation.is_some());
+    let tool = data.iter().any(|m| m.tool_point != [0.0; 3]);
+    let mut head = joint_columns(n, joints);
     head.extend(["x", "y", "z"].map(String::from));
     if quat {
         head.extend(["qx", "qy", "qz", "qw"].map(String::from));

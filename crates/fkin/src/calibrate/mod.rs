@@ -36,8 +36,8 @@ mod urdf_out;
 
 pub use chain::{Chain, ChainError, ModelKind, Param, ParamGroup, ParamKind, HAYATI_PARALLEL};
 pub use csv::{
-    has_orientation_columns, read_configurations, read_csv, read_csv_of_chain, write_csv,
-    write_csv_named, CsvError, CsvUnits,
+    has_orientation_columns, joint_columns, read_configurations, read_csv, read_csv_of_chain,
+    write_csv, write_csv_named, CsvError, CsvUnits,
 };
 pub use select::{select_next_poses, select_poses, Selection};
 pub use simulate::{perturb, random_configurations, simulate, SimulateOptions};
