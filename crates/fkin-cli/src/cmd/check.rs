@@ -117,12 +117,13 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             out,
         );
     }
-    // A DH table or POE file (TOML) is checked as `--dh` / `--poe` read it.
+    // A DH table or POE file (TOML) is checked as `--dh` / `--poe` read it;
+    // standard input too (a stream's bytes are kept for the URDF reader).
     let xml_name = matches!(
         ext.as_deref(),
         Some("urdf" | "xacro" | "xml" | "sdf" | "world" | "mjcf")
     );
-    if !xml_name && args.file.as_os_str() != "-" {
+    if !xml_name {
         let text = crate::source::read_text(&args.file, "robot file")?;
         // By its keys; a `.toml` file without them is read as a DH table,
         // whose reader says what is missing.

@@ -627,6 +627,17 @@ fn regression_a_file_on_standard_input_is_read_once_by_the_commands_that_look_at
     );
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("<robot name=\"puma560\">"), "{out}");
+    // `check -` tells a DH table or POE file by its keys, as `check
+    // /dev/stdin` does (it took them for XML: "the file is not XML").
+    for (file, says) in [
+        ("puma560.toml", "robot 'puma560' (-): a DH table"),
+        ("mr-3r.toml", "(-): a product-of-exponentials file"),
+    ] {
+        let path = format!("{}/../../examples/{file}", env!("CARGO_MANIFEST_DIR"));
+        let (code, out, err) = fkin_stdin(&["check", "-"], &std::fs::read(path).unwrap());
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(out.contains(says), "{file}: {out}");
+    }
     // `-` is the standard input too, as `-o -` is the standard output.
     let bytes = std::fs::read(format!("{data}/urdf/all_joint_types.urdf")).unwrap();
     let (code, out, err) = fkin_stdin(&["check", "-"], &bytes);
