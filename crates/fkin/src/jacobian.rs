@@ -1201,9 +1201,18 @@ fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
             break;
         }
     }
+    // Each norm scaled by its own largest entry: a vector far smaller than
+    // the largest (a singular value 1e-160 of the largest) has squares
+    // below the smallest f64, which summed plainly gave a singular value 0
+    // (and a manipulability 0 for a Jacobian of full rank).
     let mut out = [0.0; 6];
     for (o, v) in out.iter_mut().zip(&vecs) {
-        *o = v.iter().map(|x| x * x).sum::<f64>().sqrt() * scale;
+        let big = v.iter().fold(0.0f64, |acc, x| acc.max(x.abs()));
+        *o = if big > 0.0 && big.is_finite() {
+            big * v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt() * scale
+        } else {
+            big * scale
+        };
     }
     out[..k].sort_by(|a, b| b.total_cmp(a));
     (out, k)
@@ -1230,5 +1239,27 @@ mod tests {
         assert!((jac.manipulability() - 720.0).abs() < 1e-9);
         assert!((jac.condition_number() - 6.0).abs() < 1e-12);
         assert_eq!(jac.singular_values(Part::Linear), vec![3.0, 2.0, 1.0]);
+    }
+
+    #[test]
+    fn singular_values_far_apart_are_both_found() {
+        // Orthogonal rows of norms 1e200, 1 and 2 (a prismatic joint at
+        // 1e200 beside revolute ones): full rank. Scaled by the largest,
+        // the small rows' squares are below the smallest f64; summed
+        // plainly, they gave singular values 0 and a manipulability 0.
+        let model = crate::robots::by_name("puma560").unwrap();
+        let mut jac = Jacobian::new(&model, Reference::Space);
+        jac.values.fill(0.0);
+        let n = jac.ncols;
+        jac.values[0] = 1e200;
+        jac.values[n + 1] = 1.0;
+        jac.values[2 * n + 2] = -2.0;
+        assert_eq!(jac.singular_values(Part::Linear), vec![1e200, 2.0, 1.0]);
+        assert_eq!(jac.manipulability_of(Part::Linear), 2e200);
+        // σmin ≤ 1e-15·σmax: singular to f64 precision, no condition number.
+        assert_eq!(jac.condition_number_of(Part::Linear), f64::INFINITY);
+        jac.values[0] = 1e10;
+        assert_eq!(jac.condition_number_of(Part::Linear), 1e10);
+        assert_eq!(jac.manipulability_of(Part::Linear), 2e10);
     }
 }
