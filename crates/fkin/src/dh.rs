@@ -551,10 +551,12 @@ impl DhFile {
                     ),
                 ));
             }
+            // A warning points at the value itself where it is written.
+            let key_at = |key: &str| value_offset(text, sp.span(), key).unwrap_or(at);
             if joint == DhJoint::Revolute {
-                angle_values[1].push((j.theta.unwrap_or(0.0), at));
+                angle_values[1].push((j.theta.unwrap_or(0.0), key_at("theta")));
             }
-            angle_values[0].push((j.alpha, at));
+            angle_values[0].push((j.alpha, key_at("alpha")));
             rows.push(DhRow {
                 name,
                 joint,
@@ -588,7 +590,8 @@ impl DhFile {
         for (k, o) in [(3, &raw.base), (4, &raw.tool)] {
             if let Some(o) = o {
                 let rpy = o.get_ref().rpy.unwrap_or([0.0; 3]);
-                angle_values[k].extend(rpy.map(|v| (v, o.span().start)));
+                let at = value_offset(text, o.span(), "rpy").unwrap_or(o.span().start);
+                angle_values[k].extend(rpy.map(|v| (v, at)));
             }
         }
         let mut warnings = unit_warnings(
@@ -606,7 +609,10 @@ impl DhFile {
                 [("a", j.a), ("d", j.d)]
                     .into_iter()
                     .find(|(_, v)| v.abs() > MILLIMETRE_HINT_M)
-                    .map(|(c, v)| (c, v, sp.span().start))
+                    .map(|(c, v)| {
+                        let at = value_offset(text, sp.span(), c).unwrap_or(sp.span().start);
+                        (c, v, at)
+                    })
             });
             if let Some((column, v, at)) = long {
                 let (line, col, _) = line_col(text, at);
@@ -642,7 +648,7 @@ pub use crate::math::short_number;
 #[cfg(feature = "toml-files")]
 /// The offset of the value of `key = value` within `span` of `text` (a
 /// `[[joint]]` table's lines), for messages about one field of a row.
-fn value_offset(text: &str, span: std::ops::Range<usize>, key: &str) -> Option<usize> {
+pub(crate) fn value_offset(text: &str, span: std::ops::Range<usize>, key: &str) -> Option<usize> {
     let body = text.get(span.clone())?;
     let mut at = span.start;
     for line in body.split_inclusive('\n') {
@@ -1303,7 +1309,7 @@ d = 0
         let w = f.warnings[0].to_string();
         assert!(
             w.starts_with(
-                "p.toml:11:1: warning: alpha = -90 under angles = \"radians\" is -5156.6°"
+                "p.toml:12:9: warning: alpha = -90 under angles = \"radians\" is -5156.6°"
             ),
             "{w}"
         );

@@ -473,7 +473,8 @@ impl PoeChain {
         // Angles as written, for the unit check: [home] rpy, revolute limits.
         let mut angle_values: [Vec<(f64, usize)>; 2] = Default::default();
         if let Some(rpy) = h.rpy {
-            angle_values[0].extend(rpy.map(|v| (v, home_at)));
+            let at = crate::dh::value_offset(text, raw.home.span(), "rpy").unwrap_or(home_at);
+            angle_values[0].extend(rpy.map(|v| (v, at)));
         }
         let home = match (h.matrix, h.xyz, h.rpy) {
             (Some(m), None, None) => {
@@ -614,7 +615,13 @@ impl PoeChain {
             };
             let conv = |v: f64| if prismatic { v * scale_len } else { ang(v) };
             if !prismatic {
-                angle_values[1].extend([j.lower, j.upper].into_iter().flatten().map(|v| (v, at)));
+                // Each limit's warning points at its value.
+                for (v, key) in [(j.lower, "lower"), (j.upper, "upper")] {
+                    if let Some(v) = v {
+                        let at = crate::dh::value_offset(text, sp.span(), key).unwrap_or(at);
+                        angle_values[1].push((v, at));
+                    }
+                }
             }
             for v in [j.lower, j.upper].into_iter().flatten() {
                 if !v.is_finite() || !conv(v).is_finite() {

@@ -324,7 +324,7 @@ fn check_reads_a_dh_table_or_poe_file_as_dh_and_poe_read_it() {
     let (code, out, err) = fkin(&["check", &deg]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("deg.toml:4:1: warning: alpha = 90 under angles = \"radians\""),
+        err.contains("deg.toml:5:9: warning: alpha = 90 under angles = \"radians\""),
         "{err}"
     );
     assert!(out.contains("1 warning"), "{out}");

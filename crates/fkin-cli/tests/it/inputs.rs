@@ -247,7 +247,7 @@ fn angle_columns_in_the_other_unit_warn_with_their_line() {
     let (code, _, err) = fkin(&["pose", "--dh", &rad]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("rad.toml:10:1: warning: alpha = -90 under angles = \"radians\" is -5156.6°"),
+        err.contains("rad.toml:11:9: warning: alpha = -90 under angles = \"radians\" is -5156.6°"),
         "{err}"
     );
     let deg = write(
@@ -273,11 +273,11 @@ fn angle_columns_in_the_other_unit_warn_with_their_line() {
         ),
         (
             "[base]\nrpy = [0, 0, 90]\n",
-            "t.toml:7:1: warning: [base] rpy = 90 under angles = \"radians\"",
+            "t.toml:8:7: warning: [base] rpy = 90 under angles = \"radians\"",
         ),
         (
             "[tool]\nrpy = [180, 0, 0]\n",
-            "t.toml:7:1: warning: [tool] rpy = 180 under angles = \"radians\"",
+            "t.toml:8:7: warning: [tool] rpy = 180 under angles = \"radians\"",
         ),
     ] {
         let (code, _, err) = fkin(&[
@@ -299,11 +299,11 @@ fn angle_columns_in_the_other_unit_warn_with_their_line() {
     let (code, _, err) = fkin(&["pose", "--poe", &write(&dir, "p.toml", poe)]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("p.toml:3:1: warning: [home] rpy = 90 under angles = \"radians\""),
+        err.contains("p.toml:5:7: warning: [home] rpy = 90 under angles = \"radians\""),
         "{err}"
     );
     assert!(
-        err.contains("p.toml:6:1: warning: limit = -170 under angles = \"radians\""),
+        err.contains("p.toml:10:9: warning: limit = -170 under angles = \"radians\""),
         "{err}"
     );
     let (_, _, err) = fkin(&[
@@ -434,7 +434,7 @@ fn dh_lengths_in_millimetres_without_a_unit_warn() {
     let (code, _, err) = fkin(&["pose", "--dh", &p]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains("mm.toml:4:1: warning: d = 300 is read as 300 m")
+        err.contains("mm.toml:7:5: warning: d = 300 is read as 300 m")
             && err.contains("lengths = \"millimetres\""),
         "{err}"
     );
