@@ -110,6 +110,23 @@ pub struct Mjcf {
     pub notes: Vec<String>,
 }
 
+impl Mjcf {
+    /// Each body's parent body, by name (`world`'s children included; not
+    /// `world` itself, nor bodies without a name): the tree a URDF written
+    /// from [`Mjcf::model`] follows
+    /// (`fkin::urdf::writer::document_from_model_in_tree`).
+    pub fn body_tree(&self) -> std::collections::HashMap<String, String> {
+        self.bodies
+            .iter()
+            .zip(&self.body_parents)
+            .enumerate()
+            .skip(1)
+            .filter(|(_, (name, &p))| !name.is_empty() && !self.bodies[p].is_empty())
+            .map(|(_, (name, &p))| (name.clone(), self.bodies[p].clone()))
+            .collect()
+    }
+}
+
 /// One joint as MuJoCo numbers it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointInfo {

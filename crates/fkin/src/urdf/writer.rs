@@ -422,6 +422,31 @@ impl Names {
 /// # Errors
 /// [`WriteError::Unsupported`] for helical joints.
 pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
+    document_in_tree(model, None)
+}
+
+/// [`document_from_model`] with each link hung from the link its source
+/// file hangs it from: `link_parent` maps a link frame's name to its
+/// parent link's (an MJCF body's parent body). A model keeps only which
+/// moving joint each frame rides on, so without this every link rides
+/// directly on its joint's link (an MJCF `link1` nested in `link0` came
+/// out as a child of `world`). Links whose parent rides on another joint,
+/// or that are not in the map, keep that plain placement; the poses are
+/// the same either way.
+///
+/// # Errors
+/// As [`document_from_model`].
+pub fn document_from_model_in_tree(
+    model: &Model,
+    link_parent: &std::collections::HashMap<String, String>,
+) -> Result<Document, WriteError> {
+    document_in_tree(model, Some(link_parent))
+}
+
+fn document_in_tree(
+    model: &Model,
+    link_parent: Option<&std::collections::HashMap<String, String>>,
+) -> Result<Document, WriteError> {
     let frames = model.frames();
     let joints = model.joints();
     let mut link_names = Names {
@@ -512,6 +537,9 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
     // Per written joint: its first frame, and its first variable (none for
     // fixed and mimic joints).
     let mut keys: Vec<(usize, Option<usize>)> = Vec::with_capacity(frames.len());
+    // Where each moving joint and each frame's fixed joint is in `doc.joints`.
+    let mut moving_at: Vec<Option<usize>> = vec![None; joints.len()];
+    let mut fixed_at: Vec<Option<usize>> = vec![None; frames.len()];
     for &id in &order {
         let j = &joints[id];
         let parent_post = joints[j.parent.0].post;
@@ -559,6 +587,7 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
             offset: off,
             at: 0,
         });
+        moving_at[id] = Some(doc.joints.len());
         doc.joints.push(joint);
         keys.push((
             first_frame[id],
@@ -589,10 +618,128 @@ pub fn document_from_model(model: &Model) -> Result<Document, WriteError> {
         );
         let post: Transform = joints[f.joint.0].post;
         joint.origin = Origin::from_transform(&(post * f.placement));
+        fixed_at[i] = Some(doc.joints.len());
         doc.joints.push(joint);
+    }
+    if let Some(link_parent) = link_parent {
+        let at = Placed {
+            moving: &moving_at,
+            fixed: &fixed_at,
+            primary: &primary,
+            link_name: &link_name,
+        };
+        hang_in_tree(model, &mut doc, &at, link_parent);
     }
     in_frame_order(&mut doc.joints, &keys);
     Ok(doc)
+}
+
+/// What [`hang_in_tree`] needs of the document being written.
+struct Placed<'a> {
+    /// The document index of each moving joint's `<joint>`, by model joint.
+    moving: &'a [Option<usize>],
+    /// The document index of each frame's fixed `<joint>`, by frame.
+    fixed: &'a [Option<usize>],
+    /// The frame each moving joint's link stands for.
+    primary: &'a [Option<usize>],
+    /// Each frame's link name.
+    link_name: &'a [String],
+}
+
+/// Moves each `<joint>` whose child link has a parent link in
+/// `link_parent` under that link, when both ride on the same moving joint
+/// (so the origin between them is constant): the origin becomes the one
+/// from that link. A moving joint's child link is the first link frame on
+/// it that the map knows, or, for joints in a row with no such frame
+/// between them (an MJCF body with several joints), the first after them. The document is left
+/// as it was if the map would make a cycle.
+fn hang_in_tree(
+    model: &Model,
+    doc: &mut Document,
+    at: &Placed<'_>,
+    link_parent: &std::collections::HashMap<String, String>,
+) {
+    let (frames, joints) = (model.frames(), model.joints());
+    let mut by_name: std::collections::HashMap<&str, usize> = Default::default();
+    for (i, f) in frames.iter().enumerate() {
+        if f.kind == FrameKind::Link {
+            by_name.entry(f.name.as_str()).or_insert(i);
+        }
+    }
+    // A link frame's pose in its joint's link.
+    let in_joint_link = |i: usize| -> Transform {
+        let j = frames[i].joint.0;
+        if at.primary[j] == Some(i) {
+            Transform::IDENTITY
+        } else {
+            joints[j].post * frames[i].placement
+        }
+    };
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
+    for (id, j) in joints.iter().enumerate().skip(1) {
+        children[j.parent.0].push(id);
+    }
+    // The first link frame in the map on `k` or, through joints in a row
+    // whose links are not in it (an MJCF body's `body/joint` links), after.
+    let body_of = |mut k: usize| -> Option<usize> {
+        for _ in 0..joints.len() {
+            if let Some(i) = frames.iter().position(|f| {
+                f.kind == FrameKind::Link && f.joint.0 == k && link_parent.contains_key(&f.name)
+            }) {
+                return Some(i);
+            }
+            match children[k].as_slice() {
+                [only] => k = *only,
+                _ => return None,
+            }
+        }
+        None
+    };
+    // The parent link frame of frame `i`, when it rides on joint `j` and
+    // is not already `j`'s own link.
+    let parent_on = |i: usize, j: usize| -> Option<usize> {
+        let p = *by_name.get(link_parent.get(&frames[i].name)?.as_str())?;
+        (p != i && frames[p].joint.0 == j && at.primary[j] != Some(p)).then_some(p)
+    };
+    let before = doc.joints.clone();
+    for (k, d) in at.moving.iter().enumerate() {
+        let Some(d) = *d else { continue };
+        let j = joints[k].parent.0;
+        let Some(p) = body_of(k).and_then(|b| parent_on(b, j)) else {
+            continue;
+        };
+        let o = joints[j].post * joints[k].placement;
+        doc.joints[d].parent = at.link_name[p].clone();
+        doc.joints[d].origin = Origin::from_transform(&(in_joint_link(p).inverse() * o));
+    }
+    for (i, d) in at.fixed.iter().enumerate() {
+        let Some(d) = *d else { continue };
+        let Some(p) = parent_on(i, frames[i].joint.0) else {
+            continue;
+        };
+        doc.joints[d].parent = at.link_name[p].clone();
+        doc.joints[d].origin =
+            Origin::from_transform(&(in_joint_link(p).inverse() * in_joint_link(i)));
+    }
+    // Every link reaches the root by its parents, or nothing is changed.
+    let parent: std::collections::HashMap<&str, &str> = doc
+        .joints
+        .iter()
+        .map(|j| (j.child.as_str(), j.parent.as_str()))
+        .collect();
+    let rooted = parent.keys().all(|&c| {
+        let mut cur = c;
+        for _ in 0..=parent.len() {
+            match parent.get(cur) {
+                Some(&p) => cur = p,
+                None => return true,
+            }
+        }
+        false
+    });
+    if !rooted {
+        doc.joints = before;
+    }
 }
 
 /// Orders `joints` as the model's frames when that keeps the configuration

@@ -664,3 +664,66 @@ fn fromto_takes_an_orientation_or_a_zero_pos_and_refuses_any_other_pos_as_mujoco
 fn near(a: [f64; 3], b: [f64; 3]) {
     assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-15), "{a:?} ≠ {b:?}");
 }
+
+#[test]
+fn a_urdf_written_from_mjcf_keeps_the_body_tree_and_every_pose() {
+    // The Panda nests link1 in the fixed link0 and the fingers in the
+    // hand; a body with two joints, a fixed body under a moving one, and a
+    // site. The URDF used to hang link1 from `world` and the fingers from
+    // link7: the poses right, the tree not the file's.
+    let nested = ok(r#"<mujoco><worldbody>
+        <body name="base" pos="0 0 0.1" euler="0 0 30">
+          <body name="upper" pos="0.2 0 0"><joint name="a" axis="0 0 1"/><joint name="b" axis="0 1 0"/>
+            <body name="plate" pos="0 0.1 0" euler="10 0 0">
+              <body name="tip" pos="0.3 0 0"><joint name="c" type="slide" axis="1 0 0"/>
+                <site name="s" pos="0 0 0.05"/>
+              </body>
+            </body>
+          </body>
+        </body></worldbody></mujoco>"#);
+    let panda = mjcf::load(&data_dir().join("panda.xml"), &Options::default()).unwrap();
+    for (m, parents) in [
+        (
+            &nested,
+            &[("base", "world"), ("plate", "upper"), ("tip", "plate")][..],
+        ),
+        (
+            &panda,
+            &[
+                ("link1", "link0"),
+                ("left_finger", "hand"),
+                ("right_finger", "hand"),
+            ][..],
+        ),
+    ] {
+        let doc =
+            fkin::urdf::writer::document_from_model_in_tree(&m.model, &m.body_tree()).unwrap();
+        for (child, parent) in parents {
+            let j = doc.joints.iter().find(|j| j.child == *child);
+            assert_eq!(
+                j.map(|j| j.parent.as_str()),
+                Some(*parent),
+                "{}: parent of {child}",
+                m.name
+            );
+        }
+        if m.name == "test" {
+            // A body with two joints: the first hangs from the parent body.
+            let a = doc.joints.iter().find(|j| j.name == "a").unwrap();
+            assert_eq!(a.parent, "base");
+        }
+        let xml = fkin::urdf::writer::to_urdf(&doc).unwrap();
+        let back = fkin::urdf::load_model(&xml, "back.urdf", &Default::default())
+            .unwrap_or_else(|e| panic!("{e}\n{xml}"));
+        assert_eq!(back.nq(), m.model.nq());
+        for q in fkin::random::configurations(&m.model, 20, 3) {
+            for f in m.model.frames() {
+                if f.kind == FrameKind::Link {
+                    let want = pose(&m.model, &q, &f.name, f.kind);
+                    let got = pose(&back, &q, &f.name, FrameKind::Link);
+                    assert_close(&got, &want, 1e-12, &format!("{}: {}", m.name, f.name));
+                }
+            }
+        }
+    }
+}
