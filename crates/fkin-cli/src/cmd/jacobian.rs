@@ -299,7 +299,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             } else {
                 writeln!(
                     out,
-                    "condition number σmax/σmin (--axes {}): none, the Jacobian is singular (σmin ≤ 1e-15·σmax)",
+                    "condition number σmax/σmin (--axes {}): none, the Jacobian is singular to double precision (σmin ≤ 1e-15·σmax; its manipulability may still be far from 0)",
                     args.axes.name()
                 )?;
             }
