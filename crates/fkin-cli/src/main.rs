@@ -51,7 +51,7 @@ pub type CliResult = Result<(), CliError>;
 #[command(
     name = "fkin",
     version,
-    about = "Forward kinematics for DH, POE and URDF robots"
+    about = "Forward kinematics for DH, POE, URDF, xacro, MJCF and SDFormat robots"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -78,7 +78,7 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Reachable and dexterous workspace by sampling: volumes, clouds, pictures, design comparison.
     Workspace(Box<cmd::workspace::Args>),
-    /// Check a URDF file: its tree, joint counts and warnings (like check_urdf).
+    /// Check a robot file (URDF, xacro, MJCF, SDFormat, DH or POE): its tree, joint counts and warnings (like check_urdf).
     Check(cmd::check::Args),
     /// Draw a URDF's link/joint graph as DOT or SVG (like urdf_to_graphiz).
     Graph(cmd::graph::Args),

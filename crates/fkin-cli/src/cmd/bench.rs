@@ -33,7 +33,7 @@ pub struct Args {
     #[arg(long, value_enum, value_name = "SET", requires = "batch")]
     simd: Option<Simd>,
     /// Output format: `text`, or `json` with the same figures (the single
-    /// call's only: `--batch` prints text).
+    /// call's only: with `--batch`, text only, and `json` is refused).
     #[arg(long, value_enum, default_value_t = crate::cmd::pose::Format::Text, hide_possible_values = true)]
     format: crate::cmd::pose::Format,
 }

@@ -27,7 +27,8 @@ pub enum Target {
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The robot: a built-in name, a DH table or POE file (`.toml`, told
-    /// apart by content) or a URDF (`.urdf`); or use --robot / --dh / --poe / --urdf.
+    /// apart by content), a URDF or xacro, an MJCF or SDFormat file (told
+    /// apart by content); or use --robot / --dh / --poe / --urdf / --mjcf / --sdf.
     #[arg(value_name = "INPUT", conflicts_with_all = ["robot", "dh", "poe", "urdf", "mjcf", "sdf"], group = "floatable")]
     input: Option<String>,
     #[command(flatten)]
