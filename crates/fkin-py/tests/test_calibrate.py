@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import warnings
 from pathlib import Path
+from typing import Literal, Union
 
 import numpy as np
 import pytest
@@ -49,6 +50,31 @@ def test_position_calibration_recovers_the_true_positions() -> None:
     assert held and all(p["reason"] for p in held)
     assert report["rank"] == sum(p["status"] == "identified" for p in report["params"])
     assert report["observability"]["condition"] > 1
+
+
+def test_the_report_has_the_keys_and_types_its_typed_dict_names() -> None:
+    Q = NOMINAL.random(40, seed=1)
+    _, report = NOMINAL.calibrate(Q, TRUTH.fk(Q)[:, :3, 3])
+    checked = [(fkin.CalibrationReport, report)]
+    checked += [(fkin.CalibrationStats, report[k]) for k in ("before", "registered", "after")]
+    checked += [(fkin.CalibrationObservability, report["observability"]), (fkin.CalibrationPrediction, report["predicted"])]
+    checked += [(fkin.CalibrationParam, p) for p in report["params"]]
+    for typed, d in checked:
+        assert set(d) == set(typed.__annotations__), typed.__name__
+        for key, kind in typed.__annotations__.items():
+            value = d[key]
+            origin = getattr(kind, "__origin__", kind)
+            if origin is Union:  # Optional[...]: None or the type
+                kinds = tuple(getattr(k, "__origin__", k) for k in kind.__args__)
+                assert isinstance(value, kinds), (typed.__name__, key, value)
+            elif origin is Literal:
+                assert value in kind.__args__, (typed.__name__, key, value)
+            elif isinstance(origin, type) and not hasattr(origin, "__annotations__"):
+                assert isinstance(value, origin), (typed.__name__, key, value)
+            else:  # a nested TypedDict
+                assert isinstance(value, dict), (typed.__name__, key, value)
+    # No orientation measured: the rotation residuals are None, not 0.
+    assert report["after"]["rotation_rms"] is None
 
 
 def test_full_pose_calibration_recovers_poses_and_hayati_agrees() -> None:

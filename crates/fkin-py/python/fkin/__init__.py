@@ -25,6 +25,13 @@ from ._errors import (
     WorkspaceError,
     XacroError,
 )
+from ._report import (
+    CalibrationObservability,
+    CalibrationParam,
+    CalibrationPrediction,
+    CalibrationReport,
+    CalibrationStats,
+)
 from ._fkin import (
     DH,
     POE,
@@ -45,6 +52,11 @@ __all__ = [
     "DH",
     "POE",
     "CalibrationError",
+    "CalibrationObservability",
+    "CalibrationParam",
+    "CalibrationPrediction",
+    "CalibrationReport",
+    "CalibrationStats",
     "ConfigurationError",
     "ConversionError",
     "Detection",

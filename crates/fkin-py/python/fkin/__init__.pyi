@@ -23,6 +23,13 @@ from ._errors import (
     WorkspaceError as WorkspaceError,
     XacroError as XacroError,
 )
+from ._report import (
+    CalibrationObservability as CalibrationObservability,
+    CalibrationParam as CalibrationParam,
+    CalibrationPrediction as CalibrationPrediction,
+    CalibrationReport as CalibrationReport,
+    CalibrationStats as CalibrationStats,
+)
 
 __version__: str
 
@@ -173,7 +180,7 @@ class Robot:
         sigma_rotation: Optional[float] = None,
         frame: Optional[str] = None,
         accept_implausible: bool = False,
-    ) -> tuple[Robot, dict[str, object]]: ...
+    ) -> tuple[Robot, CalibrationReport]: ...
     def to_urdf(self) -> str: ...
     def to_toml(self) -> str: ...
 
@@ -275,6 +282,11 @@ __all__ = [
     "DH",
     "POE",
     "CalibrationError",
+    "CalibrationObservability",
+    "CalibrationParam",
+    "CalibrationPrediction",
+    "CalibrationReport",
+    "CalibrationStats",
     "ConfigurationError",
     "ConversionError",
     "Detection",
