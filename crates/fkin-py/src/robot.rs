@@ -85,12 +85,10 @@ impl Robot {
             return Ok(self.end_effector);
         };
         self.model.frame_id(name).ok_or_else(|| {
-            unknown(
-                py,
-                "frame",
-                name,
-                self.model.frames().iter().map(|f| &f.name),
-            )
+            let labels: Vec<String> = (0..self.model.frames().len())
+                .map(|i| self.model.frame_label(FrameId(i)))
+                .collect();
+            unknown(py, "frame", name, labels.iter())
         })
     }
 
@@ -745,10 +743,14 @@ impl Robot {
             .collect()
     }
 
-    /// The names of every frame (links, joints, tools), in model order.
+    /// The names of every frame (links, joints, tools), in model order; a
+    /// frame whose name an earlier kind took is `joint:NAME` (`tool:NAME`),
+    /// so that each name given back to `fk` is that frame.
     #[getter]
     fn frame_names(&self) -> Vec<String> {
-        self.model.frames().iter().map(|f| f.name.clone()).collect()
+        (0..self.model.frames().len())
+            .map(|i| self.model.frame_label(FrameId(i)))
+            .collect()
     }
 
     /// The names of the link frames.

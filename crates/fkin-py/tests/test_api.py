@@ -205,6 +205,31 @@ def test_float32_output_is_the_float64_output_rounded() -> None:
         PUMA.fk(bad, dtype=np.float32)
 
 
+def test_a_frame_named_like_an_earlier_one_is_labelled_by_its_kind(tmp_path: Path) -> None:
+    # A joint named like a link (anymal's LF_HFE): frame_names listed the
+    # name twice, so fk(q, frames=robot.frame_names) gave the link's pose
+    # for the joint's frame, and a dict of them kept the wrong one.
+    path = tmp_path / "clash.urdf"
+    path.write_text(
+        '<robot name="clash"><link name="base"/><link name="a"/><link name="b"/>'
+        '<joint name="a" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.5"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<joint name="b" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0" rpy="0 0.4 0"/>'
+        '<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>'
+    )
+    r = fkin.load(path)
+    names = r.frame_names
+    assert len(set(names)) == len(names), names
+    assert "a" in names and "joint:a" in names and "joint:b" in names
+    q = [0.3, -0.7]
+    every = r.fk(q, frames="all")
+    np.testing.assert_array_equal(r.fk(q, frames=names), every)
+    for name, pose in zip(names, every):
+        np.testing.assert_array_equal(r.fk(q, name), pose)
+    with pytest.raises(fkin.UnknownNameError, match="joint:a"):
+        r.fk(q, "nope")
+
+
 def test_robot_properties() -> None:
     r = fkin.robot("puma560-sdh")
     assert r.nq == 6 and r.nv == 6 and r.name == "puma560-sdh"
