@@ -52,6 +52,20 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
         .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
     // A single matrix is "T", one of a batch "T[i]" (flat index).
     let single = shape.len() == 2;
+    // Checked without the GIL: a batch of millions takes a while.
+    let out = py
+        .detach(|| checked_rotations(v, k, single))
+        .map_err(|(kind, message)| err(py, kind, message))?;
+    Ok((shape[..shape.len() - 2].to_vec(), out))
+}
+
+/// The rotations of the `k × k` matrices in `v`, each checked to be one;
+/// else the error's kind and message.
+fn checked_rotations(
+    v: &[f64],
+    k: usize,
+    single: bool,
+) -> Result<Vec<Rotation>, (&'static str, String)> {
     let which = |i: usize| {
         if single {
             "T".to_string()
@@ -67,7 +81,7 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
             [m[2 * k], m[2 * k + 1], m[2 * k + 2]],
         ]);
         if r.0.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(err(py, "NonFiniteError", "T has a non-finite entry"));
+            return Err(("NonFiniteError", "T has a non-finite entry".into()));
         }
         // A rotation, to the rounding of printed or float32 data (four
         // decimals put RᵀR about 1e-4 from I): RᵀR = I, det = +1.
@@ -82,8 +96,7 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
             - r.0[0][1] * (r.0[1][0] * r.0[2][2] - r.0[1][2] * r.0[2][0])
             + r.0[0][2] * (r.0[1][0] * r.0[2][1] - r.0[1][1] * r.0[2][0]);
         if off > 1e-3 {
-            return Err(err(
-                py,
+            return Err((
                 "ConversionError",
                 format!(
                     "{} is not a rotation: R^T R differs from the identity by {off:.6e} \
@@ -94,8 +107,7 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
             ));
         }
         if det <= 0.0 {
-            return Err(err(
-                py,
+            return Err((
                 "ConversionError",
                 format!(
                     "{} is not a rotation: det R = {det:.6}, a reflection (a left-handed \
@@ -106,7 +118,7 @@ fn rotations(py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<
         }
         out.push(r);
     }
-    Ok((shape[..shape.len() - 2].to_vec(), out))
+    Ok(out)
 }
 
 /// Roll, pitch, yaw (URDF's fixed-axis X-Y-Z: R = Rz(yaw) Ry(pitch) Rx(roll))
@@ -121,9 +133,11 @@ fn rpy<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny
             .try_readwrite()
             .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
         let s = rw.as_slice_mut()?;
-        for (o, r) in s.chunks_exact_mut(3).zip(&rs) {
-            o.copy_from_slice(&r.to_rpy());
-        }
+        py.detach(|| {
+            for (o, r) in s.chunks_exact_mut(3).zip(&rs) {
+                o.copy_from_slice(&r.to_rpy());
+            }
+        });
     }
     Ok(a.into_any())
 }
@@ -140,11 +154,13 @@ fn quaternion<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py
             .try_readwrite()
             .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
         let s = rw.as_slice_mut()?;
-        for (o, r) in s.chunks_exact_mut(4).zip(&rs) {
-            let q = r.to_quaternion();
-            let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
-            o.copy_from_slice(&[sign * q.x, sign * q.y, sign * q.z, sign * q.w]);
-        }
+        py.detach(|| {
+            for (o, r) in s.chunks_exact_mut(4).zip(&rs) {
+                let q = r.to_quaternion();
+                let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+                o.copy_from_slice(&[sign * q.x, sign * q.y, sign * q.z, sign * q.w]);
+            }
+        });
     }
     Ok(a.into_any())
 }

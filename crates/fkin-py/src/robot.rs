@@ -859,15 +859,16 @@ impl Robot {
         };
         let mut target = Target::new(None, &shape, &[])?;
         let model = &*self.model;
-        for (i, q) in target
-            .as_mut_slice()?
-            .chunks_exact_mut(nq.max(1))
-            .take(rows)
-            .enumerate()
-        {
-            let mut rng = SplitMix64::for_index(seed, i as u64);
-            uniform_configuration(model, &mut rng, &mut q[..nq]).map_err(|e| fk_err(py, &e, ""))?;
-        }
+        let slice = target.as_mut_slice()?;
+        // Without the GIL: millions of rows take a while.
+        let drawn = py.detach(|| {
+            for (i, q) in slice.chunks_exact_mut(nq.max(1)).take(rows).enumerate() {
+                let mut rng = SplitMix64::for_index(seed, i as u64);
+                uniform_configuration(model, &mut rng, &mut q[..nq])?;
+            }
+            Ok::<(), fkin::FkError>(())
+        });
+        drawn.map_err(|e| fk_err(py, &e, ""))?;
         target.finish(py)
     }
 
