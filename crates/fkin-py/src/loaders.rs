@@ -502,13 +502,12 @@ pub(crate) fn builtin_robots() -> Vec<(&'static str, &'static str)> {
 }
 
 pub(crate) fn parse_convention(convention: &str) -> PyResult<Convention> {
-    match convention {
-        "modified" | "mdh" | "craig" => Ok(Convention::Modified),
-        "standard" | "dh" => Ok(Convention::Standard),
-        other => Err(PyValueError::new_err(format!(
-            "convention= is \"modified\" (Craig: Rx(alpha) Tx(a) Rz(theta) Tz(d)) or \"standard\" (Rz(theta) Tz(d) Tx(a) Rx(alpha)), got {other:?}"
-        ))),
-    }
+    // The names DH files take (also "mdh", "craig"; "sdh", "dh").
+    Convention::from_name(convention).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "convention= is \"modified\" (Craig: Rx(alpha) Tx(a) Rz(theta) Tz(d)) or \"standard\" (Rz(theta) Tz(d) Tx(a) Rx(alpha)), got {convention:?}"
+        ))
+    })
 }
 
 /// A 4x4 rigid transform from an array-like.

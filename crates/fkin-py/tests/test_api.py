@@ -648,6 +648,12 @@ def test_dh_rows_as_dicts_with_types_names_and_limits() -> None:
         fkin.DH([{"alpha": 0, "a": 0, "d": 0, "lower": 1, "upper": -1}])
     with pytest.raises(ValueError, match="convention="):
         fkin.DH(PUMA560_MDH, convention="craig2")  # type: ignore[arg-type]
+    # The convention names a DH file takes ("sdh" was refused here).
+    Q5 = PUMA.random(5, seed=3)
+    for names in (("modified", "mdh", "craig"), ("standard", "sdh", "dh")):
+        poses = [fkin.DH(PUMA560_MDH, convention=n).fk(Q5) for n in names]  # type: ignore[arg-type]
+        for p in poses[1:]:
+            np.testing.assert_array_equal(p, poses[0])
     # A numpy table, N × 3 or N × 4, is rows too.
     table = np.array(PUMA560_MDH, dtype=float)
     Q = PUMA.random(5, seed=2)

@@ -56,6 +56,17 @@ impl Convention {
             Convention::Modified => "modified",
         }
     }
+
+    /// The convention a name stands for: `"standard"` (also `"sdh"`,
+    /// `"dh"`) or `"modified"` (also `"mdh"`, `"craig"`), as DH files and
+    /// the Python package take them.
+    pub fn from_name(name: &str) -> Option<Convention> {
+        match name {
+            "standard" | "sdh" | "dh" => Some(Convention::Standard),
+            "modified" | "mdh" | "craig" => Some(Convention::Modified),
+            _ => None,
+        }
+    }
 }
 
 /// Which parameter of a row is the joint variable.
@@ -435,16 +446,16 @@ impl DhFile {
             err_at(off, with_fix(e.message().trim()))
         })?;
         let deg = angles_in_degrees(&raw.angles).map_err(|(at, m)| err_at(at, m))?;
-        let convention = match raw.convention.get_ref().as_str() {
-            "standard" | "sdh" | "dh" => Convention::Standard,
-            "modified" | "mdh" | "craig" => Convention::Modified,
-            other => {
+        let convention = match Convention::from_name(raw.convention.get_ref()) {
+            Some(c) => c,
+            None => {
+                let other = raw.convention.get_ref();
                 return Err(err_at(
                     raw.convention.span().start,
                     format!(
                         "convention = \"{other}\": write \"standard\" (Rz θ·Tz d·Tx a·Rx α) or \"modified\" (Craig: Rx α·Tx a·Rz θ·Tz d)"
                     ),
-                ))
+                ));
             }
         };
         let length_scale = length_unit(raw.lengths.as_ref()).map_err(|(at, m)| err_at(at, m))?;

@@ -163,7 +163,7 @@ class Robot:
     ) -> Workspace: ...
     def to_dh(
         self,
-        convention: Literal["modified", "standard"] = "modified",
+        convention: Literal["modified", "standard", "mdh", "craig", "sdh", "dh"] = "modified",
         *,
         base: Optional[str] = None,
         tip: Optional[str] = None,
@@ -258,7 +258,7 @@ def robot(name: str) -> Robot: ...
 def robots() -> list[tuple[str, str]]: ...
 def DH(
     rows: Union[Sequence[_DhRowLike], npt.NDArray[np.float64]],
-    convention: Literal["modified", "standard", "mdh", "dh", "craig"] = "modified",
+    convention: Literal["modified", "standard", "mdh", "craig", "sdh", "dh"] = "modified",
     *,
     name: str = "dh",
     base: Optional[npt.ArrayLike] = None,
