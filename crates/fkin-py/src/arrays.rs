@@ -52,6 +52,20 @@ pub(crate) fn read_f64<'py>(
                 e.value(py)
             ));
         }
+        // Rows of different lengths are a shape, as every other shape
+        // problem is (numpy says "inhomogeneous shape").
+        if e.is_instance_of::<pyo3::exceptions::PyValueError>(py)
+            && e.value(py).to_string().contains("inhomogeneous")
+        {
+            return err(
+                py,
+                "ShapeError",
+                format!(
+                    "{what}: its rows have different lengths, so it is no array ({})",
+                    e.value(py)
+                ),
+            );
+        }
         pyo3::exceptions::PyTypeError::new_err(format!(
             "{what}: cannot be read as an array of numbers ({})",
             e.value(py)
@@ -67,7 +81,7 @@ pub(crate) fn read_f64<'py>(
         "c" => Some("holds complex numbers; joint values and poses are real (pass .real if the imaginary parts are zero)"),
         "b" => Some("holds booleans, not numbers"),
         "U" | "S" => Some("holds strings, not numbers; convert them first, e.g. numpy.asarray(x, dtype=float)"),
-        "O" => Some("holds Python objects (mixed or non-numeric entries); pass numbers, e.g. numpy.asarray(x, dtype=float)"),
+        "O" => Some("holds Python objects (mixed or non-numeric entries, or integers too large for int64); pass numbers, e.g. numpy.asarray(x, dtype=float)"),
         _ => Some("does not hold numbers"),
     };
     if let Some(why) = why {

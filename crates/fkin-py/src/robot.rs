@@ -202,6 +202,12 @@ impl Robot {
     /// command line says of them.
     fn warn_outside_limits(&self, py: Python<'_>, qs: &[f64], lead: &[usize]) -> PyResult<()> {
         use fkin::model::VariableKind;
+        // A value that is not finite is the evaluation's error, which names
+        // it: no warning that it is outside the limits and computed all the
+        // same, before it.
+        if qs.iter().any(|v| !v.is_finite()) {
+            return Ok(());
+        }
         let vars = self.model.variables();
         let limited = |v: &fkin::model::Variable| v.lower.is_finite() && v.upper.is_finite();
         // A quaternion's components are bounded by its norm, not limits;
@@ -993,12 +999,15 @@ impl Robot {
         until_stable: Option<f64>,
     ) -> PyResult<crate::workspace::Workspace> {
         let options = crate::workspace::Options {
-            // (0 is the library's WorkspaceError, as on the command line.)
+            // (0 is the library's WorkspaceError, as on the command line;
+            // a negative count is the same error, not another type.)
             samples: match samples {
                 n if n < 0 => {
-                    return Err(PyValueError::new_err(format!(
-                        "samples= must be at least 1, got {n}"
-                    )))
+                    return Err(err(
+                        py,
+                        "WorkspaceError",
+                        format!("samples= must be at least 1, got {n}"),
+                    ))
                 }
                 n => unsigned("samples", n)?,
             },

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import subprocess
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -621,6 +622,18 @@ def test_shape_nan_and_name_errors() -> None:
             PUMA.fk(q)
     with pytest.raises(TypeError, match="^positions: holds complex numbers"):
         PUMA.calibrate(PUMA.random(20, seed=1), np.zeros((20, 3), dtype=complex))
+    # Rows of different lengths are a shape error, as the docs say of
+    # shapes (they were a TypeError).
+    with pytest.raises(fkin.ShapeError, match="^q: its rows have different lengths"):
+        PUMA.fk([[0.1] * 6, [0.2] * 5])
+    # A value that is not finite is its error alone: no limit warning that
+    # it is computed all the same before it.
+    bad = PUMA.random(1000, seed=4)
+    bad[700, 4] = math.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(fkin.NonFiniteError, match="configuration 700"):
+            PUMA.fk(bad)
     # Integers and float32 are numbers.
     assert np.array_equal(PUMA.fk(np.zeros(6, dtype=np.int64)), PUMA.fk(np.zeros(6)))
     assert np.array_equal(PUMA.fk(np.zeros(6, dtype=np.float32)), PUMA.fk(np.zeros(6)))
@@ -849,6 +862,8 @@ def test_workspace_dexterity_ranges_and_errors() -> None:
         puma.workspace(samples=100, voxel=-1.0)
     with pytest.raises(fkin.WorkspaceError):
         puma.workspace(samples=0)
+    with pytest.raises(fkin.WorkspaceError, match="at least 1"):
+        puma.workspace(samples=-1)
 
 
 def test_c_contiguous_float64_input_is_read_without_a_copy() -> None:
