@@ -55,8 +55,10 @@ def puma(a2: float, d4: float) -> fkin.Robot:
 
 
 def evaluate(a2: float, d4: float, samples: int, seed: int) -> Result:
-    """One task: a fixed 2 cm voxel, one thread (the cluster gives the parallelism)."""
-    w = puma(a2, d4).workspace(samples=samples, voxel=0.02, seed=seed, hull=False, points=False, threads=1)
+    """One task: a fixed 5 cm voxel (the Puma's default; at 10^6 samples a
+    finer one holds too few samples a voxel for a settled volume), one thread
+    (the cluster gives the parallelism)."""
+    w = puma(a2, d4).workspace(samples=samples, voxel=0.05, seed=seed, hull=False, points=False, threads=1)
     # A volume (None only for a planar workspace, which has an area).
     assert w.voxel_volume is not None and w.interior_volume is not None
     return Result(a2, d4, seed, w.samples, w.voxel_volume, w.interior_volume, w.reach[1])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import sys
+import warnings
 
 from conftest import REPO
 
@@ -28,3 +29,11 @@ def test_dask_local_cluster_sweep_equals_the_single_process_run() -> None:
     by = {(r.a2, r.d4): r for r in single}
     assert by[(0.48, 0.48)].reach > by[(0.38, 0.38)].reach
     assert by[(0.48, 0.48)].voxel_volume > by[(0.38, 0.38)].voxel_volume
+    # At the example's own 10^6 samples a design's volume is settled: no
+    # such warning (with 2 cm voxels every design warned, 3 samples a voxel).
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        nominal = sweep.evaluate(0.4318, 0.4331, 1_000_000, 0)
+    unsettled = [str(w.message) for w in caught if "not settled" in str(w.message)]
+    assert not unsettled, unsettled
+    assert 2.9 < nominal.voxel_volume < 3.3
