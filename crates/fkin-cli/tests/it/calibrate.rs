@@ -185,7 +185,10 @@ fn select_writes_the_chosen_poses() {
     assert!(text.starts_with("q1,q2,q3,q4,q5,q6,q7\n"));
     // A URDF robot's columns are its joints' names, as `simulate` writes
     // them (they were q1, q2: a file that reads in any joint order).
-    let arm = concat!(env!("CARGO_MANIFEST_DIR"), "/../fkin/tests/data/urdf/two_link_arm.urdf");
+    let arm = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/two_link_arm.urdf"
+    );
     let named = d.join("named.csv");
     let (code, _, err) = fkin(&[
         "calibrate",

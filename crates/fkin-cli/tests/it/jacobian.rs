@@ -120,7 +120,10 @@ fn jacobian_text_names_the_reference_and_reports_manipulability() {
         "all",
     ]);
     assert_eq!(code, 0);
-    assert!(out.contains("none, the Jacobian is singular to double precision"), "{out}");
+    assert!(
+        out.contains("none, the Jacobian is singular to double precision"),
+        "{out}"
+    );
     assert!(!out.contains("inf"), "{out}");
 }
 
