@@ -992,7 +992,7 @@ impl Robot {
         dexterity: bool,
         threads: Option<i128>,
         frame: Option<&str>,
-        point: Option<[f64; 3]>,
+        point: Option<&Bound<'_, PyAny>>,
         ranges: Option<&Bound<'_, PyDict>>,
         hull: bool,
         points: bool,
@@ -1016,7 +1016,17 @@ impl Robot {
             dexterity,
             threads: check_threads(threads)?,
             frame: self.frame(py, frame)?,
-            point: point.unwrap_or([0.0; 3]),
+            // Read here so that its error names it (pyo3's said only
+            // "expected a sequence of length 3").
+            point: match point {
+                None => [0.0; 3],
+                Some(p) => p.extract::<[f64; 3]>().map_err(|e| {
+                    PyValueError::new_err(format!(
+                        "point= is the point x, y, z (metres) in the frame whose workspace is \
+                         sampled: {e}"
+                    ))
+                })?,
+            },
             ranges: crate::workspace::ranges(ranges)?,
             hull,
             points,

@@ -864,6 +864,8 @@ def test_workspace_dexterity_ranges_and_errors() -> None:
         puma.workspace(samples=0)
     with pytest.raises(fkin.WorkspaceError, match="at least 1"):
         puma.workspace(samples=-1)
+    with pytest.raises(ValueError, match="^point= is the point x, y, z"):
+        puma.workspace(samples=100, point=[0, 0])
 
 
 def test_c_contiguous_float64_input_is_read_without_a_copy() -> None:
