@@ -83,7 +83,8 @@ fn ws_err(py: Python<'_>, e: &WorkspaceError) -> PyErr {
         WorkspaceError::Fk(fk) => return crate::errors::fk_err(py, fk, ""),
         _ => "WorkspaceError",
     };
-    err(py, class, e.to_string())
+    // In Python's keyword names, as the warnings are.
+    err(py, class, python_words(&e.to_string()))
 }
 
 /// The memory available to new allocations, from `/proc/meminfo`'s
@@ -279,6 +280,14 @@ fn range_warnings(model: &fkin::Model, ranges: &[(String, f64, f64)]) -> Vec<Str
 /// A command-line workspace message with the keyword arguments of
 /// `Robot.workspace` for the options it names.
 fn python_words(message: &str) -> String {
+    // Python's dexterity voxel is twice the voxel: no --dex-voxel to give.
+    let message = match message.find("; use --dex-voxel ") {
+        Some(at) => format!(
+            "{}; use a coarser voxel= (the dexterity voxel is twice it)",
+            &message[..at]
+        ),
+        None => message.to_string(),
+    };
     // The longer phrases first: "--samples " alone would also eat the
     // space of "more --samples or".
     message

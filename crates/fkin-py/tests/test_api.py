@@ -866,6 +866,9 @@ def test_workspace_dexterity_ranges_and_errors() -> None:
         puma.workspace(samples=-1)
     with pytest.raises(ValueError, match="^point= is the point x, y, z"):
         puma.workspace(samples=100, point=[0, 0])
+    # Dexterity voxels too fine: said in Python's words (no --dex-voxel).
+    with pytest.raises(fkin.WorkspaceError, match=r"dexterity voxel .* use a coarser voxel= \(the dexterity voxel is twice it\)$"):
+        puma.workspace(samples=100, voxel=0.003, dexterity=True)
 
 
 def test_c_contiguous_float64_input_is_read_without_a_copy() -> None:

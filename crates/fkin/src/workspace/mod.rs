@@ -152,6 +152,32 @@ pub enum WorkspaceError {
         /// The finest voxel allowed.
         min_voxel: f64,
     },
+    /// Dexterity voxels so small that their grid over the reach would be
+    /// too large.
+    #[error(
+        "a dexterity voxel of {} m ({factor} × the voxel of {} m) is too fine for a reach of \
+         {reach:.4} m: its grid would need {cells:.3e} voxels (at most {max}); use --dex-voxel \
+         {} (a multiple of --voxel) or a coarser --voxel",
+        math::short_number(*dex_voxel),
+        math::short_number(*voxel),
+        math::short_number(*suggested)
+    )]
+    DexVoxelTooFine {
+        /// The dexterity voxel: `factor` × `voxel`.
+        dex_voxel: f64,
+        /// The occupancy voxel.
+        voxel: f64,
+        /// Occupancy voxels per dexterity voxel edge.
+        factor: u32,
+        /// The reach bound.
+        reach: f64,
+        /// Cells the grid would need.
+        cells: f64,
+        /// The most allowed.
+        max: u64,
+        /// The finest multiple of `voxel` that fits.
+        suggested: f64,
+    },
     /// A voxel larger than the whole reach.
     #[error(
         "a voxel of {} m is larger than the reach ({reach:.4} m): the volume would be \
@@ -682,7 +708,7 @@ pub enum WorkspaceWarning {
         if change.is_nan() {
             "no doubling of the samples yet to compare with".to_string()
         } else {
-            format!("a change of {change:.1} % at the last doubling")
+            format!("a change of {change:.1} % from the previous sample count")
         },
         coarser.map_or(String::new(), |v| format!(" or a coarser --voxel (at least {v} m)"))
     )]
@@ -1117,11 +1143,13 @@ fn plan(model: &Model, spec: &WorkspaceSpec) -> Result<Plan, WorkspaceError> {
             max: MAX_CELLS,
             min_voxel: finest_voxel(bound, MAX_CELLS),
         })?;
+    // A relative change of 1 (100 %) or more is met by any doubling: no
+    // stop condition at all (2 read as "2 %" stopped at 8 192 samples).
     if let Some(t) = spec.until_stable {
-        if !(t.is_finite() && t > 0.0) {
+        if !(t.is_finite() && t > 0.0 && t < 1.0) {
             return Err(WorkspaceError::BadParameter {
-                what: "the stability tolerance",
-                range: "positive",
+                what: "the stability tolerance (a relative change: 0.01 is 1 %)",
+                range: "between 0 and 1",
                 value: t,
             });
         }
@@ -1142,13 +1170,25 @@ fn plan(model: &Model, spec: &WorkspaceSpec) -> Result<Plan, WorkspaceError> {
             let size = spec.voxel * f64::from(d.factor);
             // One more cell per side: dexterity cells are derived from the
             // occupancy cells, which reach half a cell further.
+            // Said of the dexterity voxel, with a multiple of the voxel
+            // that fits (the finest length alone named the wrong option
+            // and was no multiple, so following it failed).
             let l = Lattice::new(size, bound + size, MAX_DEX_CELLS).map_err(|e| {
-                WorkspaceError::VoxelTooFine {
-                    voxel: size,
+                let finest = finest_voxel(bound, MAX_DEX_CELLS);
+                let mut k = (finest / spec.voxel).ceil().max(1.0);
+                while Lattice::new(spec.voxel * k, bound + spec.voxel * k, MAX_DEX_CELLS).is_err()
+                    && k < 1e9
+                {
+                    k += 1.0;
+                }
+                WorkspaceError::DexVoxelTooFine {
+                    dex_voxel: size,
+                    voxel: spec.voxel,
+                    factor: d.factor,
                     reach: bound,
                     cells: e.cells,
                     max: MAX_DEX_CELLS,
-                    min_voxel: finest_voxel(bound, MAX_DEX_CELLS),
+                    suggested: spec.voxel * k,
                 }
             })?;
             Some(l)

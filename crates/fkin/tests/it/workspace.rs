@@ -333,6 +333,20 @@ fn bad_input_is_an_error() {
         analyse(&model, &spec, &|_| {}).unwrap_err(),
         WorkspaceError::NoSamples
     );
+    // A stability tolerance of 1 (100 %) or more stops at any doubling: it
+    // is refused, as 0 and negative ones are ("2" meant as 2 % stopped at
+    // 8 192 samples and said "met").
+    spec.samples = 1000;
+    for t in [0.0, -0.1, 1.0, 2.0, f64::NAN] {
+        spec.until_stable = Some(t);
+        assert!(
+            matches!(
+                analyse(&model, &spec, &|_| {}),
+                Err(WorkspaceError::BadParameter { .. })
+            ),
+            "{t}"
+        );
+    }
 }
 
 #[test]
@@ -487,6 +501,30 @@ fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
     );
     spec.voxel = max_voxel;
     assert!(fkin::workspace::check(&model, &spec).is_ok());
+    // Dexterity voxels too fine: said of them, with a multiple of the
+    // voxel that the check then accepts (the finest length alone was no
+    // multiple of the voxel, and following it failed).
+    spec.voxel = 0.004;
+    spec.dexterity = Some(DexteritySpec {
+        factor: 2,
+        bins: DirectionBins::new(2).unwrap(),
+        threshold: 0.75,
+    });
+    let Err(WorkspaceError::DexVoxelTooFine {
+        suggested, voxel, ..
+    }) = fkin::workspace::check(&model, &spec)
+    else {
+        panic!("a dexterity voxel of 0.008 m was accepted");
+    };
+    let k = suggested / voxel;
+    assert!((k - k.round()).abs() < 1e-9 && k > 2.0, "{suggested}");
+    spec.dexterity = Some(DexteritySpec {
+        factor: k.round() as u32,
+        bins: DirectionBins::new(2).unwrap(),
+        threshold: 0.75,
+    });
+    assert!(fkin::workspace::check(&model, &spec).is_ok(), "{k}");
+    spec.dexterity = None;
     spec.voxel = f64::NAN;
     assert!(matches!(
         analyse(&model, &spec, &|_| {}),
