@@ -636,6 +636,20 @@ fn fit(a: &FitArgs, out: &mut impl Write) -> CliResult {
                         u.end_effector
                     ));
                 }
+                // Its poses are the root's, not the measurements': say
+                // where the root is in the measurement frame (compared
+                // with the measurements as they are, it was millimetres
+                // off with nothing said).
+                let base = c.chain.base() * chain.base().inverse();
+                let show = |v: [f64; 3]| v.map(|x| fkin::dh::people_number(x, 6)).join(" ");
+                warnln!(
+                    "fkin: note: the calibrated URDF is in the robot's root frame, as the input \
+                     is; the measurement frame's pose of that root, which it leaves out, is xyz \
+                     = \"{}\" rpy = \"{}\" (a fixed joint with this origin from a link of \
+                     the measurement frame puts its poses where the measurements are)",
+                    show(base.translation),
+                    show(base.rotation.to_rpy())
+                );
                 Some(u.text)
             }
             Err(e) => {

@@ -1593,6 +1593,42 @@ fn a_urdf_robots_calibrated_urdf_keeps_its_names_and_gives_the_calibrated_poses(
         let gap = largest_difference(&mul(&base, &ours(q)), &poe(q));
         assert!(gap < 1e-9, "q {q}: {gap:e}");
     }
+    // That base is said, as a fixed joint's origin (it was nowhere in the
+    // text report, and the URDF read millimetres off the measurements).
+    let said = |key: &str| -> [f64; 3] {
+        let at = err
+            .find(&format!("{key} = \""))
+            .unwrap_or_else(|| panic!("{err}"))
+            + key.len()
+            + 4;
+        let v: Vec<f64> = err[at..]
+            .split('"')
+            .next()
+            .unwrap()
+            .split(' ')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        [v[0], v[1], v[2]]
+    };
+    let (t, [r, p, y]) = (said("xyz"), said("rpy"));
+    let (cr, sr, cp, sp, cy, sy) = (r.cos(), r.sin(), p.cos(), p.sin(), y.cos(), y.sin());
+    let noted = [
+        [
+            cy * cp,
+            cy * sp * sr - sy * cr,
+            cy * sp * cr + sy * sr,
+            t[0],
+        ],
+        [
+            sy * cp,
+            sy * sp * sr + cy * cr,
+            sy * sp * cr - cy * sr,
+            t[1],
+        ],
+        [-sp, cp * sr, cp * cr, t[2]],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    assert!(largest_difference(&noted, &base) < 1e-5, "{err}");
     // The camera, off the chain, keeps its place on the forearm.
     let q = qs[1];
     let on_forearm = |file: &str| {
