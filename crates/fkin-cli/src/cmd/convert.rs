@@ -234,8 +234,20 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                     fkin::urdf::writer::to_urdf(&urdf.document)
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }
-                _ => fkin::urdf::writer::model_to_urdf(&robot.model)
-                    .map_err(|e| CliError(format!("{}: {e}", robot.name)))?,
+                // Each link hung from its parent link as the source has it:
+                // an SDFormat joint's <parent>, a table's previous frame
+                // (without it, a joint hung from the link of the joint
+                // before, `world` or `q1_motion`, not from its own parent).
+                _ => {
+                    let tree = match &robot.sdf {
+                        Some(sdf) => sdf.link_tree(),
+                        None if robot.model.ends_at_last_frame() => serial_tree(&robot.model),
+                        None => Default::default(),
+                    };
+                    fkin::urdf::writer::document_from_model_in_tree(&robot.model, &tree)
+                        .and_then(|doc| fkin::urdf::writer::to_urdf(&doc))
+                        .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
+                }
             };
             buf.extend_from_slice(text.as_bytes());
         }
@@ -299,4 +311,19 @@ fn format_name(f: Format) -> &'static str {
         Format::Toml => "toml",
         Format::Json => "json",
     }
+}
+
+/// A serial chain's link tree (a DH table's, a POE file's): each link frame
+/// hangs from the one before it in the model's order.
+fn serial_tree(model: &fkin::Model) -> std::collections::HashMap<String, String> {
+    let links: Vec<&str> = model
+        .frames()
+        .iter()
+        .filter(|f| f.kind == fkin::model::FrameKind::Link)
+        .map(|f| f.name.as_str())
+        .collect();
+    links
+        .windows(2)
+        .map(|w| (w[1].to_string(), w[0].to_string()))
+        .collect()
 }

@@ -569,3 +569,92 @@ fn a_joint_no_dh_row_can_hold_names_the_base_to_start_after_it() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("chain table → hand"), "{out}");
 }
+
+#[test]
+fn a_urdf_written_from_sdformat_or_a_table_hangs_each_joint_from_its_parent_link() {
+    // SDFormat's joint1 names base_link as its <parent>; the URDF hung it
+    // from world (the top of the fixed group), and a standard-DH table's
+    // q2 from q1_motion, its link1 a dead end. The poses were right.
+    let sdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/sdf/two_link_arm_1_9.sdf"
+    );
+    let parent_of = |xml: &str, joint: &str| -> String {
+        let doc = roxmltree::Document::parse(xml).unwrap();
+        let j = doc
+            .descendants()
+            .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(joint))
+            .unwrap_or_else(|| panic!("no joint {joint}"));
+        j.children()
+            .find(|c| c.has_tag_name("parent"))
+            .and_then(|c| c.attribute("link"))
+            .unwrap()
+            .to_string()
+    };
+    for (input, joints) in [
+        (sdf, &[("joint1", "base_link")][..]),
+        (
+            "puma560-sdh",
+            &[("q1", "link0"), ("q2", "link1"), ("q6", "link5")][..],
+        ),
+    ] {
+        let (code, xml, err) = fkin(&["convert", input, "--to", "urdf"]);
+        assert_eq!(code, 0, "{err}");
+        for (joint, parent) in joints {
+            assert_eq!(parent_of(&xml, joint), *parent, "{input}: {xml}");
+        }
+        // Every link where the source has it.
+        let q = "0.3,-0.7,0.5,0.2,-0.4,0.9";
+        let n = if input == sdf { 2 } else { 6 };
+        let q: Vec<&str> = q.split(',').take(n).collect();
+        let q = q.join(",");
+        let source = if input == sdf {
+            vec!["pose", "--sdf", input]
+        } else {
+            vec!["pose", "--robot", input]
+        };
+        let dir = std::env::temp_dir().join(format!("fkin-tree-{}-{n}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("out.urdf");
+        std::fs::write(&file, &xml).unwrap();
+        let (_, want, _) = fkin(&[&source[..], &["--all", "--q", &q, "--format", "json"]].concat());
+        let (_, got, e) = fkin(&[
+            "pose",
+            "--urdf",
+            file.to_str().unwrap(),
+            "--all",
+            "--q",
+            &q,
+            "--format",
+            "json",
+        ]);
+        let poses = |text: &str| -> std::collections::BTreeMap<String, Vec<f64>> {
+            let v: serde_json::Value = serde_json::from_str(text).unwrap();
+            v["frames"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| {
+                    let m = f["matrix"].as_array().unwrap();
+                    let flat = m
+                        .iter()
+                        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+                        .collect();
+                    (f["name"].as_str().unwrap().to_string(), flat)
+                })
+                .collect()
+        };
+        let (want, got) = (poses(&want), poses(&got));
+        for (name, w) in &want {
+            let g = got
+                .get(name)
+                .unwrap_or_else(|| panic!("{input}: no {name} in {got:?} ({e})"));
+            let d = w
+                .iter()
+                .zip(g)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(d < 1e-12, "{input}: {name} {d}");
+        }
+    }
+}

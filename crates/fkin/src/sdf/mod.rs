@@ -205,6 +205,25 @@ fn chain(from: &[Location]) -> String {
         .collect()
 }
 
+impl Sdf {
+    /// Each link's parent link, by scoped name, from [`Sdf::tree`] (the
+    /// joints' `<parent>` links): the tree a URDF written from
+    /// [`Sdf::model`] follows (`fkin::urdf::writer::document_from_model_in_tree`).
+    pub fn link_tree(&self) -> std::collections::HashMap<String, String> {
+        let mut out = std::collections::HashMap::new();
+        // Depth-first: a link's parent is the last link one level up.
+        let mut path: Vec<&str> = Vec::new();
+        for t in &self.tree {
+            path.truncate(t.depth);
+            if let Some(&parent) = path.last() {
+                out.insert(t.link.clone(), parent.to_string());
+            }
+            path.push(&t.link);
+        }
+        out
+    }
+}
+
 impl SdfError {
     /// The message with the offending source line and a caret; the include
     /// chain follows.
