@@ -578,7 +578,17 @@ pub fn serial_chain(
     let joints = model.joints();
     let mut variables = Vec::with_capacity(chain.len());
     let mut kinds = Vec::with_capacity(chain.len());
-    for &j in &chain {
+    // Where a table past an unsupported joint could start: only where a
+    // moving joint follows it (after the last one, `--base` there names an
+    // empty chain).
+    let after = |k: usize, j: JointId| {
+        chain[k + 1..]
+            .iter()
+            .any(|&n| !matches!(joints[n.0].joint_type, JointType::Fixed))
+            .then(|| moved_frame(model, j))
+            .flatten()
+    };
+    for (k, &j) in chain.iter().enumerate() {
         let joint = &joints[j.0];
         if let Some((m, _, _)) = joint.mimic {
             return Err(ExtractError::Mimic {
@@ -593,7 +603,7 @@ pub fn serial_chain(
                 return Err(ExtractError::Unsupported {
                     joint: joint.name.clone(),
                     kind: other.urdf_name(),
-                    after: moved_frame(model, j),
+                    after: after(k, j),
                 })
             }
         };
@@ -601,7 +611,7 @@ pub fn serial_chain(
             return Err(ExtractError::Unsupported {
                 joint: joint.name.clone(),
                 kind: joint.joint_type.urdf_name(),
-                after: moved_frame(model, j),
+                after: after(k, j),
             });
         };
         variables.push(index);

@@ -120,7 +120,8 @@ fn input_args(args: &Args) -> Result<RobotArgs, CliError> {
         return Ok(r);
     }
     let path = std::path::Path::new(input);
-    if path.exists() && !path.is_dir() {
+    // `-` is the standard input, as for `check -` and `--urdf -`.
+    if (path.exists() && !path.is_dir()) || input == "-" {
         // No telling extension (a pipe, `/dev/stdin`): told by the content.
         let head = crate::source::head(path, 8192);
         let text = String::from_utf8_lossy(&head);

@@ -157,6 +157,29 @@ pub fn run_dh(
         warnln!("fkin: warning: {w}");
     }
     order_note(model, &x.variables, "table's rows");
+    // As `--to poe` says it: the robot's other variables (a gripper's
+    // fingers) have no row; dropping them without a word read as a loss.
+    let off: Vec<&str> = model
+        .variables()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !x.variables.contains(i))
+        .map(|(_, v)| v.name.as_str())
+        .collect();
+    if !off.is_empty() {
+        warnln!(
+            "fkin: note: off the chain from '{}' to '{}', so without a row: {}; the table's \
+             variables are {}",
+            printable(&model.frames()[base_id.0].name),
+            printable(&model.frames()[tip_id.0].name),
+            printable(&off.join(", ")),
+            x.variables
+                .iter()
+                .map(|&i| printable(&model.variables()[i].name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     moved_names_note(model, base_id, &x);
     let base_name = &model.frames()[base_id.0].name;
     let tip_name = &model.frames()[tip_id.0].name;
@@ -307,6 +330,16 @@ pub fn run_poe(
         ));
     }
     let (mut chain, left_out) = PoeChain::from_model_chain(model, tip_id)?;
+    // A POE file needs a screw (its reader refuses one without): say so
+    // here, as the DH targets do, not write a file `--poe` cannot read.
+    if chain.space.is_empty() {
+        return Err(CliError(format!(
+            "--to poe: there is no moving joint between '{}' and '{}': a product of \
+             exponentials needs at least one screw (--tip FRAME names another end)",
+            model.frames()[base_id.0].name,
+            model.frames()[tip_id.0].name
+        )));
+    }
     if !left_out.is_empty() {
         warnln!(
             "fkin: note: {} not on the chain to '{}' and left out (they cannot move it); \

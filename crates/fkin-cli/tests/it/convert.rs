@@ -658,3 +658,66 @@ fn a_urdf_written_from_sdformat_or_a_table_hangs_each_joint_from_its_parent_link
         }
     }
 }
+
+#[test]
+fn a_product_of_exponentials_of_no_moving_joint_is_refused_not_written() {
+    // It wrote a file that `--poe` then refused ("no [[joint]] screws").
+    let dir = std::env::temp_dir().join(format!("fkin-fixed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("fixed.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="fixed"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let out = dir.join("fixed.toml");
+    let (code, _, err) = fkin(&[
+        "convert",
+        urdf.to_str().unwrap(),
+        "--to",
+        "poe",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no moving joint between 'a' and 'b'"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_dh_table_of_part_of_a_robot_names_the_variables_it_has_no_row_for() {
+    // `--to poe` noted them; the DH targets dropped a finger silently.
+    let dir = std::env::temp_dir().join(format!("fkin-off-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("arm.urdf");
+    let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="arm"><link name="base"/><link name="l1"/><link name="l2"/><link name="finger"/>
+            <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>{limit}</joint>
+            <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/>{limit}</joint>
+            <joint name="f" type="prismatic"><parent link="l1"/><child link="finger"/><origin xyz="0 0.1 0"/><axis xyz="1 0 0"/>{limit}</joint></robot>"#
+        ),
+    )
+    .unwrap();
+    for to in ["dh", "mdh"] {
+        let (code, _, err) = fkin(&["convert", urdf.to_str().unwrap(), "--to", to, "--tip", "l2"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            err.contains("off the chain from 'base' to 'l2', so without a row: f; the table's variables are j1, j2"),
+            "{to}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_last_joint_no_dh_row_can_hold_suggests_no_table_after_it() {
+    // mr-3r's helical q3 is its last joint: "--base link3" then named an
+    // empty chain.
+    let poe = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/mr-3r.toml");
+    let (code, _, err) = fkin(&["convert", poe, "--to", "dh"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("helical"), "{err}");
+    assert!(!err.contains("--base"), "{err}");
+}

@@ -643,6 +643,11 @@ fn regression_a_file_on_standard_input_is_read_once_by_the_commands_that_look_at
     let (code, out, err) = fkin_stdin(&["check", "-"], &bytes);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("robot 'all_joint_types' (-)"), "{out}");
+    // convert's positional input too ("'-' is neither a file nor a
+    // built-in robot").
+    let (code, out, err) = fkin_stdin(&["convert", "-", "--to", "urdf"], &bytes);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("<robot name=\"all_joint_types\">"), "{out}");
     let (code, out, err) = fkin_stdin(&["pose", "--urdf", "-", "--format", "json"], &bytes);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("\"robot\": \"all_joint_types\""), "{out}");
