@@ -72,6 +72,33 @@ pub struct ConfigArgs {
     pub strict: bool,
 }
 
+/// Joint values as `parse_joint_values` read them, in radians: a value
+/// written in degrees (`30deg`), or every angle with `deg`; an angle unit on
+/// a length is an error naming `what`'s value.
+pub fn in_radians(
+    model: &fkin::Model,
+    q: &mut [f64],
+    units: &[Option<bool>],
+    deg: bool,
+    what: &str,
+) -> Result<(), CliError> {
+    for (i, ((v, var), unit)) in q.iter_mut().zip(model.variables()).zip(units).enumerate() {
+        let angle = var.kind == fkin::model::VariableKind::Angle;
+        if unit.is_some() && !angle {
+            return Err(CliError(format!(
+                "{what}: value {} is '{}', which is not an angle: write its value without an \
+                 angle unit",
+                i + 1,
+                printable(&var.name)
+            )));
+        }
+        if angle && unit.unwrap_or(deg) {
+            *v = v.to_radians();
+        }
+    }
+    Ok(())
+}
+
 impl ConfigArgs {
     /// The configuration these options give for `model`: `--q` (or the zero
     /// configuration), in radians, then `--joint` settings; values outside
@@ -104,20 +131,7 @@ impl ConfigArgs {
             )));
         }
         units.resize(q.len(), None);
-        for (i, ((v, var), unit)) in q.iter_mut().zip(model.variables()).zip(&units).enumerate() {
-            let angle = var.kind == fkin::model::VariableKind::Angle;
-            if unit.is_some() && !angle {
-                return Err(CliError(format!(
-                    "--q: value {} is '{}', which is not an angle: write its value without an \
-                     angle unit",
-                    i + 1,
-                    printable(&var.name)
-                )));
-            }
-            if angle && unit.unwrap_or(self.deg) {
-                *v = v.to_radians();
-            }
-        }
+        in_radians(model, &mut q, &units, self.deg, "--q")?;
         let q = crate::cmd::set_named_values(model, q, &self.joint, self.deg)?;
         // Angles in the unit the user gave them: --deg, a value written in
         // degrees (`30deg`), or a DH file in degrees.

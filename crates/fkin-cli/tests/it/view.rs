@@ -229,6 +229,7 @@ fn malformed_q_and_bad_requests_get_4xx_json_and_the_server_keeps_answering() {
         ("/api/fk?q=%zz", 400, "percent-encoding"),
         ("/api/fk?q=%ff%fe", 400, "percent-encoding"),
         ("/api/fk?q=0,0,0,0,0,0&frame=nope", 400, "no frame 'nope'"),
+        ("/api/fk?q=0,0,0,0,0,0&frame=", 400, "frame= is empty"),
         ("/api/fk?x=1", 400, "unknown parameter"),
         (&long, 414, "too long"),
         ("/api/nothing", 404, "not found"),
@@ -243,6 +244,10 @@ fn malformed_q_and_bad_requests_get_4xx_json_and_the_server_keeps_answering() {
         // The API has no command-line options to suggest.
         assert!(!msg.contains("--deg"), "{target}: {msg}");
     }
+    // An angle unit, as `fkin pose --q` takes it (it was "not a number").
+    let (status, fk) = v.json("/api/fk?q=90deg,0,0,0,0,0");
+    assert_eq!(status, 200, "{fk}");
+    assert_eq!(fk["q"][0], std::f64::consts::FRAC_PI_2);
     // Percent-encoded commas separate values; q is read as `fkin pose --q` reads it.
     let (status, fk) = v.json("/api/fk?q=0.1%2C-0.5%2C0.8%2C0.2,0.4,-0.3");
     assert_eq!(status, 200, "{fk}");

@@ -222,10 +222,19 @@ impl State {
             *slot = Some(v);
         }
         let model = &self.model;
-        let q = match q_text {
+        // As `fkin pose --q` reads it: a value may carry its angle unit
+        // (`90deg`; it was "not a number" here).
+        let mut units = Vec::new();
+        let mut q = match q_text {
             None => self.initial.clone(),
-            Some(t) => match crate::cmd::parse_values(&t, "q") {
-                Ok(q) => q,
+            Some(t) => match crate::cmd::parse_joint_values(&t, "q") {
+                Ok(q) => q
+                    .into_iter()
+                    .map(|(v, unit)| {
+                        units.push(unit);
+                        v
+                    })
+                    .collect(),
                 // The command line's hint names --deg, which the API has not.
                 Err(CliError(e)) => match e.split_once("; write plain numbers") {
                     Some((what, _)) => {
@@ -249,8 +258,20 @@ impl State {
                 ),
             );
         }
+        units.resize(q.len(), None);
+        if let Err(CliError(e)) = crate::source::in_radians(model, &mut q, &units, false, "q") {
+            return Reply::error(400, e);
+        }
         let selected = match frame.as_deref() {
-            None | Some("") => model.end_effector(),
+            None => model.end_effector(),
+            Some("") => {
+                return Reply::error(
+                    400,
+                    "frame= is empty: give a frame's name, or leave frame out for the end \
+                     effector"
+                        .to_string(),
+                )
+            }
             Some(name) => match crate::cmd::lookup_frame(model, &self.robot_name, name) {
                 Ok(f) => f,
                 Err(CliError(e)) => return Reply::error(400, e),
