@@ -1209,7 +1209,7 @@ fn singular_values(values: &[f64], n: usize, part: Part) -> ([f64; 6], usize) {
     for (o, v) in out.iter_mut().zip(&vecs) {
         let big = v.iter().fold(0.0f64, |acc, x| acc.max(x.abs()));
         *o = if big > 0.0 && big.is_finite() {
-            big * v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt() * scale
+            big * v.iter().map(|x| (x / big).powi(2)).sum::<f64>().sqrt() * scale
         } else {
             big * scale
         };

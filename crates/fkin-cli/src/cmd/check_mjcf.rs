@@ -394,8 +394,7 @@ pub fn to_urdf(m: &Mjcf) -> Result<String, CliError> {
     }
     lost.push("geoms, meshes, inertia and actuators are not written (kinematics only)".into());
     // Each link under its parent body, as the file nests them.
-    let text = fkin::urdf::writer::document_from_model_in_tree(&m.model, &m.body_tree())
-        .and_then(|doc| fkin::urdf::writer::to_urdf(&doc))
+    let text = fkin::urdf::writer::model_to_urdf_in_tree(&m.model, &m.body_tree())
         .map_err(|e| CliError(format!("{}: {e}", printable(&m.name))))?;
     warnln!(
         "fkin: URDF cannot hold all of MJCF model '{}':",

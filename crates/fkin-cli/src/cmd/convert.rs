@@ -245,8 +245,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                         None if robot.model.ends_at_last_frame() => serial_tree(&robot.model),
                         None => Default::default(),
                     };
-                    fkin::urdf::writer::document_from_model_in_tree(&robot.model, &tree)
-                        .and_then(|doc| fkin::urdf::writer::to_urdf(&doc))
+                    fkin::urdf::writer::model_to_urdf_in_tree(&robot.model, &tree)
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }
             };

@@ -613,8 +613,7 @@ fn a_urdf_written_from_sdformat_or_a_table_hangs_each_joint_from_its_parent_link
         } else {
             vec!["pose", "--robot", input]
         };
-        let dir = std::env::temp_dir().join(format!("fkin-tree-{}-{n}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::inputs::scratch(&format!("tree-{n}"));
         let file = dir.join("out.urdf");
         std::fs::write(&file, &xml).unwrap();
         let (_, want, _) = fkin(&[&source[..], &["--all", "--q", &q, "--format", "json"]].concat());
@@ -662,8 +661,7 @@ fn a_urdf_written_from_sdformat_or_a_table_hangs_each_joint_from_its_parent_link
 #[test]
 fn a_product_of_exponentials_of_no_moving_joint_is_refused_not_written() {
     // It wrote a file that `--poe` then refused ("no [[joint]] screws").
-    let dir = std::env::temp_dir().join(format!("fkin-fixed-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::inputs::scratch("fixed");
     let urdf = dir.join("fixed.urdf");
     std::fs::write(
         &urdf,
@@ -687,8 +685,7 @@ fn a_product_of_exponentials_of_no_moving_joint_is_refused_not_written() {
 #[test]
 fn a_dh_table_of_part_of_a_robot_names_the_variables_it_has_no_row_for() {
     // `--to poe` noted them; the DH targets dropped a finger silently.
-    let dir = std::env::temp_dir().join(format!("fkin-off-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::inputs::scratch("off");
     let urdf = dir.join("arm.urdf");
     let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
     std::fs::write(

@@ -804,3 +804,15 @@ fn in_frame_order(joints: &mut Vec<Joint>, keys: &[(usize, Option<usize>)]) {
 pub fn model_to_urdf(model: &Model) -> Result<String, WriteError> {
     to_urdf(&document_from_model(model)?)
 }
+
+/// The URDF XML of a model with its links in a source file's tree (see
+/// [`document_from_model_in_tree`]).
+///
+/// # Errors
+/// As [`model_to_urdf`].
+pub fn model_to_urdf_in_tree(
+    model: &Model,
+    link_parent: &std::collections::HashMap<String, String>,
+) -> Result<String, WriteError> {
+    to_urdf(&document_from_model_in_tree(model, link_parent)?)
+}

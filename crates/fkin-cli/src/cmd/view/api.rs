@@ -224,17 +224,10 @@ impl State {
         let model = &self.model;
         // As `fkin pose --q` reads it: a value may carry its angle unit
         // (`90deg`; it was "not a number" here).
-        let mut units = Vec::new();
-        let mut q = match q_text {
-            None => self.initial.clone(),
+        let (mut q, mut units): (Vec<f64>, Vec<Option<bool>>) = match q_text {
+            None => (self.initial.clone(), Vec::new()),
             Some(t) => match crate::cmd::parse_joint_values(&t, "q") {
-                Ok(q) => q
-                    .into_iter()
-                    .map(|(v, unit)| {
-                        units.push(unit);
-                        v
-                    })
-                    .collect(),
+                Ok(q) => q.into_iter().unzip(),
                 // The command line's hint names --deg, which the API has not.
                 Err(CliError(e)) => match e.split_once("; write plain numbers") {
                     Some((what, _)) => {
