@@ -1242,26 +1242,30 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
         csv.push('\n');
     }
     let o = &s.observability;
+    // Said in both formats: the JSON gave a condition number alone.
+    let unidentified = (!s.workspace_variance.is_finite()).then(|| {
+        let values = if a.full_pose { 6 } else { 3 };
+        format!(
+            "these poses cannot identify them all: a campaign needs more than {} {}",
+            s.rank / values,
+            if a.full_pose {
+                "full poses"
+            } else {
+                "positions"
+            }
+        )
+    });
     let report = match a.format {
         Format::Text => {
-            let quality = if s.workspace_variance.is_finite() {
+            let quality = if let Some(why) = &unidentified {
+                why.clone()
+            } else {
                 format!(
                     "condition number {}, O1 {}, predicted position σ over the workspace {} × the \
                      measurement σ",
                     fkin::dh::people_number(o.condition, 2),
                     fkin::dh::people_number(o.o1, 4),
                     fkin::dh::people_number(s.workspace_variance.sqrt(), 4)
-                )
-            } else {
-                let values = if a.full_pose { 6 } else { 3 };
-                format!(
-                    "these poses cannot identify them all: a campaign needs more than {} {}",
-                    s.rank / values,
-                    if a.full_pose {
-                        "full poses"
-                    } else {
-                        "positions"
-                    }
                 )
             };
             format!(
@@ -1297,6 +1301,7 @@ fn select(a: &SelectArgs, out: &mut impl Write) -> CliResult {
                 "condition_number": num(o.condition),
                 "o1": num(o.o1),
                 "workspace_sigma_per_measurement_sigma": num(s.workspace_variance.sqrt()),
+                "warning": unidentified,
             }))?;
             t.push('\n');
             t

@@ -1324,6 +1324,33 @@ fn select_as_json_is_one_document_holding_the_chosen_poses() {
     );
     assert_eq!(v["joints"].as_array().unwrap().len(), 6, "{v}");
     assert_eq!(v["chosen"].as_array().unwrap().len(), 5, "{v}");
+    // 15 position values cannot identify 20-odd parameters: no condition
+    // number, and the text's warning (the JSON gave a good-looking one).
+    assert!(v["condition_number"].is_null(), "{v}");
+    assert!(
+        v["warning"]
+            .as_str()
+            .is_some_and(|w| w.contains("cannot identify them all")),
+        "{v}"
+    );
+    let (code, out, err) = fkin(&[
+        "calibrate",
+        "select",
+        "--robot",
+        "ur5",
+        "--random",
+        "60",
+        "--select",
+        "20",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        v["condition_number"].as_f64().is_some_and(|c| c > 1.0) && v["warning"].is_null(),
+        "{v}"
+    );
     // The text report is followed by the CSV, as before.
     let (code, out, err) = fkin(&[
         "calibrate",

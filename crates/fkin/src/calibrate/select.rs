@@ -156,9 +156,13 @@ pub fn select_next_poses(
             unit.column_mut(c).scale_mut(1.0 / nrm);
         }
     }
-    let sv: Vec<f64> = super::checked_svd(unit, false, false)
+    let mut sv: Vec<f64> = super::checked_svd(unit, false, false)
         .map(|s| s.singular_values.iter().copied().collect())
         .unwrap_or_default();
+    // Fewer rows than parameters: the SVD gives one value a row, and the
+    // others are 0 (a rank of at most the rows). Left out, the few values
+    // there are looked well conditioned.
+    sv.resize(sv.len().max(r), 0.0);
     let info = stacked.transpose() * &stacked;
     // The rows are divided by σ (Problem::eval), W's are not: divide by σ²
     // for the variance per unit measurement variance. A campaign that

@@ -665,6 +665,27 @@ fn next_poses_complete_a_campaign_better_than_random_ones() {
 }
 
 #[test]
+fn too_few_poses_are_not_reported_well_conditioned() {
+    // Two positions are 6 rows for more than 20 parameters: the condition
+    // number of so few rows' singular values alone looked fine (and the
+    // JSON report gave it without the text's "cannot identify them all").
+    let chain = model("ur5", ModelKind::Poe);
+    let cand = calibrate::random_configurations(&chain, 50, 3);
+    let options = Options::default();
+    let s = calibrate::select_poses(&chain, &cand, 2, false, &options).unwrap();
+    assert!(s.rank > 6, "rank {}", s.rank);
+    assert!(s.workspace_variance.is_infinite());
+    assert!(
+        s.observability.condition.is_infinite() && s.observability.o3 == 0.0,
+        "{:?}",
+        s.observability
+    );
+    // Enough poses: finite again.
+    let s = calibrate::select_poses(&chain, &cand, 12, false, &options).unwrap();
+    assert!(s.observability.condition.is_finite() && s.workspace_variance.is_finite());
+}
+
+#[test]
 fn a_wrist_seen_from_its_centre_is_held_not_fitted_to_noise() {
     // The toolbox's Puma ends at the wrist centre, where the last three
     // axes meet: positions there do not see the wrist. The exact robot with
