@@ -862,20 +862,33 @@ fn text_report(
             lines.join(", ")
         ));
     }
+    // A base that the registration moved is not at its nominal value: its
+    // correction is printed, as the JSON report gives it.
+    let moved = |p: &fkin::calibrate::ParamReport| {
+        (p.correction != 0.0).then(|| {
+            format!(
+                " (correction {})",
+                value_with_unit(p.correction, p.param.kind)
+            )
+        })
+    };
     s.push_str(&format!(
-        "rank: {} of {} parameters identified; held at nominal:\n",
+        "rank: {} of {} parameters identified; not fitted (held at nominal, unless a correction is shown):\n",
         c.rank,
         c.params.len(),
     ));
     for p in &c.params {
+        let shown = moved(p).unwrap_or_default();
         match &p.status {
             Status::Free => {}
-            Status::Unobservable(why) => {
-                s.push_str(&format!("  {:<22} unobservable: {why}\n", p.param.name))
-            }
-            Status::Redundant { reason, .. } => {
-                s.push_str(&format!("  {:<22} redundant: {reason}\n", p.param.name))
-            }
+            Status::Unobservable(why) => s.push_str(&format!(
+                "  {:<22} unobservable: {why}{shown}\n",
+                p.param.name
+            )),
+            Status::Redundant { reason, .. } => s.push_str(&format!(
+                "  {:<22} redundant: {reason}{shown}\n",
+                p.param.name
+            )),
         }
     }
     s.push_str("identified parameters (correction ± 1σ):\n");

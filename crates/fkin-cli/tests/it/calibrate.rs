@@ -940,7 +940,10 @@ fn a_parameter_held_only_at_the_fitted_geometry_is_held_at_nominal() {
     let (code, out, err) = fkin(&args);
     assert_eq!(code, 0, "{err}");
     assert!(
-        out.contains("held at nominal:") && !out.contains("held at a correction"),
+        out.contains("not fitted (held at nominal")
+            && !out
+                .lines()
+                .any(|l| l.contains("redundant:") && l.contains("(correction ")),
         "{out}"
     );
 }
@@ -1177,6 +1180,59 @@ fn outliers_the_fit_weighted_down_do_not_make_it_look_wrong() {
         "--least-squares",
     ]);
     assert!(err.contains("still misses the measurements"), "{err}");
+}
+
+#[test]
+fn a_product_of_exponentials_base_moved_by_the_registration_shows_its_correction() {
+    // The screws carry the base, so its parameters are not fitted; but the
+    // registration moved it: the text listed them "held at nominal" while
+    // the JSON gave their nonzero corrections.
+    let d = dir("poe-base");
+    let csv = d.join("m.csv").to_str().unwrap().to_string();
+    let (code, _, err) = fkin(&[
+        "calibrate",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--poses",
+        "30",
+        "-o",
+        &csv,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let args = [
+        "calibrate",
+        "--robot",
+        "ur5",
+        "--model",
+        "poe",
+        "--measurements",
+        &csv,
+    ];
+    let v = json_report(&args);
+    let base: Vec<&serde_json::Value> = v["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["name"].as_str().unwrap().starts_with("base "))
+        .collect();
+    assert!(
+        base.iter()
+            .any(|p| p["status"] == "redundant" && p["correction"].as_f64() != Some(0.0)),
+        "{base:?}"
+    );
+    let (code, out, err) = fkin(&args);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out
+        .lines()
+        .filter(|l| l.trim_start().starts_with("base ") && l.contains("redundant:"))
+        .collect();
+    assert!(!lines.is_empty(), "{out}");
+    for (l, p) in lines.iter().zip(&base) {
+        let shown = p["correction"].as_f64().unwrap() != 0.0;
+        assert_eq!(l.contains("(correction "), shown, "{l}\n{p}");
+        assert!(l.contains("initial registration"), "{l}");
+    }
 }
 
 #[test]

@@ -884,7 +884,7 @@ fn identifiability(
                     }
                 ),
                 (ModelKind::Poe, ParamGroup::Base) => {
-                    "the screws and home pose are identified in the measurement frame, so they carry the base".to_string()
+                    "not fitted: the screws and home pose are identified in the measurement frame, so they carry the base; its correction is the initial registration's".to_string()
                 }
                 (ModelKind::Poe, ParamGroup::Offset(_)) => {
                     "a zero offset in the product of exponentials only turns the later screws and the home pose, which are identified".to_string()
