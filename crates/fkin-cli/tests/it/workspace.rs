@@ -296,6 +296,33 @@ fn huge_positions_and_voxels_exit_2_before_sampling() {
 }
 
 #[test]
+fn the_voxel_a_too_coarse_voxel_s_error_suggests_is_not_coarse_itself() {
+    let (code, _, err) = fkin(&["workspace", "--robot", "puma560", "--voxel", "5", "-q"]);
+    assert_eq!(code, 2, "{err}");
+    let suggested = err
+        .split("e.g. ")
+        .nth(1)
+        .and_then(|r| r.split(" m").next())
+        .unwrap_or_else(|| panic!("{err}"));
+    // A tenth of the reach (0.5 m for the Puma) was then warned as coarse.
+    let (code, _, err) = fkin(&[
+        "workspace",
+        "--robot",
+        "puma560",
+        "--voxel",
+        suggested,
+        "--samples",
+        "2e4",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("is coarse against"),
+        "--voxel {suggested}: {err}"
+    );
+}
+
+#[test]
 fn huge_dh_lengths_exit_2() {
     for (a, want) in [
         ("1e308", "check the units"),

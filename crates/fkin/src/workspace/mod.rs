@@ -181,8 +181,8 @@ pub enum WorkspaceError {
     /// A voxel larger than the whole reach.
     #[error(
         "a voxel of {} m is larger than the reach ({reach:.4} m): the volume would be \
-         meaningless; use a voxel smaller than the reach, e.g. {max_voxel} m (a tenth of it or \
-         finer for a volume worth reading)",
+         meaningless; use a voxel of a few hundredths of the workspace across, e.g. {max_voxel} \
+         m, or leave the voxel out for the default",
         math::short_number(*voxel)
     )]
     VoxelTooCoarse {
@@ -190,7 +190,9 @@ pub enum WorkspaceError {
         voxel: f64,
         /// The reach bound: the coarsest voxel allowed.
         reach: f64,
-        /// A round voxel below the reach, to suggest.
+        /// A round voxel to suggest: the workspace's diameter bound over
+        /// [`DEFAULT_VOXELS_ACROSS`], which no coarse-voxel warning follows
+        /// (a tenth of the reach did).
         max_voxel: f64,
     },
     /// The dexterity voxel is not a whole multiple of the voxel.
@@ -1084,23 +1086,6 @@ struct Plan {
     dex: Option<Lattice>,
 }
 
-/// The largest 1, 2 or 5 × 10ᵏ that is at most `x` (for `x` > 0), so that
-/// the value an error suggests is one the check accepts.
-fn nice_at_most(x: f64) -> f64 {
-    let base = 10f64.powf(x.log10().floor());
-    let nice = [5.0, 2.0, 1.0]
-        .into_iter()
-        .map(|m| m * base)
-        .find(|&v| v <= x)
-        .unwrap_or(base / 2.0);
-    // `powf` may round 10ᵏ up past `x` itself.
-    if nice <= x {
-        nice
-    } else {
-        nice / 2.0
-    }
-}
-
 /// The finest voxel whose lattice over `bound` has at most `max` cells.
 fn finest_voxel(bound: f64, max: u64) -> f64 {
     let mut v = round_length(2.0 * bound / (max as f64).cbrt());
@@ -1132,7 +1117,7 @@ fn plan(model: &Model, spec: &WorkspaceSpec) -> Result<Plan, WorkspaceError> {
         return Err(WorkspaceError::VoxelTooCoarse {
             voxel: spec.voxel,
             reach: bound,
-            max_voxel: nice_at_most(bound),
+            max_voxel: round_length(2.0 * bound / DEFAULT_VOXELS_ACROSS),
         });
     }
     let lattice =
@@ -1779,7 +1764,18 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
         Some((tolerance, true)) => tolerance.max(SETTLED_CHANGE),
         _ => SETTLED_CHANGE,
     };
-    if per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > settled_change) {
+    // Voxels full enough to tell, and next to none interior: a set with no
+    // thickness (a tilted planar arm, a point that keeps its distance from
+    // a joint), whose "volume" is the voxel's. Its volume then never
+    // settles (it is the set's area times the voxel, and voxels at its
+    // rarely reached edges keep adding to it), so more samples are not
+    // advised: the warning below says to read no volume.
+    let (voxels, interior) = (ws.voxels.count(), ws.voxels.interior_count());
+    let thin = ws.plane.is_none()
+        && voxels >= THIN_MIN_VOXELS
+        && per_voxel >= SETTLED_PER_VOXEL
+        && (interior as f64) < THIN_INTERIOR * voxels as f64;
+    if !thin && (per_voxel < SETTLED_PER_VOXEL || change.is_none_or(|c| c > settled_change)) {
         let change = change.unwrap_or(f64::NAN);
         let dims = if ws.plane.is_some() { 2.0 } else { 3.0 };
         // While most voxels have few samples, the volume grows because
@@ -1805,15 +1801,7 @@ pub fn warnings(model: &Model, frame: FrameId, ws: &Workspace) -> Vec<WorkspaceW
             }),
         });
     }
-    // Settled, so a solid's voxels would be filled: a set with next to no
-    // interior voxels has no thickness (a tilted planar arm, a point that
-    // keeps its distance from a joint), and its "volume" is the voxel's.
-    let (voxels, interior) = (ws.voxels.count(), ws.voxels.interior_count());
-    if ws.plane.is_none()
-        && voxels >= THIN_MIN_VOXELS
-        && per_voxel >= SETTLED_PER_VOXEL
-        && (interior as f64) < THIN_INTERIOR * voxels as f64
-    {
+    if thin {
         let box_volume = ext.iter().product::<f64>();
         out.push(WorkspaceWarning::Thin {
             voxels,

@@ -781,6 +781,15 @@ fn a_surface_that_is_no_coordinate_plane_is_warned_about_and_a_solid_is_not() {
     let ws = analyse(&puma, &spec, &|_| {}).unwrap();
     let (_, _, flat) = thin(&ws).expect("warned");
     assert!(!flat);
+    // Its volume never settles: more samples are not advised beside "read
+    // no volume" (it said "use --samples 8e6" first).
+    assert!(
+        !ws.warnings
+            .iter()
+            .any(|w| matches!(w, WorkspaceWarning::NotSettled { .. })),
+        "{:?}",
+        ws.warnings
+    );
     // The Puma's own workspace is a solid.
     let mut spec = WorkspaceSpec::new(&puma).unwrap();
     spec.samples = 500_000;
