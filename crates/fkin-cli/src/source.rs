@@ -193,16 +193,7 @@ impl ConfigArgs {
         // Angles of joints without limits that read like degrees (read in
         // radians without --deg, whatever unit the robot's file uses).
         if !self.deg && (self.q.is_some() || !self.joint.is_empty()) {
-            let odd: Vec<String> = vars
-                .iter()
-                .zip(&q)
-                .filter(|(v, x)| {
-                    v.kind == fkin::model::VariableKind::Angle
-                        && !(v.lower.is_finite() && v.upper.is_finite())
-                        && x.abs() > std::f64::consts::TAU
-                })
-                .map(|(v, x)| format!("{} = {}", printable(&v.name), people_number(*x, 6)))
-                .collect();
+            let odd = beyond_full_turn(vars, &q, |_| true);
             if !odd.is_empty() {
                 warnln!(
                     "fkin: warning: {} rad {} more than a full turn (no limits to check against); \
@@ -839,4 +830,25 @@ pub fn read_urdf_with(
         *guard = map;
     }
     Ok((text, urdf))
+}
+
+/// `name = value` of each angle without limits beyond a full turn, of the
+/// entries `bare` says were given without a unit: values that read like
+/// degrees taken as radians (`fkin pose`, the viewer's `/api/fk`).
+pub(crate) fn beyond_full_turn(
+    vars: &[fkin::model::Variable],
+    q: &[f64],
+    bare: impl Fn(usize) -> bool,
+) -> Vec<String> {
+    vars.iter()
+        .zip(q)
+        .enumerate()
+        .filter(|(i, (v, x))| {
+            bare(*i)
+                && v.kind == fkin::model::VariableKind::Angle
+                && !(v.lower.is_finite() && v.upper.is_finite())
+                && x.abs() > std::f64::consts::TAU
+        })
+        .map(|(_, (v, x))| format!("{} = {}", printable(&v.name), people_number(*x, 6)))
+        .collect()
 }

@@ -248,6 +248,22 @@ fn malformed_q_and_bad_requests_get_4xx_json_and_the_server_keeps_answering() {
     let (status, fk) = v.json("/api/fk?q=90deg,0,0,0,0,0");
     assert_eq!(status, 200, "{fk}");
     assert_eq!(fk["q"][0], std::f64::consts::FRAC_PI_2);
+    assert_eq!(fk["warnings"], serde_json::json!([]), "{fk}");
+    // A bare 90 on a joint without limits reads like degrees, as `fkin
+    // pose` warns of it; with its unit it is meant.
+    let (status, fk) = v.json("/api/fk?q=90,0,0,0,0,0");
+    assert_eq!(status, 200, "{fk}");
+    let said = fk["warnings"].to_string();
+    assert!(
+        said.contains("q1 = 90 rad is more than a full turn"),
+        "{said}"
+    );
+    assert!(
+        said.contains("(90deg)") && !said.contains("--deg"),
+        "{said}"
+    );
+    let (_, fk) = v.json("/api/fk?q=90rad,0,0,0,0,0");
+    assert_eq!(fk["warnings"], serde_json::json!([]), "{fk}");
     // Percent-encoded commas separate values; q is read as `fkin pose --q` reads it.
     let (status, fk) = v.json("/api/fk?q=0.1%2C-0.5%2C0.8%2C0.2,0.4,-0.3");
     assert_eq!(status, 200, "{fk}");

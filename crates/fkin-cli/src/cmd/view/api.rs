@@ -252,6 +252,9 @@ impl State {
             );
         }
         units.resize(q.len(), None);
+        // As `fkin pose` warns: a bare angle without limits past a full
+        // turn reads like degrees taken as radians.
+        let odd = crate::source::beyond_full_turn(model.variables(), &q, |i| units[i].is_none());
         if let Err(CliError(e)) = crate::source::in_radians(model, &mut q, &units, false, "q") {
             return Reply::error(400, e);
         }
@@ -298,6 +301,19 @@ impl State {
                     )
                 }),
         );
+        if !odd.is_empty() {
+            warnings.push(format!(
+                "{} rad {} more than a full turn (no limits to check against); if {} degrees, \
+                 write them with their unit (90deg)",
+                odd.join(", "),
+                if odd.len() == 1 { "is" } else { "are" },
+                if odd.len() == 1 {
+                    "it is in"
+                } else {
+                    "they are in"
+                }
+            ));
+        }
         let frames: Vec<Vec<f64>> = self
             .scene
             .frames
