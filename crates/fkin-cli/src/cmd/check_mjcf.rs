@@ -316,6 +316,68 @@ pub fn run(file: &Path, quiet: bool, json_out: bool, out: &mut impl Write) -> Cl
     Ok(())
 }
 
+/// The links of a written URDF that are not a frame of the same name:
+/// frames renamed because an earlier frame has their name (a site named
+/// like a body), and links added between a body's joints. Read back from
+/// the text, so that the list is what the file holds.
+fn renamed_links(model: &fkin::Model, text: &str) -> Vec<String> {
+    let Ok(doc) = fkin::urdf::parse(text, "converted") else {
+        return Vec::new();
+    };
+    let mut seen = std::collections::HashSet::new();
+    let frames: Vec<&str> = model
+        .frames()
+        .iter()
+        .filter(|f| {
+            matches!(
+                f.kind,
+                fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+            )
+        })
+        .map(|f| f.name.as_str())
+        .collect();
+    // The second of two frames of one name is the one renamed.
+    let renamed: Vec<&str> = frames
+        .iter()
+        .filter(|n| !seen.insert(**n))
+        .copied()
+        .collect();
+    let names: std::collections::HashSet<&str> = frames.iter().copied().collect();
+    let added: Vec<&str> = doc
+        .document
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|n| !names.contains(n))
+        .collect();
+    let mut out = Vec::new();
+    if !renamed.is_empty() {
+        let fresh: Vec<&str> = added
+            .iter()
+            .copied()
+            .filter(|n| renamed.iter().any(|r| n.starts_with(&format!("{r}_frame"))))
+            .collect();
+        out.push(format!(
+            "frames named like an earlier one (a site named like a body) are links of new names: \
+             {} (as {})",
+            renamed.join(", "),
+            fresh.join(", ")
+        ));
+    }
+    let helpers: Vec<&str> = added
+        .iter()
+        .copied()
+        .filter(|n| !renamed.iter().any(|r| n.starts_with(&format!("{r}_frame"))))
+        .collect();
+    if !helpers.is_empty() {
+        out.push(format!(
+            "links added between the joints of one body (a URDF joint moves one link): {}",
+            helpers.join(", ")
+        ));
+    }
+    out
+}
+
 /// URDF text for an MJCF robot, and what URDF cannot hold, on stderr.
 ///
 /// # Errors
@@ -396,6 +458,7 @@ pub fn to_urdf(m: &Mjcf) -> Result<String, CliError> {
     // Each link under its parent body, as the file nests them.
     let text = fkin::urdf::writer::model_to_urdf_in_tree(&m.model, &m.body_tree())
         .map_err(|e| CliError(format!("{}: {e}", printable(&m.name))))?;
+    lost.extend(renamed_links(&m.model, &text));
     warnln!(
         "fkin: URDF cannot hold all of MJCF model '{}':",
         printable(&m.name)

@@ -184,7 +184,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
             )));
         }
     }
-    let format = output_format(args);
+    // The extension's warning waits for the conversion: a conversion that
+    // fails writes no file for its name to be wrong about.
+    let (format, extension_warning) = output_format(args);
     let robot_args = robot_args(args)?;
     let pending = match &args.output {
         Some(path) => {
@@ -249,8 +251,25 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }
             };
+            if robot.mjcf.is_some() || !(robot.urdf.is_some() && !robot_args.floating_base) {
+                let open = fkin::urdf::writer::unlimited_prismatic(&robot.model);
+                if !open.is_empty() {
+                    warnln!(
+                        "fkin: note: prismatic joint{} {} {} no limits: written with ±{:e} m there, \
+                         since a URDF prismatic joint needs a <limit>; give the real travel in \
+                         the URDF",
+                        if open.len() == 1 { "" } else { "s" },
+                        open.iter().map(|n| format!("'{n}'")).collect::<Vec<_>>().join(", "),
+                        if open.len() == 1 { "has" } else { "have" },
+                        fkin::urdf::writer::NO_LIMIT
+                    );
+                }
+            }
             buf.extend_from_slice(text.as_bytes());
         }
+    }
+    if let Some(w) = extension_warning {
+        warnln!("{w}");
     }
     match pending {
         Some(p) => p.write(&buf, out)?,
@@ -263,7 +282,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
 /// that `--dh` or `--poe` reads, `.json`), else the text table. An extension
 /// that names another format than the one written gets a warning: the file
 /// would not read back as its name says.
-fn output_format(args: &Args) -> Format {
+fn output_format(args: &Args) -> (Format, Option<String>) {
     let ext = args
         .output
         .as_ref()
@@ -277,7 +296,7 @@ fn output_format(args: &Args) -> Format {
     };
     let format = args.format.or(by_ext).unwrap_or(Format::Text);
     let (Some(ext), Some(path)) = (ext.as_deref(), &args.output) else {
-        return format;
+        return (format, None);
     };
     // What is written, whether the extension says it, and the one that would.
     let (written, fits, wanted) = match (args.to, format) {
@@ -290,19 +309,19 @@ fn output_format(args: &Args) -> Format {
         (_, Format::Toml) => ("TOML", ext == "toml", "toml"),
         (_, Format::Json) => ("JSON", ext == "json", "json"),
     };
-    if !fits {
+    let warning = (!fits).then(|| {
         let also = if args.to == Target::Urdf {
             ""
         } else {
             ", or give the --format its name says"
         };
-        warnln!(
+        format!(
             "fkin: warning: -o {} gets {written}, which its extension does not say; name it \
              .{wanted}{also}",
             path.display(),
-        );
-    }
-    format
+        )
+    });
+    (format, warning)
 }
 
 fn format_name(f: Format) -> &'static str {

@@ -447,6 +447,68 @@ fn the_output_files_extension_chooses_the_format_and_a_contradiction_warns() {
         err.contains("gets TOML, which its extension does not say"),
         "{err}"
     );
+    // A conversion that fails writes nothing: no word on the name it would
+    // have had (the warning came before the error).
+    let (code, _, err) = fkin(&[
+        "convert",
+        "--robot",
+        "ur5",
+        "--to",
+        "dh",
+        "--base",
+        "nope",
+        "--format",
+        "toml",
+        "-o",
+        urdf.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!err.contains("extension"), "{err}");
+    // A slide joint without a range gets URDF's required <limit> as ±1e9 m,
+    // said (it was silent).
+    let mjcf = dir.join("slide.xml");
+    std::fs::write(
+        &mjcf,
+        "<mujoco><worldbody><body name=\"cart\"><joint name=\"rail\" type=\"slide\" \
+         axis=\"1 0 0\"/><geom size=\"0.1\"/></body></worldbody></mujoco>",
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&["convert", mjcf.to_str().unwrap(), "--to", "urdf"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("upper=\"1000000000\""), "{out}");
+    assert!(
+        err.contains("prismatic joint 'rail' has no limits: written with ±1e9 m"),
+        "{err}"
+    );
+    let (code, _, err) = fkin(&["convert", "--robot", "ur5", "--to", "urdf"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("prismatic"), "{err}");
+    // A site named like its body, and a body with two joints: the links
+    // that are no frame of the same name are listed (they were not).
+    std::fs::write(
+        &mjcf,
+        "<mujoco><worldbody><body name=\"cart\"><joint name=\"rail\" type=\"slide\" \
+         axis=\"1 0 0\" range=\"-1 1\"/><joint name=\"turn\" axis=\"0 0 1\"/>\
+         <site name=\"cart\"/><geom size=\"0.1\"/></body></worldbody></mujoco>",
+    )
+    .unwrap();
+    let (code, out, err) = fkin(&["convert", mjcf.to_str().unwrap(), "--to", "urdf"]);
+    assert_eq!(code, 0, "{err}");
+    let links: Vec<&str> = out
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("<link name=\""))
+        .filter_map(|l| l.split('"').next())
+        .collect();
+    // (`cart/rail` is the model's own frame between the two joints.)
+    let fresh: Vec<&&str> = links
+        .iter()
+        .filter(|l| l.ends_with("_frame") || l.contains("_motion"))
+        .collect();
+    assert!(!fresh.is_empty(), "{out}");
+    for l in fresh {
+        assert!(err.contains(l), "link {l} not listed:\n{err}\n{out}");
+    }
+    assert!(err.contains("a site named like a body"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -393,7 +393,20 @@ pub fn to_urdf(doc: &Document) -> Result<String, WriteError> {
 
 /// Limits written for a bounded joint whose model has none (URDF requires
 /// `<limit>` on prismatic joints).
-const NO_LIMIT: f64 = 1e9;
+pub const NO_LIMIT: f64 = 1e9;
+
+/// The prismatic joints of `model` without a limit on one side or both,
+/// which [`document_from_model`] writes with ±[`NO_LIMIT`] m there (a
+/// URDF prismatic joint must have a `<limit>`): for a note to the reader.
+pub fn unlimited_prismatic(model: &Model) -> Vec<String> {
+    model
+        .joints()
+        .iter()
+        .filter(|j| matches!(j.joint_type, JointType::Prismatic { .. }))
+        .filter(|j| !j.limits.lower.is_finite() || !j.limits.upper.is_finite())
+        .map(|j| j.name.clone())
+        .collect()
+}
 
 struct Names {
     used: HashSet<String>,
