@@ -616,9 +616,18 @@ pub fn sig(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
-    let e = v.abs().log10().floor();
+    let mut e = v.abs().log10().floor();
+    // 0.99996 rounds to 1.000, not 1.0000 (five digits): the exponent of
+    // the rounded value.
+    let decimals = |e: f64| (3.0 - e).max(0.0) as usize;
     if (-3.0..5.0).contains(&e) {
-        format!("{v:.*}", (3.0 - e).max(0.0) as usize)
+        let rounded: f64 = format!("{v:.*}", decimals(e)).parse().unwrap_or(v);
+        if rounded.abs() >= 10f64.powf(e + 1.0) {
+            e += 1.0;
+        }
+    }
+    if (-3.0..5.0).contains(&e) {
+        format!("{v:.*}", decimals(e))
     } else {
         format!("{v:.3e}")
     }
@@ -866,7 +875,7 @@ fn summary_text(
             d.spec.bins.count(),
             d.spec.bins.solid_angle(),
             d.spec.bins.resolution_deg(),
-            d.voxel
+            fkin::dh::people_number(d.voxel, 6)
         );
         // A planar workspace has an area: the dexterous share of its
         // voxels, of the area reached.
@@ -1121,7 +1130,7 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
                     "dexterous: coverage ≥ {} of {} z-axis bins in {} m voxels (estimate)",
                     d.threshold,
                     d.bins.count(),
-                    base_spec.voxel * f64::from(d.factor)
+                    fkin::dh::people_number(base_spec.voxel * f64::from(d.factor), 6)
                 )?;
             }
             let w = results.iter().map(|r| r.0.len()).max().unwrap_or(7).max(7);
@@ -1158,4 +1167,17 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         write!(out, "{text}")?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn four_significant_digits_also_when_rounding_carries() {
+        assert_eq!(super::sig(0.99996), "1.000");
+        assert_eq!(super::sig(0.12344), "0.1234");
+        assert_eq!(super::sig(9.99951), "10.00");
+        assert_eq!(super::sig(99999.6), "1.000e5");
+        assert_eq!(super::sig(-0.0099996), "-0.01000");
+        assert_eq!(super::sig(2.5), "2.500");
+    }
 }

@@ -2,6 +2,7 @@
 //! slices, the volume-convergence curve and a dexterity map on one sheet;
 //! and the overlay of several designs for `--compare`.
 
+use fkin::dh::people_number as people;
 use fkin::workspace::Workspace;
 
 use super::{colormap, Anchor, Item, Rgba, Scene, BLACK, GREY};
@@ -438,7 +439,7 @@ fn slices_panel(s: &mut Scene, ws: &Workspace) {
         format!(
             "{} m;  voxel {} m{}; x right, y up",
             trim_len(len),
-            ws.voxel,
+            people(ws.voxel, 6),
             if merge > 1 {
                 format!(", shown {merge}× merged")
             } else {
@@ -590,7 +591,7 @@ fn dexterity_panel(s: &mut Scene, ws: &Workspace) {
             "{} bins of {:.0} deg, voxel {} m, threshold {}",
             d.spec.bins.count(),
             d.spec.bins.resolution_deg(),
-            vs,
+            people(vs, 6),
             d.spec.threshold
         ),
         Anchor::Middle,
@@ -603,17 +604,24 @@ pub fn workspace_sheet(heading: &str, ws: &Workspace) -> Scene {
     s.text(SLOT_W * 1.5, 12.0, 2, heading, Anchor::Middle);
     let sub = match (&ws.plane, &ws.hull) {
         (Some(p), _) => format!(
-            "{} samples, reach {:.3}..{:.3} m, area {:.4} m² (pixel {} m)",
-            ws.samples, ws.reach[0], ws.reach[1], p.area, ws.voxel
+            "{} samples, reach {}..{} m, area {} m² (pixel {} m)",
+            ws.samples,
+            people(ws.reach[0], 4),
+            people(ws.reach[1], 4),
+            people(p.area, 4),
+            people(ws.voxel, 6)
         ),
         (None, h) => format!(
-            "{} samples, reach {:.3}..{:.3} m, voxel volume {:.4} m³ (voxel {} m){}",
+            "{} samples, reach {}..{} m, voxel volume {} m³ (voxel {} m){}",
             ws.samples,
-            ws.reach[0],
-            ws.reach[1],
-            ws.voxel_volume,
-            ws.voxel,
-            h.map_or(String::new(), |h| format!(", hull {:.4} m³", h.measure))
+            people(ws.reach[0], 4),
+            people(ws.reach[1], 4),
+            people(ws.voxel_volume, 4),
+            people(ws.voxel, 6),
+            h.map_or(String::new(), |h| format!(
+                ", hull {} m³",
+                people(h.measure, 4)
+            ))
         ),
     };
     s.text(SLOT_W * 1.5, 34.0, 1, sub, Anchor::Middle);
@@ -713,14 +721,14 @@ pub fn compare_sheet(heading: &str, designs: &[(String, &Workspace)]) -> Scene {
             stroke: None,
         });
         let measure = match &ws.plane {
-            Some(p) => format!("area {:.4} m²", p.area),
-            None => format!("volume {:.4} m³", ws.voxel_volume),
+            Some(p) => format!("area {} m²", people(p.area, 4)),
+            None => format!("volume {} m³", people(ws.voxel_volume, 4)),
         };
         s.text(
             102.0,
             yy + 1.0,
             1,
-            format!("{name}: {measure}, max reach {:.3} m", ws.reach[1]),
+            format!("{name}: {measure}, max reach {} m", people(ws.reach[1], 4)),
             Anchor::Start,
         );
     }
