@@ -223,19 +223,9 @@ fn main() -> ExitCode {
     let flushed = out.flush();
     // `name:=value` words with no xacro file to take them: most often a
     // joint value written the xacro way.
-    if result.is_ok() && !source::XACRO_ARGS_USED.load(std::sync::atomic::Ordering::Relaxed) {
-        let given: Vec<String> = source::XACRO_ARGS
-            .get()
-            .into_iter()
-            .flatten()
-            .map(|(k, v)| format!("{k}:={v}"))
-            .collect();
-        if !given.is_empty() {
-            warnln!(
-                "fkin: warning: {} ignored: no xacro file was read (a xacro argument sets a xacro \
-                 property; a joint value is --joint NAME=VALUE or --q)",
-                given.join(" ")
-            );
+    if result.is_ok() {
+        if let Some(w) = source::unused_xacro_args_warning() {
+            warnln!("{w}");
         }
     }
     match result.map(|_| flushed) {

@@ -703,6 +703,32 @@ pub static XACRO_ARGS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::O
 pub static XACRO_ARGS_USED: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
 
+/// The warning for [`XACRO_ARGS`] that no xacro file took (most often a
+/// joint value written the xacro way), once: `None` when there are none,
+/// when a xacro file used them, or when it was taken already (by `fkin
+/// check`, which counts it with the file's warnings, before `main`).
+pub fn unused_xacro_args_warning() -> Option<String> {
+    use std::sync::atomic::Ordering;
+    if XACRO_ARGS_USED.load(Ordering::Relaxed) {
+        return None;
+    }
+    let given: Vec<String> = XACRO_ARGS
+        .get()
+        .into_iter()
+        .flatten()
+        .map(|(k, v)| format!("{k}:={v}"))
+        .collect();
+    if given.is_empty() {
+        return None;
+    }
+    XACRO_ARGS_USED.store(true, Ordering::Relaxed);
+    Some(format!(
+        "fkin: warning: {} ignored: no xacro file was read (a xacro argument sets a xacro \
+         property; a joint value is --joint NAME=VALUE or --q)",
+        given.join(" ")
+    ))
+}
+
 /// The source map of the last xacro expansion read, for warnings and errors
 /// computed later from its text ([`at_xacro_source`], [`urdf_error`]).
 static LAST_MAP: std::sync::Mutex<Option<fkin::xacro::SourceMap>> = std::sync::Mutex::new(None);

@@ -137,6 +137,9 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
     let (text, urdf) = read_urdf_with(&args.file, &args.package_path, args.strict)?;
     // Printed as the file was expanded; counted with the others.
     let xacro_warnings = crate::source::last_xacro_warnings();
+    // `name:=value` words no xacro file took: counted and listed too (the
+    // summary said "0 warnings" after printing it).
+    let unused_args = crate::source::unused_xacro_args_warning();
     let file = args.file.display().to_string();
     let model = urdf
         .build(&text, &file, &ModelOptions::default())
@@ -201,7 +204,13 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
         let file_warnings = warnings.iter().map(|w| {
             json!({"line": w.location.line, "column": w.location.column, "message": w.kind.to_string()})
         });
-        let warns: Vec<_> = expansion.chain(file_warnings).collect();
+        let unused = unused_args.iter().map(|w| {
+            json!({"line": null, "column": null, "message": w.trim_start_matches("fkin: warning: ")})
+        });
+        let warns: Vec<_> = unused.chain(expansion).chain(file_warnings).collect();
+        if let Some(w) = &unused_args {
+            warnln!("{w}");
+        }
         let doc_json = json!({
             "ok": true,
             "robot": doc.name,
@@ -316,7 +325,7 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             }
         )?;
     }
-    let total = warnings.len() + xacro_warnings.len();
+    let total = warnings.len() + xacro_warnings.len() + usize::from(unused_args.is_some());
     writeln!(
         out,
         "{total} warning{}{}",
@@ -326,6 +335,9 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             k => format!(" ({k} from the xacro expansion, printed above)"),
         }
     )?;
+    if let Some(w) = &unused_args {
+        warnln!("{w}");
+    }
     for w in &warnings {
         warnln!("{w}");
     }
@@ -382,10 +394,21 @@ fn check_table(
     };
     let names: Vec<&str> = model.variables().iter().map(|v| v.name.as_str()).collect();
     let tip = model.frame_label(model.end_effector());
+    let unused_args = crate::source::unused_xacro_args_warning();
+    if let Some(w) = &unused_args {
+        warnln!("{w}");
+    }
+    let count = warnings.len() + usize::from(unused_args.is_some());
     if args.format == Format::Json {
-        let warns: Vec<_> = warnings
-            .iter()
-            .map(|w| json!({"line": w.line, "column": w.column, "message": w.message}))
+        let unused = unused_args.iter().map(|w| {
+            json!({"line": null, "column": null, "message": w.trim_start_matches("fkin: warning: ")})
+        });
+        let warns: Vec<_> = unused
+            .chain(
+                warnings
+                    .iter()
+                    .map(|w| json!({"line": w.line, "column": w.column, "message": w.message})),
+            )
             .collect();
         let doc = json!({
             "ok": true,
@@ -412,11 +435,6 @@ fn check_table(
     )?;
     writeln!(out, "{}", crate::format::q_values("q", &names))?;
     writeln!(out, "end effector: {tip}")?;
-    writeln!(
-        out,
-        "{} warning{}",
-        warnings.len(),
-        if warnings.len() == 1 { "" } else { "s" }
-    )?;
+    writeln!(out, "{count} warning{}", if count == 1 { "" } else { "s" })?;
     Ok(())
 }

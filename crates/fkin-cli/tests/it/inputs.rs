@@ -748,6 +748,23 @@ fn xacro_arguments_with_no_xacro_file_to_take_them_are_warned_about() {
         err.contains("q1:=0.5 ignored: no xacro file was read") && err.contains("--joint"),
         "{err}"
     );
+    // `fkin check` counts it with the file's warnings, once (its summary
+    // said "0 warnings" right after it).
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fkin/tests/data/urdf/two_link_arm.urdf"
+    );
+    let dh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    for file in [urdf, dh] {
+        let (code, out, err) = fkin(&["check", file, "foo:=1"]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(err.matches("foo:=1 ignored").count(), 1, "{err}");
+        assert!(!out.contains("\n0 warnings"), "{out}");
+        let (code, out, err) = fkin(&["check", "--format", "json", file, "foo:=1"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert!(v["warnings"].to_string().contains("foo:=1 ignored"), "{v}");
+    }
 }
 
 #[test]
