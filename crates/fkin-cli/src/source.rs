@@ -144,51 +144,11 @@ impl ConfigArgs {
         // A quaternion's components have no limits of their own; what
         // matters is its norm (the quaternion is normalized).
         let vars = model.variables();
-        let mut i = 0;
-        while i < vars.len() {
-            if vars[i].kind != fkin::model::VariableKind::Quaternion {
-                i += 1;
-                continue;
+        for msg in quaternion_norms(model, &q) {
+            if self.strict {
+                return Err(CliError(format!("{msg} (--strict)")));
             }
-            let joint_of = |k: usize| {
-                vars[k]
-                    .name
-                    .rsplit_once('.')
-                    .map_or(&*vars[k].name, |p| p.0)
-            };
-            let joint = joint_of(i);
-            let end = (i..vars.len())
-                .find(|&k| {
-                    vars[k].kind != fkin::model::VariableKind::Quaternion || joint_of(k) != joint
-                })
-                .unwrap_or(vars.len());
-            // As FK normalises it (scaled by the largest component: the sum
-            // of squares of 1e300 components overflows, of 1e-300 ones
-            // underflows to 0); the order of the components does not matter.
-            let norm = match q[i..end] {
-                [w, x, y, z] => fkin::math::Quaternion { w, x, y, z }.norm(),
-                _ => q[i..end].iter().map(|x| x * x).sum::<f64>().sqrt(),
-            };
-            if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
-                let msg = format!(
-                    "the quaternion of joint '{}' has norm {}; it is normalized, so only its \
-                     direction counts",
-                    printable(joint),
-                    if (1e-4..1e6).contains(&norm) {
-                        people_number(norm, 6)
-                    } else if norm.is_infinite() {
-                        // Components near 1e308: finite, their norm is not.
-                        format!("above {:.1e}", f64::MAX)
-                    } else {
-                        format!("{norm:.3e}")
-                    }
-                );
-                if self.strict {
-                    return Err(CliError(format!("{msg} (--strict)")));
-                }
-                warnln!("fkin: warning: {msg}; give a unit quaternion");
-            }
-            i = end;
+            warnln!("fkin: warning: {msg}; give a unit quaternion");
         }
         // Angles of joints without limits that read like degrees (read in
         // radians without --deg, whatever unit the robot's file uses).
@@ -238,13 +198,7 @@ impl ConfigArgs {
             warnln!("fkin: warning: {msg}; {fix}");
         }
         for v in model.mimic_limit_violations(&q)? {
-            let angle = model.joint_id(&v.joint).is_some_and(|j| {
-                matches!(
-                    model.joints()[j.0].joint_type,
-                    fkin::model::JointType::Revolute { .. }
-                        | fkin::model::JointType::Continuous { .. }
-                )
-            });
+            let angle = turns(model, &v.joint);
             let msg = format!(
                 "mimic joint '{}' (following '{}') = {}",
                 printable(&v.joint),
@@ -266,7 +220,7 @@ impl ConfigArgs {
 
 /// `VALUE is outside its limits [LO, HI] UNIT`: angles in degrees (which
 /// carry their sign) when `degrees`, else radians; lengths in metres.
-fn outside(angle: bool, degrees: bool, value: f64, lower: f64, upper: f64) -> String {
+pub(crate) fn outside(angle: bool, degrees: bool, value: f64, lower: f64, upper: f64) -> String {
     let show = |x: f64| {
         if angle && degrees {
             format!("{}°", people_number(x.to_degrees(), 4))
@@ -877,4 +831,66 @@ pub(crate) fn beyond_full_turn(
         })
         .map(|(_, (v, x))| format!("{} = {}", printable(&v.name), people_number(*x, 6)))
         .collect()
+}
+
+/// For each quaternion of `q` whose norm is not 1: that it is normalized,
+/// so only its direction counts (`fkin pose`, the viewer's `/api/fk`).
+pub(crate) fn quaternion_norms(model: &Model, q: &[f64]) -> Vec<String> {
+    let vars = model.variables();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < vars.len() {
+        if vars[i].kind != fkin::model::VariableKind::Quaternion {
+            i += 1;
+            continue;
+        }
+        let joint_of = |k: usize| {
+            vars[k]
+                .name
+                .rsplit_once('.')
+                .map_or(&*vars[k].name, |p| p.0)
+        };
+        let joint = joint_of(i);
+        let end = (i..vars.len())
+            .find(|&k| {
+                vars[k].kind != fkin::model::VariableKind::Quaternion || joint_of(k) != joint
+            })
+            .unwrap_or(vars.len());
+        // As FK normalises it (scaled by the largest component: the sum
+        // of squares of 1e300 components overflows, of 1e-300 ones
+        // underflows to 0); the order of the components does not matter.
+        let norm = match q[i..end] {
+            [w, x, y, z] => fkin::math::Quaternion { w, x, y, z }.norm(),
+            _ => q[i..end].iter().map(|x| x * x).sum::<f64>().sqrt(),
+        };
+        if (norm - 1.0).abs() > 1e-6 && norm > 0.0 {
+            let msg = format!(
+                "the quaternion of joint '{}' has norm {}; it is normalized, so only its \
+                 direction counts",
+                printable(joint),
+                if (1e-4..1e6).contains(&norm) {
+                    people_number(norm, 6)
+                } else if norm.is_infinite() {
+                    // Components near 1e308: finite, their norm is not.
+                    format!("above {:.1e}", f64::MAX)
+                } else {
+                    format!("{norm:.3e}")
+                }
+            );
+            out.push(msg);
+        }
+        i = end;
+    }
+    out
+}
+
+/// Whether joint `name` turns (its values are angles): for the unit of a
+/// mimic joint's value.
+pub(crate) fn turns(model: &Model, name: &str) -> bool {
+    model.joint_id(name).is_some_and(|j| {
+        matches!(
+            model.joints()[j.0].joint_type,
+            fkin::model::JointType::Revolute { .. } | fkin::model::JointType::Continuous { .. }
+        )
+    })
 }

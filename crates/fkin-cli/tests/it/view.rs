@@ -301,7 +301,15 @@ fn the_page_is_served_or_the_missing_build_is_named() {
             assert_eq!(s, 200);
             assert!(js.len() > 100_000, "the bundle holds three.js");
         }
-        503 => assert!(text.contains("npm ci --prefix web"), "{text}"),
+        503 => {
+            assert!(text.contains("npm ci --prefix web"), "{text}");
+            // The page's other paths say the same (they were a 404).
+            for path in ["/index.html", "/app.js"] {
+                let (s, _, body) = v.request("GET", path);
+                assert_eq!(s, 503, "{path}");
+                assert!(String::from_utf8_lossy(&body).contains("npm ci --prefix web"));
+            }
+        }
         _ => panic!("GET / answered {status}"),
     }
 }
@@ -633,7 +641,17 @@ fn a_quaternion_is_not_limit_checked_huge_angles_stay_finite_and_a_long_path_is_
     let (status, fk) = v.json("/api/fk?q=0,0,0,0,0,0,2,0,0,0,0,0,0,0,0");
     assert_eq!(status, 200, "{fk}");
     let w = fk["warnings"].to_string();
-    assert!(!w.contains("float"), "{w}");
+    assert!(!w.contains("outside its limits [-1, 1] m"), "{w}");
+    // What `fkin pose` says of it, the API says too: its norm is not 1.
+    let (_, _, pose_err) = crate::pose::fkin(&[
+        "pose",
+        "--urdf",
+        &data("all_joint_types.urdf"),
+        "--q",
+        "0,0,0,0,0,0,2,0,0,0,0,0,0,0,0",
+    ]);
+    assert!(pose_err.contains("has norm 2"), "{pose_err}");
+    assert!(w.contains("has norm 2; it is normalized"), "{w}");
     drop(v);
     // 1e308 rad has no value in degrees: not "inf°".
     let v = Viewer::start(&["--robot", "ur5"]);

@@ -182,7 +182,9 @@ impl State {
                         ));
                         r
                     }
-                    None if path == "/" => Reply::new(
+                    // The page's own paths, when it was not built: the
+                    // same answer as `/` (they were a 404).
+                    None if !assets::BUILT && assets::PAGE.contains(&path) => Reply::new(
                         503,
                         "text/plain; charset=utf-8",
                         format!("fkin view: {}\n", assets::NOT_BUILT).into_bytes(),
@@ -289,17 +291,23 @@ impl State {
                 .unwrap_or_default()
                 .iter()
                 .map(|v| {
+                    // With its unit, as `fkin pose` says it.
+                    let angle = crate::source::turns(model, &v.joint);
                     format!(
-                        "mimic joint '{}' (following '{}') = {} is outside its own limits [{}, {}]: \
-                         move '{}' back",
+                        "mimic joint '{}' (following '{}') = {}: move '{}' back",
                         crate::format::printable(&v.joint),
                         crate::format::printable(&v.master),
-                        fkin::dh::people_number(v.value, 6),
-                        fkin::dh::people_number(v.lower, 6),
-                        fkin::dh::people_number(v.upper, 6),
+                        crate::source::outside(angle, false, v.value, v.lower, v.upper)
+                            .replace("its limits", "its own limits"),
                         crate::format::printable(&v.master),
                     )
                 }),
+        );
+        // As `fkin pose` warns: a quaternion that is not of norm 1.
+        warnings.extend(
+            crate::source::quaternion_norms(model, &q)
+                .into_iter()
+                .map(|m| format!("{m}; give a unit quaternion")),
         );
         if !odd.is_empty() {
             warnings.push(format!(

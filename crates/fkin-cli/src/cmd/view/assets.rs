@@ -7,6 +7,9 @@ pub const BUILT: bool = cfg!(fkin_web_assets);
 /// The one line that says how to build the page.
 pub const NOT_BUILT: &str = "the viewer page was not built into this binary: run `npm ci --prefix web && npm run build --prefix web` in the repository, then `cargo build` again (serving the JSON API only)";
 
+/// The paths the page is served at, built or not.
+pub const PAGE: &[&str] = &["/", "/index.html", "/app.js"];
+
 /// `(path, content type, bytes)` of each embedded file; `/` serves `index.html`.
 #[cfg(fkin_web_assets)]
 pub const FILES: &[(&str, &str, &[u8])] = &[
