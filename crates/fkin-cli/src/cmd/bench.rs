@@ -78,6 +78,59 @@ fn median_ns(runs: usize, calls: usize, what: &str, mut f: impl FnMut(usize)) ->
     (times[times.len() / 2], times[0])
 }
 
+/// The frames by kind, as `fkin pose --all` does not list them all: "13
+/// links, 12 joint frames" (Panda: 25 frames, of which `pose --all`
+/// prints the 13 links).
+fn frame_kinds(model: &fkin::Model) -> String {
+    use fkin::model::FrameKind;
+    let count = |k: FrameKind| model.frames().iter().filter(|f| f.kind == k).count();
+    [
+        (count(FrameKind::Link), "link", "links"),
+        (count(FrameKind::Joint), "joint frame", "joint frames"),
+        (
+            count(FrameKind::FixedJoint),
+            "fixed-joint frame",
+            "fixed-joint frames",
+        ),
+        (count(FrameKind::Tool), "tool frame", "tool frames"),
+    ]
+    .iter()
+    .filter(|(n, _, _)| *n > 0)
+    .map(|&(n, one, many)| crate::format::counted(n, one, many))
+    .collect::<Vec<_>>()
+    .join(", ")
+}
+
+/// Why `(median, fastest)` timings may not be worth reading: runs so short
+/// that the clock's resolution and the warm-up count, or a median far
+/// above the fastest run (a busy machine).
+fn noise(runs: usize, calls: usize, timings: &[(f64, f64)]) -> Vec<String> {
+    let mut out = Vec::new();
+    let shortest = timings
+        .iter()
+        .map(|t| t.0 * calls as f64)
+        .fold(f64::INFINITY, f64::min);
+    if shortest < 1e6 {
+        out.push(format!(
+            "each run takes {:.0} µs, too short to time well: give more --calls (10000 or more)",
+            shortest / 1e3
+        ));
+    }
+    if runs < 5 {
+        out.push(format!(
+            "{runs} timed run{} cannot show how much the timings vary: give --runs 11 or more",
+            if runs == 1 { "" } else { "s" }
+        ));
+    } else if let Some(t) = timings.iter().find(|t| t.0 > 1.5 * t.1) {
+        out.push(format!(
+            "the median run is {:.1}× the fastest: the machine is busy, so the figures vary; \
+             the fastest run is the least disturbed",
+            t.0 / t.1
+        ));
+    }
+    out
+}
+
 /// Runs `fkin bench`.
 pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     if args.format == crate::cmd::pose::Format::Json && args.batch.is_some() {
@@ -146,11 +199,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
     }
     writeln!(
         out,
-        "{}: {} joint variables, {} moving joints, {} frames",
+        "{}: {} joint variables, {} moving joints, {} frames ({})",
         crate::format::printable(&robot.name),
         model.nq(),
         model.joints().len() - 1,
-        model.frames().len()
+        model.frames().len(),
+        frame_kinds(model)
     )?;
     // The fastest run is the one least disturbed by other work on the machine.
     writeln!(
@@ -168,6 +222,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         "  (median of {} runs × {} calls, random q within limits)",
         args.runs, calls
     )?;
+    for w in noise(args.runs, calls, &[joints, frames]) {
+        warnln!("fkin: warning: {w}");
+    }
     if let (Some(n), Some(ee)) = (args.batch, ee) {
         batch(model, ee, n, args.runs, out)?;
     }
@@ -199,6 +256,14 @@ fn batch(
 ) -> CliResult {
     use fkin::batch::{Batch, BatchData, Layout};
     let n = n.max(1);
+    if n < fkin::batch::LANES {
+        warnln!(
+            "fkin: warning: --batch {n} is fewer configurations than the batch's {} lanes, so its \
+             lanes are mostly idle and it cannot run faster than the single call; give --batch \
+             4096 (the default of --batch alone)",
+            fkin::batch::LANES
+        );
+    }
     let nq = model.nq();
     let qs = fkin::random::configurations(model, n, 7).concat();
     let mut data = Data::new(model);

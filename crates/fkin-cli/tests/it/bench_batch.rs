@@ -56,7 +56,30 @@ fn bench_batch_prints_single_call_and_batch_for_the_end_effector_and_every_frame
             .and_then(|t| t.trim_end_matches(" ns").parse().ok())
             .unwrap_or_else(|| panic!("{alone}"));
         assert!(ns > 0.0 && ns.is_finite(), "{alone}");
+        // 10 calls a run, and one or two runs: said to be noise.
+        assert!(err.contains("too short to time well"), "{err}");
+        assert!(
+            err.contains("cannot show how much the timings vary"),
+            "{err}"
+        );
     }
+    // The frames are counted by kind (`pose --all` lists the links only).
+    let (code, out, err) = fkin(&["bench", "--urdf", file, "--runs", "1", "--calls", "10"]);
+    assert_eq!(code, 0, "{err}");
+    let head = out.lines().next().unwrap();
+    assert!(
+        head.contains(" links, ") && head.contains("joint frames"),
+        "{head}"
+    );
+    // Fewer configurations than lanes cannot show a batch's gain: said.
+    let (code, _, err) = fkin(&[
+        "bench", "--robot", "ur5", "--runs", "1", "--calls", "10", "--batch", "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("--batch 1 is fewer configurations than"),
+        "{err}"
+    );
     let (code, _, err) = fkin(&["bench", "--robot", "ur5", "--batch", "--frame", "nowhere"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("nowhere"), "{err}");
