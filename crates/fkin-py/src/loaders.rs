@@ -50,6 +50,20 @@ fn kind_of(path: &Path, text: &str) -> Kind {
     }
 }
 
+/// Whether some line reads as TOML (a `[table]` header or a `key =`), so
+/// that a broken table gets its TOML error with the line and column.
+fn looks_like_toml(text: &str) -> bool {
+    text.lines().map(str::trim).any(|l| {
+        l.starts_with('[')
+            || l.split_once('=').is_some_and(|(k, _)| {
+                let k = k.trim().trim_matches('"');
+                !k.is_empty()
+                    && k.chars()
+                        .all(|c| c.is_alphanumeric() || "_-.\" ".contains(c))
+            })
+    })
+}
+
 /// "MJCF" or "SDFormat" when the document's first element says so.
 fn other_xml(text: &str) -> Option<&'static str> {
     let mut rest = text.trim_start_matches('\u{feff}');
@@ -307,7 +321,7 @@ fn args_vec(args: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> 
 }
 
 /// The Python type name of `o`, for messages.
-fn type_name(o: &Bound<'_, PyAny>) -> String {
+pub(crate) fn type_name(o: &Bound<'_, PyAny>) -> String {
     o.get_type()
         .name()
         .map(|n| n.to_string())
@@ -335,17 +349,46 @@ fn dirs_vec(dirs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<PathBuf>> {
     Ok(out)
 }
 
+/// The file `fkin.<call>` reads: a str or os.PathLike. A robot's text
+/// given instead of its path (bytes, or a string of XML) is told so, not
+/// looked up as a file name.
+fn path_arg(call: &str, path: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    let contents = |what: &str| {
+        PyTypeError::new_err(format!(
+            "fkin.{call} takes a file's path (str or os.PathLike), not {what}: write the text to a \
+             file (e.g. robot.urdf) and pass its path"
+        ))
+    };
+    if path.is_instance_of::<pyo3::types::PyBytes>()
+        || path.is_instance_of::<pyo3::types::PyByteArray>()
+    {
+        return Err(contents("bytes"));
+    }
+    if let Ok(text) = path.extract::<String>() {
+        if text.trim_start().starts_with('<') {
+            return Err(contents("a robot's XML text"));
+        }
+    }
+    path.extract::<PathBuf>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "fkin.{call} takes a file's path (str or os.PathLike), got {}",
+            type_name(path)
+        ))
+    })
+}
+
 /// Loads a robot file: URDF or xacro (XML), a DH table or a product of
 /// exponentials (TOML), recognised by content.
 #[pyfunction]
 #[pyo3(signature = (path, *, package_dirs=None, floating_base=false, xacro_args=None))]
 pub(crate) fn load(
     py: Python<'_>,
-    path: PathBuf,
+    path: &Bound<'_, PyAny>,
     package_dirs: Option<Bound<'_, PyAny>>,
     floating_base: bool,
     xacro_args: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Robot> {
+    let path = path_arg("load", path)?;
     let xacro_args = args_vec(xacro_args.as_ref())?;
     let package_dirs = dirs_vec(package_dirs.as_ref())?;
     let text = read_text(py, &path)?;
@@ -391,6 +434,22 @@ pub(crate) fn load(
             Ok(robot)
         }
         Kind::Dh => {
+            // Text that is neither XML nor TOML is no robot file at all:
+            // said as `fkin check` says it, not as a DH table's TOML error.
+            if text.parse::<toml::Table>().is_err() && !looks_like_toml(&text) {
+                return Err(file_err(
+                    py,
+                    "FileError",
+                    format!(
+                        "{file}:1:1: error: not a robot file: neither XML (a URDF or xacro starts \
+                         with '<robot' or '<?xml') nor TOML (a DH table or a product of \
+                         exponentials, with [[joint]] rows)"
+                    ),
+                    &file,
+                    Some(1),
+                    Some(1),
+                ));
+            }
             // With its warnings: angle columns that look like the other unit.
             let parsed = fkin::dh::DhFile::parse(&text, &file).map_err(|e| {
                 file_err(
@@ -461,17 +520,18 @@ pub(crate) fn load(
 #[pyo3(signature = (path, *, package_dirs=None, xacro_args=None))]
 pub(crate) fn check(
     py: Python<'_>,
-    path: PathBuf,
+    path: &Bound<'_, PyAny>,
     package_dirs: Option<Bound<'_, PyAny>>,
     xacro_args: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Vec<String>> {
+    let file = path_arg("check", path)?;
     let xacro_args = args_vec(xacro_args.as_ref())?;
     let dirs = dirs_vec(package_dirs.as_ref())?;
-    let text = read_text(py, &path)?;
-    match kind_of(&path, &text) {
+    let text = read_text(py, &file)?;
+    match kind_of(&file, &text) {
         Kind::Urdf | Kind::Xacro => {
             let options = ModelOptions::default();
-            let warnings = read_urdf(py, &path, &text, &dirs, &xacro_args, &options)?.warnings;
+            let warnings = read_urdf(py, &file, &text, &dirs, &xacro_args, &options)?.warnings;
             Ok(warnings)
         }
         Kind::Dh | Kind::Poe => Ok(load(py, path, None, false, None)?.warnings),

@@ -296,7 +296,7 @@ impl Robot {
         frames: Option<&Bound<'py, PyAny>>,
         output: Output,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
@@ -353,7 +353,7 @@ impl Robot {
         columns: Columns,
         part: Option<Part>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let threads = check_threads(threads)?;
         let id = self.frame(py, frame)?;
@@ -547,7 +547,8 @@ fn is_float32(py: Python<'_>, dtype: Option<&Bound<'_, PyAny>>) -> PyResult<bool
     }
 }
 
-fn check_threads(threads: Option<i128>) -> PyResult<Threads> {
+fn check_threads(threads: Option<&Bound<'_, PyAny>>) -> PyResult<Threads> {
+    let threads = threads.map(|v| count_arg("threads", v)).transpose()?;
     match threads {
         Some(n) if n < 1 => Err(PyValueError::new_err(format!(
             "threads= must be at least 1 (None: one per core), got {n}"
@@ -558,6 +559,28 @@ fn check_threads(threads: Option<i128>) -> PyResult<Threads> {
         ))),
         t => Ok(t.map(|n| n as usize)),
     }
+}
+
+/// A Python int for `name=`, not a bool: `threads=True` read as one
+/// thread, and `random(True)` as one configuration.
+fn count_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i128> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "{name}= takes a number, not {}: {}",
+            if v.is_truthy()? { "True" } else { "False" },
+            match name {
+                "threads" =>
+                    "threads=1 for one thread, threads=None (the default) for one per core",
+                _ => "a count such as 1 or 1000",
+            }
+        )));
+    }
+    v.extract::<i128>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{name}= takes an integer, got {}",
+            crate::loaders::type_name(v)
+        ))
+    })
 }
 
 /// A count or seed given as a Python int: at least 0 (a ValueError that
@@ -821,11 +844,13 @@ impl Robot {
     fn random<'py>(
         &self,
         py: Python<'py>,
-        n: Option<i128>,
+        n: Option<&Bound<'py, PyAny>>,
         seed: i128,
     ) -> PyResult<Bound<'py, PyAny>> {
         let seed = unsigned("seed", seed)?;
         let n = n
+            .map(|v| count_arg("n", v))
+            .transpose()?
             .map(|n| {
                 unsigned("n", n).and_then(|n| {
                     usize::try_from(n)
@@ -897,7 +922,7 @@ impl Robot {
         frame: Option<&str>,
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.forward(py, q, frame, frames, Output::Pose, out, threads, dtype)
@@ -914,7 +939,7 @@ impl Robot {
         frame: Option<&str>,
         frames: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
         dtype: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.forward(py, q, frame, frames, Output::Position, out, threads, dtype)
@@ -943,7 +968,7 @@ impl Robot {
         reference: &str,
         columns: &str,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let reference = parse_reference(reference)?;
         let columns = parse_columns(columns)?;
@@ -963,7 +988,7 @@ impl Robot {
         frame: Option<&str>,
         axes: &str,
         out: Option<&Bound<'py, PyAny>>,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let part = parse_axes(axes)?;
         self.jacobians(
@@ -990,7 +1015,7 @@ impl Robot {
         voxel: Option<f64>,
         seed: i128,
         dexterity: bool,
-        threads: Option<i128>,
+        threads: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
         point: Option<&Bound<'_, PyAny>>,
         ranges: Option<&Bound<'_, PyDict>>,

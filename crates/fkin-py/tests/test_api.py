@@ -641,6 +641,23 @@ def test_shape_nan_and_name_errors() -> None:
         PUMA.fk(Q[0], "link1", frames="all")
     with pytest.raises(ValueError, match="threads="):
         PUMA.fk(Q, threads=0)
+    # A bool is a Python int, but threads=True is no thread count, nor
+    # random(True) a number of rows: both were read as 1.
+    for call in (
+        lambda: PUMA.fk(Q, threads=True),
+        lambda: PUMA.positions(Q, threads=False),
+        lambda: PUMA.jacobian(Q, threads=True),
+        lambda: PUMA.manipulability(Q, threads=True),
+        lambda: PUMA.workspace(1000, threads=True),
+    ):
+        with pytest.raises(TypeError, match="threads= takes a number, not (True|False)"):
+            call()
+    with pytest.raises(TypeError, match="n= takes a number, not True"):
+        PUMA.random(True)
+    with pytest.raises(TypeError, match="threads= takes an integer, got str"):
+        PUMA.fk(Q, threads="2")
+    some = PUMA.random(300, seed=1)
+    assert np.array_equal(PUMA.fk(some, threads=2), PUMA.fk(some, threads=None))
 
 
 def test_dh_rows_as_dicts_with_types_names_and_limits() -> None:
@@ -904,6 +921,25 @@ def test_load_names_the_format_of_empty_and_other_xml_files(tmp_path: Path) -> N
         with pytest.raises(fkin.UrdfError) as e:
             fkin.load(REPO / rel)
         assert f"fkin pose {flag}" in str(e.value), e.value
+    # Text that is neither XML nor TOML: no robot file (it was a TOML
+    # parse error of a DH table); a broken table keeps its TOML error.
+    prose = tmp_path / "notrobot.txt"
+    prose.write_text("hello world\nthis is not a robot\n")
+    with pytest.raises(fkin.FileError, match="not a robot file: neither XML"):
+        fkin.load(prose)
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[[joint]]\nalpha = \n")
+    with pytest.raises(fkin.DhFileError, match="broken.toml:2:"):
+        fkin.load(broken)
+    # A robot's text given instead of its path is told so, not looked up.
+    urdf = (REPO / "crates/fkin/tests/data/mjcf/humanoid.xml").read_bytes()
+    for call in (fkin.load, fkin.check):
+        with pytest.raises(TypeError, match="takes a file's path .* not bytes"):
+            call(urdf)
+        with pytest.raises(TypeError, match="not a robot's XML text"):
+            call('<robot name="r"><link name="a"/></robot>')
+        with pytest.raises(TypeError, match="got int"):
+            call(3)
 
 
 def test_warnings_of_a_xacro_expansion_point_into_the_source(tmp_path: Path) -> None:
