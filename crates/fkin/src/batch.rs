@@ -302,8 +302,10 @@ pub struct Batch {
 }
 
 /// Per-thread buffers of a [`Batch`] (joint values, sines, cosines and
-/// poses of one block of lane groups, slot by slot: entry `slot · groups +
-/// group`).
+/// poses of one block of lane groups, slot by slot: a pose at `slot ·
+/// groups + group`, `groups` the batch's; a value, sine or cosine at
+/// `value · g + group`, `g` the block's own groups, so that a block's
+/// values are contiguous).
 #[derive(Clone, Debug)]
 pub struct BatchData {
     world: Vec<P>,
@@ -1902,11 +1904,19 @@ fn block<F: MulAdd, T: Element>(
         cos,
     } = work;
     // Joint values, exactly as the single-call path forms them (a product
-    // and a sum, not fused); the rotating joints' come first, and their
-    // sines and cosines are taken right away.
+    // and a sum, not fused), value by value, each for the block's `groups`
+    // lane groups in a row (so that the block's values are contiguous,
+    // whatever its size); the rotating joints' come first. Their sines
+    // and cosines are taken right away, each value's steps over the groups
+    // overlapping, and its loads with the next value's arithmetic. With
+    // few groups (TALOS: 4 a block) a value is a step or two, its
+    // polynomial's latency exposed, right after loads of values whose
+    // stores have not left the store buffer: such a block takes every
+    // rotating value in one pass after the loop.
+    let one_pass = groups < 8;
     for (k, op) in b.values.iter().enumerate() {
         let (i, full) = (op.index, rows / LANES);
-        let vals = &mut values[k * gs..][..groups];
+        let vals = &mut values[k * groups..][..groups];
         for (v, c) in vals.iter_mut().zip(qs.chunks_exact(LANES * nq)) {
             let x: V = std::array::from_fn(|l| c[l * nq + i]);
             *v = add(mulk(x, op.scale), splat(op.offset));
@@ -1915,13 +1925,17 @@ fn block<F: MulAdd, T: Element>(
             let x: V = std::array::from_fn(|l| qs[lane_row(rows, full, l) * nq + i]);
             vals[full] = add(mulk(x, op.scale), splat(op.offset));
         }
-        if k < b.trig {
+        if k < b.trig && !one_pass {
             sin_cos_groups::<F>(
                 vals,
-                &mut sin[k * gs..][..groups],
-                &mut cos[k * gs..][..groups],
+                &mut sin[k * groups..][..groups],
+                &mut cos[k * groups..][..groups],
             );
         }
+    }
+    if one_pass {
+        let n = b.trig * groups;
+        sin_cos_groups::<F>(&values[..n], &mut sin[..n], &mut cos[..n]);
     }
     let lanes = Lanes {
         values,
@@ -1952,7 +1966,8 @@ struct Lanes<'a> {
     qs: &'a [f64],
     nq: usize,
     rows: usize,
-    /// Lane groups per buffer slot, and those used by this block.
+    /// Lane groups per pose slot of the buffer, and those used by this
+    /// block (also the stride of its values, sines and cosines).
     gs: usize,
     groups: usize,
 }
@@ -2085,8 +2100,8 @@ fn joint<F: MulAdd>(op: &Op, world: &mut [P], x: &Lanes<'_>) {
     if op.post.is_none() {
         match op.motion {
             LaneMotion::RotAxis(k) => {
-                let s = &x.sin[op.value * gs..][..groups];
-                let c = &x.cos[op.value * gs..][..groups];
+                let s = &x.sin[op.value * groups..][..groups];
+                let c = &x.cos[op.value * groups..][..groups];
                 return match k {
                     0 => with_pre::<F>(op, world, at, RotK::<0>(s, c)),
                     1 => with_pre::<F>(op, world, at, RotK::<1>(s, c)),
@@ -2094,7 +2109,7 @@ fn joint<F: MulAdd>(op: &Op, world: &mut [P], x: &Lanes<'_>) {
                 };
             }
             LaneMotion::TransAxis(k) if k < 3 => {
-                let d = &x.values[op.value * gs..][..groups];
+                let d = &x.values[op.value * groups..][..groups];
                 return match k {
                     0 => with_pre::<F>(op, world, at, TransK::<0>(d)),
                     1 => with_pre::<F>(op, world, at, TransK::<1>(d)),
@@ -2126,7 +2141,7 @@ impl<F: MulAdd> Step<F> for Generic<'_, '_> {
 /// `p · motion(q)` of joint `op` in lane group `g`, any joint kind.
 #[inline(always)]
 fn motion<F: MulAdd>(t: &mut P, op: &Op, g: usize, x: &Lanes<'_>) {
-    let v = op.value.wrapping_mul(x.gs).wrapping_add(g);
+    let v = op.value.wrapping_mul(x.groups).wrapping_add(g);
     let row = |l: usize| &x.qs[lane_row(x.rows, g, l) * x.nq..][..x.nq];
     match op.motion {
         LaneMotion::RotAxis(axis) => post_rot::<F>(t, axis, x.sin[v], x.cos[v]),
