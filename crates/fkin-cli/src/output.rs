@@ -211,6 +211,17 @@ impl Pending {
         w.commit(stdout)
     }
 
+    /// Writes `bytes` to the temporary file, not yet in place (see
+    /// [`Writer::ready`]).
+    ///
+    /// # Errors
+    /// I/O errors, with the destination's path.
+    pub fn ready(self, bytes: &[u8]) -> Result<Ready, CliError> {
+        let mut w = self.writer()?;
+        w.write_all(bytes).map_err(|e| w.error(e))?;
+        w.ready()
+    }
+
     /// A buffered writer into the temporary file (for streamed outputs);
     /// finish it with [`Writer::commit`].
     ///
@@ -321,6 +332,41 @@ impl Writer {
                 renamed
             }
         }
+    }
+}
+
+impl Writer {
+    /// Flushes everything written (and syncs a temporary file) without
+    /// putting the file in place: a run with several outputs readies them
+    /// all, then commits them, so that a failure on one leaves none.
+    ///
+    /// # Errors
+    /// I/O errors, with the destination's path.
+    pub fn ready(mut self) -> Result<Ready, CliError> {
+        match &mut self.sink {
+            Sink::File(w) => {
+                w.flush().map_err(|e| self.target.error(e))?;
+                w.get_ref().sync_all().map_err(|e| self.target.error(e))?;
+            }
+            Sink::Device(w) => w.flush().map_err(|e| self.target.error(e))?,
+            Sink::Buffer(_) => {}
+        }
+        Ok(Ready(self))
+    }
+}
+
+/// An output written in full ([`Writer::ready`], [`Pending::ready`]), put
+/// in place by [`Ready::commit`]; dropped, nothing is left.
+pub struct Ready(Writer);
+
+impl Ready {
+    /// Renames the temporary file over the destination (or writes the
+    /// buffer to `stdout`).
+    ///
+    /// # Errors
+    /// I/O errors, with the destination's path.
+    pub fn commit(self, stdout: &mut dyn Write) -> Result<(), CliError> {
+        self.0.commit(stdout)
     }
 }
 

@@ -137,8 +137,9 @@ fn parse_count(s: &str) -> Result<u64, String> {
 struct Outputs {
     /// Each cloud's format, destination, and its option and path as given.
     clouds: Vec<(CloudFormat, Dest, String)>,
-    png: Option<crate::output::Pending>,
-    svg: Option<crate::output::Pending>,
+    /// The pictures, with their option and path as given.
+    png: Option<(crate::output::Pending, String)>,
+    svg: Option<(crate::output::Pending, String)>,
     /// Some output is standard output: the summary goes to stderr.
     stdout_taken: bool,
     /// Warnings about the outputs (already on stderr), for the summary.
@@ -218,8 +219,8 @@ fn prepare_outputs(args: &Args) -> Result<Outputs, CliError> {
                 out.clouds
                     .push((f, dest, format!("{option} {}", path.display())));
             }
-            (None, "--png") => out.png = Some(p),
-            (None, _) => out.svg = Some(p),
+            (None, "--png") => out.png = Some((p, format!("--png {}", path.display()))),
+            (None, _) => out.svg = Some((p, format!("--svg {}", path.display()))),
         }
     }
     Ok(out)
@@ -267,9 +268,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
         warnings,
     } = outputs;
     said.extend(warnings);
-    let ws = sample_with_clouds(args, &robot.model, &spec, clouds, out)?;
+    let (ws, ready) = sample_with_clouds(args, &robot.model, &spec, clouds, out)?;
     let heading = format!("{} workspace, frame {frame_name}", robot.name);
-    write_pictures(png, svg, out, || workspace_sheet(&heading, &ws))?;
+    // Every output is written before any is put in place: a picture that
+    // cannot be written leaves no point cloud behind.
+    let pictures = write_pictures(png, svg, || workspace_sheet(&heading, &ws))?;
+    for r in ready.into_iter().chain(pictures) {
+        r.commit(out)?;
+    }
     for w in &ws.warnings {
         warnln!("fkin: warning: {w}");
     }
@@ -435,9 +441,9 @@ fn sample_with_clouds(
     spec: &WorkspaceSpec,
     clouds: Vec<(CloudFormat, Dest, String)>,
     out: &mut dyn Write,
-) -> Result<Workspace, CliError> {
+) -> Result<(Workspace, Vec<crate::output::Ready>), CliError> {
     if clouds.is_empty() {
-        return sample(args, model, spec, None);
+        return Ok((sample(args, model, spec, None)?, Vec::new()));
     }
     let names: Vec<String> = clouds.iter().map(|(_, _, n)| n.clone()).collect();
     let mut writers: Vec<CloudWriter<DestWriter>> = clouds
@@ -479,13 +485,17 @@ fn sample_with_clouds(
         return Err(e);
     }
     let ws = ws?;
+    let mut ready = Vec::new();
     for (w, name) in writers.into_iter().zip(&names) {
         let dest = w
             .finish()
             .map_err(|e| CliError(format!("writing the point cloud of {name}: {e}")))?;
-        dest.commit(out)?;
+        match dest.0 {
+            Dest::File(w) => ready.push(w.ready()?),
+            Dest::Stdout => out.write_all(&dest.1).map_err(stdout_error)?,
+        }
     }
-    Ok(ws)
+    Ok((ws, ready))
 }
 
 /// A cloud destination: a checked file, or standard output buffered per round.
@@ -502,15 +512,6 @@ impl Write for DestWriter {
         match &mut self.0 {
             Dest::File(w) => w.flush(),
             Dest::Stdout => Ok(()),
-        }
-    }
-}
-
-impl DestWriter {
-    fn commit(self, out: &mut dyn Write) -> Result<(), CliError> {
-        match self.0 {
-            Dest::File(w) => w.commit(out),
-            Dest::Stdout => out.write_all(&self.1).map_err(stdout_error),
         }
     }
 }
@@ -585,27 +586,32 @@ fn sample(
     Ok(ws?)
 }
 
+/// The pictures, written but not yet in place (see [`crate::output::Ready`]).
 fn write_pictures(
-    png: Option<crate::output::Pending>,
-    svg: Option<crate::output::Pending>,
-    out: &mut dyn Write,
+    png: Option<(crate::output::Pending, String)>,
+    svg: Option<(crate::output::Pending, String)>,
     scene: impl FnOnce() -> Scene,
-) -> Result<(), CliError> {
+) -> Result<Vec<crate::output::Ready>, CliError> {
+    let mut ready = Vec::new();
     if png.is_none() && svg.is_none() {
-        return Ok(());
+        return Ok(ready);
     }
     let scene = scene();
-    if let Some(p) = png {
+    // Named as the clouds' errors are: the option and the path given.
+    fn named(what: &str) -> impl Fn(CliError) -> CliError + '_ {
+        move |CliError(e)| CliError(format!("writing the picture of {what}: {e}"))
+    }
+    if let Some((p, what)) = png {
         let mut bytes = Vec::new();
         scene.write_png(&mut bytes).map_err(CliError)?;
-        p.write(&bytes, out)?;
+        ready.push(p.ready(&bytes).map_err(named(&what))?);
     }
-    if let Some(p) = svg {
+    if let Some((p, what)) = svg {
         let mut bytes = Vec::new();
         scene.write_svg(&mut bytes).map_err(CliError)?;
-        p.write(&bytes, out)?;
+        ready.push(p.ready(&bytes).map_err(named(&what))?);
     }
-    Ok(())
+    Ok(ready)
 }
 
 const AXIS: [&str; 3] = ["x", "y", "z"];
@@ -1065,10 +1071,12 @@ fn compare(args: &Args, name: &str, table: &DhTable, out: &mut impl Write) -> Cl
         results.push((label, ws));
     }
     let heading = format!("{name} designs, frame {frame_name}");
-    write_pictures(png, svg, out, || {
+    for r in write_pictures(png, svg, || {
         let refs: Vec<(String, &Workspace)> = results.iter().map(|(l, w)| (l.clone(), w)).collect();
         compare_sheet(&heading, &refs)
-    })?;
+    })? {
+        r.commit(out)?;
+    }
     let mut text = String::new();
     match args.format {
         Format::Json => {

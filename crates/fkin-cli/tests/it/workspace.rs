@@ -894,3 +894,43 @@ fn a_planar_workspaces_dexterity_is_an_area_as_its_reach_is() {
     );
     assert!(!out.contains("m³"), "{out}");
 }
+
+#[test]
+fn a_picture_that_cannot_be_written_leaves_no_point_cloud_behind() {
+    if !std::path::Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full on this system: nothing to fail the write");
+        return;
+    }
+    let d = std::env::temp_dir().join(format!("fkin-ws-full-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let csv = d.join("g.csv");
+    let npy = d.join("g.npy");
+    for picture in ["--png", "--svg"] {
+        let (code, _, err) = fkin(&[
+            "workspace",
+            "--samples",
+            "1000",
+            "-q",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--npy",
+            npy.to_str().unwrap(),
+            picture,
+            "/dev/full",
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains(&format!("writing the picture of {picture} /dev/full")),
+            "{err}"
+        );
+        // The clouds were written first, then put in place only after the
+        // pictures: none is left.
+        assert!(!csv.exists() && !npy.exists(), "{err}");
+        assert_eq!(
+            std::fs::read_dir(&d).unwrap().count(),
+            0,
+            "temporary files left"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
