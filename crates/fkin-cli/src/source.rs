@@ -323,6 +323,9 @@ impl RobotArgs {
     /// Loads the robot; with `strict`, what the URDF reader reads leniently
     /// is an error (see `fkin::urdf::ParseOptions`).
     pub fn load_with(&self, strict: bool) -> Result<Robot, CliError> {
+        if let (Some(m), None) = (&self.sdf_model, &self.sdf) {
+            warnln!("{}", sdf_model_ignored(m));
+        }
         if let Some(path) = &self.mjcf {
             return crate::cmd::check_mjcf::load(path);
         }
@@ -500,6 +503,34 @@ pub fn read_dh(path: &std::path::Path) -> Result<DhTable, CliError> {
 /// The most a stream (a pipe, `/dev/stdin`) is read for one file.
 const STREAM_LIMIT: u64 = 64 << 20;
 
+/// The most a regular file named on the command line may hold: no robot
+/// description or measurement file comes near it, and a larger one (a
+/// sparse file of gigabytes) was read whole and then copied by the parser
+/// that refused it, aborting when the memory ran out.
+pub const FILE_LIMIT: u64 = 1 << 30;
+
+/// A regular file's bytes, refused beyond `limit` before it is read (and
+/// read to one byte past it, in case it grows).
+pub fn read_file(path: &std::path::Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    let too_large = |size: Option<u64>| {
+        std::io::Error::other(format!(
+            "{}more than {} GiB, larger than any robot, measurement or cloud file; is it the \
+             right file?",
+            size.map_or(String::new(), |s| format!(
+                "{:.1} GiB, ",
+                s as f64 / (1u64 << 30) as f64
+            )),
+            limit >> 30
+        ))
+    };
+    if let Ok(m) = std::fs::metadata(path) {
+        if m.is_file() && m.len() > limit {
+            return Err(too_large(Some(m.len())));
+        }
+    }
+    fkin::files::read_bounded(path, limit)?.ok_or_else(|| too_large(None))
+}
+
 /// What was read of the streams named on the command line: their bytes,
 /// or why they could not be read (a stream read in part is not read again:
 /// its rest is not the file).
@@ -535,7 +566,7 @@ fn is_stdin(path: &std::path::Path) -> bool {
 /// its content): a stream's bytes, at most 64 MiB, are kept for the run.
 pub fn read_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
     if !is_stream(path) {
-        return std::fs::read(path);
+        return read_file(path, FILE_LIMIT);
     }
     let mut streams = STREAMS
         .lock()
@@ -893,4 +924,14 @@ pub(crate) fn turns(model: &Model, name: &str) -> bool {
             fkin::model::JointType::Revolute { .. } | fkin::model::JointType::Continuous { .. }
         )
     })
+}
+
+/// The warning for `--sdf-model` given with a robot that is not an
+/// SDFormat file (it was ignored without a word).
+pub(crate) fn sdf_model_ignored(model: &str) -> String {
+    format!(
+        "fkin: warning: --sdf-model {} ignored: no SDFormat file was read (it chooses a model of \
+         an SDFormat world)",
+        printable(model)
+    )
 }

@@ -117,6 +117,9 @@ fn check(args: &Args, out: &mut impl Write) -> CliResult {
             out,
         );
     }
+    if let Some(m) = &args.model {
+        warnln!("{}", crate::source::sdf_model_ignored(m));
+    }
     // A DH table or POE file (TOML) is checked as `--dh` / `--poe` read it;
     // standard input too (a stream's bytes are kept for the URDF reader).
     let xml_name = matches!(

@@ -837,3 +837,44 @@ fn a_mimic_joint_past_its_own_limits_warns_and_strict_refuses() {
     assert!(!err.contains("mimic"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_file_of_gigabytes_is_refused_before_it_is_read() {
+    // A sparse 1.5 GiB file was read whole and then copied by the parser
+    // that refused it (an abort when the memory ran out at 3 GiB).
+    let d = scratch("huge");
+    let big = d.join("big.urdf");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(3 << 29)
+        .unwrap();
+    let big = big.to_str().unwrap();
+    for args in [
+        vec!["check", big],
+        vec!["pose", "--urdf", big],
+        vec!["pose", "--dh", big],
+        vec!["view", "--robot", "ur5", "--cloud", big],
+    ] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("1.5 GiB, more than 1 GiB"), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn an_sdf_model_with_no_sdformat_file_is_said_to_be_ignored() {
+    let dh = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/puma560.toml");
+    for args in [
+        vec!["pose", "--robot", "ur5", "--sdf-model", "zz"],
+        vec!["pose", "--dh", dh, "--sdf-model", "zz"],
+        vec!["check", "--sdf-model", "zz", dh],
+    ] {
+        let (code, _, err) = fkin(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            err.contains("--sdf-model zz ignored: no SDFormat file was read"),
+            "{args:?}: {err}"
+        );
+    }
+}
