@@ -495,8 +495,10 @@ fn voxels_too_fine_or_too_coarse_are_refused_before_sampling() {
     else {
         panic!("a voxel past the reach {reach} was accepted");
     };
+    // A voxel worth reading: about the default's 40 across the reach's
+    // diameter (a voxel just below the reach was then warned as coarse).
     assert!(
-        max_voxel <= reach && max_voxel > reach / 2.5,
+        max_voxel > reach / 50.0 && max_voxel < reach / 8.0,
         "{max_voxel} for {reach}"
     );
     spec.voxel = max_voxel;
