@@ -519,8 +519,10 @@ impl DhFile {
                         return Err(err_at(
                             hi_s.span().start,
                             format!(
-                                "joint {}: lower limit {lo} is above upper limit {hi}",
-                                i + 1
+                                "joint {}: lower limit {} is above upper limit {}",
+                                i + 1,
+                                crate::math::short_number(lo),
+                                crate::math::short_number(hi)
                             ),
                         ));
                     }

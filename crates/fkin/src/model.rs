@@ -695,7 +695,11 @@ fn limits_problem(lower: f64, upper: f64) -> String {
             "limits [{lower}, {upper}] allow no finite value; give finite bounds (or no limits)"
         )
     } else {
-        format!("lower limit {lower} is above upper limit {upper}; swap them")
+        format!(
+            "lower limit {} is above upper limit {}; swap them",
+            math::short_number(lower),
+            math::short_number(upper)
+        )
     }
 }
 

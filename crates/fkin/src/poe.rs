@@ -637,7 +637,11 @@ impl PoeChain {
                 (Some(lo), Some(hi)) => {
                     return Err(err_at(
                         at,
-                        format!("joint {n}: lower limit {lo} is above upper limit {hi}"),
+                        format!(
+                            "joint {n}: lower limit {} is above upper limit {}",
+                            crate::math::short_number(lo),
+                            crate::math::short_number(hi)
+                        ),
                     ))
                 }
                 _ => {

@@ -278,7 +278,12 @@ fn huge_positions_and_voxels_exit_2_before_sampling() {
         ),
         (vec!["--voxel", "1e-9", "--png", png_arg], "too fine"),
         (vec!["--voxel", "5e-5", "--png", png_arg], "too fine"),
-        (vec!["--voxel", "1e-300"], "too fine"),
+        // Written as given, not as 300 zeros, and no "inf voxels".
+        (
+            vec!["--voxel", "1e-300"],
+            "a voxel of 1e-300 m is too fine for a reach of 0.8904 m: the grid would need more \
+             than 1e308 voxels",
+        ),
         (vec!["--voxel", "1e300"], "larger than the reach"),
         (
             vec!["--voxel", "0.01", "--dexterity", "--dex-voxel", "0.015"],

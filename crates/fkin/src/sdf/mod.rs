@@ -307,7 +307,11 @@ pub enum WarningKind {
         axis: &'static str,
     },
     /// `lower > upper`.
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}; read as no limit")]
+    #[error(
+        "joint '{joint}': lower limit {} is above upper limit {}; read as no limit",
+        crate::math::short_number(*lower),
+        crate::math::short_number(*upper)
+    )]
     LimitOrder {
         /// The joint.
         joint: String,

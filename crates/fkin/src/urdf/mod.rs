@@ -788,7 +788,12 @@ pub enum WarningKind {
         used: &'static str,
     },
     /// `lower > upper` (PyBullet's files use it for "no limit").
-    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}; read as no limit (as PyBullet does), so any value is accepted")]
+    #[error(
+        "joint '{joint}': lower limit {} is above upper limit {}; read as no limit (as PyBullet \
+         does), so any value is accepted",
+        crate::math::short_number(*lower),
+        crate::math::short_number(*upper)
+    )]
     LimitOrder {
         /// The joint.
         joint: String,

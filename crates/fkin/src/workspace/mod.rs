@@ -137,8 +137,10 @@ pub enum WorkspaceError {
     BadVoxel(f64),
     /// Voxels so small that the grid over the reach would be too large.
     #[error(
-        "a voxel of {voxel} m is too fine for a reach of {reach:.4} m: the grid would need \
-         {cells:.3e} voxels (at most {max}); use a voxel of at least {min_voxel} m"
+        "a voxel of {} m is too fine for a reach of {reach:.4} m: the grid would need {} voxels \
+         (at most {max}); use a voxel of at least {min_voxel} m",
+        math::short_number(*voxel),
+        cell_count(*cells)
     )]
     VoxelTooFine {
         /// Voxel asked for.
@@ -156,10 +158,11 @@ pub enum WorkspaceError {
     /// too large.
     #[error(
         "a dexterity voxel of {} m ({factor} × the voxel of {} m) is too fine for a reach of \
-         {reach:.4} m: its grid would need {cells:.3e} voxels (at most {max}); use --dex-voxel \
+         {reach:.4} m: its grid would need {} voxels (at most {max}); use --dex-voxel \
          {} (a multiple of --voxel) or a coarser --voxel",
         math::short_number(*dex_voxel),
         math::short_number(*voxel),
+        cell_count(*cells),
         math::short_number(*suggested)
     )]
     DexVoxelTooFine {
@@ -378,6 +381,16 @@ fn coarser_length(raw: f64, current: f64) -> f64 {
         c = round_length(c * 2.2);
     }
     c
+}
+
+/// A grid's cell count for a message: `1.234e12`, or "more than 1e308"
+/// where it overflowed (a voxel of 1e-300 m printed "inf").
+fn cell_count(cells: f64) -> String {
+    if cells.is_finite() {
+        format!("{cells:.3e}")
+    } else {
+        "more than 1e308".to_string()
+    }
 }
 
 /// Voxels across the workspace's largest extent at the default voxel.
