@@ -496,6 +496,25 @@ impl DhFile {
                     ),
                 ));
             }
+            // A length past what composes without overflow is refused at
+            // its value, not later by the model without a position.
+            for (k, name) in [(0, "a"), (2, "d")] {
+                let metres = vals[k] * length_scale;
+                if !(metres.abs() <= crate::model::MAX_CONSTANT) {
+                    return Err(err_at(
+                        value_offset(text, sp.span(), name).unwrap_or(at),
+                        format!(
+                            "joint {}: {name} = {} is {} m, beyond the {:e} m that compose \
+                             without overflow; check the units (lengths = \"metres\" or \
+                             \"millimetres\")",
+                            i + 1,
+                            crate::math::short_number(vals[k]),
+                            crate::math::short_number(metres),
+                            crate::model::MAX_CONSTANT
+                        ),
+                    ));
+                }
+            }
             let conv = |v: f64| match joint {
                 DhJoint::Revolute => ang(v),
                 DhJoint::Prismatic => v * length_scale,

@@ -352,6 +352,18 @@ fn huge_dh_lengths_exit_2() {
         assert_eq!(code, 2, "{err}");
         assert!(!err.contains("panicked"), "{err}");
         assert!(err.contains(want), "{a}: {err}");
+        // Beyond what composes, the file's own value is pointed at (it was
+        // "joint or frame 'q1': its post has a translation of 1e308 m").
+        if a == "1e308" {
+            assert!(
+                err.contains(&format!(
+                    "{}:6:5: error: joint 1: a = 1e308 is 1e308 m",
+                    dh.display()
+                )),
+                "{err}"
+            );
+            assert!(!err.contains("its post"), "{err}");
+        }
     }
 }
 
