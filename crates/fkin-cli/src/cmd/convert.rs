@@ -251,7 +251,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> CliResult {
                         .map_err(|e| CliError(format!("{}: {e}", robot.name)))?
                 }
             };
-            if robot.mjcf.is_some() || !(robot.urdf.is_some() && !robot_args.floating_base) {
+            // (Not for a URDF written as it was read: its limits are its own.)
+            if robot.mjcf.is_some() || robot.urdf.is_none() || robot_args.floating_base {
                 let open = fkin::urdf::writer::unlimited_prismatic(&robot.model);
                 if !open.is_empty() {
                     warnln!(
