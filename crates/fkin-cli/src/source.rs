@@ -375,6 +375,7 @@ impl RobotArgs {
                     w.kind,
                     fkin::sdf::WarningKind::LoopClosure { .. }
                         | fkin::sdf::WarningKind::LimitOrder { .. }
+                        | fkin::sdf::WarningKind::ParallelAxes { .. }
                 )
             }) {
                 warnln!("{w}");

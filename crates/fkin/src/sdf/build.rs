@@ -782,6 +782,22 @@ pub(crate) fn build(ctx: &Context, doc: Document) -> Res<Sdf> {
                     [0.0, 0.0, 1.0]
                 }
             };
+            // Parallel axes turn about one line: two variables for one
+            // motion, which no fit or Jacobian can tell apart.
+            let cross = crate::math::cross(axis1, axis2);
+            if crate::math::dot(cross, cross) < 1e-12 {
+                warnings.push((
+                    joint.at,
+                    WarningKind::ParallelAxes {
+                        joint: joint.name.clone(),
+                        kind: if kind == "universal" {
+                            "universal"
+                        } else {
+                            "revolute2"
+                        },
+                    },
+                ));
+            }
             let mid_name = format!("{}::intermediate", joint.name);
             let mid = b.add_body(parent_id, spec, mid_name).map_err(model_err)?;
             let second = format!("{}::axis2", joint.name);

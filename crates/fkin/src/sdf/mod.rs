@@ -306,6 +306,17 @@ pub enum WarningKind {
         /// `axis` or `axis2`.
         axis: &'static str,
     },
+    /// A universal or revolute2 joint whose two axes are parallel.
+    #[error(
+        "joint '{joint}' ({kind}): <axis> and <axis2> are parallel, so its two variables turn \
+         about one line (a Jacobian of rank one for the pair); give <axis2> across <axis>"
+    )]
+    ParallelAxes {
+        /// The joint.
+        joint: String,
+        /// `universal` or `revolute2`.
+        kind: &'static str,
+    },
     /// `lower > upper`.
     #[error(
         "joint '{joint}': lower limit {} is above upper limit {}; read as no limit",

@@ -250,6 +250,23 @@ fn universal_and_revolute2_joints_turn_about_axis_then_axis2_in_that_order() {
 }
 
 #[test]
+fn a_universal_joint_with_parallel_axes_is_warned_about() {
+    // Both axes 0 0 1: two variables for one turn, accepted without a word.
+    for (axis2, warned) in [("0 0 1", true), ("0 0 -2", true), ("0 1 0", false)] {
+        let s = read(&format!(
+            r#"<sdf version="1.9"><model name="m"><link name="a"/><link name="c"/>
+              <joint name="u" type="universal"><parent>a</parent><child>c</child>
+                <axis><xyz>0 0 1</xyz></axis><axis2><xyz>{axis2}</xyz></axis2></joint></model></sdf>"#
+        ));
+        let said = s
+            .warnings
+            .iter()
+            .any(|w| w.to_string().contains("<axis> and <axis2> are parallel"));
+        assert_eq!(said, warned, "{axis2}: {:?}", s.warnings);
+    }
+}
+
+#[test]
 fn a_screw_joint_advances_minus_one_over_thread_pitch_per_radian() {
     // Gazebo's thread_pitch: radians per metre, positive for a left-handed
     // thread: -10 rad/m is a right-handed 0.1 m per radian.
