@@ -154,18 +154,8 @@ impl ConfigArgs {
         // radians without --deg, whatever unit the robot's file uses).
         if !self.deg && (self.q.is_some() || !self.joint.is_empty()) {
             let odd = beyond_full_turn(vars, &q, |_| true);
-            if !odd.is_empty() {
-                warnln!(
-                    "fkin: warning: {} rad {} more than a full turn (no limits to check against); \
-                     if {} degrees, add --deg",
-                    odd.join(", "),
-                    if odd.len() == 1 { "is" } else { "are" },
-                    if odd.len() == 1 {
-                        "it is in"
-                    } else {
-                        "they are in"
-                    }
-                );
+            if let Some(w) = full_turn_warning(&odd, "add --deg") {
+                warnln!("fkin: warning: {w}");
             }
         }
         for v in model.limit_violations(&q)? {
@@ -842,6 +832,23 @@ pub fn read_urdf_with(
         *guard = map;
     }
     Ok((text, urdf))
+}
+
+/// The warning for [`beyond_full_turn`]'s values (none when there are
+/// none), ending in `fix`, what to do when they are degrees.
+pub(crate) fn full_turn_warning(odd: &[String], fix: &str) -> Option<String> {
+    (!odd.is_empty()).then(|| {
+        format!(
+            "{} rad {} more than a full turn (no limits to check against); if {} degrees, {fix}",
+            odd.join(", "),
+            if odd.len() == 1 { "is" } else { "are" },
+            if odd.len() == 1 {
+                "it is in"
+            } else {
+                "they are in"
+            }
+        )
+    })
 }
 
 /// `name = value` of each angle without limits beyond a full turn, of the

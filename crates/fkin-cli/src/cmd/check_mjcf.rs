@@ -325,17 +325,7 @@ fn renamed_links(model: &fkin::Model, text: &str) -> Vec<String> {
         return Vec::new();
     };
     let mut seen = std::collections::HashSet::new();
-    let frames: Vec<&str> = model
-        .frames()
-        .iter()
-        .filter(|f| {
-            matches!(
-                f.kind,
-                fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
-            )
-        })
-        .map(|f| f.name.as_str())
-        .collect();
+    let frames = super::link_and_tool_names(model);
     // The second of two frames of one name is the one renamed.
     let renamed: Vec<&str> = frames
         .iter()

@@ -37,17 +37,7 @@ pub fn lookup_frame(
     name: &str,
 ) -> Result<fkin::FrameId, crate::CliError> {
     model.frame_id(name).ok_or_else(|| {
-        let names: Vec<&str> = model
-            .frames()
-            .iter()
-            .filter(|f| {
-                matches!(
-                    f.kind,
-                    fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
-                )
-            })
-            .map(|f| f.name.as_str())
-            .collect();
+        let names = link_and_tool_names(model);
         let joints = model
             .frames()
             .iter()
@@ -370,4 +360,20 @@ pub fn set_named_values(
         pairs.push((name, v));
     }
     Ok(model.configuration_from_names(&q, pairs)?)
+}
+
+/// The names of the link and tool frames, in the model's order (what
+/// `pose --all` lists, and what a URDF writes as links).
+pub fn link_and_tool_names(model: &fkin::Model) -> Vec<&str> {
+    model
+        .frames()
+        .iter()
+        .filter(|f| {
+            matches!(
+                f.kind,
+                fkin::model::FrameKind::Link | fkin::model::FrameKind::Tool
+            )
+        })
+        .map(|f| f.name.as_str())
+        .collect()
 }

@@ -309,19 +309,10 @@ impl State {
                 .into_iter()
                 .map(|m| format!("{m}; give a unit quaternion")),
         );
-        if !odd.is_empty() {
-            warnings.push(format!(
-                "{} rad {} more than a full turn (no limits to check against); if {} degrees, \
-                 write them with their unit (90deg)",
-                odd.join(", "),
-                if odd.len() == 1 { "is" } else { "are" },
-                if odd.len() == 1 {
-                    "it is in"
-                } else {
-                    "they are in"
-                }
-            ));
-        }
+        warnings.extend(crate::source::full_turn_warning(
+            &odd,
+            "write them with their unit (90deg)",
+        ));
         let frames: Vec<Vec<f64>> = self
             .scene
             .frames
