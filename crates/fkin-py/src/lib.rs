@@ -83,6 +83,19 @@ fn checked_rotations(
         if r.0.iter().flatten().any(|x| !x.is_finite()) {
             return Err(("NonFiniteError", "T has a non-finite entry".into()));
         }
+        // A pose's last row is 0 0 0 1 (as fkin.DH's base= and detect
+        // check it); another 4 × 4 is no rigid transform.
+        if k == 4 && m[12..16] != [0.0, 0.0, 0.0, 1.0] {
+            return Err((
+                "ConversionError",
+                format!(
+                    "{} is not a pose: its last row is {:?}, not [0, 0, 0, 1]; give rigid \
+                     transforms or (..., 3, 3) rotations",
+                    which(out.len()),
+                    &m[12..16]
+                ),
+            ));
+        }
         // A rotation, to the rounding of printed or float32 data (four
         // decimals put RᵀR about 1e-4 from I): RᵀR = I, det = +1.
         let off = (0..3)

@@ -450,6 +450,22 @@ enum Target<'py, T: numpy::Element = f64> {
 impl<'py, T: numpy::Element + Copy + Default> Target<'py, T> {
     /// `input`: the values the call reads, which `out=` must not overlap.
     fn new(out: Option<&Bound<'py, PyAny>>, shape: &[usize], input: &[f64]) -> PyResult<Self> {
+        // numpy 2 takes 64 dimensions, its Rust binding 32: beyond, an
+        // answer, not a panic of the binding.
+        if shape.len() > 32 {
+            return Err(Python::attach(|py| {
+                err(
+                    py,
+                    "ShapeError",
+                    format!(
+                        "the result would have {} dimensions (q's batch dimensions and the \
+                         result's own), more than the 32 an array may have here; reshape q to \
+                         fewer batch dimensions",
+                        shape.len()
+                    ),
+                )
+            }));
+        }
         Ok(match out {
             Some(o) => Target::Caller(o.clone(), out_array(o, shape, input)?),
             None => Target::Fresh(fresh(shape)?, shape.to_vec()),
@@ -564,7 +580,7 @@ fn check_threads(threads: Option<&Bound<'_, PyAny>>) -> PyResult<Threads> {
 /// A Python int for `name=`, not a bool: `threads=True` read as one
 /// thread, and `random(True)` as one configuration.
 fn count_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i128> {
-    if v.is_instance_of::<pyo3::types::PyBool>() {
+    if is_bool(v) {
         return Err(PyTypeError::new_err(format!(
             "{name}= takes a number, not {}: {}",
             if v.is_truthy()? { "True" } else { "False" },
@@ -583,6 +599,37 @@ fn count_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i128> {
     })
 }
 
+/// A Python or numpy bool (`np.bool_` is no `bool` subclass, but reads
+/// as 1 through `__float__`).
+fn is_bool(v: &Bound<'_, PyAny>) -> bool {
+    v.is_instance_of::<pyo3::types::PyBool>()
+        || v.get_type()
+            .name()
+            .is_ok_and(|n| n == "bool" || n == "bool_")
+}
+
+/// `seed=`: an integer, not a bool.
+fn seed_count(v: &Bound<'_, PyAny>) -> PyResult<i128> {
+    count_arg("seed", v)
+}
+
+/// `voxel=`: a length in metres (`None` for the default), not a bool.
+fn voxel_arg(v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+    match v {
+        None => Ok(None),
+        Some(v) if is_bool(v) => Err(PyTypeError::new_err(format!(
+            "voxel= takes a length in metres, not {}",
+            if v.is_truthy()? { "True" } else { "False" }
+        ))),
+        Some(v) => v.extract::<f64>().map(Some).map_err(|_| {
+            PyTypeError::new_err(format!(
+                "voxel= takes a length in metres, got {}",
+                crate::loaders::type_name(v)
+            ))
+        }),
+    }
+}
+
 /// A count or seed given as a Python int: at least 0 (a ValueError that
 /// names the parameter, not a bare OverflowError).
 /// `samples=`: an integer, or a float that is one (`5e5`, as the
@@ -593,6 +640,9 @@ fn samples_count(v: &Bound<'_, PyAny>) -> PyResult<i128> {
 
 /// An integer, or a float that is one.
 fn whole_number(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i128> {
+    if is_bool(v) {
+        return count_arg(name, v);
+    }
     if let Ok(n) = v.extract::<i128>() {
         return Ok(n);
     }
@@ -845,7 +895,7 @@ impl Robot {
         &self,
         py: Python<'py>,
         n: Option<&Bound<'py, PyAny>>,
-        seed: i128,
+        #[pyo3(from_py_with = seed_count)] seed: i128,
     ) -> PyResult<Bound<'py, PyAny>> {
         let seed = unsigned("seed", seed)?;
         let n = n
@@ -1012,8 +1062,8 @@ impl Robot {
         &self,
         py: Python<'_>,
         #[pyo3(from_py_with = samples_count)] samples: i128,
-        voxel: Option<f64>,
-        seed: i128,
+        voxel: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = seed_count)] seed: i128,
         dexterity: bool,
         threads: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
@@ -1036,7 +1086,7 @@ impl Robot {
                 }
                 n => unsigned("samples", n)?,
             },
-            voxel,
+            voxel: voxel_arg(voxel)?,
             seed: unsigned("seed", seed)?,
             dexterity,
             threads: check_threads(threads)?,

@@ -395,10 +395,12 @@ impl Workspace {
         let n = pts.len();
         let flat: Vec<f64> = pts.into_iter().flatten().collect();
         let array = PyArray1::from_vec(py, flat);
-        let points = array
-            .reshape([n, 3])
-            .unwrap_or_else(|_| PyArray2::zeros(py, [0, 3], false))
-            .unbind();
+        let points = frozen(
+            array
+                .reshape([n, 3])
+                .unwrap_or_else(|_| PyArray2::zeros(py, [0, 3], false)),
+        )
+        .unbind();
         Workspace {
             summary: Summary::of(&inner),
             points,
@@ -477,11 +479,23 @@ pub(crate) fn _restore_workspace(state: &Bound<'_, pyo3::types::PyTuple>) -> PyR
             convergence,
             dexterity,
         },
-        points: points.unbind(),
+        points: frozen(points).unbind(),
         frame,
         frame_name,
         warnings,
     })
+}
+
+/// `a`, read-only to Python: a result's points are not changed afterwards
+/// (a write to `ws.points` changed what every later read, `to_ply` and a
+/// pickle gave).
+fn frozen(a: Bound<'_, PyArray2<f64>>) -> Bound<'_, PyArray2<f64>> {
+    // (Setting the flag cannot fail on an array that owns its data or
+    // views a writeable one; were it to, the array stays as it was.)
+    let _ = a
+        .getattr("flags")
+        .and_then(|f| f.setattr("writeable", false));
+    a
 }
 
 #[pymethods]

@@ -330,7 +330,7 @@ def test_rpy_and_quaternion() -> None:
     # Not rotations: refused, not converted into numbers.
     for bad in (np.ones((4, 4)), np.diag([1.0, 1.0, -1.0]), 2 * np.eye(3)):
         for f in (fkin.rpy, fkin.quaternion):
-            with pytest.raises(fkin.ConversionError, match="^T is not a rotation"):
+            with pytest.raises(fkin.ConversionError, match="^T is not a (rotation|pose)"):
                 f(bad)
     # One of a batch is named by its index.
     with pytest.raises(fkin.ConversionError, match=r"^T\[1\] is not a rotation"):
@@ -1426,3 +1426,39 @@ def test_a_workspace_on_a_slanted_plane_warns_that_it_has_no_volume() -> None:
     with pytest.warns(UserWarning, match=r"on a surface or a curve.*the convex hull is flat.*\(--voxel; voxel= in Python\)"):
         ws = tilted.workspace(200_000, voxel=0.1, points=False)
     assert ws.plane is None and ws.voxel_volume is not None
+
+
+def test_hostile_arguments_get_answers_not_guesses() -> None:
+    # A result of more than 32 dimensions was a Rust panic of the numpy
+    # binding (PanicException, which `except Exception` misses).
+    deep = np.zeros((1,) * 31 + (6,))
+    for call in (lambda: PUMA.fk(deep), lambda: PUMA.jacobian(deep), lambda: PUMA.positions(deep, frames="all")):
+        with pytest.raises(fkin.ShapeError, match="more than the 32 an array may have"):
+            call()
+    assert PUMA.positions(np.zeros((1,) * 30 + (6,))).shape == (1,) * 30 + (3,)
+    # A bool, Python's or numpy's, is no count, seed or length (each was 1).
+    for call in (
+        lambda: PUMA.workspace(True),
+        lambda: PUMA.workspace(np.bool_(True)),
+        lambda: PUMA.workspace(100, seed=True),
+        lambda: PUMA.workspace(100, voxel=True),
+        lambda: PUMA.random(2, seed=True),
+        lambda: PUMA.random(np.bool_(True)),
+    ):
+        with pytest.raises(TypeError, match="takes a (number|length in metres), not True"):
+            call()
+    with pytest.raises(TypeError, match="voxel= takes a length in metres, got str"):
+        PUMA.workspace(100, voxel="0.05")
+    assert PUMA.workspace(2000, voxel=0.1, seed=3, points=False).voxel == 0.1
+    # A 4 x 4 whose last row is not 0 0 0 1 is no pose (its rotation was
+    # converted all the same).
+    bad = [[1, 0, 0, 5], [0, 1, 0, 0], [0, 0, 1, 0], [7, 8, 9, 10]]
+    for convert in (fkin.rpy, fkin.quaternion):
+        with pytest.raises(fkin.ConversionError, match=r"T is not a pose: its last row is \[7\.0, 8\.0, 9\.0, 10\.0\]"):
+            convert(bad)
+    np.testing.assert_allclose(fkin.rpy(np.eye(4)), [0, 0, 0])
+    # A result's points cannot be changed afterwards.
+    ws = PUMA.workspace(1000)
+    with pytest.raises(ValueError, match="read-only"):
+        ws.points[0, 0] = 99.0
+    assert not ws.points.flags.writeable
