@@ -500,8 +500,9 @@ const STREAM_LIMIT: u64 = 64 << 20;
 /// that refused it, aborting when the memory ran out.
 pub const FILE_LIMIT: u64 = 1 << 30;
 
-/// A regular file's bytes, refused beyond `limit` before it is read (and
-/// read to one byte past it, in case it grows).
+/// A file's bytes, refused beyond `limit`: a regular file by its size
+/// before it is read, a stream (or a file that grows) when it gives one
+/// byte past the limit.
 pub fn read_file(path: &std::path::Path, limit: u64) -> std::io::Result<Vec<u8>> {
     let too_large = |size: Option<u64>| {
         std::io::Error::other(format!(

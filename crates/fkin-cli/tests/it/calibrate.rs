@@ -1358,20 +1358,23 @@ fn the_base_correction_is_from_the_nominal_base_and_rotations_unmeasured_are_nul
 
 #[test]
 fn select_as_json_is_one_document_holding_the_chosen_poses() {
-    let (code, out, err) = fkin(&[
-        "calibrate",
-        "select",
-        "--robot",
-        "ur5",
-        "--random",
-        "60",
-        "--select",
-        "5",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let select = |n: &str| {
+        let (code, out, err) = fkin(&[
+            "calibrate",
+            "select",
+            "--robot",
+            "ur5",
+            "--random",
+            "60",
+            "--select",
+            n,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let v = select("5");
     let poses = v["poses"].as_array().unwrap();
     assert_eq!(poses.len(), 5, "{v}");
     assert!(
@@ -1389,20 +1392,7 @@ fn select_as_json_is_one_document_holding_the_chosen_poses() {
             .is_some_and(|w| w.contains("cannot identify them all")),
         "{v}"
     );
-    let (code, out, err) = fkin(&[
-        "calibrate",
-        "select",
-        "--robot",
-        "ur5",
-        "--random",
-        "60",
-        "--select",
-        "20",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = select("20");
     assert!(
         v["condition_number"].as_f64().is_some_and(|c| c > 1.0) && v["warning"].is_null(),
         "{v}"

@@ -912,12 +912,10 @@ fn a_planar_workspaces_dexterity_is_an_area_as_its_reach_is() {
     assert!(!out.contains("m³"), "{out}");
 }
 
+/// (Linux's /dev/full fails every write.)
+#[cfg(target_os = "linux")]
 #[test]
 fn a_picture_that_cannot_be_written_leaves_no_point_cloud_behind() {
-    if !std::path::Path::new("/dev/full").exists() {
-        eprintln!("no /dev/full on this system: nothing to fail the write");
-        return;
-    }
     let d = std::env::temp_dir().join(format!("fkin-ws-full-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let csv = d.join("g.csv");

@@ -19,20 +19,10 @@ pub struct Cloud {
 
 /// Reads the vertex positions of a PLY file.
 pub fn read_ply(path: &Path) -> Result<Cloud, CliError> {
-    // Bounded: `/dev/zero` or an endless pipe filled the memory. Twenty
-    // million points of three doubles are 480 MB as binary.
-    let read = if crate::source::is_stream(path) {
-        fkin::files::read_bounded(path, crate::source::FILE_LIMIT).and_then(|b| {
-            b.ok_or_else(|| {
-                std::io::Error::other(format!(
-                    "more than {} GiB from a stream (a cloud holds at most {MAX_POINTS} points)",
-                    crate::source::FILE_LIMIT >> 30
-                ))
-            })
-        })
-    } else {
-        crate::source::read_file(path, crate::source::FILE_LIMIT)
-    };
+    // Bounded: `/dev/zero` or an endless pipe filled the memory (a stream
+    // is read to one byte past the limit). Twenty million points of three
+    // doubles are 480 MB as binary.
+    let read = crate::source::read_file(path, crate::source::FILE_LIMIT);
     let raw = read.map_err(|e| CliError(format!("cannot read cloud '{}': {e}", path.display())))?;
     parse_ply(&raw).map_err(|e| CliError(format!("{}: {e}", path.display())))
 }
